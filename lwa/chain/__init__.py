@@ -1,0 +1,1 @@
+"""Discrete granular chain: materials, lattices, statics, integrators, measurements."""
