@@ -1,0 +1,156 @@
+"""One call from the lattice to the arch: :func:`derive` and its result :class:`Derivation`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import sympy as sp
+
+from .consistency import ConsistencyResult, solve_consistency
+from .pde import CLOSURES, PDEResult, reduce_pde
+from .series import normalise_k
+from .travelling import TravellingWave, reduce_travelling_wave
+
+__all__ = ["Derivation", "derive", "SYMBOLS", "check_order", "check_closure"]
+
+#: The symbols every derived expression is written in.
+SYMBOLS = {
+    "k": sp.Symbol("k", positive=True),
+    "m1": sp.Symbol("m1", positive=True),
+    "m2": sp.Symbol("m2", positive=True),
+    "D": sp.Symbol("D", positive=True),
+    "V_s": sp.Symbol("V_s", positive=True),
+    "omega": sp.Symbol("omega", positive=True),
+    "p": sp.Symbol("p"),
+}
+
+
+def check_order(order) -> int:
+    if isinstance(order, bool) or not isinstance(order, int) or order < 1:
+        raise ValueError(f"order={order!r}: the number of consistency coefficients must be an "
+                         "integer >= 1 (4 is the paper's; G, H, I need order >= 4)")
+    return order
+
+
+def check_closure(closure) -> str:
+    if closure not in CLOSURES:
+        raise ValueError(f"closure={closure!r}: allowed closures are {', '.join(CLOSURES)} "
+                         "(m1: equation of the m1 bead, the paper's; m2: of the m2 bead; "
+                         "sum: their momentum-conserving sum)")
+    return closure
+
+
+@dataclass(frozen=True)
+class Derivation:
+    """Everything the long-wavelength theory says for one (k, order, closure).
+
+    All expressions are exact SymPy expressions in the symbols of :data:`SYMBOLS`
+    (``k`` only when the exponent is symbolic). Lengths are in the units of D, the
+    distance between neighbouring beads (u_j to w_j); time is the paper's rescaled
+    ``tau = t sqrt(2 k D^(k+1) / (m1 + m2))`` (eq4) and ``V_s = dx/dtau``.
+
+    Attributes
+    ----------
+    k, order, closure
+        The inputs.
+    b : dict
+        ``{n: b_n}``, n = 1..order (beq1-beq4 and beyond).
+    residuals : dict
+        ``{n: {monomial: coefficient}}``: what the consistency ansatz leaves over at
+        order ``D^(k+n)`` (coefficients of ``D^(k+n)`` in ``m2 S R1 - m1 R2``). Empty
+        orders are omitted. Nonzero at ``n = 3`` whenever ``m1 != m2``.
+    pde : PDEResult or None
+        The reduced PDE (needs order >= 4 for G, H, I).
+    G, H, I : sympy.Expr
+        Coefficients of eq4 (beq5-beq7 for the ``m1`` closure).
+    tau : sympy.Expr
+        ``tau / t``.
+    wave : TravellingWave or None
+        The travelling-wave reduction (beq8-eq6).
+    beta_omega : sympy.Expr
+        beta in terms of ``omega = m2/m1``, k and D.
+    """
+
+    k: sp.Expr
+    order: int
+    closure: str
+    b: dict
+    residuals: dict
+    consistency: ConsistencyResult = field(repr=False)
+    pde: PDEResult | None = field(repr=False)
+    G: sp.Expr | None = None
+    H: sp.Expr | None = None
+    I: sp.Expr | None = None
+    tau: sp.Expr | None = None
+    wave: TravellingWave | None = field(default=None, repr=False)
+    beta_omega: sp.Expr | None = None
+
+    def subs(self, **values) -> dict:
+        """The main quantities with numbers (or expressions) substituted.
+
+        Parameters
+        ----------
+        **values
+            Any of ``m1``, ``m2``, ``D``, ``V_s`` (and ``k`` if symbolic).
+
+        Returns
+        -------
+        dict
+            ``{name: expression}`` for b1..bN, G, H, I, p1, p2, beta, B.
+        """
+        rep = {SYMBOLS[n]: sp.nsimplify(v) if isinstance(v, float) else v
+               for n, v in values.items()}
+        out = {f"b{n}": sp.simplify(e.subs(rep)) for n, e in self.b.items()}
+        if self.wave is not None:
+            for name in ("G", "H", "I"):
+                out[name] = sp.simplify(getattr(self, name).subs(rep))
+            for name in ("p1", "p2", "beta", "B"):
+                out[name] = sp.simplify(getattr(self.wave, name).subs(rep))
+        return out
+
+
+@lru_cache(maxsize=128)
+def _derive_cached(k: sp.Expr, order: int, closure: str) -> Derivation:
+    cons = solve_consistency(k, order)
+    residuals = cons.leftovers
+    S = SYMBOLS
+    tau = sp.sqrt(2 * k * S["D"] ** (k + 1) / (S["m1"] + S["m2"]))
+    if order < 4:
+        return Derivation(k, order, closure, dict(cons.b), residuals, cons, None, tau=tau)
+    pde = reduce_pde(cons, closure)
+    wave = reduce_travelling_wave(pde.G, pde.H, pde.I, k)
+    beta_omega = sp.factor(sp.simplify(wave.beta.subs(S["m2"], S["omega"] * S["m1"])))
+    return Derivation(
+        k, order, closure, dict(cons.b), residuals, cons, pde,
+        G=pde.G, H=pde.H, I=pde.I, tau=tau, wave=wave, beta_omega=beta_omega,
+    )
+
+
+def derive(k="k", order: int = 4, closure: str = "m1") -> Derivation:
+    """Derive the long-wavelength theory of the 1:1 dimer for contact exponent k.
+
+    Parameters
+    ----------
+    k : str, number or sympy.Symbol, default "k"
+        Contact exponent (> 1) or ``"k"`` for a symbolic exponent; floats are read as
+        the decimal they print as.
+    order : int, default 4
+        Number of consistency coefficients b_1..b_N; G, H, I need ``order >= 4``.
+    closure : {"m1", "m2", "sum"}, default "m1"
+        Equation of motion the PDE is read from; ``"m1"`` reproduces the paper.
+
+    Returns
+    -------
+    Derivation
+        Memoised per ``(k, order, closure)``.
+
+    Examples
+    --------
+    >>> d = derive("3/2")
+    >>> d.b[4]
+    m1*(m1**2 - m1*m2 + m2**2)/(3*(m1 + m2)**3)
+    >>> d.beta_omega
+    sqrt(6)*(omega + 1)/(2*D*sqrt(4*omega**2 - 4*omega + 15))
+    """
+    return _derive_cached(normalise_k(k), check_order(order), check_closure(closure))

@@ -1,0 +1,322 @@
+"""Travelling-wave reduction of the PDE eq4 and its arch solution (paper beq8-eq6).
+
+The steps of the paper, each carried out by SymPy rather than transcribed:
+
+1. ``u = u(xi)``, ``xi = x - V_s tau``, ``v = u_xi``: eq4 becomes the third-order ODE
+   ``V_s^2 v' = v^(k-1) v' + G v^(k-3) v'^3 + H v^(k-2) v' v'' + I v^(k-1) v'''``.
+2. ``v = z^p`` with p chosen so that the ``z'^3`` terms cancel: a quadratic in p with two
+   roots p1, p2 (beq8), which may be complex.
+3. An integrating factor ``z^a`` makes the ODE exact (beq9a); integrating once with zero
+   constants (homogeneous Dirichlet conditions far from the wave) gives
+   ``z'' = mu z^eta - sigma z`` (eq5).
+4. ``z = C cos^s(beta xi)`` solves eq5; ``v = z^p = B cos^(2/(k-1))(beta xi)`` (eq6).
+
+Quantities that depend on the root (a, mu, sigma, s, ...) are returned as expressions in
+the symbol ``p``; beta and ``B / V_s^(2/(k-1))`` are reduced modulo the quadratic of
+step 2, which proves they are the same for both roots and yields their short forms
+
+    beta = (k - 1) / (2 sqrt(G + H + I)),
+    B**(k-1) = 2 (G + H + I) V_s^2 / (2 (G + H + I) - (k - 1) (H + (4 - k) I)).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import sympy as sp
+
+__all__ = ["TravellingWave", "reduce_travelling_wave", "arch_ode_residual", "NoSolitaryWave"]
+
+
+class NoSolitaryWave(ValueError):
+    """The reduced ODE has no single-arch solution for the given parameters."""
+
+
+_p = sp.Symbol("p")
+_xi = sp.Symbol("xi", real=True)
+_Vs = sp.Symbol("V_s", positive=True)
+
+
+@dataclass(frozen=True)
+class TravellingWave:
+    """Closed forms of the travelling-wave reduction (paper beq8-eq6).
+
+    Attributes
+    ----------
+    p1, p2 : sympy.Expr
+        The roots of ``(G+H+I) p^2 - (H+3I) p + 2I = 0`` (beq8), '+' root first.
+    a, mu, eta, sigma, s : sympy.Expr
+        As functions of the symbol ``p`` (beq9a, eq5, eq6).
+    beta : sympy.Expr
+        Wavenumber of the arch, the same for both roots (eq6); width ``pi / beta``.
+    B : sympy.Expr
+        Amplitude of ``v = u_x`` in terms of ``V_s`` (eq6), the same for both roots.
+    B_over_Vs : sympy.Expr
+        ``B / V_s^(2/(k-1))``.
+    beta_of_p, B_of_p : sympy.Expr
+        The unreduced forms in terms of ``p``, as the paper writes them.
+    condition_beta, condition_B : sympy.Expr
+        Expressions that must be positive for a real arch: ``G + H + I`` and
+        ``2(G+H+I) - (k-1)(H + (4-k) I)``.
+    """
+
+    k: sp.Expr
+    G: sp.Expr
+    H: sp.Expr
+    I: sp.Expr
+    p1: sp.Expr
+    p2: sp.Expr
+    a: sp.Expr
+    mu: sp.Expr
+    eta: sp.Expr
+    sigma: sp.Expr
+    s: sp.Expr
+    beta: sp.Expr
+    B: sp.Expr
+    B_over_Vs: sp.Expr
+    beta_of_p: sp.Expr
+    B_of_p: sp.Expr
+    condition_beta: sp.Expr
+    condition_B: sp.Expr
+
+    def at_root(self, which: int = 1) -> dict:
+        """a, mu, eta, sigma, s evaluated on root p1 (``which=1``) or p2 (``which=2``)."""
+        root = self.p1 if which == 1 else self.p2
+        return {
+            name: sp.simplify(getattr(self, name).subs(_p, root))
+            for name in ("a", "mu", "eta", "sigma", "s")
+        } | {"p": root}
+
+    def profile(self) -> sp.Expr:
+        """``v(xi) = B cos^(2/(k-1))(beta xi)`` (eq6)."""
+        return self.B * sp.cos(self.beta * _xi) ** (2 / (self.k - 1))
+
+
+def _reduce_mod(expr: sp.Expr, quad: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """Reduce a rational function of p modulo ``quad(p) = 0``.
+
+    Returns the root-independent value and the obstruction ``n0 d1 - n1 d0`` (zero when
+    the value is the same on both roots).
+    """
+    num, den = sp.fraction(sp.together(expr))
+    n = sp.Poly(sp.rem(sp.expand(num), quad, _p), _p)
+    d = sp.Poly(sp.rem(sp.expand(den), quad, _p), _p)
+    n1, n0 = n.coeff_monomial(_p), n.coeff_monomial(1)
+    d1, d0 = d.coeff_monomial(_p), d.coeff_monomial(1)
+    obstruction = sp.simplify(n0 * d1 - n1 * d0)
+    value = n1 / d1 if d1 != 0 else n0 / d0
+    return sp.factor(sp.cancel(value)), obstruction
+
+
+def _split_power(term: sp.Expr, z: sp.Symbol) -> tuple[sp.Expr, sp.Expr]:
+    """Write a product as ``coeff * z**exponent`` (exponent symbolic)."""
+    expo = sp.Integer(0)
+    coeff = sp.Integer(1)
+    term = sp.powsimp(sp.powdenest(sp.expand_power_base(term, force=True), force=True), force=True)
+    for base, e in term.as_powers_dict().items():
+        if base == z:
+            expo += e
+        else:
+            coeff *= base**e
+    return coeff, sp.expand(expo)
+
+
+def reduce_travelling_wave(G, H, I, k) -> TravellingWave:
+    """Carry out the travelling-wave reduction of eq4 for given G, H, I and k.
+
+    The reduction is derived once per k with G, H, I as free symbols (memoised) and the
+    given coefficients are substituted into its results.
+
+    Parameters
+    ----------
+    G, H, I : sympy.Expr
+        Coefficients of eq4 (any expressions, e.g. from :func:`lwa.symbolic.pde.reduce_pde`
+        or plain symbols).
+    k : sympy.Expr
+        Contact exponent.
+
+    Returns
+    -------
+    TravellingWave
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> G, H, I, k = sp.symbols("G H I k", positive=True)
+    >>> tw = reduce_travelling_wave(G, H, I, k)
+    >>> sp.simplify(tw.beta - (k - 1) / (2 * sp.sqrt(G + H + I)))
+    0
+    """
+    generic = _reduce_generic(k)
+    rep = {_G: G, _H: H, _I: I}
+    if all(a == b for a, b in rep.items()):
+        return generic
+    values = {}
+    for name in TravellingWave.__dataclass_fields__:
+        val = getattr(generic, name)
+        if name == "k":
+            values[name] = val
+        elif name in ("G", "H", "I"):
+            values[name] = rep[getattr(generic, name)]
+        elif name in ("beta", "B", "B_over_Vs", "condition_beta", "condition_B"):
+            values[name] = sp.factor(sp.simplify(val.subs(rep)))
+        else:
+            values[name] = sp.simplify(val.subs(rep))
+    return TravellingWave(**values)
+
+
+_G, _H, _I = sp.symbols("G H I", positive=True)
+
+
+@lru_cache(maxsize=32)
+def _reduce_generic(k) -> TravellingWave:
+    """The reduction with G, H, I free symbols (the derivation proper)."""
+    G, H, I = _G, _H, _I
+    # Step 1-2: v = z^p in the ODE; z and its derivatives as plain symbols
+    z0, z1, z2, z3 = sp.symbols("z0 z1 z2 z3", positive=True)
+    v = z0**_p
+    v1 = _p * z0 ** (_p - 1) * z1
+    v2 = _p * z0 ** (_p - 1) * z2 + _p * (_p - 1) * z0 ** (_p - 2) * z1**2
+    v3 = (
+        _p * z0 ** (_p - 1) * z3
+        + 3 * _p * (_p - 1) * z0 ** (_p - 2) * z1 * z2
+        + _p * (_p - 1) * (_p - 2) * z0 ** (_p - 3) * z1**3
+    )
+    # the chain rule above is checked against SymPy's own differentiation:
+    zf = sp.Function("z")(_xi)
+    vf = zf**_p
+    derivs = {zf.diff(_xi, 3): z3, zf.diff(_xi, 2): z2, zf.diff(_xi): z1}
+
+    def _sub(e):
+        for d, s in derivs.items():
+            e = e.subs(d, s)
+        return e.subs(zf, z0)
+
+    for mine, ref in ((v1, vf.diff(_xi)), (v2, vf.diff(_xi, 2)), (v3, vf.diff(_xi, 3))):
+        if sp.simplify(mine - _sub(ref)) != 0:  # pragma: no cover
+            raise RuntimeError("chain rule mismatch")
+    rhs = v ** (k - 1) * v1 + G * v ** (k - 3) * v1**3 + H * v ** (k - 2) * v1 * v2
+    rhs += I * v ** (k - 1) * v3
+    # every term of rhs is z0^(kp - 3 + j) times a monomial in z1, z2, z3: split it
+    by_exponent: dict = {}
+    for term in sp.Add.make_args(sp.expand(rhs)):
+        coeff, expo = _split_power(term, z0)
+        rel = sp.simplify(expo - (k * _p - 3))
+        by_exponent[rel] = by_exponent.get(rel, 0) + coeff
+    # z1**3 sits at z^(kp-3); z1*z2 at z^(kp-2); z3 and z1 at z^(kp-1)
+    if set(by_exponent) - {0, 1, 2}:  # pragma: no cover
+        raise RuntimeError(f"unexpected powers of z: {set(by_exponent)}")
+    poly3 = sp.Poly(by_exponent.get(0, 0), z1, z2, z3)
+    poly2 = sp.Poly(by_exponent.get(1, 0), z1, z2, z3)
+    poly1 = sp.Poly(by_exponent.get(2, 0), z1, z2, z3)
+    c_cube = sp.factor(poly3.coeff_monomial(z1**3))  # = p * quad(p)
+    c_12 = sp.factor(poly2.coeff_monomial(z1 * z2))
+    c_3 = sp.factor(poly1.coeff_monomial(z3))
+    c_1 = sp.factor(poly1.coeff_monomial(z1))
+    quad = sp.expand(sp.cancel(c_cube / _p))
+    roots = sp.solve(quad, _p)
+    if len(roots) != 2:  # pragma: no cover
+        raise RuntimeError(f"expected two roots for p, got {roots}")
+    disc = sp.discriminant(quad, _p)
+    lead = sp.Poly(quad, _p).LC()
+    mid = -sp.Poly(quad, _p).coeff_monomial(_p)
+    p1 = (mid + sp.sqrt(disc)) / (2 * lead)
+    p2 = (mid - sp.sqrt(disc)) / (2 * lead)
+    # Step 3: integrating factor z^a: z^a (c_3 z^(kp-1) z''' + c_12 z^(kp-2) z' z'') is
+    # d/dxi [c_3 z^(kp-1+a) z''] iff c_3 (kp - 1 + a) = c_12
+    a_sym = sp.Symbol("a")
+    a = sp.simplify(sp.solve(sp.Eq(c_3 * (k * _p - 1 + a_sym), c_12), a_sym)[0])
+    # lhs V^2 p z^(p-1) z' ; integrate everything times z^a once, constants zero:
+    #   V^2 p z^(p+a)/(p+a) = c_1 z^(kp+a)/(kp+a) + c_3 z^(kp-1+a) z''
+    integrated_lhs = _Vs**2 * _p * z0 ** (_p + a) / (_p + a)
+    integrated_rhs = c_1 * z0 ** (k * _p + a) / (k * _p + a) + c_3 * z0 ** (k * _p - 1 + a) * z2
+    # check exactness: d/dxi of the integrated equation equals z^a times the ODE
+    zfun = sp.Function("z")(_xi)
+
+    def as_fun(e):
+        return e.subs({z2: zfun.diff(_xi, 2)}).subs(z0, zfun)
+
+    ode_times_za = (
+        _Vs**2 * _p * zfun ** (_p - 1 + a) * zfun.diff(_xi)
+        - zfun**a
+        * (
+            c_1 * zfun ** (k * _p - 1) * zfun.diff(_xi)
+            + c_12 * zfun ** (k * _p - 2) * zfun.diff(_xi) * zfun.diff(_xi, 2)
+            + c_3 * zfun ** (k * _p - 1) * zfun.diff(_xi, 3)
+        )
+    )
+    exact = sp.diff(as_fun(integrated_lhs - integrated_rhs), _xi) - ode_times_za
+    if sp.simplify(sp.powsimp(sp.expand(exact), force=True)) != 0:  # pragma: no cover
+        raise RuntimeError("integrating factor does not make the ODE exact")
+    # solve the integrated equation (linear in z'') for z'' = mu z^eta - sigma z
+    denom = c_3 * z0 ** (k * _p - 1 + a)
+    mu, eta = _split_power(integrated_lhs / denom, z0)
+    minus_sigma, one = _split_power(-(integrated_rhs - c_3 * z0 ** (k * _p - 1 + a) * z2) / denom, z0)
+    if sp.simplify(one - 1) != 0:  # pragma: no cover
+        raise RuntimeError("the linear term of eq5 is not proportional to z")
+    mu, eta, sigma = sp.simplify(mu), sp.simplify(eta), sp.simplify(-minus_sigma)
+    # Step 4: z = C cos^s(beta xi) in z'' = mu z^eta - sigma z
+    C, s_sym, bet = sp.symbols("C s beta", positive=True)
+    c = sp.Symbol("c", positive=True)  # stands for cos(beta xi)
+    ztrial = C * sp.cos(bet * _xi) ** s_sym
+    lhs = sp.diff(ztrial, _xi, 2)
+    lhs = sp.expand(lhs.subs(sp.sin(bet * _xi) ** 2, 1 - sp.cos(bet * _xi) ** 2))
+    lhs = sp.expand(lhs.subs(sp.cos(bet * _xi), c))
+    # lhs = C s (s-1) beta^2 c^(s-2) - C s^2 beta^2 c^s; match c^s and c^(s-2)
+    coef_s = sp.simplify(sp.expand(sp.powsimp(lhs / c**s_sym, force=True)).coeff(c, 0))
+    s = sp.simplify(2 / (1 - eta))  # from s*eta = s - 2
+    beta_p = sp.sqrt(sp.simplify(sigma / s**2))  # from coef_s = -sigma C
+    if sp.simplify(coef_s.subs({bet: beta_p, s_sym: s}) + sigma * C) != 0:  # pragma: no cover
+        raise RuntimeError("cos^s coefficient mismatch")
+    lhs_sm2 = sp.expand(lhs - coef_s * c**s_sym)
+    coef_sm2 = sp.simplify(lhs_sm2 / c ** (s_sym - 2))
+    C_val = (sp.simplify(mu / (coef_sm2 / C).subs({bet: beta_p, s_sym: s}))) ** (1 / (1 - eta))
+    B_p = sp.powsimp(C_val**_p, force=True)
+    # root-independent reductions
+    beta_sq, obstruction_beta = _reduce_mod(beta_p**2, quad)
+    Bk1 = sp.simplify(mu / ((coef_sm2 / C).subs({bet: beta_p, s_sym: s})))
+    Bk1_val, obstruction_B = _reduce_mod(Bk1, quad)
+    if obstruction_beta != 0 or obstruction_B != 0:  # pragma: no cover
+        raise RuntimeError("beta or B depends on the root p")
+    beta = sp.sqrt(beta_sq).subs(sp.Abs(k - 1), k - 1)  # k > 1
+    B = sp.powsimp(Bk1_val ** (1 / (k - 1)), force=True)
+    B_over = sp.simplify(Bk1_val / _Vs**2) ** (1 / (k - 1))
+    cond_beta = sp.factor(G + H + I)
+    num, den = sp.fraction(sp.together(Bk1_val / _Vs**2))
+    cond_B = sp.factor(sp.expand(den * sp.sign(num) if num.is_number else den))
+    return TravellingWave(
+        k=k, G=G, H=H, I=I, p1=p1, p2=p2, a=a, mu=mu, eta=eta, sigma=sigma, s=s,
+        beta=sp.factor(beta), B=B, B_over_Vs=B_over, beta_of_p=beta_p, B_of_p=B_p,
+        condition_beta=cond_beta, condition_B=cond_B,
+    )
+
+
+def arch_ode_residual(G, H, I, k, beta, B, Vs, xi) -> sp.Expr:
+    """Residual of the travelling-wave ODE of eq4 for ``v = B cos^(2/(k-1))(beta xi)``.
+
+    ``V_s^2 v' - [v^(k-1) v' + G v^(k-3) v'^3 + H v^(k-2) v' v'' + I v^(k-1) v''']``.
+    Works for SymPy and mpmath numbers alike (``xi`` a symbol or a number; for numbers
+    the derivatives of ``cos^m`` are written out in closed form).
+    """
+    m = 2 / (k - 1)
+    if isinstance(xi, sp.Basic) and not xi.is_number:
+        v = B * sp.cos(beta * xi) ** m
+        v1, v2, v3 = (sp.diff(v, xi, n) for n in (1, 2, 3))
+    else:
+        import mpmath
+
+        c, sn = mpmath.cos(beta * xi), mpmath.sin(beta * xi)
+        # d/dxi of c^j = -j beta c^(j-1) sn ; d/dxi sn = beta c
+        v = B * c**m
+        v1 = -B * m * beta * c ** (m - 1) * sn
+        v2 = B * m * beta**2 * ((m - 1) * c ** (m - 2) * sn**2 - c**m)
+        v3 = B * m * beta**3 * (
+            -(m - 1) * (m - 2) * c ** (m - 3) * sn**3
+            + 2 * (m - 1) * c ** (m - 1) * sn
+            + m * c ** (m - 1) * sn
+        )
+    return Vs**2 * v1 - (
+        v ** (k - 1) * v1 + G * v ** (k - 3) * v1**3 + H * v ** (k - 2) * v1 * v2
+        + I * v ** (k - 1) * v3
+    )
