@@ -1,0 +1,399 @@
+"""Pulse measurements as in the paper: peak forces, time-of-flight speed, FWHM.
+
+Definitions
+-----------
+Sensor force
+    ``F_m(t)`` of bead j: mean of its two contact forces with the static
+    value removed (:meth:`SimulationResult.sensor_force`), as in the paper
+    ("we averaged the force between adjacent beads").
+Reflection cut-off ``t_R``
+    The time of the first maximum of the dynamic wall force (the first local
+    maximum exceeding half of the wall force's maximum over the record).
+    After ``t_R`` the reflected pulse travels back up the chain, so every
+    incident-pulse measurement uses samples with ``t <= t_R`` only. Without a
+    wall, or if the wall force never exceeds 1 % of the largest sensor force
+    (the pulse has not arrived yet), ``t_R = +inf``.
+Peak of bead j
+    The first local maximum of ``F_m(t)``, ``t <= t_R``, whose value is at
+    least ``fraction`` (default 0.5) of the maximum of ``F_m`` over
+    ``t <= t_R``; refined by the parabola through the three samples around it
+    (vertex time and value).
+Time-of-flight speed
+    ``V = (x_j2 - x_j1) / (t_j2 - t_j1)`` with peak times ``t_j`` and
+    centre-to-centre distance ``x_j2 - x_j1`` in the just-touching chain; for
+    equal beads (all of the paper's: d = 4.76 mm) this is the paper's
+    ``(j2 - j1) d / (t_j2 - t_j1)``.
+Temporal FWHM
+    Duration for which ``F_m(t)`` stays above half its peak value around the
+    peak: the half-maximum crossings nearest to the peak on either side,
+    linearly interpolated between samples.
+FWHM in beads (temporal)
+    ``FWHM_t(j) * V / d_j`` with ``d_j`` the local centre spacing
+    ``(x_{j+1} - x_{j-1}) / 2`` (the bead diameter for equal beads).
+Spatial FWHM
+    At one instant, the width (in beads, i.e. bead-index units) of the
+    profile ``j -> F_m(j)``, from the half-maximum crossings nearest to the
+    largest value of a cubic spline through the beads. The bead grid limits
+    its accuracy: for a sech^2 pulse 2 beads wide it is exact to 0.01 bead
+    when the peak sits on a bead, but overestimated by up to ~0.25 bead when
+    the peak is midway between two beads. :func:`summarize` therefore takes
+    it at the peak time of the last sensor bead (peak on that bead). The
+    temporal FWHM, sampled every time step, has no such limitation.
+
+Examples
+--------
+>>> import numpy as np
+>>> from lwa.chain.measure import temporal_fwhm
+>>> t = np.linspace(-5, 5, 2001)
+>>> round(temporal_fwhm(t, np.cosh(t) ** -2), 4)   # 2 arccosh(sqrt(2))
+1.7627
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+__all__ = [
+    "Peak",
+    "BeadPeaks",
+    "PulseSummary",
+    "refine_peak",
+    "first_peak",
+    "reflection_time",
+    "bead_peaks",
+    "time_of_flight_speed",
+    "temporal_fwhm",
+    "spatial_fwhm",
+    "spatial_fwhm_at",
+    "local_spacing",
+    "summarize",
+]
+
+
+@dataclass(frozen=True)
+class Peak:
+    """A refined maximum: ``time`` (s), ``value`` (N), ``index`` (nearest sample)."""
+
+    time: float
+    value: float
+    index: int
+
+
+@dataclass(frozen=True)
+class BeadPeaks:
+    """Peaks of several beads: ``beads`` (indices), ``times`` (s), ``forces`` (N)."""
+
+    beads: np.ndarray
+    times: np.ndarray
+    forces: np.ndarray
+    reflection_time: float
+
+
+def refine_peak(t: np.ndarray, y: np.ndarray, i: int) -> tuple[float, float]:
+    """Vertex of the parabola through samples i-1, i, i+1 (any spacing).
+
+    Returns ``(t[i], y[i])`` at the ends of the record or if the three points
+    are collinear.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> t = np.arange(10.0); y = -(t - 4.3) ** 2
+    >>> [round(x, 12) for x in refine_peak(t, y, 4)]
+    [4.3, 0.0]
+    """
+    if i <= 0 or i >= len(y) - 1:
+        return float(t[i]), float(y[i])
+    t0, t1, t2 = t[i - 1], t[i], t[i + 1]
+    y0, y1, y2 = y[i - 1], y[i], y[i + 1]
+    denom = (t0 - t1) * (t0 - t2) * (t1 - t2)
+    a = (t2 * (y1 - y0) + t1 * (y0 - y2) + t0 * (y2 - y1)) / denom
+    b = (t2 * t2 * (y0 - y1) + t1 * t1 * (y2 - y0) + t0 * t0 * (y1 - y2)) / denom
+    if a >= 0:
+        return float(t1), float(y1)
+    tv = -b / (2 * a)
+    if not (t0 <= tv <= t2):
+        return float(t1), float(y1)
+    c = y1 - a * t1 * t1 - b * t1
+    return float(tv), float(a * tv * tv + b * tv + c)
+
+
+def first_peak(t: np.ndarray, y: np.ndarray, *, fraction: float = 0.5,
+               t_max: float = math.inf) -> Peak:
+    """First local maximum of y(t), t <= t_max, with value >= fraction * max.
+
+    Parameters
+    ----------
+    t, y : ndarray
+        Sample times (s) and signal (e.g. a sensor force, N).
+    fraction : float
+        Threshold relative to the maximum over the window, in (0, 1].
+    t_max : float
+        End of the window (s), e.g. the reflection cut-off.
+    """
+    if not (0 < fraction <= 1):
+        raise ValueError(f"fraction={fraction!r} is not allowed; it must lie in (0, 1]")
+    t = np.asarray(t, float)
+    y = np.asarray(y, float)
+    n = int(np.searchsorted(t, t_max, side="right"))
+    if n < 1:
+        raise ValueError("no samples before t_max")
+    w = y[:n]
+    ymax = float(np.max(w))
+    thr = fraction * ymax
+    for i in range(n):
+        if w[i] >= thr and (i == n - 1 or w[i] >= w[i + 1]) and (i == 0 or w[i] > w[i - 1]):
+            # refine using the full record (the neighbour after the window is still valid data)
+            tp, yp = refine_peak(t, y, i)
+            return Peak(tp, yp, i)
+    i = int(np.argmax(w))
+    tp, yp = refine_peak(t, y, i)
+    return Peak(tp, yp, i)
+
+
+def reflection_time(result) -> float:
+    """Reflection cut-off t_R (s): first maximum of the dynamic wall force (see module doc)."""
+    ch = result.chain
+    if not ch.wall:
+        return math.inf
+    wall = result.wall_force - result.static.forces[-1]
+    ref = float(np.max(result.sensor_forces()))
+    if not np.max(wall) > 0.01 * ref:
+        return math.inf
+    return first_peak(result.t, wall, fraction=0.5).time
+
+
+def bead_peaks(result, beads=None, *, fraction: float = 0.5) -> BeadPeaks:
+    """Peak (refined) of the dynamic sensor force of each bead before the reflection.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    beads : sequence of int, optional
+        Beads 1..n; default all.
+    fraction : float
+        See :func:`first_peak`.
+
+    Returns
+    -------
+    BeadPeaks
+        ``times`` in s, ``forces`` in N, ``reflection_time`` t_R in s.
+    """
+    n = result.chain.n_beads
+    beads = np.arange(1, n + 1) if beads is None else np.asarray(list(beads), int)
+    tr = reflection_time(result)
+    times, forces = [], []
+    for j in beads:
+        p = first_peak(result.t, result.sensor_force(int(j)), fraction=fraction, t_max=tr)
+        times.append(p.time)
+        forces.append(p.value)
+    return BeadPeaks(beads, np.array(times), np.array(forces), tr)
+
+
+def time_of_flight_speed(result, j1: int, j2: int, *, fraction: float = 0.5) -> float:
+    """Pulse speed between beads j1 < j2 from their peak times (m/s).
+
+    ``(x_j2 - x_j1) / (t_j2 - t_j1)``; see the module docstring.
+    """
+    _check_pair(result, j1, j2)
+    p = bead_peaks(result, [j1, j2], fraction=fraction)
+    dtp = p.times[1] - p.times[0]
+    if not dtp > 0:
+        raise ValueError(f"peak at bead {j2} is not later than at bead {j1}; no speed")
+    return result.chain.distance(j1, j2) / dtp
+
+
+def _check_pair(result, j1, j2) -> None:
+    n = result.chain.n_beads
+    for name, j in (("j1", j1), ("j2", j2)):
+        if isinstance(j, bool) or not isinstance(j, (int, np.integer)) or not 1 <= j <= n:
+            raise ValueError(f"sensor {name}={j!r} is outside the chain; allowed: 1..{n}")
+    if not j1 < j2:
+        raise ValueError(f"sensors j1={j1}, j2={j2} are not allowed; need j1 < j2")
+
+
+def _crossings(x: np.ndarray, y: np.ndarray, i: int, half: float) -> tuple[float, float]:
+    lo = i
+    while lo > 0 and y[lo] >= half:
+        lo -= 1
+    hi = i
+    while hi < len(y) - 1 and y[hi] >= half:
+        hi += 1
+    if y[lo] >= half or y[hi] >= half:
+        return math.nan, math.nan
+    xl = x[lo] + (half - y[lo]) * (x[lo + 1] - x[lo]) / (y[lo + 1] - y[lo])
+    xr = x[hi - 1] + (half - y[hi - 1]) * (x[hi] - x[hi - 1]) / (y[hi] - y[hi - 1])
+    return float(xl), float(xr)
+
+
+def temporal_fwhm(t: np.ndarray, y: np.ndarray, peak: Peak | None = None) -> float:
+    """Full width at half maximum of y(t) around its peak (s); NaN if not resolved.
+
+    ``peak`` defaults to the global maximum; the half level is half the
+    (refined) peak value, crossings are linearly interpolated.
+    """
+    t = np.asarray(t, float)
+    y = np.asarray(y, float)
+    if peak is None:
+        i = int(np.argmax(y))
+        peak = Peak(*refine_peak(t, y, i), i)
+    xl, xr = _crossings(t, y, peak.index, 0.5 * peak.value)
+    return xr - xl
+
+
+def spatial_fwhm(profile: np.ndarray, x: np.ndarray | None = None, *,
+                 interpolation: str = "cubic") -> float:
+    """FWHM of a spatial profile around its largest value, in units of x (default: index).
+
+    The pulses are only ~2 beads wide, so by default the profile is
+    interpolated by a cubic spline (``interpolation="cubic"``; the maximum and
+    the half-maximum crossings nearest to it are found on the spline);
+    ``"linear"`` uses straight lines between beads.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> j = np.arange(40.0)
+    >>> w = spatial_fwhm(np.cosh((j - 20.3) / 1.2) ** -2)
+    >>> abs(w - 2 * 1.2 * np.arccosh(np.sqrt(2))) < 0.01
+    True
+    """
+    y = np.asarray(profile, float)
+    x = np.arange(y.size, dtype=float) if x is None else np.asarray(x, float)
+    i = int(np.argmax(y))
+    if interpolation == "linear":
+        _, ymax = refine_peak(x, y, i)
+        xl, xr = _crossings(x, y, i, 0.5 * ymax)
+        return xr - xl
+    if interpolation != "cubic":
+        raise ValueError(f"interpolation={interpolation!r} is not allowed; use cubic or linear")
+    from scipy.interpolate import CubicSpline
+    from scipy.optimize import brentq, minimize_scalar
+
+    cs = CubicSpline(x, y)
+    lo_b, hi_b = x[max(i - 1, 0)], x[min(i + 1, y.size - 1)]
+    opt = minimize_scalar(lambda z: -cs(z), bounds=(lo_b, hi_b), method="bounded",
+                          options={"xatol": 1e-10})
+    xm, ymax = float(opt.x), float(-opt.fun)
+    half = 0.5 * ymax
+    lo = i
+    while lo > 0 and y[lo] >= half:
+        lo -= 1
+    hi = i
+    while hi < y.size - 1 and y[hi] >= half:
+        hi += 1
+    if y[lo] >= half or y[hi] >= half:
+        return math.nan
+    f = lambda z: float(cs(z)) - half  # noqa: E731
+    xl = brentq(f, x[lo], min(max(x[lo + 1], x[lo]), xm) if x[lo + 1] < xm else xm, xtol=1e-12)
+    xr = brentq(f, max(x[hi - 1], xm), x[hi], xtol=1e-12)
+    return xr - xl
+
+
+def spatial_fwhm_at(result, time: float) -> float:
+    """Spatial FWHM (beads) of the dynamic sensor-force profile at the sample nearest ``time``."""
+    i = int(np.argmin(np.abs(result.t - time)))
+    prof = result.sensor_forces()[i]
+    return spatial_fwhm(prof, np.arange(1, result.chain.n_beads + 1, dtype=float))
+
+
+def local_spacing(chain, j: int) -> float:
+    """Local centre spacing d_j = (x_{j+1} - x_{j-1}) / 2 around bead j (m)."""
+    x = chain.centres
+    lo, hi = max(j - 1, 0), min(j + 1, chain.n_beads)
+    return float((x[hi] - x[lo]) / (hi - lo))
+
+
+@dataclass(frozen=True)
+class PulseSummary:
+    """Summary of a run (the CLI's JSON output). Units: SI (or D and model time units).
+
+    Attributes
+    ----------
+    sensors : list of int
+        Sensor beads (j1, j2, ...).
+    speed_m_per_s : float
+        Time-of-flight speed between the first and last sensor.
+    peak_force_N, peak_time_s : list of float
+        Peak dynamic sensor force and its time, per sensor.
+    fwhm_time_s, fwhm_beads : list of float
+        Temporal FWHM per sensor, and converted to beads with the speed.
+    fwhm_beads_mean : float
+        Mean of ``fwhm_beads``.
+    spatial_fwhm_beads : float
+        Spatial FWHM at the peak time of the last sensor.
+    reflection_time_s : float or None
+        Reflection cut-off (None if none).
+    energy_drift, n_steps, dt : float, int, float
+        From the run.
+    """
+
+    sensors: list
+    speed_m_per_s: float
+    peak_force_N: list
+    peak_time_s: list
+    fwhm_time_s: list
+    fwhm_beads: list
+    fwhm_beads_mean: float
+    spatial_fwhm_beads: float
+    reflection_time_s: float | None
+    energy_drift: float
+    n_steps: int
+    dt: float
+    method: str
+    units: str
+
+    def to_dict(self) -> dict:
+        """JSON-ready dictionary."""
+        return asdict(self)
+
+
+def summarize(result, sensors=None, *, fraction: float = 0.5) -> PulseSummary:
+    """Speed, peak forces and FWHM at the sensor beads (defaults: n/3 and 2n/3).
+
+    Examples
+    --------
+    >>> from lwa.chain import hertz_chain, simulate
+    >>> from lwa.chain.measure import summarize
+    >>> s = summarize(simulate(hertz_chain("steel", beads=30, gravity=False), 1.0), [10, 20])
+    >>> 580 < s.speed_m_per_s < 640
+    True
+    """
+    n = result.chain.n_beads
+    if sensors is None:
+        sensors = [max(1, n // 3), max(2, (2 * n) // 3)]
+    sensors = [int(j) for j in sensors]
+    if len(sensors) < 2:
+        raise ValueError(f"sensors={sensors!r} is not allowed; give at least two beads")
+    for a, b in zip(sensors, sensors[1:], strict=False):
+        _check_pair(result, a, b)
+    p = bead_peaks(result, sensors, fraction=fraction)
+    dtp = p.times[-1] - p.times[0]
+    speed = result.chain.distance(sensors[0], sensors[-1]) / dtp if dtp > 0 else math.nan
+    fw_t, fw_b = [], []
+    for j, tp, fp in zip(sensors, p.times, p.forces, strict=True):
+        f = result.sensor_force(j)
+        i = int(np.argmin(np.abs(result.t - tp)))
+        w = temporal_fwhm(result.t, f, Peak(tp, fp, i))
+        fw_t.append(w)
+        fw_b.append(w * speed / local_spacing(result.chain, j))
+    sp = spatial_fwhm_at(result, float(p.times[-1]))
+    return PulseSummary(
+        sensors=sensors,
+        speed_m_per_s=float(speed),
+        peak_force_N=[float(x) for x in p.forces],
+        peak_time_s=[float(x) for x in p.times],
+        fwhm_time_s=[float(x) for x in fw_t],
+        fwhm_beads=[float(x) for x in fw_b],
+        fwhm_beads_mean=float(np.mean(fw_b)),
+        spatial_fwhm_beads=float(sp),
+        reflection_time_s=None if math.isinf(p.reflection_time) else float(p.reflection_time),
+        energy_drift=float(result.energy_drift),
+        n_steps=int(result.n_steps),
+        dt=float(result.dt),
+        method=result.method,
+        units=result.chain.units,
+    )

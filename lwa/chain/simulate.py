@@ -1,0 +1,595 @@
+"""Run the discrete chain: initial state, time step, integration, results.
+
+The initial condition follows the paper ("Numerical simulations"): all beads
+at rest in static equilibrium (:mod:`lwa.chain.statics`), the striker just
+touching bead 1 (zero overlap) and moving towards the wall with the impact
+velocity. When gravity is on the striker feels it too (it is part of the
+vertical experiment), and its weight enters the energy through the
+gravitational potential. Alternatively (``kick="bead1"``) bead 1 is given the
+initial velocity and the striker (if any) is left at rest.
+
+Examples
+--------
+>>> from lwa.chain import hertz_chain, simulate
+>>> res = simulate(hertz_chain("steel:ptfe", cell="1:1", beads=38), velocity=1.37)
+>>> res.energy_drift < 1e-8
+True
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+import time
+import warnings
+from dataclasses import dataclass, field
+from functools import cached_property
+
+import numpy as np
+
+from .kernels import (
+    METHODS,
+    accelerations,
+    contact_forces_numpy,
+    law_kind,
+    method_coefficients,
+    potential_energy_numpy,
+    run_block,
+)
+from .lattice import Chain
+from .statics import StaticState, static_state
+
+__all__ = [
+    "DEFAULT_STEPS_PER_PERIOD",
+    "SimulationResult",
+    "simulate",
+    "estimate_peak_force",
+    "auto_timestep",
+    "shortest_period",
+    "default_t_end",
+    "package_version",
+]
+
+#: Default number of time steps per shortest linearised contact period, per method.
+DEFAULT_STEPS_PER_PERIOD = {"verlet": 600, "yoshida4": 120, "bm4": 60}
+
+#: Largest number of samples x particles recorded per array by default.
+_MAX_RECORD = 4_000_000
+
+#: Event refinement: steps refined ahead of a predicted and after an actual contact event.
+EVENT_LOOKAHEAD = 2
+EVENT_TAIL = 2
+
+
+def package_version() -> str:
+    """Installed version of lwa (importlib.metadata), or 'unknown'."""
+    try:
+        from importlib.metadata import version
+
+        return version("lwa")
+    except Exception:  # noqa: BLE001 - any failure means "not installed"
+        return "unknown"
+
+
+def _check_velocity(velocity) -> float:
+    if not (isinstance(velocity, (int, float, np.floating)) and math.isfinite(velocity)
+            and velocity > 0):
+        raise ValueError(
+            f"velocity={velocity!r} is not allowed; the impact velocity must be > 0 "
+            "(m/s, towards the wall)"
+        )
+    return float(velocity)
+
+
+def _kicked(chain: Chain, kick: str) -> int:
+    if kick not in ("striker", "bead1"):
+        raise ValueError(f"kick={kick!r} is not allowed; use 'striker' or 'bead1'")
+    if kick == "striker" and not chain.has_striker:
+        raise ValueError("kick='striker' but the chain has no striker; use kick='bead1'")
+    return 0 if kick == "striker" else 1
+
+
+def estimate_peak_force(chain: Chain, velocity: float, kick: str = "striker") -> float:
+    """Peak force of the first two-body impact (N), Hertz impact theory.
+
+    Energy balance for the kicked particle of mass ``m_a`` hitting its
+    neighbour ``m_b`` through contact ``A``: ``mu v^2 / 2 = A delta^(k+1)/(k+1)``
+    with ``mu = m_a m_b/(m_a+m_b)``, so ``F = A delta_max^k``.
+    """
+    v = _check_velocity(velocity)
+    i = _kicked(chain, kick)
+    k = chain.exponent
+    A = chain.stiffness[i]
+    m = chain.masses
+    if A <= 0:
+        return 0.0
+    mu = m[i] * m[i + 1] / (m[i] + m[i + 1]) if i + 1 < m.size else m[i]
+    delta = ((k + 1) * mu * v * v / (2 * A)) ** (1 / (k + 1))
+    return float(A * delta**k)
+
+
+def _linear_frequencies(chain: Chain, force: float) -> np.ndarray:
+    """Linearised angular frequency sqrt(dF/ddelta / m_reduced) of every contact (rad/s)."""
+    k = chain.exponent
+    A = chain.stiffness
+    m = chain.masses
+    mu = m.copy()  # the wall contact: the bead mass
+    mu[:-1] = m[:-1] * m[1:] / (m[:-1] + m[1:])
+    with np.errstate(divide="ignore", invalid="ignore"):
+        klin = np.where(A > 0, k * A ** (1 / k) * force ** ((k - 1) / k), 0.0)
+    return np.sqrt(klin / mu)
+
+
+def shortest_period(chain: Chain, velocity: float, kick: str = "striker") -> float:
+    """Shortest linearised contact period ``T_min = 2 pi / max_c omega_c`` (s).
+
+    ``omega_c = sqrt(dF/ddelta / mu_c)`` (``mu_c`` the reduced mass of the two
+    particles, the bead mass for the wall contact) evaluated at the force
+    ``2 F_impact + W_max``: twice the Hertz impact estimate of
+    :func:`estimate_peak_force` (covering the doubling at the wall) plus the
+    largest static load.
+    """
+    f = 2.0 * estimate_peak_force(chain, velocity, kick) + float(np.max(static_state(chain).forces))
+    w = float(np.max(_linear_frequencies(chain, f)))
+    if not (w > 0 and math.isfinite(w)):
+        raise ValueError("cannot estimate a time step: no loaded contact; give dt explicitly")
+    return 2 * math.pi / w
+
+
+def auto_timestep(chain: Chain, velocity: float, *, method: str = "bm4",
+                  steps_per_period: float | None = None, kick: str = "striker") -> float:
+    """Automatic time step (s): ``dt = T_min / steps_per_period``.
+
+    ``T_min`` from :func:`shortest_period`; ``steps_per_period`` defaults to
+    :data:`DEFAULT_STEPS_PER_PERIOD` for the method.
+    """
+    if method not in METHODS:
+        method_coefficients(method)  # raises the standard error
+    spp = DEFAULT_STEPS_PER_PERIOD[method] if steps_per_period is None else steps_per_period
+    if not (spp > 0):
+        raise ValueError(f"steps_per_period={steps_per_period!r} is not allowed; it must be > 0")
+    return shortest_period(chain, velocity, kick) / spp
+
+
+def default_t_end(chain: Chain, velocity: float, kick: str = "striker") -> float:
+    """Default duration (s): about 1.6 times the time the pulse needs to reach the wall.
+
+    Estimated as ``2 sum_c sqrt(m_c / k_c)`` with ``k_c`` the linearised
+    stiffness of contact c at half the impact force (a travel time of
+    roughly 0.8 of the true one for Hertz chains), so the record shows the
+    incident pulse at every bead and the reflection from the wall.
+    """
+    f = 0.5 * estimate_peak_force(chain, velocity, kick)
+    f += float(np.max(static_state(chain).forces))
+    k = chain.exponent
+    A = chain.stiffness[1:]
+    m = 0.5 * (chain.masses[1:] + np.concatenate([chain.masses[2:], chain.masses[-1:]]))
+    ok = A > 0
+    klin = k * A[ok] ** (1 / k) * f ** ((k - 1) / k)
+    return float(2.0 * np.sum(np.sqrt(m[ok] / klin)))
+
+
+@dataclass(eq=False)
+class SimulationResult:
+    """Result of :func:`simulate`. Arrays have one row per sample.
+
+    Attributes
+    ----------
+    chain : Chain
+        The simulated chain.
+    t : ndarray, shape (n_s,)
+        Sample times (s), ``t[0] = 0`` is the initial state.
+    u : ndarray, shape (n_s, n+1)
+        Displacements (m, towards the wall, from the just-touching
+        configuration); column 0 is the striker.
+    v : ndarray, shape (n_s, n+1) or None
+        Velocities (m/s); None if not recorded.
+    energy : ndarray, shape (n_s,)
+        Total energy E(t) (J) including the gravitational/precompression
+        potential ``-sum f_j u_j``.
+    energy_drift : float
+        ``max_t |E(t) - E(0)| / E_scale`` over the samples, with ``E_scale`` the
+        initial kinetic plus elastic energy (= E(0) without gravity).
+    dt : float
+        Time step (s).
+    n_steps : int
+        Number of time steps taken.
+    method : str
+        Integrator name.
+    velocity : float
+        Initial velocity (m/s) of the kicked particle.
+    kick : str
+        'striker' or 'bead1'.
+    static : StaticState
+        The static equilibrium the run started from.
+    stopped_early : bool
+        True if a stop condition (``stop_at_bead``) ended the run.
+    wall_time : float
+        Integration wall-clock time (s).
+    """
+
+    chain: Chain
+    t: np.ndarray
+    u: np.ndarray
+    v: np.ndarray | None
+    energy: np.ndarray
+    energy_drift: float
+    energy_scale: float
+    dt: float
+    n_steps: int
+    method: str
+    velocity: float
+    kick: str
+    static: StaticState
+    stopped_early: bool = False
+    wall_time: float = 0.0
+    parameters: dict = field(default_factory=dict)
+
+    @cached_property
+    def overlaps(self) -> np.ndarray:
+        """Overlaps delta_c(t) of every contact (m), shape (n_s, n+1); column n is the wall."""
+        lower = np.concatenate([self.u[:, 1:], np.zeros((self.u.shape[0], 1))], axis=1)
+        d = np.maximum(self.u - lower, 0.0)
+        d[:, self.chain.stiffness == 0] = 0.0
+        return d
+
+    @cached_property
+    def contact_forces(self) -> np.ndarray:
+        """Contact forces F_c(t) (N), shape (n_s, n+1); column c is the contact below particle c.
+
+        The paper's F_j (contact above bead j) is column j-1; column n is the wall force.
+        """
+        return contact_forces_numpy(self.u, self.chain.stiffness, self.chain.exponent,
+                                    self.chain.wall)
+
+    @property
+    def wall_force(self) -> np.ndarray:
+        """Force on the wall F_{n+1}(t) (N), shape (n_s,); zeros without a wall."""
+        return self.contact_forces[:, -1]
+
+    def _check_bead(self, j) -> int:
+        n = self.chain.n_beads
+        if isinstance(j, bool) or not isinstance(j, (int, np.integer)) or not 1 <= j <= n:
+            raise ValueError(f"bead {j!r} is outside the chain; allowed: 1..{n}")
+        return int(j)
+
+    def sensor_force(self, j: int, dynamic: bool = True) -> np.ndarray:
+        """Force measured by a sensor inside bead j (N), shape (n_s,).
+
+        ``F_m = (F_j + F_{j+1}) / 2`` in the paper's notation: the mean of the
+        two contacts of bead j (columns j-1 and j here). With ``dynamic=True``
+        its static value (from gravity/precompression) is subtracted.
+        """
+        j = self._check_bead(j)
+        F = self.contact_forces
+        f = 0.5 * (F[:, j - 1] + F[:, j])
+        if dynamic:
+            f = f - 0.5 * (self.static.forces[j - 1] + self.static.forces[j])
+        return f
+
+    def sensor_forces(self, beads=None, dynamic: bool = True) -> np.ndarray:
+        """Sensor forces of several beads (N), shape (n_s, len(beads)); default all beads."""
+        beads = range(1, self.chain.n_beads + 1) if beads is None else beads
+        return np.stack([self.sensor_force(j, dynamic) for j in beads], axis=1)
+
+    @property
+    def n_samples(self) -> int:
+        """Number of recorded samples (initial state included)."""
+        return self.t.size
+
+    @property
+    def metadata(self) -> dict:
+        """Every run parameter (SI units), the chain, and the package version."""
+        return {
+            "package": "lwa",
+            "version": package_version(),
+            "chain": self.chain.to_dict(),
+            "velocity_m_per_s": self.velocity,
+            "kick": self.kick,
+            "method": self.method,
+            "dt_s": self.dt,
+            "n_steps": self.n_steps,
+            "n_samples": self.n_samples,
+            "energy_drift": self.energy_drift,
+            "energy_scale_J": self.energy_scale,
+            "stopped_early": self.stopped_early,
+            "wall_time_s": self.wall_time,
+            "parameters": self.parameters,
+        }
+
+    def save(self, path) -> None:
+        """Save to ``.npz`` (see :func:`lwa.chain.io.save_result`)."""
+        from .io import save_result
+
+        save_result(self, path)
+
+
+def _progress_bar(total: int, progress):
+    if progress is None:
+        progress = sys.stderr.isatty()
+    if not progress:
+        return None
+    try:
+        from tqdm import tqdm
+    except ImportError:  # pragma: no cover
+        return None
+    return tqdm(total=total, unit="step", unit_scale=True, leave=False, file=sys.stderr)
+
+
+def simulate(
+    chain: Chain,
+    velocity: float,
+    *,
+    t_end: float | None = None,
+    dt: float | None = None,
+    method: str = "bm4",
+    steps_per_period: float | None = None,
+    sample_interval: float | None = None,
+    kick: str = "striker",
+    stop_at_bead: int | None = None,
+    record_velocities: bool = True,
+    energy_tolerance: float = 1e-6,
+    startup_refinement: int = 16,
+    startup_periods: float = 2.0,
+    event_refinement: int = 16,
+    event_speed: float | None = None,
+    progress: bool | None = None,
+) -> SimulationResult:
+    """Integrate the chain's equations of motion (eq. (motion), general exponent k).
+
+    Parameters
+    ----------
+    chain : Chain
+        From :func:`lwa.chain.hertz_chain` or :func:`lwa.chain.nondimensional_chain`.
+    velocity : float
+        Impact velocity of the striker (``kick="striker"``) or initial
+        velocity of bead 1 (``kick="bead1"``), towards the wall (m/s), > 0.
+    t_end : float, optional
+        Duration (s). Default: long enough for the incident pulse to reach
+        the end of the chain: starting from :func:`default_t_end`, the run is
+        repeated with a doubled duration until (with a wall) the reflection
+        cut-off ``t_R`` of :func:`lwa.chain.measure.reflection_time` is
+        inside the record with 20 % margin, or (without a wall) the pulse
+        peak reached the last contact.
+    dt : float, optional
+        Time step (s). Default :func:`auto_timestep`.
+    method : {"bm4", "yoshida4", "verlet"}
+        Integrator (see :mod:`lwa.chain.kernels`).
+    steps_per_period : float, optional
+        Steps per shortest contact period for the automatic dt
+        (default :data:`DEFAULT_STEPS_PER_PERIOD`).
+    sample_interval : float, optional
+        Time between recorded samples (s), rounded to a multiple of dt.
+        Default: every step, coarsened so that at most ~4e6 numbers are
+        stored per array.
+    kick : {"striker", "bead1"}
+        Which particle gets the initial velocity.
+    stop_at_bead : int, optional
+        Stop at the first sample at which the largest dynamic contact force
+        is at the contact below bead ``stop_at_bead`` or further down
+        (i.e. the pulse peak has reached that bead). The run still ends at
+        ``t_end`` at the latest (default then: 50 x default_t_end).
+    record_velocities : bool
+        Record the velocities (else ``result.v`` is None).
+    energy_tolerance : float
+        Warn (``RuntimeWarning``) if the relative energy drift exceeds this.
+    startup_refinement : int
+        The first ``startup_periods`` shortest contact periods after the
+        impact are integrated with ``dt / startup_refinement`` (the impact
+        starts at zero overlap, where the Hertz force is not smooth, and
+        dominates the energy error otherwise). 1 disables it.
+    startup_periods : float
+        Length of the refined start, in units of :func:`shortest_period`.
+    event_refinement : int
+        Contact events (a contact opening or closing with a relative speed
+        above ``event_speed``) are integrated with steps ``dt /
+        event_refinement``: the force ``delta^k`` is not smooth at zero
+        overlap and a collision inside a coarse step would otherwise
+        dominate the energy error. Refined are the coarse step containing
+        the event (detected after the fact, undone and redone), the
+        ``EVENT_LOOKAHEAD = 2`` steps before a predicted event (linear
+        extrapolation of the overlap) and ``EVENT_TAIL = 2`` steps after it.
+        The coarse time grid is unchanged. 1 disables it.
+    event_speed : float, optional
+        Threshold relative speed (m/s) for the event refinement; default
+        ``1e-3 * velocity``.
+    progress : bool, optional
+        tqdm progress bar; default: on only if stderr is a terminal.
+
+    Returns
+    -------
+    SimulationResult
+
+    Examples
+    --------
+    >>> from lwa.chain import nondimensional_chain, simulate
+    >>> ch = nondimensional_chain([1.0, 0.5], beads=200, k=1.5)
+    >>> r = simulate(ch, 1.0, kick="bead1", stop_at_bead=150, sample_interval=1.0)
+    >>> r.stopped_early, r.energy_drift < 1e-8
+    (True, True)
+    """
+    if t_end is not None or stop_at_bead is not None:
+        return _simulate_once(
+            chain, velocity, t_end=t_end, dt=dt, method=method,
+            steps_per_period=steps_per_period, sample_interval=sample_interval, kick=kick,
+            stop_at_bead=stop_at_bead, record_velocities=record_velocities,
+            energy_tolerance=energy_tolerance, startup_refinement=startup_refinement,
+            startup_periods=startup_periods, event_refinement=event_refinement,
+            event_speed=event_speed, progress=progress)
+    from .measure import reflection_time
+
+    t_try = default_t_end(chain, _check_velocity(velocity), kick)
+    attempts = 0
+    for _ in range(8):
+        attempts += 1
+        res = _simulate_once(
+            chain, velocity, t_end=t_try, dt=dt, method=method,
+            steps_per_period=steps_per_period, sample_interval=sample_interval, kick=kick,
+            stop_at_bead=None, record_velocities=record_velocities,
+            energy_tolerance=energy_tolerance, startup_refinement=startup_refinement,
+            startup_periods=startup_periods, event_refinement=event_refinement,
+            event_speed=event_speed, progress=progress, warn=False)
+        if chain.wall:
+            tr = reflection_time(res)
+            if math.isfinite(tr) and res.t[-1] >= 1.2 * tr:
+                break
+            t_try = max(2 * t_try, 1.3 * tr) if math.isfinite(tr) else 2 * t_try
+        else:
+            fd = res.contact_forces[:, :-1] - res.static.forces[:-1]
+            if np.any(np.argmax(fd, axis=1) >= chain.n_beads - 1):
+                break
+            t_try *= 2
+    res.parameters["t_end_attempts"] = attempts
+    _warn_drift(res, energy_tolerance)
+    return res
+
+
+def _warn_drift(res, energy_tolerance, stacklevel=3):
+    if res.energy_drift > energy_tolerance:
+        warnings.warn(
+            f"relative energy drift {res.energy_drift:.3g} exceeds energy_tolerance="
+            f"{energy_tolerance:g} (method={res.method}, dt={res.dt:.3g} s); use a smaller dt, "
+            "a larger steps_per_period or method='bm4'",
+            RuntimeWarning,
+            stacklevel=stacklevel,
+        )
+
+
+def _simulate_once(chain, velocity, *, t_end, dt, method, steps_per_period, sample_interval,
+                   kick, stop_at_bead, record_velocities, energy_tolerance,
+                   startup_refinement, startup_periods, event_refinement, event_speed,
+                   progress, warn=True):
+    v0 = _check_velocity(velocity)
+    i_kick = _kicked(chain, kick)
+    kicks, drifts = method_coefficients(method)
+    n = chain.n_beads
+    if stop_at_bead is not None and (isinstance(stop_at_bead, bool) or not isinstance(
+            stop_at_bead, (int, np.integer)) or not 1 <= stop_at_bead <= n):
+        raise ValueError(f"stop_at_bead={stop_at_bead!r} is outside the chain; allowed: 1..{n}")
+    if dt is None:
+        dt = auto_timestep(chain, v0, method=method, steps_per_period=steps_per_period, kick=kick)
+    elif not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt={dt!r} is not allowed; the time step must be > 0 (s)")
+    if t_end is None:
+        t_end = default_t_end(chain, v0, kick)
+        if stop_at_bead is not None:
+            t_end *= 50.0
+    elif not (math.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end={t_end!r} is not allowed; the duration must be > 0 (s)")
+    n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
+    if sample_interval is None:
+        cap = max(1, _MAX_RECORD // (n + 1))
+        every = max(1, int(math.ceil(n_steps_max / cap)))
+    else:
+        if not (math.isfinite(sample_interval) and sample_interval > 0):
+            raise ValueError(
+                f"sample_interval={sample_interval!r} is not allowed; it must be > 0 (s)")
+        every = max(1, int(round(sample_interval / dt)))
+    n_samples = int(math.ceil(n_steps_max / every))
+    if isinstance(startup_refinement, bool) or not isinstance(
+            startup_refinement, (int, np.integer)) or startup_refinement < 1:
+        raise ValueError(
+            f"startup_refinement={startup_refinement!r} is not allowed; use an integer >= 1")
+    for name, val in (("event_refinement", event_refinement),):
+        if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < 1:
+            raise ValueError(f"{name}={val!r} is not allowed; use an integer >= 1")
+    wmin = 1e-3 * v0 if event_speed is None else float(event_speed)
+    if not (wmin >= 0):
+        raise ValueError(f"event_speed={event_speed!r} is not allowed; it must be >= 0 (m/s)")
+    startup_steps = int(math.ceil(startup_periods * shortest_period(chain, v0, kick) / dt))
+    startup_samples = int(math.ceil(startup_steps / every)) if startup_refinement > 1 else 0
+    if not (energy_tolerance > 0):
+        raise ValueError(f"energy_tolerance={energy_tolerance!r} is not allowed; it must be > 0")
+
+    st = static_state(chain)
+    m = np.ascontiguousarray(chain.masses, dtype=float)
+    inv_m = 1.0 / m
+    A = np.ascontiguousarray(chain.stiffness, dtype=float)
+    k = float(chain.exponent)
+    kind = law_kind(k)
+    fext = np.ascontiguousarray(chain.external_forces, dtype=float)
+    u = st.displacements.copy()
+    v = np.zeros(n + 1)
+    v[i_kick] = v0
+    a = accelerations(u, A, k, kind, inv_m, fext)
+    F = np.zeros(n + 1)
+
+    out_u = np.empty((n_samples + 1, n + 1))
+    out_v = np.empty((n_samples + 1, n + 1) if record_velocities else (0, n + 1))
+    out_E = np.empty(n_samples + 1)
+    out_u[0] = u
+    if record_velocities:
+        out_v[0] = v
+    e_kin0 = 0.5 * float(np.sum(m * v * v))
+    e_el0 = float(potential_energy_numpy(u, A, k))
+    out_E[0] = e_kin0 + e_el0 - float(np.sum(fext * u))
+    e_scale = e_kin0 + e_el0
+
+    bar = _progress_bar(n_samples * every, progress)
+    if stop_at_bead is not None:
+        block = 8
+    elif bar is not None:
+        block = max(1, n_samples // 200)
+    else:
+        block = n_samples
+    done = 0
+    stopped = False
+    n_refined = 0
+    static_F = st.forces
+    t0 = time.perf_counter()
+    try:
+        while done < n_samples:
+            nb = min(block, n_samples - done)
+            if done < startup_samples:
+                nb = min(nb, startup_samples - done)
+                r = int(startup_refinement)
+                n_refined += run_block(u, v, a, F, inv_m, m, A, k, kind, fext, dt / r, kicks,
+                                       drifts, nb, every * r, out_u, out_v, out_E, done + 1,
+                                       1, wmin, 0, 0)
+            else:
+                n_refined += run_block(u, v, a, F, inv_m, m, A, k, kind, fext, dt, kicks,
+                                       drifts, nb, every, out_u, out_v, out_E, done + 1,
+                                       int(event_refinement), wmin, EVENT_LOOKAHEAD,
+                                       EVENT_TAIL)
+            if bar is not None:
+                bar.update(nb * every)
+            if stop_at_bead is not None:
+                Fd = contact_forces_numpy(out_u[done + 1:done + 1 + nb], A, k, chain.wall)
+                Fd = Fd - static_F
+                hit = np.nonzero(np.argmax(Fd, axis=1) >= stop_at_bead)[0]
+                if hit.size:
+                    done += int(hit[0]) + 1
+                    stopped = True
+                    break
+            done += nb
+    finally:
+        if bar is not None:
+            bar.close()
+    wall = time.perf_counter() - t0
+    ns = done + 1
+    out_u = out_u[:ns]
+    out_v = out_v[:ns] if record_velocities else None
+    out_E = out_E[:ns]
+    t = np.arange(ns) * (every * dt)
+    drift = float(np.max(np.abs(out_E - out_E[0])) / e_scale) if e_scale > 0 else 0.0
+    params = {
+        "t_end_s": float(t_end),
+        "sample_interval_s": every * dt,
+        "steps_per_period": steps_per_period,
+        "stop_at_bead": stop_at_bead,
+        "energy_tolerance": energy_tolerance,
+        "startup_refinement": int(startup_refinement),
+        "event_refinement": int(event_refinement),
+        "event_speed_m_per_s": wmin,
+        "refined_steps": int(n_refined),
+        "startup_steps": min(startup_samples * every, (ns - 1) * every),
+    }
+    res = SimulationResult(
+        chain=chain, t=t, u=out_u, v=out_v, energy=out_E, energy_drift=drift,
+        energy_scale=e_scale, dt=float(dt), n_steps=(ns - 1) * every, method=method,
+        velocity=v0, kick=kick, static=st, stopped_early=stopped, wall_time=wall,
+        parameters=params,
+    )
+    if warn:
+        _warn_drift(res, energy_tolerance, stacklevel=4)
+    return res

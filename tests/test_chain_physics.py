@@ -1,0 +1,176 @@
+"""Physics and numerics of the discrete chain solver (lwa.chain)."""
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from lwa.chain import (
+    MATERIALS,
+    hertz_chain,
+    hertz_coefficient,
+    nondimensional_chain,
+    simulate,
+    static_residual,
+    static_state,
+    wall_coefficient,
+)
+from lwa.chain.kernels import accelerations, law_kind
+from lwa.chain.measure import summarize
+
+
+@pytest.fixture(scope="module")
+def dimer_run():
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=38, gravity=False)
+    return simulate(ch, 1.37)
+
+
+def test_hertz_coefficient_matches_eq_motion():
+    s, p = MATERIALS["steel"], MATERIALS["ptfe"]
+    R = s.radius
+    expected = (4 * s.youngs_modulus * p.youngs_modulus * np.sqrt(R * R / (2 * R))
+                / (3 * (p.youngs_modulus * (1 - s.poisson_ratio**2)
+                        + s.youngs_modulus * (1 - p.poisson_ratio**2))))
+    assert hertz_coefficient(s, p) == pytest.approx(expected, rel=1e-14)
+    assert hertz_coefficient(p, s) == pytest.approx(expected, rel=1e-14)
+    # infinite-radius wall: R_eff = R_bead
+    assert wall_coefficient(s, s) == pytest.approx(np.sqrt(2) * hertz_coefficient(s, s), 1e-14)
+
+
+def test_chain_pattern_and_indexing():
+    ch = hertz_chain("steel:ptfe", cell="2:1", beads=7, striker="glass")
+    assert ch.names == ("glass", "steel", "steel", "ptfe", "steel", "steel", "ptfe", "steel")
+    tri = hertz_chain("steel:bronze:ptfe", cell="1:1:1", beads=6)
+    assert tri.names[1:] == ("steel", "bronze", "ptfe") * 2
+    seq = hertz_chain(sequence=["ptfe", "steel"], striker=None)
+    assert seq.n_beads == 2 and seq.stiffness[0] == 0
+    assert ch.distance(1, 4) == pytest.approx(3 * 4.76e-3, rel=1e-12)
+
+
+@pytest.mark.parametrize("gravity", [False, True])
+def test_energy_drift_default_settings(gravity):
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=38, gravity=gravity)
+    r = simulate(ch, 1.37)
+    assert r.energy_drift < 1e-8
+    assert r.n_steps > 0 and r.t[-1] > 0
+
+
+def test_energy_drift_warns():
+    ch = hertz_chain("steel", beads=10, gravity=False)
+    with pytest.warns(RuntimeWarning, match="energy drift"):
+        simulate(ch, 1.0, method="verlet", steps_per_period=10, energy_tolerance=1e-9)
+
+
+def test_momentum_conserved_before_wall(dimer_run):
+    r = dimer_run
+    m = r.chain.masses
+    p = r.v @ m
+    before = r.wall_force == 0
+    before &= np.cumsum(~before) == 0  # until the wall is first touched
+    assert before.sum() > 100
+    np.testing.assert_allclose(p[before], m[0] * 1.37, rtol=1e-12)
+
+
+def test_static_equilibrium_residual():
+    ch = hertz_chain("steel:ptfe", cell="2:1", beads=30, gravity=True, precompression=0.5,
+                     striker=None)
+    st = static_state(ch)
+    res = static_residual(ch, st.displacements)
+    w = st.forces[-1]
+    assert np.max(np.abs(res[1:])) < 1e-12 * w
+    # wall carries weight of all beads + precompression
+    assert w == pytest.approx(ch.masses[1:].sum() * ch.gravity + 0.5, rel=1e-14)
+    a = accelerations(st.displacements, ch.stiffness, ch.exponent, law_kind(ch.exponent),
+                      1 / ch.masses, ch.external_forces)
+    assert np.max(np.abs(a[1:])) < 1e-9 * ch.gravity
+    # overlaps follow (W/A)^(2/3), bottom-up
+    assert st.overlaps[5] == pytest.approx((st.forces[5] / ch.stiffness[5]) ** (2 / 3), 1e-14)
+
+
+def test_striker_starts_touching_and_feels_gravity():
+    ch = hertz_chain("steel", beads=5, gravity=True)
+    st = static_state(ch)
+    assert st.displacements[0] == st.displacements[1]
+    assert ch.external_forces[0] == pytest.approx(ch.masses[0] * ch.gravity)
+
+
+def test_scale_invariance_without_gravity():
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=30, gravity=False)
+    lam = 8.0
+    s1 = summarize(simulate(ch, 0.5), [10, 20])
+    s2 = summarize(simulate(ch, 0.5 * lam), [10, 20])
+    assert s2.speed_m_per_s / s1.speed_m_per_s == pytest.approx(lam**0.2, rel=1e-9)
+    for f1, f2 in zip(s1.peak_force_N, s2.peak_force_N, strict=True):
+        assert f2 / f1 == pytest.approx(lam**1.2, rel=1e-9)
+    assert s2.fwhm_beads == pytest.approx(s1.fwhm_beads, rel=1e-9)
+
+
+def _smooth_final(method, n_steps, t_end=2e-4):
+    # strongly precompressed chain: contacts never open, the flow is smooth
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=8, gravity=False, precompression=20.0,
+                     striker=None)
+    r = simulate(ch, 0.02, kick="bead1", method=method, t_end=t_end, dt=t_end / n_steps,
+                 startup_refinement=1, event_refinement=1, energy_tolerance=1.0)
+    assert r.n_steps == n_steps
+    return r.u[-1]
+
+
+@pytest.mark.parametrize("method,order", [("verlet", 2), ("yoshida4", 4), ("bm4", 4)])
+def test_order_of_convergence(method, order):
+    ref = _smooth_final("bm4", 4000)
+    steps = [50, 100, 200, 400] if method == "verlet" else [25, 50, 100, 200]
+    errs = [np.max(np.abs(_smooth_final(method, n) - ref)) for n in steps]
+    slope = -np.polyfit(np.log(steps), np.log(errs), 1)[0]
+    assert abs(slope - order) < 0.25, (errs, slope)
+
+
+def test_kernel_against_dop853():
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=6, gravity=True, striker="steel")
+    t_end = 1.5e-4
+    r = simulate(ch, 1.0, t_end=t_end, sample_interval=5e-6)
+    m, A, f = ch.masses, ch.stiffness, ch.external_forces
+    n1 = m.size
+
+    def rhs(t, y):
+        u, v = y[:n1], y[n1:]
+        lower = np.append(u[1:], 0.0)
+        F = A * np.maximum(u - lower, 0.0) ** 1.5
+        acc = f - F
+        acc[1:] += F[:-1]
+        return np.concatenate([v, acc / m])
+
+    y0 = np.concatenate([r.u[0], r.v[0]])
+    sol = solve_ivp(rhs, (0, r.t[-1]), y0, method="DOP853", t_eval=r.t, rtol=1e-12,
+                    atol=1e-18)
+    scale = np.max(np.abs(sol.y[:n1]))
+    np.testing.assert_allclose(r.u, sol.y[:n1].T, rtol=0, atol=1e-7 * scale)
+    vscale = np.max(np.abs(sol.y[n1:]))
+    np.testing.assert_allclose(r.v, sol.y[n1:].T, rtol=0, atol=1e-6 * vscale)
+
+
+def test_nondimensional_dimer_general_k_and_stop():
+    ch = nondimensional_chain([1.0, 0.5], beads=120, k=2.5)
+    r = simulate(ch, 1.0, kick="bead1", stop_at_bead=80, sample_interval=0.5)
+    assert r.stopped_early
+    assert r.energy_drift < 1e-8
+    Fd = r.contact_forces[-1, :-1]
+    assert np.argmax(Fd) >= 80
+    assert r.overlaps.shape == r.u.shape and r.v.shape == r.u.shape
+    # the striker placeholder never moves
+    assert np.all(r.u[:, 0] == 0)
+
+
+def test_nondimensional_matches_equation_eq1():
+    # m1 u'' = (w - u)^k - (u - w_prev)^k with the compressive sign convention
+    ch = nondimensional_chain([1.0, 0.5], beads=4, k=2.0)
+    u = np.array([0.0, 0.3, 0.1, 0.05, 0.0])
+    a = accelerations(u, ch.stiffness, ch.exponent, law_kind(2.0), 1 / ch.masses,
+                      ch.external_forces)
+    assert a[2] == pytest.approx(((0.3 - 0.1) ** 2 - (0.1 - 0.05) ** 2) / 0.5, rel=1e-14)
+
+
+def test_paper_speeds_dimer_and_monomer():
+    s = summarize(simulate(hertz_chain("steel:ptfe", cell="1:1", beads=38), 1.37), [13, 24])
+    assert 155 < s.speed_m_per_s < 180  # paper: 168.1 m/s (numerics)
+    m = summarize(simulate(hertz_chain("steel", beads=38), 1.37), [13, 24])
+    assert 680 < m.speed_m_per_s < 720  # paper: "almost 700 m/s"
+    assert m.fwhm_beads_mean == pytest.approx(2.06, abs=0.06)  # paper: 2.06 beads
