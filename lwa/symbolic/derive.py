@@ -65,7 +65,7 @@ class Derivation:
     G, H, I : sympy.Expr
         Coefficients of eq4 (beq5-beq7 for the ``m1`` closure).
     tau : sympy.Expr
-        ``tau / t``.
+        The rescaled time ``tau = t sqrt(2 k D^(k+1) / (m1 + m2))`` of eq4, in t.
     wave : TravellingWave or None
         The travelling-wave reduction (beq8-eq6).
     beta_omega : sympy.Expr
@@ -115,7 +115,7 @@ def _derive_cached(k: sp.Expr, order: int, closure: str) -> Derivation:
     cons = solve_consistency(k, order)
     residuals = cons.leftovers
     S = SYMBOLS
-    tau = sp.sqrt(2 * k * S["D"] ** (k + 1) / (S["m1"] + S["m2"]))
+    tau = sp.Symbol("t", positive=True) * sp.sqrt(2 * k * S["D"] ** (k + 1) / (S["m1"] + S["m2"]))
     if order < 4:
         return Derivation(k, order, closure, dict(cons.b), residuals, cons, None, tau=tau)
     pde = reduce_pde(cons, closure)

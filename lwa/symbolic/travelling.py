@@ -296,26 +296,41 @@ def arch_ode_residual(G, H, I, k, beta, B, Vs, xi) -> sp.Expr:
     """Residual of the travelling-wave ODE of eq4 for ``v = B cos^(2/(k-1))(beta xi)``.
 
     ``V_s^2 v' - [v^(k-1) v' + G v^(k-3) v'^3 + H v^(k-2) v' v'' + I v^(k-1) v''']``.
-    Works for SymPy and mpmath numbers alike (``xi`` a symbol or a number; for numbers
-    the derivatives of ``cos^m`` are written out in closed form).
+    For a symbolic ``xi`` the result is a polynomial in the symbols ``c = cos(beta xi)``
+    and ``sn = sin(beta xi)`` (to be reduced with ``sn^2 = 1 - c^2``); for a number ``xi`` the
+    derivatives of ``cos^m`` are written out in closed form and evaluated with mpmath.
     """
     m = 2 / (k - 1)
     if isinstance(xi, sp.Basic) and not xi.is_number:
-        v = B * sp.cos(beta * xi) ** m
-        v1, v2, v3 = (sp.diff(v, xi, n) for n in (1, 2, 3))
-    else:
-        import mpmath
+        # xi symbolic: write c = cos(beta xi), sn = sin(beta xi) as symbols, so that
+        # d/dxi c = -beta sn, d/dxi sn = beta c, and reduce with sn^2 = 1 - c^2.
+        c = sp.Symbol("c", positive=True)
+        sn = sp.Symbol("sn", positive=True)
 
-        c, sn = mpmath.cos(beta * xi), mpmath.sin(beta * xi)
-        # d/dxi of c^j = -j beta c^(j-1) sn ; d/dxi sn = beta c
+        def d(e):
+            return sp.expand(beta * (-sn * sp.diff(e, c) + c * sp.diff(e, sn)))
+
         v = B * c**m
-        v1 = -B * m * beta * c ** (m - 1) * sn
-        v2 = B * m * beta**2 * ((m - 1) * c ** (m - 2) * sn**2 - c**m)
-        v3 = B * m * beta**3 * (
-            -(m - 1) * (m - 2) * c ** (m - 3) * sn**3
-            + 2 * (m - 1) * c ** (m - 1) * sn
-            + m * c ** (m - 1) * sn
+        v1 = d(v)
+        v2 = d(v1)
+        v3 = d(v2)
+        res = Vs**2 * v1 - (
+            v ** (k - 1) * v1 + G * v ** (k - 3) * v1**3 + H * v ** (k - 2) * v1 * v2
+            + I * v ** (k - 1) * v3
         )
+        return sp.expand(sp.powsimp(sp.powdenest(sp.expand(res), force=True), force=True))
+    import mpmath
+
+    cc, ss = mpmath.cos(beta * xi), mpmath.sin(beta * xi)
+    # d/dxi of c^j = -j beta c^(j-1) sn ; d/dxi sn = beta c
+    v = B * cc**m
+    v1 = -B * m * beta * cc ** (m - 1) * ss
+    v2 = B * m * beta**2 * ((m - 1) * cc ** (m - 2) * ss**2 - cc**m)
+    v3 = B * m * beta**3 * (
+        -(m - 1) * (m - 2) * cc ** (m - 3) * ss**3
+        + 2 * (m - 1) * cc ** (m - 1) * ss
+        + m * cc ** (m - 1) * ss
+    )
     return Vs**2 * v1 - (
         v ** (k - 1) * v1 + G * v ** (k - 3) * v1**3 + H * v ** (k - 2) * v1 * v2
         + I * v ** (k - 1) * v3

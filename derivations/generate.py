@@ -1,0 +1,63 @@
+"""Regenerate the checked-in tables in lwa/symbolic/generated/ (and, optionally, derivations).
+
+Usage::
+
+    python derivations/generate.py              # JSON, LaTeX and numpy module
+    python derivations/generate.py --check      # exit 1 if a checked-in copy is stale
+    python derivations/generate.py --derivation --k 3/2 -o derivations/k3_2.md
+
+The module is a thin user of :mod:`lwa.symbolic`; nothing here derives anything itself.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from lwa.symbolic import codegen
+from lwa.symbolic.document import derivation_markdown
+
+GENERATED = Path(__file__).resolve().parents[1] / "lwa" / "symbolic" / "generated"
+FILES = {
+    "coefficients.json": codegen.render_json,
+    "coefficients.tex": codegen.render_tex,
+    "closed_forms.py": codegen.render_module,
+}
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--check", action="store_true", help="compare instead of writing")
+    ap.add_argument("--derivation", action="store_true",
+                    help="write the readable derivation for --k instead of the tables")
+    ap.add_argument("--k", default="k", help="contact exponent for --derivation")
+    ap.add_argument("--order", type=int, default=4)
+    ap.add_argument("--closure", default="m1", choices=["m1", "m2", "sum"])
+    ap.add_argument("-o", "--output", help="output file for --derivation (default stdout)")
+    args = ap.parse_args(argv)
+    if args.derivation:
+        text = derivation_markdown(args.k, args.order, args.closure)
+        if args.output:
+            Path(args.output).write_text(text)
+        else:
+            sys.stdout.write(text)
+        return 0
+    stale = []
+    for name, render in FILES.items():
+        text = render()
+        path = GENERATED / name
+        if args.check:
+            if not path.exists() or path.read_text() != text:
+                stale.append(name)
+        else:
+            path.write_text(text)
+            print(f"wrote {path}")
+    if stale:
+        print("stale: " + ", ".join(stale), file=sys.stderr)
+        return 1
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,1 @@
+"""Figures: each function takes ax=None and returns what it drew."""

@@ -1,0 +1,262 @@
+"""Numeric face of the long-wavelength theory: beta(omega, k, D), widths, FWHMs, amplitude.
+
+Every function is vectorised over numpy arrays (broadcasting omega, k and D) and backed
+by the closed forms that :mod:`lwa.symbolic` derives for a symbolic exponent k
+(checked-in as ``lwa/symbolic/generated/closed_forms.py``; a test fails when they are
+stale). ``precision=`` evaluates the same expressions with mpmath at that many digits.
+
+Conventions
+-----------
+* ``omega = m2/m1`` (m1 is the bead at x, whose equation of motion the default
+  closure ``"m1"`` uses; the paper's choice).
+* Lengths are in units of D, the distance between neighbouring bead centres (for beads of
+  radii R1, R2 in contact, D = R1 + R2). The arch ``v = u_x = B cos^(2/(k-1))(beta xi)``
+  (paper eq6) has wavenumber ``beta`` in 1/length and full support ``pi/beta``.
+* ``V_s = dx/dtau`` is the speed in the rescaled time ``tau = t sqrt(2k D^(k+1)/(m1+m2))``
+  (eq4) of the lattice eq1-eq2 (contact force ``delta**k``); :func:`physical_speed`
+  converts it.
+* ``v`` is the strain u_x; the contact compression between neighbours is ``D v`` and the
+  contact force (unit stiffness) ``(D v)**k``.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import mpmath
+import numpy as np
+import sympy as sp
+
+from .symbolic.derive import SYMBOLS, check_closure
+from .symbolic.generated import closed_forms
+from .symbolic.travelling import NoSolitaryWave
+
+__all__ = [
+    "beta",
+    "width",
+    "fwhm_strain",
+    "fwhm_force",
+    "amplitude_constant",
+    "amplitude",
+    "force_exponent",
+    "amplitude_exponent",
+    "exists",
+    "existence",
+    "profile",
+    "physical_speed",
+    "rescaled_speed",
+    "pde_coefficients",
+    "NoSolitaryWave",
+]
+
+
+def _check_args(omega, k, D):
+    omega = np.asarray(omega, dtype=float)
+    k = np.asarray(k, dtype=float)
+    D = np.asarray(D, dtype=float)
+    if np.any(~np.isfinite(omega)) or np.any(omega < 0):
+        bad = omega[~(np.isfinite(omega) & (omega >= 0))].ravel()[0]
+        raise ValueError(f"omega={float(bad)!r}: the mass ratio m2/m1 must be finite and >= 0")
+    if np.any(~(k > 1)) or np.any(~np.isfinite(k)):
+        bad = k[~(np.isfinite(k) & (k > 1))].ravel()[0]
+        raise ValueError(f"k={float(bad)!r}: the contact exponent must be > 1")
+    if np.any(~(D > 0)) or np.any(~np.isfinite(D)):
+        bad = D[~(np.isfinite(D) & (D > 0))].ravel()[0]
+        raise ValueError(f"D={float(bad)!r}: the bead spacing must be finite and > 0")
+    return omega, k, D
+
+
+@lru_cache(maxsize=64)
+def _mp_function(closure: str, name: str):
+    S = SYMBOLS
+    expr = sp.sympify(closed_forms.EXPRESSIONS[closure][name], locals=S)
+    return sp.lambdify((S["omega"], S["k"], S["D"]), expr, modules="mpmath")
+
+
+def _evaluate(name, omega, k, D, closure, precision):
+    closure = check_closure(closure)
+    o, kk, d = _check_args(omega, k, D)
+    if precision is None:
+        with np.errstate(invalid="ignore", divide="ignore"):
+            out = closed_forms.FUNCTIONS[closure][name](o, kk, d)
+        return np.broadcast_to(np.asarray(out, dtype=float), np.broadcast_shapes(o.shape, kk.shape, d.shape))
+    o, kk, d = np.broadcast_arrays(o, kk, d)
+    f = _mp_function(closure, name)
+    with mpmath.workdps(int(precision)):
+        vals = [f(mpmath.mpf(str(a)) if not isinstance(a, mpmath.mpf) else a,
+                  mpmath.mpf(str(b)), mpmath.mpf(str(c)))
+                for a, b, c in zip(np.ravel(o), np.ravel(kk), np.ravel(d))]
+    return vals[0] if o.ndim == 0 else np.array(vals, dtype=object).reshape(o.shape)
+
+
+def existence(omega, k=1.5, closure: str = "m1"):
+    """Both existence conditions of the arch: ``(G+H+I > 0, B finite and > 0)``.
+
+    Returns
+    -------
+    tuple of bool arrays
+    """
+    cb = _evaluate("condition_beta", omega, k, 1.0, closure, None)
+    cB = _evaluate("condition_B", omega, k, 1.0, closure, None)
+    return np.asarray(cb > 0), np.asarray(cB > 0)
+
+
+def exists(omega, k=1.5, closure: str = "m1"):
+    """Whether the arch solution of eq5-eq6 exists (vectorised)."""
+    a, b = existence(omega, k, closure)
+    return a & b
+
+
+def _require(omega, k, closure, on_missing, need_B=False):
+    ok_beta, ok_B = existence(omega, k, closure)
+    ok = ok_beta & ok_B if need_B else ok_beta
+    if on_missing == "nan":
+        return ok
+    if on_missing != "raise":
+        raise ValueError(f"on_missing={on_missing!r}: allowed values are 'raise' and 'nan'")
+    if not np.all(ok):
+        o, kk = np.broadcast_arrays(np.asarray(omega, float), np.asarray(k, float))
+        idx = np.flatnonzero(~np.broadcast_to(ok, o.shape))[0]
+        ov, kv = o.ravel()[idx], kk.ravel()[idx]
+        gh = _evaluate("condition_beta", ov, kv, 1.0, closure, None)
+        cB = _evaluate("condition_B", ov, kv, 1.0, closure, None)
+        if not np.broadcast_to(ok_beta, o.shape).ravel()[idx]:
+            why = f"G + H + I = {float(gh):.6g} D^2 <= 0, so beta is not real"
+        else:
+            why = (f"2(G+H+I) - (k-1)(H + (4-k) I) = {float(cB):.6g} D^2 <= 0, so B is not "
+                   "finite and positive")
+        raise NoSolitaryWave(
+            f"no arch solution for k={kv:g}, omega={ov:g}, closure={closure!r}: {why} "
+            "(pass on_missing='nan' to get NaN instead)"
+        )
+    return ok
+
+
+def _masked(values, ok):
+    """NaN where no arch exists; a float for scalar input."""
+    out = np.where(ok, values, np.nan)
+    return float(out) if out.ndim == 0 else out
+
+
+def beta(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", precision=None):
+    """Wavenumber beta of the arch ``v = B cos^(2/(k-1))(beta xi)`` (paper eq6).
+
+    Parameters
+    ----------
+    omega : array_like
+        Mass ratio m2/m1 (>= 0).
+    k : array_like, default 1.5
+        Contact exponent (> 1); 3/2 is Hertz.
+    D : array_like, default 1
+        Bead spacing (R1 + R2); beta is in units of 1/D's unit.
+    closure : {"m1", "m2", "sum"}
+        Which equation of motion the PDE is read from (``"m1"`` is the paper's).
+    on_missing : {"raise", "nan"}
+        What to do where no arch exists (G + H + I <= 0).
+    precision : int, optional
+        Evaluate with mpmath at this many decimal digits (returns mpf objects).
+
+    Returns
+    -------
+    ndarray or float or mpmath.mpf
+
+    Examples
+    --------
+    >>> float(beta(1.0, 1.5, 1.0))  # monomer: sqrt(10)/5
+    0.6324555320336759
+    >>> float(beta(0.0, 1.5, 1.0))  # m2/m1 -> 0: 1/sqrt(10)
+    0.31622776601683794
+    """
+    if precision is not None:
+        _require(omega, k, closure, on_missing)
+        return _evaluate("beta", omega, k, D, closure, precision)
+    val = _evaluate("beta", omega, k, D, closure, None)
+    ok = val > 0  # NaN (sqrt of G + H + I <= 0) compares False
+    if on_missing != "nan" and not ok.all():
+        _require(omega, k, closure, on_missing)
+    return _masked(val, ok)
+
+
+def width(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise"):
+    """Full support of one arch, ``pi / beta`` (units of D's unit)."""
+    return np.pi / beta(omega, k, D, closure, on_missing)
+
+
+def _fwhm_factor(power):
+    # cos^power(beta xi) = 1/2  <=>  beta xi = arccos(2^(-1/power)); FWHM = 2 arccos(...)/beta
+    return 2.0 * np.arccos(2.0 ** (-1.0 / power))
+
+
+def fwhm_strain(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise"):
+    """Full width at half maximum of the strain arch v (exponent 2/(k-1)), in D's unit."""
+    k_arr = np.asarray(k, dtype=float)
+    return _fwhm_factor(2.0 / (k_arr - 1.0)) / beta(omega, k, D, closure, on_missing)
+
+
+def fwhm_force(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise"):
+    """FWHM of the contact-force profile ``(D v)^k`` (exponent 2k/(k-1)), in D's unit."""
+    k_arr = np.asarray(k, dtype=float)
+    return _fwhm_factor(2.0 * k_arr / (k_arr - 1.0)) / beta(omega, k, D, closure, on_missing)
+
+
+def amplitude_constant(omega, k=1.5, closure: str = "m1", on_missing="raise", precision=None):
+    """``B / V_s^(2/(k-1))``: the arch amplitude per power of the rescaled speed (eq6).
+
+    Independent of D. ``B`` is the peak strain u_x; ``V_s`` is in the units of eq4.
+    """
+    ok = _require(omega, k, closure, on_missing, need_B=True)
+    val = _evaluate("B_over_Vs", omega, k, 1.0, closure, precision)
+    return val if precision is not None else _masked(val, ok)
+
+
+def amplitude(Vs, omega, k=1.5, closure: str = "m1", on_missing="raise"):
+    """Peak strain ``B = const * V_s^(2/(k-1))`` for rescaled speed ``V_s`` (eq6)."""
+    Vs = np.asarray(Vs, dtype=float)
+    if np.any(Vs <= 0):
+        raise ValueError(f"Vs={Vs!r}: the speed must be > 0")
+    k_arr = np.asarray(k, dtype=float)
+    return amplitude_constant(omega, k, closure, on_missing) * Vs ** (2.0 / (k_arr - 1.0))
+
+
+def amplitude_exponent(k=1.5):
+    """Exponent of ``B ~ V_s^(2/(k-1))``."""
+    return 2.0 / (np.asarray(k, dtype=float) - 1.0)
+
+
+def force_exponent(k=1.5):
+    """Exponent gamma of ``V_s ~ F_m^gamma``: F ~ B^k ~ V_s^(2k/(k-1)), so (k-1)/(2k)."""
+    k = np.asarray(k, dtype=float)
+    return (k - 1.0) / (2.0 * k)
+
+
+def profile(xi, Vs, omega, k=1.5, D=1.0, closure: str = "m1", single_arch=True):
+    """Strain profile ``v(xi) = B cos^(2/(k-1))(beta xi)``, zero outside one arch."""
+    b = beta(omega, k, D, closure)
+    B = amplitude(Vs, omega, k, closure)
+    xi = np.asarray(xi, dtype=float)
+    c = np.cos(b * xi)
+    inside = np.abs(b * xi) <= np.pi / 2 if single_arch else np.ones_like(xi, bool)
+    return np.where(inside, B * np.clip(c, 0, None) ** (2.0 / (k - 1.0)), 0.0)
+
+
+def _time_scale(k, D, m1, m2):
+    return np.sqrt(2.0 * k * D ** (k + 1.0) / (m1 + m2))
+
+
+def physical_speed(Vs, k, D, m1, m2):
+    """``dx/dt`` from the rescaled ``V_s = dx/dtau`` (tau of eq4, unit contact stiffness)."""
+    return np.asarray(Vs) * _time_scale(k, D, m1, m2)
+
+
+def rescaled_speed(c, k, D, m1, m2):
+    """``V_s = dx/dtau`` from the lattice speed ``c = dx/dt``."""
+    return np.asarray(c) / _time_scale(k, D, m1, m2)
+
+
+def pde_coefficients(omega, k=1.5, D=1.0, closure: str = "m1"):
+    """``(G, H, I)`` of eq4 as numbers."""
+    check_closure(closure)
+    o, kk, d = _check_args(omega, k, D)
+    f = closed_forms.FUNCTIONS[closure]
+    shape = np.broadcast_shapes(o.shape, kk.shape, d.shape)
+    return tuple(np.broadcast_to(f[n](o, kk, d), shape)[()] for n in ("G", "H", "I"))
