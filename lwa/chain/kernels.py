@@ -106,7 +106,7 @@ def potential_energy_numpy(u: np.ndarray, A: np.ndarray, k: float) -> np.ndarray
     return np.sum(A * d ** (k + 1) / (k + 1), axis=-1)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def forces_kernel(u, A, k, kind, F):  # pragma: no cover - compiled
     """Fill F[c] = A[c] max(u[c]-u[c+1], 0)^k (wall: u[n+1] = 0)."""
     n1 = u.size
@@ -130,7 +130,7 @@ def forces_kernel(u, A, k, kind, F):  # pragma: no cover - compiled
         F[n1 - 1] = A[n1 - 1] * d**k
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _accel(u, A, k, kind, inv_m, fext, F, a):  # pragma: no cover - compiled
     forces_kernel(u, A, k, kind, F)
     a[0] = (fext[0] - F[0]) * inv_m[0]
@@ -156,19 +156,22 @@ def energy_kernel(u, v, m, A, k, fext):  # pragma: no cover - compiled
     return kin + pot - ext
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _step(u, v, a, F, inv_m, A, k, kind, fext, h, kicks, drifts):  # pragma: no cover
     """One composition step of size h; ``a`` valid at ``u`` on entry and exit."""
     n1 = u.size
     ns = drifts.size
     for i in range(ns):
         ck = kicks[i] * h
-        if ck != 0.0:
-            for j in range(n1):
-                v[j] += ck * a[j]
         dk = drifts[i] * h
-        for j in range(n1):
-            u[j] += dk * v[j]
+        if ck != 0.0:
+            for j in range(n1):  # kick and drift fused in one pass
+                vj = v[j] + ck * a[j]
+                v[j] = vj
+                u[j] += dk * vj
+        else:
+            for j in range(n1):
+                u[j] += dk * v[j]
         if kicks[i + 1] != 0.0:
             _accel(u, A, k, kind, inv_m, fext, F, a)
     ck = kicks[ns] * h

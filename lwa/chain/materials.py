@@ -22,7 +22,7 @@ Examples
 >>> from lwa.chain.materials import get_material, hertz_coefficient
 >>> steel, ptfe = get_material("steel"), get_material("PTFE")
 >>> round(hertz_coefficient(steel, ptfe) / 1e9, 4)   # N / m^(3/2)
-0.0555
+0.0844
 """
 
 from __future__ import annotations

@@ -23,7 +23,7 @@ Examples
 --------
 >>> from lwa.chain import hertz_chain, static_state
 >>> st = static_state(hertz_chain("steel", beads=10))
->>> round(st.forces[10] / (10 * 0.45e-3 * 9.80665), 12)   # wall carries 10 weights
+>>> round(float(st.forces[10] / (10 * 0.45e-3 * 9.80665)), 12)   # wall carries 10 weights
 1.0
 """
 

@@ -12,8 +12,8 @@ Examples
 >>> from lwa.plots.chain import plot_forces, plot_spacetime
 >>> r = simulate(hertz_chain("steel:ptfe", beads=20), 1.37)
 >>> ax, lines = plot_forces(r, [5, 10, 15])
->>> len(lines)
-3
+>>> len(lines)   # three beads and the wall
+4
 """
 
 from __future__ import annotations
