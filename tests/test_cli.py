@@ -1,0 +1,104 @@
+"""The command line (lwa coeffs | beta | plot-beta)."""
+
+import json
+
+import pytest
+import sympy as sp
+
+from lwa.cli import main, parse_omega
+from lwa.symbolic import SYMBOLS
+
+
+def run(capsys, *argv):
+    rc = main(list(argv))
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+def test_coeffs_json_paper_expressions(capsys):
+    rc, out, _ = run(capsys, "coeffs", "--k", "3/2", "--format", "json")
+    assert rc == 0
+    data = json.loads(out)
+    for key in ("b1", "b2", "b3", "b4", "G", "H", "I", "p1", "p2", "a", "mu", "eta", "sigma",
+                "s", "beta", "B", "residuals"):
+        assert key in data
+    loc = SYMBOLS | {"t": sp.Symbol("t", positive=True)}
+    m1, m2, D = SYMBOLS["m1"], SYMBOLS["m2"], SYMBOLS["D"]
+    assert sp.simplify(sp.sympify(data["b4"], locals=loc)
+                       - m1 * (m1**2 - m1 * m2 + m2**2) / (3 * (m1 + m2) ** 3)) == 0
+    G = sp.sympify(data["G"], locals=loc)
+    assert sp.simplify(G - D**2 * (2 - 3 * 1.5 + 1.5**2) * m1**2 / (6 * (m1 + m2) ** 2)) == 0
+    assert set(data["residuals"]) == {"3"}
+
+
+def test_coeffs_numeric(capsys):
+    rc, out, _ = run(capsys, "coeffs", "--k", "3/2", "--m1", "1", "--m2", "1", "--D", "1",
+                     "--format", "json")
+    data = json.loads(out)
+    assert data["numeric"]["b4"] == pytest.approx(1 / 24)
+    assert data["numeric"]["beta"] == pytest.approx(10**0.5 / 5)
+
+
+def test_coeffs_text_and_latex(capsys):
+    rc, out, _ = run(capsys, "coeffs", "--k", "2", "--format", "latex")
+    assert rc == 0 and "\\begin{align*}" in out
+    rc, out, _ = run(capsys, "coeffs", "--k", "2", "--order", "5")
+    assert rc == 0 and "b5" in out
+
+
+def test_beta_monomer(capsys):
+    rc, out, _ = run(capsys, "beta", "--k", "3/2", "--omega", "1", "--D", "1", "--format", "json")
+    data = json.loads(out)
+    assert data["beta_exact"] == "sqrt(10)/5"
+    assert data["beta"] == pytest.approx(10**0.5 / 5, rel=1e-15)
+
+
+def test_beta_range_and_missing(capsys):
+    # k = 3, closure m1: G + H + I > 0 iff 12 + 2 omega (1 - omega) > 0 iff omega < 3
+    rc, out, _ = run(capsys, "beta", "--k", "3", "--omega", "1,2.9,3.1,8", "--format", "json")
+    data = json.loads(out)
+    assert [r["exists"] for r in data["rows"]] == [True, True, False, False]
+
+
+def test_parse_omega():
+    assert list(parse_omega("0.1,0.2")) == [0.1, 0.2]
+    assert len(parse_omega("0:1:20")) == 20
+
+
+@pytest.mark.parametrize(
+    "argv, text",
+    [(["beta", "--omega", "x"], "--omega='x'"),
+     (["beta", "--omega", "1", "--k", "1"], "--k="),
+     (["beta", "--omega", "8", "--k", "3"], "no arch solution"),
+     (["beta", "--omega", "1", "--D", "-1"], "--D=-1.0"),
+     (["coeffs", "--k", "3/2", "--order", "0"], "order=0"),
+     (["coeffs", "--k", "3/2", "--m1", "-1"], "--m1=-1.0"),
+     (["plot-beta", "-o", "x.gif"], ".png, .pdf or .svg")],
+)
+def test_bad_input_one_line(capsys, argv, text):
+    rc, out, err = run(capsys, *argv)
+    assert rc == 2
+    assert text in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
+
+
+def test_plot_beta_writes_file(tmp_path, capsys):
+    out = tmp_path / "beta.png"
+    rc, _, _ = run(capsys, "plot-beta", "-o", str(out), "--k", "3/2", "2", "--closure", "m1", "sum")
+    assert rc == 0 and out.stat().st_size > 10_000
+
+
+def test_plot_data_behind_figure():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import numpy as np
+
+    from lwa.plots.theory import plot_beta
+
+    data = plot_beta()
+    y = data.curves[(1.5, "m1")]
+    x = data.cube_root_omega
+    # the figure's statements: beta = 1/sqrt(10) at omega = 0 and again at omega = 1
+    assert y[0] == pytest.approx(1 / np.sqrt(10), rel=1e-12)
+    assert np.interp(1.0, x, y) == pytest.approx(1 / np.sqrt(10), rel=1e-6)
+    np.testing.assert_allclose(data.lines[0].get_ydata(), y)
