@@ -37,3 +37,13 @@ def test_generated_code_matches_lambdify(closure, name):
         got = closed_forms.FUNCTIONS[closure][name](omega, k, D)
         want = ref(omega, k, D)
     np.testing.assert_allclose(got, want, rtol=1e-13, equal_nan=True)
+
+
+@pytest.mark.parametrize("k, name", [("3/2", "derivation_k3_2.md"), ("k", "derivation_k.md")])
+def test_derivation_documents_are_fresh(k, name):
+    from lwa.symbolic.document import derivation_markdown
+
+    path = Path(__file__).resolve().parents[1] / "derivations" / name
+    assert path.read_text() == derivation_markdown(k), (
+        f"{name} is stale: python derivations/generate.py --derivation --k {k} -o {path}"
+    )

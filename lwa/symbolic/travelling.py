@@ -159,10 +159,16 @@ def reduce_travelling_wave(G, H, I, k) -> TravellingWave:
             values[name] = val
         elif name in ("G", "H", "I"):
             values[name] = rep[getattr(generic, name)]
-        elif name in ("beta", "B", "B_over_Vs", "condition_beta", "condition_B"):
-            values[name] = sp.factor(sp.simplify(val.subs(rep)))
-        else:
+        elif name in ("B", "B_over_Vs", "beta_of_p", "B_of_p"):
+            # (ratio)**(exponent): tidy the ratio, keep the power
+            values[name] = val.subs(rep).replace(
+                lambda e: e.is_Pow and not e.exp.is_Integer,
+                lambda e: sp.Pow(sp.factor(sp.cancel(e.base)), e.exp),
+            )
+        elif name in ("p1", "p2"):
             values[name] = sp.simplify(val.subs(rep))
+        else:
+            values[name] = sp.factor(sp.cancel(val.subs(rep)))
     return TravellingWave(**values)
 
 
