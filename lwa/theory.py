@@ -240,6 +240,11 @@ def profile(xi, Vs, omega, k=1.5, D=1.0, closure: str = "m1", single_arch=True):
 
 
 def _time_scale(k, D, m1, m2):
+    for name, val in (("m1", m1), ("m2", m2), ("D", D)):
+        if np.any(~(np.asarray(val, dtype=float) > 0)):
+            raise ValueError(f"{name}={val!r}: must be > 0")
+    if np.any(~(np.asarray(k, dtype=float) > 1)):
+        raise ValueError(f"k={k!r}: the contact exponent must be > 1")
     return np.sqrt(2.0 * k * D ** (k + 1.0) / (m1 + m2))
 
 

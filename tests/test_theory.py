@@ -111,3 +111,13 @@ def test_vectorised_broadcasting():
     out = theory.beta(np.array([[0.1], [1.0]]), np.array([1.5, 2.0, 2.5]))
     assert out.shape == (2, 3)
     assert out[1, 0] == pytest.approx(np.sqrt(10) / 5)
+
+
+@pytest.mark.parametrize("kw", [{"m1": -1.0}, {"m2": 0.0}, {"D": 0.0}])
+def test_bad_masses(kw):
+    args = {"Vs": 1.0, "k": 1.5, "D": 1.0, "m1": 1.0, "m2": 0.5} | kw
+    with pytest.raises(ValueError, match=f"{next(iter(kw))}="):
+        theory.physical_speed(**args)
+    if "D" not in kw:
+        with pytest.raises(ValueError, match=f"{next(iter(kw))}="):
+            derive("3/2").subs(**kw)

@@ -99,6 +99,11 @@ class Derivation:
         dict
             ``{name: expression}`` for b1..bN, G, H, I, p1, p2, beta, B.
         """
+        for n, v in values.items():
+            if n not in SYMBOLS or n in ("omega", "p"):
+                raise ValueError(f"{n}={v!r}: can substitute m1, m2, D, V_s (and k)")
+            if isinstance(v, (int, float)) and not v > 0:
+                raise ValueError(f"{n}={v!r}: must be > 0")
         rep = {SYMBOLS[n]: sp.nsimplify(v) if isinstance(v, float) else v
                for n, v in values.items()}
         out = {f"b{n}": sp.simplify(e.subs(rep)) for n, e in self.b.items()}
