@@ -1,0 +1,223 @@
+"""Shared state of one ``lwa check`` run: cached simulations and measurement helpers.
+
+Every simulated chain is built with :func:`lwa.chain.hertz_chain` and integrated with
+:func:`lwa.chain.simulate` at the library's default accuracy; identical requests are
+integrated once per run (:meth:`Context.run`).
+
+Helpers that the chain module lacks live here (see :func:`peak_table`,
+:func:`formation_bead`, :func:`trailing_ratio`, :func:`leading_dominance`,
+:func:`fit_exponent`, :func:`rise_fall_asymmetry`).
+"""
+
+from __future__ import annotations
+
+import math
+import warnings
+
+import numpy as np
+
+__all__ = [
+    "G",
+    "Context",
+    "drop_velocity",
+    "peak_table",
+    "formation_bead",
+    "trailing_ratio",
+    "leading_dominance",
+    "fit_exponent",
+    "rise_fall_asymmetry",
+    "material_of",
+]
+
+#: Standard gravity used for drop heights (m/s^2), the chain module's value.
+G = 9.80665
+
+
+def drop_velocity(height_m: float) -> float:
+    """Impact velocity ``sqrt(2 g h)`` of a striker dropped from ``height_m`` (no drag)."""
+    return math.sqrt(2.0 * G * height_m)
+
+
+def material_of(materials: str, cell: str, j: int) -> str:
+    """Material of bead ``j`` (1-based) in a chain built like ``hertz_chain(materials, cell)``."""
+    names = materials.split(":")
+    counts = [int(c) for c in cell.split(":")] if cell else [1] * len(names)
+    seq = [n for n, c in zip(names, counts) for _ in range(c)]
+    return seq[(j - 1) % len(seq)]
+
+
+class Context:
+    """One run: quick flag, simulation cache, figure data.
+
+    Parameters
+    ----------
+    quick : bool
+        Skip the long chains.
+    """
+
+    def __init__(self, quick: bool = False):
+        self.quick = quick
+        self._cache: dict = {}
+        self.figures: dict = {}
+
+    def run(self, materials="steel:ptfe", cell="1:1", beads=38, *, striker="steel",
+            velocity=1.37, gravity=True, **sim_kwargs):
+        """Build and integrate a Hertzian chain (memoised on all arguments).
+
+        Returns
+        -------
+        lwa.chain.SimulationResult
+        """
+        from lwa.chain import hertz_chain, simulate
+
+        key = (materials, cell, beads, striker, round(float(velocity), 12), gravity,
+               tuple(sorted(sim_kwargs.items())))
+        if key not in self._cache:
+            chain = hertz_chain(materials, cell, beads, striker=striker, gravity=gravity)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                self._cache[key] = simulate(chain, velocity, progress=False, **sim_kwargs)
+        return self._cache[key]
+
+    def run_nondim(self, masses, beads, *, velocity=1.0, k=1.5, stop_at_bead=None, **kw):
+        """Integrate a non-dimensional chain (theory units; bead 1 kicked, no wall)."""
+        from lwa.chain import nondimensional_chain, simulate
+
+        key = ("nd", tuple(masses), beads, velocity, k, stop_at_bead, tuple(sorted(kw.items())))
+        if key not in self._cache:
+            chain = nondimensional_chain(list(masses), beads, k=k)
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", RuntimeWarning)
+                self._cache[key] = simulate(chain, velocity, kick="bead1",
+                                            stop_at_bead=stop_at_bead, progress=False, **kw)
+        return self._cache[key]
+
+
+def peak_table(result, beads=None) -> dict:
+    """Peak dynamic sensor force, peak time and temporal FWHM (in beads) per bead.
+
+    The FWHM in beads is ``FWHM_t * V_local / d``, ``V_local`` the time-of-flight speed
+    between the bead's neighbours ``j-1`` and ``j+1`` (ends: one-sided), ``d`` the
+    local bead spacing.
+
+    Returns
+    -------
+    dict
+        ``beads, force, time, fwhm_time, fwhm_beads, speed`` (arrays).
+    """
+    from lwa.chain.measure import Peak, bead_peaks, local_spacing, temporal_fwhm
+
+    n = result.chain.n_beads
+    beads = list(range(1, n + 1)) if beads is None else [int(b) for b in beads]
+    p = bead_peaks(result, beads)
+    times = np.asarray(p.times, float)
+    forces = np.asarray(p.forces, float)
+    x = result.chain.centres
+    speed = np.full(len(beads), np.nan)
+    for i in range(len(beads)):
+        lo, hi = max(i - 1, 0), min(i + 1, len(beads) - 1)
+        if hi > lo and times[hi] > times[lo]:
+            speed[i] = (x[beads[hi]] - x[beads[lo]]) / (times[hi] - times[lo])
+    fw_t = np.full(len(beads), np.nan)
+    fw_b = np.full(len(beads), np.nan)
+    for i, j in enumerate(beads):
+        if not math.isfinite(times[i]):
+            continue
+        f = result.sensor_force(j)
+        k = int(np.argmin(np.abs(result.t - times[i])))
+        try:
+            fw_t[i] = temporal_fwhm(result.t, f, Peak(times[i], forces[i], k))
+        except (ValueError, IndexError):
+            continue
+        fw_b[i] = fw_t[i] * speed[i] / local_spacing(result.chain, j)
+    return {"beads": np.asarray(beads), "force": forces, "time": times,
+            "fwhm_time": fw_t, "fwhm_beads": fw_b, "speed": speed}
+
+
+def formation_bead(values: np.ndarray, beads: np.ndarray, period: int, *, rel: float = 0.05,
+                   steady_from: int | None = None, steady_to: int | None = None) -> int | None:
+    """First bead from which a per-bead quantity stays within ``rel`` of its steady value.
+
+    The steady value is taken per position in the cell (``period`` beads) as the mean over
+    beads ``steady_from..steady_to`` (default: the second half of the record).
+
+    Returns
+    -------
+    int or None
+        The first bead j such that every bead from j to ``steady_to`` is within ``rel``.
+    """
+    beads = np.asarray(beads)
+    values = np.asarray(values, float)
+    lo = steady_from if steady_from is not None else int(beads[len(beads) // 2])
+    hi = steady_to if steady_to is not None else int(beads[-1])
+    ok = np.zeros(len(beads), bool)
+    for r in range(period):
+        sel = (beads % period == r)
+        ref = values[sel & (beads >= lo) & (beads <= hi)]
+        if len(ref) == 0 or not np.all(np.isfinite(ref)):
+            return None
+        m = ref.mean()
+        ok[sel] = np.abs(values[sel] - m) <= rel * abs(m)
+    inside = beads <= hi
+    bad = np.flatnonzero(~ok & inside)
+    if len(bad) == 0:
+        return int(beads[0])
+    nxt = bad[-1] + 1
+    return int(beads[nxt]) if nxt < len(beads) and beads[nxt] <= hi else None
+
+
+def trailing_ratio(result, j: int) -> float:
+    """Largest dynamic force after bead j's main pulse, relative to its peak (t <= t_R).
+
+    "After the main pulse" starts where the force has dropped below half the peak.
+    0 for a clean solitary pulse; near 1 for a train of similar pulses.
+    """
+    from lwa.chain.measure import bead_peaks
+
+    p = bead_peaks(result, [j])
+    tp, fp = float(p.times[0]), float(p.forces[0])
+    tR = p.reflection_time
+    f = result.sensor_force(j)
+    t = result.t
+    after = np.flatnonzero((t > tp) & (f < 0.5 * fp))
+    if len(after) == 0:
+        return math.nan
+    sel = (t >= t[after[0]]) & (t <= (tR if math.isfinite(tR) else t[-1]))
+    return float(np.max(f[sel]) / fp) if np.any(sel) else math.nan
+
+
+def leading_dominance(profile: np.ndarray, exclude: int) -> float:
+    """Ratio of the largest value of a spatial force profile to the largest value more
+    than ``exclude`` beads away from it (inf if nothing else is loaded)."""
+    profile = np.asarray(profile, float)
+    i = int(np.argmax(profile))
+    mask = np.ones(len(profile), bool)
+    mask[max(0, i - exclude):i + exclude + 1] = False
+    other = profile[mask].max() if mask.any() else 0.0
+    return float(profile[i] / other) if other > 0 else math.inf
+
+
+def fit_exponent(force: np.ndarray, speed: np.ndarray) -> float:
+    """Least-squares slope of log V against log F (``V ~ F^gamma``)."""
+    f, v = np.log(np.asarray(force, float)), np.log(np.asarray(speed, float))
+    return float(np.polyfit(f, v, 1)[0])
+
+
+def rise_fall_asymmetry(result, j: int) -> float:
+    """``(t_peak - t_up) / (t_down - t_peak)`` of bead j's pulse at half maximum (1 = symmetric)."""
+    from lwa.chain.measure import bead_peaks
+
+    p = bead_peaks(result, [j])
+    tp, fp = float(p.times[0]), float(p.forces[0])
+    t, f = result.t, result.sensor_force(j)
+    i = int(np.argmin(np.abs(t - tp)))
+    half = 0.5 * fp
+    a = i
+    while a > 0 and f[a] > half:
+        a -= 1
+    b = i
+    while b < len(f) - 1 and f[b] > half:
+        b += 1
+    tu = t[a] + (half - f[a]) * (t[a + 1] - t[a]) / (f[a + 1] - f[a])
+    td = t[b - 1] + (half - f[b - 1]) * (t[b] - t[b - 1]) / (f[b] - f[b - 1])
+    return float((tp - tu) / (td - tp))

@@ -1,0 +1,98 @@
+"""Run every registered check, collect the rows, count the verdicts.
+
+Section modules are imported in the paper's order; :func:`run_checks` evaluates each
+claim (catching exceptions: a failing computation is "not reproduced", never a pass),
+skipping long-chain claims in quick mode ("not run in quick mode").
+"""
+
+from __future__ import annotations
+
+import importlib
+import sys
+import time
+import traceback
+
+from .registry import REGISTRY, VERDICTS, Row, decide
+
+__all__ = ["SECTION_MODULES", "load_sections", "run_checks", "count_verdicts"]
+
+#: One module per section of the paper, in the paper's order.
+SECTION_MODULES = (
+    "paper_checks.sec_setup",
+    "paper_checks.sec_dimers11",
+    "paper_checks.sec_dimersN",
+    "paper_checks.sec_theory",
+    "paper_checks.sec_comparison",
+    "paper_checks.sec_trimers",
+)
+
+QUICK_SKIP = "not run in quick mode (long chain; run `lwa check` without --quick)"
+
+
+def load_sections() -> dict:
+    """Import the section modules (registering their claims); return the registry."""
+    for m in SECTION_MODULES:
+        importlib.import_module(m)
+    return REGISTRY
+
+
+def _progress(total: int, enabled: bool | None):
+    if enabled is None:
+        enabled = sys.stderr.isatty()
+    if not enabled:
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="check", file=sys.stderr, leave=False)
+
+
+def run_checks(ctx, *, only=None, progress: bool | None = None) -> list[Row]:
+    """Evaluate the registered claims.
+
+    Parameters
+    ----------
+    ctx : paper_checks.context.Context
+    only : iterable of str, optional
+        Restrict to these ids (or id prefixes).
+    progress : bool, optional
+        tqdm bar on stderr; default: only when stderr is a terminal.
+
+    Returns
+    -------
+    list of Row
+    """
+    reg = load_sections()
+    items = list(reg.items())
+    if only:
+        only = tuple(only)
+        items = [(i, cf) for i, cf in items if i.startswith(only)]
+    bar = _progress(len(items), progress)
+    rows = []
+    for cid, (claim, func) in items:
+        if bar is not None:
+            bar.set_description(cid[:40])
+        t0 = time.perf_counter()
+        if claim.long and ctx.quick:
+            rows.append(decide(claim, None, skipped=QUICK_SKIP))
+        else:
+            try:
+                out = func(ctx)
+                rows.append(decide(claim, out, seconds=time.perf_counter() - t0))
+            except Exception as exc:  # noqa: BLE001 - a failing check must show, not crash
+                tb = traceback.format_exception_only(type(exc), exc)[-1].strip()
+                rows.append(decide(claim, None, error=tb, seconds=time.perf_counter() - t0))
+        if bar is not None:
+            bar.update(1)
+    if bar is not None:
+        bar.close()
+    return rows
+
+
+def count_verdicts(rows) -> dict:
+    """``{verdict: count}`` over the three verdicts (plus ``skipped_quick``)."""
+    out = {v: 0 for v in VERDICTS}
+    for r in rows:
+        out[r.verdict] += 1
+    out["skipped_quick"] = sum(1 for r in rows if r.reason == QUICK_SKIP)
+    out["inconsistencies"] = sum(1 for r in rows if r.kind == "inconsistency")
+    return out
