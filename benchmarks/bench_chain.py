@@ -61,8 +61,31 @@ def bench_numba(n: int, method: str, n_steps: int, repeat: int = 3) -> float:
         oE = np.empty(1)
         steps = 10 if r == 0 else n_steps
         t0 = time.perf_counter()
-        run_block(u, v, a, F, inv, m, A, ch.exponent, kind, f, dt, kicks, drifts, 1, steps,
-                  ou, ov, oE, 0, 1, 0.0, 0, 0)
+        run_block(
+            u,
+            v,
+            a,
+            F,
+            inv,
+            m,
+            A,
+            ch.exponent,
+            kind,
+            f,
+            dt,
+            kicks,
+            drifts,
+            1,
+            steps,
+            ou,
+            ov,
+            oE,
+            0,
+            1,
+            0.0,
+            0,
+            0,
+        )
         el = time.perf_counter() - t0
         if r > 0:
             best = min(best, el)
@@ -125,21 +148,36 @@ def main(argv=None) -> dict:
         npy = bench_numpy(n, steps_np, args.repeat)
         for method in ("verlet", "bm4"):
             nb = bench_numba(n, method, steps_nb, args.repeat)
-            rows.append({"beads": n, "method": method, "numba_evals_per_s": nb,
-                         "numpy_verlet_evals_per_s": npy, "ratio": nb / npy})
+            rows.append(
+                {
+                    "beads": n,
+                    "method": method,
+                    "numba_evals_per_s": nb,
+                    "numpy_verlet_evals_per_s": npy,
+                    "ratio": nb / npy,
+                }
+            )
     sim = {}
     for n in (38, 1000):
         wall, rate, steps = bench_simulate(n, args.repeat)
         sim[n] = {"wall_s": wall, "evals_per_s": rate, "n_steps": steps}
     print(f"{'beads':>6} {'method':>7} {'numba evals/s':>15} {'numpy evals/s':>15} {'ratio':>8}")
     for r in rows:
-        print(f"{r['beads']:>6} {r['method']:>7} {r['numba_evals_per_s']:>15.3e} "
-              f"{r['numpy_verlet_evals_per_s']:>15.3e} {r['ratio']:>8.1f}")
+        print(
+            f"{r['beads']:>6} {r['method']:>7} {r['numba_evals_per_s']:>15.3e} "
+            f"{r['numpy_verlet_evals_per_s']:>15.3e} {r['ratio']:>8.1f}"
+        )
     for n, s in sim.items():
-        print(f"full simulate() default run, {n} beads: {s['n_steps']} steps in "
-              f"{s['wall_s'] * 1e3:.1f} ms ({s['evals_per_s']:.3e} bead force-evals/s)")
-    out = {"kernel": rows, "simulate": {str(k): v for k, v in sim.items()},
-           "machine": platform.platform(), "python": platform.python_version()}
+        print(
+            f"full simulate() default run, {n} beads: {s['n_steps']} steps in "
+            f"{s['wall_s'] * 1e3:.1f} ms ({s['evals_per_s']:.3e} bead force-evals/s)"
+        )
+    out = {
+        "kernel": rows,
+        "simulate": {str(k): v for k, v in sim.items()},
+        "machine": platform.platform(),
+        "python": platform.python_version(),
+    }
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(out, fh, indent=2)

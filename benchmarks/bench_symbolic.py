@@ -41,7 +41,9 @@ def paper_beta_k32():
     inner = ((1 + om) ** 2 * (15 - 4 * om + 4 * om**2)) / (
         D**2 * (34 - 42 * om + 59 * om**2 - 34 * om**3 + 17 * om**4 + (-8 + 5 * om - 5 * om**2) * r)
     )
-    expr = (30 - 8 * om + 8 * om**2) ** -1 * (sp.sqrt(3) * (8 - 5 * om + 5 * om**2 - r) * sp.sqrt(inner))
+    expr = (30 - 8 * om + 8 * om**2) ** -1 * (
+        sp.sqrt(3) * (8 - 5 * om + 5 * om**2 - r) * sp.sqrt(inner)
+    )
     return sp.lambdify((om, D), expr, "numpy")
 
 
@@ -61,8 +63,9 @@ def main(argv=None):
     args = ap.parse_args(argv)
     colds = []
     for _ in range(3):
-        out = subprocess.run([sys.executable, "-c", COLD], capture_output=True, text=True,
-                             check=True).stdout.split()
+        out = subprocess.run(
+            [sys.executable, "-c", COLD], capture_output=True, text=True, check=True
+        ).stdout.split()
         colds.append(float(out[1]))
     from lwa import theory
     from lwa.symbolic import derive
@@ -85,10 +88,14 @@ def main(argv=None):
         "speedup_vs_paper_formula": t_paper / t_ours,
     }
     print(f"derive(k, order 4, m1) cold   : {res['derive_cold_s']:.2f} s   (target < 3 s)")
-    print(f"derive(k, order 4, m1) cached : {res['derive_cached_s'] * 1e6:.1f} us  (target < 20 ms)")
+    print(
+        f"derive(k, order 4, m1) cached : {res['derive_cached_s'] * 1e6:.1f} us  (target < 20 ms)"
+    )
     print(f"beta evaluations              : {res['beta_evals_per_s']:.3g} /s  (target >= 1e7)")
-    print(f"paper's k=3/2 formula (numpy) : {res['paper_formula_evals_per_s']:.3g} /s  "
-          f"(ours is {res['speedup_vs_paper_formula']:.1f}x)")
+    print(
+        f"paper's k=3/2 formula (numpy) : {res['paper_formula_evals_per_s']:.3g} /s  "
+        f"(ours is {res['speedup_vs_paper_formula']:.1f}x)"
+    )
     if args.json:
         with open(args.json, "w") as fh:
             json.dump(res, fh, indent=2)

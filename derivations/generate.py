@@ -29,8 +29,11 @@ FILES = {
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="compare instead of writing")
-    ap.add_argument("--derivation", action="store_true",
-                    help="write the readable derivation for --k instead of the tables")
+    ap.add_argument(
+        "--derivation",
+        action="store_true",
+        help="write the readable derivation for --k instead of the tables",
+    )
     ap.add_argument("--k", default="k", help="contact exponent for --derivation")
     ap.add_argument("--order", type=int, default=4)
     ap.add_argument("--closure", default="m1", choices=["m1", "m2", "sum"])

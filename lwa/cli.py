@@ -69,8 +69,21 @@ def _coeffs(args) -> int:
     out["tau"] = d.tau
     if d.wave is not None:
         w = d.wave
-        out.update(G=d.G, H=d.H, I=d.I, p1=w.p1, p2=w.p2, a=w.a, mu=w.mu, eta=w.eta,
-                   sigma=w.sigma, s=w.s, beta=w.beta, B=w.B, beta_omega=d.beta_omega)
+        out.update(
+            G=d.G,
+            H=d.H,
+            I=d.I,
+            p1=w.p1,
+            p2=w.p2,
+            a=w.a,
+            mu=w.mu,
+            eta=w.eta,
+            sigma=w.sigma,
+            s=w.s,
+            beta=w.beta,
+            B=w.B,
+            beta_omega=d.beta_omega,
+        )
     residuals = {str(n): {str(m): c for m, c in left.items()} for n, left in d.residuals.items()}
     numeric = None
     given = {n: getattr(args, n) for n in ("m1", "m2", "D") if getattr(args, n) is not None}
@@ -85,8 +98,9 @@ def _coeffs(args) -> int:
             numeric[name] = float(val) if val.is_number and val.is_real else str(val)
     if args.format == "json":
         payload = {name: _sym_str(e) for name, e in out.items()}
-        payload["residuals"] = {n: {m: _sym_str(c) for m, c in r.items()}
-                                for n, r in residuals.items()}
+        payload["residuals"] = {
+            n: {m: _sym_str(c) for m, c in r.items()} for n, r in residuals.items()
+        }
         payload["k"] = str(k)
         payload["order"] = args.order
         payload["closure"] = args.closure
@@ -99,7 +113,9 @@ def _coeffs(args) -> int:
         rows = [f"  {sp.latex(sp.Symbol(n))} &= {sp.latex(e)} \\\\" for n, e in out.items()]
         for n, r in d.residuals.items():
             for m, c in r.items():
-                rows.append(f"  \\text{{leftover }} D^{{k+{n}}}\\,{sp.latex(m)} &= {sp.latex(c)} \\\\")
+                rows.append(
+                    f"  \\text{{leftover }} D^{{k+{n}}}\\,{sp.latex(m)} &= {sp.latex(c)} \\\\"
+                )
         rows[-1] = rows[-1].rstrip(" \\")
         print("\n".join(rows))
         print("\\end{align*}")
@@ -133,14 +149,18 @@ def _beta(args) -> int:
     rows = []
     for o, bb in zip(omega, b):
         ok = bool(np.isfinite(bb))
-        rows.append({
-            "omega": float(o),
-            "beta": float(bb) if ok else None,
-            "width": float(np.pi / bb) if ok else None,
-            "fwhm_strain": float(theory.fwhm_strain(o, k, args.D, args.closure)) if ok else None,
-            "fwhm_force": float(theory.fwhm_force(o, k, args.D, args.closure)) if ok else None,
-            "exists": ok,
-        })
+        rows.append(
+            {
+                "omega": float(o),
+                "beta": float(bb) if ok else None,
+                "width": float(np.pi / bb) if ok else None,
+                "fwhm_strain": float(theory.fwhm_strain(o, k, args.D, args.closure))
+                if ok
+                else None,
+                "fwhm_force": float(theory.fwhm_force(o, k, args.D, args.closure)) if ok else None,
+                "exists": ok,
+            }
+        )
     if len(rows) <= 10:
         exact = _exact_beta(args.omega, k, args.D, args.closure, len(rows))
         for r, e in zip(rows, exact):
@@ -150,27 +170,43 @@ def _beta(args) -> int:
         try:
             theory.beta(omega[0], k, args.D, args.closure)
         except theory.NoSolitaryWave as exc:
-            raise CLIError(str(exc).replace(" (pass on_missing='nan' to get NaN instead)", "")) from None
-    meta = {"k": k, "D": args.D, "closure": args.closure,
-            "units": "beta in 1/[D]; width = pi/beta and FWHMs in units of [D]"}
+            raise CLIError(
+                str(exc).replace(" (pass on_missing='nan' to get NaN instead)", "")
+            ) from None
+    meta = {
+        "k": k,
+        "D": args.D,
+        "closure": args.closure,
+        "units": "beta in 1/[D]; width = pi/beta and FWHMs in units of [D]",
+    }
     if args.format == "json":
-        print(json.dumps({**meta, "rows": rows} if len(rows) > 1 else {**meta, **rows[0]}, indent=2))
+        print(
+            json.dumps({**meta, "rows": rows} if len(rows) > 1 else {**meta, **rows[0]}, indent=2)
+        )
     elif args.format == "latex":
         print("\\begin{tabular}{rrrrr}")
         print("$\\omega$ & $\\beta$ & $\\pi/\\beta$ & FWHM$_v$ & FWHM$_F$ \\\\ \\hline")
         for r in rows:
             vals = [r["beta"], r["width"], r["fwhm_strain"], r["fwhm_force"]]
-            print(f"{r['omega']:.6g} & " + " & ".join("--" if v is None else f"{v:.6g}" for v in vals) + " \\\\")
+            print(
+                f"{r['omega']:.6g} & "
+                + " & ".join("--" if v is None else f"{v:.6g}" for v in vals)
+                + " \\\\"
+            )
         print("\\end{tabular}")
     else:
-        print(f"k = {k:g}, D = {args.D:g}, closure = {args.closure}  "
-              "(beta in 1/D units; widths in units of D)")
+        print(
+            f"k = {k:g}, D = {args.D:g}, closure = {args.closure}  "
+            "(beta in 1/D units; widths in units of D)"
+        )
         print(f"{'omega':>10} {'beta':>12} {'pi/beta':>12} {'FWHM strain':>12} {'FWHM force':>12}")
         for r in rows:
             if r["exists"]:
-                print(f"{r['omega']:>10.6g} {r['beta']:>12.6g} {r['width']:>12.6g} "
-                      f"{r['fwhm_strain']:>12.6g} {r['fwhm_force']:>12.6g}"
-                      + (f"   beta = {r['beta_exact']}" if r.get("beta_exact") else ""))
+                print(
+                    f"{r['omega']:>10.6g} {r['beta']:>12.6g} {r['width']:>12.6g} "
+                    f"{r['fwhm_strain']:>12.6g} {r['fwhm_force']:>12.6g}"
+                    + (f"   beta = {r['beta_exact']}" if r.get("beta_exact") else "")
+                )
             else:
                 print(f"{r['omega']:>10.6g}   no arch solution (G + H + I <= 0)")
     return 0
@@ -190,8 +226,13 @@ def _exact_beta(text, k, D, closure, n):
     out = []
     for t in text.split(","):
         if t.strip():
-            val = expr.subs({SYMBOLS["omega"]: sp.nsimplify(t.strip()), SYMBOLS["k"]: kk,
-                             SYMBOLS["D"]: sp.nsimplify(D)})
+            val = expr.subs(
+                {
+                    SYMBOLS["omega"]: sp.nsimplify(t.strip()),
+                    SYMBOLS["k"]: kk,
+                    SYMBOLS["D"]: sp.nsimplify(D),
+                }
+            )
             out.append(str(sp.nsimplify(sp.radsimp(sp.simplify(val)))))
     return out
 
@@ -216,7 +257,9 @@ def _plot_beta(args) -> int:
     data.ax.figure.savefig(args.output, dpi=150, bbox_inches="tight")
     plt.close(data.ax.figure)
     if args.format == "json":
-        print(json.dumps({"output": args.output, "curves": [f"k={k}, {c}" for k, c in data.curves]}))
+        print(
+            json.dumps({"output": args.output, "curves": [f"k={k}, {c}" for k, c in data.curves]})
+        )
     else:
         print(f"wrote {args.output}")
     return 0
@@ -226,7 +269,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(
         prog="lwa",
         description="Long-wavelength theory of solitary waves in granular dimer chains, "
-                    "and the discrete chain it is checked against.",
+        "and the discrete chain it is checked against.",
     )
     sub = ap.add_subparsers(dest="command", required=True)
     fmt = {"choices": ["text", "latex", "json"], "default": "text"}
@@ -243,7 +286,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("beta", help="beta, pi/beta and the FWHMs for mass ratios omega")
     p.add_argument("--k", default="3/2")
-    p.add_argument("--omega", required=True, help="m2/m1: number, list a,b,c or range start:stop:count")
+    p.add_argument(
+        "--omega", required=True, help="m2/m1: number, list a,b,c or range start:stop:count"
+    )
     p.add_argument("--D", type=float, default=1.0)
     p.add_argument("--closure", default="m1", choices=["m1", "m2", "sum"])
     p.add_argument("--format", **fmt)

@@ -79,13 +79,20 @@ def _evaluate(name, omega, k, D, closure, precision):
     if precision is None:
         with np.errstate(invalid="ignore", divide="ignore"):
             out = closed_forms.FUNCTIONS[closure][name](o, kk, d)
-        return np.broadcast_to(np.asarray(out, dtype=float), np.broadcast_shapes(o.shape, kk.shape, d.shape))
+        return np.broadcast_to(
+            np.asarray(out, dtype=float), np.broadcast_shapes(o.shape, kk.shape, d.shape)
+        )
     o, kk, d = np.broadcast_arrays(o, kk, d)
     f = _mp_function(closure, name)
     with mpmath.workdps(int(precision)):
-        vals = [f(mpmath.mpf(str(a)) if not isinstance(a, mpmath.mpf) else a,
-                  mpmath.mpf(str(b)), mpmath.mpf(str(c)))
-                for a, b, c in zip(np.ravel(o), np.ravel(kk), np.ravel(d))]
+        vals = [
+            f(
+                mpmath.mpf(str(a)) if not isinstance(a, mpmath.mpf) else a,
+                mpmath.mpf(str(b)),
+                mpmath.mpf(str(c)),
+            )
+            for a, b, c in zip(np.ravel(o), np.ravel(kk), np.ravel(d))
+        ]
     return vals[0] if o.ndim == 0 else np.array(vals, dtype=object).reshape(o.shape)
 
 
@@ -123,8 +130,10 @@ def _require(omega, k, closure, on_missing, need_B=False):
         if not np.broadcast_to(ok_beta, o.shape).ravel()[idx]:
             why = f"G + H + I = {float(gh):.6g} D^2 <= 0, so beta is not real"
         else:
-            why = (f"2(G+H+I) - (k-1)(H + (4-k) I) = {float(cB):.6g} D^2 <= 0, so B is not "
-                   "finite and positive")
+            why = (
+                f"2(G+H+I) - (k-1)(H + (4-k) I) = {float(cB):.6g} D^2 <= 0, so B is not "
+                "finite and positive"
+            )
         raise NoSolitaryWave(
             f"no arch solution for k={kv:g}, omega={ov:g}, closure={closure!r}: {why} "
             "(pass on_missing='nan' to get NaN instead)"

@@ -86,10 +86,30 @@ def test_save_and_load(tmp_path):
 
 def test_cli_json_and_figures(tmp_path, capsys):
     out = tmp_path / "run.npz"
-    rc = main(["--materials", "steel:ptfe", "--cell", "1:1", "--beads", "38", "--striker",
-               "steel", "--velocity", "1.37", "--sensors", "13,24", "--format", "json",
-               "-o", str(out), "--plot", str(tmp_path / "f.png"),
-               "--spacetime", str(tmp_path / "st.png")])
+    rc = main(
+        [
+            "--materials",
+            "steel:ptfe",
+            "--cell",
+            "1:1",
+            "--beads",
+            "38",
+            "--striker",
+            "steel",
+            "--velocity",
+            "1.37",
+            "--sensors",
+            "13,24",
+            "--format",
+            "json",
+            "-o",
+            str(out),
+            "--plot",
+            str(tmp_path / "f.png"),
+            "--spacetime",
+            str(tmp_path / "st.png"),
+        ]
+    )
     assert rc == 0
     d = json.loads(capsys.readouterr().out)
     for key in ("speed_m_per_s", "fwhm_beads", "peak_force_N", "energy_drift", "n_steps", "dt"):
@@ -101,8 +121,23 @@ def test_cli_json_and_figures(tmp_path, capsys):
 
 
 def test_cli_nondimensional_text(capsys):
-    rc = main(["--k", "2", "--masses", "1,0.5", "--beads", "60", "--velocity", "1",
-               "--no-wall", "--sensors", "10,30", "--stop-at-bead", "40"])
+    rc = main(
+        [
+            "--k",
+            "2",
+            "--masses",
+            "1,0.5",
+            "--beads",
+            "60",
+            "--velocity",
+            "1",
+            "--no-wall",
+            "--sensors",
+            "10,30",
+            "--stop-at-bead",
+            "40",
+        ]
+    )
     assert rc == 0
     assert "speed" in capsys.readouterr().out
 
@@ -128,7 +163,8 @@ def test_cli_errors_exit_2(argv, match, capsys):
 def test_add_parser_registers_simulate(capsys):
     parser = argparse.ArgumentParser(prog="lwa")
     add_parser(parser.add_subparsers(dest="command"))
-    args = parser.parse_args(["simulate", "--beads", "10", "--velocity", "1", "--format",
-                              "json", "--no-gravity"])
+    args = parser.parse_args(
+        ["simulate", "--beads", "10", "--velocity", "1", "--format", "json", "--no-gravity"]
+    )
     assert args.func(args) == 0
     assert "speed_m_per_s" in json.loads(capsys.readouterr().out)

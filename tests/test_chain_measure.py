@@ -37,10 +37,11 @@ def test_temporal_fwhm_sech2_and_cos4():
     t = np.linspace(-6, 6, 4001)
     tau = 0.7
     assert temporal_fwhm(t, np.cosh(t / tau) ** -2) == pytest.approx(
-        2 * tau * np.arccosh(np.sqrt(2)), rel=1e-5)
+        2 * tau * np.arccosh(np.sqrt(2)), rel=1e-5
+    )
     L = 1.3
     y = np.where(np.abs(t) < L * np.pi / 2, np.cos(t / L) ** 4, 0.0)
-    assert temporal_fwhm(t, y) == pytest.approx(2 * L * np.arccos(2 ** -0.25), rel=1e-5)
+    assert temporal_fwhm(t, y) == pytest.approx(2 * L * np.arccos(2**-0.25), rel=1e-5)
 
 
 def test_spatial_fwhm_interpolated():
@@ -54,13 +55,13 @@ def test_spatial_fwhm_interpolated():
     # a pulse 2 beads wide (like the solitary waves): accurate when its peak sits on a
     # bead, overestimated by up to ~0.25 bead when the peak is midway (documented)
     w2 = 1.0 / np.arccosh(np.sqrt(2))
-    got = np.array([spatial_fwhm(np.cosh((x - x0) / w2) ** -2)
-                    for x0 in np.linspace(30, 31, 7)])
+    got = np.array([spatial_fwhm(np.cosh((x - x0) / w2) ** -2) for x0 in np.linspace(30, 31, 7)])
     assert abs(got[0] - 2.0) < 0.01 and abs(got[-1] - 2.0) < 0.01
     assert np.all(got >= 2.0 - 0.01) and np.all(got < 2.3)
     fine = np.linspace(0, 60, 6001)
     assert spatial_fwhm(np.cosh((fine - 30.4) / w) ** -2, fine) == pytest.approx(
-        2 * w * np.arccosh(np.sqrt(2)), rel=1e-5)
+        2 * w * np.arccosh(np.sqrt(2)), rel=1e-5
+    )
 
 
 class _FakeResult:

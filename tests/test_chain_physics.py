@@ -27,9 +27,19 @@ def dimer_run():
 def test_hertz_coefficient_matches_eq_motion():
     s, p = MATERIALS["steel"], MATERIALS["ptfe"]
     R = s.radius
-    expected = (4 * s.youngs_modulus * p.youngs_modulus * np.sqrt(R * R / (2 * R))
-                / (3 * (p.youngs_modulus * (1 - s.poisson_ratio**2)
-                        + s.youngs_modulus * (1 - p.poisson_ratio**2))))
+    expected = (
+        4
+        * s.youngs_modulus
+        * p.youngs_modulus
+        * np.sqrt(R * R / (2 * R))
+        / (
+            3
+            * (
+                p.youngs_modulus * (1 - s.poisson_ratio**2)
+                + s.youngs_modulus * (1 - p.poisson_ratio**2)
+            )
+        )
+    )
     assert hertz_coefficient(s, p) == pytest.approx(expected, rel=1e-14)
     assert hertz_coefficient(p, s) == pytest.approx(expected, rel=1e-14)
     # infinite-radius wall: R_eff = R_bead
@@ -71,16 +81,23 @@ def test_momentum_conserved_before_wall(dimer_run):
 
 
 def test_static_equilibrium_residual():
-    ch = hertz_chain("steel:ptfe", cell="2:1", beads=30, gravity=True, precompression=0.5,
-                     striker=None)
+    ch = hertz_chain(
+        "steel:ptfe", cell="2:1", beads=30, gravity=True, precompression=0.5, striker=None
+    )
     st = static_state(ch)
     res = static_residual(ch, st.displacements)
     w = st.forces[-1]
     assert np.max(np.abs(res[1:])) < 1e-12 * w
     # wall carries weight of all beads + precompression
     assert w == pytest.approx(ch.masses[1:].sum() * ch.gravity + 0.5, rel=1e-14)
-    a = accelerations(st.displacements, ch.stiffness, ch.exponent, law_kind(ch.exponent),
-                      1 / ch.masses, ch.external_forces)
+    a = accelerations(
+        st.displacements,
+        ch.stiffness,
+        ch.exponent,
+        law_kind(ch.exponent),
+        1 / ch.masses,
+        ch.external_forces,
+    )
     assert np.max(np.abs(a[1:])) < 1e-9 * ch.gravity
     # overlaps follow (W/A)^(2/3), bottom-up
     assert st.overlaps[5] == pytest.approx((st.forces[5] / ch.stiffness[5]) ** (2 / 3), 1e-14)
@@ -106,10 +123,20 @@ def test_scale_invariance_without_gravity():
 
 def _smooth_final(method, n_steps, t_end=2e-4):
     # strongly precompressed chain: contacts never open, the flow is smooth
-    ch = hertz_chain("steel:ptfe", cell="1:1", beads=8, gravity=False, precompression=20.0,
-                     striker=None)
-    r = simulate(ch, 0.02, kick="bead1", method=method, t_end=t_end, dt=t_end / n_steps,
-                 startup_refinement=1, event_refinement=1, energy_tolerance=1.0)
+    ch = hertz_chain(
+        "steel:ptfe", cell="1:1", beads=8, gravity=False, precompression=20.0, striker=None
+    )
+    r = simulate(
+        ch,
+        0.02,
+        kick="bead1",
+        method=method,
+        t_end=t_end,
+        dt=t_end / n_steps,
+        startup_refinement=1,
+        event_refinement=1,
+        energy_tolerance=1.0,
+    )
     assert r.n_steps == n_steps
     return r.u[-1]
 
@@ -139,8 +166,7 @@ def test_kernel_against_dop853():
         return np.concatenate([v, acc / m])
 
     y0 = np.concatenate([r.u[0], r.v[0]])
-    sol = solve_ivp(rhs, (0, r.t[-1]), y0, method="DOP853", t_eval=r.t, rtol=1e-12,
-                    atol=1e-18)
+    sol = solve_ivp(rhs, (0, r.t[-1]), y0, method="DOP853", t_eval=r.t, rtol=1e-12, atol=1e-18)
     scale = np.max(np.abs(sol.y[:n1]))
     np.testing.assert_allclose(r.u, sol.y[:n1].T, rtol=0, atol=1e-7 * scale)
     vscale = np.max(np.abs(sol.y[n1:]))
@@ -163,8 +189,9 @@ def test_nondimensional_matches_equation_eq1():
     # m1 u'' = (w - u)^k - (u - w_prev)^k with the compressive sign convention
     ch = nondimensional_chain([1.0, 0.5], beads=4, k=2.0)
     u = np.array([0.0, 0.3, 0.1, 0.05, 0.0])
-    a = accelerations(u, ch.stiffness, ch.exponent, law_kind(2.0), 1 / ch.masses,
-                      ch.external_forces)
+    a = accelerations(
+        u, ch.stiffness, ch.exponent, law_kind(2.0), 1 / ch.masses, ch.external_forces
+    )
     assert a[2] == pytest.approx(((0.3 - 0.1) ** 2 - (0.1 - 0.05) ** 2) / 0.5, rel=1e-14)
 
 

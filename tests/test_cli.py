@@ -19,21 +19,44 @@ def test_coeffs_json_paper_expressions(capsys):
     rc, out, _ = run(capsys, "coeffs", "--k", "3/2", "--format", "json")
     assert rc == 0
     data = json.loads(out)
-    for key in ("b1", "b2", "b3", "b4", "G", "H", "I", "p1", "p2", "a", "mu", "eta", "sigma",
-                "s", "beta", "B", "residuals"):
+    for key in (
+        "b1",
+        "b2",
+        "b3",
+        "b4",
+        "G",
+        "H",
+        "I",
+        "p1",
+        "p2",
+        "a",
+        "mu",
+        "eta",
+        "sigma",
+        "s",
+        "beta",
+        "B",
+        "residuals",
+    ):
         assert key in data
     loc = SYMBOLS | {"t": sp.Symbol("t", positive=True)}
     m1, m2, D = SYMBOLS["m1"], SYMBOLS["m2"], SYMBOLS["D"]
-    assert sp.simplify(sp.sympify(data["b4"], locals=loc)
-                       - m1 * (m1**2 - m1 * m2 + m2**2) / (3 * (m1 + m2) ** 3)) == 0
+    assert (
+        sp.simplify(
+            sp.sympify(data["b4"], locals=loc)
+            - m1 * (m1**2 - m1 * m2 + m2**2) / (3 * (m1 + m2) ** 3)
+        )
+        == 0
+    )
     G = sp.sympify(data["G"], locals=loc)
     assert sp.simplify(G - D**2 * (2 - 3 * 1.5 + 1.5**2) * m1**2 / (6 * (m1 + m2) ** 2)) == 0
     assert set(data["residuals"]) == {"3"}
 
 
 def test_coeffs_numeric(capsys):
-    rc, out, _ = run(capsys, "coeffs", "--k", "3/2", "--m1", "1", "--m2", "1", "--D", "1",
-                     "--format", "json")
+    rc, out, _ = run(
+        capsys, "coeffs", "--k", "3/2", "--m1", "1", "--m2", "1", "--D", "1", "--format", "json"
+    )
     data = json.loads(out)
     assert data["numeric"]["b4"] == pytest.approx(1 / 24)
     assert data["numeric"]["beta"] == pytest.approx(10**0.5 / 5)
@@ -67,13 +90,15 @@ def test_parse_omega():
 
 @pytest.mark.parametrize(
     "argv, text",
-    [(["beta", "--omega", "x"], "--omega='x'"),
-     (["beta", "--omega", "1", "--k", "1"], "--k="),
-     (["beta", "--omega", "8", "--k", "3"], "no arch solution"),
-     (["beta", "--omega", "1", "--D", "-1"], "--D=-1.0"),
-     (["coeffs", "--k", "3/2", "--order", "0"], "order=0"),
-     (["coeffs", "--k", "3/2", "--m1", "-1"], "--m1=-1.0"),
-     (["plot-beta", "-o", "x.gif"], ".png, .pdf or .svg")],
+    [
+        (["beta", "--omega", "x"], "--omega='x'"),
+        (["beta", "--omega", "1", "--k", "1"], "--k="),
+        (["beta", "--omega", "8", "--k", "3"], "no arch solution"),
+        (["beta", "--omega", "1", "--D", "-1"], "--D=-1.0"),
+        (["coeffs", "--k", "3/2", "--order", "0"], "order=0"),
+        (["coeffs", "--k", "3/2", "--m1", "-1"], "--m1=-1.0"),
+        (["plot-beta", "-o", "x.gif"], ".png, .pdf or .svg"),
+    ],
 )
 def test_bad_input_one_line(capsys, argv, text):
     rc, out, err = run(capsys, *argv)

@@ -6,8 +6,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from lwa.symbolic import SYMBOLS
-from lwa.symbolic import codegen
+from lwa.symbolic import SYMBOLS, codegen
 from lwa.symbolic.generated import closed_forms
 
 GENERATED = Path(codegen.__file__).parent / "generated"
@@ -15,8 +14,11 @@ GENERATED = Path(codegen.__file__).parent / "generated"
 
 @pytest.mark.parametrize(
     "name, render",
-    [("coefficients.json", codegen.render_json), ("coefficients.tex", codegen.render_tex),
-     ("closed_forms.py", codegen.render_module)],
+    [
+        ("coefficients.json", codegen.render_json),
+        ("coefficients.tex", codegen.render_tex),
+        ("closed_forms.py", codegen.render_module),
+    ],
 )
 def test_checked_in_copy_is_fresh(name, render):
     text = (GENERATED / name).read_text()

@@ -68,8 +68,11 @@ def test_paper_k32_closed_form_equals_short_form():
 
 
 def test_short_closed_form_general_k(dk):
-    expected = sp.sqrt(6) * (k - 1) * (1 + om) / (
-        2 * D * sp.sqrt(k * (k + 1) + 2 * (k - 2) * om * (1 - om))
+    expected = (
+        sp.sqrt(6)
+        * (k - 1)
+        * (1 + om)
+        / (2 * D * sp.sqrt(k * (k + 1) + 2 * (k - 2) * om * (1 - om)))
     )
     assert sp.simplify(dk.beta_omega - expected) == 0
 
@@ -125,7 +128,12 @@ def test_both_roots_give_same_beta_and_B():
     G, H, I = sp.symbols("G H I", positive=True)
     tw = reduce_travelling_wave(G, H, I, k)
     p = SYMBOLS["p"]
-    vals = {G: sp.Rational(-1, 50), H: sp.Rational(1, 7), I: sp.Rational(1, 9), k: sp.Rational(3, 2)}
+    vals = {
+        G: sp.Rational(-1, 50),
+        H: sp.Rational(1, 7),
+        I: sp.Rational(1, 9),
+        k: sp.Rational(3, 2),
+    }
     for root in (tw.p1, tw.p2):
         r = root.subs(vals)
         beta_r = sp.N(tw.beta_of_p.subs(vals).subs(p, r), 40)

@@ -43,7 +43,9 @@ def test_fwhm_definitions():
 
 def test_scales_with_D():
     assert theory.beta(0.4, 2.0, 3.0) == pytest.approx(theory.beta(0.4, 2.0, 1.0) / 3, rel=1e-14)
-    assert theory.fwhm_force(0.4, 2.0, 3.0) == pytest.approx(3 * theory.fwhm_force(0.4, 2.0), rel=1e-14)
+    assert theory.fwhm_force(0.4, 2.0, 3.0) == pytest.approx(
+        3 * theory.fwhm_force(0.4, 2.0), rel=1e-14
+    )
 
 
 def test_exponents():
@@ -82,8 +84,13 @@ def test_no_solution_raises_with_condition_and_values():
 
 @pytest.mark.parametrize(
     "kwargs, name",
-    [({"omega": -0.1}, "omega"), ({"omega": 1.0, "k": 1.0}, "k"), ({"omega": 1.0, "D": 0}, "D"),
-     ({"omega": 1.0, "closure": "x"}, "closure"), ({"omega": np.nan}, "omega")],
+    [
+        ({"omega": -0.1}, "omega"),
+        ({"omega": 1.0, "k": 1.0}, "k"),
+        ({"omega": 1.0, "D": 0}, "D"),
+        ({"omega": 1.0, "closure": "x"}, "closure"),
+        ({"omega": np.nan}, "omega"),
+    ],
 )
 def test_bad_input(kwargs, name):
     with pytest.raises(ValueError, match=f"{name}="):

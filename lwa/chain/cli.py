@@ -46,56 +46,116 @@ def _int_list(text: str, name: str) -> list[int]:
 
 def _configure(p: argparse.ArgumentParser) -> None:
     g = p.add_argument_group("chain (SI mode)")
-    g.add_argument("--materials", default=None,
-                   help="materials separated by ':' (steel, ptfe, rubber, bronze, glass, nylon); "
-                        "bead 1 is the first one (default steel)")
+    g.add_argument(
+        "--materials",
+        default=None,
+        help="materials separated by ':' (steel, ptfe, rubber, bronze, glass, nylon); "
+        "bead 1 is the first one (default steel)",
+    )
     g.add_argument("--cell", default=None, help="beads of each material per cell, e.g. 2:1")
-    g.add_argument("--sequence", default=None,
-                   help="explicit comma-separated bead materials, bead 1 first (instead of "
-                        "--materials/--cell)")
+    g.add_argument(
+        "--sequence",
+        default=None,
+        help="explicit comma-separated bead materials, bead 1 first (instead of "
+        "--materials/--cell)",
+    )
     g.add_argument("--beads", type=int, default=None, help="number of beads n (default 38)")
     g.add_argument("--striker", default="steel", help="striker material, or 'none' (default steel)")
     g.add_argument("--no-gravity", action="store_true", help="horizontal chain (g = 0)")
-    g.add_argument("--gravity", type=float, default=None, metavar="G",
-                   help="gravitational acceleration in m/s^2 (default 9.80665)")
+    g.add_argument(
+        "--gravity",
+        type=float,
+        default=None,
+        metavar="G",
+        help="gravitational acceleration in m/s^2 (default 9.80665)",
+    )
     g.add_argument("--no-wall", action="store_true", help="free end instead of a wall")
     g.add_argument("--wall-material", default="steel", help="wall material (default steel)")
-    g.add_argument("--precompression", type=float, default=0.0, metavar="F0",
-                   help="constant force on bead 1 towards the wall, N (default 0)")
+    g.add_argument(
+        "--precompression",
+        type=float,
+        default=0.0,
+        metavar="F0",
+        help="constant force on bead 1 towards the wall, N (default 0)",
+    )
     n = p.add_argument_group("non-dimensional mode")
     n.add_argument("--k", type=float, default=None, help="contact exponent k > 1 (F = kappa d^k)")
     n.add_argument("--masses", default=None, help="masses of the cell, e.g. 1,0.5")
     n.add_argument("--kappa", type=float, default=1.0, help="contact stiffness (default 1)")
-    n.add_argument("--striker-mass", type=float, default=None,
-                   help="striker mass (default: no striker, bead 1 gets the velocity)")
+    n.add_argument(
+        "--striker-mass",
+        type=float,
+        default=None,
+        help="striker mass (default: no striker, bead 1 gets the velocity)",
+    )
     r = p.add_argument_group("run")
-    r.add_argument("--velocity", type=float, required=True,
-                   help="impact velocity of the striker (or of bead 1), m/s, towards the wall")
-    r.add_argument("--kick", choices=("striker", "bead1"), default=None,
-                   help="which particle gets the velocity (default: the striker if any)")
-    r.add_argument("--t-end", type=float, default=None,
-                   help="duration in s (default: until the pulse has reflected from the wall)")
+    r.add_argument(
+        "--velocity",
+        type=float,
+        required=True,
+        help="impact velocity of the striker (or of bead 1), m/s, towards the wall",
+    )
+    r.add_argument(
+        "--kick",
+        choices=("striker", "bead1"),
+        default=None,
+        help="which particle gets the velocity (default: the striker if any)",
+    )
+    r.add_argument(
+        "--t-end",
+        type=float,
+        default=None,
+        help="duration in s (default: until the pulse has reflected from the wall)",
+    )
     r.add_argument("--dt", type=float, default=None, help="time step in s (default automatic)")
-    r.add_argument("--method", choices=("bm4", "yoshida4", "verlet"), default="bm4",
-                   help="integrator (default bm4, 4th-order Blanes-Moan)")
-    r.add_argument("--steps-per-period", type=float, default=None,
-                   help="steps per shortest contact period for the automatic dt")
-    r.add_argument("--sample-interval", type=float, default=None,
-                   help="time between recorded samples, s (default: every step, capped)")
-    r.add_argument("--stop-at-bead", type=int, default=None,
-                   help="stop when the pulse peak reaches this bead")
-    r.add_argument("--energy-tolerance", type=float, default=1e-6,
-                   help="warn if the relative energy drift exceeds this (default 1e-6)")
+    r.add_argument(
+        "--method",
+        choices=("bm4", "yoshida4", "verlet"),
+        default="bm4",
+        help="integrator (default bm4, 4th-order Blanes-Moan)",
+    )
+    r.add_argument(
+        "--steps-per-period",
+        type=float,
+        default=None,
+        help="steps per shortest contact period for the automatic dt",
+    )
+    r.add_argument(
+        "--sample-interval",
+        type=float,
+        default=None,
+        help="time between recorded samples, s (default: every step, capped)",
+    )
+    r.add_argument(
+        "--stop-at-bead", type=int, default=None, help="stop when the pulse peak reaches this bead"
+    )
+    r.add_argument(
+        "--energy-tolerance",
+        type=float,
+        default=1e-6,
+        help="warn if the relative energy drift exceeds this (default 1e-6)",
+    )
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     o = p.add_argument_group("output")
-    o.add_argument("--sensors", default=None,
-                   help="sensor beads for speed and FWHM, e.g. 13,24 (default n/3, 2n/3)")
-    o.add_argument("-o", "--output", default=None, metavar="RUN.npz",
-                   help="save the run (.npz with JSON metadata)")
-    o.add_argument("--plot", default=None, metavar="FORCES.png",
-                   help="force-time figure at the sensors and the wall")
-    o.add_argument("--plot-beads", default=None,
-                   help="beads for --plot (default: the sensors)")
+    o.add_argument(
+        "--sensors",
+        default=None,
+        help="sensor beads for speed and FWHM, e.g. 13,24 (default n/3, 2n/3)",
+    )
+    o.add_argument(
+        "-o",
+        "--output",
+        default=None,
+        metavar="RUN.npz",
+        help="save the run (.npz with JSON metadata)",
+    )
+    o.add_argument(
+        "--plot",
+        default=None,
+        metavar="FORCES.png",
+        help="force-time figure at the sensors and the wall",
+    )
+    o.add_argument("--plot-beads", default=None, help="beads for --plot (default: the sensors)")
     o.add_argument("--spacetime", default=None, metavar="ST.png", help="space-time diagram")
     o.add_argument("--format", choices=("text", "json"), default="text", help="summary format")
     p.set_defaults(func=run)
@@ -103,8 +163,11 @@ def _configure(p: argparse.ArgumentParser) -> None:
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     """Register ``simulate`` on an argparse sub-parsers object (sets ``func=run``)."""
-    p = subparsers.add_parser("simulate", help="simulate the discrete chain and measure the pulse",
-                              description=_DESCRIPTION)
+    p = subparsers.add_parser(
+        "simulate",
+        help="simulate the discrete chain and measure the pulse",
+        description=_DESCRIPTION,
+    )
     _configure(p)
     return p
 
@@ -122,20 +185,34 @@ def _build_chain(args):
     nondim = args.k is not None or args.masses is not None
     if nondim:
         if args.materials is not None or args.sequence is not None:
-            raise ValueError("--materials/--sequence cannot be combined with --k/--masses "
-                             "(non-dimensional mode)")
+            raise ValueError(
+                "--materials/--sequence cannot be combined with --k/--masses (non-dimensional mode)"
+            )
         masses = _float_list(args.masses, "--masses") if args.masses is not None else [1.0]
-        return nondimensional_chain(masses, beads=38 if args.beads is None else args.beads,
-                                    k=1.5 if args.k is None else args.k, kappa=args.kappa,
-                                    cell=args.cell, striker_mass=args.striker_mass,
-                                    wall=not args.no_wall)
+        return nondimensional_chain(
+            masses,
+            beads=38 if args.beads is None else args.beads,
+            k=1.5 if args.k is None else args.k,
+            kappa=args.kappa,
+            cell=args.cell,
+            striker_mass=args.striker_mass,
+            wall=not args.no_wall,
+        )
     gravity = False if args.no_gravity else (True if args.gravity is None else args.gravity)
     striker = None if args.striker.strip().lower() == "none" else args.striker
     seq = [s.strip() for s in args.sequence.split(",")] if args.sequence else None
     beads = args.beads if (args.beads is not None or seq is not None) else 38
-    return hertz_chain(args.materials or "steel", cell=args.cell, beads=beads, sequence=seq,
-                       striker=striker, wall=not args.no_wall, wall_material=args.wall_material,
-                       gravity=gravity, precompression=args.precompression)
+    return hertz_chain(
+        args.materials or "steel",
+        cell=args.cell,
+        beads=beads,
+        sequence=seq,
+        striker=striker,
+        wall=not args.no_wall,
+        wall_material=args.wall_material,
+        gravity=gravity,
+        precompression=args.precompression,
+    )
 
 
 def _fmt(x, spec=".4g"):
@@ -154,8 +231,10 @@ def _text_summary(chain, s, res) -> str:
         f"(time of flight, beads {s.sensors[0]} -> {s.sensors[-1]})",
     ]
     for j, f, w in zip(s.sensors, s.peak_force_N, s.fwhm_beads, strict=True):
-        lines.append(f"bead {j:<7d}: peak force {_fmt(f)}{' N' if si else ''}, "
-                     f"FWHM {_fmt(w, '.3f')} beads ({chain.names[j]})")
+        lines.append(
+            f"bead {j:<7d}: peak force {_fmt(f)}{' N' if si else ''}, "
+            f"FWHM {_fmt(w, '.3f')} beads ({chain.names[j]})"
+        )
     lines.append(f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f')} beads")
     return "\n".join(lines)
 
@@ -180,15 +259,25 @@ def _run(args) -> int:
         n = chain.n_beads
         bad = [j for j in sensors if not 1 <= j <= n]
         if bad or len(sensors) < 2:
-            raise ValueError(f"--sensors={args.sensors!r} is not allowed; give at least two "
-                             f"increasing beads in 1..{n}")
+            raise ValueError(
+                f"--sensors={args.sensors!r} is not allowed; give at least two "
+                f"increasing beads in 1..{n}"
+            )
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
-        res = simulate(chain, args.velocity, t_end=args.t_end, dt=args.dt, method=args.method,
-                       steps_per_period=args.steps_per_period,
-                       sample_interval=args.sample_interval, kick=kick,
-                       stop_at_bead=args.stop_at_bead, energy_tolerance=args.energy_tolerance,
-                       progress=False if args.no_progress else None)
+        res = simulate(
+            chain,
+            args.velocity,
+            t_end=args.t_end,
+            dt=args.dt,
+            method=args.method,
+            steps_per_period=args.steps_per_period,
+            sample_interval=args.sample_interval,
+            kick=kick,
+            stop_at_bead=args.stop_at_bead,
+            energy_tolerance=args.energy_tolerance,
+            progress=False if args.no_progress else None,
+        )
     for w in caught:
         print(f"lwa simulate: warning: {w.message}", file=sys.stderr)
     s = summarize(res, sensors)
@@ -209,9 +298,14 @@ def _run(args) -> int:
             save_figure(ax, args.spacetime)
     if args.format == "json":
         d = s.to_dict()
-        d["chain"] = {"n_beads": chain.n_beads, "names": list(chain.names),
-                      "gravity_m_per_s2": chain.gravity, "wall": chain.wall,
-                      "exponent": chain.exponent, "units": chain.units}
+        d["chain"] = {
+            "n_beads": chain.n_beads,
+            "names": list(chain.names),
+            "gravity_m_per_s2": chain.gravity,
+            "wall": chain.wall,
+            "exponent": chain.exponent,
+            "units": chain.units,
+        }
         d["velocity_m_per_s"] = res.velocity
         d["output"] = args.output
         print(json.dumps(d, indent=2, allow_nan=True))

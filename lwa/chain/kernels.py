@@ -54,8 +54,7 @@ def _verlet():
 def _yoshida4():
     w1 = 1.0 / (2.0 - 2.0 ** (1.0 / 3.0))
     w0 = -(2.0 ** (1.0 / 3.0)) * w1
-    return (np.array([w1 / 2, (w1 + w0) / 2, (w0 + w1) / 2, w1 / 2]),
-            np.array([w1, w0, w1]))
+    return (np.array([w1 / 2, (w1 + w0) / 2, (w0 + w1) / 2, w1 / 2]), np.array([w1, w0, w1]))
 
 
 def _bm4():
@@ -222,9 +221,31 @@ def _predict(u, v, A, wmin, horizon):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def run_block(u, v, a, F, inv_m, m, A, k, kind, fext, dt, kicks, drifts,
-              n_samples, every, out_u, out_v, out_E, i0, refine, wmin, look,
-              tail):  # pragma: no cover - compiled
+def run_block(
+    u,
+    v,
+    a,
+    F,
+    inv_m,
+    m,
+    A,
+    k,
+    kind,
+    fext,
+    dt,
+    kicks,
+    drifts,
+    n_samples,
+    every,
+    out_u,
+    out_v,
+    out_E,
+    i0,
+    refine,
+    wmin,
+    look,
+    tail,
+):  # pragma: no cover - compiled
     """Advance ``n_samples * every`` steps of size dt, recording every ``every`` steps.
 
     ``a`` must hold the accelerations at ``u`` on entry; it holds them at the

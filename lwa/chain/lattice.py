@@ -191,12 +191,12 @@ def parse_cell(cell, n_materials: int) -> list[int]:
     if cell is None:
         return [1] * n_materials
     try:
-        counts = [int(c) for c in cell.split(":")] if isinstance(cell, str) else [int(c)
-                                                                              for c in cell]
+        counts = (
+            [int(c) for c in cell.split(":")] if isinstance(cell, str) else [int(c) for c in cell]
+        )
     except (TypeError, ValueError):
         raise ValueError(
-            f"cell={cell!r} is not allowed; give positive integers separated by ':' "
-            "such as '2:1'"
+            f"cell={cell!r} is not allowed; give positive integers separated by ':' such as '2:1'"
         ) from None
     if len(counts) != n_materials or any(c <= 0 for c in counts):
         raise ValueError(

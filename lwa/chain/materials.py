@@ -75,8 +75,11 @@ class Material:
     radius: float = PAPER_DIAMETER / 2
 
     def __post_init__(self) -> None:
-        for field, value in (("mass", self.mass), ("youngs_modulus", self.youngs_modulus),
-                             ("radius", self.radius)):
+        for field, value in (
+            ("mass", self.mass),
+            ("youngs_modulus", self.youngs_modulus),
+            ("radius", self.radius),
+        ):
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value > 0):
                 raise ValueError(
                     f"Material {self.name!r}: {field}={value!r} is not allowed; "
@@ -89,8 +92,14 @@ class Material:
             )
 
     @classmethod
-    def from_density(cls, name: str, density: float, youngs_modulus: float,
-                     poisson_ratio: float, radius: float = PAPER_DIAMETER / 2) -> Material:
+    def from_density(
+        cls,
+        name: str,
+        density: float,
+        youngs_modulus: float,
+        poisson_ratio: float,
+        radius: float = PAPER_DIAMETER / 2,
+    ) -> Material:
         """Build a material from its density (kg/m^3) instead of the bead mass.
 
         Examples

@@ -121,8 +121,9 @@ def refine_peak(t: np.ndarray, y: np.ndarray, i: int) -> tuple[float, float]:
     return float(tv), float(a * tv * tv + b * tv + c)
 
 
-def first_peak(t: np.ndarray, y: np.ndarray, *, fraction: float = 0.5,
-               t_max: float = math.inf) -> Peak:
+def first_peak(
+    t: np.ndarray, y: np.ndarray, *, fraction: float = 0.5, t_max: float = math.inf
+) -> Peak:
     """First local maximum of y(t), t <= t_max, with value >= fraction * max.
 
     Parameters
@@ -244,8 +245,9 @@ def temporal_fwhm(t: np.ndarray, y: np.ndarray, peak: Peak | None = None) -> flo
     return xr - xl
 
 
-def spatial_fwhm(profile: np.ndarray, x: np.ndarray | None = None, *,
-                 interpolation: str = "cubic") -> float:
+def spatial_fwhm(
+    profile: np.ndarray, x: np.ndarray | None = None, *, interpolation: str = "cubic"
+) -> float:
     """FWHM of a spatial profile around its largest value, in units of x (default: index).
 
     The pulses are only ~2 beads wide, so by default the profile is
@@ -275,8 +277,9 @@ def spatial_fwhm(profile: np.ndarray, x: np.ndarray | None = None, *,
 
     cs = CubicSpline(x, y)
     lo_b, hi_b = x[max(i - 1, 0)], x[min(i + 1, y.size - 1)]
-    opt = minimize_scalar(lambda z: -cs(z), bounds=(lo_b, hi_b), method="bounded",
-                          options={"xatol": 1e-10})
+    opt = minimize_scalar(
+        lambda z: -cs(z), bounds=(lo_b, hi_b), method="bounded", options={"xatol": 1e-10}
+    )
     xm, ymax = float(opt.x), float(-opt.fun)
     half = 0.5 * ymax
     lo = i

@@ -72,8 +72,9 @@ def package_version() -> str:
 
 
 def _check_velocity(velocity) -> float:
-    if not (isinstance(velocity, (int, float, np.floating)) and math.isfinite(velocity)
-            and velocity > 0):
+    if not (
+        isinstance(velocity, (int, float, np.floating)) and math.isfinite(velocity) and velocity > 0
+    ):
         raise ValueError(
             f"velocity={velocity!r} is not allowed; the impact velocity must be > 0 "
             "(m/s, towards the wall)"
@@ -136,8 +137,14 @@ def shortest_period(chain: Chain, velocity: float, kick: str = "striker") -> flo
     return 2 * math.pi / w
 
 
-def auto_timestep(chain: Chain, velocity: float, *, method: str = "bm4",
-                  steps_per_period: float | None = None, kick: str = "striker") -> float:
+def auto_timestep(
+    chain: Chain,
+    velocity: float,
+    *,
+    method: str = "bm4",
+    steps_per_period: float | None = None,
+    kick: str = "striker",
+) -> float:
     """Automatic time step (s): ``dt = T_min / steps_per_period``.
 
     ``T_min`` from :func:`shortest_period`; ``steps_per_period`` defaults to
@@ -239,8 +246,9 @@ class SimulationResult:
 
         The paper's F_j (contact above bead j) is column j-1; column n is the wall force.
         """
-        return contact_forces_numpy(self.u, self.chain.stiffness, self.chain.exponent,
-                                    self.chain.wall)
+        return contact_forces_numpy(
+            self.u, self.chain.stiffness, self.chain.exponent, self.chain.wall
+        )
 
     @property
     def wall_force(self) -> np.ndarray:
@@ -410,12 +418,23 @@ def simulate(
     """
     if t_end is not None or stop_at_bead is not None:
         return _simulate_once(
-            chain, velocity, t_end=t_end, dt=dt, method=method,
-            steps_per_period=steps_per_period, sample_interval=sample_interval, kick=kick,
-            stop_at_bead=stop_at_bead, record_velocities=record_velocities,
-            energy_tolerance=energy_tolerance, startup_refinement=startup_refinement,
-            startup_periods=startup_periods, event_refinement=event_refinement,
-            event_speed=event_speed, progress=progress)
+            chain,
+            velocity,
+            t_end=t_end,
+            dt=dt,
+            method=method,
+            steps_per_period=steps_per_period,
+            sample_interval=sample_interval,
+            kick=kick,
+            stop_at_bead=stop_at_bead,
+            record_velocities=record_velocities,
+            energy_tolerance=energy_tolerance,
+            startup_refinement=startup_refinement,
+            startup_periods=startup_periods,
+            event_refinement=event_refinement,
+            event_speed=event_speed,
+            progress=progress,
+        )
     from .measure import reflection_time
 
     t_try = default_t_end(chain, _check_velocity(velocity), kick)
@@ -423,12 +442,24 @@ def simulate(
     for _ in range(8):
         attempts += 1
         res = _simulate_once(
-            chain, velocity, t_end=t_try, dt=dt, method=method,
-            steps_per_period=steps_per_period, sample_interval=sample_interval, kick=kick,
-            stop_at_bead=None, record_velocities=record_velocities,
-            energy_tolerance=energy_tolerance, startup_refinement=startup_refinement,
-            startup_periods=startup_periods, event_refinement=event_refinement,
-            event_speed=event_speed, progress=progress, warn=False)
+            chain,
+            velocity,
+            t_end=t_try,
+            dt=dt,
+            method=method,
+            steps_per_period=steps_per_period,
+            sample_interval=sample_interval,
+            kick=kick,
+            stop_at_bead=None,
+            record_velocities=record_velocities,
+            energy_tolerance=energy_tolerance,
+            startup_refinement=startup_refinement,
+            startup_periods=startup_periods,
+            event_refinement=event_refinement,
+            event_speed=event_speed,
+            progress=progress,
+            warn=False,
+        )
         if chain.wall:
             tr = reflection_time(res)
             if math.isfinite(tr) and res.t[-1] >= 1.2 * tr:
@@ -455,16 +486,35 @@ def _warn_drift(res, energy_tolerance, stacklevel=3):
         )
 
 
-def _simulate_once(chain, velocity, *, t_end, dt, method, steps_per_period, sample_interval,
-                   kick, stop_at_bead, record_velocities, energy_tolerance,
-                   startup_refinement, startup_periods, event_refinement, event_speed,
-                   progress, warn=True):
+def _simulate_once(
+    chain,
+    velocity,
+    *,
+    t_end,
+    dt,
+    method,
+    steps_per_period,
+    sample_interval,
+    kick,
+    stop_at_bead,
+    record_velocities,
+    energy_tolerance,
+    startup_refinement,
+    startup_periods,
+    event_refinement,
+    event_speed,
+    progress,
+    warn=True,
+):
     v0 = _check_velocity(velocity)
     i_kick = _kicked(chain, kick)
     kicks, drifts = method_coefficients(method)
     n = chain.n_beads
-    if stop_at_bead is not None and (isinstance(stop_at_bead, bool) or not isinstance(
-            stop_at_bead, (int, np.integer)) or not 1 <= stop_at_bead <= n):
+    if stop_at_bead is not None and (
+        isinstance(stop_at_bead, bool)
+        or not isinstance(stop_at_bead, (int, np.integer))
+        or not 1 <= stop_at_bead <= n
+    ):
         raise ValueError(f"stop_at_bead={stop_at_bead!r} is outside the chain; allowed: 1..{n}")
     if dt is None:
         dt = auto_timestep(chain, v0, method=method, steps_per_period=steps_per_period, kick=kick)
@@ -483,13 +533,18 @@ def _simulate_once(chain, velocity, *, t_end, dt, method, steps_per_period, samp
     else:
         if not (math.isfinite(sample_interval) and sample_interval > 0):
             raise ValueError(
-                f"sample_interval={sample_interval!r} is not allowed; it must be > 0 (s)")
+                f"sample_interval={sample_interval!r} is not allowed; it must be > 0 (s)"
+            )
         every = max(1, int(round(sample_interval / dt)))
     n_samples = int(math.ceil(n_steps_max / every))
-    if isinstance(startup_refinement, bool) or not isinstance(
-            startup_refinement, (int, np.integer)) or startup_refinement < 1:
+    if (
+        isinstance(startup_refinement, bool)
+        or not isinstance(startup_refinement, (int, np.integer))
+        or startup_refinement < 1
+    ):
         raise ValueError(
-            f"startup_refinement={startup_refinement!r} is not allowed; use an integer >= 1")
+            f"startup_refinement={startup_refinement!r} is not allowed; use an integer >= 1"
+        )
     for name, val in (("event_refinement", event_refinement),):
         if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < 1:
             raise ValueError(f"{name}={val!r} is not allowed; use an integer >= 1")
@@ -543,18 +598,61 @@ def _simulate_once(chain, velocity, *, t_end, dt, method, steps_per_period, samp
             if done < startup_samples:
                 nb = min(nb, startup_samples - done)
                 r = int(startup_refinement)
-                n_refined += run_block(u, v, a, F, inv_m, m, A, k, kind, fext, dt / r, kicks,
-                                       drifts, nb, every * r, out_u, out_v, out_E, done + 1,
-                                       1, wmin, 0, 0)
+                n_refined += run_block(
+                    u,
+                    v,
+                    a,
+                    F,
+                    inv_m,
+                    m,
+                    A,
+                    k,
+                    kind,
+                    fext,
+                    dt / r,
+                    kicks,
+                    drifts,
+                    nb,
+                    every * r,
+                    out_u,
+                    out_v,
+                    out_E,
+                    done + 1,
+                    1,
+                    wmin,
+                    0,
+                    0,
+                )
             else:
-                n_refined += run_block(u, v, a, F, inv_m, m, A, k, kind, fext, dt, kicks,
-                                       drifts, nb, every, out_u, out_v, out_E, done + 1,
-                                       int(event_refinement), wmin, EVENT_LOOKAHEAD,
-                                       EVENT_TAIL)
+                n_refined += run_block(
+                    u,
+                    v,
+                    a,
+                    F,
+                    inv_m,
+                    m,
+                    A,
+                    k,
+                    kind,
+                    fext,
+                    dt,
+                    kicks,
+                    drifts,
+                    nb,
+                    every,
+                    out_u,
+                    out_v,
+                    out_E,
+                    done + 1,
+                    int(event_refinement),
+                    wmin,
+                    EVENT_LOOKAHEAD,
+                    EVENT_TAIL,
+                )
             if bar is not None:
                 bar.update(nb * every)
             if stop_at_bead is not None:
-                Fd = contact_forces_numpy(out_u[done + 1:done + 1 + nb], A, k, chain.wall)
+                Fd = contact_forces_numpy(out_u[done + 1 : done + 1 + nb], A, k, chain.wall)
                 Fd = Fd - static_F
                 hit = np.nonzero(np.argmax(Fd, axis=1) >= stop_at_bead)[0]
                 if hit.size:
@@ -585,9 +683,21 @@ def _simulate_once(chain, velocity, *, t_end, dt, method, steps_per_period, samp
         "startup_steps": min(startup_samples * every, (ns - 1) * every),
     }
     res = SimulationResult(
-        chain=chain, t=t, u=out_u, v=out_v, energy=out_E, energy_drift=drift,
-        energy_scale=e_scale, dt=float(dt), n_steps=(ns - 1) * every, method=method,
-        velocity=v0, kick=kick, static=st, stopped_early=stopped, wall_time=wall,
+        chain=chain,
+        t=t,
+        u=out_u,
+        v=out_v,
+        energy=out_E,
+        energy_drift=drift,
+        energy_scale=e_scale,
+        dt=float(dt),
+        n_steps=(ns - 1) * every,
+        method=method,
+        velocity=v0,
+        kick=kick,
+        static=st,
+        stopped_early=stopped,
+        wall_time=wall,
         parameters=params,
     )
     if warn:

@@ -97,8 +97,9 @@ def static_residual(chain: Chain, displacements: np.ndarray) -> np.ndarray:
     """
     from .kernels import contact_forces_numpy
 
-    F = contact_forces_numpy(np.asarray(displacements, float), chain.stiffness,
-                             chain.exponent, chain.wall)
+    F = contact_forces_numpy(
+        np.asarray(displacements, float), chain.stiffness, chain.exponent, chain.wall
+    )
     net = chain.external_forces.copy()
     net[1:] += F[:-1]
     net -= F

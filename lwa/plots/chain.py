@@ -31,9 +31,17 @@ def _axes(ax):
     return ax
 
 
-def plot_forces(result, beads=None, *, ax=None, offset: float | None = None,
-                wall: bool = True, dynamic: bool = True, time_unit: float = 1e-6,
-                labels: bool = True):
+def plot_forces(
+    result,
+    beads=None,
+    *,
+    ax=None,
+    offset: float | None = None,
+    wall: bool = True,
+    dynamic: bool = True,
+    time_unit: float = 1e-6,
+    labels: bool = True,
+):
     """Sensor force F_m(t) of chosen beads as vertically offset curves (paper's figures).
 
     Parameters
@@ -76,8 +84,16 @@ def plot_forces(result, beads=None, *, ax=None, offset: float | None = None,
         (ln,) = ax.plot(t, f + y0, lw=1.0, label=lab)
         lines.append(ln)
         if labels:
-            ax.annotate(lab, xy=(t[-1], y0), xytext=(3, 2), textcoords="offset points",
-                        fontsize=8, ha="right", va="bottom", color=ln.get_color())
+            ax.annotate(
+                lab,
+                xy=(t[-1], y0),
+                xytext=(3, 2),
+                textcoords="offset points",
+                fontsize=8,
+                ha="right",
+                va="bottom",
+                color=ln.get_color(),
+            )
     unit = {1e-6: "µs", 1e-3: "ms", 1.0: "s"}.get(time_unit, f"{time_unit:g} s")
     force_unit = "N" if ch.units == "SI" else "model units"
     ax.set_xlabel(f"time ({unit})")
@@ -86,8 +102,16 @@ def plot_forces(result, beads=None, *, ax=None, offset: float | None = None,
     return ax, lines
 
 
-def plot_spacetime(result, *, ax=None, quantity: str = "force", time_unit: float = 1e-6,
-                   cmap: str = "viridis", colorbar: bool = True, vmax: float | None = None):
+def plot_spacetime(
+    result,
+    *,
+    ax=None,
+    quantity: str = "force",
+    time_unit: float = 1e-6,
+    cmap: str = "viridis",
+    colorbar: bool = True,
+    vmax: float | None = None,
+):
     """Space-time diagram: bead index (y) against time (x), colour = force.
 
     Parameters
@@ -117,8 +141,15 @@ def plot_spacetime(result, *, ax=None, quantity: str = "force", time_unit: float
         raise ValueError(f"quantity={quantity!r} is not allowed; use force, overlap or velocity")
     t = result.t / time_unit
     vmax = float(np.percentile(z, 99.9)) if vmax is None else vmax
-    im = ax.imshow(z.T, aspect="auto", origin="lower", cmap=cmap, interpolation="nearest",
-                   extent=(t[0], t[-1], 0.5, n + 0.5), vmax=vmax)
+    im = ax.imshow(
+        z.T,
+        aspect="auto",
+        origin="lower",
+        cmap=cmap,
+        interpolation="nearest",
+        extent=(t[0], t[-1], 0.5, n + 0.5),
+        vmax=vmax,
+    )
     unit = {1e-6: "µs", 1e-3: "ms", 1.0: "s"}.get(time_unit, f"{time_unit:g} s")
     ax.set_xlabel(f"time ({unit})")
     ax.set_ylabel("bead index")

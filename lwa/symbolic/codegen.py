@@ -48,11 +48,23 @@ def table_entry(d: Derivation) -> dict:
     w = d.wave
     out = {f"b{n}": str(e) for n, e in d.b.items()}
     out.update(
-        G=str(d.G), H=str(d.H), I=str(d.I), tau=str(d.tau),
-        p1=str(w.p1), p2=str(w.p2), a=str(w.a), mu=str(w.mu), eta=str(w.eta),
-        sigma=str(w.sigma), s=str(w.s), beta=str(w.beta), B=str(w.B),
-        B_over_Vs=str(w.B_over_Vs), beta_omega=str(d.beta_omega),
-        condition_beta=str(w.condition_beta), condition_B=str(w.condition_B),
+        G=str(d.G),
+        H=str(d.H),
+        I=str(d.I),
+        tau=str(d.tau),
+        p1=str(w.p1),
+        p2=str(w.p2),
+        a=str(w.a),
+        mu=str(w.mu),
+        eta=str(w.eta),
+        sigma=str(w.sigma),
+        s=str(w.s),
+        beta=str(w.beta),
+        B=str(w.B),
+        B_over_Vs=str(w.B_over_Vs),
+        beta_omega=str(d.beta_omega),
+        condition_beta=str(w.condition_beta),
+        condition_B=str(w.condition_B),
     )
     out["residuals"] = {
         str(n): {str(m): str(c) for m, c in left.items()} for n, left in d.residuals.items()
@@ -69,9 +81,7 @@ def render_json(ks=TABLE_KS, order: int = 4) -> str:
             "V_s = dx/dtau; v = u_x = B*cos(beta*xi)**(2/(k-1)); lengths in units of D."
         ),
         "order": order,
-        "tables": {
-            str(k): {c: table_entry(derive(k, order, c)) for c in CLOSURES} for k in ks
-        },
+        "tables": {str(k): {c: table_entry(derive(k, order, c)) for c in CLOSURES} for k in ks},
     }
     return json.dumps(data, indent=1, sort_keys=False) + "\n"
 
@@ -90,9 +100,8 @@ def render_tex(ks=TABLE_KS, order: int = 4) -> str:
             lines += [f"  {name} &= {sp.latex(e)} \\\\" for name, e in rows]
             for n, left in d.residuals.items():
                 for m, cf in left.items():
-                    lines.append(
-                        f"  \\text{{leftover at }} D^{{k+{n}}},\\ {sp.latex(m)} &= {sp.latex(cf)} \\\\"
-                    )
+                    label = f"\\text{{leftover at }} D^{{k+{n}}},\\ {sp.latex(m)}"
+                    lines.append(f"  {label} &= {sp.latex(cf)} \\\\")
             lines[-1] = lines[-1].rstrip(" \\")
             lines.append("\\end{align*}")
             lines.append("")
@@ -116,8 +125,11 @@ def render_module(order: int = 4) -> str:
     for c in CLOSURES:
         d = derive("k", order, c)
         exprs = {
-            "G": omega_form(d.G), "H": omega_form(d.H), "I": omega_form(d.I),
-            "beta": d.beta_omega, "B_over_Vs": omega_form(d.wave.B_over_Vs),
+            "G": omega_form(d.G),
+            "H": omega_form(d.H),
+            "I": omega_form(d.I),
+            "beta": d.beta_omega,
+            "B_over_Vs": omega_form(d.wave.B_over_Vs),
             "condition_beta": omega_form(d.wave.condition_beta),
             "condition_B": omega_form(d.wave.condition_B),
         }

@@ -229,8 +229,6 @@ def solve_consistency(k, order: int = 4) -> ConsistencyResult:
         orders.append(OrderResult(n, f"b{n + 1}", sp.factor(eq), sol, left))
 
     def coeffs(series):
-        return {
-            n: sp.expand(A.coeff_D(series, n).as_expr().subs(subs)) for n in range(0, order)
-        }
+        return {n: sp.expand(A.coeff_D(series, n).as_expr().subs(subs)) for n in range(0, order)}
 
     return ConsistencyResult(A.k, order, bvals, tuple(orders), coeffs(rho1), coeffs(rho2), A)

@@ -28,16 +28,20 @@ SYMBOLS = {
 
 def check_order(order) -> int:
     if isinstance(order, bool) or not isinstance(order, int) or order < 1:
-        raise ValueError(f"order={order!r}: the number of consistency coefficients must be an "
-                         "integer >= 1 (4 is the paper's; G, H, I need order >= 4)")
+        raise ValueError(
+            f"order={order!r}: the number of consistency coefficients must be an "
+            "integer >= 1 (4 is the paper's; G, H, I need order >= 4)"
+        )
     return order
 
 
 def check_closure(closure) -> str:
     if closure not in CLOSURES:
-        raise ValueError(f"closure={closure!r}: allowed closures are {', '.join(CLOSURES)} "
-                         "(m1: equation of the m1 bead, the paper's; m2: of the m2 bead; "
-                         "sum: their momentum-conserving sum)")
+        raise ValueError(
+            f"closure={closure!r}: allowed closures are {', '.join(CLOSURES)} "
+            "(m1: equation of the m1 bead, the paper's; m2: of the m2 bead; "
+            "sum: their momentum-conserving sum)"
+        )
     return closure
 
 
@@ -104,8 +108,9 @@ class Derivation:
                 raise ValueError(f"{n}={v!r}: can substitute m1, m2, D, V_s (and k)")
             if isinstance(v, (int, float)) and not v > 0:
                 raise ValueError(f"{n}={v!r}: must be > 0")
-        rep = {SYMBOLS[n]: sp.nsimplify(v) if isinstance(v, float) else v
-               for n, v in values.items()}
+        rep = {
+            SYMBOLS[n]: sp.nsimplify(v) if isinstance(v, float) else v for n, v in values.items()
+        }
         out = {f"b{n}": sp.simplify(e.subs(rep)) for n, e in self.b.items()}
         if self.wave is not None:
             for name in ("G", "H", "I"):
@@ -127,8 +132,19 @@ def _derive_cached(k: sp.Expr, order: int, closure: str) -> Derivation:
     wave = reduce_travelling_wave(pde.G, pde.H, pde.I, k)
     beta_omega = sp.factor(sp.simplify(wave.beta.subs(S["m2"], S["omega"] * S["m1"])))
     return Derivation(
-        k, order, closure, dict(cons.b), residuals, cons, pde,
-        G=pde.G, H=pde.H, I=pde.I, tau=tau, wave=wave, beta_omega=beta_omega,
+        k,
+        order,
+        closure,
+        dict(cons.b),
+        residuals,
+        cons,
+        pde,
+        G=pde.G,
+        H=pde.H,
+        I=pde.I,
+        tau=tau,
+        wave=wave,
+        beta_omega=beta_omega,
     )
 
 

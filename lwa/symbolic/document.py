@@ -78,14 +78,18 @@ def derivation_markdown(k="k", order: int = 4, closure: str = "m1") -> str:
                 f"$b_1 = {sp.latex(o.solution)}$."
             )
         else:
-            L.append(f"Condition (coefficient of $u_x^{{k-1}}\\partial_x^{{{o.n + 1}}}u$): "
-                     f"{_m(sp.Eq(o.equation, 0))}")
+            L.append(
+                f"Condition (coefficient of $u_x^{{k-1}}\\partial_x^{{{o.n + 1}}}u$): "
+                f"{_m(sp.Eq(o.equation, 0))}"
+            )
             L.append("")
             L.append(f"Solution: $b_{{{o.n + 1}}} = {sp.latex(o.solution)}$")
         L.append("")
         if o.leftovers:
-            L.append("**Leftovers** (coefficients of the other monomials of $E$ at this "
-                     "order; the ansatz cannot make them vanish):")
+            L.append(
+                "**Leftovers** (coefficients of the other monomials of $E$ at this "
+                "order; the ansatz cannot make them vanish):"
+            )
             L.append("")
             for mon, c in o.leftovers.items():
                 L.append(f"- {_m(mon)}: {_m(c)}")
@@ -108,6 +112,7 @@ def derivation_markdown(k="k", order: int = 4, closure: str = "m1") -> str:
     L.append(f"so that $G = {sp.latex(d.G)}$, $H = {sp.latex(d.H)}$, $I = {sp.latex(d.I)}$.")
     L.append("")
     w = d.wave
+    monomer_b = [sp.simplify(b.subs(m2, m1)) for b in d.b.values()]
     L += [
         "## Travelling wave",
         "",
@@ -132,7 +137,7 @@ def derivation_markdown(k="k", order: int = 4, closure: str = "m1") -> str:
         "",
         "## Limits",
         "",
-        f"- Monomer $m_1 = m_2$: $b_n = {sp.latex([sp.simplify(b.subs(m2, m1)) for b in d.b.values()])}$, "
+        f"- Monomer $m_1 = m_2$: $b_n = {sp.latex(monomer_b)}$, "
         f"$\\beta = {sp.latex(sp.simplify(d.beta_omega.subs(om, 1)))}$.",
         f"- $m_2/m_1 \\to 0$: $\\beta = {sp.latex(sp.simplify(d.beta_omega.subs(om, 0)))}$.",
         "",

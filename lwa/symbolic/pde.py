@@ -101,9 +101,7 @@ def reduce_pde(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
             Y = {n: c * scale / m2 for n, c in shifted(cons.rho2).items()}
             lead, coeff = sp.Integer(1), sp.Integer(1)  # S Q = Y
         else:
-            Y = {
-                n: (cons.rho1[n + 1] + cons.rho2[n + 1]) * scale for n in range(0, top + 1)
-            }
+            Y = {n: (cons.rho1[n + 1] + cons.rho2[n + 1]) * scale for n in range(0, top + 1)}
             lead, coeff = m1 + m2, m2  # (m1 + m2 S) Q = Y
         Q = {}
         for n in range(0, top + 1):

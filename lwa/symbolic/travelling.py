@@ -243,14 +243,10 @@ def _reduce_generic(k) -> TravellingWave:
     def as_fun(e):
         return e.subs({z2: zfun.diff(_xi, 2)}).subs(z0, zfun)
 
-    ode_times_za = (
-        _Vs**2 * _p * zfun ** (_p - 1 + a) * zfun.diff(_xi)
-        - zfun**a
-        * (
-            c_1 * zfun ** (k * _p - 1) * zfun.diff(_xi)
-            + c_12 * zfun ** (k * _p - 2) * zfun.diff(_xi) * zfun.diff(_xi, 2)
-            + c_3 * zfun ** (k * _p - 1) * zfun.diff(_xi, 3)
-        )
+    ode_times_za = _Vs**2 * _p * zfun ** (_p - 1 + a) * zfun.diff(_xi) - zfun**a * (
+        c_1 * zfun ** (k * _p - 1) * zfun.diff(_xi)
+        + c_12 * zfun ** (k * _p - 2) * zfun.diff(_xi) * zfun.diff(_xi, 2)
+        + c_3 * zfun ** (k * _p - 1) * zfun.diff(_xi, 3)
     )
     exact = sp.diff(as_fun(integrated_lhs - integrated_rhs), _xi) - ode_times_za
     if sp.simplify(sp.powsimp(sp.expand(exact), force=True)) != 0:  # pragma: no cover
@@ -258,7 +254,9 @@ def _reduce_generic(k) -> TravellingWave:
     # solve the integrated equation (linear in z'') for z'' = mu z^eta - sigma z
     denom = c_3 * z0 ** (k * _p - 1 + a)
     mu, eta = _split_power(integrated_lhs / denom, z0)
-    minus_sigma, one = _split_power(-(integrated_rhs - c_3 * z0 ** (k * _p - 1 + a) * z2) / denom, z0)
+    minus_sigma, one = _split_power(
+        -(integrated_rhs - c_3 * z0 ** (k * _p - 1 + a) * z2) / denom, z0
+    )
     if sp.simplify(one - 1) != 0:  # pragma: no cover
         raise RuntimeError("the linear term of eq5 is not proportional to z")
     mu, eta, sigma = sp.simplify(mu), sp.simplify(eta), sp.simplify(-minus_sigma)
@@ -292,9 +290,24 @@ def _reduce_generic(k) -> TravellingWave:
     num, den = sp.fraction(sp.together(Bk1_val / _Vs**2))
     cond_B = sp.factor(sp.expand(den * sp.sign(num) if num.is_number else den))
     return TravellingWave(
-        k=k, G=G, H=H, I=I, p1=p1, p2=p2, a=a, mu=mu, eta=eta, sigma=sigma, s=s,
-        beta=sp.factor(beta), B=B, B_over_Vs=B_over, beta_of_p=beta_p, B_of_p=B_p,
-        condition_beta=cond_beta, condition_B=cond_B,
+        k=k,
+        G=G,
+        H=H,
+        I=I,
+        p1=p1,
+        p2=p2,
+        a=a,
+        mu=mu,
+        eta=eta,
+        sigma=sigma,
+        s=s,
+        beta=sp.factor(beta),
+        B=B,
+        B_over_Vs=B_over,
+        beta_of_p=beta_p,
+        B_of_p=B_p,
+        condition_beta=cond_beta,
+        condition_B=cond_B,
     )
 
 
@@ -321,7 +334,9 @@ def arch_ode_residual(G, H, I, k, beta, B, Vs, xi) -> sp.Expr:
         v2 = d(v1)
         v3 = d(v2)
         res = Vs**2 * v1 - (
-            v ** (k - 1) * v1 + G * v ** (k - 3) * v1**3 + H * v ** (k - 2) * v1 * v2
+            v ** (k - 1) * v1
+            + G * v ** (k - 3) * v1**3
+            + H * v ** (k - 2) * v1 * v2
             + I * v ** (k - 1) * v3
         )
         return sp.expand(sp.powsimp(sp.powdenest(sp.expand(res), force=True), force=True))
@@ -332,12 +347,19 @@ def arch_ode_residual(G, H, I, k, beta, B, Vs, xi) -> sp.Expr:
     v = B * cc**m
     v1 = -B * m * beta * cc ** (m - 1) * ss
     v2 = B * m * beta**2 * ((m - 1) * cc ** (m - 2) * ss**2 - cc**m)
-    v3 = B * m * beta**3 * (
-        -(m - 1) * (m - 2) * cc ** (m - 3) * ss**3
-        + 2 * (m - 1) * cc ** (m - 1) * ss
-        + m * cc ** (m - 1) * ss
+    v3 = (
+        B
+        * m
+        * beta**3
+        * (
+            -(m - 1) * (m - 2) * cc ** (m - 3) * ss**3
+            + 2 * (m - 1) * cc ** (m - 1) * ss
+            + m * cc ** (m - 1) * ss
+        )
     )
     return Vs**2 * v1 - (
-        v ** (k - 1) * v1 + G * v ** (k - 3) * v1**3 + H * v ** (k - 2) * v1 * v2
+        v ** (k - 1) * v1
+        + G * v ** (k - 3) * v1**3
+        + H * v ** (k - 2) * v1 * v2
         + I * v ** (k - 1) * v3
     )
