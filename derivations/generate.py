@@ -5,6 +5,7 @@ Usage::
     python derivations/generate.py              # JSON, LaTeX and numpy module
     python derivations/generate.py --check      # exit 1 if a checked-in copy is stale
     python derivations/generate.py --derivation --k 3/2 -o derivations/k3_2.md
+    python derivations/generate.py --tables --k 7/4 --order 6 -o tables/   # any k
 
 The module is a thin user of :mod:`lwa.symbolic`; nothing here derives anything itself.
 """
@@ -34,7 +35,12 @@ def main(argv=None) -> int:
         action="store_true",
         help="write the readable derivation for --k instead of the tables",
     )
-    ap.add_argument("--k", default="k", help="contact exponent for --derivation")
+    ap.add_argument(
+        "--tables",
+        action="store_true",
+        help="write JSON and LaTeX tables for --k (any exponent) into -o DIR",
+    )
+    ap.add_argument("--k", default="k", help="contact exponent for --derivation / --tables")
     ap.add_argument("--order", type=int, default=4)
     ap.add_argument("--closure", default="m1", choices=["m1", "m2", "sum"])
     ap.add_argument("-o", "--output", help="output file for --derivation (default stdout)")
@@ -45,6 +51,15 @@ def main(argv=None) -> int:
             Path(args.output).write_text(text)
         else:
             sys.stdout.write(text)
+        return 0
+    if args.tables:
+        out = Path(args.output or ".")
+        out.mkdir(parents=True, exist_ok=True)
+        tag = str(args.k).replace("/", "_").replace(".", "p")
+        for suffix, render in (("json", codegen.render_json), ("tex", codegen.render_tex)):
+            path = out / f"coefficients_k{tag}.{suffix}"
+            path.write_text(render(ks=(args.k,), order=args.order))
+            print(f"wrote {path}")
         return 0
     stale = []
     for name, render in FILES.items():
