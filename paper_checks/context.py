@@ -97,8 +97,8 @@ def peak_table(result, beads=None) -> dict:
     """Peak dynamic sensor force, peak time and temporal FWHM (in beads) per bead.
 
     The FWHM in beads is ``FWHM_t * V_local / d``, ``V_local`` the time-of-flight speed
-    between the bead's neighbours ``j-1`` and ``j+1`` (ends: one-sided), ``d`` the
-    local bead spacing.
+    between the bead's neighbours ``j-1`` and ``j+1`` (one-sided only at the chain's
+    ends), ``d`` the local bead spacing.
 
     Returns
     -------
@@ -108,7 +108,8 @@ def peak_table(result, beads=None) -> dict:
     from lwa.chain.measure import Peak, bead_peaks, local_spacing, temporal_fwhm
 
     n = result.chain.n_beads
-    beads = list(range(1, n + 1)) if beads is None else [int(b) for b in beads]
+    want = list(range(1, n + 1)) if beads is None else [int(b) for b in beads]
+    beads = list(range(max(1, min(want) - 1), min(n, max(want) + 1) + 1))
     p = bead_peaks(result, beads)
     times = np.asarray(p.times, float)
     forces = np.asarray(p.forces, float)
@@ -130,8 +131,9 @@ def peak_table(result, beads=None) -> dict:
         except (ValueError, IndexError):
             continue
         fw_b[i] = fw_t[i] * speed[i] / local_spacing(result.chain, j)
-    return {"beads": np.asarray(beads), "force": forces, "time": times,
-            "fwhm_time": fw_t, "fwhm_beads": fw_b, "speed": speed}
+    keep = np.isin(beads, want)
+    return {"beads": np.asarray(beads)[keep], "force": forces[keep], "time": times[keep],
+            "fwhm_time": fw_t[keep], "fwhm_beads": fw_b[keep], "speed": speed[keep]}
 
 
 def formation_bead(values: np.ndarray, beads: np.ndarray, period: int, *, rel: float = 0.05,
@@ -169,7 +171,8 @@ def formation_bead(values: np.ndarray, beads: np.ndarray, period: int, *, rel: f
 def trailing_ratio(result, j: int) -> float:
     """Largest dynamic force after bead j's main pulse, relative to its peak (t <= t_R).
 
-    "After the main pulse" starts where the force has dropped below half the peak.
+    "After the main pulse" starts at the first minimum after the force has dropped below
+    half the peak.
     0 for a clean solitary pulse; near 1 for a train of similar pulses.
     """
     from lwa.chain.measure import bead_peaks
@@ -182,7 +185,10 @@ def trailing_ratio(result, j: int) -> float:
     after = np.flatnonzero((t > tp) & (f < 0.5 * fp))
     if len(after) == 0:
         return math.nan
-    sel = (t >= t[after[0]]) & (t <= (tR if math.isfinite(tR) else t[-1]))
+    i = after[0]
+    while i + 1 < len(f) and f[i + 1] <= f[i]:  # down to the first minimum after the pulse
+        i += 1
+    sel = (t >= t[i]) & (t <= (tR if math.isfinite(tR) else t[-1]))
     return float(np.max(f[sel]) / fp) if np.any(sel) else math.nan
 
 
