@@ -201,3 +201,60 @@ def test_paper_speeds_dimer_and_monomer():
     m = summarize(simulate(hertz_chain("steel", beads=38), 1.37), [13, 24])
     assert 680 < m.speed_m_per_s < 720  # paper: "almost 700 m/s"
     assert m.fwhm_beads_mean == pytest.approx(2.06, abs=0.06)  # paper: 2.06 beads
+
+
+def test_fused_leapfrog_equals_composition_step():
+    """The fused single-pass Verlet (small chains) is the same algorithm as _step."""
+    from lwa.chain import kernels
+    from lwa.chain.kernels import accelerations, law_kind, method_coefficients, run_block
+    from lwa.chain.statics import static_state
+
+    for k in (1.5, 2.0, 2.5):
+        if k == 1.5:
+            ch = hertz_chain("steel:ptfe", cell="1:1", beads=38, gravity=True)
+        else:
+            ch = nondimensional_chain((1.0, 0.4), 38, k=k, wall=True)
+        n1 = ch.n_beads + 1
+        assert n1 <= kernels.FUSED_MAX
+        u0 = static_state(ch).displacements.copy() if k == 1.5 else np.zeros(n1)
+        v0 = np.zeros(n1)
+        v0[0] = 1.0
+        inv, A, f, kind = 1.0 / ch.masses, ch.stiffness, ch.external_forces, law_kind(k)
+        kicks, drifts = method_coefficients("verlet")
+        dt = 1e-8 if k == 1.5 else 2e-2
+        u1, v1 = u0.copy(), v0.copy()
+        a1 = accelerations(u1, A, k, kind, inv, f)
+        run_block(
+            u1,
+            v1,
+            a1,
+            np.zeros(n1),
+            inv,
+            ch.masses,
+            A,
+            k,
+            kind,
+            f,
+            dt,
+            kicks,
+            drifts,
+            1,
+            400,
+            np.empty((1, n1)),
+            np.empty((0, n1)),
+            np.empty(1),
+            0,
+            1,
+            0.0,
+            0,
+            0,
+        )
+        u2, v2 = u0.copy(), v0.copy()
+        a2 = accelerations(u2, A, k, kind, inv, f)
+        F = np.zeros(n1)
+        for _ in range(400):
+            kernels._step(u2, v2, a2, F, inv, A, k, kind, f, dt, kicks, drifts)
+        assert np.abs(u1).max() > 0
+        np.testing.assert_allclose(u1, u2, rtol=0, atol=1e-12 * np.abs(u2).max())
+        np.testing.assert_allclose(v1, v2, rtol=0, atol=1e-12 * np.abs(v2).max())
+        np.testing.assert_allclose(a1, a2, rtol=0, atol=1e-10 * np.abs(a2).max())

@@ -181,6 +181,48 @@ def _step(u, v, a, F, inv_m, A, k, kind, fext, h, kicks, drifts):  # pragma: no 
         _accel(u, A, k, kind, inv_m, fext, F, a)
 
 
+#: Chains up to this many particles use the fused single-pass leapfrog for Verlet without
+#: event refinement (measured crossover: faster below ~160 particles, where per-pass
+#: overhead dominates; above it the separate, vectorisable passes of ``_step`` win).
+FUSED_MAX = 160
+
+
+@njit(cache=True)
+def _leapfrog(u, v, a, A, k, kind, inv_m, fext, h, nsteps):  # pragma: no cover - compiled
+    """``nsteps`` velocity-Verlet steps as a leapfrog fused into one pass per step.
+
+    Mathematically identical to ``nsteps`` calls of ``_step`` with the Verlet
+    coefficients (same operations, one pass): drift u[j+1], then the contact force
+    below j, the acceleration of j and its kick. ``a`` is valid at ``u`` on entry/exit.
+    """
+    n1 = u.size
+    hh = 0.5 * h
+    for j in range(n1):
+        v[j] += hh * a[j]
+    for s in range(nsteps):
+        kick = hh if s == nsteps - 1 else h
+        u[0] += h * v[0]
+        f_above = 0.0
+        for j in range(n1):
+            if j < n1 - 1:
+                u[j + 1] += h * v[j + 1]
+                d = u[j] - u[j + 1]
+            else:
+                d = u[j]
+            f = 0.0
+            if d > 0.0:
+                if kind == 0:
+                    f = A[j] * d * math.sqrt(d)
+                elif kind == 1:
+                    f = A[j] * d * d
+                else:
+                    f = A[j] * d**k
+            aj = (f_above - f + fext[j]) * inv_m[j]
+            a[j] = aj
+            v[j] += kick * aj
+            f_above = f
+
+
 @njit(cache=True)
 def _event(u0, u, v0, v, A, wmin):  # pragma: no cover - compiled
     """True if a contact opened or closed during the step with relative speed > wmin."""
@@ -267,8 +309,11 @@ def run_block(
     h = dt / refine
     n_ref = 0
     pending = 0
+    fused = refine == 1 and drifts.size == 1 and n1 <= FUSED_MAX  # Verlet, small chain
     for s in range(n_samples):
-        for _ in range(every):
+        if fused:
+            _leapfrog(u, v, a, A, k, kind, inv_m, fext, dt, every)
+        for _ in range(0 if fused else every):
             if refine == 1:
                 _step(u, v, a, F, inv_m, A, k, kind, fext, dt, kicks, drifts)
                 continue
