@@ -1,0 +1,295 @@
+"""Figures of theory versus simulation (:mod:`lwa.compare`).
+
+Every function takes ``ax=None`` (a new figure) and returns a :class:`CompareFigureData`
+holding the Axes, the artists and the numbers drawn, so tests can check the data behind a
+figure. Measured points are filled where the pulse settled and open where it did not;
+theory lines are solid for the labelling m1 = heavy bead (theory at min(omega, 1/omega))
+and dashed for m1 = light bead (max(omega, 1/omega)), one colour per closure.
+
+Examples
+--------
+>>> import matplotlib
+>>> matplotlib.use("Agg")
+>>> from lwa.compare import sweep
+>>> from lwa.plots.compare import plot_fwhm
+>>> s = sweep([0.5, 1.0], 1.5, velocities=(1.0,), beads=160, workers=1, closures="m1")
+>>> fig = plot_fwhm(s)
+>>> sorted(fig.curves)
+[('heavy', 'm1'), ('light', 'm1')]
+"""
+
+from __future__ import annotations
+
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .. import theory
+from ..compare import LABELLINGS, Sweep
+
+__all__ = [
+    "CompareFigureData",
+    "theory_curves",
+    "plot_fwhm",
+    "plot_amplitude_constant",
+    "plot_errors",
+    "plot_profile",
+    "save_all",
+]
+
+COLOURS = {"m1": "C0", "m2": "C3", "sum": "C2"}
+STYLES = {"heavy": "-", "light": "--"}
+_LAB = {"heavy": "m1 = heavy", "light": "m1 = light"}
+_QUANTITIES = {
+    "fwhm_strain": ("FWHM of the strain  [D]", theory.fwhm_strain),
+    "fwhm_force": ("FWHM of the force  [D]", theory.fwhm_force),
+    "width": (r"width $\pi/\beta$  [D]", theory.width),
+}
+
+
+@dataclass
+class CompareFigureData:
+    """What a comparison figure drew.
+
+    Attributes
+    ----------
+    ax : matplotlib Axes
+    omega : ndarray
+        Mass ratios of the measured points.
+    measured : ndarray
+        Measured values (or errors, for :func:`plot_errors`) at ``omega``.
+    settled : ndarray of bool
+    grid : ndarray
+        Dense omega grid of the theory lines.
+    curves : dict
+        ``{(labelling, closure): values on grid}`` (NaN where no solution); for
+        :func:`plot_errors` the errors at ``omega``.
+    artists : list
+    """
+
+    ax: object
+    omega: np.ndarray
+    measured: np.ndarray
+    settled: np.ndarray
+    grid: np.ndarray
+    curves: dict
+    artists: list = field(default_factory=list)
+
+
+def _axes(ax, figsize=(6.6, 4.4)):
+    if ax is None:
+        import matplotlib.pyplot as plt
+
+        _, ax = plt.subplots(figsize=figsize)
+    return ax
+
+
+def _grid(omegas, n=400):
+    lo, hi = float(np.min(omegas)), float(np.max(omegas))
+    if hi / lo > 8:
+        return np.geomspace(lo, hi, n)
+    return np.linspace(lo, hi, n)
+
+
+def _theory_on(grid, labelling):
+    return np.minimum(grid, 1 / grid) if labelling == "heavy" else np.maximum(grid, 1 / grid)
+
+
+def theory_curves(sw: Sweep, quantity: str, grid=None) -> tuple[np.ndarray, dict]:
+    """Theory of ``quantity`` on a dense omega grid for each labelling and closure.
+
+    ``quantity``: ``"fwhm_strain"``, ``"fwhm_force"``, ``"width"`` or
+    ``"amplitude_constant"``. Returns ``(grid, {(labelling, closure): values})``.
+    """
+    grid = _grid(sw.omegas) if grid is None else np.asarray(grid, float)
+    out = {}
+    for lab in LABELLINGS:
+        ot = _theory_on(grid, lab)
+        for c in sw.closures:
+            if quantity == "amplitude_constant":
+                out[(lab, c)] = theory.amplitude_constant(ot, sw.k, c, on_missing="nan")
+            elif quantity in _QUANTITIES:
+                out[(lab, c)] = _QUANTITIES[quantity][1](ot, sw.k, 1.0, c, on_missing="nan")
+            else:
+                raise ValueError(f"quantity={quantity!r} is not allowed; use fwhm_strain, "
+                                 "fwhm_force, width or amplitude_constant")
+    return grid, out
+
+
+def _points(ax, x, y, settled, label, color="k"):
+    arts = []
+    s = np.asarray(settled, bool)
+    if np.any(s):
+        arts.append(ax.plot(x[s], y[s], "o", color=color, ms=5, label=label, zorder=5)[0])
+    if np.any(~s):
+        arts.append(ax.plot(x[~s], y[~s], "o", mfc="none", color=color, ms=5,
+                            label=label + " (not settled)", zorder=5)[0])
+    return arts
+
+
+def _decorate(ax, sw, x):
+    if np.max(x) / np.min(x) > 8:
+        ax.set_xscale("log")
+    ax.set_xlabel(r"$\omega = m_2/m_1$ of the simulated chain (bead 1 has mass 1)")
+    if np.min(x) < 1 < np.max(x):
+        ax.axvline(1.0, color="0.8", lw=0.8, zorder=0)
+
+
+def _plot_vs_omega(sw, quantity, ylabel, ax, ylim_factor=2.5):
+    ax = _axes(ax)
+    x = sw.omegas
+    meas = np.array([getattr(c, quantity) for c in sw.comparisons])
+    grid, curves = theory_curves(sw, quantity)
+    data = CompareFigureData(ax, x, meas, sw.settled, grid, curves)
+    for (lab, c), y in curves.items():
+        (ln,) = ax.plot(grid, y, STYLES[lab], color=COLOURS[c], lw=1.4,
+                        label=f"theory {c} ({_LAB[lab]})")
+        data.artists.append(ln)
+    data.artists += _points(ax, x, meas, sw.settled, "discrete chain")
+    _decorate(ax, sw, x)
+    ax.set_ylabel(ylabel)
+    finite = meas[np.isfinite(meas)]
+    if finite.size:
+        ax.set_ylim(0, ylim_factor * float(np.max(finite)))
+    ax.set_title(f"k = {sw.k:g}: discrete chain versus long-wavelength theory")
+    ax.legend(fontsize="x-small", ncol=2, loc="best")
+    return data
+
+
+def plot_fwhm(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData:
+    """FWHM versus omega: measured points, one theory line per closure and labelling.
+
+    Parameters
+    ----------
+    sw : Sweep
+    ax : matplotlib Axes, optional
+    quantity : {"fwhm_strain", "fwhm_force"}
+
+    Returns
+    -------
+    CompareFigureData
+    """
+    if quantity not in ("fwhm_strain", "fwhm_force"):
+        raise ValueError(f"quantity={quantity!r} is not allowed; use fwhm_strain or fwhm_force")
+    return _plot_vs_omega(sw, quantity, _QUANTITIES[quantity][0], ax, ylim_factor=1.6)
+
+
+def plot_amplitude_constant(sw: Sweep, ax=None) -> CompareFigureData:
+    """``B / V_s^(2/(k-1))`` versus omega (theory lines clipped to the plot range)."""
+    return _plot_vs_omega(sw, "amplitude_constant",
+                          r"$B\,/\,V_s^{2/(k-1)}$  ($V_s$ in the rescaled time $\tau$)",
+                          ax, ylim_factor=1.8)
+
+
+def plot_errors(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData:
+    """Relative error (theory - measured)/measured of each closure and labelling vs omega.
+
+    Points where no arch exists are absent; open markers: pulse not settled.
+    """
+    ax = _axes(ax)
+    x = sw.omegas
+    curves = {}
+    data = CompareFigureData(ax, x, np.full(x.shape, np.nan), sw.settled, x, curves)
+    s = sw.settled
+    for lab in LABELLINGS:
+        for c in sw.closures:
+            e = sw.errors(quantity, lab, c)
+            curves[(lab, c)] = e
+            (ln,) = ax.plot(x, 100 * e, STYLES[lab], color=COLOURS[c], lw=1.0,
+                            label=f"{c} ({_LAB[lab]})")
+            data.artists.append(ln)
+            data.artists.append(ax.plot(x[s], 100 * e[s], "o", color=COLOURS[c], ms=3.5)[0])
+            if np.any(~s):
+                data.artists.append(ax.plot(x[~s], 100 * e[~s], "o", mfc="none",
+                                            color=COLOURS[c], ms=3.5)[0])
+    ax.axhline(0, color="k", lw=0.6)
+    _decorate(ax, sw, x)
+    name = {"fwhm_strain": "FWHM (strain)", "fwhm_force": "FWHM (force)",
+            "amplitude_constant": r"$B/V_s^{2/(k-1)}$", "beta": r"$\beta$ (vs fit)"}[quantity]
+    ax.set_ylabel(f"relative error of {name}  [%]")
+    ax.set_ylim(-60, 60)
+    ax.set_title(f"k = {sw.k:g}: (theory - measured) / measured")
+    ax.legend(fontsize="x-small", ncol=2, loc="best")
+    return data
+
+
+def plot_profile(measurement, ax=None, closures=("m1", "m2", "sum")) -> CompareFigureData:
+    """Measured co-moving strain profile (mean and spread), the fitted arch, and the
+    theory's arch for each closure and labelling at the measured V_s.
+
+    ``measured`` holds the binned mean profile, ``curves`` the arches on ``grid``.
+    """
+    from ..compare import _arch, theory_predictions
+
+    m = measurement
+    ax = _axes(ax)
+    p = m.profile
+    ok = p.count > 0
+    data = CompareFigureData(ax, np.array([m.omega]), p.strain, np.array([m.settled]), p.xi,
+                             {})
+    data.artists.append(ax.fill_between(p.xi[ok], (p.strain - p.spread)[ok],
+                                        (p.strain + p.spread)[ok], color="0.85",
+                                        label="samples: mean $\\pm$ std"))
+    data.artists.append(ax.plot(p.xi[ok], p.strain[ok], "k-", lw=1.6,
+                                label="discrete chain")[0])
+    power = 2.0 / (m.k - 1.0)
+    f = m.fit
+    fitted = _arch(p.xi, f.B, f.beta, f.xi0, power)
+    data.curves["fit"] = fitted
+    data.artists.append(ax.plot(p.xi, fitted, ":", color="C1", lw=2,
+                                label=f"fit: beta = {f.beta:.3f}, rms {f.rms_mean:.1%}")[0])
+    for (lab, c), tp in theory_predictions(m.omega, m.k, closures).items():
+        if not tp.exists or (lab == "light" and m.omega == 1):
+            continue
+        B = tp.amplitude_constant * m.Vs ** power
+        y = _arch(p.xi, B, tp.beta, f.xi0, power)
+        data.curves[(lab, c)] = y
+        data.artists.append(ax.plot(p.xi, y, STYLES[lab], color=COLOURS[c], lw=1,
+                                    label=f"theory {c} ({_LAB[lab]})")[0])
+    ax.set_xlim(-8, 6)
+    ax.set_ylim(0, 1.4 * np.nanmax(p.strain))
+    ax.set_xlabel(r"$\xi = x - X(t)$  [D]  (pulse moves to the right)")
+    ax.set_ylabel("strain = overlap / D")
+    ax.set_title(f"k = {m.k:g}, omega = {m.omega:.3g}: co-moving profile")
+    ax.legend(fontsize="x-small")
+    return data
+
+
+def _save(ax, path, dpi=130):
+    import matplotlib.pyplot as plt
+
+    fig = ax.figure
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
+def save_all(sw: Sweep, outdir, dpi: int = 130) -> dict:
+    """Write fwhm.png, fwhm_force.png, amplitude_constant.png, errors.png and profile.png.
+
+    ``errors.png`` has two panels (FWHM of the strain; amplitude constant); the profile is
+    the run nearest omega = 0.27. Returns ``{name: path}``.
+    """
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    os.makedirs(outdir, exist_ok=True)
+    out = {}
+    out["fwhm"] = os.path.join(outdir, "fwhm.png")
+    _save(plot_fwhm(sw).ax, out["fwhm"], dpi)
+    out["fwhm_force"] = os.path.join(outdir, "fwhm_force.png")
+    _save(plot_fwhm(sw, quantity="fwhm_force").ax, out["fwhm_force"], dpi)
+    out["amplitude_constant"] = os.path.join(outdir, "amplitude_constant.png")
+    _save(plot_amplitude_constant(sw).ax, out["amplitude_constant"], dpi)
+    fig, axs = plt.subplots(1, 2, figsize=(12, 4.4))
+    plot_errors(sw, axs[0], "fwhm_strain")
+    plot_errors(sw, axs[1], "amplitude_constant")
+    out["errors"] = os.path.join(outdir, "errors.png")
+    _save(axs[0], out["errors"], dpi)
+    i = int(np.argmin(np.abs(np.log(sw.omegas / 0.27))))
+    out["profile"] = os.path.join(outdir, "profile.png")
+    _save(plot_profile(sw.comparisons[i].runs[0], closures=sw.closures).ax, out["profile"], dpi)
+    return out
