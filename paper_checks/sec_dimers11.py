@@ -33,7 +33,7 @@ def _pairs(n, gap):
 
 
 def speed_outcome(ctx, materials, cell, beads, striker, velocity, sensors, *, alt_velocity=None,
-                  convention="", gravity=True):
+                  convention="", gravity=True, alt_pairs=()):
     """Time-of-flight speed with its sensitivity to sensors, gravity and impact velocity."""
     from lwa.chain.measure import summarize, time_of_flight_speed
 
@@ -43,6 +43,8 @@ def speed_outcome(ctx, materials, cell, beads, striker, velocity, sensors, *, al
     sp = [time_of_flight_speed(r, a, b) for a, b in _pairs(beads, gap)]
     sens = {f"all {gap}-bead pairs: min": float(np.nanmin(sp)),
             f"all {gap}-bead pairs: max": float(np.nanmax(sp))}
+    for a, b in alt_pairs:
+        sens[f"sensors {a}/{b}"] = time_of_flight_speed(r, a, b)
     rg = ctx.run(materials, cell, beads, striker=striker, velocity=velocity, gravity=False)
     sens["no gravity"] = summarize(rg, sensors).speed_m_per_s
     if alt_velocity is not None:
