@@ -207,8 +207,8 @@ def parse_closures(closure) -> tuple[str, ...]:
 
 
 def _check_beads(beads) -> int:
-    if isinstance(beads, bool) or not isinstance(beads, (int, np.integer)) or beads < 120:
-        raise ValueError(f"beads={beads!r} is not allowed; use an integer >= 120 (the pulse "
+    if isinstance(beads, bool) or not isinstance(beads, (int, np.integer)) or beads < 140:
+        raise ValueError(f"beads={beads!r} is not allowed; use an integer >= 140 (the pulse "
                          "needs ~40 beads to form and a window of >= 60 beads to be measured)")
     return int(beads)
 
@@ -816,7 +816,7 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *, beads:
         Initial velocity of bead 1 (> 0); the discrete chain is scale invariant, so this
         only sets the amplitude.
     beads : int
-        Chain length (>= 120).
+        Chain length (>= 140).
     window : (int, int), optional
         First and last contact measured; default ``(round(0.35 beads), beads - 40)``.
     event_refinement : int
@@ -847,7 +847,7 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *, beads:
     if not (isinstance(velocity, (int, float)) and math.isfinite(velocity) and velocity > 0):
         raise ValueError(f"velocity={velocity!r} is not allowed; the kick velocity must be > 0")
     if window is None:
-        window = (int(round(0.2 * beads)), beads - 40)
+        window = (max(40, int(round(0.2 * beads))), beads - 40)
     lo, hi = (int(w) for w in window)
     if not (40 <= lo and hi <= beads - 25 and hi - lo >= 60):
         raise ValueError(f"window={window!r} is not allowed; need 40 <= first, last <= "
@@ -1212,16 +1212,17 @@ def markdown_table(sw: Sweep) -> str:
     lines += ["### Shape, exponent, settling", "",
               "| omega | beta fit | fit rms / B (samples; mean profile) | exponent (theory "
               f"{float(theory.amplitude_exponent(sw.k)):.4g}) | alternation | decay / 100 beads"
-              " | settle FWHM | settle B | settled |",
-              "|---|---|---|---|---|---|---|---|---|"]
+              " | settle FWHM | settle B | wake | split | FWHM (profile; snapshots) | settled |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for cmp in sw.comparisons:
         r = cmp.row(sw.closures)
         lines.append(
             f"| {cmp.omega:.4g} | {r['beta_fit']:.4f} | {r['fit_rms']:.1%}; "
             f"{r['fit_rms_mean']:.1%} | "
             f"{r['exponent']:.5f} | {r['alternation']:+.2%} | {r['decay_per_100']:.2%} | "
-            f"{r['settle_fwhm']:.2%} | {r['settle_peak']:.2%} | "
-            f"{'yes' if r['settled'] else 'NO'} |")
+            f"{r['settle_fwhm']:.2%} | {r['settle_peak']:.2%} | {r['wake']:.2f} | "
+            f"{r['split']:.1%} | {r['fwhm_strain_profile']:.3f}; "
+            f"{r['fwhm_strain_snapshot']:.3f} | {'yes' if r['settled'] else 'NO'} |")
     sym = symmetry_table(sw)
     if sym:
         lines += ["", "### Discrete omega <-> 1/omega symmetry (relative difference of the "

@@ -137,8 +137,8 @@ def run(args) -> int:
     velocities = parse_velocities(args.velocities)
     if args.workers is not None and args.workers < 1:
         raise ValueError(f"--workers={args.workers!r} is not allowed; use an integer >= 1")
-    if args.beads < 120:
-        raise ValueError(f"--beads={args.beads!r} is not allowed; use an integer >= 120")
+    if args.beads < 140:
+        raise ValueError(f"--beads={args.beads!r} is not allowed; use an integer >= 140")
     if args.event_refinement < 1:
         raise ValueError(f"--event-refinement={args.event_refinement!r} is not allowed; "
                          "use an integer >= 1")

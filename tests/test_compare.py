@@ -1,0 +1,241 @@
+"""Theory versus simulation (lwa.compare, lwa compare, lwa.plots.compare).
+
+The bounds below were measured with the stated chain (200 beads, window contacts 40..160,
+kick velocities 0.5 and 1); the measured value stands beside each bound.
+"""
+
+import json
+import math
+
+import matplotlib
+import numpy as np
+import pytest
+
+matplotlib.use("Agg")
+
+from lwa import theory  # noqa: E402
+from lwa.compare import (  # noqa: E402
+    CLOSURES,
+    compare_point,
+    markdown_table,
+    measure_pulse,
+    parse_closures,
+    sweep,
+    symmetry_table,
+    theory_predictions,
+    write_csv,
+)
+
+BEADS = 200
+
+
+@pytest.fixture(scope="module")
+def small_sweep():
+    # three mass ratios including the monomer, two kick velocities, 2 worker processes
+    return sweep([0.1, 0.27, 1.0], 1.5, velocities=(0.5, 1.0), beads=BEADS, workers=2,
+                 progress=False)
+
+
+def _cmp(sw, omega):
+    return next(c for c in sw.comparisons if math.isclose(c.omega, omega))
+
+
+def test_small_sweep_settles_and_exponent(small_sweep):
+    for c in small_sweep.comparisons:
+        assert c.settled, c.omega
+        # the discrete chain is exactly scale invariant: B ~ V_s^(2/(k-1)) = V_s^4
+        assert abs(c.exponent - 4.0) < 1e-6  # measured 4.0000000 (|dev| < 1e-8)
+        assert all(r.energy_drift < 1e-5 for r in c.runs)  # measured <= 3.4e-7
+
+
+def test_small_sweep_against_theory(small_sweep):
+    sw = small_sweep
+    c = _cmp(sw, 0.27)
+    # FWHM of the strain (D): measured 3.084
+    assert c.fwhm_strain == pytest.approx(3.084, rel=0.01)
+    e = {(lab, cl): c.error("fwhm_strain", lab, cl) for lab in ("heavy", "light")
+         for cl in CLOSURES}
+    assert -0.12 < e[("heavy", "m1")] < -0.08  # measured -0.101
+    assert -0.26 < e[("heavy", "sum")] < -0.21  # measured -0.236
+    assert 0.00 < e[("light", "sum")] < 0.05  # measured +0.029
+    assert 0.10 < e[("light", "m2")] < 0.16  # measured +0.132
+    assert math.isnan(e[("heavy", "m2")])  # closure m2 has no arch at omega = 0.27
+    # amplitude constant B / V_s^4: measured 3.238
+    assert c.amplitude_constant == pytest.approx(3.238, rel=0.01)
+    ea = c.error("amplitude_constant", "heavy", "m1")
+    assert -0.04 < ea < -0.01  # measured -0.025
+    # small contrast: closure m1 (m1 = heavy) within 2 % of the FWHM at omega = 0.1
+    assert abs(_cmp(sw, 0.1).error("fwhm_strain", "heavy", "m1")) < 0.02  # measured +0.004
+    assert abs(_cmp(sw, 0.1).error("amplitude_constant", "heavy", "m1")) < 0.03  # +0.014
+
+
+def test_monomer_against_continuum_limit(small_sweep):
+    c = _cmp(small_sweep, 1.0)
+    k = 1.5
+    beta_n = math.sqrt(6) * (k - 1) / math.sqrt(k * (k + 1))  # Nesterenko, D = 1
+    assert beta_n == pytest.approx(math.sqrt(10) / 5, rel=1e-14)
+    for cl in CLOSURES:  # every closure and labelling reduces to Nesterenko's
+        for lab in ("heavy", "light"):
+            tp = c.theory[(lab, cl)]
+            assert tp.beta == pytest.approx(beta_n, rel=1e-12)
+            assert tp.width == pytest.approx(5 * math.pi / math.sqrt(10), rel=1e-12)
+    fw_theory = 2 * math.acos(2 ** -0.25) / beta_n  # FWHM of cos^4: 1.8084 D
+    assert c.fwhm_strain == pytest.approx(1.7259, rel=2e-3)  # measured 1.7259 D
+    assert 0.04 < (fw_theory - c.fwhm_strain) / c.fwhm_strain < 0.055  # measured +0.0478
+    assert 0.04 < c.error("amplitude_constant", "heavy", "m1") < 0.06  # measured +0.0505
+    assert -0.025 < (beta_n - c.beta_fit) / c.beta_fit < -0.015  # measured -0.0192
+    r = c.runs[0]
+    assert r.alternation == pytest.approx(0.0, abs=1e-6)  # one kind of contact
+    assert r.fit.rms < 0.02  # measured 0.0118: the monomer pulse is close to cos^4
+    assert abs(r.decay_per_100) < 1e-4  # measured 5e-8
+
+
+def test_symmetry_omega_inverse():
+    # the chain (1, w) is the chain (1, 1/w) relabelled (time scaled by sqrt(w)): the
+    # measured widths and B / V_s^4 agree, the theory's labellings differ
+    sw = sweep([0.27, 1 / 0.27], 1.5, velocities=(1.0,), beads=BEADS, workers=1,
+               progress=False)
+    (row,) = symmetry_table(sw)
+    assert abs(row["fwhm_strain"]) < 1e-3  # measured 7e-6
+    assert abs(row["fwhm_force"]) < 1e-3  # measured 1.2e-5
+    assert abs(row["amplitude_constant"]) < 3e-3  # measured 6.9e-4
+    a, b = sw.comparisons
+    assert a.theory[("heavy", "m1")].omega == pytest.approx(0.27)
+    assert b.theory[("heavy", "m1")].omega == pytest.approx(0.27)
+    assert b.theory[("light", "m1")].omega == pytest.approx(1 / 0.27)
+    assert a.theory[("heavy", "m1")].width == pytest.approx(b.theory[("heavy", "m1")].width)
+    assert a.theory[("heavy", "m1")].width != pytest.approx(a.theory[("light", "m1")].width,
+                                                            rel=0.1)
+
+
+def test_event_refinement_does_not_change_measurement():
+    a = measure_pulse(0.27, 1.5, 1.0, beads=BEADS, event_refinement=1)
+    b = measure_pulse(0.27, 1.5, 1.0, beads=BEADS, event_refinement=16)
+    assert b.energy_drift < 1e-8 < a.energy_drift  # measured 1.6e-9 and 1.5e-7
+    assert abs(a.fwhm_strain / b.fwhm_strain - 1) < 1e-6  # measured 1.5e-9
+    assert abs(a.amplitude_constant / b.amplitude_constant - 1) < 1e-6  # measured 5e-10
+
+
+def test_fit_and_profile_data(small_sweep):
+    r = _cmp(small_sweep, 0.27).runs[1]
+    p = r.profile
+    assert p.xi.shape == p.strain.shape == p.count.shape
+    assert np.nanmax(p.strain) == pytest.approx(r.peak_strain, rel=0.15)
+    assert r.fit.beta > 0 and r.fit.xi_range[0] < 0 < r.fit.xi_range[1]
+    assert 0.3 < r.fit.beta < 0.4  # measured 0.357
+    assert r.fit.rms_mean < 0.09  # measured 0.068
+
+
+def test_plot_data_matches_sweep(small_sweep):
+    from lwa.plots.compare import plot_amplitude_constant, plot_errors, plot_fwhm
+
+    sw = small_sweep
+    fig = plot_fwhm(sw)
+    np.testing.assert_allclose(fig.omega, [0.1, 0.27, 1.0])
+    np.testing.assert_allclose(fig.measured, [c.fwhm_strain for c in sw.comparisons])
+    g = fig.grid
+    np.testing.assert_allclose(fig.curves[("heavy", "m1")],
+                               theory.fwhm_strain(np.minimum(g, 1 / g), 1.5, 1.0, "m1"))
+    np.testing.assert_allclose(fig.curves[("light", "sum")],
+                               theory.fwhm_strain(np.maximum(g, 1 / g), 1.5, 1.0, "sum"))
+    assert np.all(np.isnan(fig.curves[("heavy", "m2")][g < 0.5]))  # no arch there
+    assert len(fig.curves) == 6 and fig.settled.all()
+    fa = plot_amplitude_constant(sw)
+    np.testing.assert_allclose(fa.measured, [c.amplitude_constant for c in sw.comparisons])
+    fe = plot_errors(sw)
+    np.testing.assert_allclose(fe.curves[("heavy", "m1")],
+                               sw.errors("fwhm_strain", "heavy", "m1"))
+    matplotlib.pyplot.close("all")
+
+
+def test_tables(small_sweep, tmp_path):
+    text = write_csv(small_sweep, tmp_path / "t.csv")
+    lines = text.strip().splitlines()
+    assert len(lines) == 4
+    head = lines[0].split(",")
+    assert "heavy_m1_err_fwhm_strain" in head and "light_sum_amplitude_constant" in head
+    row = dict(zip(head, lines[1].split(","), strict=True))
+    assert row["heavy_m2_exists"] == "False" and row["heavy_m2_fwhm_strain"] == ""
+    md = markdown_table(small_sweep)
+    assert "no solution" in md and "| 0.27 |" in md
+    d = json.loads(json.dumps(small_sweep.to_dict()))
+    assert d["k"] == 1.5 and len(d["rows"]) == 3
+
+
+def test_theory_predictions_labellings_and_missing():
+    p = theory_predictions(2.0, 1.5)
+    assert p[("heavy", "m1")].omega == 0.5 and p[("light", "m1")].omega == 2.0
+    assert p[("heavy", "m1")].width == pytest.approx(6.3985, abs=1e-4)
+    assert p[("light", "m1")].width == pytest.approx(4.1006, abs=1e-4)
+    q = theory_predictions(8.0, 3.0, ["m1"])[("light", "m1")]  # k = 3, omega = 8: none
+    assert not q.exists and math.isnan(q.width) and q.reason
+    assert not theory_predictions(0.1, 1.5)[("heavy", "m2")].exists
+
+
+def test_any_k_and_executor():
+    from concurrent.futures import ThreadPoolExecutor
+
+    with ThreadPoolExecutor(max_workers=1) as ex:
+        sw = sweep([1.0], 2.5, velocities=(1.0,), beads=160, executor=ex, progress=False,
+                   closures="m1")
+    c = sw.comparisons[0]
+    assert c.settled and sw.settings["workers"] == "ThreadPoolExecutor"
+    tp = c.theory[("heavy", "m1")]
+    beta_n = math.sqrt(6) * 1.5 / math.sqrt(2.5 * 3.5)
+    assert tp.beta == pytest.approx(beta_n, rel=1e-12)
+    assert 0.10 < c.error("fwhm_strain", "heavy", "m1") < 0.15  # measured +0.126
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"omega": -1.0}, "omega"),
+    ({"omega": 0.0}, "omega"),
+    ({"k": 1.0}, "k=1.0"),
+    ({"k": "x"}, "k='x'"),
+    ({"beads": 50}, "beads=50"),
+    ({"velocity": 0.0}, "velocity"),
+    ({"window": (10, 20)}, "window"),
+])
+def test_measure_pulse_bad_input(kwargs, match):
+    args = {"omega": 0.5, "k": 1.5, "velocity": 1.0, "beads": 160} | kwargs
+    with pytest.raises(ValueError, match=match):
+        measure_pulse(args.pop("omega"), args.pop("k"), args.pop("velocity"), **args)
+
+
+def test_bad_closure_and_velocities():
+    with pytest.raises(ValueError, match="closure='m3'.*m1, m2, sum"):
+        parse_closures("m3")
+    with pytest.raises(ValueError, match="velocities"):
+        compare_point(0.5, velocities=(-1.0,))
+    with pytest.raises(ValueError, match="workers"):
+        sweep([0.5], workers=0)
+
+
+@pytest.mark.parametrize("argv, match", [
+    (["--k", "1"], "--k=1"),
+    (["--omega", "0:1:3"], "--omega"),
+    (["--omega", "a,b"], "--omega"),
+    (["--closure", "m3"], "closure='m3'"),
+    (["--beads", "10"], "--beads=10"),
+    (["--workers", "0"], "--workers=0"),
+    (["--velocities", "1,-2"], "--velocities"),
+])
+def test_cli_bad_input(argv, match, capsys, tmp_path):
+    from lwa.cli import main
+
+    assert main(["compare", "-o", str(tmp_path), *argv]) == 2
+    err = capsys.readouterr().err.strip()
+    assert err.count("\n") == 0 and err.startswith("lwa compare: error:") and match in err
+
+
+def test_cli_end_to_end(tmp_path, capsys):
+    from lwa.cli import main
+
+    out = tmp_path / "cmp"
+    rc = main(["compare", "--k", "2", "--omega", "0.5,1", "--velocities", "1",
+               "--beads", "160", "--workers", "1", "-o", str(out), "--format", "json"])
+    assert rc == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["k"] == 2.0 and len(d["rows"]) == 2
+    for name in ("table.csv", "table.md", "sweep.json", "fwhm.png", "amplitude_constant.png",
+                 "errors.png", "profile.png"):
+        assert (out / name).stat().st_size > 0
