@@ -28,6 +28,7 @@ from dataclasses import asdict, dataclass, field
 from typing import Any, Callable
 
 __all__ = [
+    "ISSUE_TOPICS",
     "VERDICTS",
     "TOLERANCES",
     "Claim",
@@ -41,6 +42,17 @@ __all__ = [
 ]
 
 VERDICTS = ("reproduced", "not reproduced", "not checkable")
+
+#: The claim list of issue 4; every topic must be covered by at least one registered row.
+ISSUE_TOPICS = (
+    "b1-b4", "tau, G, H, I", "p", "a", "mu, eta, sigma", "beta, B, s", "k=3/2 closed form",
+    "monomer and m1>>m2 limits", "B ~ V_s^(2/(k-1))", "F_m ~ V_s^(2k/(k-1))", "width pi/beta",
+    "figure statements", "numerics: uniform chain", "numerics: 1:1 dimers",
+    "numerics: N1:1 and 1:N2", "pulse formation N1:1", "stabilization lengths",
+    "trains of pulses 1:5", "numerics: trimers", "formation within 10 particles",
+    "V_s ~ F_m^0.1666", "long chains", "FWHM errors 22.8/9.2/2.5", "steady FWHM by 4th bead",
+    "inconsistency",
+)
 
 #: Tolerance classes, fixed before any number was computed; ``(tolerance, reason)``.
 TOLERANCES: dict[str, tuple[float, str]] = {
@@ -235,6 +247,9 @@ def check(id: str, *, section: str, location: str, claim: str, paper: Any,
     """
     if id in REGISTRY:
         raise ValueError(f"duplicate check id {id!r}")
+    unknown = [t for t in topics if t not in ISSUE_TOPICS and t != "numerics setup"]
+    if unknown:
+        raise ValueError(f"check {id!r}: unknown topics {unknown}")
     if isinstance(tol, str):
         value, why = TOLERANCES[tol]
         why = why + (f"; {reason}" if reason else "")
@@ -306,6 +321,8 @@ def decide(claim: Claim, outcome: Outcome | None, *, error: str | None = None,
                    reason=f"computation failed: {error}", convention="", sensitivity={},
                    evidence="")
     o = outcome
+    if type(o.computed).__name__ == "bool_":
+        o.computed = bool(o.computed)
     rel = relative_difference(o.computed, c.paper) if c.comparator in ("rel", "abs", "le", "ge") else None
     common = dict(computed=o.computed, rel_diff=rel, convention=o.convention,
                   sensitivity=o.sensitivity, evidence=o.evidence, extra=o.extra)

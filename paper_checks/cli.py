@@ -1,0 +1,81 @@
+"""The ``lwa check`` sub-command: every claim of the paper recomputed, side by side.
+
+Examples
+--------
+::
+
+    lwa check                 # full run, report in ./report/
+    lwa check --quick -o ci/  # CI: skips the long chains
+    lwa check --only theory.  # a subset (id prefixes)
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+
+__all__ = ["add_parser", "run", "main"]
+
+
+def add_parser(subparsers) -> argparse.ArgumentParser:
+    """Register ``check`` on the main CLI's sub-parsers (``func=run``)."""
+    p = subparsers.add_parser(
+        "check", help="recompute every claim of the paper and write a report",
+        description="Recompute every claim of the reference paper that the package can compute "
+                    "(theory and discrete chain), set it beside the paper's value with a "
+                    "tolerance and a verdict, and write report.md, results.json and figures.")
+    p.add_argument("--quick", action="store_true",
+                   help="skip the long chains (rows marked 'not run in quick mode')")
+    p.add_argument("-o", "--output", default="report", help="report folder (default: report/)")
+    p.add_argument("--only", nargs="+", default=None, metavar="PREFIX",
+                   help="run only the checks whose id starts with one of these")
+    p.add_argument("--no-figures", action="store_true", help="do not draw the figures")
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--format", choices=["text", "json"], default="text",
+                   help="what to print: the table (text) or results.json (json)")
+    p.set_defaults(func=run)
+    return p
+
+
+def run(args) -> int:
+    """Run the checks, print the table, write the report. Returns the exit status (0).
+
+    A claim that is not reproduced is a result, not an error: the status is 0 whenever the
+    report was written.
+    """
+    import json
+
+    from .context import Context
+    from .figures import make_figures
+    from .report import text_table, write_report
+    from .runner import run_checks
+
+    t0 = time.perf_counter()
+    ctx = Context(quick=args.quick)
+    progress = False if args.no_progress else None
+    rows = run_checks(ctx, only=args.only, progress=progress)
+    figures = [] if args.no_figures else make_figures(ctx, args.output)
+    elapsed = time.perf_counter() - t0
+    payload = write_report(rows, args.output, quick=args.quick, elapsed=elapsed, figures=figures)
+    if args.format == "json":
+        print(json.dumps(payload, indent=1))
+    else:
+        print(text_table(rows))
+        print(f"report: {args.output}/report.md, results.json, {len(figures)} figures; "
+              f"{elapsed:.1f} s")
+    sys.stdout.flush()
+    return 0
+
+
+def main(argv=None) -> int:
+    """``python -m paper_checks.cli``."""
+    ap = argparse.ArgumentParser(prog="lwa")
+    sub = ap.add_subparsers(dest="command", required=True)
+    add_parser(sub)
+    args = ap.parse_args(["check", *(argv if argv is not None else sys.argv[1:])])
+    return args.func(args)
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,129 @@
+"""Tests of paper_checks: claim coverage, verdict logic, and the quick report."""
+
+from __future__ import annotations
+
+import json
+import math
+from types import SimpleNamespace
+
+import pytest
+
+from paper_checks.registry import ISSUE_TOPICS, Claim, Outcome, decide
+from paper_checks.report import RESULTS_KEYS, ROW_KEYS
+from paper_checks.runner import QUICK_SKIP, load_sections
+
+#: Claims named explicitly in issue 4 -> an id that must exist in the registry.
+REQUIRED_IDS = [
+    "theory.b1", "theory.b2", "theory.b3", "theory.b4", "theory.tau", "theory.G", "theory.H",
+    "theory.I", "theory.p", "theory.a", "theory.mu", "theory.eta", "theory.sigma",
+    "theory.eq6_solution", "theory.beta_closed_form_k32", "theory.monomer_beta",
+    "theory.monomer_width", "theory.heavy_beta", "theory.heavy_width", "theory.B_scaling",
+    "theory.F_scaling", "theory.fig_beta_omega0", "theory.fig_beta_omega1",
+    "theory.fig_local_symmetry", "theory.omega_symmetry",
+    "dimer11.uniform.speed", "dimer11.uniform.fwhm", "dimer11.steel_ptfe.speed",
+    "dimer11.steel_rubber.wider_slower", "dimer11.steel_bronze.speed", "dimer11.steel_bronze.fwhm",
+    "dimer11.ptfe_glass.speed", "dimer11.ptfe_glass.fwhm", "dimer11.ptfe_nylon.difficulty",
+    "dimer11.formation", "dimerN.speed_increases", "dimerN.stabilization_2to1",
+    "dimerN.stabilization_3to1", "dimerN.stabilization_4to1", "dimerN.stabilization_5to1",
+    "dimerN.1to5_trains", "dimerN.robust_N1_22", "dimerN.long_15to1_localized",
+    "dimerN.long_1to10", "trimer.sbp.speed", "trimer.sgn.speed", "trimer.spr.speed",
+    "comparison.gamma_no_gravity", "comparison.gamma_gravity_lower",
+    "comparison.fwhm_error_equal", "comparison.fwhm_error_heavy", "comparison.fwhm_error_true",
+    "comparison.fwhm_steady_bead4",
+    # inconsistencies the chain engineer reported
+    "setup.staticsetup_units", "setup.delta1_striker", "dimer11.steel_bronze.bead_count",
+    "dimer11.steel_bronze.drop_height", "trimer.name_typo", "setup.sensor_beads",
+]
+
+
+def test_every_issue_topic_and_required_claim_has_a_row():
+    reg = load_sections()
+    covered = {t for claim, _ in reg.values() for t in claim.topics}
+    assert set(ISSUE_TOPICS) <= covered, set(ISSUE_TOPICS) - covered
+    missing = [i for i in REQUIRED_IDS if i not in reg]
+    assert not missing
+
+
+def test_claims_are_complete():
+    for cid, (c, f) in load_sections().items():
+        assert c.section and c.location and c.claim, cid
+        assert callable(f)
+        if c.comparator in ("rel", "abs"):
+            assert c.tolerance_reason, cid
+        assert c.comparator in ("rel", "abs", "exact", "bool", "le", "ge", "none"), cid
+
+
+def _claim(**kw):
+    base = dict(id="x", section="s", location="l", claim="c", paper=100.0, comparator="rel",
+                tolerance=0.02, tolerance_reason="r")
+    base.update(kw)
+    return Claim(**base)
+
+
+@pytest.mark.parametrize("computed, verdict", [(101.0, "reproduced"), (98.0, "reproduced"),
+                                               (103.0, "not reproduced"), (50.0, "not reproduced")])
+def test_relative_verdict(computed, verdict):
+    assert decide(_claim(), Outcome(computed)).verdict == verdict
+
+
+@pytest.mark.parametrize("bad", [None, math.nan, math.inf])
+def test_missing_value_never_passes(bad):
+    assert decide(_claim(), Outcome(bad)).verdict == "not reproduced"
+
+
+def test_errors_and_bad_types_never_pass():
+    assert decide(_claim(), None, error="boom").verdict == "not reproduced"
+    assert decide(_claim(), Outcome("text")).verdict == "not reproduced"
+    assert decide(_claim(comparator="exact"), Outcome("m1 - m2")).verdict == "not reproduced"
+    assert decide(_claim(comparator="exact"), Outcome(True)).verdict == "reproduced"
+
+
+def test_bool_le_abs_and_not_checkable():
+    assert decide(_claim(comparator="bool", paper=True), Outcome(False)).verdict == "not reproduced"
+    assert decide(_claim(comparator="bool", paper=True), Outcome(True)).verdict == "reproduced"
+    assert decide(_claim(comparator="le", paper=4, tolerance=0.125), Outcome(9)).verdict \
+        == "not reproduced"
+    assert decide(_claim(comparator="le", paper=10, tolerance=0), Outcome(9)).verdict == "reproduced"
+    assert decide(_claim(comparator="abs", paper=0.2, tolerance=0.01), Outcome(0.25)).verdict \
+        == "not reproduced"
+    r = decide(_claim(), Outcome(100.0, not_checkable="experiment"))
+    assert r.verdict == "not checkable" and r.reason == "experiment"
+    assert decide(_claim(), None, skipped=QUICK_SKIP).verdict == "not checkable"
+
+
+@pytest.fixture(scope="module")
+def quick_report(tmp_path_factory):
+    from paper_checks.cli import run
+
+    out = tmp_path_factory.mktemp("report")
+    args = SimpleNamespace(quick=True, output=str(out), only=None, no_figures=False,
+                           no_progress=True, format="text")
+    assert run(args) == 0
+    return out
+
+
+def test_quick_run_writes_report(quick_report):
+    out = quick_report
+    payload = json.loads((out / "results.json").read_text())
+    assert set(RESULTS_KEYS) <= set(payload)
+    assert payload["quick"] is True
+    reg = load_sections()
+    assert len(payload["rows"]) == len(reg)
+    for row in payload["rows"]:
+        assert set(ROW_KEYS) <= set(row)
+        assert row["verdict"] in ("reproduced", "not reproduced", "not checkable")
+        if reg[row["id"]][0].long:
+            assert row["verdict"] == "not checkable" and row["reason"] == QUICK_SKIP
+    c = payload["counts"]
+    assert c["reproduced"] + c["not reproduced"] + c["not checkable"] == len(reg)
+    md = (out / "report.md").read_text()
+    assert "## Table" in md and "## Discussion" in md
+    for f in payload["figures"]:
+        assert (out / f).exists()
+    assert "beta_vs_omega.png" in payload["figures"] and "fwhm_vs_bead.png" in payload["figures"]
+
+
+def test_no_row_failed_to_compute(quick_report):
+    rows = json.loads((quick_report / "results.json").read_text())["rows"]
+    crashed = [r["id"] for r in rows if r["reason"].startswith("computation failed")]
+    assert not crashed
