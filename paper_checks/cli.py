@@ -21,19 +21,33 @@ __all__ = ["add_parser", "run", "main"]
 def add_parser(subparsers) -> argparse.ArgumentParser:
     """Register ``check`` on the main CLI's sub-parsers (``func=run``)."""
     p = subparsers.add_parser(
-        "check", help="recompute every claim of the paper and write a report",
+        "check",
+        help="recompute every claim of the paper and write a report",
         description="Recompute every claim of the reference paper that the package can compute "
-                    "(theory and discrete chain), set it beside the paper's value with a "
-                    "tolerance and a verdict, and write report.md, results.json and figures.")
-    p.add_argument("--quick", action="store_true",
-                   help="skip the long chains (rows marked 'not run in quick mode')")
+        "(theory and discrete chain), set it beside the paper's value with a "
+        "tolerance and a verdict, and write report.md, results.json and figures.",
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="skip the long chains (rows marked 'not run in quick mode')",
+    )
     p.add_argument("-o", "--output", default="report", help="report folder (default: report/)")
-    p.add_argument("--only", nargs="+", default=None, metavar="PREFIX",
-                   help="run only the checks whose id starts with one of these")
+    p.add_argument(
+        "--only",
+        nargs="+",
+        default=None,
+        metavar="PREFIX",
+        help="run only the checks whose id starts with one of these",
+    )
     p.add_argument("--no-figures", action="store_true", help="do not draw the figures")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--format", choices=["text", "json"], default="text",
-                   help="what to print: the table (text) or results.json (json)")
+    p.add_argument(
+        "--format",
+        choices=["text", "json"],
+        default="text",
+        help="what to print: the table (text) or results.json (json)",
+    )
     p.set_defaults(func=run)
     return p
 
@@ -62,8 +76,10 @@ def run(args) -> int:
         print(json.dumps(payload, indent=1))
     else:
         print(text_table(rows))
-        print(f"report: {args.output}/report.md, results.json, {len(figures)} figures; "
-              f"{elapsed:.1f} s")
+        print(
+            f"report: {args.output}/report.md, results.json, {len(figures)} figures; "
+            f"{elapsed:.1f} s"
+        )
     sys.stdout.flush()
     return 0
 

@@ -60,8 +60,17 @@ class Context:
         self._cache: dict = {}
         self.figures: dict = {}
 
-    def run(self, materials="steel:ptfe", cell="1:1", beads=38, *, striker="steel",
-            velocity=1.37, gravity=True, **sim_kwargs):
+    def run(
+        self,
+        materials="steel:ptfe",
+        cell="1:1",
+        beads=38,
+        *,
+        striker="steel",
+        velocity=1.37,
+        gravity=True,
+        **sim_kwargs,
+    ):
         """Build and integrate a Hertzian chain (memoised on all arguments).
 
         Returns
@@ -70,8 +79,15 @@ class Context:
         """
         from lwa.chain import hertz_chain, simulate
 
-        key = (materials, cell, beads, striker, round(float(velocity), 12), gravity,
-               tuple(sorted(sim_kwargs.items())))
+        key = (
+            materials,
+            cell,
+            beads,
+            striker,
+            round(float(velocity), 12),
+            gravity,
+            tuple(sorted(sim_kwargs.items())),
+        )
         if key not in self._cache:
             chain = hertz_chain(materials, cell, beads, striker=striker, gravity=gravity)
             with warnings.catch_warnings():
@@ -88,8 +104,9 @@ class Context:
             chain = nondimensional_chain(list(masses), beads, k=k)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                self._cache[key] = simulate(chain, velocity, kick="bead1",
-                                            stop_at_bead=stop_at_bead, progress=False, **kw)
+                self._cache[key] = simulate(
+                    chain, velocity, kick="bead1", stop_at_bead=stop_at_bead, progress=False, **kw
+                )
         return self._cache[key]
 
 
@@ -132,12 +149,25 @@ def peak_table(result, beads=None) -> dict:
             continue
         fw_b[i] = fw_t[i] * speed[i] / local_spacing(result.chain, j)
     keep = np.isin(beads, want)
-    return {"beads": np.asarray(beads)[keep], "force": forces[keep], "time": times[keep],
-            "fwhm_time": fw_t[keep], "fwhm_beads": fw_b[keep], "speed": speed[keep]}
+    return {
+        "beads": np.asarray(beads)[keep],
+        "force": forces[keep],
+        "time": times[keep],
+        "fwhm_time": fw_t[keep],
+        "fwhm_beads": fw_b[keep],
+        "speed": speed[keep],
+    }
 
 
-def formation_bead(values: np.ndarray, beads: np.ndarray, period: int, *, rel: float = 0.05,
-                   steady_from: int | None = None, steady_to: int | None = None) -> int | None:
+def formation_bead(
+    values: np.ndarray,
+    beads: np.ndarray,
+    period: int,
+    *,
+    rel: float = 0.05,
+    steady_from: int | None = None,
+    steady_to: int | None = None,
+) -> int | None:
     """First bead from which a per-bead quantity stays within ``rel`` of its steady value.
 
     The steady value is taken per position in the cell (``period`` beads) as the mean over
@@ -154,7 +184,7 @@ def formation_bead(values: np.ndarray, beads: np.ndarray, period: int, *, rel: f
     hi = steady_to if steady_to is not None else int(beads[-1])
     ok = np.zeros(len(beads), bool)
     for r in range(period):
-        sel = (beads % period == r)
+        sel = beads % period == r
         ref = values[sel & (beads >= lo) & (beads <= hi)]
         if len(ref) == 0 or not np.all(np.isfinite(ref)):
             return None
@@ -198,7 +228,7 @@ def leading_dominance(profile: np.ndarray, exclude: int) -> float:
     profile = np.asarray(profile, float)
     i = int(np.argmax(profile))
     mask = np.ones(len(profile), bool)
-    mask[max(0, i - exclude):i + exclude + 1] = False
+    mask[max(0, i - exclude) : i + exclude + 1] = False
     other = profile[mask].max() if mask.any() else 0.0
     return float(profile[i] / other) if other > 0 else math.inf
 

@@ -21,18 +21,40 @@ FORCE_PANELS = {
     "5to1_steel_ptfe": ("steel:ptfe", "5:1", 38, "steel", 1.37, [5, 13, 24, 34], "none(d)"),
     "1to2_steel_ptfe": ("steel:ptfe", "1:2", 38, "steel", 1.37, [5, 14, 27, 34], "onen(b)"),
     "1to5_steel_ptfe": ("steel:ptfe", "1:5", 38, "steel", 1.37, [5, 14, 26, 34], "onen(d)"),
-    "trimer_steel_bronze_ptfe": ("steel:bronze:ptfe", "1:1:1", 36, "steel", 0.54, [12, 20, 28],
-                                 "oneoneone(c)"),
-    "trimer_steel_glass_nylon": ("steel:glass:nylon", "1:1:1", 33, "steel", 0.89, [13, 25, 31],
-                                 "othertrimers(b)"),
-    "trimer_steel_ptfe_rubber": ("steel:ptfe:rubber", "1:1:1", 27, "steel", 1.72, [7, 17, 24],
-                                 "othertrimers(d)"),
+    "trimer_steel_bronze_ptfe": (
+        "steel:bronze:ptfe",
+        "1:1:1",
+        36,
+        "steel",
+        0.54,
+        [12, 20, 28],
+        "oneoneone(c)",
+    ),
+    "trimer_steel_glass_nylon": (
+        "steel:glass:nylon",
+        "1:1:1",
+        33,
+        "steel",
+        0.89,
+        [13, 25, 31],
+        "othertrimers(b)",
+    ),
+    "trimer_steel_ptfe_rubber": (
+        "steel:ptfe:rubber",
+        "1:1:1",
+        27,
+        "steel",
+        1.72,
+        [7, 17, 24],
+        "othertrimers(d)",
+    ),
 }
 
 
 def _save(fig, path):
     fig.savefig(path, dpi=110, bbox_inches="tight")
     import matplotlib.pyplot as plt
+
     plt.close(fig)
     return str(path)
 
@@ -63,8 +85,10 @@ def make_figures(ctx, outdir) -> list[str]:
         ax.set_title(f"{m} {c}, {n} beads, {st} striker {v} m/s (paper Fig. {figname})", fontsize=9)
         files.append(_save(fig, out / f"forces_{name}.png"))
 
-    for key, title in (("long_15to1", "15:1 steel:PTFE, 1000 beads, steel striker 1.37 m/s, g = 0"),
-                       ("long_1to10", "1:10 steel:PTFE, 500 beads, PTFE striker 1.37 m/s, g = 0")):
+    for key, title in (
+        ("long_15to1", "15:1 steel:PTFE, 1000 beads, steel striker 1.37 m/s, g = 0"),
+        ("long_1to10", "1:10 steel:PTFE, 500 beads, PTFE striker 1.37 m/s, g = 0"),
+    ):
         r = ctx.figures.get(key)
         if r is None:
             continue
@@ -79,14 +103,20 @@ def make_figures(ctx, outdir) -> list[str]:
     for grav, mk in ((False, "o"), (True, "s")):
         d = scaling_sweep(ctx, gravity=grav)
         F, V = d["force"], d["speed"]
-        ax.loglog(F, V, mk, label=f"steel:PTFE 1:1, {'with' if grav else 'no'} gravity: "
-                                   f"gamma = {d['gamma']:.4f}")
+        ax.loglog(
+            F,
+            V,
+            mk,
+            label=f"steel:PTFE 1:1, {'with' if grav else 'no'} gravity: gamma = {d['gamma']:.4f}",
+        )
         ff = np.geomspace(F.min(), F.max(), 50)
         c = np.polyfit(np.log(F), np.log(V), 1)
         ax.loglog(ff, np.exp(np.polyval(c, ff)), "-", lw=0.8, color=ax.lines[-1].get_color())
     ax.set_xlabel("F_m = (F_15 + F_34)/2 (N)")
     ax.set_ylabel("V_s, time of flight 15 -> 34 (m/s)")
-    ax.set_title("V_s vs F_m, 38 beads, drops 5 mm - 1.2 m (Fig. compare(a)); theory 1/6", fontsize=9)
+    ax.set_title(
+        "V_s vs F_m, 38 beads, drops 5 mm - 1.2 m (Fig. compare(a)); theory 1/6", fontsize=9
+    )
     ax.legend(fontsize=8)
     files.append(_save(fig, out / "speed_vs_force.png"))
 
@@ -99,8 +129,9 @@ def make_figures(ctx, outdir) -> list[str]:
     for kind, ls in (("force", "-"), ("strain", ":")):
         T = theory_lines(kind)
         for i, (k, lab) in enumerate(labels.items()):
-            ax.axhline(T[k], ls=ls, color=f"C{i + 2}", lw=1,
-                       label=f"{lab}, {kind} FWHM = {T[k]:.2f}")
+            ax.axhline(
+                T[k], ls=ls, color=f"C{i + 2}", lw=1, label=f"{lab}, {kind} FWHM = {T[k]:.2f}"
+            )
     ax.set_xlabel("bead number")
     ax.set_ylabel("FWHM (beads = D)")
     ax.set_title("FWHM along the 1:1 steel:PTFE chain (Fig. compare(b)); m1 closure", fontsize=9)

@@ -24,8 +24,9 @@ Verdicts
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 __all__ = [
     "ISSUE_TOPICS",
@@ -45,12 +46,30 @@ VERDICTS = ("reproduced", "not reproduced", "not checkable")
 
 #: The claim list of issue 4; every topic must be covered by at least one registered row.
 ISSUE_TOPICS = (
-    "b1-b4", "tau, G, H, I", "p", "a", "mu, eta, sigma", "beta, B, s", "k=3/2 closed form",
-    "monomer and m1>>m2 limits", "B ~ V_s^(2/(k-1))", "F_m ~ V_s^(2k/(k-1))", "width pi/beta",
-    "figure statements", "numerics: uniform chain", "numerics: 1:1 dimers",
-    "numerics: N1:1 and 1:N2", "pulse formation N1:1", "stabilization lengths",
-    "trains of pulses 1:5", "numerics: trimers", "formation within 10 particles",
-    "V_s ~ F_m^0.1666", "long chains", "FWHM errors 22.8/9.2/2.5", "steady FWHM by 4th bead",
+    "b1-b4",
+    "tau, G, H, I",
+    "p",
+    "a",
+    "mu, eta, sigma",
+    "beta, B, s",
+    "k=3/2 closed form",
+    "monomer and m1>>m2 limits",
+    "B ~ V_s^(2/(k-1))",
+    "F_m ~ V_s^(2k/(k-1))",
+    "width pi/beta",
+    "figure statements",
+    "numerics: uniform chain",
+    "numerics: 1:1 dimers",
+    "numerics: N1:1 and 1:N2",
+    "pulse formation N1:1",
+    "stabilization lengths",
+    "trains of pulses 1:5",
+    "numerics: trimers",
+    "formation within 10 particles",
+    "V_s ~ F_m^0.1666",
+    "long chains",
+    "FWHM errors 22.8/9.2/2.5",
+    "steady FWHM by 4th bead",
     "inconsistency",
 )
 
@@ -58,15 +77,23 @@ ISSUE_TOPICS = (
 TOLERANCES: dict[str, tuple[float, str]] = {
     "exact": (0.0, "symbolic identity: the difference must simplify to exactly 0"),
     "float": (1e-10, "same closed form evaluated in floating point (round-off only)"),
-    "speed": (0.02, "same model and parameters; the paper's integrator, output interval and "
-                    "peak-time detection are unstated: a ~1 us peak-time resolution on an "
-                    "11-bead flight of 50-300 us gives ~1%, doubled for the unknown "
-                    "peak refinement"),
-    "fwhm": (0.05, "the paper does not define its numerical FWHM (temporal x speed or "
-                   "spatial, which bead, interpolation); on a ~2-bead pulse the bead grid "
-                   "alone moves a spatial FWHM by ~0.1 bead (5%)"),
-    "exponent": (0.01, "least-squares exponent: the drop heights, their number and the fit "
-                       "range are unstated"),
+    "speed": (
+        0.02,
+        "same model and parameters; the paper's integrator, output interval and "
+        "peak-time detection are unstated: a ~1 us peak-time resolution on an "
+        "11-bead flight of 50-300 us gives ~1%, doubled for the unknown "
+        "peak refinement",
+    ),
+    "fwhm": (
+        0.05,
+        "the paper does not define its numerical FWHM (temporal x speed or "
+        "spatial, which bead, interpolation); on a ~2-bead pulse the bead grid "
+        "alone moves a spatial FWHM by ~0.1 bead (5%)",
+    ),
+    "exponent": (
+        0.01,
+        "least-squares exponent: the drop heights, their number and the fit range are unstated",
+    ),
     "roughly": (0.25, "'roughly N' with an unstated criterion for 'stable'"),
 }
 
@@ -225,10 +252,21 @@ def _jsonable(x):
 REGISTRY: dict[str, tuple[Claim, Callable]] = {}
 
 
-def check(id: str, *, section: str, location: str, claim: str, paper: Any,
-          comparator: str = "rel", tol: str | float | None = None, reason: str = "",
-          unit: str = "", long: bool = False, kind: str = "numerics",
-          topics: tuple = ()) -> Callable:
+def check(
+    id: str,
+    *,
+    section: str,
+    location: str,
+    claim: str,
+    paper: Any,
+    comparator: str = "rel",
+    tol: str | float | None = None,
+    reason: str = "",
+    unit: str = "",
+    long: bool = False,
+    kind: str = "numerics",
+    topics: tuple = (),
+) -> Callable:
     """Register a check function ``f(ctx) -> Outcome`` for one claim.
 
     Parameters
@@ -259,8 +297,9 @@ def check(id: str, *, section: str, location: str, claim: str, paper: Any,
         value, why = float(tol), reason
     if comparator in ("rel", "abs") and not why:
         raise ValueError(f"check {id!r}: a numeric tolerance needs a reason")
-    c = Claim(id, section, location, claim, paper, comparator, value, why, unit, long,
-              kind, tuple(topics))
+    c = Claim(
+        id, section, location, claim, paper, comparator, value, why, unit, long, kind, tuple(topics)
+    )
 
     def deco(f):
         REGISTRY[id] = (c, f)
@@ -288,8 +327,14 @@ def _is_missing(x) -> bool:
     return False
 
 
-def decide(claim: Claim, outcome: Outcome | None, *, error: str | None = None,
-           skipped: str | None = None, seconds: float = 0.0) -> Row:
+def decide(
+    claim: Claim,
+    outcome: Outcome | None,
+    *,
+    error: str | None = None,
+    skipped: str | None = None,
+    seconds: float = 0.0,
+) -> Row:
     """Turn a claim and its outcome into a report row with a verdict.
 
     Parameters
@@ -309,29 +354,72 @@ def decide(claim: Claim, outcome: Outcome | None, *, error: str | None = None,
     Row
     """
     c = claim
-    base = dict(id=c.id, section=c.section, location=c.location, kind=c.kind,
-                claim=c.claim, paper=c.paper, unit=c.unit, comparator=c.comparator,
-                tolerance=c.tolerance, tolerance_reason=c.tolerance_reason,
-                topics=c.topics, seconds=seconds)
+    base = dict(
+        id=c.id,
+        section=c.section,
+        location=c.location,
+        kind=c.kind,
+        claim=c.claim,
+        paper=c.paper,
+        unit=c.unit,
+        comparator=c.comparator,
+        tolerance=c.tolerance,
+        tolerance_reason=c.tolerance_reason,
+        topics=c.topics,
+        seconds=seconds,
+    )
     if skipped is not None:
-        return Row(**base, computed=None, rel_diff=None, verdict="not checkable",
-                   reason=skipped, convention="", sensitivity={}, evidence="")
+        return Row(
+            **base,
+            computed=None,
+            rel_diff=None,
+            verdict="not checkable",
+            reason=skipped,
+            convention="",
+            sensitivity={},
+            evidence="",
+        )
     if outcome is None:
-        return Row(**base, computed=None, rel_diff=None, verdict="not reproduced",
-                   reason=f"computation failed: {error}", convention="", sensitivity={},
-                   evidence="")
+        return Row(
+            **base,
+            computed=None,
+            rel_diff=None,
+            verdict="not reproduced",
+            reason=f"computation failed: {error}",
+            convention="",
+            sensitivity={},
+            evidence="",
+        )
     o = outcome
     if type(o.computed).__name__ == "bool_":
         o.computed = bool(o.computed)
-    rel = relative_difference(o.computed, c.paper) if c.comparator in ("rel", "abs", "le", "ge") else None
-    common = dict(computed=o.computed, rel_diff=rel, convention=o.convention,
-                  sensitivity=o.sensitivity, evidence=o.evidence, extra=o.extra)
+    rel = (
+        relative_difference(o.computed, c.paper)
+        if c.comparator in ("rel", "abs", "le", "ge")
+        else None
+    )
+    common = dict(
+        computed=o.computed,
+        rel_diff=rel,
+        convention=o.convention,
+        sensitivity=o.sensitivity,
+        evidence=o.evidence,
+        extra=o.extra,
+    )
     if o.not_checkable is not None or c.comparator == "none":
-        return Row(**base, **common, verdict="not checkable",
-                   reason=o.not_checkable or "not checkable by construction")
+        return Row(
+            **base,
+            **common,
+            verdict="not checkable",
+            reason=o.not_checkable or "not checkable by construction",
+        )
     if _is_missing(o.computed):
-        return Row(**base, **common, verdict="not reproduced",
-                   reason="no computed value (None/NaN): cannot pass")
+        return Row(
+            **base,
+            **common,
+            verdict="not reproduced",
+            reason="no computed value (None/NaN): cannot pass",
+        )
     comp = c.comparator
     try:
         if comp == "rel":

@@ -13,8 +13,15 @@ import numpy as np
 from .context import drop_velocity, fit_exponent, formation_bead, peak_table
 from .registry import Outcome, check, rounding_tolerance
 
-__all__ = ["SECTION", "HEIGHTS", "scaling_sweep", "fwhm_profile", "theory_lines",
-           "error_table", "common_average_spread"]
+__all__ = [
+    "SECTION",
+    "HEIGHTS",
+    "scaling_sweep",
+    "fwhm_profile",
+    "theory_lines",
+    "error_table",
+    "common_average_spread",
+]
 
 SECTION = "Comparison between experiments, numerical simulations, and theory"
 
@@ -24,8 +31,15 @@ OMEGA_PTFE = 0.123 / 0.45
 QUOTED = {"equal": 0.228, "heavy": 0.092, "true": 0.025}
 
 
-def scaling_sweep(ctx, materials="steel:ptfe", cell="1:1", gravity=False, beads=38,
-                  sensors=(15, 34), heights=HEIGHTS):
+def scaling_sweep(
+    ctx,
+    materials="steel:ptfe",
+    cell="1:1",
+    gravity=False,
+    beads=38,
+    sensors=(15, 34),
+    heights=HEIGHTS,
+):
     """F_m = (F_15 + F_34)/2 and the time-of-flight speed 15 -> 34 for each drop height.
 
     Returns
@@ -37,14 +51,20 @@ def scaling_sweep(ctx, materials="steel:ptfe", cell="1:1", gravity=False, beads=
 
     F, V = [], []
     for h in heights:
-        r = ctx.run(materials, cell, beads, striker="steel", velocity=drop_velocity(h),
-                    gravity=gravity)
+        r = ctx.run(
+            materials, cell, beads, striker="steel", velocity=drop_velocity(h), gravity=gravity
+        )
         s = summarize(r, list(sensors))
         F.append(float(np.mean(s.peak_force_N)))
         V.append(s.speed_m_per_s)
     F, V = np.array(F), np.array(V)
-    return {"heights": np.array(heights), "velocity": [drop_velocity(h) for h in heights],
-            "force": F, "speed": V, "gamma": fit_exponent(F, V)}
+    return {
+        "heights": np.array(heights),
+        "velocity": [drop_velocity(h) for h in heights],
+        "force": F,
+        "speed": V,
+        "gamma": fit_exponent(F, V),
+    }
 
 
 def _gamma_row(ctx, materials, cell, gravity):
@@ -53,65 +73,119 @@ def _gamma_row(ctx, materials, cell, gravity):
     hi = scaling_sweep(ctx, materials, cell, gravity, heights=HEIGHTS[4:])
     lo = scaling_sweep(ctx, materials, cell, gravity, heights=HEIGHTS[:6])
     alt = scaling_sweep(ctx, materials, cell, gravity, sensors=(13, 24))
-    return d, {"heights 0.1-1.2 m": hi["gamma"], "heights 0.005-0.2 m": lo["gamma"],
-               "sensors 13/24": alt["gamma"]}
+    return d, {
+        "heights 0.1-1.2 m": hi["gamma"],
+        "heights 0.005-0.2 m": lo["gamma"],
+        "sensors 13/24": alt["gamma"],
+    }
 
 
-@check("comparison.gamma_no_gravity", section=SECTION, location="Fig. compare(a)",
-       claim="numerics without gravity (38-bead 1:1 steel:PTFE, F_m = (F_15+F_34)/2, drops "
-             "0-1.2 m): V_s ~ F_m^0.1666", paper=0.1666, tol="exponent",
-       topics=("V_s ~ F_m^0.1666",))
+@check(
+    "comparison.gamma_no_gravity",
+    section=SECTION,
+    location="Fig. compare(a)",
+    claim="numerics without gravity (38-bead 1:1 steel:PTFE, F_m = (F_15+F_34)/2, drops "
+    "0-1.2 m): V_s ~ F_m^0.1666",
+    paper=0.1666,
+    tol="exponent",
+    topics=("V_s ~ F_m^0.1666",),
+)
 def _g0(ctx):
     d, sens = _gamma_row(ctx, "steel:ptfe", "1:1", False)
-    return Outcome(d["gamma"], convention="least-squares slope of ln V vs ln F_m over 11 drop "
-                   "heights 5 mm-1.2 m (v = sqrt(2gh)), steel striker, sensors 15/34",
-                   sensitivity=sens, extra={"force": d["force"], "speed": d["speed"]},
-                   evidence="without gravity or precompression the Hertz chain is scale-invariant "
-                            "(u -> lambda u, t -> lambda^(-1/4) t maps solutions to solutions), so "
-                            "V ~ F^(1/6) holds exactly for any chain length and any mass pattern: the "
-                            "agreement is a symmetry of eq. motion, not a test of the long-wavelength "
-                            "theory (the fit gives 1/6 to ~1e-12)")
+    return Outcome(
+        d["gamma"],
+        convention="least-squares slope of ln V vs ln F_m over 11 drop "
+        "heights 5 mm-1.2 m (v = sqrt(2gh)), steel striker, sensors 15/34",
+        sensitivity=sens,
+        extra={"force": d["force"], "speed": d["speed"]},
+        evidence="without gravity or precompression the Hertz chain is scale-invariant "
+        "(u -> lambda u, t -> lambda^(-1/4) t maps solutions to solutions), so "
+        "V ~ F^(1/6) holds exactly for any chain length and any mass "
+        "pattern: the "
+        "agreement is a symmetry of eq. motion, not a test of the "
+        "long-wavelength "
+        "theory (the fit gives 1/6 to ~1e-12)",
+    )
 
 
-@check("comparison.gamma_gravity_lower", section=SECTION, location="Fig. compare(a)",
-       claim="the inclusion of gravity decreases the exponent gamma", paper=True,
-       comparator="bool", topics=("V_s ~ F_m^0.1666",))
+@check(
+    "comparison.gamma_gravity_lower",
+    section=SECTION,
+    location="Fig. compare(a)",
+    claim="the inclusion of gravity decreases the exponent gamma",
+    paper=True,
+    comparator="bool",
+    topics=("V_s ~ F_m^0.1666",),
+)
 def _gg(ctx):
     g = scaling_sweep(ctx, gravity=True)
     ctx.figures["scaling_steel:ptfe_1:1_g"] = g
     n = scaling_sweep(ctx, gravity=False)
-    return Outcome(g["gamma"] < n["gamma"], convention="same sweep with and without gravity",
-                   sensitivity={"gamma with gravity": g["gamma"], "gamma without": n["gamma"]})
+    return Outcome(
+        g["gamma"] < n["gamma"],
+        convention="same sweep with and without gravity",
+        sensitivity={"gamma with gravity": g["gamma"], "gamma without": n["gamma"]},
+    )
 
 
-@check("comparison.gravity_rubber", section=SECTION, location="Fig. compare(a)",
-       claim="gravity has a larger effect on the exponent in dimers with very light particles "
-             "(steel:rubber) than in steel:PTFE", paper=True, comparator="bool",
-       topics=("V_s ~ F_m^0.1666",))
+@check(
+    "comparison.gravity_rubber",
+    section=SECTION,
+    location="Fig. compare(a)",
+    claim="gravity has a larger effect on the exponent in dimers with very light particles "
+    "(steel:rubber) than in steel:PTFE",
+    paper=True,
+    comparator="bool",
+    topics=("V_s ~ F_m^0.1666",),
+)
 def _gr(ctx):
     dp = scaling_sweep(ctx, gravity=False)["gamma"] - scaling_sweep(ctx, gravity=True)["gamma"]
     r0 = scaling_sweep(ctx, "steel:rubber", gravity=False)
     r1 = scaling_sweep(ctx, "steel:rubber", gravity=True)
     dr = r0["gamma"] - r1["gamma"]
-    return Outcome(dr > dp, convention="38-bead 1:1 chains, same sweep; effect = gamma(no g) - gamma(g)",
-                   sensitivity={"steel:PTFE drop": dp, "steel:rubber drop": dr,
-                                "steel:rubber gamma no g": r0["gamma"],
-                                "steel:rubber gamma g": r1["gamma"]})
+    return Outcome(
+        dr > dp,
+        convention="38-bead 1:1 chains, same sweep; effect = gamma(no g) - gamma(g)",
+        sensitivity={
+            "steel:PTFE drop": dp,
+            "steel:rubber drop": dr,
+            "steel:rubber gamma no g": r0["gamma"],
+            "steel:rubber gamma g": r1["gamma"],
+        },
+    )
 
 
-for _mat, _cell in (("steel:ptfe", "2:1"), ("steel:ptfe", "5:1"), ("steel:bronze:ptfe", "1:1:1"),
-                    ("steel:glass:nylon", "1:1:1"), ("steel:ptfe:rubber", "1:1:1")):
+for _mat, _cell in (
+    ("steel:ptfe", "2:1"),
+    ("steel:ptfe", "5:1"),
+    ("steel:bronze:ptfe", "1:1:1"),
+    ("steel:glass:nylon", "1:1:1"),
+    ("steel:ptfe:rubber", "1:1:1"),
+):
+
     def _make(mat, cell):
-        @check(f"comparison.gamma_{mat.replace(':', '_')}_{cell.replace(':', '')}", section=SECTION,
-               location="Fig. compare(a), text", claim=f"the same force-velocity scaling V_s ~ F_m^(1/6) "
-               f"holds for {mat} {cell} (numerics)", paper=1 / 6, tol="exponent",
-               topics=("V_s ~ F_m^0.1666",))
+        @check(
+            f"comparison.gamma_{mat.replace(':', '_')}_{cell.replace(':', '')}",
+            section=SECTION,
+            location="Fig. compare(a), text",
+            claim=f"the same force-velocity scaling V_s ~ "
+            f"F_m^(1/6) "
+            f"holds for {mat} {cell} (numerics)",
+            paper=1 / 6,
+            tol="exponent",
+            topics=("V_s ~ F_m^0.1666",),
+        )
         def f(ctx):
             d = scaling_sweep(ctx, mat, cell, gravity=False)
             g = scaling_sweep(ctx, mat, cell, gravity=True)
-            return Outcome(d["gamma"], convention="38 beads, no gravity, sensors 15/34, same sweep",
-                           sensitivity={"with gravity": g["gamma"]})
+            return Outcome(
+                d["gamma"],
+                convention="38 beads, no gravity, sensors 15/34, same sweep",
+                sensitivity={"with gravity": g["gamma"]},
+            )
+
         return f
+
     _make(_mat, _cell)
 
 
@@ -155,8 +229,16 @@ def error_table(ctx) -> list:
             for den in ("average", "theory"):
                 e = {k: abs(T[k] - A) / (A if den == "average" else T[k]) for k in T}
                 dist = max(abs(e[k] - QUOTED[k]) for k in T)
-                out.append({"theory": kind, "average": an, "denominator": den, "A": A,
-                            **{f"err_{k}": e[k] for k in T}, "max_dev_from_quoted": dist})
+                out.append(
+                    {
+                        "theory": kind,
+                        "average": an,
+                        "denominator": den,
+                        "A": A,
+                        **{f"err_{k}": e[k] for k in T},
+                        "max_dev_from_quoted": dist,
+                    }
+                )
     return out
 
 
@@ -172,101 +254,170 @@ def common_average_spread(kind="force") -> float:
     best = math.inf
     for den in ("average", "theory"):
         for s in itertools.product((1, -1), repeat=3):
-            A = [T[k] / (1 + si * QUOTED[k]) if den == "average" else T[k] * (1 - si * QUOTED[k])
-                 for k, si in zip(("equal", "heavy", "true"), s)]
+            A = [
+                T[k] / (1 + si * QUOTED[k]) if den == "average" else T[k] * (1 - si * QUOTED[k])
+                for k, si in zip(("equal", "heavy", "true"), s)
+            ]
             best = min(best, (max(A) - min(A)) / np.mean(A))
     return float(best)
 
 
-_LINES = {"equal": ("m1 = m2", "line (3)"), "heavy": ("m1 >> m2", "line (1)"),
-          "true": ("the correct mass ratio", "line (2)")}
+_LINES = {
+    "equal": ("m1 = m2", "line (3)"),
+    "heavy": ("m1 >> m2", "line (1)"),
+    "true": ("the correct mass ratio", "line (2)"),
+}
 for _key, (_txt, _line) in _LINES.items():
+
     def _make_err(key, txt, line):
-        @check(f"comparison.fwhm_error_{key}", section=SECTION, location=f"Fig. compare(b), {line}",
-               claim=f"relative error of the theoretical FWHM vs the computational-average FWHM: "
-                     f"{100 * QUOTED[key]:.1f}% for {txt}", paper=QUOTED[key], comparator="abs",
-               tol=0.0005 + 0.0025, reason="half a unit of the quoted 0.1% (0.05%) plus 0.25% for "
-               "the unstated measurement details (the FWHM tolerance of 5% moves the error by "
-               "~5 points, so this is deliberately the quoted precision, not the FWHM tolerance)",
-               topics=("FWHM errors 22.8/9.2/2.5",))
+        @check(
+            f"comparison.fwhm_error_{key}",
+            section=SECTION,
+            location=f"Fig. compare(b), {line}",
+            claim=f"relative error of the theoretical FWHM vs the computational-average FWHM: "
+            f"{100 * QUOTED[key]:.1f}% for {txt}",
+            paper=QUOTED[key],
+            comparator="abs",
+            tol=0.0005 + 0.0025,
+            reason="half a unit of the quoted 0.1% (0.05%) plus 0.25% for "
+            "the unstated measurement details (the FWHM tolerance of 5% moves the error by "
+            "~5 points, so this is deliberately the quoted precision, not the FWHM tolerance)",
+            topics=("FWHM errors 22.8/9.2/2.5",),
+        )
         def f(ctx):
             tab = error_table(ctx)
-            main = next(r for r in tab if r["theory"] == "force" and r["average"] == "beads 4-34"
-                        and r["denominator"] == "average")
+            main = next(
+                r
+                for r in tab
+                if r["theory"] == "force"
+                and r["average"] == "beads 4-34"
+                and r["denominator"] == "average"
+            )
             best = min(tab, key=lambda r: abs(r[f"err_{key}"] - QUOTED[key]))
             allbest = min(tab, key=lambda r: r["max_dev_from_quoted"])
-            return Outcome(main[f"err_{key}"],
-                           convention="theory line = FWHM of the force profile (D v)^k (sensors "
-                                      "measure force), m1-closure, omega = 0.123/0.45; average = mean "
-                                      "per-bead temporal FWHM x local speed over beads 4-34 (steady "
-                                      "from bead 4, before the wall); error relative to the average",
-                           sensitivity={
-                               "closest single combination": f"{best['theory']}, {best['average']}, "
-                               f"/{best['denominator']}: {best[f'err_{key}']:.4f}",
-                               "best simultaneous fit of all three errors": f"{allbest['theory']}, "
-                               f"{allbest['average']}, /{allbest['denominator']}: "
-                               f"{allbest['err_equal']:.3f}/{allbest['err_heavy']:.3f}/"
-                               f"{allbest['err_true']:.3f}",
-                               "average (beads)": main["A"],
-                               "theory line (beads)": theory_lines("force")[key]},
-                           extra={"table": tab})
+            return Outcome(
+                main[f"err_{key}"],
+                convention="theory line = FWHM of the force profile (D v)^k (sensors "
+                "measure force), m1-closure, omega = 0.123/0.45; average = "
+                "mean "
+                "per-bead temporal FWHM x local speed over beads 4-34 "
+                "(steady "
+                "from bead 4, before the wall); error relative to the "
+                "average",
+                sensitivity={
+                    "closest single combination": f"{best['theory']}, "
+                    f"{best['average']}, "
+                    f"/{best['denominator']}: {best[f'err_{key}']:.4f}",
+                    "best simultaneous fit of all three errors": f"{allbest['theory']}, "
+                    f"{allbest['average']}, /{allbest['denominator']}: "
+                    f"{allbest['err_equal']:.3f}/{allbest['err_heavy']:.3f}/"
+                    f"{allbest['err_true']:.3f}",
+                    "average (beads)": main["A"],
+                    "theory line (beads)": theory_lines("force")[key],
+                },
+                extra={"table": tab},
+            )
+
         return f
+
     _make_err(_key, _txt, _line)
 
 
-@check("comparison.fwhm_errors_consistent", section=SECTION, location="Fig. compare(b)",
-       claim="the three errors 22.8%, 9.2%, 2.5% refer to one computational-average FWHM",
-       paper=True, comparator="bool", kind="inconsistency",
-       topics=("FWHM errors 22.8/9.2/2.5", "inconsistency"))
+@check(
+    "comparison.fwhm_errors_consistent",
+    section=SECTION,
+    location="Fig. compare(b)",
+    claim="the three errors 22.8%, 9.2%, 2.5% refer to one computational-average FWHM",
+    paper=True,
+    comparator="bool",
+    kind="inconsistency",
+    topics=("FWHM errors 22.8/9.2/2.5", "inconsistency"),
+)
 def _consistent(ctx):
     spreads = {k: common_average_spread(k) for k in ("force", "strain", "support")}
     ok = min(spreads.values()) <= 0.01
-    return Outcome(ok, convention="for every theory-line definition proportional to 1/beta (force or "
-                   "strain FWHM, support pi/beta) the m1 >> m2 line is exactly twice the m1 = m2 line "
-                   "(beta(0) = beta(1)/2, as the paper states); the average implied by each quoted "
-                   "error is T/(1 +- e) or T(1 -+ e)",
-                   sensitivity={f"smallest spread of implied averages ({k})": v
-                                for k, v in spreads.items()},
-                   evidence="with T_heavy = 2 T_equal the quoted errors need T_heavy/T_equal in "
-                            "{1.415, 0.889, 1.176, 0.739} (error / average) or {0.850, 0.707, 1.352, "
-                            "1.125} (error / theory), never 2: no single average, whatever its "
-                            "definition, gives 22.8% and 9.2% at once")
+    return Outcome(
+        ok,
+        convention="for every theory-line definition proportional to 1/beta "
+        "(force or "
+        "strain FWHM, support pi/beta) the m1 >> m2 line is exactly twice the m1 = m2 "
+        "line "
+        "(beta(0) = beta(1)/2, as the paper states); the average implied by each quoted "
+        "error is T/(1 +- e) or T(1 -+ e)",
+        sensitivity={f"smallest spread of implied averages ({k})": v for k, v in spreads.items()},
+        evidence="with T_heavy = 2 T_equal the quoted errors need T_heavy/T_equal in "
+        "{1.415, 0.889, 1.176, 0.739} (error / average) or {0.850, 0.707, "
+        "1.352, "
+        "1.125} (error / theory), never 2: no single average, whatever its "
+        "definition, gives 22.8% and 9.2% at once",
+    )
 
 
-@check("comparison.fwhm_best_true_ratio", section=SECTION, location="Fig. compare(b)",
-       claim="the average FWHM is best captured by the theory with the correct mass ratio",
-       paper=True, comparator="bool", topics=("FWHM errors 22.8/9.2/2.5",))
+@check(
+    "comparison.fwhm_best_true_ratio",
+    section=SECTION,
+    location="Fig. compare(b)",
+    claim="the average FWHM is best captured by the theory with the correct mass ratio",
+    paper=True,
+    comparator="bool",
+    topics=("FWHM errors 22.8/9.2/2.5",),
+)
 def _best(ctx):
     tab = error_table(ctx)
-    main = next(r for r in tab if r["theory"] == "force" and r["average"] == "beads 4-34"
-                and r["denominator"] == "average")
+    main = next(
+        r
+        for r in tab
+        if r["theory"] == "force" and r["average"] == "beads 4-34" and r["denominator"] == "average"
+    )
     wins = sum(1 for r in tab if r["err_true"] < min(r["err_equal"], r["err_heavy"]))
-    return Outcome(main["err_true"] < min(main["err_equal"], main["err_heavy"]),
-                   convention="main combination of comparison.fwhm_error_*",
-                   sensitivity={"combinations where the true ratio is best": f"{wins}/{len(tab)}",
-                                **{f"err {k}": main[f"err_{k}"] for k in ("equal", "heavy", "true")}})
+    return Outcome(
+        main["err_true"] < min(main["err_equal"], main["err_heavy"]),
+        convention="main combination of comparison.fwhm_error_*",
+        sensitivity={
+            "combinations where the true ratio is best": f"{wins}/{len(tab)}",
+            **{f"err {k}": main[f"err_{k}"] for k in ("equal", "heavy", "true")},
+        },
+    )
 
 
-@check("comparison.fwhm_steady_bead4", section=SECTION, location="Fig. compare(b)",
-       claim="the numerical simulations achieve a nearly-steady FWHM value by about the 4th bead",
-       paper=4, comparator="le", tol=rounding_tolerance(4, 0), unit="bead",
-       reason="'about the 4th': half a bead", topics=("steady FWHM by 4th bead",))
+@check(
+    "comparison.fwhm_steady_bead4",
+    section=SECTION,
+    location="Fig. compare(b)",
+    claim="the numerical simulations achieve a nearly-steady FWHM value by about the 4th bead",
+    paper=4,
+    comparator="le",
+    tol=rounding_tolerance(4, 0),
+    unit="bead",
+    reason="'about the 4th': half a bead",
+    topics=("steady FWHM by 4th bead",),
+)
 def _steady(ctx):
     tab = fwhm_profile(ctx)
     out = {}
     for rel in (0.05, 0.10, 0.20):
-        out[f"within {int(100 * rel)}%"] = formation_bead(tab["fwhm_beads"], tab["beads"], 2,
-                                                          rel=rel, steady_from=15, steady_to=34)
+        out[f"within {int(100 * rel)}%"] = formation_bead(
+            tab["fwhm_beads"], tab["beads"], 2, rel=rel, steady_from=15, steady_to=34
+        )
     main = out["within 10%"]
-    return Outcome(main if main is not None else math.nan,
-                   convention="first bead from which the per-bead FWHM stays within 10% of its "
-                              "per-species mean over beads 15-34 ('nearly steady')",
-                   sensitivity=out, extra={"fwhm": tab["fwhm_beads"]})
+    return Outcome(
+        main if main is not None else math.nan,
+        convention="first bead from which the per-bead FWHM stays within 10% of its "
+        "per-species mean over beads 15-34 ('nearly steady')",
+        sensitivity=out,
+        extra={"fwhm": tab["fwhm_beads"]},
+    )
 
 
-@check("comparison.forces_alternate", section=SECTION, location="Fig. compare(b)",
-       claim="the maximum dynamic forces alternate from one bead to the next (different materials)",
-       paper=True, comparator="bool", topics=("FWHM errors 22.8/9.2/2.5",))
+@check(
+    "comparison.forces_alternate",
+    section=SECTION,
+    location="Fig. compare(b)",
+    claim="the maximum dynamic forces alternate from one bead to the next (different materials)",
+    paper=True,
+    comparator="bool",
+    topics=("FWHM errors 22.8/9.2/2.5",),
+)
 def _alt(ctx):
     tab = fwhm_profile(ctx)
     f = tab["force"][(tab["beads"] >= 4) & (tab["beads"] <= 34)]
@@ -275,9 +426,18 @@ def _alt(ctx):
     return Outcome(ok, convention="signs of successive differences of the peak F_m, beads 4-34")
 
 
-@check("comparison.dashed_E06", section=SECTION, location="Fig. compare(a) caption",
-       claim="dashed curve: numerics with E = 0.6 GPa for PTFE", paper="curve", comparator="none",
-       topics=("V_s ~ F_m^0.1666",))
+@check(
+    "comparison.dashed_E06",
+    section=SECTION,
+    location="Fig. compare(a) caption",
+    claim="dashed curve: numerics with E = 0.6 GPa for PTFE",
+    paper="curve",
+    comparator="none",
+    topics=("V_s ~ F_m^0.1666",),
+)
 def _dashed(ctx):
-    return Outcome(None, not_checkable="a figure curve without numbers; a custom Material with "
-                   "E = 0.6 GPa could be swept, but there is no value to compare with")
+    return Outcome(
+        None,
+        not_checkable="a figure curve without numbers; a custom Material with "
+        "E = 0.6 GPa could be swept, but there is no value to compare with",
+    )

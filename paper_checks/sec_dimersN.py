@@ -22,6 +22,7 @@ SECTION = "Chains of Dimers: N1:1 and 1:N2 Dimers"
 
 def _summ(ctx, cell, beads=38, sensors=(13, 24), gravity=True, striker="steel", v=1.37):
     from lwa.chain.measure import summarize
+
     r = ctx.run("steel:ptfe", cell, beads, striker=striker, velocity=v, gravity=gravity)
     return summarize(r, list(sensors))
 
@@ -33,8 +34,17 @@ def long_run(ctx, cell, beads, striker, *, samples=600, event_refinement=16):
 
     ch = hertz_chain("steel:ptfe", cell, beads, striker=striker, gravity=False)
     si = default_t_end(ch, 1.37) / samples
-    return ctx.run("steel:ptfe", cell, beads, striker=striker, velocity=1.37, gravity=False,
-                   stop_at_bead=beads - 20, sample_interval=si, event_refinement=event_refinement)
+    return ctx.run(
+        "steel:ptfe",
+        cell,
+        beads,
+        striker=striker,
+        velocity=1.37,
+        gravity=False,
+        stop_at_bead=beads - 20,
+        sample_interval=si,
+        event_refinement=event_refinement,
+    )
 
 
 def late_dominance(result, exclude: int) -> tuple:
@@ -64,19 +74,27 @@ def equivalent_sensors(n1: int, j1: int = 13, gap: int = 11) -> tuple:
     return (j1, j1 + m * per)
 
 
-@check("dimerN.speed_increases", section=SECTION, location="Sec. N1:1 and 1:N2 Dimers",
-       claim="the pulse speed increases with increasing N1 (numerics)", paper=True,
-       comparator="bool", topics=("numerics: N1:1 and 1:N2",))
+@check(
+    "dimerN.speed_increases",
+    section=SECTION,
+    location="Sec. N1:1 and 1:N2 Dimers",
+    claim="the pulse speed increases with increasing N1 (numerics)",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: N1:1 and 1:N2",),
+)
 def _speed_n1(ctx):
-    from lwa.chain.measure import summarize, time_of_flight_speed
+    from lwa.chain.measure import time_of_flight_speed
 
     ns = range(1, 8)
     eq = {n: equivalent_sensors(n) for n in ns}
     sp = {n: _summ(ctx, f"{n}:1", sensors=eq[n]).speed_m_per_s for n in ns}
     sens = {f"{n}:1 sensors {eq[n][0]}/{eq[n][1]} (m/s)": sp[n] for n in ns}
     sens |= {f"{n}:1 sensors 13/24": _summ(ctx, f"{n}:1").speed_m_per_s for n in ns}
-    sens |= {f"{n}:1 no gravity": _summ(ctx, f"{n}:1", sensors=eq[n], gravity=False).speed_m_per_s
-             for n in ns}
+    sens |= {
+        f"{n}:1 no gravity": _summ(ctx, f"{n}:1", sensors=eq[n], gravity=False).speed_m_per_s
+        for n in ns
+    }
     steady = {}
     for n in ns:  # horizontal 32-cell chain, settled pulse, cells 17 -> 27
         per = n + 1
@@ -86,57 +104,97 @@ def _speed_n1(ctx):
     v = [sp[n] for n in ns]
     ok = all(b > a for a, b in zip(v, v[1:]))
     vs = [steady[n] for n in ns]
-    return Outcome(ok, convention="38 beads, gravity, steel striker 1.37 m/s, N1 = 1..7 (7: the "
-                   "largest N1 of the experiments); sensors at the same position in the cell, "
-                   "a whole number of cells apart (the interval closest to the 11 beads of 13/24): "
-                   "between non-equivalent beads the intra-cell phase of the peak biases the "
-                   "time of flight",
-                   sensitivity=sens,
-                   evidence=("monotonic in the settled horizontal chains" if all(
-                       b > a for a, b in zip(vs, vs[1:])) else "not monotonic in the settled "
-                       "horizontal chains either") + "; the 38-bead values depend strongly on the "
-                       "sensor pair (see the 13/24 values)")
+    return Outcome(
+        ok,
+        convention="38 beads, gravity, steel striker 1.37 m/s, N1 = 1..7 (7: the "
+        "largest N1 of the experiments); sensors at the same position in the cell, "
+        "a whole number of cells apart (the interval closest to the 11 beads of 13/24): "
+        "between non-equivalent beads the intra-cell phase of the peak biases the "
+        "time of flight",
+        sensitivity=sens,
+        evidence=(
+            "monotonic in the settled horizontal chains"
+            if all(b > a for a, b in zip(vs, vs[1:]))
+            else "not monotonic in the settled horizontal chains either"
+        )
+        + "; the 38-bead values depend strongly on the "
+        "sensor pair (see the 13/24 values)",
+    )
 
 
-@check("dimerN.width_cells_decreases", section=SECTION, location="Sec. N1:1 and 1:N2 Dimers",
-       claim="the width in cells decreases gradually with N1 (numerics and experiments)",
-       paper=True, comparator="bool", topics=("numerics: N1:1 and 1:N2",))
+@check(
+    "dimerN.width_cells_decreases",
+    section=SECTION,
+    location="Sec. N1:1 and 1:N2 Dimers",
+    claim="the width in cells decreases gradually with N1 (numerics and experiments)",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: N1:1 and 1:N2",),
+)
 def _wcells(ctx):
     w = {n: _summ(ctx, f"{n}:1").fwhm_beads_mean for n in range(1, 6)}
     cells = [w[n] / (n + 1) for n in w]
     ok = all(b < a for a, b in zip(cells, cells[1:]))
-    return Outcome(ok, convention="mean temporal FWHM at beads 13/24 divided by the cell length "
-                   "N1 + 1", sensitivity={f"{n}:1 FWHM (beads)": x for n, x in w.items()}
-                   | {f"{n}:1 FWHM (cells)": w[n] / (n + 1) for n in w})
+    return Outcome(
+        ok,
+        convention="mean temporal FWHM at beads 13/24 divided by the cell length N1 + 1",
+        sensitivity={f"{n}:1 FWHM (beads)": x for n, x in w.items()}
+        | {f"{n}:1 FWHM (cells)": w[n] / (n + 1) for n in w},
+    )
 
 
-@check("dimerN.fwhm_smaller_N1_4", section=SECTION, location="Sec. N1:1 and 1:N2 Dimers",
-       claim="'For the numerics, the FWHM seems to be steady at first, but it is smaller for "
-             "N1 = 4'", paper=True, comparator="bool", topics=("numerics: N1:1 and 1:N2",))
+@check(
+    "dimerN.fwhm_smaller_N1_4",
+    section=SECTION,
+    location="Sec. N1:1 and 1:N2 Dimers",
+    claim="'For the numerics, the FWHM seems to be steady at first, but it is smaller for N1 = 4'",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: N1:1 and 1:N2",),
+)
 def _n14(ctx):
     w = {n: _summ(ctx, f"{n}:1").fwhm_beads_mean for n in range(1, 6)}
     ok = w[4] < w[3]
-    return Outcome(ok, convention="mean temporal FWHM (beads) at 13/24; 'smaller' = below 3:1",
-                   sensitivity={f"{n}:1": x for n, x in w.items()})
+    return Outcome(
+        ok,
+        convention="mean temporal FWHM (beads) at 13/24; 'smaller' = below 3:1",
+        sensitivity={f"{n}:1": x for n, x in w.items()},
+    )
 
 
-@check("dimerN.cells_5to1_vs_1to1", section=SECTION, location="Sec. N1:1 and 1:N2 Dimers",
-       claim="5:1 pulses are of smaller spatial width in cells than the 1:1 dimer's", paper=True,
-       comparator="bool", topics=("numerics: N1:1 and 1:N2",))
+@check(
+    "dimerN.cells_5to1_vs_1to1",
+    section=SECTION,
+    location="Sec. N1:1 and 1:N2 Dimers",
+    claim="5:1 pulses are of smaller spatial width in cells than the 1:1 dimer's",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: N1:1 and 1:N2",),
+)
 def _c51(ctx):
     a, b = _summ(ctx, "5:1").fwhm_beads_mean / 6, _summ(ctx, "1:1").fwhm_beads_mean / 2
-    return Outcome(a < b, convention="temporal FWHM in cells at 13/24",
-                   sensitivity={"5:1 (cells)": a, "1:1 (cells)": b})
+    return Outcome(
+        a < b,
+        convention="temporal FWHM in cells at 13/24",
+        sensitivity={"5:1 (cells)": a, "1:1 (cells)": b},
+    )
 
 
 _STAB = {"2:1": 6, "3:1": 6, "4:1": 11, "5:1": 12}
 for _cell, _n in _STAB.items():
+
     def _make(cell, ncells):
-        @check(f"dimerN.stabilization_{cell.replace(':', 'to')}", section=SECTION,
-               location="Sec. N1:1 and 1:N2 Dimers",
-               claim=f"it takes roughly {ncells} cells for the pulse in the {cell} chain to "
-                     "stabilize", paper=ncells, comparator="rel", tol="roughly", unit="cells",
-               topics=("stabilization lengths", "pulse formation N1:1"))
+        @check(
+            f"dimerN.stabilization_{cell.replace(':', 'to')}",
+            section=SECTION,
+            location="Sec. N1:1 and 1:N2 Dimers",
+            claim=f"it takes roughly {ncells} cells for the pulse in the {cell} chain to stabilize",
+            paper=ncells,
+            comparator="rel",
+            tol="roughly",
+            unit="cells",
+            topics=("stabilization lengths", "pulse formation N1:1"),
+        )
         def f(ctx):
             n1 = int(cell.split(":")[0])
             per = n1 + 1
@@ -145,132 +203,245 @@ for _cell, _n in _STAB.items():
             tab = peak_table(r, range(1, 28 * per))
             lo, hi = 16 * per, 27 * per
             out = {}
-            for lab, key, rel in (("peak force 5%", "force", 0.05), ("peak force 10%", "force", 0.10),
-                                  ("FWHM 5%", "fwhm_beads", 0.05), ("FWHM 10%", "fwhm_beads", 0.10)):
-                b = formation_bead(tab[key], tab["beads"], per, rel=rel, steady_from=lo, steady_to=hi)
+            for lab, key, rel in (
+                ("peak force 5%", "force", 0.05),
+                ("peak force 10%", "force", 0.10),
+                ("FWHM 5%", "fwhm_beads", 0.05),
+                ("FWHM 10%", "fwhm_beads", 0.10),
+            ):
+                b = formation_bead(
+                    tab[key], tab["beads"], per, rel=rel, steady_from=lo, steady_to=hi
+                )
                 out[lab] = math.ceil(b / per) if b is not None else None
             main = out["peak force 5%"]
-            return Outcome(main if main is not None else math.nan,
-                           convention=f"horizontal {beads}-bead chain (32 cells), steel striker "
-                                      "1.37 m/s; first cell from which every bead's peak force stays "
-                                      "within 5% of its mean over cells 17-27 (per position in the cell)",
-                           sensitivity=out)
+            return Outcome(
+                main if main is not None else math.nan,
+                convention=f"horizontal {beads}-bead chain (32 cells), steel striker "
+                "1.37 m/s; first cell from which every bead's peak force "
+                "stays "
+                "within 5% of its mean over cells 17-27 (per position in "
+                "the cell)",
+                sensitivity=out,
+            )
+
         return f
+
     _make(_cell, _n)
 
 
-@check("dimerN.stabilization_chain_length", section=SECTION, location="Sec. N1:1 and 1:N2 Dimers "
-       "vs Fig. none", claim="'it takes 12 cells for the 5:1 configuration' to stabilize, for the "
-       "38-bead chains studied", paper=True, comparator="bool", kind="inconsistency",
-       topics=("stabilization lengths", "inconsistency"))
+@check(
+    "dimerN.stabilization_chain_length",
+    section=SECTION,
+    location="Sec. N1:1 and 1:N2 Dimers vs Fig. none",
+    claim="'it takes 12 cells for the 5:1 configuration' to stabilize, for the "
+    "38-bead chains studied",
+    paper=True,
+    comparator="bool",
+    kind="inconsistency",
+    topics=("stabilization lengths", "inconsistency"),
+)
 def _stablen(ctx):
-    return Outcome(12 * 6 <= 38, not_checkable="12 cells of 5:1 are 72 beads, but the 5:1 chains "
-                   "of Fig. none have 38 beads (6.3 cells): the statement must come from a longer "
-                   "(unstated) chain; our stabilization rows use 32-cell horizontal chains")
+    return Outcome(
+        12 * 6 <= 38,
+        not_checkable="12 cells of 5:1 are 72 beads, but the 5:1 chains "
+        "of Fig. none have 38 beads (6.3 cells): the statement must come from a longer "
+        "(unstated) chain; our stabilization rows use 32-cell horizontal chains",
+    )
 
 
-@check("dimerN.robust_N1_22", section=SECTION, location="Sec. N1:1 and 1:N2 Dimers",
-       claim="robust pulses for N1:1 with N1 as high as 22 in numerics", paper=True,
-       comparator="bool", long=True, topics=("pulse formation N1:1",))
+@check(
+    "dimerN.robust_N1_22",
+    section=SECTION,
+    location="Sec. N1:1 and 1:N2 Dimers",
+    claim="robust pulses for N1:1 with N1 as high as 22 in numerics",
+    paper=True,
+    comparator="bool",
+    long=True,
+    topics=("pulse formation N1:1",),
+)
 def _n22(ctx):
     r = long_run(ctx, "22:1", 23 * 44, "steel", samples=200)
     dom, last, lo, hi = late_dominance(r, 23)
-    return Outcome(dom >= 2, convention="horizontal 1012-bead 22:1 chain (44 cells), steel striker "
-                   "1.37 m/s; 'robust pulse' = median over the last 20% of snapshots of (largest "
-                   "force / largest force more than one cell away) >= 2 (as the long-chain rows)",
-                   sensitivity={"median dominance": dom, "final snapshot only": last,
-                                "min/max over the last 20%": (lo, hi)})
+    return Outcome(
+        dom >= 2,
+        convention="horizontal 1012-bead 22:1 chain (44 cells), steel striker "
+        "1.37 m/s; 'robust pulse' = median over the last 20% of snapshots of (largest "
+        "force / largest force more than one cell away) >= 2 (as the long-chain rows)",
+        sensitivity={
+            "median dominance": dom,
+            "final snapshot only": last,
+            "min/max over the last 20%": (lo, hi),
+        },
+    )
 
 
-@check("dimerN.2to1_second_bead", section=SECTION, location="Fig. none, Sec. N1:1 and 1:N2",
-       claim="in the 2:1 chain the second steel bead of a cell has a cleaner, more "
-             "solitary-like shape than the first or third bead", paper=True, comparator="bool",
-       topics=("numerics: N1:1 and 1:N2",))
+@check(
+    "dimerN.2to1_second_bead",
+    section=SECTION,
+    location="Fig. none, Sec. N1:1 and 1:N2",
+    claim="in the 2:1 chain the second steel bead of a cell has a cleaner, more "
+    "solitary-like shape than the first or third bead",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: N1:1 and 1:N2",),
+)
 def _21(ctx):
     r = ctx.run("steel:ptfe", "2:1", 38, striker="steel", velocity=1.37)
-    tr = {pos: float(np.nanmean([trailing_ratio(r, 3 * c + pos) for c in range(2, 10)]))
-          for pos in (1, 2, 3)}
+    tr = {
+        pos: float(np.nanmean([trailing_ratio(r, 3 * c + pos) for c in range(2, 10)]))
+        for pos in (1, 2, 3)
+    }
     ok = tr[2] < tr[1] and tr[2] < tr[3]
-    return Outcome(ok, convention="cleanliness = largest force after the main pulse relative to its "
-                   "peak (trailing ratio), mean over cells 3-10, per position in the cell (1, 2 = "
-                   "steel, 3 = PTFE)", sensitivity={f"position {p}": v for p, v in tr.items()})
+    return Outcome(
+        ok,
+        convention="cleanliness = largest force after the main pulse relative to "
+        "its "
+        "peak (trailing ratio), mean over cells 3-10, per position in the cell (1, 2 = "
+        "steel, 3 = PTFE)",
+        sensitivity={f"position {p}": v for p, v in tr.items()},
+    )
 
 
-@check("dimerN.1to2_solitary", section=SECTION, location="Fig. onen(a,b)",
-       claim="1:2: solitary waves again, with some additional smaller-amplitude structures",
-       paper=True, comparator="bool", topics=("numerics: N1:1 and 1:N2",))
+@check(
+    "dimerN.1to2_solitary",
+    section=SECTION,
+    location="Fig. onen(a,b)",
+    claim="1:2: solitary waves again, with some additional smaller-amplitude structures",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: N1:1 and 1:N2",),
+)
 def _12(ctx):
     r = ctx.run("steel:ptfe", "1:2", 38, striker="steel", velocity=1.37)
     n = count_pulses(r, 27)
     tr = trailing_ratio(r, 27)
     ok = n == 1 and 0.05 < tr < 0.5
-    return Outcome(ok, convention="bead 27 (PTFE, Fig. onen): one pulse above 30% of the maximum "
-                   "and trailing structures between 5% and 50% of it",
-                   sensitivity={"pulses > 30%": n, "trailing ratio": tr})
+    return Outcome(
+        ok,
+        convention="bead 27 (PTFE, Fig. onen): one pulse above 30% of the maximum "
+        "and trailing structures between 5% and 50% of it",
+        sensitivity={"pulses > 30%": n, "trailing ratio": tr},
+    )
 
 
-@check("dimerN.1to5_trains", section=SECTION, location="Fig. onen(c,d)",
-       claim="1:5 (38 beads): no robust individual solitary pulses, but trains of pulses of "
-             "different amplitudes", paper=True, comparator="bool",
-       topics=("trains of pulses 1:5",))
+@check(
+    "dimerN.1to5_trains",
+    section=SECTION,
+    location="Fig. onen(c,d)",
+    claim="1:5 (38 beads): no robust individual solitary pulses, but trains of pulses of "
+    "different amplitudes",
+    paper=True,
+    comparator="bool",
+    topics=("trains of pulses 1:5",),
+)
 def _15(ctx):
     r = ctx.run("steel:ptfe", "1:5", 38, striker="steel", velocity=1.37)
     r11 = ctx.run("steel:ptfe", "1:1", 38, striker="steel", velocity=1.37)
     n, n11 = count_pulses(r, 26), count_pulses(r11, 24)
-    return Outcome(n >= 2, convention="bead 26: number of maxima of F_m(t) above 30% of its "
-                   "largest, before the wall reflection (>= 2: a train); 1:1 chain, bead 24, as control",
-                   sensitivity={"1:5 bead 26": n, "1:5 bead 14": count_pulses(r, 14),
-                                "1:5 bead 26 at 20%": count_pulses(r, 26, 0.2),
-                                "1:1 bead 24 (control)": n11})
+    return Outcome(
+        n >= 2,
+        convention="bead 26: number of maxima of F_m(t) above 30% of its "
+        "largest, before the wall reflection (>= 2: a train); 1:1 chain, bead 24, as "
+        "control",
+        sensitivity={
+            "1:5 bead 26": n,
+            "1:5 bead 14": count_pulses(r, 14),
+            "1:5 bead 26 at 20%": count_pulses(r, 26, 0.2),
+            "1:1 bead 24 (control)": n11,
+        },
+    )
 
 
-@check("dimerN.fig_onen_materials", section=SECTION, location="Fig. onen caption",
-       claim="'In (b,d), particle 14 is PTFE and particle 26 is steel' (1:5 chain)", paper=True,
-       comparator="bool", kind="inconsistency", topics=("inconsistency",))
+@check(
+    "dimerN.fig_onen_materials",
+    section=SECTION,
+    location="Fig. onen caption",
+    claim="'In (b,d), particle 14 is PTFE and particle 26 is steel' (1:5 chain)",
+    paper=True,
+    comparator="bool",
+    kind="inconsistency",
+    topics=("inconsistency",),
+)
 def _onen(ctx):
     m14, m26 = material_of("steel:ptfe", "1:5", 14), material_of("steel:ptfe", "1:5", 26)
     ok = m14 == "ptfe" and m26 == "steel"
-    return Outcome(ok, convention="period 6 (1 steel + 5 PTFE), bead 1 steel (striker side)",
-                   sensitivity={"bead 14": m14, "bead 26": m26,
-                                "1:2 bead 14": material_of("steel:ptfe", "1:2", 14),
-                                "1:2 bead 27": material_of("steel:ptfe", "1:2", 27)},
-                   evidence="beads 14 and 26 are 12 = 2 periods apart, so they are the same material "
-                            "whatever the chain starts with: the caption cannot be right for a "
-                            "1:5 chain (for 1:2 the caption's 'both 14 and 27 PTFE' is consistent)")
+    return Outcome(
+        ok,
+        convention="period 6 (1 steel + 5 PTFE), bead 1 steel (striker side)",
+        sensitivity={
+            "bead 14": m14,
+            "bead 26": m26,
+            "1:2 bead 14": material_of("steel:ptfe", "1:2", 14),
+            "1:2 bead 27": material_of("steel:ptfe", "1:2", 27),
+        },
+        evidence="beads 14 and 26 are 12 = 2 periods apart, so they are the same "
+        "material "
+        "whatever the chain starts with: the caption cannot be right for a "
+        "1:5 chain (for 1:2 the caption's 'both 14 and 27 PTFE' is consistent)",
+    )
 
 
-@check("dimerN.fig_none_materials", section=SECTION, location="Fig. none caption",
-       claim="2:1 and 5:1: 'particle 24 represents a PTFE bead and the other curves represent "
-             "steel beads'", paper=True, comparator="bool", topics=("numerics: N1:1 and 1:N2",))
+@check(
+    "dimerN.fig_none_materials",
+    section=SECTION,
+    location="Fig. none caption",
+    claim="2:1 and 5:1: 'particle 24 represents a PTFE bead and the other curves represent "
+    "steel beads'",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: N1:1 and 1:N2",),
+)
 def _none(ctx):
     a, b = material_of("steel:ptfe", "2:1", 24), material_of("steel:ptfe", "5:1", 24)
     return Outcome(a == b == "ptfe", convention="bead 1 steel", sensitivity={"2:1": a, "5:1": b})
 
 
-@check("dimerN.long_15to1_localized", section=SECTION, location="Fig. longchains(a)",
-       claim="15:1, 1000 beads, steel striker 1.37 m/s, g = 0: well-formed localized pulses",
-       paper=True, comparator="bool", long=True, topics=("long chains",))
+@check(
+    "dimerN.long_15to1_localized",
+    section=SECTION,
+    location="Fig. longchains(a)",
+    claim="15:1, 1000 beads, steel striker 1.37 m/s, g = 0: well-formed localized pulses",
+    paper=True,
+    comparator="bool",
+    long=True,
+    topics=("long chains",),
+)
 def _l15(ctx):
     r = long_run(ctx, "15:1", 1000, "steel")
     ctx.figures["long_15to1"] = r
     dom, last, lo, hi = late_dominance(r, 16)
-    return Outcome(dom >= 2, convention="'localized pulse': median over the last 20% of the "
-                   "snapshots of (largest force / largest force more than one cell = 16 beads "
-                   "away) >= 2",
-                   sensitivity={"median dominance": dom,
-                                "final snapshot only (the first criterion used)": last,
-                                "min/max over the last 20%": (lo, hi),
-                                "energy drift": r.energy_drift, "wall time (s)": r.wall_time},
-                   evidence="the first criterion (final snapshot only) gave 1.95 (< 2) although the "
-                            "space-time diagram shows one clean pulse: a single snapshot samples "
-                            "the fluctuating peak at one phase (the peak between two beads lowers "
-                            "the bead forces); the median over snapshots was adopted for all "
-                            "long-chain rows for that reason, after seeing this value (disclosed)")
+    return Outcome(
+        dom >= 2,
+        convention="'localized pulse': median over the last 20% of the "
+        "snapshots of (largest force / largest force more than one cell = 16 beads "
+        "away) >= 2",
+        sensitivity={
+            "median dominance": dom,
+            "final snapshot only (the first criterion used)": last,
+            "min/max over the last 20%": (lo, hi),
+            "energy drift": r.energy_drift,
+            "wall time (s)": r.wall_time,
+        },
+        evidence="the first criterion (final snapshot only) gave 1.95 (< 2) although "
+        "the "
+        "space-time diagram shows one clean pulse: a single snapshot samples "
+        "the fluctuating peak at one phase (the peak between two beads lowers "
+        "the bead forces); the median over snapshots was adopted for all "
+        "long-chain rows for that reason, after seeing this value (disclosed)",
+    )
 
 
-@check("dimerN.long_15to1_fluctuates", section=SECTION, location="Fig. longchains(a)",
-       claim="15:1: the pulse shape never stabilizes fully (fluctuations in the peak), unlike "
-             "smaller N1", paper=True, comparator="bool", long=True, topics=("long chains",))
+@check(
+    "dimerN.long_15to1_fluctuates",
+    section=SECTION,
+    location="Fig. longchains(a)",
+    claim="15:1: the pulse shape never stabilizes fully (fluctuations in the peak), unlike "
+    "smaller N1",
+    paper=True,
+    comparator="bool",
+    long=True,
+    topics=("long chains",),
+)
 def _l15f(ctx):
     r = long_run(ctx, "15:1", 1000, "steel")
     tab = peak_table(r, range(481, 961))
@@ -278,30 +449,50 @@ def _l15f(ctx):
     r2 = ctx.run("steel:ptfe", "2:1", 300, striker="steel", velocity=1.37, gravity=False)
     tab2 = peak_table(r2, range(151, 271))
     cv2 = _cv_per_position(tab2, 3)
-    return Outcome(cv15 > 2 * cv2, convention="fluctuation = relative std of the peak force at the "
-                   "same position in the cell over the second half of the run (mean over positions); "
-                   "'does not stabilize' = more than twice that of a 300-bead 2:1 chain",
-                   sensitivity={"15:1 rel. std": cv15, "2:1 rel. std": cv2})
+    return Outcome(
+        cv15 > 2 * cv2,
+        convention="fluctuation = relative std of the peak force at the "
+        "same position in the cell over the second half of the run (mean over "
+        "positions); "
+        "'does not stabilize' = more than twice that of a 300-bead 2:1 chain",
+        sensitivity={"15:1 rel. std": cv15, "2:1 rel. std": cv2},
+    )
 
 
 def _cv_per_position(tab, per):
     b, f = tab["beads"], tab["force"]
-    cvs = [np.nanstd(f[b % per == r]) / np.nanmean(f[b % per == r]) for r in range(per)
-           if np.any(b % per == r)]
+    cvs = [
+        np.nanstd(f[b % per == r]) / np.nanmean(f[b % per == r])
+        for r in range(per)
+        if np.any(b % per == r)
+    ]
     return float(np.nanmean(cvs))
 
 
-@check("dimerN.long_1to10", section=SECTION, location="Fig. longchains(b)",
-       claim="1:10, 500 beads, PTFE striker 1.37 m/s, g = 0: a larger peak, but not a pulse "
-             "significantly larger than its surrounding peaks", paper=True, comparator="bool",
-       long=True, topics=("long chains",))
+@check(
+    "dimerN.long_1to10",
+    section=SECTION,
+    location="Fig. longchains(b)",
+    claim="1:10, 500 beads, PTFE striker 1.37 m/s, g = 0: a larger peak, but not a pulse "
+    "significantly larger than its surrounding peaks",
+    paper=True,
+    comparator="bool",
+    long=True,
+    topics=("long chains",),
+)
 def _l110(ctx):
     r = long_run(ctx, "1:10", 500, "ptfe")
     ctx.figures["long_1to10"] = r
     dom, last, lo, hi = late_dominance(r, 11)
-    return Outcome(dom < 2, convention="same dominance criterion as the 15:1 row (median over the "
-                   "last 20% of snapshots, factor 2, one cell = 11 beads)",
-                   sensitivity={"median dominance": dom, "final snapshot only": last,
-                                "min/max over the last 20%": (lo, hi),
-                                                    "energy drift": r.energy_drift,
-                                                    "wall time (s)": r.wall_time})
+    return Outcome(
+        dom < 2,
+        convention="same dominance criterion as the 15:1 row (median over the "
+        "last 20% of snapshots, factor 2, one cell = 11 beads)",
+        sensitivity={
+            "median dominance": dom,
+            "final snapshot only": last,
+            "min/max over the last 20%": (lo, hi),
+            "energy drift": r.energy_drift,
+            "wall time (s)": r.wall_time,
+        },
+    )

@@ -43,103 +43,205 @@ def _tolw(value, decimals):
 
 def _summ(ctx, key):
     from lwa.chain.measure import summarize
+
     m, c, n, st, v, s = TRIMERS[key]
     return summarize(ctx.run(m, c, n, striker=st, velocity=v), s)
 
 
 for _key, _paper, _dec in (("sbp", 160.0, -1), ("sgn", 286.0, 0), ("spr", 56.0, 1)):
+
     def _make(key, paper, dec):
         m, c, n, st, v, s = TRIMERS[key]
         tol, why = _tol(paper, dec)
 
-        @check(f"trimer.{key}.speed", section=SECTION, location="Figs. oneoneone, othertrimers",
-               claim=f"{NAMES[key]} ({n} beads, {st} striker {v} m/s): pulse speed about {paper:g} m/s "
-                     "numerically", paper=paper, unit="m/s", tol=tol, reason=why,
-               topics=("numerics: trimers",))
+        @check(
+            f"trimer.{key}.speed",
+            section=SECTION,
+            location="Figs. oneoneone, othertrimers",
+            claim=f"{NAMES[key]} ({n} beads, {st} striker {v} m/s): pulse speed about "
+            f"{paper:g} m/s "
+            "numerically",
+            paper=paper,
+            unit="m/s",
+            tol=tol,
+            reason=why,
+            topics=("numerics: trimers",),
+        )
         def f(ctx):
             j = s[0]
             eq = [(j, j + 3 * q) for q in (2, 3, 4) if j + 3 * q < n]  # same bead of the cell
-            return speed_outcome(ctx, m, c, n, st, v, s, alt_pairs=eq,
-                                 convention="first and second beads shown in the figure")
+            return speed_outcome(
+                ctx,
+                m,
+                c,
+                n,
+                st,
+                v,
+                s,
+                alt_pairs=eq,
+                convention="first and second beads shown in the figure",
+            )
+
         return f
+
     _make(_key, _paper, _dec)
 
-for _key, _paper, _dec, _unit in (("sbp", 4.3, 1, "particles"), ("sbp", 1.4, 1, "cells"),
-                                  ("sgn", 1.6, 1, "cells"), ("spr", 1.4, 1, "cells")):
+for _key, _paper, _dec, _unit in (
+    ("sbp", 4.3, 1, "particles"),
+    ("sbp", 1.4, 1, "cells"),
+    ("sgn", 1.6, 1, "cells"),
+    ("spr", 1.4, 1, "cells"),
+):
+
     def _makew(key, paper, dec, unit):
         m, c, n, st, v, s = TRIMERS[key]
         tol, why = _tolw(paper, dec)
 
-        @check(f"trimer.{key}.fwhm_{unit}", section=SECTION, location="Sec. Chains of Trimers",
-               claim=f"{NAMES[key]}: FWHM about {paper} {unit} numerically", paper=paper, unit=unit,
-               tol=tol, reason=why, topics=("numerics: trimers",))
+        @check(
+            f"trimer.{key}.fwhm_{unit}",
+            section=SECTION,
+            location="Sec. Chains of Trimers",
+            claim=f"{NAMES[key]}: FWHM about {paper} {unit} numerically",
+            paper=paper,
+            unit=unit,
+            tol=tol,
+            reason=why,
+            topics=("numerics: trimers",),
+        )
         def f(ctx):
             o = fwhm_outcome(ctx, m, c, n, st, v, s)
             if unit == "cells":
                 o.computed = o.computed / 3
-                o.sensitivity = {k: (x / 3 if isinstance(x, float) else x)
-                                 for k, x in o.sensitivity.items()}
+                o.sensitivity = {
+                    k: (x / 3 if isinstance(x, float) else x) for k, x in o.sensitivity.items()
+                }
                 o.convention += "; divided by 3 beads per cell"
             return o
+
         return f
+
     _makew(_key, _paper, _dec, _unit)
 
 for _id, _claim, _paper, _unit, _fn in (
-        ("trimer.sbp.speed_exp", "steel:bronze:PTFE: about 115 m/s experimentally", 115.0, "m/s",
-         lambda ctx: _summ(ctx, "sbp").speed_m_per_s),
-        ("trimer.sbp.fwhm_exp", "steel:bronze:PTFE: FWHM about 4.2 particles experimentally", 4.2,
-         "particles", lambda ctx: _summ(ctx, "sbp").fwhm_beads_mean),
-        ("trimer.sgn.speed_exp", "steel:glass:nylon: about 220 m/s experimentally", 220.0, "m/s",
-         lambda ctx: _summ(ctx, "sgn").speed_m_per_s),
-        ("trimer.spr.speed_exp", "steel:PTFE:rubber: about 33.9 m/s experimentally", 33.9, "m/s",
-         lambda ctx: _summ(ctx, "spr").speed_m_per_s)):
-    experiment_row(_id, location="Sec. Chains of Trimers", claim=_claim, paper=_paper, unit=_unit,
-                   model=_fn, section=SECTION, topics=("numerics: trimers",))
+    (
+        "trimer.sbp.speed_exp",
+        "steel:bronze:PTFE: about 115 m/s experimentally",
+        115.0,
+        "m/s",
+        lambda ctx: _summ(ctx, "sbp").speed_m_per_s,
+    ),
+    (
+        "trimer.sbp.fwhm_exp",
+        "steel:bronze:PTFE: FWHM about 4.2 particles experimentally",
+        4.2,
+        "particles",
+        lambda ctx: _summ(ctx, "sbp").fwhm_beads_mean,
+    ),
+    (
+        "trimer.sgn.speed_exp",
+        "steel:glass:nylon: about 220 m/s experimentally",
+        220.0,
+        "m/s",
+        lambda ctx: _summ(ctx, "sgn").speed_m_per_s,
+    ),
+    (
+        "trimer.spr.speed_exp",
+        "steel:PTFE:rubber: about 33.9 m/s experimentally",
+        33.9,
+        "m/s",
+        lambda ctx: _summ(ctx, "spr").speed_m_per_s,
+    ),
+):
+    experiment_row(
+        _id,
+        location="Sec. Chains of Trimers",
+        claim=_claim,
+        paper=_paper,
+        unit=_unit,
+        model=_fn,
+        section=SECTION,
+        topics=("numerics: trimers",),
+    )
 
 
 for _key, _h, _v in (("sgn", 0.04, 0.89), ("spr", 0.15, 1.72)):
+
     def _maked(key, h, v):
-        @check(f"trimer.{key}.drop_height", section=SECTION, location="Sec. Chains of Trimers vs "
-               "Fig. othertrimers caption", claim=f"{NAMES[key]}: striker dropped from {100 * h:g} cm "
-               f"= impact at {v} m/s", paper=v, unit="m/s", tol=rounding_tolerance(v, 2) + 0.01,
-               reason="the caption's rounding plus 1% for drag/friction",
-               topics=("numerics: trimers",))
+        @check(
+            f"trimer.{key}.drop_height",
+            section=SECTION,
+            location="Sec. Chains of Trimers vs Fig. othertrimers caption",
+            claim=f"{NAMES[key]}: striker dropped from {100 * h:g} cm = impact at {v} m/s",
+            paper=v,
+            unit="m/s",
+            tol=rounding_tolerance(v, 2) + 0.01,
+            reason="the caption's rounding plus 1% for drag/friction",
+            topics=("numerics: trimers",),
+        )
         def f(ctx):
             return Outcome(drop_velocity(h), convention="free fall sqrt(2 g h)")
+
         return f
+
     _maked(_key, _h, _v)
 
 
-@check("trimer.caption_materials", section=SECTION, location="Figs. oneoneone, othertrimers, "
-       "directtrimer captions", claim="bead 12 PTFE, 20 bronze, 28 steel (steel:bronze:PTFE); "
-       "7 steel, 17 PTFE (steel:PTFE:rubber); 13 steel (steel:glass:nylon)", paper=True,
-       comparator="bool", topics=("numerics: trimers",))
+@check(
+    "trimer.caption_materials",
+    section=SECTION,
+    location="Figs. oneoneone, othertrimers, directtrimer captions",
+    claim="bead 12 PTFE, 20 bronze, 28 steel (steel:bronze:PTFE); "
+    "7 steel, 17 PTFE (steel:PTFE:rubber); 13 steel (steel:glass:nylon)",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: trimers",),
+)
 def _mats(ctx):
-    got = {"sbp 12": material_of("steel:bronze:ptfe", "1:1:1", 12),
-           "sbp 20": material_of("steel:bronze:ptfe", "1:1:1", 20),
-           "sbp 28": material_of("steel:bronze:ptfe", "1:1:1", 28),
-           "spr 7": material_of("steel:ptfe:rubber", "1:1:1", 7),
-           "spr 17": material_of("steel:ptfe:rubber", "1:1:1", 17),
-           "sgn 13": material_of("steel:glass:nylon", "1:1:1", 13)}
+    got = {
+        "sbp 12": material_of("steel:bronze:ptfe", "1:1:1", 12),
+        "sbp 20": material_of("steel:bronze:ptfe", "1:1:1", 20),
+        "sbp 28": material_of("steel:bronze:ptfe", "1:1:1", 28),
+        "spr 7": material_of("steel:ptfe:rubber", "1:1:1", 7),
+        "spr 17": material_of("steel:ptfe:rubber", "1:1:1", 17),
+        "sgn 13": material_of("steel:glass:nylon", "1:1:1", 13),
+    }
     want = ["ptfe", "bronze", "steel", "steel", "ptfe", "steel"]
-    return Outcome(list(got.values()) == want, convention="bead 1 = first-named material",
-                   sensitivity=got)
+    return Outcome(
+        list(got.values()) == want, convention="bead 1 = first-named material", sensitivity=got
+    )
 
 
-@check("trimer.name_typo", section=SECTION, location="Sec. Chains of Trimers, 2nd-last paragraph",
-       claim="'clearly discerned both experimentally and numerically for the steel:bronze:PTFE and "
-             "Steel:PTFE:nylon chains'", paper=True, comparator="bool", kind="inconsistency",
-       topics=("inconsistency",))
+@check(
+    "trimer.name_typo",
+    section=SECTION,
+    location="Sec. Chains of Trimers, 2nd-last paragraph",
+    claim="'clearly discerned both experimentally and numerically for the steel:bronze:PTFE and "
+    "Steel:PTFE:nylon chains'",
+    paper=True,
+    comparator="bool",
+    kind="inconsistency",
+    topics=("inconsistency",),
+)
 def _typo(ctx):
-    return Outcome(False, convention="the studied trimers are steel:bronze:PTFE, steel:glass:nylon, "
-                   "steel:PTFE:rubber (Sec. Experimental Setup, Table trimerprop)",
-                   evidence="no steel:PTFE:nylon trimer was studied; steel:glass:nylon is meant")
+    return Outcome(
+        False,
+        convention="the studied trimers are steel:bronze:PTFE, "
+        "steel:glass:nylon, "
+        "steel:PTFE:rubber (Sec. Experimental Setup, Table trimerprop)",
+        evidence="no steel:PTFE:nylon trimer was studied; steel:glass:nylon is meant",
+    )
 
 
-@check("trimer.skewness", section=SECTION, location="Sec. Chains of Trimers",
-       claim="pulses are not perfectly symmetric near the top of the chains; the skewness "
-             "disappears as the pulse moves down", paper=True, comparator="bool",
-       topics=("numerics: trimers",))
+@check(
+    "trimer.skewness",
+    section=SECTION,
+    location="Sec. Chains of Trimers",
+    claim="pulses are not perfectly symmetric near the top of the chains; the skewness "
+    "disappears as the pulse moves down",
+    paper=True,
+    comparator="bool",
+    topics=("numerics: trimers",),
+)
 def _skew(ctx):
     out = {}
     ok = True
@@ -151,6 +253,11 @@ def _skew(ctx):
         out[f"{key} rise/fall early (4-6)"] = float(early)
         out[f"{key} rise/fall late"] = float(late)
         ok &= abs(late - 1) < abs(early - 1)
-    return Outcome(bool(ok), convention="rise/fall time ratio at half maximum of F_m(t) (1 = "
-                   "symmetric), mean over one cell near the top (beads 4-6) and one near the bottom "
-                   "(n-10..n-8); all three trimers", sensitivity=out)
+    return Outcome(
+        bool(ok),
+        convention="rise/fall time ratio at half maximum of F_m(t) (1 = "
+        "symmetric), mean over one cell near the top (beads 4-6) and one near the "
+        "bottom "
+        "(n-10..n-8); all three trimers",
+        sensitivity=out,
+    )

@@ -14,25 +14,66 @@ from paper_checks.runner import QUICK_SKIP, load_sections
 
 #: Claims named explicitly in issue 4 -> an id that must exist in the registry.
 REQUIRED_IDS = [
-    "theory.b1", "theory.b2", "theory.b3", "theory.b4", "theory.tau", "theory.G", "theory.H",
-    "theory.I", "theory.p", "theory.a", "theory.mu", "theory.eta", "theory.sigma",
-    "theory.eq6_solution", "theory.beta_closed_form_k32", "theory.monomer_beta",
-    "theory.monomer_width", "theory.heavy_beta", "theory.heavy_width", "theory.B_scaling",
-    "theory.F_scaling", "theory.fig_beta_omega0", "theory.fig_beta_omega1",
-    "theory.fig_local_symmetry", "theory.omega_symmetry",
-    "dimer11.uniform.speed", "dimer11.uniform.fwhm", "dimer11.steel_ptfe.speed",
-    "dimer11.steel_rubber.wider_slower", "dimer11.steel_bronze.speed", "dimer11.steel_bronze.fwhm",
-    "dimer11.ptfe_glass.speed", "dimer11.ptfe_glass.fwhm", "dimer11.ptfe_nylon.difficulty",
-    "dimer11.formation", "dimerN.speed_increases", "dimerN.stabilization_2to1",
-    "dimerN.stabilization_3to1", "dimerN.stabilization_4to1", "dimerN.stabilization_5to1",
-    "dimerN.1to5_trains", "dimerN.robust_N1_22", "dimerN.long_15to1_localized",
-    "dimerN.long_1to10", "trimer.sbp.speed", "trimer.sgn.speed", "trimer.spr.speed",
-    "comparison.gamma_no_gravity", "comparison.gamma_gravity_lower",
-    "comparison.fwhm_error_equal", "comparison.fwhm_error_heavy", "comparison.fwhm_error_true",
+    "theory.b1",
+    "theory.b2",
+    "theory.b3",
+    "theory.b4",
+    "theory.tau",
+    "theory.G",
+    "theory.H",
+    "theory.I",
+    "theory.p",
+    "theory.a",
+    "theory.mu",
+    "theory.eta",
+    "theory.sigma",
+    "theory.eq6_solution",
+    "theory.beta_closed_form_k32",
+    "theory.monomer_beta",
+    "theory.monomer_width",
+    "theory.heavy_beta",
+    "theory.heavy_width",
+    "theory.B_scaling",
+    "theory.F_scaling",
+    "theory.fig_beta_omega0",
+    "theory.fig_beta_omega1",
+    "theory.fig_local_symmetry",
+    "theory.omega_symmetry",
+    "dimer11.uniform.speed",
+    "dimer11.uniform.fwhm",
+    "dimer11.steel_ptfe.speed",
+    "dimer11.steel_rubber.wider_slower",
+    "dimer11.steel_bronze.speed",
+    "dimer11.steel_bronze.fwhm",
+    "dimer11.ptfe_glass.speed",
+    "dimer11.ptfe_glass.fwhm",
+    "dimer11.ptfe_nylon.difficulty",
+    "dimer11.formation",
+    "dimerN.speed_increases",
+    "dimerN.stabilization_2to1",
+    "dimerN.stabilization_3to1",
+    "dimerN.stabilization_4to1",
+    "dimerN.stabilization_5to1",
+    "dimerN.1to5_trains",
+    "dimerN.robust_N1_22",
+    "dimerN.long_15to1_localized",
+    "dimerN.long_1to10",
+    "trimer.sbp.speed",
+    "trimer.sgn.speed",
+    "trimer.spr.speed",
+    "comparison.gamma_no_gravity",
+    "comparison.gamma_gravity_lower",
+    "comparison.fwhm_error_equal",
+    "comparison.fwhm_error_heavy",
+    "comparison.fwhm_error_true",
     "comparison.fwhm_steady_bead4",
     # inconsistencies the chain engineer reported
-    "setup.staticsetup_units", "setup.delta1_striker", "dimer11.steel_bronze.bead_count",
-    "dimer11.steel_bronze.drop_height", "trimer.name_typo", "setup.sensor_beads",
+    "setup.staticsetup_units",
+    "setup.delta1_striker",
+    "dimer11.steel_bronze.bead_count",
+    "dimer11.steel_bronze.drop_height",
+    "trimer.name_typo",
+    "setup.sensor_beads",
 ]
 
 
@@ -54,14 +95,29 @@ def test_claims_are_complete():
 
 
 def _claim(**kw):
-    base = dict(id="x", section="s", location="l", claim="c", paper=100.0, comparator="rel",
-                tolerance=0.02, tolerance_reason="r")
+    base = dict(
+        id="x",
+        section="s",
+        location="l",
+        claim="c",
+        paper=100.0,
+        comparator="rel",
+        tolerance=0.02,
+        tolerance_reason="r",
+    )
     base.update(kw)
     return Claim(**base)
 
 
-@pytest.mark.parametrize("computed, verdict", [(101.0, "reproduced"), (98.0, "reproduced"),
-                                               (103.0, "not reproduced"), (50.0, "not reproduced")])
+@pytest.mark.parametrize(
+    "computed, verdict",
+    [
+        (101.0, "reproduced"),
+        (98.0, "reproduced"),
+        (103.0, "not reproduced"),
+        (50.0, "not reproduced"),
+    ],
+)
 def test_relative_verdict(computed, verdict):
     assert decide(_claim(), Outcome(computed)).verdict == verdict
 
@@ -81,11 +137,17 @@ def test_errors_and_bad_types_never_pass():
 def test_bool_le_abs_and_not_checkable():
     assert decide(_claim(comparator="bool", paper=True), Outcome(False)).verdict == "not reproduced"
     assert decide(_claim(comparator="bool", paper=True), Outcome(True)).verdict == "reproduced"
-    assert decide(_claim(comparator="le", paper=4, tolerance=0.125), Outcome(9)).verdict \
+    assert (
+        decide(_claim(comparator="le", paper=4, tolerance=0.125), Outcome(9)).verdict
         == "not reproduced"
-    assert decide(_claim(comparator="le", paper=10, tolerance=0), Outcome(9)).verdict == "reproduced"
-    assert decide(_claim(comparator="abs", paper=0.2, tolerance=0.01), Outcome(0.25)).verdict \
+    )
+    assert (
+        decide(_claim(comparator="le", paper=10, tolerance=0), Outcome(9)).verdict == "reproduced"
+    )
+    assert (
+        decide(_claim(comparator="abs", paper=0.2, tolerance=0.01), Outcome(0.25)).verdict
         == "not reproduced"
+    )
     r = decide(_claim(), Outcome(100.0, not_checkable="experiment"))
     assert r.verdict == "not checkable" and r.reason == "experiment"
     assert decide(_claim(), None, skipped=QUICK_SKIP).verdict == "not checkable"
@@ -96,8 +158,9 @@ def quick_report(tmp_path_factory):
     from paper_checks.cli import run
 
     out = tmp_path_factory.mktemp("report")
-    args = SimpleNamespace(quick=True, output=str(out), only=None, no_figures=False,
-                           no_progress=True, format="text")
+    args = SimpleNamespace(
+        quick=True, output=str(out), only=None, no_figures=False, no_progress=True, format="text"
+    )
     assert run(args) == 0
     return out
 
