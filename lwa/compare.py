@@ -138,6 +138,7 @@ DEFAULT_VELOCITIES = (0.5, 1.0, 2.0)
 
 _BIN = 0.05  # profile bin width (D)
 _XI_RANGE = 12.0  # profile half-range collected around the peak (D)
+_MAX_FIT = 20000  # samples used by the arch fit (uniform subsample)
 
 
 # -- input checks -----------------------------------------------------------------------
@@ -294,7 +295,7 @@ class PulseMeasurement:
         Cross-check: FWHM of the co-moving mean profile (it averages the pulse over its
         lattice phases, which smears the pairing of contacts around a light bead).
     fwhm_strain_snapshot : float
-        Cross-check: mean spline FWHM of ~200 instantaneous profiles.
+        Cross-check: mean spline FWHM of ~80 instantaneous profiles.
     amplitude_constant : float
         ``B / V_s^(2/(k-1))``.
     wake : float
@@ -636,13 +637,16 @@ def fit_arch(xi, strain, k, *, guess=None) -> ArchFit:
         b0 = 2.0 * math.acos(2.0 ** (-1.0 / power)) / fw
         guess = (float(y[i]), b0, float(xi[i]))
 
+    if xi.size > _MAX_FIT:  # a uniform subsample: the fit needs no more
+        pick = np.linspace(0, xi.size - 1, _MAX_FIT).astype(int)
+        xi, y = xi[pick], y[pick]
+
     def resid(p):
         return _arch(xi, p[0], p[1], p[2], power) - y
 
-    sol = least_squares(resid, np.asarray(guess, float), method="trf",
-                        bounds=([0, 1e-6, -np.inf], [np.inf, np.inf, np.inf]),
-                        x_scale="jac", xtol=1e-12, ftol=1e-12)
-    B, b, x0 = (float(v) for v in sol.x)
+    sol = least_squares(resid, np.asarray(guess, float), method="lm", x_scale="jac",
+                        xtol=1e-12, ftol=1e-12)
+    B, b, x0 = float(sol.x[0]), abs(float(sol.x[1])), float(sol.x[2])
     rms = float(np.sqrt(np.mean(sol.fun**2)) / B) if B > 0 else math.nan
     return ArchFit(B, b, x0, rms, (float(xi.min()), float(xi.max())), int(xi.size))
 
@@ -717,7 +721,7 @@ def _hump(centres, mean):
     return fw, a, b, ip, wake
 
 
-def _snapshot_fwhm(t, d, x, tpk, n_snap=200):
+def _snapshot_fwhm(t, d, x, tpk, n_snap=80):
     """Mean spline FWHM of instantaneous profiles whose peak lies inside the window."""
     from .chain.measure import spatial_fwhm
 
@@ -736,16 +740,17 @@ def _snapshot_fwhm(t, d, x, tpk, n_snap=200):
     return float(np.mean(out)) if out else math.nan
 
 
-def _window_stats(t, d, x, k, omega, sel):
+def _window_stats(t, d, x, k, omega, sel, contacts):
     """Speed, peak and FWHMs over the window contacts ``sel`` (boolean mask)."""
     cols = np.flatnonzero(sel)
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        return _window_stats_inner(t, d, x, k, omega, cols)
+        return _window_stats_inner(t, d, x, k, omega, cols, contacts[cols])
 
 
-def _window_stats_inner(t, d, x, k, omega, cols):
-    tpk, B_c, i_c = _peaks(t, d[:, cols])
+def _window_stats_inner(t, d, x, k, omega, cols, numbers):
+    dT = np.ascontiguousarray(d[:, cols].T)  # one row per contact
+    tpk, B_c, i_c = _peaks(t, dT.T)
     xs = x[cols]
     lin = np.polyfit(xs, tpk, 1)
     c = 1.0 / lin[0]
@@ -753,13 +758,13 @@ def _window_stats_inner(t, d, x, k, omega, cols):
     # slowly as it decays)
     traj = np.polyfit(tpk, xs, 2)
     c_loc = np.polyval(np.polyder(traj), tpk)
-    fw_s = np.array([_temporal_fwhm(t, d[:, j], i_c[n], B_c[n])
-                     for n, j in enumerate(cols)]) * c_loc
-    fw_f = np.array([_temporal_fwhm(t, d[:, j] ** k, i_c[n], B_c[n] ** k)
-                     for n, j in enumerate(cols)]) * c_loc
+    fw_s = np.array([_temporal_fwhm(t, dT[n], i_c[n], B_c[n])
+                     for n in range(cols.size)]) * c_loc
+    fw_f = np.array([_temporal_fwhm(t, dT[n] ** k, i_c[n], B_c[n] ** k)
+                     for n in range(cols.size)]) * c_loc
     Vs = float(theory.rescaled_speed(c, k, 1.0, 1.0, omega))
     B = float(np.mean(B_c))
-    odd = ((cols + 1) % 2) == 1  # contact number c = column + 1; odd c: bead c has mass 1
+    odd = (numbers % 2) == 1  # odd contact c: bead c (above it) has mass 1
     kinds_s = (float(np.nanmedian(fw_s[odd])), float(np.nanmedian(fw_s[~odd])))
     kinds_f = (float(np.nanmedian(fw_f[odd])), float(np.nanmedian(fw_f[~odd])))
     st = {
@@ -873,14 +878,18 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *, beads:
     else:  # pragma: no cover - the pulse always arrives
         raise RuntimeError(f"the pulse did not reach bead {beads - 20} (omega={omega}, k={k})")
     t = res.t
-    d = res.overlaps[:, 1:beads]  # contacts 1..beads-1
-    x = np.arange(1, beads) + 0.5
-    contacts = np.arange(1, beads)
+    # overlaps of contacts c0..c1 only (the window and a margin for the snapshots)
+    c0, c1 = lo - 15, min(hi + 15, beads - 1)
+    u = res.u
+    d = np.maximum(u[:, c0:c1 + 1] - u[:, c0 + 1:c1 + 2], 0.0)
+    del u
+    contacts = np.arange(c0, c1 + 1)
+    x = contacts + 0.5
     sel = (contacts >= lo) & (contacts <= hi)
-    full = _window_stats(t, d, x, k, omega, sel)
+    full = _window_stats(t, d, x, k, omega, sel, contacts)
     mid = (lo + hi) // 2
-    first = _window_stats(t, d, x, k, omega, sel & (contacts < mid))
-    second = _window_stats(t, d, x, k, omega, sel & (contacts >= mid))
+    first = _window_stats(t, d, x, k, omega, sel & (contacts < mid), contacts)
+    second = _window_stats(t, d, x, k, omega, sel & (contacts >= mid), contacts)
     settle = {}
     for q in ("fwhm_strain", "fwhm_force", "peak_strain", "speed", "amplitude_constant"):
         a, b = first[q], second[q]
