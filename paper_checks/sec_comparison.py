@@ -191,9 +191,18 @@ for _mat, _cell in (
 
 # --- FWHM evolution -------------------------------------------------------------------
 def fwhm_profile(ctx):
-    """Per-bead FWHM (beads) of the 38-bead 1:1 steel:PTFE chain at 1.37 m/s (gravity)."""
+    """Per-bead FWHM (beads) of the 38-bead 1:1 steel:PTFE chain at 1.37 m/s (gravity).
+
+    ``fwhm_beads``: temporal FWHM x local speed; ``spatial_fwhm``: FWHM of the profile
+    j -> F_m(j) at the instant the pulse peaks on each bead.
+    """
+    from lwa.chain.measure import spatial_fwhm_at
+
     r = ctx.run("steel:ptfe", "1:1", 38, striker="steel", velocity=1.37)
     tab = peak_table(r, range(1, 38))
+    tab["spatial_fwhm"] = np.array(
+        [spatial_fwhm_at(r, float(t)) if np.isfinite(t) else np.nan for t in tab["time"]]
+    )
     ctx.figures["fwhm_profile"] = tab
     return tab
 
@@ -216,6 +225,9 @@ def _averages(tab):
         "median 4-34": float(np.median(w[ok & (b >= 4) & (b <= 34)])),
         "steel beads 4-34": float(np.mean(w[ok & (b >= 4) & (b <= 34) & (b % 2 == 1)])),
         "PTFE beads 4-34": float(np.mean(w[ok & (b >= 4) & (b <= 34) & (b % 2 == 0)])),
+        "spatial FWHM, beads 4-34": float(
+            np.nanmean(tab["spatial_fwhm"][(b >= 4) & (b <= 34)])
+        ),
     }
 
 
