@@ -41,6 +41,12 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
         help="run only the checks whose id starts with one of these",
     )
     p.add_argument("--no-figures", action="store_true", help="do not draw the figures")
+    p.add_argument(
+        "--jobs",
+        type=int,
+        default=2,
+        help="processes (full mode: the long chains run in a worker; default 2)",
+    )
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     p.add_argument(
         "--format",
@@ -68,7 +74,19 @@ def run(args) -> int:
     t0 = time.perf_counter()
     ctx = Context(quick=args.quick)
     progress = False if args.no_progress else None
-    rows = run_checks(ctx, only=args.only, progress=progress)
+    pool = None
+    if not args.quick and not args.only and args.jobs > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        from .sec_dimersN import long_jobs
+
+        pool = ProcessPoolExecutor(max_workers=args.jobs - 1)
+        ctx.prefetch(pool, long_jobs())
+    try:
+        rows = run_checks(ctx, only=args.only, progress=progress)
+    finally:
+        if pool is not None:
+            pool.shutdown(cancel_futures=True)
     figures = [] if args.no_figures else make_figures(ctx, args.output)
     elapsed = time.perf_counter() - t0
     payload = write_report(rows, args.output, quick=args.quick, elapsed=elapsed, figures=figures)

@@ -46,6 +46,28 @@ def material_of(materials: str, cell: str, j: int) -> str:
     return seq[(j - 1) % len(seq)]
 
 
+def _run_key(materials, cell, beads, striker, velocity, gravity, sim_kwargs) -> tuple:
+    return (
+        materials,
+        cell,
+        beads,
+        striker,
+        round(float(velocity), 12),
+        gravity,
+        tuple(sorted(sim_kwargs.items())),
+    )
+
+
+def _run_job(materials, cell, beads, striker, velocity, gravity, sim_kwargs):
+    """Build and integrate one Hertzian chain (module level: usable in a process pool)."""
+    from lwa.chain import hertz_chain, simulate
+
+    chain = hertz_chain(materials, cell, beads, striker=striker, gravity=gravity)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return simulate(chain, velocity, progress=False, **sim_kwargs)
+
+
 class Context:
     """One run: quick flag, simulation cache, figure data.
 
@@ -58,6 +80,7 @@ class Context:
     def __init__(self, quick: bool = False):
         self.quick = quick
         self._cache: dict = {}
+        self._futures: dict = {}
         self.figures: dict = {}
 
     def run(
@@ -77,23 +100,33 @@ class Context:
         -------
         lwa.chain.SimulationResult
         """
-        from lwa.chain import hertz_chain, simulate
-
-        key = (
-            materials,
-            cell,
-            beads,
-            striker,
-            round(float(velocity), 12),
-            gravity,
-            tuple(sorted(sim_kwargs.items())),
-        )
+        key = _run_key(materials, cell, beads, striker, velocity, gravity, sim_kwargs)
+        if key not in self._cache and key in self._futures:
+            self._cache[key] = self._futures.pop(key).result()
         if key not in self._cache:
-            chain = hertz_chain(materials, cell, beads, striker=striker, gravity=gravity)
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", RuntimeWarning)
-                self._cache[key] = simulate(chain, velocity, progress=False, **sim_kwargs)
+            self._cache[key] = _run_job(
+                materials, cell, beads, striker, velocity, gravity, sim_kwargs
+            )
         return self._cache[key]
+
+    def prefetch(self, pool, jobs) -> None:
+        """Start runs in a process pool; :meth:`run` with the same arguments waits for them.
+
+        Parameters
+        ----------
+        pool : concurrent.futures.Executor
+        jobs : iterable of dict
+            Keyword arguments of :meth:`run` (``materials, cell, beads, striker, velocity,
+            gravity`` and simulation keywords).
+        """
+        for job in jobs:
+            job = dict(job)
+            args = [
+                job.pop(n) for n in ("materials", "cell", "beads", "striker", "velocity", "gravity")
+            ]
+            key = _run_key(*args, job)
+            if key not in self._cache and key not in self._futures:
+                self._futures[key] = pool.submit(_run_job, *args, job)
 
     def run_nondim(self, masses, beads, *, velocity=1.0, k=1.5, stop_at_bead=None, **kw):
         """Integrate a non-dimensional chain (theory units; bead 1 kicked, no wall)."""

@@ -67,6 +67,9 @@ def run_checks(ctx, *, only=None, progress: bool | None = None) -> list[Row]:
         only = tuple(only)
         items = [(i, cf) for i, cf in items if i.startswith(only)]
     bar = _progress(len(items), progress)
+    order = {cid: i for i, (cid, _) in enumerate(items)}
+    # long checks last: their runs may be computing in a worker process meanwhile
+    items = [it for it in items if not it[1][0].long] + [it for it in items if it[1][0].long]
     rows = []
     for cid, (claim, func) in items:
         if bar is not None:
@@ -85,6 +88,7 @@ def run_checks(ctx, *, only=None, progress: bool | None = None) -> list[Row]:
             bar.update(1)
     if bar is not None:
         bar.close()
+    rows.sort(key=lambda r: order[r.id])
     return rows
 
 

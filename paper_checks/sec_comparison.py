@@ -225,9 +225,7 @@ def _averages(tab):
         "median 4-34": float(np.median(w[ok & (b >= 4) & (b <= 34)])),
         "steel beads 4-34": float(np.mean(w[ok & (b >= 4) & (b <= 34) & (b % 2 == 1)])),
         "PTFE beads 4-34": float(np.mean(w[ok & (b >= 4) & (b <= 34) & (b % 2 == 0)])),
-        "spatial FWHM, beads 4-34": float(
-            np.nanmean(tab["spatial_fwhm"][(b >= 4) & (b <= 34)])
-        ),
+        "spatial FWHM, beads 4-34": float(np.nanmean(tab["spatial_fwhm"][(b >= 4) & (b <= 34)])),
     }
 
 

@@ -15,7 +15,15 @@ import numpy as np
 from .context import formation_bead, leading_dominance, material_of, peak_table, trailing_ratio
 from .registry import Outcome, check
 
-__all__ = ["SECTION", "long_run", "count_pulses", "late_dominance", "equivalent_sensors"]
+__all__ = [
+    "long_jobs",
+    "long_run_job",
+    "SECTION",
+    "long_run",
+    "count_pulses",
+    "late_dominance",
+    "equivalent_sensors",
+]
 
 SECTION = "Chains of Dimers: N1:1 and 1:N2 Dimers"
 
@@ -27,23 +35,46 @@ def _summ(ctx, cell, beads=38, sensors=(13, 24), gravity=True, striker="steel", 
     return summarize(r, list(sensors))
 
 
-def long_run(ctx, cell, beads, striker, *, samples=600, event_refinement=16):
-    """A horizontal long chain (no gravity, wall far away), stopped when the pulse peak
-    reaches bead ``beads - 20``; ~``samples`` snapshots for a space-time diagram."""
+def long_run_job(cell, beads, striker, *, samples=600, event_refinement=16) -> dict:
+    """Arguments of :meth:`Context.run` for a horizontal long chain (no gravity, wall far
+    away), stopped when the pulse peak reaches bead ``beads - 20``, with ~``samples``
+    snapshots for a space-time diagram."""
     from lwa.chain import default_t_end, hertz_chain
 
     ch = hertz_chain("steel:ptfe", cell, beads, striker=striker, gravity=False)
-    si = default_t_end(ch, 1.37) / samples
-    return ctx.run(
-        "steel:ptfe",
-        cell,
-        beads,
+    return dict(
+        materials="steel:ptfe",
+        cell=cell,
+        beads=beads,
         striker=striker,
         velocity=1.37,
         gravity=False,
         stop_at_bead=beads - 20,
-        sample_interval=si,
+        sample_interval=default_t_end(ch, 1.37) / samples,
         event_refinement=event_refinement,
+    )
+
+
+#: The long runs of the full mode (prefetched in a worker process by ``lwa check``).
+LONG_JOBS = (
+    ("22:1", 23 * 44, "steel", 200),
+    ("15:1", 1000, "steel", 600),
+    ("1:10", 500, "ptfe", 600),
+)
+FLUCT_2TO1 = dict(
+    materials="steel:ptfe", cell="2:1", beads=300, striker="steel", velocity=1.37, gravity=False
+)
+
+
+def long_jobs() -> list:
+    """Keyword arguments of every long run (for :meth:`Context.prefetch`)."""
+    return [long_run_job(c, n, s, samples=k) for c, n, s, k in LONG_JOBS] + [dict(FLUCT_2TO1)]
+
+
+def long_run(ctx, cell, beads, striker, *, samples=600, event_refinement=16):
+    """Run (or fetch) a long chain, see :func:`long_run_job`."""
+    return ctx.run(
+        **long_run_job(cell, beads, striker, samples=samples, event_refinement=event_refinement)
     )
 
 
@@ -446,7 +477,7 @@ def _l15f(ctx):
     r = long_run(ctx, "15:1", 1000, "steel")
     tab = peak_table(r, range(481, 961))
     cv15 = _cv_per_position(tab, 16)
-    r2 = ctx.run("steel:ptfe", "2:1", 300, striker="steel", velocity=1.37, gravity=False)
+    r2 = ctx.run(**FLUCT_2TO1)
     tab2 = peak_table(r2, range(151, 271))
     cv2 = _cv_per_position(tab2, 3)
     return Outcome(
@@ -495,4 +526,27 @@ def _l110(ctx):
             "energy drift": r.energy_drift,
             "wall time (s)": r.wall_time,
         },
+    )
+
+
+@check(
+    "dimerN.width_5to1_30",
+    section=SECTION,
+    location="Sec. N1:1 and 1:N2 Dimers",
+    claim="the pulse size one would obtain in a 5:1 chain is about 30 particles (5 unit cells "
+    "of 6 particles), against ~5 in a uniform chain",
+    paper=30,
+    comparator="none",
+    unit="particles",
+    topics=("numerics: N1:1 and 1:N2",),
+)
+def _w51(ctx):
+    w = _summ(ctx, "5:1").fwhm_beads_mean
+    return Outcome(
+        w,
+        not_checkable="a heuristic (the 1:1 theory's '5 cells' applied to a 6-bead cell); the "
+        "long-wavelength theory of the paper covers 1:1 dimers only, so no computed value "
+        "corresponds to it",
+        evidence=f"the simulated 5:1 pulse (38 beads, sensors 13/24) has a FWHM of {w:.2f} "
+        f"beads (~{w / 6:.2f} cells)",
     )
