@@ -106,6 +106,7 @@ __all__ = [
     "CLOSURES",
     "LABELLINGS",
     "DEFAULT_VELOCITIES",
+    "DEFAULT_BEADS",
     "Profile",
     "ArchFit",
     "PulseMeasurement",
@@ -133,6 +134,8 @@ __all__ = [
 CLOSURES = ("m1", "m2", "sum")
 #: The two labellings of a chain: which of its beads the theory calls m1.
 LABELLINGS = ("heavy", "light")
+#: Default chain length (window contacts 50..210).
+DEFAULT_BEADS = 250
 #: Default kick velocities of bead 1 (the exponent of B ~ V_s^(2/(k-1)) is fitted over them).
 DEFAULT_VELOCITIES = (0.5, 1.0, 2.0)
 
@@ -246,6 +249,7 @@ class Profile:
     count: np.ndarray
 
     def to_dict(self) -> dict:
+        """The arrays as lists."""
         return {k: np.asarray(v).tolist() for k, v in asdict(self).items()}
 
 
@@ -302,6 +306,11 @@ class PulseMeasurement:
         Largest value of the mean profile outside the main hump, relative to its peak.
     split : float
         ``|FWHM_odd - FWHM_even|`` over their mean.
+    double_hump : float
+        Fraction of window contacts whose strain history, above half maximum, has a second
+        hump (a dip deeper than 10 % of the peak before a rise): the discrete pulse then
+        has internal structure, the strain FWHM spans both humps and the force FWHM
+        (k-th power) may resolve only the main one.
     alternation : float
         ``B_odd / B_even - 1``.
     decay_per_100 : float
@@ -334,6 +343,7 @@ class PulseMeasurement:
     amplitude_constant: float
     wake: float
     split: float
+    double_hump: float
     alternation: float
     decay_per_100: float
     settle: dict
@@ -346,7 +356,8 @@ class PulseMeasurement:
     n_steps: int
 
     def to_dict(self, profile: bool = False) -> dict:
-        d = {k: v for k, v in self.__dict__.items() if k not in ("fit", "profile")}
+        """All fields as JSON-ready values (the profile only if ``profile=True``)."""
+        d = {k: v for k, v in self.__dict__.items() if k not in ("fit", "profile", "result")}
         d["window"] = list(self.window)
         d["fit"] = asdict(self.fit)
         d["fit"]["xi_range"] = list(self.fit.xi_range)
@@ -361,7 +372,7 @@ class TheoryPoint:
 
     ``omega`` is the ratio the theory is evaluated at (``min(w, 1/w)`` for labelling
     ``"heavy"``, ``max(w, 1/w)`` for ``"light"``). ``exists`` is False where the arch has
-    no solution (then the lengths, and the amplitude constant where B fails, are NaN);
+    no solution (beta not real, or B not finite and positive): then every value is NaN and
     ``reason`` says why.
     """
 
@@ -401,34 +412,42 @@ class Comparison:
 
     @property
     def fwhm_strain(self) -> float:
+        """Measured FWHM of the strain (D), mean over the runs."""
         return self._mean("fwhm_strain")
 
     @property
     def fwhm_force(self) -> float:
+        """Measured FWHM of the force (D), mean over the runs."""
         return self._mean("fwhm_force")
 
     @property
     def fwhm_strain_snapshot(self) -> float:
+        """Snapshot (lattice-biased) strain FWHM (D), mean over the runs."""
         return self._mean("fwhm_strain_snapshot")
 
     @property
     def amplitude_constant(self) -> float:
+        """Measured ``B / V_s^(2/(k-1))``, mean over the runs."""
         return self._mean("amplitude_constant")
 
     @property
     def beta_fit(self) -> float:
+        """Wavenumber of the least-squares arch, mean over the runs."""
         return float(np.mean([r.fit.beta for r in self.runs]))
 
     @property
     def fit_rms(self) -> float:
+        """rms residual of the arch fit over the samples, relative to B."""
         return float(np.mean([r.fit.rms for r in self.runs]))
 
     @property
     def fit_rms_mean(self) -> float:
+        """rms residual of the arch fit over the mean profile, relative to B."""
         return float(np.mean([r.fit.rms_mean for r in self.runs]))
 
     @property
     def settled(self) -> bool:
+        """Whether the pulse settled in every run."""
         return all(r.settled for r in self.runs)
 
     @property
@@ -487,6 +506,7 @@ class Comparison:
             "fit_rms_mean": self.fit_rms_mean,
             "wake": float(np.max([r.wake for r in self.runs])),
             "split": float(np.max([r.split for r in self.runs])),
+            "double_hump": float(np.max([r.double_hump for r in self.runs])),
             "alternation": float(np.mean([r.alternation for r in self.runs])),
             "decay_per_100": float(np.mean([r.decay_per_100 for r in self.runs])),
             "settle_fwhm": float(np.max([abs(r.settle["fwhm_strain"]) for r in self.runs])),
@@ -537,9 +557,11 @@ class Sweep:
 
     @property
     def omegas(self) -> np.ndarray:
+        """The mass ratios of the sweep, sorted."""
         return np.array([c.omega for c in self.comparisons])
 
     def rows(self) -> list[dict]:
+        """One flat dict per omega (the CSV rows)."""
         return [c.row(self.closures) for c in self.comparisons]
 
     def errors(self, quantity: str, labelling: str, closure: str) -> np.ndarray:
@@ -567,6 +589,7 @@ class Sweep:
         return float(self.omegas[i]), float(e[i])
 
     def to_dict(self, profiles: bool = False) -> dict:
+        """Rows, every run and the symmetry table as JSON-ready values."""
         return _jsonable({
             "k": self.k,
             "closures": list(self.closures),
@@ -684,6 +707,22 @@ def _temporal_fwhm(t, y, i, peak):
     return tr - tl
 
 
+def _double_hump(y, i, peak, depth=0.1):
+    """Whether y, above half of ``peak`` around sample i, has a second hump: a dip of more
+    than ``depth * peak`` below a later local maximum on either side of the peak."""
+    half = 0.5 * peak
+    lo = i
+    while lo > 0 and y[lo] >= half:
+        lo -= 1
+    hi = i
+    while hi < y.size - 1 and y[hi] >= half:
+        hi += 1
+    for seg in (y[lo:i + 1][::-1], y[i:hi + 1]):
+        if seg.size > 2 and np.any(seg - np.minimum.accumulate(seg) > depth * peak):
+            return True
+    return False
+
+
 def _binned(xi, y):
     """Mean, spread and count of samples on the profile grid."""
     edges = np.arange(-_XI_RANGE, _XI_RANGE + _BIN / 2, _BIN)
@@ -764,6 +803,7 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers):
                      for n in range(cols.size)]) * c_loc
     Vs = float(theory.rescaled_speed(c, k, 1.0, 1.0, omega))
     B = float(np.mean(B_c))
+    humps = float(np.mean([_double_hump(dT[n], i_c[n], B_c[n]) for n in range(cols.size)]))
     odd = (numbers % 2) == 1  # odd contact c: bead c (above it) has mass 1
     kinds_s = (float(np.nanmedian(fw_s[odd])), float(np.nanmedian(fw_s[~odd])))
     kinds_f = (float(np.nanmedian(fw_f[odd])), float(np.nanmedian(fw_f[~odd])))
@@ -771,7 +811,7 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers):
         "speed": float(c), "Vs": Vs, "peak_strain": B,
         "peak_force": float(np.mean(B_c**k)),
         "fwhm_strain": float(np.mean(kinds_s)), "fwhm_force": float(np.mean(kinds_f)),
-        "fwhm_strain_kinds": kinds_s,
+        "fwhm_strain_kinds": kinds_s, "double_hump": humps,
         "amplitude_constant": B / Vs ** (2.0 / (k - 1.0)),
         "tpk": tpk, "B_c": B_c, "x": xs, "traj": traj, "cols": cols,
     }
@@ -804,8 +844,9 @@ def _profile(t, d, stats):
     return xi_all[keep], dd[keep]
 
 
-def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *, beads: int = 400,
-                  window: tuple | None = None, event_refinement: int = 1,
+def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *,
+                  beads: int = DEFAULT_BEADS, window: tuple | None = None,
+                  event_refinement: int = 1,
                   steps_per_period: float | None = None, method: str = "bm4",
                   keep_result: bool = False) -> PulseMeasurement:
     """Simulate the 1:1 dimer (masses 1, omega; bead 1 kicked) and measure its settled pulse.
@@ -929,7 +970,8 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *, beads:
         fwhm_strain_profile=full["fwhm_strain_profile"],
         fwhm_force_profile=full["fwhm_force_profile"], fwhm_strain_snapshot=snap,
         amplitude_constant=full["amplitude_constant"],
-        wake=full["wake"], split=split, alternation=alternation,
+        wake=full["wake"], split=split, double_hump=full["double_hump"],
+        alternation=alternation,
         decay_per_100=decay, settle=settle, settled=bool(settled), fit=fit, profile=prof,
         energy_drift=float(res.energy_drift), wall_time=float(res.wall_time),
         dt=float(res.dt), n_steps=int(res.n_steps))
@@ -955,14 +997,16 @@ def theory_point(omega_theory: float, k: float, closure: str, labelling: str = "
         reason = "G+H+I <= 0: no real beta"
     elif not ok_B:
         reason = "B not finite and positive"
-    kw = {"on_missing": "nan"}
-    b = float(theory.beta(omega_theory, k, 1.0, closure, **kw))
-    w = float(theory.width(omega_theory, k, 1.0, closure, **kw))
-    fs = float(theory.fwhm_strain(omega_theory, k, 1.0, closure, **kw))
-    ff = float(theory.fwhm_force(omega_theory, k, 1.0, closure, **kw))
-    ac = float(theory.amplitude_constant(omega_theory, k, closure, **kw))
-    return TheoryPoint(closure, labelling, float(omega_theory), ok_beta and ok_B, b, w, fs,
-                       ff, ac, reason)
+    if not (ok_beta and ok_B):  # no arch: nothing to compare with
+        nan = math.nan
+        return TheoryPoint(closure, labelling, float(omega_theory), False, nan, nan, nan, nan,
+                           nan, reason)
+    b = float(theory.beta(omega_theory, k, 1.0, closure))
+    w = float(theory.width(omega_theory, k, 1.0, closure))
+    fs = float(theory.fwhm_strain(omega_theory, k, 1.0, closure))
+    ff = float(theory.fwhm_force(omega_theory, k, 1.0, closure))
+    ac = float(theory.amplitude_constant(omega_theory, k, closure))
+    return TheoryPoint(closure, labelling, float(omega_theory), True, b, w, fs, ff, ac, reason)
 
 
 def theory_predictions(omega: float, k: float, closures=CLOSURES) -> dict:
@@ -994,7 +1038,7 @@ def _run_task(omega, k, velocity, beads, event_refinement, steps_per_period):
 
 
 def compare_point(omega: float, k: float = 1.5, *, velocities=DEFAULT_VELOCITIES,
-                  beads: int = 400, closures="all", event_refinement: int = 1,
+                  beads: int = DEFAULT_BEADS, closures="all", event_refinement: int = 1,
                   steps_per_period: float | None = None) -> Comparison:
     """Measure the pulse at one mass ratio (one run per velocity) and add the theory.
 
@@ -1033,7 +1077,8 @@ def _progress(total, progress, desc):
 
 
 def sweep(omegas, k: float = 1.5, *, closures="all", velocities=DEFAULT_VELOCITIES,
-          beads: int = 400, executor: Executor | None = None, workers: int | None = None,
+          beads: int = DEFAULT_BEADS, executor: Executor | None = None,
+          workers: int | None = None,
           event_refinement: int = 1, steps_per_period: float | None = None,
           progress: bool | None = None) -> Sweep:
     """Compare theory and simulation over mass ratios, runs in parallel.
@@ -1209,6 +1254,8 @@ def markdown_table(sw: Sweep) -> str:
         lines.append("|" + "---|" * len(head))
         for cmp in sw.comparisons:
             flag = "" if cmp.settled else " (not settled)"
+            if max(r.double_hump for r in cmp.runs) > 0.5:
+                flag += " (2 humps)"
             cells = [f"{cmp.omega:.4g}", f"{getattr(cmp, mq):.4g}{flag}"]
             for lab, c in cols:
                 tp = cmp.theory[(lab, c)]
@@ -1221,8 +1268,9 @@ def markdown_table(sw: Sweep) -> str:
     lines += ["### Shape, exponent, settling", "",
               "| omega | beta fit | fit rms / B (samples; mean profile) | exponent (theory "
               f"{float(theory.amplitude_exponent(sw.k)):.4g}) | alternation | decay / 100 beads"
-              " | settle FWHM | settle B | wake | split | FWHM (profile; snapshots) | settled |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              " | settle FWHM | settle B | wake | split | 2 humps | FWHM (profile; snapshots) |"
+              " settled |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for cmp in sw.comparisons:
         r = cmp.row(sw.closures)
         lines.append(
@@ -1230,7 +1278,7 @@ def markdown_table(sw: Sweep) -> str:
             f"{r['fit_rms_mean']:.1%} | "
             f"{r['exponent']:.5f} | {r['alternation']:+.2%} | {r['decay_per_100']:.2%} | "
             f"{r['settle_fwhm']:.2%} | {r['settle_peak']:.2%} | {r['wake']:.2f} | "
-            f"{r['split']:.1%} | {r['fwhm_strain_profile']:.3f}; "
+            f"{r['split']:.1%} | {r['double_hump']:.0%} | {r['fwhm_strain_profile']:.3f}; "
             f"{r['fwhm_strain_snapshot']:.3f} | {'yes' if r['settled'] else 'NO'} |")
     sym = symmetry_table(sw)
     if sym:

@@ -136,9 +136,10 @@ def test_plot_data_matches_sweep(small_sweep):
     g = fig.grid
     np.testing.assert_allclose(fig.curves[("heavy", "m1")],
                                theory.fwhm_strain(np.minimum(g, 1 / g), 1.5, 1.0, "m1"))
+    assert not np.any(np.isnan(fig.curves[("heavy", "m1")]))  # m1 exists for all omega
     np.testing.assert_allclose(fig.curves[("light", "sum")],
                                theory.fwhm_strain(np.maximum(g, 1 / g), 1.5, 1.0, "sum"))
-    assert np.all(np.isnan(fig.curves[("heavy", "m2")][g < 0.5]))  # no arch there
+    assert np.all(np.isnan(fig.curves[("heavy", "m2")][g < 0.65]))  # no arch below 0.6547
     assert len(fig.curves) == 6 and fig.settled.all()
     fa = plot_amplitude_constant(sw)
     np.testing.assert_allclose(fa.measured, [c.amplitude_constant for c in sw.comparisons])

@@ -100,7 +100,8 @@ def theory_curves(sw: Sweep, quantity: str, grid=None) -> tuple[np.ndarray, dict
     """Theory of ``quantity`` on a dense omega grid for each labelling and closure.
 
     ``quantity``: ``"fwhm_strain"``, ``"fwhm_force"``, ``"width"`` or
-    ``"amplitude_constant"``. Returns ``(grid, {(labelling, closure): values})``.
+    ``"amplitude_constant"``. Returns ``(grid, {(labelling, closure): values})``, NaN
+    wherever the arch has no solution.
     """
     grid = _grid(sw.omegas) if grid is None else np.asarray(grid, float)
     out = {}
@@ -108,12 +109,14 @@ def theory_curves(sw: Sweep, quantity: str, grid=None) -> tuple[np.ndarray, dict
         ot = _theory_on(grid, lab)
         for c in sw.closures:
             if quantity == "amplitude_constant":
-                out[(lab, c)] = theory.amplitude_constant(ot, sw.k, c, on_missing="nan")
+                y = theory.amplitude_constant(ot, sw.k, c, on_missing="nan")
             elif quantity in _QUANTITIES:
-                out[(lab, c)] = _QUANTITIES[quantity][1](ot, sw.k, 1.0, c, on_missing="nan")
+                y = _QUANTITIES[quantity][1](ot, sw.k, 1.0, c, on_missing="nan")
             else:
                 raise ValueError(f"quantity={quantity!r} is not allowed; use fwhm_strain, "
                                  "fwhm_force, width or amplitude_constant")
+            # NaN wherever the arch does not exist (beta not real or B not positive)
+            out[(lab, c)] = np.where(theory.exists(ot, sw.k, c), y, np.nan)
     return grid, out
 
 
