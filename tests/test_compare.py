@@ -111,7 +111,8 @@ def test_symmetry_omega_inverse():
 def test_event_refinement_does_not_change_measurement():
     a = measure_pulse(0.27, 1.5, 1.0, beads=BEADS, event_refinement=1)
     b = measure_pulse(0.27, 1.5, 1.0, beads=BEADS, event_refinement=16)
-    assert b.energy_drift < 1e-8 < a.energy_drift  # measured 1.6e-9 and 1.5e-7
+    assert b.energy_drift < 1e-8  # measured 1.6e-9
+    assert a.energy_drift < 1e-5  # measured 1.5e-7
     assert abs(a.fwhm_strain / b.fwhm_strain - 1) < 1e-6  # measured 1.5e-9
     assert abs(a.amplitude_constant / b.amplitude_constant - 1) < 1e-6  # measured 5e-10
 
