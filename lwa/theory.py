@@ -161,7 +161,9 @@ def beta(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", precision
     closure : {"m1", "m2", "sum"}
         Which equation of motion the PDE is read from (``"m1"`` is the paper's).
     on_missing : {"raise", "nan"}
-        What to do where no arch exists (G + H + I <= 0).
+        What to do where no arch exists: where ``G + H + I <= 0`` (beta not real) or
+        where ``B`` is not finite and positive (``2(G+H+I) - (k-1)(H + (4-k) I) <= 0``),
+        the same test as :func:`exists`.
     precision : int, optional
         Evaluate with mpmath at this many decimal digits (returns mpf objects).
 
@@ -177,12 +179,13 @@ def beta(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", precision
     0.31622776601683794
     """
     if precision is not None:
-        _require(omega, k, closure, on_missing)
+        _require(omega, k, closure, on_missing, need_B=True)
         return _evaluate("beta", omega, k, D, closure, precision)
     val = _evaluate("beta", omega, k, D, closure, None)
-    ok = val > 0  # NaN (sqrt of G + H + I <= 0) compares False
+    # NaN (sqrt of G + H + I <= 0) compares False; B must be finite and positive too
+    ok = (val > 0) & (_evaluate("condition_B", omega, k, 1.0, closure, None) > 0)
     if on_missing != "nan" and not ok.all():
-        _require(omega, k, closure, on_missing)
+        _require(omega, k, closure, on_missing, need_B=True)
     return _masked(val, ok)
 
 

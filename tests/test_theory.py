@@ -29,8 +29,10 @@ def test_numeric_matches_exact(k, closure):
         want = np.asarray(expr(omega), dtype=complex)
     got = theory.beta(omega, k, 1.0, closure, on_missing="nan")
     real = np.abs(want.imag) < 1e-14
-    np.testing.assert_allclose(got[real], want.real[real], rtol=1e-13)
-    assert np.all(np.isnan(got[~real]))
+    arch = theory.exists(omega, k, closure)
+    assert not np.any(arch & ~real)  # no arch where beta is not real
+    np.testing.assert_allclose(got[arch], want.real[arch], rtol=1e-13)
+    assert np.all(np.isnan(got[~arch]))
 
 
 def test_fwhm_definitions():
@@ -80,6 +82,11 @@ def test_no_solution_raises_with_condition_and_values():
     # B not finite/positive: k = 2, closure m1, omega > 2 (2(G+H+I) - (k-1)(H+(4-k)I) <= 0)
     with pytest.raises(theory.NoSolitaryWave, match="B is not finite"):
         theory.amplitude_constant(2.5, 2.0)
+    with pytest.raises(theory.NoSolitaryWave, match="B is not finite"):
+        theory.width(2.5, 2.0)
+    # closure m2 at k = 3/2, omega = 0.6: beta is real but B is not positive
+    assert np.isnan(theory.width(0.6, 1.5, closure="m2", on_missing="nan"))
+    assert not theory.exists(0.6, 1.5, closure="m2")
 
 
 @pytest.mark.parametrize(
@@ -104,14 +111,13 @@ def test_mpmath_precision():
 
 
 @settings(max_examples=60, deadline=None)
-@given(omega=st.floats(0, 50), k=st.floats(1.01, 4.0))
-def test_beta_is_finite_positive_where_it_exists(omega, k):
-    ok = theory.exists(omega, k)
-    b = theory.beta(omega, k, on_missing="nan")
+@given(omega=st.floats(0, 50), k=st.floats(1.01, 4.0), closure=st.sampled_from(["m1", "m2", "sum"]))
+def test_beta_is_finite_positive_where_it_exists(omega, k, closure):
+    ok = theory.exists(omega, k, closure)
+    b = theory.beta(omega, k, closure=closure, on_missing="nan")
     if ok:
         assert np.isfinite(b) and b > 0
-    cb, _ = theory.existence(omega, k)
-    assert bool(cb) == bool(np.isfinite(b))
+    assert bool(ok) == bool(np.isfinite(b))  # beta, width, FWHMs exist exactly where exists()
 
 
 def test_vectorised_broadcasting():
