@@ -324,6 +324,12 @@ def _progress_bar(total: int, progress):
     return tqdm(total=total, unit="step", unit_scale=True, leave=False, file=sys.stderr)
 
 
+def _grow(arr: np.ndarray, rows: int) -> np.ndarray:
+    out = np.empty((rows,) + arr.shape[1:], dtype=arr.dtype)
+    out[: arr.shape[0]] = arr
+    return out
+
+
 def simulate(
     chain: Chain,
     velocity: float,
@@ -376,7 +382,8 @@ def simulate(
         Stop at the first sample at which the largest dynamic contact force
         is at the contact below bead ``stop_at_bead`` or further down
         (i.e. the pulse peak has reached that bead). The run still ends at
-        ``t_end`` at the latest (default then: 50 x default_t_end).
+        ``t_end`` at the latest (default then: 50 x default_t_end; the record grows
+        as needed, so a generous t_end costs no memory). Tested every 64 samples.
     record_velocities : bool
         Record the velocities (else ``result.v`` is None).
     energy_tolerance : float
@@ -569,9 +576,12 @@ def _simulate_once(
     a = accelerations(u, A, k, kind, inv_m, fext)
     F = np.zeros(n + 1)
 
-    out_u = np.empty((n_samples + 1, n + 1))
-    out_v = np.empty((n_samples + 1, n + 1) if record_velocities else (0, n + 1))
-    out_E = np.empty(n_samples + 1)
+    # With a stop condition the run usually ends long before n_samples: the record grows
+    # by doubling instead of being allocated for the whole (generous) t_end.
+    rows = n_samples + 1 if stop_at_bead is None else min(n_samples + 1, 1024)
+    out_u = np.empty((rows, n + 1))
+    out_v = np.empty((rows, n + 1) if record_velocities else (0, n + 1))
+    out_E = np.empty(rows)
     out_u[0] = u
     if record_velocities:
         out_v[0] = v
@@ -582,7 +592,7 @@ def _simulate_once(
 
     bar = _progress_bar(n_samples * every, progress)
     if stop_at_bead is not None:
-        block = 8
+        block = 64
     elif bar is not None:
         block = max(1, n_samples // 200)
     else:
@@ -595,6 +605,12 @@ def _simulate_once(
     try:
         while done < n_samples:
             nb = min(block, n_samples - done)
+            if done + 1 + nb > out_u.shape[0]:  # grow the record (stop_at_bead runs)
+                rows = min(n_samples + 1, max(2 * out_u.shape[0], done + 1 + nb))
+                out_u = _grow(out_u, rows)
+                out_E = _grow(out_E, rows)
+                if record_velocities:
+                    out_v = _grow(out_v, rows)
             if done < startup_samples:
                 nb = min(nb, startup_samples - done)
                 r = int(startup_refinement)
@@ -652,10 +668,13 @@ def _simulate_once(
             if bar is not None:
                 bar.update(nb * every)
             if stop_at_bead is not None:
-                Fd = contact_forces_numpy(out_u[done + 1 : done + 1 + nb], A, k, chain.wall)
-                Fd = Fd - static_F
-                hit = np.nonzero(np.argmax(Fd, axis=1) >= stop_at_bead)[0]
-                if hit.size:
+                # cheap test on the block's last sample; only then search the block for the
+                # first sample whose largest dynamic contact force is at or past the bead
+                last = out_u[done + nb : done + 1 + nb]
+                Fl = contact_forces_numpy(last, A, k, chain.wall) - static_F
+                if int(np.argmax(Fl[0])) >= stop_at_bead:
+                    Fd = contact_forces_numpy(out_u[done + 1 : done + 1 + nb], A, k, chain.wall)
+                    hit = np.nonzero(np.argmax(Fd - static_F, axis=1) >= stop_at_bead)[0]
                     done += int(hit[0]) + 1
                     stopped = True
                     break
