@@ -32,6 +32,20 @@ from .theory import (
     width,
 )
 
+
+def __getattr__(name):
+    # theory-versus-simulation entry points, imported on first use (they pull in numba)
+    if name in ("compare_sweep", "compare_point", "measure_pulse"):
+        from . import compare
+
+        return {
+            "compare_sweep": compare.sweep,
+            "compare_point": compare.compare_point,
+            "measure_pulse": compare.measure_pulse,
+        }[name]
+    raise AttributeError(f"module 'lwa' has no attribute {name!r}")
+
+
 try:
     __version__ = version("lwa")
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
@@ -44,11 +58,14 @@ __all__ = [
     "amplitude",
     "amplitude_constant",
     "beta",
+    "compare_point",
+    "compare_sweep",
     "derive",
     "exists",
     "force_exponent",
     "fwhm_force",
     "fwhm_strain",
+    "measure_pulse",
     "physical_speed",
     "profile",
     "rescaled_speed",

@@ -50,19 +50,24 @@ __all__ = [
 ]
 
 
+def _first_bad(x, ok):
+    return float(np.asarray(x, dtype=float)[~ok].ravel()[0]) if np.ndim(x) else float(x)
+
+
 def _check_args(omega, k, D):
     omega = np.asarray(omega, dtype=float)
     k = np.asarray(k, dtype=float)
     D = np.asarray(D, dtype=float)
-    if np.any(~np.isfinite(omega)) or np.any(omega < 0):
-        bad = omega[~(np.isfinite(omega) & (omega >= 0))].ravel()[0]
-        raise ValueError(f"omega={float(bad)!r}: the mass ratio m2/m1 must be finite and >= 0")
-    if np.any(~(k > 1)) or np.any(~np.isfinite(k)):
-        bad = k[~(np.isfinite(k) & (k > 1))].ravel()[0]
-        raise ValueError(f"k={float(bad)!r}: the contact exponent must be > 1")
-    if np.any(~(D > 0)) or np.any(~np.isfinite(D)):
-        bad = D[~(np.isfinite(D) & (D > 0))].ravel()[0]
-        raise ValueError(f"D={float(bad)!r}: the bead spacing must be finite and > 0")
+    # min/max propagate NaN, so one pair of reductions per argument checks everything
+    if omega.size and not (omega.min() >= 0 and omega.max() < np.inf):
+        bad = _first_bad(omega, np.isfinite(omega) & (omega >= 0))
+        raise ValueError(f"omega={bad!r}: the mass ratio m2/m1 must be finite and >= 0")
+    if k.size and not (k.min() > 1 and k.max() < np.inf):
+        bad = _first_bad(k, np.isfinite(k) & (k > 1))
+        raise ValueError(f"k={bad!r}: the contact exponent must be > 1")
+    if D.size and not (D.min() > 0 and D.max() < np.inf):
+        bad = _first_bad(D, np.isfinite(D) & (D > 0))
+        raise ValueError(f"D={bad!r}: the bead spacing must be finite and > 0")
     return omega, k, D
 
 
@@ -79,9 +84,9 @@ def _evaluate(name, omega, k, D, closure, precision):
     if precision is None:
         with np.errstate(invalid="ignore", divide="ignore"):
             out = closed_forms.FUNCTIONS[closure][name](o, kk, d)
-        return np.broadcast_to(
-            np.asarray(out, dtype=float), np.broadcast_shapes(o.shape, kk.shape, d.shape)
-        )
+        shape = np.broadcast_shapes(o.shape, kk.shape, d.shape)
+        out = np.asarray(out, dtype=float)
+        return out if out.shape == shape else np.broadcast_to(out, shape).copy()
     o, kk, d = np.broadcast_arrays(o, kk, d)
     f = _mp_function(closure, name)
     with mpmath.workdps(int(precision)):
@@ -143,7 +148,7 @@ def _require(omega, k, closure, on_missing, need_B=False):
 
 def _masked(values, ok):
     """NaN where no arch exists; a float for scalar input."""
-    out = np.where(ok, values, np.nan)
+    out = np.asarray(values) if np.all(ok) else np.where(ok, values, np.nan)
     return float(out) if out.ndim == 0 else out
 
 
