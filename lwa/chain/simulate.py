@@ -383,7 +383,8 @@ def simulate(
         is at the contact below bead ``stop_at_bead`` or further down
         (i.e. the pulse peak has reached that bead). The run still ends at
         ``t_end`` at the latest (default then: 50 x default_t_end; the record grows
-        as needed, so a generous t_end costs no memory). Tested every 64 samples.
+        as needed, so a generous t_end costs no memory). Tested about every 512 steps
+        (every sample when samples are 64 or more steps apart).
     record_velocities : bool
         Record the velocities (else ``result.v`` is None).
     energy_tolerance : float
@@ -592,7 +593,8 @@ def _simulate_once(
 
     bar = _progress_bar(n_samples * every, progress)
     if stop_at_bead is not None:
-        block = 64
+        # test the stop condition every ~512 steps (at least every 64 samples)
+        block = max(1, min(64, 512 // every))
     elif bar is not None:
         block = max(1, n_samples // 200)
     else:
@@ -672,12 +674,13 @@ def _simulate_once(
                 # first sample whose largest dynamic contact force is at or past the bead
                 last = out_u[done + nb : done + 1 + nb]
                 Fl = contact_forces_numpy(last, A, k, chain.wall) - static_F
-                if int(np.argmax(Fl[0])) >= stop_at_bead:
+                if block <= 8 or int(np.argmax(Fl[0])) >= stop_at_bead:
                     Fd = contact_forces_numpy(out_u[done + 1 : done + 1 + nb], A, k, chain.wall)
                     hit = np.nonzero(np.argmax(Fd - static_F, axis=1) >= stop_at_bead)[0]
-                    done += int(hit[0]) + 1
-                    stopped = True
-                    break
+                    if hit.size:
+                        done += int(hit[0]) + 1
+                        stopped = True
+                        break
             done += nb
     finally:
         if bar is not None:
