@@ -36,6 +36,7 @@ __all__ = [
     "width",
     "fwhm_strain",
     "fwhm_force",
+    "fwhm_sensor",
     "amplitude_constant",
     "amplitude",
     "force_exponent",
@@ -178,10 +179,10 @@ def beta(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", precision
 
     Examples
     --------
-    >>> float(beta(1.0, 1.5, 1.0))  # monomer: sqrt(10)/5
-    0.6324555320336759
-    >>> float(beta(0.0, 1.5, 1.0))  # m2/m1 -> 0: 1/sqrt(10)
-    0.31622776601683794
+    >>> round(float(beta(1.0, 1.5, 1.0)), 12)  # monomer: sqrt(10)/5
+    0.632455532034
+    >>> round(float(beta(0.0, 1.5, 1.0)), 12)  # m2/m1 -> 0: 1/sqrt(10)
+    0.316227766017
     """
     if precision is not None:
         _require(omega, k, closure, on_missing, need_B=True)
@@ -214,6 +215,56 @@ def fwhm_force(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise"):
     """FWHM of the contact-force profile ``(D v)^k`` (exponent 2k/(k-1)), in D's unit."""
     k_arr = np.asarray(k, dtype=float)
     return _fwhm_factor(2.0 * k_arr / (k_arr - 1.0)) / beta(omega, k, D, closure, on_missing)
+
+
+def fwhm_sensor(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", n=20001):
+    """FWHM of the theory's *sensor* force, the paper's ``F_m = (F_j + F_{j+1})/2``.
+
+    The paper's numerics (and its experiments) measure the force inside a bead, the mean
+    of the bead's two contact forces, which sit D/2 before and after its centre. Applied
+    to the arch this is ``F_m(xi) = [F(xi - D/2) + F(xi + D/2)] / 2`` with
+    ``F ~ cos^(2k/(k-1))(beta xi)`` on one arch; its FWHM (in D's unit) is the theory
+    line that is like-for-like with a measured F_m FWHM. It is wider than
+    :func:`fwhm_force` (k = 3/2, omega = 1: 2.07 D against 1.49 D).
+
+    Parameters
+    ----------
+    omega, k, D, closure, on_missing
+        As for :func:`beta`.
+    n : int
+        Grid points over the support used to locate the half maximum (then refined by
+        linear interpolation; error well below 1e-4 D).
+
+    Examples
+    --------
+    >>> round(float(fwhm_sensor(1.0)), 3)
+    2.07
+    """
+    b = np.asarray(beta(omega, k, D, closure, on_missing), dtype=float)
+    k_arr, D_arr = np.broadcast_arrays(np.asarray(k, float), np.asarray(D, float))
+    b, k_arr, D_arr = np.broadcast_arrays(b, k_arr, D_arr)
+    out = np.full(b.shape, np.nan)
+    for idx in np.ndindex(b.shape):
+        bb, kk, dd = b[idx], k_arr[idx], D_arr[idx]
+        if not np.isfinite(bb):
+            continue
+        half = np.pi / (2 * bb) + dd / 2
+        xi = np.linspace(-half, half, n)
+
+        m = 2 * kk / (kk - 1)
+        g = 0.5 * (
+            np.cos(np.clip(bb * (xi - dd / 2), -np.pi / 2, np.pi / 2)) ** m
+            + np.cos(np.clip(bb * (xi + dd / 2), -np.pi / 2, np.pi / 2)) ** m
+        )
+        i_max = int(np.argmax(g))
+        level = 0.5 * g[i_max]
+        above = np.flatnonzero(g >= level)
+        lo, hi = above[0], above[-1]
+        # linear interpolation of the two crossings
+        x_lo = xi[lo - 1] + (level - g[lo - 1]) * (xi[lo] - xi[lo - 1]) / (g[lo] - g[lo - 1])
+        x_hi = xi[hi] + (level - g[hi]) * (xi[hi + 1] - xi[hi]) / (g[hi + 1] - g[hi])
+        out[idx] = x_hi - x_lo
+    return float(out) if out.ndim == 0 else out
 
 
 def amplitude_constant(omega, k=1.5, closure: str = "m1", on_missing="raise", precision=None):

@@ -126,7 +126,7 @@ def make_figures(ctx, outdir) -> list[str]:
     ax.plot(b[b % 2 == 1], w[b % 2 == 1], "o-", ms=4, label="numerics, steel beads")
     ax.plot(b[b % 2 == 0], w[b % 2 == 0], "s-", ms=4, label="numerics, PTFE beads")
     labels = {"heavy": "(1) m1 >> m2", "true": "(2) omega = 0.273", "equal": "(3) m1 = m2"}
-    for kind, ls in (("force", "-"), ("strain", ":")):
+    for kind, ls in (("sensor", "-"), ("force", "--"), ("strain", ":")):
         T = theory_lines(kind)
         for i, (k, lab) in enumerate(labels.items()):
             ax.axhline(

@@ -211,7 +211,12 @@ def theory_lines(kind="force"):
     """Theory FWHM (in beads = D) for m1 = m2, m1 >> m2 and the steel:PTFE ratio."""
     from lwa import theory
 
-    f = {"force": theory.fwhm_force, "strain": theory.fwhm_strain, "support": theory.width}[kind]
+    f = {
+        "sensor": theory.fwhm_sensor,
+        "force": theory.fwhm_force,
+        "strain": theory.fwhm_strain,
+        "support": theory.width,
+    }[kind]
     return {"equal": float(f(1.0)), "heavy": float(f(0.0)), "true": float(f(OMEGA_PTFE))}
 
 
@@ -233,7 +238,7 @@ def error_table(ctx) -> list:
     """All (theory definition, average, denominator) combinations and their three errors."""
     avgs = _averages(fwhm_profile(ctx))
     out = []
-    for kind in ("force", "strain", "support"):
+    for kind in ("sensor", "force", "strain", "support"):
         T = theory_lines(kind)
         for an, A in avgs.items():
             for den in ("average", "theory"):
@@ -299,7 +304,7 @@ for _key, (_txt, _line) in _LINES.items():
             main = next(
                 r
                 for r in tab
-                if r["theory"] == "force"
+                if r["theory"] == "sensor"
                 and r["average"] == "beads 4-34"
                 and r["denominator"] == "average"
             )
@@ -307,8 +312,10 @@ for _key, (_txt, _line) in _LINES.items():
             allbest = min(tab, key=lambda r: r["max_dev_from_quoted"])
             return Outcome(
                 main[f"err_{key}"],
-                convention="theory line = FWHM of the force profile (D v)^k (sensors "
-                "measure force), m1-closure, omega = 0.123/0.45; average = "
+                convention="theory line = FWHM of the sensor force F_m = (F(xi - D/2) + "
+                "F(xi + D/2))/2 of the arch, F ~ (D v)^k (lwa.theory.fwhm_sensor: the "
+                "numerics measure F_m, the mean of a bead's two contacts, which is wider "
+                "than one contact force), m1-closure, omega = 0.123/0.45; average = "
                 "mean "
                 "per-bead temporal FWHM x local speed over beads 4-34 "
                 "(steady "
@@ -323,7 +330,15 @@ for _key, (_txt, _line) in _LINES.items():
                     f"{allbest['err_equal']:.3f}/{allbest['err_heavy']:.3f}/"
                     f"{allbest['err_true']:.3f}",
                     "average (beads)": main["A"],
-                    "theory line (beads)": theory_lines("force")[key],
+                    "theory line, sensor F_m (beads)": theory_lines("sensor")[key],
+                    "theory line, contact force (beads)": theory_lines("force")[key],
+                    "error with the contact-force line": next(
+                        r
+                        for r in tab
+                        if r["theory"] == "force"
+                        and r["average"] == "beads 4-34"
+                        and r["denominator"] == "average"
+                    )[f"err_{key}"],
                 },
                 extra={"table": tab},
             )
@@ -344,7 +359,7 @@ for _key, (_txt, _line) in _LINES.items():
     topics=("FWHM errors 22.8/9.2/2.5", "inconsistency"),
 )
 def _consistent(ctx):
-    spreads = {k: common_average_spread(k) for k in ("force", "strain", "support")}
+    spreads = {k: common_average_spread(k) for k in ("sensor", "force", "strain", "support")}
     ok = min(spreads.values()) <= 0.01
     return Outcome(
         ok,
@@ -359,7 +374,9 @@ def _consistent(ctx):
         "{1.415, 0.889, 1.176, 0.739} (error / average) or {0.850, 0.707, "
         "1.352, "
         "1.125} (error / theory), never 2: no single average, whatever its "
-        "definition, gives 22.8% and 9.2% at once",
+        "definition, gives 22.8% and 9.2% at once. The sensor-F_m line (not "
+        "proportional to 1/beta) has T_heavy/T_equal = 1.55, closer but still outside "
+        "those sets (its smallest spread is in the sensitivity)",
     )
 
 
@@ -377,7 +394,9 @@ def _best(ctx):
     main = next(
         r
         for r in tab
-        if r["theory"] == "force" and r["average"] == "beads 4-34" and r["denominator"] == "average"
+        if r["theory"] == "sensor"
+        and r["average"] == "beads 4-34"
+        and r["denominator"] == "average"
     )
     wins = sum(1 for r in tab if r["err_true"] < min(r["err_equal"], r["err_heavy"]))
     return Outcome(

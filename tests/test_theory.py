@@ -134,3 +134,20 @@ def test_bad_masses(kw):
     if "D" not in kw:
         with pytest.raises(ValueError, match=f"{next(iter(kw))}="):
             derive("3/2").subs(**kw)
+
+
+def test_fwhm_sensor_like_for_like():
+    # monomer, k = 3/2: the averaged force of two contacts D apart, against a direct
+    # brute-force evaluation on a very fine grid
+    b = theory.beta(1.0)
+    x = np.linspace(-6, 6, 2_000_001)
+
+    def F(y):
+        return np.where(np.abs(b * y) < np.pi / 2, np.cos(b * y).clip(0) ** 6, 0.0)
+
+    g = 0.5 * (F(x - 0.5) + F(x + 0.5))
+    i = np.flatnonzero(g >= g.max() / 2)
+    assert theory.fwhm_sensor(1.0) == pytest.approx(x[i[-1]] - x[i[0]], abs=2e-5)
+    assert theory.fwhm_sensor(1.0) > theory.fwhm_force(1.0)
+    out = theory.fwhm_sensor([0.0, 0.2733, 8.0], 3.0, on_missing="nan")
+    assert np.isfinite(out[:2]).all() and np.isnan(out[2])
