@@ -124,22 +124,28 @@ def test_closures_differ_by_leftovers(dk):
         assert sp.simplify((d.H - dk.H).subs(m2, m1)) == 0
 
 
-def test_both_roots_give_same_beta_and_B():
+@settings(max_examples=25, deadline=None)
+@given(
+    g=st.fractions(-1, 1, max_denominator=50),
+    h=st.fractions(-1, 1, max_denominator=50),
+    i=st.fractions(1, 100, max_denominator=50) | st.fractions(1, 2, max_denominator=50),
+    kk=st.fractions(1, 4, max_denominator=20).filter(lambda x: x > 1),
+)
+def test_both_roots_give_same_beta_and_B(g, h, i, kk):
     G, H, I = sp.symbols("G H I", positive=True)
     tw = reduce_travelling_wave(G, H, I, k)
     p = SYMBOLS["p"]
-    vals = {
-        G: sp.Rational(-1, 50),
-        H: sp.Rational(1, 7),
-        I: sp.Rational(1, 9),
-        k: sp.Rational(3, 2),
-    }
-    for root in (tw.p1, tw.p2):
+    vals = {G: sp.Rational(g), H: sp.Rational(h), I: sp.Rational(i) / 100, k: sp.Rational(kk)}
+    if not (sp.Rational(g) + sp.Rational(h) + vals[I] > 0) or not (tw.condition_B.subs(vals) > 0):
+        return  # beta not real or B not positive: no arch (tested elsewhere)
+    for root in (tw.p1, tw.p2):  # roots may be complex: beta and B are still the same
         r = root.subs(vals)
+        if sp.N(r * (kk - 1), 30) == 2 or r == 0:
+            continue  # s(s-1) = 0: the p-form is singular on this root
         beta_r = sp.N(tw.beta_of_p.subs(vals).subs(p, r), 40)
         B_r = sp.N(tw.B_of_p.subs(vals).subs({p: r, Vs: 1}), 40)
-        assert abs(beta_r - sp.N(tw.beta.subs(vals), 40)) < 1e-30
-        assert abs(B_r - sp.N(tw.B.subs(vals).subs(Vs, 1), 40)) < 1e-30
+        assert abs(beta_r - sp.N(tw.beta.subs(vals), 40)) < 1e-25
+        assert abs(B_r - sp.N(tw.B.subs(vals).subs(Vs, 1), 40)) < 1e-25 * (1 + abs(B_r))
 
 
 def test_arch_solves_ode_symbolically_k32():
@@ -162,7 +168,7 @@ def test_arch_solves_ode_symbolically_k32():
 
 @settings(max_examples=40, deadline=None)
 @given(
-    kval=st.floats(1.05, 3.5),
+    kval=st.floats(1.01, 3.5),
     oval=st.floats(0.001, 4.0),
     closure=st.sampled_from(["m1", "m2", "sum"]),
     frac=st.floats(0.01, 0.99),
@@ -182,7 +188,12 @@ def test_arch_solves_ode_mpmath(kval, oval, closure, frac):
         B = mpmath.mpf(sp.N(d.wave.B.subs(subs).subs(Vs, 1), 60))
         xi = frac * (mpmath.pi / 2) / beta
         res = arch_ode_residual(G, H, I, kv, beta, B, mpmath.mpf(1), xi)
-        assert abs(res) < mpmath.mpf("1e-30")
+        # relative to the size of the V_s^2 v' term, so a tiny or huge B cannot hide it
+        m = 2 / (kv - 1)
+        scale = abs(B * m * beta * mpmath.cos(beta * xi) ** (m - 1) * mpmath.sin(beta * xi))
+        assert abs(res) < mpmath.mpf("1e-30") * scale
+        wrong = arch_ode_residual(G, H, I, kv, beta * (1 + mpmath.mpf("1e-6")), B, 1, xi)
+        assert abs(wrong) > mpmath.mpf("1e-12") * scale  # the check can fail
 
 
 def test_k3_omega8_has_no_solution(dk):
