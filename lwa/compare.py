@@ -159,10 +159,15 @@ def check_k(k) -> float:
         try:
             k = float(Fraction(k.strip()))
         except (ValueError, ZeroDivisionError):
-            raise ValueError(f"k={k!r} is not allowed; give a number > 1 such as 3/2 or 2.5")\
-                from None
-    if isinstance(k, bool) or not isinstance(k, (int, float, np.integer, np.floating)) \
-            or not math.isfinite(k) or not k > 1:
+            raise ValueError(
+                f"k={k!r} is not allowed; give a number > 1 such as 3/2 or 2.5"
+            ) from None
+    if (
+        isinstance(k, bool)
+        or not isinstance(k, (int, float, np.integer, np.floating))
+        or not math.isfinite(k)
+        or not k > 1
+    ):
         raise ValueError(f"k={k!r} is not allowed; the contact exponent must be a number > 1")
     return float(k)
 
@@ -185,7 +190,8 @@ def check_omega(omega) -> np.ndarray:
     if bad.size:
         raise ValueError(
             f"omega={float(bad[0])!r} is not allowed; the mass ratio m2/m1 of the simulated "
-            "chain must be finite and > 0")
+            "chain must be finite and > 0"
+        )
     return arr
 
 
@@ -203,8 +209,9 @@ def parse_closures(closure) -> tuple[str, ...]:
         items = list(closure)
     for c in items:
         if c not in CLOSURES:
-            raise ValueError(f"closure={c!r} is not allowed; use 'all' or one of "
-                             f"{', '.join(CLOSURES)}")
+            raise ValueError(
+                f"closure={c!r} is not allowed; use 'all' or one of {', '.join(CLOSURES)}"
+            )
     if not items:
         raise ValueError("closure='' is not allowed; use 'all' or one of m1, m2, sum")
     return tuple(dict.fromkeys(items))
@@ -212,16 +219,19 @@ def parse_closures(closure) -> tuple[str, ...]:
 
 def _check_beads(beads) -> int:
     if isinstance(beads, bool) or not isinstance(beads, (int, np.integer)) or beads < 140:
-        raise ValueError(f"beads={beads!r} is not allowed; use an integer >= 140 (the pulse "
-                         "needs ~40 beads to form and a window of >= 60 beads to be measured)")
+        raise ValueError(
+            f"beads={beads!r} is not allowed; use an integer >= 140 (the pulse "
+            "needs ~40 beads to form and a window of >= 60 beads to be measured)"
+        )
     return int(beads)
 
 
 def _check_velocities(velocities) -> tuple[float, ...]:
     vs = np.atleast_1d(np.asarray(velocities, dtype=float))
     if vs.size == 0 or not np.all(np.isfinite(vs)) or np.any(vs <= 0):
-        raise ValueError(f"velocities={velocities!r} is not allowed; give one or more "
-                         "kick velocities > 0")
+        raise ValueError(
+            f"velocities={velocities!r} is not allowed; give one or more kick velocities > 0"
+        )
     return tuple(float(v) for v in vs)
 
 
@@ -477,8 +487,10 @@ class Comparison:
         if quantity == "beta":
             return (tp.beta - self.beta_fit) / self.beta_fit
         if quantity not in ("fwhm_strain", "fwhm_force", "amplitude_constant"):
-            raise ValueError(f"quantity={quantity!r} is not allowed; use fwhm_strain, "
-                             "fwhm_force, amplitude_constant or beta")
+            raise ValueError(
+                f"quantity={quantity!r} is not allowed; use fwhm_strain, "
+                "fwhm_force, amplitude_constant or beta"
+            )
         meas = getattr(self, quantity)
         return (getattr(tp, quantity) - meas) / meas
 
@@ -511,8 +523,9 @@ class Comparison:
             "decay_per_100": float(np.mean([r.decay_per_100 for r in self.runs])),
             "settle_fwhm": float(np.max([abs(r.settle["fwhm_strain"]) for r in self.runs])),
             "settle_peak": float(np.max([abs(r.settle["peak_strain"]) for r in self.runs])),
-            "settle_constant": float(np.max([abs(r.settle["amplitude_constant"])
-                                             for r in self.runs])),
+            "settle_constant": float(
+                np.max([abs(r.settle["amplitude_constant"]) for r in self.runs])
+            ),
             "settled": self.settled,
             "energy_drift": float(np.max([r.energy_drift for r in self.runs])),
             "wall_time": float(np.sum([r.wall_time for r in self.runs])),
@@ -573,8 +586,9 @@ class Sweep:
         """Whether the pulse settled, at every omega."""
         return np.array([c.settled for c in self.comparisons])
 
-    def worst(self, quantity: str, labelling: str, closure: str,
-              settled_only: bool = True) -> tuple[float, float]:
+    def worst(
+        self, quantity: str, labelling: str, closure: str, settled_only: bool = True
+    ) -> tuple[float, float]:
         """``(omega, error)`` of the largest |relative error| over the sweep.
 
         Only omegas whose pulse settled count unless ``settled_only=False``; NaN, NaN if
@@ -590,14 +604,16 @@ class Sweep:
 
     def to_dict(self, profiles: bool = False) -> dict:
         """Rows, every run and the symmetry table as JSON-ready values."""
-        return _jsonable({
-            "k": self.k,
-            "closures": list(self.closures),
-            "settings": self.settings,
-            "rows": self.rows(),
-            "runs": [[r.to_dict(profile=profiles) for r in c.runs] for c in self.comparisons],
-            "symmetry": symmetry_table(self),
-        })
+        return _jsonable(
+            {
+                "k": self.k,
+                "closures": list(self.closures),
+                "settings": self.settings,
+                "rows": self.rows(),
+                "runs": [[r.to_dict(profile=profiles) for r in c.runs] for c in self.comparisons],
+                "symmetry": symmetry_table(self),
+            }
+        )
 
 
 def _jsonable(obj):
@@ -667,8 +683,9 @@ def fit_arch(xi, strain, k, *, guess=None) -> ArchFit:
     def resid(p):
         return _arch(xi, p[0], p[1], p[2], power) - y
 
-    sol = least_squares(resid, np.asarray(guess, float), method="lm", x_scale="jac",
-                        xtol=1e-12, ftol=1e-12)
+    sol = least_squares(
+        resid, np.asarray(guess, float), method="lm", x_scale="jac", xtol=1e-12, ftol=1e-12
+    )
     B, b, x0 = float(sol.x[0]), abs(float(sol.x[1])), float(sol.x[2])
     rms = float(np.sqrt(np.mean(sol.fun**2)) / B) if B > 0 else math.nan
     return ArchFit(B, b, x0, rms, (float(xi.min()), float(xi.max())), int(xi.size))
@@ -717,7 +734,7 @@ def _double_hump(y, i, peak, depth=0.1):
     hi = i
     while hi < y.size - 1 and y[hi] >= half:
         hi += 1
-    for seg in (y[lo:i + 1][::-1], y[i:hi + 1]):
+    for seg in (y[lo : i + 1][::-1], y[i : hi + 1]):
         if seg.size > 2 and np.any(seg - np.minimum.accumulate(seg) > depth * peak):
             return True
     return False
@@ -755,7 +772,7 @@ def _hump(centres, mean):
     b = ip
     while b < nb - 1 and m[b + 1] >= 0.01 * top and not (m[b + 1] > m[b] and m[b] < 0.25 * top):
         b += 1
-    outside = np.concatenate([m[:a], m[b + 1:]])
+    outside = np.concatenate([m[:a], m[b + 1 :]])
     wake = float(outside.max() / top) if outside.size else 0.0
     return fw, a, b, ip, wake
 
@@ -797,10 +814,11 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers):
     # slowly as it decays)
     traj = np.polyfit(tpk, xs, 2)
     c_loc = np.polyval(np.polyder(traj), tpk)
-    fw_s = np.array([_temporal_fwhm(t, dT[n], i_c[n], B_c[n])
-                     for n in range(cols.size)]) * c_loc
-    fw_f = np.array([_temporal_fwhm(t, dT[n] ** k, i_c[n], B_c[n] ** k)
-                     for n in range(cols.size)]) * c_loc
+    fw_s = np.array([_temporal_fwhm(t, dT[n], i_c[n], B_c[n]) for n in range(cols.size)]) * c_loc
+    fw_f = (
+        np.array([_temporal_fwhm(t, dT[n] ** k, i_c[n], B_c[n] ** k) for n in range(cols.size)])
+        * c_loc
+    )
     Vs = float(theory.rescaled_speed(c, k, 1.0, 1.0, omega))
     B = float(np.mean(B_c))
     humps = float(np.mean([_double_hump(dT[n], i_c[n], B_c[n]) for n in range(cols.size)]))
@@ -808,20 +826,37 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers):
     kinds_s = (float(np.nanmedian(fw_s[odd])), float(np.nanmedian(fw_s[~odd])))
     kinds_f = (float(np.nanmedian(fw_f[odd])), float(np.nanmedian(fw_f[~odd])))
     st = {
-        "speed": float(c), "Vs": Vs, "peak_strain": B,
+        "speed": float(c),
+        "Vs": Vs,
+        "peak_strain": B,
         "peak_force": float(np.mean(B_c**k)),
-        "fwhm_strain": float(np.mean(kinds_s)), "fwhm_force": float(np.mean(kinds_f)),
-        "fwhm_strain_kinds": kinds_s, "double_hump": humps,
+        "fwhm_strain": float(np.mean(kinds_s)),
+        "fwhm_force": float(np.mean(kinds_f)),
+        "fwhm_strain_kinds": kinds_s,
+        "double_hump": humps,
         "amplitude_constant": B / Vs ** (2.0 / (k - 1.0)),
-        "tpk": tpk, "B_c": B_c, "x": xs, "traj": traj, "cols": cols,
+        "tpk": tpk,
+        "B_c": B_c,
+        "x": xs,
+        "traj": traj,
+        "cols": cols,
     }
     xi, y = _profile(t, d, st)
     centres, mean, spread, cnt = _binned(xi, y)
     fw, a, b, ip, wake = _hump(centres, mean)
     _, mean_f, _, _ = _binned(xi, y**k)
-    st.update(fwhm_strain_profile=fw, fwhm_force_profile=_hump(centres, mean_f)[0], wake=wake,
-              xi=xi, y=y, centres=centres, mean=mean, spread=spread, cnt=cnt,
-              core=(a, b, ip))
+    st.update(
+        fwhm_strain_profile=fw,
+        fwhm_force_profile=_hump(centres, mean_f)[0],
+        wake=wake,
+        xi=xi,
+        y=y,
+        centres=centres,
+        mean=mean,
+        spread=spread,
+        cnt=cnt,
+        core=(a, b, ip),
+    )
     return st
 
 
@@ -844,11 +879,18 @@ def _profile(t, d, stats):
     return xi_all[keep], dd[keep]
 
 
-def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *,
-                  beads: int = DEFAULT_BEADS, window: tuple | None = None,
-                  event_refinement: int = 1,
-                  steps_per_period: float | None = None, method: str = "bm4",
-                  keep_result: bool = False) -> PulseMeasurement:
+def measure_pulse(
+    omega: float,
+    k: float = 1.5,
+    velocity: float = 1.0,
+    *,
+    beads: int = DEFAULT_BEADS,
+    window: tuple | None = None,
+    event_refinement: int = 1,
+    steps_per_period: float | None = None,
+    method: str = "bm4",
+    keep_result: bool = False,
+) -> PulseMeasurement:
     """Simulate the 1:1 dimer (masses 1, omega; bead 1 kicked) and measure its settled pulse.
 
     Parameters
@@ -896,23 +938,35 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *,
         window = (max(40, int(round(0.2 * beads))), beads - 40)
     lo, hi = (int(w) for w in window)
     if not (40 <= lo and hi <= beads - 25 and hi - lo >= 60):
-        raise ValueError(f"window={window!r} is not allowed; need 40 <= first, last <= "
-                         f"beads - 25 = {beads - 25} and last - first >= 60")
+        raise ValueError(
+            f"window={window!r} is not allowed; need 40 <= first, last <= "
+            f"beads - 25 = {beads - 25} and last - first >= 60"
+        )
     ch = nondimensional_chain([1.0, omega], beads, k=k)
     from .chain.simulate import auto_timestep, default_t_end
 
-    dt = auto_timestep(ch, float(velocity), method=method, steps_per_period=steps_per_period,
-                       kick="bead1")
+    dt = auto_timestep(
+        ch, float(velocity), method=method, steps_per_period=steps_per_period, kick="bead1"
+    )
     # an explicit duration: with stop_at_bead alone simulate() preallocates 50 x the
     # default duration, which does not fit in memory for long chains sampled every step
     t_end = 3.0 * default_t_end(ch, float(velocity), "bead1")
     for _ in range(4):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
-            res = simulate(ch, float(velocity), kick="bead1", dt=dt, method=method,
-                           t_end=t_end, sample_interval=dt, stop_at_bead=beads - 20,
-                           record_velocities=False, event_refinement=int(event_refinement),
-                           progress=False)
+            res = simulate(
+                ch,
+                float(velocity),
+                kick="bead1",
+                dt=dt,
+                method=method,
+                t_end=t_end,
+                sample_interval=dt,
+                stop_at_bead=beads - 20,
+                record_velocities=False,
+                event_refinement=int(event_refinement),
+                progress=False,
+            )
         if res.stopped_early:
             break
         t_end *= 2.0
@@ -922,7 +976,7 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *,
     # overlaps of contacts c0..c1 only (the window and a margin for the snapshots)
     c0, c1 = lo - 15, min(hi + 15, beads - 1)
     u = res.u
-    d = np.maximum(u[:, c0:c1 + 1] - u[:, c0 + 1:c1 + 2], 0.0)
+    d = np.maximum(u[:, c0 : c1 + 1] - u[:, c0 + 1 : c1 + 2], 0.0)
     del u
     contacts = np.arange(c0, c1 + 1)
     x = contacts + 0.5
@@ -937,9 +991,12 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *,
         settle[q] = float((b - a) / (0.5 * (a + b)))
     ko, ke = full["fwhm_strain_kinds"]
     split = float(abs(ko - ke) / (0.5 * (ko + ke)))
-    settled = bool(abs(settle["fwhm_strain"]) < 0.01
-                   and abs(settle["amplitude_constant"]) < 0.01 and full["wake"] < 0.5
-                   and split < 0.2)
+    settled = bool(
+        abs(settle["fwhm_strain"]) < 0.01
+        and abs(settle["amplitude_constant"]) < 0.01
+        and full["wake"] < 0.5
+        and split < 0.2
+    )
     B_c, xs = full["B_c"], full["x"]
     odd = (contacts[sel] % 2) == 1
     alternation = float(np.mean(B_c[odd]) / np.mean(B_c[~odd]) - 1.0)
@@ -954,8 +1011,7 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *,
     core = (xi_s >= lo_e) & (xi_s <= hi_e)
     fw = full["fwhm_strain"]
     g_beta = 2.0 * math.acos(2.0 ** (-(k - 1.0) / 2.0)) / fw if fw > 0 else math.nan
-    guess = (full["peak_strain"], g_beta, float(centres[ip])) if math.isfinite(g_beta) \
-        else None
+    guess = (full["peak_strain"], g_beta, float(centres[ip])) if math.isfinite(g_beta) else None
     fit = fit_arch(xi_s[core], y_s[core], k, guess=guess)
     inb = (centres >= fit.xi_range[0]) & (centres <= fit.xi_range[1]) & (cnt > 0)
     if np.any(inb):
@@ -963,26 +1019,45 @@ def measure_pulse(omega: float, k: float = 1.5, velocity: float = 1.0, *,
         fit.rms_mean = float(np.sqrt(np.mean(res_m**2)) / fit.B)
     snap = _snapshot_fwhm(t, d, x, full["tpk"])
     meas = PulseMeasurement(
-        omega=omega, k=k, velocity=float(velocity), beads=beads, window=(lo, hi),
-        speed=full["speed"], Vs=full["Vs"], peak_strain=full["peak_strain"],
-        peak_force=full["peak_force"], fwhm_strain=full["fwhm_strain"],
-        fwhm_force=full["fwhm_force"], fwhm_strain_kinds=full["fwhm_strain_kinds"],
+        omega=omega,
+        k=k,
+        velocity=float(velocity),
+        beads=beads,
+        window=(lo, hi),
+        speed=full["speed"],
+        Vs=full["Vs"],
+        peak_strain=full["peak_strain"],
+        peak_force=full["peak_force"],
+        fwhm_strain=full["fwhm_strain"],
+        fwhm_force=full["fwhm_force"],
+        fwhm_strain_kinds=full["fwhm_strain_kinds"],
         fwhm_strain_profile=full["fwhm_strain_profile"],
-        fwhm_force_profile=full["fwhm_force_profile"], fwhm_strain_snapshot=snap,
+        fwhm_force_profile=full["fwhm_force_profile"],
+        fwhm_strain_snapshot=snap,
         amplitude_constant=full["amplitude_constant"],
-        wake=full["wake"], split=split, double_hump=full["double_hump"],
+        wake=full["wake"],
+        split=split,
+        double_hump=full["double_hump"],
         alternation=alternation,
-        decay_per_100=decay, settle=settle, settled=bool(settled), fit=fit, profile=prof,
-        energy_drift=float(res.energy_drift), wall_time=float(res.wall_time),
-        dt=float(res.dt), n_steps=int(res.n_steps))
+        decay_per_100=decay,
+        settle=settle,
+        settled=bool(settled),
+        fit=fit,
+        profile=prof,
+        energy_drift=float(res.energy_drift),
+        wall_time=float(res.wall_time),
+        dt=float(res.dt),
+        n_steps=int(res.n_steps),
+    )
     if keep_result:
         meas.result = res
     return meas
 
 
 # -- theory -------------------------------------------------------------------------------
-def theory_point(omega_theory: float, k: float, closure: str, labelling: str = "heavy"
-                 ) -> TheoryPoint:
+def theory_point(
+    omega_theory: float, k: float, closure: str, labelling: str = "heavy"
+) -> TheoryPoint:
     """The theory's beta, widths and amplitude constant at one ratio (NaN where none).
 
     Examples
@@ -999,8 +1074,9 @@ def theory_point(omega_theory: float, k: float, closure: str, labelling: str = "
         reason = "B not finite and positive"
     if not (ok_beta and ok_B):  # no arch: nothing to compare with
         nan = math.nan
-        return TheoryPoint(closure, labelling, float(omega_theory), False, nan, nan, nan, nan,
-                           nan, reason)
+        return TheoryPoint(
+            closure, labelling, float(omega_theory), False, nan, nan, nan, nan, nan, reason
+        )
     b = float(theory.beta(omega_theory, k, 1.0, closure))
     w = float(theory.width(omega_theory, k, 1.0, closure))
     fs = float(theory.fwhm_strain(omega_theory, k, 1.0, closure))
@@ -1033,13 +1109,26 @@ def theory_predictions(omega: float, k: float, closures=CLOSURES) -> dict:
 
 # -- comparison and sweeps -----------------------------------------------------------------
 def _run_task(omega, k, velocity, beads, event_refinement, steps_per_period):
-    return measure_pulse(omega, k, velocity, beads=beads, event_refinement=event_refinement,
-                         steps_per_period=steps_per_period)
+    return measure_pulse(
+        omega,
+        k,
+        velocity,
+        beads=beads,
+        event_refinement=event_refinement,
+        steps_per_period=steps_per_period,
+    )
 
 
-def compare_point(omega: float, k: float = 1.5, *, velocities=DEFAULT_VELOCITIES,
-                  beads: int = DEFAULT_BEADS, closures="all", event_refinement: int = 1,
-                  steps_per_period: float | None = None) -> Comparison:
+def compare_point(
+    omega: float,
+    k: float = 1.5,
+    *,
+    velocities=DEFAULT_VELOCITIES,
+    beads: int = DEFAULT_BEADS,
+    closures="all",
+    event_refinement: int = 1,
+    steps_per_period: float | None = None,
+) -> Comparison:
     """Measure the pulse at one mass ratio (one run per velocity) and add the theory.
 
     Examples
@@ -1076,11 +1165,19 @@ def _progress(total, progress, desc):
     return tqdm(total=total, desc=desc, unit="run", file=sys.stderr, leave=False)
 
 
-def sweep(omegas, k: float = 1.5, *, closures="all", velocities=DEFAULT_VELOCITIES,
-          beads: int = DEFAULT_BEADS, executor: Executor | None = None,
-          workers: int | None = None,
-          event_refinement: int = 1, steps_per_period: float | None = None,
-          progress: bool | None = None) -> Sweep:
+def sweep(
+    omegas,
+    k: float = 1.5,
+    *,
+    closures="all",
+    velocities=DEFAULT_VELOCITIES,
+    beads: int = DEFAULT_BEADS,
+    executor: Executor | None = None,
+    workers: int | None = None,
+    event_refinement: int = 1,
+    steps_per_period: float | None = None,
+    progress: bool | None = None,
+) -> Sweep:
     """Compare theory and simulation over mass ratios, runs in parallel.
 
     Parameters
@@ -1125,11 +1222,13 @@ def sweep(omegas, k: float = 1.5, *, closures="all", velocities=DEFAULT_VELOCITI
     vs = _check_velocities(velocities)
     closures = parse_closures(closures)
     beads = _check_beads(beads)
-    if workers is not None and (isinstance(workers, bool) or not isinstance(
-            workers, (int, np.integer)) or workers < 1):
+    if workers is not None and (
+        isinstance(workers, bool) or not isinstance(workers, (int, np.integer)) or workers < 1
+    ):
         raise ValueError(f"workers={workers!r} is not allowed; use an integer >= 1")
-    tasks = [(float(o), k, v, beads, int(event_refinement), steps_per_period)
-             for o in om for v in vs]
+    tasks = [
+        (float(o), k, v, beads, int(event_refinement), steps_per_period) for o in om for v in vs
+    ]
     n_workers = _default_workers() if workers is None else int(workers)
     n_workers = min(n_workers, len(tasks))
     bar = _progress(len(tasks), progress, f"lwa compare k={k:g}")
@@ -1168,12 +1267,17 @@ def sweep(omegas, k: float = 1.5, *, closures="all", velocities=DEFAULT_VELOCITI
     comps = []
     nv = len(vs)
     for n, o in enumerate(om):
-        runs = results[n * nv:(n + 1) * nv]
+        runs = results[n * nv : (n + 1) * nv]
         comps.append(Comparison(float(o), k, runs, theory_predictions(float(o), k, closures)))
-    settings = {"beads": beads, "velocities": list(vs), "window": list(comps[0].runs[0].window),
-                "event_refinement": int(event_refinement), "steps_per_period": steps_per_period,
-                "workers": n_workers if executor is None else type(executor).__name__,
-                "wall_time_s": time.perf_counter() - t0}
+    settings = {
+        "beads": beads,
+        "velocities": list(vs),
+        "window": list(comps[0].runs[0].window),
+        "event_refinement": int(event_refinement),
+        "steps_per_period": steps_per_period,
+        "workers": n_workers if executor is None else type(executor).__name__,
+        "wall_time_s": time.perf_counter() - t0,
+    }
     return Sweep(k, closures, comps, settings)
 
 
@@ -1222,8 +1326,16 @@ def write_csv(sw: Sweep, path=None) -> str:
     w = csv.DictWriter(buf, fieldnames=list(rows[0].keys()), lineterminator="\n")
     w.writeheader()
     for r in rows:
-        w.writerow({k: ("" if isinstance(v, float) and not math.isfinite(v) else
-                        (f"{v:.8g}" if isinstance(v, float) else v)) for k, v in r.items()})
+        w.writerow(
+            {
+                k: (
+                    ""
+                    if isinstance(v, float) and not math.isfinite(v)
+                    else (f"{v:.8g}" if isinstance(v, float) else v)
+                )
+                for k, v in r.items()
+            }
+        )
     text = buf.getvalue()
     if path is not None:
         with open(path, "w", encoding="utf-8") as fh:
@@ -1239,15 +1351,21 @@ def markdown_table(sw: Sweep) -> str:
     """The Markdown summary: measured values and the error of every closure/labelling."""
     lab_name = {"heavy": "m1 = heavy", "light": "m1 = light"}
     cols = [(lab, c) for lab in LABELLINGS for c in sw.closures]
-    lines = [f"## Theory versus simulation, k = {sw.k:g}", "",
-             f"Chain: {sw.settings.get('beads')} beads, kick velocities "
-             f"{sw.settings.get('velocities')}, window contacts "
-             f"{sw.settings.get('window')}. Errors are (theory - measured)/measured; "
-             "'m1 = heavy' evaluates the theory at min(omega, 1/omega), 'm1 = light' at "
-             "max(omega, 1/omega).", ""]
-    for title, q, mq in (("FWHM of the strain (D)", "fwhm_strain", "fwhm_strain"),
-                         ("FWHM of the force (D)", "fwhm_force", "fwhm_force"),
-                         ("B / V_s^(2/(k-1))", "amplitude_constant", "amplitude_constant")):
+    lines = [
+        f"## Theory versus simulation, k = {sw.k:g}",
+        "",
+        f"Chain: {sw.settings.get('beads')} beads, kick velocities "
+        f"{sw.settings.get('velocities')}, window contacts "
+        f"{sw.settings.get('window')}. Errors are (theory - measured)/measured; "
+        "'m1 = heavy' evaluates the theory at min(omega, 1/omega), 'm1 = light' at "
+        "max(omega, 1/omega).",
+        "",
+    ]
+    for title, q, mq in (
+        ("FWHM of the strain (D)", "fwhm_strain", "fwhm_strain"),
+        ("FWHM of the force (D)", "fwhm_force", "fwhm_force"),
+        ("B / V_s^(2/(k-1))", "amplitude_constant", "amplitude_constant"),
+    ):
         lines += [f"### {title}", ""]
         head = ["omega", "measured"] + [f"{c} ({lab_name[lab]})" for lab, c in cols]
         lines.append("| " + " | ".join(head) + " |")
@@ -1261,16 +1379,18 @@ def markdown_table(sw: Sweep) -> str:
                 tp = cmp.theory[(lab, c)]
                 v = getattr(tp, q)
                 e = cmp.error(q, lab, c)
-                cells.append("no solution" if not math.isfinite(v) else
-                             f"{v:.4g} ({_pct(e)})")
+                cells.append("no solution" if not math.isfinite(v) else f"{v:.4g} ({_pct(e)})")
             lines.append("| " + " | ".join(cells) + " |")
         lines.append("")
-    lines += ["### Shape, exponent, settling", "",
-              "| omega | beta fit | fit rms / B (samples; mean profile) | exponent (theory "
-              f"{float(theory.amplitude_exponent(sw.k)):.4g}) | alternation | decay / 100 beads"
-              " | settle FWHM | settle B | wake | split | 2 humps | FWHM (profile; snapshots) |"
-              " settled |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    lines += [
+        "### Shape, exponent, settling",
+        "",
+        "| omega | beta fit | fit rms / B (samples; mean profile) | exponent (theory "
+        f"{float(theory.amplitude_exponent(sw.k)):.4g}) | alternation | decay / 100 beads"
+        " | settle FWHM | settle B | wake | split | 2 humps | FWHM (profile; snapshots) |"
+        " settled |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for cmp in sw.comparisons:
         r = cmp.row(sw.closures)
         lines.append(
@@ -1279,16 +1399,23 @@ def markdown_table(sw: Sweep) -> str:
             f"{r['exponent']:.5f} | {r['alternation']:+.2%} | {r['decay_per_100']:.2%} | "
             f"{r['settle_fwhm']:.2%} | {r['settle_peak']:.2%} | {r['wake']:.2f} | "
             f"{r['split']:.1%} | {r['double_hump']:.0%} | {r['fwhm_strain_profile']:.3f}; "
-            f"{r['fwhm_strain_snapshot']:.3f} | {'yes' if r['settled'] else 'NO'} |")
+            f"{r['fwhm_strain_snapshot']:.3f} | {'yes' if r['settled'] else 'NO'} |"
+        )
     sym = symmetry_table(sw)
     if sym:
-        lines += ["", "### Discrete omega <-> 1/omega symmetry (relative difference of the "
-                  "measurements)", "", "| omega | 1/omega | FWHM strain | FWHM force | "
-                  "B/V_s^p | beta fit |", "|---|---|---|---|---|---|"]
+        lines += [
+            "",
+            "### Discrete omega <-> 1/omega symmetry (relative difference of the measurements)",
+            "",
+            "| omega | 1/omega | FWHM strain | FWHM force | B/V_s^p | beta fit |",
+            "|---|---|---|---|---|---|",
+        ]
         for s in sym:
-            lines.append(f"| {s['omega']:.4g} | {s['omega_inverse']:.4g} | "
-                         f"{s['fwhm_strain']:+.2e} | {s['fwhm_force']:+.2e} | "
-                         f"{s['amplitude_constant']:+.2e} | {s['beta_fit']:+.2e} |")
+            lines.append(
+                f"| {s['omega']:.4g} | {s['omega_inverse']:.4g} | "
+                f"{s['fwhm_strain']:+.2e} | {s['fwhm_force']:+.2e} | "
+                f"{s['amplitude_constant']:+.2e} | {s['beta_fit']:+.2e} |"
+            )
     return "\n".join(lines) + "\n"
 
 
@@ -1316,8 +1443,11 @@ def write_outputs(sw: Sweep, outdir, figures: bool = True) -> dict:
     Returns ``{name: path}``.
     """
     os.makedirs(outdir, exist_ok=True)
-    paths = {"csv": os.path.join(outdir, "table.csv"), "md": os.path.join(outdir, "table.md"),
-             "json": os.path.join(outdir, "sweep.json")}
+    paths = {
+        "csv": os.path.join(outdir, "table.csv"),
+        "md": os.path.join(outdir, "table.md"),
+        "json": os.path.join(outdir, "sweep.json"),
+    }
     write_csv(sw, paths["csv"])
     write_markdown(sw, paths["md"])
     write_json(sw, paths["json"], profiles=True)

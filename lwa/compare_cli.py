@@ -50,8 +50,10 @@ def parse_omegas(text: str):
         else:
             vals = np.array([float(t) for t in text.split(",") if t.strip()])
     except ValueError:
-        raise ValueError(f"--omega={text!r} is not allowed; give a number, a list 0.1,0.5,1 "
-                         "or a range start:stop:count such as 0.05:1:20") from None
+        raise ValueError(
+            f"--omega={text!r} is not allowed; give a number, a list 0.1,0.5,1 "
+            "or a range start:stop:count such as 0.05:1:20"
+        ) from None
     try:
         return check_omega(vals)
     except ValueError as exc:
@@ -65,36 +67,54 @@ def parse_velocities(text: str) -> tuple[float, ...]:
     except ValueError:
         vs = ()
     if not vs or any(not (v > 0) or v != v or v == float("inf") for v in vs):
-        raise ValueError(f"--velocities={text!r} is not allowed; give comma-separated numbers "
-                         "> 0 such as 0.5,1,2")
+        raise ValueError(
+            f"--velocities={text!r} is not allowed; give comma-separated numbers "
+            "> 0 such as 0.5,1,2"
+        )
     return vs
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--k", default="3/2", help="contact exponent > 1 (3/2, 2, 2.5, ...)")
-    p.add_argument("--omega", default="0.05:1:20",
-                   help="mass ratios of the simulated chain: number, list a,b,c or range "
-                        "start:stop:count (default 0.05:1:20)")
+    p.add_argument(
+        "--omega",
+        default="0.05:1:20",
+        help="mass ratios of the simulated chain: number, list a,b,c or range "
+        "start:stop:count (default 0.05:1:20)",
+    )
     p.add_argument("--closure", default="all", help="all (default), m1, m2 or sum")
     p.add_argument("-o", "--output", default="compare", help="output folder (default compare/)")
-    p.add_argument("--workers", type=int, default=None,
-                   help="parallel processes (default: the CPUs available)")
+    p.add_argument(
+        "--workers", type=int, default=None, help="parallel processes (default: the CPUs available)"
+    )
     p.add_argument("--beads", type=int, default=250, help="chain length (default 250)")
-    p.add_argument("--velocities", default="0.5,1,2",
-                   help="kick velocities of bead 1, one run each (default 0.5,1,2)")
-    p.add_argument("--event-refinement", type=int, default=1,
-                   help="contact-event sub-steps of the integrator (default 1; see docs)")
+    p.add_argument(
+        "--velocities",
+        default="0.5,1,2",
+        help="kick velocities of bead 1, one run each (default 0.5,1,2)",
+    )
+    p.add_argument(
+        "--event-refinement",
+        type=int,
+        default=1,
+        help="contact-event sub-steps of the integrator (default 1; see docs)",
+    )
     p.add_argument("--no-figures", action="store_true", help="write only the tables")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
-    p.add_argument("--format", choices=("text", "json"), default="text",
-                   help="what to print: the Markdown table (text) or JSON")
+    p.add_argument(
+        "--format",
+        choices=("text", "json"),
+        default="text",
+        help="what to print: the Markdown table (text) or JSON",
+    )
     p.set_defaults(func=run)
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
     """Register ``compare`` on an argparse sub-parsers object (sets ``func=run``)."""
-    p = subparsers.add_parser("compare", help="theory versus simulation for any k and omega",
-                              description=_DESCRIPTION)
+    p = subparsers.add_parser(
+        "compare", help="theory versus simulation for any k and omega", description=_DESCRIPTION
+    )
     _configure(p)
     return p
 
@@ -114,13 +134,16 @@ def _summary(sw) -> str:
         for la in ("heavy", "light"):
             for c in sw.closures:
                 o, e = sw.worst(q, la, c)
-                parts.append(f"{c} ({lab[la]}): " + ("no solution" if e != e else
-                                                     f"{100 * e:+.1f}% at omega={o:.3g}"))
+                parts.append(
+                    f"{c} ({lab[la]}): "
+                    + ("no solution" if e != e else f"{100 * e:+.1f}% at omega={o:.3g}")
+                )
         lines.append(f"worst {name} error over settled omegas: " + "; ".join(parts))
     n_uns = int((~sw.settled).sum())
     if n_uns:
-        lines.append("not settled at omega = "
-                     + ", ".join(f"{o:.3g}" for o in sw.omegas[~sw.settled]))
+        lines.append(
+            "not settled at omega = " + ", ".join(f"{o:.3g}" for o in sw.omegas[~sw.settled])
+        )
     return "\n".join(lines)
 
 
@@ -140,12 +163,20 @@ def run(args) -> int:
     if args.beads < 140:
         raise ValueError(f"--beads={args.beads!r} is not allowed; use an integer >= 140")
     if args.event_refinement < 1:
-        raise ValueError(f"--event-refinement={args.event_refinement!r} is not allowed; "
-                         "use an integer >= 1")
+        raise ValueError(
+            f"--event-refinement={args.event_refinement!r} is not allowed; use an integer >= 1"
+        )
     t0 = time.perf_counter()
-    sw = compare.sweep(omegas, k, closures=closures, velocities=velocities, beads=args.beads,
-                       workers=args.workers, event_refinement=args.event_refinement,
-                       progress=False if args.no_progress else None)
+    sw = compare.sweep(
+        omegas,
+        k,
+        closures=closures,
+        velocities=velocities,
+        beads=args.beads,
+        workers=args.workers,
+        event_refinement=args.event_refinement,
+        progress=False if args.no_progress else None,
+    )
     paths = compare.write_outputs(sw, args.output, figures=not args.no_figures)
     elapsed = time.perf_counter() - t0
     if args.format == "json":

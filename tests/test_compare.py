@@ -32,8 +32,9 @@ BEADS = 200
 @pytest.fixture(scope="module")
 def small_sweep():
     # three mass ratios including the monomer, two kick velocities, 2 worker processes
-    return sweep([0.1, 0.27, 1.0], 1.5, velocities=(0.5, 1.0), beads=BEADS, workers=2,
-                 progress=False)
+    return sweep(
+        [0.1, 0.27, 1.0], 1.5, velocities=(0.5, 1.0), beads=BEADS, workers=2, progress=False
+    )
 
 
 def _cmp(sw, omega):
@@ -53,8 +54,9 @@ def test_small_sweep_against_theory(small_sweep):
     c = _cmp(sw, 0.27)
     # FWHM of the strain (D): measured 3.084
     assert c.fwhm_strain == pytest.approx(3.084, rel=0.01)
-    e = {(lab, cl): c.error("fwhm_strain", lab, cl) for lab in ("heavy", "light")
-         for cl in CLOSURES}
+    e = {
+        (lab, cl): c.error("fwhm_strain", lab, cl) for lab in ("heavy", "light") for cl in CLOSURES
+    }
     assert -0.12 < e[("heavy", "m1")] < -0.08  # measured -0.101
     assert -0.26 < e[("heavy", "sum")] < -0.21  # measured -0.236
     assert 0.00 < e[("light", "sum")] < 0.05  # measured +0.029
@@ -79,7 +81,7 @@ def test_monomer_against_continuum_limit(small_sweep):
             tp = c.theory[(lab, cl)]
             assert tp.beta == pytest.approx(beta_n, rel=1e-12)
             assert tp.width == pytest.approx(5 * math.pi / math.sqrt(10), rel=1e-12)
-    fw_theory = 2 * math.acos(2 ** -0.25) / beta_n  # FWHM of cos^4: 1.8084 D
+    fw_theory = 2 * math.acos(2**-0.25) / beta_n  # FWHM of cos^4: 1.8084 D
     assert c.fwhm_strain == pytest.approx(1.7259, rel=2e-3)  # measured 1.7259 D
     assert 0.04 < (fw_theory - c.fwhm_strain) / c.fwhm_strain < 0.055  # measured +0.0478
     assert 0.04 < c.error("amplitude_constant", "heavy", "m1") < 0.06  # measured +0.0505
@@ -93,8 +95,7 @@ def test_monomer_against_continuum_limit(small_sweep):
 def test_symmetry_omega_inverse():
     # the chain (1, w) is the chain (1, 1/w) relabelled (time scaled by sqrt(w)): the
     # measured widths and B / V_s^4 agree, the theory's labellings differ
-    sw = sweep([0.27, 1 / 0.27], 1.5, velocities=(1.0,), beads=BEADS, workers=1,
-               progress=False)
+    sw = sweep([0.27, 1 / 0.27], 1.5, velocities=(1.0,), beads=BEADS, workers=1, progress=False)
     (row,) = symmetry_table(sw)
     assert abs(row["fwhm_strain"]) < 1e-3  # measured 7e-6
     assert abs(row["fwhm_force"]) < 1e-3  # measured 1.2e-5
@@ -104,8 +105,9 @@ def test_symmetry_omega_inverse():
     assert b.theory[("heavy", "m1")].omega == pytest.approx(0.27)
     assert b.theory[("light", "m1")].omega == pytest.approx(1 / 0.27)
     assert a.theory[("heavy", "m1")].width == pytest.approx(b.theory[("heavy", "m1")].width)
-    assert a.theory[("heavy", "m1")].width != pytest.approx(a.theory[("light", "m1")].width,
-                                                            rel=0.1)
+    assert a.theory[("heavy", "m1")].width != pytest.approx(
+        a.theory[("light", "m1")].width, rel=0.1
+    )
 
 
 def test_event_refinement_does_not_change_measurement():
@@ -135,18 +137,19 @@ def test_plot_data_matches_sweep(small_sweep):
     np.testing.assert_allclose(fig.omega, [0.1, 0.27, 1.0])
     np.testing.assert_allclose(fig.measured, [c.fwhm_strain for c in sw.comparisons])
     g = fig.grid
-    np.testing.assert_allclose(fig.curves[("heavy", "m1")],
-                               theory.fwhm_strain(np.minimum(g, 1 / g), 1.5, 1.0, "m1"))
+    np.testing.assert_allclose(
+        fig.curves[("heavy", "m1")], theory.fwhm_strain(np.minimum(g, 1 / g), 1.5, 1.0, "m1")
+    )
     assert not np.any(np.isnan(fig.curves[("heavy", "m1")]))  # m1 exists for all omega
-    np.testing.assert_allclose(fig.curves[("light", "sum")],
-                               theory.fwhm_strain(np.maximum(g, 1 / g), 1.5, 1.0, "sum"))
+    np.testing.assert_allclose(
+        fig.curves[("light", "sum")], theory.fwhm_strain(np.maximum(g, 1 / g), 1.5, 1.0, "sum")
+    )
     assert np.all(np.isnan(fig.curves[("heavy", "m2")][g < 0.65]))  # no arch below 0.6547
     assert len(fig.curves) == 6 and fig.settled.all()
     fa = plot_amplitude_constant(sw)
     np.testing.assert_allclose(fa.measured, [c.amplitude_constant for c in sw.comparisons])
     fe = plot_errors(sw)
-    np.testing.assert_allclose(fe.curves[("heavy", "m1")],
-                               sw.errors("fwhm_strain", "heavy", "m1"))
+    np.testing.assert_allclose(fe.curves[("heavy", "m1")], sw.errors("fwhm_strain", "heavy", "m1"))
     matplotlib.pyplot.close("all")
 
 
@@ -178,8 +181,9 @@ def test_any_k_and_executor():
     from concurrent.futures import ThreadPoolExecutor
 
     with ThreadPoolExecutor(max_workers=1) as ex:
-        sw = sweep([1.0], 2.5, velocities=(1.0,), beads=160, executor=ex, progress=False,
-                   closures="m1")
+        sw = sweep(
+            [1.0], 2.5, velocities=(1.0,), beads=160, executor=ex, progress=False, closures="m1"
+        )
     c = sw.comparisons[0]
     assert c.settled and sw.settings["workers"] == "ThreadPoolExecutor"
     tp = c.theory[("heavy", "m1")]
@@ -188,15 +192,18 @@ def test_any_k_and_executor():
     assert 0.10 < c.error("fwhm_strain", "heavy", "m1") < 0.15  # measured +0.126
 
 
-@pytest.mark.parametrize("kwargs, match", [
-    ({"omega": -1.0}, "omega"),
-    ({"omega": 0.0}, "omega"),
-    ({"k": 1.0}, "k=1.0"),
-    ({"k": "x"}, "k='x'"),
-    ({"beads": 50}, "beads=50"),
-    ({"velocity": 0.0}, "velocity"),
-    ({"window": (10, 20)}, "window"),
-])
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"omega": -1.0}, "omega"),
+        ({"omega": 0.0}, "omega"),
+        ({"k": 1.0}, "k=1.0"),
+        ({"k": "x"}, "k='x'"),
+        ({"beads": 50}, "beads=50"),
+        ({"velocity": 0.0}, "velocity"),
+        ({"window": (10, 20)}, "window"),
+    ],
+)
 def test_measure_pulse_bad_input(kwargs, match):
     args = {"omega": 0.5, "k": 1.5, "velocity": 1.0, "beads": 160} | kwargs
     with pytest.raises(ValueError, match=match):
@@ -212,15 +219,18 @@ def test_bad_closure_and_velocities():
         sweep([0.5], workers=0)
 
 
-@pytest.mark.parametrize("argv, match", [
-    (["--k", "1"], "--k=1"),
-    (["--omega", "0:1:3"], "--omega"),
-    (["--omega", "a,b"], "--omega"),
-    (["--closure", "m3"], "closure='m3'"),
-    (["--beads", "10"], "--beads=10"),
-    (["--workers", "0"], "--workers=0"),
-    (["--velocities", "1,-2"], "--velocities"),
-])
+@pytest.mark.parametrize(
+    "argv, match",
+    [
+        (["--k", "1"], "--k=1"),
+        (["--omega", "0:1:3"], "--omega"),
+        (["--omega", "a,b"], "--omega"),
+        (["--closure", "m3"], "closure='m3'"),
+        (["--beads", "10"], "--beads=10"),
+        (["--workers", "0"], "--workers=0"),
+        (["--velocities", "1,-2"], "--velocities"),
+    ],
+)
 def test_cli_bad_input(argv, match, capsys, tmp_path):
     from lwa.cli import main
 
@@ -233,11 +243,35 @@ def test_cli_end_to_end(tmp_path, capsys):
     from lwa.cli import main
 
     out = tmp_path / "cmp"
-    rc = main(["compare", "--k", "2", "--omega", "0.5,1", "--velocities", "1",
-               "--beads", "160", "--workers", "1", "-o", str(out), "--format", "json"])
+    rc = main(
+        [
+            "compare",
+            "--k",
+            "2",
+            "--omega",
+            "0.5,1",
+            "--velocities",
+            "1",
+            "--beads",
+            "160",
+            "--workers",
+            "1",
+            "-o",
+            str(out),
+            "--format",
+            "json",
+        ]
+    )
     assert rc == 0
     d = json.loads(capsys.readouterr().out)
     assert d["k"] == 2.0 and len(d["rows"]) == 2
-    for name in ("table.csv", "table.md", "sweep.json", "fwhm.png", "amplitude_constant.png",
-                 "errors.png", "profile.png"):
+    for name in (
+        "table.csv",
+        "table.md",
+        "sweep.json",
+        "fwhm.png",
+        "amplitude_constant.png",
+        "errors.png",
+        "profile.png",
+    ):
         assert (out / name).stat().st_size > 0

@@ -22,8 +22,11 @@ from lwa import compare  # noqa: E402
 from lwa.plots import compare as pc  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
-OMEGAS = sorted(set(np.round(np.linspace(0.05, 1, 20), 6)) | {0.27}
-                | {1 / 0.05, 1 / 0.1, 1 / 0.27, 1 / 0.5, 1 / 0.75})
+OMEGAS = sorted(
+    set(np.round(np.linspace(0.05, 1, 20), 6))
+    | {0.27}
+    | {1 / 0.05, 1 / 0.1, 1 / 0.27, 1 / 0.5, 1 / 0.75}
+)
 
 
 def main(outdir="compare-docs"):
@@ -33,24 +36,26 @@ def main(outdir="compare-docs"):
         compare.write_outputs(sw, os.path.join(outdir, f"k{k:g}"), figures=True)
         tag = f"k{k:g}"
         fig = pc.plot_fwhm(sw)
-        fig.ax.figure.savefig(os.path.join(HERE, f"compare_fwhm_{tag}.png"), dpi=110,
-                              bbox_inches="tight")
+        fig.ax.figure.savefig(
+            os.path.join(HERE, f"compare_fwhm_{tag}.png"), dpi=110, bbox_inches="tight"
+        )
         plt.close(fig.ax.figure)
         f, axs = plt.subplots(1, 2, figsize=(12, 4.4))
         pc.plot_errors(sw, axs[0], "fwhm_strain")
         pc.plot_errors(sw, axs[1], "amplitude_constant")
-        f.savefig(os.path.join(HERE, f"compare_errors_{tag}.png"), dpi=100,
-                  bbox_inches="tight")
+        f.savefig(os.path.join(HERE, f"compare_errors_{tag}.png"), dpi=100, bbox_inches="tight")
         plt.close(f)
         if k == 1.5:
             fa = pc.plot_amplitude_constant(sw)
-            fa.ax.figure.savefig(os.path.join(HERE, f"compare_amplitude_{tag}.png"), dpi=110,
-                                 bbox_inches="tight")
+            fa.ax.figure.savefig(
+                os.path.join(HERE, f"compare_amplitude_{tag}.png"), dpi=110, bbox_inches="tight"
+            )
             plt.close(fa.ax.figure)
             i = int(np.argmin(np.abs(sw.omegas - 0.27)))
             fp = pc.plot_profile(sw.comparisons[i].runs[1])
-            fp.ax.figure.savefig(os.path.join(HERE, f"compare_profile_{tag}.png"), dpi=110,
-                                 bbox_inches="tight")
+            fp.ax.figure.savefig(
+                os.path.join(HERE, f"compare_profile_{tag}.png"), dpi=110, bbox_inches="tight"
+            )
             plt.close(fp.ax.figure)
         print(f"k = {k:g}: {time.perf_counter() - t0:.0f} s", flush=True)
 

@@ -113,8 +113,10 @@ def theory_curves(sw: Sweep, quantity: str, grid=None) -> tuple[np.ndarray, dict
             elif quantity in _QUANTITIES:
                 y = _QUANTITIES[quantity][1](ot, sw.k, 1.0, c, on_missing="nan")
             else:
-                raise ValueError(f"quantity={quantity!r} is not allowed; use fwhm_strain, "
-                                 "fwhm_force, width or amplitude_constant")
+                raise ValueError(
+                    f"quantity={quantity!r} is not allowed; use fwhm_strain, "
+                    "fwhm_force, width or amplitude_constant"
+                )
             # NaN wherever the arch does not exist (beta not real or B not positive)
             out[(lab, c)] = np.where(theory.exists(ot, sw.k, c), y, np.nan)
     return grid, out
@@ -126,8 +128,18 @@ def _points(ax, x, y, settled, label, color="k"):
     if np.any(s):
         arts.append(ax.plot(x[s], y[s], "o", color=color, ms=5, label=label, zorder=5)[0])
     if np.any(~s):
-        arts.append(ax.plot(x[~s], y[~s], "o", mfc="none", color=color, ms=5,
-                            label=label + " (not settled)", zorder=5)[0])
+        arts.append(
+            ax.plot(
+                x[~s],
+                y[~s],
+                "o",
+                mfc="none",
+                color=color,
+                ms=5,
+                label=label + " (not settled)",
+                zorder=5,
+            )[0]
+        )
     return arts
 
 
@@ -146,8 +158,9 @@ def _plot_vs_omega(sw, quantity, ylabel, ax, ylim_factor=2.5):
     grid, curves = theory_curves(sw, quantity)
     data = CompareFigureData(ax, x, meas, sw.settled, grid, curves)
     for (lab, c), y in curves.items():
-        (ln,) = ax.plot(grid, y, STYLES[lab], color=COLOURS[c], lw=1.4,
-                        label=f"theory {c} ({_LAB[lab]})")
+        (ln,) = ax.plot(
+            grid, y, STYLES[lab], color=COLOURS[c], lw=1.4, label=f"theory {c} ({_LAB[lab]})"
+        )
         data.artists.append(ln)
     data.artists += _points(ax, x, meas, sw.settled, "discrete chain")
     _decorate(ax, sw, x)
@@ -180,9 +193,13 @@ def plot_fwhm(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFigur
 
 def plot_amplitude_constant(sw: Sweep, ax=None) -> CompareFigureData:
     """``B / V_s^(2/(k-1))`` versus omega (theory lines clipped to the plot range)."""
-    return _plot_vs_omega(sw, "amplitude_constant",
-                          r"$B\,/\,V_s^{2/(k-1)}$  ($V_s$ in the rescaled time $\tau$)",
-                          ax, ylim_factor=1.8)
+    return _plot_vs_omega(
+        sw,
+        "amplitude_constant",
+        r"$B\,/\,V_s^{2/(k-1)}$  ($V_s$ in the rescaled time $\tau$)",
+        ax,
+        ylim_factor=1.8,
+    )
 
 
 def plot_errors(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData:
@@ -199,17 +216,23 @@ def plot_errors(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFig
         for c in sw.closures:
             e = sw.errors(quantity, lab, c)
             curves[(lab, c)] = e
-            (ln,) = ax.plot(x, 100 * e, STYLES[lab], color=COLOURS[c], lw=1.0,
-                            label=f"{c} ({_LAB[lab]})")
+            (ln,) = ax.plot(
+                x, 100 * e, STYLES[lab], color=COLOURS[c], lw=1.0, label=f"{c} ({_LAB[lab]})"
+            )
             data.artists.append(ln)
             data.artists.append(ax.plot(x[s], 100 * e[s], "o", color=COLOURS[c], ms=3.5)[0])
             if np.any(~s):
-                data.artists.append(ax.plot(x[~s], 100 * e[~s], "o", mfc="none",
-                                            color=COLOURS[c], ms=3.5)[0])
+                data.artists.append(
+                    ax.plot(x[~s], 100 * e[~s], "o", mfc="none", color=COLOURS[c], ms=3.5)[0]
+                )
     ax.axhline(0, color="k", lw=0.6)
     _decorate(ax, sw, x)
-    name = {"fwhm_strain": "FWHM (strain)", "fwhm_force": "FWHM (force)",
-            "amplitude_constant": r"$B/V_s^{2/(k-1)}$", "beta": r"$\beta$ (vs fit)"}[quantity]
+    name = {
+        "fwhm_strain": "FWHM (strain)",
+        "fwhm_force": "FWHM (force)",
+        "amplitude_constant": r"$B/V_s^{2/(k-1)}$",
+        "beta": r"$\beta$ (vs fit)",
+    }[quantity]
     ax.set_ylabel(f"relative error of {name}  [%]")
     ax.set_ylim(-60, 60)
     ax.set_title(f"k = {sw.k:g}: (theory - measured) / measured")
@@ -229,27 +252,42 @@ def plot_profile(measurement, ax=None, closures=("m1", "m2", "sum")) -> CompareF
     ax = _axes(ax)
     p = m.profile
     ok = p.count > 0
-    data = CompareFigureData(ax, np.array([m.omega]), p.strain, np.array([m.settled]), p.xi,
-                             {})
-    data.artists.append(ax.fill_between(p.xi[ok], (p.strain - p.spread)[ok],
-                                        (p.strain + p.spread)[ok], color="0.85",
-                                        label="samples: mean $\\pm$ std"))
-    data.artists.append(ax.plot(p.xi[ok], p.strain[ok], "k-", lw=1.6,
-                                label="discrete chain")[0])
+    data = CompareFigureData(ax, np.array([m.omega]), p.strain, np.array([m.settled]), p.xi, {})
+    data.artists.append(
+        ax.fill_between(
+            p.xi[ok],
+            (p.strain - p.spread)[ok],
+            (p.strain + p.spread)[ok],
+            color="0.85",
+            label="samples: mean $\\pm$ std",
+        )
+    )
+    data.artists.append(ax.plot(p.xi[ok], p.strain[ok], "k-", lw=1.6, label="discrete chain")[0])
     power = 2.0 / (m.k - 1.0)
     f = m.fit
     fitted = _arch(p.xi, f.B, f.beta, f.xi0, power)
     data.curves["fit"] = fitted
-    data.artists.append(ax.plot(p.xi, fitted, ":", color="C1", lw=2,
-                                label=f"fit: beta = {f.beta:.3f}, rms {f.rms_mean:.1%}")[0])
+    data.artists.append(
+        ax.plot(
+            p.xi,
+            fitted,
+            ":",
+            color="C1",
+            lw=2,
+            label=f"fit: beta = {f.beta:.3f}, rms {f.rms_mean:.1%}",
+        )[0]
+    )
     for (lab, c), tp in theory_predictions(m.omega, m.k, closures).items():
         if not tp.exists or (lab == "light" and m.omega == 1):
             continue
-        B = tp.amplitude_constant * m.Vs ** power
+        B = tp.amplitude_constant * m.Vs**power
         y = _arch(p.xi, B, tp.beta, f.xi0, power)
         data.curves[(lab, c)] = y
-        data.artists.append(ax.plot(p.xi, y, STYLES[lab], color=COLOURS[c], lw=1,
-                                    label=f"theory {c} ({_LAB[lab]})")[0])
+        data.artists.append(
+            ax.plot(
+                p.xi, y, STYLES[lab], color=COLOURS[c], lw=1, label=f"theory {c} ({_LAB[lab]})"
+            )[0]
+        )
     ax.set_xlim(-8, 6)
     ax.set_ylim(0, 1.4 * np.nanmax(p.strain))
     ax.set_xlabel(r"$\xi = x - X(t)$  [D]  (pulse moves to the right)")
