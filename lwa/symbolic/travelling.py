@@ -166,13 +166,23 @@ def reduce_travelling_wave(G, H, I, k) -> TravellingWave:
                 lambda e: sp.Pow(sp.factor(sp.cancel(e.base)), e.exp),
             )
         elif name in ("p1", "p2"):
-            values[name] = sp.simplify(val.subs(rep))
+            values[name] = _roots(G, H, I)[0 if name == "p1" else 1]
         else:
             values[name] = sp.factor(sp.cancel(val.subs(rep)))
     return TravellingWave(**values)
 
 
 _G, _H, _I = sp.symbols("G H I", positive=True)
+
+
+def _roots(G, H, I):
+    """Roots of the quadratic of beq8 for given G, H, I, written over a common
+    denominator (which cancels) so that the radicand is a polynomial."""
+    a2, a1, a0 = (sp.together(sp.cancel(e)) for e in (G + H + I, H + 3 * I, 2 * I))
+    common = sp.lcm(*(sp.fraction(e)[1] for e in (a2, a1, a0)))
+    n2, n1, n0 = (sp.factor(sp.cancel(e * common)) for e in (a2, a1, a0))
+    root = sp.sqrt(sp.factor(sp.expand(n1**2 - 4 * n2 * n0)))
+    return tuple(sp.factor(n1 + sign * root) / (2 * n2) for sign in (1, -1))
 
 
 @lru_cache(maxsize=32)
@@ -200,7 +210,7 @@ def _reduce_generic(k) -> TravellingWave:
         return e.subs(zf, z0)
 
     for mine, ref in ((v1, vf.diff(_xi)), (v2, vf.diff(_xi, 2)), (v3, vf.diff(_xi, 3))):
-        if sp.simplify(mine - _sub(ref)) != 0:  # pragma: no cover
+        if sp.expand(sp.powsimp(sp.expand(mine - _sub(ref)), force=True)) != 0:  # pragma: no cover
             raise RuntimeError("chain rule mismatch")
     rhs = v ** (k - 1) * v1 + G * v ** (k - 3) * v1**3 + H * v ** (k - 2) * v1 * v2
     rhs += I * v ** (k - 1) * v3
