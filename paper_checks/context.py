@@ -4,7 +4,8 @@ Every simulated chain is built with :func:`lwa.chain.hertz_chain` and integrated
 :func:`lwa.chain.simulate` at the library's default accuracy; identical requests are
 integrated once per run (:meth:`Context.run`).
 
-Helpers that the chain module lacks live here (see :func:`peak_table`,
+The per-bead table of peaks and FWHMs is :func:`lwa.chain.measure.peak_table`
+(re-exported here). The criteria of qualitative claims live here (see
 :func:`formation_bead`, :func:`trailing_ratio`, :func:`leading_dominance`,
 :func:`fit_exponent`, :func:`rise_fall_asymmetry`).
 """
@@ -15,6 +16,9 @@ import math
 import warnings
 
 import numpy as np
+
+from lwa.chain import STANDARD_GRAVITY
+from lwa.chain.measure import peak_table
 
 __all__ = [
     "G",
@@ -30,7 +34,7 @@ __all__ = [
 ]
 
 #: Standard gravity used for drop heights (m/s^2), the chain module's value.
-G = 9.80665
+G = STANDARD_GRAVITY
 
 
 def drop_velocity(height_m: float) -> float:
@@ -141,55 +145,6 @@ class Context:
                     chain, velocity, kick="bead1", stop_at_bead=stop_at_bead, progress=False, **kw
                 )
         return self._cache[key]
-
-
-def peak_table(result, beads=None) -> dict:
-    """Peak dynamic sensor force, peak time and temporal FWHM (in beads) per bead.
-
-    The FWHM in beads is ``FWHM_t * V_local / d``, ``V_local`` the time-of-flight speed
-    between the bead's neighbours ``j-1`` and ``j+1`` (one-sided only at the chain's
-    ends), ``d`` the local bead spacing.
-
-    Returns
-    -------
-    dict
-        ``beads, force, time, fwhm_time, fwhm_beads, speed`` (arrays).
-    """
-    from lwa.chain.measure import Peak, bead_peaks, local_spacing, temporal_fwhm
-
-    n = result.chain.n_beads
-    want = list(range(1, n + 1)) if beads is None else [int(b) for b in beads]
-    beads = list(range(max(1, min(want) - 1), min(n, max(want) + 1) + 1))
-    p = bead_peaks(result, beads)
-    times = np.asarray(p.times, float)
-    forces = np.asarray(p.forces, float)
-    x = result.chain.centres
-    speed = np.full(len(beads), np.nan)
-    for i in range(len(beads)):
-        lo, hi = max(i - 1, 0), min(i + 1, len(beads) - 1)
-        if hi > lo and times[hi] > times[lo]:
-            speed[i] = (x[beads[hi]] - x[beads[lo]]) / (times[hi] - times[lo])
-    fw_t = np.full(len(beads), np.nan)
-    fw_b = np.full(len(beads), np.nan)
-    for i, j in enumerate(beads):
-        if not math.isfinite(times[i]):
-            continue
-        f = result.sensor_force(j)
-        k = int(np.argmin(np.abs(result.t - times[i])))
-        try:
-            fw_t[i] = temporal_fwhm(result.t, f, Peak(times[i], forces[i], k))
-        except (ValueError, IndexError):
-            continue
-        fw_b[i] = fw_t[i] * speed[i] / local_spacing(result.chain, j)
-    keep = np.isin(beads, want)
-    return {
-        "beads": np.asarray(beads)[keep],
-        "force": forces[keep],
-        "time": times[keep],
-        "fwhm_time": fw_t[keep],
-        "fwhm_beads": fw_b[keep],
-        "speed": speed[keep],
-    }
 
 
 def formation_bead(

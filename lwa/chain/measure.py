@@ -70,6 +70,7 @@ __all__ = [
     "spatial_fwhm_at",
     "local_spacing",
     "summarize",
+    "peak_table",
 ]
 
 
@@ -400,3 +401,58 @@ def summarize(result, sensors=None, *, fraction: float = 0.5) -> PulseSummary:
         method=result.method,
         units=result.chain.units,
     )
+
+
+def peak_table(result, beads=None) -> dict:
+    """Peak dynamic sensor force, peak time and temporal FWHM (in beads) per bead.
+
+    The FWHM in beads is ``FWHM_t * V_local / d``, ``V_local`` the time-of-flight speed
+    between the bead's neighbours ``j-1`` and ``j+1`` (one-sided only at the chain's
+    ends), ``d`` the local bead spacing.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    beads : iterable of int, optional
+        Beads to tabulate (default: all). Their neighbours are measured as well, for the
+        local speed.
+
+    Returns
+    -------
+    dict
+        ``beads``, ``force`` (peak dynamic F_m, N), ``time`` (s), ``fwhm_time`` (s),
+        ``fwhm_beads`` and ``speed`` (m/s), arrays over ``beads``.
+    """
+    n = result.chain.n_beads
+    want = list(range(1, n + 1)) if beads is None else [int(b) for b in beads]
+    beads = list(range(max(1, min(want) - 1), min(n, max(want) + 1) + 1))
+    p = bead_peaks(result, beads)
+    times = np.asarray(p.times, float)
+    forces = np.asarray(p.forces, float)
+    x = result.chain.centres
+    speed = np.full(len(beads), np.nan)
+    for i in range(len(beads)):
+        lo, hi = max(i - 1, 0), min(i + 1, len(beads) - 1)
+        if hi > lo and times[hi] > times[lo]:
+            speed[i] = (x[beads[hi]] - x[beads[lo]]) / (times[hi] - times[lo])
+    fw_t = np.full(len(beads), np.nan)
+    fw_b = np.full(len(beads), np.nan)
+    for i, j in enumerate(beads):
+        if not math.isfinite(times[i]):
+            continue
+        f = result.sensor_force(j)
+        k = int(np.argmin(np.abs(result.t - times[i])))
+        try:
+            fw_t[i] = temporal_fwhm(result.t, f, Peak(times[i], forces[i], k))
+        except (ValueError, IndexError):
+            continue
+        fw_b[i] = fw_t[i] * speed[i] / local_spacing(result.chain, j)
+    keep = np.isin(beads, want)
+    return {
+        "beads": np.asarray(beads)[keep],
+        "force": forces[keep],
+        "time": times[keep],
+        "fwhm_time": fw_t[keep],
+        "fwhm_beads": fw_b[keep],
+        "speed": speed[keep],
+    }
