@@ -94,3 +94,17 @@ def test_speed_and_fwhm_on_synthetic_pulse():
     assert s.fwhm_beads_mean == pytest.approx(fwhm_t * 150.0 / 4.76e-3, rel=1e-5)
     # spatial width at an instant equals the temporal width times c / d (up to the grid)
     assert s.spatial_fwhm_beads == pytest.approx(fwhm_t * 150.0 / 4.76e-3, abs=0.03)
+
+
+def test_peak_table_uniform_chain():
+    """Per-bead table on the uniform steel chain: steady FWHM ~2.1 beads, ~700 m/s."""
+    from lwa.chain import hertz_chain, simulate
+    from lwa.chain.measure import peak_table
+
+    r = simulate(hertz_chain("steel", beads=38, gravity=False), 1.37)
+    tab = peak_table(r, range(10, 31))
+    assert list(tab["beads"]) == list(range(10, 31))
+    # measured: FWHM 2.069 beads and 697.4 m/s (paper: "2.06 beads", "almost 700 m/s")
+    assert np.nanmean(tab["fwhm_beads"]) == pytest.approx(2.07, abs=0.03)
+    assert np.nanmean(tab["speed"]) == pytest.approx(697, rel=0.01)
+    assert np.all(np.diff(tab["time"]) > 0)
