@@ -17,7 +17,7 @@ import warnings
 
 import numpy as np
 
-from lwa.chain import STANDARD_GRAVITY
+from lwa.chain import STANDARD_GRAVITY, drop_velocity
 from lwa.chain.measure import peak_table
 
 __all__ = [
@@ -35,11 +35,6 @@ __all__ = [
 
 #: Standard gravity used for drop heights (m/s^2), the chain module's value.
 G = STANDARD_GRAVITY
-
-
-def drop_velocity(height_m: float) -> float:
-    """Impact velocity ``sqrt(2 g h)`` of a striker dropped from ``height_m`` (no drag)."""
-    return math.sqrt(2.0 * G * height_m)
 
 
 def material_of(materials: str, cell: str, j: int) -> str:

@@ -168,3 +168,18 @@ def test_add_parser_registers_simulate(capsys):
     )
     assert args.func(args) == 0
     assert "speed_m_per_s" in json.loads(capsys.readouterr().out)
+
+
+def test_cli_drop_height(capsys):
+    """--height h gives the impact velocity sqrt(2 g h); --velocity and --height exclude."""
+    from lwa.chain import drop_velocity
+
+    assert drop_velocity(0.04) == pytest.approx(0.8857, abs=1e-4)  # caption: 0.89 m/s
+    argv = ["--materials", "steel", "--beads", "12", "--no-gravity", "--format", "json"]
+    assert main([*argv, "--height", "0.095"]) == 0
+    by_height = json.loads(capsys.readouterr().out)
+    assert main([*argv, "--velocity", str(drop_velocity(0.095))]) == 0
+    by_velocity = json.loads(capsys.readouterr().out)
+    assert by_height["speed_m_per_s"] == pytest.approx(by_velocity["speed_m_per_s"], rel=1e-12)
+    with pytest.raises(ValueError, match="height=-1"):
+        drop_velocity(-1)

@@ -3,7 +3,7 @@
 See ``docs/chain.md`` for the conventions (indices, signs, units).
 """
 
-from .lattice import STANDARD_GRAVITY, Chain, hertz_chain, nondimensional_chain
+from .lattice import STANDARD_GRAVITY, Chain, drop_velocity, hertz_chain, nondimensional_chain
 from .materials import (
     MATERIALS,
     PAPER_DIAMETER,
@@ -25,6 +25,7 @@ __all__ = [
     "StaticState",
     "auto_timestep",
     "default_t_end",
+    "drop_velocity",
     "estimate_peak_force",
     "get_material",
     "hertz_chain",

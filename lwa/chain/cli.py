@@ -89,11 +89,16 @@ def _configure(p: argparse.ArgumentParser) -> None:
         help="striker mass (default: no striker, bead 1 gets the velocity)",
     )
     r = p.add_argument_group("run")
-    r.add_argument(
+    v = r.add_mutually_exclusive_group(required=True)
+    v.add_argument(
         "--velocity",
         type=float,
-        required=True,
         help="impact velocity of the striker (or of bead 1), m/s, towards the wall",
+    )
+    v.add_argument(
+        "--height",
+        type=float,
+        help="drop height of the striker (m); impact velocity sqrt(2 g h), g = 9.80665",
     )
     r.add_argument(
         "--kick",
@@ -253,6 +258,10 @@ def _run(args) -> int:
     from .simulate import simulate
 
     chain = _build_chain(args)
+    if args.height is not None:
+        from .lattice import drop_velocity
+
+        args.velocity = drop_velocity(args.height)
     kick = args.kick or ("striker" if chain.has_striker else "bead1")
     sensors = _int_list(args.sensors, "--sensors") if args.sensors else None
     if sensors is not None:

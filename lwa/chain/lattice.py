@@ -36,6 +36,7 @@ from .materials import Material, get_material, hertz_coefficient, wall_coefficie
 
 __all__ = [
     "STANDARD_GRAVITY",
+    "drop_velocity",
     "Chain",
     "hertz_chain",
     "nondimensional_chain",
@@ -45,6 +46,24 @@ __all__ = [
 
 #: Standard gravitational acceleration (m/s^2).
 STANDARD_GRAVITY = 9.80665
+
+
+def drop_velocity(height: float, gravity: float = STANDARD_GRAVITY) -> float:
+    """Impact velocity ``sqrt(2 g h)`` (m/s) of a striker dropped from ``height`` (m).
+
+    Free fall without air resistance, as the paper converts drop heights (e.g. 4 cm ->
+    0.886 m/s, caption 0.89 m/s).
+
+    Examples
+    --------
+    >>> round(drop_velocity(0.04), 3)
+    0.886
+    """
+    import math
+
+    if not (math.isfinite(height) and height > 0):
+        raise ValueError(f"height={height!r} is not allowed; the drop height must be > 0 (m)")
+    return math.sqrt(2.0 * gravity * height)
 
 
 @dataclass(frozen=True, eq=False)
