@@ -168,6 +168,24 @@ def _weight_monomials(expr: sp.Expr, rsyms) -> dict:
     return out
 
 
+def _by_r_monomial(A: Algebra, p) -> dict:
+    """Split a ring element (no D) into ``{((n, a_n), ...): coefficient expr}`` by its
+    monomial in the r's; each coefficient is a small polynomial in b's, masses and k, so
+    substituting the b's never has to expand one large expression."""
+    nr = A.order  # generators r_2 .. r_{N+1} follow D
+    rest = A.symbols[1 + nr :]
+    groups: dict = {}
+    for mon, c in p.items():
+        key = tuple((i + 2, e) for i, e in enumerate(mon[1 : 1 + nr]) if e)
+        term = sp.Rational(c.numerator, c.denominator) if hasattr(c, "numerator") else c
+        term = sp.sympify(term)
+        for sym, e in zip(rest, mon[1 + nr :]):
+            if e:
+                term *= sym**e
+        groups.setdefault(key, []).append(term)
+    return {key: sp.Add(*terms) for key, terms in groups.items()}
+
+
 def solve_consistency(k, order: int = 4) -> ConsistencyResult:
     """Solve the consistency condition E = 0 order by order for b_1..b_N.
 
@@ -210,8 +228,9 @@ def solve_consistency(k, order: int = 4) -> ConsistencyResult:
     subs = {}
     orders = [OrderResult(0, "b1", eq0, b1, {})]
     for n in range(1, order):
-        En = A.coeff_D(E, n).as_expr().subs(subs)
-        mons = _weight_monomials(En, rsyms)
+        mons = {
+            key: sp.cancel(c.subs(subs)) for key, c in _by_r_monomial(A, A.coeff_D(E, n)).items()
+        }
         target = ((n + 1, 1),)
         bsym = syms[f"b{n + 1}"]
         eq = mons.pop(target, sp.Integer(0))
@@ -229,6 +248,15 @@ def solve_consistency(k, order: int = 4) -> ConsistencyResult:
         orders.append(OrderResult(n, f"b{n + 1}", sp.factor(eq), sol, left))
 
     def coeffs(series):
-        return {n: sp.expand(A.coeff_D(series, n).as_expr().subs(subs)) for n in range(0, order)}
+        out = {}
+        for n in range(0, order):
+            expr = sp.Integer(0)
+            for key, c in _by_r_monomial(A, A.coeff_D(series, n)).items():
+                c = sp.factor(sp.cancel(c.subs(subs)))
+                for i, e in key:
+                    c *= rsyms[i - 2] ** e
+                expr += c
+            out[n] = sp.expand(expr)
+        return out
 
     return ConsistencyResult(A.k, order, bvals, tuple(orders), coeffs(rho1), coeffs(rho2), A)
