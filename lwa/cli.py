@@ -36,7 +36,10 @@ def parse_omega(text: str) -> np.ndarray:
             if n < 1:
                 raise ValueError
             return np.linspace(a, b, n)
-        return np.array([float(t) for t in text.split(",") if t.strip()])
+        values = np.array([float(t) for t in text.split(",") if t.strip()])
+        if values.size == 0:
+            raise ValueError
+        return values
     except ValueError:
         raise CLIError(
             f"--omega={text!r}: give a number, a comma-separated list (0.1,0.5) or a range "
@@ -53,18 +56,44 @@ def _k_arg(text: str):
         raise CLIError(str(exc).replace("k=", "--k=", 1)) from None
 
 
+def _numeric_k(text: str) -> float:
+    k = _k_arg(text)
+    if not k.is_number:
+        raise CLIError(f"--k={text!r}: this command needs a number (e.g. 3/2), not a symbol")
+    return float(k)
+
+
 def _sym_str(expr) -> str:
     return str(expr)
 
 
 # -- coeffs -----------------------------------------------------------------------------
 def _coeffs(args) -> int:
-    import sympy as sp
-
-    from .symbolic import SYMBOLS, derive
+    from .symbolic import derive
 
     k = _k_arg(args.k)
-    d = derive(k, args.order, args.closure)
+    if k.is_number and 1 / (k - 1) > 200:
+        raise CLIError(
+            f"--k={args.k!r}: the exact results carry powers 1/(k-1) = {float(1 / (k - 1)):.6g}, "
+            "too large to print exactly (allowed: 1/(k-1) <= 200, i.e. k >= 1.005); "
+            "lwa beta gives the numbers for any k > 1"
+        )
+    try:
+        return _coeffs_print(args, k, derive(k, args.order, args.closure))
+    except ValueError as exc:
+        if "integer string conversion" not in str(exc):
+            raise
+        raise CLIError(
+            f"--k={args.k!r}: the exact results carry powers 1/(k-1) = {float(1 / (k - 1)):.6g} "
+            "too large to print exactly; use a k further from 1"
+        ) from None
+
+
+def _coeffs_print(args, k, d) -> int:
+    import sympy as sp
+
+    from .symbolic import SYMBOLS
+
     out: dict = {f"b{n}": e for n, e in d.b.items()}
     out["tau"] = d.tau
     if d.wave is not None:
@@ -142,7 +171,7 @@ def _beta(args) -> int:
     from . import theory
 
     omega = parse_omega(args.omega)
-    k = float(_k_arg(args.k))
+    k = _numeric_k(args.k)
     if not args.D > 0:
         raise CLIError(f"--D={args.D!r}: the bead spacing must be > 0")
     b = theory.beta(omega, k, args.D, args.closure, on_missing="nan")
@@ -161,6 +190,11 @@ def _beta(args) -> int:
                 "exists": ok,
             }
         )
+        if not ok:
+            has_beta, _ = theory.existence(o, k, args.closure)
+            rows[-1]["why"] = (
+                "G + H + I <= 0" if not bool(has_beta) else "B not finite and positive"
+            )
     if len(rows) <= 10:
         exact = _exact_beta(args.omega, k, args.D, args.closure, len(rows))
         for r, e in zip(rows, exact):
@@ -208,7 +242,7 @@ def _beta(args) -> int:
                     + (f"   beta = {r['beta_exact']}" if r.get("beta_exact") else "")
                 )
             else:
-                print(f"{r['omega']:>10.6g}   no arch solution (G + H + I <= 0)")
+                print(f"{r['omega']:>10.6g}   no arch solution ({r['why']})")
     return 0
 
 
@@ -246,7 +280,7 @@ def _plot_beta(args) -> int:
 
     from .plots.theory import plot_beta
 
-    ks = [float(_k_arg(k)) for k in args.k]
+    ks = [_numeric_k(k) for k in args.k]
     for c in args.closure:
         if c not in ("m1", "m2", "sum"):
             raise CLIError(f"--closure={c!r}: allowed closures are m1, m2, sum")
@@ -254,7 +288,10 @@ def _plot_beta(args) -> int:
     if suffix not in ("png", "pdf", "svg"):
         raise CLIError(f"-o {args.output!r}: the file must end in .png, .pdf or .svg")
     data = plot_beta(ks, args.closure)
-    data.ax.figure.savefig(args.output, dpi=150, bbox_inches="tight")
+    try:
+        data.ax.figure.savefig(args.output, dpi=150, bbox_inches="tight")
+    except OSError as exc:
+        raise CLIError(f"-o {args.output!r}: cannot write the figure ({exc.strerror})") from None
     plt.close(data.ax.figure)
     if args.format == "json":
         print(
@@ -298,7 +335,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--k", nargs="+", default=["3/2"], help="one or more exponents to overlay")
     p.add_argument("--closure", nargs="+", default=["m1"], help="one or more closures")
     p.add_argument("-o", "--output", default="beta.png", help="PNG, PDF or SVG by suffix")
-    p.add_argument("--format", **fmt)
+    p.add_argument("--format", choices=["text", "json"], default="text")
     p.set_defaults(func=_plot_beta)
 
     import importlib

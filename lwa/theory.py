@@ -120,7 +120,22 @@ def exists(omega, k=1.5, closure: str = "m1"):
     return a & b
 
 
+def _check_on_missing(on_missing):
+    if on_missing not in ("raise", "nan"):
+        raise ValueError(f"on_missing={on_missing!r}: allowed values are 'raise' and 'nan'")
+
+
+def _mp_masked(vals, ok):
+    """mpmath results with mpmath.nan where no arch exists."""
+    if isinstance(vals, np.ndarray):
+        out = vals.copy()
+        out[~np.broadcast_to(ok, out.shape)] = mpmath.nan
+        return out
+    return vals if bool(np.all(ok)) else mpmath.nan
+
+
 def _require(omega, k, closure, on_missing, need_B=False):
+    _check_on_missing(on_missing)
     ok_beta, ok_B = existence(omega, k, closure)
     ok = ok_beta & ok_B if need_B else ok_beta
     if on_missing == "nan":
@@ -184,9 +199,10 @@ def beta(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", precision
     >>> round(float(beta(0.0, 1.5, 1.0)), 12)  # m2/m1 -> 0: 1/sqrt(10)
     0.316227766017
     """
+    _check_on_missing(on_missing)
     if precision is not None:
-        _require(omega, k, closure, on_missing, need_B=True)
-        return _evaluate("beta", omega, k, D, closure, precision)
+        ok = _require(omega, k, closure, on_missing, need_B=True)
+        return _mp_masked(_evaluate("beta", omega, k, D, closure, precision), ok)
     val = _evaluate("beta", omega, k, D, closure, None)
     # NaN (sqrt of G + H + I <= 0) compares False; B must be finite and positive too
     ok = (val > 0) & (_evaluate("condition_B", omega, k, 1.0, closure, None) > 0)
@@ -200,6 +216,11 @@ def width(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise"):
     return np.pi / beta(omega, k, D, closure, on_missing)
 
 
+def _scalar(x):
+    x = np.asarray(x)
+    return float(x) if x.ndim == 0 else x
+
+
 def _fwhm_factor(power):
     # cos^power(beta xi) = 1/2  <=>  beta xi = arccos(2^(-1/power)); FWHM = 2 arccos(...)/beta
     return 2.0 * np.arccos(2.0 ** (-1.0 / power))
@@ -208,13 +229,15 @@ def _fwhm_factor(power):
 def fwhm_strain(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise"):
     """Full width at half maximum of the strain arch v (exponent 2/(k-1)), in D's unit."""
     k_arr = np.asarray(k, dtype=float)
-    return _fwhm_factor(2.0 / (k_arr - 1.0)) / beta(omega, k, D, closure, on_missing)
+    return _scalar(_fwhm_factor(2.0 / (k_arr - 1.0)) / beta(omega, k, D, closure, on_missing))
 
 
 def fwhm_force(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise"):
     """FWHM of the contact-force profile ``(D v)^k`` (exponent 2k/(k-1)), in D's unit."""
     k_arr = np.asarray(k, dtype=float)
-    return _fwhm_factor(2.0 * k_arr / (k_arr - 1.0)) / beta(omega, k, D, closure, on_missing)
+    return _scalar(
+        _fwhm_factor(2.0 * k_arr / (k_arr - 1.0)) / beta(omega, k, D, closure, on_missing)
+    )
 
 
 def fwhm_sensor(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", n=20001):
@@ -240,6 +263,8 @@ def fwhm_sensor(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", n=
     >>> round(float(fwhm_sensor(1.0)), 3)
     2.07
     """
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 101:
+        raise ValueError(f"n={n!r}: the grid needs an integer number of points >= 101")
     b = np.asarray(beta(omega, k, D, closure, on_missing), dtype=float)
     k_arr, D_arr = np.broadcast_arrays(np.asarray(k, float), np.asarray(D, float))
     b, k_arr, D_arr = np.broadcast_arrays(b, k_arr, D_arr)
@@ -274,14 +299,14 @@ def amplitude_constant(omega, k=1.5, closure: str = "m1", on_missing="raise", pr
     """
     ok = _require(omega, k, closure, on_missing, need_B=True)
     val = _evaluate("B_over_Vs", omega, k, 1.0, closure, precision)
-    return val if precision is not None else _masked(val, ok)
+    return _mp_masked(val, ok) if precision is not None else _masked(val, ok)
 
 
 def amplitude(Vs, omega, k=1.5, closure: str = "m1", on_missing="raise"):
     """Peak strain ``B = const * V_s^(2/(k-1))`` for rescaled speed ``V_s`` (eq6)."""
     Vs = np.asarray(Vs, dtype=float)
-    if np.any(Vs <= 0):
-        raise ValueError(f"Vs={Vs!r}: the speed must be > 0")
+    if np.any(~(Vs > 0)) or np.any(~np.isfinite(Vs)):
+        raise ValueError(f"Vs={Vs.tolist()!r}: the speed must be finite and > 0")
     k_arr = np.asarray(k, dtype=float)
     return amplitude_constant(omega, k, closure, on_missing) * Vs ** (2.0 / (k_arr - 1.0))
 
@@ -302,17 +327,19 @@ def profile(xi, Vs, omega, k=1.5, D=1.0, closure: str = "m1", single_arch=True):
     b = beta(omega, k, D, closure)
     B = amplitude(Vs, omega, k, closure)
     xi = np.asarray(xi, dtype=float)
+    k = np.asarray(k, dtype=float)
     c = np.cos(b * xi)
     inside = np.abs(b * xi) <= np.pi / 2 if single_arch else np.ones_like(xi, bool)
     return np.where(inside, B * np.clip(c, 0, None) ** (2.0 / (k - 1.0)), 0.0)
 
 
 def _time_scale(k, D, m1, m2):
+    k, D, m1, m2 = (np.asarray(x, dtype=float) for x in (k, D, m1, m2))
     for name, val in (("m1", m1), ("m2", m2), ("D", D)):
-        if np.any(~(np.asarray(val, dtype=float) > 0)):
-            raise ValueError(f"{name}={val!r}: must be > 0")
-    if np.any(~(np.asarray(k, dtype=float) > 1)):
-        raise ValueError(f"k={k!r}: the contact exponent must be > 1")
+        if np.any(~(val > 0)):
+            raise ValueError(f"{name}={val.tolist()!r}: must be > 0")
+    if np.any(~(k > 1)):
+        raise ValueError(f"k={k.tolist()!r}: the contact exponent must be > 1")
     return np.sqrt(2.0 * k * D ** (k + 1.0) / (m1 + m2))
 
 

@@ -98,6 +98,11 @@ def test_parse_omega():
         (["coeffs", "--k", "3/2", "--order", "0"], "order=0"),
         (["coeffs", "--k", "3/2", "--m1", "-1"], "--m1=-1.0"),
         (["plot-beta", "-o", "x.gif"], ".png, .pdf or .svg"),
+        (["plot-beta", "-o", "/nonexistent/dir/x.png"], "cannot write the figure"),
+        (["plot-beta", "--k", "k"], "needs a number"),
+        (["beta", "--omega", "1", "--k", "k"], "needs a number"),
+        (["beta", "--omega", ","], "--omega=','"),
+        (["coeffs", "--k", "1.001"], "too large to print exactly"),
     ],
 )
 def test_bad_input_one_line(capsys, argv, text):
@@ -127,3 +132,10 @@ def test_plot_data_behind_figure():
     assert y[0] == pytest.approx(1 / np.sqrt(10), rel=1e-12)
     assert np.interp(1.0, x, y) == pytest.approx(1 / np.sqrt(10), rel=1e-6)
     np.testing.assert_allclose(data.lines[0].get_ydata(), y)
+
+
+def test_beta_text_names_the_failed_condition(capsys):
+    rc, out, _ = run(capsys, "beta", "--k", "2", "--omega", "1,2.5")
+    assert rc == 0 and "B not finite and positive" in out  # k = 2, m1: B fails for omega > 2
+    rc, out, _ = run(capsys, "beta", "--k", "3", "--omega", "1,8")
+    assert "G + H + I <= 0" in out

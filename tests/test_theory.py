@@ -151,3 +151,29 @@ def test_fwhm_sensor_like_for_like():
     assert theory.fwhm_sensor(1.0) > theory.fwhm_force(1.0)
     out = theory.fwhm_sensor([0.0, 0.2733, 8.0], 3.0, on_missing="nan")
     assert np.isfinite(out[:2]).all() and np.isnan(out[2])
+
+
+def test_precision_path_masks_missing_arch():
+    b = theory.beta([1.0, 8.0], 3.0, precision=20, on_missing="nan")
+    with mpmath.workdps(20):
+        assert abs(b[0] - mpmath.sqrt(2)) < mpmath.mpf("1e-18") and mpmath.isnan(b[1])
+    a = theory.amplitude_constant([1.0, 2.5], 2.0, on_missing="nan", precision=15)
+    assert mpmath.isnan(a[1])
+    with pytest.raises(ValueError, match="on_missing='bogus'"):
+        theory.beta(1.0, on_missing="bogus")
+
+
+def test_no_false_missing_arch_at_large_omega():
+    # k = 3/2, closure m1: 2(G+H+I) - (k-1)(H+(4-k)I) = 2 D^2 / (3 (1+omega)^2) > 0 exactly;
+    # the generated code collects powers of omega, so no cancellation makes it negative
+    assert np.all(theory.exists(np.geomspace(1, 1e12, 50), 1.5))
+
+
+def test_list_inputs_and_scalar_returns():
+    assert theory.profile(0.0, 1.0, 1.0, k=[1.5])[0] == pytest.approx(225 / 64)
+    assert theory.physical_speed(1.0, [1.5], [1.0], 1.0, 1.0)[0] == pytest.approx(np.sqrt(1.5))
+    assert isinstance(theory.fwhm_strain(0.5), float) and isinstance(theory.fwhm_force(0.5), float)
+    with pytest.raises(ValueError, match="n=3"):
+        theory.fwhm_sensor(1.0, n=3)
+    with pytest.raises(ValueError, match="Vs=nan"):
+        theory.amplitude(np.nan, 1.0)

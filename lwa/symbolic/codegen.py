@@ -108,6 +108,14 @@ def render_tex(ks=TABLE_KS, order: int = 4) -> str:
     return "\n".join(lines)
 
 
+def _collect_omega(expr: sp.Expr) -> sp.Expr:
+    """Collect every sum in powers of omega, so that floating-point evaluation does not
+    cancel large terms (e.g. at k = 3/2 the omega^2 coefficient of condition_B_m1 is
+    exactly zero: computed as one coefficient it stays zero for any omega)."""
+    om = SYMBOLS["omega"]
+    return expr.replace(lambda e: e.is_Add and e.has(om), lambda e: sp.collect(sp.expand(e), om))
+
+
 def render_module(order: int = 4) -> str:
     """Python source of numpy functions f(omega, k, D) for every closure (symbolic k)."""
     printer = NumPyPrinter({"fully_qualified_modules": True, "inline": True})
@@ -136,7 +144,7 @@ def render_module(order: int = 4) -> str:
         out.append(f"    {c!r}: {{")
         for name in NUMERIC_QUANTITIES:
             out.append(f"        {name!r}: {str(exprs[name])!r},")
-            code = printer.doprint(exprs[name])
+            code = printer.doprint(_collect_omega(exprs[name]))
             bodies += [
                 "",
                 "",

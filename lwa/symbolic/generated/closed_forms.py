@@ -53,22 +53,22 @@ def I_m1(omega, k, D):
 
 def beta_m1(omega, k, D):
     """beta for closure 'm1' as a function of omega = m2/m1, k and D."""
-    return (1/2)*numpy.sqrt(6)*(k - 1)*(omega + 1)/(D*numpy.sqrt(k**2 - 2*k*omega**2 + 2*k*omega + k + 4*omega**2 - 4*omega))
+    return (1/2)*numpy.sqrt(6)*(k - 1)*(omega + 1)/(D*numpy.sqrt(k**2 + k + omega**2*(4 - 2*k) + omega*(2*k - 4)))
 
 
 def B_over_Vs_m1(omega, k, D):
     """B_over_Vs for closure 'm1' as a function of omega = m2/m1, k and D."""
-    return ((k**2 - 2*k*omega**2 + 2*k*omega + k + 4*omega**2 - 4*omega)/(2*k**2*omega**2 - 2*k**2*omega - 9*k*omega**2 + 9*k*omega + 9*omega**2 - 9*omega + 2))**((k - 1)**(-1.0))
+    return ((k**2 + k + omega**2*(4 - 2*k) + omega*(2*k - 4))/(omega**2*(2*k**2 - 9*k + 9) + omega*(-2*k**2 + 9*k - 9) + 2))**((k - 1)**(-1.0))
 
 
 def condition_beta_m1(omega, k, D):
     """condition_beta for closure 'm1' as a function of omega = m2/m1, k and D."""
-    return (1/6)*D**2*(k**2 - 2*k*omega**2 + 2*k*omega + k + 4*omega**2 - 4*omega)/(omega + 1)**2
+    return (1/6)*D**2*(k**2 + k + omega**2*(4 - 2*k) + omega*(2*k - 4))/(omega + 1)**2
 
 
 def condition_B_m1(omega, k, D):
     """condition_B for closure 'm1' as a function of omega = m2/m1, k and D."""
-    return (1/3)*D**2*(2*k**2*omega**2 - 2*k**2*omega - 9*k*omega**2 + 9*k*omega + 9*omega**2 - 9*omega + 2)/(omega + 1)**2
+    return (1/3)*D**2*(omega**2*(2*k**2 - 9*k + 9) + omega*(-2*k**2 + 9*k - 9) + 2)/(omega + 1)**2
 
 
 def G_m2(omega, k, D):
@@ -88,22 +88,22 @@ def I_m2(omega, k, D):
 
 def beta_m2(omega, k, D):
     """beta for closure 'm2' as a function of omega = m2/m1, k and D."""
-    return (1/2)*numpy.sqrt(6)*(k - 1)*(omega + 1)/(D*numpy.sqrt(4*k**2*omega**2 - 3*k**2 - 2*k*omega**2 + 2*k*omega + k - 4*omega + 4))
+    return (1/2)*numpy.sqrt(6)*(k - 1)*(omega + 1)/(D*numpy.sqrt(-3*k**2 + k + omega**2*(4*k**2 - 2*k) + omega*(2*k - 4) + 4))
 
 
 def B_over_Vs_m2(omega, k, D):
     """B_over_Vs for closure 'm2' as a function of omega = m2/m1, k and D."""
-    return (-(4*k**2*omega**2 - 3*k**2 - 2*k*omega**2 + 2*k*omega + k - 4*omega + 4)/(2*k**2*omega - 2*k**2 - 3*k*omega**2 - 9*k*omega + 12*k + omega**2 + 9*omega - 12))**((k - 1)**(-1.0))
+    return (-(-3*k**2 + k + omega**2*(4*k**2 - 2*k) + omega*(2*k - 4) + 4)/(-2*k**2 + 12*k + omega**2*(1 - 3*k) + omega*(2*k**2 - 9*k + 9) - 12))**((k - 1)**(-1.0))
 
 
 def condition_beta_m2(omega, k, D):
     """condition_beta for closure 'm2' as a function of omega = m2/m1, k and D."""
-    return (1/6)*D**2*(4*k**2*omega**2 - 3*k**2 - 2*k*omega**2 + 2*k*omega + k - 4*omega + 4)/(omega + 1)**2
+    return (1/6)*D**2*(-3*k**2 + k + omega**2*(4*k**2 - 2*k) + omega*(2*k - 4) + 4)/(omega + 1)**2
 
 
 def condition_B_m2(omega, k, D):
     """condition_B for closure 'm2' as a function of omega = m2/m1, k and D."""
-    return -1/3*D**2*(2*k**2*omega - 2*k**2 - 3*k*omega**2 - 9*k*omega + 12*k + omega**2 + 9*omega - 12)/(omega + 1)**2
+    return -1/3*D**2*(-2*k**2 + 12*k + omega**2*(1 - 3*k) + omega*(2*k**2 - 9*k + 9) - 12)/(omega + 1)**2
 
 
 def G_sum(omega, k, D):
@@ -123,22 +123,22 @@ def I_sum(omega, k, D):
 
 def beta_sum(omega, k, D):
     """beta for closure 'sum' as a function of omega = m2/m1, k and D."""
-    return (1/2)*numpy.sqrt(6)*(k - 1)*(omega + 1)/(D*numpy.sqrt(k)*numpy.sqrt(4*k*omega**2 - 4*k*omega + k - 2*omega**2 + 2*omega + 1))
+    return (1/2)*numpy.sqrt(6)*(k - 1)*(omega + 1)/(D*numpy.sqrt(k)*numpy.sqrt(k + omega**2*(4*k - 2) + omega*(2 - 4*k) + 1))
 
 
 def B_over_Vs_sum(omega, k, D):
     """B_over_Vs for closure 'sum' as a function of omega = m2/m1, k and D."""
-    return k**((k - 1)**(-1.0))*((4*k*omega**2 - 4*k*omega + k - 2*omega**2 + 2*omega + 1)/(3*k*omega**2 - 3*k*omega - omega**2 + omega + 2))**((k - 1)**(-1.0))
+    return k**((k - 1)**(-1.0))*((k + omega**2*(4*k - 2) + omega*(2 - 4*k) + 1)/(omega**2*(3*k - 1) + omega*(1 - 3*k) + 2))**((k - 1)**(-1.0))
 
 
 def condition_beta_sum(omega, k, D):
     """condition_beta for closure 'sum' as a function of omega = m2/m1, k and D."""
-    return (1/6)*D**2*k*(4*k*omega**2 - 4*k*omega + k - 2*omega**2 + 2*omega + 1)/(omega + 1)**2
+    return (1/6)*D**2*k*(k + omega**2*(4*k - 2) + omega*(2 - 4*k) + 1)/(omega + 1)**2
 
 
 def condition_B_sum(omega, k, D):
     """condition_B for closure 'sum' as a function of omega = m2/m1, k and D."""
-    return (1/3)*D**2*(3*k*omega**2 - 3*k*omega - omega**2 + omega + 2)/(omega + 1)**2
+    return (1/3)*D**2*(omega**2*(3*k - 1) + omega*(1 - 3*k) + 2)/(omega + 1)**2
 
 
 FUNCTIONS = {
