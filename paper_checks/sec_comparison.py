@@ -257,6 +257,16 @@ def error_table(ctx) -> list:
     return out
 
 
+def main_row(tab, theory="sensor") -> dict:
+    """The main combination of :func:`error_table`: mean over beads 4-34, error relative
+    to the average, theory line ``theory`` (the sensor-force line by default)."""
+    return next(
+        r
+        for r in tab
+        if r["theory"] == theory and r["average"] == "beads 4-34" and r["denominator"] == "average"
+    )
+
+
 def common_average_spread(kind="force") -> float:
     """Smallest relative spread of the averages implied by the three quoted errors.
 
@@ -301,13 +311,7 @@ for _key, (_txt, _line) in _LINES.items():
         )
         def f(ctx):
             tab = error_table(ctx)
-            main = next(
-                r
-                for r in tab
-                if r["theory"] == "sensor"
-                and r["average"] == "beads 4-34"
-                and r["denominator"] == "average"
-            )
+            main = main_row(tab, "sensor")
             best = min(tab, key=lambda r: abs(r[f"err_{key}"] - QUOTED[key]))
             allbest = min(tab, key=lambda r: r["max_dev_from_quoted"])
             return Outcome(
@@ -332,13 +336,7 @@ for _key, (_txt, _line) in _LINES.items():
                     "average (beads)": main["A"],
                     "theory line, sensor F_m (beads)": theory_lines("sensor")[key],
                     "theory line, contact force (beads)": theory_lines("force")[key],
-                    "error with the contact-force line": next(
-                        r
-                        for r in tab
-                        if r["theory"] == "force"
-                        and r["average"] == "beads 4-34"
-                        and r["denominator"] == "average"
-                    )[f"err_{key}"],
+                    "error with the contact-force line": main_row(tab, "force")[f"err_{key}"],
                 },
                 extra={"table": tab},
             )
@@ -391,13 +389,7 @@ def _consistent(ctx):
 )
 def _best(ctx):
     tab = error_table(ctx)
-    main = next(
-        r
-        for r in tab
-        if r["theory"] == "sensor"
-        and r["average"] == "beads 4-34"
-        and r["denominator"] == "average"
-    )
+    main = main_row(tab, "sensor")
     wins = sum(1 for r in tab if r["err_true"] < min(r["err_equal"], r["err_heavy"]))
     return Outcome(
         main["err_true"] < min(main["err_equal"], main["err_heavy"]),
