@@ -1,4 +1,4 @@
-"""Regenerate the checked-in tables in lwa/symbolic/generated/ (and, optionally, derivations).
+"""Regenerate the checked-in files in lwa/symbolic/generated/ and lwa/generated/ (and derivations).
 
 Usage::
 
@@ -19,11 +19,14 @@ from pathlib import Path
 from lwa.symbolic import codegen
 from lwa.symbolic.document import derivation_markdown
 
-GENERATED = Path(__file__).resolve().parents[1] / "lwa" / "symbolic" / "generated"
+ROOT = Path(__file__).resolve().parents[1] / "lwa"
+GENERATED = ROOT / "symbolic" / "generated"
+#: every generated file, by path relative to lwa/ (the numpy module lives outside
+#: lwa/symbolic so that the numeric layer never imports SymPy)
 FILES = {
-    "coefficients.json": codegen.render_json,
-    "coefficients.tex": codegen.render_tex,
-    "closed_forms.py": codegen.render_module,
+    "symbolic/generated/coefficients.json": codegen.render_json,
+    "symbolic/generated/coefficients.tex": codegen.render_tex,
+    "generated/closed_forms.py": codegen.render_module,
 }
 
 
@@ -64,7 +67,7 @@ def main(argv=None) -> int:
     stale = []
     for name, render in FILES.items():
         text = render()
-        path = GENERATED / name
+        path = ROOT / name
         if args.check:
             if not path.exists() or path.read_text() != text:
                 stale.append(name)

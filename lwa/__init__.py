@@ -1,9 +1,12 @@
-"""lwa: long-wavelength theory of highly nonlinear solitary waves in granular dimer chains.
+"""lwa: long-wavelength theory of highly nonlinear solitary waves in granular chains.
 
 The package derives the quasi-continuum theory of Porter, Daraio, Szelengowicz, Herbold
 and Kevrekidis ("Highly nonlinear solitary waves in heterogeneous periodic granular
 media") from the lattice equations with SymPy, evaluates it numerically, simulates the
 discrete chain, and holds the one against the other.
+
+Every name is imported on first use, so ``import lwa`` is cheap and a command loads only
+what it needs (the chain solver never loads SymPy).
 
 Examples
 --------
@@ -13,37 +16,57 @@ Examples
 m1/(m1 + m2)
 >>> round(float(lwa.beta(1.0, k=1.5, D=1.0)), 6)   # monomer: sqrt(10)/5
 0.632456
+>>> lwa.get_model("m1").predict(lwa.Cell.dimer(1.0)).exists
+True
 """
 
+from importlib import import_module
 from importlib.metadata import PackageNotFoundError, version
 
-from .symbolic import CLOSURES, Derivation, NoSolitaryWave, derive
-from .theory import (
-    amplitude,
-    amplitude_constant,
-    beta,
-    exists,
-    force_exponent,
-    fwhm_force,
-    fwhm_strain,
-    physical_speed,
-    profile,
-    rescaled_speed,
-    width,
-)
+_EXPORTS = {
+    # exact theory (SymPy)
+    "CLOSURES": ("lwa.symbolic", "CLOSURES"),
+    "Derivation": ("lwa.symbolic", "Derivation"),
+    "derive": ("lwa.symbolic", "derive"),
+    # shared objects
+    "Cell": ("lwa.cell", "Cell"),
+    "NoSolitaryWave": ("lwa.errors", "NoSolitaryWave"),
+    # models of the pulse
+    "Model": ("lwa.models", "Model"),
+    "Prediction": ("lwa.models", "Prediction"),
+    "get_model": ("lwa.models", "get_model"),
+    "model_names": ("lwa.models", "model_names"),
+    "register_model": ("lwa.models", "register"),
+    # numeric theory
+    "amplitude": ("lwa.theory", "amplitude"),
+    "amplitude_constant": ("lwa.theory", "amplitude_constant"),
+    "beta": ("lwa.theory", "beta"),
+    "exists": ("lwa.theory", "exists"),
+    "force_exponent": ("lwa.theory", "force_exponent"),
+    "fwhm_force": ("lwa.theory", "fwhm_force"),
+    "fwhm_strain": ("lwa.theory", "fwhm_strain"),
+    "physical_speed": ("lwa.theory", "physical_speed"),
+    "profile": ("lwa.theory", "profile"),
+    "rescaled_speed": ("lwa.theory", "rescaled_speed"),
+    "width": ("lwa.theory", "width"),
+    # theory versus simulation
+    "compare_sweep": ("lwa.compare", "sweep"),
+    "compare_point": ("lwa.compare", "compare_point"),
+    "measure_pulse": ("lwa.compare", "measure_pulse"),
+}
 
 
 def __getattr__(name):
-    # theory-versus-simulation entry points, imported on first use (they pull in numba)
-    if name in ("compare_sweep", "compare_point", "measure_pulse"):
-        from . import compare
-
-        return {
-            "compare_sweep": compare.sweep,
-            "compare_point": compare.compare_point,
-            "measure_pulse": compare.measure_pulse,
-        }[name]
+    if name in _EXPORTS:
+        module, attr = _EXPORTS[name]
+        value = getattr(import_module(module), attr)
+        globals()[name] = value
+        return value
     raise AttributeError(f"module 'lwa' has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))
 
 
 try:
@@ -51,24 +74,4 @@ try:
 except PackageNotFoundError:  # pragma: no cover - running from a source tree
     __version__ = "0.0.0+unknown"
 
-__all__ = [
-    "CLOSURES",
-    "Derivation",
-    "NoSolitaryWave",
-    "amplitude",
-    "amplitude_constant",
-    "beta",
-    "compare_point",
-    "compare_sweep",
-    "derive",
-    "exists",
-    "force_exponent",
-    "fwhm_force",
-    "fwhm_strain",
-    "measure_pulse",
-    "physical_speed",
-    "profile",
-    "rescaled_speed",
-    "width",
-    "__version__",
-]
+__all__ = sorted(_EXPORTS) + ["__version__"]

@@ -251,7 +251,7 @@ def _exact_beta(text, k, D, closure, n):
     import sympy as sp
 
     from .symbolic import SYMBOLS
-    from .symbolic.generated.closed_forms import EXPRESSIONS
+    from .generated.closed_forms import EXPRESSIONS
 
     if ":" in text:
         return [None] * n

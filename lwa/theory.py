@@ -2,7 +2,7 @@
 
 Every function is vectorised over numpy arrays (broadcasting omega, k and D) and backed
 by the closed forms that :mod:`lwa.symbolic` derives for a symbolic exponent k
-(checked-in as ``lwa/symbolic/generated/closed_forms.py``; a test fails when they are
+(checked-in as ``lwa/generated/closed_forms.py``; a test fails when they are
 stale). ``precision=`` evaluates the same expressions with mpmath at that many digits.
 
 Conventions
@@ -23,13 +23,10 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-import mpmath
 import numpy as np
-import sympy as sp
 
-from .symbolic.derive import SYMBOLS, check_closure
-from .symbolic.generated import closed_forms
-from .symbolic.travelling import NoSolitaryWave
+from .errors import NoSolitaryWave
+from .generated import closed_forms
 
 __all__ = [
     "beta",
@@ -72,8 +69,23 @@ def _check_args(omega, k, D):
     return omega, k, D
 
 
+def check_closure(closure) -> str:
+    """A closure name of the generated closed forms (the closures of lwa.symbolic)."""
+    if not isinstance(closure, str) or closure not in closed_forms.EXPRESSIONS:
+        raise ValueError(
+            f"closure={closure!r}: allowed closures are {', '.join(closed_forms.EXPRESSIONS)} "
+            "(m1: equation of the m1 bead, the paper's; m2: of the m2 bead; "
+            "sum: their momentum-conserving sum)"
+        )
+    return closure
+
+
 @lru_cache(maxsize=64)
 def _mp_function(closure: str, name: str):
+    import sympy as sp  # only the mpmath precision path needs SymPy
+
+    from .symbolic.derive import SYMBOLS
+
     S = SYMBOLS
     expr = sp.sympify(closed_forms.EXPRESSIONS[closure][name], locals=S)
     return sp.lambdify((S["omega"], S["k"], S["D"]), expr, modules="mpmath")
@@ -88,6 +100,8 @@ def _evaluate(name, omega, k, D, closure, precision):
         shape = np.broadcast_shapes(o.shape, kk.shape, d.shape)
         out = np.asarray(out, dtype=float)
         return out if out.shape == shape else np.broadcast_to(out, shape).copy()
+    import mpmath
+
     o, kk, d = np.broadcast_arrays(o, kk, d)
     f = _mp_function(closure, name)
     with mpmath.workdps(int(precision)):
@@ -127,6 +141,8 @@ def _check_on_missing(on_missing):
 
 def _mp_masked(vals, ok):
     """mpmath results with mpmath.nan where no arch exists."""
+    import mpmath
+
     if isinstance(vals, np.ndarray):
         out = vals.copy()
         out[~np.broadcast_to(ok, out.shape)] = mpmath.nan
@@ -333,24 +349,33 @@ def profile(xi, Vs, omega, k=1.5, D=1.0, closure: str = "m1", single_arch=True):
     return np.where(inside, B * np.clip(c, 0, None) ** (2.0 / (k - 1.0)), 0.0)
 
 
-def _time_scale(k, D, m1, m2):
-    k, D, m1, m2 = (np.asarray(x, dtype=float) for x in (k, D, m1, m2))
-    for name, val in (("m1", m1), ("m2", m2), ("D", D)):
-        if np.any(~(val > 0)):
-            raise ValueError(f"{name}={val.tolist()!r}: must be > 0")
-    if np.any(~(k > 1)):
-        raise ValueError(f"k={k.tolist()!r}: the contact exponent must be > 1")
-    return np.sqrt(2.0 * k * D ** (k + 1.0) / (m1 + m2))
+def _time_scale(k, D, m1, m2, A=1.0):
+    k, D, m1, m2, A = (np.asarray(x, dtype=float) for x in (k, D, m1, m2, A))
+    for name, val in (("m1", m1), ("m2", m2), ("D", D), ("A", A)):
+        if np.any(~((val > 0) & np.isfinite(val))):
+            raise ValueError(f"{name}={val.tolist()!r}: must be finite and > 0")
+    if np.any(~((k > 1) & np.isfinite(k))):
+        raise ValueError(f"k={k.tolist()!r}: the contact exponent must be a finite number > 1")
+    return np.sqrt(2.0 * k * A * D ** (k + 1.0) / (m1 + m2))
 
 
-def physical_speed(Vs, k, D, m1, m2):
-    """``dx/dt`` from the rescaled ``V_s = dx/dtau`` (tau of eq4, unit contact stiffness)."""
-    return np.asarray(Vs) * _time_scale(k, D, m1, m2)
+def physical_speed(Vs, k, D, m1, m2, A=1.0):
+    """``dx/dt`` from the rescaled ``V_s = dx/dtau``.
+
+    ``tau = t sqrt(2 k A D^(k+1) / (m1 + m2))`` is eq4's rescaled time for the contact
+    force ``A delta**k`` (the paper's lattice eq1-eq2 has ``A = 1``).
+
+    Examples
+    --------
+    >>> float(physical_speed(1.0, 1.5, 1.0, 1.0, 1.0))   # sqrt(2k/(m1+m2)) = sqrt(1.5)
+    1.224744871391589
+    """
+    return np.asarray(Vs) * _time_scale(k, D, m1, m2, A)
 
 
-def rescaled_speed(c, k, D, m1, m2):
-    """``V_s = dx/dtau`` from the lattice speed ``c = dx/dt``."""
-    return np.asarray(c) / _time_scale(k, D, m1, m2)
+def rescaled_speed(c, k, D, m1, m2, A=1.0):
+    """``V_s = dx/dtau`` from the lattice speed ``c = dx/dt`` (see :func:`physical_speed`)."""
+    return np.asarray(c) / _time_scale(k, D, m1, m2, A)
 
 
 def pde_coefficients(omega, k=1.5, D=1.0, closure: str = "m1"):

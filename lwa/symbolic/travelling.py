@@ -26,11 +26,9 @@ from functools import lru_cache
 
 import sympy as sp
 
+from ..errors import NoSolitaryWave
+
 __all__ = ["TravellingWave", "reduce_travelling_wave", "arch_ode_residual", "NoSolitaryWave"]
-
-
-class NoSolitaryWave(ValueError):
-    """The reduced ODE has no single-arch solution for the given parameters."""
 
 
 _p = sp.Symbol("p")
