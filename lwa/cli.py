@@ -250,8 +250,8 @@ def _exact_beta(text, k, D, closure, n):
     """beta as an exact SymPy string for omega given as plain numbers."""
     import sympy as sp
 
-    from .symbolic import SYMBOLS
     from .generated.closed_forms import EXPRESSIONS
+    from .symbolic import SYMBOLS
 
     if ":" in text:
         return [None] * n

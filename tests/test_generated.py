@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from lwa.symbolic import SYMBOLS, codegen
 from lwa.generated import closed_forms
+from lwa.symbolic import SYMBOLS, codegen
 
 LWA = Path(codegen.__file__).parents[1]
 

@@ -1,7 +1,8 @@
 """Render derived results as checked-in files: JSON tables, LaTeX tables, a numpy module.
 
 ``derivations/generate.py`` writes what these functions return into
-``lwa/symbolic/generated/`` and ``lwa/generated/``; ``tests/test_generated.py`` fails when a checked-in copy
+``lwa/symbolic/generated/`` and ``lwa/generated/``; ``tests/test_generated.py`` fails
+when a checked-in copy
 differs from what the engine derives now.
 """
 
