@@ -27,6 +27,7 @@ import numpy as np
 
 from .errors import NoSolitaryWave
 from .generated import closed_forms
+from .measure.primitives import fwhm
 
 __all__ = [
     "beta",
@@ -156,8 +157,6 @@ def _require(omega, k, closure, on_missing, need_B=False):
     ok = ok_beta & ok_B if need_B else ok_beta
     if on_missing == "nan":
         return ok
-    if on_missing != "raise":
-        raise ValueError(f"on_missing={on_missing!r}: allowed values are 'raise' and 'nan'")
     if not np.all(ok):
         o, kk = np.broadcast_arrays(np.asarray(omega, float), np.asarray(k, float))
         idx = np.flatnonzero(~np.broadcast_to(ok, o.shape))[0]
@@ -298,13 +297,7 @@ def fwhm_sensor(omega, k=1.5, D=1.0, closure: str = "m1", on_missing="raise", n=
             + np.cos(np.clip(bb * (xi + dd / 2), -np.pi / 2, np.pi / 2)) ** m
         )
         i_max = int(np.argmax(g))
-        level = 0.5 * g[i_max]
-        above = np.flatnonzero(g >= level)
-        lo, hi = above[0], above[-1]
-        # linear interpolation of the two crossings
-        x_lo = xi[lo - 1] + (level - g[lo - 1]) * (xi[lo] - xi[lo - 1]) / (g[lo] - g[lo - 1])
-        x_hi = xi[hi] + (level - g[hi]) * (xi[hi + 1] - xi[hi]) / (g[hi + 1] - g[hi])
-        out[idx] = x_hi - x_lo
+        out[idx] = fwhm(xi, g, i_max, g[i_max])
     return float(out) if out.ndim == 0 else out
 
 

@@ -15,11 +15,11 @@ import argparse
 import sys
 import time
 
-__all__ = ["add_parser", "run", "main"]
+__all__ = ["add_parser", "run"]
 
 
 def add_parser(subparsers) -> argparse.ArgumentParser:
-    """Register ``check`` on the main CLI's sub-parsers (``func=run``)."""
+    """Register ``check`` on the ``lwa`` sub-parsers (entry point ``lwa.commands``)."""
     p = subparsers.add_parser(
         "check",
         help="recompute every claim of the paper and write a report",
@@ -71,6 +71,8 @@ def run(args) -> int:
     from .report import text_table, write_report
     from .runner import run_checks
 
+    if isinstance(args.jobs, bool) or args.jobs < 1:
+        raise ValueError(f"--jobs={args.jobs!r} is not allowed; give an integer >= 1")
     t0 = time.perf_counter()
     ctx = Context(quick=args.quick)
     progress = False if args.no_progress else None
@@ -87,6 +89,11 @@ def run(args) -> int:
     finally:
         if pool is not None:
             pool.shutdown(cancel_futures=True)
+    if not rows:
+        raise ValueError(
+            f"--only={' '.join(args.only)!r} is not allowed; no check id starts with it "
+            "(ids look like theory.b1, chain.uniform.fwhm; lwa check --format json lists them)"
+        )
     figures = [] if args.no_figures else make_figures(ctx, args.output)
     elapsed = time.perf_counter() - t0
     payload = write_report(rows, args.output, quick=args.quick, elapsed=elapsed, figures=figures)
@@ -100,16 +107,3 @@ def run(args) -> int:
         )
     sys.stdout.flush()
     return 0
-
-
-def main(argv=None) -> int:
-    """``python -m paper_checks.cli``."""
-    ap = argparse.ArgumentParser(prog="lwa")
-    sub = ap.add_subparsers(dest="command", required=True)
-    add_parser(sub)
-    args = ap.parse_args(["check", *(argv if argv is not None else sys.argv[1:])])
-    return args.func(args)
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

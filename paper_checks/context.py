@@ -4,7 +4,7 @@ Every simulated chain is built with :func:`lwa.chain.hertz_chain` and integrated
 :func:`lwa.chain.simulate` at the library's default accuracy; identical requests are
 integrated once per run (:meth:`Context.run`).
 
-The per-bead table of peaks and FWHMs is :func:`lwa.chain.measure.peak_table`
+The per-bead table of peaks and FWHMs is :func:`lwa.measure.sensors.peak_table`
 (re-exported here). The criteria of qualitative claims live here (see
 :func:`formation_bead`, :func:`trailing_ratio`, :func:`leading_dominance`,
 :func:`fit_exponent`, :func:`rise_fall_asymmetry`).
@@ -18,7 +18,8 @@ import warnings
 import numpy as np
 
 from lwa.chain import STANDARD_GRAVITY, drop_velocity
-from lwa.chain.measure import peak_table
+from lwa.measure import crossings
+from lwa.measure.sensors import peak_table
 
 __all__ = [
     "G",
@@ -188,7 +189,7 @@ def trailing_ratio(result, j: int) -> float:
     half the peak.
     0 for a clean solitary pulse; near 1 for a train of similar pulses.
     """
-    from lwa.chain.measure import bead_peaks
+    from lwa.measure.sensors import bead_peaks
 
     p = bead_peaks(result, [j])
     tp, fp = float(p.times[0]), float(p.forces[0])
@@ -224,19 +225,11 @@ def fit_exponent(force: np.ndarray, speed: np.ndarray) -> float:
 
 def rise_fall_asymmetry(result, j: int) -> float:
     """``(t_peak - t_up) / (t_down - t_peak)`` of bead j's pulse at half maximum (1 = symmetric)."""
-    from lwa.chain.measure import bead_peaks
+    from lwa.measure.sensors import bead_peaks
 
     p = bead_peaks(result, [j])
     tp, fp = float(p.times[0]), float(p.forces[0])
     t, f = result.t, result.sensor_force(j)
     i = int(np.argmin(np.abs(t - tp)))
-    half = 0.5 * fp
-    a = i
-    while a > 0 and f[a] > half:
-        a -= 1
-    b = i
-    while b < len(f) - 1 and f[b] > half:
-        b += 1
-    tu = t[a] + (half - f[a]) * (t[a + 1] - t[a]) / (f[a + 1] - f[a])
-    td = t[b - 1] + (half - f[b - 1]) * (t[b] - t[b - 1]) / (f[b] - f[b - 1])
+    tu, td = crossings(t, f, i, 0.5 * fp)
     return float((tp - tu) / (td - tp))

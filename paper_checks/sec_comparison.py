@@ -47,7 +47,7 @@ def scaling_sweep(
     dict
         ``heights, velocity, force, speed, gamma``.
     """
-    from lwa.chain.measure import summarize
+    from lwa.measure.sensors import summarize
 
     F, V = [], []
     for h in heights:
@@ -196,7 +196,7 @@ def fwhm_profile(ctx):
     ``fwhm_beads``: temporal FWHM x local speed; ``spatial_fwhm``: FWHM of the profile
     j -> F_m(j) at the instant the pulse peaks on each bead.
     """
-    from lwa.chain.measure import spatial_fwhm_at
+    from lwa.measure.sensors import spatial_fwhm_at
 
     r = ctx.run("steel:ptfe", "1:1", 38, striker="steel", velocity=1.37)
     tab = peak_table(r, range(1, 38))

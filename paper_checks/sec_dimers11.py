@@ -7,7 +7,7 @@ Conventions (fixed before comparing)
   just touching bead 1 with the stated impact velocity; bead 1 is the first-named
   material (``steel:ptfe``: bead 1 steel, so bead 24 is PTFE as Fig. oneone says).
 * Speed: time of flight between the peak times of ``F_m = (F_j + F_{j+1})/2`` at two
-  sensor beads (``lwa.chain.measure``). Sensors 13/24 where the paper says so; for the
+  sensor beads (``lwa.measure.sensors``). Sensors 13/24 where the paper says so; for the
   other chains an 11-bead interval as in "for example ... 13 and 24" (our assumption);
   the sensitivity over all 11-bead pairs is reported.
 * FWHM in beads: temporal FWHM of ``F_m`` times the time-of-flight speed, divided by the
@@ -19,6 +19,8 @@ from __future__ import annotations
 import math
 
 import numpy as np
+
+from lwa.chain import STANDARD_GRAVITY
 
 from .context import drop_velocity, formation_bead, peak_table, trailing_ratio
 from .registry import Outcome, check, rounding_tolerance
@@ -47,7 +49,7 @@ def speed_outcome(
     alt_pairs=(),
 ):
     """Time-of-flight speed with its sensitivity to sensors, gravity and impact velocity."""
-    from lwa.chain.measure import summarize, time_of_flight_speed
+    from lwa.measure.sensors import summarize, time_of_flight_speed
 
     r = ctx.run(materials, cell, beads, striker=striker, velocity=velocity, gravity=gravity)
     s = summarize(r, sensors)
@@ -78,7 +80,7 @@ def speed_outcome(
 
 def fwhm_outcome(ctx, materials, cell, beads, striker, velocity, sensors, convention=""):
     """Mean temporal FWHM (beads) at the sensors, with spatial and per-sensor alternatives."""
-    from lwa.chain.measure import summarize
+    from lwa.measure.sensors import summarize
 
     r = ctx.run(materials, cell, beads, striker=striker, velocity=velocity)
     s = summarize(r, sensors)
@@ -132,7 +134,7 @@ def experiment_row(id, *, location, claim, paper, unit, model, section=SECTION, 
 
 
 def _speed(ctx, *a):
-    from lwa.chain.measure import summarize
+    from lwa.measure.sensors import summarize
 
     r = ctx.run(*a[:3], striker=a[3], velocity=a[4])
     return summarize(r, a[5])
@@ -182,7 +184,7 @@ experiment_row(
     topics=("numerics: 1:1 dimers",),
 )
 def _order(ctx):
-    from lwa.chain.measure import summarize
+    from lwa.measure.sensors import summarize
 
     from .context import material_of
 
@@ -346,7 +348,7 @@ experiment_row(
     topics=("inconsistency",),
 )
 def _count(ctx):
-    from lwa.chain.measure import summarize
+    from lwa.measure.sensors import summarize
 
     r = ctx.run("steel:bronze", "1:1", 33, striker="steel", velocity=1.21)
     return Outcome(
@@ -374,10 +376,10 @@ def _count(ctx):
 )
 def _drop(ctx):
     v = drop_velocity(0.095)
-    h = 1.21**2 / (2 * 9.80665)
+    h = 1.21**2 / (2 * STANDARD_GRAVITY)
     return Outcome(
         v,
-        convention="free fall sqrt(2 g h), g = 9.80665",
+        convention=f"free fall sqrt(2 g h), g = {STANDARD_GRAVITY} m/s^2",
         evidence=f"sqrt(2 g 0.095 m) = {v:.3f} m/s; 1.21 m/s needs h = {100 * h:.2f} "
         f"cm; "
         "friction would lower, not raise, the height needed",

@@ -29,7 +29,7 @@ SECTION = "Chains of Dimers: N1:1 and 1:N2 Dimers"
 
 
 def _summ(ctx, cell, beads=38, sensors=(13, 24), gravity=True, striker="steel", v=1.37):
-    from lwa.chain.measure import summarize
+    from lwa.measure.sensors import summarize
 
     r = ctx.run("steel:ptfe", cell, beads, striker=striker, velocity=v, gravity=gravity)
     return summarize(r, list(sensors))
@@ -88,7 +88,7 @@ def late_dominance(result, exclude: int) -> tuple:
 
 def count_pulses(result, j, level=0.3) -> int:
     """Number of local maxima of F_m(t) at bead j (t <= t_R) above ``level`` x its maximum."""
-    from lwa.chain.measure import reflection_time
+    from lwa.measure.sensors import reflection_time
 
     tR = reflection_time(result)
     f = result.sensor_force(j)[result.t <= tR]
@@ -115,7 +115,7 @@ def equivalent_sensors(n1: int, j1: int = 13, gap: int = 11) -> tuple:
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _speed_n1(ctx):
-    from lwa.chain.measure import time_of_flight_speed
+    from lwa.measure.sensors import time_of_flight_speed
 
     ns = range(1, 8)
     eq = {n: equivalent_sensors(n) for n in ns}

@@ -8,6 +8,8 @@ import math
 
 import numpy as np
 
+from lwa.chain import STANDARD_GRAVITY
+
 from .registry import Outcome, check
 
 __all__ = ["SECTION", "PAPER_TABLE"]
@@ -75,7 +77,7 @@ def _units(ctx):
     ch = hertz_chain("steel:ptfe", "1:1", 38)
     st = static_state(ch)
     n = ch.n_beads
-    W = float(ch.masses[1:].sum() * 9.80665)
+    W = float(ch.masses[1:].sum() * STANDARD_GRAVITY)
     hertz = float(ch.stiffness[n] * st.overlaps[n] ** 1.5)
     with_m = hertz * float(ch.masses[n])
     return Outcome(
@@ -109,9 +111,11 @@ def _equilib(ctx):
     ch = hertz_chain("steel:ptfe", "1:1", 38)
     st = static_state(ch)
     n = ch.n_beads
-    u_n = (ch.masses[1:].sum() * 9.80665 / ch.stiffness[n]) ** (2 / 3)
+    u_n = (ch.masses[1:].sum() * STANDARD_GRAVITY / ch.stiffness[n]) ** (2 / 3)
     rel = abs(u_n - st.displacements[n]) / u_n
-    res = np.abs(static_residual(ch, st.displacements)[1:]).max() / (ch.masses[1] * 9.80665)
+    res = np.abs(static_residual(ch, st.displacements)[1:]).max() / (
+        ch.masses[1] * STANDARD_GRAVITY
+    )
     return Outcome(
         float(max(rel, res)),
         convention="lwa.chain.static_state (sum over beads 1..n, "

@@ -42,7 +42,7 @@ def _tolw(value, decimals):
 
 
 def _summ(ctx, key):
-    from lwa.chain.measure import summarize
+    from lwa.measure.sensors import summarize
 
     m, c, n, st, v, s = TRIMERS[key]
     return summarize(ctx.run(m, c, n, striker=st, velocity=v), s)

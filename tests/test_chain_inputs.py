@@ -7,9 +7,16 @@ import numpy as np
 import pytest
 
 from lwa.chain import Material, hertz_chain, nondimensional_chain, simulate
-from lwa.chain.cli import add_parser, main
+from lwa.cli import main as lwa_main
+from lwa.cli.simulate import add_parsers
+
+
+def main(argv):
+    return lwa_main(["simulate", *argv])
+
+
 from lwa.chain.io import load_metadata, load_result
-from lwa.chain.measure import summarize
+from lwa.measure.sensors import summarize
 
 
 @pytest.mark.parametrize(
@@ -150,7 +157,7 @@ def test_cli_nondimensional_text(capsys):
         (["--velocity", "0"], "velocity"),
         (["--velocity", "1", "--sensors", "13,50"], "--sensors"),
         (["--materials", "steel:ptfe", "--cell", "2:1:1", "--velocity", "1"], "cell"),
-        (["--k", "0.9", "--velocity", "1"], "k=0.9"),
+        (["--k", "0.9", "--velocity", "1"], "--k='0.9'"),
         (["--masses", "1,-2", "--velocity", "1"], "masses"),
     ],
 )
@@ -162,7 +169,7 @@ def test_cli_errors_exit_2(argv, match, capsys):
 
 def test_add_parser_registers_simulate(capsys):
     parser = argparse.ArgumentParser(prog="lwa")
-    add_parser(parser.add_subparsers(dest="command"))
+    add_parsers(parser.add_subparsers(dest="command"))
     args = parser.parse_args(
         ["simulate", "--beads", "10", "--velocity", "1", "--format", "json", "--no-gravity"]
     )

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from lwa.chain import hertz_chain
-from lwa.chain.measure import (
+from lwa.measure.sensors import (
     bead_peaks,
     first_peak,
     refine_peak,
@@ -99,7 +99,7 @@ def test_speed_and_fwhm_on_synthetic_pulse():
 def test_peak_table_uniform_chain():
     """Per-bead table on the uniform steel chain: steady FWHM ~2.1 beads, ~700 m/s."""
     from lwa.chain import hertz_chain, simulate
-    from lwa.chain.measure import peak_table
+    from lwa.measure.sensors import peak_table
 
     r = simulate(hertz_chain("steel", beads=38, gravity=False), 1.37)
     tab = peak_table(r, range(10, 31))

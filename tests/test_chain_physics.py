@@ -15,7 +15,7 @@ from lwa.chain import (
     wall_coefficient,
 )
 from lwa.chain.kernels import accelerations, law_kind
-from lwa.chain.measure import summarize
+from lwa.measure.sensors import summarize
 
 
 @pytest.fixture(scope="module")

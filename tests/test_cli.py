@@ -136,6 +136,6 @@ def test_plot_data_behind_figure():
 
 def test_beta_text_names_the_failed_condition(capsys):
     rc, out, _ = run(capsys, "beta", "--k", "2", "--omega", "1,2.5")
-    assert rc == 0 and "B not finite and positive" in out  # k = 2, m1: B fails for omega > 2
+    assert rc == 0 and "B is not finite and positive" in out  # k = 2, m1: B fails for omega > 2
     rc, out, _ = run(capsys, "beta", "--k", "3", "--omega", "1,8")
-    assert "G + H + I <= 0" in out
+    assert "G + H + I = -0.205761 D^2 <= 0" in out

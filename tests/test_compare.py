@@ -15,18 +15,19 @@ matplotlib.use("Agg")
 
 from lwa import theory  # noqa: E402
 from lwa.compare import (  # noqa: E402
-    CLOSURES,
     compare_point,
     markdown_table,
     measure_pulse,
-    parse_closures,
     sweep,
     symmetry_table,
     theory_predictions,
     write_csv,
 )
 
+from lwa.models import parse_models  # noqa: E402
+
 BEADS = 200
+CLOSURES = ("m1", "m2", "sum")  # the paper's closures, registered as models
 
 
 @pytest.fixture(scope="module")
@@ -211,8 +212,8 @@ def test_measure_pulse_bad_input(kwargs, match):
 
 
 def test_bad_closure_and_velocities():
-    with pytest.raises(ValueError, match="closure='m3'.*m1, m2, sum"):
-        parse_closures("m3")
+    with pytest.raises(ValueError, match="model='m3'.*m1, m2, sum"):
+        parse_models("m3")
     with pytest.raises(ValueError, match="velocities"):
         compare_point(0.5, velocities=(-1.0,))
     with pytest.raises(ValueError, match="workers"):
@@ -225,7 +226,8 @@ def test_bad_closure_and_velocities():
         (["--k", "1"], "--k=1"),
         (["--omega", "0:1:3"], "--omega"),
         (["--omega", "a,b"], "--omega"),
-        (["--closure", "m3"], "closure='m3'"),
+        (["--closure", "m3"], "--model='m3'"),
+        (["--model", "m1", "nosuch"], "--model='nosuch'"),
         (["--beads", "10"], "--beads=10"),
         (["--workers", "0"], "--workers=0"),
         (["--velocities", "1,-2"], "--velocities"),

@@ -159,7 +159,13 @@ def quick_report(tmp_path_factory):
 
     out = tmp_path_factory.mktemp("report")
     args = SimpleNamespace(
-        quick=True, output=str(out), only=None, no_figures=False, no_progress=True, format="text"
+        quick=True,
+        output=str(out),
+        only=None,
+        no_figures=False,
+        no_progress=True,
+        format="text",
+        jobs=1,
     )
     assert run(args) == 0
     return out
@@ -190,3 +196,24 @@ def test_no_row_failed_to_compute(quick_report):
     rows = json.loads((quick_report / "results.json").read_text())["rows"]
     crashed = [r["id"] for r in rows if r["reason"].startswith("computation failed")]
     assert not crashed
+
+
+def test_verdicts_and_values_match_the_baseline(quick_report):
+    """A changed verdict or a moved number fails (baseline: paper_checks/expected_quick.json)."""
+    from paper_checks.expected import BASELINE, differences, snapshot
+
+    rows = json.loads((quick_report / "results.json").read_text())["rows"]
+    expected = json.loads(BASELINE.read_text())
+    diff = differences(expected, snapshot(rows))
+    assert not diff, "paper-check results changed:\n" + "\n".join(diff)
+
+
+def test_baseline_differences_are_detected():
+    from paper_checks.expected import differences
+
+    base = {"a": {"verdict": "reproduced", "computed": 1.0}}
+    assert differences(base, base) == []
+    assert differences(base, {"a": {"verdict": "reproduced", "computed": 1.0 + 1e-9}}) == []
+    assert differences(base, {"a": {"verdict": "reproduced", "computed": 1.001}})
+    assert differences(base, {"a": {"verdict": "not reproduced", "computed": 1.0}})
+    assert differences(base, {}) == ["a: claim removed"]

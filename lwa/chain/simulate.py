@@ -362,7 +362,7 @@ def simulate(
         Duration (s). Default: long enough for the incident pulse to reach
         the end of the chain: starting from :func:`default_t_end`, the run is
         repeated with a doubled duration until (with a wall) the reflection
-        cut-off ``t_R`` of :func:`lwa.chain.measure.reflection_time` is
+        cut-off ``t_R`` of :func:`lwa.measure.sensors.reflection_time` is
         inside the record with 20 % margin, or (without a wall) the pulse
         peak reached the last contact.
     dt : float, optional
@@ -443,7 +443,7 @@ def simulate(
             event_speed=event_speed,
             progress=progress,
         )
-    from .measure import reflection_time
+    from ..measure.sensors import reflection_time
 
     t_try = default_t_end(chain, _check_velocity(velocity), kick)
     attempts = 0

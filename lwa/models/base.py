@@ -141,6 +141,20 @@ class Model:
         """Strain profile ``v(xi)`` of the pulse of rescaled speed ``Vs`` (peak at 0)."""
         raise NotImplementedError
 
+    def curve(self, quantity: str, omega, k: float) -> np.ndarray:
+        """``quantity`` for the dimer cells ``(1, omega)`` on an array of ratios (for plots).
+
+        NaN where the model has no pulse. The default loops over :meth:`predict`; models
+        with closed forms override it with a vectorised evaluation, expensive models may
+        return NaN away from the points they have computed.
+        """
+        omega = np.asarray(omega, dtype=float)
+        out = np.full(omega.shape, np.nan)
+        for idx in np.ndindex(omega.shape):
+            p = self.predict(Cell((1.0, float(omega[idx])), k))
+            out[idx] = getattr(p, quantity)
+        return out
+
     def extra(self, cell: Cell) -> dict:
         """Model-specific numbers for :attr:`Prediction.extra` (JSON-ready)."""
         return {}

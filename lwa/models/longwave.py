@@ -23,7 +23,7 @@ from .. import theory
 from ..cell import Cell
 from .base import Model, register
 
-__all__ = ["ClosureModel", "CLOSURE_STYLES"]
+__all__ = ["ClosureModel", "CLOSURE_STYLES", "cos_arch"]
 
 #: Colour of each closure's lines (the closure names come from lwa.symbolic.CLOSURES).
 CLOSURE_STYLES = {
@@ -37,6 +37,21 @@ _DESCRIPTIONS = {
     "m2": "paper's ansatz, PDE from the second bead's equation",
     "sum": "paper's ansatz, PDE from the momentum-conserving sum over the cell",
 }
+
+
+def cos_arch(xi, B, beta, power, xi0=0.0) -> np.ndarray:
+    """One arch ``B cos^power(beta (xi - xi0))``, zero outside ``|beta (xi - xi0)| <= pi/2``.
+
+    The shape of eq6 with ``power = 2/(k-1)`` (strain) or ``2k/(k-1)`` (force).
+
+    Examples
+    --------
+    >>> cos_arch([0.0, 1.0, 3.0], 2.0, 0.5, 4).round(6).tolist()
+    [2.0, 1.08293, 0.0]
+    """
+    ph = beta * (np.asarray(xi, dtype=float) - xi0)
+    c = np.cos(np.clip(ph, -np.pi / 2, np.pi / 2))
+    return np.where(np.abs(ph) <= np.pi / 2, B * np.clip(c, 0.0, None) ** power, 0.0)
 
 
 class ClosureModel(Model):
@@ -108,10 +123,24 @@ class ClosureModel(Model):
         xi = np.asarray(xi, dtype=float)
         if not self.exists(cell):
             return np.full(xi.shape, np.nan)
-        b, B = self.beta(cell), self.amplitude_constant(cell) * Vs ** (2.0 / (cell.k - 1.0))
-        inside = np.abs(b * xi) <= np.pi / 2
-        c = np.clip(np.cos(b * xi), 0.0, None)
-        return np.where(inside, B * c ** (2.0 / (cell.k - 1.0)), 0.0)
+        B = self.amplitude_constant(cell) * Vs ** (2.0 / (cell.k - 1.0))
+        return cos_arch(xi, B, self.beta(cell), 2.0 / (cell.k - 1.0))
+
+    _CURVES = {
+        "beta": lambda o, k, c: theory.beta(o, k, 1.0, c, on_missing="nan"),
+        "width": lambda o, k, c: theory.width(o, k, 1.0, c, on_missing="nan"),
+        "fwhm_strain": lambda o, k, c: theory.fwhm_strain(o, k, 1.0, c, on_missing="nan"),
+        "fwhm_force": lambda o, k, c: theory.fwhm_force(o, k, 1.0, c, on_missing="nan"),
+        "amplitude_constant": lambda o, k, c: theory.amplitude_constant(o, k, c, on_missing="nan"),
+    }
+
+    def curve(self, quantity: str, omega, k: float) -> np.ndarray:
+        """Vectorised over omega (the closed forms); NaN where no arch exists."""
+        if quantity not in self._CURVES:
+            raise ValueError(f"quantity={quantity!r} is not allowed; use {', '.join(self._CURVES)}")
+        omega = np.asarray(omega, dtype=float)
+        y = np.asarray(self._CURVES[quantity](omega, k, self.closure), dtype=float)
+        return np.where(theory.exists(omega, k, self.closure), y, np.nan)
 
 
 def _register_closures() -> None:

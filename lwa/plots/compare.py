@@ -4,7 +4,9 @@ Every function takes ``ax=None`` (a new figure) and returns a :class:`CompareFig
 holding the Axes, the artists and the numbers drawn, so tests can check the data behind a
 figure. Measured points are filled where the pulse settled and open where it did not;
 theory lines are solid for the labelling m1 = heavy bead (theory at min(omega, 1/omega))
-and dashed for m1 = light bead (max(omega, 1/omega)), one colour per closure.
+and dashed for m1 = light bead (max(omega, 1/omega)), one colour per registered model
+(its ``style``). The functions read the result objects of :mod:`lwa.compare` by their
+attributes and never import it (the comparison layer draws through this module).
 
 Examples
 --------
@@ -12,7 +14,7 @@ Examples
 >>> matplotlib.use("Agg")
 >>> from lwa.compare import sweep
 >>> from lwa.plots.compare import plot_fwhm
->>> s = sweep([0.5, 1.0], 1.5, velocities=(1.0,), beads=160, workers=1, closures="m1")
+>>> s = sweep([0.5, 1.0], 1.5, velocities=(1.0,), beads=160, workers=1, models="m1")
 >>> fig = plot_fwhm(s)
 >>> sorted(fig.curves)
 [('heavy', 'm1'), ('light', 'm1')]
@@ -25,8 +27,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import theory
-from ..compare import LABELLINGS, Sweep
+from ..cell import Cell
+from ..models import get_model
+from ..models.longwave import cos_arch
 
 __all__ = [
     "CompareFigureData",
@@ -35,17 +38,26 @@ __all__ = [
     "plot_amplitude_constant",
     "plot_errors",
     "plot_profile",
+    "model_colour",
     "save_all",
 ]
 
-COLOURS = {"m1": "C0", "m2": "C3", "sum": "C2"}
 STYLES = {"heavy": "-", "light": "--"}
 _LAB = {"heavy": "m1 = heavy", "light": "m1 = light"}
-_QUANTITIES = {
-    "fwhm_strain": ("FWHM of the strain  [D]", theory.fwhm_strain),
-    "fwhm_force": ("FWHM of the force  [D]", theory.fwhm_force),
-    "width": (r"width $\pi/\beta$  [D]", theory.width),
+_YLABELS = {
+    "fwhm_strain": "FWHM of the strain  [D]",
+    "fwhm_force": "FWHM of the force  [D]",
+    "width": r"width $\pi/\beta$  [D]",
 }
+
+
+def model_colour(name: str, sw=None) -> str:
+    """Colour of a model's lines: its registered ``style``, else the next of the cycle."""
+    style = get_model(name).style
+    if "color" in style:
+        return style["color"]
+    names = list(sw.models) if sw is not None else [name]
+    return f"C{(4 + names.index(name)) % 10}"
 
 
 @dataclass
@@ -63,7 +75,7 @@ class CompareFigureData:
     grid : ndarray
         Dense omega grid of the theory lines.
     curves : dict
-        ``{(labelling, closure): values on grid}`` (NaN where no solution); for
+        ``{(labelling, model): values on grid}`` (NaN where no solution); for
         :func:`plot_errors` the errors at ``omega``.
     artists : list
     """
@@ -96,29 +108,24 @@ def _theory_on(grid, labelling):
     return np.minimum(grid, 1 / grid) if labelling == "heavy" else np.maximum(grid, 1 / grid)
 
 
-def theory_curves(sw: Sweep, quantity: str, grid=None) -> tuple[np.ndarray, dict]:
-    """Theory of ``quantity`` on a dense omega grid for each labelling and closure.
+def theory_curves(sw, quantity: str, grid=None) -> tuple[np.ndarray, dict]:
+    """Each model's ``quantity`` on a dense omega grid for each labelling.
 
     ``quantity``: ``"fwhm_strain"``, ``"fwhm_force"``, ``"width"`` or
-    ``"amplitude_constant"``. Returns ``(grid, {(labelling, closure): values})``, NaN
-    wherever the arch has no solution.
+    ``"amplitude_constant"``. Returns ``(grid, {(labelling, model): values})``, NaN
+    wherever the model has no pulse (:meth:`lwa.models.Model.curve`).
     """
+    if quantity not in ("fwhm_strain", "fwhm_force", "width", "amplitude_constant"):
+        raise ValueError(
+            f"quantity={quantity!r} is not allowed; use fwhm_strain, "
+            "fwhm_force, width or amplitude_constant"
+        )
     grid = _grid(sw.omegas) if grid is None else np.asarray(grid, float)
     out = {}
-    for lab in LABELLINGS:
+    for lab in sw.labellings:
         ot = _theory_on(grid, lab)
-        for c in sw.closures:
-            if quantity == "amplitude_constant":
-                y = theory.amplitude_constant(ot, sw.k, c, on_missing="nan")
-            elif quantity in _QUANTITIES:
-                y = _QUANTITIES[quantity][1](ot, sw.k, 1.0, c, on_missing="nan")
-            else:
-                raise ValueError(
-                    f"quantity={quantity!r} is not allowed; use fwhm_strain, "
-                    "fwhm_force, width or amplitude_constant"
-                )
-            # NaN wherever the arch does not exist (beta not real or B not positive)
-            out[(lab, c)] = np.where(theory.exists(ot, sw.k, c), y, np.nan)
+        for name in sw.models:
+            out[(lab, name)] = get_model(name).curve(quantity, ot, sw.k)
     return grid, out
 
 
@@ -159,7 +166,12 @@ def _plot_vs_omega(sw, quantity, ylabel, ax, ylim_factor=2.5):
     data = CompareFigureData(ax, x, meas, sw.settled, grid, curves)
     for (lab, c), y in curves.items():
         (ln,) = ax.plot(
-            grid, y, STYLES[lab], color=COLOURS[c], lw=1.4, label=f"theory {c} ({_LAB[lab]})"
+            grid,
+            y,
+            STYLES[lab],
+            color=model_colour(c, sw),
+            lw=1.4,
+            label=f"theory {c} ({_LAB[lab]})",
         )
         data.artists.append(ln)
     data.artists += _points(ax, x, meas, sw.settled, "discrete chain")
@@ -173,7 +185,7 @@ def _plot_vs_omega(sw, quantity, ylabel, ax, ylim_factor=2.5):
     return data
 
 
-def plot_fwhm(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData:
+def plot_fwhm(sw, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData:
     """FWHM versus omega: measured points, one theory line per closure and labelling.
 
     Parameters
@@ -188,10 +200,10 @@ def plot_fwhm(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFigur
     """
     if quantity not in ("fwhm_strain", "fwhm_force"):
         raise ValueError(f"quantity={quantity!r} is not allowed; use fwhm_strain or fwhm_force")
-    return _plot_vs_omega(sw, quantity, _QUANTITIES[quantity][0], ax, ylim_factor=1.6)
+    return _plot_vs_omega(sw, quantity, _YLABELS[quantity], ax, ylim_factor=1.6)
 
 
-def plot_amplitude_constant(sw: Sweep, ax=None) -> CompareFigureData:
+def plot_amplitude_constant(sw, ax=None) -> CompareFigureData:
     """``B / V_s^(2/(k-1))`` versus omega (theory lines clipped to the plot range)."""
     return _plot_vs_omega(
         sw,
@@ -202,8 +214,8 @@ def plot_amplitude_constant(sw: Sweep, ax=None) -> CompareFigureData:
     )
 
 
-def plot_errors(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData:
-    """Relative error (theory - measured)/measured of each closure and labelling vs omega.
+def plot_errors(sw, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData:
+    """Relative error (theory - measured)/measured of each model and labelling vs omega.
 
     Points where no arch exists are absent; open markers: pulse not settled.
     """
@@ -212,18 +224,17 @@ def plot_errors(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFig
     curves = {}
     data = CompareFigureData(ax, x, np.full(x.shape, np.nan), sw.settled, x, curves)
     s = sw.settled
-    for lab in LABELLINGS:
-        for c in sw.closures:
+    for lab in sw.labellings:
+        for c in sw.models:
             e = sw.errors(quantity, lab, c)
             curves[(lab, c)] = e
-            (ln,) = ax.plot(
-                x, 100 * e, STYLES[lab], color=COLOURS[c], lw=1.0, label=f"{c} ({_LAB[lab]})"
-            )
+            col = model_colour(c, sw)
+            (ln,) = ax.plot(x, 100 * e, STYLES[lab], color=col, lw=1.0, label=f"{c} ({_LAB[lab]})")
             data.artists.append(ln)
-            data.artists.append(ax.plot(x[s], 100 * e[s], "o", color=COLOURS[c], ms=3.5)[0])
+            data.artists.append(ax.plot(x[s], 100 * e[s], "o", color=col, ms=3.5)[0])
             if np.any(~s):
                 data.artists.append(
-                    ax.plot(x[~s], 100 * e[~s], "o", mfc="none", color=COLOURS[c], ms=3.5)[0]
+                    ax.plot(x[~s], 100 * e[~s], "o", mfc="none", color=col, ms=3.5)[0]
                 )
     ax.axhline(0, color="k", lw=0.6)
     _decorate(ax, sw, x)
@@ -240,14 +251,13 @@ def plot_errors(sw: Sweep, ax=None, quantity: str = "fwhm_strain") -> CompareFig
     return data
 
 
-def plot_profile(measurement, ax=None, closures=("m1", "m2", "sum")) -> CompareFigureData:
-    """Measured co-moving strain profile (mean and spread), the fitted arch, and the
-    theory's arch for each closure and labelling at the measured V_s.
+def plot_profile(measurement, ax=None, models=("m1", "m2", "sum")) -> CompareFigureData:
+    """Measured co-moving strain profile (mean and spread), the fitted arch, and each
+    model's profile (:meth:`lwa.models.Model.profile`) for both labellings at the
+    measured V_s, centred on the fitted arch.
 
-    ``measured`` holds the binned mean profile, ``curves`` the arches on ``grid``.
+    ``measured`` holds the binned mean profile, ``curves`` the profiles on ``grid``.
     """
-    from ..compare import _arch, theory_predictions
-
     m = measurement
     ax = _axes(ax)
     p = m.profile
@@ -265,7 +275,7 @@ def plot_profile(measurement, ax=None, closures=("m1", "m2", "sum")) -> CompareF
     data.artists.append(ax.plot(p.xi[ok], p.strain[ok], "k-", lw=1.6, label="discrete chain")[0])
     power = 2.0 / (m.k - 1.0)
     f = m.fit
-    fitted = _arch(p.xi, f.B, f.beta, f.xi0, power)
+    fitted = cos_arch(p.xi, f.B, f.beta, power, f.xi0)
     data.curves["fit"] = fitted
     data.artists.append(
         ax.plot(
@@ -277,17 +287,27 @@ def plot_profile(measurement, ax=None, closures=("m1", "m2", "sum")) -> CompareF
             label=f"fit: beta = {f.beta:.3f}, rms {f.rms_mean:.1%}",
         )[0]
     )
-    for (lab, c), tp in theory_predictions(m.omega, m.k, closures).items():
-        if not tp.exists or (lab == "light" and m.omega == 1):
+    for lab in STYLES:
+        if lab == "light" and m.omega == 1:
             continue
-        B = tp.amplitude_constant * m.Vs**power
-        y = _arch(p.xi, B, tp.beta, f.xi0, power)
-        data.curves[(lab, c)] = y
-        data.artists.append(
-            ax.plot(
-                p.xi, y, STYLES[lab], color=COLOURS[c], lw=1, label=f"theory {c} ({_LAB[lab]})"
-            )[0]
-        )
+        ot = min(m.omega, 1 / m.omega) if lab == "heavy" else max(m.omega, 1 / m.omega)
+        cell = Cell((1.0, ot), m.k)
+        for c in models:
+            model = get_model(c)
+            if not model.exists(cell):
+                continue
+            y = model.profile(p.xi - f.xi0, cell, m.Vs)
+            data.curves[(lab, c)] = y
+            data.artists.append(
+                ax.plot(
+                    p.xi,
+                    y,
+                    STYLES[lab],
+                    color=model_colour(c),
+                    lw=1,
+                    label=f"theory {c} ({_LAB[lab]})",
+                )[0]
+            )
     ax.set_xlim(-8, 6)
     ax.set_ylim(0, 1.4 * np.nanmax(p.strain))
     ax.set_xlabel(r"$\xi = x - X(t)$  [D]  (pulse moves to the right)")
@@ -306,7 +326,7 @@ def _save(ax, path, dpi=130):
     plt.close(fig)
 
 
-def save_all(sw: Sweep, outdir, dpi: int = 130) -> dict:
+def save_all(sw, outdir, dpi: int = 130) -> dict:
     """Write fwhm.png, fwhm_force.png, amplitude_constant.png, errors.png and profile.png.
 
     ``errors.png`` has two panels (FWHM of the strain; amplitude constant); the profile is
@@ -332,5 +352,5 @@ def save_all(sw: Sweep, outdir, dpi: int = 130) -> dict:
     _save(axs[0], out["errors"], dpi)
     i = int(np.argmin(np.abs(np.log(sw.omegas / 0.27))))
     out["profile"] = os.path.join(outdir, "profile.png")
-    _save(plot_profile(sw.comparisons[i].runs[0], closures=sw.closures).ax, out["profile"], dpi)
+    _save(plot_profile(sw.comparisons[i].runs[0], models=sw.models).ax, out["profile"], dpi)
     return out

@@ -10,7 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .. import theory
+from ..models import get_model
 
 __all__ = ["BetaFigureData", "beta_curves", "plot_beta"]
 
@@ -24,7 +24,7 @@ class BetaFigureData:
     cube_root_omega : ndarray
         The abscissa omega^(1/3) = R2/R1.
     curves : dict
-        ``{(k, closure): beta array}``, beta in units of 1/R1 with D = R1 + R2.
+        ``{(k, model): beta array}``, beta in units of 1/R1 with D = R1 + R2.
     ax, inset : matplotlib Axes or None
     lines : list
     """
@@ -36,30 +36,31 @@ class BetaFigureData:
     lines: list = field(default_factory=list)
 
 
-def beta_curves(ks=(1.5,), closures=("m1",), r2_max=10.0, n=2001) -> BetaFigureData:
+def beta_curves(ks=(1.5,), models=("m1",), r2_max=10.0, n=2001) -> BetaFigureData:
     """The data of the figure: with R1 = 1 and equal densities, omega = R2^3, D = 1 + R2.
 
-    Where an arch does not exist the curve holds NaN.
+    ``models`` are registered model names (:func:`lwa.models.model_names`) that have a
+    beta; where a model has no arch the curve holds NaN.
     """
     x = np.linspace(0.0, r2_max, n)
     omega = x**3
     D = 1.0 + x
     curves = {}
     for k in ks:
-        for c in closures:
-            curves[(float(k), c)] = theory.beta(omega, k, D, c, on_missing="nan")
+        for c in models:
+            curves[(float(k), c)] = get_model(c).curve("beta", omega, float(k)) / D
     return BetaFigureData(x, curves)
 
 
-def plot_beta(ks=(1.5,), closures=("m1",), ax=None, inset=True, r2_max=10.0, n=2001):
+def plot_beta(ks=(1.5,), models=("m1",), ax=None, inset=True, r2_max=10.0, n=2001):
     """Plot beta against omega^(1/3) with an inset near the minimum (paper Fig. beta_fig1).
 
     Parameters
     ----------
     ks : sequence of float
         Contact exponents to overlay.
-    closures : sequence of str
-        Closures to overlay.
+    models : sequence of str
+        Registered models to overlay (the closures ``m1``, ``m2``, ``sum``, ...).
     ax : matplotlib Axes, optional
     inset : bool
         Draw the inset over omega^(1/3) in [0, 1.2].
@@ -70,11 +71,11 @@ def plot_beta(ks=(1.5,), closures=("m1",), ax=None, inset=True, r2_max=10.0, n=2
     """
     import matplotlib.pyplot as plt
 
-    data = beta_curves(ks, closures, r2_max, n)
+    data = beta_curves(ks, models, r2_max, n)
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 4.4))
     for (k, c), y in data.curves.items():
-        label = f"k = {k:g}, closure {c}"
+        label = f"k = {k:g}, model {c}"
         (line,) = ax.plot(data.cube_root_omega, y, label=label)
         data.lines.append(line)
     ax.set_xlabel(r"$\omega^{1/3} = R_2/R_1$")

@@ -1,4 +1,4 @@
-"""The ``lwa simulate`` sub-command (also ``python -m lwa.chain.cli``).
+"""The ``lwa simulate`` sub-command: the discrete chain and the paper's measurements.
 
 Examples
 --------
@@ -20,24 +20,32 @@ import math
 import sys
 import warnings
 
-__all__ = ["add_parser", "build_parser", "run", "main"]
+from .parsers import parse_k
+
+__all__ = ["add_parsers", "run"]
 
 _DESCRIPTION = """Integrate the discrete chain (eq. (motion)) and measure the pulse: time-of-flight
 speed between the sensor beads, peak dynamic force and FWHM at each sensor.
 SI mode (Hertz contacts, paper's materials) or non-dimensional mode (--k/--masses:
-F = kappa delta^k, masses per cell, no gravity). Errors exit with status 2."""
+F = kappa delta^k, masses per cell, no gravity). Bad input exits with status 2."""
 
 
 def _float_list(text: str, name: str) -> list[float]:
+    items = text.split(",")
     try:
-        return [float(x) for x in text.split(",") if x.strip()]
+        if any(not x.strip() for x in items):
+            raise ValueError
+        return [float(x) for x in items]
     except ValueError:
         raise ValueError(f"{name}={text!r} is not allowed; give comma-separated numbers") from None
 
 
 def _int_list(text: str, name: str) -> list[int]:
+    items = text.split(",")
     try:
-        return [int(x) for x in text.split(",") if x.strip()]
+        if any(not x.strip() for x in items):
+            raise ValueError
+        return [int(x) for x in items]
     except ValueError:
         raise ValueError(
             f"{name}={text!r} is not allowed; give comma-separated bead numbers like 13,24"
@@ -79,7 +87,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
         help="constant force on bead 1 towards the wall, N (default 0)",
     )
     n = p.add_argument_group("non-dimensional mode")
-    n.add_argument("--k", type=float, default=None, help="contact exponent k > 1 (F = kappa d^k)")
+    n.add_argument("--k", default=None, help="contact exponent k > 1 (F = kappa d^k), e.g. 3/2")
     n.add_argument("--masses", default=None, help="masses of the cell, e.g. 1,0.5")
     n.add_argument("--kappa", type=float, default=1.0, help="contact stiffness (default 1)")
     n.add_argument(
@@ -166,26 +174,18 @@ def _configure(p: argparse.ArgumentParser) -> None:
     p.set_defaults(func=run)
 
 
-def add_parser(subparsers) -> argparse.ArgumentParser:
-    """Register ``simulate`` on an argparse sub-parsers object (sets ``func=run``)."""
+def add_parsers(subparsers) -> None:
+    """Register ``simulate`` on the ``lwa`` sub-parsers (sets ``func=run``)."""
     p = subparsers.add_parser(
         "simulate",
         help="simulate the discrete chain and measure the pulse",
         description=_DESCRIPTION,
     )
     _configure(p)
-    return p
-
-
-def build_parser() -> argparse.ArgumentParser:
-    """Stand-alone parser (``python -m lwa.chain.cli``)."""
-    p = argparse.ArgumentParser(prog="lwa simulate", description=_DESCRIPTION)
-    _configure(p)
-    return p
 
 
 def _build_chain(args):
-    from .lattice import hertz_chain, nondimensional_chain
+    from ..chain.lattice import hertz_chain, nondimensional_chain
 
     nondim = args.k is not None or args.masses is not None
     if nondim:
@@ -197,7 +197,7 @@ def _build_chain(args):
         return nondimensional_chain(
             masses,
             beads=38 if args.beads is None else args.beads,
-            k=1.5 if args.k is None else args.k,
+            k=1.5 if args.k is None else parse_k(args.k),
             kappa=args.kappa,
             cell=args.cell,
             striker_mass=args.striker_mass,
@@ -245,21 +245,16 @@ def _text_summary(chain, s, res) -> str:
 
 
 def run(args) -> int:
-    """Execute ``simulate`` for parsed arguments; returns the exit status."""
-    try:
-        return _run(args)
-    except ValueError as e:
-        print(f"lwa simulate: error: {e}", file=sys.stderr)
-        return 2
+    """Execute ``simulate`` for parsed arguments; returns the exit status.
 
-
-def _run(args) -> int:
-    from .measure import summarize
-    from .simulate import simulate
+    Bad input raises ValueError (one line; :func:`lwa.cli.main.main` exits with 2).
+    """
+    from ..chain.simulate import simulate
+    from ..measure.sensors import summarize
 
     chain = _build_chain(args)
     if args.height is not None:
-        from .lattice import drop_velocity
+        from ..chain.lattice import drop_velocity
 
         args.velocity = drop_velocity(args.height)
     kick = args.kick or ("striker" if chain.has_striker else "bead1")
@@ -321,13 +316,3 @@ def _run(args) -> int:
     else:
         print(_text_summary(chain, s, res))
     return 0
-
-
-def main(argv=None) -> int:
-    """Entry point of ``python -m lwa.chain.cli``."""
-    args = build_parser().parse_args(argv)
-    return args.func(args)
-
-
-if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())

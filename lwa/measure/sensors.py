@@ -43,7 +43,7 @@ Spatial FWHM
 Examples
 --------
 >>> import numpy as np
->>> from lwa.chain.measure import temporal_fwhm
+>>> from lwa.measure.sensors import temporal_fwhm
 >>> t = np.linspace(-5, 5, 2001)
 >>> round(temporal_fwhm(t, np.cosh(t) ** -2), 3)   # 2 arccosh(sqrt(2)) = 1.7627
 1.763
@@ -55,6 +55,8 @@ import math
 from dataclasses import asdict, dataclass
 
 import numpy as np
+
+from .primitives import fwhm, level_bracket, refine_peak, time_of_flight
 
 __all__ = [
     "Peak",
@@ -91,35 +93,6 @@ class BeadPeaks:
     times: np.ndarray
     forces: np.ndarray
     reflection_time: float
-
-
-def refine_peak(t: np.ndarray, y: np.ndarray, i: int) -> tuple[float, float]:
-    """Vertex of the parabola through samples i-1, i, i+1 (any spacing).
-
-    Returns ``(t[i], y[i])`` at the ends of the record or if the three points
-    are collinear.
-
-    Examples
-    --------
-    >>> import numpy as np
-    >>> t = np.arange(10.0); y = -(t - 4.3) ** 2
-    >>> [round(x, 12) for x in refine_peak(t, y, 4)]
-    [4.3, 0.0]
-    """
-    if i <= 0 or i >= len(y) - 1:
-        return float(t[i]), float(y[i])
-    t0, t1, t2 = t[i - 1], t[i], t[i + 1]
-    y0, y1, y2 = y[i - 1], y[i], y[i + 1]
-    denom = (t0 - t1) * (t0 - t2) * (t1 - t2)
-    a = (t2 * (y1 - y0) + t1 * (y0 - y2) + t0 * (y2 - y1)) / denom
-    b = (t2 * t2 * (y0 - y1) + t1 * t1 * (y2 - y0) + t0 * t0 * (y1 - y2)) / denom
-    if a >= 0:
-        return float(t1), float(y1)
-    tv = -b / (2 * a)
-    if not (t0 <= tv <= t2):
-        return float(t1), float(y1)
-    c = y1 - a * t1 * t1 - b * t1
-    return float(tv), float(a * tv * tv + b * tv + c)
 
 
 def first_peak(
@@ -202,10 +175,9 @@ def time_of_flight_speed(result, j1: int, j2: int, *, fraction: float = 0.5) -> 
     """
     _check_pair(result, j1, j2)
     p = bead_peaks(result, [j1, j2], fraction=fraction)
-    dtp = p.times[1] - p.times[0]
-    if not dtp > 0:
+    if not p.times[1] > p.times[0]:
         raise ValueError(f"peak at bead {j2} is not later than at bead {j1}; no speed")
-    return result.chain.distance(j1, j2) / dtp
+    return time_of_flight([0.0, result.chain.distance(j1, j2)], p.times)
 
 
 def _check_pair(result, j1, j2) -> None:
@@ -215,20 +187,6 @@ def _check_pair(result, j1, j2) -> None:
             raise ValueError(f"sensor {name}={j!r} is outside the chain; allowed: 1..{n}")
     if not j1 < j2:
         raise ValueError(f"sensors j1={j1}, j2={j2} are not allowed; need j1 < j2")
-
-
-def _crossings(x: np.ndarray, y: np.ndarray, i: int, half: float) -> tuple[float, float]:
-    lo = i
-    while lo > 0 and y[lo] >= half:
-        lo -= 1
-    hi = i
-    while hi < len(y) - 1 and y[hi] >= half:
-        hi += 1
-    if y[lo] >= half or y[hi] >= half:
-        return math.nan, math.nan
-    xl = x[lo] + (half - y[lo]) * (x[lo + 1] - x[lo]) / (y[lo + 1] - y[lo])
-    xr = x[hi - 1] + (half - y[hi - 1]) * (x[hi] - x[hi - 1]) / (y[hi] - y[hi - 1])
-    return float(xl), float(xr)
 
 
 def temporal_fwhm(t: np.ndarray, y: np.ndarray, peak: Peak | None = None) -> float:
@@ -242,8 +200,7 @@ def temporal_fwhm(t: np.ndarray, y: np.ndarray, peak: Peak | None = None) -> flo
     if peak is None:
         i = int(np.argmax(y))
         peak = Peak(*refine_peak(t, y, i), i)
-    xl, xr = _crossings(t, y, peak.index, 0.5 * peak.value)
-    return xr - xl
+    return fwhm(t, y, peak.index, peak.value)
 
 
 def spatial_fwhm(
@@ -269,8 +226,7 @@ def spatial_fwhm(
     i = int(np.argmax(y))
     if interpolation == "linear":
         _, ymax = refine_peak(x, y, i)
-        xl, xr = _crossings(x, y, i, 0.5 * ymax)
-        return xr - xl
+        return fwhm(x, y, i, ymax)
     if interpolation != "cubic":
         raise ValueError(f"interpolation={interpolation!r} is not allowed; use cubic or linear")
     from scipy.interpolate import CubicSpline
@@ -283,14 +239,10 @@ def spatial_fwhm(
     )
     xm, ymax = float(opt.x), float(-opt.fun)
     half = 0.5 * ymax
-    lo = i
-    while lo > 0 and y[lo] >= half:
-        lo -= 1
-    hi = i
-    while hi < y.size - 1 and y[hi] >= half:
-        hi += 1
-    if y[lo] >= half or y[hi] >= half:
+    br = level_bracket(y, i, half)
+    if br is None:
         return math.nan
+    lo, hi = br
     f = lambda z: float(cs(z)) - half  # noqa: E731
     xl = brentq(f, x[lo], min(max(x[lo + 1], x[lo]), xm) if x[lo + 1] < xm else xm, xtol=1e-12)
     xr = brentq(f, max(x[hi - 1], xm), x[hi], xtol=1e-12)
@@ -361,7 +313,7 @@ def summarize(result, sensors=None, *, fraction: float = 0.5) -> PulseSummary:
     Examples
     --------
     >>> from lwa.chain import hertz_chain, simulate
-    >>> from lwa.chain.measure import summarize
+    >>> from lwa.measure.sensors import summarize
     >>> s = summarize(simulate(hertz_chain("steel", beads=30, gravity=False), 1.0), [10, 20])
     >>> 600 < s.speed_m_per_s < 700
     True

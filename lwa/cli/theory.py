@@ -1,66 +1,26 @@
-"""Command line: ``lwa coeffs | beta | plot-beta | simulate | compare | check``.
+"""Sub-commands of the theory: ``lwa coeffs``, ``lwa beta``, ``lwa plot-beta``.
 
-Every sub-command takes ``--format text|latex|json`` where it prints results. Errors in
-the input end with a one-line message on stderr and exit status 2.
+``coeffs`` prints the exact derivation (SymPy); ``beta`` and ``plot-beta`` evaluate any
+registered model of the pulse (:mod:`lwa.models`), lengths in units of D.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 
 import numpy as np
 
-__all__ = ["main", "build_parser", "parse_omega"]
+from .parsers import (
+    CLIError,
+    add_model_argument,
+    parse_exact_k,
+    parse_int,
+    parse_k,
+    parse_omega,
+    selected_models,
+)
 
-
-class CLIError(Exception):
-    """A user-facing error: printed as one line, exit status 2."""
-
-
-def parse_omega(text: str) -> np.ndarray:
-    """Parse ``--omega``: a number, a comma list ``0.1,0.5,1`` or a range ``start:stop:count``.
-
-    Examples
-    --------
-    >>> parse_omega("0:1:3")
-    array([0. , 0.5, 1. ])
-    """
-    try:
-        if ":" in text:
-            parts = text.split(":")
-            if len(parts) != 3:
-                raise ValueError
-            a, b, n = float(parts[0]), float(parts[1]), int(parts[2])
-            if n < 1:
-                raise ValueError
-            return np.linspace(a, b, n)
-        values = np.array([float(t) for t in text.split(",") if t.strip()])
-        if values.size == 0:
-            raise ValueError
-        return values
-    except ValueError:
-        raise CLIError(
-            f"--omega={text!r}: give a number, a comma-separated list (0.1,0.5) or a range "
-            "start:stop:count (0.05:1:20)"
-        ) from None
-
-
-def _k_arg(text: str):
-    from .symbolic.series import normalise_k
-
-    try:
-        return normalise_k(text)
-    except ValueError as exc:
-        raise CLIError(str(exc).replace("k=", "--k=", 1)) from None
-
-
-def _numeric_k(text: str) -> float:
-    k = _k_arg(text)
-    if not k.is_number:
-        raise CLIError(f"--k={text!r}: this command needs a number (e.g. 3/2), not a symbol")
-    return float(k)
+__all__ = ["add_parsers"]
 
 
 def _sym_str(expr) -> str:
@@ -69,9 +29,10 @@ def _sym_str(expr) -> str:
 
 # -- coeffs -----------------------------------------------------------------------------
 def _coeffs(args) -> int:
-    from .symbolic import derive
+    from ..symbolic import derive
 
-    k = _k_arg(args.k)
+    k = parse_exact_k(args.k)
+    parse_int(args.order, "--order", minimum=1, maximum=12)
     if k.is_number and 1 / (k - 1) > 200:
         raise CLIError(
             f"--k={args.k!r}: the exact results carry powers 1/(k-1) = {float(1 / (k - 1)):.6g}, "
@@ -92,7 +53,7 @@ def _coeffs(args) -> int:
 def _coeffs_print(args, k, d) -> int:
     import sympy as sp
 
-    from .symbolic import SYMBOLS
+    from ..symbolic import SYMBOLS
 
     out: dict = {f"b{n}": e for n, e in d.b.items()}
     out["tau"] = d.tau
@@ -117,8 +78,8 @@ def _coeffs_print(args, k, d) -> int:
     numeric = None
     given = {n: getattr(args, n) for n in ("m1", "m2", "D") if getattr(args, n) is not None}
     for n, v in given.items():
-        if not v > 0:
-            raise CLIError(f"--{n}={v!r}: must be > 0")
+        if not (v > 0 and np.isfinite(v)):
+            raise CLIError(f"--{n}={v!r} is not allowed; it must be a finite number > 0")
     if given:
         rep = {SYMBOLS[n]: sp.nsimplify(v) for n, v in given.items()}
         numeric = {}
@@ -167,51 +128,58 @@ def _coeffs_print(args, k, d) -> int:
 
 
 # -- beta -------------------------------------------------------------------------------
+_QUANTITIES = ("beta", "width", "fwhm_strain", "fwhm_force", "amplitude_constant")
+
+
+def _why(model, omega: float, k: float) -> str:
+    """The model's reason for having no pulse at the dimer (1, omega)."""
+    from ..cell import Cell
+
+    if omega <= 0:
+        return "no pulse in the limit m2/m1 -> 0 for this model"
+    return model.existence(Cell((1.0, float(omega)), k))[1]
+
+
 def _beta(args) -> int:
-    from . import theory
+    from ..models import get_model
 
     omega = parse_omega(args.omega)
-    k = _numeric_k(args.k)
-    if not args.D > 0:
-        raise CLIError(f"--D={args.D!r}: the bead spacing must be > 0")
-    b = theory.beta(omega, k, args.D, args.closure, on_missing="nan")
+    k = parse_k(args.k)
+    if not (args.D > 0 and np.isfinite(args.D)):
+        raise CLIError(f"--D={args.D!r} is not allowed; the bead spacing must be finite and > 0")
+    name = selected_models(args.model, multiple=False)[0]
+    model = get_model(name)
+    vals = {q: model.curve(q, omega, k) for q in _QUANTITIES}
     rows = []
-    for o, bb in zip(omega, b):
-        ok = bool(np.isfinite(bb))
-        rows.append(
-            {
-                "omega": float(o),
-                "beta": float(bb) if ok else None,
-                "width": float(np.pi / bb) if ok else None,
-                "fwhm_strain": float(theory.fwhm_strain(o, k, args.D, args.closure))
-                if ok
-                else None,
-                "fwhm_force": float(theory.fwhm_force(o, k, args.D, args.closure)) if ok else None,
-                "exists": ok,
-            }
-        )
+    for i, o in enumerate(omega):
+        ok = bool(np.isfinite(vals["beta"][i]) or np.isfinite(vals["fwhm_strain"][i]))
+        row = {"omega": float(o), "exists": ok}
+        for q in _QUANTITIES:
+            v = float(vals[q][i])
+            if q == "beta":
+                v = v / args.D
+            elif q != "amplitude_constant":
+                v = v * args.D
+            row[q] = v if ok and np.isfinite(v) else None
         if not ok:
-            has_beta, _ = theory.existence(o, k, args.closure)
-            rows[-1]["why"] = (
-                "G + H + I <= 0" if not bool(has_beta) else "B not finite and positive"
-            )
-    if len(rows) <= 10:
-        exact = _exact_beta(args.omega, k, args.D, args.closure, len(rows))
+            row["why"] = _why(model, float(o), k)
+        rows.append(row)
+    if len(rows) <= 10 and hasattr(model, "closure"):
+        exact = _exact_beta(args.omega, k, args.D, model.closure, len(rows))
         for r, e in zip(rows, exact):
             if r["exists"]:
                 r["beta_exact"] = e
     if not any(r["exists"] for r in rows):
-        try:
-            theory.beta(omega[0], k, args.D, args.closure)
-        except theory.NoSolitaryWave as exc:
-            raise CLIError(
-                str(exc).replace(" (pass on_missing='nan' to get NaN instead)", "")
-            ) from None
+        raise CLIError(
+            f"model {name!r} has no pulse for k={k:g}, omega={rows[0]['omega']:g}: "
+            + rows[0]["why"]
+        )
     meta = {
         "k": k,
         "D": args.D,
-        "closure": args.closure,
-        "units": "beta in 1/[D]; width = pi/beta and FWHMs in units of [D]",
+        "model": name,
+        "units": "beta in 1/[D]; width = pi/beta and FWHMs in units of [D]; amplitude_constant "
+        "= B/V_s^(2/(k-1)) with B the peak strain and V_s in the rescaled time of eq4",
     }
     if args.format == "json":
         print(
@@ -221,28 +189,28 @@ def _beta(args) -> int:
         print("\\begin{tabular}{rrrrr}")
         print("$\\omega$ & $\\beta$ & $\\pi/\\beta$ & FWHM$_v$ & FWHM$_F$ \\\\ \\hline")
         for r in rows:
-            vals = [r["beta"], r["width"], r["fwhm_strain"], r["fwhm_force"]]
+            vals_r = [r["beta"], r["width"], r["fwhm_strain"], r["fwhm_force"]]
             print(
                 f"{r['omega']:.6g} & "
-                + " & ".join("--" if v is None else f"{v:.6g}" for v in vals)
+                + " & ".join("--" if v is None else f"{v:.6g}" for v in vals_r)
                 + " \\\\"
             )
         print("\\end{tabular}")
     else:
         print(
-            f"k = {k:g}, D = {args.D:g}, closure = {args.closure}  "
-            "(beta in 1/D units; widths in units of D)"
+            f"k = {k:g}, D = {args.D:g}, model = {name}  (beta in 1/D units; widths in units of D)"
         )
         print(f"{'omega':>10} {'beta':>12} {'pi/beta':>12} {'FWHM strain':>12} {'FWHM force':>12}")
         for r in rows:
             if r["exists"]:
+                cells = [r[q] for q in ("beta", "width", "fwhm_strain", "fwhm_force")]
                 print(
-                    f"{r['omega']:>10.6g} {r['beta']:>12.6g} {r['width']:>12.6g} "
-                    f"{r['fwhm_strain']:>12.6g} {r['fwhm_force']:>12.6g}"
+                    f"{r['omega']:>10.6g} "
+                    + " ".join(f"{v:>12.6g}" if v is not None else f"{'--':>12}" for v in cells)
                     + (f"   beta = {r['beta_exact']}" if r.get("beta_exact") else "")
                 )
             else:
-                print(f"{r['omega']:>10.6g}   no arch solution ({r['why']})")
+                print(f"{r['omega']:>10.6g}   no pulse ({r['why']})")
     return 0
 
 
@@ -250,8 +218,8 @@ def _exact_beta(text, k, D, closure, n):
     """beta as an exact SymPy string for omega given as plain numbers."""
     import sympy as sp
 
-    from .generated.closed_forms import EXPRESSIONS
-    from .symbolic import SYMBOLS
+    from ..generated.closed_forms import EXPRESSIONS
+    from ..symbolic import SYMBOLS
 
     if ":" in text:
         return [None] * n
@@ -278,16 +246,14 @@ def _plot_beta(args) -> int:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from .plots.theory import plot_beta
+    from ..plots.theory import plot_beta
 
-    ks = [_numeric_k(k) for k in args.k]
-    for c in args.closure:
-        if c not in ("m1", "m2", "sum"):
-            raise CLIError(f"--closure={c!r}: allowed closures are m1, m2, sum")
+    ks = [parse_k(k) for k in args.k]
+    names = selected_models(args.model)
     suffix = args.output.rsplit(".", 1)[-1].lower() if "." in args.output else ""
     if suffix not in ("png", "pdf", "svg"):
         raise CLIError(f"-o {args.output!r}: the file must end in .png, .pdf or .svg")
-    data = plot_beta(ks, args.closure)
+    data = plot_beta(ks, names)
     try:
         data.ax.figure.savefig(args.output, dpi=150, bbox_inches="tight")
     except OSError as exc:
@@ -302,64 +268,40 @@ def _plot_beta(args) -> int:
     return 0
 
 
-def build_parser() -> argparse.ArgumentParser:
-    ap = argparse.ArgumentParser(
-        prog="lwa",
-        description="Long-wavelength theory of solitary waves in granular dimer chains, "
-        "and the discrete chain it is checked against.",
-    )
-    sub = ap.add_subparsers(dest="command", required=True)
+def add_parsers(sub) -> None:
+    """Register ``coeffs``, ``beta`` and ``plot-beta`` on the ``lwa`` sub-parsers."""
+    from ..generated.closed_forms import EXPRESSIONS  # the symbolic closures, no SymPy
+
     fmt = {"choices": ["text", "latex", "json"], "default": "text"}
 
     p = sub.add_parser("coeffs", help="b1..bN, G, H, I and the travelling-wave reduction")
     p.add_argument("--k", default="k", help="contact exponent (3/2, 2.5, ...) or 'k' (symbolic)")
-    p.add_argument("--order", type=int, default=4, help="number N of coefficients b1..bN")
-    p.add_argument("--closure", default="m1", choices=["m1", "m2", "sum"])
+    p.add_argument("--order", type=int, default=4, help="number N of coefficients b1..bN (<= 12)")
+    p.add_argument(
+        "--closure",
+        default="m1",
+        choices=list(EXPRESSIONS),
+        help="which equation of motion the PDE is read from (m1: the paper's)",
+    )
     p.add_argument("--m1", type=float, help="mass of the bead at x (numeric values)")
     p.add_argument("--m2", type=float, help="mass of the bead at x + D")
     p.add_argument("--D", type=float, help="bead spacing")
     p.add_argument("--format", **fmt)
     p.set_defaults(func=_coeffs)
 
-    p = sub.add_parser("beta", help="beta, pi/beta and the FWHMs for mass ratios omega")
+    p = sub.add_parser("beta", help="beta, pi/beta, FWHMs and B/V_s^p of a model for omega")
     p.add_argument("--k", default="3/2")
     p.add_argument(
         "--omega", required=True, help="m2/m1: number, list a,b,c or range start:stop:count"
     )
     p.add_argument("--D", type=float, default=1.0)
-    p.add_argument("--closure", default="m1", choices=["m1", "m2", "sum"])
+    add_model_argument(p, default="m1", multiple=False)
     p.add_argument("--format", **fmt)
     p.set_defaults(func=_beta)
 
     p = sub.add_parser("plot-beta", help="figure of beta versus omega^(1/3) (paper Fig. beta_fig1)")
     p.add_argument("--k", nargs="+", default=["3/2"], help="one or more exponents to overlay")
-    p.add_argument("--closure", nargs="+", default=["m1"], help="one or more closures")
+    add_model_argument(p, default="m1")
     p.add_argument("-o", "--output", default="beta.png", help="PNG, PDF or SVG by suffix")
     p.add_argument("--format", choices=["text", "json"], default="text")
     p.set_defaults(func=_plot_beta)
-
-    import importlib
-    import importlib.util
-
-    for name in ("lwa.chain.cli", "lwa.compare_cli", "paper_checks.cli"):
-        if importlib.util.find_spec(name) is not None:
-            importlib.import_module(name).add_parser(sub)
-    return ap
-
-
-def main(argv=None) -> int:
-    """Entry point of the ``lwa`` console script."""
-    ap = build_parser()
-    args = ap.parse_args(argv)
-    try:
-        return int(args.func(args) or 0)
-    except CLIError as exc:
-        print(f"lwa {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-    except ValueError as exc:  # bad input detected by the library
-        print(f"lwa {args.command}: error: {exc}", file=sys.stderr)
-        return 2
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,0 +1,58 @@
+"""The ``lwa`` command: one parser, sub-commands registered by modules and plug-ins.
+
+Built-in sub-commands live in the modules of :data:`COMMAND_MODULES` (each has
+``add_parsers(subparsers)``); other packages register theirs through the entry-point group
+``lwa.commands`` (a function ``add_parser(subparsers)``), as ``paper_checks`` does for
+``lwa check``. Every sub-command sets ``func(args) -> int``. Bad input ends with one line
+``lwa COMMAND: error: MESSAGE`` on stderr and exit status 2.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from importlib.metadata import entry_points
+
+from .parsers import CLIError
+
+__all__ = ["COMMAND_MODULES", "build_parser", "main"]
+
+#: Modules whose ``add_parsers(subparsers)`` registers the built-in sub-commands.
+COMMAND_MODULES = ("lwa.cli.theory", "lwa.cli.simulate", "lwa.cli.compare", "lwa.cli.exact")
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full ``lwa`` parser (built-in sub-commands, then the ``lwa.commands`` plug-ins)."""
+    ap = argparse.ArgumentParser(
+        prog="lwa",
+        description="Long-wavelength theory of solitary waves in granular chains, "
+        "and the discrete chain it is checked against.",
+    )
+    sub = ap.add_subparsers(dest="command", required=True)
+    for name in COMMAND_MODULES:
+        try:
+            mod = importlib.import_module(name)
+        except ModuleNotFoundError as exc:
+            if exc.name != name:
+                raise
+            continue
+        mod.add_parsers(sub)
+    for ep in entry_points(group="lwa.commands"):
+        if ep.name not in sub.choices:
+            ep.load()(sub)
+    return ap
+
+
+def main(argv=None) -> int:
+    """Entry point of the ``lwa`` console script."""
+    args = build_parser().parse_args(argv)
+    try:
+        return int(args.func(args) or 0)
+    except (CLIError, ValueError) as exc:  # bad input, detected by the CLI or the library
+        print(f"lwa {args.command}: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # an output path that cannot be written
+        where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
+        print(f"lwa {args.command}: error: cannot write{where}: {exc.strerror}", file=sys.stderr)
+        return 2

@@ -1,0 +1,74 @@
+"""The checked-in verdicts and values of the quick paper checks (a regression baseline).
+
+``expected_quick.json`` holds, for every claim, the verdict and the computed value of
+``lwa check --quick``. ``tests/test_paper_checks.py`` fails when a verdict changes or a
+computed number moves by more than :data:`RTOL`; after a deliberate change, rewrite the
+baseline with ``python -m paper_checks.expected REPORT_DIR`` (from ``lwa check --quick -o
+REPORT_DIR``) and say why in the commit.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+
+__all__ = ["BASELINE", "RTOL", "snapshot", "differences"]
+
+BASELINE = Path(__file__).with_name("expected_quick.json")
+#: Relative tolerance on computed numbers: far below the 3-4 digits a report prints, far
+#: above round-off and the solver's time-step error at its default settings.
+RTOL = 1e-6
+
+
+def snapshot(rows) -> dict:
+    """``{id: {"verdict": ..., "computed": ...}}`` of report rows (``results.json`` rows)."""
+    return {r["id"]: {"verdict": r["verdict"], "computed": r["computed"]} for r in rows}
+
+
+def _same(a, b) -> bool:
+    if isinstance(a, bool) or isinstance(b, bool) or a is None or b is None:
+        return a == b
+    if isinstance(a, (int, float)) and isinstance(b, (int, float)):
+        if math.isnan(a) or math.isnan(b):
+            return math.isnan(a) and math.isnan(b)
+        return abs(a - b) <= RTOL * max(abs(a), abs(b)) + 1e-300
+    if isinstance(a, (list, tuple)) and isinstance(b, (list, tuple)):
+        return len(a) == len(b) and all(_same(x, y) for x, y in zip(a, b))
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(_same(a[k], b[k]) for k in a)
+    return a == b
+
+
+def differences(expected: dict, got: dict) -> list[str]:
+    """One line per claim whose verdict or computed value differs from the baseline."""
+    out = []
+    for cid in sorted(set(expected) | set(got)):
+        e, g = expected.get(cid), got.get(cid)
+        if e is None or g is None:
+            out.append(f"{cid}: {'new claim' if e is None else 'claim removed'}")
+        elif e["verdict"] != g["verdict"]:
+            out.append(f"{cid}: verdict {e['verdict']!r} -> {g['verdict']!r}")
+        elif not _same(e["computed"], g["computed"]):
+            out.append(f"{cid}: computed {e['computed']!r} -> {g['computed']!r}")
+    return out
+
+
+def main(argv=None) -> int:
+    """``python -m paper_checks.expected REPORT_DIR``: rewrite the baseline from a report."""
+    argv = sys.argv[1:] if argv is None else argv
+    if len(argv) != 1:
+        print("usage: python -m paper_checks.expected REPORT_DIR", file=sys.stderr)
+        return 2
+    payload = json.loads((Path(argv[0]) / "results.json").read_text())
+    if not payload.get("quick"):
+        print("the baseline is of the quick run: use lwa check --quick -o DIR", file=sys.stderr)
+        return 2
+    BASELINE.write_text(json.dumps(snapshot(payload["rows"]), indent=1, sort_keys=True) + "\n")
+    print(f"wrote {BASELINE}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
