@@ -7,16 +7,14 @@ import numpy as np
 import pytest
 
 from lwa.chain import Material, hertz_chain, nondimensional_chain, simulate
+from lwa.chain.io import load_metadata, load_result
 from lwa.cli import main as lwa_main
 from lwa.cli.simulate import add_parsers
+from lwa.measure.sensors import summarize
 
 
 def main(argv):
     return lwa_main(["simulate", *argv])
-
-
-from lwa.chain.io import load_metadata, load_result
-from lwa.measure.sensors import summarize
 
 
 @pytest.mark.parametrize(

@@ -23,7 +23,6 @@ from lwa.compare import (  # noqa: E402
     theory_predictions,
     write_csv,
 )
-
 from lwa.models import parse_models  # noqa: E402
 
 BEADS = 200

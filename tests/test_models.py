@@ -42,7 +42,7 @@ def test_cell_relabelling_reduction_and_omega():
     assert Cell((0.3, 1.0, 0.5)).heavy_first().masses == (1.0, 0.5, 0.3)
     assert Cell((0.3, 1.0, 0.5)).light_first().masses == (0.3, 1.0, 0.5)
     with pytest.raises(ValueError, match="two-bead"):
-        Cell((1, 2, 3)).omega
+        _ = Cell((1, 2, 3)).omega
     with pytest.raises(ValueError, match="spacing=0"):
         Cell((1,), spacing=0)
 

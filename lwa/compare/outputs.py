@@ -26,7 +26,8 @@ def write_csv(sw: Sweep, path=None) -> str:
     ``exponent_theory``, ``beta_fit``, ``fit_rms``, ``fit_rms_mean``, ``wake``, ``split``,
     ``double_hump``, ``alternation``, ``decay_per_100``, ``settle_fwhm``, ``settle_peak``,
     ``settle_constant``, ``settled``, ``energy_drift``, ``wall_time`` (see
-    :class:`~lwa.compare.PulseMeasurement`); then for each labelling (heavy, light) and model the model's
+    :class:`~lwa.compare.PulseMeasurement`); then for each labelling (heavy, light) and
+    model the model's
     ``omega, exists, beta, width, fwhm_strain, fwhm_force, amplitude_constant``, the
     relative errors ``err_fwhm_strain, err_fwhm_force, err_amplitude_constant, err_beta``
     (``(theory - measured)/measured``; empty where no solution) and ``reason``.
