@@ -20,7 +20,8 @@ import math
 import sys
 import warnings
 
-from .parsers import parse_k
+from . import limits
+from .parsers import CLIError, parse_int, parse_k
 
 __all__ = ["add_parsers", "run"]
 
@@ -67,7 +68,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
         help="explicit comma-separated bead materials, bead 1 first (instead of "
         "--materials/--cell)",
     )
-    g.add_argument("--beads", type=int, default=None, help="number of beads n (default 38)")
+    g.add_argument("--beads", default=None, help="number of beads n (default 38)")
     g.add_argument("--striker", default="steel", help="striker material, or 'none' (default steel)")
     g.add_argument("--no-gravity", action="store_true", help="horizontal chain (g = 0)")
     g.add_argument(
@@ -160,7 +161,8 @@ def _configure(p: argparse.ArgumentParser) -> None:
         "--output",
         default=None,
         metavar="RUN.npz",
-        help="save the run (.npz with JSON metadata)",
+        help="save the run to exactly this path, which must end in .npz "
+        "(NumPy archive with JSON metadata)",
     )
     o.add_argument(
         "--plot",
@@ -171,6 +173,22 @@ def _configure(p: argparse.ArgumentParser) -> None:
     o.add_argument("--plot-beads", default=None, help="beads for --plot (default: the sensors)")
     o.add_argument("--spacetime", default=None, metavar="ST.png", help="space-time diagram")
     o.add_argument("--format", choices=("text", "json"), default="text", help="summary format")
+    lim = p.add_argument_group("limits (checked before the run)")
+    lim.add_argument(
+        "--max-bead-steps",
+        type=float,
+        default=limits.MAX_BEAD_STEPS,
+        help="refuse runs estimated above this many time steps x particles "
+        f"(default {limits.MAX_BEAD_STEPS:g}, about "
+        f"{limits.format_seconds(limits.MAX_BEAD_STEPS / limits.BEAD_STEPS_PER_S)})",
+    )
+    lim.add_argument(
+        "--max-memory",
+        type=float,
+        default=limits.MAX_MEMORY_GB,
+        metavar="GB",
+        help=f"refuse runs estimated above this memory, GB (default {limits.MAX_MEMORY_GB:g})",
+    )
     p.set_defaults(func=run)
 
 
@@ -184,20 +202,107 @@ def add_parsers(subparsers) -> None:
     _configure(p)
 
 
+#: Largest contact exponent the chain integrator is run with (the tests cover k <= 100;
+#: beyond it the contact is a near-hard-sphere collision shorter than any useful step).
+MAX_K_CHAIN = 100.0
+
+
+def _count(text, option: str, minimum: int, why: str = "") -> int:
+    """An integer option given as ``38`` or ``1e8`` (an integer value)."""
+    try:
+        x = float(text)
+    except (TypeError, ValueError):
+        x = math.nan
+    if not (math.isfinite(x) and x == int(x)):
+        raise CLIError(f"{option}={text!r} is not allowed; give an integer >= {minimum}{why}")
+    if x < minimum:
+        raise CLIError(f"{option}={int(x)} is not allowed; give an integer >= {minimum}{why}")
+    return int(x)
+
+
+def _check_floats(args) -> None:
+    f = limits.finite_option
+    f(
+        args.velocity,
+        "--velocity",
+        "give the impact velocity, a finite number > 0",
+        minimum=0,
+        strict=True,
+    )
+    f(
+        args.height,
+        "--height",
+        "give the drop height in m, a finite number > 0",
+        minimum=0,
+        strict=True,
+    )
+    f(
+        args.gravity,
+        "--gravity",
+        "give the gravitational acceleration in m/s^2, a finite number >= 0 (or --no-gravity)",
+        minimum=0,
+    )
+    f(
+        args.precompression,
+        "--precompression",
+        "give the static force in N, a finite number >= 0",
+        minimum=0,
+    )
+    f(
+        args.kappa,
+        "--kappa",
+        "give the contact stiffness, a finite number > 0",
+        minimum=0,
+        strict=True,
+    )
+    f(args.striker_mass, "--striker-mass", "give a finite mass > 0", minimum=0, strict=True)
+    for opt in (
+        "t_end",
+        "dt",
+        "steps_per_period",
+        "sample_interval",
+        "energy_tolerance",
+        "max_bead_steps",
+        "max_memory",
+    ):
+        name = "--" + opt.replace("_", "-")
+        f(getattr(args, opt), name, "give a finite number > 0", minimum=0, strict=True)
+
+
 def _build_chain(args):
     from ..chain.lattice import hertz_chain, nondimensional_chain
 
     nondim = args.k is not None or args.masses is not None
+    seq = [s.strip() for s in args.sequence.split(",")] if args.sequence else None
+    if args.beads is not None:
+        beads = _count(args.beads, "--beads", 2, " (the speed is timed between two beads)")
+    else:
+        beads = None if seq is not None else 38
+    n_est = beads if beads is not None else len(seq)
+    mem = n_est * limits.BYTES_PER_BEAD
+    if mem > args.max_memory * 1e9:
+        raise CLIError(
+            f"--beads={args.beads!r}: the chain alone needs about {limits.format_bytes(mem)} "
+            f"of memory; the limit is --max-memory={args.max_memory:g} (GB; raise it to run "
+            "anyway)"
+        )
     if nondim:
         if args.materials is not None or args.sequence is not None:
             raise ValueError(
                 "--materials/--sequence cannot be combined with --k/--masses (non-dimensional mode)"
             )
         masses = _float_list(args.masses, "--masses") if args.masses is not None else [1.0]
+        k = 1.5 if args.k is None else parse_k(args.k)
+        if k > MAX_K_CHAIN:
+            raise CLIError(
+                f"--k={args.k!r} is not allowed for the chain; give 1 < k <= {MAX_K_CHAIN:g} "
+                "(beyond it the contact is a near-hard-sphere collision the time step does "
+                "not resolve)"
+            )
         return nondimensional_chain(
             masses,
-            beads=38 if args.beads is None else args.beads,
-            k=1.5 if args.k is None else parse_k(args.k),
+            beads=beads,
+            k=k,
             kappa=args.kappa,
             cell=args.cell,
             striker_mass=args.striker_mass,
@@ -205,8 +310,6 @@ def _build_chain(args):
         )
     gravity = False if args.no_gravity else (True if args.gravity is None else args.gravity)
     striker = None if args.striker.strip().lower() == "none" else args.striker
-    seq = [s.strip() for s in args.sequence.split(",")] if args.sequence else None
-    beads = args.beads if (args.beads is not None or seq is not None) else 38
     return hertz_chain(
         args.materials or "steel",
         cell=args.cell,
@@ -221,52 +324,212 @@ def _build_chain(args):
 
 
 def _fmt(x, spec=".4g"):
-    return "nan" if x is None or (isinstance(x, float) and math.isnan(x)) else format(x, spec)
+    return "not measured" if x is None or not math.isfinite(x) else format(x, spec)
 
 
 def _text_summary(chain, s, res) -> str:
     si = chain.units == "SI"
+    force = " N" if si else " (non-dimensional force)"
     lines = [
         f"chain       : {chain.n_beads} beads, {' : '.join(dict.fromkeys(chain.names[1:]))}, "
         f"striker {chain.names[0]}, wall {'yes' if chain.wall else 'no'}, "
-        f"g = {chain.gravity:g}{' m/s^2' if si else ''}, k = {chain.exponent:g}",
-        f"integration : {s.method}, dt = {_fmt(s.dt)}{' s' if si else ''}, "
-        f"{s.n_steps} steps, energy drift = {s.energy_drift:.2e}",
+        f"g = {chain.gravity:g}{' m/s^2' if si else ''}, k = {chain.exponent!r}",
+        f"integration : {s.method}, dt = {_fmt(s.dt)}{' s' if si else ' time units'}, "
+        f"{s.n_steps} steps, relative energy drift = {s.energy_drift:.2e}",
         f"speed       : {_fmt(s.speed_m_per_s)} {'m/s' if si else 'D per time unit'} "
         f"(time of flight, beads {s.sensors[0]} -> {s.sensors[-1]})",
     ]
     for j, f, w in zip(s.sensors, s.peak_force_N, s.fwhm_beads, strict=True):
         lines.append(
-            f"bead {j:<7d}: peak force {_fmt(f)}{' N' if si else ''}, "
-            f"FWHM {_fmt(w, '.3f')} beads ({chain.names[j]})"
+            f"bead {j:<7d}: peak dynamic force {_fmt(f)}{force}, "
+            f"temporal FWHM {_fmt(w, '.3f')} beads ({chain.names[j]})"
         )
-    lines.append(f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f')} beads")
+    lines.append(
+        f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f')} beads "
+        f"(at the peak time of bead {s.sensors[-1]})"
+    )
     return "\n".join(lines)
+
+
+def _sensors(args, chain) -> list[int] | None:
+    if not args.sensors:
+        return None
+    sensors = _int_list(args.sensors, "--sensors")
+    n = chain.n_beads
+    if any(not 1 <= j <= n for j in sensors) or len(sensors) < 2 or sensors != sorted(set(sensors)):
+        raise CLIError(
+            f"--sensors={args.sensors!r} is not allowed; give at least two increasing beads "
+            f"in 1..{n}"
+        )
+    if args.stop_at_bead is not None and sensors[-1] > args.stop_at_bead:
+        raise CLIError(
+            f"--sensors={args.sensors!r} is not allowed with --stop-at-bead={args.stop_at_bead}: "
+            "the run stops when the pulse peak reaches that bead, so every sensor must be "
+            f"<= {args.stop_at_bead}"
+        )
+    return sensors
+
+
+def _estimate(args, chain, velocity, kick):
+    """dt, estimated steps, bead-steps and memory of the run; refuses what cannot work."""
+    from ..chain.simulate import (
+        _MAX_RECORD,
+        DEFAULT_STEPS_PER_PERIOD,
+        default_t_end,
+        shortest_period,
+    )
+
+    period = shortest_period(chain, velocity, kick)
+    spp = args.steps_per_period or DEFAULT_STEPS_PER_PERIOD[args.method]
+    dt = period / spp if args.dt is None else args.dt
+    if dt > period / 10:
+        raise CLIError(
+            f"--dt={args.dt!r} is not allowed; it must resolve the shortest contact period "
+            f"T = {period:.3g}{' s' if chain.units == 'SI' else ''}: give dt <= T/10 = "
+            f"{period / 10:.3g} (the automatic dt is T/{spp:g} = {period / spp:.3g})"
+        )
+    t_ref = default_t_end(chain, velocity, kick)
+    if args.t_end is not None:
+        t_end = args.t_end
+    elif args.stop_at_bead is not None:  # stops when the peak reaches the bead
+        t_end = t_ref * max(args.stop_at_bead / chain.n_beads, 0.1)
+    else:
+        t_end = t_ref
+    n_steps = max(1.0, t_end / dt)
+    particles = chain.n_beads + 1
+    if args.sample_interval is None:
+        every = max(1.0, math.ceil(n_steps / max(1, _MAX_RECORD // particles)))
+    else:
+        every = max(1.0, round(args.sample_interval / dt))
+    samples = n_steps / every + 1
+    record = 2 * samples * particles * 8  # displacements and velocities
+    memory = chain.n_beads * limits.BYTES_PER_BEAD + record * (1 + limits.POSTPROCESS_COPIES)
+    limits.check_resources(
+        n_steps * particles,
+        memory,
+        max_bead_steps=args.max_bead_steps,
+        max_memory_gb=args.max_memory,
+        what=f"the run ({n_steps:.3g} steps of dt = {dt:.3g}{' s' if chain.units == 'SI' else ''}"
+        f" x {particles} particles)",
+    )
+    return t_ref, dt
+
+
+def _hertz_range(chain, velocity, kick) -> None:
+    if chain.units != "SI":
+        return
+    delta, ratio, c = limits.hertz_overlap(chain, velocity, kick)
+    n = chain.n_beads
+    where = (
+        f"the contact of bead {n} with the wall"
+        if c == n
+        else ("the striker contact" if c == 0 else f"the contact of beads {c} and {c + 1}")
+    )
+    text = (
+        f"estimated largest overlap {delta:.3g} m = {ratio:.3g} x the bead radius at {where} "
+        "(twice the Hertz impact force of the striker plus the static load)"
+    )
+    if ratio > 1:
+        raise CLIError(
+            text + "; the Hertz contact law is meaningless beyond overlaps of the radius: lower "
+            "--velocity/--height/--precompression/--gravity"
+        )
+    if ratio > limits.WARN_OVERLAP:
+        print(
+            f"lwa simulate: warning: {text}; Hertz's law assumes overlaps well below "
+            f"{limits.WARN_OVERLAP:.0%} of the radius",
+            file=sys.stderr,
+        )
+
+
+def _not_reached(res, s) -> str | None:
+    """Why the speed cannot be measured (a sensor the pulse did not reach), or None."""
+    import numpy as np
+
+    ref = float(np.max(res.sensor_forces())) if res.t.size > 1 else 0.0
+    t_last = float(res.t[-1])
+    for j, f, tp in zip(s.sensors, s.peak_force_N, s.peak_time_s, strict=True):
+        if not (ref > 0 and f >= 0.01 * ref and tp < t_last):
+            return (
+                f"the pulse did not reach sensor bead {j} within the run (t = 0..{t_last:.3g}"
+                f"{' s' if res.chain.units == 'SI' else ''}, {res.n_steps} steps)"
+            )
+    if not (math.isfinite(s.speed_m_per_s) and s.speed_m_per_s > 0):
+        return "the peaks at the sensors are not in order of arrival"
+    return None
+
+
+def _summary_dict(s, chain, res, args) -> dict:
+    d = s.to_dict()
+    not_measured = []
+    for key, val in list(d.items()):
+        if isinstance(val, float) and not math.isfinite(val):
+            d[key] = None
+            not_measured.append(key)
+        elif isinstance(val, list):
+            if any(isinstance(x, float) and not math.isfinite(x) for x in val):
+                not_measured.append(key)
+            d[key] = [None if isinstance(x, float) and not math.isfinite(x) else x for x in val]
+    d["not_measured"] = not_measured
+    si = chain.units == "SI"
+    d["units"] = {
+        "system": chain.units,
+        "speed": "m/s" if si else "D per time unit",
+        "force": "N" if si else "non-dimensional (F = kappa delta^k)",
+        "time": "s" if si else "non-dimensional time unit",
+        "fwhm_beads": "beads (temporal FWHM x speed / local bead spacing)",
+        "spatial_fwhm_beads": "beads, at the peak time of the last sensor",
+        "energy_drift": "max |E(t) - E(0)| / (initial kinetic + elastic energy)",
+        "null": "not measured (the pulse is not resolved at that sensor)",
+    }
+    d["chain"] = {
+        "n_beads": chain.n_beads,
+        "striker": chain.names[0] if chain.has_striker else None,
+        "bead_names": list(chain.names[1:]),
+        "gravity_m_per_s2": chain.gravity,
+        "wall": chain.wall,
+        "exponent": chain.exponent,
+        "units": chain.units,
+    }
+    d["velocity" + ("_m_per_s" if si else "")] = res.velocity
+    d["output"] = args.output
+    return d
 
 
 def run(args) -> int:
     """Execute ``simulate`` for parsed arguments; returns the exit status.
 
-    Bad input raises ValueError (one line; :func:`lwa.cli.main.main` exits with 2).
+    Everything that can be checked before the run is (values, output paths, estimated
+    steps and memory, the Hertz range); bad input raises CLIError/ValueError (one line;
+    :func:`lwa.cli.main.main` exits with 2). A run whose sensors the pulse did not reach
+    is an error too (the run is still saved with ``-o``); a width that cannot be resolved
+    is printed as "not measured" (JSON null, listed in ``not_measured``).
     """
     from ..chain.simulate import simulate
     from ..measure.sensors import summarize
 
+    _check_floats(args)
+    limits.check_output_file(args.output, "-o", (".npz",))
+    limits.check_output_file(args.plot, "--plot", (".png", ".pdf", ".svg"))
+    limits.check_output_file(args.spacetime, "--spacetime", (".png", ".pdf", ".svg"))
     chain = _build_chain(args)
     if args.height is not None:
         from ..chain.lattice import drop_velocity
 
         args.velocity = drop_velocity(args.height)
     kick = args.kick or ("striker" if chain.has_striker else "bead1")
-    sensors = _int_list(args.sensors, "--sensors") if args.sensors else None
-    if sensors is not None:
-        n = chain.n_beads
-        bad = [j for j in sensors if not 1 <= j <= n]
-        if bad or len(sensors) < 2:
-            raise ValueError(
-                f"--sensors={args.sensors!r} is not allowed; give at least two "
-                f"increasing beads in 1..{n}"
-            )
+    if args.stop_at_bead is not None:
+        parse_int(args.stop_at_bead, "--stop-at-bead", minimum=1, maximum=chain.n_beads)
+    sensors = _sensors(args, chain)
+    plot_beads = _int_list(args.plot_beads, "--plot-beads") if args.plot_beads else None
+    if plot_beads is not None and any(not 1 <= j <= chain.n_beads for j in plot_beads):
+        raise CLIError(
+            f"--plot-beads={args.plot_beads!r} is not allowed; give beads in 1..{chain.n_beads}"
+        )
+    if kick == "striker" and not chain.has_striker:
+        raise CLIError("--kick=striker is not allowed: the chain has no striker; use --kick bead1")
+    _hertz_range(chain, args.velocity, kick)
+    _estimate(args, chain, args.velocity, kick)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
         res = simulate(
@@ -284,9 +547,23 @@ def run(args) -> int:
         )
     for w in caught:
         print(f"lwa simulate: warning: {w.message}", file=sys.stderr)
-    s = summarize(res, sensors)
     if args.output:
         res.save(args.output)
+    saved = f"; the run is saved in {args.output}" if args.output else ""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)  # unresolved widths are NaN
+        try:
+            s = summarize(res, sensors)
+        except IndexError:  # pragma: no cover - a record too short for the measurement
+            raise CLIError(
+                "the pulse cannot be measured: the record is too short (--t-end)" + saved
+            ) from None
+    why = _not_reached(res, s)
+    if why:
+        raise CLIError(
+            why + "; give a longer --t-end (the default runs until the reflection from the "
+            "wall) or sensors nearer bead 1" + saved
+        )
     if args.plot or args.spacetime:
         import matplotlib
 
@@ -294,25 +571,13 @@ def run(args) -> int:
         from ..plots.chain import plot_forces, plot_spacetime, save_figure
 
         if args.plot:
-            beads = _int_list(args.plot_beads, "--plot-beads") if args.plot_beads else s.sensors
-            ax, _ = plot_forces(res, beads)
+            ax, _ = plot_forces(res, plot_beads or s.sensors)
             save_figure(ax, args.plot)
         if args.spacetime:
             ax, _ = plot_spacetime(res)
             save_figure(ax, args.spacetime)
     if args.format == "json":
-        d = s.to_dict()
-        d["chain"] = {
-            "n_beads": chain.n_beads,
-            "names": list(chain.names),
-            "gravity_m_per_s2": chain.gravity,
-            "wall": chain.wall,
-            "exponent": chain.exponent,
-            "units": chain.units,
-        }
-        d["velocity_m_per_s"] = res.velocity
-        d["output"] = args.output
-        print(json.dumps(d, indent=2, allow_nan=True))
+        print(json.dumps(_summary_dict(s, chain, res, args), indent=2, allow_nan=False))
     else:
         print(_text_summary(chain, s, res))
     return 0
