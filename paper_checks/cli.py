@@ -71,8 +71,11 @@ def run(args) -> int:
     from .report import text_table, write_report
     from .runner import run_checks
 
+    from lwa.cli.limits import check_output_dir
+
     if isinstance(args.jobs, bool) or args.jobs < 1:
         raise ValueError(f"--jobs={args.jobs!r} is not allowed; give an integer >= 1")
+    check_output_dir(args.output, "-o")
     t0 = time.perf_counter()
     ctx = Context(quick=args.quick)
     progress = False if args.no_progress else None

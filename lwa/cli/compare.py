@@ -14,6 +14,7 @@ import argparse
 import json
 import time
 
+from . import limits
 from .parsers import (
     CLIError,
     add_model_argument,
@@ -66,6 +67,21 @@ def _configure(p: argparse.ArgumentParser) -> None:
         default="text",
         help="what to print: the Markdown table (text) or JSON",
     )
+    p.add_argument(
+        "--max-bead-steps",
+        type=float,
+        default=limits.MAX_BEAD_STEPS,
+        help=f"refuse sweeps estimated above this many time steps x particles in all "
+        f"(default {limits.MAX_BEAD_STEPS:g})",
+    )
+    p.add_argument(
+        "--max-memory",
+        type=float,
+        default=limits.MAX_MEMORY_GB,
+        metavar="GB",
+        help="refuse sweeps whose runs in parallel are estimated above this memory, GB "
+        f"(default {limits.MAX_MEMORY_GB:g})",
+    )
     p.set_defaults(func=run)
 
 
@@ -98,6 +114,47 @@ def _summary(sw) -> str:
     return "\n".join(lines)
 
 
+def _estimate(args, omegas, k, velocities) -> None:
+    """Refuse a sweep whose estimated bead-steps or memory exceed the limits.
+
+    Each run (:func:`lwa.compare.pulse.measure_pulse`) samples every step of the automatic
+    dt until the pulse reaches bead ``beads - 20``, about ``0.6 x default_t_end`` (the
+    default duration reaches the wall with a margin of 1.6); the record of displacements
+    (``samples x (beads + 1) x 8`` bytes) grows by doubling, so up to twice that is held.
+    """
+    import os
+
+    from ..chain import nondimensional_chain
+    from ..chain.simulate import auto_timestep, default_t_end
+
+    steps = []
+    for o in omegas:
+        ch = nondimensional_chain([1.0, float(o)], args.beads, k=k)
+        v = min(velocities)
+        steps.append(0.6 * default_t_end(ch, v, "bead1") / auto_timestep(ch, v, kick="bead1"))
+    particles = args.beads + 1
+    total = sum(steps) * len(velocities) * particles
+    workers = args.workers or os.cpu_count() or 1
+    worst = max(steps)
+    memory = (
+        min(workers, len(omegas) * len(velocities))
+        * 2
+        * worst
+        * particles
+        * 8
+        * (1 + limits.POSTPROCESS_COPIES)
+    )
+    i = int(max(range(len(steps)), key=steps.__getitem__))
+    limits.check_resources(
+        total,
+        memory,
+        max_bead_steps=args.max_bead_steps,
+        max_memory_gb=args.max_memory,
+        what=f"the sweep ({len(omegas)} omega x {len(velocities)} velocities; the longest run, "
+        f"omega = {float(omegas[i]):g}, about {worst:.3g} steps of {particles} particles)",
+    )
+
+
 def run(args) -> int:
     """Run ``lwa compare`` from parsed arguments; returns the exit status."""
     from .. import compare
@@ -112,6 +169,24 @@ def run(args) -> int:
     parse_int(args.event_refinement, "--event-refinement", minimum=1, maximum=1024)
     if omegas.size > 1000:
         raise CLIError(f"--omega={args.omega!r}: at most 1000 mass ratios per sweep")
+    from .simulate import MAX_K_CHAIN
+
+    if k > MAX_K_CHAIN:
+        raise CLIError(
+            f"--k={args.k!r} is not allowed for the chain; give 1 < k <= {MAX_K_CHAIN:g} "
+            "(beyond it the contact is a near-hard-sphere collision the time step does not "
+            "resolve)"
+        )
+    for opt in ("max_bead_steps", "max_memory"):
+        limits.finite_option(
+            getattr(args, opt),
+            "--" + opt.replace("_", "-"),
+            "give a finite number > 0",
+            minimum=0,
+            strict=True,
+        )
+    limits.check_output_dir(args.output, "-o")
+    _estimate(args, omegas, k, velocities)
     t0 = time.perf_counter()
     sw = compare.sweep(
         omegas,

@@ -28,6 +28,29 @@ def _sym_str(expr) -> str:
 
 
 # -- coeffs -----------------------------------------------------------------------------
+#: The quantities of the travelling-wave reduction (exist only where the arch does).
+_WAVE = ("p1", "p2", "a", "mu", "eta", "sigma", "s", "beta", "B")
+
+
+def _existence(args, k, given):
+    """(exists, why) of the arch for numeric k, m1, m2 (the models' verdict), else None."""
+    if not (k.is_number and "m1" in given and "m2" in given):
+        return None
+    from ..cell import Cell
+    from ..models import get_model
+
+    omega = given["m2"] / given["m1"]
+    return get_model(args.closure).existence(Cell((1.0, omega), float(k)))
+
+
+def _plain(expr) -> str:
+    """A SymPy expression as text, the imaginary unit written sqrt(-1) (I is a coefficient)."""
+    import sympy as sp
+
+    text = str(expr)
+    return text.replace("I", "sqrt(-1)") if expr.has(sp.I) else text
+
+
 def _coeffs(args) -> int:
     from ..symbolic import derive
 
@@ -80,12 +103,17 @@ def _coeffs_print(args, k, d) -> int:
     for n, v in given.items():
         if not (v > 0 and np.isfinite(v)):
             raise CLIError(f"--{n}={v!r} is not allowed; it must be a finite number > 0")
+    verdict = None
     if given:
         rep = {SYMBOLS[n]: sp.nsimplify(v) for n, v in given.items()}
+        verdict = _existence(args, k, given)
         numeric = {}
         for name, e in out.items():
+            if verdict is not None and not verdict[0] and name in _WAVE:
+                numeric[name] = None  # no arch: the travelling-wave quantities do not exist
+                continue
             val = sp.simplify(sp.sympify(e).subs(rep))
-            numeric[name] = float(val) if val.is_number and val.is_real else str(val)
+            numeric[name] = float(val) if val.is_number and val.is_real else _plain(val)
     if args.format == "json":
         payload = {name: _sym_str(e) for name, e in out.items()}
         payload["residuals"] = {
@@ -97,6 +125,10 @@ def _coeffs_print(args, k, d) -> int:
         if numeric is not None:
             payload["numeric"] = numeric
             payload["numeric_inputs"] = given
+            if verdict is not None:
+                payload["numeric_exists"] = verdict[0]
+                if not verdict[0]:
+                    payload["numeric_why"] = verdict[1]
         print(json.dumps(payload, indent=2))
     elif args.format == "latex":
         print("\\begin{align*}")
@@ -123,11 +155,21 @@ def _coeffs_print(args, k, d) -> int:
         if numeric is not None:
             print("numeric (" + ", ".join(f"{n}={v:g}" for n, v in given.items()) + "):")
             for name, v in numeric.items():
-                print(f"{name:>10} = {v}")
+                if v is not None:
+                    print(f"{name:>10} = {v}")
+            if verdict is not None and not verdict[0]:
+                print(
+                    f"no arch (travelling-wave quantities {', '.join(_WAVE)} do not exist): "
+                    f"{verdict[1]}"
+                )
     return 0
 
 
 # -- beta -------------------------------------------------------------------------------
+#: Largest mass ratio of ``lwa beta`` (the closed forms overflow near 1e154).
+MAX_OMEGA = 1e12
+#: Allowed bead spacings D (beta ~ 1/D and the widths ~ D stay in floating-point range).
+D_RANGE = (1e-100, 1e100)
 _QUANTITIES = ("beta", "width", "fwhm_strain", "fwhm_force", "amplitude_constant")
 
 
@@ -145,11 +187,22 @@ def _beta(args) -> int:
 
     omega = parse_omega(args.omega)
     k = parse_k(args.k)
-    if not (args.D > 0 and np.isfinite(args.D)):
-        raise CLIError(f"--D={args.D!r} is not allowed; the bead spacing must be finite and > 0")
+    big = omega[omega > MAX_OMEGA]
+    if big.size:
+        raise CLIError(
+            f"--omega={args.omega!r} is not allowed; give mass ratios 0 <= omega <= "
+            f"{MAX_OMEGA:g} (got {float(big[0]):g}; beyond it the closed forms overflow, and the "
+            f"curves have reached their omega -> inf limit to 1/omega = {1 / MAX_OMEGA:g})"
+        )
+    if not (D_RANGE[0] <= args.D <= D_RANGE[1]):
+        raise CLIError(
+            f"--D={args.D!r} is not allowed; give a bead spacing {D_RANGE[0]:g} <= D <= "
+            f"{D_RANGE[1]:g} (lengths scale with D, so D = 1 gives every value in units of D)"
+        )
     name = selected_models(args.model, multiple=False)[0]
     model = get_model(name)
-    vals = {q: model.curve(q, omega, k) for q in _QUANTITIES}
+    with np.errstate(all="ignore"):
+        vals = {q: model.curve(q, omega, k) for q in _QUANTITIES}
     rows = []
     for i, o in enumerate(omega):
         ok = bool(np.isfinite(vals["beta"][i]) or np.isfinite(vals["fwhm_strain"][i]))
@@ -161,17 +214,28 @@ def _beta(args) -> int:
             elif q != "amplitude_constant":
                 v = v * args.D
             row[q] = v if ok and np.isfinite(v) else None
+            if ok and not np.isfinite(v):
+                if q != "amplitude_constant":
+                    raise CLIError(
+                        f"--k={args.k!r}, --omega={float(o):g}: {q} = {v} is outside the "
+                        "floating-point range; give k further from 1"
+                    )
+                row["amplitude_constant_note"] = (
+                    f"B/V_s^(2/(k-1)) overflows double precision for k = {k!r}"
+                )
         if not ok:
             row["why"] = _why(model, float(o), k)
         rows.append(row)
     if len(rows) <= 10 and hasattr(model, "closure"):
-        exact = _exact_beta(args.omega, k, args.D, model.closure, len(rows))
+        exact = _exact_beta(
+            args.omega, k, args.D, model.closure, len(rows), [r["beta"] for r in rows]
+        )
         for r, e in zip(rows, exact):
-            if r["exists"]:
+            if r["exists"] and e is not None:
                 r["beta_exact"] = e
     if not any(r["exists"] for r in rows):
         raise CLIError(
-            f"model {name!r} has no pulse for k={k:g}, omega={rows[0]['omega']:g}: "
+            f"model {name!r} has no pulse for k={k!r}, omega={rows[0]['omega']:g}: "
             + rows[0]["why"]
         )
     meta = {
@@ -198,7 +262,8 @@ def _beta(args) -> int:
         print("\\end{tabular}")
     else:
         print(
-            f"k = {k:g}, D = {args.D:g}, model = {name}  (beta in 1/D units; widths in units of D)"
+            f"k = {k!r}, D = {args.D:g}, model = {name}  (omega = m2/m1; beta in units of 1/D, "
+            "pi/beta and the FWHMs in units of D)"
         )
         print(f"{'omega':>10} {'beta':>12} {'pi/beta':>12} {'FWHM strain':>12} {'FWHM force':>12}")
         for r in rows:
@@ -214,8 +279,10 @@ def _beta(args) -> int:
     return 0
 
 
-def _exact_beta(text, k, D, closure, n):
-    """beta as an exact SymPy string for omega given as plain numbers."""
+def _exact_beta(text, k, D, closure, n, numeric):
+    """beta as an exact SymPy string for omega given as plain numbers (decimal strings are
+    read exactly). None where the exact form is longer than 80 characters or does not agree
+    with the numeric value to 1e-9 (a check of the closed form against its evaluation)."""
     import sympy as sp
 
     from ..generated.closed_forms import EXPRESSIONS
@@ -224,18 +291,24 @@ def _exact_beta(text, k, D, closure, n):
     if ":" in text:
         return [None] * n
     expr = sp.sympify(EXPRESSIONS[closure]["beta"], locals=SYMBOLS)
-    kk = sp.nsimplify(k)
+    kk = sp.Rational(repr(k))
     out = []
-    for t in text.split(","):
-        if t.strip():
-            val = expr.subs(
-                {
-                    SYMBOLS["omega"]: sp.nsimplify(t.strip()),
-                    SYMBOLS["k"]: kk,
-                    SYMBOLS["D"]: sp.nsimplify(D),
-                }
-            )
-            out.append(str(sp.nsimplify(sp.radsimp(sp.simplify(val)))))
+    items = [t.strip() for t in text.split(",") if t.strip()]
+    for t, num in zip(items, numeric, strict=True):
+        val = expr.subs(
+            {
+                SYMBOLS["omega"]: sp.Rational(t),
+                SYMBOLS["k"]: kk,
+                SYMBOLS["D"]: sp.Rational(repr(D)),
+            }
+        )
+        val = sp.radsimp(sp.simplify(val))
+        txt = str(val)
+        try:
+            close = num is not None and abs(float(val) - num) <= 1e-9 * abs(num)
+        except TypeError:
+            close = False
+        out.append(txt if close and len(txt) <= 80 else None)
     return out
 
 
