@@ -56,6 +56,10 @@ def _coeffs(args) -> int:
 
     k = parse_exact_k(args.k)
     parse_int(args.order, "--order", minimum=1, maximum=12)
+    for n in ("m1", "m2", "D"):
+        v = getattr(args, n)
+        if v is not None and not (v > 0 and np.isfinite(v)):
+            raise CLIError(f"--{n}={v!r} is not allowed; it must be a finite number > 0")
     if k.is_number and 1 / (k - 1) > 200:
         raise CLIError(
             f"--k={args.k!r}: the exact results carry powers 1/(k-1) = {float(1 / (k - 1)):.6g}, "

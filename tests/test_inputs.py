@@ -1,0 +1,157 @@
+"""Every input gets a result or a one-line error (issue 13's table), checked in-process.
+
+Each refused case asserts: exit status 2, exactly one line on stderr that names the option
+or the limit, no traceback, and no file written (the checks run before any work). Each
+accepted case asserts the numbers printed.
+"""
+
+import json
+import math
+import os
+
+import pytest
+
+from lwa.cli import main
+
+pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
+
+
+@pytest.fixture
+def here(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "afile").write_text("a file, not a folder")
+    return tmp_path
+
+
+def _run(capsys, argv):
+    rc = main(argv)
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+SIM = ["simulate", "--velocity", "1", "--no-progress"]
+
+# argv -> substring of the one-line error (exit 2). 'afile' is a file in the working folder.
+REFUSED = [
+    (SIM + ["-o", "afile/run.npz"], "-o='afile/run.npz': cannot write, the folder"),
+    (SIM + ["--plot", "afile/a.png"], "--plot='afile/a.png': cannot write"),
+    (SIM + ["--spacetime", "afile/st.png"], "--spacetime='afile/st.png': cannot write"),
+    (SIM + ["-o", "run.txt"], "-o='run.txt' is not allowed; the file name must end in .npz"),
+    (SIM + ["--plot", "forces.txt"], "must end in .png or .pdf or .svg"),
+    (SIM + ["--dt", "1"], "--dt=1.0 is not allowed; it must resolve the shortest contact period"),
+    (SIM + ["--t-end", "1e-9"], "the pulse did not reach sensor bead 12"),
+    (SIM + ["--t-end", "1e-4"], "the pulse did not reach sensor bead 25"),
+    (SIM + ["--sensors", "36,38", "--stop-at-bead", "20"], "every sensor must be <= 20"),
+    (
+        SIM + ["--sensors", "24,13"],
+        "--sensors='24,13' is not allowed; give at least two increasing",
+    ),
+    (SIM + ["--k", "1e6", "--masses", "1,1"], "--k='1e6' is not allowed for the chain"),
+    (SIM + ["--beads", "100000000"], "needs about 20 GB of memory; the limit is --max-memory=2"),
+    (SIM + ["--beads", "1e9"], "needs about 200 GB of memory"),
+    (SIM + ["--beads", "2.5"], "--beads='2.5' is not allowed; give an integer >= 2"),
+    (SIM + ["--beads", "1"], "--beads=1 is not allowed; give an integer >= 2 (the speed is timed"),
+    (SIM + ["--dt", "1e-12"], "the limit is --max-bead-steps=1e+10"),
+    (SIM + ["--t-end", "1e3"], "the limit is --max-bead-steps=1e+10"),
+    (SIM + ["--gravity", "nan"], "--gravity=nan is not allowed; give the gravitational accel"),
+    (SIM + ["--precompression", "-1"], "--precompression=-1.0 is not allowed"),
+    (SIM + ["--energy-tolerance", "inf"], "--energy-tolerance=inf is not allowed"),
+    (["simulate", "--velocity", "1e9"], "x the bead radius at the contact of beads 37 and 38"),
+    (["simulate", "--height", "1e9"], "x the bead radius"),
+    (SIM + ["--precompression", "1e9"], "the Hertz contact law is meaningless beyond"),
+    (SIM + ["--gravity", "1e9"], "the Hertz contact law is meaningless beyond"),
+    (["beta", "--omega", "1e100"], "--omega='1e100' is not allowed; give mass ratios 0 <= omega"),
+    (["beta", "--omega", "1e160"], "--omega='1e160' is not allowed"),
+    (["beta", "--omega", "0.5", "--D", "1e-300"], "--D=1e-300 is not allowed"),
+    (["beta", "--omega", "0.1:1:100000000"], "the count must be in 1..1000000"),
+    (["beta", "--omega", "1,,2"], "--omega='1,,2' is not allowed; an item of the list is empty"),
+    (["beta", "--omega", "3", "--k", "2"], "so B is not finite and positive"),
+    (["coeffs", "--order", "50"], "--order=50 is not allowed; give an integer in [1, 12]"),
+    (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1=inf is not allowed"),
+    (["compare", "--omega", "1e6", "--velocities", "1"], "of memory; the limit is --max-memory"),
+    (["compare", "--k", "1e6", "--omega", "0.5"], "--k='1e6' is not allowed for the chain"),
+    (["compare", "--omega", "0.5", "-o", "afile/c"], "-o='afile/c': cannot create the folder"),
+    (["compare", "--omega", "0.5", "--max-bead-steps", "1e3"], "--max-bead-steps=1e+03"),
+    (["check", "-o", "afile/rep"], "-o='afile/rep': cannot create the folder"),
+    (["check", "--jobs", "0"], "--jobs=0 is not allowed"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), REFUSED, ids=[" ".join(a) for a, _ in REFUSED])
+def test_refused_with_one_line(here, capsys, argv, message):
+    before = sorted(os.listdir(here))
+    rc, out, err = _run(capsys, argv)
+    lines = [ln for ln in err.splitlines() if "warning:" not in ln]
+    assert rc == 2, err
+    assert len(lines) == 1 and lines[0].startswith(f"lwa {argv[0]}: error: "), err
+    assert message in lines[0]
+    assert "Traceback" not in err and out == ""
+    assert sorted(os.listdir(here)) == before  # nothing written
+
+
+def test_check_only_unknown_prefix(here, capsys):
+    rc, _, err = _run(capsys, ["check", "--only", "nosuchprefix", "--no-figures"])
+    assert rc == 2 and "no check id starts with it" in err
+    assert not os.path.exists(here / "report")
+
+
+def test_coeffs_no_arch_agrees_with_beta(capsys):
+    """k = 2, m2/m1 = 3: lwa beta refuses (no arch); coeffs gives the PDE coefficients and
+    the same sentence, with no numbers for beta, B and the other wave quantities."""
+    rc, out, err = _run(capsys, ["beta", "--omega", "3", "--k", "2"])
+    why = err.split(": ", 3)[-1].strip()
+    assert rc == 2 and why.startswith("no arch solution for k=2, omega=3")
+    rc, out, _ = _run(
+        capsys, ["coeffs", "--k", "2", "--m1", "1", "--m2", "3", "--order", "3", "--format", "json"]
+    )
+    d = json.loads(out)
+    assert rc == 0 and d["numeric_exists"] is False and d["numeric_why"] == why
+    assert all(d["numeric"].get(q) is None for q in ("beta", "B", "p1", "p2", "mu", "sigma"))
+    assert d["numeric"]["b2"] == pytest.approx(0.25, rel=1e-15)  # m1/(m1+m2)
+
+
+def test_beta_large_omega_limit(capsys):
+    """At omega = 1e12 the m1 closure's beta is its omega -> inf limit
+    sqrt(6)(k-1)/(2 sqrt(4-2k)) = 0.612372 (k = 3/2), the exact form agrees."""
+    rc, out, _ = _run(capsys, ["beta", "--omega", "1e12", "--format", "json"])
+    d = json.loads(out)
+    limit = math.sqrt(6) * 0.5 / (2 * math.sqrt(1.0))
+    assert rc == 0 and d["beta"] == pytest.approx(limit, rel=1e-11)
+    import sympy as sp
+
+    assert float(sp.sympify(d["beta_exact"])) == pytest.approx(d["beta"], rel=1e-12)
+
+
+def test_beta_shows_k_in_full(capsys):
+    rc, out, _ = _run(capsys, ["beta", "--omega", "0.5", "--k", "1.0000001"])
+    assert rc == 0 and out.startswith("k = 1.0000001,")
+    # beta ~ (k-1) sqrt(6)(omega+1)/(2 sqrt(k^2 + k + ...)) -> 1.5e-7 at omega = 1/2
+    assert float(out.splitlines()[2].split()[1]) == pytest.approx(1.5e-7, rel=1e-6)
+
+
+@pytest.mark.parametrize("D", [1e-3, 1.0, 1e3])
+def test_beta_scales_with_D(capsys, D):
+    """beta ~ 1/D and the widths ~ D (k = 3/2, omega = 1/2: beta D = 3 sqrt(21)/28)."""
+    rc, out, _ = _run(capsys, ["beta", "--omega", "0.5", "--D", repr(D), "--format", "json"])
+    d = json.loads(out)
+    assert rc == 0
+    assert d["beta"] * D == pytest.approx(3 * math.sqrt(21) / 28, rel=1e-12)
+    assert d["width"] == pytest.approx(math.pi / d["beta"], rel=1e-12)
+
+
+def test_simulate_json_finite_with_units(here, capsys):
+    rc, out, err = _run(capsys, SIM + ["--beads", "20", "--format", "json", "-o", "run.npz"])
+    d = json.loads(out)  # allow_nan=False in the CLI: only finite numbers or null
+    assert rc == 0 and os.listdir(here).count("run.npz") == 1
+    assert d["units"]["speed"] == "m/s" and d["units"]["force"] == "N"
+    assert len(d["chain"]["bead_names"]) == d["chain"]["n_beads"] == 20
+    # a 1 m/s steel striker on steel beads: 600-700 m/s (module doc of lwa.measure.sensors)
+    assert 600 < d["speed_m_per_s"] < 700 and d["not_measured"] == []
+
+
+def test_simulate_hertz_warning(here, capsys):
+    """10 m/s: overlap about 2 % of the radius, a warning and a result."""
+    rc, out, err = _run(capsys, SIM + ["--velocity", "10", "--beads", "20"])
+    assert rc == 0 and "warning: estimated largest overlap" in err
+    ratio = float(err.split(" = ")[1].split(" x ")[0])
+    assert 0.01 < ratio < 0.05
