@@ -66,12 +66,12 @@ def run(args) -> int:
     """
     import json
 
+    from lwa.cli.limits import check_output_dir
+
     from .context import Context
     from .figures import make_figures
     from .report import text_table, write_report
     from .runner import run_checks
-
-    from lwa.cli.limits import check_output_dir
 
     if isinstance(args.jobs, bool) or args.jobs < 1:
         raise ValueError(f"--jobs={args.jobs!r} is not allowed; give an integer >= 1")

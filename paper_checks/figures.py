@@ -9,7 +9,7 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["FORCE_PANELS", "make_figures"]
+__all__ = ["FORCE_PANELS", "make_figures", "power_law_fit", "draw_speed_force"]
 
 #: name: (materials, cell, beads, striker, velocity, beads to plot, paper figure)
 FORCE_PANELS = {
@@ -49,6 +49,64 @@ FORCE_PANELS = {
         "othertrimers(d)",
     ),
 }
+
+
+def power_law_fit(F, V) -> tuple[float, float]:
+    """Least-squares line in (log F, log V): ``V = c F^gamma``; returns (gamma, c).
+
+    Examples
+    --------
+    >>> F = np.array([1.0, 10.0, 100.0])
+    >>> g, c = power_law_fit(F, 3 * F ** (1 / 6))
+    >>> round(g, 12), round(c, 12)
+    (0.166666666667, 3.0)
+    """
+    gamma, logc = np.polyfit(np.log(F), np.log(V), 1)
+    return float(gamma), float(np.exp(logc))
+
+
+def draw_speed_force(ax, F, V, marker, label):
+    """Measured V_s(F_m), its power-law fit and the theory's F^(1/6) through the same mean.
+
+    The lines are drawn as power laws (straight on log-log axes) from the fit in log F.
+    Returns ``(gamma, c, fit_line)``.
+    """
+    F = np.asarray(F, float)
+    V = np.asarray(V, float)
+    gamma, c = power_law_fit(F, V)
+    (pts,) = ax.loglog(F, V, marker, ms=5, label=f"numerics, {label}")
+    ff = np.geomspace(F.min(), F.max(), 50)
+    (fit,) = ax.loglog(
+        ff,
+        c * ff**gamma,
+        "-",
+        lw=1,
+        color=pts.get_color(),
+        label=f"fit V_s = {c:.4g} F_m^{gamma:.4f}, {label}",
+    )
+    # the theory's exponent 1/6, through the geometric mean of the points
+    c6 = float(np.exp(np.mean(np.log(V) - np.log(F) / 6)))
+    ax.loglog(
+        ff,
+        c6 * ff ** (1 / 6),
+        ":",
+        lw=1,
+        color=pts.get_color(),
+        label=f"theory V_s ~ F_m^(1/6), {label}",
+    )
+    return gamma, c, fit
+
+
+def _log_ticks(ax):
+    """Plain-number ticks at 1, 2, 5 x 10^n on both axes (no overlapping minor labels)."""
+    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
+
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+        axis.set_minor_formatter(NullFormatter())
+        fmt = ScalarFormatter()
+        fmt.set_scientific(False)
+        axis.set_major_formatter(fmt)
 
 
 def _save(fig, path):
@@ -99,25 +157,17 @@ def make_figures(ctx, outdir) -> list[str]:
 
     from .sec_comparison import fwhm_profile, scaling_sweep, theory_lines
 
-    fig, ax = plt.subplots(figsize=(6, 4.5))
+    fig, ax = plt.subplots(figsize=(6.5, 4.8))
     for grav, mk in ((False, "o"), (True, "s")):
         d = scaling_sweep(ctx, gravity=grav)
-        F, V = d["force"], d["speed"]
-        ax.loglog(
-            F,
-            V,
-            mk,
-            label=f"steel:PTFE 1:1, {'with' if grav else 'no'} gravity: gamma = {d['gamma']:.4f}",
-        )
-        ff = np.geomspace(F.min(), F.max(), 50)
-        c = np.polyfit(np.log(F), np.log(V), 1)
-        ax.loglog(ff, np.exp(np.polyval(c, ff)), "-", lw=0.8, color=ax.lines[-1].get_color())
+        draw_speed_force(ax, d["force"], d["speed"], mk, f"{'with' if grav else 'no'} gravity")
     ax.set_xlabel("F_m = (F_15 + F_34)/2 (N)")
     ax.set_ylabel("V_s, time of flight 15 -> 34 (m/s)")
     ax.set_title(
-        "V_s vs F_m, 38 beads, drops 5 mm - 1.2 m (Fig. compare(a)); theory 1/6", fontsize=9
+        "V_s vs F_m, steel:PTFE 1:1, 38 beads, drops 5 mm - 1.2 m (Fig. compare(a))", fontsize=9
     )
-    ax.legend(fontsize=8)
+    _log_ticks(ax)
+    ax.legend(fontsize=7)
     files.append(_save(fig, out / "speed_vs_force.png"))
 
     tab = fwhm_profile(ctx)

@@ -155,3 +155,27 @@ def test_simulate_hertz_warning(here, capsys):
     assert rc == 0 and "warning: estimated largest overlap" in err
     ratio = float(err.split(" = ")[1].split(" x ")[0])
     assert 0.01 < ratio < 0.05
+
+
+def test_speed_force_fit_line_passes_through_points():
+    """The fit line of report/speed_vs_force.png is a power law through its points: for
+    exact data V = 116 F^(1/6) the drawn line equals the data at every F (log-log fit)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from paper_checks.figures import draw_speed_force
+
+    F = np.geomspace(1.3, 35.0, 11)
+    V = 116.0 * F ** (1 / 6)
+    fig, ax = plt.subplots()
+    gamma, c, line = draw_speed_force(ax, F, V, "o", "test")
+    x, y = line.get_data()
+    assert gamma == pytest.approx(1 / 6, rel=1e-12) and c == pytest.approx(116.0, rel=1e-12)
+    assert np.interp(np.log(F), np.log(x), np.log(y)) == pytest.approx(np.log(V), abs=1e-3)
+    assert y.max() <= V.max() * (1 + 1e-9)  # no line bending away from the data
+    labels = [h.get_label() for h in ax.get_legend_handles_labels()[0]]
+    assert any(lab.startswith("fit V_s = 116") for lab in labels)
+    plt.close(fig)
