@@ -185,7 +185,7 @@ def make_figures(ctx, outdir) -> list[str]:
     ax.set_xlabel("bead number")
     ax.set_ylabel("FWHM (beads = D)")
     ax.set_title("FWHM along the 1:1 steel:PTFE chain (Fig. compare(b)); m1 closure", fontsize=9)
-    ax.legend(fontsize=7, ncol=2)
+    ax.legend(fontsize=7, ncol=2, loc="upper center", bbox_to_anchor=(0.5, -0.13))
     files.append(_save(fig, out / "fwhm_vs_bead.png"))
     _ = theory
     return [Path(f).name for f in files]

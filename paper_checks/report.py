@@ -6,6 +6,8 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
+
 from .registry import TOLERANCES
 from .runner import count_verdicts
 
@@ -44,7 +46,7 @@ def fmt_value(x) -> str:
     """Compact string of a paper/computed value."""
     if x is None:
         return "-"
-    if isinstance(x, bool) or type(x).__name__ == "bool_":
+    if isinstance(x, (bool, np.bool_)):
         return "true" if x else "false"
     if isinstance(x, float):
         if not math.isfinite(x):
@@ -72,12 +74,15 @@ def _tol(r):
 
 def text_table(rows) -> str:
     """Fixed-width table for the terminal."""
-    head = f"{'id':44s} {'paper':>12s} {'computed':>12s} {'rel.diff':>9s} {'tol':>7s}  verdict"
+    head = (
+        f"{'id':44s} {'paper':>12s} {'computed':>12s} {'unit':8s} {'rel.diff':>9s} "
+        f"{'tol':>7s}  verdict"
+    )
     lines = [head, "-" * len(head)]
     for r in rows:
         lines.append(
             f"{r.id:44s} {fmt_value(r.paper)[:12]:>12s} {fmt_value(r.computed)[:12]:>12s} "
-            f"{_rel(r):>9s} {_tol(r):>7s}  {r.verdict}"
+            f"{(r.unit or '')[:8]:8s} {_rel(r):>9s} {_tol(r):>7s}  {r.verdict}"
         )
     c = count_verdicts(rows)
     lines.append("-" * len(head))
@@ -108,7 +113,7 @@ def _md_table(rows) -> str:
                     r.location,
                     r.claim,
                     fmt_value(r.paper) + (f" {r.unit}" if r.unit else ""),
-                    fmt_value(r.computed),
+                    fmt_value(r.computed) + (f" {r.unit}" if r.unit else ""),
                     _rel(r),
                     _tol(r),
                     f"**{r.verdict}**",

@@ -93,6 +93,34 @@ def add_parsers(subparsers) -> None:
     _configure(p)
 
 
+#: Units and conventions of the numbers in ``lwa compare --format json`` (key ``units``).
+UNITS = {
+    "system": "non-dimensional 1:1 dimer: masses 1 (bead 1, kicked) and omega, contact force "
+    "delta^k (unit stiffness), lengths in D (bead spacing), time unit sqrt(1/1) of that chain",
+    "omega": "m2/m1 of the simulated chain; omega_heavy = min(omega, 1/omega)",
+    "speed": "lattice speed c, D per time unit",
+    "Vs, Vs_over_v0": "speed in the rescaled time tau of eq4; divided by the kick velocity",
+    "peak_strain_over_v0": "peak strain B (overlap / D) divided by the kick velocity",
+    "fwhm_*": "full widths at half maximum, in D (temporal FWHM x local speed)",
+    "amplitude_constant": "B / V_s^(2/(k-1)), dimensionless",
+    "exponent": "fitted p of B ~ V_s^p over the kick velocities (theory 2/(k-1))",
+    "beta, beta_fit": "1/D",
+    "*_err_*": "relative error (theory - measured) / measured, a fraction (0.1 = +10 %)",
+    "decay_per_100, settle_*, split, wake, alternation, double_hump, fit_rms*": "fractions",
+    "settled": "fwhm_strain and amplitude_constant change by < 1 % between the two halves "
+    "of the window, wake < 0.5, split < 0.2 (lwa.compare.pulse.measure_pulse); the decay "
+    "of the amplitude is not part of it (see decay_per_100); errors are summarised over "
+    "settled omegas only",
+    "energy_drift": "max |E(t) - E(0)| / E(0)",
+    "wall_time, elapsed_s": "s (wall clock)",
+    "null": "no value: the model has no pulse there (see *_reason) or not measured",
+}
+
+
+#: Decay of the amplitude per 100 beads above which a settled omega is flagged.
+DECAY_WARN = 0.05
+
+
 def _summary(sw) -> str:
     lines = []
     lab = {"heavy": "m1=heavy", "light": "m1=light"}
@@ -106,6 +134,18 @@ def _summary(sw) -> str:
                     + ("no solution" if e != e else f"{100 * e:+.1f}% at omega={o:.3g}")
                 )
         lines.append(f"worst {name} error over settled omegas: " + "; ".join(parts))
+    decaying = [
+        (r["omega"], r["decay_per_100"])
+        for r in sw.to_dict(profiles=False)["rows"]
+        if r.get("settled") and (r.get("decay_per_100") or 0) > DECAY_WARN
+    ]
+    if decaying:
+        lines.append(
+            f"warning: marked settled but the amplitude decays by more than {DECAY_WARN:.0%} "
+            "per 100 beads at "
+            + ", ".join(f"omega = {o:.3g} ({100 * dcy:.0f} %)" for o, dcy in decaying)
+            + "; their errors compare the theory with a pulse that is still changing"
+        )
     n_uns = int((~sw.settled).sum())
     if n_uns:
         lines.append(
@@ -204,6 +244,7 @@ def run(args) -> int:
         d = sw.to_dict(profiles=False)
         d["outputs"] = paths
         d["elapsed_s"] = elapsed
+        d["units"] = UNITS
         print(json.dumps(d, indent=1))
     else:
         print(compare.markdown_table(sw))

@@ -107,7 +107,8 @@ def _configure(p: argparse.ArgumentParser) -> None:
     v.add_argument(
         "--height",
         type=float,
-        help="drop height of the striker (m); impact velocity sqrt(2 g h), g = 9.80665",
+        help="drop height of the striker (m); impact velocity sqrt(2 g h) with the chain's g "
+        "(--gravity, default 9.80665 m/s^2; 9.80665 also with --no-gravity)",
     )
     r.add_argument(
         "--kick",
@@ -514,9 +515,10 @@ def run(args) -> int:
     limits.check_output_file(args.spacetime, "--spacetime", (".png", ".pdf", ".svg"))
     chain = _build_chain(args)
     if args.height is not None:
-        from ..chain.lattice import drop_velocity
+        from ..chain.lattice import STANDARD_GRAVITY, drop_velocity
 
-        args.velocity = drop_velocity(args.height)
+        # the chain's g (9.80665 m/s^2 unless --gravity; standard g with --no-gravity)
+        args.velocity = drop_velocity(args.height, chain.gravity or STANDARD_GRAVITY)
     kick = args.kick or ("striker" if chain.has_striker else "bead1")
     if args.stop_at_bead is not None:
         parse_int(args.stop_at_bead, "--stop-at-bead", minimum=1, maximum=chain.n_beads)

@@ -28,6 +28,14 @@ def _sym_str(expr) -> str:
 
 
 # -- coeffs -----------------------------------------------------------------------------
+#: What the symbols of ``lwa coeffs`` mean (printed with the text and JSON output).
+_CONVENTIONS = (
+    "b_n dimensionless coefficients of the ansatz (eq4); G, H, I carry D^2 (D the bead "
+    "spacing, in the length unit of the overlaps); t physical time, tau the rescaled time "
+    "of eq4; V_s the speed in tau; beta in 1/D, B the peak strain (overlap/D); omega = m2/m1; "
+    "numeric values keep any symbol not given (D, t, V_s, p)"
+)
+
 #: The quantities of the travelling-wave reduction (exist only where the arch does).
 _WAVE = ("p1", "p2", "a", "mu", "eta", "sigma", "s", "beta", "B")
 
@@ -126,6 +134,7 @@ def _coeffs_print(args, k, d) -> int:
         payload["k"] = str(k)
         payload["order"] = args.order
         payload["closure"] = args.closure
+        payload["conventions"] = _CONVENTIONS
         if numeric is not None:
             payload["numeric"] = numeric
             payload["numeric_inputs"] = given
@@ -147,6 +156,7 @@ def _coeffs_print(args, k, d) -> int:
         print("\\end{align*}")
     else:
         print(f"k = {k}, order = {args.order}, closure = {args.closure}")
+        print(f"conventions: {_CONVENTIONS}")
         for name, e in out.items():
             print(f"{name:>10} = {e}")
         if residuals:
@@ -327,9 +337,9 @@ def _plot_beta(args) -> int:
 
     ks = [parse_k(k) for k in args.k]
     names = selected_models(args.model)
-    suffix = args.output.rsplit(".", 1)[-1].lower() if "." in args.output else ""
-    if suffix not in ("png", "pdf", "svg"):
-        raise CLIError(f"-o {args.output!r}: the file must end in .png, .pdf or .svg")
+    from .limits import check_output_file
+
+    check_output_file(args.output, "-o", (".png", ".pdf", ".svg"))
     data = plot_beta(ks, names)
     try:
         data.ax.figure.savefig(args.output, dpi=150, bbox_inches="tight")

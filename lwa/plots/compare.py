@@ -150,9 +150,21 @@ def _points(ax, x, y, settled, label, color="k"):
     return arts
 
 
+def log_ticks(axis) -> None:
+    """Plain-number ticks at 1, 2, 5 x 10^n on a log axis (``ax.xaxis``), no minor labels."""
+    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
+
+    axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
+    axis.set_minor_formatter(NullFormatter())
+    fmt = ScalarFormatter()
+    fmt.set_scientific(False)
+    axis.set_major_formatter(fmt)
+
+
 def _decorate(ax, sw, x):
     if np.max(x) / np.min(x) > 8:
         ax.set_xscale("log")
+        log_ticks(ax.xaxis)
     ax.set_xlabel(r"$\omega = m_2/m_1$ of the simulated chain (bead 1 has mass 1)")
     if np.min(x) < 1 < np.max(x):
         ax.axvline(1.0, color="0.8", lw=0.8, zorder=0)
@@ -236,6 +248,19 @@ def plot_errors(sw, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData
                 data.artists.append(
                     ax.plot(x[~s], 100 * e[~s], "o", mfc="none", color=col, ms=3.5)[0]
                 )
+    # values beyond the +-60 % range: a triangle at the edge instead of nothing
+    lim = 60.0
+    edge = []
+    for (_lab, c), e in curves.items():
+        out = np.isfinite(e) & (np.abs(100 * e) > lim)
+        if np.any(out):
+            y = np.sign(e[out]) * 0.95 * lim
+            edge.append(
+                ax.plot(x[out], y, "^" if y[0] > 0 else "v", color=model_colour(c, sw), ms=6)[0]
+            )
+    if edge:
+        edge[0].set_label(f"beyond $\\pm${lim:.0f} % (drawn at the edge)")
+        data.artists += edge
     ax.axhline(0, color="k", lw=0.6)
     _decorate(ax, sw, x)
     name = {
@@ -245,9 +270,9 @@ def plot_errors(sw, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData
         "beta": r"$\beta$ (vs fit)",
     }[quantity]
     ax.set_ylabel(f"relative error of {name}  [%]")
-    ax.set_ylim(-60, 60)
-    ax.set_title(f"k = {sw.k:g}: (theory - measured) / measured")
-    ax.legend(fontsize="x-small", ncol=2, loc="best")
+    ax.set_ylim(-lim, lim)
+    ax.set_title(f"k = {sw.k:g}: (theory - measured) / measured; open: not settled")
+    ax.legend(fontsize="x-small", ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.14))
     return data
 
 
@@ -312,7 +337,10 @@ def plot_profile(measurement, ax=None, models=("m1", "m2", "sum")) -> CompareFig
     ax.set_ylim(0, 1.4 * np.nanmax(p.strain))
     ax.set_xlabel(r"$\xi = x - X(t)$  [D]  (pulse moves to the right)")
     ax.set_ylabel("strain = overlap / D")
-    ax.set_title(f"k = {m.k:g}, omega = {m.omega:.3g}: co-moving profile")
+    ax.set_title(
+        f"k = {m.k:g}, omega = {m.omega:.3g}: co-moving profile"
+        + ("" if m.settled else " (pulse not settled)")
+    )
     ax.legend(fontsize="x-small")
     return data
 
@@ -330,7 +358,7 @@ def save_all(sw, outdir, dpi: int = 130) -> dict:
     """Write fwhm.png, fwhm_force.png, amplitude_constant.png, errors.png and profile.png.
 
     ``errors.png`` has two panels (FWHM of the strain; amplitude constant); the profile is
-    the run nearest omega = 0.27. Returns ``{name: path}``.
+    the settled run nearest omega = 0.27 (any run if none settled). Returns ``{name: path}``.
     """
     import matplotlib
 
@@ -350,7 +378,10 @@ def save_all(sw, outdir, dpi: int = 130) -> dict:
     plot_errors(sw, axs[1], "amplitude_constant")
     out["errors"] = os.path.join(outdir, "errors.png")
     _save(axs[0], out["errors"], dpi)
-    i = int(np.argmin(np.abs(np.log(sw.omegas / 0.27))))
+    dist = np.abs(np.log(sw.omegas / 0.27))
+    if np.any(sw.settled):  # a settled run if there is one
+        dist = np.where(sw.settled, dist, np.inf)
+    i = int(np.argmin(dist))
     out["profile"] = os.path.join(outdir, "profile.png")
     _save(plot_profile(sw.comparisons[i].runs[0], models=sw.models).ax, out["profile"], dpi)
     return out
