@@ -99,14 +99,12 @@ def draw_speed_force(ax, F, V, marker, label):
 
 def _log_ticks(ax):
     """Plain-number ticks at 1, 2, 5 x 10^n on both axes (no overlapping minor labels)."""
-    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
     for axis in (ax.xaxis, ax.yaxis):
         axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
         axis.set_minor_formatter(NullFormatter())
-        fmt = ScalarFormatter()
-        fmt.set_scientific(False)
-        axis.set_major_formatter(fmt)
+        axis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
 
 
 def _save(fig, path):

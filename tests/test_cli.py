@@ -98,7 +98,7 @@ def test_parse_omega():
         (["coeffs", "--k", "3/2", "--order", "0"], "order=0"),
         (["coeffs", "--k", "3/2", "--m1", "-1"], "--m1=-1.0"),
         (["plot-beta", "-o", "x.gif"], ".png, .pdf or .svg"),
-        (["plot-beta", "-o", "/nonexistent/dir/x.png"], "cannot write the figure"),
+        (["plot-beta", "-o", "/nonexistent/dir/x.png"], "cannot write, the folder"),
         (["plot-beta", "--k", "k"], "needs a number"),
         (["beta", "--omega", "1", "--k", "k"], "needs a number"),
         (["beta", "--omega", ","], "--omega=','"),

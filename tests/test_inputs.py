@@ -37,7 +37,7 @@ REFUSED = [
     (SIM + ["--plot", "afile/a.png"], "--plot='afile/a.png': cannot write"),
     (SIM + ["--spacetime", "afile/st.png"], "--spacetime='afile/st.png': cannot write"),
     (SIM + ["-o", "run.txt"], "-o='run.txt' is not allowed; the file name must end in .npz"),
-    (SIM + ["--plot", "forces.txt"], "must end in .png or .pdf or .svg"),
+    (SIM + ["--plot", "forces.txt"], "must end in .png, .pdf or .svg"),
     (SIM + ["--dt", "1"], "--dt=1.0 is not allowed; it must resolve the shortest contact period"),
     (SIM + ["--t-end", "1e-9"], "the pulse did not reach sensor bead 12"),
     (SIM + ["--t-end", "1e-4"], "the pulse did not reach sensor bead 25"),

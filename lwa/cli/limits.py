@@ -92,9 +92,9 @@ def check_output_file(path: str | None, option: str, suffixes: tuple[str, ...]) 
     if path is None:
         return
     if not path.lower().endswith(suffixes):
-        raise CLIError(
-            f"{option}={path!r} is not allowed; the file name must end in " + " or ".join(suffixes)
-        )
+        allowed = suffixes[0] if len(suffixes) == 1 else ", ".join(suffixes[:-1])
+        allowed += f" or {suffixes[-1]}" if len(suffixes) > 1 else ""
+        raise CLIError(f"{option}={path!r} is not allowed; the file name must end in {allowed}")
     if os.path.isdir(path):
         raise CLIError(f"{option}={path!r} is not allowed; it is a folder, give a file name")
     folder = os.path.dirname(os.path.abspath(path))

@@ -228,7 +228,7 @@ def _beta(args) -> int:
             elif q != "amplitude_constant":
                 v = v * args.D
             row[q] = v if ok and np.isfinite(v) else None
-            if ok and not np.isfinite(v):
+            if ok and np.isinf(v):  # NaN: the model does not give it; inf: overflow
                 if q != "amplitude_constant":
                     raise CLIError(
                         f"--k={args.k!r}, --omega={float(o):g}: {q} = {v} is outside the "

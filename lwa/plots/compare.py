@@ -152,13 +152,11 @@ def _points(ax, x, y, settled, label, color="k"):
 
 def log_ticks(axis) -> None:
     """Plain-number ticks at 1, 2, 5 x 10^n on a log axis (``ax.xaxis``), no minor labels."""
-    from matplotlib.ticker import LogLocator, NullFormatter, ScalarFormatter
+    from matplotlib.ticker import FuncFormatter, LogLocator, NullFormatter
 
     axis.set_major_locator(LogLocator(base=10, subs=(1.0, 2.0, 5.0)))
     axis.set_minor_formatter(NullFormatter())
-    fmt = ScalarFormatter()
-    fmt.set_scientific(False)
-    axis.set_major_formatter(fmt)
+    axis.set_major_formatter(FuncFormatter(lambda v, _pos: f"{v:g}"))
 
 
 def _decorate(ax, sw, x):
