@@ -10,6 +10,8 @@ import math
 import os
 
 import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
 
 from lwa.cli import main
 
@@ -24,7 +26,10 @@ def here(tmp_path, monkeypatch):
 
 
 def _run(capsys, argv):
-    rc = main(argv)
+    try:
+        rc = main(argv)
+    except SystemExit as exc:  # a usage error of argparse (also one line)
+        rc = exc.code
     out = capsys.readouterr()
     return rc, out.out, out.err
 
@@ -179,3 +184,79 @@ def test_speed_force_fit_line_passes_through_points():
     labels = [h.get_label() for h in ax.get_legend_handles_labels()[0]]
     assert any(lab.startswith("fit V_s = 116") for lab in labels)
     plt.close(fig)
+
+
+def _finite_or_null(obj) -> bool:
+    if isinstance(obj, dict):
+        return all(_finite_or_null(v) for v in obj.values())
+    if isinstance(obj, list):
+        return all(_finite_or_null(v) for v in obj)
+    if isinstance(obj, float):
+        return math.isfinite(obj)
+    return True
+
+
+_numbers = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0.0, -1.0, 1e-320, 1e-300, 1e300, 1.0000001, 1e12, 1e13]),
+)
+
+
+@settings(
+    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(k=_numbers, lo=_numbers, hi=_numbers, D=_numbers)
+def test_beta_fuzz_result_or_one_line(capsys, k, lo, hi, D):
+    """Any k, omega range and D: exit 0 with only finite numbers or null in the JSON, or
+    exit 2 with one line naming an option (never a traceback, never NaN printed)."""
+    argv = ["beta", "--k", repr(k), "--omega", f"{lo!r}:{hi!r}:11", f"--D={D!r}"]
+    rc, out, err = _run(capsys, argv + ["--format", "json"])
+    if rc == 0:
+        d = json.loads(out)
+        assert _finite_or_null(d) and err == ""
+        for r in d["rows"]:
+            assert (r["beta"] is not None) == r["exists"]
+            if r["exists"]:
+                assert r["width"] == pytest.approx(math.pi / r["beta"], rel=1e-12)
+    else:
+        assert rc == 2 and out == ""
+        assert err.count("\n") == 1 and err.startswith("lwa beta: error: ")
+        assert any(o in err for o in ("--k=", "--omega=", "--D=", "no pulse for", "argument --"))
+
+
+@settings(
+    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    opt=st.sampled_from(
+        [
+            "--velocity",
+            "--height",
+            "--gravity",
+            "--precompression",
+            "--t-end",
+            "--dt",
+            "--beads",
+            "--sample-interval",
+            "--energy-tolerance",
+            "--max-memory",
+        ]
+    ),
+    value=st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e308", "abc", ""]),
+)
+def test_simulate_fuzz_refused_before_any_work(here, capsys, opt, value):
+    """Meaningless values of the numeric options of simulate: one line naming the option
+    or the limit it breaks, exit 2, nothing written, and no integration run (-o would be
+    written by a run)."""
+    if os.path.exists(here / "run.npz"):  # hypothesis reuses the folder between examples
+        os.remove(here / "run.npz")
+    argv = ["simulate", "--velocity", "1", "--no-progress", "-o", "run.npz", opt, value]
+    rc, out, err = _run(capsys, argv)
+    valid = (("--gravity", "0"), ("--precompression", "0"), ("--energy-tolerance", "1e308"))
+    if (opt, value) in valid + (("--max-memory", "1e308"),):  # valid input: a result
+        assert rc == 0 and os.path.exists(here / "run.npz") and "m/s" in out
+        return
+    assert rc == 2, (argv, err)
+    assert err.count("\n") == 1 and err.startswith("lwa simulate: error: ")
+    assert opt in err or "--max-" in err or "overlap" in err or "did not reach" in err
+    assert not os.path.exists(here / "run.npz") or "did not reach" in err

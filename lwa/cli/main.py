@@ -22,9 +22,18 @@ __all__ = ["COMMAND_MODULES", "build_parser", "main"]
 COMMAND_MODULES = ("lwa.cli.theory", "lwa.cli.simulate", "lwa.cli.compare", "lwa.cli.exact")
 
 
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose usage errors are one line too (``lwa CMD: error: ...``)."""
+
+    def error(self, message):
+        words = self.prog.split()
+        cmd = " ".join(["lwa"] + words[1:]) if words else "lwa"
+        self.exit(2, f"{cmd}: error: {message} (see {cmd} --help)\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The full ``lwa`` parser (built-in sub-commands, then the ``lwa.commands`` plug-ins)."""
-    ap = argparse.ArgumentParser(
+    ap = _Parser(
         prog="lwa",
         description="Long-wavelength theory of solitary waves in granular chains, "
         "and the discrete chain it is checked against.",

@@ -280,7 +280,7 @@ def _build_chain(args):
     else:
         beads = None if seq is not None else 38
     n_est = beads if beads is not None else len(seq)
-    mem = n_est * limits.BYTES_PER_BEAD
+    mem = float(n_est) * limits.BYTES_PER_BEAD
     if mem > args.max_memory * 1e9:
         raise CLIError(
             f"--beads={args.beads!r}: the chain alone needs about {limits.format_bytes(mem)} "
@@ -324,8 +324,8 @@ def _build_chain(args):
     )
 
 
-def _fmt(x, spec=".4g"):
-    return "not measured" if x is None or not math.isfinite(x) else format(x, spec)
+def _fmt(x, spec=".4g", unit=""):
+    return "not measured" if x is None or not math.isfinite(x) else format(x, spec) + unit
 
 
 def _text_summary(chain, s, res) -> str:
@@ -335,18 +335,18 @@ def _text_summary(chain, s, res) -> str:
         f"chain       : {chain.n_beads} beads, {' : '.join(dict.fromkeys(chain.names[1:]))}, "
         f"striker {chain.names[0]}, wall {'yes' if chain.wall else 'no'}, "
         f"g = {chain.gravity:g}{' m/s^2' if si else ''}, k = {chain.exponent!r}",
-        f"integration : {s.method}, dt = {_fmt(s.dt)}{' s' if si else ' time units'}, "
+        f"integration : {s.method}, dt = {_fmt(s.dt, unit=' s' if si else ' time units')}, "
         f"{s.n_steps} steps, relative energy drift = {s.energy_drift:.2e}",
-        f"speed       : {_fmt(s.speed_m_per_s)} {'m/s' if si else 'D per time unit'} "
+        f"speed       : {_fmt(s.speed_m_per_s, unit=' m/s' if si else ' D per time unit')} "
         f"(time of flight, beads {s.sensors[0]} -> {s.sensors[-1]})",
     ]
     for j, f, w in zip(s.sensors, s.peak_force_N, s.fwhm_beads, strict=True):
         lines.append(
-            f"bead {j:<7d}: peak dynamic force {_fmt(f)}{force}, "
-            f"temporal FWHM {_fmt(w, '.3f')} beads ({chain.names[j]})"
+            f"bead {j:<7d}: peak dynamic force {_fmt(f, unit=force)}, "
+            f"temporal FWHM {_fmt(w, '.3f', ' beads')} ({chain.names[j]})"
         )
     lines.append(
-        f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f')} beads "
+        f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f', ' beads')} "
         f"(at the peak time of bead {s.sensors[-1]})"
     )
     return "\n".join(lines)
@@ -389,6 +389,12 @@ def _estimate(args, chain, velocity, kick):
             f"T = {period:.3g}{' s' if chain.units == 'SI' else ''}: give dt <= T/10 = "
             f"{period / 10:.3g} (the automatic dt is T/{spp:g} = {period / spp:.3g})"
         )
+    if args.sample_interval is not None and args.sample_interval > period / 2:
+        raise CLIError(
+            f"--sample-interval={args.sample_interval!r} is not allowed; the peaks and widths "
+            f"need samples at least every T/2 = {period / 2:.3g}"
+            f"{' s' if chain.units == 'SI' else ''} (T the shortest contact period)"
+        )
     t_ref = default_t_end(chain, velocity, kick)
     if args.t_end is not None:
         t_end = args.t_end
@@ -398,7 +404,10 @@ def _estimate(args, chain, velocity, kick):
         t_end = t_ref
     n_steps = max(1.0, t_end / dt)
     particles = chain.n_beads + 1
-    if args.sample_interval is None:
+    if not math.isfinite(n_steps * particles):
+        n_steps = math.inf
+        every = 1.0
+    elif args.sample_interval is None:
         every = max(1.0, math.ceil(n_steps / max(1, _MAX_RECORD // particles)))
     else:
         every = max(1.0, round(args.sample_interval / dt))
