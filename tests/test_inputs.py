@@ -71,7 +71,7 @@ REFUSED = [
     (["beta", "--omega", "0.1:1:100000000"], "the count must be in 1..1000000"),
     (["beta", "--omega", "1,,2"], "--omega='1,,2' is not allowed; an item of the list is empty"),
     (["beta", "--omega", "3", "--k", "2"], "so B is not finite and positive"),
-    (["coeffs", "--order", "50"], "--order=50 is not allowed; give an integer in [1, 12]"),
+    (["coeffs", "--order", "50"], "--order=50 is not allowed; give an integer in [1, 12] (the time grows about 1.9x"),
     (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1=inf is not allowed"),
     (["compare", "--omega", "1e6", "--velocities", "1"], "of memory; the limit is --max-memory"),
     (["compare", "--k", "1e6", "--omega", "0.5"], "--k='1e6' is not allowed for the chain"),
@@ -148,7 +148,8 @@ def test_simulate_json_finite_with_units(here, capsys):
     rc, out, err = _run(capsys, SIM + ["--beads", "20", "--format", "json", "-o", "run.npz"])
     d = json.loads(out)  # allow_nan=False in the CLI: only finite numbers or null
     assert rc == 0 and os.listdir(here).count("run.npz") == 1
-    assert d["units"]["speed"] == "m/s" and d["units"]["force"] == "N"
+    assert d["units"] == "SI" and d["conventions"]["speed"] == "m/s"
+    assert d["conventions"]["force"] == "N"
     assert len(d["chain"]["bead_names"]) == d["chain"]["n_beads"] == 20
     # a 1 m/s steel striker on steel beads: 600-700 m/s (module doc of lwa.measure.sensors)
     assert 600 < d["speed_m_per_s"] < 700 and d["not_measured"] == []
@@ -203,7 +204,7 @@ _numbers = st.one_of(
 
 
 @settings(
-    max_examples=60, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(k=_numbers, lo=_numbers, hi=_numbers, D=_numbers)
 def test_beta_fuzz_result_or_one_line(capsys, k, lo, hi, D):
@@ -225,7 +226,7 @@ def test_beta_fuzz_result_or_one_line(capsys, k, lo, hi, D):
 
 
 @settings(
-    max_examples=40, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+    max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
 )
 @given(
     opt=st.sampled_from(

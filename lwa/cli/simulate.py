@@ -482,7 +482,7 @@ def _summary_dict(s, chain, res, args) -> dict:
             d[key] = [None if isinstance(x, float) and not math.isfinite(x) else x for x in val]
     d["not_measured"] = not_measured
     si = chain.units == "SI"
-    d["units"] = {
+    d["conventions"] = {
         "system": chain.units,
         "speed": "m/s" if si else "D per time unit",
         "force": "N" if si else "non-dimensional (F = kappa delta^k)",
@@ -491,6 +491,8 @@ def _summary_dict(s, chain, res, args) -> dict:
         "spatial_fwhm_beads": "beads, at the peak time of the last sensor",
         "energy_drift": "max |E(t) - E(0)| / (initial kinetic + elastic energy)",
         "null": "not measured (the pulse is not resolved at that sensor)",
+        "keys": "the *_m_per_s, *_N, *_s keys hold non-dimensional values when units is "
+        "'nondimensional'",
     }
     d["chain"] = {
         "n_beads": chain.n_beads,
@@ -501,7 +503,7 @@ def _summary_dict(s, chain, res, args) -> dict:
         "exponent": chain.exponent,
         "units": chain.units,
     }
-    d["velocity" + ("_m_per_s" if si else "")] = res.velocity
+    d["velocity_m_per_s"] = res.velocity  # key names say SI; units["system"] tells
     d["output"] = args.output
     return d
 

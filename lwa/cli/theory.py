@@ -7,9 +7,11 @@ registered model of the pulse (:mod:`lwa.models`), lengths in units of D.
 from __future__ import annotations
 
 import json
+import sys
 
 import numpy as np
 
+from .limits import format_seconds
 from .parsers import (
     CLIError,
     add_model_argument,
@@ -28,6 +30,18 @@ def _sym_str(expr) -> str:
 
 
 # -- coeffs -----------------------------------------------------------------------------
+#: Largest --order of coeffs.
+MAX_ORDER = 12
+#: Measured time of ``coeffs --k 3/2 --order N``: 4.9, 10.0, 17.6 s for N = 5, 6, 7 (one
+#: core of a 2-core machine at load average 7), about this factor per order.
+ORDER_GROWTH = 1.9
+
+
+def _order_seconds(order: int) -> float:
+    """Estimated seconds of ``coeffs --order N`` (10 s at N = 6, x1.9 per order)."""
+    return 10.0 * ORDER_GROWTH ** (order - 6)
+
+
 #: What the symbols of ``lwa coeffs`` mean (printed with the text and JSON output).
 _CONVENTIONS = (
     "b_n dimensionless coefficients of the ansatz (eq4); G, H, I carry D^2 (D the bead "
@@ -63,7 +77,19 @@ def _coeffs(args) -> int:
     from ..symbolic import derive
 
     k = parse_exact_k(args.k)
-    parse_int(args.order, "--order", minimum=1, maximum=12)
+    if isinstance(args.order, int) and args.order > MAX_ORDER:
+        raise CLIError(
+            f"--order={args.order} is not allowed; give an integer in [1, {MAX_ORDER}] (the "
+            f"time grows about {ORDER_GROWTH:g}x per order: estimated "
+            f"{format_seconds(_order_seconds(args.order))} for order {args.order})"
+        )
+    parse_int(args.order, "--order", minimum=1, maximum=MAX_ORDER)
+    if _order_seconds(args.order) > 60:
+        print(
+            f"lwa coeffs: warning: order {args.order} takes about "
+            f"{format_seconds(_order_seconds(args.order))} (order 6: about 10 s)",
+            file=sys.stderr,
+        )
     for n in ("m1", "m2", "D"):
         v = getattr(args, n)
         if v is not None and not (v > 0 and np.isfinite(v)):
