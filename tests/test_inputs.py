@@ -71,7 +71,7 @@ REFUSED = [
     (["beta", "--omega", "0.1:1:100000000"], "the count must be in 1..1000000"),
     (["beta", "--omega", "1,,2"], "--omega='1,,2' is not allowed; an item of the list is empty"),
     (["beta", "--omega", "3", "--k", "2"], "so B is not finite and positive"),
-    (["coeffs", "--order", "50"], "--order=50 is not allowed; give an integer in [1, 12] (the time grows about 1.9x"),
+    (["coeffs", "--order", "50"], "give an integer in [1, 12] (the time grows about 1.9x"),
     (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1=inf is not allowed"),
     (["compare", "--omega", "1e6", "--velocities", "1"], "of memory; the limit is --max-memory"),
     (["compare", "--k", "1e6", "--omega", "0.5"], "--k='1e6' is not allowed for the chain"),
