@@ -155,12 +155,30 @@ def test_simulate_json_finite_with_units(here, capsys):
     assert 600 < d["speed_m_per_s"] < 700 and d["not_measured"] == []
 
 
-def test_simulate_hertz_warning(here, capsys):
-    """10 m/s: overlap about 2 % of the radius, a warning and a result."""
-    rc, out, err = _run(capsys, SIM + ["--velocity", "10", "--beads", "20"])
-    assert rc == 0 and "warning: estimated largest overlap" in err
-    ratio = float(err.split(" = ")[1].split(" x ")[0])
-    assert 0.01 < ratio < 0.05
+@pytest.mark.parametrize(("velocity", "warns"), [(1.37, False), (10.0, True)])
+def test_simulate_hertz_warning(here, capsys, velocity, warns):
+    """steel:PTFE 1:1: the paper's 1.37 m/s reaches 1.4 % of the PTFE radius (bound 1.9 %,
+    no warning); 10 m/s reaches 6.8 % (bound 9.0 %): a warning and still a result."""
+    argv = SIM + ["--materials", "steel:ptfe", "--cell", "1:1", "--velocity", repr(velocity)]
+    rc, out, err = _run(capsys, argv)
+    assert rc == 0 and ("warning: estimated largest overlap" in err) == warns
+    if warns:
+        ratio = float(err.split(" = ")[1].split(" x ")[0])
+        assert ratio == pytest.approx(0.0902, rel=0.01)
+
+
+def test_hertz_overlap_bounds_the_simulated_overlap():
+    """The energy bound of lwa.cli.limits.hertz_overlap is above the largest overlap the
+    chain reaches, and within a factor 1.5 of it (steel:PTFE 1:1, 20 beads, 1.37 m/s)."""
+    import numpy as np
+
+    from lwa.chain import hertz_chain, simulate
+    from lwa.cli.limits import hertz_overlap
+
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=20)
+    bound, _, _ = hertz_overlap(ch, 1.37, "striker")
+    reached = float(np.max(simulate(ch, 1.37).overlaps))
+    assert reached < bound < 1.5 * reached
 
 
 def test_speed_force_fit_line_passes_through_points():

@@ -17,15 +17,17 @@ Times are quoted at :data:`BEAD_STEPS_PER_S` (measured: 2.3e7 bead-steps/s for a
 
 Hertz range
 -----------
-The estimated largest overlap is ``delta = ((2 F_impact + F_static) / A)^(1/k)``: the
-two-body Hertz impact force of the striker (:func:`lwa.chain.simulate.estimate_peak_force`,
-energy balance ``mu v^2 / 2 = A delta^(k+1) / (k+1)``), doubled for the reflection at the
-wall (the same force the automatic time step uses), plus the largest static contact force
-(gravity, precompression). The solitary wave in the chain has a peak force of the same
-order as the first impact (Nesterenko: ``F ~ v^(6/5)`` like the two-body estimate), so
-this is an upper estimate of the right order. A warning is printed when
-``delta / R > WARN_OVERLAP`` (1 %: Hertz's law assumes overlaps small against the radius
-R), and the run is refused when ``delta / R > 1``.
+The estimated largest overlap of contact c is an upper bound from energy conservation: the
+static overlap (gravity, precompression; :func:`lwa.chain.statics.static_state`) plus
+the overlap that stores the whole kinetic energy of the kicked particle in that contact,
+``A_c delta^(k+1) / (k+1) = m v^2 / 2``. It scales as ``v^(2/(k+1))`` (``v^(4/5)`` for
+Hertz), like the Nesterenko solitary wave's overlap, and exceeds the two-body Hertz impact
+overlap of the striker by ``2^(1/(k+1))`` (1.32) for equal masses. (Without gravity it
+is a strict bound; with it, the work of gravity during the pulse is neglected.) Checked
+against simulations: 4.47e-5 m against 3.29e-5 m reached (steel:PTFE 1:1, 38 beads,
+1.37 m/s; the PTFE contacts, 1.4 % of the radius), 2.15e-4 m against 1.63e-4 m at 10 m/s. A warning is printed when ``delta / R > WARN_OVERLAP`` (5 %: the
+contact radius ``a = sqrt(R delta / 2)`` of equal spheres is then R/6, while Hertz's law
+assumes ``a << R``), and the run is refused when ``delta / R > 1``.
 """
 
 from __future__ import annotations
@@ -59,8 +61,9 @@ BEAD_STEPS_PER_S = 2e7
 BYTES_PER_BEAD = 200
 #: Arrays of the record's size built when measuring (overlaps, forces, dynamic forces).
 POSTPROCESS_COPIES = 3
-#: Overlap / radius above which the Hertz range warning is printed.
-WARN_OVERLAP = 0.01
+#: Overlap / radius above which the Hertz range warning is printed: the contact radius
+#: a = sqrt(R delta / 2) of two equal spheres is then R/6 (Hertz assumes a << R).
+WARN_OVERLAP = 0.05
 
 
 def format_bytes(n: float) -> str:
@@ -153,9 +156,12 @@ about 2.78 h at 2e+07 bead-steps/s; the limit is --max-bead-steps=1e+10 (raise i
 
 
 def hertz_overlap(chain, velocity: float, kick: str) -> tuple[float, float, int]:
-    """Estimated largest overlap (m), its ratio to the smaller radius, and the contact.
+    """Upper estimate of the largest overlap (m), its ratio to the smaller radius, the contact.
 
-    See the module docstring for the estimate. Contacts with zero stiffness are skipped.
+    For each contact c: the static overlap plus the overlap that would store the whole
+    kinetic energy ``E = m v^2 / 2`` of the kicked particle in that one contact,
+    ``A_c delta^(k+1) / (k+1) = E`` (energy conservation bounds every dynamic overlap by
+    it). Contacts with zero stiffness are skipped.
 
     Examples
     --------
@@ -166,14 +172,16 @@ def hertz_overlap(chain, velocity: float, kick: str) -> tuple[float, float, int]
     """
     import numpy as np
 
-    from ..chain.simulate import estimate_peak_force
     from ..chain.statics import static_state
 
-    f = 2.0 * estimate_peak_force(chain, velocity, kick) + static_state(chain).forces
+    i = 0 if kick == "striker" else 1
+    energy = 0.5 * float(chain.masses[i]) * velocity * velocity
+    k = chain.exponent
     A = np.asarray(chain.stiffness, float)
     ok = A > 0
     delta = np.zeros_like(A)
-    delta[ok] = (f[ok] / A[ok]) ** (1.0 / chain.exponent)
+    static = np.asarray(static_state(chain).overlaps, float)
+    delta[ok] = ((k + 1) * energy / A[ok]) ** (1.0 / (k + 1)) + np.maximum(static[ok], 0.0)
     r = np.asarray(chain.radii, float)
     rmin = np.minimum(r, np.concatenate([r[1:], r[-1:]]))  # the wall: the last bead's radius
     ratio = np.where(ok & (rmin > 0), delta / np.where(rmin > 0, rmin, 1.0), 0.0)

@@ -437,7 +437,7 @@ def _hertz_range(chain, velocity, kick) -> None:
     )
     text = (
         f"estimated largest overlap {delta:.3g} m = {ratio:.3g} x the bead radius at {where} "
-        "(twice the Hertz impact force of the striker plus the static load)"
+        "(an upper bound: static overlap plus all of the impact energy in that contact)"
     )
     if ratio > 1:
         raise CLIError(
@@ -446,8 +446,8 @@ def _hertz_range(chain, velocity, kick) -> None:
         )
     if ratio > limits.WARN_OVERLAP:
         print(
-            f"lwa simulate: warning: {text}; Hertz's law assumes overlaps well below "
-            f"{limits.WARN_OVERLAP:.0%} of the radius",
+            f"lwa simulate: warning: {text}; above {limits.WARN_OVERLAP:.0%} of the radius "
+            "the contact radius is no longer small against the bead (Hertz's assumption)",
             file=sys.stderr,
         )
 
