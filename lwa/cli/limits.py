@@ -26,8 +26,9 @@ overlap of the striker by ``2^(1/(k+1))`` (1.32) for equal masses. (Without grav
 is a strict bound; with it, the work of gravity during the pulse is neglected.) Checked
 against simulations: 4.47e-5 m against 3.29e-5 m reached (steel:PTFE 1:1, 38 beads,
 1.37 m/s; the PTFE contacts, 1.4 % of the radius), 2.15e-4 m against 1.63e-4 m at 10 m/s.
-A warning is printed when ``delta / R > WARN_OVERLAP`` (5 %: the contact radius ``a = sqrt(R delta / 2)`` of equal spheres is then R/6, while Hertz's law
-assumes ``a << R``), and the run is refused when ``delta / R > 1``.
+A warning is printed when ``delta / R > WARN_OVERLAP`` (5 %: the contact radius
+``a = sqrt(R delta / 2)`` of equal spheres is then R/6, while Hertz's law assumes
+``a << R``), and the run is refused when ``delta / R > 1``.
 """
 
 from __future__ import annotations
