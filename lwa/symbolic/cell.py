@@ -446,9 +446,8 @@ def _poly_expr(A, p):
     return out
 
 
-def _solve(masses, stiffness, k, order):
+def _solve(masses, hetero, k, order):
     N = len(masses)
-    hetero = stiffness is not None
     params, share_syms = _params(masses, k, N if hetero else 0)
     A = _Series(order, params)
     kk = A.c(k)
@@ -507,9 +506,10 @@ def _solve(masses, stiffness, k, order):
 
 
 @lru_cache(maxsize=64)
-def _consistency_cached(masses, stiffness, k, order):
-    A, beta_ops, shares, share_syms, b, leftovers, rho = _solve(masses, stiffness, k, order)
-    return A, beta_ops, shares, share_syms, b, leftovers, rho
+def _consistency_cached(masses, hetero: bool, k, order):
+    """The solve for given masses; unequal stiffnesses enter through the share symbols
+    c_1..c_(N-1) (c_N = N - c_1 - ... - c_(N-1)), so one solve serves every stiffness."""
+    return _solve(masses, hetero, k, order)
 
 
 def solve_cell_consistency(masses, stiffness=None, k="k", order: int = 4) -> CellConsistency:
@@ -544,21 +544,25 @@ def solve_cell_consistency(masses, stiffness=None, k="k", order: int = 4) -> Cel
     st = normalise_stiffness(stiffness, len(ms))
     kk = normalise_k(k)
     order = check_order(order)
-    A, beta_ops, shares, share_syms, b, leftovers, rho = _consistency_cached(ms, st, kk, order)
+    A, beta_ops, shares, share_syms, b, leftovers, rho = _consistency_cached(
+        ms, st is not None, kk, order
+    )
     rep = _share_values(st, kk, len(ms), share_syms)
     return CellConsistency(
         masses=ms,
         stiffness=st,
         k=kk,
         order=order,
-        shares=tuple(sp.sympify(s).subs(rep) for s in shares),
+        shares=compression_shares(st, kk, len(ms)),
         b={i: {n: _sub(v, rep) for n, v in bi.items()} for i, bi in b.items()},
         leftovers={
             n: {i: {m: _sub(c, rep) for m, c in d.items()} for i, d in per.items()}
             for n, per in leftovers.items()
         },
-        rho={i + 1: {n: _poly_expr(A, A.coeff_D(p, n)) for n in range(order)} for i, p in
-             enumerate(rho)},
+        rho={
+            i + 1: {n: _sub(_poly_expr(A, A.coeff_D(p, n)), rep) for n in range(order)}
+            for i, p in enumerate(rho)
+        },
     )
 
 
@@ -610,9 +614,11 @@ def _closure_Q(A, beta_ops, rho, masses, kk, closure, top):
     return Q
 
 
-def _pde(masses, stiffness, k, order, closure):
+@lru_cache(maxsize=128)
+def _pde(masses, hetero: bool, k, order, closure):
+    """q, terms and (G, H, I), written in the share symbols when ``hetero``."""
     A, beta_ops, shares, share_syms, b, leftovers, rho = _consistency_cached(
-        masses, stiffness, k, order
+        masses, hetero, k, order
     )
     top = order - 2
     kk = A.c(k)
@@ -711,7 +717,7 @@ class CellDerivation:
 def _derive_cell_uncached(masses, stiffness, k, order, closure) -> CellDerivation:
     cons = solve_cell_consistency(masses, stiffness, k, order)
     N = len(masses)
-    q, terms, GHI, share_syms = _pde(masses, stiffness, k, order, closure)
+    q, terms, GHI, share_syms = _pde(masses, stiffness is not None, k, order, closure)
     rep = _share_values(stiffness, k, N, share_syms)
     K = effective_stiffness(stiffness, k, N)
     M = sp.Add(*masses)
