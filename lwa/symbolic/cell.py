@@ -57,7 +57,7 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import sympy as sp
 from sympy.polys.matrices import DomainMatrix
@@ -66,7 +66,7 @@ from sympy.polys.rings import ring
 from .consistency import monomial
 from .derive import check_order
 from .series import normalise_k
-from .travelling import TravellingWave, reduce_travelling_wave
+from .travelling import TravellingWave, reduce_travelling_wave, wave_field
 
 __all__ = [
     "CellConsistency",
@@ -304,14 +304,15 @@ class _Series:
         return result
 
 
-def _shift(ops, s, top):
-    """Coefficients of ``L(x + s D)`` for ``L u = sum_n ops[n] D^n d^n u``."""
-    out = [0] * (top + 2)
+def _shift(A, ops, s, top):
+    """Coefficients (domain elements) of ``L(x + s D)`` for ``L u = sum ops[n] D^n u^(n)``."""
+    F = A.domain
+    out = [F.zero] * (top + 2)
     for n, a in enumerate(ops):
         if not a:
             continue
         for m in range(0, top + 2 - n):
-            out[n + m] += a * sp.Rational(s) ** m / sp.factorial(m)
+            out[n + m] += a * F.from_sympy(sp.Rational(s) ** m / sp.factorial(m))
     return out
 
 
@@ -357,39 +358,36 @@ def _params(masses, k, n_shares):
     return tuple(sorted(syms, key=str)), share_syms
 
 
-def _forces(A: _Series, beta_ops, shares, kk, top):
-    """rho_1..rho_N as series truncated at D**top, for given ansatz coefficients."""
-    N = len(beta_ops)
-    w = list(beta_ops) + [_shift([1], N, top)]  # w_1..w_N, w_{N+1} = u(x + N D)
-    w_prev = _shift(beta_ops[-1], -N, top)  # w_0 = w_N(x - N D)
+def _compression(A, right, left, top):
+    """(w_right - w_left) / (D u_x) as a series truncated at D**top."""
+    out = A.R.zero
+    for n in range(1, top + 2):
+        d = (right[n] if n < len(right) else A.domain.zero) - (
+            left[n] if n < len(left) else A.domain.zero
+        )
+        if d:
+            out += A.R(d) * A.D ** (n - 1) * A.r(n)
+    return out
 
-    def compression(right, left):
-        ops = [
-            (right[n] if n < len(right) else 0) - (left[n] if n < len(left) else 0)
-            for n in range(0, top + 2)
-        ]
-        return sum((A.c(ops[n]) * A.D ** (n - 1) * A.r(n) for n in range(1, top + 2)), A.R.zero)
 
-    phis = []
-    for i in range(N):  # contact i+1 (between bead i+1 and bead i+2)
-        delta = A.trunc(compression(w[i + 1], w[i]), top)
-        phis.append(delta)
-    delta0 = A.trunc(compression(w[0], w_prev), top)
-    out = []
-    forces = []
-    for i, delta in enumerate(phis + [delta0]):
+def _forces(A: _Series, ops, shares, kk, top):
+    """rho_1..rho_N (force on each bead over ``K D^k u_x^k``), truncated at D**top.
+
+    ``ops[i]`` are the ansatz coefficients of bead i+1 (domain elements); ``shares`` the
+    compression shares c_i (domain elements)."""
+    N = len(ops)
+    w = list(ops) + [_shift(A, [A.domain.one], N, top)]  # w_{N+1} = u(x + N D)
+    w_prev = _shift(A, ops[-1], -N, top)  # w_0 = w_N(x - N D)
+    deltas = [_compression(A, w[i + 1], w[i], top) for i in range(N)]
+    deltas.append(_compression(A, w[0], w_prev, top))
+    phi = []
+    for i, delta in enumerate(deltas):
         c = shares[i if i < N else N - 1]
         lead = A.coeff_D(delta, 0)
-        if lead != A.c(c) * A.r(1):  # pragma: no cover - fixed by b^(i)_1
+        if lead != A.R(c):  # pragma: no cover - fixed by b^(i)_1
             raise RuntimeError("leading compression differs from its share")
-        Y = (delta - lead) * A.c(1 / sp.sympify(c))
-        forces.append(A.power(Y, kk, top))
-    phi = forces[:N]
-    phi0 = forces[N]
-    for i in range(N):
-        left = phi0 if i == 0 else phi[i - 1]
-        out.append(A.trunc(phi[i] - left, top))
-    return out
+        phi.append(A.power((delta - lead) * A.R(A.domain.one / c), kk, top))
+    return [A.trunc(phi[i] - (phi[N] if i == 0 else phi[i - 1]), top) for i in range(N)]
 
 
 def _S(A: _Series, ops, p, kk, top):
@@ -400,16 +398,16 @@ def _S(A: _Series, ops, p, kk, top):
         term = A.D_dx(term, kk, top)
         if not term:
             break
-        if ops[j] if j < len(ops) else 0:
-            out += A.c(ops[j]) * term
+        if j < len(ops) and ops[j]:
+            out += A.R(ops[j]) * term
     return A.trunc(out, top)
 
 
-def _E(A, beta_ops, rho, masses, kk, top):
-    m1 = A.c(masses[0])
+def _E(A, ops, rho, mass, kk, top):
+    """E_i = m_i S_i rho_1 - m_1 rho_i for i = 2..N (``mass`` as domain elements)."""
     return [
-        A.trunc(A.c(masses[i]) * _S(A, beta_ops[i], rho[0], kk, top) - m1 * rho[i], top)
-        for i in range(1, len(masses))
+        A.trunc(A.R(mass[i]) * _S(A, ops[i], rho[0], kk, top) - A.R(mass[0]) * rho[i], top)
+        for i in range(1, len(mass))
     ]
 
 
@@ -450,59 +448,84 @@ def _solve(masses, hetero, k, order):
     N = len(masses)
     params, share_syms = _params(masses, k, N if hetero else 0)
     A = _Series(order, params)
+    F = A.domain
     kk = A.c(k)
+    mass = [F.from_sympy(m) for m in masses]
     if hetero:
-        shares = tuple(share_syms) + (N - sp.Add(*share_syms),)
+        share_exprs = tuple(share_syms) + (N - sp.Add(*share_syms),)
     else:
-        shares = (sp.Integer(1),) * N
-    # ansatz operators w_i = sum_n ops[n] D^n d^n u; unknown b's start at 0
-    beta_ops = [[sp.Integer(1)] + [sp.Integer(0)] * order]
+        share_exprs = (sp.Integer(1),) * N
+    shares = [F.from_sympy(c) for c in share_exprs]
+    # ansatz w_i = sum_n ops[n] D^n d^n u; b^(i)_1 = c_1 + ... + c_(i-1); unknowns 0
+    ops = [[F.one] + [F.zero] * order]
     for i in range(2, N + 1):
-        ops = [sp.Integer(1), sp.Add(*shares[: i - 1])] + [sp.Integer(0)] * (order - 1)
-        beta_ops.append(ops)
-    # domain versions of the b's (exact field elements) for the linear solve
-    b = {i: {1: beta_ops[i - 1][1]} for i in range(2, N + 1)}
-    if N > 1 and order > 1:
-        # the constant matrix of the unknowns b^(j)_(n+1): probe at order n = 1
-        rho = _forces(A, beta_ops, shares, kk, 1)
-        base = [_target_coeff(A, e, 1) for e in _E(A, beta_ops, rho, masses, kk, 1)]
-        cols = []
-        for j in range(2, N + 1):
-            probe = [list(o) for o in beta_ops]
-            probe[j - 1][2] = sp.Integer(1)
-            rho = _forces(A, probe, shares, kk, 1)
-            got = [_target_coeff(A, e, 1) for e in _E(A, probe, rho, masses, kk, 1)]
-            cols.append([g - b0 for g, b0 in zip(got, base)])
-        M = DomainMatrix([[cols[j][i] for j in range(N - 1)] for i in range(N - 1)],
-                         (N - 1, N - 1), A.domain)
-        try:
-            Minv = M.inv()
-        except Exception as exc:  # pragma: no cover - M is invertible for positive masses
-            raise RuntimeError(f"the consistency matrix is singular: {M.to_Matrix()}") from exc
-        for n in range(1, order):
-            rho = _forces(A, beta_ops, shares, kk, n)
-            rhs = [_target_coeff(A, e, n) for e in _E(A, beta_ops, rho, masses, kk, n)]
-            x = Minv * DomainMatrix([[-v] for v in rhs], (N - 1, 1), A.domain)
-            for idx, j in enumerate(range(2, N + 1)):
-                val = x[idx, 0].element
-                expr = sp.factor(_to_expr(A, val))
-                beta_ops[j - 1][n + 1] = expr
-                b[j][n + 1] = expr
-    top = order - 1
-    rho = _forces(A, beta_ops, shares, kk, top)
-    E = _E(A, beta_ops, rho, masses, kk, top) if N > 1 else []
+        ops.append([F.one, sum(shares[: i - 1], F.zero)] + [F.zero] * (order - 1))
     leftovers = {}
-    for n in range(0, order):
+
+    def record(E, n):
         per = {}
         for idx, e in enumerate(E):
             c = A.coeff_D(e, n)
-            if _target_coeff(A, e, n) and n >= 1:  # pragma: no cover - the solve above
-                raise RuntimeError(f"order D^(k+{n}): b^({idx + 2})_{n + 1} not fixed")
+            c = c - A.R(_target_coeff(A, e, n)) * A.r(n + 1) if n >= 1 else c
             if c:
                 per[idx + 2] = _by_monomial(A, c, k)
         if per:
             leftovers[n] = per
-    return A, beta_ops, shares, share_syms, b, leftovers, rho
+
+    if N == 1 or order == 1:
+        rho = _forces(A, ops, shares, kk, order - 1)
+        if N > 1:
+            record(_E(A, ops, rho, mass, kk, 0), 0)
+        return A, ops, share_exprs, share_syms, leftovers, rho
+    # The unknowns b^(j)_(n+1) enter rho_i at order D^n only as Lap[i][j] D^n r_(n+1)
+    # (the same constants at every order: the linear term of each contact force).
+    # Probe them at n = 1.
+    base = [_target_coeff(A, r, 1) for r in _forces(A, ops, shares, kk, 1)]
+    lap = [[None] * (N - 1) for _ in range(N)]
+    for j in range(2, N + 1):
+        probe = [list(o) for o in ops]
+        probe[j - 1][2] = F.one
+        got = [_target_coeff(A, r, 1) for r in _forces(A, probe, shares, kk, 1)]
+        for i in range(N):
+            lap[i][j - 2] = got[i] - base[i]
+    # E_i = m_i S_i rho_1 - m_1 rho_i: S_i adds b's only at higher orders
+    Mrows = [[mass[i] * lap[0][j] - mass[0] * lap[i][j] for j in range(N - 1)] for i in range(1, N)]
+    try:
+        Minv = DomainMatrix(Mrows, (N - 1, N - 1), F).inv()
+    except Exception as exc:  # pragma: no cover - invertible for positive masses
+        raise RuntimeError(f"the consistency matrix is singular: {Mrows}") from exc
+    record(_E(A, ops, _forces(A, ops, shares, kk, 0), mass, kk, 0), 0)
+    for n in range(1, order):
+        rho = _forces(A, ops, shares, kk, n)
+        E = _E(A, ops, rho, mass, kk, n)
+        rhs = [_target_coeff(A, e, n) for e in E]
+        x = Minv * DomainMatrix([[-v] for v in rhs], (N - 1, 1), F)
+        sol = [x[idx, 0].element for idx in range(N - 1)]
+        for idx in range(N - 1):
+            ops[idx + 1][n + 1] = sol[idx]
+        record(E, n)  # the non-target monomials do not involve b_(n+1)
+    # rho at D^(order-1) still lacks the linear terms of b_order: add them
+    top = order - 1
+    rn = A.D**top * A.r(order)
+    rho = [
+        r + sum((A.R(lap[i][j] * sol[j]) * rn for j in range(N - 1)), A.R.zero)
+        for i, r in enumerate(rho)
+    ]
+    return A, ops, share_exprs, share_syms, leftovers, rho
+
+
+def _verify(masses, hetero, k, order):
+    """Recompute E_i with every b substituted and return the coefficients of the target
+    monomials (all zero when the solve is right; used by the tests)."""
+    A, ops, share_exprs, share_syms, leftovers, rho = _consistency_cached(masses, hetero, k, order)
+    F = A.domain
+    shares = [F.from_sympy(c) for c in share_exprs]
+    kk = A.c(k)
+    rho2 = _forces(A, ops, shares, kk, order - 1)
+    mass = [F.from_sympy(m) for m in masses]
+    E = _E(A, ops, rho2, mass, kk, order - 1) if len(masses) > 1 else []
+    targets = [_target_coeff(A, e, n) for e in E for n in range(1, order)]
+    return targets, [r1 - r2 for r1, r2 in zip(rho, rho2)]
 
 
 @lru_cache(maxsize=64)
@@ -544,26 +567,36 @@ def solve_cell_consistency(masses, stiffness=None, k="k", order: int = 4) -> Cel
     st = normalise_stiffness(stiffness, len(ms))
     kk = normalise_k(k)
     order = check_order(order)
-    A, beta_ops, shares, share_syms, b, leftovers, rho = _consistency_cached(
-        ms, st is not None, kk, order
-    )
-    rep = _share_values(st, kk, len(ms), share_syms)
+    A, rho, b, leftovers, rep = _b_and_leftovers(ms, st, kk, order)
     return CellConsistency(
         masses=ms,
         stiffness=st,
         k=kk,
         order=order,
         shares=compression_shares(st, kk, len(ms)),
-        b={i: {n: _sub(v, rep) for n, v in bi.items()} for i, bi in b.items()},
-        leftovers={
-            n: {i: {m: _sub(c, rep) for m, c in d.items()} for i, d in per.items()}
-            for n, per in leftovers.items()
-        },
+        b=b,
+        leftovers=leftovers,
         rho={
             i + 1: {n: _sub(_poly_expr(A, A.coeff_D(p, n)), rep) for n in range(order)}
             for i, p in enumerate(rho)
         },
     )
+
+
+def _b_and_leftovers(ms, st, kk, order):
+    A, ops, share_exprs, share_syms, leftovers, rho = _consistency_cached(
+        ms, st is not None, kk, order
+    )
+    rep = _share_values(st, kk, len(ms), share_syms)
+    b = {
+        i: {n: _sub(sp.factor(_to_expr(A, ops[i - 1][n])), rep) for n in range(1, order + 1)}
+        for i in range(2, len(ms) + 1)
+    }
+    left = {
+        n: {i: {m: _sub(c, rep) for m, c in d.items()} for i, d in per.items()}
+        for n, per in leftovers.items()
+    }
+    return A, rho, b, left, rep
 
 
 def _share_values(st, k, n, share_syms):
@@ -578,27 +611,25 @@ def _sub(expr, rep):
 
 
 # -- closures and the PDE ----------------------------------------------------------------
-def _closure_Q(A, beta_ops, rho, masses, kk, closure, top):
+def _closure_Q(A, ops, rho, masses, kk, closure, top):
     """Coefficients Q_0..Q_top of ``u_tautau / u_x^k`` (ring elements without D)."""
     N = len(masses)
     M = sp.Add(*masses)
     # u_tt = K D^k u_x^k rho / m and u_tautau = u_tt M / (N k K D^(k+1)): scale M / (N k)
     scale = A.c(M / N) * A.R(A.domain.one / kk.LC)
+    mass = [A.domain.from_sympy(m) for m in masses]
     if closure == "sum":
         lead = A.c(M)
-        total = A.R.zero
-        for p in rho:
-            total += p
-        series = total
+        series = sum(rho, A.R.zero)
         coef = {
-            j: A.c(sp.Add(*[masses[i] * beta_ops[i][j] for i in range(N)]))
+            j: A.R(sum((mass[i] * ops[i][j] for i in range(N)), A.domain.zero))
             for j in range(1, top + 1)
         }
     else:
         i = int(closure[4:]) - 1
         lead = A.c(masses[i])
         series = rho[i]
-        coef = {j: A.c(masses[i] * beta_ops[i][j]) for j in range(1, top + 1)}
+        coef = {j: A.R(mass[i] * ops[i][j]) for j in range(1, top + 1)}
     inv_lead = A.R(A.domain.one / lead.LC)
     Q = []
     for n in range(0, top + 1):
@@ -617,12 +648,10 @@ def _closure_Q(A, beta_ops, rho, masses, kk, closure, top):
 @lru_cache(maxsize=128)
 def _pde(masses, hetero: bool, k, order, closure):
     """q, terms and (G, H, I), written in the share symbols when ``hetero``."""
-    A, beta_ops, shares, share_syms, b, leftovers, rho = _consistency_cached(
-        masses, hetero, k, order
-    )
+    A, ops, share_exprs, share_syms, leftovers, rho = _consistency_cached(masses, hetero, k, order)
     top = order - 2
     kk = A.c(k)
-    Q = _closure_Q(A, beta_ops, rho, masses, kk, closure, top)
+    Q = _closure_Q(A, ops, rho, masses, kk, closure, top)
     if Q and Q[0] != A.r(2):  # pragma: no cover - the time scale is the momentum sum's
         raise RuntimeError(f"leading order of the PDE is not u_x^(k-1) u_xx: {Q[0]}")
     q = {n: _poly_expr(A, p) for n, p in enumerate(Q)}
@@ -676,8 +705,15 @@ class CellDerivation:
         (it vanishes by the symmetry of the acoustic dispersion).
     tau : sympy.Expr
         The rescaled time in t.
-    wave : TravellingWave or None
-        beq8-eq6 for G, H, I (beta, B, existence conditions).
+    beta, B_over_Vs : sympy.Expr or None
+        Wavenumber of the arch (1/D) and ``B / V_s^(2/(k-1))`` (eq6), the fields of
+        :func:`lwa.symbolic.travelling.reduce_travelling_wave` for these G, H, I.
+    condition_beta, condition_B : sympy.Expr or None
+        Must both be positive for the arch to exist (``G + H + I`` and
+        ``2(G+H+I) - (k-1)(H + (4-k) I)``).
+    ghi_shares, share_values
+        G, H, I in the share symbols ``c1..c(N-1)`` and their values (unequal
+        stiffness only), from which the fields above are computed.
     """
 
     masses: tuple
@@ -696,29 +732,40 @@ class CellDerivation:
     I: sp.Expr | None = None
     odd_terms: dict = field(default_factory=dict)
     tau: sp.Expr | None = None
-    wave: TravellingWave | None = field(default=None, repr=False)
+    beta: sp.Expr | None = None
+    B_over_Vs: sp.Expr | None = None
+    condition_beta: sp.Expr | None = None
+    condition_B: sp.Expr | None = None
+    ghi_shares: tuple | None = field(default=None, repr=False, compare=False)
+    share_values: tuple = field(default=(), repr=False, compare=False)
 
     @property
     def N(self) -> int:
         """Number of beads in the cell."""
         return len(self.masses)
 
-    @property
-    def beta(self):
-        """Wavenumber of the arch (1/D), ``(k - 1) / (2 sqrt(G + H + I))``."""
-        return None if self.wave is None else self.wave.beta
-
-    @property
-    def B_over_Vs(self):
-        """``B / V_s^(2/(k-1))``: peak strain per power of the rescaled speed."""
-        return None if self.wave is None else self.wave.B_over_Vs
+    @cached_property
+    def wave(self) -> TravellingWave | None:
+        """The full travelling-wave reduction (beq8-eq6) for G, H, I (computed on first
+        use: p1, p2, a, mu, eta, sigma, s and the p-forms)."""
+        if self.ghi_shares is None:
+            return None
+        wave = reduce_travelling_wave(*self.ghi_shares, self.k, tidy=False)
+        rep = dict(self.share_values)
+        if not rep:
+            return wave
+        return TravellingWave(
+            **{
+                name: (getattr(wave, name).subs(rep) if name != "k" else wave.k)
+                for name in TravellingWave.__dataclass_fields__
+            }
+        )
 
 
 def _derive_cell_uncached(masses, stiffness, k, order, closure) -> CellDerivation:
-    cons = solve_cell_consistency(masses, stiffness, k, order)
+    _, _, b, leftovers, rep = _b_and_leftovers(masses, stiffness, k, order)
     N = len(masses)
     q, terms, GHI, share_syms = _pde(masses, stiffness is not None, k, order, closure)
-    rep = _share_values(stiffness, k, N, share_syms)
     K = effective_stiffness(stiffness, k, N)
     M = sp.Add(*masses)
     tau = _t * sp.sqrt(N * k * K * _D ** (k + 1) / M)
@@ -728,29 +775,29 @@ def _derive_cell_uncached(masses, stiffness, k, order, closure) -> CellDerivatio
         k=k,
         order=order,
         closure=closure,
-        shares=cons.shares,
+        shares=compression_shares(stiffness, k, N),
         K=K,
-        b=cons.b,
-        leftovers=cons.leftovers,
+        b=b,
+        leftovers=leftovers,
         q={n: _sub(e, rep) for n, e in q.items()},
         terms={n: {m: _sub(c, rep) for m, c in t.items()} for n, t in terms.items()},
         odd_terms={m: _sub(c, rep) for m, c in terms.get(1, {}).items()},
         tau=tau,
+        share_values=tuple(rep.items()),
     )
     if GHI is not None:
-        # the reduction is exact in the shares c_i (rational); values substituted after
-        G, H, I = GHI
-        wave = reduce_travelling_wave(G, H, I, k)
-        if rep:
-            wave = TravellingWave(
-                **{
-                    name: (getattr(wave, name).subs(rep) if name != "k" else wave.k)
-                    for name in TravellingWave.__dataclass_fields__
-                }
-            )
-            G, H, I = (sp.factor(e.subs(rep)) for e in GHI)
-        out.update(G=G, H=H, I=I, wave=wave)
+        # the reduction is exact (rational) in the share symbols; values substituted after
+        fields = {
+            name: _sub_plain(wave_field(name, *GHI, k), rep)
+            for name in ("beta", "B_over_Vs", "condition_beta", "condition_B")
+        }
+        G, H, I = (_sub(e, rep) for e in GHI)
+        out.update(G=G, H=H, I=I, ghi_shares=GHI, **fields)
     return CellDerivation(**out)
+
+
+def _sub_plain(expr, rep):
+    return expr.subs(rep) if rep else expr
 
 
 @lru_cache(maxsize=128)

@@ -26,7 +26,13 @@ from functools import lru_cache
 
 import sympy as sp
 
-__all__ = ["TravellingWave", "reduce_travelling_wave", "arch_ode_residual", "NoSolitaryWave"]
+__all__ = [
+    "TravellingWave",
+    "reduce_travelling_wave",
+    "wave_field",
+    "arch_ode_residual",
+    "NoSolitaryWave",
+]
 
 
 class NoSolitaryWave(ValueError):
@@ -122,7 +128,7 @@ def _split_power(term: sp.Expr, z: sp.Symbol) -> tuple[sp.Expr, sp.Expr]:
     return coeff, sp.expand(expo)
 
 
-def reduce_travelling_wave(G, H, I, k) -> TravellingWave:
+def reduce_travelling_wave(G, H, I, k, *, tidy: bool = True) -> TravellingWave:
     """Carry out the travelling-wave reduction of eq4 for given G, H, I and k.
 
     The reduction is derived once per k with G, H, I as free symbols (memoised) and the
@@ -135,6 +141,9 @@ def reduce_travelling_wave(G, H, I, k) -> TravellingWave:
         or plain symbols).
     k : sympy.Expr
         Contact exponent.
+    tidy : bool, default True
+        Factor the bases of the unreduced p-forms ``beta_of_p`` and ``B_of_p``; with
+        False they are plain substitutions (same values, faster for large G, H, I).
 
     Returns
     -------
@@ -153,26 +162,49 @@ def reduce_travelling_wave(G, H, I, k) -> TravellingWave:
     if all(a == b for a, b in rep.items()):
         return generic
     values = {}
+    roots = None
     for name in TravellingWave.__dataclass_fields__:
-        val = getattr(generic, name)
-        if name == "k":
-            values[name] = val
-        elif name in ("G", "H", "I"):
-            values[name] = rep[getattr(generic, name)]
-        elif name in ("B", "B_over_Vs", "beta_of_p", "B_of_p"):
-            # (ratio)**(exponent): tidy the ratio, keep the power
-            values[name] = val.subs(rep).replace(
-                lambda e: e.is_Pow and not e.exp.is_Integer,
-                lambda e: sp.Pow(sp.factor(sp.cancel(e.base)), e.exp),
-            )
-        elif name in ("p1", "p2"):
-            values[name] = _roots(G, H, I)[0 if name == "p1" else 1]
+        if name in ("p1", "p2"):
+            roots = _roots(G, H, I) if roots is None else roots
+            values[name] = roots[0 if name == "p1" else 1]
         else:
-            values[name] = sp.factor(sp.cancel(val.subs(rep)))
+            values[name] = wave_field(name, G, H, I, k, tidy=tidy)
     return TravellingWave(**values)
 
 
 _G, _H, _I = sp.symbols("G H I", positive=True)
+
+
+def wave_field(name: str, G, H, I, k, *, tidy: bool = True) -> sp.Expr:
+    """One field of :func:`reduce_travelling_wave` (the same expression), alone.
+
+    Examples
+    --------
+    >>> import sympy as sp
+    >>> G, H, I = sp.Rational(-1, 96), sp.Rational(1, 12), sp.Rational(1, 12)  # monomer
+    >>> wave_field("beta", G, H, I, sp.Rational(3, 2))
+    sqrt(10)/5
+    """
+    if name not in TravellingWave.__dataclass_fields__:
+        raise ValueError(f"name={name!r}: not a field of TravellingWave")
+    generic = _reduce_generic(k)
+    rep = {_G: G, _H: H, _I: I}
+    val = getattr(generic, name)
+    if name == "k":
+        return val
+    if name in ("G", "H", "I"):
+        return rep[val]
+    if name in ("p1", "p2"):
+        return _roots(G, H, I)[0 if name == "p1" else 1]
+    if name in ("beta_of_p", "B_of_p") and not tidy:
+        return val.subs(rep)
+    if name in ("B", "B_over_Vs", "beta_of_p", "B_of_p"):
+        # (ratio)**(exponent): tidy the ratio, keep the power
+        return val.subs(rep).replace(
+            lambda e: e.is_Pow and not e.exp.is_Integer,
+            lambda e: sp.Pow(sp.factor(sp.cancel(e.base)), e.exp),
+        )
+    return sp.factor(sp.cancel(val.subs(rep)))
 
 
 def _roots(G, H, I):
