@@ -6,6 +6,8 @@ Usage::
     python derivations/generate.py --check      # exit 1 if a checked-in copy is stale
     python derivations/generate.py --derivation --k 3/2 -o derivations/k3_2.md
     python derivations/generate.py --tables --k 7/4 --order 6 -o tables/   # any k
+    python derivations/generate.py --cell-derivation   # derivations/cell_trimer_k3_2.md
+    python derivations/generate.py --paper-cells       # derivations/paper_cells.md
 
 The module is a thin user of :mod:`lwa.symbolic`; nothing here derives anything itself.
 """
@@ -20,10 +22,102 @@ from lwa.symbolic import codegen
 from lwa.symbolic.document import derivation_markdown
 
 GENERATED = Path(__file__).resolve().parents[1] / "lwa" / "symbolic" / "generated"
+HERE = Path(__file__).resolve().parent
 FILES = {
     "coefficients.json": codegen.render_json,
     "coefficients.tex": codegen.render_tex,
     "closed_forms.py": codegen.render_module,
+}
+
+#: The paper's periodic chains beyond the 1:1 dimer: (materials, cell counts).
+PAPER_CELLS = (
+    ("steel:ptfe", "2:1"),
+    ("steel:ptfe", "3:1"),
+    ("steel:ptfe", "4:1"),
+    ("steel:ptfe", "5:1"),
+    ("steel:ptfe", "1:2"),
+    ("steel:ptfe", "1:5"),
+    ("steel:bronze:ptfe", "1:1:1"),
+    ("steel:glass:nylon", "1:1:1"),
+    ("steel:ptfe:rubber", "1:1:1"),
+)
+
+
+def render_cell_derivation() -> str:
+    """The trimer (m1, m2, m3) at k = 3/2, closures bead1 and sum."""
+    from lwa.symbolic.cell_document import cell_derivation_markdown
+
+    return cell_derivation_markdown(k="3/2", order=4, closures=("bead1", "sum"), n=3)
+
+
+def paper_cell(materials: str, cell: str):
+    """Bead names, masses (kg) and Hertz stiffnesses (N/m^(3/2)) of one cell, bead 1
+    first, contact i between bead i and bead i+1 (the last to the next cell), from the
+    material table as ``lwa simulate`` builds chains (all beads of one diameter)."""
+    from lwa.chain.materials import get_material, hertz_coefficient
+
+    names = materials.split(":")
+    counts = [int(c) for c in cell.split(":")]
+    seq = [n for n, c in zip(names, counts, strict=True) for _ in range(c)]
+    mats = [get_material(n) for n in seq]
+    N = len(mats)
+    stiff = [hertz_coefficient(mats[i], mats[(i + 1) % N]) for i in range(N)]
+    return seq, [m.mass for m in mats], stiff
+
+
+def render_paper_cells() -> str:
+    """Markdown table of the theory's pulse for the paper's cells, every labelling."""
+    from lwa.chain.materials import PAPER_DIAMETER
+    from lwa.symbolic.cell_numeric import cell_prediction
+
+    D = PAPER_DIAMETER
+    L = [
+        f"<!-- {codegen.HEADER} (python derivations/generate.py --paper-cells) -->",
+        "",
+        "# Long-wave theory of the paper's periodic chains (k = 3/2, order 4)",
+        "",
+        "Masses and Hertz stiffness of every contact from `lwa.chain.materials` (beads of "
+        f"diameter {D * 1e3:g} mm, so the mean bead spacing is D = {D * 1e3:g} mm). "
+        "Widths are the full arch support pi/beta and the FWHMs of the strain and of "
+        "the contact force, all in units of D (beads). `labelling` lists the cell from "
+        "the bead that carries u (bead 1); every cyclic relabelling describes the same "
+        "chain, and the theory's answer depends on it. `odd` is the size of the D^1 term "
+        "that the bead-1 closure adds to eq4 (dropped; 0 when bead 1 is a mirror centre). "
+        "`c [m/s]` is sqrt(N k K D^(k+1)/M), the physical speed per unit V_s. "
+        "'-' marks no arch (the failed condition is given by `lwa.symbolic.cell_numeric`).",
+        "",
+        "| chain | labelling | width bead1 | width sum | FWHM strain bead1 | FWHM strain sum "
+        "| FWHM force bead1 | FWHM force sum | B/V_s^4 sum | odd | c [m/s] |",
+        "|---|---|---|---|---|---|---|---|---|---|---|",
+    ]
+
+    def f(x, nd=3):
+        return "-" if x is None else f"{x:.{nd}f}"
+
+    for materials, cell in PAPER_CELLS:
+        seq, masses, stiff = paper_cell(materials, cell)
+        N = len(seq)
+        for r in range(N):
+
+            def rot(x, r=r):
+                return list(x[r:]) + list(x[:r])
+
+            p1 = cell_prediction(rot(masses), rot(stiff), k="3/2", closure="bead1")
+            ps = cell_prediction(rot(masses), rot(stiff), k="3/2", closure="sum")
+            speed = ps.speed_factor_per_D * D ** ((ps.k + 1) / 2)
+            L.append(
+                f"| {materials} {cell} | {':'.join(rot(seq))} | {f(p1.width)} | "
+                f"{f(ps.width)} | {f(p1.fwhm_strain)} | {f(ps.fwhm_strain)} | "
+                f"{f(p1.fwhm_force)} | {f(ps.fwhm_force)} | {f(ps.amplitude_constant)} | "
+                f"{p1.odd_term:.3f} | {speed:.1f} |"
+            )
+    return "\n".join(L) + "\n"
+
+
+#: Generated documents in derivations/ (checked by --check and tests).
+DOCS = {
+    "cell_trimer_k3_2.md": render_cell_derivation,
+    "paper_cells.md": render_paper_cells,
 }
 
 
@@ -43,8 +137,41 @@ def main(argv=None) -> int:
     ap.add_argument("--k", default="k", help="contact exponent for --derivation / --tables")
     ap.add_argument("--order", type=int, default=4)
     ap.add_argument("--closure", default="m1", choices=["m1", "m2", "sum"])
+    ap.add_argument(
+        "--cell-derivation",
+        action="store_true",
+        help="write derivations/cell_trimer_k3_2.md (the trimer at k = 3/2)",
+    )
+    ap.add_argument(
+        "--paper-cells",
+        action="store_true",
+        help="write derivations/paper_cells.md (the paper's N1:N2 dimers and trimers)",
+    )
     ap.add_argument("-o", "--output", help="output file for --derivation (default stdout)")
     args = ap.parse_args(argv)
+    docs = [
+        n
+        for n, flag in (
+            ("cell_trimer_k3_2.md", args.cell_derivation),
+            ("paper_cells.md", args.paper_cells),
+        )
+        if flag
+    ]
+    if docs:
+        stale = []
+        for name in docs:
+            text = DOCS[name]()
+            path = HERE / name
+            if args.check:
+                if not path.exists() or path.read_text() != text:
+                    stale.append(name)
+            else:
+                path.write_text(text)
+                print(f"wrote {path}")
+        if stale:
+            print("stale: " + ", ".join(stale), file=sys.stderr)
+            return 1
+        return 0
     if args.derivation:
         text = derivation_markdown(args.k, args.order, args.closure)
         if args.output:

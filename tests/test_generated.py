@@ -58,3 +58,14 @@ def test_generated_code_matches_lambdify(closure, name):
         # ill-conditioned in any arithmetic: compare away from it
         ok &= closed_forms.FUNCTIONS[closure]["condition_B"](omega, k, 1.0) > 1e-2
     assert np.all(np.abs(got[ok] - want[ok]) <= atol + rtol[ok] * np.abs(want[ok]))
+
+
+@pytest.mark.parametrize("k, name", [("k", "derivation_k.md"), ("3/2", "derivation_k3_2.md")])
+def test_derivation_documents_are_fresh(k, name):
+    from lwa.symbolic.document import derivation_markdown
+
+    path = Path(__file__).resolve().parents[1] / "derivations" / name
+    assert path.read_text() == derivation_markdown(k, 4, "m1"), (
+        f"derivations/{name} is stale: python derivations/generate.py --derivation "
+        f"--k {k} -o derivations/{name}"
+    )
