@@ -1,5 +1,7 @@
 """The long-wavelength theory, exact (SymPy): lattice -> consistency -> PDE -> arch."""
 
+from .cell import CellDerivation, cell_closures, cell_symbols, derive_cell
+from .cell_numeric import CellPrediction, cell_prediction
 from .consistency import ConsistencyResult, OrderResult, solve_consistency
 from .derive import SYMBOLS, Derivation, derive
 from .pde import CLOSURES, PDEResult, reduce_pde
@@ -8,6 +10,8 @@ from .travelling import NoSolitaryWave, TravellingWave, arch_ode_residual, reduc
 
 __all__ = [
     "CLOSURES",
+    "CellDerivation",
+    "CellPrediction",
     "ConsistencyResult",
     "Derivation",
     "NoSolitaryWave",
@@ -16,7 +20,11 @@ __all__ = [
     "SYMBOLS",
     "TravellingWave",
     "arch_ode_residual",
+    "cell_closures",
+    "cell_prediction",
+    "cell_symbols",
     "derive",
+    "derive_cell",
     "normalise_k",
     "reduce_pde",
     "reduce_travelling_wave",

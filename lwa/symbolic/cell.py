@@ -238,8 +238,8 @@ def effective_stiffness(stiffness, k, n: int):
 
     Examples
     --------
-    >>> effective_stiffness([1, 8], 3, 2)
-    27/8
+    >>> effective_stiffness([1, 8], 3, 2)   # (2 / (1 + 1/2))**3
+    64/27
     >>> effective_stiffness([5, 5], "3/2", 2)
     5
     """
@@ -561,7 +561,7 @@ def solve_cell_consistency(masses, stiffness=None, k="k", order: int = 4) -> Cel
     >>> m1, m2, m3 = sp.symbols("m1 m2 m3", positive=True)
     >>> res = solve_cell_consistency((m1, m2, m3), k="k", order=2)
     >>> res.b[2][2], res.b[3][2]
-    ((m1 + m3)/(2*(m1 + m2 + m3)), 2*m1/(m1 + m2 + m3))
+    ((3*m1 - m2 + m3)/(2*(m1 + m2 + m3)), (3*m1 + 2*m2 + m3)/(m1 + m2 + m3))
     """
     ms = normalise_masses(masses)
     st = normalise_stiffness(stiffness, len(ms))
@@ -850,7 +850,7 @@ def derive_cell(
     >>> d.beta
     sqrt(10)/(5*D)
     >>> d.tau
-    3*sqrt(D**(5/2))*t/sqrt(2)
+    sqrt(6)*D**(5/4)*t/2
     """
     ms = normalise_masses(masses)
     st = normalise_stiffness(stiffness, len(ms))

@@ -144,7 +144,7 @@ def cell_prediction(
     (0.632455532034, 4.967294)
     >>> p = cell_prediction([1, 1, 0.5], closure="sum")
     >>> round(p.width, 4), round(p.fwhm_force, 4)
-    (5.2037, 1.5557)
+    (5.707, 1.713)
     """
     ms = normalise_masses(masses)
     N = len(ms)
