@@ -51,6 +51,24 @@ b's, and every other monomial of that order is a *leftover*, returned and never 
 Closures (which equation the PDE is read from): ``"bead1"`` .. ``"beadN"`` (for N = 2
 also the dimer names ``"m1"`` and ``"m2"``) and ``"sum"``, the momentum sum over the
 cell. They agree where the consistency holds and differ by multiples of the leftovers.
+
+What the theory does with the labelling of the cell
+---------------------------------------------------
+A cyclic relabelling (another bead first) describes the same chain but puts u on
+another bead. Exact statements (tests/test_cells.py):
+
+* ``tau`` and ``I`` (the linear dispersion, checked against the lattice's acoustic
+  branch) do not depend on the labelling or the closure; G and H, hence beta and B, do.
+* For N >= 3 the ansatz already leaves leftovers at ``D^(k+2)`` (the dimer's first are at
+  ``D^(k+3)``) unless all beads are equal; the bead closures then carry a D^1 term
+  ``u_x^(k-2) u_xx^2`` that eq4 lacks (for the trimer ``-(k-1)(m2 - m3)/(2M)``). It
+  vanishes when bead 1 is a mirror centre of the chain and for the sum closure; it is
+  reported in :attr:`CellDerivation.odd_terms` and dropped from the travelling wave.
+* The bead-1 closure gives the same G, H, I for mirror-image labellings (u on a bead
+  whose left and right neighbours are swapped); the sum closure does not (its cell is
+  the N beads to the right of bead 1).
+* The doubled cell ``(1, w, 1, w)`` gives exactly the dimer ``(1, w)`` (b's, G, H, I,
+  tau, beta in units of the same D, amplitude law) for the corresponding closures.
 """
 
 from __future__ import annotations
