@@ -1,0 +1,153 @@
+"""The paper's long-wavelength theory as registered models, one per closure.
+
+The single-field consistency ansatz (eq3) is inconsistent at ``D^(k+3)`` whenever
+m1 != m2, so the PDE (eq4) depends on which equation of motion it is read from (see
+:mod:`lwa.symbolic.pde`). Each closure of :data:`lwa.symbolic.CLOSURES` is one model:
+
+* ``m1``: the equation of the cell's first bead (the paper's closure, beq5-beq7);
+* ``m2``: the equation of the second bead;
+* ``sum``: the momentum-conserving total force on a cell.
+
+The numbers come from the generated closed forms through :mod:`lwa.theory` (no SymPy at
+run time). The models cover two-bead cells (and the monomer) with equal contact
+stiffnesses; for any other cell they report that they do not apply.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from .. import theory
+from ..cell import Cell
+from .base import Model, register
+
+__all__ = ["ClosureModel", "CLOSURE_STYLES", "cos_arch"]
+
+#: Colour of each closure's lines (the closure names come from lwa.symbolic.CLOSURES).
+CLOSURE_STYLES = {
+    "m1": {"color": "C0"},
+    "m2": {"color": "C3"},
+    "sum": {"color": "C2"},
+}
+
+_DESCRIPTIONS = {
+    "m1": "paper's LWA, PDE from the first bead's equation (beq5-beq7)",
+    "m2": "paper's ansatz, PDE from the second bead's equation",
+    "sum": "paper's ansatz, PDE from the momentum-conserving sum over the cell",
+}
+
+
+def cos_arch(xi, B, beta, power, xi0=0.0) -> np.ndarray:
+    """One arch ``B cos^power(beta (xi - xi0))``, zero outside ``|beta (xi - xi0)| <= pi/2``.
+
+    The shape of eq6 with ``power = 2/(k-1)`` (strain) or ``2k/(k-1)`` (force).
+
+    Examples
+    --------
+    >>> cos_arch([0.0, 1.0, 3.0], 2.0, 0.5, 4).round(6).tolist()
+    [2.0, 1.08293, 0.0]
+    """
+    ph = beta * (np.asarray(xi, dtype=float) - xi0)
+    c = np.cos(np.clip(ph, -np.pi / 2, np.pi / 2))
+    return np.where(np.abs(ph) <= np.pi / 2, B * np.clip(c, 0.0, None) ** power, 0.0)
+
+
+class ClosureModel(Model):
+    """The arch ``v = B cos^(2/(k-1))(beta xi)`` (eq6) of one closure of eq3-eq4.
+
+    Parameters
+    ----------
+    closure : str
+        One of :data:`lwa.symbolic.CLOSURES`.
+
+    Examples
+    --------
+    >>> from lwa.cell import Cell
+    >>> from lwa.models import get_model
+    >>> p = get_model("m1").predict(Cell.dimer(1.0))
+    >>> round(p.beta, 6), round(p.fwhm_strain, 4)      # monomer: beta = sqrt(10)/5
+    (0.632456, 1.8084)
+    """
+
+    def __init__(self, closure: str):
+        self.closure = closure
+        self.name = closure
+        self.description = _DESCRIPTIONS.get(closure, f"closure {closure} of eq3-eq4")
+        self.style = dict(CLOSURE_STYLES.get(closure, {}))
+
+    def _omega(self, cell: Cell):
+        c = cell.reduced()
+        if c.n > 2:
+            return None, f"the {self.name} closure is derived for two-bead cells (got {c.n} beads)"
+        if not c.uniform_stiffness:
+            return None, f"the {self.name} closure is derived for equal contact stiffnesses"
+        return (1.0 if c.n == 1 else c.masses[1] / c.masses[0]), ""
+
+    def existence(self, cell: Cell) -> tuple[bool, str]:
+        omega, why = self._omega(cell)
+        if omega is None:
+            return False, why
+        ok_beta, ok_B = (bool(v) for v in theory.existence(omega, cell.k, self.closure))
+        if ok_beta and ok_B:
+            return True, ""
+        try:
+            theory.beta(omega, cell.k, 1.0, self.closure)
+        except theory.NoSolitaryWave as exc:
+            return False, str(exc).split(" (pass on_missing")[0]
+        return False, "no arch"  # pragma: no cover - beta raises where existence fails
+
+    def _call(self, fn, cell, *args):
+        omega, _ = self._omega(cell)
+        if omega is None:
+            return math.nan
+        return float(fn(omega, cell.k, *args, closure=self.closure, on_missing="nan"))
+
+    def beta(self, cell: Cell) -> float:
+        return self._call(theory.beta, cell, 1.0)
+
+    def width(self, cell: Cell) -> float:
+        return self._call(theory.width, cell, 1.0)
+
+    def fwhm_strain(self, cell: Cell) -> float:
+        return self._call(theory.fwhm_strain, cell, 1.0)
+
+    def fwhm_force(self, cell: Cell) -> float:
+        return self._call(theory.fwhm_force, cell, 1.0)
+
+    def amplitude_constant(self, cell: Cell) -> float:
+        return self._call(theory.amplitude_constant, cell)
+
+    def profile(self, xi, cell: Cell, Vs: float = 1.0) -> np.ndarray:
+        xi = np.asarray(xi, dtype=float)
+        if not self.exists(cell):
+            return np.full(xi.shape, np.nan)
+        B = self.amplitude_constant(cell) * Vs ** (2.0 / (cell.k - 1.0))
+        return cos_arch(xi, B, self.beta(cell), 2.0 / (cell.k - 1.0))
+
+    _CURVES = {
+        "beta": lambda o, k, c: theory.beta(o, k, 1.0, c, on_missing="nan"),
+        "width": lambda o, k, c: theory.width(o, k, 1.0, c, on_missing="nan"),
+        "fwhm_strain": lambda o, k, c: theory.fwhm_strain(o, k, 1.0, c, on_missing="nan"),
+        "fwhm_force": lambda o, k, c: theory.fwhm_force(o, k, 1.0, c, on_missing="nan"),
+        "amplitude_constant": lambda o, k, c: theory.amplitude_constant(o, k, c, on_missing="nan"),
+    }
+
+    def curve(self, quantity: str, omega, k: float) -> np.ndarray:
+        """Vectorised over omega (the closed forms); NaN where no arch exists."""
+        if quantity not in self._CURVES:
+            raise ValueError(f"quantity={quantity!r} is not allowed; use {', '.join(self._CURVES)}")
+        omega = np.asarray(omega, dtype=float)
+        y = np.asarray(self._CURVES[quantity](omega, k, self.closure), dtype=float)
+        return np.where(theory.exists(omega, k, self.closure), y, np.nan)
+
+
+def _register_closures() -> None:
+    from ..generated.closed_forms import EXPRESSIONS
+
+    for closure in EXPRESSIONS:  # the closures the generated file holds
+        register(ClosureModel(closure))
+
+
+_register_closures()
