@@ -58,4 +58,3 @@ def test_generated_code_matches_lambdify(closure, name):
         # ill-conditioned in any arithmetic: compare away from it
         ok &= closed_forms.FUNCTIONS[closure]["condition_B"](omega, k, 1.0) > 1e-2
     assert np.all(np.abs(got[ok] - want[ok]) <= atol + rtol[ok] * np.abs(want[ok]))
-
