@@ -345,3 +345,15 @@ def test_mirror_labelling_bead1_closure():
     sa = derive_cell((m1, m2, m3), k="3/2", closure="sum")
     sb = derive_cell((m1, m3, m2), k="3/2", closure="sum")
     assert not _same(sa.G, sb.G)
+
+
+def test_to_dict_round_trips():
+    import json
+
+    c = derive_cell([1, 2, 3], [1, 4, 9], k=2, closure="sum")
+    d = json.loads(json.dumps(c.to_dict()))
+    assert _same(sp.sympify(d["G"], locals={"D": D}), c.G)
+    assert _same(sp.sympify(d["beta"], locals={"D": D}), c.beta)
+    assert d["closure"] == "sum" and d["stiffness"] == ["1", "4", "9"]
+    assert set(d["b"]) == {"2", "3"} and set(d["b"]["2"]) == {"1", "2", "3", "4"}
+    assert "mean bead spacing" in d["conventions"]

@@ -762,6 +762,52 @@ class CellDerivation:
         """Number of beads in the cell."""
         return len(self.masses)
 
+    def to_dict(self) -> dict:
+        """JSON-ready record (every expression as a string ``sympy.sympify`` reads back).
+
+        Keys: ``conventions``, ``masses``, ``stiffness`` (null for equal contacts), ``k``,
+        ``order``, ``closure``, ``shares``, ``K``, ``tau``, ``b`` (``{"i": {"n": ...}}``),
+        ``leftovers`` (``{"n": {"i": {monomial: coefficient}}}``), ``odd_terms``, ``G``,
+        ``H``, ``I``, ``beta``, ``B_over_Vs``, ``condition_beta``, ``condition_B``.
+
+        Examples
+        --------
+        >>> derive_cell([1, 1, 1], k="3/2", cache=False).to_dict()["beta"]
+        'sqrt(10)/(5*D)'
+        """
+
+        def s(e):
+            return None if e is None else str(e)
+
+        return {
+            "conventions": (
+                "Lattice m_i w_i'' = A_i (w_{i+1}-w_i)^k - A_{i-1} (w_i-w_{i-1})^k, u = w_1; "
+                "D = mean bead spacing (cell length N*D), lengths in units of D; "
+                "tau = t*sqrt(N*k*K*D**(k+1)/M), M = sum of masses, "
+                "K = (N/sum_j A_j**(-1/k))**k; V_s = dx/dtau; "
+                "u_tautau = u_x^(k-1) u_xx + G u_x^(k-3) u_xx^3 + H u_x^(k-2) u_xx u_xxx "
+                "+ I u_x^(k-1) u_4x (G, H, I include D**2); v = u_x = B cos(beta xi)**(2/(k-1))"
+            ),
+            "masses": [s(m) for m in self.masses],
+            "stiffness": None if self.stiffness is None else [s(a) for a in self.stiffness],
+            "k": s(self.k),
+            "order": self.order,
+            "closure": self.closure,
+            "shares": [s(c) for c in self.shares],
+            "K": s(self.K),
+            "tau": s(self.tau),
+            "b": {str(i): {str(n): s(v) for n, v in bi.items()} for i, bi in self.b.items()},
+            "leftovers": {
+                str(n): {str(i): {s(m): s(c) for m, c in mons.items()} for i, mons in per.items()}
+                for n, per in self.leftovers.items()
+            },
+            "odd_terms": {s(m): s(c) for m, c in self.odd_terms.items()},
+            **{
+                name: s(getattr(self, name))
+                for name in ("G", "H", "I", "beta", "B_over_Vs", "condition_beta", "condition_B")
+            },
+        }
+
     @cached_property
     def wave(self) -> TravellingWave | None:
         """The full travelling-wave reduction (beq8-eq6) for G, H, I (computed on first
