@@ -7,21 +7,30 @@ them; ``lwa check`` (:mod:`paper_checks.cli`) prints the table and writes the re
 See ``docs/paper_checks.md``.
 """
 
-from .context import Context
-from .registry import REGISTRY, TOLERANCES, VERDICTS, Claim, Outcome, Row, check, decide
-from .runner import count_verdicts, load_sections, run_checks
+from importlib import import_module
 
-__all__ = [
-    "Claim",
-    "Context",
-    "Outcome",
-    "REGISTRY",
-    "Row",
-    "TOLERANCES",
-    "VERDICTS",
-    "check",
-    "count_verdicts",
-    "decide",
-    "load_sections",
-    "run_checks",
-]
+_EXPORTS = {
+    "Context": ".context",
+    "Claim": ".registry",
+    "Outcome": ".registry",
+    "REGISTRY": ".registry",
+    "Row": ".registry",
+    "TOLERANCES": ".registry",
+    "VERDICTS": ".registry",
+    "check": ".registry",
+    "decide": ".registry",
+    "count_verdicts": ".runner",
+    "load_sections": ".runner",
+    "run_checks": ".runner",
+}
+
+__all__ = sorted(_EXPORTS)
+
+
+def __getattr__(name):
+    # imported on first use: registering `lwa check` on the CLI must not load the solver
+    if name in _EXPORTS:
+        value = getattr(import_module(_EXPORTS[name], __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

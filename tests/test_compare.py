@@ -4,6 +4,8 @@ The bounds below were measured with the stated chain (200 beads, window contacts
 kick velocities 0.5 and 1); the measured value stands beside each bound.
 """
 
+import csv
+import io
 import json
 import math
 
@@ -159,8 +161,10 @@ def test_tables(small_sweep, tmp_path):
     assert len(lines) == 4
     head = lines[0].split(",")
     assert "heavy_m1_err_fwhm_strain" in head and "light_sum_amplitude_constant" in head
-    row = dict(zip(head, lines[1].split(","), strict=True))
+    row = next(csv.DictReader(io.StringIO(text)))  # reasons contain commas: quoted
+    assert set(row) == set(head) and len(row) == len(head)
     assert row["heavy_m2_exists"] == "False" and row["heavy_m2_fwhm_strain"] == ""
+    assert "G + H + I" in row["heavy_m2_reason"]
     md = markdown_table(small_sweep)
     assert "no solution" in md and "| 0.27 |" in md
     d = json.loads(json.dumps(small_sweep.to_dict()))
@@ -222,7 +226,7 @@ def test_bad_closure_and_velocities():
 @pytest.mark.parametrize(
     "argv, match",
     [
-        (["--k", "1"], "--k=1"),
+        (["--k", "1"], "--k='1'"),
         (["--omega", "0:1:3"], "--omega"),
         (["--omega", "a,b"], "--omega"),
         (["--closure", "m3"], "--model='m3'"),

@@ -1,5 +1,6 @@
 """The house: Cell, validators, the model registry, and a toy model seen everywhere."""
 
+import csv
 import json
 import math
 
@@ -173,8 +174,7 @@ def test_toy_model_in_lwa_compare(toy, tmp_path, capsys):
     m1 = preds[("m1", "heavy")]
     assert m1["fwhm_strain"] == theory.fwhm_strain(0.5, 1.5)
     # the error columns of the table are (model - measured)/measured of the same run
-    csv = (tmp_path / "table.csv").read_text().splitlines()
-    head, vals = csv[0].split(","), csv[1].split(",")
-    got = dict(zip(head, vals))
+    with open(tmp_path / "table.csv", newline="") as fh:
+        got = next(csv.DictReader(fh))
     want = (2.5 - row["fwhm_strain"]) / row["fwhm_strain"]
     assert float(got["heavy_toy_err_fwhm_strain"]) == pytest.approx(want, rel=1e-7)

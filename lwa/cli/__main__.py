@@ -1,5 +1,5 @@
 """``python -m lwa.cli``: the ``lwa`` command."""
 
-from .main import main
+from .command import main
 
 raise SystemExit(main())

@@ -1,7 +1,7 @@
 """Shared argument parsers of the ``lwa`` command and its one error convention.
 
 Every parser raises :class:`CLIError` (or ValueError) with a one-line message that names
-the option, the value given and what is allowed; :func:`lwa.cli.main.main` prints it as
+the option, the value given and what is allowed; :func:`lwa.cli.command.main` prints it as
 ``lwa COMMAND: error: MESSAGE`` and exits with status 2.
 """
 

@@ -247,7 +247,7 @@ def _text_summary(chain, s, res) -> str:
 def run(args) -> int:
     """Execute ``simulate`` for parsed arguments; returns the exit status.
 
-    Bad input raises ValueError (one line; :func:`lwa.cli.main.main` exits with 2).
+    Bad input raises ValueError (one line; :func:`lwa.cli.command.main` exits with 2).
     """
     from ..chain.simulate import simulate
     from ..measure.sensors import summarize
