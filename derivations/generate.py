@@ -16,7 +16,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from lwa.symbolic import codegen
+from lwa.symbolic import CLOSURES, codegen
 from lwa.symbolic.document import derivation_markdown
 
 ROOT = Path(__file__).resolve().parents[1] / "lwa"
@@ -45,7 +45,7 @@ def main(argv=None) -> int:
     )
     ap.add_argument("--k", default="k", help="contact exponent for --derivation / --tables")
     ap.add_argument("--order", type=int, default=4)
-    ap.add_argument("--closure", default="m1", choices=["m1", "m2", "sum"])
+    ap.add_argument("--closure", default="m1", choices=list(CLOSURES))
     ap.add_argument("-o", "--output", help="output file for --derivation (default stdout)")
     args = ap.parse_args(argv)
     if args.derivation:

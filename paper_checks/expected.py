@@ -14,9 +14,11 @@ import math
 import sys
 from pathlib import Path
 
-__all__ = ["BASELINE", "RTOL", "snapshot", "differences"]
+__all__ = ["BASELINE", "BASELINE_LONG", "RTOL", "snapshot", "differences"]
 
 BASELINE = Path(__file__).with_name("expected_quick.json")
+#: The rows that only the full run computes (long chains), from ``lwa check --only ...``.
+BASELINE_LONG = Path(__file__).with_name("expected_long.json")
 #: Relative tolerance on computed numbers: far below the 3-4 digits a report prints, far
 #: above round-off and the solver's time-step error at its default settings.
 RTOL = 1e-6
@@ -56,17 +58,29 @@ def differences(expected: dict, got: dict) -> list[str]:
 
 
 def main(argv=None) -> int:
-    """``python -m paper_checks.expected REPORT_DIR``: rewrite the baseline from a report."""
-    argv = sys.argv[1:] if argv is None else argv
+    """``python -m paper_checks.expected REPORT_DIR [--long]``: rewrite a baseline.
+
+    Without ``--long`` from a ``lwa check --quick`` report (every row); with ``--long``
+    the long-chain rows of a full report (``lwa check --only`` those ids).
+    """
+    argv = sys.argv[1:] if argv is None else list(argv)
+    long = "--long" in argv
+    argv = [a for a in argv if a != "--long"]
     if len(argv) != 1:
-        print("usage: python -m paper_checks.expected REPORT_DIR", file=sys.stderr)
+        print("usage: python -m paper_checks.expected REPORT_DIR [--long]", file=sys.stderr)
         return 2
     payload = json.loads((Path(argv[0]) / "results.json").read_text())
-    if not payload.get("quick"):
-        print("the baseline is of the quick run: use lwa check --quick -o DIR", file=sys.stderr)
+    if bool(payload.get("quick")) == long:
+        need = "a full run (no --quick)" if long else "lwa check --quick -o DIR"
+        print(f"this baseline needs {need}", file=sys.stderr)
         return 2
-    BASELINE.write_text(json.dumps(snapshot(payload["rows"]), indent=1, sort_keys=True) + "\n")
-    print(f"wrote {BASELINE}")
+    from .runner import load_sections
+
+    reg = load_sections()
+    rows = [r for r in payload["rows"] if not long or reg[r["id"]][0].long]
+    path = BASELINE_LONG if long else BASELINE
+    path.write_text(json.dumps(snapshot(rows), indent=1, sort_keys=True) + "\n")
+    print(f"wrote {path} ({len(rows)} rows)")
     return 0
 
 

@@ -74,7 +74,9 @@ def make_figures(ctx, outdir) -> list[str]:
     out.mkdir(parents=True, exist_ok=True)
     files = []
 
-    data = plot_beta((1.5,), ("m1", "m2", "sum"))
+    from lwa.symbolic import CLOSURES
+
+    data = plot_beta((1.5,), CLOSURES)
     data.ax.set_title("beta vs omega^(1/3), R1 = 1, R2 = omega^(1/3), D = R1 + R2 (Fig. beta_fig1)")
     files.append(_save(data.ax.figure, out / "beta_vs_omega.png"))
 

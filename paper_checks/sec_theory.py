@@ -719,6 +719,7 @@ def _fsym(ctx):
 )
 def _osym(ctx):
     from lwa import theory
+    from lwa.symbolic import CLOSURES
 
     from .context import peak_table
 
@@ -733,7 +734,7 @@ def _osym(ctx):
             theory.fwhm_force(0.5, closure=c, on_missing="nan")
             / theory.fwhm_force(2.0, closure=c, on_missing="nan")
         )
-        for c in ("m1", "m2", "sum")
+        for c in CLOSURES
     }
     asym = abs(ratio - 1) > 0.05
     return Outcome(

@@ -251,10 +251,11 @@ def plot_errors(sw, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData
     return data
 
 
-def plot_profile(measurement, ax=None, models=("m1", "m2", "sum")) -> CompareFigureData:
+def plot_profile(measurement, ax=None, models=None) -> CompareFigureData:
     """Measured co-moving strain profile (mean and spread), the fitted arch, and each
     model's profile (:meth:`lwa.models.Model.profile`) for both labellings at the
-    measured V_s, centred on the fitted arch.
+    measured V_s, centred on the fitted arch. ``models``: names (default: every registered
+    model).
 
     ``measured`` holds the binned mean profile, ``curves`` the profiles on ``grid``.
     """
@@ -287,6 +288,10 @@ def plot_profile(measurement, ax=None, models=("m1", "m2", "sum")) -> CompareFig
             label=f"fit: beta = {f.beta:.3f}, rms {f.rms_mean:.1%}",
         )[0]
     )
+    if models is None:
+        from ..models import model_names
+
+        models = model_names()
     for lab in STYLES:
         if lab == "light" and m.omega == 1:
             continue
