@@ -155,6 +155,23 @@ def test_plot_data_matches_sweep(small_sweep):
     matplotlib.pyplot.close("all")
 
 
+def test_result_objects_plot_their_data(small_sweep):
+    sw = small_sweep
+    for q in ("fwhm_strain", "fwhm_force", "amplitude_constant"):
+        fig = sw.plot(q)
+        np.testing.assert_array_equal(fig.measured, [getattr(c, q) for c in sw.comparisons])
+        assert set(fig.curves) == {(lab, m) for lab in sw.labellings for m in sw.models}
+    fe = sw.plot_errors("amplitude_constant")
+    np.testing.assert_array_equal(
+        fe.curves[("heavy", "m1")], sw.errors("amplitude_constant", "heavy", "m1")
+    )
+    run = sw.comparisons[0].runs[0]
+    fp = run.plot(models=["m1"])
+    np.testing.assert_array_equal(fp.measured, run.profile.strain)
+    assert ("heavy", "m1") in fp.curves
+    matplotlib.pyplot.close("all")
+
+
 def test_tables(small_sweep, tmp_path):
     text = write_csv(small_sweep, tmp_path / "t.csv")
     lines = text.strip().splitlines()

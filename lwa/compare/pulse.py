@@ -176,6 +176,13 @@ class PulseMeasurement:
     dt: float
     n_steps: int
 
+    def plot(self, ax=None, models=None):
+        """The co-moving profile, the fitted arch and each model's profile
+        (:func:`lwa.plots.compare.plot_profile`); returns what was drawn."""
+        from ..plots.compare import plot_profile
+
+        return plot_profile(self, ax=ax, models=models)
+
     def to_dict(self, profile: bool = False) -> dict:
         """All fields as JSON-ready values (the profile only if ``profile=True``)."""
         d = {k: v for k, v in self.__dict__.items() if k not in ("fit", "profile", "result")}

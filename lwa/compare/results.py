@@ -256,7 +256,7 @@ class Sweep:
         i = int(np.nanargmax(np.abs(e)))
         return float(self.omegas[i]), float(e[i])
 
-    def plot(self, quantity: str = "fwhm_strain", ax=None, **kwargs):
+    def plot(self, quantity: str = "fwhm_strain", ax=None):
         """Measured points and every model's line against omega (:mod:`lwa.plots.compare`).
 
         ``quantity`` is ``"fwhm_strain"``, ``"fwhm_force"`` or ``"amplitude_constant"``;
@@ -264,13 +264,15 @@ class Sweep:
         """
         from ..plots import compare as pc
 
-        return pc.plot_quantity(self, quantity, ax=ax, **kwargs)
+        if quantity == "amplitude_constant":
+            return pc.plot_amplitude_constant(self, ax=ax)
+        return pc.plot_fwhm(self, ax=ax, quantity=quantity)
 
     def plot_errors(self, quantity: str = "fwhm_strain", ax=None):
         """Relative error of every model and labelling against omega; returns what was drawn."""
         from ..plots import compare as pc
 
-        return pc.plot_errors(self, quantity, ax=ax)
+        return pc.plot_errors(self, ax=ax, quantity=quantity)
 
     def to_dict(self, profiles: bool = False) -> dict:
         """Rows (each with its ``predictions``), every run and the symmetry table, JSON-ready."""
