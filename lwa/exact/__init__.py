@@ -1,0 +1,30 @@
+"""Numerically exact travelling waves of the discrete chain.
+
+* :func:`monomer_wave`: the solitary wave of the uniform chain for any k > 1, to
+  round-off (Petviashvili iteration in Fourier space, then Newton).
+* :func:`dimer_wave`: the best localized travelling wave of the 1:1 dimer (least squares
+  in Fourier space); exact only at the anti-resonances.
+* :func:`antiresonances`: the anti-resonant mass ratios of the 1:1 dimer.
+
+Examples
+--------
+>>> from lwa.exact import monomer_wave
+>>> w = monomer_wave(2.0)
+>>> round(w.fwhm_strain, 6), w.residual < 1e-12
+(1.441515, True)
+"""
+
+from .dimer import Antiresonance, DimerWave, antiresonances, decay_rate, dimer_wave
+from .monomer import MonomerWave, default_grid, monomer_wave, solve_monomer
+
+__all__ = [
+    "MonomerWave",
+    "monomer_wave",
+    "solve_monomer",
+    "default_grid",
+    "DimerWave",
+    "dimer_wave",
+    "Antiresonance",
+    "antiresonances",
+    "decay_rate",
+]

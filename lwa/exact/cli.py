@@ -1,0 +1,182 @@
+"""``lwa exact``: the numerically exact travelling wave of the discrete chain.
+
+``add_arguments(parser)`` adds the options to an argparse parser, ``run(args)`` executes
+them and returns the exit status. Bad input raises ValueError with a one-line message
+naming the parameter (the CLI layer turns it into one line on stderr and exit 2).
+
+Examples
+--------
+>>> import argparse
+>>> p = argparse.ArgumentParser()
+>>> add_arguments(p)
+>>> run(p.parse_args(["--k", "2", "--format", "json"]))  # doctest: +ELLIPSIS
+{...
+0
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+
+__all__ = ["add_arguments", "run", "CONVENTIONS"]
+
+#: Units and conventions of every number ``lwa exact`` prints.
+CONVENTIONS = {
+    "xi": "co-moving coordinate in D (bead-centre spacing), peak at 0",
+    "strain": "contact overlap / D",
+    "fwhm_strain": "FWHM of the strain profile, in D",
+    "fwhm_force": "FWHM of the contact-force profile strain**k, in D",
+    "amplitude_constant": (
+        "B / V_s^(2/(k-1)): B the peak strain, V_s the speed in the rescaled time "
+        "tau = t sqrt(2k D^(k+1)/(m1+m2)) of eq4 (the convention of lwa compare)"
+    ),
+    "residual": (
+        "max norm of the residual of the advance-delay equation over the max of its terms"
+    ),
+    "tail_amplitude": (
+        "0 for the exact monomer wave; dimer: max |strain| over |xi| >= L/4 of the best "
+        "localized profile over its peak"
+    ),
+    "energy": "energy of the wave of lattice speed 1 (unit masses and stiffness, D = 1)",
+    "omega": "mass ratio m2/m1 of the 1:1 dimer (1: monomer); light/heavy = min(omega, 1/omega)",
+    "antiresonances": (
+        "light/heavy mass ratios < 1 of exact dimer solitary waves, largest first; "
+        "measure: decay_per_100 of the simulated pulse (lwa.compare.measure_pulse)"
+    ),
+}
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Add the options of ``lwa exact`` to ``parser``."""
+    parser.add_argument("--k", default="3/2", help="contact exponent > 1 (default 3/2)")
+    parser.add_argument(
+        "--omega", default="1", help="mass ratio m2/m1 of a 1:1 dimer (default 1: monomer)"
+    )
+    parser.add_argument("--format", choices=("text", "json"), default="text")
+    parser.add_argument("-o", "--output", help="write the profile (xi, strain) as CSV")
+    parser.add_argument("--plot", help="write a figure of the profile (PNG)")
+    parser.add_argument(
+        "--antiresonances",
+        type=int,
+        metavar="N",
+        help="locate the N largest anti-resonant mass ratios of the 1:1 dimer",
+    )
+
+
+def _json(obj):
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    if isinstance(obj, dict):
+        return {k: _json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_json(v) for v in obj]
+    return obj
+
+
+def _result(k, omega):
+    from ..cell import Cell
+    from ..models import get_model
+
+    cell = Cell.monomer(k) if omega == 1.0 else Cell.dimer(omega, k)
+    p = get_model("exact").predict(cell)
+    out = {
+        "k": k,
+        "omega": omega,
+        "exists": p.exists,
+        "reason": p.reason,
+        "fwhm_strain": p.fwhm_strain,
+        "fwhm_force": p.fwhm_force,
+        "amplitude_constant": p.amplitude_constant,
+        "residual": p.extra.get("residual", math.nan),
+        "tail_amplitude": p.extra.get("tail_amplitude", math.nan),
+    }
+    for key in ("energy", "length", "n"):
+        if key in p.extra:
+            out[key] = p.extra[key]
+    wave = None
+    if omega == 1.0:
+        from .monomer import monomer_wave
+
+        wave = monomer_wave(k)
+        out["convergence"] = wave.convergence
+    elif p.exists:
+        from .dimer import dimer_wave
+
+        wave = dimer_wave(k, omega)
+    return out, wave
+
+
+def run(args) -> int:
+    """Execute ``lwa exact`` for parsed ``args``; returns the exit status."""
+    from ..validate import check_count, check_k, check_positive
+
+    k = check_k(args.k)
+    if args.antiresonances is not None:
+        from .dimer import antiresonances
+
+        n = check_count(args.antiresonances, "antiresonances", minimum=1, maximum=6)
+        found = antiresonances(k, n)
+        out = {
+            "k": k,
+            "antiresonances": [a.to_dict() for a in found],
+            "conventions": {"antiresonances": CONVENTIONS["antiresonances"]},
+        }
+        if args.format == "json":
+            print(json.dumps(_json(out), indent=2))
+        else:
+            print(f"anti-resonances of the 1:1 dimer, k = {k:g} (light/heavy):")
+            for a in found:
+                print(
+                    f"  eps_{a.n} = {a.epsilon:.6f}   decay per 100 beads {a.decay_per_100:.2e}"
+                    f"   (stencil half-width {a.width:.1e})"
+                )
+        return 0
+    omega = check_positive(args.omega, "omega", "a finite mass ratio > 0")
+    out, wave = _result(k, omega)
+    out["conventions"] = CONVENTIONS
+    if args.output:
+        if wave is None:
+            raise ValueError(f"output={args.output!r}: there is no localized wave to write")
+        try:
+            with open(args.output, "w") as fh:
+                fh.write("xi,strain\n")
+                for a, b in zip(wave.xi, wave.strain):
+                    fh.write(f"{a!r},{b!r}\n")
+        except OSError as exc:
+            raise ValueError(f"output={args.output!r} cannot be written: {exc.strerror}") from None
+    if args.plot:
+        if wave is None:
+            raise ValueError(f"plot={args.plot!r}: there is no localized wave to plot")
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(figsize=(6, 3.5))
+        ax.plot(wave.xi, wave.strain, "k-")
+        ax.set_xlabel("xi (D)")
+        ax.set_ylabel("strain at lattice speed c = 1")
+        ax.set_title(f"exact travelling wave, k = {k:g}, omega = {omega:g}")
+        try:
+            fig.savefig(args.plot, dpi=120, bbox_inches="tight")
+        except OSError as exc:
+            raise ValueError(f"plot={args.plot!r} cannot be written: {exc.strerror}") from None
+        finally:
+            plt.close(fig)
+    if args.format == "json":
+        print(json.dumps(_json(out), indent=2))
+    else:
+        print(f"exact travelling wave, k = {k:g}, omega = {omega:g}: exists = {out['exists']}")
+        if not out["exists"]:
+            print(f"  {out['reason']}")
+        for key in ("fwhm_strain", "fwhm_force"):
+            print(f"  {key:20s} {out[key]:.10g} D")
+        print(f"  {'amplitude_constant':20s} {out['amplitude_constant']:.10g}  (B / V_s^(2/(k-1)))")
+        print(f"  {'residual':20s} {out['residual']:.3g}")
+        print(f"  {'tail_amplitude':20s} {out['tail_amplitude']:.3g}")
+        if "energy" in out:
+            print(f"  {'energy':20s} {out['energy']:.10g}  (lattice speed 1)")
+            print(f"  domain {out['length']:g} D, {out['n']} points")
+    return 0

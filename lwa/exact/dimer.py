@@ -1,0 +1,364 @@
+"""Travelling waves of the 1:1 dimer and its anti-resonances.
+
+The chain: beads ``n`` even of mass 1 (heavy), ``n`` odd of mass ``eps <= 1`` (light),
+contact force ``F(r) = max(r, 0)**k`` (a gap carries no force). A travelling wave has
+two strain profiles, ``s_a`` for the contacts (n, n+1) with n even and ``s_b`` for n
+odd, ``delta_n(t) = s(n - c t)``:
+
+    c^2 s_a''(xi) = F(s_b(xi-1)) - (1 + 1/eps) F(s_a(xi)) + (1/eps) F(s_b(xi+1)),
+    c^2 s_b''(xi) = (1/eps) F(s_a(xi-1)) - (1 + 1/eps) F(s_b(xi)) + F(s_a(xi+1)).
+
+Time reversal maps a solution to ``s_b(xi) = s_a(-xi)``; the solver looks for waves with
+that symmetry (which also fixes the translation), one profile ``s = s_a`` and
+
+    c^2 s''(xi) = F(s(1 - xi)) - (1 + 1/eps) F(s(xi)) + (1/eps) F(s(-1 - xi)),
+
+with spectral shifts and derivative on a periodic grid (the reflection is exact on the
+grid). The wave is scale-free (``s -> c^(2/(k-1)) s``): the solver fixes the projection
+of ``s`` on the initial guess and lets ``c^2`` be an unknown, then rescales to ``c = 1``.
+
+A localized solution exists only at the anti-resonances ``eps_1 > eps_2 > ... -> 0``
+(Jayaprakash, Starosvetsky, Vakakis, Peeters, Kerschen, PRE 83, 036606, 2011). The
+solver therefore solves the equation *in the least-squares sense* together with the
+localization condition ``s = 0`` on the outer 3 D of each side of the domain
+(Levenberg-Marquardt on the grid values and ``c^2``). Its outputs:
+
+* ``residual``: max norm of the advance-delay residual of the best localized profile
+  over the max of ``c^2 s''``. Zero (round-off) exactly where a localized wave exists;
+  it grows linearly with the distance from an anti-resonance. **Unsigned**.
+* ``tail_amplitude``: max of ``|s|`` over the outer half of the domain (``|xi| >= L/4``)
+  over the peak strain: the plateau the best localized profile keeps in its tails
+  (~1e-3 near eps_1; round-off for an exact wave).
+
+Status (measured; see docs/exact.md): the least-squares solve reaches residuals
+~1e-6 at the published eps_1 = 0.3428 and eps_2 = 0.1548 (limited by the four printed
+digits), but it is slow (5-50 s) and for eps_3 it depends on the grid (it finds the
+localized wave on some grids only). :func:`antiresonances` therefore locates the
+anti-resonances with the direct-simulation measure (``decay_per_100`` of
+:func:`lwa.compare.measure_pulse`, the relative loss of amplitude per 100 beads), which
+is robust; it is also unsigned (~ (eps - eps_n)^2), so the minima are located by a
+parabola through the samples around each one, not by a sign change.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from ..validate import check_count, check_k, check_positive
+
+__all__ = ["DimerWave", "dimer_wave", "antiresonances", "decay_rate", "Antiresonance"]
+
+
+def _check_eps(eps) -> float:
+    e = check_positive(eps, "omega", "a mass ratio > 0")
+    return min(e, 1.0 / e)
+
+
+def _operators(eps, length, n):
+    h = length / n
+    x = (np.arange(n) - n // 2) * h
+    q = 2 * np.pi * np.fft.fftfreq(n, d=h)
+    eye = np.eye(n)
+
+    def spec(mult):
+        return np.fft.ifft(mult[:, None] * np.fft.fft(eye, axis=0), axis=0).real
+
+    D2 = spec(-(q**2))
+    j = np.arange(n)
+    refl = (n - j) % n  # (R f)_j = f(-x_j)
+    Tp = spec(np.exp(1j * q))
+    Tm = spec(np.exp(-1j * q))
+    mu = 1.0 / eps
+    A = Tp[refl] - (1.0 + mu) * eye + mu * Tm[refl]
+    return x, D2, A
+
+
+@dataclass(frozen=True)
+class DimerWave:
+    """Best localized travelling wave of the 1:1 dimer (light/heavy = ``epsilon``).
+
+    Attributes
+    ----------
+    k, epsilon : float
+    residual : float
+        Max-norm residual of the advance-delay equation over the max of ``c^2 s''``
+        (round-off only for an exact localized wave).
+    tail_amplitude : float
+        ``max |s|`` over ``|xi| >= L/4`` over the peak strain.
+    peak_strain : float
+        ``B`` at lattice speed ``c = 1``.
+    fwhm_strain, fwhm_force : float
+        FWHM (D) of ``s`` and of ``s**k`` around the peak (linear interpolation of the
+        grid crossings; both kinds of contact have the same profile up to reflection).
+    amplitude_constant : float
+        ``B / V_s^(2/(k-1))`` with ``V_s = c / sqrt(2k/(1 + eps))`` (tau of eq4).
+    length, n, iterations : float, int, int
+    xi, strain : ndarray
+        The profile ``s_a`` at ``c = 1`` (``s_b(xi) = s_a(-xi)``).
+    """
+
+    k: float
+    epsilon: float
+    residual: float
+    tail_amplitude: float
+    peak_strain: float
+    fwhm_strain: float
+    fwhm_force: float
+    amplitude_constant: float
+    length: float
+    n: int
+    iterations: int
+    xi: np.ndarray = field(default=None, repr=False)
+    strain: np.ndarray = field(default=None, repr=False)
+
+    def profile_at(self, xi, Vs: float = 1.0) -> np.ndarray:
+        """``s_a`` at ``xi`` (D, relative to its peak) for rescaled speed ``Vs``."""
+        c = float(Vs) * math.sqrt(2 * self.k / (1 + self.epsilon))
+        i = int(np.argmax(self.strain))
+        base = np.interp(np.asarray(xi, float) + self.xi[i], self.xi, self.strain, 0, 0)
+        return base * c ** (2 / (self.k - 1))
+
+    def to_dict(self, profile: bool = False) -> dict:
+        """JSON-ready dict."""
+        d = {
+            f: getattr(self, f)
+            for f in (
+                "k",
+                "epsilon",
+                "residual",
+                "tail_amplitude",
+                "peak_strain",
+                "fwhm_strain",
+                "fwhm_force",
+                "amplitude_constant",
+                "length",
+                "n",
+                "iterations",
+            )
+        }
+        if profile:
+            d["xi"] = self.xi.tolist()
+            d["strain"] = self.strain.tolist()
+        return d
+
+
+def _fwhm(x, y):
+    i = int(np.argmax(y))
+    half = 0.5 * y[i]
+    lo = i
+    while lo > 0 and y[lo] >= half:
+        lo -= 1
+    hi = i
+    while hi < y.size - 1 and y[hi] >= half:
+        hi += 1
+    xl = x[lo] + (half - y[lo]) * (x[lo + 1] - x[lo]) / (y[lo + 1] - y[lo])
+    xr = x[hi - 1] + (half - y[hi - 1]) * (x[hi] - x[hi - 1]) / (y[hi] - y[hi - 1])
+    return float(xr - xl)
+
+
+@lru_cache(maxsize=64)
+def _dimer_wave(k, eps, length, n, iterations):
+    from .monomer import monomer_wave
+
+    x, D2, A = _operators(eps, length, n)
+    edge = (np.abs(x) > 0.5 * length - 3.0).astype(float)
+    s0 = monomer_wave(k, convergence=False).profile(x) * ((1 + eps) / 2) ** (1 / (k - 1))
+    nrm = float(s0 @ s0)
+    sq = math.sqrt(nrm)
+
+    def fun(z):
+        s, c2 = z[:-1], z[-1]
+        G = np.maximum(s, 0.0) ** k
+        return np.concatenate([c2 * (D2 @ s) - A @ G, edge * s, [(s0 @ s - nrm) / sq]])
+
+    def jac(z):
+        s, c2 = z[:-1], z[-1]
+        dG = k * np.maximum(s, 0.0) ** (k - 1)
+        J = np.zeros((2 * n + 1, n + 1))
+        J[:n, :n] = c2 * D2 - A * dG[None, :]
+        J[:n, n] = D2 @ s
+        J[n + np.arange(n), np.arange(n)] = edge
+        J[2 * n, :n] = s0 / sq
+        return J
+
+    z = np.append(s0, 1.0)
+    E = fun(z)
+    f0 = float(E @ E)
+    lam = 1e-4
+    it = 0
+    for it in range(1, iterations + 1):  # noqa: B007
+        J = jac(z)
+        JTJ = J.T @ J
+        g = J.T @ E
+        fn = f0
+        while lam < 1e10:
+            d = np.linalg.solve(JTJ + lam * np.diag(np.diag(JTJ)), -g)
+            En = fun(z + d)
+            fn = float(En @ En)
+            if fn < f0:
+                z, E = z + d, En
+                lam = max(lam / 5, 1e-14)
+                break
+            lam *= 5
+        if f0 - fn <= 1e-12 * f0 or lam >= 1e10:
+            break
+        f0 = fn
+    s, c2 = z[:-1], float(z[-1])
+    lhs = c2 * (D2 @ s)
+    res = float(np.max(np.abs(E[:n])) / np.max(np.abs(lhs)))
+    s1 = s / c2 ** (1 / (k - 1))
+    B = float(s1.max())
+    tail = float(np.max(np.abs(s1[np.abs(x) >= 0.25 * length])) / B)
+    Vs = 1.0 / math.sqrt(2 * k / (1 + eps))
+    s1.setflags(write=False)
+    x.setflags(write=False)
+    return DimerWave(
+        k=k,
+        epsilon=eps,
+        residual=res,
+        tail_amplitude=tail,
+        peak_strain=B,
+        fwhm_strain=_fwhm(x, s1),
+        fwhm_force=_fwhm(x, np.maximum(s1, 0) ** k),
+        amplitude_constant=B / Vs ** (2 / (k - 1)),
+        length=float(length),
+        n=int(n),
+        iterations=it,
+        xi=x,
+        strain=s1,
+    )
+
+
+def dimer_wave(
+    k: float = 1.5,
+    omega: float = 0.3428,
+    *,
+    length: float = 32.0,
+    n: int = 256,
+    iterations: int = 60,
+) -> DimerWave:
+    """Best localized travelling wave of the 1:1 dimer (see the module docstring).
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent (> 1).
+    omega : float
+        Mass ratio; ``min(omega, 1/omega)`` is used (the chain is the same).
+    length, n : float, int
+        Domain (D) and grid points.
+    iterations : int
+        Levenberg-Marquardt iterations at most.
+    """
+    k = check_k(k)
+    eps = _check_eps(omega)
+    if eps == 1.0:
+        raise ValueError("omega=1 is the monomer; use lwa.exact.monomer_wave")
+    length = check_positive(length, "length")
+    n = check_count(n, "n", minimum=64)
+    iterations = check_count(iterations, "iterations", minimum=1)
+    return _dimer_wave(k, eps, length, n, iterations)
+
+
+# -- anti-resonances by direct simulation ---------------------------------------------------
+@lru_cache(maxsize=1024)
+def decay_rate(k: float, eps: float, beads: int = 250) -> float:
+    """``decay_per_100`` of the simulated dimer pulse (:func:`lwa.compare.measure_pulse`).
+
+    The relative loss of peak strain per 100 beads of the pulse launched by a kick of a
+    heavy bead (mass 1) into the chain (1, eps); ~1e-8 (the measurement floor) at an
+    anti-resonance, ~ 12 (eps - eps_1)^2 near eps_1 for k = 3/2.
+    """
+    from ..compare import measure_pulse
+
+    return float(measure_pulse(float(eps), k=float(k), beads=int(beads)).decay_per_100)
+
+
+@dataclass(frozen=True)
+class Antiresonance:
+    """One anti-resonance ``eps_n`` (light/heavy) and how it was found.
+
+    Attributes
+    ----------
+    n : int
+        Index (1 = the largest).
+    epsilon : float
+        Vertex of the parabola through ``decay_per_100`` at the final samples.
+    decay_per_100 : float
+        The simulated decay at ``epsilon`` (measurement floor ~1e-7).
+    width : float
+        Half-width of the final sample stencil (the resolution of the search).
+    curvature : float
+        ``a`` of ``decay ~ a (eps - eps_n)^2 + b`` fitted at the final stencil.
+    """
+
+    n: int
+    epsilon: float
+    decay_per_100: float
+    width: float
+    curvature: float
+
+    def to_dict(self) -> dict:
+        return {
+            "n": self.n,
+            "epsilon": self.epsilon,
+            "measure": "decay_per_100",
+            "decay_per_100": self.decay_per_100,
+            "width": self.width,
+            "curvature": self.curvature,
+        }
+
+
+def _refine(k, e0, width, rounds=3, beads=250):
+    a = 0.0
+    for _ in range(rounds):
+        es = e0 + width * np.linspace(-1, 1, 5)
+        d = np.array([decay_rate(k, float(e), beads) for e in es])
+        a, b, _ = np.polyfit(es, d, 2)
+        if a > 0:
+            e_new = -b / (2 * a)
+            if abs(e_new - e0) > width:  # vertex outside the stencil: move there
+                e0 = float(np.clip(e_new, e0 - 2 * width, e0 + 2 * width))
+                continue
+            e0 = float(e_new)
+        else:
+            e0 = float(es[int(np.argmin(d))])
+        width /= 5
+    return e0, width, float(a)
+
+
+def antiresonances(k: float = 1.5, count: int = 3, *, beads: int = 250) -> list[Antiresonance]:
+    """The ``count`` largest anti-resonant mass ratios ``eps_n < 1`` of the 1:1 dimer.
+
+    Method: ``decay_per_100`` of the simulated pulse (:func:`decay_rate`) on a
+    logarithmic grid of 40 ratios in ``[0.02, 0.7]``; each interior local minimum is
+    refined by three rounds of a 5-point parabola (stencil half-width 1/5 of the previous
+    one, starting at the grid spacing). The measure is unsigned (it vanishes
+    quadratically), so this is a minimum search, not a sign-change root.
+
+    Examples
+    --------
+    >>> [round(a.epsilon, 3) for a in antiresonances(1.5, 1)]  # doctest: +SKIP
+    [0.343]
+    """
+    k = check_k(k)
+    count = check_count(count, "count", minimum=1, maximum=6)
+    grid = np.geomspace(0.02, 0.7, 40)
+    d = np.array([decay_rate(k, float(e), beads) for e in grid])
+    mins = [i for i in range(1, grid.size - 1) if d[i] < d[i - 1] and d[i] <= d[i + 1]]
+    mins = sorted(mins, key=lambda i: -grid[i])[:count]
+    out = []
+    for j, i in enumerate(mins, start=1):
+        width = 0.5 * (grid[i + 1] - grid[i - 1])
+        e, w, a = _refine(k, float(grid[i]), float(width), beads=beads)
+        out.append(Antiresonance(j, e, decay_rate(k, e, beads), w, a))
+    if len(out) < count:
+        raise ValueError(
+            f"count={count} is not allowed for k={k:g}: only {len(out)} anti-resonances "
+            "found for light/heavy in [0.02, 0.7]"
+        )
+    return out

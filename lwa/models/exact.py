@@ -1,0 +1,146 @@
+"""The numerically exact travelling wave of the discrete chain as a registered model.
+
+* **Monomer** (any k): the solitary wave of :func:`lwa.exact.monomer_wave`, computed to
+  round-off (residual of the advance-delay equation ~1e-13); FWHMs and the amplitude
+  constant in the conventions of :mod:`lwa.models.base` (the same as
+  :mod:`lwa.compare`'s measurement).
+* **1:1 dimer**: a localized travelling wave exists only at the anti-resonant mass
+  ratios (:mod:`lwa.exact.dimer`). The model reports ``exists=False`` with the reason
+  and the non-existence measure in ``extra`` (``tail_amplitude``, ``residual``)
+  everywhere the dimer solver does not reach a localized solution within
+  :data:`DIMER_TOLERANCE`.
+
+``extra`` keys (JSON-ready): ``residual`` (max-norm residual of the advance-delay
+equation over the max of its terms), ``tail_amplitude`` (0 for the exact monomer wave;
+see :mod:`lwa.exact.dimer` for the dimer), ``length`` and ``n`` (domain in D, grid
+points), ``energy`` (monomer: energy of the wave of lattice speed 1, unit masses).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from ..cell import Cell
+from .base import Model, register
+
+__all__ = ["ExactModel", "DIMER_TOLERANCE"]
+
+#: Residual below which the dimer solver's profile counts as an exact localized wave.
+DIMER_TOLERANCE = 1e-8
+
+
+@lru_cache(maxsize=256)
+def _predict(k: float, masses: tuple) -> dict:
+    """Everything the model says for one (k, masses), cached."""
+    from ..exact import monomer_wave
+
+    if len(masses) == 1:
+        w = monomer_wave(k, convergence=False)
+        return {
+            "exists": True,
+            "reason": "",
+            "fwhm_strain": w.fwhm_strain,
+            "fwhm_force": w.fwhm_force,
+            "amplitude_constant": w.amplitude_constant,
+            "wave": w,
+            "extra": {
+                "residual": w.residual,
+                "tail_amplitude": 0.0,
+                "length": w.length,
+                "n": w.n,
+                "energy": w.energy,
+            },
+        }
+    from ..exact.dimer import dimer_wave
+
+    eps = min(masses[1] / masses[0], masses[0] / masses[1])
+    d = dimer_wave(k, eps)
+    extra = {
+        "residual": d.residual,
+        "tail_amplitude": d.tail_amplitude,
+        "length": d.length,
+        "n": d.n,
+        "epsilon": eps,
+    }
+    if not d.residual < DIMER_TOLERANCE:
+        return {
+            "exists": False,
+            "reason": (
+                f"no localized travelling wave of the 1:1 dimer at light/heavy = {eps:.6g}, "
+                f"k = {k:g}: the best localized profile leaves a residual {d.residual:.3g} "
+                f"(tail amplitude {d.tail_amplitude:.3g} of the peak); exact solitary waves "
+                "exist only at the anti-resonances (lwa.exact.antiresonances)"
+            ),
+            "extra": extra,
+        }
+    return {
+        "exists": True,
+        "reason": "",
+        "fwhm_strain": d.fwhm_strain,
+        "fwhm_force": d.fwhm_force,
+        "amplitude_constant": d.amplitude_constant,
+        "wave": d,
+        "extra": extra,
+    }
+
+
+@register
+class ExactModel(Model):
+    """Numerically exact travelling wave of the discrete chain (see the module docstring).
+
+    Examples
+    --------
+    >>> from lwa.cell import Cell
+    >>> from lwa.models import get_model
+    >>> p = get_model("exact").predict(Cell.monomer(1.5))
+    >>> p.exists, round(p.fwhm_strain, 6), round(p.amplitude_constant, 6)
+    (True, 1.725713, 3.346559)
+    >>> p.extra["residual"] < 1e-12
+    True
+    """
+
+    name = "exact"
+    description = "numerically exact travelling wave of the discrete chain (lwa.exact)"
+    style = {"color": "k", "linestyle": "--"}
+
+    def _get(self, cell: Cell):
+        c = cell.reduced()
+        if not c.uniform_stiffness:
+            return None, "the exact solver covers equal contact stiffnesses only"
+        if c.n > 2:
+            return None, f"the exact solver covers monomers and 1:1 dimers (got {c.n} beads)"
+        return _predict(float(c.k), tuple(float(m) for m in c.masses)), ""
+
+    def existence(self, cell: Cell) -> tuple[bool, str]:
+        p, why = self._get(cell)
+        if p is None:
+            return False, why
+        return bool(p["exists"]), p["reason"]
+
+    def _value(self, cell, name):
+        p, _ = self._get(cell)
+        return float(p[name]) if p is not None and p["exists"] else math.nan
+
+    def fwhm_strain(self, cell: Cell) -> float:
+        return self._value(cell, "fwhm_strain")
+
+    def fwhm_force(self, cell: Cell) -> float:
+        return self._value(cell, "fwhm_force")
+
+    def amplitude_constant(self, cell: Cell) -> float:
+        return self._value(cell, "amplitude_constant")
+
+    def profile(self, xi, cell: Cell, Vs: float = 1.0) -> np.ndarray:
+        """Strain ``v(xi)`` of the wave of rescaled speed ``Vs`` (peak at 0, D units)."""
+        xi = np.asarray(xi, dtype=float)
+        p, _ = self._get(cell)
+        if p is None or not p["exists"]:
+            return np.full(xi.shape, np.nan)
+        return p["wave"].profile_at(xi, Vs)
+
+    def extra(self, cell: Cell) -> dict:
+        p, why = self._get(cell)
+        return {} if p is None else dict(p["extra"])
