@@ -313,31 +313,38 @@ class Antiresonance:
         }
 
 
-def _refine(k, e0, width, rounds=3, beads=250):
-    a = 0.0
-    for _ in range(rounds):
-        es = e0 + width * np.linspace(-1, 1, 5)
-        d = np.array([decay_rate(k, float(e), beads) for e in es])
-        a, b, _ = np.polyfit(es, d, 2)
-        if a > 0:
-            e_new = -b / (2 * a)
-            if abs(e_new - e0) > width:  # vertex outside the stencil: move there
-                e0 = float(np.clip(e_new, e0 - 2 * width, e0 + 2 * width))
-                continue
-            e0 = float(e_new)
-        else:
-            e0 = float(es[int(np.argmin(d))])
-        width /= 5
-    return e0, width, float(a)
+#: decay_per_100 below which a refined minimum counts as an anti-resonance (the
+#: measurement floor is ~2e-7; the non-resonant local minima sit at ~0.1).
+DECAY_THRESHOLD = 1e-4
+
+
+def _parabola(k, e0, width, points, beads):
+    es = e0 + width * np.linspace(-1, 1, points)
+    d = np.array([decay_rate(k, float(e), beads) for e in es])
+    a, b, _ = np.polyfit(es, d, 2)
+    if a > 0 and abs(-b / (2 * a) - e0) <= width:
+        return float(-b / (2 * a)), float(a)
+    return float(es[int(np.argmin(d))]), float(a)
+
+
+def _refine(k, e0, width, beads=250):
+    # two 5-point rounds (stencil half-width: the grid spacing, then a quarter of it),
+    # then a 9-point parabola of half-width 0.4 % of eps (decay ~ 1e-5 at its ends for
+    # k = 3/2, far above the ~2e-7 floor)
+    e0, _ = _parabola(k, e0, width, 5, beads)
+    e0, _ = _parabola(k, e0, width / 4, 5, beads)
+    w = min(width / 8, 0.004 * e0)
+    e0, a = _parabola(k, e0, w, 9, beads)
+    return e0, w, a
 
 
 def antiresonances(k: float = 1.5, count: int = 3, *, beads: int = 250) -> list[Antiresonance]:
     """The ``count`` largest anti-resonant mass ratios ``eps_n < 1`` of the 1:1 dimer.
 
     Method: ``decay_per_100`` of the simulated pulse (:func:`decay_rate`) on a
-    logarithmic grid of 40 ratios in ``[0.02, 0.7]``; each interior local minimum is
-    refined by three rounds of a 5-point parabola (stencil half-width 1/5 of the previous
-    one, starting at the grid spacing). The measure is unsigned (it vanishes
+    logarithmic grid of 32 ratios in ``[0.03, 0.7]``; each interior local minimum is
+    refined by parabolas through the decay (:func:`_refine`) and kept if the decay at
+    the vertex is below :data:`DECAY_THRESHOLD`. The measure is unsigned (it vanishes
     quadratically), so this is a minimum search, not a sign-change root.
 
     Examples
@@ -347,18 +354,21 @@ def antiresonances(k: float = 1.5, count: int = 3, *, beads: int = 250) -> list[
     """
     k = check_k(k)
     count = check_count(count, "count", minimum=1, maximum=6)
-    grid = np.geomspace(0.02, 0.7, 40)
+    grid = np.geomspace(0.03, 0.7, 32)
     d = np.array([decay_rate(k, float(e), beads) for e in grid])
     mins = [i for i in range(1, grid.size - 1) if d[i] < d[i - 1] and d[i] <= d[i + 1]]
-    mins = sorted(mins, key=lambda i: -grid[i])[:count]
     out = []
-    for j, i in enumerate(mins, start=1):
+    for i in sorted(mins, key=lambda i: -grid[i]):
         width = 0.5 * (grid[i + 1] - grid[i - 1])
         e, w, a = _refine(k, float(grid[i]), float(width), beads=beads)
-        out.append(Antiresonance(j, e, decay_rate(k, e, beads), w, a))
+        dec = decay_rate(k, e, beads)
+        if dec < DECAY_THRESHOLD:
+            out.append(Antiresonance(len(out) + 1, e, dec, w, a))
+        if len(out) == count:
+            break
     if len(out) < count:
         raise ValueError(
             f"count={count} is not allowed for k={k:g}: only {len(out)} anti-resonances "
-            "found for light/heavy in [0.02, 0.7]"
+            "found for light/heavy in [0.03, 0.7]"
         )
     return out

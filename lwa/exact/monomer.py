@@ -49,16 +49,19 @@ __all__ = ["MonomerWave", "monomer_wave", "solve_monomer", "default_grid"]
 def default_grid(k: float) -> tuple[float, int]:
     """Domain length (D) and grid points that resolve the wave to round-off.
 
-    The tail decays like ``exp(-a k^|xi|)``: the half-length is chosen so that the
-    strain at the edge is below ~1e-30 of the peak, the spacing ``1/16`` D (the spectrum
-    decays exponentially; see the convergence tests).
+    The tail decays like ``exp(-a k^|xi|)``. Measured (k = 3/2): the FWHM error of the
+    domain of length L is 1.6e-3, 5.4e-6, 2.6e-9, 1.2e-13 for L = 4, 5, 6, 7 D and
+    round-off from L = 8 D (k = 2: from L = 6 D). The half-length used,
+    ``max(4, 1 + 4.5 log(3/2)/log k)`` D, has a margin of >= 1.5 D over that (6 D
+    half-length for k = 3/2); the spacing is 1/16 D (k <= 2.5; k/40 D above: the force
+    profile r**k narrows) or finer (n a power of two), the
+    spectrum decays exponentially (see the convergence tests).
     """
     k = check_k(k)
-    # log r(xi) ~ -C k^|xi| with C ~ 1: r < 1e-30 needs k^|xi| > 70
-    half = max(6.0, math.log(70.0) / math.log(k) + 4.0)
+    half = max(4.0, 1.0 + 4.5 * math.log(1.5) / math.log(k))
     half = min(half, 64.0)
     length = 2.0 * math.ceil(half)
-    n = int(2 ** math.ceil(math.log2(16 * length)))
+    n = int(2 ** math.ceil(math.log2(16 * max(1.0, k / 2.5) * length)))
     return float(length), n
 
 

@@ -1,0 +1,222 @@
+"""Numerically exact travelling waves (lwa.exact, model "exact", lwa/exact/cli.py).
+
+Measured values stand beside each bound; every tolerance says why it is what it is.
+"""
+
+import argparse
+import json
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from lwa.cell import Cell
+from lwa.exact import monomer_wave, solve_monomer
+from lwa.exact.cli import add_arguments, run
+from lwa.exact.monomer import _quantities, residual
+from lwa.models import get_model, model_names
+
+KS = (1.5, 2.0, 2.5)
+
+
+@pytest.mark.parametrize("k", KS)
+def test_monomer_residual_round_off(k):
+    w = monomer_wave(k)
+    assert w.residual < 1e-12  # measured 2.7e-13 .. 3.9e-13
+    c = w.convergence
+    for part in ("resolution", "length"):
+        for q in ("fwhm_strain", "fwhm_force", "peak_strain"):
+            assert abs(c[part][q]) < 1e-13, (part, q)  # measured <= 3e-15
+
+
+@pytest.mark.parametrize("k", KS)
+def test_monomer_integral_form_by_quadrature(k):
+    # independent of the FFT: r(xi) = integral of max(0, 1 - |xi - s|) r(s)^k ds (c = 1),
+    # evaluated by adaptive quadrature of the spectral interpolant off the grid
+    from scipy.integrate import quad
+
+    w = monomer_wave(k)
+    for xi in (0.0, 0.37, 1.21, 2.9):
+
+        def f(s, xi=xi):
+            return (1 - abs(xi - s)) * w.profile(np.array([s]))[0] ** k
+
+        val = quad(f, xi - 1, xi, epsabs=1e-14, epsrel=1e-13)[0]
+        val += quad(f, xi, xi + 1, epsabs=1e-14, epsrel=1e-13)[0]
+        r = w.profile(np.array([xi]))[0]
+        assert val == pytest.approx(r, rel=1e-11, abs=1e-14)  # measured rel < 1e-13
+
+
+def test_monomer_spectral_convergence_in_resolution():
+    # fixed domain; the error of the FWHM falls exponentially in n (a straight line in
+    # log(error) against n with negative slope) until round-off
+    k = 1.5
+    L = 30.0
+    ref = _quantities(*solve_monomer(k, L, 1024)[:2], k)[1]
+    ns = np.array([40, 48, 56, 64, 72])
+    err = np.array([abs(_quantities(*solve_monomer(k, L, int(n))[:2], k)[1] - ref) for n in ns])
+    slope = np.polyfit(ns, np.log(err), 1)[0]
+    assert slope < -0.2  # measured -0.39 per grid point: spectral, not algebraic
+    # an algebraic rate n^-p would give d log(err)/dn = -p/n ~ -p/56: p > 11 here
+    assert abs(_quantities(*solve_monomer(k, L, 256)[:2], k)[1] - ref) < 1e-13
+
+
+def test_monomer_convergence_in_length():
+    # fixed spacing 1/16 D; the truncation error falls double-exponentially with L:
+    # -log10(err) = 2.8, 5.3, 8.6, 12.9 for L = 4, 5, 6, 7 (k = 3/2); the increments grow
+    # by ~1.3 per D (the tail exp(-a k^|xi|) at |xi| = L/2 predicts sqrt(k) = 1.22)
+    k = 1.5
+    ref = _quantities(*solve_monomer(k, 16.0, 256)[:2], k)[1]
+    Ls = [4.0, 5.0, 6.0, 7.0]
+    err = [abs(_quantities(*solve_monomer(k, L, int(16 * L))[:2], k)[1] - ref) for L in Ls]
+    lg = -np.log10(err)
+    inc = np.diff(lg)
+    assert err[0] > 1e-4 and err[-1] < 1e-12  # measured 1.6e-3 .. 1.2e-13
+    assert np.all(inc[1:] / inc[:-1] > 1.1)  # measured 1.32, 1.30: faster than exponential
+
+
+@settings(max_examples=12, deadline=None)
+@given(
+    k=st.floats(1.2, 4.0),
+    c=st.floats(0.05, 20.0),
+)
+def test_scaling_law(k, c):
+    # r_c(xi) = c^(2/(k-1)) r_1(xi) solves c^2 r'' = Delta F(r) (residual at round-off)
+    x, r, _ = solve_monomer(k)
+    rc = r * c ** (2.0 / (k - 1.0))
+    assert residual(x, rc, k, c) < 1e-11  # measured ~3e-13
+    assert residual(x, rc, k, 1.1 * c) > 1e-3  # a wrong speed does not solve it
+
+
+@pytest.mark.parametrize("k", KS)
+def test_simulation_agrees_with_exact_monomer(k):
+    # the settled pulse of lwa.compare.measure_pulse (omega = 1) against the exact wave:
+    # this checks the measurement. Measured relative differences:
+    #   k=1.5: fwhm_strain 8.6e-5, fwhm_force 1.4e-4, amplitude_constant 4e-7
+    #   k=2.0: 7.2e-5, 1.5e-4, 3e-7;  k=2.5: 5.4e-5, 1.7e-4, 2e-7
+    # (the FWHMs carry the linear interpolation of the half-maximum crossings between
+    # time steps, ~20 per bead passage; the amplitude constant the parabolic peak)
+    from lwa.compare import measure_pulse
+
+    m = measure_pulse(1.0, k=k)
+    w = monomer_wave(k)
+    assert abs(m.fwhm_strain / w.fwhm_strain - 1) < 1e-3
+    assert abs(m.fwhm_force / w.fwhm_force - 1) < 1e-3
+    assert abs(m.amplitude_constant / w.amplitude_constant - 1) < 1e-3
+    assert abs(m.amplitude_constant / w.amplitude_constant - 1) < 1e-5  # 4e-7 measured
+
+
+@pytest.mark.parametrize("k", KS)
+def test_model_exact_monomer(k):
+    assert "exact" in model_names()
+    p = get_model("exact").predict(Cell.monomer(k))
+    w = monomer_wave(k)
+    assert p.exists and p.reason == ""
+    assert p.fwhm_strain == w.fwhm_strain and p.amplitude_constant == w.amplitude_constant
+    assert p.extra["residual"] < 1e-12 and p.extra["tail_amplitude"] == 0.0
+    d = p.to_dict()
+    assert d["beta"] is None and d["model"] == "exact"
+    # the profile at V_s: peak B = amplitude_constant * V_s^(2/(k-1))
+    Vs = 0.7
+    prof = get_model("exact").profile(np.array([0.0, 0.5]), Cell.monomer(k), Vs=Vs)
+    assert prof[0] == pytest.approx(w.amplitude_constant * Vs ** (2 / (k - 1)), rel=1e-12)
+    assert prof[1] < prof[0]
+
+
+def test_model_exact_differs_from_closure():
+    # the LWA arch (m1) is a different wave: the exact FWHM is 4.6 % narrower at k = 3/2
+    c = Cell.monomer(1.5)
+    e, m1 = get_model("exact").predict(c), get_model("m1").predict(c)
+    assert (m1.fwhm_strain - e.fwhm_strain) / e.fwhm_strain == pytest.approx(0.0479, abs=1e-3)
+
+
+def _args(argv):
+    p = argparse.ArgumentParser()
+    add_arguments(p)
+    return p.parse_args(argv)
+
+
+def test_cli_json_monomer(capsys, tmp_path):
+    csv = tmp_path / "p.csv"
+    assert run(_args(["--k", "3/2", "--format", "json", "-o", str(csv)])) == 0
+    out = json.loads(capsys.readouterr().out)
+    for key in (
+        "k",
+        "omega",
+        "exists",
+        "fwhm_strain",
+        "fwhm_force",
+        "amplitude_constant",
+        "residual",
+        "tail_amplitude",
+        "conventions",
+    ):
+        assert key in out
+    assert out["k"] == 1.5 and out["omega"] == 1.0 and out["exists"] is True
+    assert out["tail_amplitude"] == 0.0 and out["residual"] < 1e-12
+    assert out["fwhm_strain"] == pytest.approx(1.7257126690, rel=1e-9)
+    rows = csv.read_text().splitlines()
+    assert rows[0] == "xi,strain" and len(rows) == 1 + out["n"]
+
+
+def test_cli_text_and_plot(capsys, tmp_path):
+    png = tmp_path / "p.png"
+    assert run(_args(["--k", "2", "--plot", str(png)])) == 0
+    text = capsys.readouterr().out
+    assert "fwhm_strain" in text and "D" in text
+    assert png.stat().st_size > 1000
+
+
+@pytest.mark.parametrize(
+    "argv, name",
+    [
+        (["--k", "1"], "k="),
+        (["--k", "abc"], "k="),
+        (["--omega", "-1"], "omega="),
+        (["--omega", "nan"], "omega="),
+        (["--antiresonances", "0"], "antiresonances="),
+        (["-o", "/nonexistent-dir/x.csv"], "output="),
+    ],
+)
+def test_cli_bad_input(argv, name):
+    with pytest.raises(ValueError) as exc:
+        run(_args(argv))
+    msg = str(exc.value)
+    assert name in msg and "\n" not in msg
+
+
+@pytest.mark.slow
+def test_dimer_model_no_wave_away_from_antiresonance():
+    p = get_model("exact").predict(Cell.dimer(0.25))
+    assert not p.exists and "anti-resonance" in p.reason
+    # measured: residual 1.7e-2, tail 0.17 at eps = 0.25
+    assert p.extra["residual"] > 1e-3 and p.extra["tail_amplitude"] > 1e-2
+    assert math.isnan(p.fwhm_strain)
+
+
+@pytest.mark.slow
+def test_dimer_least_squares_near_published_antiresonances():
+    # the best localized profile nearly solves the equation at the published (4-digit)
+    # eps_1, eps_2 and does not 0.01 away (measured 2e-6, 1.2e-5 against 3e-3 .. 2e-2)
+    from lwa.exact import dimer_wave
+
+    for eps in (0.3428, 0.1548):
+        assert dimer_wave(1.5, eps).residual < 5e-5
+    for eps in (0.33, 0.36):
+        assert dimer_wave(1.5, eps).residual > 5e-4
+
+
+@pytest.mark.slow
+def test_antiresonances_k32_published():
+    # Jayaprakash et al., PRE 83, 036606 (2011): 0.3428, 0.1548, 0.0901 (Hertz)
+    from lwa.exact import antiresonances
+
+    found = antiresonances(1.5, 3)
+    eps = [a.epsilon for a in found]
+    assert eps == sorted(eps, reverse=True)
+    for e, pub in zip(eps, (0.3428, 0.1548, 0.0901)):
+        assert abs(e - pub) <= 1e-4, (e, pub)
+    for a in found:
+        assert a.decay_per_100 < 1e-5  # measured <= 1e-6: a pulse that does not decay
