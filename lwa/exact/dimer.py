@@ -49,6 +49,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..validate import check_count, check_k, check_positive
+from ._threads import single_thread
 
 __all__ = ["DimerWave", "dimer_wave", "antiresonances", "decay_rate", "Antiresonance"]
 
@@ -162,6 +163,11 @@ def _fwhm(x, y):
 
 @lru_cache(maxsize=64)
 def _dimer_wave(k, eps, length, n, iterations):
+    with single_thread():
+        return _dimer_wave_inner(k, eps, length, n, iterations)
+
+
+def _dimer_wave_inner(k, eps, length, n, iterations):
     from .monomer import monomer_wave
 
     x, D2, A = _operators(eps, length, n)

@@ -42,6 +42,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..validate import check_count, check_k, check_positive
+from ._threads import single_thread
 
 __all__ = ["MonomerWave", "monomer_wave", "solve_monomer", "default_grid"]
 
@@ -312,6 +313,11 @@ def _energy(x, r, k):
 
 @lru_cache(maxsize=128)
 def _monomer_wave(k: float, length, n, convergence: bool) -> MonomerWave:
+    with single_thread():
+        return _monomer_wave_inner(k, length, n, convergence)
+
+
+def _monomer_wave_inner(k: float, length, n, convergence: bool) -> MonomerWave:
     L0, n0 = default_grid(k)
     length = L0 if length is None else length
     n = n0 if n is None else n
