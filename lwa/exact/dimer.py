@@ -167,12 +167,15 @@ def _dimer_wave(k, eps, length, n, iterations):
         return _dimer_wave_inner(k, eps, length, n, iterations)
 
 
-def _dimer_wave_inner(k, eps, length, n, iterations):
+def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
     from .monomer import monomer_wave
 
     x, D2, A = _operators(eps, length, n)
     edge = (np.abs(x) > 0.5 * length - 3.0).astype(float)
-    s0 = monomer_wave(k, convergence=False).profile(x) * ((1 + eps) / 2) ** (1 / (k - 1))
+    if guess is None:  # the monomer wave at the speed of the mean mass
+        s0 = monomer_wave(k, convergence=False).profile(x) * ((1 + eps) / 2) ** (1 / (k - 1))
+    else:
+        s0 = np.array(guess, dtype=float)
     nrm = float(s0 @ s0)
     sq = math.sqrt(nrm)
 
@@ -293,29 +296,38 @@ class Antiresonance:
     n : int
         Index (1 = the largest).
     epsilon : float
-        Vertex of the parabola through ``decay_per_100`` at the final samples.
+        The anti-resonance: the minimizer of the Fourier least-squares residual
+        (``method="fourier"``) or the simulated-decay vertex (``method="simulation"``).
+    residual : float
+        Residual of the best localized profile at ``epsilon`` (:func:`dimer_wave` on the
+        search grid); NaN for ``method="simulation"``.
+    epsilon_simulation : float
+        Vertex of the parabola through ``decay_per_100`` around the minimum.
     decay_per_100 : float
-        The simulated decay at ``epsilon`` (measurement floor ~1e-7).
+        The simulated decay at ``epsilon_simulation`` (measurement floor ~1e-7).
     width : float
-        Half-width of the final sample stencil (the resolution of the search).
-    curvature : float
-        ``a`` of ``decay ~ a (eps - eps_n)^2 + b`` fitted at the final stencil.
+        Half-width of the final simulated stencil.
+    method : str
     """
 
     n: int
     epsilon: float
+    residual: float
+    epsilon_simulation: float
     decay_per_100: float
     width: float
-    curvature: float
+    method: str
 
     def to_dict(self) -> dict:
         return {
             "n": self.n,
             "epsilon": self.epsilon,
-            "measure": "decay_per_100",
+            "measure": "residual" if self.method == "fourier" else "decay_per_100",
+            "residual": None if math.isnan(self.residual) else self.residual,
+            "epsilon_simulation": self.epsilon_simulation,
             "decay_per_100": self.decay_per_100,
             "width": self.width,
-            "curvature": self.curvature,
+            "method": self.method,
         }
 
 
@@ -344,32 +356,81 @@ def _refine(k, e0, width, beads=250):
     return e0, w, a
 
 
-def antiresonances(k: float = 1.5, count: int = 3, *, beads: int = 250) -> list[Antiresonance]:
+#: Grids (domain in D, points) of the Fourier search; the best one at the start is used
+#: (eps_1 on 40 D: 0.3428458 with 256 and with 384 points).
+SEARCH_GRIDS = ((40.0, 256), (32.0, 256))
+#: Residual below which the Fourier minimum counts as an exact localized wave.
+FOURIER_TOLERANCE = 1e-7
+
+
+def _fourier_min(k, e0, lo, hi):
+    """Bounded Brent on the residual, each solve warm-started from the best one so far.
+
+    The cold start (the monomer wave as guess) falls into a wrong basin on some grids
+    (measured: eps_2 on 40 D / 256 points, eps_3 on 32 D / 256 points), so the start
+    is the best of the grids of :data:`SEARCH_GRIDS` at the simulated vertex ``e0``.
+    """
+    from scipy.optimize import minimize_scalar
+
+    with single_thread():
+        starts = [(_dimer_wave(k, e0, L, n, 80), L, n) for L, n in SEARCH_GRIDS]
+        w0, L, n = min(starts, key=lambda t: t[0].residual)
+        best = {"res": w0.residual, "s": np.array(w0.strain)}
+
+        def f(e):
+            w = _dimer_wave_inner(k, float(e), L, n, 80, guess=best["s"])
+            if w.residual < best["res"]:
+                best["res"], best["s"] = w.residual, np.array(w.strain)
+            return w.residual
+
+        r = minimize_scalar(f, bounds=(lo, hi), method="bounded", options={"xatol": 2e-8})
+    return float(r.x), float(r.fun), (L, n)
+
+
+def antiresonances(
+    k: float = 1.5, count: int = 3, *, method: str = "fourier", beads: int = 250
+) -> list[Antiresonance]:
     """The ``count`` largest anti-resonant mass ratios ``eps_n < 1`` of the 1:1 dimer.
 
     Method: ``decay_per_100`` of the simulated pulse (:func:`decay_rate`) on a
     logarithmic grid of 32 ratios in ``[0.03, 0.7]``; each interior local minimum is
     refined by parabolas through the decay (:func:`_refine`) and kept if the decay at
-    the vertex is below :data:`DECAY_THRESHOLD`. The measure is unsigned (it vanishes
-    quadratically), so this is a minimum search, not a sign-change root.
+    the vertex is below :data:`DECAY_THRESHOLD` (``method="simulation"`` stops here).
+    ``method="fourier"`` then minimizes the residual of the best localized profile
+    (:func:`dimer_wave` on the best of :data:`SEARCH_GRIDS`) over ``eps`` within +-1/4 of the grid
+    spacing of the simulated vertex (bounded Brent, ``xatol`` 2e-8); the minimum is
+    accepted if the residual is below :data:`FOURIER_TOLERANCE` (else ValueError).
+    Both measures are unsigned (the decay vanishes quadratically, the residual
+    linearly), so these are minimum searches, not sign-change roots.
 
     Examples
     --------
-    >>> [round(a.epsilon, 3) for a in antiresonances(1.5, 1)]  # doctest: +SKIP
-    [0.343]
+    >>> [round(a.epsilon, 6) for a in antiresonances(1.5, 1)]  # doctest: +SKIP
+    [0.342846]
     """
     k = check_k(k)
     count = check_count(count, "count", minimum=1, maximum=6)
+    if method not in ("fourier", "simulation"):
+        raise ValueError(f"method={method!r} is not allowed; use 'fourier' or 'simulation'")
     grid = np.geomspace(0.03, 0.7, 32)
     d = np.array([decay_rate(k, float(e), beads) for e in grid])
     mins = [i for i in range(1, grid.size - 1) if d[i] < d[i - 1] and d[i] <= d[i + 1]]
     out = []
     for i in sorted(mins, key=lambda i: -grid[i]):
         width = 0.5 * (grid[i + 1] - grid[i - 1])
-        e, w, a = _refine(k, float(grid[i]), float(width), beads=beads)
+        e, w, _ = _refine(k, float(grid[i]), float(width), beads=beads)
         dec = decay_rate(k, e, beads)
-        if dec < DECAY_THRESHOLD:
-            out.append(Antiresonance(len(out) + 1, e, dec, w, a))
+        if not dec < DECAY_THRESHOLD:
+            continue
+        eps, res = e, math.nan
+        if method == "fourier":
+            eps, res, _ = _fourier_min(k, e, e - width / 4, e + width / 4)
+            if not res < FOURIER_TOLERANCE:
+                raise ValueError(
+                    f"k={k:g}: the Fourier search near eps = {e:.6f} reached residual "
+                    f"{res:.2g} only (> {FOURIER_TOLERANCE:g}); use method='simulation'"
+                )
+        out.append(Antiresonance(len(out) + 1, eps, res, e, dec, w, method))
         if len(out) == count:
             break
     if len(out) < count:
