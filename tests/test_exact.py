@@ -191,32 +191,61 @@ def test_cli_bad_input(argv, name):
 def test_dimer_model_no_wave_away_from_antiresonance():
     p = get_model("exact").predict(Cell.dimer(0.25))
     assert not p.exists and "anti-resonance" in p.reason
-    # measured: residual 1.7e-2, tail 0.17 at eps = 0.25
+    # measured: residual 1.7e-2, tail 5.8e-2 at eps = 0.25
     assert p.extra["residual"] > 1e-3 and p.extra["tail_amplitude"] > 1e-2
     assert math.isnan(p.fwhm_strain)
 
 
 @pytest.mark.slow
-def test_dimer_least_squares_near_published_antiresonances():
-    # the best localized profile nearly solves the equation at the published (4-digit)
-    # eps_1, eps_2 and does not 0.01 away (measured 2e-6, 1.2e-5 against 3e-3 .. 2e-2)
+def test_dimer_exact_wave_at_eps1_converged_and_matches_simulation():
+    # eps_1 = 0.3428458 (the Fourier minimum): the least-squares profile is exact
+    # (residual 4.8e-10, limited by the 7 digits of eps) and resolved: the quantities
+    # agree to 1e-9 on 256, 384 points (measured 1e-10)
+    from lwa.compare import measure_pulse
     from lwa.exact import dimer_wave
 
-    for eps in (0.3428, 0.1548):
-        assert dimer_wave(1.5, eps).residual < 5e-5
+    w = dimer_wave(1.5, 0.3428458)
+    w2 = dimer_wave(1.5, 0.3428458, length=40.0, n=384)
+    assert w.residual < 1e-8 and w2.residual < 1e-8
+    for q in ("peak_strain", "fwhm_strain", "amplitude_constant"):
+        assert getattr(w2, q) == pytest.approx(getattr(w, q), rel=1e-8)
+    # the relabelled chain (1, 1/eps) is the same wave
+    p = get_model("exact").predict(Cell.dimer(1 / 0.3428458))
+    assert p.exists and p.amplitude_constant == pytest.approx(w.amplitude_constant, rel=1e-12)
+    # simulation at eps_1 (measured: amplitude constant 4e-6, FWHM 4e-4 relative; the
+    # dimer's time histories are less smooth than the monomer's, so the linear
+    # half-maximum interpolation errs more; the bound is the measurement's 1e-3)
+    m = measure_pulse(0.3428458, k=1.5)
+    assert abs(m.amplitude_constant / w.amplitude_constant - 1) < 1e-4
+    assert abs(m.fwhm_strain / w.fwhm_strain - 1) < 1e-3
+    assert abs(m.decay_per_100) < 1e-5
+
+
+@pytest.mark.slow
+def test_dimer_least_squares_near_published_antiresonances():
+    # the residual of the best localized profile is small at the published (4-digit)
+    # values and not 0.01 away (measured 1.6e-6 at 0.3428 against 3e-3 .. 2e-2)
+    from lwa.exact import dimer_wave
+
+    assert dimer_wave(1.5, 0.3428).residual < 5e-5
     for eps in (0.33, 0.36):
         assert dimer_wave(1.5, eps).residual > 5e-4
 
 
 @pytest.mark.slow
-def test_antiresonances_k32_published():
-    # Jayaprakash et al., PRE 83, 036606 (2011): 0.3428, 0.1548, 0.0901 (Hertz)
+def test_antiresonances_k32_published_and_simulated():
+    # Jayaprakash et al., PRE 83, 036606 (2011): 0.3428, 0.1548, 0.0901 (Hertz).
+    # Fourier minima (measured): 0.3428458, 0.1547515, 0.0901278 (residuals 6e-12,
+    # 2e-11, 9e-10); simulated decay minima 0.342848, 0.15477, 0.09001.
     from lwa.exact import antiresonances
 
     found = antiresonances(1.5, 3)
     eps = [a.epsilon for a in found]
     assert eps == sorted(eps, reverse=True)
-    for e, pub in zip(eps, (0.3428, 0.1548, 0.0901)):
-        assert abs(e - pub) <= 1e-4, (e, pub)
-    for a in found:
-        assert a.decay_per_100 < 1e-5  # measured <= 1e-6: a pulse that does not decay
+    for a, pub in zip(found, (0.3428, 0.1548, 0.0901)):
+        assert round(a.epsilon, 4) == pub, (a.epsilon, pub)  # the printed digits
+        assert a.residual < 1e-8  # an exact localized wave
+        assert a.decay_per_100 < 1e-5  # the simulated pulse does not decay there
+        # the two methods: measured |difference| 2e-6, 2e-5, 1.2e-4 (the simulated
+        # minimum drifts from the exact one as eps falls; cause not established)
+        assert abs(a.epsilon_simulation - a.epsilon) < 2.5e-4

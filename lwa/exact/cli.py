@@ -43,7 +43,9 @@ CONVENTIONS = {
     "omega": "mass ratio m2/m1 of the 1:1 dimer (1: monomer); light/heavy = min(omega, 1/omega)",
     "antiresonances": (
         "light/heavy mass ratios < 1 of exact dimer solitary waves, largest first; "
-        "measure: decay_per_100 of the simulated pulse (lwa.compare.measure_pulse)"
+        "epsilon minimizes the residual of the best localized Fourier profile (measure "
+        "'residual', unsigned: bounded Brent), bracketed by the minima of decay_per_100 "
+        "of the simulated pulse (lwa.compare.measure_pulse; epsilon_simulation)"
     ),
 }
 
@@ -129,8 +131,9 @@ def run(args) -> int:
             print(f"anti-resonances of the 1:1 dimer, k = {k:g} (light/heavy):")
             for a in found:
                 print(
-                    f"  eps_{a.n} = {a.epsilon:.6f}   decay per 100 beads {a.decay_per_100:.2e}"
-                    f"   (stencil half-width {a.width:.1e})"
+                    f"  eps_{a.n} = {a.epsilon:.7f}   residual {a.residual:.1e}   "
+                    f"(simulated decay minimum {a.epsilon_simulation:.6f}, "
+                    f"decay per 100 beads {a.decay_per_100:.1e})"
                 )
         return 0
     omega = check_positive(args.omega, "omega", "a finite mass ratio > 0")

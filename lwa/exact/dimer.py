@@ -54,6 +54,11 @@ from ._threads import single_thread
 __all__ = ["DimerWave", "dimer_wave", "antiresonances", "decay_rate", "Antiresonance"]
 
 
+#: Grids (domain in D, points) of the Fourier search; the best one at the start is used
+#: (eps_1 on 40 D: 0.3428458 with 256 and with 384 points).
+SEARCH_GRIDS = ((40.0, 256), (32.0, 256))
+
+
 def _check_eps(eps) -> float:
     e = check_positive(eps, "omega", "a mass ratio > 0")
     return min(e, 1.0 / e)
@@ -91,10 +96,10 @@ class DimerWave:
     tail_amplitude : float
         ``max |s|`` over ``|xi| >= L/4`` over the peak strain.
     peak_strain : float
-        ``B`` at lattice speed ``c = 1``.
+        ``B`` at lattice speed ``c = 1`` (maximum of the trigonometric interpolant).
     fwhm_strain, fwhm_force : float
-        FWHM (D) of ``s`` and of ``s**k`` around the peak (linear interpolation of the
-        grid crossings; both kinds of contact have the same profile up to reflection).
+        FWHM (D) of ``s`` and of ``s**k`` around the peak (trigonometric interpolant;
+        both kinds of contact have the same profile up to reflection).
     amplitude_constant : float
         ``B / V_s^(2/(k-1))`` with ``V_s = c / sqrt(2k/(1 + eps))`` (tau of eq4).
     length, n, iterations : float, int, int
@@ -147,18 +152,31 @@ class DimerWave:
         return d
 
 
-def _fwhm(x, y):
+def _peak_and_fwhm(x, y):
+    """Peak (value, position) and FWHM of grid values ``y``, by their trigonometric
+    interpolant (maximum by bounded Brent, half-maximum crossings by brentq)."""
+    from scipy.optimize import brentq, minimize_scalar
+
+    from .monomer import _interpolant
+
+    h = x[1] - x[0]
+    f = _interpolant(y, h)
     i = int(np.argmax(y))
-    half = 0.5 * y[i]
+    r = minimize_scalar(
+        lambda t: -f(t)[0], bounds=(x[i] - h, x[i] + h), method="bounded", options={"xatol": 1e-12}
+    )
+    xp, B = float(r.x), float(-r.fun)
+    half = 0.5 * B
     lo = i
     while lo > 0 and y[lo] >= half:
         lo -= 1
     hi = i
     while hi < y.size - 1 and y[hi] >= half:
         hi += 1
-    xl = x[lo] + (half - y[lo]) * (x[lo + 1] - x[lo]) / (y[lo + 1] - y[lo])
-    xr = x[hi - 1] + (half - y[hi - 1]) * (x[hi] - x[hi - 1]) / (y[hi] - y[hi - 1])
-    return float(xr - xl)
+    g = lambda t: f(t)[0] - half  # noqa: E731
+    xl = brentq(g, x[lo], x[lo + 1] if x[lo + 1] < xp else xp, xtol=1e-13)
+    xr = brentq(g, x[hi - 1] if x[hi - 1] > xp else xp, x[hi], xtol=1e-13)
+    return B, xp, float(xr - xl)
 
 
 @lru_cache(maxsize=64)
@@ -220,7 +238,8 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
     lhs = c2 * (D2 @ s)
     res = float(np.max(np.abs(E[:n])) / np.max(np.abs(lhs)))
     s1 = s / c2 ** (1 / (k - 1))
-    B = float(s1.max())
+    B, _, fw_s = _peak_and_fwhm(x, s1)
+    _, _, fw_f = _peak_and_fwhm(x, np.maximum(s1, 0) ** k)
     tail = float(np.max(np.abs(s1[np.abs(x) >= 0.25 * length])) / B)
     Vs = 1.0 / math.sqrt(2 * k / (1 + eps))
     s1.setflags(write=False)
@@ -231,8 +250,8 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
         residual=res,
         tail_amplitude=tail,
         peak_strain=B,
-        fwhm_strain=_fwhm(x, s1),
-        fwhm_force=_fwhm(x, np.maximum(s1, 0) ** k),
+        fwhm_strain=fw_s,
+        fwhm_force=fw_f,
         amplitude_constant=B / Vs ** (2 / (k - 1)),
         length=float(length),
         n=int(n),
@@ -244,11 +263,11 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
 
 def dimer_wave(
     k: float = 1.5,
-    omega: float = 0.3428,
+    omega: float = 0.3428458,
     *,
-    length: float = 32.0,
-    n: int = 256,
-    iterations: int = 60,
+    length: float | None = None,
+    n: int | None = None,
+    iterations: int = 80,
 ) -> DimerWave:
     """Best localized travelling wave of the 1:1 dimer (see the module docstring).
 
@@ -258,18 +277,30 @@ def dimer_wave(
         Contact exponent (> 1).
     omega : float
         Mass ratio; ``min(omega, 1/omega)`` is used (the chain is the same).
-    length, n : float, int
-        Domain (D) and grid points.
+    length, n : float, int, optional
+        Domain (D) and grid points. Default: the best (smallest residual) of
+        :data:`SEARCH_GRIDS` (the cold start falls into a wrong basin on some grids).
     iterations : int
         Levenberg-Marquardt iterations at most.
+
+    Examples
+    --------
+    >>> w = dimer_wave(1.5, 0.3428458)        # eps_1 of Hertz contacts
+    >>> w.residual < 1e-8, round(w.fwhm_strain, 5), round(w.amplitude_constant, 5)
+    (True, 3.24051, 3.26656)
     """
     k = check_k(k)
     eps = _check_eps(omega)
     if eps == 1.0:
         raise ValueError("omega=1 is the monomer; use lwa.exact.monomer_wave")
-    length = check_positive(length, "length")
-    n = check_count(n, "n", minimum=64)
     iterations = check_count(iterations, "iterations", minimum=1)
+    if length is None and n is None:
+        return min(
+            (_dimer_wave(k, eps, L, m, iterations) for L, m in SEARCH_GRIDS),
+            key=lambda w: w.residual,
+        )
+    length = check_positive(40.0 if length is None else length, "length")
+    n = check_count(256 if n is None else n, "n", minimum=64)
     return _dimer_wave(k, eps, length, n, iterations)
 
 
@@ -356,9 +387,6 @@ def _refine(k, e0, width, beads=250):
     return e0, w, a
 
 
-#: Grids (domain in D, points) of the Fourier search; the best one at the start is used
-#: (eps_1 on 40 D: 0.3428458 with 256 and with 384 points).
-SEARCH_GRIDS = ((40.0, 256), (32.0, 256))
 #: Residual below which the Fourier minimum counts as an exact localized wave.
 FOURIER_TOLERANCE = 1e-7
 
