@@ -223,13 +223,16 @@ def test_dimer_exact_wave_at_eps1_converged_and_matches_simulation():
 
 @pytest.mark.slow
 def test_dimer_least_squares_near_published_antiresonances():
-    # the residual of the best localized profile is small at the published (4-digit)
-    # values and not 0.01 away (measured 1.6e-6 at 0.3428 against 3e-3 .. 2e-2)
+    # the residual of the best localized profile: 5e-10 at eps_1 = 0.3428458, 1.6e-6 at
+    # the published 4 digits 0.3428, and 1.7e-3 / 3.9e-4 at 0.33 / 0.36 (default grids;
+    # away from eps_n the value depends on the grid: 1.9e-3 / 6.1e-4 on 32 D). The
+    # bounds separate "exact", "4 digits off" and "not a solitary wave" by >= 10x.
     from lwa.exact import dimer_wave
 
-    assert dimer_wave(1.5, 0.3428).residual < 5e-5
+    assert dimer_wave(1.5, 0.3428458).residual < 1e-8
+    assert 1e-7 < dimer_wave(1.5, 0.3428).residual < 2e-5
     for eps in (0.33, 0.36):
-        assert dimer_wave(1.5, eps).residual > 5e-4
+        assert dimer_wave(1.5, eps).residual > 1e-4
 
 
 @pytest.mark.slow

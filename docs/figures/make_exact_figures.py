@@ -73,6 +73,9 @@ def tail_figure():
             f"{slope:.4f}; log k = {np.log(k):.4f}"
         )
         ax.plot(x[sel], np.log(k) * (x[sel] - x[sel][-1]) + y[-1], f"C{i}:", lw=1)
+        last = x[sel] > x[sel].max() - 0.5
+        local = np.polyfit(x[sel][last], y[last], 1)[0]
+        print(f"k={k:g}: local slope over the last 0.5 D = {local:.4f}")
     ax.set_xlabel("xi (D)")
     ax.set_ylabel("log(-log(strain / peak))")
     ax.set_title("tail of the exact monomer wave (dotted: slope log k)")
@@ -85,8 +88,18 @@ def antiresonance_figure():
     fig, ax = plt.subplots(figsize=(6, 4))
     found = {}
     for i, k in enumerate(KS):
-        a = ex.antiresonances(k, 3)
+        try:
+            a = ex.antiresonances(k, 3)
+        except ValueError as exc:  # the Fourier search did not converge: say so
+            print(f"k={k:g}: {exc}; using the simulated minima")
+            a = ex.antiresonances(k, 3, method="simulation")
         found[k] = a
+        for x in a:
+            print(
+                f"  k={k:g} eps_{x.n} = {x.epsilon:.7f} ({x.method}, residual "
+                f"{x.residual:.1e}), simulated {x.epsilon_simulation:.6f}, "
+                f"decay {x.decay_per_100:.1e}"
+            )
         n = np.array([x.n for x in a], float)
         eps = np.array([x.epsilon for x in a])
         ax.plot(n, 1 / np.sqrt(eps), f"C{i}o", label=f"k = {k:g}")
@@ -101,7 +114,7 @@ def antiresonance_figure():
         )
     ax.set_xlabel("n")
     ax.set_ylabel("1 / sqrt(eps_n)")
-    ax.set_title("anti-resonances of the 1:1 dimer (simulated decay minima)")
+    ax.set_title("anti-resonances of the 1:1 dimer")
     ax.legend()
     fig.savefig(os.path.join(HERE, "exact_antiresonances.png"), dpi=110, bbox_inches="tight")
     plt.close(fig)
@@ -116,11 +129,12 @@ def tail_measure_figure(found):
         ax.semilogy(grid, d, f"C{i}.-", label=f"decay per 100 beads, k = {k:g}")
         for a in found[k]:
             ax.axvline(a.epsilon, color=f"C{i}", lw=0.5)
-    eps_ls = [0.25, 0.30, 0.33, 0.3428, 0.36, 0.40]
+    eps_ls = list(np.round(np.linspace(0.22, 0.48, 14), 4)) + [found[1.5][0].epsilon]
+    eps_ls = sorted(eps_ls)
     res = [ex.dimer_wave(1.5, e).residual for e in eps_ls]
     tail = [ex.dimer_wave(1.5, e).tail_amplitude for e in eps_ls]
-    ax.semilogy(eps_ls, res, "ks", label="Fourier LS residual, k = 3/2")
-    ax.semilogy(eps_ls, tail, "k^", mfc="none", label="Fourier LS tail amplitude, k = 3/2")
+    ax.semilogy(eps_ls, res, "ks-", ms=4, label="Fourier LS residual, k = 3/2")
+    ax.semilogy(eps_ls, tail, "k^--", ms=4, mfc="none", label="Fourier LS tail amplitude, k = 3/2")
     for e, r, t in zip(eps_ls, res, tail):
         print(f"LS k=1.5 eps={e}: residual {r:.3e}, tail {t:.3e}")
     ax.set_xscale("log")
