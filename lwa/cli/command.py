@@ -52,6 +52,8 @@ def main(argv=None) -> int:
     except (CLIError, ValueError) as exc:  # bad input, detected by the CLI or the library
         print(f"lwa {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except BrokenPipeError:  # the reader closed the pipe (lwa ... | head): not an error
+        return 0
     except OSError as exc:  # an output path that cannot be written
         where = f" {exc.filename!r}" if getattr(exc, "filename", None) else ""
         print(f"lwa {args.command}: error: cannot write{where}: {exc.strerror}", file=sys.stderr)

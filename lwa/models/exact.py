@@ -141,6 +141,20 @@ class ExactModel(Model):
             return np.full(xi.shape, np.nan)
         return p["wave"].profile_at(xi, Vs)
 
+    def curve(self, quantity: str, omega, k: float) -> np.ndarray:
+        """Values at the monomer (omega = 1) only, NaN elsewhere.
+
+        A localized dimer wave exists only at the isolated anti-resonant ratios, so a
+        curve over a dense grid of omega has no other finite points; solving the dimer
+        problem at every grid point (~1 s each) to find that out would only cost time.
+        """
+        omega = np.asarray(omega, dtype=float)
+        out = np.full(omega.shape, np.nan)
+        at_one = omega == 1.0
+        if np.any(at_one):
+            out[at_one] = getattr(self.predict(Cell.monomer(k)), quantity)
+        return out
+
     def extra(self, cell: Cell) -> dict:
         p, why = self._get(cell)
         return {} if p is None else dict(p["extra"])
