@@ -45,7 +45,7 @@ __all__ = [
 ]
 
 #: Modules whose import registers the built-in models (in table order).
-BUILTIN_MODULES = ("lwa.models.longwave",)
+BUILTIN_MODULES = ("lwa.models.longwave", "lwa.models.twofield")
 
 _NAN = math.nan
 

@@ -1,0 +1,146 @@
+"""Figure and table of docs/longwave_models.md: every long-wave model against the chain.
+
+Usage::
+
+    python docs/figures/longwave_models.py [--cache sweep.json] [-o docs/figures]
+
+Runs :func:`lwa.compare.sweep` for k = 3/2, 2, 5/2 on omega = 0.05, 0.10, ..., 1 and 0.27
+(about 1 min on 2 cores; ``--cache`` reuses or writes the measured numbers), evaluates
+every registered model on the same cells (the m1 closure with the heavy bead as m1, as in
+the paper) and writes ``longwave_models_fwhm.png`` and the Markdown table to stdout.
+Errors are (model - measured)/measured; "worst" is over the settled omega <= 1.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+
+from lwa.cell import Cell
+from lwa.models import get_model
+
+KS = (1.5, 2.0, 2.5)
+MODELS = ("m1", "twofield", "pade")
+OMEGAS = tuple(sorted({*np.round(np.linspace(0.05, 1.0, 20), 4).tolist(), 0.27}))
+
+
+def measured(cache: Path | None) -> dict:
+    """``{k: [row, ...]}`` with omega, fwhm_strain, fwhm_force, amplitude_constant, settled."""
+    if cache is not None and cache.exists():
+        data = json.loads(cache.read_text())
+        return {float(k): rows for k, rows in data.items()}
+    from lwa.compare import sweep
+
+    out = {}
+    for k in KS:
+        sw = sweep(OMEGAS, k, closures="m1", progress=False)
+        out[k] = [
+            dict(
+                omega=c.omega,
+                fwhm_strain=c.fwhm_strain,
+                fwhm_force=c.fwhm_force,
+                amplitude_constant=c.amplitude_constant,
+                settled=c.settled,
+            )
+            for c in sw.comparisons
+        ]
+    if cache is not None:
+        cache.write_text(json.dumps({str(k): v for k, v in out.items()}, indent=1))
+    return out
+
+
+def predictions(model: str, omega: float, k: float) -> tuple[float, float, float]:
+    """(fwhm_strain, fwhm_force, amplitude_constant) of a model, heavy bead first."""
+    cell = Cell.dimer(min(omega, 1.0 / omega), k)
+    p = get_model(model).predict(cell)
+    return p.fwhm_strain, p.fwhm_force, p.amplitude_constant
+
+
+def _pct(x):
+    return "no solution" if not math.isfinite(x) else f"{100 * x:+.1f} %"
+
+
+def table(data: dict) -> str:
+    lines = [
+        "| model | k | FWHM @ monomer | B/V_s^p @ monomer | FWHM @ 0.27 | B/V_s^p @ 0.27 "
+        "| worst FWHM, settled omega | worst B/V_s^p, settled omega | no solution (settled) |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+    for model in MODELS:
+        for k in KS:
+            rows = data[k]
+            errs = []
+            for r in rows:
+                f, _, a = predictions(model, r["omega"], k)
+                errs.append(
+                    (r["omega"], f / r["fwhm_strain"] - 1, a / r["amplitude_constant"] - 1, r)
+                )
+            mono = [e for e in errs if e[0] == 1.0][0]
+            at27 = [e for e in errs if abs(e[0] - 0.27) < 1e-9][0]
+            settled = [e for e in errs if e[3]["settled"]]
+            ok = [e for e in settled if math.isfinite(e[1])]
+            missing = [e[0] for e in settled if not math.isfinite(e[1])]
+            wf = max(ok, key=lambda e: abs(e[1]))
+            wa = max(ok, key=lambda e: abs(e[2]))
+            miss = f"{min(missing):g}-{max(missing):g}" if missing else ""
+            lines.append(
+                f"| {model} | {k:g} | {_pct(mono[1])} | {_pct(mono[2])} | {_pct(at27[1])} "
+                f"| {_pct(at27[2])} | {_pct(wf[1])} ({wf[0]:g}) | {_pct(wa[2])} ({wa[0]:g}) "
+                f"| {miss} |"
+            )
+    return "\n".join(lines)
+
+
+def figure(data: dict, path: Path):
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, axes = plt.subplots(2, 3, figsize=(13, 7), sharex=True)
+    grid = np.linspace(0.02, 1.0, 197)
+    for j, k in enumerate(KS):
+        rows = data[k]
+        om = np.array([r["omega"] for r in rows])
+        fw = np.array([r["fwhm_strain"] for r in rows])
+        am = np.array([r["amplitude_constant"] for r in rows])
+        st = np.array([r["settled"] for r in rows])
+        for i, (vals, label) in enumerate(((fw, "strain FWHM (D)"), (am, "B / V_s^(2/(k-1))"))):
+            ax = axes[i, j]
+            ax.plot(om[st], vals[st], "ko", label="chain, settled")
+            ax.plot(om[~st], vals[~st], "o", mfc="none", mec="0.5", label="chain, not settled")
+            for model in MODELS:
+                m = get_model(model)
+                ys = np.array([predictions(model, w, k)[0 if i == 0 else 2] for w in grid])
+                name = model + (" (heavy = m1)" if model == "m1" else "")
+                ax.plot(grid, ys, label=name, **dict(m.style))
+            ax.set_ylabel(label)
+            if i == 0:
+                ax.set_title(f"k = {k:g}")
+                if k == 2.5:
+                    ax.set_ylim(1.0, 4.2)
+            else:
+                ax.set_xlabel("omega = m_light / m_heavy")
+                ax.set_ylim(np.nanmin(am) * 0.8, np.nanmax(am[st]) * 1.15)
+    axes[0, 0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    return fig
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cache", type=Path)
+    ap.add_argument("-o", "--output", type=Path, default=Path(__file__).parent)
+    args = ap.parse_args(argv)
+    data = measured(args.cache)
+    print(table(data))
+    figure(data, args.output / "longwave_models_fwhm.png")
+
+
+if __name__ == "__main__":
+    main()
