@@ -38,6 +38,7 @@ import numpy as np
 
 from ..cell import Cell
 from ..generated import twofield as gen
+from . import longwave as _longwave  # noqa: F401  (the closures register first)
 from .base import Model, register
 
 __all__ = ["SplitModel", "split_wave_fwhm", "split_wave_profile"]
