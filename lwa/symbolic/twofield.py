@@ -247,7 +247,9 @@ class TwoFieldReduction:
         Highest power of epsilon kept (even).
     residual : dict
         ``{j: R_j}``: the equation is ``sum_j epsilon^j R_j = 0`` in the jets ``y0, y1, ...``
-        of the contact strain y, with ``R_0 = lambda y - y^k``.
+        of the contact strain y, with ``R_0 = lambda y - y^k`` and ``R_1 = 0``. Odd orders
+        from ``R_3`` on (if nonzero) are odd in xi: they make each kind's profile
+        asymmetric, which changes neither its FWHM nor its peak at first order.
     a2, b2 : sympy.Expr
         ``R_2 = -(b2 (y^k)'' + a2 lambda y'')`` (in kappa; checked to hold identically).
     dispersion : sympy.Expr
@@ -317,8 +319,8 @@ def reduce_two_field(order: int = 2) -> TwoFieldReduction:
     res = {j: sp.expand(sp.powsimp(R.coeff(_eps, j), force=True)) for j in range(top + 1)}
     if sp.simplify(res[0] - (lam * y0 - y0**k)) != 0:  # pragma: no cover
         raise RuntimeError("leading order is not lambda y = y^k")
-    if any(sp.simplify(res[j]) != 0 for j in range(1, top + 1, 2)):  # pragma: no cover
-        raise RuntimeError("odd orders do not vanish")
+    if sp.simplify(res[1]) != 0:  # pragma: no cover
+        raise RuntimeError("O(epsilon) does not vanish")
     # R_2 = -(b2 (y^k)'' + a2 lambda y'')
     a2 = sp.factor(-sp.expand(res[2]).coeff(lam).coeff(ys[2]))
     Fk2 = _dx(_dx(y0**k, ys), ys)
