@@ -55,17 +55,15 @@ def render_cell_derivation() -> str:
 
 def paper_cell(materials: str, cell: str):
     """Bead names, masses (kg) and Hertz stiffnesses (N/m^(3/2)) of one cell, bead 1
-    first, contact i between bead i and bead i+1 (the last to the next cell), from the
-    material table as ``lwa simulate`` builds chains (all beads of one diameter)."""
-    from lwa.chain.materials import get_material, hertz_coefficient
+    first, contact i between bead i and bead i+1 (the last to the next cell), from
+    :meth:`lwa.cell.Cell.from_materials` (as ``lwa simulate`` builds chains)."""
+    from lwa.cell import Cell
 
     names = materials.split(":")
     counts = [int(c) for c in cell.split(":")]
     seq = [n for n, c in zip(names, counts, strict=True) for _ in range(c)]
-    mats = [get_material(n) for n in seq]
-    N = len(mats)
-    stiff = [hertz_coefficient(mats[i], mats[(i + 1) % N]) for i in range(N)]
-    return seq, [m.mass for m in mats], stiff
+    c = Cell.from_materials(materials, cell)
+    return seq, list(c.masses), list(c.stiffness)
 
 
 def render_paper_cells() -> str:

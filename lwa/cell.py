@@ -70,6 +70,43 @@ class Cell:
         return cls((1.0,), k)
 
     @classmethod
+    def from_materials(cls, materials: str, cell: str | None = None) -> Cell:
+        """The cell of a chain of the paper's materials, in SI units (Hertz, k = 3/2).
+
+        ``materials`` like ``"steel:ptfe"``, ``cell`` the beads of each per cell like
+        ``"2:1"`` (default one each). Masses in kg, the Hertz stiffness of each contact
+        (bead i to bead i+1, the last to the next cell) in N/m^(3/2) and the spacing (the
+        mean bead diameter, m) from :mod:`lwa.chain.materials`, as ``lwa simulate``
+        builds its chains.
+
+        Examples
+        --------
+        >>> c = Cell.from_materials("steel:ptfe", "2:1")
+        >>> c.n, c.masses[2], round(c.spacing * 1e3, 2)
+        (3, 0.000123, 4.76)
+        """
+        from .chain.materials import get_material, hertz_coefficient
+
+        names = [n.strip() for n in str(materials).split(":")]
+        if cell is None:
+            counts = [1] * len(names)
+        else:
+            try:
+                counts = [int(c) for c in str(cell).split(":")]
+            except ValueError:
+                counts = []
+            if len(counts) != len(names) or any(c < 1 for c in counts):
+                raise ValueError(
+                    f"cell={cell!r} is not allowed; give one count >= 1 per material "
+                    f"({len(names)} for {materials!r}), like 2:1"
+                )
+        mats = [get_material(n) for n, c in zip(names, counts) for _ in range(c)]
+        n = len(mats)
+        stiffness = [hertz_coefficient(mats[i], mats[(i + 1) % n]) for i in range(n)]
+        spacing = sum(2 * m.radius for m in mats) / n
+        return cls(tuple(m.mass for m in mats), 1.5, tuple(stiffness), spacing)
+
+    @classmethod
     def dimer(cls, omega, k=1.5) -> Cell:
         """The 1:1 dimer with masses ``(1, omega)``, unit stiffness."""
         return cls((1.0, check_positive(omega, "omega", "a finite mass ratio > 0")), k)

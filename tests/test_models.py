@@ -80,11 +80,28 @@ def test_closure_models_equal_theory(k, closure):
     np.testing.assert_array_equal(m.curve("beta", grid, k), want)
 
 
-def test_closure_models_do_not_apply_to_other_cells():
-    p = get_model("m1").predict(Cell((1.0, 0.5, 0.2)))
-    assert not p.exists and "two-bead" in p.reason
-    p = get_model("m1").predict(Cell((1.0, 0.5), stiffness=(1.0, 2.0)))
-    assert not p.exists and "stiffness" in p.reason
+@pytest.mark.parametrize("closure", ["m1", "m2", "sum"])
+def test_closure_models_on_any_cell(closure):
+    """Cells other than the equal-stiffness dimer go through the N-bead engine; on a dimer
+    that engine gives the closed forms' numbers, and a repeated cell is the same chain."""
+    from lwa.models.longwave import _CELL_CLOSURES, _cell_prediction
+
+    for omega in (0.27, 0.5, 2.0):
+        p = _cell_prediction((1.0, omega), (1.0, 1.0), 1.5, _CELL_CLOSURES[closure])
+        if not theory.exists(omega, 1.5, closure):
+            assert not p.exists
+            continue
+        assert p.beta == pytest.approx(theory.beta(omega, 1.5, 1.0, closure), rel=1e-12)
+        want = theory.amplitude_constant(omega, 1.5, closure)
+        assert p.amplitude_constant == pytest.approx(want, rel=1e-12)
+    m = get_model(closure)
+    two = m.predict(Cell((1.0, 0.5)))
+    four = m.predict(Cell((1.0, 0.5, 1.0, 0.5)))
+    assert (four.beta, four.fwhm_strain) == (two.beta, two.fwhm_strain)
+    tri = m.predict(Cell((1.0, 1.0, 0.27)))
+    assert tri.exists and 2.0 < tri.fwhm_strain < 3.0  # engine: 2.594 (m1), 2.547 (sum)
+    hetero = m.predict(Cell((1.0, 0.5), stiffness=(1.0, 2.0)))
+    assert hetero.exists != math.isnan(hetero.beta)
 
 
 @settings(max_examples=40, deadline=None)

@@ -10,6 +10,7 @@ import json
 
 import numpy as np
 
+from .cells import add_cell_arguments
 from .parsers import (
     CLIError,
     add_model_argument,
@@ -30,7 +31,12 @@ def _sym_str(expr) -> str:
 # -- coeffs -----------------------------------------------------------------------------
 def _coeffs(args) -> int:
     from ..symbolic import derive
+    from .cells import cell_from_args, coeffs_cell
 
+    cell = cell_from_args(args, None if args.k == "k" else args.k)
+    if cell is not None:
+        parse_int(args.order, "--order", minimum=1, maximum=12)
+        return coeffs_cell(args, cell)
     k = parse_exact_k(args.k)
     parse_int(args.order, "--order", minimum=1, maximum=12)
     if k.is_number and 1 / (k - 1) > 200:
@@ -142,7 +148,15 @@ def _why(model, omega: float, k: float) -> str:
 
 def _beta(args) -> int:
     from ..models import get_model
+    from .cells import beta_cell, cell_from_args
 
+    cell = cell_from_args(args, args.k)
+    if cell is not None:
+        if args.omega is not None:
+            raise CLIError("--omega cannot be combined with --masses/--materials")
+        return beta_cell(args, cell, selected_models(args.model, multiple=False)[0])
+    if args.omega is None:
+        raise CLIError("give --omega (the mass ratio m2/m1) or a cell (--masses / --materials)")
     omega = parse_omega(args.omega)
     k = parse_k(args.k)
     if not (args.D > 0 and np.isfinite(args.D)):
@@ -286,16 +300,18 @@ def add_parsers(sub) -> None:
     p.add_argument("--m1", type=float, help="mass of the bead at x (numeric values)")
     p.add_argument("--m2", type=float, help="mass of the bead at x + D")
     p.add_argument("--D", type=float, help="bead spacing")
+    add_cell_arguments(p)
     p.add_argument("--format", **fmt)
     p.set_defaults(func=_coeffs)
 
     p = sub.add_parser("beta", help="beta, pi/beta, FWHMs and B/V_s^p of a model for omega")
     p.add_argument("--k", default="3/2")
     p.add_argument(
-        "--omega", required=True, help="m2/m1: number, list a,b,c or range start:stop:count"
+        "--omega", default=None, help="m2/m1: number, list a,b,c or range start:stop:count"
     )
     p.add_argument("--D", type=float, default=1.0)
     add_model_argument(p, default="m1", multiple=False)
+    add_cell_arguments(p)
     p.add_argument("--format", **fmt)
     p.set_defaults(func=_beta)
 

@@ -8,20 +8,29 @@ m1 != m2, so the PDE (eq4) depends on which equation of motion it is read from (
 * ``m2``: the equation of the second bead;
 * ``sum``: the momentum-conserving total force on a cell.
 
-The numbers come from the generated closed forms through :mod:`lwa.theory` (no SymPy at
-run time). The models cover two-bead cells (and the monomer) with equal contact
-stiffnesses; for any other cell they report that they do not apply.
+For two-bead cells with equal contact stiffnesses (and the monomer) the numbers come from
+the generated closed forms through :mod:`lwa.theory` (no SymPy at run time). Any other
+cell (N beads, per-contact stiffness) goes through the N-bead engine
+:func:`lwa.symbolic.cell_numeric.cell_prediction` (SymPy, one derivation per set of
+masses, cached on disk): ``m1`` is then the equation of the cell's first bead
+(``bead1``), ``m2`` that of the second, ``sum`` the momentum sum over the cell; lengths
+are in units of the mean bead spacing D. For three or more beads the answer depends on
+which bead is listed first (``derivations/paper_cells.md``).
 """
 
 from __future__ import annotations
 
 import math
+from functools import lru_cache
 
 import numpy as np
 
 from .. import theory
 from ..cell import Cell
 from .base import Model, register
+
+#: The N-bead engine's closure for each closure model (the dimer names generalized).
+_CELL_CLOSURES = {"m1": "bead1", "m2": "bead2", "sum": "sum"}
 
 __all__ = ["ClosureModel", "CLOSURE_STYLES", "cos_arch"]
 
@@ -78,17 +87,27 @@ class ClosureModel(Model):
         self.style = dict(CLOSURE_STYLES.get(closure, {}))
 
     def _omega(self, cell: Cell):
+        """``(omega, "")`` for the closed forms, ``(None, why)`` for the N-bead engine."""
         c = cell.reduced()
-        if c.n > 2:
-            return None, f"the {self.name} closure is derived for two-bead cells (got {c.n} beads)"
-        if not c.uniform_stiffness:
-            return None, f"the {self.name} closure is derived for equal contact stiffnesses"
+        if c.n > 2 or not c.uniform_stiffness:
+            return None, "cell"
         return (1.0 if c.n == 1 else c.masses[1] / c.masses[0]), ""
 
+    def _cell(self, cell: Cell):
+        """The N-bead engine's prediction, or ``(None, reason)`` when it does not apply."""
+        c = cell.reduced()
+        closure = _CELL_CLOSURES.get(self.closure)
+        if closure is None or (closure == "bead2" and c.n < 2):
+            return None, f"closure {self.closure} has no equivalent for a {c.n}-bead cell"
+        return _cell_prediction(c.masses, c.stiffness, c.k, closure), ""
+
     def existence(self, cell: Cell) -> tuple[bool, str]:
-        omega, why = self._omega(cell)
+        omega, _ = self._omega(cell)
         if omega is None:
-            return False, why
+            p, why = self._cell(cell)
+            if p is None:
+                return False, why
+            return bool(p.exists), p.reason
         ok_beta, ok_B = (bool(v) for v in theory.existence(omega, cell.k, self.closure))
         if ok_beta and ok_B:
             return True, ""
@@ -101,7 +120,10 @@ class ClosureModel(Model):
     def _call(self, fn, cell, *args):
         omega, _ = self._omega(cell)
         if omega is None:
-            return math.nan
+            p, _ = self._cell(cell)
+            if p is None or not p.exists:
+                return math.nan
+            return float(getattr(p, fn.__name__))
         return float(fn(omega, cell.k, *args, closure=self.closure, on_missing="nan"))
 
     def beta(self, cell: Cell) -> float:
@@ -141,6 +163,13 @@ class ClosureModel(Model):
         omega = np.asarray(omega, dtype=float)
         y = np.asarray(self._CURVES[quantity](omega, k, self.closure), dtype=float)
         return np.where(theory.exists(omega, k, self.closure), y, np.nan)
+
+
+@lru_cache(maxsize=256)
+def _cell_prediction(masses, stiffness, k, closure):
+    from ..symbolic.cell_numeric import cell_prediction
+
+    return cell_prediction(masses, stiffness, k, closure)
 
 
 def _register_closures() -> None:
