@@ -195,3 +195,37 @@ def test_toy_model_in_lwa_compare(toy, tmp_path, capsys):
         got = next(csv.DictReader(fh))
     want = (2.5 - row["fwhm_strain"]) / row["fwhm_strain"]
     assert float(got["heavy_toy_err_fwhm_strain"]) == pytest.approx(want, rel=1e-7)
+
+
+def test_lwa_beta_for_cells(capsys):
+    """lwa beta for any cell; numbers from the N-bead engine (derivations/paper_cells.md)."""
+    from lwa.cli import main
+    from lwa.symbolic.cell_numeric import cell_prediction
+
+    assert main(["beta", "--materials", "steel:ptfe", "--cell", "2:1", "--format", "json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    c = Cell.from_materials("steel:ptfe", "2:1")
+    want = cell_prediction(c.masses, c.stiffness, 1.5, "bead1")
+    assert d["width"] == want.width and round(d["width"], 2) == 12.22  # paper_cells.md
+    assert d["D"] == pytest.approx(4.76e-3) and d["masses"] == [0.45e-3, 0.45e-3, 0.123e-3]
+    assert main(["beta", "--masses", "1,1,0.27", "--model", "sum", "--format", "json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    assert d["fwhm_strain"] == cell_prediction((1.0, 1.0, 0.27), None, 1.5, "sum").fwhm_strain
+
+
+@pytest.mark.parametrize(
+    "argv, text",
+    [
+        (["--materials", "steel:ptfe", "--cell", "2:1:1"], "--cell='2:1:1' is not allowed"),
+        (["--masses", "1,,2"], "--masses='1,,2' is not allowed"),
+        (["--masses", "1,2", "--stiffness", "1,2,3"], "--stiffness="),
+        (["--masses", "1,2", "--omega", "0.5"], "--omega cannot be combined"),
+        (["--materials", "steel:ptfe", "--k", "2"], "k = 3/2"),
+    ],
+)
+def test_lwa_beta_cell_errors(argv, text, capsys):
+    from lwa.cli import main
+
+    assert main(["beta", *argv]) == 2
+    err = capsys.readouterr().err
+    assert text in err and err.count("\n") == 1
