@@ -300,3 +300,22 @@ def test_cli_end_to_end(tmp_path, capsys):
         "profile.png",
     ):
         assert (out / name).stat().st_size > 0
+
+
+def test_n1_n2_cells_reduce_to_the_monomer_and_label_by_weight():
+    """A 2:1 cell at omega = 1 is the uniform chain: the measurement (three kinds of
+    contacts instead of two) and every model agree with the 1:1 chain at omega = 1."""
+    one = compare_point(1.0, 1.5, velocities=(1.0,), beads=160, models="m1")
+    two = compare_point(1.0, 1.5, velocities=(1.0,), beads=160, models="m1", cell="2:1")
+    assert two.runs[0].cell == (2, 1) and len(two.runs[0].fwhm_strain_kinds) == 3
+    assert two.fwhm_strain == pytest.approx(one.fwhm_strain, rel=2e-4)  # kinds regrouped
+    assert two.amplitude_constant == pytest.approx(one.amplitude_constant, rel=1e-9)
+    assert two.theory[("heavy", "m1")].fwhm_strain == pytest.approx(
+        one.theory[("heavy", "m1")].fwhm_strain, rel=1e-12
+    )
+    from lwa.compare import labelled_cell
+
+    assert labelled_cell(0.5, 1.5, "heavy", "2:1").masses == (1.0, 1.0, 0.5)
+    assert labelled_cell(0.5, 1.5, "light", "2:1").masses == (0.5, 1.0, 1.0)
+    with pytest.raises(ValueError, match="cell='2:1:1'"):
+        measure_pulse(0.5, 1.5, cell="2:1:1")

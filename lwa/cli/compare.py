@@ -42,6 +42,12 @@ def _configure(p: argparse.ArgumentParser) -> None:
         "start:stop:count (default 0.05:1:20)",
     )
     add_model_argument(p, default="all")
+    p.add_argument(
+        "--cell",
+        default="1:1",
+        help="N1:N2 cell of the simulated chain: N1 beads of mass 1, then N2 of mass omega "
+        "(default 1:1)",
+    )
     p.add_argument("-o", "--output", default="compare", help="output folder (default compare/)")
     p.add_argument(
         "--workers", type=int, default=None, help="parallel processes (default: the CPUs available)"
@@ -117,6 +123,7 @@ def run(args) -> int:
         omegas,
         k,
         models=models,
+        cell=args.cell,
         velocities=velocities,
         beads=args.beads,
         workers=args.workers,

@@ -65,7 +65,8 @@ def markdown_table(sw: Sweep) -> str:
     lines = [
         f"## Theory versus simulation, k = {sw.k:g}",
         "",
-        f"Chain: {sw.settings.get('beads')} beads, kick velocities "
+        f"Chain: {sw.settings.get('cell', '1:1')} cell (beads of mass 1, then of mass "
+        f"omega), {sw.settings.get('beads')} beads, kick velocities "
         f"{sw.settings.get('velocities')}, window contacts "
         f"{sw.settings.get('window')}. Errors are (theory - measured)/measured; "
         "'m1 = heavy' evaluates the theory at min(omega, 1/omega), 'm1 = light' at "

@@ -6,7 +6,10 @@ whose first bead is its m1; the chain has two such cells:
 * labelling ``"heavy"``: m1 is the heavy bead, the cell ``(1, min(omega, 1/omega))``;
 * labelling ``"light"``: m1 is the light bead, the cell ``(1, max(omega, 1/omega))``.
 
-A model that respects the chain's symmetry gives the same numbers for both.
+A model that respects the chain's symmetry gives the same numbers for both. For an N1:N2
+cell (N1 beads of mass 1, N2 of mass omega) the labellings are the cell started at its
+first heavy bead and at its first light bead (:meth:`lwa.cell.Cell.heavy_first`,
+:meth:`~lwa.cell.Cell.light_first`).
 """
 
 from __future__ import annotations
@@ -63,23 +66,36 @@ class TheoryPoint:
         return out
 
 
-def labelled_cell(omega: float, k: float, labelling: str) -> Cell:
-    """The cell ``(1, omega')`` a model sees for the chain ``(1, omega)`` and a labelling.
+def labelled_cell(omega: float, k: float, labelling: str, cell=None) -> Cell:
+    """The cell a model sees for the simulated chain and a labelling.
+
+    For the 1:1 dimer ``(1, omega)`` this is ``(1, omega')`` with ``omega'`` the ratio of
+    the other bead to the first; for an N1:N2 cell the cell started at its first heavy
+    (``"heavy"``) or light (``"light"``) bead.
 
     Examples
     --------
     >>> labelled_cell(2.0, 1.5, "heavy").masses, labelled_cell(2.0, 1.5, "light").masses
     ((1.0, 0.5), (1.0, 2.0))
+    >>> labelled_cell(0.5, 1.5, "light", "2:1").masses
+    (0.5, 1.0, 1.0)
     """
+    from .pulse import cell_masses, check_cell
+
     omega = check_positive(omega, "omega", "a finite mass ratio > 0")
     if labelling not in LABELLINGS:
         raise ValueError(f"labelling={labelling!r} is not allowed; use heavy or light")
+    if check_cell(cell) != (1, 1):
+        c = Cell(tuple(cell_masses(omega, cell)), check_k(k))
+        return c.heavy_first() if labelling == "heavy" else c.light_first()
     ot = min(omega, 1.0 / omega) if labelling == "heavy" else max(omega, 1.0 / omega)
     return Cell((1.0, ot), check_k(k))
 
 
-def theory_point(omega_theory: float, k: float, model, labelling: str = "heavy") -> TheoryPoint:
-    """One model's prediction for the cell ``(1, omega_theory)`` (NaN where none).
+def theory_point(
+    omega_theory: float, k: float, model, labelling: str = "heavy", cell: Cell | None = None
+) -> TheoryPoint:
+    """One model's prediction for the cell ``(1, omega_theory)`` (or ``cell``; NaN where none).
 
     Examples
     --------
@@ -88,12 +104,13 @@ def theory_point(omega_theory: float, k: float, model, labelling: str = "heavy")
     (4.9673, True)
     """
     m = get_model(model)
-    cell = Cell((1.0, check_positive(omega_theory, "omega", "a finite mass ratio > 0")), k)
+    if cell is None:
+        cell = Cell((1.0, check_positive(omega_theory, "omega", "a finite mass ratio > 0")), k)
     p = m.predict(cell)
     return TheoryPoint(
         m.name,
         labelling,
-        float(cell.masses[1]),
+        float(omega_theory),
         p.exists,
         p.beta,
         p.width,
@@ -105,11 +122,12 @@ def theory_point(omega_theory: float, k: float, model, labelling: str = "heavy")
     )
 
 
-def theory_predictions(omega: float, k: float, models="all") -> dict:
+def theory_predictions(omega: float, k: float, models="all", cell=None) -> dict:
     """``{(labelling, model): TheoryPoint}`` for the chain with masses (1, omega).
 
     Labelling ``"heavy"`` evaluates each model at ``min(omega, 1/omega)`` (m1 = the heavy
-    bead), ``"light"`` at ``max(omega, 1/omega)``.
+    bead), ``"light"`` at ``max(omega, 1/omega)``; for an N1:N2 ``cell`` see
+    :func:`labelled_cell` (``TheoryPoint.omega`` is then the same min/max ratio).
 
     Examples
     --------
@@ -121,7 +139,8 @@ def theory_predictions(omega: float, k: float, models="all") -> dict:
     names = parse_models(models)
     out = {}
     for lab in LABELLINGS:
-        cell = labelled_cell(omega, k, lab)
+        c = labelled_cell(omega, k, lab, cell)
+        ot = min(omega, 1.0 / omega) if lab == "heavy" else max(omega, 1.0 / omega)
         for name in names:
-            out[(lab, name)] = theory_point(cell.masses[1], k, name, lab)
+            out[(lab, name)] = theory_point(ot, k, name, lab, cell=c)
     return out

@@ -144,6 +144,8 @@ class PulseMeasurement:
     profile : Profile
     energy_drift, wall_time, dt : float
     n_steps : int
+    cell : (int, int)
+        Bead counts N1:N2 of the cell (N1 of mass 1, N2 of mass ``omega``).
     """
 
     omega: float
@@ -175,6 +177,7 @@ class PulseMeasurement:
     wall_time: float
     dt: float
     n_steps: int
+    cell: tuple = (1, 1)
 
     def plot(self, ax=None, models=None):
         """The co-moving profile, the fitted arch and each model's profile
@@ -329,15 +332,48 @@ def _snapshot_fwhm(t, d, x, tpk, n_snap=80):
     return float(np.mean(out)) if out else math.nan
 
 
-def _window_stats(t, d, x, k, omega, sel, contacts):
+def check_cell(cell) -> tuple[int, int]:
+    """Bead counts ``(N1, N2)`` of an N1:N2 cell (``"2:1"`` or a pair; None: 1:1).
+
+    Examples
+    --------
+    >>> check_cell("2:1"), check_cell(None)
+    ((2, 1), (1, 1))
+    """
+    if cell is None:
+        return (1, 1)
+    try:
+        counts = [int(c) for c in (cell.split(":") if isinstance(cell, str) else cell)]
+    except (TypeError, ValueError):
+        counts = []
+    if len(counts) != 2 or any(c < 1 or c > 20 for c in counts):
+        raise ValueError(
+            f"cell={cell!r} is not allowed; give two bead counts N1:N2 in 1..20, like 2:1 "
+            "(N1 beads of mass 1, then N2 of mass omega)"
+        )
+    return counts[0], counts[1]
+
+
+def cell_masses(omega: float, cell) -> list[float]:
+    """Masses of one N1:N2 cell: N1 beads of mass 1, then N2 of mass ``omega``."""
+    n1, n2 = check_cell(cell)
+    return [1.0] * n1 + [float(omega)] * n2
+
+
+def _window_stats(t, d, x, k, omega, sel, contacts, cell=(1, 1)):
     """Speed, peak and FWHMs over the window contacts ``sel`` (boolean mask)."""
     cols = np.flatnonzero(sel)
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        return _window_stats_inner(t, d, x, k, omega, cols, contacts[cols])
+        return _window_stats_inner(t, d, x, k, omega, cols, contacts[cols], cell)
 
 
-def _window_stats_inner(t, d, x, k, omega, cols, numbers):
+def _kind(contacts, n):
+    """Position in the cell of the bead above each contact (contact c: beads c, c+1)."""
+    return (np.asarray(contacts) - 1) % n
+
+
+def _window_stats_inner(t, d, x, k, omega, cols, numbers, cell=(1, 1)):
     dT = np.ascontiguousarray(d[:, cols].T)  # one row per contact
     tpk, B_c, i_c = refine_peaks(t, dT.T)
     xs = x[cols]
@@ -349,12 +385,17 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers):
     c_loc = np.polyval(np.polyder(traj), tpk)
     fw_s = np.array([fwhm(t, dT[n], i_c[n], B_c[n]) for n in range(cols.size)]) * c_loc
     fw_f = np.array([fwhm(t, dT[n] ** k, i_c[n], B_c[n] ** k) for n in range(cols.size)]) * c_loc
-    Vs = float(theory.rescaled_speed(c, k, 1.0, 1.0, omega))
+    masses = cell_masses(omega, cell)
+    N, M = len(masses), sum(masses)
+    if N == 2:
+        Vs = float(theory.rescaled_speed(c, k, 1.0, 1.0, omega))
+    else:  # tau = t sqrt(N k D^(k+1) / M) for the cell of mass M (unit stiffness, D = 1)
+        Vs = float(c / math.sqrt(N * k / M))
     B = float(np.mean(B_c))
     humps = float(np.mean([_double_hump(dT[n], i_c[n], B_c[n]) for n in range(cols.size)]))
-    odd = (numbers % 2) == 1  # odd contact c: bead c (above it) has mass 1
-    kinds_s = (float(np.nanmedian(fw_s[odd])), float(np.nanmedian(fw_s[~odd])))
-    kinds_f = (float(np.nanmedian(fw_f[odd])), float(np.nanmedian(fw_f[~odd])))
+    kind = _kind(numbers, N)  # for the 1:1 dimer: kind 0 = odd contacts (bead c has mass 1)
+    kinds_s = tuple(float(np.nanmedian(fw_s[kind == j])) for j in range(N))
+    kinds_f = tuple(float(np.nanmedian(fw_f[kind == j])) for j in range(N))
     st = {
         "speed": float(c),
         "Vs": Vs,
@@ -420,8 +461,9 @@ def measure_pulse(
     steps_per_period: float | None = None,
     method: str = "bm4",
     keep_result: bool = False,
+    cell=None,
 ) -> PulseMeasurement:
-    """Simulate the 1:1 dimer (masses 1, omega; bead 1 kicked) and measure its settled pulse.
+    """Simulate the 1:1 (or N1:N2) dimer, bead 1 kicked, and measure its settled pulse.
 
     Parameters
     ----------
@@ -446,6 +488,13 @@ def measure_pulse(
         Integrator.
     keep_result : bool
         Attach the :class:`lwa.chain.SimulationResult` as ``.result`` (not picklable-light).
+    cell : str or (int, int), optional
+        ``"N1:N2"``: N1 beads of mass 1 then N2 of mass ``omega`` per cell (default 1:1).
+        The contacts are then of N = N1 + N2 kinds (the position of the bead above each in
+        its cell); the FWHMs are the mean over the kinds of each kind's median,
+        ``split`` the spread of the kinds over their mean, ``alternation`` the largest
+        over the smallest mean peak strain of a kind minus 1 (for N = 2: odd over even
+        contacts minus 1), ``V_s`` in ``tau = t sqrt(N k D^(k+1)/M)``, M the cell's mass.
 
     Returns
     -------
@@ -471,7 +520,8 @@ def measure_pulse(
             f"window={window!r} is not allowed; need 40 <= first, last <= "
             f"beads - 25 = {beads - 25} and last - first >= 60"
         )
-    ch = nondimensional_chain([1.0, omega], beads, k=k)
+    cell = check_cell(cell)
+    ch = nondimensional_chain(cell_masses(omega, cell), beads, k=k)
     from ..chain.simulate import auto_timestep, default_t_end
 
     dt = auto_timestep(
@@ -510,16 +560,16 @@ def measure_pulse(
     contacts = np.arange(c0, c1 + 1)
     x = contacts + 0.5
     sel = (contacts >= lo) & (contacts <= hi)
-    full = _window_stats(t, d, x, k, omega, sel, contacts)
+    full = _window_stats(t, d, x, k, omega, sel, contacts, cell)
     mid = (lo + hi) // 2
-    first = _window_stats(t, d, x, k, omega, sel & (contacts < mid), contacts)
-    second = _window_stats(t, d, x, k, omega, sel & (contacts >= mid), contacts)
+    first = _window_stats(t, d, x, k, omega, sel & (contacts < mid), contacts, cell)
+    second = _window_stats(t, d, x, k, omega, sel & (contacts >= mid), contacts, cell)
     settle = {}
     for q in ("fwhm_strain", "fwhm_force", "peak_strain", "speed", "amplitude_constant"):
         a, b = first[q], second[q]
         settle[q] = float((b - a) / (0.5 * (a + b)))
-    ko, ke = full["fwhm_strain_kinds"]
-    split = float(abs(ko - ke) / (0.5 * (ko + ke)))
+    kinds = np.asarray(full["fwhm_strain_kinds"])
+    split = float(np.ptp(kinds) / np.mean(kinds))
     settled = bool(
         abs(settle["fwhm_strain"]) < 0.01
         and abs(settle["amplitude_constant"]) < 0.01
@@ -527,8 +577,12 @@ def measure_pulse(
         and split < 0.2
     )
     B_c, xs = full["B_c"], full["x"]
-    odd = (contacts[sel] % 2) == 1
-    alternation = float(np.mean(B_c[odd]) / np.mean(B_c[~odd]) - 1.0)
+    kind = _kind(contacts[sel], len(cell_masses(omega, cell)))
+    B_kind = np.array([np.mean(B_c[kind == j]) for j in range(kind.max() + 1)])
+    if B_kind.size == 2:
+        alternation = float(B_kind[0] / B_kind[1] - 1.0)
+    else:
+        alternation = float(B_kind.max() / B_kind.min() - 1.0)
     decay = float(-np.polyfit(xs, np.log(B_c), 1)[0] * 100.0)
 
     # co-moving profile and the arch fit on its core
@@ -577,6 +631,7 @@ def measure_pulse(
         wall_time=float(res.wall_time),
         dt=float(res.dt),
         n_steps=int(res.n_steps),
+        cell=cell,
     )
     if keep_result:
         meas.result = res

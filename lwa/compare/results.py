@@ -291,6 +291,7 @@ class Sweep:
 def symmetry_table(sw: Sweep, rtol: float = 1e-6) -> list[dict]:
     """Pairs ``omega, 1/omega`` present in a sweep and the relative difference of the
     measured FWHMs, amplitude constant and fitted beta (the discrete chain is symmetric).
+    Empty for N1:N2 cells other than 1:1, which have no such symmetry.
 
     Examples
     --------
@@ -300,6 +301,8 @@ def symmetry_table(sw: Sweep, rtol: float = 1e-6) -> list[dict]:
     (0.5, 2.0, True)
     """
     out = []
+    if sw.settings.get("cell", "1:1") != "1:1":  # (1,1,w) and (1,1,1/w) are different chains
+        return out
     comps = sw.comparisons
     for a in comps:
         if a.omega >= 1:

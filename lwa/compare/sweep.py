@@ -16,13 +16,13 @@ import numpy as np
 from ..models import parse_models
 from ..validate import check_count, check_k, check_omega, check_positive, check_velocities
 from .predictions import theory_predictions
-from .pulse import DEFAULT_BEADS, DEFAULT_VELOCITIES, check_beads, measure_pulse
+from .pulse import DEFAULT_BEADS, DEFAULT_VELOCITIES, check_beads, check_cell, measure_pulse
 from .results import Comparison, Sweep
 
 __all__ = ["compare_point", "sweep"]
 
 
-def _run_task(omega, k, velocity, beads, event_refinement, steps_per_period):
+def _run_task(omega, k, velocity, beads, event_refinement, steps_per_period, cell=(1, 1)):
     return measure_pulse(
         omega,
         k,
@@ -30,6 +30,7 @@ def _run_task(omega, k, velocity, beads, event_refinement, steps_per_period):
         beads=beads,
         event_refinement=event_refinement,
         steps_per_period=steps_per_period,
+        cell=cell,
     )
 
 
@@ -43,11 +44,13 @@ def compare_point(
     event_refinement: int = 1,
     steps_per_period: float | None = None,
     closures=None,
+    cell=None,
 ) -> Comparison:
     """Measure the pulse at one mass ratio (one run per velocity) and add every model.
 
     ``models`` selects registered models (``"all"``, names, or a comma-separated
-    string); ``closures`` is an alias of ``models``.
+    string); ``closures`` is an alias of ``models``. ``cell="N1:N2"`` simulates N1 beads
+    of mass 1 and N2 of mass ``omega`` per cell (default 1:1).
 
     Examples
     --------
@@ -59,8 +62,9 @@ def compare_point(
     omega = check_positive(omega, "omega", "a finite mass ratio > 0")
     vs = check_velocities(velocities)
     names = parse_models(models if closures is None else closures)
-    runs = [_run_task(omega, k, v, beads, event_refinement, steps_per_period) for v in vs]
-    return Comparison(omega, k, runs, theory_predictions(omega, k, names))
+    cell = check_cell(cell)
+    runs = [_run_task(omega, k, v, beads, event_refinement, steps_per_period, cell) for v in vs]
+    return Comparison(omega, k, runs, theory_predictions(omega, k, names, cell))
 
 
 def _default_workers() -> int:
@@ -96,6 +100,7 @@ def sweep(
     steps_per_period: float | None = None,
     progress: bool | None = None,
     closures=None,
+    cell=None,
 ) -> Sweep:
     """Compare theory and simulation over mass ratios, runs in parallel.
 
@@ -126,6 +131,8 @@ def sweep(
         Passed to :func:`measure_pulse`.
     progress : bool, optional
         tqdm bar over the runs (default: on if stderr is a terminal).
+    cell : str or (int, int), optional
+        ``"N1:N2"``: N1 beads of mass 1 and N2 of mass omega per cell (default 1:1).
 
     Returns
     -------
@@ -144,8 +151,11 @@ def sweep(
     beads = check_beads(beads)
     if workers is not None:
         check_count(workers, "workers", minimum=1)
+    cell = check_cell(cell)
     tasks = [
-        (float(o), k, v, beads, int(event_refinement), steps_per_period) for o in om for v in vs
+        (float(o), k, v, beads, int(event_refinement), steps_per_period, cell)
+        for o in om
+        for v in vs
     ]
     n_workers = _default_workers() if workers is None else int(workers)
     n_workers = min(n_workers, len(tasks))
@@ -186,8 +196,9 @@ def sweep(
     nv = len(vs)
     for n, o in enumerate(om):
         runs = results[n * nv : (n + 1) * nv]
-        comps.append(Comparison(float(o), k, runs, theory_predictions(float(o), k, names)))
+        comps.append(Comparison(float(o), k, runs, theory_predictions(float(o), k, names, cell)))
     settings = {
+        "cell": f"{cell[0]}:{cell[1]}",
         "beads": beads,
         "velocities": list(vs),
         "window": list(comps[0].runs[0].window),
