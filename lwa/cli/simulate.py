@@ -513,7 +513,7 @@ def run(args) -> int:
 
     Everything that can be checked before the run is (values, output paths, estimated
     steps and memory, the Hertz range); bad input raises CLIError/ValueError (one line;
-    :func:`lwa.cli.main.main` exits with 2). A run whose sensors the pulse did not reach
+    :func:`lwa.cli.command.main` exits with 2). A run whose sensors the pulse did not reach
     is an error too (the run is still saved with ``-o``); a width that cannot be resolved
     is printed as "not measured" (JSON null, listed in ``not_measured``).
     """

@@ -256,7 +256,7 @@ class Sweep:
         i = int(np.nanargmax(np.abs(e)))
         return float(self.omegas[i]), float(e[i])
 
-    def plot(self, quantity: str = "fwhm_strain", ax=None, **kwargs):
+    def plot(self, quantity: str = "fwhm_strain", ax=None):
         """Measured points and every model's line against omega (:mod:`lwa.plots.compare`).
 
         ``quantity`` is ``"fwhm_strain"``, ``"fwhm_force"`` or ``"amplitude_constant"``;
@@ -264,13 +264,15 @@ class Sweep:
         """
         from ..plots import compare as pc
 
-        return pc.plot_quantity(self, quantity, ax=ax, **kwargs)
+        if quantity == "amplitude_constant":
+            return pc.plot_amplitude_constant(self, ax=ax)
+        return pc.plot_fwhm(self, ax=ax, quantity=quantity)
 
     def plot_errors(self, quantity: str = "fwhm_strain", ax=None):
         """Relative error of every model and labelling against omega; returns what was drawn."""
         from ..plots import compare as pc
 
-        return pc.plot_errors(self, quantity, ax=ax)
+        return pc.plot_errors(self, ax=ax, quantity=quantity)
 
     def to_dict(self, profiles: bool = False) -> dict:
         """Rows (each with its ``predictions``), every run and the symmetry table, JSON-ready."""
@@ -289,6 +291,7 @@ class Sweep:
 def symmetry_table(sw: Sweep, rtol: float = 1e-6) -> list[dict]:
     """Pairs ``omega, 1/omega`` present in a sweep and the relative difference of the
     measured FWHMs, amplitude constant and fitted beta (the discrete chain is symmetric).
+    Empty for N1:N2 cells other than 1:1, which have no such symmetry.
 
     Examples
     --------
@@ -298,6 +301,8 @@ def symmetry_table(sw: Sweep, rtol: float = 1e-6) -> list[dict]:
     (0.5, 2.0, True)
     """
     out = []
+    if sw.settings.get("cell", "1:1") != "1:1":  # (1,1,w) and (1,1,1/w) are different chains
+        return out
     comps = sw.comparisons
     for a in comps:
         if a.omega >= 1:
