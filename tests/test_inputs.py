@@ -71,6 +71,9 @@ REFUSED = [
     (["beta", "--omega", "0.1:1:100000000"], "the count must be in 1..1000000"),
     (["beta", "--omega", "1,,2"], "--omega='1,,2' is not allowed; an item of the list is empty"),
     (["beta", "--omega", "3", "--k", "2"], "so B is not finite and positive"),
+    (["beta", "--masses", "1,1e200"], "the largest over the smallest must be <= 1e+12"),
+    (["beta", "--masses", "1,0.5", "--D", "2"], "--D=2.0 cannot be combined with --masses"),
+    (["beta", "--masses", "1,8", "--k", "3"], "has no pulse for k=3.0, cell masses 1, 8"),
     (["coeffs", "--order", "50"], "give an integer in [1, 12] (the time grows about 1.9x"),
     (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1=inf is not allowed"),
     (["compare", "--omega", "1e6", "--velocities", "1"], "of memory; the limit is --max-memory"),
@@ -113,6 +116,16 @@ def test_coeffs_no_arch_agrees_with_beta(capsys):
     assert rc == 0 and d["numeric_exists"] is False and d["numeric_why"] == why
     assert all(d["numeric"].get(q) is None for q in ("beta", "B", "p1", "p2", "mu", "sigma"))
     assert d["numeric"]["b2"] == pytest.approx(0.25, rel=1e-15)  # m1/(m1+m2)
+
+
+def test_coeffs_cell_no_arch_agrees_with_beta(capsys):
+    """The cell path of coeffs (--masses) gives the same verdict as lwa beta, and no beta."""
+    rc, _, err = _run(capsys, ["beta", "--masses", "1,8", "--k", "3"])
+    why = err.split(": ", 3)[-1].strip()
+    rc, out, _ = _run(capsys, ["coeffs", "--masses", "1,8", "--k", "3", "--order", "2"])
+    assert rc == 0 and f"no arch (beta and B_over_Vs do not exist): {why}" in out
+    assert " beta = " not in out
+    assert "tau = sqrt(6)*D**2*t/3" in out  # tau = sqrt(6) D^2 t / sqrt(m1 + m2), k = 3
 
 
 def test_beta_large_omega_limit(capsys):

@@ -9,6 +9,7 @@ of the mean bead spacing D (the bead diameter for ``--materials``).
 from __future__ import annotations
 
 import json
+import math
 
 from .parsers import CLIError, parse_k
 
@@ -35,6 +36,10 @@ def add_cell_arguments(p) -> None:
         "--materials", default=None, help="the paper's materials, e.g. steel:ptfe (SI, Hertz)"
     )
     g.add_argument("--cell", default=None, help="beads of each material per cell, e.g. 2:1")
+
+
+#: Largest ratio of the masses (or stiffnesses) of a cell (as --omega <= 1e12).
+MAX_RATIO = 1e12
 
 
 def _numbers(text: str, option: str) -> list[float]:
@@ -69,6 +74,14 @@ def cell_from_args(args, k_text: str | None = None):
     masses = _numbers(args.masses, "--masses")
     stiff = None if args.stiffness is None else _numbers(args.stiffness, "--stiffness")
     k = 1.5 if k_text is None else parse_k(k_text)
+    for opt, vals in (("--masses", masses), ("--stiffness", stiff or [1.0])):
+        pos = [v for v in vals if v > 0 and math.isfinite(v)]
+        if len(pos) == len(vals) and max(pos) / min(pos) > MAX_RATIO:
+            raise CLIError(
+                f"{opt}={','.join(f'{v:g}' for v in vals)} is not allowed; the largest over "
+                f"the smallest must be <= {MAX_RATIO:g} (beyond it the closed forms overflow "
+                "and the curves have reached their limit)"
+            )
     try:
         return Cell(tuple(masses), k, stiff)
     except ValueError as exc:
@@ -81,7 +94,17 @@ def beta_cell(args, cell, model_name: str) -> int:
     """``lwa beta`` for a cell: the model's prediction (JSON keys as for omega)."""
     from ..models import get_model
 
+    if args.D != 1.0:
+        raise CLIError(
+            f"--D={args.D!r} cannot be combined with --masses/--materials: a cell's lengths are "
+            "in units of its mean bead spacing D (the bead diameter with --materials)"
+        )
     p = get_model(model_name).predict(cell)
+    if not p.exists:  # as for --omega: no result, one line, exit 2
+        raise CLIError(
+            f"model {model_name!r} has no pulse for k={cell.k!r}, cell masses "
+            f"{', '.join(f'{m:g}' for m in cell.masses)}: {p.reason}"
+        )
     row = p.to_dict()
     row.pop("model")
     out = {
@@ -98,11 +121,8 @@ def beta_cell(args, cell, model_name: str) -> int:
         print(json.dumps(out, indent=2))
         return 0
     head = f"cell masses = {', '.join(f'{m:g}' for m in cell.masses)}"
-    head += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k:g}"
+    head += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k!r}"
     print(head + f"; model = {model_name}  (lengths in units of D = {cell.spacing:g})")
-    if not p.exists:
-        print(f"no pulse: {p.reason}")
-        return 0
     for q in ("beta", "width", "fwhm_strain", "fwhm_force", "amplitude_constant"):
         v = row[q]
         print(f"{q:>20} = {'--' if v is None else format(v, '.6g')}")
@@ -117,6 +137,16 @@ def coeffs_cell(args, cell) -> int:
     k = args.k if args.k != "k" else "k"
     d = derive_cell(list(cell.masses), list(cell.stiffness), k=k, order=args.order, closure=closure)
     rec = d.to_dict()
+    verdict = None
+    if k != "k":  # the models' existence verdict, the one lwa beta uses
+        from ..models import get_model, model_names
+
+        if args.closure in model_names():
+            verdict = get_model(args.closure).existence(cell)
+    if verdict is not None:
+        rec["exists"], rec["why"] = verdict[0], verdict[1] or None
+        if not verdict[0]:  # no arch: no travelling-wave numbers (beta would not be real)
+            rec["beta"] = rec["B_over_Vs"] = None
     if args.format == "json":
         print(json.dumps(rec, indent=2))
         return 0
@@ -125,6 +155,9 @@ def coeffs_cell(args, cell) -> int:
         f"order = {rec['order']}, closure = {rec['closure']}"
     )
     for key in ("tau", "G", "H", "I", "beta", "B_over_Vs"):
-        print(f"{key:>10} = {rec[key]}")
+        if rec.get(key) is not None:
+            print(f"{key:>10} = {rec[key]}")
+    if verdict is not None and not verdict[0]:
+        print(f"no arch (beta and B_over_Vs do not exist): {verdict[1]}")
     print(f"{'odd terms':>10} = {rec['odd_terms']}")
     return 0
