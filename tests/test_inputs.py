@@ -80,6 +80,11 @@ REFUSED = [
     (["compare", "--k", "1e6", "--omega", "0.5"], "--k='1e6' is not allowed for the chain"),
     (["compare", "--omega", "0.5", "-o", "afile/c"], "-o='afile/c': cannot create the folder"),
     (["compare", "--omega", "0.5", "--max-bead-steps", "1e3"], "--max-bead-steps=1e+03"),
+    (["exact", "--k", "1e6"], "--k='1e6' is not allowed for lwa exact; give 1.01 <= k <= 50"),
+    (["exact", "--k", "1.0000001"], "is not allowed for lwa exact"),
+    (["exact", "--omega", "1e100"], "--omega=1e+100 is not allowed for lwa exact"),
+    (["exact", "-o", "afile/x.csv"], "-o='afile/x.csv': cannot write"),
+    (["exact", "--plot", "x.txt"], "must end in .png, .pdf or .svg"),
     (["check", "-o", "afile/rep"], "-o='afile/rep': cannot create the folder"),
     (["check", "--jobs", "0"], "--jobs=0 is not allowed"),
 ]

@@ -10,9 +10,42 @@ anti-resonant mass ratios) and otherwise how far it is from existing; --antireso
 locates the first N anti-resonances. Lengths in units of D (bead spacing)."""
 
 
+#: Contact exponents of ``lwa exact`` (tested: k = 1.01 in 2 s, k = 50 in 12 s; k = 1 + 1e-7
+#: overflows, k = 100 takes more than a minute, k = 1e6 runs out of memory).
+K_RANGE = (1.01, 50.0)
+#: Mass ratios of ``lwa exact`` (as ``lwa beta``; 1e100 overflows).
+OMEGA_RANGE = (1e-12, 1e12)
+
+
+def run(args) -> int:
+    """Check the inputs and the outputs before any work, then run :func:`lwa.exact.cli.run`."""
+    from ..exact.cli import run as run_exact
+    from . import limits
+    from .parsers import CLIError, parse_k
+
+    k = parse_k(args.k)
+    if not K_RANGE[0] <= k <= K_RANGE[1]:
+        raise CLIError(
+            f"--k={args.k!r} is not allowed for lwa exact; give {K_RANGE[0]:g} <= k <= "
+            f"{K_RANGE[1]:g} (closer to 1 the profile overflows, beyond {K_RANGE[1]:g} it "
+            "needs more than a minute and then more memory)"
+        )
+    from ..validate import check_positive
+
+    om = check_positive(args.omega, "--omega", "a finite mass ratio > 0")
+    if not OMEGA_RANGE[0] <= om <= OMEGA_RANGE[1]:
+        raise CLIError(
+            f"--omega={om!r} is not allowed for lwa exact; give {OMEGA_RANGE[0]:g} <= omega <= "
+            f"{OMEGA_RANGE[1]:g}"
+        )
+    limits.check_output_file(args.output, "-o", (".csv", ".txt"))
+    limits.check_output_file(args.plot, "--plot", (".png", ".pdf", ".svg"))
+    return run_exact(args)
+
+
 def add_parsers(subparsers) -> None:
     """Register ``exact`` on the ``lwa`` sub-parsers (sets ``func``)."""
-    from ..exact.cli import add_arguments, run
+    from ..exact.cli import add_arguments
 
     p = subparsers.add_parser(
         "exact", help="exact travelling waves of the discrete chain", description=_DESCRIPTION
