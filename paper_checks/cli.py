@@ -67,6 +67,7 @@ def run(args) -> int:
     import json
 
     from lwa.cli.limits import check_output_dir
+    from lwa.cli.parsers import finite_json
 
     from .context import Context
     from .figures import make_figures
@@ -101,7 +102,7 @@ def run(args) -> int:
     elapsed = time.perf_counter() - t0
     payload = write_report(rows, args.output, quick=args.quick, elapsed=elapsed, figures=figures)
     if args.format == "json":
-        print(json.dumps(payload, indent=1))
+        print(json.dumps(finite_json(payload), indent=1, allow_nan=False))
     else:
         print(text_table(rows))
         print(

@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 
-from .parsers import CLIError, parse_k
+from .parsers import CLIError, finite_json, parse_k
 
 __all__ = ["add_cell_arguments", "cell_from_args", "beta_cell", "coeffs_cell"]
 
@@ -118,7 +118,7 @@ def beta_cell(args, cell, model_name: str) -> int:
         + ("; D in m, masses in kg, stiffness in N/m^(3/2)" if args.materials else ""),
     }
     if args.format == "json":
-        print(json.dumps(out, indent=2))
+        print(json.dumps(finite_json(out), indent=2, allow_nan=False))
         return 0
     head = f"cell masses = {', '.join(f'{m:g}' for m in cell.masses)}"
     head += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k!r}"
@@ -148,7 +148,7 @@ def coeffs_cell(args, cell) -> int:
         if not verdict[0]:  # no arch: no travelling-wave numbers (beta would not be real)
             rec["beta"] = rec["B_over_Vs"] = None
     if args.format == "json":
-        print(json.dumps(rec, indent=2))
+        print(json.dumps(finite_json(rec), indent=2, allow_nan=False))
         return 0
     print(
         f"cell masses = {rec['masses']}, stiffness = {rec['stiffness']}, k = {rec['k']}, "

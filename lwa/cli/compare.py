@@ -18,6 +18,7 @@ from . import limits
 from .parsers import (
     CLIError,
     add_model_argument,
+    finite_json,
     parse_int,
     parse_k,
     parse_omega,
@@ -252,7 +253,7 @@ def run(args) -> int:
         d["outputs"] = paths
         d["elapsed_s"] = elapsed
         d["units"] = UNITS
-        print(json.dumps(d, indent=1))
+        print(json.dumps(finite_json(d), indent=1, allow_nan=False))
     else:
         print(compare.markdown_table(sw))
         print(_summary(sw))

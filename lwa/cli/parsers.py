@@ -22,6 +22,7 @@ __all__ = [
     "parse_int",
     "add_model_argument",
     "selected_models",
+    "finite_json",
 ]
 
 
@@ -172,3 +173,23 @@ def selected_models(values, multiple: bool = True) -> tuple[str, ...]:
         return parse_models(flat if "all" not in flat else "all", name="--model")
     except ValueError as exc:
         raise CLIError(str(exc)) from None
+
+
+def finite_json(obj):
+    """``obj`` with every non-finite float replaced by None (JSON null = "no value").
+
+    Every JSON output of the ``lwa`` command goes through it, so no NaN or Infinity is
+    ever printed as if it were a number.
+
+    Examples
+    --------
+    >>> finite_json({"a": [1.0, float("nan")], "b": float("inf")})
+    {'a': [1.0, None], 'b': None}
+    """
+    if isinstance(obj, dict):
+        return {k: finite_json(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [finite_json(v) for v in obj]
+    if isinstance(obj, float) and not np.isfinite(obj):
+        return None
+    return obj

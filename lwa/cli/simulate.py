@@ -21,7 +21,7 @@ import sys
 import warnings
 
 from . import limits
-from .parsers import CLIError, parse_int, parse_k
+from .parsers import CLIError, finite_json, parse_int, parse_k
 
 __all__ = ["add_parsers", "run"]
 
@@ -590,7 +590,9 @@ def run(args) -> int:
             ax, _ = plot_spacetime(res)
             save_figure(ax, args.spacetime)
     if args.format == "json":
-        print(json.dumps(_summary_dict(s, chain, res, args), indent=2, allow_nan=False))
+        print(
+            json.dumps(finite_json(_summary_dict(s, chain, res, args)), indent=2, allow_nan=False)
+        )
     else:
         print(_text_summary(chain, s, res))
     return 0

@@ -16,6 +16,7 @@ from .limits import format_seconds
 from .parsers import (
     CLIError,
     add_model_argument,
+    finite_json,
     parse_exact_k,
     parse_int,
     parse_k,
@@ -174,7 +175,7 @@ def _coeffs_print(args, k, d) -> int:
                 payload["numeric_exists"] = verdict[0]
                 if not verdict[0]:
                     payload["numeric_why"] = verdict[1]
-        print(json.dumps(payload, indent=2))
+        print(json.dumps(finite_json(payload), indent=2, allow_nan=False))
     elif args.format == "latex":
         print("\\begin{align*}")
         rows = [f"  {sp.latex(sp.Symbol(n))} &= {sp.latex(e)} \\\\" for n, e in out.items()]
@@ -301,7 +302,11 @@ def _beta(args) -> int:
     }
     if args.format == "json":
         print(
-            json.dumps({**meta, "rows": rows} if len(rows) > 1 else {**meta, **rows[0]}, indent=2)
+            json.dumps(
+                finite_json({**meta, "rows": rows} if len(rows) > 1 else {**meta, **rows[0]}),
+                indent=2,
+                allow_nan=False,
+            )
         )
     elif args.format == "latex":
         print("\\begin{tabular}{rrrrr}")
