@@ -173,10 +173,12 @@ def _estimate(args, omegas, k, velocities) -> None:
 
     from ..chain import nondimensional_chain
     from ..chain.simulate import auto_timestep, default_t_end
+    from ..compare.pulse import cell_masses
 
     steps = []
     for o in omegas:
-        ch = nondimensional_chain([1.0, float(o)], args.beads, k=k)
+        masses = cell_masses(float(o), args.cell) if args.cell else [1.0, float(o)]
+        ch = nondimensional_chain(masses, args.beads, k=k)
         v = min(velocities)
         steps.append(0.6 * default_t_end(ch, v, "bead1") / auto_timestep(ch, v, kick="bead1"))
     particles = args.beads + 1
