@@ -58,6 +58,9 @@ REFUSED = [
     (SIM + ["--beads", "1"], "--beads=1 is not allowed; give an integer >= 2 (the speed is timed"),
     (SIM + ["--dt", "1e-12"], "the limit is --max-bead-steps=1e+10"),
     (SIM + ["--t-end", "1e3"], "the limit is --max-bead-steps=1e+10"),
+    (SIM + ["--plot-beads", "0,50"], "--plot-beads='0,50' is not allowed; give beads in 1..38"),
+    (SIM + ["--sample-interval", "1"], "--sample-interval=1.0 is not allowed"),
+    (SIM + ["--kick", "striker", "--striker", "none"], "the chain has no striker"),
     (SIM + ["--gravity", "nan"], "--gravity=nan is not allowed; give the gravitational accel"),
     (SIM + ["--precompression", "-1"], "--precompression=-1.0 is not allowed"),
     (SIM + ["--energy-tolerance", "inf"], "--energy-tolerance=inf is not allowed"),
@@ -297,3 +300,14 @@ def test_simulate_fuzz_refused_before_any_work(here, capsys, opt, value):
     assert err.count("\n") == 1 and err.startswith("lwa simulate: error: ")
     assert opt in err or "--max-" in err or "overlap" in err or "did not reach" in err
     assert not os.path.exists(here / "run.npz") or "did not reach" in err
+
+
+def test_simulate_height_uses_the_chain_gravity(here, capsys):
+    """--height h with --gravity g: impact velocity sqrt(2 g h) (0.98995 m/s for g = 4.9,
+    h = 0.1 m), not the standard g."""
+    argv = SIM + ["--height", "0.1", "--gravity", "4.9", "--beads", "20", "--format", "json"]
+    argv.remove("--velocity"), argv.remove("1")
+    rc, out, _ = _run(capsys, argv)
+    d = json.loads(out)
+    assert rc == 0 and d["velocity_m_per_s"] == pytest.approx(math.sqrt(2 * 4.9 * 0.1), rel=1e-14)
+    assert d["chain"]["gravity_m_per_s2"] == 4.9
