@@ -354,6 +354,14 @@ def _text_summary(chain, s, res) -> str:
 
 def _sensors(args, chain) -> list[int] | None:
     if not args.sensors:
+        n = chain.n_beads
+        default = [max(1, n // 3), max(2, (2 * n) // 3)]  # as lwa.measure.sensors.summarize
+        if args.stop_at_bead is not None and default[-1] > args.stop_at_bead:
+            raise CLIError(
+                f"--stop-at-bead={args.stop_at_bead} is not allowed with the default sensors "
+                f"{default[0]},{default[1]} (n/3, 2n/3): the run would stop before the pulse "
+                "reaches them; give --sensors up to that bead or a later --stop-at-bead"
+            )
         return None
     sensors = _int_list(args.sensors, "--sensors")
     n = chain.n_beads
