@@ -76,7 +76,7 @@ REFUSED = [
     (["beta", "--omega", "3", "--k", "2"], "so B is not finite and positive"),
     (["beta", "--masses", "1,1e200"], "the largest over the smallest must be <= 1e+12"),
     (["beta", "--masses", "1,0.5", "--D", "2"], "--D=2.0 cannot be combined with --masses"),
-    (["beta", "--masses", "1,8", "--k", "3"], "has no pulse for k=3.0, cell masses 1, 8"),
+    (["beta", "--masses", "1,8", "--k", "3"], "has no pulse for k=3, cell masses 1, 8"),
     (["coeffs", "--order", "50"], "give an integer in [1, 12] (the time grows about 1.9x"),
     (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1=inf is not allowed"),
     (["compare", "--omega", "1e6", "--velocities", "1"], "of memory; the limit is --max-memory"),

@@ -102,7 +102,7 @@ def beta_cell(args, cell, model_name: str) -> int:
     p = get_model(model_name).predict(cell)
     if not p.exists:  # as for --omega: no result, one line, exit 2
         raise CLIError(
-            f"model {model_name!r} has no pulse for k={cell.k!r}, cell masses "
+            f"model {model_name!r} has no pulse for k={cell.k:.15g}, cell masses "
             f"{', '.join(f'{m:g}' for m in cell.masses)}: {p.reason}"
         )
     row = p.to_dict()
@@ -121,7 +121,7 @@ def beta_cell(args, cell, model_name: str) -> int:
         print(json.dumps(finite_json(out), indent=2, allow_nan=False))
         return 0
     head = f"cell masses = {', '.join(f'{m:g}' for m in cell.masses)}"
-    head += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k!r}"
+    head += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k:.15g}"
     print(head + f"; model = {model_name}  (lengths in units of D = {cell.spacing:g})")
     for q in ("beta", "width", "fwhm_strain", "fwhm_force", "amplitude_constant"):
         v = row[q]

@@ -334,7 +334,7 @@ def _text_summary(chain, s, res) -> str:
     lines = [
         f"chain       : {chain.n_beads} beads, {' : '.join(dict.fromkeys(chain.names[1:]))}, "
         f"striker {chain.names[0]}, wall {'yes' if chain.wall else 'no'}, "
-        f"g = {chain.gravity:g}{' m/s^2' if si else ''}, k = {chain.exponent!r}",
+        f"g = {chain.gravity:g}{' m/s^2' if si else ''}, k = {chain.exponent:.15g}",
         f"integration : {s.method}, dt = {_fmt(s.dt, unit=' s' if si else ' time units')}, "
         f"{s.n_steps} steps, relative energy drift = {s.energy_drift:.2e}",
         f"speed       : {_fmt(s.speed_m_per_s, unit=' m/s' if si else ' D per time unit')} "

@@ -276,7 +276,7 @@ def _beta(args) -> int:
                         "floating-point range; give k further from 1"
                     )
                 row["amplitude_constant_note"] = (
-                    f"B/V_s^(2/(k-1)) overflows double precision for k = {k!r}"
+                    f"B/V_s^(2/(k-1)) overflows double precision for k = {k:.15g}"
                 )
         if not ok:
             row["why"] = _why(model, float(o), k)
@@ -290,7 +290,7 @@ def _beta(args) -> int:
                 r["beta_exact"] = e
     if not any(r["exists"] for r in rows):
         raise CLIError(
-            f"model {name!r} has no pulse for k={k!r}, omega={rows[0]['omega']:g}: "
+            f"model {name!r} has no pulse for k={k:.15g}, omega={rows[0]['omega']:g}: "
             + rows[0]["why"]
         )
     meta = {
@@ -321,7 +321,7 @@ def _beta(args) -> int:
         print("\\end{tabular}")
     else:
         print(
-            f"k = {k!r}, D = {args.D:g}, model = {name}  (omega = m2/m1; beta in units of 1/D, "
+            f"k = {k:.15g}, D = {args.D:g}, model = {name}  (omega = m2/m1; beta in units of 1/D, "
             "pi/beta and the FWHMs in units of D)"
         )
         print(f"{'omega':>10} {'beta':>12} {'pi/beta':>12} {'FWHM strain':>12} {'FWHM force':>12}")
