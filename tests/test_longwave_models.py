@@ -55,6 +55,7 @@ def test_two_field_reduction_order_two():
     l1 = tf.acoustic_branch(2).l_nu[1]
     assert sp.simplify(red.dispersion - l1.subs(NU, 1 - KAP**2)) == 0
     assert red.a2 == KAP**2 / 8
+    assert red.splits[2] == (red.a2, red.b2) and red.leftovers == {}
     assert not sp.expand(red.a2 + red.b2).has(KAP**3)
 
 

@@ -254,6 +254,14 @@ class TwoFieldReduction:
         ``R_2 = -(b2 (y^k)'' + a2 lambda y'')`` (in kappa; checked to hold identically).
     dispersion : sympy.Expr
         ``a2 + b2``, which must equal ``l1`` of the acoustic branch.
+    splits : dict
+        ``{j: (a_j, b_j)}`` for even j: ``R_j = -(b_j d^j(y^k) + a_j lambda d^j y) + L_j``.
+    leftovers : dict
+        ``{j: L_j}`` where nonzero: terms of the even order j that are not linear in the
+        force and in ``lambda y``. Order 4 (about 10 min of SymPy): none, i.e. through
+        ``O(D^4)`` the even part of the equation is ``lambda A(d) y = B(d) y^k`` with
+        ``a_4 = kappa^2 (27 kappa^2 - 32)/384``, ``b_4 = (135 kappa^4 - 60 kappa^2 + 16)/5760``
+        (``R_4 = -(b_4 (y^k) + a_4 lambda y)``; at the monomer ``b_4 = 1/360``).
     """
 
     order: int
@@ -261,6 +269,8 @@ class TwoFieldReduction:
     a2: sp.Expr
     b2: sp.Expr
     dispersion: sp.Expr
+    splits: dict = None
+    leftovers: dict = None
 
 
 @lru_cache(maxsize=4)
@@ -321,13 +331,23 @@ def reduce_two_field(order: int = 2) -> TwoFieldReduction:
         raise RuntimeError("leading order is not lambda y = y^k")
     if sp.simplify(res[1]) != 0:  # pragma: no cover
         raise RuntimeError("O(epsilon) does not vanish")
-    # R_2 = -(b2 (y^k)'' + a2 lambda y'')
-    a2 = sp.factor(-sp.expand(res[2]).coeff(lam).coeff(ys[2]))
-    Fk2 = _dx(_dx(y0**k, ys), ys)
-    b2 = sp.factor(sp.cancel(-(res[2] + a2 * lam * ys[2]) / Fk2))
-    if sp.simplify(res[2] + b2 * Fk2 + a2 * lam * ys[2]) != 0:  # pragma: no cover
+    # R_j = -(b_j d^j(y^k) + a_j lambda d^j y) for even j, plus a leftover (if any)
+    splits, leftovers = {}, {}
+    for j in range(2, top + 1, 2):
+        aj = sp.factor(-sp.expand(res[j]).coeff(lam).coeff(ys[j]))
+        Fk = y0**k
+        for _ in range(j):
+            Fk = _dx(Fk, ys)
+        rest = sp.expand(res[j] + aj * lam * ys[j])
+        bj = sp.factor(sp.cancel(-rest.coeff(ys[j]) / (k * y0 ** (k - 1))))
+        left = sp.simplify(rest + bj * Fk)
+        splits[j] = (aj, bj)
+        if left != 0:
+            leftovers[j] = sp.factor(left)
+    a2, b2 = splits[2]
+    if 2 in leftovers:  # pragma: no cover
         raise RuntimeError("O(epsilon^2) is not of the split form")
-    return TwoFieldReduction(order, res, a2, b2, sp.factor(a2 + b2))
+    return TwoFieldReduction(order, res, a2, b2, sp.factor(a2 + b2), splits, leftovers)
 
 
 # -- the travelling wave of (1 - a d^2) lambda y = (1 + b d^2) y^k -------------------------
