@@ -177,6 +177,33 @@ def test_pade_existence_boundary(omega, exists):
     assert exists or "l2" in why
 
 
+# -- agreement with the monomer's exact travelling wave ---------------------------------------
+# (model, k) -> error (%) of strain FWHM and of B/V_s^(2/(k-1)) against lwa.exact.monomer_wave,
+# as reached; the reference is exact to 1e-12, so the bound is the value +- 0.05 point.
+REACHED_MONOMER = {
+    ("pade", 1.5): (+2.20, -0.71),
+    ("pade", 2.0): (+5.95, -1.69),
+    ("pade", 2.5): (+9.69, -2.53),
+    ("twofield", 1.5): (+14.79, -3.18),
+    ("twofield", 2.0): (+25.83, -4.60),
+    ("twofield", 2.5): (+34.64, -5.39),
+}
+
+
+@pytest.mark.parametrize("key", sorted(REACHED_MONOMER))
+def test_errors_against_the_exact_monomer_wave(key):
+    from lwa.exact import monomer_wave
+
+    model, k = key
+    ex = monomer_wave(k)
+    p = get_model(model).predict(Cell.monomer(k))
+    ef = 100 * (p.fwhm_strain / ex.fwhm_strain - 1)
+    ea = 100 * (p.amplitude_constant / ex.amplitude_constant - 1)
+    want_f, want_a = REACHED_MONOMER[key]
+    assert abs(ef - want_f) < 0.05, (ef, want_f)
+    assert abs(ea - want_a) < 0.05, (ea, want_a)
+
+
 # -- agreement with the chain ----------------------------------------------------------------
 # (model, k, omega) -> error of strain FWHM and of B/V_s^(2/(k-1)) against the settled pulse
 # of lwa.compare.measure_pulse (250 beads, velocity 1), as measured; the bound is the

@@ -8,7 +8,8 @@ Runs :func:`lwa.compare.sweep` for k = 3/2, 2, 5/2 on omega = 0.05, 0.10, ..., 1
 (about 1 min on 2 cores; ``--cache`` reuses or writes the measured numbers), evaluates
 every registered model on the same cells (the m1 closure with the heavy bead as m1, as in
 the paper) and writes ``longwave_models_fwhm.png`` and the Markdown table to stdout.
-Errors are (model - measured)/measured; "worst" is over the settled omega <= 1.
+Errors are (model - measured)/measured; "worst" is over the settled omega <= 1; the
+monomer columns are against the exact travelling wave (:func:`lwa.exact.monomer_wave`).
 """
 
 from __future__ import annotations
@@ -79,7 +80,11 @@ def table(data: dict) -> str:
                 errs.append(
                     (r["omega"], f / r["fwhm_strain"] - 1, a / r["amplitude_constant"] - 1, r)
                 )
-            mono = [e for e in errs if e[0] == 1.0][0]
+            from lwa.exact import monomer_wave
+
+            ex = monomer_wave(k)  # the monomer's exact travelling wave
+            f1, _, a1 = predictions(model, 1.0, k)
+            mono = (1.0, f1 / ex.fwhm_strain - 1, a1 / ex.amplitude_constant - 1)
             at27 = [e for e in errs if abs(e[0] - 0.27) < 1e-9][0]
             settled = [e for e in errs if e[3]["settled"]]
             ok = [e for e in settled if math.isfinite(e[1])]
