@@ -219,8 +219,7 @@ REACHED = {
 }
 
 
-@pytest.mark.slow
-@pytest.mark.parametrize("key", sorted(REACHED))
+@pytest.mark.parametrize("key", sorted(REACHED))  # ~1 s each (250-bead chain)
 def test_errors_against_the_chain(key):
     from lwa.compare import measure_pulse
 
