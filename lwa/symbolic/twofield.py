@@ -258,7 +258,7 @@ class TwoFieldReduction:
         ``{j: (a_j, b_j)}`` for even j: ``R_j = -(b_j d^j(y^k) + a_j lambda d^j y) + L_j``.
     leftovers : dict
         ``{j: L_j}`` where nonzero: terms of the even order j that are not linear in the
-        force and in ``lambda y``. Order 4 (about 10 min of SymPy): none, i.e. through
+        force and in ``lambda y``. Order 4 (4-10 min of SymPy): none, i.e. through
         ``O(D^4)`` the even part of the equation is ``lambda A(d) y = B(d) y^k`` with
         ``a_4 = kappa^2 (27 kappa^2 - 32)/384``, ``b_4 = (135 kappa^4 - 60 kappa^2 + 16)/5760``
         (``R_4 = -(b_4 (y^k) + a_4 lambda y)``; at the monomer ``b_4 = 1/360``).
