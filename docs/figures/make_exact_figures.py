@@ -12,6 +12,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+import matplotlib.ticker  # noqa: E402
 import numpy as np  # noqa: E402
 
 import lwa.exact as ex  # noqa: E402
@@ -138,7 +139,10 @@ def tail_measure_figure(found):
     for e, r, t in zip(eps_ls, res, tail):
         print(f"LS k=1.5 eps={e}: residual {r:.3e}, tail {t:.3e}")
     ax.set_xscale("log")
-    ax.set_xlabel("eps = light / heavy")
+    ax.set_xticks([0.03, 0.05, 0.1, 0.2, 0.3, 0.5, 0.7])
+    ax.set_xticklabels(["0.03", "0.05", "0.1", "0.2", "0.3", "0.5", "0.7"])
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())
+    ax.set_xlabel("eps = light / heavy (vertical lines: the anti-resonances)")
     ax.set_ylabel("non-existence measure")
     ax.legend(fontsize=7)
     fig.savefig(os.path.join(HERE, "exact_tail_measure.png"), dpi=110, bbox_inches="tight")
