@@ -4,6 +4,8 @@ The bounds below were measured with the stated chain (200 beads, window contacts
 kick velocities 0.5 and 1); the measured value stands beside each bound.
 """
 
+import csv
+import io
 import json
 import math
 
@@ -15,18 +17,18 @@ matplotlib.use("Agg")
 
 from lwa import theory  # noqa: E402
 from lwa.compare import (  # noqa: E402
-    CLOSURES,
     compare_point,
     markdown_table,
     measure_pulse,
-    parse_closures,
     sweep,
     symmetry_table,
     theory_predictions,
     write_csv,
 )
+from lwa.models import parse_models  # noqa: E402
 
 BEADS = 200
+CLOSURES = ("m1", "m2", "sum")  # the paper's closures, registered as models
 
 
 @pytest.fixture(scope="module")
@@ -153,14 +155,33 @@ def test_plot_data_matches_sweep(small_sweep):
     matplotlib.pyplot.close("all")
 
 
+def test_result_objects_plot_their_data(small_sweep):
+    sw = small_sweep
+    for q in ("fwhm_strain", "fwhm_force", "amplitude_constant"):
+        fig = sw.plot(q)
+        np.testing.assert_array_equal(fig.measured, [getattr(c, q) for c in sw.comparisons])
+        assert set(fig.curves) == {(lab, m) for lab in sw.labellings for m in sw.models}
+    fe = sw.plot_errors("amplitude_constant")
+    np.testing.assert_array_equal(
+        fe.curves[("heavy", "m1")], sw.errors("amplitude_constant", "heavy", "m1")
+    )
+    run = sw.comparisons[0].runs[0]
+    fp = run.plot(models=["m1"])
+    np.testing.assert_array_equal(fp.measured, run.profile.strain)
+    assert ("heavy", "m1") in fp.curves
+    matplotlib.pyplot.close("all")
+
+
 def test_tables(small_sweep, tmp_path):
     text = write_csv(small_sweep, tmp_path / "t.csv")
     lines = text.strip().splitlines()
     assert len(lines) == 4
     head = lines[0].split(",")
     assert "heavy_m1_err_fwhm_strain" in head and "light_sum_amplitude_constant" in head
-    row = dict(zip(head, lines[1].split(","), strict=True))
+    row = next(csv.DictReader(io.StringIO(text)))  # reasons contain commas: quoted
+    assert set(row) == set(head) and len(row) == len(head)
     assert row["heavy_m2_exists"] == "False" and row["heavy_m2_fwhm_strain"] == ""
+    assert "G + H + I" in row["heavy_m2_reason"]
     md = markdown_table(small_sweep)
     assert "no solution" in md and "| 0.27 |" in md
     d = json.loads(json.dumps(small_sweep.to_dict()))
@@ -211,8 +232,8 @@ def test_measure_pulse_bad_input(kwargs, match):
 
 
 def test_bad_closure_and_velocities():
-    with pytest.raises(ValueError, match="closure='m3'.*m1, m2, sum"):
-        parse_closures("m3")
+    with pytest.raises(ValueError, match="model='m3'.*m1, m2, sum"):
+        parse_models("m3")
     with pytest.raises(ValueError, match="velocities"):
         compare_point(0.5, velocities=(-1.0,))
     with pytest.raises(ValueError, match="workers"):
@@ -222,10 +243,11 @@ def test_bad_closure_and_velocities():
 @pytest.mark.parametrize(
     "argv, match",
     [
-        (["--k", "1"], "--k=1"),
+        (["--k", "1"], "--k='1'"),
         (["--omega", "0:1:3"], "--omega"),
         (["--omega", "a,b"], "--omega"),
-        (["--closure", "m3"], "closure='m3'"),
+        (["--closure", "m3"], "--model='m3'"),
+        (["--model", "m1", "nosuch"], "--model='nosuch'"),
         (["--beads", "10"], "--beads=10"),
         (["--workers", "0"], "--workers=0"),
         (["--velocities", "1,-2"], "--velocities"),
