@@ -147,7 +147,7 @@ def test_plot_data_matches_sweep(small_sweep):
         fig.curves[("light", "sum")], theory.fwhm_strain(np.maximum(g, 1 / g), 1.5, 1.0, "sum")
     )
     assert np.all(np.isnan(fig.curves[("heavy", "m2")][g < 0.65]))  # no arch below 0.6547
-    assert len(fig.curves) == 6 and fig.settled.all()
+    assert len(fig.curves) == 2 * len(sw.models) and fig.settled.all()
     fa = plot_amplitude_constant(sw)
     np.testing.assert_allclose(fa.measured, [c.amplitude_constant for c in sw.comparisons])
     fe = plot_errors(sw)

@@ -252,3 +252,21 @@ def test_antiresonances_k32_published_and_simulated():
         # the two methods: measured |difference| 2e-6, 2e-5, 1.2e-4 (the simulated
         # minimum drifts from the exact one as eps falls; cause not established)
         assert abs(a.epsilon_simulation - a.epsilon) < 2.5e-4
+
+
+def test_model_exact_curve_solves_nothing_new():
+    # a dense plot grid: the monomer point is evaluated, uncomputed dimer ratios are NaN
+    m = get_model("exact")
+    g = np.array([0.123456, 0.5, 1.0])
+    c = m.curve("fwhm_strain", g, 1.5)
+    assert np.isnan(c[:2]).all() and c[2] == monomer_wave(1.5).fwhm_strain
+
+
+@pytest.mark.slow
+def test_model_exact_at_eps2():
+    # eps_2 = 0.1547515 (Fourier minimum): the cold start on 40 D / 256 points falls
+    # into a wrong basin (residual 1.2e-2); the best of the two grids is exact
+    p = get_model("exact").predict(Cell.dimer(0.1547515))
+    assert p.exists and p.extra["residual"] < 1e-8
+    c = get_model("exact").curve("amplitude_constant", np.array([0.1547515]), 1.5)
+    assert c[0] == p.amplitude_constant

@@ -295,6 +295,9 @@ def dimer_wave(
         raise ValueError("omega=1 is the monomer; use lwa.exact.monomer_wave")
     iterations = check_count(iterations, "iterations", minimum=1)
     if length is None and n is None:
+        # the cold start can fall into a wrong basin on one grid (residual ~1e-2, like a
+        # ratio far from any anti-resonance: measured for eps_2 on 40 D / 256 points),
+        # so the best of all grids is returned
         return min(
             (_dimer_wave(k, eps, L, m, iterations) for L, m in SEARCH_GRIDS),
             key=lambda w: w.residual,

@@ -5,7 +5,9 @@
   constant in the conventions of :mod:`lwa.models.base` (the same as
   :mod:`lwa.compare`'s measurement).
 * **1:1 dimer**: a localized travelling wave exists only at the anti-resonant mass
-  ratios (:mod:`lwa.exact.dimer`). The model reports ``exists=False`` with the reason
+  ratios (:mod:`lwa.exact.dimer`); two least-squares solves per ratio (~1 s,
+  cached); :meth:`ExactModel.curve` (dense plot grids) evaluates only what is cached.
+  The model reports ``exists=False`` with the reason
   and the non-existence measure in ``extra`` (``tail_amplitude``, ``residual``)
   everywhere the dimer solver does not reach a localized solution within
   :data:`DIMER_TOLERANCE`.
@@ -19,7 +21,6 @@ points), ``energy`` (monomer: energy of the wave of lattice speed 1, unit masses
 from __future__ import annotations
 
 import math
-from functools import lru_cache
 
 import numpy as np
 
@@ -32,9 +33,19 @@ __all__ = ["ExactModel", "DIMER_TOLERANCE"]
 DIMER_TOLERANCE = 1e-8
 
 
-@lru_cache(maxsize=256)
+#: (k, masses) -> prediction dict of every cell computed so far (for :meth:`ExactModel.curve`).
+_COMPUTED: dict = {}
+
+
 def _predict(k: float, masses: tuple) -> dict:
     """Everything the model says for one (k, masses), cached."""
+    key = (k, masses)
+    if key not in _COMPUTED:
+        _COMPUTED[key] = _predict_uncached(k, masses)
+    return _COMPUTED[key]
+
+
+def _predict_uncached(k: float, masses: tuple) -> dict:
     from ..exact import monomer_wave
 
     if len(masses) == 1:
@@ -140,6 +151,23 @@ class ExactModel(Model):
         if p is None or not p["exists"]:
             return np.full(xi.shape, np.nan)
         return p["wave"].profile_at(xi, Vs)
+
+    def curve(self, quantity: str, omega, k: float) -> np.ndarray:
+        """``quantity`` on an array of ratios without solving anything new (for plots).
+
+        The monomer (omega = 1) is cheap and always evaluated; a dimer ratio has a value
+        only if it was computed before (by :meth:`predict`) and the wave exists there
+        (the exact dimer wave exists on a discrete set of ratios only).
+        """
+        omega = np.asarray(omega, dtype=float)
+        out = np.full(omega.shape, np.nan)
+        for idx in np.ndindex(omega.shape):
+            w = float(omega[idx])
+            cell = Cell((1.0, w), k).reduced()
+            key = (float(cell.k), tuple(float(m) for m in cell.masses))
+            if cell.n == 1 or key in _COMPUTED:
+                out[idx] = getattr(self.predict(cell), quantity)
+        return out
 
     def extra(self, cell: Cell) -> dict:
         p, why = self._get(cell)
