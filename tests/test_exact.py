@@ -270,3 +270,14 @@ def test_model_exact_at_eps2():
     assert p.exists and p.extra["residual"] < 1e-8
     c = get_model("exact").curve("amplitude_constant", np.array([0.1547515]), 1.5)
     assert c[0] == p.amplitude_constant
+
+
+@pytest.mark.slow
+def test_cli_antiresonances_json(capsys):
+    assert run(_args(["--k", "3/2", "--antiresonances", "2", "--format", "json"])) == 0
+    out = json.loads(capsys.readouterr().out)
+    eps = [a["epsilon"] for a in out["antiresonances"]]
+    assert len(eps) == 2 and eps[0] > eps[1] and all(0 < e < 1 for e in eps)
+    for a in out["antiresonances"]:
+        assert a["measure"] == "residual" and a["residual"] < 1e-8
+    assert "antiresonances" in out["conventions"]
