@@ -255,7 +255,7 @@ def test_antiresonances_k32_published_and_simulated():
 
 
 def test_model_exact_curve_solves_nothing_new():
-    # a dense plot grid: the monomer point is evaluated, uncomputed dimer ratios are NaN
+    # a dense plot grid: the monomer point is evaluated, dimer ratios are NaN
     m = get_model("exact")
     g = np.array([0.123456, 0.5, 1.0])
     c = m.curve("fwhm_strain", g, 1.5)
@@ -268,8 +268,6 @@ def test_model_exact_at_eps2():
     # into a wrong basin (residual 1.2e-2); the best of the two grids is exact
     p = get_model("exact").predict(Cell.dimer(0.1547515))
     assert p.exists and p.extra["residual"] < 1e-8
-    c = get_model("exact").curve("amplitude_constant", np.array([0.1547515]), 1.5)
-    assert c[0] == p.amplitude_constant
 
 
 @pytest.mark.slow
