@@ -9,7 +9,7 @@ from __future__ import annotations
 import os
 import sys
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor
+from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 
@@ -161,6 +161,12 @@ def sweep(
     n_workers = min(n_workers, len(tasks))
     bar = _progress(len(tasks), progress, f"lwa compare k={k:g}")
     t0 = time.perf_counter()
+    # the models' predictions (the exact dimer solver takes ~1 s per ratio) are computed in
+    # a thread of this process while the runs go to the executor
+    pred_pool = ThreadPoolExecutor(max_workers=1)
+    pred_future = pred_pool.submit(
+        lambda: [theory_predictions(float(o), k, names, cell) for o in om]
+    )
     results = [None] * len(tasks)
     own = None
     try:
@@ -192,11 +198,15 @@ def sweep(
             bar.close()
         if own is not None:
             own.shutdown()
+    try:
+        predictions = pred_future.result()
+    finally:
+        pred_pool.shutdown()
     comps = []
     nv = len(vs)
     for n, o in enumerate(om):
         runs = results[n * nv : (n + 1) * nv]
-        comps.append(Comparison(float(o), k, runs, theory_predictions(float(o), k, names, cell)))
+        comps.append(Comparison(float(o), k, runs, predictions[n]))
     settings = {
         "cell": f"{cell[0]}:{cell[1]}",
         "beads": beads,
