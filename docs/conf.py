@@ -1,0 +1,131 @@
+"""Sphinx configuration of the lwa documentation.
+
+Build (from the repository root)::
+
+    pip install -e ".[docs]"
+    sphinx-build -W -b html docs docs/_build/html
+
+The pages are the Markdown guides in ``docs/*.md`` (MyST), the derivation documents of
+``derivations/`` (included verbatim, their ``$...$`` maths rendered by MathJax), an API
+reference generated from the numpydoc docstrings and a gallery of examples
+(``docs/examples/plot_*.py``) that sphinx-gallery executes on every build.
+"""
+
+import os
+import sys
+import warnings
+from pathlib import Path
+
+DOCS = Path(__file__).resolve().parent
+ROOT = DOCS.parent
+# document the source tree this conf.py belongs to, even if another copy is installed
+sys.path.insert(0, str(ROOT))
+os.environ.setdefault("MPLBACKEND", "Agg")
+
+import lwa  # noqa: E402
+
+# -- project -------------------------------------------------------------------------------
+project = "lwa"
+author = "the lwa authors"
+copyright = "lwa authors"  # noqa: A001 - Sphinx's name
+release = lwa.__version__
+version = release.split("+")[0]
+
+# -- general -------------------------------------------------------------------------------
+extensions = [
+    "sphinx.ext.autodoc",
+    "sphinx.ext.autosummary",
+    "sphinx.ext.mathjax",
+    "sphinx.ext.viewcode",
+    "numpydoc",
+    "myst_parser",
+    "sphinx_gallery.gen_gallery",
+]
+source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
+root_doc = "index"
+exclude_patterns = [
+    "_build",
+    # sphinx-gallery writes these; its own .rst/.md outputs are the pages
+    "auto_examples/*.ipynb",
+    "auto_examples/*.py",
+    "auto_examples/*.zip",
+    "auto_examples/*.json",
+    "auto_examples/*.codeobj.json",
+    # the examples' sources are rendered by the gallery, not as pages
+    "examples",
+]
+templates_path = []
+language = "en"
+add_module_names = False
+
+# -- MyST (the Markdown guides and the derivation documents) -------------------------------
+# dollarmath: $...$ and $$...$$ as in derivations/*.md; amsmath: \begin{align} blocks
+myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
+myst_heading_anchors = 3
+
+# -- autodoc / numpydoc --------------------------------------------------------------------
+autodoc_default_options = {"members": True, "member-order": "bysource"}
+autodoc_typehints = "none"  # the numpydoc "Parameters" sections carry the types
+autosummary_generate = False
+numpydoc_show_class_members = False  # dataclass attributes are documented in "Attributes"
+numpydoc_class_members_toctree = False
+numpydoc_attributes_as_param_list = True
+
+# -- sphinx-gallery (pattern of py-pde / matplotlib: every plot_*.py is executed) ----------
+sphinx_gallery_conf = {
+    "examples_dirs": "examples",
+    "gallery_dirs": "auto_examples",
+    "filename_pattern": r"/plot_",  # execute every example
+    "ignore_pattern": r"__init__\.py",
+    "download_all_examples": False,
+    "remove_config_comments": True,
+    "show_signature": False,
+    "capture_repr": ("_repr_html_",),
+    "image_scrapers": ("matplotlib",),
+    "matplotlib_animations": False,
+    "within_subsection_order": "FileNameSortKey",
+    "abort_on_example_error": True,
+    "only_warn_on_example_error": False,
+    "reset_modules": ("matplotlib",),
+}
+
+# -- HTML ----------------------------------------------------------------------------------
+html_theme = "pydata_sphinx_theme"
+html_title = f"lwa {version}"
+html_theme_options = {
+    "navigation_with_keys": False,
+    "show_toc_level": 2,
+    "secondary_sidebar_items": ["page-toc"],
+}
+html_static_path = []
+html_show_sourcelink = False
+
+
+# -- docstrings that are not valid reST, in modules this site must not edit ------------------
+# lwa/compare.py is being restructured; two of its docstrings write |x| for an absolute
+# value, which reST reads as an undefined substitution (an ERROR under -W). Until they are
+# rewritten, escape the bars in exactly these docstrings (nothing else is touched).
+_ESCAPE_BARS = {
+    "lwa.compare": "|change| in the 'settled' paragraph",
+    "lwa.compare.Sweep.worst": "|relative error|",
+}
+
+
+def _escape_bars(app, what, name, obj, options, lines):
+    if name in _ESCAPE_BARS:
+        # outside ``literals`` only: the even pieces of a line split at ``
+        lines[:] = [
+            "``".join(
+                piece if i % 2 else piece.replace("|", r"\|")
+                for i, piece in enumerate(line.split("``"))
+            )
+            for line in lines
+        ]
+
+
+def setup(app):
+    app.connect("autodoc-process-docstring", _escape_bars)
+
+
+# matplotlib in examples: no interactive backend, no font-cache chatter in the log
+warnings.filterwarnings("ignore", message="Matplotlib is currently using agg")
