@@ -61,6 +61,8 @@ add_module_names = False
 # -- MyST (the Markdown guides and the derivation documents) -------------------------------
 # dollarmath: $...$ and $$...$$ as in derivations/*.md; amsmath: \begin{align} blocks
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence"]
+# the derivation documents put $$...$$ display maths inside paragraphs (GitHub renders it)
+myst_dmath_double_inline = True
 myst_heading_anchors = 3
 
 # -- autodoc / numpydoc --------------------------------------------------------------------
