@@ -72,6 +72,11 @@ def _as_client(scheduler):
     return scheduler
 
 
+def _timeout(timeout) -> dict:
+    # Client(timeout=None) is refused by dask: leave it out to get dask's default
+    return {} if timeout is None else {"timeout": timeout}
+
+
 def _check_n_workers(n_workers) -> int:
     if n_workers is None:
         try:
@@ -150,6 +155,7 @@ def executor(
     n_workers: int | None = None,
     processes: bool = True,
     threads_per_worker: int = 1,
+    timeout=None,
     **cluster_kwargs,
 ) -> DaskExecutor:
     """An executor for :func:`lwa.compare.sweep` on a dask cluster.
@@ -170,6 +176,9 @@ def executor(
         between numba calls, so threads give little) or threads in this process.
     threads_per_worker : int, default 1
         Threads per LocalCluster worker (each run is single-threaded).
+    timeout : float or str, optional
+        How long to wait for the scheduler to answer (seconds, or a dask duration such as
+        ``"10s"``; default: dask's ``distributed.comm.timeouts.connect``, 30 s).
     **cluster_kwargs
         Passed to ``distributed.LocalCluster`` (e.g. ``memory_limit="4GiB"``,
         ``dashboard_address=":8787"``; the dashboard is off unless asked for).
@@ -186,6 +195,8 @@ def executor(
         ``n_workers`` < 1, or for LocalCluster options with a remote scheduler.
     ImportError
         If dask.distributed is not installed (the ``distributed`` extra).
+    OSError
+        If no scheduler answers at the address within ``timeout``.
 
     Examples
     --------
@@ -219,7 +230,11 @@ def executor(
                 f"{scheduler!r} has its own workers"
             )
         distributed = _import_distributed(scheduler)
-        return DaskExecutor(distributed.Client(scheduler))
+        try:
+            client = distributed.Client(scheduler, **_timeout(timeout))
+        except OSError as exc:
+            raise OSError(f"scheduler={scheduler!r}: {exc}") from exc
+        return DaskExecutor(client)
     n = _check_n_workers(n_workers)
     if (
         isinstance(threads_per_worker, bool)
@@ -238,7 +253,7 @@ def executor(
         **cluster_kwargs,
     )
     try:
-        client = distributed.Client(cluster)
+        client = distributed.Client(cluster, **_timeout(timeout))
     except BaseException:
         cluster.close()
         raise

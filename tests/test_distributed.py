@@ -133,3 +133,15 @@ def test_sweep_on_an_in_process_cluster_is_identical():
         on_dask = compare.sweep(OMEGAS[:2], 1.5, executor=ex, **KW)
     assert ex.client.status == "closed"
     assert _differences(serial, on_dask) == []
+
+
+def test_no_scheduler_at_the_address_names_it():
+    pytest.importorskip("distributed", reason="dask.distributed (the distributed extra) is missing")
+    import socket
+
+    with socket.socket() as s:  # a port nobody listens on: bind, read it, close
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    address = f"tcp://127.0.0.1:{port}"
+    with pytest.raises(OSError, match=rf"scheduler='{address}': Timed out"):
+        executor(address, timeout=1)
