@@ -55,6 +55,22 @@ exclude_patterns = [
     "examples",
 ]
 templates_path = []
+# every cross-reference must resolve (with -W a broken one fails the build), except these
+# targets, which public docstrings name but the reference documents under another path:
+nitpicky = True
+nitpick_ignore = [
+    # lwa/symbolic/* (being restructured): documented as lwa.symbolic.<name> from the
+    # package's __all__, referenced by their submodule paths or unqualified
+    ("py:func", "lwa.symbolic.consistency.solve_consistency"),
+    ("py:func", "lwa.symbolic.pde.reduce_pde"),
+    ("py:func", "lwa.symbolic.series.normalise_k"),
+    ("py:data", "SYMBOLS"),
+    # lwa.chain: helpers and modules outside lwa.chain's __all__, named from its docstrings
+    ("py:func", "shortest_period"),
+    ("py:data", "DEFAULT_STEPS_PER_PERIOD"),
+    ("py:mod", "lwa.chain.lattice"),
+    ("py:mod", "lwa.chain.kernels"),
+]
 language = "en"
 add_module_names = False
 

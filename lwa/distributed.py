@@ -14,7 +14,7 @@ existing cluster reached by its scheduler address::
     with executor("local", n_workers=2) as ex:       # a LocalCluster on this machine
         s = sweep([0.1, 0.27, 0.5, 1.0], 1.5, executor=ex)
 
-The executor is dask's own :class:`distributed.cfexecutor.ClientExecutor`
+The executor is dask's own ``distributed.cfexecutor.ClientExecutor``
 (``Client.get_executor()``), so its futures are ``concurrent.futures.Future`` objects and
 ``sweep`` collects them as they complete. Leaving the ``with`` block (or calling
 :meth:`DaskExecutor.shutdown`) closes the client and the cluster if this module opened

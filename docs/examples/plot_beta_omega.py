@@ -9,7 +9,7 @@ of the 1:1 dimer, as in the paper's figure ``beta_fig1``: beads of radii
 beta is in units of :math:`1/R_1`.
 
 :func:`lwa.theory.beta` evaluates the closed forms that :mod:`lwa.symbolic` derived, for
-any k and every closure in :data:`lwa.symbolic.CLOSURES`. With ``on_missing="nan"`` it
+any k and every closure in ``lwa.symbolic.CLOSURES``. With ``on_missing="nan"`` it
 returns NaN where the closure has no arch (the curve stops there): for ``m1`` at k = 3
 beyond omega = 3 (where G + H + I changes sign and beta diverges), at k = 2 and 5/2
 beyond omega = 2 where B stops being finite and positive, and for ``m2`` below

@@ -4,7 +4,7 @@ Definitions
 -----------
 Sensor force
     ``F_m(t)`` of bead j: mean of its two contact forces with the static
-    value removed (:meth:`SimulationResult.sensor_force`), as in the paper
+    value removed (:meth:`lwa.chain.SimulationResult.sensor_force`), as in the paper
     ("we averaged the force between adjacent beads").
 Reflection cut-off ``t_R``
     The time of the first maximum of the dynamic wall force (the first local
