@@ -12,6 +12,7 @@ reference generated from the numpydoc docstrings and a gallery of examples
 """
 
 import os
+import re
 import sys
 import warnings
 from pathlib import Path
@@ -70,6 +71,12 @@ nitpick_ignore = [
     ("py:data", "DEFAULT_STEPS_PER_PERIOD"),
     ("py:mod", "lwa.chain.lattice"),
     ("py:mod", "lwa.chain.kernels"),
+    # lwa/models (new): an attribute listed in a numpydoc "Attributes" section (no target of
+    # its own), an unqualified function of lwa.models, submodule paths of lwa.symbolic
+    ("py:attr", "Prediction.extra"),
+    ("py:func", "register"),
+    ("py:mod", "lwa.symbolic.pde"),
+    ("py:data", "lwa.symbolic.CLOSURES"),
 ]
 language = "en"
 add_module_names = False
@@ -142,8 +149,73 @@ def _escape_bars(app, what, name, obj, options, lines):
         ]
 
 
+# -- the top-level page: a table of lwa's names, each linked to where it is documented ------
+# lwa/__init__.py re-exports names lazily from the modules below; each object is documented
+# once, at its home, and the table is rebuilt from lwa.__all__ on every build (a name found
+# in none of these modules fails the build).
+DOCUMENTED_MODULES = [
+    "lwa.errors",
+    "lwa.cell",
+    "lwa.symbolic",
+    "lwa.theory",
+    "lwa.models",
+    "lwa.chain",
+    "lwa.compare",
+    "lwa.distributed",
+]
+
+
+def _home(obj):
+    import importlib
+
+    for modname in DOCUMENTED_MODULES:
+        mod = importlib.import_module(modname)
+        for attr in getattr(mod, "__all__", ()):
+            if getattr(mod, attr, None) is obj:
+                return f"{modname}.{attr}"
+    return None
+
+
+def toplevel_table() -> str:
+    import inspect
+
+    rows = []
+    for name in lwa.__all__:
+        if name.startswith("__"):
+            continue
+        obj = getattr(lwa, name)
+        home = _home(obj)
+        if home is None:
+            raise RuntimeError(
+                f"lwa.{name} is in none of the documented modules; add its module to "
+                "DOCUMENTED_MODULES in docs/conf.py and a page under docs/api/"
+            )
+        if inspect.isclass(obj) or inspect.isfunction(obj) or inspect.ismodule(obj):
+            target = f":py:obj:`lwa.{name} <{home}>`"
+            doc = (inspect.getdoc(obj) or "").strip()
+            # first line, cross-references made literals (they are relative to their module)
+            summary = re.sub(r":[a-z:]+:`~?([^`<]+?)(?: <[^`]*>)?`", r"``\1``", doc.split("\n")[0])
+        else:  # data: no page of its own
+            target = f"``lwa.{name}``"
+            summary = f"``{obj!r}``"
+        rows.append(f"   * - {target}\n     - {summary} (``{home}``)")
+    head = "   * - name\n     - summary (where it is defined)"
+    return ".. list-table::\n   :header-rows: 1\n   :widths: 30 70\n\n" + "\n".join([head, *rows])
+
+
+def _add_toplevel_table(app, docname, source):
+    if docname == "api/lwa":
+        source[0] = source[0].replace(".. lwa-toplevel-table", toplevel_table())
+
+
+def _toplevel_always_outdated(app, env, added, changed, removed):
+    return ["api/lwa"]  # the table follows lwa.__all__, not the page's source
+
+
 def setup(app):
     app.connect("autodoc-process-docstring", _escape_bars)
+    app.connect("source-read", _add_toplevel_table)
+    app.connect("env-get-outdated", _toplevel_always_outdated)
 
 
 # matplotlib in examples: no interactive backend, no font-cache chatter in the log

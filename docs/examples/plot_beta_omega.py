@@ -20,6 +20,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 import lwa
+from lwa import theory
 from lwa.symbolic import CLOSURES
 
 r2 = np.linspace(0.0, 3.0, 601)  # omega^(1/3) = R2/R1
@@ -29,7 +30,7 @@ D = 1.0 + r2
 fig, axes = plt.subplots(1, len(CLOSURES), figsize=(11, 3.8), sharey=True)
 for ax, closure in zip(axes, CLOSURES):
     for k in (1.5, 2.0, 2.5, 3.0):
-        b = lwa.theory.beta(omega, k, D, closure, on_missing="nan")
+        b = theory.beta(omega, k, D, closure, on_missing="nan")
         ax.plot(r2, b, label=f"k = {k:g}")
     ax.set_title(f"closure {closure}")
     ax.set_xlabel(r"$\omega^{1/3} = R_2/R_1$")
@@ -42,11 +43,11 @@ fig.tight_layout()
 # At the monomer (omega = 1, D = 2) all closures agree; for Hertz contacts
 # beta = sqrt(10)/5 per unit of D:
 for closure in CLOSURES:
-    print(closure, float(lwa.theory.beta(1.0, 1.5, 1.0, closure)), np.sqrt(10) / 5)
+    print(closure, float(theory.beta(1.0, 1.5, 1.0, closure)), np.sqrt(10) / 5)
 
 # %%
 # Where a closure has no arch, ``on_missing="raise"`` (the default) says why:
 try:
-    lwa.theory.beta(4.0, 3.0, 1.0, "m1")
+    theory.beta(4.0, 3.0, 1.0, "m1")
 except lwa.NoSolitaryWave as err:
     print(err)

@@ -2,11 +2,11 @@ r"""
 The coefficients for a new contact exponent, as LaTeX
 =====================================================
 
-:func:`lwa.derive` solves the consistency ansatz order by order for any exponent
-:math:`k > 1` (a number, a fraction such as ``"7/4"``, or the symbol ``"k"``): the
-coefficients :math:`b_1 \dots b_N`, the PDE coefficients G, H, I of eq4 for one closure,
-the travelling-wave reduction and :math:`\beta(\omega)`. Every expression is exact
-(SymPy); nothing is looked up in a table.
+:func:`lwa.derive <lwa.symbolic.derive>` solves the consistency ansatz order by order
+for any exponent :math:`k > 1` (a number, a fraction such as ``"7/4"``, or the symbol
+``"k"``): the coefficients :math:`b_1 \dots b_N`, the PDE coefficients G, H, I of eq4 for
+one closure, the travelling-wave reduction and :math:`\beta(\omega)`. Every expression is
+exact (SymPy); nothing is looked up in a table.
 
 Here k = 7/4, order 4, the paper's closure ``m1``.
 """
