@@ -25,6 +25,23 @@ os.environ.setdefault("MPLBACKEND", "Agg")
 
 import lwa  # noqa: E402
 
+# -- the derivation documents: every derivations/*.md becomes a page ------------------------
+# (a one-line MyST include, written here so that a new derivation needs no docs change;
+# docs/derivations/ is generated and ignored by git)
+_DERIVATIONS = DOCS / "derivations"
+_DERIVATIONS.mkdir(exist_ok=True)
+_wanted = {
+    f"{src.stem}.md": f"```{{include}} ../../derivations/{src.name}\n```\n"
+    for src in sorted((ROOT / "derivations").glob("*.md"))
+}
+for _old in _DERIVATIONS.glob("*.md"):
+    if _old.name not in _wanted:
+        _old.unlink()
+for _name, _text in _wanted.items():
+    _page = _DERIVATIONS / _name
+    if not _page.exists() or _page.read_text() != _text:  # rewrite only on change
+        _page.write_text(_text)
+
 # -- project -------------------------------------------------------------------------------
 project = "lwa"
 author = "the lwa authors"
