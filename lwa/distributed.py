@@ -8,7 +8,7 @@ existing cluster reached by its scheduler address::
     from lwa.compare import sweep
     from lwa.distributed import executor
 
-    with executor("tcp://10.0.0.5:8786") as ex:      # an existing dask scheduler
+    with executor("tcp://head-node:8786") as ex:      # an existing dask scheduler
         s = sweep([0.1, 0.27, 0.5, 1.0], 1.5, executor=ex)
 
     with executor("local", n_workers=2) as ex:       # a LocalCluster on this machine
@@ -172,8 +172,9 @@ def executor(
         Workers of the LocalCluster (default: the CPUs available to this process). Only
         for ``scheduler="local"``.
     processes : bool, default True
-        LocalCluster workers as separate processes (True; the chain kernels hold the GIL
-        between numba calls, so threads give little) or threads in this process.
+        LocalCluster workers as separate processes, or (False) as threads of this process;
+        the numba kernels of the chain hold the GIL (no ``nogil``), so threads run one
+        simulation at a time.
     threads_per_worker : int, default 1
         Threads per LocalCluster worker (each run is single-threaded).
     timeout : float or str, optional
