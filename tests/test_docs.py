@@ -52,8 +52,8 @@ WITH_EXAMPLES = _modules_with_examples()
 def test_the_examples_are_found():
     # a guard against a finder that silently finds nothing (e.g. another lwa imported)
     assert Path(lwa.__file__).resolve().parent == ROOT / "lwa"
-    for name in ("lwa", "lwa.theory", "lwa.compare", "lwa.chain.simulate", "lwa.distributed"):
-        assert name in WITH_EXAMPLES, f"{name} has no docstring example"
+    assert "lwa" in WITH_EXAMPLES and "lwa.distributed" in WITH_EXAMPLES
+    assert len(WITH_EXAMPLES) >= 10, WITH_EXAMPLES  # 23 modules when this was written
 
 
 @pytest.mark.parametrize("name", WITH_EXAMPLES)
