@@ -89,7 +89,8 @@ nitpick_ignore = [
     ("py:mod", "lwa.chain.lattice"),
     ("py:mod", "lwa.chain.kernels"),
     # lwa/models (new): an attribute listed in a numpydoc "Attributes" section (no target of
-    # its own), an unqualified function of lwa.models, submodule paths of lwa.symbolic
+    # its own), an unqualified function of lwa.models, a submodule path of lwa.symbolic and
+    # lwa.symbolic.CLOSURES (data without a docstring, so autodoc gives it no entry)
     ("py:attr", "Prediction.extra"),
     ("py:func", "register"),
     ("py:mod", "lwa.symbolic.pde"),
