@@ -95,6 +95,8 @@ nitpick_ignore = [
     ("py:func", "register"),
     ("py:mod", "lwa.symbolic.pde"),
     ("py:data", "lwa.symbolic.CLOSURES"),
+    # lwa/compare (new package): Sweep.models is a field listed under "Attributes"
+    ("py:attr", "models"),
 ]
 language = "en"
 add_module_names = False

@@ -31,7 +31,8 @@ FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 def _modules() -> list[str]:
     names = ["lwa"]
     names += [m.name for m in pkgutil.walk_packages(lwa.__path__, "lwa.")]
-    return sorted(names)
+    # a __main__ module runs its command on import
+    return sorted(n for n in names if not n.endswith(".__main__"))
 
 
 def _doctests(name: str) -> list[doctest.DocTest]:

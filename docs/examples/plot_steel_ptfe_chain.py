@@ -5,7 +5,7 @@ The 1:1 steel:PTFE chain and its sensor forces
 The paper's dimer: 38 beads alternating steel and PTFE (bead 1 steel), diameter
 4.76 mm, Hertzian contacts, gravity, a steel wall below bead 38, struck by a steel bead at
 1.37 m/s. :func:`lwa.chain.simulate` integrates the chain in SI units (kg, m, s, N) with
-a fourth-order symplectic scheme; :func:`lwa.chain.measure.summarize` measures the pulse
+a fourth-order symplectic scheme; :func:`lwa.measure.sensors.summarize` measures the pulse
 as the paper does (time-of-flight speed between the sensor beads, peak force and FWHM of
 the sensor force :math:`F_m = (F_j + F_{j+1})/2`). See :doc:`/chain` for the conventions.
 """
@@ -13,7 +13,7 @@ the sensor force :math:`F_m = (F_j + F_{j+1})/2`). See :doc:`/chain` for the con
 import matplotlib.pyplot as plt
 
 from lwa.chain import hertz_chain, simulate
-from lwa.chain.measure import summarize
+from lwa.measure.sensors import summarize
 from lwa.plots.chain import plot_forces
 
 chain = hertz_chain("steel:ptfe", cell="1:1", beads=38, striker="steel")

@@ -292,6 +292,7 @@ def symmetry_table(sw: Sweep, rtol: float = 1e-6) -> list[dict]:
 
     Examples
     --------
+    >>> from lwa.compare import sweep
     >>> s = sweep([0.5, 2.0], 1.5, velocities=(1.0,), beads=160, workers=1)
     >>> row = symmetry_table(s)[0]
     >>> row["omega"], row["omega_inverse"], abs(row["fwhm_strain"]) < 0.01

@@ -46,8 +46,8 @@ def cos_arch(xi, B, beta, power, xi0=0.0) -> np.ndarray:
 
     Examples
     --------
-    >>> cos_arch([0.0, 1.0, 3.0], 2.0, 0.5, 4).round(6).tolist()
-    [2.0, 1.08293, 0.0]
+    >>> cos_arch([0.0, 1.0, 3.0, 4.0], 2.0, 0.5, 4).round(6).tolist()   # 2 cos(0.5)^4, ...
+    [2.0, 1.186266, 5e-05, 0.0]
     """
     ph = beta * (np.asarray(xi, dtype=float) - xi0)
     c = np.cos(np.clip(ph, -np.pi / 2, np.pi / 2))
