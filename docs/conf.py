@@ -79,10 +79,8 @@ nitpicky = True
 nitpick_ignore = [
     # lwa/symbolic/* (being restructured): documented as lwa.symbolic.<name> from the
     # package's __all__, referenced by their submodule paths or unqualified
-    ("py:func", "lwa.symbolic.consistency.solve_consistency"),
-    ("py:func", "lwa.symbolic.pde.reduce_pde"),
-    ("py:func", "lwa.symbolic.series.normalise_k"),
     ("py:data", "SYMBOLS"),
+    ("py:class", "CellConsistency"),
     # lwa.chain: helpers and modules outside lwa.chain's __all__, named from its docstrings
     ("py:func", "shortest_period"),
     ("py:data", "DEFAULT_STEPS_PER_PERIOD"),
@@ -93,11 +91,13 @@ nitpick_ignore = [
     # lwa.symbolic.CLOSURES (data without a docstring, so autodoc gives it no entry)
     ("py:attr", "Prediction.extra"),
     ("py:func", "register"),
-    ("py:mod", "lwa.symbolic.pde"),
     ("py:data", "lwa.symbolic.CLOSURES"),
     # lwa/compare (new package): Sweep.models is a field listed under "Attributes"
     ("py:attr", "models"),
 ]
+# any reference into lwa.symbolic's submodules (lwa.symbolic.cell, .travelling.<name>, ...):
+# the package documents its __all__ only, and its layout is still changing
+nitpick_ignore_regex = [(r"py:(mod|func|class|data)", r"lwa\.symbolic\.[a-z_]+(\.\w+)?")]
 language = "en"
 add_module_names = False
 
@@ -132,6 +132,7 @@ sphinx_gallery_conf = {
     "abort_on_example_error": True,
     "only_warn_on_example_error": False,
     "reset_modules": ("matplotlib",),
+    "write_computation_times": False,  # no sg_execution_times page among the guides
 }
 
 # -- HTML ----------------------------------------------------------------------------------
@@ -154,11 +155,14 @@ html_show_sourcelink = False
 _ESCAPE_BARS = {
     "lwa.compare": "|change| in the 'settled' paragraph",
     "lwa.compare.Sweep.worst": "|relative error|",
+    # lwa/symbolic/* (being rewritten)
+    "lwa.symbolic.cell_numeric.CellPrediction": "|coefficient| in 'Attributes'",
 }
 
 
 def _escape_bars(app, what, name, obj, options, lines):
-    if name in _ESCAPE_BARS:
+    where = f"{getattr(obj, '__module__', '')}.{getattr(obj, '__qualname__', '')}"
+    if name in _ESCAPE_BARS or where in _ESCAPE_BARS:
         # outside ``literals`` only: the even pieces of a line split at ``
         lines[:] = [
             "``".join(

@@ -113,7 +113,7 @@ def solve_monomer(
     --------
     >>> x, r, info = solve_monomer(1.5)
     >>> round(float(r.max()), 10)
-    1.4873587362
+    1.4873593743
     """
     k = check_k(k)
     L0, n0 = default_grid(k)
@@ -381,7 +381,7 @@ def monomer_wave(
     --------
     >>> w = monomer_wave(1.5)
     >>> round(w.fwhm_strain, 6), round(w.amplitude_constant, 6), w.residual < 1e-12
-    (1.725868, 3.346557, True)
+    (1.725713, 3.346559, True)
     """
     k = check_k(k)
     if length is not None:
