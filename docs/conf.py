@@ -81,11 +81,9 @@ nitpick_ignore = [
     # package's __all__, referenced by their submodule paths or unqualified
     ("py:data", "SYMBOLS"),
     ("py:class", "CellConsistency"),
-    # lwa.chain: helpers and modules outside lwa.chain's __all__, named from its docstrings
+    # lwa.chain: helpers outside lwa.chain's __all__, named from its docstrings
     ("py:func", "shortest_period"),
     ("py:data", "DEFAULT_STEPS_PER_PERIOD"),
-    ("py:mod", "lwa.chain.lattice"),
-    ("py:mod", "lwa.chain.kernels"),
     # lwa/models (new): an attribute listed in a numpydoc "Attributes" section (no target of
     # its own), an unqualified function of lwa.models, a submodule path of lwa.symbolic and
     # lwa.symbolic.CLOSURES (data without a docstring, so autodoc gives it no entry)
