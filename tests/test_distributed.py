@@ -9,6 +9,7 @@ may differ.
 from __future__ import annotations
 
 import dataclasses
+import json
 import math
 import sys
 from concurrent.futures import Executor
@@ -145,3 +146,21 @@ def test_no_scheduler_at_the_address_names_it():
     address = f"tcp://127.0.0.1:{port}"
     with pytest.raises(OSError, match=rf"scheduler='{address}': Timed out"):
         executor(address, timeout=1)
+
+
+@pytest.mark.slow
+def test_cli_scheduler_local_equals_the_local_run(tmp_path, capsys):
+    """``lwa compare --scheduler local`` (a two-process LocalCluster) gives the rows of the
+    serial run, every number equal (wall times aside)."""
+    pytest.importorskip("distributed")
+    from lwa.cli import main
+
+    base = ["compare", "--omega", "0.5,1", "--velocities", "1", "--beads", "160"]
+    base += ["--model", "m1", "--no-figures", "--no-progress", "--format", "json"]
+    assert main([*base, "--scheduler", "local", "--workers", "2", "-o", str(tmp_path / "a")]) == 0
+    dask_rows = json.loads(capsys.readouterr().out)["rows"]
+    assert main([*base, "--workers", "1", "-o", str(tmp_path / "b")]) == 0
+    local_rows = json.loads(capsys.readouterr().out)["rows"]
+    for a, b in zip(dask_rows, local_rows, strict=True):
+        a.pop("wall_time"), b.pop("wall_time")
+        assert a == b

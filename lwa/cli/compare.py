@@ -45,6 +45,13 @@ def _configure(p: argparse.ArgumentParser) -> None:
     )
     add_model_argument(p, default="all")
     p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="run on a dask cluster: 'local' (a LocalCluster of --workers processes) or a "
+        "scheduler address tcp://host:port (needs the distributed extra)",
+    )
+    p.add_argument(
         "--cell",
         default="1:1",
         help="N1:N2 cell of the simulated chain: N1 beads of mass 1, then N2 of mass omega "
@@ -237,17 +244,26 @@ def run(args) -> int:
     limits.check_output_dir(args.output, "-o")
     _estimate(args, omegas, k, velocities)
     t0 = time.perf_counter()
-    sw = compare.sweep(
-        omegas,
-        k,
+    kwargs = dict(
         models=models,
         cell=args.cell,
         velocities=velocities,
         beads=args.beads,
-        workers=args.workers,
         event_refinement=args.event_refinement,
         progress=False if args.no_progress else None,
     )
+    if args.scheduler is None:
+        sw = compare.sweep(omegas, k, workers=args.workers, **kwargs)
+    else:  # a dask cluster (imports lwa.distributed only here)
+        from ..distributed import executor
+
+        try:
+            ex = executor(args.scheduler, n_workers=args.workers)
+        except (ValueError, ImportError, OSError) as exc:
+            msg = str(exc).replace("scheduler=", "--scheduler=", 1)
+            raise CLIError(msg.replace("n_workers", "--workers", 1)) from None
+        with ex:
+            sw = compare.sweep(omegas, k, executor=ex, **kwargs)
     paths = compare.write_outputs(sw, args.output, figures=not args.no_figures)
     elapsed = time.perf_counter() - t0
     if args.format == "json":
