@@ -1,4 +1,7 @@
-"""Save and load simulation results as ``.npz`` with JSON metadata.
+"""Simulation results: :class:`SimulationResult`, saved and loaded as ``.npz`` with JSON metadata.
+
+This module holds the result type and its file format, so that the integrator
+(:mod:`lwa.chain.simulate`) and the readers import it one way (no cycle).
 
 The archive holds the arrays ``t`` (s), ``u`` (m), ``v`` (m/s, if recorded),
 ``energy`` (J), ``contact_forces`` (N, column c = contact below particle c,
@@ -21,10 +24,159 @@ Examples
 from __future__ import annotations
 
 import json
+from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 
-__all__ = ["save_result", "load_result", "load_metadata"]
+from .lattice import Chain
+from .statics import StaticState, contact_forces_numpy
+
+__all__ = ["SimulationResult", "save_result", "load_result", "load_metadata", "package_version"]
+
+
+def package_version() -> str:
+    """Installed version of lwa (importlib.metadata), or 'unknown'."""
+    try:
+        from importlib.metadata import version
+
+        return version("lwa")
+    except Exception:  # noqa: BLE001 - any failure means "not installed"
+        return "unknown"
+
+
+@dataclass(eq=False)
+class SimulationResult:
+    """Result of :func:`simulate`. Arrays have one row per sample.
+
+    Attributes
+    ----------
+    chain : Chain
+        The simulated chain.
+    t : ndarray, shape (n_s,)
+        Sample times (s), ``t[0] = 0`` is the initial state.
+    u : ndarray, shape (n_s, n+1)
+        Displacements (m, towards the wall, from the just-touching
+        configuration); column 0 is the striker.
+    v : ndarray, shape (n_s, n+1) or None
+        Velocities (m/s); None if not recorded.
+    energy : ndarray, shape (n_s,)
+        Total energy E(t) (J) including the gravitational/precompression
+        potential ``-sum f_j u_j``.
+    energy_drift : float
+        ``max_t |E(t) - E(0)| / E_scale`` over the samples, with ``E_scale`` the
+        initial kinetic plus elastic energy (= E(0) without gravity).
+    dt : float
+        Time step (s).
+    n_steps : int
+        Number of time steps taken.
+    method : str
+        Integrator name.
+    velocity : float
+        Initial velocity (m/s) of the kicked particle.
+    kick : str
+        'striker' or 'bead1'.
+    static : StaticState
+        The static equilibrium the run started from.
+    stopped_early : bool
+        True if a stop condition (``stop_at_bead``) ended the run.
+    wall_time : float
+        Integration wall-clock time (s).
+    """
+
+    chain: Chain
+    t: np.ndarray
+    u: np.ndarray
+    v: np.ndarray | None
+    energy: np.ndarray
+    energy_drift: float
+    energy_scale: float
+    dt: float
+    n_steps: int
+    method: str
+    velocity: float
+    kick: str
+    static: StaticState
+    stopped_early: bool = False
+    wall_time: float = 0.0
+    parameters: dict = field(default_factory=dict)
+
+    @cached_property
+    def overlaps(self) -> np.ndarray:
+        """Overlaps delta_c(t) of every contact (m), shape (n_s, n+1); column n is the wall."""
+        lower = np.concatenate([self.u[:, 1:], np.zeros((self.u.shape[0], 1))], axis=1)
+        d = np.maximum(self.u - lower, 0.0)
+        d[:, self.chain.stiffness == 0] = 0.0
+        return d
+
+    @cached_property
+    def contact_forces(self) -> np.ndarray:
+        """Contact forces F_c(t) (N), shape (n_s, n+1); column c is the contact below particle c.
+
+        The paper's F_j (contact above bead j) is column j-1; column n is the wall force.
+        """
+        return contact_forces_numpy(
+            self.u, self.chain.stiffness, self.chain.exponent, self.chain.wall
+        )
+
+    @property
+    def wall_force(self) -> np.ndarray:
+        """Force on the wall F_{n+1}(t) (N), shape (n_s,); zeros without a wall."""
+        return self.contact_forces[:, -1]
+
+    def _check_bead(self, j) -> int:
+        n = self.chain.n_beads
+        if isinstance(j, bool) or not isinstance(j, (int, np.integer)) or not 1 <= j <= n:
+            raise ValueError(f"bead {j!r} is outside the chain; allowed: 1..{n}")
+        return int(j)
+
+    def sensor_force(self, j: int, dynamic: bool = True) -> np.ndarray:
+        """Force measured by a sensor inside bead j (N), shape (n_s,).
+
+        ``F_m = (F_j + F_{j+1}) / 2`` in the paper's notation: the mean of the
+        two contacts of bead j (columns j-1 and j here). With ``dynamic=True``
+        its static value (from gravity/precompression) is subtracted.
+        """
+        j = self._check_bead(j)
+        F = self.contact_forces
+        f = 0.5 * (F[:, j - 1] + F[:, j])
+        if dynamic:
+            f = f - 0.5 * (self.static.forces[j - 1] + self.static.forces[j])
+        return f
+
+    def sensor_forces(self, beads=None, dynamic: bool = True) -> np.ndarray:
+        """Sensor forces of several beads (N), shape (n_s, len(beads)); default all beads."""
+        beads = range(1, self.chain.n_beads + 1) if beads is None else beads
+        return np.stack([self.sensor_force(j, dynamic) for j in beads], axis=1)
+
+    @property
+    def n_samples(self) -> int:
+        """Number of recorded samples (initial state included)."""
+        return self.t.size
+
+    @property
+    def metadata(self) -> dict:
+        """Every run parameter (SI units), the chain, and the package version."""
+        return {
+            "package": "lwa",
+            "version": package_version(),
+            "chain": self.chain.to_dict(),
+            "velocity_m_per_s": self.velocity,
+            "kick": self.kick,
+            "method": self.method,
+            "dt_s": self.dt,
+            "n_steps": self.n_steps,
+            "n_samples": self.n_samples,
+            "energy_drift": self.energy_drift,
+            "energy_scale_J": self.energy_scale,
+            "stopped_early": self.stopped_early,
+            "wall_time_s": self.wall_time,
+            "parameters": self.parameters,
+        }
+
+    def save(self, path) -> None:
+        """Save to ``.npz`` (see :func:`lwa.chain.io.save_result`)."""
+        save_result(self, path)
 
 
 def save_result(result, path) -> None:
@@ -53,10 +205,6 @@ def load_metadata(path) -> dict:
 
 def load_result(path):
     """Rebuild a :class:`lwa.chain.SimulationResult` from a saved ``.npz``."""
-    from .lattice import Chain
-    from .simulate import SimulationResult
-    from .statics import StaticState
-
     with np.load(path, allow_pickle=False) as z:
         meta = json.loads(str(z["metadata"]))
         st = StaticState(z["static_displacements"], z["static_overlaps"], z["static_forces"])

@@ -1,4 +1,4 @@
-"""Numba kernels: contact forces, energy and fixed-step symplectic integrators.
+"""Numba kernels: fused single-pass symplectic integrators with local event refinement.
 
 The equations of motion are eq. (motion) of the paper with a general
 exponent k,
@@ -13,8 +13,8 @@ constant external force: weight and precompression). The Hamiltonian
 is conserved exactly by the flow and to O(dt^p) (no secular drift) by the
 symplectic schemes below.
 
-Integrators are compositions of kicks ``v += c_i dt a(u)`` and drifts
-``u += d_i dt v``:
+Integrators are compositions of kicks ``v += b_i dt a(u)`` and drifts
+``u += a_i dt v``:
 
 * ``"verlet"``: velocity Verlet, order 2, 1 force evaluation per step.
 * ``"yoshida4"``: Yoshida's triple jump of Verlet, order 4, 3 evaluations.
@@ -22,9 +22,52 @@ Integrators are compositions of kicks ``v += c_i dt a(u)`` and drifts
   Runge-Kutta-Nystrom method SRKN_6^b, order 4, 6 evaluations per step
   (first-same-as-last), error constant ~1000x smaller than Yoshida's.
 
+Implementation
+--------------
+Every force evaluation is one pass over the chain (:func:`fused_pass`): for
+particle j it drifts ``u[j+1]``, evaluates the contact force below j from the
+already drifted ``u[j]`` and ``u[j+1]``, and kicks ``v[j]`` with the
+acceleration ``(F_{j-1} - F_j + f_j) / m_j``; the force above j is carried in
+a register. The last kick of a step and the first of the next are merged into
+one (``b_last + b_1``), so a Verlet step is exactly one pass. Inside a block
+of steps the stored ``v`` is therefore the velocity plus ``b_1 dt a(u)``; the
+state is synchronised (true ``v``, ``a`` valid at ``u``) at block ends, where
+samples are recorded. The total energy is accumulated in the block's last
+pass (elastic energy as ``F_c delta_c / (k+1)``, no extra power).
+
 k = 3/2 is specialised to ``delta * sqrt(delta)`` and k = 2 to
 ``delta * delta``; other k use ``delta ** k``. No ``fastmath`` (it would
 allow reassociation that changes the round-off of the energy sums).
+
+Contact events
+--------------
+The force ``delta^k`` is not smooth at zero overlap, so a step during which a
+contact opens or closes loses the integrator's order. The last pass of every
+step compares the sign of each overlap with the one stored at the previous
+step (a byte per contact) and lists the contacts that changed sign with a
+relative velocity above ``wmin``; that costs a compare per contact when
+nothing happens. Such a contact is then refined *locally* (:func:`refine_step`):
+
+1. The window of beads ``c - M .. c + 1 + M`` (``M = passes + 1``) is taken
+   back to the start of the step by running the step's passes backwards on
+   the window and ``passes + 2`` more beads on each side. A composition of
+   kicks and drifts is exactly invertible and each pass couples only nearest
+   neighbours, so the window's start state is recovered to round-off (the
+   wrong free ends influence at most ``passes`` beads).
+2. The window is integrated again with ``refine`` steps of ``dt / refine``;
+   the two particles just outside it (ghosts) follow the cubic Hermite
+   interpolant of their coarse-step positions and velocities (error
+   O(dt^4)). With ``M = passes + 1`` no particle outside the window depends,
+   within one step, on the contact that had the event, so outside the window
+   the coarse step is already the right one.
+3. The window's end state is written back; the merged half-kick of the two
+   ghosts is corrected for the new accelerations.
+
+The same is done for ``tail`` further steps after each event. Whole-chain
+re-integration at ``dt / refine`` is never needed, and no copy of the state
+is taken when no event happens. Steps with a refinement are not symplectic
+maps of the whole chain (the split changes with the state), as was the case
+for the previous whole-chain refinement.
 """
 
 from __future__ import annotations
@@ -34,6 +77,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .statics import contact_forces_numpy, potential_energy_numpy
+
 __all__ = [
     "METHODS",
     "method_coefficients",
@@ -42,8 +87,12 @@ __all__ = [
     "potential_energy_numpy",
     "forces_kernel",
     "energy_kernel",
-    "run_block",
     "accelerations",
+    "fused_pass",
+    "advance",
+    "run_block",
+    "refine_step",
+    "overlap_signs",
 ]
 
 
@@ -89,52 +138,44 @@ def law_kind(k: float) -> int:
     return 2
 
 
-def contact_forces_numpy(u: np.ndarray, A: np.ndarray, k: float, wall: bool) -> np.ndarray:
-    """Contact forces F_c (N) for displacements ``u`` of shape (..., n+1), plain numpy."""
-    u = np.asarray(u, float)
-    lower = np.concatenate([u[..., 1:], np.zeros(u.shape[:-1] + (1,))], axis=-1)
-    d = np.maximum(u - lower, 0.0)
-    return A * d**k
-
-
-def potential_energy_numpy(u: np.ndarray, A: np.ndarray, k: float) -> np.ndarray:
-    """Elastic energy sum_c A_c delta_c^(k+1)/(k+1) (J), plain numpy."""
-    u = np.asarray(u, float)
-    lower = np.concatenate([u[..., 1:], np.zeros(u.shape[:-1] + (1,))], axis=-1)
-    d = np.maximum(u - lower, 0.0)
-    return np.sum(A * d ** (k + 1) / (k + 1), axis=-1)
-
-
 @njit(cache=True, inline="always")
+def _law(d, Aj, k, kind):  # pragma: no cover - compiled
+    """A_j max(d, 0)^k, specialised for k = 3/2 (one sqrt) and k = 2."""
+    d = max(d, 0.0)
+    if kind == 0:
+        return Aj * d * math.sqrt(d)
+    if kind == 1:
+        return Aj * d * d
+    return Aj * d**k
+
+
+@njit(cache=True)
 def forces_kernel(u, A, k, kind, F):  # pragma: no cover - compiled
     """Fill F[c] = A[c] max(u[c]-u[c+1], 0)^k (wall: u[n+1] = 0)."""
     n1 = u.size
-    if kind == 0:
-        for c in range(n1 - 1):
-            d = max(u[c] - u[c + 1], 0.0)
-            F[c] = A[c] * d * math.sqrt(d)
-        d = max(u[n1 - 1], 0.0)
-        F[n1 - 1] = A[n1 - 1] * d * math.sqrt(d)
-    elif kind == 1:
-        for c in range(n1 - 1):
-            d = max(u[c] - u[c + 1], 0.0)
-            F[c] = A[c] * d * d
-        d = max(u[n1 - 1], 0.0)
-        F[n1 - 1] = A[n1 - 1] * d * d
-    else:
-        for c in range(n1 - 1):
-            d = max(u[c] - u[c + 1], 0.0)
-            F[c] = A[c] * d**k
-        d = max(u[n1 - 1], 0.0)
-        F[n1 - 1] = A[n1 - 1] * d**k
+    for c in range(n1 - 1):
+        F[c] = _law(u[c] - u[c + 1], A[c], k, kind)
+    F[n1 - 1] = _law(u[n1 - 1], A[n1 - 1], k, kind)
 
 
 @njit(cache=True, inline="always")
-def _accel(u, A, k, kind, inv_m, fext, F, a):  # pragma: no cover - compiled
-    forces_kernel(u, A, k, kind, F)
-    a[0] = (fext[0] - F[0]) * inv_m[0]
-    for j in range(1, u.size):
-        a[j] = (F[j - 1] - F[j] + fext[j]) * inv_m[j]
+def _accel(u, A, k, kind, inv_m, fext, a):  # pragma: no cover - compiled
+    n1 = u.size
+    fa = 0.0
+    for j in range(n1 - 1):
+        f = _law(u[j] - u[j + 1], A[j], k, kind)
+        a[j] = (fa - f + fext[j]) * inv_m[j]
+        fa = f
+    f = _law(u[n1 - 1], A[n1 - 1], k, kind)
+    a[n1 - 1] = (fa - f + fext[n1 - 1]) * inv_m[n1 - 1]
+
+
+@njit(cache=True)
+def accelerations(u, A, k, kind, inv_m, fext):  # pragma: no cover - compiled
+    """Accelerations at u (allocating; for initialisation and tests)."""
+    a = np.empty_like(u)
+    _accel(u, A, k, kind, inv_m, fext, a)
+    return a
 
 
 @njit(cache=True)
@@ -155,111 +196,496 @@ def energy_kernel(u, v, m, A, k, fext):  # pragma: no cover - compiled
     return kin + pot - ext
 
 
-@njit(cache=True, inline="always")
-def _step(u, v, a, F, inv_m, A, k, kind, fext, h, kicks, drifts):  # pragma: no cover
-    """One composition step of size h; ``a`` valid at ``u`` on entry and exit."""
+@njit(cache=True)
+def fused_pass(u, v, A, inv_m, fext, dk, ck, k, kind):  # pragma: no cover - compiled
+    """One drift (``dk``) + force + kick (``ck``) in a single pass over the chain."""
     n1 = u.size
-    ns = drifts.size
-    for i in range(ns):
-        ck = kicks[i] * h
-        dk = drifts[i] * h
-        if ck != 0.0:
-            for j in range(n1):  # kick and drift fused in one pass
-                vj = v[j] + ck * a[j]
-                v[j] = vj
-                u[j] += dk * vj
-        else:
-            for j in range(n1):
-                u[j] += dk * v[j]
-        if kicks[i + 1] != 0.0:
-            _accel(u, A, k, kind, inv_m, fext, F, a)
-    ck = kicks[ns] * h
-    if ck != 0.0:
-        for j in range(n1):
-            v[j] += ck * a[j]
-    if kicks[ns] == 0.0:
-        _accel(u, A, k, kind, inv_m, fext, F, a)
-
-
-#: Chains up to this many particles use the fused single-pass leapfrog for Verlet without
-#: event refinement (measured crossover: faster below ~160 particles, where per-pass
-#: overhead dominates; above it the separate, vectorisable passes of ``_step`` win).
-FUSED_MAX = 160
+    u0 = u[0] + dk * v[0]
+    u[0] = u0
+    fa = 0.0
+    for j in range(n1 - 1):
+        u1 = u[j + 1] + dk * v[j + 1]
+        u[j + 1] = u1
+        f = _law(u0 - u1, A[j], k, kind)
+        v[j] += ck * ((fa - f + fext[j]) * inv_m[j])
+        fa = f
+        u0 = u1
+    j = n1 - 1
+    f = _law(u0, A[j], k, kind)
+    v[j] += ck * ((fa - f + fext[j]) * inv_m[j])
 
 
 @njit(cache=True)
-def _leapfrog(u, v, a, A, k, kind, inv_m, fext, h, nsteps):  # pragma: no cover - compiled
-    """``nsteps`` velocity-Verlet steps as a leapfrog fused into one pass per step.
+def _pass_detect(u, v, A, inv_m, fext, dk, ck, k, kind, sgn, ev, wmin, horizon):  # pragma: no cover
+    """:func:`fused_pass` plus the event test; returns the number of events put in ``ev``."""
+    n1 = u.size
+    nev = 0
+    u0 = u[0] + dk * v[0]
+    u[0] = u0
+    fa = 0.0
+    for j in range(n1 - 1):
+        u1 = u[j + 1] + dk * v[j + 1]
+        u[j + 1] = u1
+        d = u0 - u1
+        pos = d > 0.0
+        w = v[j] - v[j + 1]
+        if pos != sgn[j]:
+            sgn[j] = pos
+            if A[j] != 0.0 and abs(w) > wmin:
+                ev[nev] = j
+                nev += 1
+        elif pos != (d + horizon * w > 0.0) and A[j] != 0.0 and abs(w) > wmin:
+            ev[nev] = -1 - j  # predicted within the horizon
+            nev += 1
+        f = _law(d, A[j], k, kind)
+        v[j] += ck * ((fa - f + fext[j]) * inv_m[j])
+        fa = f
+        u0 = u1
+    j = n1 - 1
+    pos = u0 > 0.0
+    if pos != sgn[j]:
+        sgn[j] = pos
+        if A[j] != 0.0 and abs(v[j]) > wmin:
+            ev[nev] = j
+            nev += 1
+    elif pos != (u0 + horizon * v[j] > 0.0) and A[j] != 0.0 and abs(v[j]) > wmin:
+        ev[nev] = -1 - j
+        nev += 1
+    f = _law(u0, A[j], k, kind)
+    v[j] += ck * ((fa - f + fext[j]) * inv_m[j])
+    return nev
 
-    Mathematically identical to ``nsteps`` calls of ``_step`` with the Verlet
-    coefficients (same operations, one pass): drift u[j+1], then the contact force
-    below j, the acceleration of j and its kick. ``a`` is valid at ``u`` on entry/exit.
+
+@njit(cache=True)
+def _pass_final(
+    u, v, a, m, A, inv_m, fext, dk, ck, k, kind, detect, sgn, ev, wmin, horizon, energy
+):  # pragma: no cover - compiled
+    """Last pass of a block: also stores ``a``, the total energy (``energy[0]``) and
+    (if ``detect``) the events. ``ck`` is the unmerged last kick, so ``v`` is synchronised."""
+    n1 = u.size
+    nev = 0
+    kp1 = k + 1.0
+    kin = 0.0
+    ext = 0.0
+    pot = 0.0
+    u0 = u[0] + dk * v[0]
+    u[0] = u0
+    fa = 0.0
+    for j in range(n1):
+        if j < n1 - 1:
+            u1 = u[j + 1] + dk * v[j + 1]
+            u[j + 1] = u1
+            d = u0 - u1
+        else:
+            u1 = 0.0
+            d = u0
+        pos = d > 0.0
+        if detect:
+            w = v[j] - v[j + 1] if j < n1 - 1 else v[j]
+            if pos != sgn[j]:
+                sgn[j] = pos
+                if A[j] != 0.0 and abs(w) > wmin:
+                    ev[nev] = j
+                    nev += 1
+            elif pos != (d + horizon * w > 0.0) and A[j] != 0.0 and abs(w) > wmin:
+                ev[nev] = -1 - j
+                nev += 1
+        f = _law(d, A[j], k, kind)
+        if pos:
+            pot += f * d / kp1
+        aj = (fa - f + fext[j]) * inv_m[j]
+        a[j] = aj
+        vj = v[j] + ck * aj
+        v[j] = vj
+        kin += 0.5 * m[j] * vj * vj
+        ext += fext[j] * u0
+        fa = f
+        u0 = u1
+    energy[0] = kin + pot - ext
+    return nev
+
+
+@njit(cache=True)
+def overlap_signs(u, sgn):  # pragma: no cover - compiled
+    """sgn[c] = (delta_c > 0) for every contact (initialises the event test)."""
+    n1 = u.size
+    for c in range(n1 - 1):
+        sgn[c] = u[c] - u[c + 1] > 0.0
+    sgn[n1 - 1] = u[n1 - 1] > 0.0
+
+
+# --- local refinement ------------------------------------------------------------------
+
+
+@njit(cache=True)
+def _acc_at(u, A, k, kind, inv_m, fext, j):  # pragma: no cover - compiled
+    """Acceleration of particle j from the global arrays."""
+    n1 = u.size
+    fa = _law(u[j - 1] - u[j], A[j - 1], k, kind) if j > 0 else 0.0
+    lo = u[j + 1] if j < n1 - 1 else 0.0
+    f = _law(u[j] - lo, A[j], k, kind)
+    return (fa - f + fext[j]) * inv_m[j]
+
+
+@njit(cache=True)
+def _hermite(u0, v0, u1, v1, h, th):  # pragma: no cover - compiled
+    """Cubic Hermite interpolant at fraction ``th`` of a step of length h."""
+    t2 = th * th
+    t3 = t2 * th
+    return (
+        (2 * t3 - 3 * t2 + 1) * u0
+        + (t3 - 2 * t2 + th) * h * v0
+        + (-2 * t3 + 3 * t2) * u1
+        + (t3 - t2) * h * v1
+    )
+
+
+@njit(cache=True)
+def _window(
+    u,
+    v,
+    a,
+    m,
+    A,
+    inv_m,
+    fext,
+    k,
+    kind,
+    h,
+    kicks,
+    drifts,
+    merged,
+    lo,
+    hi,
+    refine,
+    sgn,
+    wmin,
+    new,
+    nnew,
+):  # noqa: E501  # pragma: no cover
+    """Redo the last coarse step on beads lo..hi with ``refine`` substeps (see module doc).
+
+    Returns the updated count ``nnew`` of contacts with an event inside the refined step
+    (listed in ``new``).
     """
     n1 = u.size
-    hh = 0.5 * h
+    n = n1 - 1
+    ns = drifts.size
+    b0 = kicks[0] * h
+    # 1. back to the start of the step on a region with a cone margin
+    r0 = max(0, lo - ns - 3)
+    r1 = min(n, hi + ns + 3)
+    L = r1 - r0 + 1
+    ru = u[r0 : r1 + 1].copy()
+    rv = v[r0 : r1 + 1].copy()
+    rA = A[r0 : r1 + 1].copy()
+    if r1 < n:
+        rA[L - 1] = 0.0  # free end (wrong only inside the cone margin)
+    rim = inv_m[r0 : r1 + 1]
+    rf = fext[r0 : r1 + 1]
+    ra = np.empty(L)
+    for i in range(ns - 1, -1, -1):
+        ck = kicks[i + 1] * h
+        if i == ns - 1 and merged:
+            ck += b0
+        _accel(ru, rA, k, kind, rim, rf, ra)
+        for j in range(L):
+            rv[j] -= ck * ra[j]
+            ru[j] -= drifts[i] * h * rv[j]
+    _accel(ru, rA, k, kind, rim, rf, ra)
+    # start state (true velocities) of the window and its ghosts g0 .. g1
+    g0 = lo - 1 if lo > 0 else 0
+    g1 = hi + 1 if hi < n else n
+    W = g1 - g0 + 1
+    wu = np.empty(W)
+    wv = np.empty(W)
+    for j in range(W):
+        q = g0 + j - r0
+        wu[j] = ru[q]
+        wv[j] = rv[q] - b0 * ra[q]
+    top = lo > 0
+    bot = hi < n
+    # ghost end states (true velocities) from the coarse step
+    ue0 = u[g0]
+    ve0 = v[g0]
+    ue1 = u[g1]
+    ve1 = v[g1]
+    aold0 = _acc_at(u, A, k, kind, inv_m, fext, g0)
+    aold1 = _acc_at(u, A, k, kind, inv_m, fext, g1)
+    if merged:
+        ve0 -= b0 * aold0
+        ve1 -= b0 * aold1
+    us0 = wu[0]
+    vs0 = wv[0]
+    us1 = wu[W - 1]
+    vs1 = wv[W - 1]
+    # window start signs (for events inside the refined step)
+    ssgn = np.empty(W, dtype=np.bool_)
+    for j in range(W - 1):
+        ssgn[j] = wu[j] - wu[j + 1] > 0.0
+    ssgn[W - 1] = (wu[W - 1] > 0.0) if g1 == n else (u[g1] - u[g1 + 1] > 0.0)
+    wA = A[g0 : g1 + 1].copy()
+    if bot:
+        wA[W - 1] = 0.0  # the ghost's own lower contact is not part of the window
+    wim = inv_m[g0 : g1 + 1]
+    wf = fext[g0 : g1 + 1]
+    wa = np.empty(W)
+    # 2. refined integration with Hermite ghosts
+    hr = h / refine
+    _accel(wu, wA, k, kind, wim, wf, wa)
+    for p in range(refine):
+        for j in range(W):
+            wv[j] += kicks[0] * hr * wa[j]
+        th = float(p)
+        for i in range(ns):
+            dk = drifts[i] * hr
+            for j in range(W):
+                wu[j] += dk * wv[j]
+            th += drifts[i]
+            if top:
+                wu[0] = _hermite(us0, vs0, ue0, ve0, h, th / refine)
+            if bot:
+                wu[W - 1] = _hermite(us1, vs1, ue1, ve1, h, th / refine)
+            _accel(wu, wA, k, kind, wim, wf, wa)
+            ck = kicks[i + 1] * hr
+            for j in range(W):
+                wv[j] += ck * wa[j]
+    # 3. write back beads lo..hi, then the merged half-kicks
+    for j in range(lo, hi + 1):
+        u[j] = wu[j - g0]
+    for j in range(g0, g1 + 1):
+        anew = _acc_at(u, A, k, kind, inv_m, fext, j)
+        if lo <= j <= hi:
+            v[j] = wv[j - g0] + (b0 * anew if merged else 0.0)
+        elif merged:
+            v[j] += b0 * (anew - (aold0 if j == g0 else aold1))
+        if not merged:
+            a[j] = anew
+    # signs and events of the window's contacts
+    for c in range(g0, g1 + 1):
+        if c == g1 and g1 < n:
+            break
+        d = (u[c] - u[c + 1]) if c < n else u[c]
+        pos = d > 0.0
+        sgn[c] = pos
+        if pos != ssgn[c - g0] and A[c] != 0.0:
+            w = (wv[c - g0] - wv[c - g0 + 1]) if c < g1 else wv[c - g0]
+            if abs(w) > wmin:
+                new[nnew] = c
+                nnew += 1
+    return nnew
+
+
+@njit(cache=True)
+def refine_step(
+    u,
+    v,
+    a,
+    m,
+    A,
+    inv_m,
+    fext,
+    k,
+    kind,
+    h,
+    kicks,
+    drifts,
+    merged,
+    sgn,
+    ev,
+    nev,
+    pending,
+    plist,
+    state,
+    refine,
+    wmin,
+    look,
+    tail,
+):  # pragma: no cover - compiled
+    """Local refinement of the step just taken (see the module docstring).
+
+    ``ev[:nev]`` are the contacts with an event in this step, ``plist[:state[0]]`` the
+    contacts still to be refined (``pending[c]`` steps left, this one included).
+    ``state`` holds ``[n_pending, refined_steps, windows, refined_bead_substeps]``.
+    ``merged``: the step's last kick includes the next step's first one. Contacts
+    predicted (listed as ``-1 - c``) to open or close within ``look`` steps are refined
+    for the ``look + tail`` steps after this one.
+    """
+    n = u.size - 1
+    ns = drifts.size
+    npend = state[0]
+    npred = 0
+    for i in range(nev):
+        c = ev[i]
+        if c < 0:  # predicted: refined from the next step on (added below)
+            npred += 1
+            continue
+        if pending[c] == 0:
+            plist[npend] = c
+            npend += 1
+        pending[c] = max(pending[c], tail + 1)
+    if npend == 0:
+        _add_pending(ev, nev, -1, look + tail, pending, plist, state, 0)
+        return
+    for i in range(1, npend):  # insertion sort: the list is short
+        x = plist[i]
+        j = i - 1
+        while j >= 0 and plist[j] > x:
+            plist[j + 1] = plist[j]
+            j -= 1
+        plist[j + 1] = x
+    M = ns + 1
+    gap = 2 * (ns + 4) + 2  # windows closer than this would share a reversal region
+    new = np.empty(min(n + 1, npend * (2 * M + gap + 6)), dtype=np.int64)
+    nnew = 0
+    i = 0
+    while i < npend:
+        lo = max(0, plist[i] - M)
+        hi = min(n, plist[i] + 1 + M)
+        i += 1
+        while i < npend and plist[i] - M - hi <= gap:
+            hi = min(n, plist[i] + 1 + M)
+            i += 1
+        nnew = _window(
+            u,
+            v,
+            a,
+            m,
+            A,
+            inv_m,
+            fext,
+            k,
+            kind,
+            h,
+            kicks,
+            drifts,
+            merged,
+            lo,
+            hi,
+            refine,
+            sgn,
+            wmin,
+            new,
+            nnew,
+        )
+        state[2] += 1
+        state[3] += (hi - lo + 1) * refine
+    state[1] += 1
+    j = 0
+    for i in range(npend):
+        c = plist[i]
+        pending[c] -= 1
+        if pending[c] > 0:
+            plist[j] = c
+            j += 1
+    npend = _add_pending(new, nnew, 1, tail, pending, plist, state, j)
+    if npred > 0:
+        _add_pending(ev, nev, -1, look + tail, pending, plist, state, npend)
+
+
+@njit(cache=True)
+def _add_pending(lst, nl, sign, count, pending, plist, state, npend):  # pragma: no cover
+    """pending[c] >= count for the contacts of ``lst[:nl]`` with the given sign (-1: the
+    predicted ones, stored as -1 - c); updates plist and state[0]; returns the count."""
+    for i in range(nl):
+        c = lst[i]
+        if sign < 0:
+            if c >= 0:
+                continue
+            c = -1 - c
+        if count > 0 and pending[c] == 0:
+            plist[npend] = c
+            npend += 1
+        pending[c] = max(pending[c], count)
+    state[0] = npend
+    return npend
+
+
+@njit(cache=True)
+def advance(
+    u,
+    v,
+    a,
+    m,
+    A,
+    inv_m,
+    fext,
+    k,
+    kind,
+    h,
+    kicks,
+    drifts,
+    nsteps,
+    sgn,
+    pending,
+    plist,
+    state,
+    refine,
+    wmin,
+    look,
+    tail,
+):  # pragma: no cover - compiled
+    """Advance ``nsteps`` steps of size h; returns the total energy at the end (J).
+
+    ``u, v, a`` are synchronised (``a`` valid at ``u``) on entry and on exit.
+    ``refine > 1`` turns the event detection and local refinement on (``sgn`` must
+    hold the overlap signs of ``u``, see :func:`overlap_signs`); ``state``, ``look``
+    and ``tail`` as in :func:`refine_step` (``state[0] = 0`` and ``pending = 0`` for a
+    fresh run).
+    """
+    ns = drifts.size
+    detect = refine > 1
+    b0 = kicks[0] * h
+    n1 = u.size
+    ev = np.empty(n1 if detect else 0, dtype=np.int64)
+    horizon = look * h
+    energy = np.empty(1)
     for j in range(n1):
-        v[j] += hh * a[j]
+        v[j] += b0 * a[j]
     for s in range(nsteps):
-        kick = hh if s == nsteps - 1 else h
-        u[0] += h * v[0]
-        f_above = 0.0
-        for j in range(n1):
-            if j < n1 - 1:
-                u[j + 1] += h * v[j + 1]
-                d = u[j] - u[j + 1]
-            else:
-                d = u[j]
-            f = 0.0
-            if d > 0.0:
-                if kind == 0:
-                    f = A[j] * d * math.sqrt(d)
-                elif kind == 1:
-                    f = A[j] * d * d
-                else:
-                    f = A[j] * d**k
-            aj = (f_above - f + fext[j]) * inv_m[j]
-            a[j] = aj
-            v[j] += kick * aj
-            f_above = f
-
-
-@njit(cache=True)
-def _event(u0, u, v0, v, A, wmin):  # pragma: no cover - compiled
-    """True if a contact opened or closed during the step with relative speed > wmin."""
-    n1 = u.size
-    for c in range(n1):
-        if A[c] == 0.0:
-            continue
-        if c < n1 - 1:
-            d0 = u0[c] - u0[c + 1]
-            d1 = u[c] - u[c + 1]
-            w = abs(v[c] - v[c + 1]) + abs(v0[c] - v0[c + 1])
+        last = s == nsteps - 1
+        for i in range(ns - 1):
+            fused_pass(u, v, A, inv_m, fext, drifts[i] * h, kicks[i + 1] * h, k, kind)
+        dk = drifts[ns - 1] * h
+        ck = kicks[ns] * h
+        if last:
+            nev = _pass_final(
+                u, v, a, m, A, inv_m, fext, dk, ck, k, kind, detect, sgn, ev, wmin, horizon, energy
+            )
+        elif detect:
+            nev = _pass_detect(u, v, A, inv_m, fext, dk, ck + b0, k, kind, sgn, ev, wmin, horizon)
         else:
-            d0 = u0[c]
-            d1 = u[c]
-            w = abs(v[c]) + abs(v0[c])
-        if (d0 > 0.0) != (d1 > 0.0) and w > wmin:
-            return True
-    return False
-
-
-@njit(cache=True)
-def _predict(u, v, A, wmin, horizon):  # pragma: no cover - compiled
-    """True if a contact is predicted (linear extrapolation over ``horizon`` s) to open
-    or close, with relative speed above wmin."""
-    n1 = u.size
-    for c in range(n1):
-        if A[c] == 0.0:
-            continue
-        if c < n1 - 1:
-            d = u[c] - u[c + 1]
-            w = v[c] - v[c + 1]
-        else:
-            d = u[c]
-            w = v[c]
-        if abs(w) > wmin and (d > 0.0) != (d + horizon * w > 0.0):
-            return True
-    return False
+            fused_pass(u, v, A, inv_m, fext, dk, ck + b0, k, kind)
+            nev = 0
+        if detect and (nev > 0 or state[0] > 0):
+            refine_step(
+                u,
+                v,
+                a,
+                m,
+                A,
+                inv_m,
+                fext,
+                k,
+                kind,
+                h,
+                kicks,
+                drifts,
+                not last,
+                sgn,
+                ev,
+                nev,
+                pending,
+                plist,
+                state,
+                refine,
+                wmin,
+                look,
+                tail,
+            )
+            if last:
+                energy[0] = energy_kernel(u, v, m, A, k, fext)
+    return energy[0]
 
 
 @njit(cache=True)
@@ -267,13 +693,12 @@ def run_block(
     u,
     v,
     a,
-    F,
-    inv_m,
     m,
     A,
+    inv_m,
+    fext,
     k,
     kind,
-    fext,
     dt,
     kicks,
     drifts,
@@ -283,75 +708,50 @@ def run_block(
     out_v,
     out_E,
     i0,
+    sgn,
+    pending,
+    plist,
+    state,
     refine,
     wmin,
     look,
     tail,
 ):  # pragma: no cover - compiled
-    """Advance ``n_samples * every`` steps of size dt, recording every ``every`` steps.
+    """``n_samples`` blocks of ``every`` steps (:func:`advance`), recording after each.
 
-    ``a`` must hold the accelerations at ``u`` on entry; it holds them at the
-    final ``u`` on exit. Recorded: ``out_u[i0+s]``, ``out_v[i0+s]`` (if
-    ``out_v.shape[0] > 0``) and the energy ``out_E[i0+s]``.
-
-    Event refinement (``refine > 1``): a step during which a contact opens or
-    closes with relative speed above ``wmin`` is undone and redone as
-    ``refine`` steps of ``dt / refine`` (contacts are not smooth at zero
-    overlap; this keeps the energy error of collisions small); so are the
-    ``look`` steps before an event predicted by linear extrapolation and the
-    ``tail`` steps after one. Returns the number of refined coarse steps.
+    Recorded: ``out_u[i0+s]``, ``out_v[i0+s]`` (if ``out_v.shape[0] > 0``) and the
+    energy ``out_E[i0+s]``.
     """
     n1 = u.size
     rec_v = out_v.shape[0] > 0
-    u0 = np.empty(n1)
-    v0 = np.empty(n1)
-    a0 = np.empty(n1)
-    h = dt / refine
-    n_ref = 0
-    pending = 0
-    fused = refine == 1 and drifts.size == 1 and n1 <= FUSED_MAX  # Verlet, small chain
     for s in range(n_samples):
-        if fused:
-            _leapfrog(u, v, a, A, k, kind, inv_m, fext, dt, every)
-        for _ in range(0 if fused else every):
-            if refine == 1:
-                _step(u, v, a, F, inv_m, A, k, kind, fext, dt, kicks, drifts)
-                continue
-            for j in range(n1):
-                u0[j] = u[j]
-                v0[j] = v[j]
-                a0[j] = a[j]
-            if look > 0 and _predict(u, v, A, wmin, look * dt):
-                pending = max(pending, look + tail)
-            if pending == 0:
-                _step(u, v, a, F, inv_m, A, k, kind, fext, dt, kicks, drifts)
-                if not _event(u0, u, v0, v, A, wmin):
-                    continue
-                for j in range(n1):  # undo the coarse step, redo it refined
-                    u[j] = u0[j]
-                    v[j] = v0[j]
-                    a[j] = a0[j]
-            for _r in range(refine):
-                _step(u, v, a, F, inv_m, A, k, kind, fext, h, kicks, drifts)
-            n_ref += 1
-            if pending > 0:
-                pending -= 1
-            if _event(u0, u, v0, v, A, wmin):
-                pending = max(pending, tail)
+        e = advance(
+            u,
+            v,
+            a,
+            m,
+            A,
+            inv_m,
+            fext,
+            k,
+            kind,
+            dt,
+            kicks,
+            drifts,
+            every,
+            sgn,
+            pending,
+            plist,
+            state,
+            refine,
+            wmin,
+            look,
+            tail,
+        )
         r = i0 + s
         for j in range(n1):
             out_u[r, j] = u[j]
         if rec_v:
             for j in range(n1):
                 out_v[r, j] = v[j]
-        out_E[r] = energy_kernel(u, v, m, A, k, fext)
-    return n_ref
-
-
-@njit(cache=True)
-def accelerations(u, A, k, kind, inv_m, fext):  # pragma: no cover - compiled
-    """Accelerations at u (allocating; for initialisation and tests)."""
-    F = np.empty_like(u)
-    a = np.empty_like(u)
-    _accel(u, A, k, kind, inv_m, fext, F, a)
-    return a
+        out_E[r] = e

@@ -22,22 +22,20 @@ import math
 import sys
 import time
 import warnings
-from dataclasses import dataclass, field
-from functools import cached_property
 
 import numpy as np
 
+from .io import SimulationResult, package_version
 from .kernels import (
     METHODS,
     accelerations,
-    contact_forces_numpy,
     law_kind,
     method_coefficients,
-    potential_energy_numpy,
+    overlap_signs,
     run_block,
 )
 from .lattice import Chain
-from .statics import StaticState, static_state
+from .statics import contact_forces_numpy, potential_energy_numpy, static_state
 
 __all__ = [
     "DEFAULT_STEPS_PER_PERIOD",
@@ -60,15 +58,8 @@ _MAX_RECORD = 4_000_000
 EVENT_LOOKAHEAD = 2
 EVENT_TAIL = 2
 
-
-def package_version() -> str:
-    """Installed version of lwa (importlib.metadata), or 'unknown'."""
-    try:
-        from importlib.metadata import version
-
-        return version("lwa")
-    except Exception:  # noqa: BLE001 - any failure means "not installed"
-        return "unknown"
+#: Default cap on the memory of the recorded arrays (bytes), see simulate(max_record_bytes).
+DEFAULT_MAX_RECORD_BYTES = 2e9
 
 
 def _check_velocity(velocity) -> float:
@@ -176,142 +167,6 @@ def default_t_end(chain: Chain, velocity: float, kick: str = "striker") -> float
     return float(2.0 * np.sum(np.sqrt(m[ok] / klin)))
 
 
-@dataclass(eq=False)
-class SimulationResult:
-    """Result of :func:`simulate`. Arrays have one row per sample.
-
-    Attributes
-    ----------
-    chain : Chain
-        The simulated chain.
-    t : ndarray, shape (n_s,)
-        Sample times (s), ``t[0] = 0`` is the initial state.
-    u : ndarray, shape (n_s, n+1)
-        Displacements (m, towards the wall, from the just-touching
-        configuration); column 0 is the striker.
-    v : ndarray, shape (n_s, n+1) or None
-        Velocities (m/s); None if not recorded.
-    energy : ndarray, shape (n_s,)
-        Total energy E(t) (J) including the gravitational/precompression
-        potential ``-sum f_j u_j``.
-    energy_drift : float
-        ``max_t |E(t) - E(0)| / E_scale`` over the samples, with ``E_scale`` the
-        initial kinetic plus elastic energy (= E(0) without gravity).
-    dt : float
-        Time step (s).
-    n_steps : int
-        Number of time steps taken.
-    method : str
-        Integrator name.
-    velocity : float
-        Initial velocity (m/s) of the kicked particle.
-    kick : str
-        'striker' or 'bead1'.
-    static : StaticState
-        The static equilibrium the run started from.
-    stopped_early : bool
-        True if a stop condition (``stop_at_bead``) ended the run.
-    wall_time : float
-        Integration wall-clock time (s).
-    """
-
-    chain: Chain
-    t: np.ndarray
-    u: np.ndarray
-    v: np.ndarray | None
-    energy: np.ndarray
-    energy_drift: float
-    energy_scale: float
-    dt: float
-    n_steps: int
-    method: str
-    velocity: float
-    kick: str
-    static: StaticState
-    stopped_early: bool = False
-    wall_time: float = 0.0
-    parameters: dict = field(default_factory=dict)
-
-    @cached_property
-    def overlaps(self) -> np.ndarray:
-        """Overlaps delta_c(t) of every contact (m), shape (n_s, n+1); column n is the wall."""
-        lower = np.concatenate([self.u[:, 1:], np.zeros((self.u.shape[0], 1))], axis=1)
-        d = np.maximum(self.u - lower, 0.0)
-        d[:, self.chain.stiffness == 0] = 0.0
-        return d
-
-    @cached_property
-    def contact_forces(self) -> np.ndarray:
-        """Contact forces F_c(t) (N), shape (n_s, n+1); column c is the contact below particle c.
-
-        The paper's F_j (contact above bead j) is column j-1; column n is the wall force.
-        """
-        return contact_forces_numpy(
-            self.u, self.chain.stiffness, self.chain.exponent, self.chain.wall
-        )
-
-    @property
-    def wall_force(self) -> np.ndarray:
-        """Force on the wall F_{n+1}(t) (N), shape (n_s,); zeros without a wall."""
-        return self.contact_forces[:, -1]
-
-    def _check_bead(self, j) -> int:
-        n = self.chain.n_beads
-        if isinstance(j, bool) or not isinstance(j, (int, np.integer)) or not 1 <= j <= n:
-            raise ValueError(f"bead {j!r} is outside the chain; allowed: 1..{n}")
-        return int(j)
-
-    def sensor_force(self, j: int, dynamic: bool = True) -> np.ndarray:
-        """Force measured by a sensor inside bead j (N), shape (n_s,).
-
-        ``F_m = (F_j + F_{j+1}) / 2`` in the paper's notation: the mean of the
-        two contacts of bead j (columns j-1 and j here). With ``dynamic=True``
-        its static value (from gravity/precompression) is subtracted.
-        """
-        j = self._check_bead(j)
-        F = self.contact_forces
-        f = 0.5 * (F[:, j - 1] + F[:, j])
-        if dynamic:
-            f = f - 0.5 * (self.static.forces[j - 1] + self.static.forces[j])
-        return f
-
-    def sensor_forces(self, beads=None, dynamic: bool = True) -> np.ndarray:
-        """Sensor forces of several beads (N), shape (n_s, len(beads)); default all beads."""
-        beads = range(1, self.chain.n_beads + 1) if beads is None else beads
-        return np.stack([self.sensor_force(j, dynamic) for j in beads], axis=1)
-
-    @property
-    def n_samples(self) -> int:
-        """Number of recorded samples (initial state included)."""
-        return self.t.size
-
-    @property
-    def metadata(self) -> dict:
-        """Every run parameter (SI units), the chain, and the package version."""
-        return {
-            "package": "lwa",
-            "version": package_version(),
-            "chain": self.chain.to_dict(),
-            "velocity_m_per_s": self.velocity,
-            "kick": self.kick,
-            "method": self.method,
-            "dt_s": self.dt,
-            "n_steps": self.n_steps,
-            "n_samples": self.n_samples,
-            "energy_drift": self.energy_drift,
-            "energy_scale_J": self.energy_scale,
-            "stopped_early": self.stopped_early,
-            "wall_time_s": self.wall_time,
-            "parameters": self.parameters,
-        }
-
-    def save(self, path) -> None:
-        """Save to ``.npz`` (see :func:`lwa.chain.io.save_result`)."""
-        from .io import save_result
-
-        save_result(self, path)
-
-
 def _progress_bar(total: int, progress):
     if progress is None:
         progress = sys.stderr.isatty()
@@ -347,6 +202,7 @@ def simulate(
     startup_periods: float = 2.0,
     event_refinement: int = 16,
     event_speed: float | None = None,
+    max_record_bytes: float = DEFAULT_MAX_RECORD_BYTES,
     progress: bool | None = None,
 ) -> SimulationResult:
     """Integrate the chain's equations of motion (eq. (motion), general exponent k).
@@ -360,11 +216,14 @@ def simulate(
         velocity of bead 1 (``kick="bead1"``), towards the wall (m/s), > 0.
     t_end : float, optional
         Duration (s). Default: long enough for the incident pulse to reach
-        the end of the chain: starting from :func:`default_t_end`, the run is
-        repeated with a doubled duration until (with a wall) the reflection
-        cut-off ``t_R`` of :func:`lwa.chain.measure.reflection_time` is
-        inside the record with 20 % margin, or (without a wall) the pulse
-        peak reached the last contact.
+        the end of the chain, decided during one integration: starting from
+        :func:`default_t_end`, the run is extended (to twice the duration, or
+        1.3 t_W if that is longer) until, with a wall, ``t_W`` is inside the
+        record with 20 % margin, ``t_W`` the time of the first sample at which the
+        dynamic wall force has a local maximum of at least half its maximum so far
+        (once it exceeds 1 % of the largest dynamic sensor force); without a wall, until
+        the largest dynamic contact force is at the last bead's contact. At most 7
+        extensions. The sample interval is chosen for the first duration.
     dt : float, optional
         Time step (s). Default :func:`auto_timestep`.
     method : {"bm4", "yoshida4", "verlet"}
@@ -397,18 +256,25 @@ def simulate(
     startup_periods : float
         Length of the refined start, in units of :func:`shortest_period`.
     event_refinement : int
-        Contact events (a contact opening or closing with a relative speed
-        above ``event_speed``) are integrated with steps ``dt /
-        event_refinement``: the force ``delta^k`` is not smooth at zero
-        overlap and a collision inside a coarse step would otherwise
-        dominate the energy error. Refined are the coarse step containing
-        the event (detected after the fact, undone and redone), the
-        ``EVENT_LOOKAHEAD = 2`` steps before a predicted event (linear
-        extrapolation of the overlap) and ``EVENT_TAIL = 2`` steps after it.
-        The coarse time grid is unchanged. 1 disables it.
+        Contact events (a contact opening or closing during a step with a
+        relative speed above ``event_speed``) are integrated with steps
+        ``dt / event_refinement``: the force ``delta^k`` is not smooth at zero
+        overlap and a collision inside a coarse step would otherwise dominate
+        the energy error. Only a window of beads around the contact is refined,
+        for the step of the event and the ``EVENT_TAIL = 2`` steps after it, and
+        from the end of a step at which linear extrapolation of the overlap predicts
+        an event within ``EVENT_LOOKAHEAD = 2`` steps, for the next
+        ``EVENT_LOOKAHEAD + EVENT_TAIL`` steps
+        (see :mod:`lwa.chain.kernels`, "Contact events"). The coarse time grid
+        is unchanged. 1 disables it.
     event_speed : float, optional
         Threshold relative speed (m/s) for the event refinement; default
         ``1e-3 * velocity``.
+    max_record_bytes : float
+        Largest memory (bytes) the recorded arrays (u, and v if recorded) may
+        take; a run that would exceed it stops with a ValueError naming the
+        estimate before integrating (or, for runs that grow their record, when
+        the record would grow beyond it). Default 2e9.
     progress : bool, optional
         tqdm progress bar; default: on only if stderr is a terminal.
 
@@ -424,61 +290,25 @@ def simulate(
     >>> r.stopped_early, r.energy_drift < 1e-8
     (True, True)
     """
-    if t_end is not None or stop_at_bead is not None:
-        return _simulate_once(
-            chain,
-            velocity,
-            t_end=t_end,
-            dt=dt,
-            method=method,
-            steps_per_period=steps_per_period,
-            sample_interval=sample_interval,
-            kick=kick,
-            stop_at_bead=stop_at_bead,
-            record_velocities=record_velocities,
-            energy_tolerance=energy_tolerance,
-            startup_refinement=startup_refinement,
-            startup_periods=startup_periods,
-            event_refinement=event_refinement,
-            event_speed=event_speed,
-            progress=progress,
-        )
-    from .measure import reflection_time
-
-    t_try = default_t_end(chain, _check_velocity(velocity), kick)
-    attempts = 0
-    for _ in range(8):
-        attempts += 1
-        res = _simulate_once(
-            chain,
-            velocity,
-            t_end=t_try,
-            dt=dt,
-            method=method,
-            steps_per_period=steps_per_period,
-            sample_interval=sample_interval,
-            kick=kick,
-            stop_at_bead=None,
-            record_velocities=record_velocities,
-            energy_tolerance=energy_tolerance,
-            startup_refinement=startup_refinement,
-            startup_periods=startup_periods,
-            event_refinement=event_refinement,
-            event_speed=event_speed,
-            progress=progress,
-            warn=False,
-        )
-        if chain.wall:
-            tr = reflection_time(res)
-            if math.isfinite(tr) and res.t[-1] >= 1.2 * tr:
-                break
-            t_try = max(2 * t_try, 1.3 * tr) if math.isfinite(tr) else 2 * t_try
-        else:
-            fd = res.contact_forces[:, :-1] - res.static.forces[:-1]
-            if np.any(np.argmax(fd, axis=1) >= chain.n_beads - 1):
-                break
-            t_try *= 2
-    res.parameters["t_end_attempts"] = attempts
+    res = _simulate_once(
+        chain,
+        velocity,
+        t_end=t_end,
+        dt=dt,
+        method=method,
+        steps_per_period=steps_per_period,
+        sample_interval=sample_interval,
+        kick=kick,
+        stop_at_bead=stop_at_bead,
+        record_velocities=record_velocities,
+        energy_tolerance=energy_tolerance,
+        startup_refinement=startup_refinement,
+        startup_periods=startup_periods,
+        event_refinement=event_refinement,
+        event_speed=event_speed,
+        max_record_bytes=max_record_bytes,
+        progress=progress,
+    )
     _warn_drift(res, energy_tolerance)
     return res
 
@@ -491,6 +321,57 @@ def _warn_drift(res, energy_tolerance, stacklevel=3):
             "a larger steps_per_period or method='bm4'",
             RuntimeWarning,
             stacklevel=stacklevel,
+        )
+
+
+class _AutoDuration:
+    """The default duration's test, updated with each new block of samples (see simulate)."""
+
+    def __init__(self, chain: Chain, static_forces: np.ndarray):
+        self.chain = chain
+        self.A = chain.stiffness
+        self.k = chain.exponent
+        self.W = static_forces
+        self.sensor_static = 0.5 * (static_forces[:-1] + static_forces[1:])
+        self.ref = 0.0  # largest dynamic sensor force so far
+        self.reached_end = False
+
+    def update(self, u_rows: np.ndarray) -> None:
+        n1 = u_rows.shape[1]
+        step = max(1, 2_000_000 // n1)
+        for i in range(0, u_rows.shape[0], step):
+            F = contact_forces_numpy(u_rows[i : i + step], self.A, self.k)
+            if self.chain.wall:
+                s = 0.5 * (F[:, :-1] + F[:, 1:]) - self.sensor_static
+                self.ref = max(self.ref, float(np.max(s)))
+            else:
+                fd = F[:, :-1] - self.W[:-1]
+                self.reached_end |= bool(np.any(np.argmax(fd, axis=1) >= self.chain.n_beads - 1))
+
+    def wall_peak_time(self, t: np.ndarray, u_wall: np.ndarray) -> float:
+        """t_W (s) or inf: first local maximum of the dynamic wall force >= half its max."""
+        w = self.A[-1] * np.maximum(u_wall, 0.0) ** self.k - self.W[-1]
+        wmax = float(np.max(w))
+        if not wmax > 0.01 * self.ref:
+            return math.inf
+        i = np.nonzero(
+            (w >= 0.5 * wmax) & (w >= np.append(w[1:], -np.inf)) & (w > np.append(np.inf, w[:-1]))
+        )[0]
+        return float(t[i[0]]) if i.size else math.inf
+
+
+def _record_bytes(rows: int, n1: int, record_velocities: bool) -> int:
+    return rows * n1 * 8 * (2 if record_velocities else 1) + rows * 8
+
+
+def _check_record(rows, n1, record_velocities, max_record_bytes, every, dt):
+    need = _record_bytes(rows, n1, record_velocities)
+    if need > max_record_bytes:
+        raise ValueError(
+            f"sample_interval={every * dt:.4g} s would record {rows} samples x {n1} "
+            f"particles = {need / 1e9:.3g} GB (u{' and v' if record_velocities else ''}), above "
+            f"max_record_bytes={max_record_bytes:.3g}; use a larger sample_interval, "
+            "record_velocities=False, a shorter t_end or a larger max_record_bytes"
         )
 
 
@@ -511,8 +392,8 @@ def _simulate_once(
     startup_periods,
     event_refinement,
     event_speed,
+    max_record_bytes,
     progress,
-    warn=True,
 ):
     v0 = _check_velocity(velocity)
     i_kick = _kicked(chain, kick)
@@ -528,12 +409,15 @@ def _simulate_once(
         dt = auto_timestep(chain, v0, method=method, steps_per_period=steps_per_period, kick=kick)
     elif not (math.isfinite(dt) and dt > 0):
         raise ValueError(f"dt={dt!r} is not allowed; the time step must be > 0 (s)")
+    auto = t_end is None and stop_at_bead is None
     if t_end is None:
         t_end = default_t_end(chain, v0, kick)
         if stop_at_bead is not None:
             t_end *= 50.0
     elif not (math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end={t_end!r} is not allowed; the duration must be > 0 (s)")
+    if not (max_record_bytes > 0):
+        raise ValueError(f"max_record_bytes={max_record_bytes!r} is not allowed; it must be > 0")
     n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
     if sample_interval is None:
         cap = max(1, _MAX_RECORD // (n + 1))
@@ -575,11 +459,17 @@ def _simulate_once(
     v = np.zeros(n + 1)
     v[i_kick] = v0
     a = accelerations(u, A, k, kind, inv_m, fext)
-    F = np.zeros(n + 1)
+    # event bookkeeping (see kernels.refine_step)
+    sgn = np.zeros(n + 1, dtype=np.bool_)
+    pending = np.zeros(n + 1, dtype=np.int64)
+    plist = np.zeros(n + 1, dtype=np.int64)
+    state = np.zeros(4, dtype=np.int64)
+    signs_set = False
 
     # With a stop condition the run usually ends long before n_samples: the record grows
     # by doubling instead of being allocated for the whole (generous) t_end.
     rows = n_samples + 1 if stop_at_bead is None else min(n_samples + 1, 1024)
+    _check_record(rows, n + 1, record_velocities, max_record_bytes, every, dt)
     out_u = np.empty((rows, n + 1))
     out_v = np.empty((rows, n + 1) if record_velocities else (0, n + 1))
     out_E = np.empty(rows)
@@ -601,87 +491,95 @@ def _simulate_once(
         block = n_samples
     done = 0
     stopped = False
-    n_refined = 0
+    attempts = 1
+    watch = _AutoDuration(chain, st.forces) if auto else None
+    watched = 0
     static_F = st.forces
     t0 = time.perf_counter()
     try:
-        while done < n_samples:
-            nb = min(block, n_samples - done)
-            if done + 1 + nb > out_u.shape[0]:  # grow the record (stop_at_bead runs)
-                rows = min(n_samples + 1, max(2 * out_u.shape[0], done + 1 + nb))
-                out_u = _grow(out_u, rows)
-                out_E = _grow(out_E, rows)
-                if record_velocities:
-                    out_v = _grow(out_v, rows)
-            if done < startup_samples:
-                nb = min(nb, startup_samples - done)
-                r = int(startup_refinement)
-                n_refined += run_block(
+        while True:
+            while done < n_samples:
+                nb = min(block, n_samples - done)
+                if done + 1 + nb > out_u.shape[0]:  # grow the record
+                    rows = min(n_samples + 1, max(2 * out_u.shape[0], done + 1 + nb))
+                    _check_record(rows, n + 1, record_velocities, max_record_bytes, every, dt)
+                    out_u = _grow(out_u, rows)
+                    out_E = _grow(out_E, rows)
+                    if record_velocities:
+                        out_v = _grow(out_v, rows)
+                if done < startup_samples:
+                    nb = min(nb, startup_samples - done)
+                    r = int(startup_refinement)
+                    h, nsub, ref = dt / r, every * r, 1
+                else:
+                    if not signs_set:
+                        overlap_signs(u, sgn)
+                        signs_set = True
+                    h, nsub, ref = dt, every, int(event_refinement)
+                run_block(
                     u,
                     v,
                     a,
-                    F,
-                    inv_m,
                     m,
                     A,
+                    inv_m,
+                    fext,
                     k,
                     kind,
-                    fext,
-                    dt / r,
+                    h,
                     kicks,
                     drifts,
                     nb,
-                    every * r,
+                    nsub,
                     out_u,
                     out_v,
                     out_E,
                     done + 1,
-                    1,
-                    wmin,
-                    0,
-                    0,
-                )
-            else:
-                n_refined += run_block(
-                    u,
-                    v,
-                    a,
-                    F,
-                    inv_m,
-                    m,
-                    A,
-                    k,
-                    kind,
-                    fext,
-                    dt,
-                    kicks,
-                    drifts,
-                    nb,
-                    every,
-                    out_u,
-                    out_v,
-                    out_E,
-                    done + 1,
-                    int(event_refinement),
+                    sgn,
+                    pending,
+                    plist,
+                    state,
+                    ref,
                     wmin,
                     EVENT_LOOKAHEAD,
                     EVENT_TAIL,
                 )
+                if bar is not None:
+                    bar.update(nb * every)
+                if stop_at_bead is not None:
+                    # cheap test on the block's last sample; only then search the block for
+                    # the first sample whose largest dynamic contact force is at/past the bead
+                    last = out_u[done + nb : done + 1 + nb]
+                    Fl = contact_forces_numpy(last, A, k) - static_F
+                    if block <= 8 or int(np.argmax(Fl[0])) >= stop_at_bead:
+                        Fd = contact_forces_numpy(out_u[done + 1 : done + 1 + nb], A, k)
+                        hit = np.nonzero(np.argmax(Fd - static_F, axis=1) >= stop_at_bead)[0]
+                        if hit.size:
+                            done += int(hit[0]) + 1
+                            stopped = True
+                            break
+                done += nb
+            if watch is None or stopped:
+                break
+            # default duration: extend the same run until the test passes
+            watch.update(out_u[watched : done + 1])
+            watched = done + 1
+            t_rec = done * every * dt
+            if chain.wall:
+                tw = watch.wall_peak_time(np.arange(done + 1) * (every * dt), out_u[: done + 1, n])
+                if (math.isfinite(tw) and t_rec >= 1.2 * tw) or attempts >= 8:
+                    break
+                t_end = max(2 * t_end, 1.3 * tw) if math.isfinite(tw) else 2 * t_end
+            else:
+                if watch.reached_end or attempts >= 8:
+                    break
+                t_end *= 2
+            attempts += 1
+            n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
+            n_samples = int(math.ceil(n_steps_max / every))
+            block = n_samples if bar is None else max(1, n_samples // 200)
             if bar is not None:
-                bar.update(nb * every)
-            if stop_at_bead is not None:
-                # cheap test on the block's last sample; only then search the block for the
-                # first sample whose largest dynamic contact force is at or past the bead
-                last = out_u[done + nb : done + 1 + nb]
-                Fl = contact_forces_numpy(last, A, k, chain.wall) - static_F
-                if block <= 8 or int(np.argmax(Fl[0])) >= stop_at_bead:
-                    Fd = contact_forces_numpy(out_u[done + 1 : done + 1 + nb], A, k, chain.wall)
-                    hit = np.nonzero(np.argmax(Fd - static_F, axis=1) >= stop_at_bead)[0]
-                    if hit.size:
-                        done += int(hit[0]) + 1
-                        stopped = True
-                        break
-            done += nb
+                bar.total = n_samples * every
     finally:
         if bar is not None:
             bar.close()
@@ -701,10 +599,14 @@ def _simulate_once(
         "startup_refinement": int(startup_refinement),
         "event_refinement": int(event_refinement),
         "event_speed_m_per_s": wmin,
-        "refined_steps": int(n_refined),
+        "refined_steps": int(state[1]),
+        "refined_windows": int(state[2]),
+        "refined_bead_substeps": int(state[3]),
         "startup_steps": min(startup_samples * every, (ns - 1) * every),
     }
-    res = SimulationResult(
+    if auto:
+        params["t_end_attempts"] = attempts
+    return SimulationResult(
         chain=chain,
         t=t,
         u=out_u,
@@ -722,6 +624,3 @@ def _simulate_once(
         wall_time=wall,
         parameters=params,
     )
-    if warn:
-        _warn_drift(res, energy_tolerance, stacklevel=4)
-    return res

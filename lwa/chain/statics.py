@@ -35,7 +35,33 @@ import numpy as np
 
 from .lattice import Chain
 
-__all__ = ["StaticState", "static_state", "static_residual"]
+__all__ = [
+    "StaticState",
+    "static_state",
+    "static_residual",
+    "contact_forces_numpy",
+    "potential_energy_numpy",
+]
+
+
+def contact_forces_numpy(u: np.ndarray, A: np.ndarray, k: float, wall: bool = True) -> np.ndarray:
+    """Contact forces F_c = A_c max(u_c - u_{c+1}, 0)^k (N) for ``u`` of shape (..., n+1).
+
+    Plain numpy (no numba); ``u_{n+1} = 0`` is the wall (``A_n = 0`` without one, so
+    ``wall`` is not needed and kept for compatibility).
+    """
+    u = np.asarray(u, float)
+    lower = np.concatenate([u[..., 1:], np.zeros(u.shape[:-1] + (1,))], axis=-1)
+    d = np.maximum(u - lower, 0.0)
+    return A * d**k
+
+
+def potential_energy_numpy(u: np.ndarray, A: np.ndarray, k: float) -> np.ndarray:
+    """Elastic energy sum_c A_c delta_c^(k+1)/(k+1) (J), plain numpy."""
+    u = np.asarray(u, float)
+    lower = np.concatenate([u[..., 1:], np.zeros(u.shape[:-1] + (1,))], axis=-1)
+    d = np.maximum(u - lower, 0.0)
+    return np.sum(A * d ** (k + 1) / (k + 1), axis=-1)
 
 
 @dataclass(frozen=True)
@@ -95,8 +121,6 @@ def static_residual(chain: Chain, displacements: np.ndarray) -> np.ndarray:
     Zero (to rounding) for beads 1..n at :func:`static_state`; the striker's
     entry is its weight (it is in flight).
     """
-    from .kernels import contact_forces_numpy
-
     F = contact_forces_numpy(
         np.asarray(displacements, float), chain.stiffness, chain.exponent, chain.wall
     )
