@@ -55,9 +55,9 @@ nothing happens. Such a contact is then refined *locally* (:func:`refine_step`):
    neighbours, so the window's start state is recovered to round-off (the
    wrong free ends influence at most ``passes`` beads).
 2. The window is integrated again with ``refine`` steps of ``dt / refine``;
-   the two particles just outside it (ghosts) follow the cubic Hermite
-   interpolant of their coarse-step positions and velocities (error
-   O(dt^4)). With ``M = passes + 1`` no particle outside the window depends,
+   the two particles just outside it (ghosts) follow the quintic Hermite
+   interpolant of their coarse-step positions, velocities and accelerations
+   (error O(dt^6)). With ``M = passes + 1`` no particle outside the window depends,
    within one step, on the contact that had the event, so outside the window
    the coarse step is already the right one.
 3. The window's end state is written back; the merged half-kick of the two
@@ -77,6 +77,7 @@ import math
 import numpy as np
 from numba import njit
 
+from .methods import METHODS, law_kind, method_coefficients
 from .statics import contact_forces_numpy, potential_energy_numpy
 
 __all__ = [
@@ -94,48 +95,6 @@ __all__ = [
     "refine_step",
     "overlap_signs",
 ]
-
-
-def _verlet():
-    return np.array([0.5, 0.5]), np.array([1.0])
-
-
-def _yoshida4():
-    w1 = 1.0 / (2.0 - 2.0 ** (1.0 / 3.0))
-    w0 = -(2.0 ** (1.0 / 3.0)) * w1
-    return (np.array([w1 / 2, (w1 + w0) / 2, (w0 + w1) / 2, w1 / 2]), np.array([w1, w0, w1]))
-
-
-def _bm4():
-    # Blanes & Moan, J. Comput. Appl. Math. 142 (2002) 313, SRKN_6^b (b: kicks, a: drifts)
-    b1, b2, b3 = 0.0829844064174052, 0.396309801498368, -0.0390563049223486
-    b4 = 1.0 - 2.0 * (b1 + b2 + b3)
-    a1, a2 = 0.245298957184271, 0.604872665711080
-    a3 = 0.5 - (a1 + a2)
-    return (np.array([b1, b2, b3, b4, b3, b2, b1]), np.array([a1, a2, a3, a3, a2, a1]))
-
-
-#: Available integrators: name -> (order, force evaluations per step).
-METHODS = {"verlet": (2, 1), "yoshida4": (4, 3), "bm4": (4, 6)}
-
-
-def method_coefficients(method: str) -> tuple[np.ndarray, np.ndarray]:
-    """Kick and drift coefficients (kicks has one more entry than drifts)."""
-    table = {"verlet": _verlet, "yoshida4": _yoshida4, "bm4": _bm4}
-    if method not in table:
-        raise ValueError(
-            f"method={method!r} is not allowed; choose one of {', '.join(sorted(table))}"
-        )
-    return table[method]()
-
-
-def law_kind(k: float) -> int:
-    """0 for k = 3/2, 1 for k = 2, 2 for a general exponent."""
-    if k == 1.5:
-        return 0
-    if k == 2.0:
-        return 1
-    return 2
 
 
 @njit(cache=True, inline="always")
@@ -328,15 +287,21 @@ def _acc_at(u, A, k, kind, inv_m, fext, j):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _hermite(u0, v0, u1, v1, h, th):  # pragma: no cover - compiled
-    """Cubic Hermite interpolant at fraction ``th`` of a step of length h."""
+def _hermite(u0, v0, a0, u1, v1, a1, h, th):  # pragma: no cover - compiled
+    """Quintic Hermite interpolant (positions, velocities, accelerations at both ends) at
+    fraction ``th`` of a step of length h; error O(h^6)."""
     t2 = th * th
     t3 = t2 * th
+    t4 = t3 * th
+    t5 = t4 * th
+    h2 = h * h
     return (
-        (2 * t3 - 3 * t2 + 1) * u0
-        + (t3 - 2 * t2 + th) * h * v0
-        + (-2 * t3 + 3 * t2) * u1
-        + (t3 - t2) * h * v1
+        (1 - 10 * t3 + 15 * t4 - 6 * t5) * u0
+        + (th - 6 * t3 + 8 * t4 - 3 * t5) * h * v0
+        + 0.5 * (t2 - 3 * t3 + 3 * t4 - t5) * h2 * a0
+        + (10 * t3 - 15 * t4 + 6 * t5) * u1
+        + (-4 * t3 + 7 * t4 - 3 * t5) * h * v1
+        + 0.5 * (t3 - 2 * t4 + t5) * h2 * a1
     )
 
 
@@ -417,8 +382,10 @@ def _window(
         ve1 -= b0 * aold1
     us0 = wu[0]
     vs0 = wv[0]
+    as0 = ra[g0 - r0]
     us1 = wu[W - 1]
     vs1 = wv[W - 1]
+    as1 = ra[g1 - r0]
     # window start signs (for events inside the refined step)
     ssgn = np.empty(W, dtype=np.bool_)
     for j in range(W - 1):
@@ -443,9 +410,9 @@ def _window(
                 wu[j] += dk * wv[j]
             th += drifts[i]
             if top:
-                wu[0] = _hermite(us0, vs0, ue0, ve0, h, th / refine)
+                wu[0] = _hermite(us0, vs0, as0, ue0, ve0, aold0, h, th / refine)
             if bot:
-                wu[W - 1] = _hermite(us1, vs1, ue1, ve1, h, th / refine)
+                wu[W - 1] = _hermite(us1, vs1, as1, ue1, ve1, aold1, h, th / refine)
             _accel(wu, wA, k, kind, wim, wf, wa)
             ck = kicks[i + 1] * hr
             for j in range(W):
@@ -501,6 +468,7 @@ def refine_step(
     wmin,
     look,
     tail,
+    margin,
 ):  # pragma: no cover - compiled
     """Local refinement of the step just taken (see the module docstring).
 
@@ -509,7 +477,8 @@ def refine_step(
     ``state`` holds ``[n_pending, refined_steps, windows, refined_bead_substeps]``.
     ``merged``: the step's last kick includes the next step's first one. Contacts
     predicted (listed as ``-1 - c``) to open or close within ``look`` steps are refined
-    for the ``look + tail`` steps after this one.
+    for the ``look + tail`` steps after this one. ``margin`` beads on each side of a
+    contact are refined (``<= 0``: the default ``passes + 1``; ``>= n``: the whole chain).
     """
     n = u.size - 1
     ns = drifts.size
@@ -534,7 +503,7 @@ def refine_step(
             plist[j + 1] = plist[j]
             j -= 1
         plist[j + 1] = x
-    M = ns + 1
+    M = margin if margin > 0 else ns + 1
     gap = 2 * (ns + 4) + 2  # windows closer than this would share a reversal region
     new = np.empty(min(n + 1, npend * (2 * M + gap + 6)), dtype=np.int64)
     nnew = 0
@@ -624,6 +593,7 @@ def advance(
     wmin,
     look,
     tail,
+    margin,
 ):  # pragma: no cover - compiled
     """Advance ``nsteps`` steps of size h; returns the total energy at the end (J).
 
@@ -682,6 +652,7 @@ def advance(
                 wmin,
                 look,
                 tail,
+                margin,
             )
             if last:
                 energy[0] = energy_kernel(u, v, m, A, k, fext)
@@ -716,6 +687,7 @@ def run_block(
     wmin,
     look,
     tail,
+    margin,
 ):  # pragma: no cover - compiled
     """``n_samples`` blocks of ``every`` steps (:func:`advance`), recording after each.
 
@@ -747,6 +719,7 @@ def run_block(
             wmin,
             look,
             tail,
+            margin,
         )
         r = i0 + s
         for j in range(n1):

@@ -26,15 +26,8 @@ import warnings
 import numpy as np
 
 from .io import SimulationResult, package_version
-from .kernels import (
-    METHODS,
-    accelerations,
-    law_kind,
-    method_coefficients,
-    overlap_signs,
-    run_block,
-)
 from .lattice import Chain
+from .methods import METHODS, law_kind, method_coefficients
 from .statics import contact_forces_numpy, potential_energy_numpy, static_state
 
 __all__ = [
@@ -57,6 +50,9 @@ _MAX_RECORD = 4_000_000
 #: Event refinement: steps refined ahead of a predicted and after an actual contact event.
 EVENT_LOOKAHEAD = 2
 EVENT_TAIL = 2
+
+#: Beads refined on each side of an event contact (0: the kernels' default, passes + 1).
+_EVENT_MARGIN = 0
 
 #: Default cap on the memory of the recorded arrays (bytes), see simulate(max_record_bytes).
 DEFAULT_MAX_RECORD_BYTES = 2e9
@@ -448,6 +444,8 @@ def _simulate_once(
     if not (energy_tolerance > 0):
         raise ValueError(f"energy_tolerance={energy_tolerance!r} is not allowed; it must be > 0")
 
+    from .kernels import accelerations, overlap_signs, run_block  # numba: on first use only
+
     st = static_state(chain)
     m = np.ascontiguousarray(chain.masses, dtype=float)
     inv_m = 1.0 / m
@@ -543,6 +541,7 @@ def _simulate_once(
                     wmin,
                     EVENT_LOOKAHEAD,
                     EVENT_TAIL,
+                    _EVENT_MARGIN,
                 )
                 if bar is not None:
                     bar.update(nb * every)
