@@ -149,6 +149,75 @@ class SimulationResult:
         beads = range(1, self.chain.n_beads + 1) if beads is None else beads
         return np.stack([self.sensor_force(j, dynamic) for j in beads], axis=1)
 
+    @cached_property
+    def contact_force_rates(self) -> np.ndarray:
+        """Time derivatives dF_c/dt (N/s) of the contact forces, shape (n_s, n+1).
+
+        ``dF_c/dt = k A_c delta_c^(k-1) (v_c - v_{c+1})`` for a closed contact, 0 for an
+        open one (``v_{n+1} = 0``: the wall); exact for the recorded state, so accurate to
+        the integrator's order. With the forces it gives a cubic Hermite interpolant
+        between samples, whose peak time and value are accurate to O(dt^4) (a parabola
+        through three samples: O(dt^2)). Needs the velocities (``record_velocities``).
+
+        Examples
+        --------
+        >>> from lwa.chain import hertz_chain, simulate
+        >>> r = simulate(hertz_chain("steel", beads=5), 1.0, t_end=2e-5)
+        >>> r.contact_force_rates.shape == r.u.shape
+        True
+        """
+        if self.v is None:
+            raise ValueError(
+                "contact_force_rates need the velocities; simulate with record_velocities=True"
+            )
+        k = self.chain.exponent
+        d = self.overlaps
+        lower = np.concatenate([self.v[:, 1:], np.zeros((self.v.shape[0], 1))], axis=1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dk1 = np.where(d > 0, d ** (k - 1.0), 0.0)
+        return k * self.chain.stiffness * dk1 * (self.v - lower)
+
+    @cached_property
+    def contact_force_curvatures(self) -> np.ndarray:
+        """Second time derivatives d^2F_c/dt^2 (N/s^2), shape (n_s, n+1).
+
+        ``k A_c [(k-1) delta^(k-2) w^2 + delta^(k-1) (a_c - a_{c+1})]`` with the relative
+        velocity ``w = v_c - v_{c+1}`` and the accelerations ``a`` of the recorded
+        positions (eq. (motion)); 0 for an open contact. With the forces and
+        :attr:`contact_force_rates` it gives a quintic Hermite interpolant between
+        samples whose peak time is accurate to O(dt^5) (the cubic one: O(dt^3)), so the
+        integrator's order is the limit. Needs the velocities.
+        """
+        R = self.contact_force_rates  # checks the velocities
+        ch = self.chain
+        k, A = ch.exponent, ch.stiffness
+        F = self.contact_forces
+        acc = ch.external_forces - F
+        acc[:, 1:] += F[:, :-1]
+        acc /= ch.masses
+        zeros = np.zeros((self.v.shape[0], 1))
+        w = self.v - np.concatenate([self.v[:, 1:], zeros], axis=1)
+        da = acc - np.concatenate([acc[:, 1:], zeros], axis=1)
+        d = self.overlaps
+        with np.errstate(divide="ignore", invalid="ignore"):
+            out = np.where(
+                d > 0, k * A * ((k - 1) * d ** (k - 2.0) * w * w + d ** (k - 1.0) * da), 0.0
+            )
+        del R
+        return out
+
+    def sensor_force_curvature(self, j: int) -> np.ndarray:
+        """d^2F_m/dt^2 (N/s^2) of the sensor force of bead j, shape (n_s,)."""
+        j = self._check_bead(j)
+        C = self.contact_force_curvatures
+        return 0.5 * (C[:, j - 1] + C[:, j])
+
+    def sensor_force_rate(self, j: int) -> np.ndarray:
+        """dF_m/dt (N/s) of the sensor force of bead j (:meth:`sensor_force`), shape (n_s,)."""
+        j = self._check_bead(j)
+        R = self.contact_force_rates
+        return 0.5 * (R[:, j - 1] + R[:, j])
+
     @property
     def n_samples(self) -> int:
         """Number of recorded samples (initial state included)."""

@@ -1,0 +1,113 @@
+"""Peak times to the integrator's order from the recorded forces and their rates."""
+
+import numpy as np
+import pytest
+
+from lwa.chain import hertz_chain, simulate
+from lwa.chain.measure import first_peak
+
+
+def hermite_peak(t, y, dy, i):
+    """Maximum of the cubic Hermite interpolant (values y, slopes dy) on the sample
+    interval around sample i where dy changes sign from + to -. Reference helper for
+    the test (a measurement primitive belongs in the measurement module)."""
+    j = i if dy[i] > 0 >= dy[i + 1] else i - 1
+    h = t[j + 1] - t[j]
+    y0, y1, m0, m1 = y[j], y[j + 1], dy[j] * h, dy[j + 1] * h
+    # p(s) = a s^3 + b s^2 + m0 s + y0 on s in [0, 1]
+    a = 2 * y0 - 2 * y1 + m0 + m1
+    b = -3 * y0 + 3 * y1 - 2 * m0 - m1
+    # p'(s) = 3a s^2 + 2b s + m0 goes from m0 > 0 to m1 <= 0: one root in [0, 1]
+    A, B, C = 3 * a, 2 * b, m0
+    if abs(A) < 1e-14 * (abs(B) + abs(C)):
+        s0 = -C / B
+    else:
+        disc = np.sqrt(max(B * B - 4 * A * C, 0.0))
+        cands = [(-B + disc) / (2 * A), (-B - disc) / (2 * A)]
+        s0 = min(cands, key=lambda z: abs(z - 0.5))
+    return t[j] + s0 * h, a * s0**3 + b * s0**2 + m0 * s0 + y0
+
+
+def hermite5_peak(t, y, dy, d2y, i):
+    """Maximum of the quintic Hermite interpolant (values, slopes, curvatures)."""
+    j = i if dy[i] > 0 >= dy[i + 1] else i - 1
+    h = t[j + 1] - t[j]
+    y0, y1 = y[j], y[j + 1]
+    m0, m1 = dy[j] * h, dy[j + 1] * h
+    c0, c1 = d2y[j] * h * h, d2y[j + 1] * h * h
+    # quintic p(s) with p, p', p'' given at s = 0, 1 (power basis coefficients)
+    M = np.array(
+        [
+            [1, 1, 1],
+            [3, 4, 5],
+            [6, 12, 20],
+        ],
+        float,
+    )
+    rhs = np.array([y1 - y0 - m0 - c0 / 2, m1 - m0 - c0, c1 - c0])
+    c3, c4, c5 = np.linalg.solve(M, rhs)
+    coef = np.array([y0, m0, c0 / 2, c3, c4, c5])  # ascending powers
+    dcoef = coef[1:] * np.arange(1, 6)
+    roots = np.polynomial.polynomial.polyroots(dcoef)
+    s = [r.real for r in roots if abs(r.imag) < 1e-9 and -1e-9 <= r.real <= 1 + 1e-9]
+    s0 = max(s, key=lambda z: np.polynomial.polynomial.polyval(z, coef))
+    return t[j] + s0 * h, np.polynomial.polynomial.polyval(s0, coef)
+
+
+def _run(dt):
+    # precompressed: contacts stay closed, the flow is smooth (the order is visible)
+    ch = hertz_chain("steel", beads=40, gravity=False, precompression=2.0, striker=None)
+    return simulate(
+        ch, 0.05, kick="bead1", dt=dt, t_end=1.2e-4, startup_refinement=1, event_refinement=1
+    )
+
+
+def test_hermite_peak_time_converges_at_integrator_order():
+    """Peak time of a sensor force (bm4 run, every step recorded), against dt:
+    parabola through three samples (what the measurements use today): slope ~2; cubic
+    Hermite with dF/dt: slope ~3 (its derivative is O(dt^3)); quintic Hermite with
+    d^2F/dt^2 too: the integrator's order or better (> 3.5)."""
+    ref = _run(2.5e-9)
+    j = 10
+    f = ref.sensor_force(j)
+    t_ref, _ = hermite5_peak(
+        ref.t, f, ref.sensor_force_rate(j), ref.sensor_force_curvature(j), int(np.argmax(f))
+    )
+    dts = [1.28e-6, 6.4e-7, 3.2e-7]  # the automatic dt is 5.8e-7 s
+    e3, e5, ep = [], [], []
+    for dt in dts:
+        r = _run(dt)
+        f, df, d2f = r.sensor_force(j), r.sensor_force_rate(j), r.sensor_force_curvature(j)
+        i = int(np.argmax(f))
+        e3.append(abs(hermite_peak(r.t, f, df, i)[0] - t_ref))
+        e5.append(abs(hermite5_peak(r.t, f, df, d2f, i)[0] - t_ref))
+        ep.append(abs(first_peak(r.t, f).time - t_ref))
+    slope = {
+        name: np.polyfit(np.log(dts), np.log(e), 1)[0]
+        for name, e in (("parabola", ep), ("cubic", e3), ("quintic", e5))
+    }
+    # measured: parabola 2.2, cubic 3.2, quintic 3.9; errors at 6.4e-7 s: 1.6e-9,
+    # 3.7e-11, 7.0e-14 s
+    assert 1.6 < slope["parabola"] < 2.6, (ep, slope)
+    assert slope["cubic"] > 2.6, (e3, slope)
+    assert slope["quintic"] > 3.5, (e5, slope)
+    assert all(a < 1e-3 * b for a, b in zip(e5, ep, strict=True)), (e5, ep)
+
+
+def test_contact_force_rates_match_finite_differences():
+    r = simulate(hertz_chain("steel", beads=10, gravity=False), 1.0, t_end=3e-5, dt=2e-9)
+    F, R = r.contact_force_rates, r.contact_forces
+    fd = (R[2:] - R[:-2]) / (r.t[2:] - r.t[:-2])[:, None]
+    # away from contact closing (F''' ~ delta^(-3/2) spoils the central difference there)
+    d = r.overlaps
+    dmin = 1e-2 * d.max()
+    ok = (d[:-2] > dmin) & (d[1:-1] > dmin) & (d[2:] > dmin)
+    scale = np.abs(F).max()
+    # central differences are O(dt^2) accurate: at dt = 2 ns well below 1e-4 of the scale
+    np.testing.assert_allclose(F[1:-1][ok], fd[ok], rtol=0, atol=1e-4 * scale)
+
+
+def test_contact_force_rates_need_velocities():
+    r = simulate(hertz_chain("steel", beads=5), 1.0, t_end=1e-5, record_velocities=False)
+    with pytest.raises(ValueError, match="record_velocities"):
+        r.sensor_force_rate(2)
