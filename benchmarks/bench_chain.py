@@ -274,9 +274,14 @@ def bench_simulate(n, repeat):
     t2, r = timed(2e-3)
     marginal = (t2 - t1) / 1.0  # s per simulated ms
     u0, v0 = _state(ch)
-    steps_per_ms = 1e-3 / r.dt
     k = 400
-    t_np = _best(_numpy(ch, u0, v0, r.dt, k), repeat) / k * steps_per_ms
+    per_step = _best(_numpy(ch, u0, v0, r.dt, k), repeat) / k
+    t_np = per_step * 1e-3 / r.dt
+    # equal or better accuracy: Verlet at its own default dt (10x smaller) is still less
+    # accurate than bm4 (energy drift of the same algorithm in the numba kernel, 2 ms)
+    dt_v = auto_timestep(ch, 1.37, method="verlet")
+    rv = simulate(ch, 1.37, t_end=2e-3, method="verlet", progress=False, energy_tolerance=1.0)
+    t_np_v = per_step * 1e-3 / dt_v
     return {
         "dt_s": r.dt,
         "marginal_ms_per_ms": marginal * 1e3,
@@ -284,6 +289,10 @@ def bench_simulate(n, repeat):
         "ratio": t_np / marginal,
         "refined_steps_2ms": r.parameters["refined_steps"],
         "energy_drift_2ms": r.energy_drift,
+        "verlet_dt_s": dt_v,
+        "numpy_verlet_default_dt_ms_per_ms": t_np_v * 1e3,
+        "ratio_verlet_default_dt": t_np_v / marginal,
+        "verlet_energy_drift_2ms": rv.energy_drift,
     }
 
 
@@ -391,12 +400,19 @@ def _md(res) -> str:
         f"simulated ms: ratio {s['ratio']:.1f}x (target >= 5x). 2 ms run: "
         f"{s['refined_steps_2ms']} refined steps, energy drift {s['energy_drift_2ms']:.2g}.",
         "",
+        f"At equal or better accuracy: numpy Verlet at Verlet's default dt = "
+        f"{s['verlet_dt_s']:.3g} s costs {s['numpy_verlet_default_dt_ms_per_ms']:.0f} ms per "
+        f"simulated ms, {s['ratio_verlet_default_dt']:.1f}x the bm4 run, and is still less "
+        f"accurate (energy drift of Verlet at that dt over 2 ms: "
+        f"{s['verlet_energy_drift_2ms']:.2g}).",
+        "",
     ]
     fc = res["fixed_cost"]
     lines += [
         f"Fixed cost: a 10-bead simulate() in a fresh process {fc['simulate_s']:.2f} s, "
         f"`python -c 'import numpy'` {fc['numpy_s']:.2f} s: {fc['above_numpy_s']:.2f} s above "
-        "numpy (target <= 0.6 s; includes `import lwa`, which today imports SymPy).",
+        "numpy (target <= 0.6 s; `import numba` and loading the cached kernels dominate; "
+        "SymPy is not imported).",
         "",
         f"LAMMPS: {res['lammps']}",
         "",
@@ -414,7 +430,17 @@ def main(argv=None) -> dict:
         default=os.path.join(os.path.dirname(os.path.abspath(__file__)), "RESULTS_chain.md"),
         help="write the results table here (default benchmarks/RESULTS_chain.md; '' for none)",
     )
+    p.add_argument("--render", default=None, help="only re-render the markdown from a JSON")
     args = p.parse_args(argv)
+    if args.render:
+        with open(args.render) as fh:
+            res = json.load(fh)
+        text = _md(res)
+        print(text)
+        if args.markdown:
+            with open(args.markdown, "w") as fh:
+                fh.write(text)
+        return res
     q = 4 if args.quick else 1
     res = {"repeat": args.repeat, "machine_start": machine()}
     res["kernels"] = {

@@ -111,3 +111,19 @@ def test_contact_force_rates_need_velocities():
     r = simulate(hertz_chain("steel", beads=5), 1.0, t_end=1e-5, record_velocities=False)
     with pytest.raises(ValueError, match="record_velocities"):
         r.sensor_force_rate(2)
+
+
+def test_contact_force_column_equals_matrix_column():
+    """Per-contact forces (O(n_s) memory) are bitwise the columns of the full matrix."""
+    r = simulate(hertz_chain("steel:ptfe", beads=12), 1.0, t_end=5e-5)
+    cols = [r.contact_force(c) for c in range(r.u.shape[1])]
+    wall = r.wall_force
+    s3 = r.sensor_force(3)
+    assert "contact_forces" not in r.__dict__  # nothing above built the full matrix
+    F = r.contact_forces
+    for c, col in enumerate(cols):
+        np.testing.assert_array_equal(col, F[:, c])
+    np.testing.assert_array_equal(wall, F[:, -1])
+    np.testing.assert_array_equal(s3, r.sensor_force(3))
+    with pytest.raises(ValueError, match="contact 13"):
+        simulate(hertz_chain("steel", beads=12), 1.0, t_end=1e-6).contact_force(13)

@@ -119,10 +119,23 @@ class SimulationResult:
             self.u, self.chain.stiffness, self.chain.exponent, self.chain.wall
         )
 
+    def contact_force(self, c: int) -> np.ndarray:
+        """Force F_c(t) (N) of one contact, shape (n_s,): column c of :attr:`contact_forces`,
+        computed from two columns of ``u`` unless the full matrix is already cached (the
+        values are identical), so per-bead measurements need O(n_s) memory, not O(n_s n)."""
+        if "contact_forces" in self.__dict__:
+            return self.contact_forces[:, c]
+        n1 = self.u.shape[1]
+        if not 0 <= c < n1:
+            raise ValueError(f"contact {c!r} is outside the chain; allowed: 0..{n1 - 1}")
+        lower = self.u[:, c + 1] if c < n1 - 1 else 0.0
+        d = np.maximum(self.u[:, c] - lower, 0.0)
+        return self.chain.stiffness[c] * d**self.chain.exponent
+
     @property
     def wall_force(self) -> np.ndarray:
         """Force on the wall F_{n+1}(t) (N), shape (n_s,); zeros without a wall."""
-        return self.contact_forces[:, -1]
+        return self.contact_force(self.u.shape[1] - 1)
 
     def _check_bead(self, j) -> int:
         n = self.chain.n_beads
@@ -138,8 +151,7 @@ class SimulationResult:
         its static value (from gravity/precompression) is subtracted.
         """
         j = self._check_bead(j)
-        F = self.contact_forces
-        f = 0.5 * (F[:, j - 1] + F[:, j])
+        f = 0.5 * (self.contact_force(j - 1) + self.contact_force(j))
         if dynamic:
             f = f - 0.5 * (self.static.forces[j - 1] + self.static.forces[j])
         return f
@@ -156,8 +168,10 @@ class SimulationResult:
         ``dF_c/dt = k A_c delta_c^(k-1) (v_c - v_{c+1})`` for a closed contact, 0 for an
         open one (``v_{n+1} = 0``: the wall); exact for the recorded state, so accurate to
         the integrator's order. With the forces it gives a cubic Hermite interpolant
-        between samples, whose peak time and value are accurate to O(dt^4) (a parabola
-        through three samples: O(dt^2)). Needs the velocities (``record_velocities``).
+        between samples: peak values to O(dt^4), peak times to O(dt^3) (a parabola
+        through three samples: O(dt^2)); with :attr:`contact_force_curvatures` too, a
+        quintic one reaches the integrator's order. Needs the velocities
+        (``record_velocities``).
 
         Examples
         --------
