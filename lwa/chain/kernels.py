@@ -397,26 +397,29 @@ def _window(
     wim = inv_m[g0 : g1 + 1]
     wf = fext[g0 : g1 + 1]
     wa = np.empty(W)
-    # 2. refined integration with Hermite ghosts
+    # 2. refined integration with Hermite ghosts: fused passes with merged kicks as in
+    # advance(); before each pass a ghost gets the velocity that drifts it onto its
+    # interpolated position (its own kick is discarded)
     hr = h / refine
+    b0r = kicks[0] * hr
     _accel(wu, wA, k, kind, wim, wf, wa)
+    for j in range(W):
+        wv[j] += b0r * wa[j]
+    th = 0.0
     for p in range(refine):
-        for j in range(W):
-            wv[j] += kicks[0] * hr * wa[j]
-        th = float(p)
         for i in range(ns):
             dk = drifts[i] * hr
-            for j in range(W):
-                wu[j] += dk * wv[j]
+            ck = kicks[i + 1] * hr
+            if i == ns - 1 and p < refine - 1:
+                ck += b0r
             th += drifts[i]
             if top:
-                wu[0] = _hermite(us0, vs0, as0, ue0, ve0, aold0, h, th / refine)
+                wv[0] = (_hermite(us0, vs0, as0, ue0, ve0, aold0, h, th / refine) - wu[0]) / dk
             if bot:
-                wu[W - 1] = _hermite(us1, vs1, as1, ue1, ve1, aold1, h, th / refine)
-            _accel(wu, wA, k, kind, wim, wf, wa)
-            ck = kicks[i + 1] * hr
-            for j in range(W):
-                wv[j] += ck * wa[j]
+                wv[W - 1] = (
+                    _hermite(us1, vs1, as1, ue1, ve1, aold1, h, th / refine) - wu[W - 1]
+                ) / dk
+            fused_pass(wu, wv, wA, wim, wf, dk, ck, k, kind)
     # 3. write back beads lo..hi, then the merged half-kicks
     for j in range(lo, hi + 1):
         u[j] = wu[j - g0]
