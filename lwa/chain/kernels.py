@@ -42,11 +42,14 @@ allow reassociation that changes the round-off of the energy sums).
 Contact events
 --------------
 The force ``delta^k`` is not smooth at zero overlap, so a step during which a
-contact opens or closes loses the integrator's order. The last pass of every
-step compares the sign of each overlap with the one stored at the previous
-step (a byte per contact) and lists the contacts that changed sign with a
-relative velocity above ``wmin``; that costs a compare per contact when
-nothing happens. Such a contact is then refined *locally* (:func:`refine_step`):
+contact opens or closes loses the integrator's order. After every step
+:func:`scan_events` compares the sign of each overlap with the one stored at
+the previous step (a byte per contact) in a branch-free, vectorisable loop,
+and only if something changed lists the contacts that changed sign with a
+relative velocity above ``wmin`` (and those that linear extrapolation
+predicts to change sign within ``look`` steps). Testing inside the force pass
+instead was measured 1.5-2x slower. Such a contact is then refined *locally*
+(:func:`refine_step`):
 
 1. The window of beads ``c - M .. c + 1 + M`` (``M = passes + 1``) is taken
    back to the start of the step by running the step's passes backwards on
@@ -94,6 +97,7 @@ __all__ = [
     "run_block",
     "refine_step",
     "overlap_signs",
+    "scan_events",
 ]
 
 
@@ -175,54 +179,10 @@ def fused_pass(u, v, A, inv_m, fext, dk, ck, k, kind):  # pragma: no cover - com
 
 
 @njit(cache=True)
-def _pass_detect(u, v, A, inv_m, fext, dk, ck, k, kind, sgn, ev, wmin, horizon):  # pragma: no cover
-    """:func:`fused_pass` plus the event test; returns the number of events put in ``ev``."""
+def _pass_final(u, v, a, m, A, inv_m, fext, dk, ck, k, kind, energy):  # pragma: no cover
+    """Last pass of a block: also stores ``a`` and the total energy (``energy[0]``).
+    ``ck`` is the unmerged last kick, so ``v`` is synchronised."""
     n1 = u.size
-    nev = 0
-    u0 = u[0] + dk * v[0]
-    u[0] = u0
-    fa = 0.0
-    for j in range(n1 - 1):
-        u1 = u[j + 1] + dk * v[j + 1]
-        u[j + 1] = u1
-        d = u0 - u1
-        pos = d > 0.0
-        w = v[j] - v[j + 1]
-        if pos != sgn[j]:
-            sgn[j] = pos
-            if A[j] != 0.0 and abs(w) > wmin:
-                ev[nev] = j
-                nev += 1
-        elif pos != (d + horizon * w > 0.0) and A[j] != 0.0 and abs(w) > wmin:
-            ev[nev] = -1 - j  # predicted within the horizon
-            nev += 1
-        f = _law(d, A[j], k, kind)
-        v[j] += ck * ((fa - f + fext[j]) * inv_m[j])
-        fa = f
-        u0 = u1
-    j = n1 - 1
-    pos = u0 > 0.0
-    if pos != sgn[j]:
-        sgn[j] = pos
-        if A[j] != 0.0 and abs(v[j]) > wmin:
-            ev[nev] = j
-            nev += 1
-    elif pos != (u0 + horizon * v[j] > 0.0) and A[j] != 0.0 and abs(v[j]) > wmin:
-        ev[nev] = -1 - j
-        nev += 1
-    f = _law(u0, A[j], k, kind)
-    v[j] += ck * ((fa - f + fext[j]) * inv_m[j])
-    return nev
-
-
-@njit(cache=True)
-def _pass_final(
-    u, v, a, m, A, inv_m, fext, dk, ck, k, kind, detect, sgn, ev, wmin, horizon, energy
-):  # pragma: no cover - compiled
-    """Last pass of a block: also stores ``a``, the total energy (``energy[0]``) and
-    (if ``detect``) the events. ``ck`` is the unmerged last kick, so ``v`` is synchronised."""
-    n1 = u.size
-    nev = 0
     kp1 = k + 1.0
     kin = 0.0
     ext = 0.0
@@ -238,19 +198,8 @@ def _pass_final(
         else:
             u1 = 0.0
             d = u0
-        pos = d > 0.0
-        if detect:
-            w = v[j] - v[j + 1] if j < n1 - 1 else v[j]
-            if pos != sgn[j]:
-                sgn[j] = pos
-                if A[j] != 0.0 and abs(w) > wmin:
-                    ev[nev] = j
-                    nev += 1
-            elif pos != (d + horizon * w > 0.0) and A[j] != 0.0 and abs(w) > wmin:
-                ev[nev] = -1 - j
-                nev += 1
         f = _law(d, A[j], k, kind)
-        if pos:
+        if d > 0.0:
             pot += f * d / kp1
         aj = (fa - f + fext[j]) * inv_m[j]
         a[j] = aj
@@ -261,6 +210,41 @@ def _pass_final(
         fa = f
         u0 = u1
     energy[0] = kin + pot - ext
+
+
+@njit(cache=True)
+def scan_events(u, v, A, sgn, ev, wmin, horizon):  # pragma: no cover - compiled
+    """Event test after a step: contacts whose overlap changed sign since ``sgn`` (the
+    signs are updated) with relative speed above ``wmin``, listed as ``c``, and contacts
+    predicted by linear extrapolation to change sign within ``horizon`` (s), listed as
+    ``-1 - c``. A branch-free counting loop (vectorisable) runs first; the listing loop
+    only when it found something. Returns the number listed in ``ev``."""
+    n1 = u.size
+    cnt = 0
+    for j in range(n1 - 1):
+        d = u[j] - u[j + 1]
+        w = v[j] - v[j + 1]
+        pos = d > 0.0
+        cnt += (pos != sgn[j]) | ((pos != (d + horizon * w > 0.0)) & (abs(w) > wmin))
+    d = u[n1 - 1]
+    w = v[n1 - 1]
+    pos = d > 0.0
+    cnt += (pos != sgn[n1 - 1]) | ((pos != (d + horizon * w > 0.0)) & (abs(w) > wmin))
+    if cnt == 0:
+        return 0
+    nev = 0
+    for j in range(n1):
+        d = u[j] - u[j + 1] if j < n1 - 1 else u[j]
+        w = v[j] - v[j + 1] if j < n1 - 1 else v[j]
+        pos = d > 0.0
+        if pos != sgn[j]:
+            sgn[j] = pos
+            if A[j] != 0.0 and abs(w) > wmin:
+                ev[nev] = j
+                nev += 1
+        elif pos != (d + horizon * w > 0.0) and A[j] != 0.0 and abs(w) > wmin:
+            ev[nev] = -1 - j
+            nev += 1
     return nev
 
 
@@ -622,14 +606,10 @@ def advance(
         dk = drifts[ns - 1] * h
         ck = kicks[ns] * h
         if last:
-            nev = _pass_final(
-                u, v, a, m, A, inv_m, fext, dk, ck, k, kind, detect, sgn, ev, wmin, horizon, energy
-            )
-        elif detect:
-            nev = _pass_detect(u, v, A, inv_m, fext, dk, ck + b0, k, kind, sgn, ev, wmin, horizon)
+            _pass_final(u, v, a, m, A, inv_m, fext, dk, ck, k, kind, energy)
         else:
             fused_pass(u, v, A, inv_m, fext, dk, ck + b0, k, kind)
-            nev = 0
+        nev = scan_events(u, v, A, sgn, ev, wmin, horizon) if detect else 0
         if detect and (nev > 0 or state[0] > 0):
             refine_step(
                 u,
