@@ -174,7 +174,7 @@ def test_local_event_refinement_matches_whole_chain_refinement(k, monkeypatch):
 
 def test_auto_duration_single_run_contains_reflection():
     """The default duration is reached in one integration and holds 1.2 t_R (measure's)."""
-    from lwa.chain.measure import reflection_time
+    from lwa.measure.sensors import reflection_time
 
     ch = hertz_chain("steel:ptfe", cell="1:1", beads=38)
     r = simulate(ch, 1.37)

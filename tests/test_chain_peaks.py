@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from lwa.chain import hertz_chain, simulate
-from lwa.chain.measure import first_peak
+from lwa.measure.sensors import first_peak
 
 
 def hermite_peak(t, y, dy, i):
