@@ -209,3 +209,23 @@ def test_materials_and_chains_import_without_numba():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.split() == ["0.00045", "True", "False"]
+
+
+@pytest.mark.parametrize("gravity", [False, True])
+def test_local_startup_equals_whole_chain_startup(gravity, monkeypatch):
+    """The refined start on the particles its numerical cone reaches gives the whole-chain
+    result: positions bitwise, velocities and energy to round-off (gravity: the static
+    residual of the particles left out is of round-off size)."""
+    import importlib
+
+    sim_module = importlib.import_module("lwa.chain.simulate")
+    ch = hertz_chain(
+        "steel:ptfe", cell="1:1", beads=3000, gravity=gravity, precompression=0.5 * gravity
+    )
+    kw = dict(t_end=3e-5, startup_periods=0.2)  # cone 1155 particles < 3001
+    local = simulate(ch, 1.37, **kw)
+    monkeypatch.setattr(sim_module, "_LOCAL_STARTUP", False)
+    whole = simulate(ch, 1.37, **kw)
+    np.testing.assert_array_equal(local.u, whole.u)
+    np.testing.assert_allclose(local.v, whole.v, rtol=0, atol=1e-12 * np.abs(whole.v).max())
+    np.testing.assert_allclose(local.energy, whole.energy, rtol=0, atol=1e-14 * whole.energy_scale)

@@ -54,6 +54,9 @@ EVENT_TAIL = 2
 #: Beads refined on each side of an event contact (0: the kernels' default, passes + 1).
 _EVENT_MARGIN = 0
 
+#: Integrate the refined start on the particles its numerical cone reaches only.
+_LOCAL_STARTUP = True
+
 #: Default cap on the memory of the recorded arrays (bytes), see simulate(max_record_bytes).
 DEFAULT_MAX_RECORD_BYTES = 2e9
 
@@ -479,6 +482,25 @@ def _simulate_once(
     out_E[0] = e_kin0 + e_el0 - float(np.sum(fext * u))
     e_scale = e_kin0 + e_el0
 
+    # The refined start integrates only the particles that its numerical cone can reach
+    # (each force evaluation couples nearest neighbours): beyond them the chain is at
+    # rest in static equilibrium, and the first particle outside is held there (its
+    # static contact force acts as a constant external force on the last one inside).
+    # Same result as integrating the whole chain, to round-off; much cheaper for long ones.
+    startup_sub = None
+    W = startup_samples * every * int(startup_refinement) * drifts.size + 3
+    if _LOCAL_STARTUP and startup_samples > 0 and W < n:
+        A_sub = A[:W].copy()
+        A_sub[W - 1] = 0.0
+        f_sub = fext[:W].copy()
+        f_sub[W - 1] -= st.forces[W - 1]
+        e_sub0 = (
+            0.5 * float(np.sum(m[:W] * v[:W] ** 2))
+            + float(potential_energy_numpy(u[:W], A_sub, k))
+            - float(np.sum(f_sub * u[:W]))
+        )
+        startup_sub = (W, A_sub, f_sub, out_E[0] - e_sub0)
+
     bar = _progress_bar(n_samples * every, progress)
     if stop_at_bead is not None:
         # test the stop condition every ~512 steps (at least every 64 samples)
@@ -505,23 +527,24 @@ def _simulate_once(
                     out_E = _grow(out_E, rows)
                     if record_velocities:
                         out_v = _grow(out_v, rows)
+                sub = None
                 if done < startup_samples:
                     nb = min(nb, startup_samples - done)
                     r = int(startup_refinement)
                     h, nsub, ref = dt / r, every * r, 1
+                    sub = startup_sub
                 else:
                     if not signs_set:
                         overlap_signs(u, sgn)
                         signs_set = True
                     h, nsub, ref = dt, every, int(event_refinement)
+                if sub is None:
+                    arrays = (u, v, a, m, A, inv_m, fext)
+                else:  # the startup on the particles its numerical cone can reach
+                    W = sub[0]
+                    arrays = (u[:W], v[:W], a[:W], m[:W], sub[1], inv_m[:W], sub[2])
                 run_block(
-                    u,
-                    v,
-                    a,
-                    m,
-                    A,
-                    inv_m,
-                    fext,
+                    *arrays,
                     k,
                     kind,
                     h,
@@ -543,6 +566,12 @@ def _simulate_once(
                     EVENT_TAIL,
                     _EVENT_MARGIN,
                 )
+                if sub is not None:
+                    rows_ = slice(done + 1, done + 1 + nb)
+                    out_u[rows_, W:] = u[W:]
+                    if record_velocities:
+                        out_v[rows_, W:] = v[W:]
+                    out_E[rows_] += sub[3]
                 if bar is not None:
                     bar.update(nb * every)
                 if stop_at_bead is not None:
