@@ -179,6 +179,26 @@ def fused_pass(u, v, A, inv_m, fext, dk, ck, k, kind):  # pragma: no cover - com
 
 
 @njit(cache=True)
+def fused_pass_free(u, v, A, inv_m, dk, ck, k, kind):  # pragma: no cover - compiled
+    """:func:`fused_pass` without external forces (no gravity, no precompression): one
+    array fewer to stream; bitwise the same result as with ``fext = 0``."""
+    n1 = u.size
+    u0 = u[0] + dk * v[0]
+    u[0] = u0
+    fa = 0.0
+    for j in range(n1 - 1):
+        u1 = u[j + 1] + dk * v[j + 1]
+        u[j + 1] = u1
+        f = _law(u0 - u1, A[j], k, kind)
+        v[j] += ck * ((fa - f + 0.0) * inv_m[j])
+        fa = f
+        u0 = u1
+    j = n1 - 1
+    f = _law(u0, A[j], k, kind)
+    v[j] += ck * ((fa - f + 0.0) * inv_m[j])
+
+
+@njit(cache=True)
 def _pass_final(u, v, a, m, A, inv_m, fext, dk, ck, k, kind, energy):  # pragma: no cover
     """Last pass of a block: also stores ``a`` and the total energy (``energy[0]``).
     ``ck`` is the unmerged last kick, so ``v`` is synchronised."""
@@ -599,14 +619,24 @@ def advance(
     energy = np.empty(1)
     for j in range(n1):
         v[j] += b0 * a[j]
+    free = True
+    for j in range(n1):
+        if fext[j] != 0.0:
+            free = False
+            break
     for s in range(nsteps):
         last = s == nsteps - 1
         for i in range(ns - 1):
-            fused_pass(u, v, A, inv_m, fext, drifts[i] * h, kicks[i + 1] * h, k, kind)
+            if free:
+                fused_pass_free(u, v, A, inv_m, drifts[i] * h, kicks[i + 1] * h, k, kind)
+            else:
+                fused_pass(u, v, A, inv_m, fext, drifts[i] * h, kicks[i + 1] * h, k, kind)
         dk = drifts[ns - 1] * h
         ck = kicks[ns] * h
         if last:
             _pass_final(u, v, a, m, A, inv_m, fext, dk, ck, k, kind, energy)
+        elif free:
+            fused_pass_free(u, v, A, inv_m, dk, ck + b0, k, kind)
         else:
             fused_pass(u, v, A, inv_m, fext, dk, ck + b0, k, kind)
         nev = scan_events(u, v, A, sgn, ev, wmin, horizon) if detect else 0
