@@ -57,7 +57,38 @@ __all__ = ["main"]
 
 @njit(cache=False)
 def fused_loop(u, v, a, A, inv_m, fext, h, nsteps):  # pragma: no cover - compiled
-    """Minimal fused leapfrog (k = 3/2): the per-bead ceiling the kernels are held to."""
+    """Minimal fused leapfrog (k = 3/2): the per-bead ceiling the kernels are held to.
+
+    Without external forces (the benchmark chain has none) it does not read ``fext``,
+    as the library's kernel does not either (``fused_pass_free``)."""
+    if np.any(fext != 0.0):
+        _fused_loop_ext(u, v, a, A, inv_m, fext, h, nsteps)
+        return
+    n1 = u.size
+    hh = 0.5 * h
+    for j in range(n1):
+        v[j] += hh * a[j]
+    for s in range(nsteps):
+        kick = hh if s == nsteps - 1 else h
+        u0 = u[0] + h * v[0]
+        u[0] = u0
+        fa = 0.0
+        for j in range(n1 - 1):
+            u1 = u[j + 1] + h * v[j + 1]
+            u[j + 1] = u1
+            d = max(u0 - u1, 0.0)
+            f = A[j] * d * math.sqrt(d)
+            v[j] += kick * ((fa - f) * inv_m[j])
+            fa = f
+            u0 = u1
+        j = n1 - 1
+        d = max(u0, 0.0)
+        f = A[j] * d * math.sqrt(d)
+        v[j] += kick * ((fa - f) * inv_m[j])
+
+
+@njit(cache=False)
+def _fused_loop_ext(u, v, a, A, inv_m, fext, h, nsteps):  # pragma: no cover - compiled
     n1 = u.size
     hh = 0.5 * h
     for j in range(n1):
@@ -347,6 +378,9 @@ def _md(res) -> str:
         f"Best of {res['repeat']} runs; ratios are taken within this run.",
         "",
         "## Kernels (bead force evaluations per second, impact set-up, refinement off)",
+        "",
+        "The chain has no gravity: the new kernels and the fused loop skip the external "
+        "forces; the old kernels and numpy read them.",
         "",
         "| beads | fused loop | new verlet | new bm4 | old verlet | old bm4 | numpy verlet "
         "| new verlet / fused | new bm4 / fused | new verlet / numpy | new bm4 / old bm4 |",
