@@ -327,6 +327,28 @@ def bench_simulate(n, repeat):
     }
 
 
+def bench_big(n=1_000_000, t_end=1e-3):
+    """One default simulate() (bm4, refinement, velocities not recorded) of an n-bead chain
+    for t_end: wall time and peak memory of the process (issue 12: 10^6 beads, 1 ms,
+    <= 1 GB and <= 60 s on one core)."""
+    import resource
+
+    ch = _chain(n)
+    t0 = time.perf_counter()
+    r = simulate(ch, 1.37, t_end=t_end, record_velocities=False, progress=False)
+    wall = time.perf_counter() - t0
+    rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6  # kB -> GB (Linux)
+    return {
+        "beads": n,
+        "t_end_s": t_end,
+        "wall_s": wall,
+        "steps": r.n_steps,
+        "refined_steps": r.parameters["refined_steps"],
+        "peak_rss_GB": rss,
+        "energy_drift": r.energy_drift,
+    }
+
+
 def bench_fixed_cost(repeat):
     """Wall time of a tiny simulate() in a fresh process minus ``import numpy``."""
     code = (
@@ -448,6 +470,17 @@ def _md(res) -> str:
         "numpy (target <= 0.6 s; `import numba` and loading the cached kernels dominate; "
         "SymPy is not imported).",
         "",
+        *(
+            [
+                f"10^6 beads, 1 ms, defaults (velocities not recorded): {b['wall_s']:.1f} s, "
+                f"peak memory {b['peak_rss_GB']:.2f} GB (target <= 60 s, <= 1 GB), "
+                f"{b['steps']} steps, {b['refined_steps']} refined, drift "
+                f"{b['energy_drift']:.2g}.",
+                "",
+            ]
+            if (b := res.get("big"))
+            else []
+        ),
         f"LAMMPS: {res['lammps']}",
         "",
     ]
@@ -465,6 +498,7 @@ def main(argv=None) -> dict:
         help="write the results table here (default benchmarks/RESULTS_chain.md; '' for none)",
     )
     p.add_argument("--render", default=None, help="only re-render the markdown from a JSON")
+    p.add_argument("--big", action="store_true", help="also the 10^6-bead, 1 ms run (~1-2 min)")
     args = p.parse_args(argv)
     if args.render:
         with open(args.render) as fh:
@@ -489,6 +523,8 @@ def main(argv=None) -> dict:
     }
     res["simulate"] = bench_simulate(1000, args.repeat)
     res["fixed_cost"] = bench_fixed_cost(args.repeat)
+    if args.big:
+        res["big"] = bench_big()
     lmp = shutil.which("lmp") or shutil.which("lmp_serial")
     res["lammps"] = (
         f"found at {lmp}, comparison not implemented" if lmp else "not installed here; skipped"
