@@ -33,7 +33,8 @@ one (``b_last + b_1``), so a Verlet step is exactly one pass. Inside a block
 of steps the stored ``v`` is therefore the velocity plus ``b_1 dt a(u)``; the
 state is synchronised (true ``v``, ``a`` valid at ``u``) at block ends, where
 samples are recorded. The total energy is accumulated in the block's last
-pass (elastic energy as ``F_c delta_c / (k+1)``, no extra power).
+pass (elastic energy as ``F_c delta_c / (k+1)``, no extra power). Chains
+without external forces use :func:`fused_pass_free`, which does not read them.
 
 k = 3/2 is specialised to ``delta * sqrt(delta)`` and k = 2 to
 ``delta * delta``; other k use ``delta ** k``. No ``fastmath`` (it would
@@ -47,8 +48,9 @@ contact opens or closes loses the integrator's order. After every step
 the previous step (a byte per contact) in a branch-free, vectorisable loop,
 and only if something changed lists the contacts that changed sign with a
 relative velocity above ``wmin`` (and those that linear extrapolation
-predicts to change sign within ``look`` steps). Testing inside the force pass
-instead was measured 1.5-2x slower. Such a contact is then refined *locally*
+predicts to change sign within ``look`` steps). The test costs 0.4-0.7 of a
+force pass (benchmarks/RESULTS_chain.md); inside the force pass it made the
+pass 1.5-2x slower. Such a contact is then refined *locally*
 (:func:`refine_step`):
 
 1. The window of beads ``c - M .. c + 1 + M`` (``M = passes + 1``) is taken
