@@ -66,6 +66,9 @@ def run(args) -> int:
     """
     import json
 
+    from lwa.cli.limits import check_output_dir
+    from lwa.cli.parsers import finite_json
+
     from .context import Context
     from .figures import make_figures
     from .report import text_table, write_report
@@ -73,6 +76,7 @@ def run(args) -> int:
 
     if isinstance(args.jobs, bool) or args.jobs < 1:
         raise ValueError(f"--jobs={args.jobs!r} is not allowed; give an integer >= 1")
+    check_output_dir(args.output, "-o")
     t0 = time.perf_counter()
     ctx = Context(quick=args.quick)
     progress = False if args.no_progress else None
@@ -98,7 +102,7 @@ def run(args) -> int:
     elapsed = time.perf_counter() - t0
     payload = write_report(rows, args.output, quick=args.quick, elapsed=elapsed, figures=figures)
     if args.format == "json":
-        print(json.dumps(payload, indent=1))
+        print(json.dumps(finite_json(payload), indent=1, allow_nan=False))
     else:
         print(text_table(rows))
         print(

@@ -14,9 +14,11 @@ import argparse
 import json
 import time
 
+from . import limits
 from .parsers import (
     CLIError,
     add_model_argument,
+    finite_json,
     parse_int,
     parse_k,
     parse_omega,
@@ -72,6 +74,21 @@ def _configure(p: argparse.ArgumentParser) -> None:
         default="text",
         help="what to print: the Markdown table (text) or JSON",
     )
+    p.add_argument(
+        "--max-bead-steps",
+        type=float,
+        default=limits.MAX_BEAD_STEPS,
+        help=f"refuse sweeps estimated above this many time steps x particles in all "
+        f"(default {limits.MAX_BEAD_STEPS:g})",
+    )
+    p.add_argument(
+        "--max-memory",
+        type=float,
+        default=limits.MAX_MEMORY_GB,
+        metavar="GB",
+        help="refuse sweeps whose runs in parallel are estimated above this memory, GB "
+        f"(default {limits.MAX_MEMORY_GB:g})",
+    )
     p.set_defaults(func=run)
 
 
@@ -81,6 +98,34 @@ def add_parsers(subparsers) -> None:
         "compare", help="theory versus simulation for any k and omega", description=_DESCRIPTION
     )
     _configure(p)
+
+
+#: Units and conventions of the numbers in ``lwa compare --format json`` (key ``units``).
+UNITS = {
+    "system": "non-dimensional 1:1 dimer: masses 1 (bead 1, kicked) and omega, contact force "
+    "delta^k (unit stiffness), lengths in D (bead spacing), time unit sqrt(1/1) of that chain",
+    "omega": "m2/m1 of the simulated chain; omega_heavy = min(omega, 1/omega)",
+    "speed": "lattice speed c, D per time unit",
+    "Vs, Vs_over_v0": "speed in the rescaled time tau of eq4; divided by the kick velocity",
+    "peak_strain_over_v0": "peak strain B (overlap / D) divided by the kick velocity",
+    "fwhm_*": "full widths at half maximum, in D (temporal FWHM x local speed)",
+    "amplitude_constant": "B / V_s^(2/(k-1)), dimensionless",
+    "exponent": "fitted p of B ~ V_s^p over the kick velocities (theory 2/(k-1))",
+    "beta, beta_fit": "1/D",
+    "*_err_*": "relative error (theory - measured) / measured, a fraction (0.1 = +10 %)",
+    "decay_per_100, settle_*, split, wake, alternation, double_hump, fit_rms*": "fractions",
+    "settled": "fwhm_strain and amplitude_constant change by < 1 % between the two halves "
+    "of the window, wake < 0.5, split < 0.2 (lwa.compare.pulse.measure_pulse); the decay "
+    "of the amplitude is not part of it (see decay_per_100); errors are summarised over "
+    "settled omegas only",
+    "energy_drift": "max |E(t) - E(0)| / E(0)",
+    "wall_time, elapsed_s": "s (wall clock)",
+    "null": "no value: the model has no pulse there (see *_reason) or not measured",
+}
+
+
+#: Decay of the amplitude per 100 beads above which a settled omega is flagged.
+DECAY_WARN = 0.05
 
 
 def _summary(sw) -> str:
@@ -96,12 +141,67 @@ def _summary(sw) -> str:
                     + ("no solution" if e != e else f"{100 * e:+.1f}% at omega={o:.3g}")
                 )
         lines.append(f"worst {name} error over settled omegas: " + "; ".join(parts))
+    decaying = [
+        (r["omega"], r["decay_per_100"])
+        for r in sw.to_dict(profiles=False)["rows"]
+        if r.get("settled") and (r.get("decay_per_100") or 0) > DECAY_WARN
+    ]
+    if decaying:
+        lines.append(
+            f"warning: marked settled but the amplitude decays by more than {DECAY_WARN:.0%} "
+            "per 100 beads at "
+            + ", ".join(f"omega = {o:.3g} ({100 * dcy:.0f} %)" for o, dcy in decaying)
+            + "; their errors compare the theory with a pulse that is still changing"
+        )
     n_uns = int((~sw.settled).sum())
     if n_uns:
         lines.append(
             "not settled at omega = " + ", ".join(f"{o:.3g}" for o in sw.omegas[~sw.settled])
         )
     return "\n".join(lines)
+
+
+def _estimate(args, omegas, k, velocities) -> None:
+    """Refuse a sweep whose estimated bead-steps or memory exceed the limits.
+
+    Each run (:func:`lwa.compare.pulse.measure_pulse`) samples every step of the automatic
+    dt until the pulse reaches bead ``beads - 20``, about ``0.6 x default_t_end`` (the
+    default duration reaches the wall with a margin of 1.6); the record of displacements
+    (``samples x (beads + 1) x 8`` bytes) grows by doubling, so up to twice that is held.
+    """
+    import os
+
+    from ..chain import nondimensional_chain
+    from ..chain.simulate import auto_timestep, default_t_end
+    from ..compare.pulse import cell_masses
+
+    steps = []
+    for o in omegas:
+        masses = cell_masses(float(o), args.cell) if args.cell else [1.0, float(o)]
+        ch = nondimensional_chain(masses, args.beads, k=k)
+        v = min(velocities)
+        steps.append(0.6 * default_t_end(ch, v, "bead1") / auto_timestep(ch, v, kick="bead1"))
+    particles = args.beads + 1
+    total = sum(steps) * len(velocities) * particles
+    workers = args.workers or os.cpu_count() or 1
+    worst = max(steps)
+    memory = (
+        min(workers, len(omegas) * len(velocities))
+        * 2
+        * worst
+        * particles
+        * 8
+        * (1 + limits.POSTPROCESS_COPIES)
+    )
+    i = int(max(range(len(steps)), key=steps.__getitem__))
+    limits.check_resources(
+        total,
+        memory,
+        max_bead_steps=args.max_bead_steps,
+        max_memory_gb=args.max_memory,
+        what=f"the sweep ({len(omegas)} omega x {len(velocities)} velocities; the longest run, "
+        f"omega = {float(omegas[i]):g}, about {worst:.3g} steps of {particles} particles)",
+    )
 
 
 def run(args) -> int:
@@ -118,6 +218,24 @@ def run(args) -> int:
     parse_int(args.event_refinement, "--event-refinement", minimum=1, maximum=1024)
     if omegas.size > 1000:
         raise CLIError(f"--omega={args.omega!r}: at most 1000 mass ratios per sweep")
+    from .simulate import MAX_K_CHAIN
+
+    if k > MAX_K_CHAIN:
+        raise CLIError(
+            f"--k={args.k!r} is not allowed for the chain; give 1 < k <= {MAX_K_CHAIN:g} "
+            "(beyond it the contact is a near-hard-sphere collision the time step does not "
+            "resolve)"
+        )
+    for opt in ("max_bead_steps", "max_memory"):
+        limits.finite_option(
+            getattr(args, opt),
+            "--" + opt.replace("_", "-"),
+            "give a finite number > 0",
+            minimum=0,
+            strict=True,
+        )
+    limits.check_output_dir(args.output, "-o")
+    _estimate(args, omegas, k, velocities)
     t0 = time.perf_counter()
     sw = compare.sweep(
         omegas,
@@ -136,7 +254,8 @@ def run(args) -> int:
         d = sw.to_dict(profiles=False)
         d["outputs"] = paths
         d["elapsed_s"] = elapsed
-        print(json.dumps(d, indent=1))
+        d["units"] = UNITS
+        print(json.dumps(finite_json(d), indent=1, allow_nan=False))
     else:
         print(compare.markdown_table(sw))
         print(_summary(sw))

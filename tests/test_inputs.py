@@ -1,0 +1,313 @@
+"""Every input gets a result or a one-line error (issue 13's table), checked in-process.
+
+Each refused case asserts: exit status 2, exactly one line on stderr that names the option
+or the limit, no traceback, and no file written (the checks run before any work). Each
+accepted case asserts the numbers printed.
+"""
+
+import json
+import math
+import os
+
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from lwa.cli import main
+
+pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
+
+
+@pytest.fixture
+def here(tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "afile").write_text("a file, not a folder")
+    return tmp_path
+
+
+def _run(capsys, argv):
+    try:
+        rc = main(argv)
+    except SystemExit as exc:  # a usage error of argparse (also one line)
+        rc = exc.code
+    out = capsys.readouterr()
+    return rc, out.out, out.err
+
+
+SIM = ["simulate", "--velocity", "1", "--no-progress"]
+
+# argv -> substring of the one-line error (exit 2). 'afile' is a file in the working folder.
+REFUSED = [
+    (SIM + ["-o", "afile/run.npz"], "-o='afile/run.npz': cannot write, the folder"),
+    (SIM + ["--plot", "afile/a.png"], "--plot='afile/a.png': cannot write"),
+    (SIM + ["--spacetime", "afile/st.png"], "--spacetime='afile/st.png': cannot write"),
+    (SIM + ["-o", "run.txt"], "-o='run.txt' is not allowed; the file name must end in .npz"),
+    (SIM + ["--plot", "forces.txt"], "must end in .png, .pdf or .svg"),
+    (SIM + ["--dt", "1"], "--dt=1.0 is not allowed; it must resolve the shortest contact period"),
+    (SIM + ["--t-end", "1e-9"], "the pulse did not reach sensor bead 12"),
+    (SIM + ["--t-end", "1e-4"], "the pulse did not reach sensor bead 25"),
+    (SIM + ["--sensors", "36,38", "--stop-at-bead", "20"], "every sensor must be <= 20"),
+    (
+        SIM + ["--sensors", "24,13"],
+        "--sensors='24,13' is not allowed; give at least two increasing",
+    ),
+    (SIM + ["--k", "1e6", "--masses", "1,1"], "--k='1e6' is not allowed for the chain"),
+    (SIM + ["--beads", "100000000"], "needs about 20 GB of memory; the limit is --max-memory=2"),
+    (SIM + ["--beads", "1e9"], "needs about 200 GB of memory"),
+    (SIM + ["--beads", "2.5"], "--beads='2.5' is not allowed; give an integer >= 2"),
+    (SIM + ["--beads", "1"], "--beads=1 is not allowed; give an integer >= 2 (the speed is timed"),
+    (SIM + ["--dt", "1e-12"], "the limit is --max-bead-steps=1e+10"),
+    (SIM + ["--t-end", "1e3"], "the limit is --max-bead-steps=1e+10"),
+    (SIM + ["--plot-beads", "0,50"], "--plot-beads='0,50' is not allowed; give beads in 1..38"),
+    (SIM + ["--sample-interval", "1"], "--sample-interval=1.0 is not allowed"),
+    (SIM + ["--kick", "striker", "--striker", "none"], "the chain has no striker"),
+    (SIM + ["--gravity", "nan"], "--gravity=nan is not allowed; give the gravitational accel"),
+    (SIM + ["--precompression", "-1"], "--precompression=-1.0 is not allowed"),
+    (SIM + ["--energy-tolerance", "inf"], "--energy-tolerance=inf is not allowed"),
+    (["simulate", "--velocity", "1e9"], "x the bead radius at the contact of beads 37 and 38"),
+    (["simulate", "--height", "1e9"], "x the bead radius"),
+    (SIM + ["--precompression", "1e9"], "the Hertz contact law is meaningless beyond"),
+    (SIM + ["--gravity", "1e9"], "the Hertz contact law is meaningless beyond"),
+    (["beta", "--omega", "1e100"], "--omega='1e100' is not allowed; give mass ratios 0 <= omega"),
+    (["beta", "--omega", "1e160"], "--omega='1e160' is not allowed"),
+    (["beta", "--omega", "0.5", "--D", "1e-300"], "--D=1e-300 is not allowed"),
+    (["beta", "--omega", "0.1:1:100000000"], "the count must be in 1..1000000"),
+    (["beta", "--omega", "1,,2"], "--omega='1,,2' is not allowed; an item of the list is empty"),
+    (["beta", "--omega", "3", "--k", "2"], "so B is not finite and positive"),
+    (["beta", "--masses", "1,1e200"], "the largest over the smallest must be <= 1e+12"),
+    (["beta", "--masses", "1,0.5", "--D", "2"], "--D=2.0 cannot be combined with --masses"),
+    (["beta", "--masses", "1,8", "--k", "3"], "has no pulse for k=3, cell masses 1, 8"),
+    (["coeffs", "--order", "50"], "give an integer in [1, 12] (the time grows about 1.9x"),
+    (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1=inf is not allowed"),
+    (["compare", "--omega", "1e6", "--velocities", "1"], "of memory; the limit is --max-memory"),
+    (["compare", "--k", "1e6", "--omega", "0.5"], "--k='1e6' is not allowed for the chain"),
+    (["compare", "--omega", "0.5", "-o", "afile/c"], "-o='afile/c': cannot create the folder"),
+    (["compare", "--omega", "0.5", "--max-bead-steps", "1e3"], "--max-bead-steps=1e+03"),
+    (["exact", "--k", "1e6"], "--k='1e6' is not allowed for lwa exact; give 1.01 <= k <= 50"),
+    (["exact", "--k", "1.0000001"], "is not allowed for lwa exact"),
+    (["exact", "--omega", "1e100"], "--omega=1e+100 is not allowed for lwa exact"),
+    (["exact", "-o", "afile/x.csv"], "-o='afile/x.csv': cannot write"),
+    (["exact", "--plot", "x.txt"], "must end in .png, .pdf or .svg"),
+    (["check", "-o", "afile/rep"], "-o='afile/rep': cannot create the folder"),
+    (["check", "--jobs", "0"], "--jobs=0 is not allowed"),
+]
+
+
+@pytest.mark.parametrize(("argv", "message"), REFUSED, ids=[" ".join(a) for a, _ in REFUSED])
+def test_refused_with_one_line(here, capsys, argv, message):
+    before = sorted(os.listdir(here))
+    rc, out, err = _run(capsys, argv)
+    lines = [ln for ln in err.splitlines() if "warning:" not in ln]
+    assert rc == 2, err
+    assert len(lines) == 1 and lines[0].startswith(f"lwa {argv[0]}: error: "), err
+    assert message in lines[0]
+    assert "Traceback" not in err and out == ""
+    assert sorted(os.listdir(here)) == before  # nothing written
+
+
+def test_check_only_unknown_prefix(here, capsys):
+    rc, _, err = _run(capsys, ["check", "--only", "nosuchprefix", "--no-figures"])
+    assert rc == 2 and "no check id starts with it" in err
+    assert not os.path.exists(here / "report")
+
+
+def test_coeffs_no_arch_agrees_with_beta(capsys):
+    """k = 2, m2/m1 = 3: lwa beta refuses (no arch); coeffs gives the PDE coefficients and
+    the same sentence, with no numbers for beta, B and the other wave quantities."""
+    rc, out, err = _run(capsys, ["beta", "--omega", "3", "--k", "2"])
+    why = err.split(": ", 3)[-1].strip()
+    assert rc == 2 and why.startswith("no arch solution for k=2, omega=3")
+    rc, out, _ = _run(
+        capsys, ["coeffs", "--k", "2", "--m1", "1", "--m2", "3", "--order", "3", "--format", "json"]
+    )
+    d = json.loads(out)
+    assert rc == 0 and d["numeric_exists"] is False and d["numeric_why"] == why
+    assert all(d["numeric"].get(q) is None for q in ("beta", "B", "p1", "p2", "mu", "sigma"))
+    assert d["numeric"]["b2"] == pytest.approx(0.25, rel=1e-15)  # m1/(m1+m2)
+
+
+def test_coeffs_cell_no_arch_agrees_with_beta(capsys):
+    """The cell path of coeffs (--masses) gives the same verdict as lwa beta, and no beta."""
+    rc, _, err = _run(capsys, ["beta", "--masses", "1,8", "--k", "3"])
+    why = err.split(": ", 3)[-1].strip()
+    rc, out, _ = _run(capsys, ["coeffs", "--masses", "1,8", "--k", "3", "--order", "2"])
+    assert rc == 0 and f"no arch (beta and B_over_Vs do not exist): {why}" in out
+    assert " beta = " not in out
+    assert "tau = sqrt(6)*D**2*t/3" in out  # tau = sqrt(6) D^2 t / sqrt(m1 + m2), k = 3
+
+
+def test_beta_large_omega_limit(capsys):
+    """At omega = 1e12 the m1 closure's beta is its omega -> inf limit
+    sqrt(6)(k-1)/(2 sqrt(4-2k)) = 0.612372 (k = 3/2), the exact form agrees."""
+    rc, out, _ = _run(capsys, ["beta", "--omega", "1e12", "--format", "json"])
+    d = json.loads(out)
+    limit = math.sqrt(6) * 0.5 / (2 * math.sqrt(1.0))
+    assert rc == 0 and d["beta"] == pytest.approx(limit, rel=1e-11)
+    import sympy as sp
+
+    assert float(sp.sympify(d["beta_exact"])) == pytest.approx(d["beta"], rel=1e-12)
+
+
+def test_beta_shows_k_in_full(capsys):
+    rc, out, _ = _run(capsys, ["beta", "--omega", "0.5", "--k", "1.0000001"])
+    assert rc == 0 and out.startswith("k = 1.0000001,")
+    # beta ~ (k-1) sqrt(6)(omega+1)/(2 sqrt(k^2 + k + ...)) -> 1.5e-7 at omega = 1/2
+    assert float(out.splitlines()[2].split()[1]) == pytest.approx(1.5e-7, rel=1e-6)
+
+
+@pytest.mark.parametrize("D", [1e-3, 1.0, 1e3])
+def test_beta_scales_with_D(capsys, D):
+    """beta ~ 1/D and the widths ~ D (k = 3/2, omega = 1/2: beta D = 3 sqrt(21)/28)."""
+    rc, out, _ = _run(capsys, ["beta", "--omega", "0.5", "--D", repr(D), "--format", "json"])
+    d = json.loads(out)
+    assert rc == 0
+    assert d["beta"] * D == pytest.approx(3 * math.sqrt(21) / 28, rel=1e-12)
+    assert d["width"] == pytest.approx(math.pi / d["beta"], rel=1e-12)
+
+
+def test_simulate_json_finite_with_units(here, capsys):
+    rc, out, err = _run(capsys, SIM + ["--beads", "20", "--format", "json", "-o", "run.npz"])
+    d = json.loads(out)  # allow_nan=False in the CLI: only finite numbers or null
+    assert rc == 0 and os.listdir(here).count("run.npz") == 1
+    assert d["units"] == "SI" and d["conventions"]["speed"] == "m/s"
+    assert d["conventions"]["force"] == "N"
+    assert len(d["chain"]["bead_names"]) == d["chain"]["n_beads"] == 20
+    # a 1 m/s steel striker on steel beads: 600-700 m/s (module doc of lwa.measure.sensors)
+    assert 600 < d["speed_m_per_s"] < 700 and d["not_measured"] == []
+
+
+@pytest.mark.parametrize(("velocity", "warns"), [(1.37, False), (10.0, True)])
+def test_simulate_hertz_warning(here, capsys, velocity, warns):
+    """steel:PTFE 1:1: the paper's 1.37 m/s reaches 1.4 % of the PTFE radius (bound 1.9 %,
+    no warning); 10 m/s reaches 6.8 % (bound 9.0 %): a warning and still a result."""
+    argv = SIM + ["--materials", "steel:ptfe", "--cell", "1:1", "--velocity", repr(velocity)]
+    rc, out, err = _run(capsys, argv)
+    assert rc == 0 and ("warning: estimated largest overlap" in err) == warns
+    if warns:
+        ratio = float(err.split(" = ")[1].split(" x ")[0])
+        assert ratio == pytest.approx(0.0902, rel=0.01)
+
+
+def test_hertz_overlap_bounds_the_simulated_overlap():
+    """The energy bound of lwa.cli.limits.hertz_overlap is above the largest overlap the
+    chain reaches, and within a factor 1.5 of it (steel:PTFE 1:1, 20 beads, 1.37 m/s)."""
+    import numpy as np
+
+    from lwa.chain import hertz_chain, simulate
+    from lwa.cli.limits import hertz_overlap
+
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=20)
+    bound, _, _ = hertz_overlap(ch, 1.37, "striker")
+    reached = float(np.max(simulate(ch, 1.37).overlaps))
+    assert reached < bound < 1.5 * reached
+
+
+def test_speed_force_fit_line_passes_through_points():
+    """The fit line of report/speed_vs_force.png is a power law through its points: for
+    exact data V = 116 F^(1/6) the drawn line equals the data at every F (log-log fit)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    from paper_checks.figures import draw_speed_force
+
+    F = np.geomspace(1.3, 35.0, 11)
+    V = 116.0 * F ** (1 / 6)
+    fig, ax = plt.subplots()
+    gamma, c, line = draw_speed_force(ax, F, V, "o", "test")
+    x, y = line.get_data()
+    assert gamma == pytest.approx(1 / 6, rel=1e-12) and c == pytest.approx(116.0, rel=1e-12)
+    assert np.interp(np.log(F), np.log(x), np.log(y)) == pytest.approx(np.log(V), abs=1e-3)
+    assert y.max() <= V.max() * (1 + 1e-9)  # no line bending away from the data
+    labels = [h.get_label() for h in ax.get_legend_handles_labels()[0]]
+    assert any(lab.startswith("fit V_s = 116") for lab in labels)
+    plt.close(fig)
+
+
+def _finite_or_null(obj) -> bool:
+    if isinstance(obj, dict):
+        return all(_finite_or_null(v) for v in obj.values())
+    if isinstance(obj, list):
+        return all(_finite_or_null(v) for v in obj)
+    if isinstance(obj, float):
+        return math.isfinite(obj)
+    return True
+
+
+_numbers = st.one_of(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.sampled_from([0.0, -1.0, 1e-320, 1e-300, 1e300, 1.0000001, 1e12, 1e13]),
+)
+
+
+@settings(
+    max_examples=30, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(k=_numbers, lo=_numbers, hi=_numbers, D=_numbers)
+def test_beta_fuzz_result_or_one_line(capsys, k, lo, hi, D):
+    """Any k, omega range and D: exit 0 with only finite numbers or null in the JSON, or
+    exit 2 with one line naming an option (never a traceback, never NaN printed)."""
+    argv = ["beta", "--k", repr(k), "--omega", f"{lo!r}:{hi!r}:11", f"--D={D!r}"]
+    rc, out, err = _run(capsys, argv + ["--format", "json"])
+    if rc == 0:
+        d = json.loads(out)
+        assert _finite_or_null(d) and err == ""
+        for r in d["rows"]:
+            assert (r["beta"] is not None) == r["exists"]
+            if r["exists"]:
+                assert r["width"] == pytest.approx(math.pi / r["beta"], rel=1e-12)
+    else:
+        assert rc == 2 and out == ""
+        assert err.count("\n") == 1 and err.startswith("lwa beta: error: ")
+        assert any(o in err for o in ("--k=", "--omega=", "--D=", "no pulse for", "argument --"))
+
+
+@settings(
+    max_examples=25, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    opt=st.sampled_from(
+        [
+            "--velocity",
+            "--height",
+            "--gravity",
+            "--precompression",
+            "--t-end",
+            "--dt",
+            "--beads",
+            "--sample-interval",
+            "--energy-tolerance",
+            "--max-memory",
+        ]
+    ),
+    value=st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e308", "abc", ""]),
+)
+def test_simulate_fuzz_refused_before_any_work(here, capsys, opt, value):
+    """Meaningless values of the numeric options of simulate: one line naming the option
+    or the limit it breaks, exit 2, nothing written, and no integration run (-o would be
+    written by a run)."""
+    if os.path.exists(here / "run.npz"):  # hypothesis reuses the folder between examples
+        os.remove(here / "run.npz")
+    argv = ["simulate", "--velocity", "1", "--no-progress", "-o", "run.npz", opt, value]
+    rc, out, err = _run(capsys, argv)
+    valid = (("--gravity", "0"), ("--precompression", "0"), ("--energy-tolerance", "1e308"))
+    if (opt, value) in valid + (("--max-memory", "1e308"),):  # valid input: a result
+        assert rc == 0 and os.path.exists(here / "run.npz") and "m/s" in out
+        return
+    assert rc == 2, (argv, err)
+    assert err.count("\n") == 1 and err.startswith("lwa simulate: error: ")
+    assert opt in err or "--max-" in err or "overlap" in err or "did not reach" in err
+    assert not os.path.exists(here / "run.npz") or "did not reach" in err
+
+
+def test_simulate_height_uses_the_chain_gravity(here, capsys):
+    """--height h with --gravity g: impact velocity sqrt(2 g h) (0.98995 m/s for g = 4.9,
+    h = 0.1 m), not the standard g."""
+    argv = SIM + ["--height", "0.1", "--gravity", "4.9", "--beads", "20", "--format", "json"]
+    argv.remove("--velocity"), argv.remove("1")
+    rc, out, _ = _run(capsys, argv)
+    d = json.loads(out)
+    assert rc == 0 and d["velocity_m_per_s"] == pytest.approx(math.sqrt(2 * 4.9 * 0.1), rel=1e-14)
+    assert d["chain"]["gravity_m_per_s2"] == 4.9
