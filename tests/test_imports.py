@@ -23,11 +23,8 @@ def _loaded(code: str) -> set[str]:
         ("import lwa.cli.command as c; c.build_parser()", set()),
         ("import lwa.models as m; m.get_model('m1').predict(m.base.Cell((1, 0.5)))", set()),
         ("import lwa.theory as t; t.beta(0.5)", set()),
-        pytest.param(
-            "import lwa.chain.materials",
-            set(),
-            marks=pytest.mark.xfail(strict=True, reason="lwa.chain imports the kernels"),
-        ),
+        ("import lwa.chain.materials", set()),
+        ("from lwa.chain import hertz_chain, static_state, simulate", set()),
     ],
 )
 def test_light_imports(code, allowed):
