@@ -47,7 +47,7 @@ def package_version() -> str:
 
 @dataclass(eq=False)
 class SimulationResult:
-    """Result of :func:`simulate`. Arrays have one row per sample.
+    """Result of :func:`lwa.chain.simulate`. Arrays have one row per sample.
 
     Attributes
     ----------

@@ -13,7 +13,9 @@ bead) plus the recorded samples (``samples x (n + 1) x 8`` bytes per recorded ar
 ``--max-bead-steps`` (default :data:`MAX_BEAD_STEPS`) or ``--max-memory`` (GB, default
 :data:`MAX_MEMORY_GB`); the message gives the estimate and the option that lifts the limit.
 Times are quoted at :data:`BEAD_STEPS_PER_S` (measured: 2.3e7 bead-steps/s for a
-1000-bead Hertz chain on one core of a loaded 2-core machine; load average 7).
+1000-bead Hertz chain on one core of a loaded 2-core machine, load average 7; again
+2.2e7-2.7e7 with the fused kernels at load 2, whole ``simulate`` calls of 1-2 ms of
+steel:PTFE with the default recording, which dominates the cost).
 
 Hertz range
 -----------
