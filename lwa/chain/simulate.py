@@ -19,12 +19,12 @@ True
 from __future__ import annotations
 
 import math
-import sys
 import time
 import warnings
 
 import numpy as np
 
+from ..progress import progress_bar
 from .io import SimulationResult, package_version
 from .lattice import Chain
 from .methods import METHODS, law_kind, method_coefficients
@@ -167,15 +167,7 @@ def default_t_end(chain: Chain, velocity: float, kick: str = "striker") -> float
 
 
 def _progress_bar(total: int, progress):
-    if progress is None:
-        progress = sys.stderr.isatty()
-    if not progress:
-        return None
-    try:
-        from tqdm import tqdm
-    except ImportError:  # pragma: no cover
-        return None
-    return tqdm(total=total, unit="step", unit_scale=True, leave=False, file=sys.stderr)
+    return progress_bar(total, progress, unit="step", unit_scale=True)
 
 
 def _grow(arr: np.ndarray, rows: int) -> np.ndarray:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 import math
 
-from .parsers import CLIError, finite_json, parse_k
+from .parsers import CLIError, finite_json, parse_k, parse_numbers
 
 __all__ = ["add_cell_arguments", "cell_from_args", "beta_cell", "coeffs_cell"]
 
@@ -42,16 +42,6 @@ def add_cell_arguments(p) -> None:
 MAX_RATIO = 1e12
 
 
-def _numbers(text: str, option: str) -> list[float]:
-    items = text.split(",")
-    try:
-        if any(not t.strip() for t in items):
-            raise ValueError
-        return [float(t) for t in items]
-    except ValueError:
-        raise CLIError(f"{option}={text!r} is not allowed; give comma-separated numbers") from None
-
-
 def cell_from_args(args, k_text: str | None = None):
     """The :class:`~lwa.cell.Cell` of the options, or None when no cell option is given."""
     from ..cell import Cell
@@ -71,8 +61,8 @@ def cell_from_args(args, k_text: str | None = None):
             raise CLIError(str(exc).replace("cell=", "--cell=", 1)) from None
     if args.cell is not None:
         raise CLIError("--cell goes with --materials; with --masses list every bead of the cell")
-    masses = _numbers(args.masses, "--masses")
-    stiff = None if args.stiffness is None else _numbers(args.stiffness, "--stiffness")
+    masses = parse_numbers(args.masses, "--masses")
+    stiff = None if args.stiffness is None else parse_numbers(args.stiffness, "--stiffness")
     k = 1.5 if k_text is None else parse_k(k_text)
     for opt, vals in (("--masses", masses), ("--stiffness", stiff or [1.0])):
         pos = [v for v in vals if v > 0 and math.isfinite(v)]

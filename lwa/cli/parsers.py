@@ -18,6 +18,7 @@ __all__ = [
     "parse_k",
     "parse_exact_k",
     "parse_omega",
+    "parse_numbers",
     "parse_velocities",
     "parse_int",
     "add_model_argument",
@@ -112,6 +113,23 @@ def parse_omega(text: str, option: str = "--omega", positive: bool = False) -> n
             f"(got {float(bad[0])!r})"
         )
     return values
+
+
+def parse_numbers(text: str, option: str, kind=float, what: str = "numbers") -> list:
+    """A comma-separated list of numbers (no empty items): ``--masses 1,1,0.27``.
+
+    Examples
+    --------
+    >>> parse_numbers("1,1,0.27", "--masses")
+    [1.0, 1.0, 0.27]
+    """
+    items = text.split(",")
+    try:
+        if any(not t.strip() for t in items):
+            raise ValueError
+        return [kind(t) for t in items]
+    except ValueError:
+        raise CLIError(f"{option}={text!r} is not allowed; give comma-separated {what}") from None
 
 
 def parse_velocities(text: str, option: str = "--velocities") -> tuple[float, ...]:

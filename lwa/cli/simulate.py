@@ -21,7 +21,7 @@ import sys
 import warnings
 
 from . import limits
-from .parsers import CLIError, finite_json, parse_int, parse_k
+from .parsers import CLIError, finite_json, parse_int, parse_k, parse_numbers
 
 __all__ = ["add_parsers", "run"]
 
@@ -32,25 +32,11 @@ F = kappa delta^k, masses per cell, no gravity). Bad input exits with status 2."
 
 
 def _float_list(text: str, name: str) -> list[float]:
-    items = text.split(",")
-    try:
-        if any(not x.strip() for x in items):
-            raise ValueError
-        return [float(x) for x in items]
-    except ValueError:
-        raise ValueError(f"{name}={text!r} is not allowed; give comma-separated numbers") from None
+    return parse_numbers(text, name)
 
 
 def _int_list(text: str, name: str) -> list[int]:
-    items = text.split(",")
-    try:
-        if any(not x.strip() for x in items):
-            raise ValueError
-        return [int(x) for x in items]
-    except ValueError:
-        raise ValueError(
-            f"{name}={text!r} is not allowed; give comma-separated bead numbers like 13,24"
-        ) from None
+    return parse_numbers(text, name, int, "bead numbers like 13,24")
 
 
 def _configure(p: argparse.ArgumentParser) -> None:

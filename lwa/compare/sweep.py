@@ -7,13 +7,13 @@ a dask ``distributed.Client``); the default is a local process pool.
 from __future__ import annotations
 
 import os
-import sys
 import time
 from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
 
 import numpy as np
 
 from ..models import parse_models
+from ..progress import progress_bar
 from ..validate import check_count, check_k, check_omega, check_positive, check_velocities
 from .predictions import theory_predictions
 from .pulse import DEFAULT_BEADS, DEFAULT_VELOCITIES, check_beads, check_cell, measure_pulse
@@ -73,18 +73,6 @@ def _default_workers() -> int:
     except AttributeError:  # pragma: no cover - not Linux
         n = os.cpu_count() or 1
     return max(1, n)
-
-
-def _progress(total, progress, desc):
-    if progress is None:
-        progress = sys.stderr.isatty()
-    if not progress:
-        return None
-    try:
-        from tqdm import tqdm
-    except ImportError:  # pragma: no cover
-        return None
-    return tqdm(total=total, desc=desc, unit="run", file=sys.stderr, leave=False)
 
 
 def sweep(
@@ -159,7 +147,7 @@ def sweep(
     ]
     n_workers = _default_workers() if workers is None else int(workers)
     n_workers = min(n_workers, len(tasks))
-    bar = _progress(len(tasks), progress, f"lwa compare k={k:g}")
+    bar = progress_bar(len(tasks), progress, desc=f"lwa compare k={k:g}", unit="run")
     t0 = time.perf_counter()
     # the models' predictions (the exact dimer solver takes ~1 s per ratio) are computed in
     # a thread of this process while the runs go to the executor
