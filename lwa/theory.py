@@ -85,9 +85,8 @@ def check_closure(closure) -> str:
 def _mp_function(closure: str, name: str):
     import sympy as sp  # only the mpmath precision path needs SymPy
 
-    from .symbolic.derive import SYMBOLS
-
-    S = SYMBOLS
+    # the symbols the generated expressions are written in (lwa.symbolic.SYMBOLS)
+    S = {n: sp.Symbol(n, positive=True) for n in ("omega", "k", "D")}
     expr = sp.sympify(closed_forms.EXPRESSIONS[closure][name], locals=S)
     return sp.lambdify((S["omega"], S["k"], S["D"]), expr, modules="mpmath")
 

@@ -229,3 +229,27 @@ def test_lwa_beta_cell_errors(argv, text, capsys):
     assert main(["beta", *argv]) == 2
     err = capsys.readouterr().err
     assert text in err and err.count("\n") == 1
+
+
+def test_result_objects_plot_the_data_they_hold():
+    """Derivation.plot draws this derivation's beta(omega) (equal to lwa.theory's closed
+    form), SimulationResult.plot the sensor forces it holds."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from lwa import derive
+    from lwa.chain import nondimensional_chain, simulate
+
+    data = derive("3/2").plot()
+    x, y = data.cube_root_omega, data.curves[("3/2", "m1")]
+    ref = theory.beta(x**3, 1.5, 1.0 + x, "m1")
+    np.testing.assert_allclose(y, ref, rtol=1e-13)
+    np.testing.assert_array_equal(data.lines[0].get_ydata(), y)
+    with pytest.raises(ValueError, match="numeric k"):
+        derive("k").beta_curve()
+    r = simulate(nondimensional_chain([1.0], 20, k=1.5), 1.0, kick="bead1")
+    ax, _ = r.plot([5, 10])
+    assert len(ax.lines) >= 2
+    plt.close("all")

@@ -101,6 +101,15 @@ class SimulationResult:
     wall_time: float = 0.0
     parameters: dict = field(default_factory=dict)
 
+    def plot(self, beads=None, ax=None, **kwargs):
+        """Sensor forces of ``beads`` against time (:func:`lwa.plots.chain.plot_forces`).
+
+        Returns what was drawn (the Axes and the data).
+        """
+        from ..plots.chain import plot_forces
+
+        return plot_forces(self, beads, ax=ax, **kwargs)
+
     @cached_property
     def overlaps(self) -> np.ndarray:
         """Overlaps delta_c(t) of every contact (m), shape (n_s, n+1); column n is the wall."""

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..models import get_model
 
-__all__ = ["BetaFigureData", "beta_curves", "plot_beta"]
+__all__ = ["BetaFigureData", "beta_curves", "plot_beta", "draw_beta"]
 
 
 @dataclass
@@ -69,13 +69,17 @@ def plot_beta(ks=(1.5,), models=("m1",), ax=None, inset=True, r2_max=10.0, n=200
     -------
     BetaFigureData
     """
+    return draw_beta(beta_curves(ks, models, r2_max, n), ax=ax, inset=inset, r2_max=r2_max)
+
+
+def draw_beta(data: BetaFigureData, ax=None, inset=True, r2_max=10.0) -> BetaFigureData:
+    """Draw the curves of a :class:`BetaFigureData` (the layer under :func:`plot_beta`)."""
     import matplotlib.pyplot as plt
 
-    data = beta_curves(ks, models, r2_max, n)
     if ax is None:
         _, ax = plt.subplots(figsize=(6.4, 4.4))
     for (k, c), y in data.curves.items():
-        label = f"k = {k:g}, model {c}"
+        label = f"k = {k:g}, model {c}" if isinstance(k, float) else f"k = {k}, {c}"
         (line,) = ax.plot(data.cube_root_omega, y, label=label)
         data.lines.append(line)
     ax.set_xlabel(r"$\omega^{1/3} = R_2/R_1$")

@@ -90,6 +90,34 @@ class Derivation:
     wave: TravellingWave | None = field(default=None, repr=False)
     beta_omega: sp.Expr | None = None
 
+    def beta_curve(self, r2_max: float = 10.0, n: int = 2001):
+        """beta of this derivation on the paper's Fig. beta_fig1 axes (R1 = 1, R2 =
+        omega^(1/3), equal densities, D = R1 + R2), as a
+        :class:`lwa.plots.theory.BetaFigureData` (numeric k only; NaN where no arch)."""
+        import numpy as np
+
+        from ..plots.theory import BetaFigureData
+
+        if self.beta_omega is None or not self.k.is_number:
+            raise ValueError(
+                f"k={self.k}: beta(omega) needs a numeric k and order >= 4 (got order {self.order})"
+            )
+        f = sp.lambdify((SYMBOLS["omega"], SYMBOLS["D"]), self.beta_omega, "numpy")
+        x = np.linspace(0.0, r2_max, n)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            y = np.asarray(f(x**3 + 0j, 1.0 + x), dtype=complex)
+        beta = np.where(np.abs(y.imag) <= 1e-12 * np.abs(y.real), y.real, np.nan)
+        return BetaFigureData(x, {(str(self.k), self.closure): beta})
+
+    def plot(self, ax=None, inset: bool = True, r2_max: float = 10.0):
+        """Fig. beta_fig1 for this derivation (:func:`lwa.plots.theory.draw_beta`).
+
+        Returns the :class:`~lwa.plots.theory.BetaFigureData` drawn.
+        """
+        from ..plots.theory import draw_beta
+
+        return draw_beta(self.beta_curve(r2_max), ax=ax, inset=inset, r2_max=r2_max)
+
     def subs(self, **values) -> dict:
         """The main quantities with numbers (or expressions) substituted.
 

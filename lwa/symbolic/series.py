@@ -23,6 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 
+import numpy as np
 import sympy as sp
 from sympy.polys.rings import PolyElement, ring
 
@@ -50,11 +51,16 @@ def normalise_k(k) -> sp.Expr:
     3/2
     >>> normalise_k("5/2")
     5/2
+    >>> import numpy as np
+    >>> normalise_k(np.float64(2.5)), normalise_k(np.int64(2))
+    (5/2, 2)
     """
     if isinstance(k, sp.Symbol):
         return sp.Symbol("k", positive=True)
-    if isinstance(k, bool):
+    if isinstance(k, (bool, np.bool_)):
         raise ValueError(f"k={k!r}: the contact exponent must be a number > 1 or a Symbol")
+    if isinstance(k, (np.floating, np.integer)):  # numpy scalars: their Python value
+        k = k.item()
     try:
         if isinstance(k, float):
             value = sp.Rational(repr(k))
