@@ -144,7 +144,14 @@ def test_cli_nondimensional_text(capsys):
         ]
     )
     assert rc == 0
-    assert "speed" in capsys.readouterr().out
+    text = capsys.readouterr().out
+    argv = ["--k", "2", "--masses", "1,0.5", "--beads", "60", "--velocity", "1", "--no-wall"]
+    assert main([*argv, "--sensors", "10,30", "--stop-at-bead", "40", "--format", "json"]) == 0
+    d = json.loads(capsys.readouterr().out)
+    # the text prints the numbers of the JSON summary, in the non-dimensional units
+    assert f"speed       : {d['speed_m_per_s']:.4g} D per time unit" in text
+    assert f"peak dynamic force {d['peak_force_N'][0]:.4g} (non-dimensional force)" in text
+    assert 0.7 < d["speed_m_per_s"] < 0.85  # measured 0.7673 D per time unit
 
 
 @pytest.mark.parametrize(

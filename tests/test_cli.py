@@ -63,10 +63,16 @@ def test_coeffs_numeric(capsys):
 
 
 def test_coeffs_text_and_latex(capsys):
+    import sympy as sp
+
+    from lwa import derive
+
+    d = derive("2", 5)
     rc, out, _ = run(capsys, "coeffs", "--k", "2", "--format", "latex")
-    assert rc == 0 and "\\begin{align*}" in out
+    assert rc == 0 and out.startswith("\\begin{align*}")
+    assert f"b_{{2}} &= {sp.latex(d.b[2])}" in out
     rc, out, _ = run(capsys, "coeffs", "--k", "2", "--order", "5")
-    assert rc == 0 and "b5" in out
+    assert rc == 0 and f"b5 = {d.b[5]}" in out
 
 
 def test_beta_monomer(capsys):
