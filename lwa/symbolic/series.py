@@ -99,6 +99,10 @@ class Algebra:
     order: int
     k: sp.Expr
 
+    def __reduce__(self):
+        # pickled by its inputs; the ring (a cached property) is rebuilt on first use
+        return (Algebra, (self.order, self.k))
+
     @cached_property
     def symbols(self):
         """Generators: D, r_2..r_{N+1}, b_2..b_N, m1, m2 (and k when symbolic)."""
