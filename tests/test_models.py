@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from lwa import theory
 from lwa.cell import Cell
+from lwa.measure import fwhm
 from lwa.models import Model, get_model, model_names, parse_models, register, unregister
 from lwa.validate import check_k, check_masses, check_stiffness
 
@@ -116,8 +117,9 @@ def test_profile_is_the_arch_with_its_fwhm(omega, k):
     v = m.profile(xi, cell, Vs)
     peak = p.amplitude_constant * Vs ** (2 / (k - 1))
     assert v.max() == pytest.approx(peak, rel=1e-12)
-    above = xi[v >= v.max() / 2]
-    assert above[-1] - above[0] == pytest.approx(p.fwhm_strain, abs=2 * (xi[1] - xi[0]))
+    # half-maximum crossings interpolated linearly: error O(dx^2) ~ 1e-10 here
+    i = int(np.argmax(v))
+    assert fwhm(xi, v, i, v[i]) == pytest.approx(p.fwhm_strain, rel=1e-8)
 
 
 # -- a toy model plugs in everywhere without touching another file ----------------------
