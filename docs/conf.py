@@ -77,24 +77,24 @@ templates_path = []
 # targets, which public docstrings name but the reference documents under another path:
 nitpicky = True
 nitpick_ignore = [
-    # lwa/symbolic/* (being restructured): documented as lwa.symbolic.<name> from the
-    # package's __all__, referenced by their submodule paths or unqualified
+    # lwa.symbolic: documented as lwa.symbolic.<name> from the package's __all__,
+    # referenced by their submodule paths or unqualified
     ("py:data", "SYMBOLS"),
     ("py:class", "CellConsistency"),
     # lwa.chain: helpers outside lwa.chain's __all__, named from its docstrings
     ("py:func", "shortest_period"),
     ("py:data", "DEFAULT_STEPS_PER_PERIOD"),
-    # lwa/models (new): an attribute listed in a numpydoc "Attributes" section (no target of
+    # lwa.models: an attribute listed in a numpydoc "Attributes" section (no target of
     # its own), an unqualified function of lwa.models, a submodule path of lwa.symbolic and
     # lwa.symbolic.CLOSURES (data without a docstring, so autodoc gives it no entry)
     ("py:attr", "Prediction.extra"),
     ("py:func", "register"),
     ("py:data", "lwa.symbolic.CLOSURES"),
-    # lwa/compare (new package): Sweep.models is a field listed under "Attributes"
+    # lwa.compare: Sweep.models is a field listed under "Attributes"
     ("py:attr", "models"),
 ]
 # any reference into lwa.symbolic's submodules (lwa.symbolic.cell, .travelling.<name>, ...):
-# the package documents its __all__ only, and its layout is still changing
+# the package documents its __all__ only
 nitpick_ignore_regex = [(r"py:(mod|func|class|data)", r"lwa\.symbolic\.[a-z_]+(\.\w+)?")]
 language = "en"
 add_module_names = False
@@ -144,31 +144,6 @@ html_theme_options = {
 }
 html_static_path = []
 html_show_sourcelink = False
-
-
-# -- docstrings that are not valid reST, in modules this site must not edit ------------------
-# lwa/compare.py is being restructured; two of its docstrings write |x| for an absolute
-# value, which reST reads as an undefined substitution (an ERROR under -W). Until they are
-# rewritten, escape the bars in exactly these docstrings (nothing else is touched).
-_ESCAPE_BARS = {
-    "lwa.compare": "|change| in the 'settled' paragraph",
-    "lwa.compare.Sweep.worst": "|relative error|",
-    # lwa/symbolic/* (being rewritten)
-    "lwa.symbolic.cell_numeric.CellPrediction": "|coefficient| in 'Attributes'",
-}
-
-
-def _escape_bars(app, what, name, obj, options, lines):
-    where = f"{getattr(obj, '__module__', '')}.{getattr(obj, '__qualname__', '')}"
-    if name in _ESCAPE_BARS or where in _ESCAPE_BARS:
-        # outside ``literals`` only: the even pieces of a line split at ``
-        lines[:] = [
-            "``".join(
-                piece if i % 2 else piece.replace("|", r"\|")
-                for i, piece in enumerate(line.split("``"))
-            )
-            for line in lines
-        ]
 
 
 # -- the top-level page: a table of lwa's names, each linked to where it is documented ------
@@ -235,7 +210,6 @@ def _toplevel_always_outdated(app, env, added, changed, removed):
 
 
 def setup(app):
-    app.connect("autodoc-process-docstring", _escape_bars)
     app.connect("source-read", _add_toplevel_table)
     app.connect("env-get-outdated", _toplevel_always_outdated)
 

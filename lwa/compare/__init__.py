@@ -49,7 +49,7 @@ window contact has seen the whole pulse go by). The state is sampled at every ti
   shape error alone).
 * **Settling**: the window is cut in two halves and every quantity re-measured in each;
   ``settle`` holds the relative changes (second half minus first, over the mean).
-  ``settled`` requires |change| < 1 % for the strain FWHM and for
+  ``settled`` requires an absolute change below 1 % for the strain FWHM and for
   ``B / V_s^(2/(k-1))``, a wake (largest mean-profile value outside the main hump)
   below half the peak, and a ``split`` (relative difference of the FWHMs of the two
   kinds of contact) below 20 % (above it one kind sees a second hump above half maximum:

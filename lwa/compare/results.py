@@ -243,7 +243,7 @@ class Sweep:
     def worst(
         self, quantity: str, labelling: str, model: str, settled_only: bool = True
     ) -> tuple[float, float]:
-        """``(omega, error)`` of the largest |relative error| over the sweep.
+        """``(omega, error)`` of the largest absolute relative error over the sweep.
 
         Only omegas whose pulse settled count unless ``settled_only=False``; NaN, NaN if
         the theory exists at none of them.

@@ -64,7 +64,7 @@ class CellPrediction:
     G, H, I : float
         Coefficients of eq4 in units of D^2.
     odd_term : float
-        Largest |coefficient| of the D^1 correction this closure adds to eq4 (dropped
+        Largest absolute coefficient of the D^1 correction this closure adds to eq4 (dropped
         from the travelling wave); 0 for the sum closure, the dimer and cells
         mirror-symmetric about bead 1.
     shares : tuple of float
