@@ -148,37 +148,12 @@ class Derivation:
         return out
 
 
-def _engine_version() -> str:
-    """Digest of the engine's source (series, consistency, pde, travelling, derive): a
-    changed engine never reads a disk-cache entry written by another."""
-    import hashlib
-    from pathlib import Path
-
-    here = Path(__file__).parent
-    h = hashlib.sha256()
-    for name in ("series.py", "consistency.py", "pde.py", "travelling.py", "derive.py"):
-        h.update((here / name).read_bytes())
-    return "dimer-" + h.hexdigest()[:16]
-
-
 @lru_cache(maxsize=128)
 def _derive_cached(k: sp.Expr, order: int, closure: str) -> Derivation:
-    import os
-
-    from . import cell_cache
-
-    use_disk = os.environ.get("LWA_NO_CACHE", "") in ("", "0")
-    if use_disk:
-        digest = cell_cache.key(
-            (SYMBOLS["m1"], SYMBOLS["m2"]), None, k, order, closure, _engine_version()
-        )
-        hit = cell_cache.load(digest)
-        if isinstance(hit, Derivation):
-            return hit
-    d = _derive_fresh(k, order, closure)
-    if use_disk:
-        cell_cache.store(digest, d)
-    return d
+    # memoised in the process only: an unpickled SymPy expression can print in another
+    # (equal) form, e.g. 1 - 3*p/2 for -(3*p - 2)/2, so a disk cache would make the
+    # generated files and the printed results depend on the cache's state
+    return _derive_fresh(k, order, closure)
 
 
 def _derive_fresh(k: sp.Expr, order: int, closure: str) -> Derivation:
@@ -224,10 +199,7 @@ def derive(k="k", order: int = 4, closure: str = "m1") -> Derivation:
     Returns
     -------
     Derivation
-        Memoised per ``(k, order, closure)`` in the process and on disk
-        (:mod:`lwa.symbolic.cell_cache`: ``$LWA_CACHE_DIR`` or ``~/.cache/lwa/derivations``,
-        keyed by the inputs, a digest of the engine's source and the SymPy version; safe
-        to delete; ``LWA_NO_CACHE=1`` turns it off).
+        Memoised per ``(k, order, closure)`` in the process.
 
     Examples
     --------
