@@ -51,62 +51,10 @@ __all__ = [
 ]
 
 
-def _verlet():
-    return np.array([0.5, 0.5]), np.array([1.0])
-
-
-def _yoshida4():
-    w1 = 1.0 / (2.0 - 2.0 ** (1.0 / 3.0))
-    w0 = -(2.0 ** (1.0 / 3.0)) * w1
-    return (np.array([w1 / 2, (w1 + w0) / 2, (w0 + w1) / 2, w1 / 2]), np.array([w1, w0, w1]))
-
-
-def _bm4():
-    # Blanes & Moan, J. Comput. Appl. Math. 142 (2002) 313, SRKN_6^b (b: kicks, a: drifts)
-    b1, b2, b3 = 0.0829844064174052, 0.396309801498368, -0.0390563049223486
-    b4 = 1.0 - 2.0 * (b1 + b2 + b3)
-    a1, a2 = 0.245298957184271, 0.604872665711080
-    a3 = 0.5 - (a1 + a2)
-    return (np.array([b1, b2, b3, b4, b3, b2, b1]), np.array([a1, a2, a3, a3, a2, a1]))
-
-
-#: Available integrators: name -> (order, force evaluations per step).
-METHODS = {"verlet": (2, 1), "yoshida4": (4, 3), "bm4": (4, 6)}
-
-
-def method_coefficients(method: str) -> tuple[np.ndarray, np.ndarray]:
-    """Kick and drift coefficients (kicks has one more entry than drifts)."""
-    table = {"verlet": _verlet, "yoshida4": _yoshida4, "bm4": _bm4}
-    if method not in table:
-        raise ValueError(
-            f"method={method!r} is not allowed; choose one of {', '.join(sorted(table))}"
-        )
-    return table[method]()
-
-
-def law_kind(k: float) -> int:
-    """0 for k = 3/2, 1 for k = 2, 2 for a general exponent."""
-    if k == 1.5:
-        return 0
-    if k == 2.0:
-        return 1
-    return 2
-
-
-def contact_forces_numpy(u: np.ndarray, A: np.ndarray, k: float, wall: bool) -> np.ndarray:
-    """Contact forces F_c (N) for displacements ``u`` of shape (..., n+1), plain numpy."""
-    u = np.asarray(u, float)
-    lower = np.concatenate([u[..., 1:], np.zeros(u.shape[:-1] + (1,))], axis=-1)
-    d = np.maximum(u - lower, 0.0)
-    return A * d**k
-
-
-def potential_energy_numpy(u: np.ndarray, A: np.ndarray, k: float) -> np.ndarray:
-    """Elastic energy sum_c A_c delta_c^(k+1)/(k+1) (J), plain numpy."""
-    u = np.asarray(u, float)
-    lower = np.concatenate([u[..., 1:], np.zeros(u.shape[:-1] + (1,))], axis=-1)
-    d = np.maximum(u - lower, 0.0)
-    return np.sum(A * d ** (k + 1) / (k + 1), axis=-1)
+# the integrator tables and the numpy reference forces are the same data today: taken from
+# lwa (only the kernels below are the old code)
+from lwa.chain.methods import METHODS, law_kind, method_coefficients  # noqa: E402
+from lwa.chain.statics import contact_forces_numpy, potential_energy_numpy  # noqa: E402
 
 
 @njit(cache=False, inline="always")
