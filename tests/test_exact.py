@@ -279,3 +279,13 @@ def test_cli_antiresonances_json(capsys):
     for a in out["antiresonances"]:
         assert a["measure"] == "residual" and a["residual"] < 1e-8
     assert "antiresonances" in out["conventions"]
+
+
+def test_cli_text_prints_no_numbers_for_a_missing_wave(capsys):
+    """Away from an anti-resonance the text names the residual and prints no NaN widths."""
+    from lwa.cli import main
+
+    assert main(["exact", "--k", "3/2", "--omega", "0.5"]) == 0
+    out = capsys.readouterr().out
+    assert "exists = False" in out and "nan" not in out and "fwhm_strain" not in out
+    assert "residual             0.0456" in out  # measured: 0.0456 (tail 0.0735 of the peak)

@@ -172,11 +172,13 @@ def run(args) -> int:
         print(json.dumps(_json(out), indent=2))
     else:
         print(f"exact travelling wave, k = {k:g}, omega = {omega:g}: exists = {out['exists']}")
-        if not out["exists"]:
+        if not out["exists"]:  # no wave: no width or amplitude to print
             print(f"  {out['reason']}")
-        for key in ("fwhm_strain", "fwhm_force"):
-            print(f"  {key:20s} {out[key]:.10g} D")
-        print(f"  {'amplitude_constant':20s} {out['amplitude_constant']:.10g}  (B / V_s^(2/(k-1)))")
+        else:
+            for key in ("fwhm_strain", "fwhm_force"):
+                print(f"  {key:20s} {out[key]:.10g} D")
+            amp = out["amplitude_constant"]
+            print(f"  {'amplitude_constant':20s} {amp:.10g}  (B / V_s^(2/(k-1)))")
         print(f"  {'residual':20s} {out['residual']:.3g}")
         print(f"  {'tail_amplitude':20s} {out['tail_amplitude']:.3g}")
         if "energy" in out:
