@@ -287,5 +287,8 @@ def test_cli_text_prints_no_numbers_for_a_missing_wave(capsys):
 
     assert main(["exact", "--k", "3/2", "--omega", "0.5"]) == 0
     out = capsys.readouterr().out
-    assert "exists = False" in out and "nan" not in out and "fwhm_strain" not in out
+    import re
+
+    assert "exists = False" in out and "fwhm_strain" not in out
+    assert re.search(r"\bnan\b", out) is None
     assert "residual             0.0456" in out  # measured: 0.0456 (tail 0.0735 of the peak)
