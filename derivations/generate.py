@@ -122,6 +122,23 @@ DOCS = {
 }
 
 
+def _write_or_check(renders: dict, check: bool) -> int:
+    """Write each ``{path: render}`` (or, with ``check``, compare); 1 if any copy is stale."""
+    stale = []
+    for path, render in renders.items():
+        text = render()
+        if check:
+            if not path.exists() or path.read_text() != text:
+                stale.append(path.name)
+        else:
+            path.write_text(text)
+            print(f"wrote {path}")
+    if stale:
+        print("stale: " + ", ".join(stale), file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--check", action="store_true", help="compare instead of writing")
@@ -159,20 +176,7 @@ def main(argv=None) -> int:
         if flag
     ]
     if docs:
-        stale = []
-        for name in docs:
-            text = DOCS[name]()
-            path = HERE / name
-            if args.check:
-                if not path.exists() or path.read_text() != text:
-                    stale.append(name)
-            else:
-                path.write_text(text)
-                print(f"wrote {path}")
-        if stale:
-            print("stale: " + ", ".join(stale), file=sys.stderr)
-            return 1
-        return 0
+        return _write_or_check({HERE / name: DOCS[name] for name in docs}, args.check)
     if args.derivation:
         text = derivation_markdown(args.k, args.order, args.closure)
         if args.output:
@@ -189,20 +193,7 @@ def main(argv=None) -> int:
             path.write_text(render(ks=(args.k,), order=args.order))
             print(f"wrote {path}")
         return 0
-    stale = []
-    for name, render in FILES.items():
-        text = render()
-        path = ROOT / name
-        if args.check:
-            if not path.exists() or path.read_text() != text:
-                stale.append(name)
-        else:
-            path.write_text(text)
-            print(f"wrote {path}")
-    if stale:
-        print("stale: " + ", ".join(stale), file=sys.stderr)
-        return 1
-    return 0
+    return _write_or_check({ROOT / name: render for name, render in FILES.items()}, args.check)
 
 
 if __name__ == "__main__":
