@@ -34,9 +34,21 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from sympy.core.mul import _keep_coeff
+from sympy.polys.polyutils import _sort_gens
+from sympy.polys.rings import ring
+
 from .series import Algebra
 
-__all__ = ["ConsistencyResult", "OrderResult", "solve_consistency", "leading_order", "monomial"]
+__all__ = [
+    "ConsistencyResult",
+    "OrderResult",
+    "RingData",
+    "leading_order",
+    "monomial",
+    "solve_consistency",
+    "solve_consistency_reference",
+]
 
 
 def monomial(powers: dict[int, int], k) -> sp.Expr:
@@ -101,6 +113,9 @@ class ConsistencyResult:
     rho1: dict  # {n: expr in r's}: coefficient of D^(k+n) u_x^k in R1 (b's substituted)
     rho2: dict  # same for R2
     algebra: Algebra = field(repr=False, compare=False, default=None)
+    #: the same series in polynomial arithmetic (:class:`RingData`); None when the result
+    #: was obtained otherwise (reference route, disk cache)
+    ring_data: RingData | None = field(repr=False, compare=False, default=None)
 
     @property
     def leftovers(self) -> dict:
@@ -186,8 +201,185 @@ def _by_r_monomial(A: Algebra, p) -> dict:
     return {key: sp.Add(*terms) for key, terms in groups.items()}
 
 
+def _lattice_series(A: Algebra):
+    """``E = m2 S rho1 - m1 rho2``, rho1 and rho2 as truncated series (ring elements)."""
+    order = A.order
+    e_plus, e_minus, f_plus = _compressions(A)
+    Pp, Pm, Fp = _power_k(A, e_plus), _power_k(A, e_minus), _power_k(A, f_plus)
+    rho1 = Pp - Pm  # R1 / (D^k u_x^k)
+    rho2 = Fp - Pp  # R2 / (D^k u_x^k)
+    m1, m2 = A.gens["m1"], A.gens["m2"]
+    # S rho1 = sum_j b_j (D d/dx)^j rho1, with b_0 = 1
+    S_rho1 = rho1
+    term = rho1
+    for j in range(1, order):
+        term = A.D_dx(term)
+        S_rho1 += A.b(j) * term
+    return A.truncate(m2 * S_rho1 - m1 * rho2), rho1, rho2
+
+
+@dataclass(frozen=True)
+class RingData:
+    """A derivation's series in polynomial arithmetic over the field of the masses.
+
+    Attributes
+    ----------
+    field : sympy.polys.domains.FractionField
+        ``QQ(m1, m2)``, or ``QQ(m1, m2, k)`` for a symbolic exponent.
+    ring : sympy.polys.rings.PolyRing
+        Polynomials in the normalised derivatives r_2..r_{N+1} over ``field``.
+    b : dict
+        ``{n: b_n}`` as elements of ``field``.
+    rho1, rho2 : dict
+        ``{n: coefficient of D^(k+n) u_x^k in R1 (R2)}`` as elements of ``ring``.
+    k, m1, m2
+        The exponent and the masses as elements of ``field``.
+    """
+
+    field: object
+    ring: object
+    b: dict
+    rho1: dict
+    rho2: dict
+    k: object
+    m1: object
+    m2: object
+
+
+class _Evaluator:
+    """Values in ``QQ(m1, m2[, k])`` of the coefficients of a series of :class:`Algebra`
+    once the consistency coefficients b_j are known (the ring route of the solve).
+
+    The field's generators are in SymPy's default order (k, m1, m2), so that the factors
+    of :meth:`factored` are normalised exactly as ``sympy.factor`` normalises them."""
+
+    def __init__(self, A: Algebra):
+        N = A.order
+        self.N = N
+        rest = list(A.symbols[2 * N :])  # m1, m2 (and k) follow D, r_2..r_{N+1}, b_2..b_N
+        gens = _sort_gens(rest)
+        self.perm = [rest.index(g) for g in gens]
+        self.field = sp.QQ.frac_field(*gens)
+        F = self.field.field
+        self.F, self.P = F, F.ring
+        self.gens = dict(zip((str(s) for s in gens), F.gens))
+        self.b = {}  # {n: value in F}, n >= 2 (b_1 = 1 is not a generator)
+        self._pow: dict = {}
+        self._den: dict = {}
+        self._fid: dict = {}
+        self._factors: list = []
+        self._fpow: dict = {}
+
+    def _den_factors(self, j: int):
+        """Irreducible factors of the denominator of b_j as ``{factor id: exponent}`` and
+        its constant (registered once, so that common denominators need no gcd)."""
+        c, fl = self.b[j].denom.factor_list()
+        out = {}
+        for f, e in fl:
+            key = tuple(sorted(f.items()))
+            if key not in self._fid:
+                self._fid[key] = len(self._factors)
+                self._factors.append(f)
+            out[self._fid[key]] = e
+        return c, out
+
+    def bpow(self, j: int, e: int):
+        """``(numerator over the constant of the denominator, {factor id: exponent})`` of
+        ``b_j**e``: ``b_j**e = numerator / prod factor**exponent``."""
+        key = (j, e)
+        if key not in self._pow:
+            if j not in self._den:
+                self._den[j] = self._den_factors(j)
+            c, fac = self._den[j]
+            num = self.b[j].numer ** e * self.P.domain.quo(self.P.domain.one, c**e)
+            self._pow[key] = (num, {i: a * e for i, a in fac.items()})
+        return self._pow[key]
+
+    def _factor_pow(self, i: int, e: int):
+        key = (i, e)
+        if key not in self._fpow:
+            self._fpow[key] = self._factors[i] ** e
+        return self._fpow[key]
+
+    def split(self, p) -> dict:
+        """``{r-exponents: {b-exponents: {mass/k exponents: rational}}}`` of a ring element
+        without D, in the order of first appearance of each r-monomial."""
+        N, perm = self.N, self.perm
+        out: dict = {}
+        for mon, c in p.items():
+            masses = mon[2 * N :]
+            inner = out.setdefault(mon[1 : 1 + N], {}).setdefault(mon[1 + N : 2 * N], {})
+            inner[tuple(masses[i] for i in perm)] = c
+        return out
+
+    def value(self, groups: dict, unknown: int | None = None):
+        """``(alpha, beta)`` with ``groups = alpha + beta * b_unknown`` after substituting
+        every known b (``beta`` is zero when ``unknown`` is None).
+
+        The terms are brought to their least common denominator, a product of the
+        registered irreducible factors of the b's denominators, summed as polynomials and
+        cancelled once (instead of a gcd after every addition of fractions)."""
+        F, P = self.F, self.P
+        acc: list[list] = [[], []]
+        for bexp, masses in groups.items():
+            num, den, lin = P(masses), {}, 0
+            for i, e in enumerate(bexp):
+                if not e:
+                    continue
+                j = i + 2
+                if j == unknown and e == 1:
+                    lin = 1
+                elif j in self.b:
+                    nb, db = self.bpow(j, e)
+                    num = num * nb
+                    for f, a in db.items():
+                        den[f] = den.get(f, 0) + a
+                else:  # pragma: no cover - E at D^(k+n) is linear in b_(n+1), free of the rest
+                    raise RuntimeError(f"b{j}**{e} is not known at this order")
+            acc[lin].append((num, den))
+        out = []
+        for terms in acc:
+            lcd: dict = {}
+            for _, den in terms:
+                for f, a in den.items():
+                    lcd[f] = max(lcd.get(f, 0), a)
+            total = P.zero
+            for num, den in terms:
+                for f, a in lcd.items():
+                    if a > den.get(f, 0):
+                        num = num * self._factor_pow(f, a - den.get(f, 0))
+                total += num
+            denom = P.one
+            for f, a in lcd.items():
+                denom = denom * self._factor_pow(f, a)
+            out.append(F.new(total, denom) if total else F.zero)
+        return out[0], out[1]
+
+    def factored(self, v) -> sp.Expr:
+        """``sympy.factor`` of a field element, computed on its numerator and denominator
+        (the same expression tree as ``sympy.factor(v.as_expr())``)."""
+        if not v:
+            return sp.Integer(0)
+        cn, fn = v.numer.factor_list()
+        cd, fd = v.denom.factor_list()
+        dom = self.P.domain
+        coeff = dom.to_sympy(dom.quo(cn, cd))
+        factors = [f.as_expr() ** e for f, e in fn] + [f.as_expr() ** -e for f, e in fd]
+        return _keep_coeff(coeff, sp.Mul(*factors))
+
+
+def _r_key(rexp) -> tuple:
+    return tuple((i + 2, e) for i, e in enumerate(rexp) if e)
+
+
 def solve_consistency(k, order: int = 4) -> ConsistencyResult:
     """Solve the consistency condition E = 0 order by order for b_1..b_N.
+
+    The series are polynomials with rational coefficients (:class:`Algebra`); at each
+    order the known b's are substituted in exact rational-function arithmetic over
+    ``QQ(m1, m2[, k])`` and only the final coefficients are converted to SymPy
+    expressions (factored). :func:`solve_consistency_reference` is the same solve by
+    expression rewriting; both return the same expressions.
 
     Parameters
     ----------
@@ -208,18 +400,81 @@ def solve_consistency(k, order: int = 4) -> ConsistencyResult:
     (m1/(m1 + m2), (2*m1 - m2)/(3*(m1 + m2)))
     """
     A = Algebra(order, k)
-    e_plus, e_minus, f_plus = _compressions(A)
-    Pp, Pm, Fp = _power_k(A, e_plus), _power_k(A, e_minus), _power_k(A, f_plus)
-    rho1 = Pp - Pm  # R1 / (D^k u_x^k)
-    rho2 = Fp - Pp  # R2 / (D^k u_x^k)
-    m1, m2 = A.gens["m1"], A.gens["m2"]
-    # S rho1 = sum_j b_j (D d/dx)^j rho1, with b_0 = 1
-    S_rho1 = rho1
-    term = rho1
-    for j in range(1, order):
-        term = A.D_dx(term)
-        S_rho1 += A.b(j) * term
-    E = A.truncate(m2 * S_rho1 - m1 * rho2)
+    E, rho1, rho2 = _lattice_series(A)
+    ev = _Evaluator(A)
+    syms = {str(s): s for s in A.symbols}
+    rsyms = [syms[f"r{n}"] for n in range(2, order + 2)]
+    eq0, b1 = leading_order(A.k)
+    bvals = {1: b1}
+    orders = [OrderResult(0, "b1", eq0, b1, {})]
+    target_of = {n: tuple(1 if i == n - 1 else 0 for i in range(order)) for n in range(1, order)}
+    for n in range(1, order):
+        groups = ev.split(A.coeff_D(E, n))
+        unknown = n + 1
+        bsym = syms[f"b{unknown}"]
+        values = {rexp: ev.value(g, unknown) for rexp, g in groups.items()}
+        alpha, beta = values.pop(target_of[n], (ev.F.zero, ev.F.zero))
+        if not beta:  # pragma: no cover - the coefficient of b_{n+1} is 2k(m1+m2)
+            raise RuntimeError(f"could not solve order D^(k+{n}) for b{unknown}")
+        sol_f = -alpha / beta
+        ev.b[unknown] = sol_f
+        sol = ev.factored(sol_f)
+        bvals[unknown] = sol
+        left = {}
+        for rexp, (a, c) in values.items():
+            v = a + c * sol_f
+            if v:
+                left[monomial(dict(_r_key(rexp)), A.k)] = ev.factored(v)
+        equation = sp.factor(alpha.as_expr() + beta.as_expr() * bsym)
+        orders.append(OrderResult(n, f"b{unknown}", equation, sol, left))
+
+    Rr = ring([str(s) for s in rsyms], ev.field)[0]
+
+    def coeffs(series):
+        exprs, elems = {}, {}
+        for n in range(0, order):
+            expr = sp.Integer(0)
+            terms = {}
+            for rexp, g in ev.split(A.coeff_D(series, n)).items():
+                v = ev.value(g)[0]
+                if not v:
+                    continue
+                terms[rexp] = v
+                c = ev.factored(v)
+                for i, e in _r_key(rexp):
+                    c *= rsyms[i - 2] ** e
+                expr += c
+            exprs[n] = sp.expand(expr)
+            elems[n] = Rr(terms)
+        return exprs, elems
+
+    (rho1_e, rho1_r), (rho2_e, rho2_r) = coeffs(rho1), coeffs(rho2)
+    g = ev.gens
+    data = RingData(
+        field=ev.field,
+        ring=Rr,
+        b={1: ev.F.one} | dict(ev.b),
+        rho1=rho1_r,
+        rho2=rho2_r,
+        k=g["k"] if "k" in g else ev.F(A.k),
+        m1=g["m1"],
+        m2=g["m2"],
+    )
+    return ConsistencyResult(A.k, order, bvals, tuple(orders), rho1_e, rho2_e, A, data)
+
+
+def solve_consistency_reference(k, order: int = 4) -> ConsistencyResult:
+    """:func:`solve_consistency` by expression rewriting (the reference route).
+
+    Each coefficient is turned into a SymPy expression, the known b's are substituted
+    with ``subs`` and the result is cancelled and factored. Slower than the default
+    route by a factor that grows with the order; kept so that the two implementations
+    can be compared (``tests/test_symbolic.py``) and timed
+    (``benchmarks/bench_symbolic.py``). Same parameters and result, minus the ring data
+    that lets :func:`lwa.symbolic.pde.reduce_pde` stay in polynomial arithmetic.
+    """
+    A = Algebra(order, k)
+    E, rho1, rho2 = _lattice_series(A)
 
     syms = {str(s): s for s in A.symbols}
     rsyms = [syms[f"r{n}"] for n in range(2, order + 2)]
