@@ -7,7 +7,10 @@ registered model of the pulse (:mod:`lwa.models`), lengths in units of D.
 from __future__ import annotations
 
 import json
+import re
 import sys
+from fractions import Fraction
+from pathlib import Path
 
 import numpy as np
 
@@ -75,9 +78,78 @@ def _plain(expr) -> str:
     return text.replace("I", "sqrt(-1)") if expr.has(sp.I) else text
 
 
+def _exact_k_text(text: str) -> str | None:
+    """``str(normalise_k(text))`` for ``"k"``, an integer, ``p/q`` or a plain decimal, read
+    without SymPy; None for anything else or for a k the engine refuses (the full parser
+    then gives the answer or the error)."""
+    t = text.strip()
+    if t == "k":
+        return "k"
+    if not re.fullmatch(r"[0-9]+(/[0-9]+|\.[0-9]+)?", t):
+        return None
+    try:
+        value = Fraction(t)
+    except (ValueError, ZeroDivisionError):
+        return None
+    if not value > 1 or 1 / (value - 1) > 200:
+        return None
+    return str(value)
+
+
+def _shipped_printed(k_text: str, closure: str) -> dict | None:
+    """The printed strings of ``derive(k, 4, closure)`` from the shipped table
+    lwa/symbolic/generated/coefficients.json (``str`` forms only), or None."""
+    path = Path(__file__).resolve().parents[1] / "symbolic" / "generated" / "coefficients.json"
+    try:
+        data = json.loads(path.read_text(encoding="utf-8"))
+        entry = data["tables"][k_text][closure]
+    except (OSError, ValueError, KeyError):
+        return None
+    if data.get("order") != 4:
+        return None
+    names = [n for n in entry if n.startswith("b") and n[1:].isdigit()]
+    names.append("tau")
+    names += ["G", "H", "I", "p1", "p2", "a", "mu", "eta", "sigma", "s", "beta", "B"]
+    names.append("beta_omega")
+    residuals = [
+        [int(n), m, c, None, None] for n, left in entry["residuals"].items() for m, c in left.items()
+    ]
+    return {"str": {n: entry[n] for n in names}, "latex": None, "residuals": residuals}
+
+
+def _coeffs_fast(args) -> int | None:
+    """Print ``lwa coeffs`` from the disk cache or, for the tables shipped with the
+    package (order 4), from lwa/symbolic/generated/coefficients.json, without importing
+    SymPy. None when neither holds the answer (then the engine derives it)."""
+    options = ("materials", "masses", "stiffness", "cell", "m1", "m2", "D")
+    if any(getattr(args, n, None) is not None for n in options):
+        return None
+    order = args.order
+    if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= MAX_ORDER:
+        return None
+    k_text = _exact_k_text(args.k)
+    if k_text is None:
+        return None
+    from ..symbolic import cell_cache
+
+    printed = None
+    if cell_cache.enabled():
+        entry = cell_cache.load_json(cell_cache.derive_key(k_text, order, args.closure))
+        printed = entry.get("printed") if isinstance(entry, dict) else None
+    if printed is None and order == 4 and args.format != "latex":
+        printed = _shipped_printed(k_text, args.closure)
+    if printed is None:
+        return None
+    return _coeffs_write(args, k_text, printed)
+
+
 def _coeffs(args) -> int:
-    from ..symbolic import derive
     from .cells import cell_from_args, coeffs_cell
+
+    fast = _coeffs_fast(args)
+    if fast is not None:
+        return fast
+    from ..symbolic import derive
 
     cell = cell_from_args(args, None if args.k == "k" else args.k)
     if cell is not None:
@@ -123,26 +195,7 @@ def _coeffs_print(args, k, d) -> int:
 
     from ..symbolic import SYMBOLS
 
-    out: dict = {f"b{n}": e for n, e in d.b.items()}
-    out["tau"] = d.tau
-    if d.wave is not None:
-        w = d.wave
-        out.update(
-            G=d.G,
-            H=d.H,
-            I=d.I,
-            p1=w.p1,
-            p2=w.p2,
-            a=w.a,
-            mu=w.mu,
-            eta=w.eta,
-            sigma=w.sigma,
-            s=w.s,
-            beta=w.beta,
-            B=w.B,
-            beta_omega=d.beta_omega,
-        )
-    residuals = {str(n): {str(m): c for m, c in left.items()} for n, left in d.residuals.items()}
+    out = d.quantities()
     numeric = None
     given = {n: getattr(args, n) for n in ("m1", "m2", "D") if getattr(args, n) is not None}
     for n, v in given.items():
@@ -159,12 +212,20 @@ def _coeffs_print(args, k, d) -> int:
                 continue
             val = sp.simplify(sp.sympify(e).subs(rep))
             numeric[name] = float(val) if val.is_number and val.is_real else _plain(val)
+    return _coeffs_write(args, str(k), d.printed, numeric, given, verdict)
+
+
+def _coeffs_write(args, k_text, printed, numeric=None, given=None, verdict=None) -> int:
+    """Write the printed strings of a derivation (:attr:`Derivation.printed`) in the
+    format of ``args``: one writer for the derived, cached and shipped routes."""
+    strs = printed["str"]
+    residuals: dict = {}
+    for n, m, c, _, _ in printed["residuals"]:
+        residuals.setdefault(str(n), {})[m] = c
     if args.format == "json":
-        payload = {name: _sym_str(e) for name, e in out.items()}
-        payload["residuals"] = {
-            n: {m: _sym_str(c) for m, c in r.items()} for n, r in residuals.items()
-        }
-        payload["k"] = str(k)
+        payload: dict = dict(strs)
+        payload["residuals"] = residuals
+        payload["k"] = k_text
         payload["order"] = args.order
         payload["closure"] = args.closure
         payload["conventions"] = _CONVENTIONS
@@ -178,19 +239,16 @@ def _coeffs_print(args, k, d) -> int:
         print(json.dumps(finite_json(payload), indent=2, allow_nan=False))
     elif args.format == "latex":
         print("\\begin{align*}")
-        rows = [f"  {sp.latex(sp.Symbol(n))} &= {sp.latex(e)} \\\\" for n, e in out.items()]
-        for n, r in d.residuals.items():
-            for m, c in r.items():
-                rows.append(
-                    f"  \\text{{leftover }} D^{{k+{n}}}\\,{sp.latex(m)} &= {sp.latex(c)} \\\\"
-                )
+        rows = [f"  {name} &= {e} \\\\" for name, e in printed["latex"].values()]
+        for n, _, _, m, c in printed["residuals"]:
+            rows.append(f"  \\text{{leftover }} D^{{k+{n}}}\\,{m} &= {c} \\\\")
         rows[-1] = rows[-1].rstrip(" \\")
         print("\n".join(rows))
         print("\\end{align*}")
     else:
-        print(f"k = {k}, order = {args.order}, closure = {args.closure}")
+        print(f"k = {k_text}, order = {args.order}, closure = {args.closure}")
         print(f"conventions: {_CONVENTIONS}")
-        for name, e in out.items():
+        for name, e in strs.items():
             print(f"{name:>10} = {e}")
         if residuals:
             print("residuals (leftovers of the consistency condition):")

@@ -1,32 +1,61 @@
-"""The long-wavelength theory, exact (SymPy): lattice -> consistency -> PDE -> arch."""
+"""The long-wavelength theory, exact (SymPy): lattice -> consistency -> PDE -> arch.
 
-from .cell import CellDerivation, cell_closures, cell_symbols, derive_cell
-from .cell_numeric import CellPrediction, cell_prediction
-from .consistency import ConsistencyResult, OrderResult, solve_consistency
-from .derive import SYMBOLS, Derivation, derive
-from .pde import CLOSURES, PDEResult, reduce_pde
-from .series import normalise_k
-from .travelling import NoSolitaryWave, TravellingWave, arch_ode_residual, reduce_travelling_wave
+Every name is imported on first use (as in :mod:`lwa`), so that the submodules that need
+no SymPy (:mod:`lwa.symbolic.cell_cache`, which ``lwa coeffs`` reads its cache with) stay
+cheap to import.
+"""
 
-__all__ = [
-    "CLOSURES",
-    "CellDerivation",
-    "CellPrediction",
-    "ConsistencyResult",
-    "Derivation",
-    "NoSolitaryWave",
-    "OrderResult",
-    "PDEResult",
-    "SYMBOLS",
-    "TravellingWave",
-    "arch_ode_residual",
-    "cell_closures",
-    "cell_prediction",
-    "cell_symbols",
-    "derive",
-    "derive_cell",
-    "normalise_k",
-    "reduce_pde",
-    "reduce_travelling_wave",
-    "solve_consistency",
-]
+import sys
+import types
+from importlib import import_module
+
+_EXPORTS = {
+    "CellDerivation": "cell",
+    "cell_closures": "cell",
+    "cell_symbols": "cell",
+    "derive_cell": "cell",
+    "CellPrediction": "cell_numeric",
+    "cell_prediction": "cell_numeric",
+    "ConsistencyResult": "consistency",
+    "OrderResult": "consistency",
+    "solve_consistency": "consistency",
+    "SYMBOLS": "derive",
+    "Derivation": "derive",
+    "derive": "derive",
+    "CLOSURES": "pde",
+    "PDEResult": "pde",
+    "reduce_pde": "pde",
+    "normalise_k": "series",
+    "NoSolitaryWave": "travelling",
+    "TravellingWave": "travelling",
+    "arch_ode_residual": "travelling",
+    "reduce_travelling_wave": "travelling",
+}
+
+
+def __getattr__(name):
+    if name in _EXPORTS:
+        value = getattr(import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))
+
+
+class _Package(types.ModuleType):
+    """The package, whose exported names win over submodules of the same name (the
+    function ``derive`` over the module ``derive``, as when they were imported eagerly)."""
+
+    def __setattr__(self, name, value):
+        if name in _EXPORTS and isinstance(value, types.ModuleType):
+            return
+        super().__setattr__(name, value)
+
+
+sys.modules[__name__].__class__ = _Package
+
+
+__all__ = sorted(_EXPORTS)

@@ -1,4 +1,4 @@
-"""A content-addressed disk cache for cell derivations (safe to delete at any time).
+"""A content-addressed disk cache of derivations (safe to delete at any time).
 
 Files live in ``$LWA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/lwa/derivations``, else
 ``~/.cache/lwa/derivations``. The key is the SHA-256 of the exact inputs (``srepr`` of the
@@ -7,19 +7,49 @@ masses, stiffnesses and k; order; closure), the engine version
 SymPy never reads an old entry. An unreadable or corrupt entry is ignored (and derived
 again); a failed write is silent: the cache only saves time. ``LWA_NO_CACHE=1`` turns it
 off for :func:`lwa.symbolic.cell.derive_cell` (``cache=False`` does the same per call).
+
+The dimer derivations of :func:`lwa.symbolic.derive` live in the same directory, as JSON
+(``<digest>.json``, :func:`derive_key`, :func:`load_json`, :func:`store_json`): the
+derivation in the tree codec of :mod:`lwa.symbolic.serial` (which rebuilds the very same
+expression trees, so a document printed from a cached derivation is byte-identical to a
+freshly derived one) and the printed strings ``lwa coeffs`` writes, which it prints
+without importing SymPy. Their key is the SHA-256 of k as printed (``"k"``, ``"3/2"``),
+the order, the closure, :data:`DIMER_ENGINE_VERSION`, the package version and the SymPy
+version. ``LWA_NO_CACHE=1`` turns this cache off too. This module does not import SymPy
+until :func:`key` is called.
 """
 
 from __future__ import annotations
 
 import hashlib
+import json
 import os
 import pickle
 import tempfile
+from functools import lru_cache
 from pathlib import Path
 
-import sympy as sp
+__all__ = [
+    "DIMER_ENGINE_VERSION",
+    "cache_dir",
+    "clear",
+    "derive_key",
+    "enabled",
+    "key",
+    "load",
+    "load_json",
+    "store",
+    "store_json",
+]
 
-__all__ = ["cache_dir", "key", "load", "store", "clear"]
+#: Version of the dimer engine (:func:`lwa.symbolic.derive`) and of its cache entries;
+#: part of :func:`derive_key` (bump on any change of what a derivation holds or prints).
+DIMER_ENGINE_VERSION = "dimer-1"
+
+
+def enabled() -> bool:
+    """False when the environment variable ``LWA_NO_CACHE`` is set (to anything non-empty)."""
+    return not os.environ.get("LWA_NO_CACHE")
 
 
 def cache_dir() -> Path:
@@ -36,10 +66,13 @@ def key(masses, stiffness, k, order, closure, engine_version) -> str:
 
     Examples
     --------
+    >>> import sympy as sp
     >>> a = key((sp.Integer(1),), None, sp.Rational(3, 2), 4, "bead1", "v")
     >>> a == key((sp.Integer(1),), None, sp.Rational(3, 2), 4, "sum", "v")
     False
     """
+    import sympy as sp
+
     text = repr(
         (
             tuple(sp.srepr(m) for m in masses),
@@ -54,8 +87,69 @@ def key(masses, stiffness, k, order, closure, engine_version) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _path(digest: str) -> Path:
-    return cache_dir() / f"{digest}.pickle"
+@lru_cache(maxsize=1)
+def _versions() -> tuple[str, str]:
+    """(package version, SymPy version), read from the installed metadata (no import)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    from .. import __version__
+
+    try:
+        sympy_version = version("sympy")
+    except PackageNotFoundError:  # pragma: no cover - SymPy is a dependency
+        sympy_version = "unknown"
+    return __version__, sympy_version
+
+
+def derive_key(k_text: str, order: int, closure: str) -> str:
+    """Hex digest of one dimer derivation ``derive(k, order, closure)``.
+
+    Parameters
+    ----------
+    k_text : str
+        The exponent as SymPy prints the normalised value: ``"k"`` (symbolic), ``"3/2"``,
+        ``"2"`` (``str(lwa.symbolic.normalise_k(k))``).
+    order : int
+    closure : str
+
+    Examples
+    --------
+    >>> derive_key("3/2", 4, "m1") == derive_key("3/2", 4, "sum")
+    False
+    """
+    text = repr(("dimer 1:1", k_text, order, closure, DIMER_ENGINE_VERSION, *_versions()))
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _path(digest: str, suffix: str = "pickle") -> Path:
+    return cache_dir() / f"{digest}.{suffix}"
+
+
+def load_json(digest: str):
+    """The stored JSON object, or None when absent or unreadable."""
+    try:
+        with open(_path(digest, "json"), encoding="utf-8") as fh:
+            return json.load(fh)
+    except Exception:  # absent, truncated, not JSON: derive again
+        return None
+
+
+def store_json(digest: str, obj) -> None:
+    """Write ``obj`` as JSON atomically (temporary file, then rename); errors are ignored."""
+    tmp = None
+    try:
+        d = cache_dir()
+        d.mkdir(parents=True, exist_ok=True)
+        fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp")
+        with os.fdopen(fd, "w", encoding="utf-8") as fh:
+            json.dump(obj, fh, separators=(",", ":"))
+        os.replace(tmp, _path(digest, "json"))
+    except Exception:  # read-only home, full disk: the cache is optional
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except Exception:
+                pass
 
 
 def load(digest: str):
@@ -88,7 +182,7 @@ def clear() -> int:
     n = 0
     d = cache_dir()
     if d.is_dir():
-        for p in d.glob("*.pickle"):
+        for p in (*d.glob("*.pickle"), *d.glob("*.json")):
             try:
                 p.unlink()
                 n += 1

@@ -44,6 +44,7 @@ __all__ = [
     "ConsistencyResult",
     "OrderResult",
     "RingData",
+    "factored",
     "leading_order",
     "monomial",
     "solve_consistency",
@@ -356,16 +357,21 @@ class _Evaluator:
         return out[0], out[1]
 
     def factored(self, v) -> sp.Expr:
-        """``sympy.factor`` of a field element, computed on its numerator and denominator
-        (the same expression tree as ``sympy.factor(v.as_expr())``)."""
-        if not v:
-            return sp.Integer(0)
-        cn, fn = v.numer.factor_list()
-        cd, fd = v.denom.factor_list()
-        dom = self.P.domain
-        coeff = dom.to_sympy(dom.quo(cn, cd))
-        factors = [f.as_expr() ** e for f, e in fn] + [f.as_expr() ** -e for f, e in fd]
-        return _keep_coeff(coeff, sp.Mul(*factors))
+        return factored(v)
+
+
+def factored(v) -> sp.Expr:
+    """``sympy.factor`` of an element of ``QQ(m1, m2[, k])``, computed on its numerator and
+    denominator: the same expression tree as ``sympy.factor(v.as_expr())`` when the
+    field's generators are in SymPy's default order (as in :class:`RingData`)."""
+    if not v:
+        return sp.Integer(0)
+    cn, fn = v.numer.factor_list()
+    cd, fd = v.denom.factor_list()
+    dom = v.field.domain
+    coeff = dom.to_sympy(dom.quo(cn, cd))
+    factors = [f.as_expr() ** e for f, e in fn] + [f.as_expr() ** -e for f, e in fd]
+    return _keep_coeff(coeff, sp.Mul(*factors))
 
 
 def _r_key(rexp) -> tuple:

@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
-from functools import lru_cache
+from functools import cached_property, lru_cache
 
 import sympy as sp
 
@@ -90,6 +91,43 @@ class Derivation:
     wave: TravellingWave | None = field(default=None, repr=False)
     beta_omega: sp.Expr | None = None
 
+    def quantities(self) -> dict:
+        """``{name: expression}`` of what ``lwa coeffs`` prints, in its order: b1..bN and
+        tau, then (order >= 4) G, H, I, p1, p2, a, mu, eta, sigma, s, beta, B, beta_omega."""
+        out: dict = {f"b{n}": e for n, e in self.b.items()}
+        out["tau"] = self.tau
+        if self.wave is not None:
+            w = self.wave
+            out.update(G=self.G, H=self.H, I=self.I)
+            for name in ("p1", "p2", "a", "mu", "eta", "sigma", "s", "beta", "B"):
+                out[name] = getattr(w, name)
+            out["beta_omega"] = self.beta_omega
+        return out
+
+    @cached_property
+    def printed(self) -> dict:
+        """The printed forms of :meth:`quantities` and of the leftovers (JSON-ready).
+
+        ``{"k": str(k), "order": N, "closure": c, "str": {name: str(e)},
+        "latex": {name: [latex of the name, latex of e]}, "residuals": [[n, str(monomial),
+        str(coefficient), latex(monomial), latex(coefficient)], ...]}``: what ``lwa coeffs``
+        prints, stored with the derivation in the disk cache so that a later
+        ``lwa coeffs`` prints it without SymPy.
+        """
+        q = self.quantities()
+        return {
+            "k": str(self.k),
+            "order": self.order,
+            "closure": self.closure,
+            "str": {n: str(e) for n, e in q.items()},
+            "latex": {n: [sp.latex(sp.Symbol(n)), sp.latex(e)] for n, e in q.items()},
+            "residuals": [
+                [n, str(m), str(c), sp.latex(m), sp.latex(c)]
+                for n, left in self.residuals.items()
+                for m, c in left.items()
+            ],
+        }
+
     def beta_curve(self, r2_max: float = 10.0, n: int = 2001):
         """beta of this derivation on the paper's Fig. beta_fig1 axes (R1 = 1, R2 =
         omega^(1/3), equal densities, D = R1 + R2), as a
@@ -149,11 +187,26 @@ class Derivation:
 
 
 @lru_cache(maxsize=128)
-def _derive_cached(k: sp.Expr, order: int, closure: str) -> Derivation:
-    # memoised in the process only: an unpickled SymPy expression can print in another
-    # (equal) form, e.g. 1 - 3*p/2 for -(3*p - 2)/2, so a disk cache would make the
-    # generated files and the printed results depend on the cache's state
-    return _derive_fresh(k, order, closure)
+def _derive_cached(k: sp.Expr, order: int, closure: str, use_disk: bool) -> Derivation:
+    # the disk cache stores expression trees node by node (lwa.symbolic.serial), not
+    # pickles: an unpickled expression can print in another, equal form (1 - 3*p/2 for
+    # -(3*p - 2)/2), which would make the printed documents depend on the cache's state
+    if not use_disk:
+        return _derive_fresh(k, order, closure)
+    from . import cell_cache, serial
+
+    digest = cell_cache.derive_key(str(k), order, closure)
+    entry = cell_cache.load_json(digest)
+    if entry is not None:
+        try:
+            d = serial.decode(entry["derivation"])
+            if d.k == k and d.order == order and d.closure == closure:
+                return d
+        except Exception:  # an entry this version cannot read: derive again
+            pass
+    d = _derive_fresh(k, order, closure)
+    cell_cache.store_json(digest, {"derivation": serial.encode(d), "printed": d.printed})
+    return d
 
 
 def _derive_fresh(k: sp.Expr, order: int, closure: str) -> Derivation:
@@ -183,7 +236,7 @@ def _derive_fresh(k: sp.Expr, order: int, closure: str) -> Derivation:
     )
 
 
-def derive(k="k", order: int = 4, closure: str = "m1") -> Derivation:
+def derive(k="k", order: int = 4, closure: str = "m1", cache=None) -> Derivation:
     """Derive the long-wavelength theory of the 1:1 dimer for contact exponent k.
 
     Parameters
@@ -195,6 +248,11 @@ def derive(k="k", order: int = 4, closure: str = "m1") -> Derivation:
         Number of consistency coefficients b_1..b_N; G, H, I need ``order >= 4``.
     closure : {"m1", "m2", "sum"}, default "m1"
         Equation of motion the PDE is read from; ``"m1"`` reproduces the paper.
+    cache : bool or None
+        Read and write the disk cache (:mod:`lwa.symbolic.cell_cache`, keyed by k, order,
+        closure and the versions of the engine, the package and SymPy); None reads the
+        environment (off when ``LWA_NO_CACHE`` is set). A cached derivation is the same
+        expression trees as a fresh one (:mod:`lwa.symbolic.serial`).
 
     Returns
     -------
@@ -209,4 +267,6 @@ def derive(k="k", order: int = 4, closure: str = "m1") -> Derivation:
     >>> d.beta_omega
     sqrt(6)*(omega + 1)/(2*D*sqrt(4*omega**2 - 4*omega + 15))
     """
-    return _derive_cached(normalise_k(k), check_order(order), check_closure(closure))
+    if cache is None:
+        cache = not os.environ.get("LWA_NO_CACHE")
+    return _derive_cached(normalise_k(k), check_order(order), check_closure(closure), bool(cache))

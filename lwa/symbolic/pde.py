@@ -23,9 +23,9 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .consistency import ConsistencyResult, _weight_monomials, monomial
+from .consistency import ConsistencyResult, _weight_monomials, factored, monomial
 
-__all__ = ["CLOSURES", "PDEResult", "reduce_pde"]
+__all__ = ["CLOSURES", "PDEResult", "reduce_pde", "reduce_pde_reference"]
 
 CLOSURES = ("m1", "m2", "sum")
 
@@ -70,6 +70,11 @@ class PDEResult:
 def reduce_pde(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
     """The PDE in the paper's rescaled time for a given closure.
 
+    Runs in polynomial arithmetic over ``QQ(m1, m2[, k])`` on the ring data of ``cons``
+    (:class:`lwa.symbolic.consistency.RingData`); only the final coefficients become SymPy
+    expressions. Without ring data (a result of the reference route) it falls back to
+    :func:`reduce_pde_reference`, which gives the same expressions.
+
     Parameters
     ----------
     cons : ConsistencyResult
@@ -81,6 +86,78 @@ def reduce_pde(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
     -------
     PDEResult
     """
+    if closure not in CLOSURES:
+        raise ValueError(f"closure={closure!r}: allowed closures are {', '.join(CLOSURES)}")
+    rd = cons.ring_data
+    if rd is None:
+        return reduce_pde_reference(cons, closure)
+    k, N = cons.k, cons.order
+    D = sp.Symbol("D", positive=True)
+    R = rd.ring
+    gens = R.gens  # r_2 .. r_{N+1}
+    rsyms = list(R.symbols)
+    top = N - 2
+    m1, m2, kk = rd.m1, rd.m2, rd.k
+    scale = (m1 + m2) / (2 * kk)
+
+    def dx(f):  # x-derivative of u_x^k f divided by u_x^k
+        r2 = gens[0]
+        out = f * r2 * kk
+        for i, rn in enumerate(gens[:-1]):
+            df = f.diff(rn)
+            if df:
+                out += (gens[i + 1] - rn * r2) * df
+        if f.diff(gens[-1]):  # pragma: no cover
+            raise RuntimeError("derivative beyond the truncation order")
+        return out
+
+    if closure == "m1":
+        Q = {n: rd.rho1[n + 1] * (scale / m1) for n in range(0, top + 1)}
+    else:
+        if closure == "m2":
+            Y = {n: rd.rho2[n + 1] * (scale / m2) for n in range(0, top + 1)}
+            inv_lead, coeff = rd.field.field.one, rd.field.field.one
+        else:
+            Y = {n: (rd.rho1[n + 1] + rd.rho2[n + 1]) * scale for n in range(0, top + 1)}
+            inv_lead, coeff = 1 / (m1 + m2), m2
+        Q = {}
+        for n in range(0, top + 1):
+            acc = Y[n]
+            for j in range(1, n + 1):
+                dq = Q[n - j]
+                for _ in range(j):
+                    dq = dx(dq)
+                acc -= dq * (coeff * rd.b[j])
+            Q[n] = acc * inv_lead
+    q, terms, coeffs2 = {}, {}, {}
+    for n, Qn in Q.items():
+        clean = {}
+        poly_expr = sp.Integer(0)
+        for exps, c in Qn.terms():  # lex order, as sympy.Poly(..., r2, r3, ...).terms()
+            mon = tuple((i + 2, e) for i, e in enumerate(exps) if e)
+            cf = factored(c)
+            clean[monomial(dict(mon), k)] = cf
+            term = cf
+            for i, a in mon:
+                term *= rsyms[i - 2] ** a
+            poly_expr += term
+            if n == 2:
+                coeffs2[mon] = c
+        q[n] = poly_expr
+        terms[n] = clean
+    res = dict(closure=closure, q=q, terms=terms)
+    if top >= 2:
+        zero = rd.field.field.zero
+        res["G"] = sp.factor(D**2 * factored(coeffs2.get(((2, 3),), zero)))
+        res["H"] = sp.factor(D**2 * factored(coeffs2.get(((2, 1), (3, 1)), zero)))
+        res["I"] = sp.factor(D**2 * factored(coeffs2.get(((4, 1),), zero)))
+    return PDEResult(**res)
+
+
+def reduce_pde_reference(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
+    """:func:`reduce_pde` by expression rewriting (``expand`` / ``cancel`` on the
+    expressions ``cons.rho1``, ``cons.rho2``): the reference route, kept so that the two
+    implementations can be compared and timed. Same parameters and result."""
     if closure not in CLOSURES:
         raise ValueError(f"closure={closure!r}: allowed closures are {', '.join(CLOSURES)}")
     k, N = cons.k, cons.order
