@@ -10,11 +10,14 @@ Usage::
     python derivations/generate.py --paper-cells       # derivations/paper_cells.md
 
 The module is a thin user of :mod:`lwa.symbolic`; nothing here derives anything itself.
+Every file is derived afresh (the disk cache of derivations is switched off), so that
+``--check`` tests the engine, not a cache.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 
@@ -167,6 +170,7 @@ def main(argv=None) -> int:
     )
     ap.add_argument("-o", "--output", help="output file for --derivation (default stdout)")
     args = ap.parse_args(argv)
+    os.environ["LWA_NO_CACHE"] = "1"  # derive afresh: write and check what the engine gives
     docs = [
         n
         for n, flag in (

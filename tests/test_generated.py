@@ -13,6 +13,13 @@ from lwa.symbolic import SYMBOLS, codegen
 LWA = Path(codegen.__file__).parents[1]
 
 
+@pytest.fixture(autouse=True)
+def _engine_not_cache(monkeypatch):
+    # the staleness tests compare the checked-in files with what the engine derives, not
+    # with what a disk cache holds (tests/test_symbolic.py checks the cache separately)
+    monkeypatch.setenv("LWA_NO_CACHE", "1")
+
+
 @pytest.mark.parametrize(
     "name, render",
     [

@@ -229,3 +229,233 @@ def test_monomer_width_5_sites_and_limit_10_sites(dk):
     assert sp.simplify(b_mono - sp.sqrt(10) / (5 * D)) == 0
     assert sp.simplify(b_lim - 1 / (sp.sqrt(10) * D)) == 0
     assert np.isclose(float(sp.pi / (b_mono * D)), 5 * np.pi / np.sqrt(10), rtol=1e-14)
+
+
+# -- the ring route against the expression route (one implementation against another) ----
+
+
+def _same(a, b) -> bool:
+    """Equal and the same expression tree (so every printer prints them alike)."""
+    return a == b and sp.srepr(a) == sp.srepr(b)
+
+
+def _same_dict(a: dict, b: dict) -> bool:
+    return list(a) == list(b) and all(_same(a[x], b[x]) for x in a)
+
+
+def _check_routes(kk, order):
+    from lwa.symbolic.consistency import solve_consistency, solve_consistency_reference
+    from lwa.symbolic.pde import reduce_pde, reduce_pde_reference
+
+    kv = normalise_k(kk)
+    new, old = solve_consistency(kv, order), solve_consistency_reference(kv, order)
+    assert new.ring_data is not None and old.ring_data is None
+    assert _same_dict(new.b, old.b)
+    assert _same_dict(new.rho1, old.rho1) and _same_dict(new.rho2, old.rho2)
+    assert len(new.orders) == len(old.orders) == order
+    for a, b in zip(new.orders, old.orders):
+        assert (a.n, a.unknown) == (b.n, b.unknown)
+        assert _same(a.equation, b.equation) and _same(a.solution, b.solution)
+        assert _same_dict(a.leftovers, b.leftovers)
+    for closure in ("m1", "m2", "sum"):
+        pn, po = reduce_pde(new, closure), reduce_pde_reference(old, closure)
+        assert _same_dict(pn.q, po.q)
+        assert list(pn.terms) == list(po.terms)
+        assert all(_same_dict(pn.terms[n], po.terms[n]) for n in po.terms)
+        for name in ("G", "H", "I"):
+            x, y = getattr(pn, name), getattr(po, name)
+            assert (x is None and y is None) or _same(x, y)
+        # without ring data the default entry point takes the reference route
+        assert _same_dict(reduce_pde(old, closure).q, po.q)
+
+
+@pytest.mark.parametrize("order", [2, 4, 5])
+@pytest.mark.parametrize("kk", ["k", "3/2", 2, "5/2"])
+def test_ring_route_equals_expression_route(kk, order):
+    _check_routes(kk, order)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("order", [6, 8])
+@pytest.mark.parametrize("kk", ["k", "3/2", 2, "5/2"])
+def test_ring_route_equals_expression_route_high_order(kk, order):
+    _check_routes(kk, order)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    num=st.lists(st.integers(-3, 3), min_size=8, max_size=8),
+    den=st.lists(st.integers(-3, 3), min_size=8, max_size=8),
+    symbolic_k=st.booleans(),
+)
+def test_factored_is_sympy_factor(num, den, symbolic_k):
+    # lwa.symbolic.consistency.factored against sympy.factor on the same rational function
+    from lwa.symbolic.consistency import factored
+    from sympy.polys.polyutils import _sort_gens
+
+    gens = _sort_gens([m1, m2, k] if symbolic_k else [m1, m2])
+    K = sp.QQ.frac_field(*gens).field
+    x = K.gens
+
+    def poly(c):
+        mons = [x[0], x[1], x[0] * x[1], x[-1] ** 2, x[0] ** 2 * x[-1], x[1] ** 3, x[0] + x[1]]
+        return c[0] + sum(ci * mi for ci, mi in zip(c[1:], mons)) * (x[0] + x[1])
+
+    d = poly(den)
+    if not d:
+        return
+    v = poly(num) / d
+    want = sp.factor(v.as_expr())
+    assert _same(factored(v), want)
+
+
+# -- the disk cache ---------------------------------------------------------------------
+
+
+@pytest.fixture
+def cache_dir(tmp_path, monkeypatch):
+    from lwa.symbolic.derive import _derive_cached
+
+    monkeypatch.setenv("LWA_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("LWA_NO_CACHE", raising=False)
+    _derive_cached.cache_clear()
+    yield tmp_path
+    _derive_cached.cache_clear()
+
+
+def _forbid_deriving(monkeypatch):
+    import importlib
+
+    dmod = importlib.import_module("lwa.symbolic.derive")  # the module (the package's
+    # attribute `derive` is the function)
+
+    def fail(*args):
+        raise AssertionError("derived although the cache holds the result")
+
+    dmod._derive_cached.cache_clear()
+    monkeypatch.setattr(dmod, "_derive_fresh", fail)
+
+
+def test_cold_and_warm_cache_give_byte_identical_documents(cache_dir, monkeypatch):
+    from pathlib import Path
+
+    from lwa.symbolic import codegen
+    from lwa.symbolic.document import derivation_markdown
+
+    docs = Path(__file__).resolve().parents[1] / "derivations"
+    cold_doc = derivation_markdown("k", 4, "m1")
+    cold_json = codegen.render_json(ks=("k", "3/2"))
+    assert len(list(cache_dir.glob("*.json"))) == 6  # 2 exponents x 3 closures, stored
+    _forbid_deriving(monkeypatch)
+    warm_doc = derivation_markdown("k", 4, "m1")
+    warm_json = codegen.render_json(ks=("k", "3/2"))
+    assert warm_doc == cold_doc == (docs / "derivation_k.md").read_text()
+    assert warm_json == cold_json
+    shipped = (Path(codegen.__file__).parent / "generated" / "coefficients.json").read_text()
+    import json
+
+    for kk in ("k", "3/2"):
+        assert json.loads(warm_json)["tables"][kk] == json.loads(shipped)["tables"][kk]
+
+
+def test_cached_derivation_is_the_same_trees(cache_dir, monkeypatch):
+    from lwa.symbolic import serial
+
+    fresh = derive("5/2", 5, "sum")
+    _forbid_deriving(monkeypatch)
+    warm = derive("5/2", 5, "sum")
+    assert warm is not fresh
+    assert warm == fresh and warm.wave == fresh.wave and warm.pde == fresh.pde
+    assert serial.encode(warm) == serial.encode(fresh)
+    assert warm.printed == fresh.printed
+    for o, p in zip(warm.consistency.orders, fresh.consistency.orders):
+        assert _same(o.solution, p.solution) and _same_dict(o.leftovers, p.leftovers)
+
+
+def test_corrupt_cache_entry_is_derived_again(cache_dir):
+    d = derive("3/2", 2, "m1")
+    (entry,) = cache_dir.glob("*.json")
+    entry.write_text('{"derivation": {"f": "os.system", "x": []}}')
+    from lwa.symbolic.derive import _derive_cached
+
+    _derive_cached.cache_clear()
+    assert derive("3/2", 2, "m1") == d
+    assert "os.system" not in entry.read_text()  # rewritten with the fresh derivation
+
+
+def test_no_cache_environment_writes_nothing(cache_dir, monkeypatch):
+    monkeypatch.setenv("LWA_NO_CACHE", "1")
+    derive("7/4", 2, "m1")
+    derive("7/4", 2, "m2", cache=True)
+    assert len(list(cache_dir.glob("*.json"))) == 1  # only the explicit cache=True
+
+
+def test_serial_keeps_unevaluated_forms():
+    from lwa.symbolic import serial
+
+    p = SYMBOLS["p"]
+    e = sp.Mul(sp.Rational(-1, 2), 3 * p - 2, evaluate=False)
+    assert str(sp.sympify(str(e))) == "1 - 3*p/2"  # what a re-parse would print
+    obj = {e: (1, None, "x"), sp.sqrt(2) * k: [sp.Abs(k - 1)]}
+    back = serial.decode(serial.encode(obj))
+    assert list(back) == list(obj) and str(list(back)[0]) == "-(3*p - 2)/2"
+    assert back[sp.sqrt(2) * k] == (sp.Abs(k - 1),)  # sequences come back as tuples
+    with pytest.raises(ValueError, match="not a SymPy class"):
+        serial.decode({"f": "sympify", "x": [{"a": "Integer(1)"}]})
+
+
+# -- lwa coeffs from the cache and from the shipped tables ------------------------------
+
+
+def _coeffs_output(capsys, *argv):
+    from lwa.cli.command import main
+
+    assert main(["coeffs", *argv]) == 0
+    return capsys.readouterr().out
+
+
+@pytest.mark.parametrize("fmt", ["text", "json", "latex"])
+def test_coeffs_from_cache_equals_derived(cache_dir, monkeypatch, capsys, fmt):
+    argv = ("--k", "7/4", "--order", "5", "--closure", "m2", "--format", fmt)
+    derived = _coeffs_output(capsys, *argv)
+    _forbid_deriving(monkeypatch)
+    import sys
+
+    monkeypatch.setitem(sys.modules, "sympy", None)  # the cached route never imports SymPy
+    assert _coeffs_output(capsys, *argv) == derived
+
+
+@pytest.mark.parametrize("kk", ["k", "3/2"])
+@pytest.mark.parametrize("closure", ["m1", "m2", "sum"])
+def test_shipped_table_prints_as_derived(kk, closure):
+    from lwa.cli.theory import _shipped_printed
+
+    shipped = _shipped_printed(kk, closure)
+    d = derive(kk, 4, closure, cache=False)
+    assert shipped["str"] == d.printed["str"]
+    assert [r[:3] for r in shipped["residuals"]] == [r[:3] for r in d.printed["residuals"]]
+
+
+def test_coeffs_shipped_route_equals_derived(monkeypatch, capsys):
+    import lwa.cli.theory as th
+
+    monkeypatch.setenv("LWA_NO_CACHE", "1")
+    shipped = _coeffs_output(capsys, "--k", "1.5", "--format", "json")
+    monkeypatch.setattr(th, "_shipped_printed", lambda *a: None)
+    assert _coeffs_output(capsys, "--k", "1.5", "--format", "json") == shipped
+
+
+@pytest.mark.parametrize(
+    "text", ["k", " k ", "3/2", "1.5", "2", "2.50", "10/4", "1.005", "7/4", "3"]
+)
+def test_exact_k_text_is_normalise_k(text):
+    from lwa.cli.theory import _exact_k_text
+
+    assert _exact_k_text(text) == str(normalise_k(text))
+
+
+@pytest.mark.parametrize("text", ["1", "0.5", "1.001", "sqrt(2)", "3/0", "1e1", "-2", "x"])
+def test_exact_k_text_leaves_the_rest_to_the_parser(text):
+    from lwa.cli.theory import _exact_k_text
+
+    assert _exact_k_text(text) is None

@@ -155,6 +155,12 @@ def reduce_travelling_wave(G, H, I, k, *, tidy: bool = True) -> TravellingWave:
     >>> sp.simplify(tw.beta - (k - 1) / (2 * sp.sqrt(G + H + I)))
     0
     """
+    return _reduce_memo(sp.sympify(G), sp.sympify(H), sp.sympify(I), sp.sympify(k), bool(tidy))
+
+
+@lru_cache(maxsize=64)
+def _reduce_memo(G, H, I, k, tidy: bool) -> TravellingWave:
+    # memoised: derivations of every order >= 4 share G, H, I (and so the wave)
     generic = _reduce_generic(k)
     rep = {_G: G, _H: H, _I: I}
     if all(a == b for a, b in rep.items()):
@@ -261,10 +267,9 @@ def _reduce_generic(k) -> TravellingWave:
     c_3 = sp.factor(poly1.coeff_monomial(z3))
     c_1 = sp.factor(poly1.coeff_monomial(z1))
     quad = sp.expand(sp.cancel(c_cube / _p))
-    roots = sp.solve(quad, _p)
-    if len(roots) != 2:  # pragma: no cover
-        raise RuntimeError(f"expected two roots for p, got {roots}")
     disc = sp.discriminant(quad, _p)
+    if sp.degree(quad, _p) != 2 or disc == 0:  # pragma: no cover
+        raise RuntimeError(f"expected two distinct roots for p of {quad}")
     lead = sp.Poly(quad, _p).LC()
     mid = -sp.Poly(quad, _p).coeff_monomial(_p)
     p1 = (mid + sp.sqrt(disc)) / (2 * lead)
