@@ -1,38 +1,64 @@
-"""Speed of the symbolic engine and of the numeric beta (a script, not a test).
+"""Speed of the symbolic engine, its disk cache and the numeric beta (a script, not a test).
 
 Usage::
 
-    python benchmarks/bench_symbolic.py [--json out.json]
+    python benchmarks/bench_symbolic.py [--json out.json] [--markdown RESULTS.md]
+                                        [--baseline-src DIR] [--repeat 3] [--orders 4,6,8]
 
-Measures, in one run:
+Measures, in one run (every derivation in a fresh interpreter with SymPy already
+imported and the disk cache off, ``LWA_NO_CACHE=1``):
 
-* derive(order 4, symbolic k): cold (a fresh interpreter, SymPy already imported) and
-  cached (memoised), against targets of 3 s and 20 ms;
+* ``derive("k", N, "m1")`` for N in ``--orders`` by the default route (polynomial
+  arithmetic over ``QQ(m1, m2, k)``) and by the reference route of the same tree
+  (``solve_consistency_reference`` and, through it, ``reduce_pde_reference``: expression
+  rewriting), against the targets 1 s (order 4) and 10 s (order 8);
+* with ``--baseline-src DIR`` (a checkout of an earlier version, e.g. the main branch) the
+  same derivations by that code, run from DIR;
+* a second process's ``lwa coeffs --k k --order 6`` (and ``--k 3/2 --order 8``) with a
+  warm disk cache (a temporary ``LWA_CACHE_DIR`` filled by a first run), against the
+  target 0.3 s and against ``python -c "import numpy"`` and ``lwa coeffs --help`` (the
+  fixed cost of any command) measured in the same run; and the first run (cache empty);
+* child processes run with their bytecode cached (``PYTHONPYCACHEPREFIX``, a temporary
+  directory), as an installed package has it;
 * beta evaluations per second of ``lwa.theory.beta`` on 10^7 mass ratios, against the
-  baseline of the paper's unsimplified k = 3/2 closed form lambdified with numpy in the
-  same run (target: at least 1e7 per second).
+  paper's unsimplified k = 3/2 closed form lambdified with numpy (target >= 1e7 per s).
+
+Figures are medians of ``--repeat`` runs; only ratios within one run are meaningful, and
+the load (``uptime``) is printed with them.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import platform
+import statistics
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 import sympy as sp
 
+ROOT = Path(__file__).resolve().parents[1]
+
 COLD = r"""
-import time, sympy
-t0 = time.perf_counter()
+import sys, time, sympy
+route, k, order = sys.argv[1], sys.argv[2], int(sys.argv[3])
 from lwa.symbolic import derive
-t1 = time.perf_counter()
-derive("k", 4, "m1")
-t2 = time.perf_counter()
-print(t1 - t0, t2 - t1)
+if route == "reference":
+    import importlib
+    from lwa.symbolic.consistency import solve_consistency_reference
+    importlib.import_module("lwa.symbolic.derive").solve_consistency = solve_consistency_reference
+t = time.perf_counter()
+derive(k, order, "m1")
+print(time.perf_counter() - t)
 """
+
+TARGETS = {4: 1.0, 8: 10.0}
 
 
 def paper_beta_k32():
@@ -56,50 +82,226 @@ def best_of(f, repeat=5):
     return min(times)
 
 
+#: Bytecode of the child processes (as an installed package has it; with
+#: PYTHONDONTWRITEBYTECODE every process would compile the package's sources again).
+PYCACHE = tempfile.mkdtemp(prefix="lwa_bench_pycache_")
+
+
+def _env(src: Path | None = None, **extra) -> dict:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = str(src or ROOT)
+    env.pop("LWA_NO_CACHE", None)
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
+    env["PYTHONPYCACHEPREFIX"] = os.path.join(PYCACHE, "base" if src else "tree")
+    env.update(extra)
+    return env
+
+
+def cold_derive(route: str, order: int, src: Path | None = None) -> float:
+    """Seconds of ``derive("k", order)`` in a fresh interpreter, disk cache off."""
+    out = subprocess.run(
+        [sys.executable, "-c", COLD, route, "k", str(order)],
+        capture_output=True,
+        text=True,
+        check=True,
+        env=_env(src, LWA_NO_CACHE="1"),
+    )
+    return float(out.stdout.split()[-1])
+
+
+def wall(argv, env) -> float:
+    """Wall seconds of one process (its output discarded)."""
+    t = time.perf_counter()
+    subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env=env)
+    return time.perf_counter() - t
+
+
+def load() -> str:
+    try:
+        return subprocess.run(["uptime"], capture_output=True, text=True).stdout.strip()
+    except OSError:  # pragma: no cover
+        return "load: " + " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:  # pragma: no cover
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def median(xs):
+    return statistics.median(xs)
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--json", help="write the figures to this file")
+    ap.add_argument("--markdown", help="write a results page (Markdown) to this file")
+    ap.add_argument("--baseline-src", help="source tree of an earlier version to time too")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per figure (median)")
+    ap.add_argument("--orders", default="4,6,8", help="orders of derive('k', N) to time")
     ap.add_argument("--n", type=int, default=10_000_000, help="beta evaluations per timing")
     args = ap.parse_args(argv)
-    colds = []
-    for _ in range(3):
-        out = subprocess.run(
-            [sys.executable, "-c", COLD], capture_output=True, text=True, check=True
-        ).stdout.split()
-        colds.append(float(out[1]))
-    from lwa import theory
-    from lwa.symbolic import derive
+    orders = [int(x) for x in args.orders.split(",")]
+    base = Path(args.baseline_src).resolve() if args.baseline_src else None
+    res: dict = {"load_before": load(), "cpu": cpu_name(), "cores": os.cpu_count()}
+    res["python"] = platform.python_version()
+    res["sympy"] = sp.__version__
 
-    derive("k", 4, "m1")
-    cached = best_of(lambda: derive("k", 4, "m1"), 1000)
+    # -- derive, cold, every route ------------------------------------------------------
+    derive_rows = []
+    for order in orders:
+        row = {"order": order, "target_s": TARGETS.get(order)}
+        row["ring_s"] = median([cold_derive("default", order) for _ in range(args.repeat)])
+        row["reference_s"] = cold_derive("reference", order)
+        if base is not None:
+            row["baseline_s"] = cold_derive("default", order, base)
+        derive_rows.append(row)
+        print(
+            f"derive(k, order {order}) cold: ring {row['ring_s']:.2f} s, reference route "
+            f"{row['reference_s']:.2f} s"
+            + (f", baseline {row['baseline_s']:.2f} s" if base else "")
+            + (f"  (target {row['target_s']:g} s)" if row["target_s"] else ""),
+            flush=True,
+        )
+    res["derive"] = derive_rows
+
+    # -- lwa coeffs, second process, warm disk cache ------------------------------------
+    coeff_rows = []
+    with tempfile.TemporaryDirectory() as cache:
+        env = _env(LWA_CACHE_DIR=cache)
+        wall([sys.executable, "-m", "lwa.cli", "coeffs", "--help"], env)  # writes bytecode
+        numpy_s = median(
+            [wall([sys.executable, "-c", "import numpy"], env) for _ in range(args.repeat + 2)]
+        )
+        help_s = median(
+            [
+                wall([sys.executable, "-m", "lwa.cli", "coeffs", "--help"], env)
+                for _ in range(args.repeat + 2)
+            ]
+        )
+        res["python_import_numpy_s"] = numpy_s
+        res["lwa_coeffs_help_s"] = help_s
+        for k, order in (("k", 6), ("3/2", 8)):
+            cmd = [sys.executable, "-m", "lwa.cli", "coeffs", "--k", k, "--order", str(order)]
+            first = wall(cmd, env)  # derives and fills the cache
+            warm = median([wall(cmd, env) for _ in range(args.repeat + 2)])
+            row = {"k": k, "order": order, "first_s": first, "warm_s": warm, "target_s": 0.3}
+            if base is not None:
+                row["baseline_s"] = wall(cmd, _env(base, LWA_NO_CACHE="1"))
+            coeff_rows.append(row)
+            print(
+                f"lwa coeffs --k {k} --order {order}: first {first:.2f} s, second process "
+                f"(warm cache) {warm:.3f} s (target 0.3 s; import numpy {numpy_s:.3f} s, "
+                f"coeffs --help {help_s:.3f} s)"
+                + (f", baseline {row['baseline_s']:.2f} s" if base else ""),
+                flush=True,
+            )
+    res["coeffs"] = coeff_rows
+
+    # -- numeric beta -------------------------------------------------------------------
+    from lwa import theory
+
     omega = np.random.default_rng(0).uniform(0, 4, args.n)
     t_ours = best_of(lambda: theory.beta(omega, 1.5, 1.0))
     paper = paper_beta_k32()
     with np.errstate(invalid="ignore"):
         t_paper = best_of(lambda: paper(omega, 1.0))
-    res = {
-        "derive_cold_s": min(colds),
-        "derive_cold_target_s": 3.0,
-        "derive_cached_s": cached,
-        "derive_cached_target_s": 0.020,
-        "beta_evals_per_s": args.n / t_ours,
-        "beta_target_per_s": 1e7,
-        "paper_formula_evals_per_s": args.n / t_paper,
-        "speedup_vs_paper_formula": t_paper / t_ours,
-    }
-    print(f"derive(k, order 4, m1) cold   : {res['derive_cold_s']:.2f} s   (target < 3 s)")
+    res["beta_evals_per_s"] = args.n / t_ours
+    res["paper_formula_evals_per_s"] = args.n / t_paper
     print(
-        f"derive(k, order 4, m1) cached : {res['derive_cached_s'] * 1e6:.1f} us  (target < 20 ms)"
+        f"beta evaluations: {res['beta_evals_per_s']:.3g} /s (target >= 1e7); paper's k=3/2 "
+        f"formula (numpy) {res['paper_formula_evals_per_s']:.3g} /s"
     )
-    print(f"beta evaluations              : {res['beta_evals_per_s']:.3g} /s  (target >= 1e7)")
-    print(
-        f"paper's k=3/2 formula (numpy) : {res['paper_formula_evals_per_s']:.3g} /s  "
-        f"(ours is {res['speedup_vs_paper_formula']:.1f}x)"
-    )
+    res["load_after"] = load()
+    print(f"load before: {res['load_before']}\nload after : {res['load_after']}")
     if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=2)
+        Path(args.json).write_text(json.dumps(res, indent=2) + "\n")
+    if args.markdown:
+        Path(args.markdown).write_text(markdown(res, base))
     return 0
+
+
+def markdown(res: dict, base: Path | None) -> str:
+    L = [
+        "# Symbolic engine: benchmark results",
+        "",
+        "Written by `python benchmarks/bench_symbolic.py --markdown benchmarks/RESULTS_symbolic.md"
+        + (" --baseline-src <previous version>" if base else "")
+        + "`. Medians of the runs; only ratios within this run are meaningful.",
+        "",
+        f"Machine: {res['cores']} cores, {res['cpu']}; Python {res['python']}, "
+        f"SymPy {res['sympy']}.",
+        "",
+        f"Load before: `{res['load_before']}`  ",
+        f"Load after: `{res['load_after']}`",
+        "",
+        '## `derive("k", N, "m1")`, fresh interpreter, SymPy imported, disk cache off',
+        "",
+        "`ring`: the default route (consistency solve and PDE in polynomial arithmetic over "
+        "QQ(m1, m2, k)); `reference`: the same code with the expression-rewriting "
+        "consistency solve and PDE (`solve_consistency_reference`, `reduce_pde_reference`)"
+        + ("; `previous`: the previous version, run from its own tree" if base else "")
+        + ". Both routes give the same expression trees (tests/test_symbolic.py).",
+        "",
+    ]
+    head = "| order | ring [s] | reference [s] | reference / ring |"
+    sep = "|---|---|---|---|"
+    if base:
+        head += " previous [s] | previous / ring |"
+        sep += "---|---|"
+    head += " target [s] | met |"
+    sep += "---|---|"
+    L += [head, sep]
+    for r in res["derive"]:
+        t = r["target_s"]
+        line = (
+            f"| {r['order']} | {r['ring_s']:.2f} | {r['reference_s']:.2f} | "
+            f"{r['reference_s'] / r['ring_s']:.1f}x |"
+        )
+        if base:
+            line += f" {r['baseline_s']:.2f} | {r['baseline_s'] / r['ring_s']:.1f}x |"
+        line += f" {t:g} | {'yes' if r['ring_s'] <= t else 'no'} |" if t else " - | - |"
+        L.append(line)
+    L += [
+        "",
+        "## `lwa coeffs`, a second process with a warm disk cache",
+        "",
+        "`first`: the first process (cache empty: derives and stores); `second`: the next "
+        "processes (print from the cache without importing SymPy). Bytecode cached, as "
+        "for an installed package. Fixed cost of any "
+        f'process in this run: `python -c "import numpy"` {res["python_import_numpy_s"]:.3f} s, '
+        f"`lwa coeffs --help` {res['lwa_coeffs_help_s']:.3f} s.",
+        "",
+    ]
+    head = "| command | first [s] | second [s] | target [s] | met |"
+    sep = "|---|---|---|---|---|"
+    if base:
+        head += " previous [s] |"
+        sep += "---|"
+    L += [head, sep]
+    for r in res["coeffs"]:
+        line = (
+            f"| `lwa coeffs --k {r['k']} --order {r['order']}` | {r['first_s']:.2f} | "
+            f"{r['warm_s']:.3f} | 0.3 | {'yes' if r['warm_s'] <= 0.3 else 'no'} |"
+        )
+        if base:
+            line += f" {r['baseline_s']:.2f} |"
+        L.append(line)
+    L += [
+        "",
+        "## Numeric beta",
+        "",
+        f"`lwa.theory.beta`: {res['beta_evals_per_s']:.3g} evaluations/s (target >= 1e7); "
+        f"the paper's k = 3/2 closed form lambdified with numpy: "
+        f"{res['paper_formula_evals_per_s']:.3g} /s.",
+        "",
+    ]
+    return "\n".join(L)
 
 
 if __name__ == "__main__":

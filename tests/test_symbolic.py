@@ -290,8 +290,9 @@ def test_ring_route_equals_expression_route_high_order(kk, order):
 )
 def test_factored_is_sympy_factor(num, den, symbolic_k):
     # lwa.symbolic.consistency.factored against sympy.factor on the same rational function
-    from lwa.symbolic.consistency import factored
     from sympy.polys.polyutils import _sort_gens
+
+    from lwa.symbolic.consistency import factored
 
     gens = _sort_gens([m1, m2, k] if symbolic_k else [m1, m2])
     K = sp.QQ.frac_field(*gens).field

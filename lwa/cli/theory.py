@@ -30,10 +30,6 @@ from .parsers import (
 __all__ = ["add_parsers"]
 
 
-def _sym_str(expr) -> str:
-    return str(expr)
-
-
 # -- coeffs -----------------------------------------------------------------------------
 #: Largest --order of coeffs.
 MAX_ORDER = 12
@@ -112,7 +108,9 @@ def _shipped_printed(k_text: str, closure: str) -> dict | None:
     names += ["G", "H", "I", "p1", "p2", "a", "mu", "eta", "sigma", "s", "beta", "B"]
     names.append("beta_omega")
     residuals = [
-        [int(n), m, c, None, None] for n, left in entry["residuals"].items() for m, c in left.items()
+        [int(n), m, c, None, None]
+        for n, left in entry["residuals"].items()
+        for m, c in left.items()
     ]
     return {"str": {n: entry[n] for n in names}, "latex": None, "residuals": residuals}
 
