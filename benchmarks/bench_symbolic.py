@@ -18,8 +18,8 @@ imported and the disk cache off, ``LWA_NO_CACHE=1``):
   warm disk cache (a temporary ``LWA_CACHE_DIR`` filled by a first run), against the
   target 0.3 s and against ``python -c "import numpy"`` and ``lwa coeffs --help`` (the
   fixed cost of any command) measured in the same run; and the first run (cache empty);
-* child processes run with their bytecode cached (``PYTHONPYCACHEPREFIX``, a temporary
-  directory), as an installed package has it;
+* child processes run from temporary copies of the package with their bytecode cached,
+  as an installed package has it;
 * beta evaluations per second of ``lwa.theory.beta`` on 10^7 mass ratios, against the
   paper's unsimplified k = 3/2 closed form lambdified with numpy (target >= 1e7 per s).
 
@@ -33,6 +33,7 @@ import argparse
 import json
 import os
 import platform
+import shutil
 import statistics
 import subprocess
 import sys
@@ -82,17 +83,26 @@ def best_of(f, repeat=5):
     return min(times)
 
 
-#: Bytecode of the child processes (as an installed package has it; with
-#: PYTHONDONTWRITEBYTECODE every process would compile the package's sources again).
-PYCACHE = tempfile.mkdtemp(prefix="lwa_bench_pycache_")
+#: Source trees the child processes run from: copies of the package (made by
+#: :func:`_copy_sources`), so that their bytecode is cached as an installed package's is
+#: (with PYTHONDONTWRITEBYTECODE every process would compile the package's sources again)
+#: without writing into the source trees.
+_TREES: dict = {}
+
+
+def _copy_sources(tmp: Path, src: Path, tag: str) -> Path:
+    dest = tmp / tag
+    shutil.copytree(src / "lwa", dest / "lwa", ignore=shutil.ignore_patterns("__pycache__"))
+    _TREES[src] = dest
+    return dest
 
 
 def _env(src: Path | None = None, **extra) -> dict:
     env = dict(os.environ)
-    env["PYTHONPATH"] = str(src or ROOT)
+    src = src or ROOT
+    env["PYTHONPATH"] = str(_TREES.get(src, src))
     env.pop("LWA_NO_CACHE", None)
     env.pop("PYTHONDONTWRITEBYTECODE", None)
-    env["PYTHONPYCACHEPREFIX"] = os.path.join(PYCACHE, "base" if src else "tree")
     env.update(extra)
     return env
 
@@ -148,6 +158,12 @@ def main(argv=None):
     args = ap.parse_args(argv)
     orders = [int(x) for x in args.orders.split(",")]
     base = Path(args.baseline_src).resolve() if args.baseline_src else None
+    tmp = Path(tempfile.mkdtemp(prefix="lwa_bench_"))
+    _copy_sources(tmp, ROOT, "tree")
+    if base is not None:
+        _copy_sources(tmp, base, "base")
+    for src in (ROOT, base) if base else (ROOT,):  # compile the copies once
+        wall([sys.executable, "-m", "lwa.cli", "coeffs", "--help"], _env(src))
     res: dict = {"load_before": load(), "cpu": cpu_name(), "cores": os.cpu_count()}
     res["python"] = platform.python_version()
     res["sympy"] = sp.__version__
@@ -174,7 +190,6 @@ def main(argv=None):
     coeff_rows = []
     with tempfile.TemporaryDirectory() as cache:
         env = _env(LWA_CACHE_DIR=cache)
-        wall([sys.executable, "-m", "lwa.cli", "coeffs", "--help"], env)  # writes bytecode
         numpy_s = median(
             [wall([sys.executable, "-c", "import numpy"], env) for _ in range(args.repeat + 2)]
         )
@@ -223,6 +238,7 @@ def main(argv=None):
         Path(args.json).write_text(json.dumps(res, indent=2) + "\n")
     if args.markdown:
         Path(args.markdown).write_text(markdown(res, base))
+    shutil.rmtree(tmp, ignore_errors=True)
     return 0
 
 
