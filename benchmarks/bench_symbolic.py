@@ -49,6 +49,7 @@ ROOT = Path(__file__).resolve().parents[1]
 COLD = r"""
 import sys, time, sympy
 route, k, order = sys.argv[1], sys.argv[2], int(sys.argv[3])
+import lwa
 from lwa.symbolic import derive
 if route == "reference":
     import importlib
@@ -56,7 +57,7 @@ if route == "reference":
     importlib.import_module("lwa.symbolic.derive").solve_consistency = solve_consistency_reference
 t = time.perf_counter()
 derive(k, order, "m1")
-print(time.perf_counter() - t)
+print(lwa.__file__, time.perf_counter() - t)
 """
 
 TARGETS = {4: 1.0, 8: 10.0}
@@ -97,10 +98,16 @@ def _copy_sources(tmp: Path, src: Path, tag: str) -> Path:
     return dest
 
 
+def _cwd(src: Path | None = None) -> str:
+    """Working directory of a child: its tree (``python -c`` / ``-m`` put the working
+    directory first on sys.path, before PYTHONPATH)."""
+    src = src or ROOT
+    return str(_TREES.get(src, src))
+
+
 def _env(src: Path | None = None, **extra) -> dict:
     env = dict(os.environ)
-    src = src or ROOT
-    env["PYTHONPATH"] = str(_TREES.get(src, src))
+    env["PYTHONPATH"] = _cwd(src)
     env.pop("LWA_NO_CACHE", None)
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     env.update(extra)
@@ -115,14 +122,25 @@ def cold_derive(route: str, order: int, src: Path | None = None) -> float:
         text=True,
         check=True,
         env=_env(src, LWA_NO_CACHE="1"),
+        cwd=_cwd(src),
     )
-    return float(out.stdout.split()[-1])
+    where, seconds = out.stdout.split()[-2:]
+    if not where.startswith(_cwd(src)):  # pragma: no cover - a wrong tree was imported
+        raise RuntimeError(f"the child imported {where}, not the tree {_cwd(src)}")
+    return float(seconds)
 
 
 def wall(argv, env) -> float:
-    """Wall seconds of one process (its output discarded)."""
+    """Wall seconds of one process (its output discarded), run in its tree."""
     t = time.perf_counter()
-    subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, check=True, env=env)
+    subprocess.run(
+        argv,
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        check=True,
+        env=env,
+        cwd=env["PYTHONPATH"],
+    )
     return time.perf_counter() - t
 
 
