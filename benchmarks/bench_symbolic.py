@@ -23,8 +23,9 @@ imported and the disk cache off, ``LWA_NO_CACHE=1``):
 * beta evaluations per second of ``lwa.theory.beta`` on 10^7 mass ratios, against the
   paper's unsimplified k = 3/2 closed form lambdified with numpy (target >= 1e7 per s).
 
-Figures are medians of ``--repeat`` runs; only ratios within one run are meaningful, and
-the load (``uptime``) is printed with them.
+Figures are medians of ``--repeat`` runs, the routes interleaved (the slow routes run once
+at order 8); only ratios within one run are meaningful, and the load (``uptime``) is
+printed with them.
 """
 
 from __future__ import annotations
@@ -190,10 +191,19 @@ def main(argv=None):
     derive_rows = []
     for order in orders:
         row = {"order": order, "target_s": TARGETS.get(order)}
-        row["ring_s"] = median([cold_derive("default", order) for _ in range(args.repeat)])
-        row["reference_s"] = cold_derive("reference", order)
+        runs: dict = {"ring": [], "reference": [], "baseline": []}
+        slow = 1 if order >= 8 else args.repeat  # the slow routes once at order 8
+        for r in range(args.repeat):  # interleaved, so that a change of load hits all
+            runs["ring"].append(cold_derive("default", order))
+            if r < slow:
+                runs["reference"].append(cold_derive("reference", order))
+                if base is not None:
+                    runs["baseline"].append(cold_derive("default", order, base))
+        row["runs"] = runs
+        row["ring_s"] = median(runs["ring"])
+        row["reference_s"] = median(runs["reference"])
         if base is not None:
-            row["baseline_s"] = cold_derive("default", order, base)
+            row["baseline_s"] = median(runs["baseline"])
         derive_rows.append(row)
         print(
             f"derive(k, order {order}) cold: ring {row['ring_s']:.2f} s, reference route "
@@ -280,7 +290,8 @@ def markdown(res: dict, base: Path | None) -> str:
         "QQ(m1, m2, k)); `reference`: the same code with the expression-rewriting "
         "consistency solve and PDE (`solve_consistency_reference`, `reduce_pde_reference`)"
         + ("; `previous`: the previous version, run from its own tree" if base else "")
-        + ". Both routes give the same expression trees (tests/test_symbolic.py).",
+        + ". Both routes give the same expression trees (tests/test_symbolic.py). Routes "
+        "interleaved; at order 8 the slow routes ran once.",
         "",
     ]
     head = "| order | ring [s] | reference [s] | reference / ring |"

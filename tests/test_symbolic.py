@@ -269,7 +269,7 @@ def _check_routes(kk, order):
         assert _same_dict(reduce_pde(old, closure).q, po.q)
 
 
-@pytest.mark.parametrize("order", [2, 4, 5])
+@pytest.mark.parametrize("order", [1, 2, 3, 4, 5])
 @pytest.mark.parametrize("kk", ["k", "3/2", 2, "5/2"])
 def test_ring_route_equals_expression_route(kk, order):
     _check_routes(kk, order)
