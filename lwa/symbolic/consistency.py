@@ -113,7 +113,7 @@ class ConsistencyResult:
     rho1: dict  # {n: expr in r's}: coefficient of D^(k+n) u_x^k in R1 (b's substituted)
     rho2: dict  # same for R2
     algebra: Algebra = field(repr=False, compare=False, default=None)
-    #: the same series in polynomial arithmetic (:class:`RingData`); None when the result
+    #: the same series in polynomial arithmetic (``RingData``); None when the result
     #: was obtained otherwise (reference route, disk cache)
     ring_data: RingData | None = field(repr=False, compare=False, default=None)
 
@@ -247,7 +247,7 @@ class RingData:
 
 
 class _Evaluator:
-    """Values in ``QQ(m1, m2[, k])`` of the coefficients of a series of :class:`Algebra`
+    """Values in ``QQ(m1, m2[, k])`` of the coefficients of a series of ``Algebra``
     once the consistency coefficients b_j are known (the ring route of the solve).
 
     The field's generators are in SymPy's default order (k, m1, m2), so that the factors
@@ -362,7 +362,7 @@ class _Evaluator:
 def factored(v) -> sp.Expr:
     """``sympy.factor`` of an element of ``QQ(m1, m2[, k])``, computed on its numerator and
     denominator: the same expression tree as ``sympy.factor(v.as_expr())`` when the
-    field's generators are in SymPy's default order (as in :class:`RingData`)."""
+    field's generators are in SymPy's default order (as in ``RingData``)."""
     if not v:
         return sp.Integer(0)
     cn, fn = v.numer.factor_list()
@@ -380,10 +380,10 @@ def _r_key(rexp) -> tuple:
 def solve_consistency(k, order: int = 4) -> ConsistencyResult:
     """Solve the consistency condition E = 0 order by order for b_1..b_N.
 
-    The series are polynomials with rational coefficients (:class:`Algebra`); at each
+    The series are polynomials with rational coefficients (``Algebra``); at each
     order the known b's are substituted in exact rational-function arithmetic over
     ``QQ(m1, m2[, k])`` and only the final coefficients are converted to SymPy
-    expressions (factored). :func:`solve_consistency_reference` is the same solve by
+    expressions (factored). ``solve_consistency_reference`` is the same solve by
     expression rewriting; both return the same expressions.
 
     Parameters

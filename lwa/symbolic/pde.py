@@ -71,9 +71,9 @@ def reduce_pde(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
     """The PDE in the paper's rescaled time for a given closure.
 
     Runs in polynomial arithmetic over ``QQ(m1, m2[, k])`` on the ring data of ``cons``
-    (:class:`lwa.symbolic.consistency.RingData`); only the final coefficients become SymPy
+    (``lwa.symbolic.consistency.RingData``); only the final coefficients become SymPy
     expressions. Without ring data (a result of the reference route) it falls back to
-    :func:`reduce_pde_reference`, which gives the same expressions.
+    ``reduce_pde_reference``, which gives the same expressions.
 
     Parameters
     ----------
