@@ -21,7 +21,6 @@ True
 """
 
 from importlib import import_module
-from importlib.metadata import PackageNotFoundError, version
 
 _EXPORTS = {
     # exact theory (SymPy)
@@ -56,7 +55,21 @@ _EXPORTS = {
 }
 
 
+def _version() -> str:
+    """The installed distribution's version (importlib.metadata costs ~50 ms: on first use)."""
+    from importlib.metadata import PackageNotFoundError, version
+
+    try:
+        return version("lwa")
+    except PackageNotFoundError:  # pragma: no cover - running from a source tree
+        return "0.0.0+unknown"
+
+
 def __getattr__(name):
+    if name == "__version__":
+        value = _version()
+        globals()[name] = value
+        return value
     if name in _EXPORTS:
         module, attr = _EXPORTS[name]
         value = getattr(import_module(module), attr)
@@ -66,12 +79,7 @@ def __getattr__(name):
 
 
 def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+    return sorted(set(globals()) | set(_EXPORTS) | {"__version__"})
 
-
-try:
-    __version__ = version("lwa")
-except PackageNotFoundError:  # pragma: no cover - running from a source tree
-    __version__ = "0.0.0+unknown"
 
 __all__ = sorted(_EXPORTS) + ["__version__"]

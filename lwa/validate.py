@@ -2,16 +2,20 @@
 
 Each validator returns the cleaned value or raises :class:`ValueError` with a one-line
 message that names the parameter, the value given and what is allowed. The CLI turns
-that message into one line on stderr and exit status 2. Only numpy is imported here, so
-any layer (the chain solver included) can use it without pulling in SymPy.
+that message into one line on stderr and exit status 2. Nothing beyond the standard
+library is imported at load (NumPy only inside the array checks), so any layer, the
+command-line parser included, can use it without pulling in NumPy or SymPy.
 """
 
 from __future__ import annotations
 
 import math
+import numbers
 from fractions import Fraction
+from typing import TYPE_CHECKING
 
-import numpy as np
+if TYPE_CHECKING:
+    import numpy as np
 
 __all__ = [
     "check_k",
@@ -23,7 +27,9 @@ __all__ = [
     "check_velocities",
 ]
 
-_REAL = (int, float, np.integer, np.floating)
+# numbers.Real and numbers.Integral include NumPy's scalars (NumPy registers them), so
+# this module needs NumPy only for the array checks and imports it there.
+_REAL = numbers.Real
 
 
 def _number(name: str, value, what: str) -> float:
@@ -43,6 +49,7 @@ def check_k(k, name: str = "k") -> float:
 
     Examples
     --------
+    >>> import numpy as np
     >>> check_k("3/2"), check_k(np.float64(2.5))
     (1.5, 2.5)
     >>> check_k(1)  # doctest: +ELLIPSIS
@@ -58,7 +65,7 @@ def check_k(k, name: str = "k") -> float:
 
 
 def _show(x) -> str:
-    if isinstance(x, (np.floating, np.integer)):
+    if type(x).__module__ == "numpy" and hasattr(x, "item"):  # a NumPy scalar
         return repr(x.item())
     return repr(x)
 
@@ -85,6 +92,8 @@ def check_omega(omega, name: str = "omega") -> np.ndarray:
     >>> check_omega([0.5, 1]).tolist()
     [0.5, 1.0]
     """
+    import numpy as np
+
     try:
         arr = np.atleast_1d(np.asarray(omega, dtype=float))
     except (TypeError, ValueError):
@@ -100,6 +109,8 @@ def check_omega(omega, name: str = "omega") -> np.ndarray:
 
 
 def _vector(values, name: str, what: str) -> tuple[float, ...]:
+    import numpy as np
+
     try:
         arr = np.atleast_1d(np.asarray(values, dtype=float))
     except (TypeError, ValueError):
@@ -152,7 +163,7 @@ def check_count(value, name: str, minimum: int = 1, maximum: int | None = None) 
     >>> check_count(250, "beads", minimum=140)
     250
     """
-    ok = not isinstance(value, bool) and isinstance(value, (int, np.integer))
+    ok = not isinstance(value, bool) and isinstance(value, numbers.Integral)
     if ok:
         ok = value >= minimum and (maximum is None or value <= maximum)
     if not ok:

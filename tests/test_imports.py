@@ -39,3 +39,46 @@ def test_simulate_never_loads_sympy():
     )
     loaded = _loaded(code)
     assert "sympy" not in loaded and "numba" in loaded  # the integrator is compiled
+
+
+def _modules_after(code: str, names) -> set[str]:
+    probe = f"{code}\nimport sys\nprint(' '.join(m for m in {tuple(names)!r} if m in sys.modules))"
+    out = subprocess.run(
+        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, timeout=300
+    )
+    return set(out.stdout.split())
+
+
+@pytest.mark.parametrize(
+    "code",
+    [
+        "import lwa",
+        "import lwa.validate as v; v.check_k('3/2'); v.check_count(3, 'n')",
+        "import lwa.cli.parsers as p; p.parse_k('3/2'); p.finite_json([float('nan')])",
+    ],
+)
+def test_startup_loads_neither_numpy_nor_metadata(code):
+    """What every ``lwa`` process pays: neither NumPy (~0.2 s) nor importlib.metadata."""
+    assert _modules_after(code, ("numpy", "importlib.metadata")) == set()
+
+
+def test_version_on_first_use():
+    code = "import lwa, importlib.metadata as md\nassert lwa.__version__ == md.version('lwa')"
+    subprocess.run([sys.executable, "-c", code], check=True, timeout=300)
+
+
+def test_builtin_command_skips_plugin_discovery():
+    """``lwa coeffs`` does not scan entry points; ``lwa check`` (a plug-in) still works."""
+    code = (
+        "import contextlib, io\nfrom lwa.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    assert main(['beta', '--k', '3/2', '--omega', '0.5']) == 0"
+    )
+    assert "importlib.metadata" not in _modules_after(code, ("importlib.metadata",))
+    out = subprocess.run(
+        [sys.executable, "-m", "lwa.cli", "check", "--help"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert out.returncode == 0 and "--quick" in out.stdout

@@ -12,7 +12,6 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from importlib.metadata import entry_points
 
 from .parsers import CLIError
 
@@ -31,8 +30,8 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{cmd}: error: {message} (see {cmd} --help)\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
-    """The full ``lwa`` parser (built-in sub-commands, then the ``lwa.commands`` plug-ins)."""
+def _builtin_parser():
+    """The parser with the built-in sub-commands only, and its sub-parsers action."""
     ap = _Parser(
         prog="lwa",
         description="Long-wavelength theory of solitary waves in granular chains, "
@@ -47,15 +46,32 @@ def build_parser() -> argparse.ArgumentParser:
                 raise
             continue
         mod.add_parsers(sub)
+    return ap, sub
+
+
+def _add_plugins(sub) -> None:
+    """Add the sub-commands of the ``lwa.commands`` entry points (not shadowing built-ins)."""
+    from importlib.metadata import entry_points  # about 50 ms: only when a plug-in may run
+
     for ep in entry_points(group="lwa.commands"):
         if ep.name not in sub.choices:
             ep.load()(sub)
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The full ``lwa`` parser (built-in sub-commands, then the ``lwa.commands`` plug-ins)."""
+    ap, sub = _builtin_parser()
+    _add_plugins(sub)
     return ap
 
 
 def main(argv=None) -> int:
     """Entry point of the ``lwa`` console script."""
-    args = build_parser().parse_args(argv)
+    argv = sys.argv[1:] if argv is None else list(argv)
+    ap, sub = _builtin_parser()
+    if not argv or argv[0] not in sub.choices:  # help, a plug-in's command or a typo
+        _add_plugins(sub)
+    args = ap.parse_args(argv)
     try:
         return int(args.func(args) or 0)
     except (CLIError, ValueError) as exc:  # bad input, detected by the CLI or the library

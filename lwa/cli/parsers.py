@@ -8,8 +8,8 @@ the option, the value given and what is allowed; :func:`lwa.cli.command.main` pr
 from __future__ import annotations
 
 import argparse
-
-import numpy as np
+import math
+from typing import TYPE_CHECKING
 
 from ..validate import check_count, check_k, check_omega, check_velocities
 
@@ -25,6 +25,9 @@ __all__ = [
     "selected_models",
     "finite_json",
 ]
+
+if TYPE_CHECKING:
+    import numpy as np
 
 
 class CLIError(ValueError):
@@ -79,6 +82,8 @@ def parse_omega(text: str, option: str = "--omega", positive: bool = False) -> n
     ...
     lwa.cli.parsers.CLIError: --omega='1,,2' is not allowed; an item of the list is empty
     """
+    import numpy as np  # here, so that building the parser does not load NumPy
+
     allowed = (
         "give a number, a comma-separated list (0.1,0.5) or a range start:stop:count (0.05:1:20)"
     )
@@ -208,6 +213,6 @@ def finite_json(obj):
         return {k: finite_json(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):
         return [finite_json(v) for v in obj]
-    if isinstance(obj, float) and not np.isfinite(obj):
+    if isinstance(obj, float) and not math.isfinite(obj):
         return None
     return obj
