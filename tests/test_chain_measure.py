@@ -82,6 +82,10 @@ class _FakeResult:
         beads = range(1, self.chain.n_beads + 1) if beads is None else beads
         return np.stack([self.sensor_force(j) for j in beads], axis=1)
 
+    def sensor_forces_at(self, time, dynamic=True, interpolate=True):
+        i = int(np.argmin(np.abs(self.t - time)))
+        return self.sensor_forces()[i]
+
 
 def test_speed_and_fwhm_on_synthetic_pulse():
     r = _FakeResult()

@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 
 from lwa.chain import hertz_chain, simulate
-from lwa.measure.sensors import first_peak
+from lwa.measure import crossings, refine_peak
+from lwa.measure.sensors import first_peak, summarize
 
 
 def hermite_peak(t, y, dy, i):
@@ -127,3 +128,131 @@ def test_contact_force_column_equals_matrix_column():
     np.testing.assert_array_equal(s3, r.sensor_force(3))
     with pytest.raises(ValueError, match="contact 13"):
         simulate(hertz_chain("steel", beads=12), 1.0, t_end=1e-6).contact_force(13)
+
+
+def test_refine_peak_hermite_matches_reference_helpers():
+    """The library's Hermite peaks are those of the independent helpers above."""
+    r = _run(6.4e-7)
+    j = 10
+    f, df, d2f = r.sensor_force(j), r.sensor_force_rate(j), r.sensor_force_curvature(j)
+    i = int(np.argmax(f))
+    for got, want in (
+        (refine_peak(r.t, f, i, dy=df), hermite_peak(r.t, f, df, i)),
+        (refine_peak(r.t, f, i, dy=df, d2y=d2f), hermite5_peak(r.t, f, df, d2f, i)),
+    ):
+        assert got[0] == pytest.approx(want[0], rel=0, abs=1e-15)
+        assert got[1] == pytest.approx(want[1], rel=1e-13)
+
+
+def test_hermite_primitives_converge_at_their_orders():
+    """Peak of exp(-x^2) and half-level crossing of sin(x) on grids h = 1/4 .. 1/32 that
+    keep the point at the same place in its interval (clean slopes): quintic Hermite
+    peak time O(h^5), peak value and crossing O(h^6); cubic O(h^3), O(h^4), O(h^4);
+    the samples' parabola and straight line O(h^2) for the crossing."""
+    hs = [1 / 4, 1 / 8, 1 / 16, 1 / 32]
+    kinds = ("quintic", "cubic", "samples")
+    err = {k: [] for k in kinds}
+    for h in hs:
+        x = (np.arange(-2 / h, 2 / h + 1) + 0.3) * h
+        y = np.exp(-x * x)
+        dy, d2y = -2 * x * y, (4 * x * x - 2) * y
+        xs = np.pi / 6 + (np.arange(-3 / h, 3 / h + 1) + 0.3) * h
+        for kind, kw, kws in (
+            ("quintic", {"dy": dy, "d2y": d2y}, {"dy": np.cos(xs), "d2y": -np.sin(xs)}),
+            ("cubic", {"dy": dy}, {"dy": np.cos(xs)}),
+            ("samples", {}, {}),
+        ):
+            tp, yp = refine_peak(x, y, int(np.argmax(y)), **kw)
+            xl, _ = crossings(xs, np.sin(xs), int(np.argmax(np.sin(xs))), 0.5, **kws)
+            err[kind].append([abs(tp), abs(yp - 1), abs(xl - np.pi / 6)])
+    slope = {k: _slopes(hs, np.array(e)) for k, e in err.items()}
+    # measured: quintic 4.95 5.95 5.97; cubic 2.97 3.96 3.97; samples 3.0 3.9 1.96
+    np.testing.assert_allclose(slope["quintic"], [5, 6, 6], atol=0.3)
+    np.testing.assert_allclose(slope["cubic"], [3, 4, 4], atol=0.3)
+    assert abs(slope["samples"][2] - 2) < 0.3, slope
+    assert np.all(np.array(err["quintic"]) < np.array(err["samples"])), err
+
+
+def test_hermite_falls_back_where_curvature_is_not_finite():
+    """A NaN curvature (open contact) makes the interval cubic; a NaN slope, the parabola."""
+    x = np.linspace(-2.0, 2.1, 17)
+    y = np.exp(-x * x)
+    dy, d2y = -2 * x * y, (4 * x * x - 2) * y
+    i = int(np.argmax(y))
+    bad = d2y.copy()
+    bad[i] = np.nan
+    assert refine_peak(x, y, i, dy=dy, d2y=bad) == refine_peak(x, y, i, dy=dy)
+    bad = dy.copy()
+    bad[i] = np.nan
+    assert refine_peak(x, y, i, dy=bad, d2y=d2y) == refine_peak(x, y, i)
+
+
+# -- measurements to the integrator's order on the paper's chain ---------------------------
+
+#: The paper's 1:1 steel:PTFE dimer (38 beads, steel striker at 1.37 m/s, gravity),
+#: sensors 13 and 24.
+PAPER = dict(materials="steel:ptfe", cell="1:1", beads=38, striker="steel", gravity=True)
+SENSORS = [13, 24]
+
+
+def _quantities(r, interpolant):
+    s = summarize(r, SENSORS, interpolant=interpolant)
+    return np.array([s.speed_m_per_s, *s.peak_force_N, *s.fwhm_time_s, s.spatial_fwhm_beads])
+
+
+def _errors(method, factors, ref_factor, interpolants=("hermite", "samples")):
+    """Relative errors of speed, peak forces and FWHMs at dt = factor * default dt,
+    against a run at ``ref_factor`` * default dt (same duration)."""
+    ch = hertz_chain(PAPER["materials"], PAPER["cell"], PAPER["beads"], striker="steel")
+    r0 = simulate(ch, 1.37, method=method)
+    T, dt0 = float(r0.t[-1]), r0.dt
+    ref = _quantities(simulate(ch, 1.37, method=method, dt=ref_factor * dt0, t_end=T), "hermite")
+    out = {ip: [] for ip in interpolants}
+    for f in factors:
+        r = r0 if f == 1 else simulate(ch, 1.37, method=method, dt=f * dt0, t_end=T)
+        for ip in interpolants:
+            out[ip].append(np.abs(_quantities(r, ip) / ref - 1))
+    return {ip: np.array(e) for ip, e in out.items()}
+
+
+def _slopes(factors, err):
+    return np.array([np.polyfit(np.log(factors), np.log(e), 1)[0] for e in err.T])
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_measurements_converge_at_the_order_of_bm4():
+    """bm4 (default): speed, peak forces, temporal and spatial FWHM from the quintic
+    Hermite interpolant converge at order 4 and are below 1e-6 relative at the default
+    dt; from the samples (parabola and straight lines) the measurement limits them to
+    order ~2 and ~1e-6. Reference: dt/8."""
+    factors = [2.0, 1.0, 0.5]
+    err = _errors("bm4", factors, 0.125)
+    sl = _slopes(factors, err["hermite"])
+    # measured slopes 3.95-4.4; errors at the default dt 2e-11 .. 1.3e-9
+    assert np.all((sl > 3.5) & (sl < 4.7)), (sl, err["hermite"])
+    assert np.all(err["hermite"][1] < 1e-7), err["hermite"][1]
+    # the sample-based measurement: 1.4e-6 in speed at the default dt, slope ~2.4
+    assert err["samples"][1][0] > 100 * err["hermite"][1][0], err
+    assert _slopes(factors, err["samples"])[0] < 3.0
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_measurements_converge_at_the_order_of_verlet():
+    """Velocity Verlet: the same measurements converge at its order 2 (reference dt/16)."""
+    factors = [1.0, 0.5, 0.25]
+    err = _errors("verlet", factors, 1 / 16, interpolants=("hermite",))
+    sl = _slopes(factors, err["hermite"])
+    # measured 2.03-2.05
+    assert np.all((sl > 1.8) & (sl < 2.3)), (sl, err["hermite"])
+
+
+def test_measurements_without_velocities_use_the_samples():
+    ch = hertz_chain("steel", beads=20, gravity=False)
+    r = simulate(ch, 1.0, record_velocities=False)
+    rv = simulate(ch, 1.0)
+    assert summarize(r, [7, 14]) == summarize(rv, [7, 14], interpolant="samples")
+    assert summarize(rv, [7, 14]) == summarize(rv, [7, 14], interpolant="hermite")
+    with pytest.raises(ValueError, match="interpolant='hermite' needs the velocities"):
+        summarize(r, [7, 14], interpolant="hermite")
+    with pytest.raises(ValueError, match="interpolant='cubic' is not allowed"):
+        summarize(rv, [7, 14], interpolant="cubic")

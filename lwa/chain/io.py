@@ -229,17 +229,165 @@ class SimulationResult:
         del R
         return out
 
+    def _column_overlap(self, c: int) -> np.ndarray:
+        """Overlap delta_c(t) of one contact (m), shape (n_s,): column c of :attr:`overlaps`."""
+        n1 = self.u.shape[1]
+        if not 0 <= c < n1:
+            raise ValueError(f"contact {c!r} is outside the chain; allowed: 0..{n1 - 1}")
+        lower = self.u[:, c + 1] if c < n1 - 1 else 0.0
+        d = np.maximum(self.u[:, c] - lower, 0.0)
+        if self.chain.stiffness[c] == 0:
+            d[:] = 0.0
+        return d
+
+    def _acceleration(self, p: int) -> np.ndarray:
+        """Acceleration of particle p (m/s^2) at the samples, eq. (motion); 0 for the wall."""
+        n1 = self.u.shape[1]
+        if p >= n1:
+            return np.zeros(self.u.shape[0])
+        ch = self.chain
+        acc = ch.external_forces[p] - self.contact_force(p)
+        if p > 0:
+            acc += self.contact_force(p - 1)
+        return acc / ch.masses[p]
+
+    def contact_force_rate(self, c: int) -> np.ndarray:
+        """dF_c/dt (N/s) of one contact, shape (n_s,): column c of
+        :attr:`contact_force_rates`, from three columns of ``u`` and ``v`` (O(n_s) memory)
+        unless the full matrix is already cached (the values are identical)."""
+        if "contact_force_rates" in self.__dict__:
+            return self.contact_force_rates[:, c]
+        if self.v is None:
+            raise ValueError(
+                "contact_force_rates need the velocities; simulate with record_velocities=True"
+            )
+        k = self.chain.exponent
+        d = self._column_overlap(c)
+        lower = self.v[:, c + 1] if c < self.v.shape[1] - 1 else 0.0
+        with np.errstate(divide="ignore", invalid="ignore"):
+            dk1 = np.where(d > 0, d ** (k - 1.0), 0.0)
+        return k * self.chain.stiffness[c] * dk1 * (self.v[:, c] - lower)
+
+    def contact_force_curvature(self, c: int) -> np.ndarray:
+        """d^2F_c/dt^2 (N/s^2) of one contact, shape (n_s,): column c of
+        :attr:`contact_force_curvatures` (same formula), from the columns ``c-1..c+2`` of
+        ``u`` and ``v`` (O(n_s) memory) unless the full matrix is already cached."""
+        if "contact_force_curvatures" in self.__dict__:
+            return self.contact_force_curvatures[:, c]
+        if self.v is None:
+            raise ValueError(
+                "contact_force_rates need the velocities; simulate with record_velocities=True"
+            )
+        ch = self.chain
+        k, A = ch.exponent, ch.stiffness[c]
+        d = self._column_overlap(c)
+        n1 = self.v.shape[1]
+        w = self.v[:, c] - (self.v[:, c + 1] if c < n1 - 1 else 0.0)
+        da = self._acceleration(c) - self._acceleration(c + 1)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            return np.where(
+                d > 0, k * A * ((k - 1) * d ** (k - 2.0) * w * w + d ** (k - 1.0) * da), 0.0
+            )
+
     def sensor_force_curvature(self, j: int) -> np.ndarray:
-        """d^2F_m/dt^2 (N/s^2) of the sensor force of bead j, shape (n_s,)."""
+        """d^2F_m/dt^2 (N/s^2) of the sensor force of bead j, shape (n_s,) (O(n_s) memory)."""
         j = self._check_bead(j)
-        C = self.contact_force_curvatures
-        return 0.5 * (C[:, j - 1] + C[:, j])
+        return 0.5 * (self.contact_force_curvature(j - 1) + self.contact_force_curvature(j))
 
     def sensor_force_rate(self, j: int) -> np.ndarray:
         """dF_m/dt (N/s) of the sensor force of bead j (:meth:`sensor_force`), shape (n_s,)."""
         j = self._check_bead(j)
-        R = self.contact_force_rates
-        return 0.5 * (R[:, j - 1] + R[:, j])
+        return 0.5 * (self.contact_force_rate(j - 1) + self.contact_force_rate(j))
+
+    def sensor_force_data(self, j: int, *, derivatives: bool | None = None):
+        """The dynamic sensor force of bead j with its derivatives, for measurements.
+
+        Parameters
+        ----------
+        j : int
+            Bead 1..n.
+        derivatives : bool, optional
+            Include dF_m/dt and d^2F_m/dt^2 (default: if the velocities were recorded).
+
+        Returns
+        -------
+        y, dy, d2y : ndarray (N, N/s, N/s^2), shape (n_s,)
+            ``dy`` and ``d2y`` are None without derivatives. ``d2y`` is NaN at samples
+            where one of the bead's two contacts is open: the force is not smooth at
+            zero overlap, so the interval is interpolated to lower order there
+            (:mod:`lwa.measure.primitives`, "Interpolants").
+        """
+        j = self._check_bead(j)
+        y = self.sensor_force(j)
+        if derivatives is None:
+            derivatives = self.v is not None
+        if not derivatives:
+            return y, None, None
+        dy = self.sensor_force_rate(j)
+        d2y = self.sensor_force_curvature(j)
+        A = self.chain.stiffness
+        opened = np.zeros(y.shape, dtype=bool)
+        for c in (j - 1, j):
+            if A[c] > 0:
+                opened |= ~(self._column_overlap(c) > 0)
+        d2y[opened] = np.nan
+        return y, dy, d2y
+
+    def contact_forces_at(self, time: float, *, interpolate: bool = True) -> np.ndarray:
+        """Contact forces F_c (N) of every contact at ``time`` (s), shape (n+1,).
+
+        Without velocities or with ``interpolate=False``, at the sample nearest ``time``.
+        Otherwise, the quintic Hermite
+        interpolant in time of each contact force between the two samples around
+        ``time`` (values, rates and curvatures from the recorded state; cubic for a
+        contact open at either sample), accurate to the integrator's order, so a spatial
+        profile is taken at the requested instant, not at the nearest sample.
+        """
+        t = self.t
+        if not (t[0] <= time <= t[-1]):
+            raise ValueError(f"time={time!r} is outside the record [{t[0]}, {t[-1]}] s")
+        if self.v is None or t.size < 2 or not interpolate:
+            i = int(np.argmin(np.abs(t - time)))
+            return contact_forces_numpy(
+                self.u[i : i + 1], self.chain.stiffness, self.chain.exponent, self.chain.wall
+            )[0]
+        i = min(int(np.searchsorted(t, time, side="right")) - 1, t.size - 2)
+        rows = SimulationResult(
+            chain=self.chain,
+            t=t[i : i + 2],
+            u=self.u[i : i + 2],
+            v=self.v[i : i + 2],
+            energy=self.energy[i : i + 2],
+            energy_drift=self.energy_drift,
+            energy_scale=self.energy_scale,
+            dt=self.dt,
+            n_steps=self.n_steps,
+            method=self.method,
+            velocity=self.velocity,
+            kick=self.kick,
+            static=self.static,
+        )
+        F, R, C = rows.contact_forces, rows.contact_force_rates, rows.contact_force_curvatures
+        closed = rows.overlaps > 0
+        h = float(t[i + 1] - t[i])
+        s = (time - float(t[i])) / h
+        out = np.empty(F.shape[1])
+        for c in range(F.shape[1]):
+            smooth = bool(closed[0, c] and closed[1, c])
+            coef = _hermite(h, F[0, c], F[1, c], R[0, c], R[1, c], C[0, c], C[1, c], smooth)
+            out[c] = np.polynomial.polynomial.polyval(s, coef)
+        return out
+
+    def sensor_forces_at(
+        self, time: float, dynamic: bool = True, *, interpolate: bool = True
+    ) -> np.ndarray:
+        """Sensor forces F_m (N) of beads 1..n at ``time`` (s), shape (n,)
+        (:meth:`contact_forces_at`; the static values removed if ``dynamic``)."""
+        F = self.contact_forces_at(time, interpolate=interpolate)
+        f = 0.5 * (F[:-1] + F[1:])
+        if dynamic:
+            f = f - 0.5 * (self.static.forces[:-1] + self.static.forces[1:])
+        return f
 
     @property
     def n_samples(self) -> int:
@@ -269,6 +417,14 @@ class SimulationResult:
     def save(self, path) -> None:
         """Save to ``.npz`` (see :func:`lwa.chain.io.save_result`)."""
         save_result(self, path)
+
+
+def _hermite(h, y0, y1, m0, m1, c0, c1, quintic):
+    from ..measure.primitives import hermite_coefficients
+
+    if quintic:
+        return hermite_coefficients(h, y0, y1, m0, m1, c0, c1)
+    return hermite_coefficients(h, y0, y1, m0, m1)
 
 
 def save_result(result, path) -> None:

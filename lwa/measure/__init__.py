@@ -3,6 +3,8 @@
 from .primitives import (
     crossings,
     fwhm,
+    hermite_coefficients,
+    hermite_value,
     level_bracket,
     level_walk,
     refine_peak,
@@ -13,6 +15,8 @@ from .primitives import (
 __all__ = [
     "crossings",
     "fwhm",
+    "hermite_coefficients",
+    "hermite_value",
     "level_bracket",
     "level_walk",
     "refine_peak",

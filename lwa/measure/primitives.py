@@ -6,8 +6,22 @@ theory's sensor FWHM (:func:`lwa.theory.fwhm_sensor`) and the paper checks all u
 
 Conventions: ``x`` is the abscissa (time or position, any units; strictly increasing),
 ``y`` the signal, ``i`` the index of its peak sample. A half-maximum crossing is the
-sample pair nearest to ``i`` on each side between which ``y`` falls below the level,
-linearly interpolated; it is *unresolved* (NaN) if the record ends first.
+sample pair nearest to ``i`` on each side between which ``y`` falls below the level; it is
+*unresolved* (NaN) if the record ends first.
+
+Interpolants
+------------
+Without derivatives (the default), a peak is the vertex of the parabola through three
+samples and a crossing is linear between two: errors O(h^2) for sample spacing h.
+With the slopes ``dy`` (and curvatures ``d2y``) at the samples, e.g. a sensor force's
+``dF/dt`` and ``d^2F/dt^2`` from the recorded velocities and accelerations
+(:meth:`lwa.chain.SimulationResult.sensor_force_rate`), every sample interval carries
+the cubic (quintic) Hermite interpolant, which matches the values and derivatives at
+both ends: values to O(h^4) (O(h^6)), peak times to O(h^3) (O(h^5)). The recorded
+derivatives are exact for the recorded state, so the measurement is as accurate as the
+integrator. A sample whose ``d2y`` is not finite (NaN: e.g. an open contact, where the
+force is not smooth) makes its two intervals cubic; a non-finite ``dy`` falls back to
+the sample-based interpolant.
 """
 
 from __future__ import annotations
@@ -17,6 +31,8 @@ import math
 import numpy as np
 
 __all__ = [
+    "hermite_coefficients",
+    "hermite_value",
     "refine_peak",
     "refine_peaks",
     "level_walk",
@@ -27,18 +43,112 @@ __all__ = [
 ]
 
 
-def refine_peak(t: np.ndarray, y: np.ndarray, i: int) -> tuple[float, float]:
-    """Vertex of the parabola through samples i-1, i, i+1 (any spacing).
+def hermite_coefficients(h, y0, y1, m0, m1, c0=None, c1=None) -> np.ndarray:
+    """Power-basis coefficients of the Hermite interpolant on one interval.
 
-    Returns ``(t[i], y[i])`` at the ends of the record, if the three points are not
-    concave, or if the vertex falls outside ``[t[i-1], t[i+1]]``.
+    The polynomial ``p(s) = sum_k coef[k] s^k``, ``s = (x - x0) / h`` in [0, 1], matches
+    the values ``y0, y1``, the slopes ``m0, m1`` (dy/dx) and, if given, the curvatures
+    ``c0, c1`` (d^2y/dx^2) at both ends: cubic (4 coefficients) or quintic (6).
 
     Examples
     --------
-    >>> t = np.arange(10.0); y = -(t - 4.3) ** 2
-    >>> [round(x, 12) for x in refine_peak(t, y, 4)]
-    [4.3, 0.0]
+    >>> c = hermite_coefficients(2.0, 0.0, 8.0, 0.0, 12.0, 0.0, 12.0)   # y = x^3
+    >>> np.round(c, 12).tolist()   # 8 s^3
+    [0.0, 0.0, 0.0, 8.0, 0.0, 0.0]
     """
+    m0, m1 = m0 * h, m1 * h
+    if c0 is None or c1 is None:
+        return np.array(
+            [y0, m0, 3.0 * (y1 - y0) - 2.0 * m0 - m1, 2.0 * (y0 - y1) + m0 + m1], dtype=float
+        )
+    c0, c1 = c0 * h * h, c1 * h * h
+    r0 = y1 - y0 - m0 - 0.5 * c0
+    r1 = m1 - m0 - c0
+    r2 = c1 - c0
+    return np.array(
+        [
+            y0,
+            m0,
+            0.5 * c0,
+            10.0 * r0 - 4.0 * r1 + 0.5 * r2,
+            -15.0 * r0 + 7.0 * r1 - r2,
+            6.0 * r0 - 3.0 * r1 + 0.5 * r2,
+        ],
+        dtype=float,
+    )
+
+
+def _interval(x, y, dy, d2y, j):
+    """``(x_j, h, coef)`` of the Hermite interpolant on ``[x_j, x_{j+1}]`` or None."""
+    if dy is None or not (math.isfinite(dy[j]) and math.isfinite(dy[j + 1])):
+        return None
+    h = float(x[j + 1] - x[j])
+    curv = d2y is not None and math.isfinite(d2y[j]) and math.isfinite(d2y[j + 1])
+    coef = hermite_coefficients(
+        h,
+        float(y[j]),
+        float(y[j + 1]),
+        float(dy[j]),
+        float(dy[j + 1]),
+        float(d2y[j]) if curv else None,
+        float(d2y[j + 1]) if curv else None,
+    )
+    return float(x[j]), h, coef
+
+
+def _unit_roots(coef) -> list[float]:
+    """Real roots of ``sum coef[k] s^k`` in [0, 1], polished by Newton's method."""
+    P = np.polynomial.polynomial
+    c = np.trim_zeros(np.asarray(coef, float), "b")
+    if c.size < 2:
+        return []
+    scale = float(np.max(np.abs(c)))
+    if scale == 0.0:
+        return []
+    dc = P.polyder(c)
+    out = []
+    for r in P.polyroots(c):
+        if abs(r.imag) > 1e-6 * max(1.0, abs(r.real)) or not -1e-6 <= r.real <= 1 + 1e-6:
+            continue
+        s = float(r.real)
+        for _ in range(3):
+            d = float(P.polyval(s, dc))
+            if d == 0.0:
+                break
+            s -= float(P.polyval(s, c)) / d
+        if -1e-9 <= s <= 1 + 1e-9:
+            out.append(min(max(s, 0.0), 1.0))
+    return out
+
+
+def hermite_value(x, y, dy, d2y, xq) -> np.ndarray:
+    """Hermite interpolant of the samples (values, slopes ``dy``, curvatures ``d2y`` or
+    None) at the points ``xq`` (inside ``[x[0], x[-1]]``); see the module conventions.
+
+    Examples
+    --------
+    >>> x = np.linspace(0.0, 1.0, 5)
+    >>> float(hermite_value(x, np.sin(x), np.cos(x), -np.sin(x), [0.3])[0] - np.sin(0.3)) < 1e-8
+    True
+    """
+    x = np.asarray(x, float)
+    xq = np.atleast_1d(np.asarray(xq, float))
+    if np.any(xq < x[0]) or np.any(xq > x[-1]):
+        raise ValueError(f"xq={xq.tolist()!r} is outside the record [{x[0]}, {x[-1]}]")
+    out = np.empty(xq.shape)
+    P = np.polynomial.polynomial
+    for n, q in enumerate(xq):
+        j = min(int(np.searchsorted(x, q, side="right")) - 1, x.size - 2)
+        iv = _interval(x, y, dy, d2y, j)
+        if iv is None:  # linear
+            out[n] = y[j] + (q - x[j]) * (y[j + 1] - y[j]) / (x[j + 1] - x[j])
+        else:
+            x0, h, coef = iv
+            out[n] = P.polyval((q - x0) / h, coef)
+    return out
+
+
+def _parabola_peak(t, y, i):
     if i <= 0 or i >= len(y) - 1:
         return float(t[i]), float(y[i])
     t0, t1, t2 = t[i - 1], t[i], t[i + 1]
@@ -53,6 +163,46 @@ def refine_peak(t: np.ndarray, y: np.ndarray, i: int) -> tuple[float, float]:
         return float(t1), float(y1)
     c = y1 - a * t1 * t1 - b * t1
     return float(tv), float(a * tv * tv + b * tv + c)
+
+
+def refine_peak(t: np.ndarray, y: np.ndarray, i: int, *, dy=None, d2y=None) -> tuple[float, float]:
+    """Refined maximum ``(time, value)`` near sample ``i``.
+
+    Without ``dy``: the vertex of the parabola through samples i-1, i, i+1 (any
+    spacing); ``(t[i], y[i])`` at the ends of the record, if the three points are not
+    concave, or if the vertex falls outside ``[t[i-1], t[i+1]]``.
+
+    With the slopes ``dy`` (and curvatures ``d2y``) at the samples: the largest value of
+    the cubic (quintic) Hermite interpolant on ``[t[i-1], t[i+1]]`` (module conventions),
+    accurate to the order of the derivatives; the parabola where they are not finite.
+
+    Examples
+    --------
+    >>> t = np.arange(10.0); y = -(t - 4.3) ** 2
+    >>> [round(x, 12) for x in refine_peak(t, y, 4)]
+    [4.3, 0.0]
+    >>> t = np.linspace(0.0, 3.0, 13)   # sin(t): its maximum is at pi/2, between samples
+    >>> tp, yp = refine_peak(t, np.sin(t), 6, dy=np.cos(t), d2y=-np.sin(t))
+    >>> bool(abs(tp - np.pi / 2) < 1e-7 and abs(yp - 1) < 1e-8)   # the parabola: 3e-4, 4e-5
+    True
+    """
+    if dy is None:
+        return _parabola_peak(t, y, i)
+    n = len(y)
+    P = np.polynomial.polynomial
+    best = (float(t[i]), float(y[i]))
+    for j in (i - 1, i):
+        if j < 0 or j + 1 >= n:
+            continue
+        iv = _interval(t, y, dy, d2y, j)
+        if iv is None:
+            return _parabola_peak(t, y, i)
+        x0, h, coef = iv
+        for s in _unit_roots(P.polyder(coef)):
+            val = float(P.polyval(s, coef))
+            if val > best[1]:
+                best = (x0 + s * h, val)
+    return best
 
 
 def refine_peaks(t: np.ndarray, d: np.ndarray):
@@ -123,27 +273,54 @@ def level_bracket(y: np.ndarray, i: int, level: float) -> tuple[int, int] | None
     return lo, hi
 
 
-def crossings(x: np.ndarray, y: np.ndarray, i: int, level: float) -> tuple[float, float]:
-    """Where ``y`` crosses ``level`` nearest to sample ``i`` on each side (linear).
+def crossings(
+    x: np.ndarray, y: np.ndarray, i: int, level: float, *, dy=None, d2y=None
+) -> tuple[float, float]:
+    """Where ``y`` crosses ``level`` nearest to sample ``i`` on each side.
 
-    ``(nan, nan)`` if a crossing is unresolved (see the module conventions).
+    Linear between the bracketing samples without ``dy``; with the slopes ``dy`` (and
+    curvatures ``d2y``), the crossing of the cubic (quintic) Hermite interpolant on that
+    sample interval nearest to the peak (module conventions). ``(nan, nan)`` if a
+    crossing is unresolved.
 
     Examples
     --------
     >>> crossings(np.arange(6.0), np.array([0, 1, 3, 4, 2, 0.5]), 3, 2.0)
     (1.5, 4.0)
+    >>> x = np.linspace(-2.0, 2.0, 9)   # exp(-x^2) = 1/2 at x = +-sqrt(ln 2) = +-0.8326
+    >>> y = np.exp(-x * x)
+    >>> xl, xr = crossings(x, y, 4, 0.5, dy=-2 * x * y, d2y=(4 * x * x - 2) * y)
+    >>> round(xl, 4), round(xr, 4)
+    (-0.8326, 0.8326)
     """
     br = level_bracket(y, i, level)
     if br is None:
         return math.nan, math.nan
     lo, hi = br
-    xl = x[lo] + (level - y[lo]) * (x[lo + 1] - x[lo]) / (y[lo + 1] - y[lo])
-    xr = x[hi - 1] + (level - y[hi - 1]) * (x[hi] - x[hi - 1]) / (y[hi] - y[hi - 1])
+    xl = _crossing(x, y, dy, d2y, lo, level, last=True)
+    xr = _crossing(x, y, dy, d2y, hi - 1, level, last=False)
     return float(xl), float(xr)
 
 
-def fwhm(x: np.ndarray, y: np.ndarray, i: int, peak: float) -> float:
+def _crossing(x, y, dy, d2y, j, level, *, last):
+    """Crossing of ``level`` on ``[x_j, x_{j+1}]`` (whose samples bracket it): the last
+    (``last``) or first one of the interpolant; linear without derivatives."""
+    iv = _interval(x, y, dy, d2y, j)
+    if iv is not None:
+        x0, h, coef = iv
+        c = coef.copy()
+        c[0] -= level
+        roots = _unit_roots(c)
+        if roots:
+            return x0 + (max(roots) if last else min(roots)) * h
+    return x[j] + (level - y[j]) * (x[j + 1] - x[j]) / (y[j + 1] - y[j])
+
+
+def fwhm(x: np.ndarray, y: np.ndarray, i: int, peak: float, *, dy=None, d2y=None) -> float:
     """Full width at half of ``peak`` around sample ``i`` (units of x); NaN if unresolved.
+
+    ``dy``, ``d2y``: optional derivatives at the samples for Hermite crossings
+    (:func:`crossings`).
 
     Examples
     --------
@@ -151,7 +328,7 @@ def fwhm(x: np.ndarray, y: np.ndarray, i: int, peak: float) -> float:
     >>> round(fwhm(x, np.exp(-x**2), 3000, 1.0), 6), round(2 * float(np.sqrt(np.log(2))), 6)
     (1.665109, 1.665109)
     """
-    xl, xr = crossings(x, y, i, 0.5 * peak)
+    xl, xr = crossings(x, y, i, 0.5 * peak, dy=dy, d2y=d2y)
     return xr - xl
 
 

@@ -14,10 +14,19 @@ Reflection cut-off ``t_R``
     wall, or if the wall force never exceeds 1 % of the largest sensor force
     (the pulse has not arrived yet), ``t_R = +inf``.
 Peak of bead j
-    The first local maximum of ``F_m(t)``, ``t <= t_R``, whose value is at
-    least ``fraction`` (default 0.5) of the maximum of ``F_m`` over
-    ``t <= t_R``; refined by the parabola through the three samples around it
-    (vertex time and value).
+    The first local maximum of the samples of ``F_m(t)``, ``t <= t_R``, whose value
+    is at least ``fraction`` (default 0.5) of the maximum of ``F_m`` over
+    ``t <= t_R``; refined to the maximum of the interpolant between samples (below).
+Interpolant between samples
+    With the velocities recorded (the default), the quintic Hermite interpolant of
+    ``F_m`` through its values, rates ``dF_m/dt`` and curvatures ``d^2F_m/dt^2`` at
+    the samples (:meth:`lwa.chain.SimulationResult.sensor_force_data`, computed from
+    the recorded positions, velocities and accelerations): its error is O(h^6) for
+    sample spacing h, so peak times, peak forces and half-maximum crossings are as
+    accurate as the integrator (order 4 for the default ``bm4``). Without velocities
+    (``record_velocities=False``), or with ``interpolant="samples"``: the parabola
+    through the three samples around the peak and straight lines between samples for
+    the crossings, errors O(h^2). See :mod:`lwa.measure.primitives`, "Interpolants".
 Time-of-flight speed
     ``V = (x_j2 - x_j1) / (t_j2 - t_j1)`` with peak times ``t_j`` and
     centre-to-centre distance ``x_j2 - x_j1`` in the just-touching chain; for
@@ -25,8 +34,8 @@ Time-of-flight speed
     ``(j2 - j1) d / (t_j2 - t_j1)``.
 Temporal FWHM
     Duration for which ``F_m(t)`` stays above half its peak value around the
-    peak: the half-maximum crossings nearest to the peak on either side,
-    linearly interpolated between samples.
+    peak: the half-maximum crossings nearest to the peak on either side, of the
+    interpolant between samples.
 FWHM in beads (temporal)
     ``FWHM_t(j) * V / d_j`` with ``d_j`` the local centre spacing
     ``(x_{j+1} - x_{j-1}) / 2`` (the bead diameter for equal beads).
@@ -37,8 +46,10 @@ Spatial FWHM
     its accuracy: for a sech^2 pulse 2 beads wide it is exact to 0.01 bead
     when the peak sits on a bead, but overestimated by up to ~0.25 bead when
     the peak is midway between two beads. :func:`summarize` therefore takes
-    it at the peak time of the last sensor bead (peak on that bead). The
-    temporal FWHM, sampled every time step, has no such limitation.
+    it at the peak time of the last sensor bead (peak on that bead), the profile
+    interpolated in time to that instant
+    (:meth:`lwa.chain.SimulationResult.sensor_forces_at`). The temporal FWHM has no
+    such limitation.
 
 Examples
 --------
@@ -58,12 +69,18 @@ import numpy as np
 
 from .primitives import fwhm, level_bracket, refine_peak, time_of_flight
 
+#: Interpolants between samples (module docstring): "auto" = "hermite" when the
+#: velocities were recorded, else "samples".
+INTERPOLANTS = ("auto", "hermite", "samples")
+
 __all__ = [
+    "INTERPOLANTS",
     "Peak",
     "BeadPeaks",
     "PulseSummary",
     "refine_peak",
     "first_peak",
+    "sensor_signal",
     "reflection_time",
     "bead_peaks",
     "time_of_flight_speed",
@@ -96,7 +113,13 @@ class BeadPeaks:
 
 
 def first_peak(
-    t: np.ndarray, y: np.ndarray, *, fraction: float = 0.5, t_max: float = math.inf
+    t: np.ndarray,
+    y: np.ndarray,
+    *,
+    fraction: float = 0.5,
+    t_max: float = math.inf,
+    dy: np.ndarray | None = None,
+    d2y: np.ndarray | None = None,
 ) -> Peak:
     """First local maximum of y(t), t <= t_max, with value >= fraction * max.
 
@@ -108,6 +131,10 @@ def first_peak(
         Threshold relative to the maximum over the window, in (0, 1].
     t_max : float
         End of the window (s), e.g. the reflection cut-off.
+    dy, d2y : ndarray, optional
+        dy/dt and d^2y/dt^2 at the samples: the peak is refined on the cubic or quintic
+        Hermite interpolant (:func:`lwa.measure.primitives.refine_peak`); without
+        them, on the parabola through three samples.
     """
     if not (0 < fraction <= 1):
         raise ValueError(f"fraction={fraction!r} is not allowed; it must lie in (0, 1]")
@@ -122,11 +149,35 @@ def first_peak(
     for i in range(n):
         if w[i] >= thr and (i == n - 1 or w[i] >= w[i + 1]) and (i == 0 or w[i] > w[i - 1]):
             # refine using the full record (the neighbour after the window is still valid data)
-            tp, yp = refine_peak(t, y, i)
+            tp, yp = refine_peak(t, y, i, dy=dy, d2y=d2y)
             return Peak(tp, yp, i)
     i = int(np.argmax(w))
-    tp, yp = refine_peak(t, y, i)
+    tp, yp = refine_peak(t, y, i, dy=dy, d2y=d2y)
     return Peak(tp, yp, i)
+
+
+def _check_interpolant(interpolant: str) -> None:
+    if interpolant not in INTERPOLANTS:
+        raise ValueError(
+            f"interpolant={interpolant!r} is not allowed; use one of {', '.join(INTERPOLANTS)}"
+        )
+
+
+def sensor_signal(result, j: int, interpolant: str = "auto"):
+    """``(F_m, dF_m/dt, d^2F_m/dt^2)`` of bead j for the measurements (N, N/s, N/s^2).
+
+    The derivatives are None for ``interpolant="samples"`` and, with ``"auto"``, when
+    the velocities were not recorded; ``"hermite"`` without velocities is an error.
+    """
+    _check_interpolant(interpolant)
+    recorded = getattr(result, "v", None) is not None
+    if interpolant == "hermite" and not recorded:
+        raise ValueError(
+            "interpolant='hermite' needs the velocities; simulate with record_velocities=True"
+        )
+    if interpolant == "samples" or not recorded:
+        return result.sensor_force(j), None, None
+    return result.sensor_force_data(j, derivatives=True)
 
 
 def reflection_time(result) -> float:
@@ -141,7 +192,9 @@ def reflection_time(result) -> float:
     return first_peak(result.t, wall, fraction=0.5).time
 
 
-def bead_peaks(result, beads=None, *, fraction: float = 0.5) -> BeadPeaks:
+def bead_peaks(
+    result, beads=None, *, fraction: float = 0.5, interpolant: str = "auto"
+) -> BeadPeaks:
     """Peak (refined) of the dynamic sensor force of each bead before the reflection.
 
     Parameters
@@ -151,30 +204,38 @@ def bead_peaks(result, beads=None, *, fraction: float = 0.5) -> BeadPeaks:
         Beads 1..n; default all.
     fraction : float
         See :func:`first_peak`.
+    interpolant : {"auto", "hermite", "samples"}
+        Interpolant between samples (module docstring); "auto": quintic Hermite when
+        the velocities were recorded.
 
     Returns
     -------
     BeadPeaks
         ``times`` in s, ``forces`` in N, ``reflection_time`` t_R in s.
     """
+    _check_interpolant(interpolant)
     n = result.chain.n_beads
     beads = np.arange(1, n + 1) if beads is None else np.asarray(list(beads), int)
     tr = reflection_time(result)
     times, forces = [], []
     for j in beads:
-        p = first_peak(result.t, result.sensor_force(int(j)), fraction=fraction, t_max=tr)
+        y, dy, d2y = sensor_signal(result, int(j), interpolant)
+        p = first_peak(result.t, y, fraction=fraction, t_max=tr, dy=dy, d2y=d2y)
         times.append(p.time)
         forces.append(p.value)
     return BeadPeaks(beads, np.array(times), np.array(forces), tr)
 
 
-def time_of_flight_speed(result, j1: int, j2: int, *, fraction: float = 0.5) -> float:
+def time_of_flight_speed(
+    result, j1: int, j2: int, *, fraction: float = 0.5, interpolant: str = "auto"
+) -> float:
     """Pulse speed between beads j1 < j2 from their peak times (m/s).
 
-    ``(x_j2 - x_j1) / (t_j2 - t_j1)``; see the module docstring.
+    ``(x_j2 - x_j1) / (t_j2 - t_j1)``; see the module docstring (``interpolant`` as in
+    :func:`bead_peaks`).
     """
     _check_pair(result, j1, j2)
-    p = bead_peaks(result, [j1, j2], fraction=fraction)
+    p = bead_peaks(result, [j1, j2], fraction=fraction, interpolant=interpolant)
     if not p.times[1] > p.times[0]:
         raise ValueError(f"peak at bead {j2} is not later than at bead {j1}; no speed")
     return time_of_flight([0.0, result.chain.distance(j1, j2)], p.times)
@@ -189,18 +250,26 @@ def _check_pair(result, j1, j2) -> None:
         raise ValueError(f"sensors j1={j1}, j2={j2} are not allowed; need j1 < j2")
 
 
-def temporal_fwhm(t: np.ndarray, y: np.ndarray, peak: Peak | None = None) -> float:
+def temporal_fwhm(
+    t: np.ndarray,
+    y: np.ndarray,
+    peak: Peak | None = None,
+    *,
+    dy: np.ndarray | None = None,
+    d2y: np.ndarray | None = None,
+) -> float:
     """Full width at half maximum of y(t) around its peak (s); NaN if not resolved.
 
-    ``peak`` defaults to the global maximum; the half level is half the
-    (refined) peak value, crossings are linearly interpolated.
+    ``peak`` defaults to the global maximum (refined); the half level is half the
+    peak value. The crossings are linear between samples, or of the cubic (quintic)
+    Hermite interpolant given ``dy`` (and ``d2y``), the derivatives at the samples.
     """
     t = np.asarray(t, float)
     y = np.asarray(y, float)
     if peak is None:
         i = int(np.argmax(y))
-        peak = Peak(*refine_peak(t, y, i), i)
-    return fwhm(t, y, peak.index, peak.value)
+        peak = Peak(*refine_peak(t, y, i, dy=dy, d2y=d2y), i)
+    return fwhm(t, y, peak.index, peak.value, dy=dy, d2y=d2y)
 
 
 def spatial_fwhm(
@@ -249,10 +318,15 @@ def spatial_fwhm(
     return xr - xl
 
 
-def spatial_fwhm_at(result, time: float) -> float:
-    """Spatial FWHM (beads) of the dynamic sensor-force profile at the sample nearest ``time``."""
-    i = int(np.argmin(np.abs(result.t - time)))
-    prof = result.sensor_forces()[i]
+def spatial_fwhm_at(result, time: float, *, interpolant: str = "auto") -> float:
+    """Spatial FWHM (beads) of the dynamic sensor-force profile at ``time`` (s).
+
+    The profile at that instant (:meth:`lwa.chain.SimulationResult.sensor_forces_at`:
+    interpolated in time with the recorded velocities), or at the sample nearest to it
+    with ``interpolant="samples"`` or without velocities.
+    """
+    _check_interpolant(interpolant)
+    prof = result.sensor_forces_at(float(time), interpolate=interpolant != "samples")
     return spatial_fwhm(prof, np.arange(1, result.chain.n_beads + 1, dtype=float))
 
 
@@ -307,8 +381,12 @@ class PulseSummary:
         return asdict(self)
 
 
-def summarize(result, sensors=None, *, fraction: float = 0.5) -> PulseSummary:
+def summarize(
+    result, sensors=None, *, fraction: float = 0.5, interpolant: str = "auto"
+) -> PulseSummary:
     """Speed, peak forces and FWHM at the sensor beads (defaults: n/3 and 2n/3).
+
+    ``interpolant``: between samples, as in :func:`bead_peaks` (module docstring).
 
     Examples
     --------
@@ -326,17 +404,17 @@ def summarize(result, sensors=None, *, fraction: float = 0.5) -> PulseSummary:
         raise ValueError(f"sensors={sensors!r} is not allowed; give at least two beads")
     for a, b in zip(sensors, sensors[1:], strict=False):
         _check_pair(result, a, b)
-    p = bead_peaks(result, sensors, fraction=fraction)
+    p = bead_peaks(result, sensors, fraction=fraction, interpolant=interpolant)
     dtp = p.times[-1] - p.times[0]
     speed = result.chain.distance(sensors[0], sensors[-1]) / dtp if dtp > 0 else math.nan
     fw_t, fw_b = [], []
     for j, tp, fp in zip(sensors, p.times, p.forces, strict=True):
-        f = result.sensor_force(j)
+        f, df, d2f = sensor_signal(result, j, interpolant)
         i = int(np.argmin(np.abs(result.t - tp)))
-        w = temporal_fwhm(result.t, f, Peak(tp, fp, i))
+        w = temporal_fwhm(result.t, f, Peak(tp, fp, i), dy=df, d2y=d2f)
         fw_t.append(w)
         fw_b.append(w * speed / local_spacing(result.chain, j))
-    sp = spatial_fwhm_at(result, float(p.times[-1]))
+    sp = spatial_fwhm_at(result, float(p.times[-1]), interpolant=interpolant)
     return PulseSummary(
         sensors=sensors,
         speed_m_per_s=float(speed),
@@ -355,7 +433,7 @@ def summarize(result, sensors=None, *, fraction: float = 0.5) -> PulseSummary:
     )
 
 
-def peak_table(result, beads=None) -> dict:
+def peak_table(result, beads=None, *, interpolant: str = "auto") -> dict:
     """Peak dynamic sensor force, peak time and temporal FWHM (in beads) per bead.
 
     The FWHM in beads is ``FWHM_t * V_local / d``, ``V_local`` the time-of-flight speed
@@ -368,6 +446,8 @@ def peak_table(result, beads=None) -> dict:
     beads : iterable of int, optional
         Beads to tabulate (default: all). Their neighbours are measured as well, for the
         local speed.
+    interpolant : {"auto", "hermite", "samples"}
+        Between samples, as in :func:`bead_peaks`.
 
     Returns
     -------
@@ -378,7 +458,7 @@ def peak_table(result, beads=None) -> dict:
     n = result.chain.n_beads
     want = list(range(1, n + 1)) if beads is None else [int(b) for b in beads]
     beads = list(range(max(1, min(want) - 1), min(n, max(want) + 1) + 1))
-    p = bead_peaks(result, beads)
+    p = bead_peaks(result, beads, interpolant=interpolant)
     times = np.asarray(p.times, float)
     forces = np.asarray(p.forces, float)
     x = result.chain.centres
@@ -392,10 +472,10 @@ def peak_table(result, beads=None) -> dict:
     for i, j in enumerate(beads):
         if not math.isfinite(times[i]):
             continue
-        f = result.sensor_force(j)
+        f, df, d2f = sensor_signal(result, j, interpolant)
         k = int(np.argmin(np.abs(result.t - times[i])))
         try:
-            fw_t[i] = temporal_fwhm(result.t, f, Peak(times[i], forces[i], k))
+            fw_t[i] = temporal_fwhm(result.t, f, Peak(times[i], forces[i], k), dy=df, d2y=d2f)
         except (ValueError, IndexError):
             continue
         fw_b[i] = fw_t[i] * speed[i] / local_spacing(result.chain, j)
