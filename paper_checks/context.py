@@ -1,8 +1,13 @@
 """Shared state of one ``lwa check`` run: cached simulations and measurement helpers.
 
 Every simulated chain is built with :func:`lwa.chain.hertz_chain` and integrated with
-:func:`lwa.chain.simulate` at the library's default accuracy; identical requests are
-integrated once per run (:meth:`Context.run`).
+:func:`lwa.chain.simulate` at the library's default accuracy. Identical requests share
+one integration (:meth:`Context.run`) while the result is held: results are kept, most
+recently used first, up to :data:`CACHE_BYTES` of recorded arrays; a result dropped
+and requested again is integrated again (bitwise the same numbers: the integration is
+deterministic). The measurements of :func:`lwa.measure.sensors.summarize` are kept for
+the whole run (:meth:`Context.summary`), so a sweep summarised twice integrates once
+and its histories need not be held.
 
 The per-bead table of peaks and FWHMs is :func:`lwa.measure.sensors.peak_table`
 (re-exported here). The criteria of qualitative claims live here (see
@@ -14,6 +19,7 @@ from __future__ import annotations
 
 import math
 import warnings
+from collections import OrderedDict
 
 import numpy as np
 
@@ -23,7 +29,9 @@ from lwa.measure.sensors import peak_table
 
 __all__ = [
     "G",
+    "CACHE_BYTES",
     "Context",
+    "result_bytes",
     "drop_velocity",
     "peak_table",
     "formation_bead",
@@ -36,6 +44,14 @@ __all__ = [
 
 #: Standard gravity used for drop heights (m/s^2), the chain module's value.
 G = STANDARD_GRAVITY
+
+#: Largest memory (bytes) of the arrays of the results a :class:`Context` keeps for reuse.
+CACHE_BYTES = 100e6
+
+
+def result_bytes(result) -> int:
+    """Bytes of the arrays a result holds (its records and any cached derived arrays)."""
+    return sum(v.nbytes for v in vars(result).values() if isinstance(v, np.ndarray))
 
 
 def material_of(materials: str, cell: str, j: int) -> str:
@@ -75,13 +91,45 @@ class Context:
     ----------
     quick : bool
         Skip the long chains.
+    cache_bytes : float
+        Memory (bytes) of the results kept for reuse (default :data:`CACHE_BYTES`); the
+        most recently used result is always kept.
+
+    Attributes
+    ----------
+    integrations : int
+        Chains integrated so far; ``reintegrations`` of them had been dropped from the
+        cache and were requested again.
     """
 
-    def __init__(self, quick: bool = False):
+    def __init__(self, quick: bool = False, cache_bytes: float = CACHE_BYTES):
+        if not (cache_bytes >= 0):
+            raise ValueError(f"cache_bytes={cache_bytes!r} is not allowed; it must be >= 0")
         self.quick = quick
-        self._cache: dict = {}
+        self.cache_bytes = float(cache_bytes)
+        self._cache: OrderedDict = OrderedDict()
+        self._seen: set = set()
+        self._summaries: dict = {}
         self._futures: dict = {}
         self.figures: dict = {}
+        self.integrations = 0
+        self.reintegrations = 0
+
+    def _fetch(self, key, compute):
+        """The cached result of ``key`` (now the most recent), or ``compute()`` kept."""
+        if key in self._cache:
+            self._cache.move_to_end(key)
+            return self._cache[key]
+        res = compute()
+        self.integrations += 1
+        self.reintegrations += key in self._seen
+        self._seen.add(key)
+        self._cache[key] = res
+        total = sum(result_bytes(r) for r in self._cache.values())
+        while total > self.cache_bytes and len(self._cache) > 1:
+            _, old = self._cache.popitem(last=False)
+            total -= result_bytes(old)
+        return res
 
     def run(
         self,
@@ -101,13 +149,51 @@ class Context:
         lwa.chain.SimulationResult
         """
         key = _run_key(materials, cell, beads, striker, velocity, gravity, sim_kwargs)
-        if key not in self._cache and key in self._futures:
-            self._cache[key] = self._futures.pop(key).result()
-        if key not in self._cache:
-            self._cache[key] = _run_job(
-                materials, cell, beads, striker, velocity, gravity, sim_kwargs
+
+        def compute():
+            if key in self._futures:
+                return self._futures.pop(key).result()
+            return _run_job(materials, cell, beads, striker, velocity, gravity, sim_kwargs)
+
+        return self._fetch(key, compute)
+
+    def summary(
+        self,
+        materials="steel:ptfe",
+        cell="1:1",
+        beads=38,
+        sensors=(13, 24),
+        *,
+        striker="steel",
+        velocity=1.37,
+        gravity=True,
+        **sim_kwargs,
+    ):
+        """:func:`lwa.measure.sensors.summarize` of :meth:`run` at ``sensors`` (memoised
+        for the whole run, whether or not the result is still cached).
+
+        Returns
+        -------
+        lwa.measure.sensors.PulseSummary
+        """
+        from lwa.measure.sensors import summarize
+
+        key = (
+            _run_key(materials, cell, beads, striker, velocity, gravity, sim_kwargs),
+            tuple(int(j) for j in sensors),
+        )
+        if key not in self._summaries:
+            r = self.run(
+                materials,
+                cell,
+                beads,
+                striker=striker,
+                velocity=velocity,
+                gravity=gravity,
+                **sim_kwargs,
             )
-        return self._cache[key]
+            self._summaries[key] = summarize(r, list(key[1]))
+        return self._summaries[key]
 
     def prefetch(self, pool, jobs) -> None:
         """Start runs in a process pool; :meth:`run` with the same arguments waits for them.
@@ -133,14 +219,16 @@ class Context:
         from lwa.chain import nondimensional_chain, simulate
 
         key = ("nd", tuple(masses), beads, velocity, k, stop_at_bead, tuple(sorted(kw.items())))
-        if key not in self._cache:
+
+        def compute():
             chain = nondimensional_chain(list(masses), beads, k=k)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                self._cache[key] = simulate(
+                return simulate(
                     chain, velocity, kick="bead1", stop_at_bead=stop_at_bead, progress=False, **kw
                 )
-        return self._cache[key]
+
+        return self._fetch(key, compute)
 
 
 def formation_bead(
@@ -224,12 +312,15 @@ def fit_exponent(force: np.ndarray, speed: np.ndarray) -> float:
 
 
 def rise_fall_asymmetry(result, j: int) -> float:
-    """``(t_peak - t_up) / (t_down - t_peak)`` of bead j's pulse at half maximum (1 = symmetric)."""
-    from lwa.measure.sensors import bead_peaks
+    """``(t_peak - t_up) / (t_down - t_peak)`` of bead j's pulse at half maximum (1 = symmetric).
+
+    Peak and crossings from the interpolant of :mod:`lwa.measure.sensors`."""
+    from lwa.measure.sensors import bead_peaks, sensor_signal
 
     p = bead_peaks(result, [j])
     tp, fp = float(p.times[0]), float(p.forces[0])
-    t, f = result.t, result.sensor_force(j)
+    t = result.t
+    f, df, d2f = sensor_signal(result, j)
     i = int(np.argmin(np.abs(t - tp)))
-    tu, td = crossings(t, f, i, 0.5 * fp)
+    tu, td = crossings(t, f, i, 0.5 * fp, dy=df, d2y=d2f)
     return float((tp - tu) / (td - tp))

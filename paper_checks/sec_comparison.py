@@ -47,14 +47,17 @@ def scaling_sweep(
     dict
         ``heights, velocity, force, speed, gamma``.
     """
-    from lwa.measure.sensors import summarize
-
     F, V = [], []
     for h in heights:
-        r = ctx.run(
-            materials, cell, beads, striker="steel", velocity=drop_velocity(h), gravity=gravity
+        s = ctx.summary(
+            materials,
+            cell,
+            beads,
+            sensors,
+            striker="steel",
+            velocity=drop_velocity(h),
+            gravity=gravity,
         )
-        s = summarize(r, list(sensors))
         F.append(float(np.mean(s.peak_force_N)))
         V.append(s.speed_m_per_s)
     F, V = np.array(F), np.array(V)

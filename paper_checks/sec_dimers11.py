@@ -49,10 +49,12 @@ def speed_outcome(
     alt_pairs=(),
 ):
     """Time-of-flight speed with its sensitivity to sensors, gravity and impact velocity."""
-    from lwa.measure.sensors import summarize, time_of_flight_speed
+    from lwa.measure.sensors import time_of_flight_speed
 
     r = ctx.run(materials, cell, beads, striker=striker, velocity=velocity, gravity=gravity)
-    s = summarize(r, sensors)
+    s = ctx.summary(
+        materials, cell, beads, sensors, striker=striker, velocity=velocity, gravity=gravity
+    )
     gap = sensors[1] - sensors[0]
     sp = [time_of_flight_speed(r, a, b) for a, b in _pairs(beads, gap)]
     sens = {
@@ -61,12 +63,14 @@ def speed_outcome(
     }
     for a, b in alt_pairs:
         sens[f"sensors {a}/{b}"] = time_of_flight_speed(r, a, b)
-    rg = ctx.run(materials, cell, beads, striker=striker, velocity=velocity, gravity=False)
-    sens["no gravity"] = summarize(rg, sensors).speed_m_per_s
+    sens["no gravity"] = ctx.summary(
+        materials, cell, beads, sensors, striker=striker, velocity=velocity, gravity=False
+    ).speed_m_per_s
     if alt_velocity is not None:
         for label, v in alt_velocity.items():
-            ra = ctx.run(materials, cell, beads, striker=striker, velocity=v)
-            sens[label] = summarize(ra, sensors).speed_m_per_s
+            sens[label] = ctx.summary(
+                materials, cell, beads, sensors, striker=striker, velocity=v
+            ).speed_m_per_s
     return Outcome(
         s.speed_m_per_s,
         convention=f"{materials} {cell}, {beads} beads, {striker} striker at "
@@ -80,12 +84,10 @@ def speed_outcome(
 
 def fwhm_outcome(ctx, materials, cell, beads, striker, velocity, sensors, convention=""):
     """Mean temporal FWHM (beads) at the sensors, with spatial and per-sensor alternatives."""
-    from lwa.measure.sensors import summarize
-
-    r = ctx.run(materials, cell, beads, striker=striker, velocity=velocity)
-    s = summarize(r, sensors)
-    rg = ctx.run(materials, cell, beads, striker=striker, velocity=velocity, gravity=False)
-    sg = summarize(rg, sensors)
+    s = ctx.summary(materials, cell, beads, sensors, striker=striker, velocity=velocity)
+    sg = ctx.summary(
+        materials, cell, beads, sensors, striker=striker, velocity=velocity, gravity=False
+    )
     return Outcome(
         s.fwhm_beads_mean,
         convention=f"temporal FWHM x speed / bead spacing, mean over sensors "
@@ -134,10 +136,7 @@ def experiment_row(id, *, location, claim, paper, unit, model, section=SECTION, 
 
 
 def _speed(ctx, *a):
-    from lwa.measure.sensors import summarize
-
-    r = ctx.run(*a[:3], striker=a[3], velocity=a[4])
-    return summarize(r, a[5])
+    return ctx.summary(*a[:3], a[5], striker=a[3], velocity=a[4])
 
 
 SP = ("steel:ptfe", "1:1", 38, "steel", 1.37, [13, 24])
@@ -184,12 +183,10 @@ experiment_row(
     topics=("numerics: 1:1 dimers",),
 )
 def _order(ctx):
-    from lwa.measure.sensors import summarize
-
     from .context import material_of
 
-    r = ctx.run("ptfe:steel", "1:1", 38, striker="steel", velocity=1.37)
-    alt = summarize(r, [13, 24]).speed_m_per_s
+    alt = ctx.summary("ptfe:steel", "1:1", 38, [13, 24], striker="steel", velocity=1.37)
+    alt = alt.speed_m_per_s
     ok = material_of("steel:ptfe", "1:1", 24) == "ptfe"
     return Outcome(
         ok,
@@ -348,16 +345,12 @@ experiment_row(
     topics=("inconsistency",),
 )
 def _count(ctx):
-    from lwa.measure.sensors import summarize
-
-    r = ctx.run("steel:bronze", "1:1", 33, striker="steel", velocity=1.21)
+    s = ctx.summary("steel:bronze", "1:1", 33, [13, 24], striker="steel", velocity=1.21)
     return Outcome(
         False,
         not_checkable="the two statements contradict each other (33 vs 38); "
         "nothing in the paper decides which is right; 38 used",
-        sensitivity={
-            "speed with 33 beads, sensors 13/24 (m/s)": summarize(r, [13, 24]).speed_m_per_s
-        },
+        sensitivity={"speed with 33 beads, sensors 13/24 (m/s)": s.speed_m_per_s},
     )
 
 

@@ -29,10 +29,9 @@ SECTION = "Chains of Dimers: N1:1 and 1:N2 Dimers"
 
 
 def _summ(ctx, cell, beads=38, sensors=(13, 24), gravity=True, striker="steel", v=1.37):
-    from lwa.measure.sensors import summarize
-
-    r = ctx.run("steel:ptfe", cell, beads, striker=striker, velocity=v, gravity=gravity)
-    return summarize(r, list(sensors))
+    return ctx.summary(
+        "steel:ptfe", cell, beads, sensors, striker=striker, velocity=v, gravity=gravity
+    )
 
 
 def long_run_job(cell, beads, striker, *, samples=600, event_refinement=16) -> dict:

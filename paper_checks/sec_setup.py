@@ -139,7 +139,7 @@ def _equilib(ctx):
 )
 def _delta1(ctx):
     r = ctx.run("steel:ptfe", "1:1", 38)
-    f01 = float(r.contact_forces[:, 0].max())
+    f01 = float(r.contact_force(0).max())
     return Outcome(
         False,
         convention="lwa.chain uses delta_1 = max(y_0 - y_1, 0) (striker-bead 1 contact)",

@@ -42,10 +42,8 @@ def _tolw(value, decimals):
 
 
 def _summ(ctx, key):
-    from lwa.measure.sensors import summarize
-
     m, c, n, st, v, s = TRIMERS[key]
-    return summarize(ctx.run(m, c, n, striker=st, velocity=v), s)
+    return ctx.summary(m, c, n, s, striker=st, velocity=v)
 
 
 for _key, _paper, _dec in (("sbp", 160.0, -1), ("sgn", 286.0, 0), ("spr", 56.0, 1)):

@@ -225,7 +225,10 @@ def simulate(
     sample_interval : float, optional
         Time between recorded samples (s), rounded to a multiple of dt.
         Default: every step, coarsened so that at most ~4e6 numbers are
-        stored per array.
+        stored per array; if the default duration extends the run beyond that,
+        the record is thinned (every other sample kept) and the interval doubled
+        as often as needed, so the cap holds for the whole record
+        (``parameters["record_thinned"]`` counts the halvings).
     kick : {"striker", "bead1"}
         Which particle gets the initial velocity.
     stop_at_bead : int, optional
@@ -411,14 +414,14 @@ def _simulate_once(
         raise ValueError(f"max_record_bytes={max_record_bytes!r} is not allowed; it must be > 0")
     n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
     if sample_interval is None:
-        cap = max(1, _MAX_RECORD // (n + 1))
-        every = max(1, int(math.ceil(n_steps_max / cap)))
+        every = max(1, int(math.ceil(n_steps_max / max(1, _MAX_RECORD // (n + 1)))))
     else:
         if not (math.isfinite(sample_interval) and sample_interval > 0):
             raise ValueError(
                 f"sample_interval={sample_interval!r} is not allowed; it must be > 0 (s)"
             )
         every = max(1, int(round(sample_interval / dt)))
+    cap = max(1, _MAX_RECORD // (n + 1))
     n_samples = int(math.ceil(n_steps_max / every))
     if (
         isinstance(startup_refinement, bool)
@@ -506,6 +509,8 @@ def _simulate_once(
     attempts = 1
     watch = _AutoDuration(chain, st.forces) if auto else None
     watched = 0
+    thinned = 0
+    startup_steps_rec = startup_samples * every
     static_F = st.forces
     t0 = time.perf_counter()
     try:
@@ -596,6 +601,42 @@ def _simulate_once(
                 t_end *= 2
             attempts += 1
             n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
+            # automatic sampling: the cap holds for the whole record (thin it by 2 and
+            # double the interval as often as needed; the refined start is over)
+            while (
+                sample_interval is None
+                and done >= max(startup_samples, 2)
+                and math.ceil(n_steps_max / every) > cap
+            ):
+                extra = None
+                if done % 2:  # one more sample, so that the record ends on the coarser grid
+                    extra = (
+                        np.empty((1, n + 1)),
+                        np.empty((1 if record_velocities else 0, n + 1)),
+                        np.empty(1),
+                    )
+                    run_block(
+                        u, v, a, m, A, inv_m, fext, k, kind, dt, kicks, drifts, 1, every,
+                        *extra, 0, sgn, pending, plist, state, int(event_refinement), wmin,
+                        EVENT_LOOKAHEAD, EVENT_TAIL, _EVENT_MARGIN,
+                    )  # fmt: skip
+                    if bar is not None:
+                        bar.update(every)
+                keep = (done + 2) // 2
+                out_u[:keep] = out_u[0 : done + 1 : 2].copy()
+                out_E[:keep] = out_E[0 : done + 1 : 2].copy()
+                if record_velocities:
+                    out_v[:keep] = out_v[0 : done + 1 : 2].copy()
+                done = keep - 1
+                if extra is not None:
+                    done += 1
+                    out_u[done], out_E[done] = extra[0][0], extra[2][0]
+                    if record_velocities:
+                        out_v[done] = extra[1][0]
+                every *= 2
+                watched = done
+                thinned += 1
+                startup_samples = 0  # over (the refined start is counted in samples)
             n_samples = int(math.ceil(n_steps_max / every))
             block = n_samples if bar is None else max(1, n_samples // 200)
             if bar is not None:
@@ -605,9 +646,11 @@ def _simulate_once(
             bar.close()
     wall = time.perf_counter() - t0
     ns = done + 1
-    out_u = out_u[:ns]
-    out_v = out_v[:ns] if record_velocities else None
-    out_E = out_E[:ns]
+    # a record grown (or thinned) beyond its samples is copied, releasing the rest
+    trim = (lambda x: x[:ns].copy()) if out_u.shape[0] > 1.25 * ns else (lambda x: x[:ns])
+    out_u = trim(out_u)
+    out_v = trim(out_v) if record_velocities else None
+    out_E = trim(out_E)
     t = np.arange(ns) * (every * dt)
     drift = float(np.max(np.abs(out_E - out_E[0])) / e_scale) if e_scale > 0 else 0.0
     params = {
@@ -622,10 +665,11 @@ def _simulate_once(
         "refined_steps": int(state[1]),
         "refined_windows": int(state[2]),
         "refined_bead_substeps": int(state[3]),
-        "startup_steps": min(startup_samples * every, (ns - 1) * every),
+        "startup_steps": min(startup_steps_rec, (ns - 1) * every),
     }
     if auto:
         params["t_end_attempts"] = attempts
+        params["record_thinned"] = thinned
     return SimulationResult(
         chain=chain,
         t=t,

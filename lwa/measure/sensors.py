@@ -186,7 +186,8 @@ def reflection_time(result) -> float:
     if not ch.wall:
         return math.inf
     wall = result.wall_force - result.static.forces[-1]
-    ref = float(np.max(result.sensor_forces()))
+    # the largest sensor force, one bead at a time (O(n_s) memory, not O(n_s n))
+    ref = max(float(np.max(result.sensor_force(j))) for j in range(1, ch.n_beads + 1))
     if not np.max(wall) > 0.01 * ref:
         return math.inf
     return first_peak(result.t, wall, fraction=0.5).time
