@@ -112,3 +112,83 @@ def test_peak_table_uniform_chain():
     assert np.nanmean(tab["fwhm_beads"]) == pytest.approx(2.07, abs=0.03)
     assert np.nanmean(tab["speed"]) == pytest.approx(697, rel=0.01)
     assert np.all(np.diff(tab["time"]) > 0)
+
+
+# -- records of the sensors only, and the capped automatic record ---------------------------
+
+
+def test_record_beads_holds_the_full_records_columns():
+    """simulate(record_beads=...) records bitwise the columns a full record holds, and
+    the sensor measurements at those beads are the full record's."""
+    from lwa.chain import simulate
+    from lwa.chain.record import sensor_particles
+
+    ch = hertz_chain("steel:ptfe", "1:1", 38, striker="steel")
+    full = simulate(ch, 1.37, t_end=2e-3)
+    part = simulate(ch, 1.37, t_end=2e-3, record_beads=[13, 24])
+    cols = sensor_particles([13, 24], 38)
+    assert (
+        part.particles.tolist() == cols.tolist() == [11, 12, 13, 14, 15, 22, 23, 24, 25, 26, 37, 38]
+    )
+    assert part.u.shape == (full.u.shape[0], cols.size)
+    np.testing.assert_array_equal(part.u, full.u[:, cols])
+    np.testing.assert_array_equal(part.v, full.v[:, cols])
+    np.testing.assert_array_equal(part.energy, full.energy)
+    a, b = summarize(full, [13, 24]), summarize(part, [13, 24])
+    assert (a.speed_m_per_s, a.peak_force_N, a.fwhm_time_s, a.reflection_time_s) == (
+        b.speed_m_per_s,
+        b.peak_force_N,
+        b.fwhm_time_s,
+        b.reflection_time_s,
+    )
+    assert np.isnan(b.spatial_fwhm_beads) and np.isfinite(a.spatial_fwhm_beads)
+    np.testing.assert_array_equal(part.wall_force, full.wall_force)
+    assert part.recorded_beads.tolist() == [13, 24]
+    with pytest.raises(ValueError, match="particle 2 was not recorded"):
+        part.sensor_force(2)
+    with pytest.raises(ValueError, match="contact_forces needs every particle"):
+        part.contact_forces  # noqa: B018
+
+
+def test_record_beads_save_load_and_bad_input(tmp_path):
+    from lwa.chain import simulate
+    from lwa.chain.io import load_result
+
+    ch = hertz_chain("steel", beads=12, gravity=False)
+    r = simulate(ch, 1.0, t_end=5e-5, record_beads=[6])
+    path = tmp_path / "r.npz"
+    r.save(path)
+    back = load_result(path)
+    assert back.particles.tolist() == r.particles.tolist() == [4, 5, 6, 7, 8, 11, 12]
+    np.testing.assert_array_equal(back.sensor_force(6), r.sensor_force(6))
+    with pytest.raises(ValueError, match="needs t_end"):
+        simulate(ch, 1.0, record_beads=[6])
+    with pytest.raises(ValueError, match="bead 13 is outside the chain"):
+        simulate(ch, 1.0, t_end=1e-5, record_beads=[13])
+    with pytest.raises(ValueError, match=r"record_beads=\[\] is not allowed"):
+        simulate(ch, 1.0, t_end=1e-5, record_beads=[])
+
+
+def test_automatic_record_stays_within_its_cap(monkeypatch):
+    """When the default duration extends a run, the automatic record is thinned so that
+    the cap holds; the measurements (Hermite) are those of an every-step record."""
+    import importlib
+
+    sim = importlib.import_module("lwa.chain.simulate")  # the module, not the function
+
+    ch = hertz_chain("steel:ptfe", "1:1", 38, striker="steel")
+    ref = sim.simulate(ch, 1.37)  # ~7900 samples x 39: under the default cap
+    assert ref.parameters["record_thinned"] == 0 and ref.parameters["sample_interval_s"] == ref.dt
+    monkeypatch.setattr(sim, "_MAX_RECORD", 39 * 2000)
+    r = sim.simulate(ch, 1.37)
+    assert r.parameters["t_end_attempts"] >= 2 and r.parameters["record_thinned"] >= 1
+    assert r.u.shape[0] <= 2001
+    every = round(r.parameters["sample_interval_s"] / r.dt)
+    assert every % 2 ** r.parameters["record_thinned"] == 0  # the reference: every step
+    # the same time grid as the reference's samples, and the same duration
+    np.testing.assert_allclose(r.t, ref.t[::every][: r.t.size], rtol=1e-12)
+    assert r.t[-1] == pytest.approx(ref.t[-1], rel=1e-12)
+    a, b = summarize(ref, [13, 24]), summarize(r, [13, 24])
+    assert b.speed_m_per_s == pytest.approx(a.speed_m_per_s, rel=1e-8)
+    np.testing.assert_allclose(b.peak_force_N, a.peak_force_N, rtol=1e-8)
+    np.testing.assert_allclose(b.fwhm_time_s, a.fwhm_time_s, rtol=1e-7)

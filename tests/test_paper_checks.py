@@ -217,3 +217,30 @@ def test_baseline_differences_are_detected():
     assert differences(base, {"a": {"verdict": "reproduced", "computed": 1.001}})
     assert differences(base, {"a": {"verdict": "not reproduced", "computed": 1.0}})
     assert differences(base, {}) == ["a: claim removed"]
+
+
+def test_context_cache_is_bounded_and_reintegrates_the_same_numbers():
+    """Results beyond cache_bytes are dropped (the newest kept); one requested again is
+    integrated again, to the same numbers; summaries are kept for the whole run."""
+    import numpy as np
+
+    from paper_checks.context import Context, result_bytes
+
+    ctx = Context(quick=True, cache_bytes=0)
+    kw = dict(striker="steel", gravity=False)
+    a = ctx.run("steel", "1", 12, velocity=1.0, **kw)
+    assert ctx.run("steel", "1", 12, velocity=1.0, **kw) is a  # the newest stays
+    s = ctx.summary("steel", "1", 12, (4, 8), velocity=1.0, **kw)
+    ctx.run("steel", "1", 12, velocity=2.0, **kw)  # drops the first
+    assert ctx.integrations == 2 and ctx.reintegrations == 0
+    assert ctx.summary("steel", "1", 12, [4, 8], velocity=1.0, **kw) is s  # memoised
+    b = ctx.run("steel", "1", 12, velocity=1.0, **kw)
+    assert b is not a and ctx.integrations == 3 and ctx.reintegrations == 1
+    np.testing.assert_array_equal(a.u, b.u)
+    assert result_bytes(a) >= a.u.nbytes + a.v.nbytes
+    big = Context(quick=True)
+    r1 = big.run("steel", "1", 12, velocity=1.0, **kw)
+    big.run("steel", "1", 12, velocity=2.0, **kw)
+    assert big.run("steel", "1", 12, velocity=1.0, **kw) is r1 and big.integrations == 2
+    with pytest.raises(ValueError, match="cache_bytes=-1"):
+        Context(cache_bytes=-1)

@@ -82,6 +82,12 @@ class SimulationResult:
         True if a stop condition (``stop_at_bead``) ended the run.
     wall_time : float
         Integration wall-clock time (s).
+    particles : ndarray of int or None
+        The particles whose columns ``u`` and ``v`` hold (``simulate(record_beads=...)``,
+        :mod:`lwa.chain.record`): column q is particle ``particles[q]``. None (the
+        default): every particle, column p is particle p. With a subset, the per-contact
+        and per-bead methods work where their particles were recorded (else a
+        ValueError names the particle) and the whole-chain matrices are not available.
     """
 
     chain: Chain
@@ -100,6 +106,43 @@ class SimulationResult:
     stopped_early: bool = False
     wall_time: float = 0.0
     parameters: dict = field(default_factory=dict)
+    particles: np.ndarray | None = None
+
+    @property
+    def n_particles(self) -> int:
+        """Particles of the chain (striker included): n + 1."""
+        return self.chain.n_beads + 1
+
+    def _col(self, p: int) -> int:
+        """Column of ``u`` / ``v`` holding particle p (see ``particles``)."""
+        if self.particles is None:
+            return p
+        q = int(np.searchsorted(self.particles, p))
+        if q >= self.particles.size or self.particles[q] != p:
+            raise ValueError(
+                f"particle {p} was not recorded; recorded: {self.particles.tolist()} "
+                "(simulate with the bead in record_beads, or without record_beads)"
+            )
+        return q
+
+    @property
+    def recorded_beads(self) -> np.ndarray:
+        """Beads 1..n whose sensor force, rate and curvature the record holds (particles
+        ``j-2 .. j+2`` inside the chain; all beads without ``particles``)."""
+        n = self.chain.n_beads
+        if self.particles is None:
+            return np.arange(1, n + 1)
+        have = set(self.particles.tolist())
+        return np.array(
+            [j for j in range(1, n + 1) if set(range(max(0, j - 2), min(n, j + 2) + 1)) <= have]
+        )
+
+    def _full(self, what: str) -> None:
+        if self.particles is not None:
+            raise ValueError(
+                f"{what} needs every particle; this run recorded only "
+                f"{self.particles.tolist()} (simulate without record_beads)"
+            )
 
     def plot(self, beads=None, ax=None, **kwargs):
         """Sensor forces of ``beads`` against time (:func:`lwa.plots.chain.plot_forces`).
@@ -113,6 +156,7 @@ class SimulationResult:
     @cached_property
     def overlaps(self) -> np.ndarray:
         """Overlaps delta_c(t) of every contact (m), shape (n_s, n+1); column n is the wall."""
+        self._full("overlaps")
         lower = np.concatenate([self.u[:, 1:], np.zeros((self.u.shape[0], 1))], axis=1)
         d = np.maximum(self.u - lower, 0.0)
         d[:, self.chain.stiffness == 0] = 0.0
@@ -124,6 +168,7 @@ class SimulationResult:
 
         The paper's F_j (contact above bead j) is column j-1; column n is the wall force.
         """
+        self._full("contact_forces")
         return contact_forces_numpy(
             self.u, self.chain.stiffness, self.chain.exponent, self.chain.wall
         )
@@ -134,17 +179,17 @@ class SimulationResult:
         values are identical), so per-bead measurements need O(n_s) memory, not O(n_s n)."""
         if "contact_forces" in self.__dict__:
             return self.contact_forces[:, c]
-        n1 = self.u.shape[1]
+        n1 = self.n_particles
         if not 0 <= c < n1:
             raise ValueError(f"contact {c!r} is outside the chain; allowed: 0..{n1 - 1}")
-        lower = self.u[:, c + 1] if c < n1 - 1 else 0.0
-        d = np.maximum(self.u[:, c] - lower, 0.0)
+        lower = self.u[:, self._col(c + 1)] if c < n1 - 1 else 0.0
+        d = np.maximum(self.u[:, self._col(c)] - lower, 0.0)
         return self.chain.stiffness[c] * d**self.chain.exponent
 
     @property
     def wall_force(self) -> np.ndarray:
         """Force on the wall F_{n+1}(t) (N), shape (n_s,); zeros without a wall."""
-        return self.contact_force(self.u.shape[1] - 1)
+        return self.contact_force(self.n_particles - 1)
 
     def _check_bead(self, j) -> int:
         n = self.chain.n_beads
@@ -167,6 +212,8 @@ class SimulationResult:
 
     def sensor_forces(self, beads=None, dynamic: bool = True) -> np.ndarray:
         """Sensor forces of several beads (N), shape (n_s, len(beads)); default all beads."""
+        if beads is None:
+            self._full("sensor_forces() of every bead")
         beads = range(1, self.chain.n_beads + 1) if beads is None else beads
         return np.stack([self.sensor_force(j, dynamic) for j in beads], axis=1)
 
@@ -193,6 +240,7 @@ class SimulationResult:
             raise ValueError(
                 "contact_force_rates need the velocities; simulate with record_velocities=True"
             )
+        self._full("contact_force_rates")
         k = self.chain.exponent
         d = self.overlaps
         lower = np.concatenate([self.v[:, 1:], np.zeros((self.v.shape[0], 1))], axis=1)
@@ -231,19 +279,18 @@ class SimulationResult:
 
     def _column_overlap(self, c: int) -> np.ndarray:
         """Overlap delta_c(t) of one contact (m), shape (n_s,): column c of :attr:`overlaps`."""
-        n1 = self.u.shape[1]
+        n1 = self.n_particles
         if not 0 <= c < n1:
             raise ValueError(f"contact {c!r} is outside the chain; allowed: 0..{n1 - 1}")
-        lower = self.u[:, c + 1] if c < n1 - 1 else 0.0
-        d = np.maximum(self.u[:, c] - lower, 0.0)
+        lower = self.u[:, self._col(c + 1)] if c < n1 - 1 else 0.0
+        d = np.maximum(self.u[:, self._col(c)] - lower, 0.0)
         if self.chain.stiffness[c] == 0:
             d[:] = 0.0
         return d
 
     def _acceleration(self, p: int) -> np.ndarray:
         """Acceleration of particle p (m/s^2) at the samples, eq. (motion); 0 for the wall."""
-        n1 = self.u.shape[1]
-        if p >= n1:
+        if p >= self.n_particles:
             return np.zeros(self.u.shape[0])
         ch = self.chain
         acc = ch.external_forces[p] - self.contact_force(p)
@@ -263,10 +310,10 @@ class SimulationResult:
             )
         k = self.chain.exponent
         d = self._column_overlap(c)
-        lower = self.v[:, c + 1] if c < self.v.shape[1] - 1 else 0.0
+        lower = self.v[:, self._col(c + 1)] if c < self.n_particles - 1 else 0.0
         with np.errstate(divide="ignore", invalid="ignore"):
             dk1 = np.where(d > 0, d ** (k - 1.0), 0.0)
-        return k * self.chain.stiffness[c] * dk1 * (self.v[:, c] - lower)
+        return k * self.chain.stiffness[c] * dk1 * (self.v[:, self._col(c)] - lower)
 
     def contact_force_curvature(self, c: int) -> np.ndarray:
         """d^2F_c/dt^2 (N/s^2) of one contact, shape (n_s,): column c of
@@ -281,8 +328,8 @@ class SimulationResult:
         ch = self.chain
         k, A = ch.exponent, ch.stiffness[c]
         d = self._column_overlap(c)
-        n1 = self.v.shape[1]
-        w = self.v[:, c] - (self.v[:, c + 1] if c < n1 - 1 else 0.0)
+        n1 = self.n_particles
+        w = self.v[:, self._col(c)] - (self.v[:, self._col(c + 1)] if c < n1 - 1 else 0.0)
         da = self._acceleration(c) - self._acceleration(c + 1)
         with np.errstate(divide="ignore", invalid="ignore"):
             return np.where(
@@ -343,6 +390,7 @@ class SimulationResult:
         contact open at either sample), accurate to the integrator's order, so a spatial
         profile is taken at the requested instant, not at the nearest sample.
         """
+        self._full("contact_forces_at")
         t = self.t
         if not (t[0] <= time <= t[-1]):
             raise ValueError(f"time={time!r} is outside the record [{t[0]}, {t[-1]}] s")
@@ -412,6 +460,7 @@ class SimulationResult:
             "stopped_early": self.stopped_early,
             "wall_time_s": self.wall_time,
             "parameters": self.parameters,
+            "particles": None if self.particles is None else self.particles.tolist(),
         }
 
     def save(self, path) -> None:
@@ -428,17 +477,23 @@ def _hermite(h, y0, y1, m0, m1, c0, c1, quintic):
 
 
 def save_result(result, path) -> None:
-    """Write ``result`` (a SimulationResult) to ``path`` (.npz, compressed)."""
+    """Write ``result`` (a SimulationResult) to ``path`` (.npz, compressed).
+
+    A record of some particles only (``particles``) has no ``contact_forces`` and
+    ``sensor_forces`` arrays; its metadata lists the particles.
+    """
+    full = result.particles is None
     arrays = {
         "t": result.t,
         "u": result.u,
         "energy": result.energy,
-        "contact_forces": result.contact_forces,
-        "sensor_forces": result.sensor_forces(),
         "static_forces": result.static.forces,
         "static_displacements": result.static.displacements,
         "static_overlaps": result.static.overlaps,
     }
+    if full:
+        arrays["contact_forces"] = result.contact_forces
+        arrays["sensor_forces"] = result.sensor_forces()
     if result.v is not None:
         arrays["v"] = result.v
     meta = json.dumps(result.metadata, default=float)
@@ -473,4 +528,7 @@ def load_result(path):
             stopped_early=meta["stopped_early"],
             wall_time=meta["wall_time_s"],
             parameters=meta["parameters"],
+            particles=(
+                None if meta.get("particles") is None else np.array(meta["particles"], np.int64)
+            ),
         )

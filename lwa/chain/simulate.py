@@ -194,6 +194,7 @@ def simulate(
     event_refinement: int = 16,
     event_speed: float | None = None,
     max_record_bytes: float = DEFAULT_MAX_RECORD_BYTES,
+    record_beads=None,
     progress: bool | None = None,
 ) -> SimulationResult:
     """Integrate the chain's equations of motion (eq. (motion), general exponent k).
@@ -269,6 +270,15 @@ def simulate(
         take; a run that would exceed it stops with a ValueError naming the
         estimate before integrating (or, for runs that grow their record, when
         the record would grow beyond it). Default 2e9.
+    record_beads : sequence of int, optional
+        Record only what the sensor forces of these beads need (the particles
+        ``j-2 .. j+2`` of each and the wall contact's two, see
+        :mod:`lwa.chain.record`) instead of the full history: memory O(N + samples x
+        beads), so long chains can be recorded every step. The result's
+        measurements at those beads (forces, rates, curvatures, peaks, speed,
+        temporal FWHM) are those of a full record; the other beads and whole-chain
+        profiles are not available (a ValueError names the particle). Needs
+        ``t_end``; not with ``stop_at_bead``. Default: every particle.
     progress : bool, optional
         tqdm progress bar; default: on only if stderr is a terminal.
 
@@ -301,6 +311,7 @@ def simulate(
         event_refinement=event_refinement,
         event_speed=event_speed,
         max_record_bytes=max_record_bytes,
+        record_beads=record_beads,
         progress=progress,
     )
     _warn_drift(res, energy_tolerance)
@@ -388,6 +399,7 @@ def _simulate_once(
     event_speed,
     max_record_bytes,
     progress,
+    record_beads=None,
 ):
     v0 = _check_velocity(velocity)
     i_kick = _kicked(chain, kick)
@@ -403,6 +415,17 @@ def _simulate_once(
         dt = auto_timestep(chain, v0, method=method, steps_per_period=steps_per_period, kick=kick)
     elif not (math.isfinite(dt) and dt > 0):
         raise ValueError(f"dt={dt!r} is not allowed; the time step must be > 0 (s)")
+    cols = None
+    if record_beads is not None:
+        from .record import sensor_particles
+
+        cols = sensor_particles(record_beads, n)
+        if t_end is None or stop_at_bead is not None:
+            raise ValueError(
+                f"record_beads={record_beads!r} needs t_end and no stop_at_bead (the default "
+                "duration and the stop test look at every bead)"
+            )
+    n_rec = n + 1 if cols is None else cols.size
     auto = t_end is None and stop_at_bead is None
     if t_end is None:
         t_end = default_t_end(chain, v0, kick)
@@ -414,14 +437,14 @@ def _simulate_once(
         raise ValueError(f"max_record_bytes={max_record_bytes!r} is not allowed; it must be > 0")
     n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
     if sample_interval is None:
-        every = max(1, int(math.ceil(n_steps_max / max(1, _MAX_RECORD // (n + 1)))))
+        every = max(1, int(math.ceil(n_steps_max / max(1, _MAX_RECORD // n_rec))))
     else:
         if not (math.isfinite(sample_interval) and sample_interval > 0):
             raise ValueError(
                 f"sample_interval={sample_interval!r} is not allowed; it must be > 0 (s)"
             )
         every = max(1, int(round(sample_interval / dt)))
-    cap = max(1, _MAX_RECORD // (n + 1))
+    cap = max(1, _MAX_RECORD // n_rec)
     n_samples = int(math.ceil(n_steps_max / every))
     if (
         isinstance(startup_refinement, bool)
@@ -443,6 +466,7 @@ def _simulate_once(
         raise ValueError(f"energy_tolerance={energy_tolerance!r} is not allowed; it must be > 0")
 
     from .kernels import accelerations, overlap_signs, run_block  # numba: on first use only
+    from .record import run_block_columns
 
     st = static_state(chain)
     m = np.ascontiguousarray(chain.masses, dtype=float)
@@ -465,13 +489,13 @@ def _simulate_once(
     # With a stop condition the run usually ends long before n_samples: the record grows
     # by doubling instead of being allocated for the whole (generous) t_end.
     rows = n_samples + 1 if stop_at_bead is None else min(n_samples + 1, 1024)
-    _check_record(rows, n + 1, record_velocities, max_record_bytes, every, dt)
-    out_u = np.empty((rows, n + 1))
-    out_v = np.empty((rows, n + 1) if record_velocities else (0, n + 1))
+    _check_record(rows, n_rec, record_velocities, max_record_bytes, every, dt)
+    out_u = np.empty((rows, n_rec))
+    out_v = np.empty((rows, n_rec) if record_velocities else (0, n_rec))
     out_E = np.empty(rows)
-    out_u[0] = u
+    out_u[0] = u if cols is None else u[cols]
     if record_velocities:
-        out_v[0] = v
+        out_v[0] = v if cols is None else v[cols]
     e_kin0 = 0.5 * float(np.sum(m * v * v))
     e_el0 = float(potential_energy_numpy(u, A, k))
     out_E[0] = e_kin0 + e_el0 - float(np.sum(fext * u))
@@ -519,7 +543,7 @@ def _simulate_once(
                 nb = min(block, n_samples - done)
                 if done + 1 + nb > out_u.shape[0]:  # grow the record
                     rows = min(n_samples + 1, max(2 * out_u.shape[0], done + 1 + nb))
-                    _check_record(rows, n + 1, record_velocities, max_record_bytes, every, dt)
+                    _check_record(rows, n_rec, record_velocities, max_record_bytes, every, dt)
                     out_u = _grow(out_u, rows)
                     out_E = _grow(out_E, rows)
                     if record_velocities:
@@ -540,19 +564,7 @@ def _simulate_once(
                 else:  # the startup on the particles its numerical cone can reach
                     W = sub[0]
                     arrays = (u[:W], v[:W], a[:W], m[:W], sub[1], inv_m[:W], sub[2])
-                run_block(
-                    *arrays,
-                    k,
-                    kind,
-                    h,
-                    kicks,
-                    drifts,
-                    nb,
-                    nsub,
-                    out_u,
-                    out_v,
-                    out_E,
-                    done + 1,
+                ev_args = (
                     sgn,
                     pending,
                     plist,
@@ -563,11 +575,22 @@ def _simulate_once(
                     EVENT_TAIL,
                     _EVENT_MARGIN,
                 )
+                head = (*arrays, k, kind, h, kicks, drifts, nb, nsub)
+                if cols is None:
+                    run_block(*head, out_u, out_v, out_E, done + 1, *ev_args)
+                else:
+                    run_block_columns(*head, cols, out_u, out_v, out_E, done + 1, *ev_args)
                 if sub is not None:
                     rows_ = slice(done + 1, done + 1 + nb)
-                    out_u[rows_, W:] = u[W:]
-                    if record_velocities:
-                        out_v[rows_, W:] = v[W:]
+                    if cols is None:
+                        out_u[rows_, W:] = u[W:]
+                        if record_velocities:
+                            out_v[rows_, W:] = v[W:]
+                    else:  # the recorded particles outside the start-up window
+                        q = np.flatnonzero(cols >= W)
+                        out_u[rows_, q] = u[cols[q]]
+                        if record_velocities:
+                            out_v[rows_, q] = v[cols[q]]
                     out_E[rows_] += sub[3]
                 if bar is not None:
                     bar.update(nb * every)
@@ -666,6 +689,7 @@ def _simulate_once(
         "refined_windows": int(state[2]),
         "refined_bead_substeps": int(state[3]),
         "startup_steps": min(startup_steps_rec, (ns - 1) * every),
+        "record_beads": None if cols is None else [int(j) for j in np.atleast_1d(record_beads)],
     }
     if auto:
         params["t_end_attempts"] = attempts
@@ -687,4 +711,5 @@ def _simulate_once(
         stopped_early=stopped,
         wall_time=wall,
         parameters=params,
+        particles=cols,
     )

@@ -186,8 +186,10 @@ def reflection_time(result) -> float:
     if not ch.wall:
         return math.inf
     wall = result.wall_force - result.static.forces[-1]
-    # the largest sensor force, one bead at a time (O(n_s) memory, not O(n_s n))
-    ref = max(float(np.max(result.sensor_force(j))) for j in range(1, ch.n_beads + 1))
+    # the largest sensor force, one bead at a time (O(n_s) memory, not O(n_s n)); over
+    # the recorded beads for a record of some particles only (simulate(record_beads=...))
+    beads = getattr(result, "recorded_beads", range(1, ch.n_beads + 1))
+    ref = max(float(np.max(result.sensor_force(int(j)))) for j in beads)
     if not np.max(wall) > 0.01 * ref:
         return math.inf
     return first_peak(result.t, wall, fraction=0.5).time
@@ -355,7 +357,8 @@ class PulseSummary:
     fwhm_beads_mean : float
         Mean of ``fwhm_beads``.
     spatial_fwhm_beads : float
-        Spatial FWHM at the peak time of the last sensor.
+        Spatial FWHM at the peak time of the last sensor (NaN for a record of the
+        sensors only, ``simulate(record_beads=...)``).
     reflection_time_s : float or None
         Reflection cut-off (None if none).
     energy_drift, n_steps, dt : float, int, float
@@ -415,7 +418,10 @@ def summarize(
         w = temporal_fwhm(result.t, f, Peak(tp, fp, i), dy=df, d2y=d2f)
         fw_t.append(w)
         fw_b.append(w * speed / local_spacing(result.chain, j))
-    sp = spatial_fwhm_at(result, float(p.times[-1]), interpolant=interpolant)
+    if getattr(result, "particles", None) is None:
+        sp = spatial_fwhm_at(result, float(p.times[-1]), interpolant=interpolant)
+    else:  # a record of the sensors only has no spatial profile
+        sp = math.nan
     return PulseSummary(
         sensors=sensors,
         speed_m_per_s=float(speed),
