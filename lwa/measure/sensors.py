@@ -133,7 +133,7 @@ def first_peak(
         End of the window (s), e.g. the reflection cut-off.
     dy, d2y : ndarray, optional
         dy/dt and d^2y/dt^2 at the samples: the peak is refined on the cubic or quintic
-        Hermite interpolant (:func:`lwa.measure.primitives.refine_peak`); without
+        Hermite interpolant (:func:`lwa.measure.refine_peak`); without
         them, on the parabola through three samples.
     """
     if not (0 < fraction <= 1):
