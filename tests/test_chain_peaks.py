@@ -256,3 +256,21 @@ def test_measurements_without_velocities_use_the_samples():
         summarize(r, [7, 14], interpolant="hermite")
     with pytest.raises(ValueError, match="interpolant='cubic' is not allowed"):
         summarize(rv, [7, 14], interpolant="cubic")
+
+
+@pytest.mark.filterwarnings("ignore::RuntimeWarning")
+def test_hermite_measurements_do_not_need_every_step():
+    """With the quintic Hermite interpolant a record every 4 steps measures speed, peaks
+    and FWHM as well as one every step (the integrator's error, ~1e-9, dominates); the
+    samples' parabola and straight lines lose an order of magnitude."""
+    ch = hertz_chain("steel:ptfe", "1:1", 38, striker="steel")
+    r1 = simulate(ch, 1.37)
+    r4 = simulate(ch, 1.37, t_end=float(r1.t[-1]), sample_interval=4 * r1.dt)
+    ref = simulate(ch, 1.37, dt=r1.dt / 8, t_end=float(r1.t[-1]))
+    q = _quantities(ref, "hermite")[:5]
+    e1 = np.abs(_quantities(r1, "hermite")[:5] / q - 1)
+    e4 = np.abs(_quantities(r4, "hermite")[:5] / q - 1)
+    s4 = np.abs(_quantities(r4, "samples")[:5] / q - 1)
+    # measured: e1 2e-10..1.3e-9, e4 1.3e-10..1.3e-9, s4 6e-7..3.8e-5
+    assert np.all(e4 < 2 * e1 + 1e-10), (e1, e4)
+    assert np.all(e4 < 1e-8) and np.max(s4) > 1e-5, (e4, s4)
