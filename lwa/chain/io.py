@@ -416,15 +416,13 @@ class SimulationResult:
             static=self.static,
         )
         F, R, C = rows.contact_forces, rows.contact_force_rates, rows.contact_force_curvatures
-        closed = rows.overlaps > 0
+        smooth = np.all(rows.overlaps > 0, axis=0)  # closed at both samples: quintic
         h = float(t[i + 1] - t[i])
         s = (time - float(t[i])) / h
-        out = np.empty(F.shape[1])
-        for c in range(F.shape[1]):
-            smooth = bool(closed[0, c] and closed[1, c])
-            coef = _hermite(h, F[0, c], F[1, c], R[0, c], R[1, c], C[0, c], C[1, c], smooth)
-            out[c] = np.polynomial.polynomial.polyval(s, coef)
-        return out
+        P = np.polynomial.polynomial
+        quintic = P.polyval(s, _hermite(h, F[0], F[1], R[0], R[1], C[0], C[1], True))
+        cubic = P.polyval(s, _hermite(h, F[0], F[1], R[0], R[1], None, None, False))
+        return np.where(smooth, quintic, cubic)
 
     def sensor_forces_at(
         self, time: float, dynamic: bool = True, *, interpolate: bool = True

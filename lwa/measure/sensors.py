@@ -186,13 +186,34 @@ def reflection_time(result) -> float:
     if not ch.wall:
         return math.inf
     wall = result.wall_force - result.static.forces[-1]
-    # the largest sensor force, one bead at a time (O(n_s) memory, not O(n_s n)); over
-    # the recorded beads for a record of some particles only (simulate(record_beads=...))
-    beads = getattr(result, "recorded_beads", range(1, ch.n_beads + 1))
-    ref = max(float(np.max(result.sensor_force(int(j)))) for j in beads)
+    ref = _largest_sensor_force(result)
     if not np.max(wall) > 0.01 * ref:
         return math.inf
     return first_peak(result.t, wall, fraction=0.5).time
+
+
+def _largest_sensor_force(result) -> float:
+    """Largest dynamic sensor force over the beads and samples (N), in blocks of beads
+    (memory O(n_s) per block, not O(n_s n)); over the recorded beads for a record of some
+    particles only (``simulate(record_beads=...)``)."""
+    n = result.chain.n_beads
+    u = getattr(result, "u", None)
+    if u is None or getattr(result, "particles", None) is not None:
+        beads = getattr(result, "recorded_beads", range(1, n + 1))
+        return max(float(np.max(result.sensor_force(int(j)))) for j in beads)
+    A, k = result.chain.stiffness, result.chain.exponent
+    W = result.static.forces
+    step = max(1, 2_000_000 // max(u.shape[0], 1))
+    best = -math.inf
+    for lo in range(0, n, step):  # contacts lo .. hi: the sensors of beads lo+1 .. hi
+        hi = min(n, lo + step)
+        lower = u[:, lo + 1 : hi + 2]
+        if hi + 1 > n:  # the wall
+            lower = np.concatenate([lower, np.zeros((u.shape[0], 1))], axis=1)
+        F = A[lo : hi + 1] * np.maximum(u[:, lo : hi + 1] - lower, 0.0) ** k
+        fm = 0.5 * (F[:, :-1] + F[:, 1:]) - 0.5 * (W[lo:hi] + W[lo + 1 : hi + 1])
+        best = max(best, float(np.max(fm)))
+    return best
 
 
 def bead_peaks(
