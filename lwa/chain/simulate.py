@@ -194,6 +194,7 @@ def simulate(
     event_refinement: int = 16,
     event_speed: float | None = None,
     max_record_bytes: float = DEFAULT_MAX_RECORD_BYTES,
+    record_beads=None,
     progress: bool | None = None,
 ) -> SimulationResult:
     """Integrate the chain's equations of motion (eq. (motion), general exponent k).
@@ -225,7 +226,10 @@ def simulate(
     sample_interval : float, optional
         Time between recorded samples (s), rounded to a multiple of dt.
         Default: every step, coarsened so that at most ~4e6 numbers are
-        stored per array.
+        stored per array; if the default duration extends the run beyond that,
+        the record is thinned (every other sample kept) and the interval doubled
+        as often as needed, so the cap holds for the whole record
+        (``parameters["record_thinned"]`` counts the halvings).
     kick : {"striker", "bead1"}
         Which particle gets the initial velocity.
     stop_at_bead : int, optional
@@ -266,6 +270,15 @@ def simulate(
         take; a run that would exceed it stops with a ValueError naming the
         estimate before integrating (or, for runs that grow their record, when
         the record would grow beyond it). Default 2e9.
+    record_beads : sequence of int, optional
+        Record only what the sensor forces of these beads need (the particles
+        ``j-2 .. j+2`` of each and the wall contact's two, see
+        :mod:`lwa.chain.record`) instead of the full history: memory O(N + samples x
+        beads), so long chains can be recorded every step. The result's
+        measurements at those beads (forces, rates, curvatures, peaks, speed,
+        temporal FWHM) are those of a full record; the other beads and whole-chain
+        profiles are not available (a ValueError names the particle). Needs
+        ``t_end``; not with ``stop_at_bead``. Default: every particle.
     progress : bool, optional
         tqdm progress bar; default: on only if stderr is a terminal.
 
@@ -298,6 +311,7 @@ def simulate(
         event_refinement=event_refinement,
         event_speed=event_speed,
         max_record_bytes=max_record_bytes,
+        record_beads=record_beads,
         progress=progress,
     )
     _warn_drift(res, energy_tolerance)
@@ -385,6 +399,7 @@ def _simulate_once(
     event_speed,
     max_record_bytes,
     progress,
+    record_beads=None,
 ):
     v0 = _check_velocity(velocity)
     i_kick = _kicked(chain, kick)
@@ -400,6 +415,17 @@ def _simulate_once(
         dt = auto_timestep(chain, v0, method=method, steps_per_period=steps_per_period, kick=kick)
     elif not (math.isfinite(dt) and dt > 0):
         raise ValueError(f"dt={dt!r} is not allowed; the time step must be > 0 (s)")
+    cols = None
+    if record_beads is not None:
+        from .record import sensor_particles
+
+        cols = sensor_particles(record_beads, n)
+        if t_end is None or stop_at_bead is not None:
+            raise ValueError(
+                f"record_beads={record_beads!r} needs t_end and no stop_at_bead (the default "
+                "duration and the stop test look at every bead)"
+            )
+    n_rec = n + 1 if cols is None else cols.size
     auto = t_end is None and stop_at_bead is None
     if t_end is None:
         t_end = default_t_end(chain, v0, kick)
@@ -411,14 +437,14 @@ def _simulate_once(
         raise ValueError(f"max_record_bytes={max_record_bytes!r} is not allowed; it must be > 0")
     n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
     if sample_interval is None:
-        cap = max(1, _MAX_RECORD // (n + 1))
-        every = max(1, int(math.ceil(n_steps_max / cap)))
+        every = max(1, int(math.ceil(n_steps_max / max(1, _MAX_RECORD // n_rec))))
     else:
         if not (math.isfinite(sample_interval) and sample_interval > 0):
             raise ValueError(
                 f"sample_interval={sample_interval!r} is not allowed; it must be > 0 (s)"
             )
         every = max(1, int(round(sample_interval / dt)))
+    cap = max(1, _MAX_RECORD // n_rec)
     n_samples = int(math.ceil(n_steps_max / every))
     if (
         isinstance(startup_refinement, bool)
@@ -440,6 +466,7 @@ def _simulate_once(
         raise ValueError(f"energy_tolerance={energy_tolerance!r} is not allowed; it must be > 0")
 
     from .kernels import accelerations, overlap_signs, run_block  # numba: on first use only
+    from .record import run_block_columns
 
     st = static_state(chain)
     m = np.ascontiguousarray(chain.masses, dtype=float)
@@ -462,13 +489,13 @@ def _simulate_once(
     # With a stop condition the run usually ends long before n_samples: the record grows
     # by doubling instead of being allocated for the whole (generous) t_end.
     rows = n_samples + 1 if stop_at_bead is None else min(n_samples + 1, 1024)
-    _check_record(rows, n + 1, record_velocities, max_record_bytes, every, dt)
-    out_u = np.empty((rows, n + 1))
-    out_v = np.empty((rows, n + 1) if record_velocities else (0, n + 1))
+    _check_record(rows, n_rec, record_velocities, max_record_bytes, every, dt)
+    out_u = np.empty((rows, n_rec))
+    out_v = np.empty((rows, n_rec) if record_velocities else (0, n_rec))
     out_E = np.empty(rows)
-    out_u[0] = u
+    out_u[0] = u if cols is None else u[cols]
     if record_velocities:
-        out_v[0] = v
+        out_v[0] = v if cols is None else v[cols]
     e_kin0 = 0.5 * float(np.sum(m * v * v))
     e_el0 = float(potential_energy_numpy(u, A, k))
     out_E[0] = e_kin0 + e_el0 - float(np.sum(fext * u))
@@ -506,6 +533,8 @@ def _simulate_once(
     attempts = 1
     watch = _AutoDuration(chain, st.forces) if auto else None
     watched = 0
+    thinned = 0
+    startup_steps_rec = startup_samples * every
     static_F = st.forces
     t0 = time.perf_counter()
     try:
@@ -514,7 +543,7 @@ def _simulate_once(
                 nb = min(block, n_samples - done)
                 if done + 1 + nb > out_u.shape[0]:  # grow the record
                     rows = min(n_samples + 1, max(2 * out_u.shape[0], done + 1 + nb))
-                    _check_record(rows, n + 1, record_velocities, max_record_bytes, every, dt)
+                    _check_record(rows, n_rec, record_velocities, max_record_bytes, every, dt)
                     out_u = _grow(out_u, rows)
                     out_E = _grow(out_E, rows)
                     if record_velocities:
@@ -535,19 +564,7 @@ def _simulate_once(
                 else:  # the startup on the particles its numerical cone can reach
                     W = sub[0]
                     arrays = (u[:W], v[:W], a[:W], m[:W], sub[1], inv_m[:W], sub[2])
-                run_block(
-                    *arrays,
-                    k,
-                    kind,
-                    h,
-                    kicks,
-                    drifts,
-                    nb,
-                    nsub,
-                    out_u,
-                    out_v,
-                    out_E,
-                    done + 1,
+                ev_args = (
                     sgn,
                     pending,
                     plist,
@@ -558,11 +575,22 @@ def _simulate_once(
                     EVENT_TAIL,
                     _EVENT_MARGIN,
                 )
+                head = (*arrays, k, kind, h, kicks, drifts, nb, nsub)
+                if cols is None:
+                    run_block(*head, out_u, out_v, out_E, done + 1, *ev_args)
+                else:
+                    run_block_columns(*head, cols, out_u, out_v, out_E, done + 1, *ev_args)
                 if sub is not None:
                     rows_ = slice(done + 1, done + 1 + nb)
-                    out_u[rows_, W:] = u[W:]
-                    if record_velocities:
-                        out_v[rows_, W:] = v[W:]
+                    if cols is None:
+                        out_u[rows_, W:] = u[W:]
+                        if record_velocities:
+                            out_v[rows_, W:] = v[W:]
+                    else:  # the recorded particles outside the start-up window
+                        q = np.flatnonzero(cols >= W)
+                        out_u[rows_, q] = u[cols[q]]
+                        if record_velocities:
+                            out_v[rows_, q] = v[cols[q]]
                     out_E[rows_] += sub[3]
                 if bar is not None:
                     bar.update(nb * every)
@@ -596,6 +624,42 @@ def _simulate_once(
                 t_end *= 2
             attempts += 1
             n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
+            # automatic sampling: the cap holds for the whole record (thin it by 2 and
+            # double the interval as often as needed; the refined start is over)
+            while (
+                sample_interval is None
+                and done >= max(startup_samples, 2)
+                and math.ceil(n_steps_max / every) > cap
+            ):
+                extra = None
+                if done % 2:  # one more sample, so that the record ends on the coarser grid
+                    extra = (
+                        np.empty((1, n + 1)),
+                        np.empty((1 if record_velocities else 0, n + 1)),
+                        np.empty(1),
+                    )
+                    run_block(
+                        u, v, a, m, A, inv_m, fext, k, kind, dt, kicks, drifts, 1, every,
+                        *extra, 0, sgn, pending, plist, state, int(event_refinement), wmin,
+                        EVENT_LOOKAHEAD, EVENT_TAIL, _EVENT_MARGIN,
+                    )  # fmt: skip
+                    if bar is not None:
+                        bar.update(every)
+                keep = (done + 2) // 2
+                out_u[:keep] = out_u[0 : done + 1 : 2].copy()
+                out_E[:keep] = out_E[0 : done + 1 : 2].copy()
+                if record_velocities:
+                    out_v[:keep] = out_v[0 : done + 1 : 2].copy()
+                done = keep - 1
+                if extra is not None:
+                    done += 1
+                    out_u[done], out_E[done] = extra[0][0], extra[2][0]
+                    if record_velocities:
+                        out_v[done] = extra[1][0]
+                every *= 2
+                watched = done
+                thinned += 1
+                startup_samples = 0  # over (the refined start is counted in samples)
             n_samples = int(math.ceil(n_steps_max / every))
             block = n_samples if bar is None else max(1, n_samples // 200)
             if bar is not None:
@@ -605,9 +669,11 @@ def _simulate_once(
             bar.close()
     wall = time.perf_counter() - t0
     ns = done + 1
-    out_u = out_u[:ns]
-    out_v = out_v[:ns] if record_velocities else None
-    out_E = out_E[:ns]
+    # a record grown (or thinned) beyond its samples is copied, releasing the rest
+    trim = (lambda x: x[:ns].copy()) if out_u.shape[0] > 1.25 * ns else (lambda x: x[:ns])
+    out_u = trim(out_u)
+    out_v = trim(out_v) if record_velocities else None
+    out_E = trim(out_E)
     t = np.arange(ns) * (every * dt)
     drift = float(np.max(np.abs(out_E - out_E[0])) / e_scale) if e_scale > 0 else 0.0
     params = {
@@ -622,10 +688,12 @@ def _simulate_once(
         "refined_steps": int(state[1]),
         "refined_windows": int(state[2]),
         "refined_bead_substeps": int(state[3]),
-        "startup_steps": min(startup_samples * every, (ns - 1) * every),
+        "startup_steps": min(startup_steps_rec, (ns - 1) * every),
+        "record_beads": None if cols is None else [int(j) for j in np.atleast_1d(record_beads)],
     }
     if auto:
         params["t_end_attempts"] = attempts
+        params["record_thinned"] = thinned
     return SimulationResult(
         chain=chain,
         t=t,
@@ -643,4 +711,5 @@ def _simulate_once(
         stopped_early=stopped,
         wall_time=wall,
         parameters=params,
+        particles=cols,
     )
