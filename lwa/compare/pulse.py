@@ -258,8 +258,29 @@ def fit_arch(xi, strain, k, *, guess=None) -> ArchFit:
     def resid(p):
         return cos_arch(xi, p[0], p[1], power, p[2]) - y
 
+    def jac(p):  # analytic: the finite-difference Jacobian cost 3 evaluations per step
+        B, beta, x0 = p
+        dx = xi - x0
+        ph = beta * dx
+        inside = np.abs(ph) <= 0.5 * math.pi
+        c = np.clip(np.cos(np.clip(ph, -0.5 * math.pi, 0.5 * math.pi)), 0.0, None)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            cp1 = np.where(c > 0, c ** (power - 1.0), 0.0)
+        dph = -B * power * cp1 * np.sin(ph)  # d f / d ph
+        J = np.empty((xi.size, 3))
+        J[:, 0] = np.where(inside, c * cp1, 0.0)
+        J[:, 1] = np.where(inside, dph * dx, 0.0)
+        J[:, 2] = np.where(inside, -dph * beta, 0.0)
+        return J
+
     sol = least_squares(
-        resid, np.asarray(guess, float), method="lm", x_scale="jac", xtol=1e-12, ftol=1e-12
+        resid,
+        np.asarray(guess, float),
+        jac=jac,
+        method="lm",
+        x_scale="jac",
+        xtol=1e-12,
+        ftol=1e-12,
     )
     B, b, x0 = float(sol.x[0]), abs(float(sol.x[1])), float(sol.x[2])
     rms = float(np.sqrt(np.mean(sol.fun**2)) / B) if B > 0 else math.nan
@@ -313,23 +334,122 @@ def _hump(centres, mean):
     return fw, a, b, ip, wake
 
 
-def _snapshot_fwhm(t, d, x, tpk, n_snap=80):
-    """Mean spline FWHM of instantaneous profiles whose peak lies inside the window."""
-    from ..measure.sensors import spatial_fwhm
+_SNAP_HALF = 12  # snapshot profiles: 12 contacts either side of the largest overlap
 
+
+def _critical_points(c, lo_s, hi_s):
+    """Real roots of the derivative of cubic pieces ``c`` (4 x m, highest power first),
+    clipped to ``[lo_s, hi_s]`` (two per column; ``lo_s`` where there is none)."""
+    a3, a2, a1 = 3.0 * c[0], 2.0 * c[1], c[2]
+    lo_s = np.broadcast_to(np.asarray(lo_s, float), a1.shape)
+    hi_s = np.broadcast_to(np.asarray(hi_s, float), a1.shape)
+    with np.errstate(all="ignore"):
+        disc = a2 * a2 - 4.0 * a3 * a1
+        sq = np.sqrt(np.maximum(disc, 0.0))
+        quad = (np.abs(a3) > 0) & (disc >= 0)
+        lin = (np.abs(a3) == 0) & (a2 != 0)
+        out = []
+        for sign in (1.0, -1.0):
+            r = np.where(quad, (-a2 + sign * sq) / np.where(quad, 2.0 * a3, 1.0), lo_s)
+            r = np.where(lin, -a1 / np.where(lin, a2, 1.0), r)
+            r = np.where(np.isfinite(r), r, lo_s)
+            out.append(np.clip(r, lo_s, hi_s))
+    return out
+
+
+def _cubic_value(c, s):
+    return ((c[0] * s + c[1]) * s + c[2]) * s + c[3]
+
+
+def _cubic_max(c, piece, lo_s, hi_s):
+    """Largest value of cubic pieces ``c`` on ``s in [lo_s, hi_s]`` and its abscissa
+    ``piece + s``: the ends and the critical points inside."""
+    lo_b = np.broadcast_to(np.asarray(lo_s, float), c[0].shape)
+    hi_b = np.broadcast_to(np.asarray(hi_s, float), c[0].shape)
+    s = np.stack([lo_b, hi_b, *_critical_points(c, lo_s, hi_s)])
+    v = _cubic_value(c, s)
+    j = np.argmax(v, axis=0)
+    cols = np.arange(v.shape[1])
+    return piece + s[j, cols], v[j, cols]
+
+
+def _cubic_root(c, level, lo_s, hi_s, last=False, iterations=60):
+    """The smallest (``last=False``) or largest root of ``cubic - level`` in
+    ``[lo_s, hi_s]`` per column (NaN where the cubic does not cross ``level`` there).
+
+    The interval is cut at the critical points into pieces on which the cubic is
+    monotonic; the root is bisected to round-off in the first (last) piece whose ends
+    lie on both sides of ``level``.
+    """
+    lo_b = np.broadcast_to(np.asarray(lo_s, float), c[0].shape)
+    hi_b = np.broadcast_to(np.asarray(hi_s, float), c[0].shape)
+    r1, r2 = _critical_points(c, lo_s, hi_s)
+    br = np.stack([lo_b, np.minimum(r1, r2), np.maximum(r1, r2), hi_b])
+    f = _cubic_value(c, br) - level
+    change = (np.sign(f[:-1]) != np.sign(f[1:])) | (f[1:] == 0)
+    order = [2, 1, 0] if last else [0, 1, 2]
+    pick = np.full(f.shape[1], -1)
+    for j in order[::-1]:  # the first in ``order`` wins
+        pick = np.where(change[j], j, pick)
+    cols = np.arange(f.shape[1])
+    pj = np.maximum(pick, 0)
+    a, b = br[pj, cols], br[pj + 1, cols]
+    fa = f[pj, cols]
+    for _ in range(iterations):
+        m = 0.5 * (a + b)
+        fm = _cubic_value(c, m) - level
+        same = np.sign(fm) == np.sign(fa)
+        a, fa = np.where(same, m, a), np.where(same, fm, fa)
+        b = np.where(same, b, m)
+    return np.where(pick >= 0, 0.5 * (a + b), np.nan)
+
+
+def _snapshot_fwhm(t, d, x, tpk, n_snap=80):
+    """Mean spline FWHM of instantaneous profiles whose peak lies inside the window.
+
+    The samples nearest to ``n_snap`` times between the 4th and the 4th-last window
+    peak; each profile is the 25 contacts around its largest overlap (profiles that
+    touch the end of the recorded contacts are left out), interpolated by a not-a-knot
+    cubic spline (that of :func:`lwa.measure.sensors.spatial_fwhm`); the FWHM is
+    between the spline's half-maximum crossings nearest to its maximum. All profiles in
+    one pass: the spline's maximum from the roots of its derivative, the crossings by
+    bisection to round-off (the per-profile SciPy search agrees to ~1e-10 D).
+    """
+    from scipy.interpolate import CubicSpline
+
+    h = _SNAP_HALF
     ts = np.linspace(tpk[3], tpk[-4], n_snap)
     idx = np.unique(np.searchsorted(t, ts))
-    out = []
-    for s in idx:
-        prof = d[s]
-        j = int(np.argmax(prof))
-        lo, hi = max(j - 12, 0), min(j + 13, prof.size)
-        if lo == 0 or hi == prof.size:
-            continue
-        w = spatial_fwhm(prof[lo:hi], x[lo:hi])
-        if math.isfinite(w):
-            out.append(w)
-    return float(np.mean(out)) if out else math.nan
+    P = d[idx]
+    j = np.argmax(P, axis=1)
+    ok = (j - h > 0) & (j + h + 1 < P.shape[1])
+    if not np.any(ok):
+        return math.nan
+    Y = np.take_along_axis(P[ok], j[ok, None] + np.arange(-h, h + 1)[None, :], axis=1)
+    m = Y.shape[0]
+    cols = np.arange(m)
+    cs = CubicSpline(np.arange(2 * h + 1, dtype=float), Y, axis=1)
+    C = cs.c  # (4, 2h pieces, m), local coordinate s = z - piece
+    # maximum on [h - 1, h + 1] (pieces h - 1 and h)
+    xa, va = _cubic_max(C[:, h - 1, :], h - 1.0, 0.0, 1.0)
+    xb, vb = _cubic_max(C[:, h, :], float(h), 0.0, 1.0)
+    first = va >= vb
+    xm, ymax = np.where(first, xa, xb), np.where(first, va, vb)
+    half = 0.5 * ymax
+    below = Y < half[:, None]
+    left = below[:, h::-1]  # z = h, h - 1, ..., 0
+    right = below[:, h:]
+    good = left.any(axis=1) & right.any(axis=1)
+    lo = h - np.argmax(left, axis=1)
+    hi = h + np.argmax(right, axis=1)
+    # left crossing in piece lo, s in [0, min(1, xm - lo)]; right in piece hi - 1
+    pl = np.clip(lo, 0, 2 * h - 1)
+    pr = np.clip(hi - 1, 0, 2 * h - 1)
+    sl = _cubic_root(C[:, pl, cols], half, 0.0, np.minimum(1.0, xm - pl), last=True)
+    sr = _cubic_root(C[:, pr, cols], half, np.maximum(0.0, xm - pr), 1.0)
+    w = (pr + sr) - (pl + sl)
+    w = w[good & np.isfinite(w)]
+    return float(np.mean(w)) if w.size else math.nan
 
 
 def check_cell(cell) -> tuple[int, int]:
@@ -360,12 +480,106 @@ def cell_masses(omega: float, cell) -> list[float]:
     return [1.0] * n1 + [float(omega)] * n2
 
 
-def _window_stats(t, d, x, k, omega, sel, contacts, cell=(1, 1)):
-    """Speed, peak and FWHMs over the window contacts ``sel`` (boolean mask)."""
+_BAND = 128  # samples either side of a contact's peak searched for its half-maximum walk
+
+
+def _walk(vals, valid, i, level):
+    """``level_walk`` of every row from its peak, on the band ``vals`` (row ``n``: samples
+    ``i[n] - _BAND .. i[n] + _BAND``; ``valid`` marks those inside the record).
+
+    Returns ``lo, hi, found``: the stops (sample indices) and whether both were found
+    inside the band (rows where not are left to the scalar primitives).
+    """
+    below = (vals < level[:, None]) & valid
+    left, right = below[:, _BAND::-1], below[:, _BAND:]
+    found = left.any(axis=1) & right.any(axis=1)
+    return i - np.argmax(left, axis=1), i + np.argmax(right, axis=1), found
+
+
+def _band_widths(t, vals, i, lo, hi, level):
+    """Distance between the linear crossings of ``level`` (that of :func:`crossings`)
+    between samples ``lo, lo + 1`` and ``hi - 1, hi`` (band values ``vals``)."""
+    rows = np.arange(vals.shape[0])
+    bl, bh = lo - i + _BAND, hi - i + _BAND
+    y_lo, y_lo1 = vals[rows, bl], vals[rows, bl + 1]
+    y_hi1, y_hi = vals[rows, bh - 1], vals[rows, bh]
+    xl = t[lo] + (level - y_lo) * (t[lo + 1] - t[lo]) / (y_lo1 - y_lo)
+    xr = t[hi - 1] + (level - y_hi1) * (t[hi] - t[hi - 1]) / (y_hi - y_hi1)
+    return xr - xl
+
+
+def _humps(band, lo, hi, i, peak, depth=0.1):
+    """:func:`_double_hump` of every row from its band (vectorised)."""
+    thr = depth * peak[:, None]
+    out = np.zeros(band.shape[0], dtype=bool)
+    for seg, length in ((band[:, _BAND::-1], i - lo + 1), (band[:, _BAND:], hi - i + 1)):
+        run = np.minimum.accumulate(seg, axis=1)
+        inside = np.arange(seg.shape[1])[None, :] < length[:, None]
+        out |= (length > 2) & np.any(((seg - run) > thr) & inside, axis=1)
+    return out
+
+
+def _contact_stats(t, dT, k):
+    """Per-contact measurements of the overlap histories ``dT`` (one row per contact).
+
+    The same algorithms as the scalar primitives (:func:`refine_peaks`, :func:`fwhm`,
+    :func:`_double_hump`), evaluated for all contacts at once on a band of
+    ``2 _BAND + 1`` samples around each peak; a contact whose half-maximum walk leaves
+    the band (a long wake above half maximum) is measured by the scalar functions.
+
+    Returns
+    -------
+    dict of ndarray
+        ``tpk, B_c, i_c`` (refined peak time and value, index of the largest sample),
+        ``tw_s, tw_f`` (temporal FWHM of the strain and of the force ``delta**k``, time
+        units; NaN if unresolved), ``hump`` (second hump above half maximum).
+    """
+    n, ns = dT.shape
+    tpk, B_c, i_c = refine_peaks(t, dT.T)
+    J = i_c[:, None] + np.arange(-_BAND, _BAND + 1)[None, :]
+    valid = (J >= 0) & (J < ns)
+    band = np.take_along_axis(dT, np.clip(J, 0, ns - 1), axis=1)
+    out = {"tpk": tpk, "B_c": B_c, "i_c": i_c}
+    Bk = B_c**k
+    for name, vals, peak in (("tw_s", band, B_c), ("tw_f", band**k, Bk)):
+        level = 0.5 * peak
+        lo, hi, found = _walk(vals, valid, i_c, level)
+        lo, hi = np.where(found, lo, i_c), np.where(found, hi, i_c + 1)
+        out[name] = np.where(found, _band_widths(t, vals, i_c, lo, hi, level), np.nan)
+        if name == "tw_s":
+            out["hump"] = _humps(band, lo, hi, i_c, B_c)
+            for r in np.flatnonzero(~found):
+                out["tw_s"][r] = fwhm(t, dT[r], i_c[r], B_c[r])
+                out["hump"][r] = _double_hump(dT[r], i_c[r], B_c[r])
+        else:
+            for r in np.flatnonzero(~found):
+                out["tw_f"][r] = fwhm(t, dT[r] ** k, i_c[r], Bk[r])
+    return out
+
+
+def _contact_stats_masked(t, d, sel, k):
+    """:func:`_contact_stats` of the contacts ``sel`` (boolean mask over the columns of
+    ``d``), as arrays over all columns (zero outside ``sel``)."""
     cols = np.flatnonzero(sel)
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        return _window_stats_inner(t, d, x, k, omega, cols, contacts[cols], cell)
+        st = _contact_stats(t, np.ascontiguousarray(d[:, cols].T), k)
+    out = {}
+    for key, v in st.items():
+        full = np.zeros(sel.size, dtype=v.dtype)
+        full[cols] = v
+        out[key] = full
+    return out
+
+
+def _window_stats(t, d, x, k, omega, sel, contacts, cell, per, profile=True):
+    """Speed, peak and FWHMs over the window contacts ``sel`` (boolean mask over the
+    recorded contacts); ``per``: :func:`_contact_stats` of the recorded contacts.
+    ``profile=False`` skips the co-moving profile (the half-window settling test)."""
+    cols = np.flatnonzero(sel)
+    with np.errstate(all="ignore"), warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        return _window_stats_inner(t, d, x, k, omega, cols, contacts[cols], cell, per, profile)
 
 
 def _kind(contacts, n):
@@ -373,9 +587,8 @@ def _kind(contacts, n):
     return (np.asarray(contacts) - 1) % n
 
 
-def _window_stats_inner(t, d, x, k, omega, cols, numbers, cell=(1, 1)):
-    dT = np.ascontiguousarray(d[:, cols].T)  # one row per contact
-    tpk, B_c, i_c = refine_peaks(t, dT.T)
+def _window_stats_inner(t, d, x, k, omega, cols, numbers, cell, per, profile):
+    tpk, B_c = per["tpk"][cols], per["B_c"][cols]
     xs = x[cols]
     lin = np.polyfit(xs, tpk, 1)
     c = 1.0 / lin[0]
@@ -383,8 +596,8 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers, cell=(1, 1)):
     # slowly as it decays)
     traj = np.polyfit(tpk, xs, 2)
     c_loc = np.polyval(np.polyder(traj), tpk)
-    fw_s = np.array([fwhm(t, dT[n], i_c[n], B_c[n]) for n in range(cols.size)]) * c_loc
-    fw_f = np.array([fwhm(t, dT[n] ** k, i_c[n], B_c[n] ** k) for n in range(cols.size)]) * c_loc
+    fw_s = per["tw_s"][cols] * c_loc
+    fw_f = per["tw_f"][cols] * c_loc
     masses = cell_masses(omega, cell)
     N, M = len(masses), sum(masses)
     if N == 2:
@@ -392,7 +605,7 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers, cell=(1, 1)):
     else:  # tau = t sqrt(N k D^(k+1) / M) for the cell of mass M (unit stiffness, D = 1)
         Vs = float(c / math.sqrt(N * k / M))
     B = float(np.mean(B_c))
-    humps = float(np.mean([_double_hump(dT[n], i_c[n], B_c[n]) for n in range(cols.size)]))
+    humps = float(np.mean(per["hump"][cols]))
     kind = _kind(numbers, N)  # for the 1:1 dimer: kind 0 = odd contacts (bead c has mass 1)
     kinds_s = tuple(float(np.nanmedian(fw_s[kind == j])) for j in range(N))
     kinds_f = tuple(float(np.nanmedian(fw_f[kind == j])) for j in range(N))
@@ -412,6 +625,8 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers, cell=(1, 1)):
         "traj": traj,
         "cols": cols,
     }
+    if not profile:
+        return st
     xi, y = _profile(t, d, st)
     centres, mean, spread, cnt = _binned(xi, y)
     fw, a, b, ip, wake = _hump(centres, mean)
@@ -560,10 +775,14 @@ def measure_pulse(
     contacts = np.arange(c0, c1 + 1)
     x = contacts + 0.5
     sel = (contacts >= lo) & (contacts <= hi)
-    full = _window_stats(t, d, x, k, omega, sel, contacts, cell)
+    per = _contact_stats_masked(t, d, sel, k)
+    full = _window_stats(t, d, x, k, omega, sel, contacts, cell, per)
     mid = (lo + hi) // 2
-    first = _window_stats(t, d, x, k, omega, sel & (contacts < mid), contacts, cell)
-    second = _window_stats(t, d, x, k, omega, sel & (contacts >= mid), contacts, cell)
+    halves = [
+        _window_stats(t, d, x, k, omega, sel & part, contacts, cell, per, profile=False)
+        for part in (contacts < mid, contacts >= mid)
+    ]
+    first, second = halves
     settle = {}
     for q in ("fwhm_strain", "fwhm_force", "peak_strain", "speed", "amplitude_constant"):
         a, b = first[q], second[q]
