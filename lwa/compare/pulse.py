@@ -239,7 +239,6 @@ def fit_arch(xi, strain, k, *, guess=None) -> ArchFit:
     >>> round(f.B, 6), round(f.beta, 6), round(f.xi0, 6), f.rms < 1e-8
     (2.0, 0.6, 0.1, True)
     """
-    from scipy.optimize import least_squares
 
     xi = np.asarray(xi, float)
     y = np.asarray(strain, float)
@@ -255,36 +254,72 @@ def fit_arch(xi, strain, k, *, guess=None) -> ArchFit:
         pick = np.linspace(0, xi.size - 1, _MAX_FIT).astype(int)
         xi, y = xi[pick], y[pick]
 
-    def resid(p):
-        return cos_arch(xi, p[0], p[1], power, p[2]) - y
-
-    def jac(p):  # analytic: the finite-difference Jacobian cost 3 evaluations per step
-        B, beta, x0 = p
-        dx = xi - x0
-        ph = beta * dx
-        inside = np.abs(ph) <= 0.5 * math.pi
-        c = np.clip(np.cos(np.clip(ph, -0.5 * math.pi, 0.5 * math.pi)), 0.0, None)
-        with np.errstate(divide="ignore", invalid="ignore"):
-            cp1 = np.where(c > 0, c ** (power - 1.0), 0.0)
-        dph = -B * power * cp1 * np.sin(ph)  # d f / d ph
-        J = np.empty((xi.size, 3))
-        J[:, 0] = np.where(inside, c * cp1, 0.0)
-        J[:, 1] = np.where(inside, dph * dx, 0.0)
-        J[:, 2] = np.where(inside, -dph * beta, 0.0)
-        return J
-
-    sol = least_squares(
-        resid,
-        np.asarray(guess, float),
-        jac=jac,
-        method="lm",
-        x_scale="jac",
-        xtol=1e-12,
-        ftol=1e-12,
-    )
-    B, b, x0 = float(sol.x[0]), abs(float(sol.x[1])), float(sol.x[2])
-    rms = float(np.sqrt(np.mean(sol.fun**2)) / B) if B > 0 else math.nan
+    p, fun = _levenberg_marquardt(xi, y, power, np.asarray(guess, float))
+    B, b, x0 = float(p[0]), abs(float(p[1])), float(p[2])
+    rms = float(np.sqrt(np.mean(fun**2)) / B) if B > 0 else math.nan
     return ArchFit(B, b, x0, rms, (float(xi.min()), float(xi.max())), int(xi.size))
+
+
+def _arch_parts(xi, p, power):
+    """``c = cos(beta (xi - xi0))`` inside the arch (0 outside), ``c**(power - 1)``, and
+    ``dx = xi - xi0``, ``ph = beta dx``."""
+    dx = xi - p[2]
+    ph = p[1] * dx
+    c = np.where(np.abs(ph) <= 0.5 * math.pi, np.cos(ph), 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cp1 = np.where(c > 0, c ** (power - 1.0), 0.0)
+    return dx, ph, c, cp1
+
+
+def _levenberg_marquardt(xi, y, power, p, xtol=1e-12, ftol=1e-12, max_iter=300):
+    """Least squares of ``B c**power - y`` over ``p = (B, beta, xi0)`` (see :func:`fit_arch`).
+
+    Levenberg-Marquardt with the analytic Jacobian and Marquardt's scaling (the damping
+    times the diagonal of ``J^T J``); stops when a step changes every parameter by less
+    than ``xtol`` relative, or when the actual and the predicted relative reductions of
+    the cost are both below ``ftol`` (MINPACK's tests). The same minimum as MINPACK's
+    ``lmder`` with these tolerances (agreement ~1e-8 relative, the conditioning of the
+    fit), without its per-call overhead on 2e4 samples; the sums are plain numpy
+    reductions (a threaded BLAS on a busy machine made the fit 10x slower).
+
+    Returns the parameters and the residuals.
+    """
+    dx, ph, c, cp1 = _arch_parts(xi, p, power)
+    r = p[0] * (c * cp1) - y
+    cost = float(np.sum(r * r))
+    lam = 1e-3
+    for _ in range(max_iter):
+        dph = -p[0] * power * cp1 * np.sin(ph)
+        cols = (c * cp1, dph * dx, -dph * p[1])
+        A = np.array([[float(np.sum(a * b)) for b in cols] for a in cols])
+        g = np.array([float(np.sum(a * r)) for a in cols])
+        diag = np.maximum(np.diag(A), 1e-300)
+        while True:
+            try:
+                step = np.linalg.solve(A + lam * np.diag(diag), -g)
+            except np.linalg.LinAlgError:
+                step = np.full(3, np.nan)
+            q = p + step
+            parts = _arch_parts(xi, q, power)
+            r_new = q[0] * (parts[2] * parts[3]) - y
+            cost_new = float(np.sum(r_new * r_new)) if np.all(np.isfinite(step)) else math.inf
+            if cost_new <= cost:
+                # MINPACK's tests: relative step below xtol, or actual and predicted
+                # relative reductions of the cost both below ftol
+                small = np.all(np.abs(step) <= xtol * (np.abs(p) + xtol))
+                pred = (float(step @ A @ step) + 2.0 * lam * float(step @ (diag * step))) / cost
+                act = 1.0 - cost_new / cost if cost > 0 else 0.0
+                done = small or (act <= ftol and pred <= ftol) or cost_new == 0.0
+                p, r, cost = q, r_new, cost_new
+                dx, ph, c, cp1 = parts
+                lam = max(lam / 10.0, 1e-12)
+                break
+            lam *= 10.0
+            if lam > 1e16:
+                return p, r
+        if done:
+            return p, r
+    return p, r
 
 
 def _double_hump(y, i, peak, depth=0.1):
@@ -297,18 +332,26 @@ def _double_hump(y, i, peak, depth=0.1):
     return False
 
 
-def _binned(xi, y):
-    """Mean, spread and count of samples on the profile grid."""
+def _bins(xi):
+    """Bin centres of the profile grid and the bin of each sample (``digitize``)."""
     edges = np.arange(-_XI_RANGE, _XI_RANGE + _BIN / 2, _BIN)
     nb = edges.size - 1
     which = np.clip(np.digitize(xi, edges) - 1, 0, nb - 1)
+    return 0.5 * (edges[:-1] + edges[1:]), which
+
+
+def _binned(xi, y, bins=None):
+    """Mean, spread and count of samples on the profile grid (``bins``: :func:`_bins` of
+    ``xi``, if already known)."""
+    centres, which = _bins(xi) if bins is None else bins
+    nb = centres.size
     cnt = np.bincount(which, minlength=nb)[:nb].astype(float)
     s1 = np.bincount(which, y, minlength=nb)[:nb]
     s2 = np.bincount(which, y * y, minlength=nb)[:nb]
     with np.errstate(invalid="ignore", divide="ignore"):
         mean = s1 / cnt
         spread = np.sqrt(np.maximum(s2 / cnt - mean**2, 0.0))
-    return 0.5 * (edges[:-1] + edges[1:]), mean, spread, cnt
+    return centres, mean, spread, cnt
 
 
 def _hump(centres, mean):
@@ -519,26 +562,34 @@ def _humps(band, lo, hi, i, peak, depth=0.1):
     return out
 
 
-def _contact_stats(t, dT, k):
-    """Per-contact measurements of the overlap histories ``dT`` (one row per contact).
+def _contact_stats(t, d, cols, k, imax=None):
+    """Per-contact measurements of the overlap histories ``d[:, cols]`` (samples x contacts).
 
     The same algorithms as the scalar primitives (:func:`refine_peaks`, :func:`fwhm`,
     :func:`_double_hump`), evaluated for all contacts at once on a band of
     ``2 _BAND + 1`` samples around each peak; a contact whose half-maximum walk leaves
     the band (a long wake above half maximum) is measured by the scalar functions.
+    ``imax`` (optional): the index of each column's largest sample, already known.
 
     Returns
     -------
     dict of ndarray
-        ``tpk, B_c, i_c`` (refined peak time and value, index of the largest sample),
-        ``tw_s, tw_f`` (temporal FWHM of the strain and of the force ``delta**k``, time
-        units; NaN if unresolved), ``hump`` (second hump above half maximum).
+        One value per contact of ``cols``: ``tpk, B_c, i_c`` (refined peak time and value,
+        index of the largest sample), ``tw_s, tw_f`` (temporal FWHM of the strain and of
+        the force ``delta**k``, time units; NaN if unresolved), ``hump`` (second hump
+        above half maximum).
     """
-    n, ns = dT.shape
-    tpk, B_c, i_c = refine_peaks(t, dT.T)
+    ns = d.shape[0]
+    if imax is None:
+        tpk, B_c, i_c = refine_peaks(t, d[:, cols])
+    else:  # the parabola of refine_peaks through the three samples around each maximum
+        i_c = np.clip(imax[cols], 1, ns - 2)
+        z = d[i_c[None, :] + np.arange(-1, 2)[:, None], cols[None, :]]
+        tp3, B_c, _ = refine_peaks(t[:3], z)
+        tpk = t[i_c] + (tp3 - t[1])
     J = i_c[:, None] + np.arange(-_BAND, _BAND + 1)[None, :]
     valid = (J >= 0) & (J < ns)
-    band = np.take_along_axis(dT, np.clip(J, 0, ns - 1), axis=1)
+    band = d[np.clip(J, 0, ns - 1), cols[:, None]]
     out = {"tpk": tpk, "B_c": B_c, "i_c": i_c}
     Bk = B_c**k
     for name, vals, peak in (("tw_s", band, B_c), ("tw_f", band**k, Bk)):
@@ -548,22 +599,23 @@ def _contact_stats(t, dT, k):
         out[name] = np.where(found, _band_widths(t, vals, i_c, lo, hi, level), np.nan)
         if name == "tw_s":
             out["hump"] = _humps(band, lo, hi, i_c, B_c)
-            for r in np.flatnonzero(~found):
-                out["tw_s"][r] = fwhm(t, dT[r], i_c[r], B_c[r])
-                out["hump"][r] = _double_hump(dT[r], i_c[r], B_c[r])
-        else:
-            for r in np.flatnonzero(~found):
-                out["tw_f"][r] = fwhm(t, dT[r] ** k, i_c[r], Bk[r])
+        for r in np.flatnonzero(~found):
+            y = d[:, cols[r]]
+            if name == "tw_s":
+                out["tw_s"][r] = fwhm(t, y, i_c[r], B_c[r])
+                out["hump"][r] = _double_hump(y, i_c[r], B_c[r])
+            else:
+                out["tw_f"][r] = fwhm(t, y**k, i_c[r], Bk[r])
     return out
 
 
-def _contact_stats_masked(t, d, sel, k):
+def _contact_stats_masked(t, d, sel, k, imax=None):
     """:func:`_contact_stats` of the contacts ``sel`` (boolean mask over the columns of
     ``d``), as arrays over all columns (zero outside ``sel``)."""
     cols = np.flatnonzero(sel)
     with np.errstate(all="ignore"), warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        st = _contact_stats(t, np.ascontiguousarray(d[:, cols].T), k)
+        st = _contact_stats(t, d, cols, k, imax)
     out = {}
     for key, v in st.items():
         full = np.zeros(sel.size, dtype=v.dtype)
@@ -628,9 +680,10 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers, cell, per, profile):
     if not profile:
         return st
     xi, y = _profile(t, d, st)
-    centres, mean, spread, cnt = _binned(xi, y)
+    bins = _bins(xi)
+    centres, mean, spread, cnt = _binned(xi, y, bins)
     fw, a, b, ip, wake = _hump(centres, mean)
-    _, mean_f, _, _ = _binned(xi, y**k)
+    _, mean_f, _, _ = _binned(xi, y**k, bins)
     st.update(
         fwhm_strain_profile=fw,
         fwhm_force_profile=_hump(centres, mean_f)[0],
@@ -658,11 +711,19 @@ def _profile(t, d, stats):
     X = np.polyval(traj, t)
     rows = np.flatnonzero((X >= xs[0]) & (X <= xs[-1]))
     XX = X[rows]
-    xi_all = xs[None, :] - XX[:, None]
     norm = stats["peak_strain"] / np.exp(np.polyval(lnA, XX))
-    dd = d[np.ix_(rows, cols)] * norm[:, None]
-    keep = np.abs(xi_all) <= _XI_RANGE
-    return xi_all[keep], dd[keep]
+    # the samples with |xi| <= _XI_RANGE in row-major (time, contact) order: each row's
+    # candidate contacts (sorted xs, one contact of margin each side), then the exact test
+    a = np.clip(np.searchsorted(xs, XX - _XI_RANGE, "left") - 1, 0, xs.size)
+    b = np.clip(np.searchsorted(xs, XX + _XI_RANGE, "right") + 1, 0, xs.size)
+    cnt = b - a
+    r_idx = np.repeat(np.arange(rows.size), cnt)
+    first = np.cumsum(cnt) - cnt
+    c_idx = np.repeat(a - first, cnt) + np.arange(int(cnt.sum()))
+    xi = xs[c_idx] - XX[r_idx]
+    keep = np.abs(xi) <= _XI_RANGE
+    r_idx, c_idx = r_idx[keep], c_idx[keep]
+    return xi[keep], d[rows[r_idx], cols[c_idx]] * norm[r_idx]
 
 
 def measure_pulse(
@@ -769,13 +830,13 @@ def measure_pulse(
     t = res.t
     # overlaps of contacts c0..c1 only (the window and a margin for the snapshots)
     c0, c1 = lo - 15, min(hi + 15, beads - 1)
-    u = res.u
-    d = np.maximum(u[:, c0 : c1 + 1] - u[:, c0 + 1 : c1 + 2], 0.0)
-    del u
+    from ._kernels import overlaps_and_peaks
+
+    d, imax = overlaps_and_peaks(res.u, c0, c1 - c0 + 1)
     contacts = np.arange(c0, c1 + 1)
     x = contacts + 0.5
     sel = (contacts >= lo) & (contacts <= hi)
-    per = _contact_stats_masked(t, d, sel, k)
+    per = _contact_stats_masked(t, d, sel, k, imax)
     full = _window_stats(t, d, x, k, omega, sel, contacts, cell, per)
     mid = (lo + hi) // 2
     halves = [

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import os
 import time
-from concurrent.futures import Executor, ProcessPoolExecutor, ThreadPoolExecutor
+from concurrent.futures import Executor, ProcessPoolExecutor
 
 import numpy as np
 
@@ -32,6 +32,10 @@ def _run_task(omega, k, velocity, beads, event_refinement, steps_per_period, cel
         steps_per_period=steps_per_period,
         cell=cell,
     )
+
+
+def _predict_task(omega, k, names, cell=(1, 1)):
+    return theory_predictions(omega, k, names, cell)
 
 
 def compare_point(
@@ -146,19 +150,19 @@ def sweep(
         for v in vs
     ]
     n_workers = _default_workers() if workers is None else int(workers)
-    n_workers = min(n_workers, len(tasks))
+    n_workers = min(n_workers, len(tasks) + len(om))
     bar = progress_bar(len(tasks), progress, desc=f"lwa compare k={k:g}", unit="run")
     t0 = time.perf_counter()
-    # the models' predictions (the exact dimer solver takes ~1 s per ratio) are computed in
-    # a thread of this process while the runs go to the executor
-    pred_pool = ThreadPoolExecutor(max_workers=1)
-    pred_future = pred_pool.submit(
-        lambda: [theory_predictions(float(o), k, names, cell) for o in om]
-    )
+    # the models' predictions, one task per mass ratio, go to the same workers as the
+    # runs, and first: the exact dimer solver takes ~1 s per ratio (a thread of this
+    # process would be one core's worth of them), the runs ~0.1 s each
+    pred_tasks = [(float(o), k, names, cell) for o in om]
     results = [None] * len(tasks)
+    predictions = [None] * len(om)
     own = None
     try:
         if executor is None and n_workers == 1:
+            predictions = [_predict_task(*a) for a in pred_tasks]
             for i, a in enumerate(tasks):
                 results[i] = _run_task(*a)
                 if bar is not None:
@@ -169,6 +173,7 @@ def sweep(
                 ex = own
             else:
                 ex = executor
+            pred_futs = [ex.submit(_predict_task, *a) for a in pred_tasks]
             futs = [ex.submit(_run_task, *a) for a in tasks]
             index = {id(f): i for i, f in enumerate(futs)}
             from concurrent.futures import Future, as_completed
@@ -181,15 +186,12 @@ def sweep(
                 results[index[id(f)]] = f.result()
                 if bar is not None:
                     bar.update(1)
+            predictions = [f.result() for f in pred_futs]
     finally:
         if bar is not None:
             bar.close()
         if own is not None:
             own.shutdown()
-    try:
-        predictions = pred_future.result()
-    finally:
-        pred_pool.shutdown()
     comps = []
     nv = len(vs)
     for n, o in enumerate(om):

@@ -1,0 +1,350 @@
+"""Benchmark of ``lwa compare``: wall time of the sweep and where the worker time goes.
+
+Every figure is measured in one run, against baselines measured in the same run:
+
+* **command**: wall time of ``lwa compare --k 3/2 --omega 0.05:1:20`` (figures written,
+  2 workers = the CPUs of the benchmark machine) in a fresh process, for this tree and
+  for a baseline tree (``--baseline-tree``, default ``/work/main`` if it exists; any
+  checkout of lwa), with every model and without the exact model
+  (``--model m1,m2,sum,twofield,pade``);
+* **worker split**: the 60 measurement runs of that sweep (20 omegas x kick velocities
+  0.5, 1, 2; 250 beads) on a pool of 2 processes, each run timed in the worker: time in
+  :func:`lwa.chain.simulate` (the integration, with its recording and stop test) against
+  the whole task; for the current :func:`lwa.compare.measure_pulse` and for the
+  measurement before the vectorised rewrite (``tests/_old_pulse.py``), which also checks
+  that the two give the same numbers;
+* **stages**: the parts of the sweep outside the workers: the models' predictions per
+  mass ratio (the exact dimer solver dominates) and the figures;
+* **profile**: cProfile of the current measurement in one process (top functions).
+
+Usage::
+
+    python benchmarks/bench_compare.py [--repeat 2] [--json out.json]
+        [--markdown benchmarks/RESULTS_compare.md] [--baseline-tree /work/main]
+"""
+
+from __future__ import annotations
+
+import argparse
+import cProfile
+import io
+import json
+import math
+import os
+import platform
+import pstats
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, os.path.join(ROOT, "tests"))
+
+__all__ = ["main"]
+
+OMEGAS = [float(o) for o in np.linspace(0.05, 1.0, 20)]
+VELOCITIES = (0.5, 1.0, 2.0)
+K = 1.5
+CHEAP_MODELS = "m1,m2,sum,twofield,pade"
+
+
+def machine() -> dict:
+    """CPU, cores, load average (1/5/15 min), Python."""
+    model = platform.processor() or ""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            for line in fh:
+                if line.startswith("model name"):
+                    model = line.split(":", 1)[1].strip()
+                    break
+    except OSError:
+        pass
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (math.nan,) * 3
+    return {
+        "nproc": os.cpu_count(),
+        "cpu": model,
+        "load_1_5_15": [round(x, 2) for x in load],
+        "python": platform.python_version(),
+    }
+
+
+# --- the CLI in a fresh process ----------------------------------------------------------
+
+
+def command_wall(tree: str, models: str, repeat: int) -> dict:
+    """Best and all wall times (s) of the compare command run from ``tree``."""
+    env = dict(os.environ, PYTHONPATH=tree)
+    times = []
+    for _ in range(repeat):
+        with tempfile.TemporaryDirectory() as out:
+            cmd = [sys.executable, "-m", "lwa.cli", "compare", "--k", "3/2", "--omega"]
+            cmd += ["0.05:1:20", "--model", models, "-o", out, "--no-progress"]
+            t0 = time.perf_counter()
+            subprocess.run(cmd, env=env, check=True, capture_output=True, cwd=out)
+            times.append(time.perf_counter() - t0)
+    return {"best_s": min(times), "all_s": times}
+
+
+# --- the worker split --------------------------------------------------------------------
+
+
+def _timed_run(which: str, omega: float, velocity: float):
+    """One measurement run in a worker: task and simulate() wall time, task and simulate()
+    CPU time (s), and the measurement as a dict."""
+    import lwa.chain
+
+    if which == "old":
+        import _old_pulse as mod
+    else:
+        from lwa.compare import pulse as mod
+    real = lwa.chain.simulate
+    spent = [0.0, 0.0]
+
+    def timed(*a, **kw):
+        t, c = time.perf_counter(), time.process_time()
+        try:
+            return real(*a, **kw)
+        finally:
+            spent[0] += time.perf_counter() - t
+            spent[1] += time.process_time() - c
+
+    lwa.chain.simulate = timed
+    try:
+        c0, t0 = time.process_time(), time.perf_counter()
+        m = mod.measure_pulse(omega, K, velocity)
+        total = time.perf_counter() - t0
+        cpu = time.process_time() - c0
+    finally:
+        lwa.chain.simulate = real
+    d = m.to_dict()
+    d.pop("wall_time", None)
+    return total, spent[0], cpu, spent[1], d
+
+
+def _warm(_):
+    from lwa.compare import measure_pulse
+
+    measure_pulse(0.5, K, 1.0, beads=160)
+    return os.getpid()
+
+
+def worker_split(which: str, workers: int = 2) -> dict:
+    """The sweep's measurement runs on a pool; integration share of the worker time."""
+    tasks = [(which, o, v) for o in OMEGAS for v in VELOCITIES]
+    with ProcessPoolExecutor(max_workers=workers) as ex:
+        list(ex.map(_warm, range(workers)))  # imports and kernel loading excluded
+        t0 = time.perf_counter()
+        out = list(ex.map(_timed_run, *zip(*tasks)))
+        wall = time.perf_counter() - t0
+    total = sum(o[0] for o in out)
+    sim = sum(o[1] for o in out)
+    return {
+        "runs": len(tasks),
+        "pool_wall_s": wall,
+        "worker_s": total,
+        "simulate_s": sim,
+        "integration_share": sim / total,
+        "worker_cpu_s": sum(o[2] for o in out),
+        "simulate_cpu_s": sum(o[3] for o in out),
+        "integration_share_cpu": sum(o[3] for o in out) / sum(o[2] for o in out),
+        "per_run_ms": 1e3 * total / len(tasks),
+        "per_run_simulate_ms": 1e3 * sim / len(tasks),
+        "per_run_cpu_ms": 1e3 * sum(o[2] for o in out) / len(tasks),
+        "per_run_simulate_cpu_ms": 1e3 * sum(o[3] for o in out) / len(tasks),
+        "measurements": [o[4] for o in out],
+    }
+
+
+def _flat(d, pre=""):
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, pre + k + "."))
+        elif isinstance(v, (list, tuple)):
+            for i, x in enumerate(v):
+                out[f"{pre}{k}[{i}]"] = x
+        else:
+            out[pre + k] = v
+    return out
+
+
+def agreement(a: list, b: list) -> dict:
+    """Largest relative difference of every numeric field (old against new)."""
+    worst = {}
+    for da, db in zip(a, b):
+        fa, fb = _flat(da), _flat(db)
+        for key, x in fa.items():
+            y = fb.get(key)
+            if isinstance(x, bool) or not isinstance(x, (int, float)) or y is None:
+                if x != y:
+                    worst[key] = math.inf
+                continue
+            r = 0.0 if x == y else abs(x - y) / max(abs(x), abs(y), 1e-300)
+            worst[key] = max(worst.get(key, 0.0), r)
+    return dict(sorted(worst.items(), key=lambda kv: -kv[1]))
+
+
+# --- the stages outside the workers --------------------------------------------------------
+
+
+def stages() -> dict:
+    """Predictions per model for the 20 ratios (serial), and the figures."""
+    from lwa import compare
+    from lwa.compare.predictions import theory_predictions
+    from lwa.models import parse_models
+
+    pred = {}
+    for name in parse_models("all"):
+        t0 = time.perf_counter()
+        for o in OMEGAS:
+            theory_predictions(o, K, (name,))
+        pred[name] = time.perf_counter() - t0
+    sw = compare.sweep(OMEGAS, K, models=CHEAP_MODELS, progress=False, workers=2)
+    with tempfile.TemporaryDirectory() as out:
+        t0 = time.perf_counter()
+        compare.write_outputs(sw, out, figures=False)
+        tables = time.perf_counter() - t0
+        t0 = time.perf_counter()
+        compare.write_outputs(sw, out, figures=True)
+        figures = time.perf_counter() - t0 - tables
+    return {"predictions_s": pred, "tables_s": tables, "figures_s": figures}
+
+
+def profile_top(n: int = 18) -> str:
+    """cProfile of 12 measurement runs in this process (after a warm-up), top by tottime."""
+    from lwa.compare import measure_pulse
+
+    measure_pulse(0.5, K, 1.0)
+    pr = cProfile.Profile()
+    pr.enable()
+    for o in OMEGAS[::5]:
+        for v in VELOCITIES:
+            measure_pulse(o, K, v)
+    pr.disable()
+    s = io.StringIO()
+    pstats.Stats(pr, stream=s).sort_stats("tottime").print_stats(n)
+    lines = [ln for ln in s.getvalue().splitlines() if ln.strip()]
+    start = next(i for i, ln in enumerate(lines) if ln.lstrip().startswith("ncalls"))
+    return "\n".join(lines[start:])
+
+
+# --- report ----------------------------------------------------------------------------------
+
+
+def _md(res: dict) -> str:
+    m0, m1 = res["machine_start"], res["machine_end"]
+    L = ["# `lwa compare` benchmark (generated by benchmarks/bench_compare.py)", ""]
+    L.append(
+        f"Machine: {m0['nproc']} cores, {m0['cpu']}; Python {m0['python']}. Load average "
+        f"(1/5/15 min) at start {m0['load_1_5_15']}, at end {m1['load_1_5_15']}. "
+        "Ratios are taken within this run."
+    )
+    L += ["", "## The command (fresh process, figures written, 2 workers)", ""]
+    L.append("| tree | models | best wall (s) | all (s) |")
+    L.append("|---|---|---|---|")
+    for row in res["command"]:
+        L.append(
+            f"| {row['tree']} | {row['models']} | {row['best_s']:.2f} | "
+            + ", ".join(f"{t:.2f}" for t in row["all_s"])
+            + " |"
+        )
+    L.append("")
+    L.append("Target (issue 12): <= 6 s on 2 cores.")
+    L += ["", "## Worker time of the 60 measurement runs (pool of 2)", ""]
+    L.append(
+        "| measurement | pool wall (s) | worker time (s) | in simulate() (s) | integration "
+        "share | per run (ms) | of which simulate() (ms) |"
+    )
+    L.append("|---|---|---|---|---|---|---|")
+    for name in ("old", "new"):
+        w = res["split"][name]
+        L.append(
+            f"| {name} | {w['pool_wall_s']:.2f} | {w['worker_s']:.2f} | {w['simulate_s']:.2f} "
+            f"| {w['integration_share']:.0%} | {w['per_run_ms']:.1f} | "
+            f"{w['per_run_simulate_ms']:.1f} |"
+        )
+    L.append("")
+    L.append(
+        "Target: integration >= 60 % of worker time. Worker time per run, old / new: "
+        f"{res['split']['old']['per_run_ms'] / res['split']['new']['per_run_ms']:.2f}x."
+    )
+    agr = res["agreement"]
+    top = [(k, v) for k, v in agr.items() if v > 0][:6]
+    L.append("")
+    L.append(
+        "Old and new measurements of the same 60 runs, largest relative difference per "
+        "field: "
+        + (", ".join(f"{k} {v:.1e}" for k, v in top) if top else "all identical")
+        + f"; every other field identical ({sum(1 for v in agr.values() if v == 0)} fields)."
+    )
+    st = res["stages"]
+    L += ["", "## Outside the measurement runs", ""]
+    L.append("| part | time (s) |")
+    L.append("|---|---|")
+    for name, t in st["predictions_s"].items():
+        L.append(f"| predictions of model {name}, 20 ratios, serial | {t:.2f} |")
+    L.append(f"| tables (CSV, Markdown, JSON) | {st['tables_s']:.2f} |")
+    L.append(f"| figures (5 PNG, serial in the main process) | {st['figures_s']:.2f} |")
+    L += ["", "## Profile of the current measurement (12 runs, one process, by own time)", ""]
+    L += ["```", res["profile"], "```", ""]
+    return "\n".join(L)
+
+
+def main(argv=None) -> dict:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--repeat", type=int, default=2, help="runs of each command (best kept)")
+    p.add_argument("--json", default=None, help="write the figures to this JSON file")
+    p.add_argument(
+        "--markdown",
+        default=os.path.join(HERE, "RESULTS_compare.md"),
+        help="write the results here (default benchmarks/RESULTS_compare.md; '' for none)",
+    )
+    p.add_argument(
+        "--baseline-tree",
+        default="/work/main" if os.path.isdir("/work/main/lwa") else "",
+        help="a checkout of lwa to time the command against ('' for none)",
+    )
+    args = p.parse_args(argv)
+    res = {"machine_start": machine()}
+    trees = [("this tree", ROOT)]
+    if args.baseline_tree:
+        rev = subprocess.run(
+            ["git", "-C", args.baseline_tree, "rev-parse", "--short", "HEAD"],
+            capture_output=True,
+            text=True,
+        ).stdout.strip()
+        trees.insert(0, (f"baseline {args.baseline_tree} @ {rev}", args.baseline_tree))
+    res["command"] = []
+    for models in ("all", CHEAP_MODELS):
+        for name, tree in trees:
+            r = command_wall(tree, models, args.repeat)
+            res["command"].append({"tree": name, "models": models, **r})
+            print(name, models, r, flush=True)
+    res["split"] = {w: worker_split(w) for w in ("old", "new")}
+    res["agreement"] = agreement(
+        res["split"]["old"]["measurements"], res["split"]["new"]["measurements"]
+    )
+    for w in res["split"].values():
+        w.pop("measurements")
+    print({k: {q: v for q, v in w.items()} for k, w in res["split"].items()}, flush=True)
+    res["stages"] = stages()
+    res["profile"] = profile_top()
+    res["machine_end"] = machine()
+    text = _md(res)
+    print(text)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(res, fh, indent=1)
+    if args.markdown:
+        with open(args.markdown, "w") as fh:
+            fh.write(text)
+    return res
+
+
+if __name__ == "__main__":
+    main()
