@@ -291,7 +291,10 @@ def _levenberg_marquardt(xi, y, power, p, xtol=1e-12, ftol=1e-12, max_iter=300):
     for _ in range(max_iter):
         dph = -p[0] * power * cp1 * np.sin(ph)
         cols = (c * cp1, dph * dx, -dph * p[1])
-        A = np.array([[float(np.sum(a * b)) for b in cols] for a in cols])
+        A = np.empty((3, 3))
+        for i in range(3):
+            for j in range(i, 3):
+                A[i, j] = A[j, i] = float(np.sum(cols[i] * cols[j]))
         g = np.array([float(np.sum(a * r)) for a in cols])
         diag = np.maximum(np.diag(A), 1e-300)
         while True:
@@ -421,8 +424,9 @@ def _cubic_root(c, level, lo_s, hi_s, last=False, iterations=60):
     ``[lo_s, hi_s]`` per column (NaN where the cubic does not cross ``level`` there).
 
     The interval is cut at the critical points into pieces on which the cubic is
-    monotonic; the root is bisected to round-off in the first (last) piece whose ends
-    lie on both sides of ``level``.
+    monotonic; the root is found in the first (last) piece whose ends lie on both sides
+    of ``level``, by Newton steps kept inside a shrinking bracket (a bisection step
+    wherever Newton would leave it), to round-off.
     """
     lo_b = np.broadcast_to(np.asarray(lo_s, float), c[0].shape)
     hi_b = np.broadcast_to(np.asarray(hi_s, float), c[0].shape)
@@ -438,13 +442,22 @@ def _cubic_root(c, level, lo_s, hi_s, last=False, iterations=60):
     pj = np.maximum(pick, 0)
     a, b = br[pj, cols], br[pj + 1, cols]
     fa = f[pj, cols]
+    s = 0.5 * (a + b)
     for _ in range(iterations):
-        m = 0.5 * (a + b)
-        fm = _cubic_value(c, m) - level
-        same = np.sign(fm) == np.sign(fa)
-        a, fa = np.where(same, m, a), np.where(same, fm, fa)
-        b = np.where(same, b, m)
-    return np.where(pick >= 0, 0.5 * (a + b), np.nan)
+        fs = _cubic_value(c, s) - level
+        same = np.sign(fs) == np.sign(fa)
+        a, fa = np.where(same, s, a), np.where(same, fs, fa)
+        b = np.where(same, b, s)
+        with np.errstate(all="ignore"):
+            ds = fs / ((3.0 * c[0] * s + 2.0 * c[1]) * s + c[2])
+        nxt = s - ds
+        inside = np.isfinite(nxt) & (nxt >= np.minimum(a, b)) & (nxt <= np.maximum(a, b))
+        nxt = np.where(inside, nxt, 0.5 * (a + b))
+        moved = np.abs(nxt - s) > 4e-16 * np.maximum(np.abs(s), 1.0)
+        s = nxt
+        if not np.any(moved & (pick >= 0)):
+            break
+    return np.where(pick >= 0, s, np.nan)
 
 
 def _snapshot_fwhm(t, d, x, tpk, n_snap=80):
