@@ -260,6 +260,17 @@ def fit_arch(xi, strain, k, *, guess=None) -> ArchFit:
     return ArchFit(B, b, x0, rms, (float(xi.min()), float(xi.max())), int(xi.size))
 
 
+def _arch_parts(xi, p, power):
+    """``c = cos(beta (xi - xi0))`` inside the arch (0 outside), ``c**(power - 1)``, and
+    ``dx = xi - xi0``, ``ph = beta dx``."""
+    dx = xi - p[2]
+    ph = p[1] * dx
+    c = np.where(np.abs(ph) <= 0.5 * math.pi, np.cos(ph), 0.0)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        cp1 = np.where(c > 0, c ** (power - 1.0), 0.0)
+    return dx, ph, c, cp1
+
+
 def _levenberg_marquardt(xi, y, power, p, xtol=1e-12, ftol=1e-12, max_iter=300):
     """Least squares of ``B c**power - y`` over ``p = (B, beta, xi0)`` (see :func:`fit_arch`).
 
@@ -268,19 +279,23 @@ def _levenberg_marquardt(xi, y, power, p, xtol=1e-12, ftol=1e-12, max_iter=300):
     than ``xtol`` relative, or when the actual and the predicted relative reductions of
     the cost are both below ``ftol`` (MINPACK's tests). The same minimum as MINPACK's
     ``lmder`` with these tolerances (agreement ~1e-8 relative, the conditioning of the
-    fit); the cost and the normal equations are one compiled pass over the samples
-    (:func:`lwa.compare._kernels.arch_normal_equations`).
+    fit), without its per-call overhead on 2e4 samples; the sums are plain numpy
+    reductions (a threaded BLAS on a busy machine made the fit 10x slower).
 
     Returns the parameters and the residuals.
     """
-    from ._kernels import arch_normal_equations as normal
-
-    xi = np.ascontiguousarray(xi, dtype=float)
-    y = np.ascontiguousarray(y, dtype=float)
-    p = np.asarray(p, dtype=float).copy()
-    cost, A, g = normal(xi, y, p[0], p[1], p[2], power, True)
+    dx, ph, c, cp1 = _arch_parts(xi, p, power)
+    r = p[0] * (c * cp1) - y
+    cost = float(np.sum(r * r))
     lam = 1e-3
     for _ in range(max_iter):
+        dph = -p[0] * power * cp1 * np.sin(ph)
+        cols = (c * cp1, dph * dx, -dph * p[1])
+        A = np.empty((3, 3))
+        for i in range(3):
+            for j in range(i, 3):
+                A[i, j] = A[j, i] = float(np.sum(cols[i] * cols[j]))
+        g = np.array([float(np.sum(a * r)) for a in cols])
         diag = np.maximum(np.diag(A), 1e-300)
         while True:
             try:
@@ -288,8 +303,9 @@ def _levenberg_marquardt(xi, y, power, p, xtol=1e-12, ftol=1e-12, max_iter=300):
             except np.linalg.LinAlgError:
                 step = np.full(3, np.nan)
             q = p + step
-            ok = bool(np.all(np.isfinite(step)))
-            cost_new = normal(xi, y, q[0], q[1], q[2], power, False)[0] if ok else math.inf
+            parts = _arch_parts(xi, q, power)
+            r_new = q[0] * (parts[2] * parts[3]) - y
+            cost_new = float(np.sum(r_new * r_new)) if np.all(np.isfinite(step)) else math.inf
             if cost_new <= cost:
                 # MINPACK's tests: relative step below xtol, or actual and predicted
                 # relative reductions of the cost both below ftol
@@ -297,17 +313,16 @@ def _levenberg_marquardt(xi, y, power, p, xtol=1e-12, ftol=1e-12, max_iter=300):
                 pred = (float(step @ A @ step) + 2.0 * lam * float(step @ (diag * step))) / cost
                 act = 1.0 - cost_new / cost if cost > 0 else 0.0
                 done = small or (act <= ftol and pred <= ftol) or cost_new == 0.0
-                p = q
-                cost, A, g = normal(xi, y, p[0], p[1], p[2], power, not done)
+                p, r, cost = q, r_new, cost_new
+                dx, ph, c, cp1 = parts
                 lam = max(lam / 10.0, 1e-12)
                 break
             lam *= 10.0
             if lam > 1e16:
-                done = True
-                break
+                return p, r
         if done:
-            break
-    return p, cos_arch(xi, p[0], p[1], power, p[2]) - y
+            return p, r
+    return p, r
 
 
 def _double_hump(y, i, peak, depth=0.1):
