@@ -339,7 +339,13 @@ def _bins(xi):
     """Bin centres of the profile grid and the bin of each sample (``digitize``)."""
     edges = np.arange(-_XI_RANGE, _XI_RANGE + _BIN / 2, _BIN)
     nb = edges.size - 1
-    which = np.clip(np.digitize(xi, edges) - 1, 0, nb - 1)
+    # digitize(xi, edges) - 1 by arithmetic, then corrected against the edges themselves
+    j = np.clip(np.floor((xi - edges[0]) / _BIN).astype(np.int64), -1, nb)
+    jc = np.clip(j, 0, nb)
+    j = np.where(xi < edges[jc], j - 1, j)
+    jc = np.clip(j + 1, 0, nb)
+    j = np.where((j + 1 <= nb) & (xi >= edges[jc]), j + 1, j)
+    which = np.clip(j, 0, nb - 1)
     return 0.5 * (edges[:-1] + edges[1:]), which
 
 
