@@ -121,6 +121,53 @@ def test_event_refinement_does_not_change_measurement():
     assert abs(a.amplitude_constant / b.amplitude_constant - 1) < 1e-6  # measured 5e-10
 
 
+def _numbers(d, pre=""):
+    """Every leaf of a measurement's dict, keyed by its path."""
+    out = {}
+    for key, v in d.items():
+        if isinstance(v, dict):
+            out.update(_numbers(v, pre + key + "."))
+        elif isinstance(v, (list, tuple)):
+            for i, x in enumerate(v):
+                out[f"{pre}{key}[{i}]"] = x
+        else:
+            out[pre + key] = v
+    return out
+
+
+@pytest.mark.parametrize(
+    "omega, k",
+    [(0.05, 1.5), (0.27, 1.5), (0.7, 1.5), (1.0, 1.5), (3.0, 1.5), (0.3, 2.5)],
+)
+def test_measurement_agrees_with_the_scalar_reference(omega, k):
+    """The vectorised measurement against the per-contact / per-snapshot loops it replaced
+    (tests/_old_pulse.py, kept verbatim), on the same deterministic run: every field of
+    the measurement and of its profile."""
+    import _old_pulse
+
+    new = _numbers(measure_pulse(omega, k, 1.0, beads=BEADS).to_dict(profile=True))
+    old = _numbers(_old_pulse.measure_pulse(omega, k, 1.0, beads=BEADS).to_dict(profile=True))
+    assert set(new) == set(old)
+    compared = 0
+    for key, a in old.items():
+        b = new[key]
+        if key == "wall_time":
+            continue
+        if a is None or isinstance(a, (bool, str)) or b is None:
+            assert a == b, key
+            continue
+        # the arch fit converges to the same minimum from a different Jacobian (analytic
+        # against finite differences): measured <= 1e-7 relative in B, beta, the rms and
+        # 4e-11 absolute in xi0 (~1e-6); everything else is the same algorithm on the same
+        # samples (measured <= 1.4e-13 relative)
+        if key.startswith("fit.") and key not in ("fit.n", "fit.xi_range[0]", "fit.xi_range[1]"):
+            assert b == pytest.approx(a, rel=1e-6, abs=1e-9), key
+        else:
+            assert b == pytest.approx(a, rel=1e-9, abs=1e-12), key
+        compared += 1
+    assert compared > 1000  # the profile's bins are compared too
+
+
 def test_fit_and_profile_data(small_sweep):
     r = _cmp(small_sweep, 0.27).runs[1]
     p = r.profile
