@@ -1,0 +1,403 @@
+"""Benchmark of the ``lwa simulate`` user path: fixed cost, marginal cost at equal accuracy,
+and LAMMPS as a peer.
+
+Every figure is a ratio against a baseline measured in the same run.
+
+* **fixed cost**: wall time of ``lwa simulate --beads 10 --velocity 1 --no-progress`` (the
+  paper's steel chain, striker, wall, gravity; a fresh process, the numba cache warm)
+  minus that of ``python -c "import numpy"``, median of ``--repeat`` runs each; and the
+  largest imports of the run (``python -X importtime``).
+* **marginal cost at equal accuracy**, 1000 beads (steel:PTFE 1:1 dimer of the paper's
+  beads, steel striker at 1.37 m/s, no gravity, no wall). The measurement is that of
+  ``lwa simulate`` (:func:`lwa.measure.sensors.first_peak` on the dynamic sensor force):
+  the time-of-flight speed between sensor beads 50 and 100 and the peak force at both.
+  Its error is the largest relative error of the three against a converged reference
+  (lwa ``bm4`` at dt/4, every step recorded; its own difference from dt/2 is reported).
+  lwa runs with its defaults (``bm4``, automatic dt, start and contact-event refinement,
+  every step recorded up to the record cap); the baseline is a plain vectorised-numpy
+  velocity Verlet that records the two sensor forces at every step. The numpy dt that
+  reaches lwa's error is found on dt_lwa / 2^m (interpolated in log-log between the
+  two bracketing m); the cost ratio is taken there and at equal dt.
+  Marginal cost: (wall time of a 4 ms run - that of a 2 ms run) / 2 ms (best of
+  ``--repeat``); the numpy Verlet costs the same per step at every step.
+* **LAMMPS**: :mod:`bench_lammps` (skipped with a message where there is none).
+
+Usage::
+
+    python benchmarks/bench_simulate.py [--repeat 3] [--lammps-python PATH] [--json out.json]
+        [--markdown benchmarks/RESULTS_simulate.md]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+sys.path.insert(0, ROOT)
+
+import bench_lammps  # noqa: E402
+
+__all__ = ["main"]
+
+VELOCITY = 1.37
+SENSORS = (50, 100)
+
+
+def machine() -> dict:
+    load = os.getloadavg() if hasattr(os, "getloadavg") else (math.nan,) * 3
+    model = ""
+    try:
+        with open("/proc/cpuinfo") as fh:
+            model = next(ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name"))
+    except (OSError, StopIteration):
+        pass
+    return {"nproc": os.cpu_count(), "cpu": model, "load_1_5_15": [round(x, 2) for x in load]}
+
+
+# --- fixed cost -----------------------------------------------------------------------------
+
+
+def fixed_cost(repeat: int) -> dict:
+    """Median wall times (s) of a fresh numpy import and of a 10-bead lwa simulate."""
+    env = dict(os.environ, PYTHONPATH=ROOT)
+    numpy_cmd = [sys.executable, "-c", "import numpy"]
+    sim_cmd = [sys.executable, "-m", "lwa.cli", "simulate", "--beads", "10", "--velocity", "1"]
+    sim_cmd.append("--no-progress")
+
+    def wall(cmd):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, env=env, check=True, capture_output=True)
+        return time.perf_counter() - t0
+
+    wall(sim_cmd)  # the numba cache is warm from here on
+    t_np, t_sim = [], []
+    for _ in range(repeat):  # interleaved: the load moves both alike
+        t_np.append(wall(numpy_cmd))
+        t_sim.append(wall(sim_cmd))
+    r = subprocess.run(
+        [sys.executable, "-X", "importtime", *sim_cmd[1:]], env=env, capture_output=True, text=True
+    )
+    tops = []
+    for line in r.stderr.splitlines():
+        if not line.startswith("import time:") or "|" not in line:
+            continue
+        _, cum, name = line[len("import time:") :].split("|")
+        if not name.startswith(" ") or name.startswith("  "):
+            continue  # top-level imports only (one space of indentation)
+        tops.append((int(cum) / 1e6, name.strip()))
+    tops.sort(reverse=True)
+    return {
+        "numpy_s": statistics.median(t_np),
+        "simulate_s": statistics.median(t_sim),
+        "above_numpy_s": statistics.median(t_sim) - statistics.median(t_np),
+        "all_numpy_s": t_np,
+        "all_simulate_s": t_sim,
+        "largest_imports_s": tops[:10],
+    }
+
+
+# --- accuracy and marginal cost ---------------------------------------------------------------
+
+
+def _chain():
+    from lwa.chain import hertz_chain
+
+    return hertz_chain("steel:ptfe", cell="1:1", beads=1000, gravity=False, wall=False)
+
+
+def _measure(t, f1, f2, distance):
+    """Speed (m/s) and the two peak forces (N) as lwa simulate measures them."""
+    from lwa.measure.sensors import first_peak
+
+    p1, p2 = first_peak(t, f1), first_peak(t, f2)
+    return np.array([distance / (p2.time - p1.time), p1.value, p2.value])
+
+
+def lwa_measure(ch, t_end, dt=None, sample_interval=None):
+    """lwa simulate's measurement of a run (defaults unless dt / sample_interval)."""
+    from lwa.chain import simulate
+
+    r = simulate(
+        ch,
+        VELOCITY,
+        t_end=t_end,
+        dt=dt,
+        sample_interval=sample_interval,
+        record_velocities=False,
+        progress=False,
+    )
+    f = [r.sensor_force(j) for j in SENSORS]
+    return _measure(r.t, f[0], f[1], ch.distance(*SENSORS)), r
+
+
+def numpy_verlet(ch, dt, n_steps, record=True):
+    """Plain vectorised-numpy velocity Verlet of the chain (k = 3/2, no external force);
+    returns the times and the two dynamic sensor forces at every step."""
+    m, A = ch.masses, ch.stiffness
+    inv = 1.0 / m
+    n1 = m.size
+    u = np.zeros(n1)
+    v = np.zeros(n1)
+    v[0] = VELOCITY
+    j1, j2 = SENSORS
+
+    def forces(u):
+        d = np.maximum(u[:-1] - u[1:], 0.0)
+        F = np.empty(n1)
+        F[:-1] = A[:-1] * d * np.sqrt(d)
+        F[-1] = 0.0  # no wall
+        return F
+
+    def acc(F):
+        a = -F.copy()
+        a[1:] += F[:-1]
+        return a * inv
+
+    F = forces(u)
+    a = acc(F)
+    rec = np.empty((n_steps + 1, 2)) if record else None
+    if record:
+        rec[0] = 0.5 * (F[j1 - 1] + F[j1]), 0.5 * (F[j2 - 1] + F[j2])
+    for s in range(1, n_steps + 1):
+        v += 0.5 * dt * a
+        u += dt * v
+        F = forces(u)
+        a = acc(F)
+        v += 0.5 * dt * a
+        if record:
+            rec[s] = 0.5 * (F[j1 - 1] + F[j1]), 0.5 * (F[j2 - 1] + F[j2])
+    return np.arange(n_steps + 1) * dt, rec
+
+
+def numpy_measure(ch, dt, t_end):
+    n = int(math.ceil(t_end / dt))
+    t, rec = numpy_verlet(ch, dt, n)
+    return _measure(t, rec[:, 0], rec[:, 1], ch.distance(*SENSORS))
+
+
+def _best(fn, repeat):
+    best = math.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
+    from lwa.chain import simulate
+    from lwa.chain.simulate import auto_timestep
+    from lwa.measure.sensors import first_peak
+
+    ch = _chain()
+    dt = auto_timestep(ch, VELOCITY)
+    # duration: the peak passes sensor 100 (from a coarse run), plus 30 %
+    r = simulate(ch, VELOCITY, t_end=6e-3, sample_interval=4 * dt, progress=False)
+    t_end = 1.3 * first_peak(r.t, r.sensor_force(SENSORS[-1])).time
+    ref, _ = lwa_measure(ch, t_end, dt=dt / 4, sample_interval=dt / 4)
+    ref2, _ = lwa_measure(ch, t_end, dt=dt / 2, sample_interval=dt / 2)
+
+    def err(x):
+        return float(np.max(np.abs(x / ref - 1)))
+
+    lwa_def, r_def = lwa_measure(ch, t_end)
+    lwa_every, _ = lwa_measure(ch, t_end, sample_interval=dt)
+    scan = []
+    for m in range(max_m + 1):
+        h = dt / 2**m
+        e = err(numpy_measure(ch, h, t_end))
+        scan.append({"m": m, "dt_s": h, "error": e})
+        if e <= err(lwa_def):
+            break
+    # the numpy dt of lwa's error: log-log between the two bracketing points
+    target = err(lwa_def)
+    eq = None
+    for a, b in zip(scan, scan[1:]):
+        if a["error"] > target >= b["error"]:
+            la, lb = math.log(a["error"]), math.log(b["error"])
+            f = (math.log(target) - la) / (lb - la) if lb != la else 1.0
+            eq = math.exp(math.log(a["dt_s"]) + f * (math.log(b["dt_s"]) - math.log(a["dt_s"])))
+    if scan[0]["error"] <= target:
+        eq = dt
+    # marginal costs (s per simulated ms)
+    simulate(ch, VELOCITY, t_end=20 * dt, progress=False)  # kernels loaded
+    t2, t4 = 2e-3, 4e-3
+    lwa_2 = _best(lambda: simulate(ch, VELOCITY, t_end=t2, progress=False), repeat)
+    lwa_4 = _best(lambda: simulate(ch, VELOCITY, t_end=t4, progress=False), repeat)
+    lwa_ms = (lwa_4 - lwa_2) / 2.0
+    steps = 2000
+    np_step = _best(lambda: numpy_verlet(ch, dt, steps, record=True), repeat) / steps
+    np_ms_equal_dt = np_step * 1e-3 / dt
+    out = {
+        "dt_lwa_s": dt,
+        "t_end_s": t_end,
+        "reference": ref.tolist(),
+        "reference_dt2_error": err(ref2),
+        "lwa_default": {
+            "values": lwa_def.tolist(),
+            "error": err(lwa_def),
+            "sample_interval_steps": round(r_def.parameters["sample_interval_s"] / dt),
+            "refined_steps": r_def.parameters["refined_steps"],
+        },
+        "lwa_every_step_error": err(lwa_every),
+        "numpy_scan": scan,
+        "numpy_dt_equal_error_s": eq,
+        "lwa_ms_per_simulated_ms": 1e3 * lwa_ms,
+        "numpy_ms_per_simulated_ms_equal_dt": 1e3 * np_ms_equal_dt,
+        "ratio_equal_dt": np_ms_equal_dt / lwa_ms,
+    }
+    if eq is not None:
+        np_ms_eq = np_step * 1e-3 / eq
+        out["numpy_ms_per_simulated_ms_equal_error"] = 1e3 * np_ms_eq
+        out["ratio_equal_error"] = np_ms_eq / lwa_ms
+    else:
+        out["ratio_equal_error"] = None
+        out["note"] = f"numpy Verlet does not reach lwa's error down to dt/2^{max_m}"
+        last = scan[-1]
+        out["ratio_equal_error_lower_bound"] = (np_step * 1e-3 / last["dt_s"]) / lwa_ms
+    return out
+
+
+# --- report ---------------------------------------------------------------------------------
+
+
+def _md(res) -> str:
+    m0, m1 = res["machine_start"], res["machine_end"]
+    L = ["# `lwa simulate` benchmark (generated by benchmarks/bench_simulate.py)", ""]
+    L.append(
+        f"Machine: {m0['nproc']} cores, {m0['cpu']}. Load average (1/5/15 min) at start "
+        f"{m0['load_1_5_15']}, at end {m1['load_1_5_15']}. Ratios are taken within this run."
+    )
+    fc = res["fixed"]
+    L += ["", "## Fixed cost (fresh process, numba cache warm)", ""]
+    L.append(
+        f"`lwa simulate --beads 10 --velocity 1`: {fc['simulate_s']:.2f} s, "
+        f"`python -c 'import numpy'`: {fc['numpy_s']:.2f} s (medians of "
+        f"{len(fc['all_numpy_s'])}): **{fc['above_numpy_s']:.2f} s above numpy** "
+        "(target <= 0.6 s)."
+    )
+    L.append("")
+    L.append("Largest top-level imports of that run (cumulative, s): ")
+    L.append(", ".join(f"{name} {t:.3f}" for t, name in fc["largest_imports_s"]) + ".")
+    a = res["accuracy"]
+    L += ["", "## Marginal cost at equal accuracy, 1000 beads", ""]
+    L.append(
+        f"Steel:PTFE 1:1, striker 1.37 m/s, lwa's dt = {a['dt_lwa_s']:.3g} s, run of "
+        f"{1e3 * a['t_end_s']:.2f} ms; sensors {SENSORS[0]}, {SENSORS[1]}. Error = largest "
+        "relative error of the speed and the two peak forces against lwa bm4 at dt/4 "
+        f"(every step recorded; its difference from dt/2: {a['reference_dt2_error']:.1e})."
+    )
+    L.append("")
+    L.append("| run | dt (s) | error | cost (ms per simulated ms) |")
+    L.append("|---|---|---|---|")
+    d = a["lwa_default"]
+    L.append(
+        f"| lwa defaults (bm4, refinements, every {d['sample_interval_steps']} steps "
+        f"recorded) | {a['dt_lwa_s']:.3g} | {d['error']:.2e} | "
+        f"{a['lwa_ms_per_simulated_ms']:.1f} |"
+    )
+    e1 = a["lwa_every_step_error"]
+    L.append(f"| lwa, every step recorded | {a['dt_lwa_s']:.3g} | {e1:.2e} | |")
+    for s in a["numpy_scan"]:
+        c = a["numpy_ms_per_simulated_ms_equal_dt"] * 2 ** s["m"]
+        L.append(
+            f"| numpy Verlet dt/{2 ** s['m']} | {s['dt_s']:.3g} | {s['error']:.2e} | {c:.1f} |"
+        )
+    L.append("")
+    L.append(f"Ratio numpy / lwa at equal dt: {a['ratio_equal_dt']:.1f}x.")
+    if a.get("ratio_equal_error") is not None:
+        L.append(
+            f"numpy Verlet reaches lwa's error at dt = {a['numpy_dt_equal_error_s']:.3g} s "
+            f"(log-log interpolation): it then costs "
+            f"{a['numpy_ms_per_simulated_ms_equal_error']:.0f} ms per simulated ms, "
+            f"**{a['ratio_equal_error']:.0f}x** lwa's (target >= 5x)."
+        )
+    else:
+        L.append(
+            f"{a['note']}; at the smallest dt tried the ratio is already "
+            f"{a['ratio_equal_error_lower_bound']:.0f}x (a lower bound; target >= 5x)."
+        )
+    L += ["", "## LAMMPS (same chain, same dt)", ""]
+    lm = res["lammps"]
+    if "skipped" in lm:
+        L.append(f"Skipped: {lm['skipped']}.")
+    else:
+        c = lm["convention"]
+        L.append(
+            f"LAMMPS {lm['lammps_version']}, pair granular hertz/material (no damping, no "
+            "tangential force), fix nve, one rank. Convention check (two overlapping pairs "
+            f"at {c['overlap_m']:g} m): LAMMPS's force / lwa's A delta^(3/2) - 1 = "
+            + ", ".join(f"{x:.1e}" for x in c["rel_diff"])
+            + f"; masses equal to {lm['mass_max_rel_diff']:.1e}; off-axis motion "
+            f"{lm['off_axis_max_m']:g} m."
+        )
+        L.append("")
+        L.append("| lwa run vs LAMMPS (same dt) | max abs du (m) | max du / max u | sensor force "
+                 "max diff / peak | sensor peak lwa, LAMMPS (N) |")  # fmt: skip
+        L.append("|---|---|---|---|---|")
+        for name, g in lm["agreement"].items():
+            L.append(
+                f"| {name} ({1e3 * g['t_end_s']:.2f} ms, contact {g['sensor_contact']}) | "
+                f"{g['max_abs_du_m']:.2e} | {g['max_du_over_max_u']:.1e} | "
+                f"{g['sensor_force_max_abs_diff_over_peak']:.1e} | "
+                + ", ".join(f"{x:.6g}" for x in g["sensor_peak_force_N"])
+                + " |"
+            )
+        L.append("")
+        r = lm["ratio_lammps_over_lwa"]
+        L.append(
+            f"Speed at dt = {lm['dt_s']:.3g} s: LAMMPS {1e3 * lm['lammps_s_per_simulated_ms']:.0f} "
+            f"ms per simulated ms ({lm['lammps_atom_steps_per_s']:.2e} atom-steps/s); lwa "
+            f"defaults {1e3 * lm['lwa_s_per_simulated_ms']['defaults']:.1f} ms "
+            f"(**{r['defaults']:.1f}x** faster), lwa recording every 100 steps "
+            f"{1e3 * lm['lwa_s_per_simulated_ms']['sparse_record']:.1f} ms "
+            f"({r['sparse_record']:.1f}x). Target >= 20x."
+        )
+    L.append("")
+    return "\n".join(L)
+
+
+def main(argv=None) -> dict:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--lammps-python", default=None, help="a Python that imports lammps")
+    p.add_argument("--lammps-ld-path", default=None, help="LD_LIBRARY_PATH for it")
+    p.add_argument("--json", default=None)
+    p.add_argument("--markdown", default=os.path.join(HERE, "RESULTS_simulate.md"))
+    args = p.parse_args(argv)
+    res = {"machine_start": machine()}
+    res["fixed"] = fixed_cost(max(3, args.repeat))
+    print(json.dumps(res["fixed"], indent=1), flush=True)
+    res["accuracy"] = accuracy_and_cost(args.repeat)
+    print(json.dumps(res["accuracy"], indent=1), flush=True)
+    cmd, why = bench_lammps.find_lammps(args.lammps_python, args.lammps_ld_path)
+    if cmd is None:
+        print(f"bench_simulate: LAMMPS skipped: {why}")
+        res["lammps"] = {"skipped": why}
+    else:
+        res["lammps"] = bench_lammps.run(cmd)
+    res["machine_end"] = machine()
+    text = _md(res)
+    print(text)
+    if args.json:
+        with open(args.json, "w") as fh:
+            json.dump(res, fh, indent=1)
+    if args.markdown:
+        with open(args.markdown, "w") as fh:
+            fh.write(text)
+    return res
+
+
+if __name__ == "__main__":
+    main()
