@@ -93,7 +93,7 @@ def fixed_cost(repeat: int) -> dict:
         if not line.startswith("import time:") or "|" not in line:
             continue
         _, cum, name = line[len("import time:") :].split("|")
-        if not name.startswith(" ") or name.startswith("  "):
+        if not cum.strip().isdigit() or not name.startswith(" ") or name.startswith("  "):
             continue  # top-level imports only (one space of indentation)
         tops.append((int(cum) / 1e6, name.strip()))
     tops.sort(reverse=True)
