@@ -168,6 +168,48 @@ def test_measurement_agrees_with_the_scalar_reference(omega, k):
     assert compared > 1000  # the profile's bins are compared too
 
 
+def test_profile_bins_equal_digitize():
+    # the arithmetic bin index of the co-moving profile is numpy's digitize on the grid,
+    # also on the edges, one ulp either side of them and outside the range
+    from lwa.compare.pulse import _BIN, _XI_RANGE, _bins
+
+    edges = np.arange(-_XI_RANGE, _XI_RANGE + _BIN / 2, _BIN)
+    rng = np.random.default_rng(7)
+    xi = np.concatenate(
+        [
+            rng.uniform(-13, 13, 20000),
+            edges,
+            np.nextafter(edges, -np.inf),
+            np.nextafter(edges, np.inf),
+            [-1e9, 1e9, -_XI_RANGE, _XI_RANGE],
+        ]
+    )
+    centres, which = _bins(xi)
+    assert np.array_equal(which, np.clip(np.digitize(xi, edges) - 1, 0, edges.size - 2))
+    assert np.allclose(centres, 0.5 * (edges[:-1] + edges[1:]), rtol=0, atol=1e-15)
+
+
+def test_cubic_root_is_the_nearest_crossing():
+    # the snapshot FWHM takes the crossing nearest to the maximum when a spline piece
+    # crosses half maximum more than once: the smallest root on the right, the largest
+    # on the left (against numpy.roots on random cubics)
+    from lwa.compare.pulse import _cubic_root
+
+    rng = np.random.default_rng(3)
+    C = rng.normal(size=(4, 400))
+    lo, hi = _cubic_root(C, 0.0, 0.0, 1.0), _cubic_root(C, 0.0, 0.0, 1.0, last=True)
+    n_roots = 0
+    for j in range(C.shape[1]):
+        r = np.roots(C[:, j])
+        r = np.sort(r[(np.abs(r.imag) < 1e-12) & (r.real >= 0) & (r.real <= 1)].real)
+        if r.size == 0:
+            continue
+        n_roots += r.size
+        assert lo[j] == pytest.approx(r[0], abs=1e-9)
+        assert hi[j] == pytest.approx(r[-1], abs=1e-9)
+    assert n_roots > 120  # measured 151 roots in [0, 1]; 8 columns have two or three
+
+
 def test_fit_and_profile_data(small_sweep):
     r = _cmp(small_sweep, 0.27).runs[1]
     p = r.profile
