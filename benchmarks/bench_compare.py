@@ -33,6 +33,7 @@ import math
 import os
 import platform
 import pstats
+import signal
 import subprocess
 import sys
 import tempfile
@@ -76,8 +77,12 @@ def machine() -> dict:
 # --- the CLI in a fresh process ----------------------------------------------------------
 
 
-def command_wall(tree: str, models: str, repeat: int) -> dict:
-    """Best and all wall times (s) of the compare command run from ``tree``."""
+def command_wall(tree: str, models: str, repeat: int, timeout: float = 240.0) -> dict:
+    """Best and all wall times (s) of the compare command run from ``tree``.
+
+    A run still going after ``timeout`` s is killed (its whole process group: the
+    command and its workers) and counted as hung (``None`` in ``all_s``).
+    """
     env = dict(os.environ, PYTHONPATH=tree)
     times = []
     for _ in range(repeat):
@@ -85,9 +90,26 @@ def command_wall(tree: str, models: str, repeat: int) -> dict:
             cmd = [sys.executable, "-m", "lwa.cli", "compare", "--k", "3/2", "--omega"]
             cmd += ["0.05:1:20", "--model", models, "-o", out, "--no-progress"]
             t0 = time.perf_counter()
-            subprocess.run(cmd, env=env, check=True, capture_output=True, cwd=out)
+            p = subprocess.Popen(
+                cmd,
+                env=env,
+                cwd=out,
+                stdout=subprocess.DEVNULL,
+                stderr=subprocess.PIPE,
+                start_new_session=True,
+            )
+            try:
+                _, err = p.communicate(timeout=timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.communicate()
+                times.append(None)
+                continue
+            if p.returncode != 0:
+                raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-2000:]}")
             times.append(time.perf_counter() - t0)
-    return {"best_s": min(times), "all_s": times}
+    done = [t for t in times if t is not None]
+    return {"best_s": min(done) if done else None, "all_s": times, "hung": times.count(None)}
 
 
 # --- the worker split --------------------------------------------------------------------
@@ -248,13 +270,17 @@ def _md(res: dict) -> str:
     L.append("| tree | models | best wall (s) | all (s) |")
     L.append("|---|---|---|---|")
     for row in res["command"]:
+        best = "hung" if row["best_s"] is None else f"{row['best_s']:.2f}"
         L.append(
-            f"| {row['tree']} | {row['models']} | {row['best_s']:.2f} | "
-            + ", ".join(f"{t:.2f}" for t in row["all_s"])
+            f"| {row['tree']} | {row['models']} | {best} | "
+            + ", ".join("hung (killed)" if t is None else f"{t:.2f}" for t in row["all_s"])
             + " |"
         )
     L.append("")
-    L.append("Target (issue 12): <= 6 s on 2 cores.")
+    L.append(
+        "Target (issue 12): <= 6 s on 2 cores. A run marked hung was killed after "
+        f"{res['timeout_s']:.0f} s."
+    )
     L += ["", "## Worker time of the 60 measurement runs (pool of 2)", ""]
     L.append(
         "| measurement | pool wall (s) | worker time (s) | in simulate() (s) | integration "
@@ -299,6 +325,7 @@ def main(argv=None) -> dict:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeat", type=int, default=2, help="runs of each command (best kept)")
     p.add_argument("--json", default=None, help="write the figures to this JSON file")
+    p.add_argument("--timeout", type=float, default=240.0, help="kill a command after (s)")
     p.add_argument(
         "--markdown",
         default=os.path.join(HERE, "RESULTS_compare.md"),
@@ -320,9 +347,10 @@ def main(argv=None) -> dict:
         ).stdout.strip()
         trees.insert(0, (f"baseline {args.baseline_tree} @ {rev}", args.baseline_tree))
     res["command"] = []
+    res["timeout_s"] = args.timeout
     for models in ("all", CHEAP_MODELS):
         for name, tree in trees:
-            r = command_wall(tree, models, args.repeat)
+            r = command_wall(tree, models, args.repeat, args.timeout)
             res["command"].append({"tree": name, "models": models, **r})
             print(name, models, r, flush=True)
     res["split"] = {w: worker_split(w) for w in ("old", "new")}
