@@ -210,6 +210,53 @@ def test_cubic_root_is_the_nearest_crossing():
     assert n_roots > 120  # measured 151 roots in [0, 1]; 8 columns have two or three
 
 
+def test_snapshot_fwhm_takes_the_nearest_crossings():
+    """The snapshot cross-check against a scalar reference of its definition: per snapshot,
+    SciPy's not-a-knot spline of the 25 contacts around the largest overlap, its maximum
+    on the two pieces around that sample, and of the spline's half-maximum crossings in
+    the bracketing sample intervals the ones nearest to the maximum (all roots from
+    ``CubicSpline.solve``). omega = 0.15 (250 beads) has snapshots whose spline crosses
+    half maximum three times in one interval (a dip between two samples above it): there
+    the scalar search the vectorised code replaced (Brent's method) returned whichever
+    crossing it met first, and the mean moved by 0.67 %."""
+    from scipy.interpolate import CubicSpline
+
+    from lwa.compare.pulse import _contact_stats_masked, _snapshot_fwhm
+
+    m = measure_pulse(0.15, 1.5, 1.0, keep_result=True)
+    res = m.result
+    lo, hi = m.window
+    c0, c1 = lo - 15, min(hi + 15, m.beads - 1)
+    d = np.maximum(res.u[:, c0 : c1 + 1] - res.u[:, c0 + 1 : c1 + 2], 0.0)
+    contacts = np.arange(c0, c1 + 1)
+    x = contacts + 0.5
+    sel = (contacts >= lo) & (contacts <= hi)
+    tpk = _contact_stats_masked(res.t, d, sel, 1.5)["tpk"][sel]
+    widths, multiple = [], 0
+    for s in np.unique(np.searchsorted(res.t, np.linspace(tpk[3], tpk[-4], 80))):
+        prof = d[s]
+        j = int(np.argmax(prof))
+        if j - 12 <= 0 or j + 13 >= prof.size:
+            continue
+        y = prof[j - 12 : j + 13]
+        cs = CubicSpline(np.arange(25.0), y)
+        z = np.linspace(11, 13, 200001)
+        xm = z[np.argmax(cs(z))]
+        half = 0.5 * float(cs(xm))
+        below = np.flatnonzero(y < half)
+        lo_s, hi_s = below[below <= 12].max(), below[below >= 12].min()
+        roots = cs.solve(half, extrapolate=False)
+        left = roots[(roots >= lo_s) & (roots <= min(lo_s + 1, xm))]
+        right = roots[(roots >= max(hi_s - 1, xm)) & (roots <= hi_s)]
+        multiple += (left.size > 1) + (right.size > 1)
+        widths.append(right.min() - left.max())
+    assert multiple >= 1  # measured: 2 crossing intervals with three roots, 80 snapshots
+    got = _snapshot_fwhm(res.t, d, x, tpk)
+    # the reference's maximum is on a 1e-5 grid (the half-maximum level to ~1e-10)
+    assert got == pytest.approx(float(np.mean(widths)), rel=1e-8)
+    assert got == pytest.approx(m.fwhm_strain_snapshot, rel=1e-12)
+
+
 def test_fit_and_profile_data(small_sweep):
     r = _cmp(small_sweep, 0.27).runs[1]
     p = r.profile
