@@ -296,6 +296,17 @@ def _md(res: dict) -> str:
         )
     L.append("")
     L.append(
+        "Worker time is wall time inside the task (imports and kernel loading excluded by "
+        "a warm-up); on a machine shared with other processes it includes waiting for a "
+        "core, so the CPU-time split is given too: integration "
+        + ", ".join(
+            f"{name} {res['split'][name]['integration_share_cpu']:.0%}" for name in ("old", "new")
+        )
+        + " of worker CPU time. The models' predictions (one task per ratio, on the same "
+        "workers) are not in these runs; see below."
+    )
+    L.append("")
+    L.append(
         "Target: integration >= 60 % of worker time. Worker time per run, old / new: "
         f"{res['split']['old']['per_run_ms'] / res['split']['new']['per_run_ms']:.2f}x."
     )
@@ -306,7 +317,12 @@ def _md(res: dict) -> str:
         "Old and new measurements of the same 60 runs, largest relative difference per "
         "field: "
         + (", ".join(f"{k} {v:.1e}" for k, v in top) if top else "all identical")
-        + f"; every other field identical ({sum(1 for v in agr.values() if v == 0)} fields)."
+        + f"; the other {len(agr) - len(top)} fields by at most "
+        + f"{max([v for k, v in agr.items() if k not in dict(top)] or [0.0]):.1e}. "
+        "The fit converges to the same minimum from another Jacobian (xi0 is ~1e-6 "
+        "absolute); ``fwhm_strain_snapshot`` differs where a snapshot's spline crosses half "
+        "maximum three times between two samples: the current code takes the crossing "
+        "nearest to the maximum, the old Brent search whichever it met (omega = 0.15)."
     )
     st = res["stages"]
     L += ["", "## Outside the measurement runs", ""]
@@ -336,7 +352,17 @@ def main(argv=None) -> dict:
         default="/work/main" if os.path.isdir("/work/main/lwa") else "",
         help="a checkout of lwa to time the command against ('' for none)",
     )
+    p.add_argument("--render", default=None, help="only re-render the markdown from a JSON")
     args = p.parse_args(argv)
+    if args.render:
+        with open(args.render) as fh:
+            res = json.load(fh)
+        text = _md(res)
+        print(text)
+        if args.markdown:
+            with open(args.markdown, "w") as fh:
+                fh.write(text)
+        return res
     res = {"machine_start": machine()}
     trees = [("this tree", ROOT)]
     if args.baseline_tree:
