@@ -27,8 +27,9 @@ Figures (all in one run):
   refinements on: they agree to the integration error of the coarser Verlet), compared
   through the positions of all beads and the contact force at a sensor contact.
 * **speed**: marginal cost per simulated ms (wall time of a 2-unit run minus a 1-unit
-  run) of LAMMPS (``run N``) and of :func:`lwa.chain.simulate` (defaults, every sample
-  recorded; and the kernel alone, recording every 100 steps).
+  run, best of ``--repeat`` each) of LAMMPS (``run N``, continuing from the state after
+  the trajectory check) and of :func:`lwa.chain.simulate` (defaults; and recording every
+  100 steps).
 
 LAMMPS is not a dependency of lwa: it runs in a subprocess of the Python that has it,
 named by ``--lammps-python`` or ``$LWA_LAMMPS_PYTHON``; the benchmark is skipped with a
@@ -151,12 +152,13 @@ def _worker() -> None:
     out["v"] = np.asarray(vx).tolist()
     out["off_axis_max_m"] = max(off) if off else 0.0
     # the speed: runs of N and 2N steps from the state reached (contacts open and closed)
-    timing = {}
-    for steps in spec["timing_steps"]:
-        lmp.command("run 0 post no")
-        t0 = time.perf_counter()
-        lmp.command(f"run {int(steps)} pre no post no")
-        timing[str(steps)] = time.perf_counter() - t0
+    timing = {str(s): float("inf") for s in spec["timing_steps"]}
+    for _ in range(int(spec.get("timing_repeat", 1))):
+        for steps in spec["timing_steps"]:
+            lmp.command("run 0 post no")
+            t0 = time.perf_counter()
+            lmp.command(f"run {int(steps)} pre no post no")
+            timing[str(steps)] = min(timing[str(steps)], time.perf_counter() - t0)
     out["timing_s"] = timing
     lmp.close()
     json.dump(out, sys.stdout)
@@ -274,20 +276,25 @@ def agreement(ch, spec, lmp_out, every, chunks, sensor):
     return out
 
 
-def lwa_marginal(ch, dt, steps, repeat=2):
-    """lwa's cost (s) of runs of the given step counts: defaults, and the kernel alone."""
+def lwa_marginal(ch, dt, steps, repeat=3):
+    """lwa's cost (s) of runs of the given step counts: defaults, recording every 100 steps,
+    and that without the contact-event refinement; best of ``repeat``, the runs
+    interleaved (the load moves all alike)."""
     from lwa.chain import simulate
 
     _lwa_run(ch, dt, 20 * dt, 1, "bm4", True)  # warm-up (kernels loaded)
-    out = {"defaults": {}, "sparse_record": {}}
-    for s in steps:
-        for key, kw in (("defaults", {}), ("sparse_record", {"sample_interval": 100 * dt})):
-            best = math.inf
-            for _ in range(repeat):
+    kinds = (
+        ("defaults", {}),
+        ("sparse_record", {"sample_interval": 100 * dt}),
+        ("sparse_record_no_event_refinement", {"sample_interval": 100 * dt, "event_refinement": 1}),
+    )
+    out = {key: {str(s): math.inf for s in steps} for key, _ in kinds}
+    for _ in range(repeat):
+        for s in steps:
+            for key, kw in kinds:
                 t0 = time.perf_counter()
                 simulate(ch, VELOCITY, dt=dt, t_end=s * dt, progress=False, **kw)
-                best = min(best, time.perf_counter() - t0)
-            out[key][str(s)] = best
+                out[key][str(s)] = min(out[key][str(s)], time.perf_counter() - t0)
     return out
 
 
@@ -298,6 +305,7 @@ def main(argv=None) -> dict:
     p.add_argument("--lammps-ld-path", default=None, help="LD_LIBRARY_PATH for it")
     p.add_argument("--beads", type=int, default=1000)
     p.add_argument("--ms", type=float, default=1.0, help="simulated ms of the timed unit")
+    p.add_argument("--repeat", type=int, default=3, help="timed runs of lwa (best kept)")
     p.add_argument("--json", default=None)
     args = p.parse_args(argv)
     if args.worker:
@@ -308,7 +316,7 @@ def main(argv=None) -> dict:
     if cmd is None:
         print(f"bench_lammps: skipped: {why}")
         return {"skipped": why}
-    res = run(cmd, args.beads, args.ms)
+    res = run(cmd, args.beads, args.ms, args.repeat)
     print(json.dumps(res, indent=1))
     if args.json:
         with open(args.json, "w") as fh:
@@ -316,7 +324,7 @@ def main(argv=None) -> dict:
     return res
 
 
-def run(cmd, beads: int = 1000, ms: float = 1.0) -> dict:
+def run(cmd, beads: int = 1000, ms: float = 1.0, repeat: int = 3) -> dict:
     """Everything: the convention check, the agreement and the speed (see the docstring)."""
     ch, spec = chain_and_spec(beads)
     dt = spec["dt"]
@@ -329,6 +337,7 @@ def run(cmd, beads: int = 1000, ms: float = 1.0) -> dict:
         every=every,
         chunks=chunks,
         timing_steps=[unit, 2 * unit],
+        timing_repeat=repeat,
         force_check=[[0, delta], [1, delta]],
     )
     out = run_lammps(cmd, spec)
@@ -344,7 +353,7 @@ def run(cmd, beads: int = 1000, ms: float = 1.0) -> dict:
     sensor = beads // 2 if chunks * every * dt > 0 else 1
     sensor = min(sensor, 30)  # a contact the pulse passes within the compared run
     agr = agreement(ch, spec, out, every, chunks, sensor)
-    lwa_t = lwa_marginal(ch, dt, [unit, 2 * unit])
+    lwa_t = lwa_marginal(ch, dt, [unit, 2 * unit], repeat=repeat)
     t_l = out["timing_s"]
     sim_ms = unit * dt * 1e3
     lam = (t_l[str(2 * unit)] - t_l[str(unit)]) / sim_ms

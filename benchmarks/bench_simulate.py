@@ -18,8 +18,10 @@ Every figure is a ratio against a baseline measured in the same run.
   velocity Verlet that records the two sensor forces at every step. The numpy dt that
   reaches lwa's error is found on dt_lwa / 2^m (interpolated in log-log between the
   two bracketing m); the cost ratio is taken there and at equal dt.
-  Marginal cost: (wall time of a 4 ms run - that of a 2 ms run) / 2 ms (best of
-  ``--repeat``); the numpy Verlet costs the same per step at every step.
+  Cost of lwa: wall time of the measured run minus that of a 20-step run (the fixed part
+  of :func:`lwa.chain.simulate`), per simulated ms; also its marginal cost between 2 and
+  6 ms (it grows with time: the contact-event refinement follows the rattling wake);
+  best of ``--repeat``, interleaved. The numpy Verlet costs the same at every step.
 * **LAMMPS**: :mod:`bench_lammps` (skipped with a message where there is none).
 
 Usage::
@@ -230,14 +232,27 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
             eq = math.exp(math.log(a["dt_s"]) + f * (math.log(b["dt_s"]) - math.log(a["dt_s"])))
     if scan[0]["error"] <= target:
         eq = dt
-    # marginal costs (s per simulated ms)
+    # costs (s per simulated ms), interleaved, best of `repeat` each (the load moves all
+    # alike): lwa's run of the accuracy measurement (t_end) minus a 20-step run (the fixed
+    # part of simulate()), per simulated ms; lwa's marginal cost between 2 and 6 ms (the
+    # contact-event refinement grows as the wake behind the pulse rattles); numpy's cost
+    # per step (the same at every step)
     simulate(ch, VELOCITY, t_end=20 * dt, progress=False)  # kernels loaded
-    t2, t4 = 2e-3, 4e-3
-    lwa_2 = _best(lambda: simulate(ch, VELOCITY, t_end=t2, progress=False), repeat)
-    lwa_4 = _best(lambda: simulate(ch, VELOCITY, t_end=t4, progress=False), repeat)
-    lwa_ms = (lwa_4 - lwa_2) / 2.0
-    steps = 2000
-    np_step = _best(lambda: numpy_verlet(ch, dt, steps, record=True), repeat) / steps
+    t_a, t_b, steps = 2e-3, 6e-3, 3000
+    runs = {
+        "0": lambda: simulate(ch, VELOCITY, t_end=20 * dt, progress=False),
+        "run": lambda: simulate(ch, VELOCITY, t_end=t_end, progress=False),
+        "a": lambda: simulate(ch, VELOCITY, t_end=t_a, progress=False),
+        "b": lambda: simulate(ch, VELOCITY, t_end=t_b, progress=False),
+        "np": lambda: numpy_verlet(ch, dt, steps, record=True),
+    }
+    best = dict.fromkeys(runs, math.inf)
+    for _ in range(repeat):
+        for key, fn in runs.items():
+            best[key] = min(best[key], _best(fn, 1))
+    lwa_ms = (best["run"] - best["0"]) / (t_end * 1e3)
+    lwa_marginal_ms = (best["b"] - best["a"]) / ((t_b - t_a) * 1e3)
+    np_step = best["np"] / steps
     np_ms_equal_dt = np_step * 1e-3 / dt
     out = {
         "dt_lwa_s": dt,
@@ -254,6 +269,7 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
         "numpy_scan": scan,
         "numpy_dt_equal_error_s": eq,
         "lwa_ms_per_simulated_ms": 1e3 * lwa_ms,
+        "lwa_marginal_2_6_ms_per_simulated_ms": 1e3 * lwa_marginal_ms,
         "numpy_ms_per_simulated_ms_equal_dt": 1e3 * np_ms_equal_dt,
         "ratio_equal_dt": np_ms_equal_dt / lwa_ms,
     }
@@ -315,6 +331,13 @@ def _md(res) -> str:
             f"| numpy Verlet dt/{2 ** s['m']} | {s['dt_s']:.3g} | {s['error']:.2e} | {c:.1f} |"
         )
     L.append("")
+    L.append(
+        f"lwa's cost is that of the measured run (its fixed part removed); its marginal cost "
+        f"between 2 and 6 ms is {a['lwa_marginal_2_6_ms_per_simulated_ms']:.1f} ms per "
+        f"simulated ms ({d['refined_steps']} refined steps in the measured run: the "
+        "contact-event refinement grows with the rattling wake)."
+    )
+    L.append("")
     L.append(f"Ratio numpy / lwa at equal dt: {a['ratio_equal_dt']:.1f}x.")
     if a.get("ratio_equal_error") is not None:
         L.append(
@@ -362,7 +385,11 @@ def _md(res) -> str:
             f"defaults {1e3 * lm['lwa_s_per_simulated_ms']['defaults']:.1f} ms "
             f"(**{r['defaults']:.1f}x** faster), lwa recording every 100 steps "
             f"{1e3 * lm['lwa_s_per_simulated_ms']['sparse_record']:.1f} ms "
-            f"({r['sparse_record']:.1f}x). Target >= 20x."
+            f"({r['sparse_record']:.1f}x), and without the contact-event refinement "
+            f"{1e3 * lm['lwa_s_per_simulated_ms']['sparse_record_no_event_refinement']:.1f} ms "
+            f"({r['sparse_record_no_event_refinement']:.1f}x). Target >= 20x. lwa's runs start "
+            "at the impact (marginal cost between 2 and 4 ms), LAMMPS's from the state after "
+            "the trajectory check (its cost per step does not depend on the state)."
         )
     L.append("")
     return "\n".join(L)
@@ -370,7 +397,7 @@ def _md(res) -> str:
 
 def main(argv=None) -> dict:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("--repeat", type=int, default=3)
+    p.add_argument("--repeat", type=int, default=5)
     p.add_argument("--lammps-python", default=None, help="a Python that imports lammps")
     p.add_argument("--lammps-ld-path", default=None, help="LD_LIBRARY_PATH for it")
     p.add_argument("--json", default=None)
@@ -386,7 +413,7 @@ def main(argv=None) -> dict:
         print(f"bench_simulate: LAMMPS skipped: {why}")
         res["lammps"] = {"skipped": why}
     else:
-        res["lammps"] = bench_lammps.run(cmd)
+        res["lammps"] = bench_lammps.run(cmd, ms=2.0, repeat=args.repeat)
     res["machine_end"] = machine()
     text = _md(res)
     print(text)
