@@ -351,31 +351,13 @@ def _double_hump(y, i, peak, depth=0.1):
 
 
 def _bins(xi):
-    """Bin centres of the profile grid and the bin of each sample (``digitize``)."""
+    """Bin centres of the profile grid and the bin of each sample (that of ``digitize``;
+    :func:`lwa.compare._kernels.profile_bins`)."""
+    from ._kernels import profile_bins
+
     edges = np.arange(-_XI_RANGE, _XI_RANGE + _BIN / 2, _BIN)
-    nb = edges.size - 1
-    # digitize(xi, edges) - 1 by arithmetic, then corrected against the edges themselves
-    j = np.clip(np.floor((xi - edges[0]) / _BIN).astype(np.int64), -1, nb)
-    jc = np.clip(j, 0, nb)
-    j = np.where(xi < edges[jc], j - 1, j)
-    jc = np.clip(j + 1, 0, nb)
-    j = np.where((j + 1 <= nb) & (xi >= edges[jc]), j + 1, j)
-    which = np.clip(j, 0, nb - 1)
+    which = profile_bins(np.ascontiguousarray(xi, dtype=float), edges, _BIN)
     return 0.5 * (edges[:-1] + edges[1:]), which
-
-
-def _binned(xi, y, bins=None):
-    """Mean, spread and count of samples on the profile grid (``bins``: :func:`_bins` of
-    ``xi``, if already known)."""
-    centres, which = _bins(xi) if bins is None else bins
-    nb = centres.size
-    cnt = np.bincount(which, minlength=nb)[:nb].astype(float)
-    s1 = np.bincount(which, y, minlength=nb)[:nb]
-    s2 = np.bincount(which, y * y, minlength=nb)[:nb]
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mean = s1 / cnt
-        spread = np.sqrt(np.maximum(s2 / cnt - mean**2, 0.0))
-    return centres, mean, spread, cnt
 
 
 def _hump(centres, mean):
@@ -714,10 +696,15 @@ def _window_stats_inner(t, d, x, k, omega, cols, numbers, cell, per, profile):
     if not profile:
         return st
     xi, y = _profile(t, d, st)
-    bins = _bins(xi)
-    centres, mean, spread, cnt = _binned(xi, y, bins)
+    from ._kernels import bin_sums
+
+    centres, which = _bins(xi)
+    cnt, s1, s2, sk = bin_sums(which, y, y**k, centres.size)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mean = s1 / cnt
+        spread = np.sqrt(np.maximum(s2 / cnt - mean**2, 0.0))
+        mean_f = sk / cnt
     fw, a, b, ip, wake = _hump(centres, mean)
-    _, mean_f, _, _ = _binned(xi, y**k, bins)
     st.update(
         fwhm_strain_profile=fw,
         fwhm_force_profile=_hump(centres, mean_f)[0],
@@ -750,14 +737,19 @@ def _profile(t, d, stats):
     # candidate contacts (sorted xs, one contact of margin each side), then the exact test
     a = np.clip(np.searchsorted(xs, XX - _XI_RANGE, "left") - 1, 0, xs.size)
     b = np.clip(np.searchsorted(xs, XX + _XI_RANGE, "right") + 1, 0, xs.size)
-    cnt = b - a
-    r_idx = np.repeat(np.arange(rows.size), cnt)
-    first = np.cumsum(cnt) - cnt
-    c_idx = np.repeat(a - first, cnt) + np.arange(int(cnt.sum()))
-    xi = xs[c_idx] - XX[r_idx]
-    keep = np.abs(xi) <= _XI_RANGE
-    r_idx, c_idx = r_idx[keep], c_idx[keep]
-    return xi[keep], d[rows[r_idx], cols[c_idx]] * norm[r_idx]
+    from ._kernels import profile_samples
+
+    return profile_samples(
+        d,
+        rows.astype(np.int64),
+        np.asarray(cols, np.int64),
+        np.ascontiguousarray(xs, dtype=float),
+        np.ascontiguousarray(XX, dtype=float),
+        np.ascontiguousarray(norm, dtype=float),
+        a.astype(np.int64),
+        b.astype(np.int64),
+        _XI_RANGE,
+    )
 
 
 def measure_pulse(
