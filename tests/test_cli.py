@@ -1,4 +1,4 @@
-"""The command line (lwa coeffs | beta | plot-beta)."""
+"""The command line (lwa coeffs | beta | plot-beta; a part of lwa simulate)."""
 
 import json
 
@@ -145,3 +145,23 @@ def test_beta_text_names_the_failed_condition(capsys):
     assert rc == 0 and "B is not finite and positive" in out  # k = 2, m1: B fails for omega > 2
     rc, out, _ = run(capsys, "beta", "--k", "3", "--omega", "1,8")
     assert "G + H + I = -0.205761 D^2 <= 0" in out
+
+
+@pytest.mark.parametrize("which", ["hertz 2:1, gravity, precompression", "k = 2, no wall"])
+def test_simulate_max_sensor_force_is_that_of_all_sensor_forces(which):
+    # lwa simulate's reach test takes the largest dynamic sensor force block by block:
+    # the same number as the maximum of the samples x beads matrix (gravity and
+    # precompression give static forces to subtract; the second chain has no wall)
+    import numpy as np
+
+    from lwa.chain import hertz_chain, nondimensional_chain, simulate
+    from lwa.cli.simulate import _max_sensor_force
+
+    if which.startswith("hertz"):
+        ch = hertz_chain("steel:ptfe", cell="2:1", beads=60, precompression=5.0)
+        res = simulate(ch, 1.0, progress=False)
+    else:
+        ch = nondimensional_chain([1.0, 0.5], 120, k=2.0, wall=False)
+        res = simulate(ch, 1.0, kick="bead1", t_end=150.0, progress=False)
+    assert res.u.shape[0] > 100
+    assert _max_sensor_force(res) == float(np.max(res.sensor_forces()))

@@ -446,11 +446,29 @@ def _hertz_range(chain, velocity, kick) -> None:
         )
 
 
-def _not_reached(res, s) -> str | None:
-    """Why the speed cannot be measured (a sensor the pulse did not reach), or None."""
+def _max_sensor_force(res) -> float:
+    """Largest dynamic sensor force of any bead over the record (N): the maximum of
+    ``res.sensor_forces()``, computed on blocks of samples (the same values, without the
+    samples x beads matrix and its thousand per-bead passes)."""
     import numpy as np
 
-    ref = float(np.max(res.sensor_forces())) if res.t.size > 1 else 0.0
+    from ..chain.statics import contact_forces_numpy
+
+    ch = res.chain
+    static = res.static.forces
+    s0 = 0.5 * (static[:-1] + static[1:])
+    n1 = res.u.shape[1]
+    rows = max(1, 2_000_000 // n1)
+    best = -np.inf
+    for i in range(0, res.u.shape[0], rows):
+        F = contact_forces_numpy(res.u[i : i + rows], ch.stiffness, ch.exponent, ch.wall)
+        best = max(best, float(np.max(0.5 * (F[:, :-1] + F[:, 1:]) - s0)))
+    return best
+
+
+def _not_reached(res, s) -> str | None:
+    """Why the speed cannot be measured (a sensor the pulse did not reach), or None."""
+    ref = _max_sensor_force(res) if res.t.size > 1 else 0.0
     t_last = float(res.t[-1])
     for j, f, tp in zip(s.sensors, s.peak_force_N, s.peak_time_s, strict=True):
         if not (ref > 0 and f >= 0.01 * ref and tp < t_last):
