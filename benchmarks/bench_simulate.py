@@ -254,7 +254,16 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
     lwa_marginal_ms = (best["b"] - best["a"]) / ((t_b - t_a) * 1e3)
     np_step = best["np"] / steps
     np_ms_equal_dt = np_step * 1e-3 / dt
+    # the rest of the lwa simulate path on the measured run: summarize() and the reach test
+    from lwa.cli.simulate import _max_sensor_force
+    from lwa.measure.sensors import summarize
+
+    post = {"summarize": math.inf, "reach": math.inf}
+    for _ in range(repeat):
+        post["summarize"] = min(post["summarize"], _best(lambda: summarize(r_def, SENSORS), 1))
+        post["reach"] = min(post["reach"], _best(lambda: _max_sensor_force(r_def), 1))
     out = {
+        "cli_measurement_s": post,
         "dt_lwa_s": dt,
         "t_end_s": t_end,
         "reference": ref.tolist(),
@@ -336,6 +345,15 @@ def _md(res) -> str:
         f"between 2 and 6 ms is {a['lwa_marginal_2_6_ms_per_simulated_ms']:.1f} ms per "
         f"simulated ms ({d['refined_steps']} refined steps in the measured run: the "
         "contact-event refinement grows with the rattling wake)."
+    )
+    L.append("")
+    cm = a["cli_measurement_s"]
+    integ = a["lwa_ms_per_simulated_ms"] * a["t_end_s"] * 1e3  # ms of wall time
+    L.append(
+        "Not in these costs: the rest of `lwa simulate` on the measured run, "
+        f"`lwa.measure.sensors.summarize` {1e3 * cm['summarize']:.0f} ms and the reach test "
+        f"{1e3 * cm['reach']:.0f} ms, against {integ:.0f} ms of integration (both pass over every bead of every sample: the spatial FWHM, "
+        "the reflection time and the largest sensor force)."
     )
     L.append("")
     L.append(f"Ratio numpy / lwa at equal dt: {a['ratio_equal_dt']:.1f}x.")
