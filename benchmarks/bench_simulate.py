@@ -352,8 +352,9 @@ def _md(res) -> str:
     L.append(
         "Not in these costs: the rest of `lwa simulate` on the measured run, "
         f"`lwa.measure.sensors.summarize` {1e3 * cm['summarize']:.0f} ms and the reach test "
-        f"{1e3 * cm['reach']:.0f} ms, against {integ:.0f} ms of integration (both pass over every bead of every sample: the spatial FWHM, "
-        "the reflection time and the largest sensor force)."
+        f"{1e3 * cm['reach']:.0f} ms, against {integ:.0f} ms of integration (both pass "
+        "over every bead of every sample: the spatial FWHM, the reflection time and the "
+        "largest sensor force)."
     )
     L.append("")
     L.append(f"Ratio numpy / lwa at equal dt: {a['ratio_equal_dt']:.1f}x.")
