@@ -126,8 +126,8 @@ def _measure(t, f1, f2, distance):
     return np.array([distance / (p2.time - p1.time), p1.value, p2.value])
 
 
-def lwa_measure(ch, t_end, dt=None, sample_interval=None):
-    """lwa simulate's measurement of a run (defaults unless dt / sample_interval)."""
+def lwa_measure(ch, t_end, dt=None, sample_interval=None, **kw):
+    """lwa simulate's measurement of a run (defaults unless dt / sample_interval / kw)."""
     from lwa.chain import simulate
 
     r = simulate(
@@ -138,6 +138,7 @@ def lwa_measure(ch, t_end, dt=None, sample_interval=None):
         sample_interval=sample_interval,
         record_velocities=False,
         progress=False,
+        **kw,
     )
     f = [r.sensor_force(j) for j in SENSORS]
     return _measure(r.t, f[0], f[1], ch.distance(*SENSORS)), r
@@ -215,6 +216,7 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
 
     lwa_def, r_def = lwa_measure(ch, t_end)
     lwa_every, _ = lwa_measure(ch, t_end, sample_interval=dt)
+    lwa_noref, _ = lwa_measure(ch, t_end, event_refinement=1)
     scan = []
     for m in range(max_m + 1):
         h = dt / 2**m
@@ -242,6 +244,7 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
     runs = {
         "0": lambda: simulate(ch, VELOCITY, t_end=20 * dt, progress=False),
         "run": lambda: simulate(ch, VELOCITY, t_end=t_end, progress=False),
+        "noref": lambda: simulate(ch, VELOCITY, t_end=t_end, event_refinement=1, progress=False),
         "a": lambda: simulate(ch, VELOCITY, t_end=t_a, progress=False),
         "b": lambda: simulate(ch, VELOCITY, t_end=t_b, progress=False),
         "np": lambda: numpy_verlet(ch, dt, steps, record=True),
@@ -251,6 +254,7 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
         for key, fn in runs.items():
             best[key] = min(best[key], _best(fn, 1))
     lwa_ms = (best["run"] - best["0"]) / (t_end * 1e3)
+    noref_ms = (best["noref"] - best["0"]) / (t_end * 1e3)
     lwa_marginal_ms = (best["b"] - best["a"]) / ((t_b - t_a) * 1e3)
     np_step = best["np"] / steps
     np_ms_equal_dt = np_step * 1e-3 / dt
@@ -275,6 +279,7 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
             "refined_steps": r_def.parameters["refined_steps"],
         },
         "lwa_every_step_error": err(lwa_every),
+        "lwa_no_event_refinement": {"error": err(lwa_noref), "ms_per_simulated_ms": 1e3 * noref_ms},
         "numpy_scan": scan,
         "numpy_dt_equal_error_s": eq,
         "lwa_ms_per_simulated_ms": 1e3 * lwa_ms,
@@ -334,6 +339,11 @@ def _md(res) -> str:
     )
     e1 = a["lwa_every_step_error"]
     L.append(f"| lwa, every step recorded | {a['dt_lwa_s']:.3g} | {e1:.2e} | |")
+    nr = a["lwa_no_event_refinement"]
+    L.append(
+        f"| lwa, contact-event refinement off | {a['dt_lwa_s']:.3g} | {nr['error']:.2e} | "
+        f"{nr['ms_per_simulated_ms']:.1f} |"
+    )
     for s in a["numpy_scan"]:
         c = a["numpy_ms_per_simulated_ms_equal_dt"] * 2 ** s["m"]
         L.append(
@@ -365,6 +375,13 @@ def _md(res) -> str:
             f"{a['numpy_ms_per_simulated_ms_equal_error']:.0f} ms per simulated ms, "
             f"**{a['ratio_equal_error']:.0f}x** lwa's (target >= 5x)."
         )
+        e_nr = a["lwa_no_event_refinement"]["error"]
+        if e_nr <= 1.01 * a["lwa_default"]["error"]:
+            r_nr = a["numpy_ms_per_simulated_ms_equal_error"] / nr["ms_per_simulated_ms"]
+            L.append(
+                f"With the contact-event refinement off (error {e_nr:.2e}, not larger) the "
+                f"same numpy Verlet costs {r_nr:.0f}x lwa's."
+            )
     else:
         L.append(
             f"{a['note']}; at the smallest dt tried the ratio is already "
