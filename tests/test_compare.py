@@ -121,6 +121,142 @@ def test_event_refinement_does_not_change_measurement():
     assert abs(a.amplitude_constant / b.amplitude_constant - 1) < 1e-6  # measured 5e-10
 
 
+def _numbers(d, pre=""):
+    """Every leaf of a measurement's dict, keyed by its path."""
+    out = {}
+    for key, v in d.items():
+        if isinstance(v, dict):
+            out.update(_numbers(v, pre + key + "."))
+        elif isinstance(v, (list, tuple)):
+            for i, x in enumerate(v):
+                out[f"{pre}{key}[{i}]"] = x
+        else:
+            out[pre + key] = v
+    return out
+
+
+@pytest.mark.parametrize(
+    "omega, k",
+    [(0.05, 1.5), (0.27, 1.5), (0.7, 1.5), (1.0, 1.5), (3.0, 1.5), (0.3, 2.5)],
+)
+def test_measurement_agrees_with_the_scalar_reference(omega, k):
+    """The vectorised measurement against the per-contact / per-snapshot loops it replaced
+    (tests/_old_pulse.py, kept verbatim), on the same deterministic run: every field of
+    the measurement and of its profile."""
+    import _old_pulse
+
+    new = _numbers(measure_pulse(omega, k, 1.0, beads=BEADS).to_dict(profile=True))
+    old = _numbers(_old_pulse.measure_pulse(omega, k, 1.0, beads=BEADS).to_dict(profile=True))
+    assert set(new) == set(old)
+    compared = 0
+    for key, a in old.items():
+        b = new[key]
+        if key == "wall_time":
+            continue
+        if a is None or isinstance(a, (bool, str)) or b is None:
+            assert a == b, key
+            continue
+        # the arch fit converges to the same minimum from a different Jacobian (analytic
+        # against finite differences): measured <= 1e-7 relative in B, beta, the rms and
+        # 4e-11 absolute in xi0 (~1e-6); everything else is the same algorithm on the same
+        # samples (measured <= 1.4e-13 relative)
+        if key.startswith("fit.") and key not in ("fit.n", "fit.xi_range[0]", "fit.xi_range[1]"):
+            assert b == pytest.approx(a, rel=1e-6, abs=1e-9), key
+        else:
+            assert b == pytest.approx(a, rel=1e-9, abs=1e-12), key
+        compared += 1
+    assert compared > 1000  # the profile's bins are compared too
+
+
+def test_profile_bins_equal_digitize():
+    # the arithmetic bin index of the co-moving profile is numpy's digitize on the grid,
+    # also on the edges, one ulp either side of them and outside the range
+    from lwa.compare.pulse import _BIN, _XI_RANGE, _bins
+
+    edges = np.arange(-_XI_RANGE, _XI_RANGE + _BIN / 2, _BIN)
+    rng = np.random.default_rng(7)
+    xi = np.concatenate(
+        [
+            rng.uniform(-13, 13, 20000),
+            edges,
+            np.nextafter(edges, -np.inf),
+            np.nextafter(edges, np.inf),
+            [-1e9, 1e9, -_XI_RANGE, _XI_RANGE],
+        ]
+    )
+    centres, which = _bins(xi)
+    assert np.array_equal(which, np.clip(np.digitize(xi, edges) - 1, 0, edges.size - 2))
+    assert np.allclose(centres, 0.5 * (edges[:-1] + edges[1:]), rtol=0, atol=1e-15)
+
+
+def test_cubic_root_is_the_nearest_crossing():
+    # the snapshot FWHM takes the crossing nearest to the maximum when a spline piece
+    # crosses half maximum more than once: the smallest root on the right, the largest
+    # on the left (against numpy.roots on random cubics)
+    from lwa.compare.pulse import _cubic_root
+
+    rng = np.random.default_rng(3)
+    C = rng.normal(size=(4, 400))
+    lo, hi = _cubic_root(C, 0.0, 0.0, 1.0), _cubic_root(C, 0.0, 0.0, 1.0, last=True)
+    n_roots = 0
+    for j in range(C.shape[1]):
+        r = np.roots(C[:, j])
+        r = np.sort(r[(np.abs(r.imag) < 1e-12) & (r.real >= 0) & (r.real <= 1)].real)
+        if r.size == 0:
+            continue
+        n_roots += r.size
+        assert lo[j] == pytest.approx(r[0], abs=1e-9)
+        assert hi[j] == pytest.approx(r[-1], abs=1e-9)
+    assert n_roots > 120  # measured 151 roots in [0, 1]; 8 columns have two or three
+
+
+def test_snapshot_fwhm_takes_the_nearest_crossings():
+    """The snapshot cross-check against a scalar reference of its definition: per snapshot,
+    SciPy's not-a-knot spline of the 25 contacts around the largest overlap, its maximum
+    on the two pieces around that sample, and of the spline's half-maximum crossings in
+    the bracketing sample intervals the ones nearest to the maximum (all roots from
+    ``CubicSpline.solve``). omega = 0.15 (250 beads) has snapshots whose spline crosses
+    half maximum three times in one interval (a dip between two samples above it): there
+    the scalar search the vectorised code replaced (Brent's method) returned whichever
+    crossing it met first, and the mean moved by 0.67 %."""
+    from scipy.interpolate import CubicSpline
+
+    from lwa.compare.pulse import _contact_stats_masked, _snapshot_fwhm
+
+    m = measure_pulse(0.15, 1.5, 1.0, keep_result=True)
+    res = m.result
+    lo, hi = m.window
+    c0, c1 = lo - 15, min(hi + 15, m.beads - 1)
+    d = np.maximum(res.u[:, c0 : c1 + 1] - res.u[:, c0 + 1 : c1 + 2], 0.0)
+    contacts = np.arange(c0, c1 + 1)
+    x = contacts + 0.5
+    sel = (contacts >= lo) & (contacts <= hi)
+    tpk = _contact_stats_masked(res.t, d, sel, 1.5)["tpk"][sel]
+    widths, multiple = [], 0
+    for s in np.unique(np.searchsorted(res.t, np.linspace(tpk[3], tpk[-4], 80))):
+        prof = d[s]
+        j = int(np.argmax(prof))
+        if j - 12 <= 0 or j + 13 >= prof.size:
+            continue
+        y = prof[j - 12 : j + 13]
+        cs = CubicSpline(np.arange(25.0), y)
+        z = np.linspace(11, 13, 200001)
+        xm = z[np.argmax(cs(z))]
+        half = 0.5 * float(cs(xm))
+        below = np.flatnonzero(y < half)
+        lo_s, hi_s = below[below <= 12].max(), below[below >= 12].min()
+        roots = cs.solve(half, extrapolate=False)
+        left = roots[(roots >= lo_s) & (roots <= min(lo_s + 1, xm))]
+        right = roots[(roots >= max(hi_s - 1, xm)) & (roots <= hi_s)]
+        multiple += (left.size > 1) + (right.size > 1)
+        widths.append(right.min() - left.max())
+    assert multiple >= 1  # measured: 2 crossing intervals with three roots, 80 snapshots
+    got = _snapshot_fwhm(res.t, d, x, tpk)
+    # the reference's maximum is on a 1e-5 grid (the half-maximum level to ~1e-10)
+    assert got == pytest.approx(float(np.mean(widths)), rel=1e-8)
+    assert got == pytest.approx(m.fwhm_strain_snapshot, rel=1e-12)
+
+
 def test_fit_and_profile_data(small_sweep):
     r = _cmp(small_sweep, 0.27).runs[1]
     p = r.profile
