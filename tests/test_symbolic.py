@@ -503,9 +503,7 @@ def _shipped_copy(tmp_path, monkeypatch, edit):
     dmod._shipped_file.cache_clear()
 
 
-@pytest.mark.parametrize(
-    "field, value", [("sympy", "1.0"), ("engine", "dimer-0"), ("objects", {})]
-)
+@pytest.mark.parametrize("field, value", [("sympy", "1.0"), ("engine", "dimer-0"), ("objects", {})])
 def test_shipped_file_of_other_versions_is_derived(shipped_on, monkeypatch, field, value):
     # another SymPy derives other trees (simplify and the printers change): the shipped
     # trees are read only under the SymPy and engine versions that wrote them

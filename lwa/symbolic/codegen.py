@@ -203,8 +203,7 @@ def render_derivations(entries=SHIPPED) -> str:
     lines.append(' "objects": {')
     lines.append(
         ",\n".join(
-            f"{dump(name)}: {dump(v, separators=(',', ':'))}"
-            for name, v in data["objects"].items()
+            f"{dump(name)}: {dump(v, separators=(',', ':'))}" for name, v in data["objects"].items()
         )
     )
     lines.append(" }")

@@ -310,9 +310,7 @@ def _derive_fresh(k: sp.Expr, order: int, closure: str) -> Derivation:
     )
 
 
-def derive(
-    k="k", order: int = 4, closure: str = "m1", cache=None, shipped=None
-) -> Derivation:
+def derive(k="k", order: int = 4, closure: str = "m1", cache=None, shipped=None) -> Derivation:
     """Derive the long-wavelength theory of the 1:1 dimer for contact exponent k.
 
     Parameters
