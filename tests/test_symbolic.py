@@ -606,3 +606,18 @@ def test_exact_k_text_leaves_the_rest_to_the_parser(text):
     from lwa.cli.theory import _exact_k_text
 
     assert _exact_k_text(text) is None
+
+
+def test_coeffs_order_estimates_come_from_the_measured_table(capsys):
+    from lwa.cli import theory as th
+    from lwa.cli.command import main
+    from lwa.cli.limits import format_seconds
+
+    assert [th._order_seconds(n) for n in th.ORDER_SECONDS] == list(th.ORDER_SECONDS.values())
+    beyond = [th._order_seconds(n) for n in range(th.MAX_ORDER, th.MAX_ORDER + 4)]
+    assert all(b > a for a, b in zip(beyond, beyond[1:]))
+    order = th.MAX_ORDER + 1
+    assert main(["coeffs", "--order", str(order)]) != 0
+    err = capsys.readouterr().err
+    assert f"--order={order} is not allowed" in err
+    assert f"estimated {format_seconds(th._order_seconds(order))} for order {order}" in err

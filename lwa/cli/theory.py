@@ -33,14 +33,27 @@ __all__ = ["add_parsers"]
 # -- coeffs -----------------------------------------------------------------------------
 #: Largest --order of coeffs.
 MAX_ORDER = 12
-#: Measured time of ``coeffs --k 3/2 --order N``: 4.9, 10.0, 17.6 s for N = 5, 6, 7 (one
-#: core of a 2-core machine at load average 7), about this factor per order.
-ORDER_GROWTH = 1.9
+#: Measured seconds of a cold ``derive("k", N)`` (symbolic k, the slowest exponent; disk
+#: cache and shipped derivations off), one process on a 2-core machine at load average
+#: 3.4-3.8: the consistency solve grows with N, the travelling-wave reduction (about 1-2 s
+#: of every order >= 4) does not. ``--k 3/2`` took 1.8, 2.6, 2.8, 3.8, 5.2, 5.4, 8.2,
+#: 17.3 s for N = 5..12 in the same run.
+ORDER_SECONDS = {5: 2.2, 6: 3.3, 7: 4.9, 8: 4.7, 9: 10.1, 10: 14.5, 11: 21.7, 12: 49.3}
+#: Growth per order beyond the measured orders (sqrt of the ratio of orders 12 and 10).
+ORDER_GROWTH = 1.85
+#: Estimated seconds above which ``coeffs`` warns before deriving.
+WARN_SECONDS = 30.0
 
 
 def _order_seconds(order: int) -> float:
-    """Estimated seconds of ``coeffs --order N`` (10 s at N = 6, x1.9 per order)."""
-    return 10.0 * ORDER_GROWTH ** (order - 6)
+    """Estimated seconds of a cold ``coeffs --order N`` (:data:`ORDER_SECONDS`, then
+    x :data:`ORDER_GROWTH` per order; about 2 s below order 5)."""
+    if order in ORDER_SECONDS:
+        return ORDER_SECONDS[order]
+    if order < min(ORDER_SECONDS):
+        return ORDER_SECONDS[min(ORDER_SECONDS)]
+    top = max(ORDER_SECONDS)
+    return ORDER_SECONDS[top] * ORDER_GROWTH ** (order - top)
 
 
 #: What the symbols of ``lwa coeffs`` mean (printed with the text and JSON output).
@@ -161,10 +174,11 @@ def _coeffs(args) -> int:
             f"{format_seconds(_order_seconds(args.order))} for order {args.order})"
         )
     parse_int(args.order, "--order", minimum=1, maximum=MAX_ORDER)
-    if _order_seconds(args.order) > 60:
+    if _order_seconds(args.order) > WARN_SECONDS:
         print(
             f"lwa coeffs: warning: order {args.order} takes about "
-            f"{format_seconds(_order_seconds(args.order))} (order 6: about 10 s)",
+            f"{format_seconds(_order_seconds(args.order))} to derive (order 8: about "
+            f"{format_seconds(_order_seconds(8))})",
             file=sys.stderr,
         )
     for n in ("m1", "m2", "D"):
