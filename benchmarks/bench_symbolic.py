@@ -8,10 +8,15 @@ Usage::
 Measures, in one run (every derivation in a fresh interpreter with SymPy already
 imported and the disk cache off, ``LWA_NO_CACHE=1``):
 
-* ``derive("k", N, "m1")`` for N in ``--orders`` by the default route (polynomial
-  arithmetic over ``QQ(m1, m2, k)``) and by the reference route of the same tree
+* ``derive("k", N, "m1")`` for N in ``--orders`` by the engine, the shipped derivations
+  off (``LWA_NO_SHIPPED=1``): by the default route (polynomial arithmetic over
+  ``QQ(m1, m2, k)``) and by the reference route of the same tree
   (``solve_consistency_reference`` and, through it, ``reduce_pde_reference``: expression
   rewriting), against the targets 1 s (order 4) and 10 s (order 8);
+* what a user's first ``derive(k, 4, "m1")`` costs: for shipped exponents (``"k"``,
+  ``"3/2"``; read from ``lwa/symbolic/generated/derivations.json``) and for an exponent
+  that is not shipped (``"7/3"``, derived), against the target 1 s; with and without
+  the import of the engine's modules;
 * with ``--baseline-src DIR`` (a checkout of an earlier version, e.g. the main branch) the
   same derivations by that code, run from DIR;
 * a second process's ``lwa coeffs --k k --order 6`` (and ``--k 3/2 --order 8``) with a
@@ -51,6 +56,7 @@ COLD = r"""
 import sys, time, sympy
 route, k, order = sys.argv[1], sys.argv[2], int(sys.argv[3])
 import lwa
+t0 = time.perf_counter()
 from lwa.symbolic import derive
 if route == "reference":
     import importlib
@@ -58,7 +64,8 @@ if route == "reference":
     importlib.import_module("lwa.symbolic.derive").solve_consistency = solve_consistency_reference
 t = time.perf_counter()
 derive(k, order, "m1")
-print(lwa.__file__, time.perf_counter() - t)
+t1 = time.perf_counter()
+print(lwa.__file__, t1 - t, t1 - t0)
 """
 
 TARGETS = {4: 1.0, 8: 10.0}
@@ -110,25 +117,40 @@ def _env(src: Path | None = None, **extra) -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = _cwd(src)
     env.pop("LWA_NO_CACHE", None)
+    env.pop("LWA_NO_SHIPPED", None)
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     env.update(extra)
     return env
 
 
-def cold_derive(route: str, order: int, src: Path | None = None) -> float:
-    """Seconds of ``derive("k", order)`` in a fresh interpreter, disk cache off."""
+def cold_derive(
+    route: str, order: int, src: Path | None = None, k: str = "k", shipped: bool = False
+) -> float:
+    """Seconds of ``derive(k, order)`` in a fresh interpreter, disk cache off (and the
+    shipped derivations off unless ``shipped``)."""
+    return cold_derive_both(route, order, src, k, shipped)[0]
+
+
+def cold_derive_both(
+    route: str, order: int, src: Path | None = None, k: str = "k", shipped: bool = False
+) -> tuple[float, float]:
+    """(seconds of ``derive(k, order)``, the same with the import of
+    ``lwa.symbolic.derive``) in a fresh interpreter with SymPy imported, disk cache off."""
+    extra = {"LWA_NO_CACHE": "1"}
+    if not shipped:
+        extra["LWA_NO_SHIPPED"] = "1"
     out = subprocess.run(
-        [sys.executable, "-c", COLD, route, "k", str(order)],
+        [sys.executable, "-c", COLD, route, k, str(order)],
         capture_output=True,
         text=True,
         check=True,
-        env=_env(src, LWA_NO_CACHE="1"),
+        env=_env(src, **extra),
         cwd=_cwd(src),
     )
-    where, seconds = out.stdout.split()[-2:]
+    where, seconds, with_import = out.stdout.split()[-3:]
     if not where.startswith(_cwd(src)):  # pragma: no cover - a wrong tree was imported
         raise RuntimeError(f"the child imported {where}, not the tree {_cwd(src)}")
-    return float(seconds)
+    return float(seconds), float(with_import)
 
 
 def wall(argv, env) -> float:
@@ -214,6 +236,31 @@ def main(argv=None):
         )
     res["derive"] = derive_rows
 
+    # -- a user's first derive(k, 4): shipped exponents and one that is not ------------
+    first_rows = []
+    cases = (("k", True), ("3/2", True), ("7/3", False))
+    runs = {k: [] for k, _ in cases}
+    for _ in range(args.repeat):  # interleaved
+        for k, _shipped in cases:
+            runs[k].append(cold_derive_both("default", 4, k=k, shipped=True))
+    for k, shipped in cases:
+        row = {
+            "k": k,
+            "shipped": shipped,
+            "runs": runs[k],
+            "derive_s": median([r[0] for r in runs[k]]),
+            "with_import_s": median([r[1] for r in runs[k]]),
+            "target_s": 1.0,
+        }
+        first_rows.append(row)
+        print(
+            f"first derive({k!r}, 4) ({'shipped: read' if shipped else 'not shipped: derived'}): "
+            f"{row['derive_s']:.3f} s, {row['with_import_s']:.3f} s with the engine's import "
+            "(target 1 s)",
+            flush=True,
+        )
+    res["first_derive"] = first_rows
+
     # -- lwa coeffs, second process, warm disk cache ------------------------------------
     coeff_rows = []
     with tempfile.TemporaryDirectory() as cache:
@@ -284,7 +331,8 @@ def markdown(res: dict, base: Path | None) -> str:
         f"Load before: `{res['load_before']}`  ",
         f"Load after: `{res['load_after']}`",
         "",
-        '## `derive("k", N, "m1")`, fresh interpreter, SymPy imported, disk cache off',
+        '## `derive("k", N, "m1")` by the engine, fresh interpreter, SymPy imported, disk '
+        "cache and shipped derivations off",
         "",
         "`ring`: the default route (consistency solve and PDE in polynomial arithmetic over "
         "QQ(m1, m2, k)); `reference`: the same code with the expression-rewriting "
@@ -312,6 +360,26 @@ def markdown(res: dict, base: Path | None) -> str:
             line += f" {r['baseline_s']:.2f} | {r['baseline_s'] / r['ring_s']:.1f}x |"
         line += f" {t:g} | {'yes' if r['ring_s'] <= t else 'no'} |" if t else " - | - |"
         L.append(line)
+    L += [
+        "",
+        '## A first `derive(k, 4, "m1")`: shipped exponents and one that is not',
+        "",
+        "Fresh interpreter, SymPy imported, disk cache off, shipped derivations on (the "
+        "default). A shipped (k, order, closure) is read from "
+        "`lwa/symbolic/generated/derivations.json` (the same expression trees as a fresh "
+        "derivation, tests/test_symbolic.py); k = 7/3 is not shipped and is derived. "
+        "`derive`: the call; `with import`: the call and the import of the engine's "
+        "modules (`from lwa.symbolic import derive`).",
+        "",
+        "| k | how | derive [s] | with import [s] | target [s] | met |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in res["first_derive"]:
+        how = "read (shipped)" if r["shipped"] else "derived (not shipped)"
+        L.append(
+            f"| {r['k']} | {how} | {r['derive_s']:.3f} | {r['with_import_s']:.3f} | 1 | "
+            f"{'yes' if r['with_import_s'] <= 1.0 else 'no'} |"
+        )
     L += [
         "",
         "## `lwa coeffs`, a second process with a warm disk cache",
