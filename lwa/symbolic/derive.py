@@ -32,7 +32,7 @@ __all__ = [
 SHIPPED_KS = ("k", "3/2", "2", "5/2", "3")
 
 #: The derivations shipped with the package, ``(k, order, closure)`` with k as printed:
-#: :data:`SHIPPED_KS` at the order of the tables and documents (4), every closure.
+#: ``SHIPPED_KS`` at the order of the tables and documents (4), every closure.
 #: Written by derivations/generate.py.
 SHIPPED = tuple((k, 4, c) for k in SHIPPED_KS for c in CLOSURES)
 
@@ -211,13 +211,13 @@ class Derivation:
 
 
 def shipped_name(k_text: str, order: int, closure: str) -> str:
-    """Name of one derivation in :data:`SHIPPED_PATH`: ``"3/2 4 m1"``."""
+    """Name of one derivation in ``SHIPPED_PATH``: ``"3/2 4 m1"``."""
     return f"{k_text} {order} {closure}"
 
 
 @lru_cache(maxsize=1)
 def _shipped_file() -> dict | None:
-    """The parsed :data:`SHIPPED_PATH`, or None when absent, unreadable, or written by
+    """The parsed ``SHIPPED_PATH``, or None when absent, unreadable, or written by
     another dimer engine version or another SymPy version (a derivation's trees depend on
     the SymPy that derived them: under another version, deriving gives what that version
     gives, and the shipped trees would not be what :func:`derive` returns there)."""
@@ -328,11 +328,13 @@ def derive(k="k", order: int = 4, closure: str = "m1", cache=None, shipped=None)
         environment (off when ``LWA_NO_CACHE`` is set). A cached derivation is the same
         expression trees as a fresh one (:mod:`lwa.symbolic.serial`).
     shipped : bool or None
-        Read the derivations shipped with the package (:data:`SHIPPED`, in
-        :data:`SHIPPED_PATH`) when (k, order, closure) is one of them and the file was
-        written by this dimer engine version and this SymPy version (otherwise, derive);
-        the disk cache is then not touched. None reads the environment (off when
-        ``LWA_NO_SHIPPED`` is set; derivations/generate.py sets it to derive afresh).
+        Read the derivations shipped with the package
+        (:data:`lwa.symbolic.derive.SHIPPED`, in
+        :data:`lwa.symbolic.derive.SHIPPED_PATH`) when (k, order, closure) is one of
+        them and the file was written by this dimer engine version and this SymPy
+        version (otherwise, derive); the disk cache is then not touched. None reads the
+        environment (off when ``LWA_NO_SHIPPED`` is set; derivations/generate.py sets it
+        to derive afresh).
         A shipped derivation is the same expression trees as a fresh one.
 
     Returns
