@@ -39,8 +39,9 @@ MAX_ORDER = 12
 #: of every order >= 4) does not. ``--k 3/2`` took 1.8, 2.6, 2.8, 3.8, 5.2, 5.4, 8.2,
 #: 17.3 s for N = 5..12 in the same run.
 ORDER_SECONDS = {5: 2.2, 6: 3.3, 7: 4.9, 8: 4.7, 9: 10.1, 10: 14.5, 11: 21.7, 12: 49.3}
-#: Growth per order beyond the measured orders (sqrt of the ratio of orders 12 and 10).
-ORDER_GROWTH = 1.85
+#: Growth per order beyond the measured orders: 1.84 per order from 10 to 12, 2.27 from
+#: 11 to 12 in the table; rounded to the slower side.
+ORDER_GROWTH = 1.9
 #: Estimated seconds above which ``coeffs`` warns before deriving.
 WARN_SECONDS = 30.0
 
