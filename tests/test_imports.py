@@ -82,3 +82,12 @@ def test_builtin_command_skips_plugin_discovery():
         timeout=300,
     )
     assert out.returncode == 0 and "--quick" in out.stdout
+
+
+def test_coeffs_closures_from_the_shipped_table():
+    """``lwa coeffs --closure`` choices come from the shipped table, equal to CLOSURES."""
+    from lwa.cli.theory import _Closures
+    from lwa.symbolic import CLOSURES
+
+    assert tuple(_Closures()) == tuple(CLOSURES) and "m1" in _Closures()
+    assert "nope" not in _Closures()

@@ -21,6 +21,7 @@ __all__ = [
     "parse_numbers",
     "parse_velocities",
     "parse_int",
+    "LazyHelp",
     "add_model_argument",
     "selected_models",
     "finite_json",
@@ -167,13 +168,50 @@ def parse_int(value, option: str, minimum: int = 1, maximum: int | None = None) 
         raise CLIError(str(exc)) from None
 
 
+class LazyHelp:
+    """A help text made only when help is printed, so that building the parser loads nothing.
+
+    argparse expands a help text with ``help % params``; this object does the same on the
+    text ``make()`` returns.
+
+    Examples
+    --------
+    >>> h = LazyHelp(lambda: "models: %(default)s")
+    >>> h % {"default": "m1"}
+    'models: m1'
+    """
+
+    def __init__(self, make):
+        self._make = make
+
+    def __str__(self) -> str:
+        return self._make()
+
+    def __mod__(self, params) -> str:
+        return str(self) % params
+
+    def strip(self) -> str:
+        return str(self).strip()
+
+    def __bool__(self) -> bool:
+        return True
+
+
 def add_model_argument(
     p: argparse.ArgumentParser, default: str = "all", multiple: bool = True
 ) -> None:
-    """``--model NAME...|all`` (alias ``--closure``) with the registered models as help."""
-    from ..models import models
+    """``--model NAME...|all`` (alias ``--closure``) with the registered models as help.
 
-    names = ", ".join(f"{m.name} ({m.description})" for m in models())
+    The registry (and with it NumPy) is loaded only when the help is printed.
+    """
+
+    def text() -> str:
+        from ..models import models
+
+        names = ", ".join(f"{m.name} ({m.description})" for m in models())
+        lead = f"registered models, or all (default {default}): " if multiple else "model: "
+        return lead + names
+
     p.add_argument(
         "--model",
         "--closure",
@@ -181,8 +219,7 @@ def add_model_argument(
         nargs="+" if multiple else None,
         default=[default] if multiple else default,
         metavar="NAME",
-        help=(f"registered models, or all (default {default}): " if multiple else "model: ")
-        + names,
+        help=LazyHelp(text),
     )
 
 

@@ -7,12 +7,11 @@ registered model of the pulse (:mod:`lwa.models`), lengths in units of D.
 from __future__ import annotations
 
 import json
+import math
 import re
 import sys
 from fractions import Fraction
 from pathlib import Path
-
-import numpy as np
 
 from .cells import add_cell_arguments
 from .limits import format_seconds
@@ -106,12 +105,47 @@ def _exact_k_text(text: str) -> str | None:
     return str(value)
 
 
+_SHIPPED_TABLE = Path(__file__).resolve().parents[1] / "symbolic" / "generated"
+_SHIPPED_TABLE = _SHIPPED_TABLE / "coefficients.json"
+
+
+def _shipped_table() -> dict:
+    """lwa/symbolic/generated/coefficients.json, read once per process."""
+    global _SHIPPED_DATA
+    if _SHIPPED_DATA is None:
+        _SHIPPED_DATA = json.loads(_SHIPPED_TABLE.read_text(encoding="utf-8"))
+    return _SHIPPED_DATA
+
+
+_SHIPPED_DATA = None
+
+
+class _Closures:
+    """The closures as argparse ``choices``, read from the shipped table when first needed.
+
+    The table is written by derivations/generate.py from :data:`lwa.symbolic.CLOSURES`
+    (its staleness test keeps them equal); reading it costs ~1 ms, where the closed forms
+    or the engine would load NumPy or SymPy in every ``lwa`` process.
+    """
+
+    def _names(self) -> tuple[str, ...]:
+        return tuple(_shipped_table()["tables"]["k"])
+
+    def __contains__(self, name) -> bool:
+        return name in self._names()
+
+    def __iter__(self):
+        return iter(self._names())
+
+    def __len__(self) -> int:
+        return len(self._names())
+
+
 def _shipped_printed(k_text: str, closure: str) -> dict | None:
     """The printed strings of ``derive(k, 4, closure)`` from the shipped table
     lwa/symbolic/generated/coefficients.json (``str`` forms only), or None."""
-    path = Path(__file__).resolve().parents[1] / "symbolic" / "generated" / "coefficients.json"
     try:
-        data = json.loads(path.read_text(encoding="utf-8"))
+        data = _shipped_table()
         entry = data["tables"][k_text][closure]
     except (OSError, ValueError, KeyError):
         return None
@@ -184,7 +218,7 @@ def _coeffs(args) -> int:
         )
     for n in ("m1", "m2", "D"):
         v = getattr(args, n)
-        if v is not None and not (v > 0 and np.isfinite(v)):
+        if v is not None and not (v > 0 and math.isfinite(v)):
             raise CLIError(f"--{n}={v!r} is not allowed; it must be a finite number > 0")
     if k.is_number and 1 / (k - 1) > 200:
         raise CLIError(
@@ -212,7 +246,7 @@ def _coeffs_print(args, k, d) -> int:
     numeric = None
     given = {n: getattr(args, n) for n in ("m1", "m2", "D") if getattr(args, n) is not None}
     for n, v in given.items():
-        if not (v > 0 and np.isfinite(v)):
+        if not (v > 0 and math.isfinite(v)):
             raise CLIError(f"--{n}={v!r} is not allowed; it must be a finite number > 0")
     verdict = None
     if given:
@@ -301,6 +335,8 @@ def _why(model, omega: float, k: float) -> str:
 
 
 def _beta(args) -> int:
+    import numpy as np
+
     from ..models import get_model
     from .cells import beta_cell, cell_from_args
 
@@ -473,8 +509,6 @@ def _plot_beta(args) -> int:
 
 def add_parsers(sub) -> None:
     """Register ``coeffs``, ``beta`` and ``plot-beta`` on the ``lwa`` sub-parsers."""
-    from ..generated.closed_forms import EXPRESSIONS  # the symbolic closures, no SymPy
-
     fmt = {"choices": ["text", "latex", "json"], "default": "text"}
 
     p = sub.add_parser("coeffs", help="b1..bN, G, H, I and the travelling-wave reduction")
@@ -483,7 +517,7 @@ def add_parsers(sub) -> None:
     p.add_argument(
         "--closure",
         default="m1",
-        choices=list(EXPRESSIONS),
+        choices=_Closures(),
         help="which equation of motion the PDE is read from (m1: the paper's)",
     )
     p.add_argument("--m1", type=float, help="mass of the bead at x (numeric values)")
