@@ -192,3 +192,71 @@ def test_automatic_record_stays_within_its_cap(monkeypatch):
     assert b.speed_m_per_s == pytest.approx(a.speed_m_per_s, rel=1e-8)
     np.testing.assert_allclose(b.peak_force_N, a.peak_force_N, rtol=1e-8)
     np.testing.assert_allclose(b.fwhm_time_s, a.fwhm_time_s, rtol=1e-7)
+
+
+def _spatial_fwhm_scipy(y, x):
+    """The SciPy search spatial_fwhm replaced (CubicSpline, bounded Brent, brentq)."""
+    from scipy.interpolate import CubicSpline
+    from scipy.optimize import brentq, minimize_scalar
+
+    from lwa.measure.primitives import level_bracket
+
+    i = int(np.argmax(y))
+    cs = CubicSpline(x, y)
+    opt = minimize_scalar(
+        lambda z: -cs(z),
+        bounds=(x[max(i - 1, 0)], x[min(i + 1, y.size - 1)]),
+        method="bounded",
+        options={"xatol": 1e-10},
+    )
+    xm, half = float(opt.x), -0.5 * float(opt.fun)
+    br = level_bracket(y, i, half)
+    if br is None:
+        return np.nan
+    lo, hi = br
+    f = lambda z: float(cs(z)) - half  # noqa: E731
+    xl = brentq(f, x[lo], min(x[lo + 1], xm), xtol=1e-12)
+    xr = brentq(f, max(x[hi - 1], xm), x[hi], xtol=1e-12)
+    return xr - xl
+
+
+#: spatial_fwhm against the SciPy search on the whole profile (beads): the bounded Brent
+#: search stops within 1e-10 + 1.5e-8 |x| of the maximum (its value is off by O(that^2)),
+#: brentq at 1e-12 in the crossings; largest difference seen 5e-10 bead at 1000 beads.
+SPATIAL_TOL = 1e-9
+
+
+@pytest.mark.parametrize("n", [12, 60, 1000])
+def test_spatial_fwhm_matches_the_scipy_spline(n):
+    rng = np.random.default_rng(n)
+    x = np.arange(1, n + 1, dtype=float)
+    for x0 in np.linspace(0.3 * n, 0.3 * n + 1, 5):
+        w = rng.uniform(0.9, 3.0)
+        # a pulse with an oscillating wake behind it and noise: the window's ends matter
+        prof = np.cosh((x - x0) / w) ** -2 + 0.05 * np.sin(x) * (x < x0 - 3 * w)
+        prof += 1e-3 * rng.normal(size=n)
+        assert spatial_fwhm(prof, x) == pytest.approx(_spatial_fwhm_scipy(prof, x), abs=SPATIAL_TOL)
+    xs = np.cumsum(rng.uniform(0.5, 1.5, n))  # uneven spacing
+    prof = np.cosh((xs - xs[n // 2]) / 2.0) ** -2
+    assert spatial_fwhm(prof, xs) == pytest.approx(_spatial_fwhm_scipy(prof, xs), abs=SPATIAL_TOL)
+
+
+def test_spatial_fwhm_of_a_chain_profile_matches_the_scipy_spline():
+    from lwa.chain import simulate
+    from lwa.measure.sensors import spatial_fwhm_at
+
+    r = simulate(hertz_chain("steel:ptfe", cell="1:1", beads=38), 1.37)
+    x = np.arange(1, 39, dtype=float)
+    for tp in bead_peaks(r, [10, 20, 30]).times:
+        prof = r.sensor_forces_at(float(tp))
+        got = spatial_fwhm_at(r, float(tp))
+        assert 1.0 < got < 4.0
+        assert got == pytest.approx(_spatial_fwhm_scipy(prof, x), abs=SPATIAL_TOL)
+
+
+def test_spatial_fwhm_unresolved_and_bad_input():
+    assert np.isnan(spatial_fwhm(np.array([0.0, 1.0, 2.0, 3.0])))  # never falls below half
+    with pytest.raises(ValueError, match="interpolation='quad'"):
+        spatial_fwhm(np.ones(5), interpolation="quad")
+    with pytest.raises(ValueError, match="profile"):
+        spatial_fwhm(np.ones(1))

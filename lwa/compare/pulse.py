@@ -14,6 +14,8 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .. import theory
+from ..measure.primitives import cubic_max as _cubic_max
+from ..measure.primitives import cubic_root as _cubic_root
 from ..measure.primitives import fwhm, level_walk, refine_peaks
 from ..models.longwave import cos_arch
 from ..validate import check_count, check_k, check_positive
@@ -384,83 +386,6 @@ def _hump(centres, mean):
 
 
 _SNAP_HALF = 12  # snapshot profiles: 12 contacts either side of the largest overlap
-
-
-def _critical_points(c, lo_s, hi_s):
-    """Real roots of the derivative of cubic pieces ``c`` (4 x m, highest power first),
-    clipped to ``[lo_s, hi_s]`` (two per column; ``lo_s`` where there is none)."""
-    a3, a2, a1 = 3.0 * c[0], 2.0 * c[1], c[2]
-    lo_s = np.broadcast_to(np.asarray(lo_s, float), a1.shape)
-    hi_s = np.broadcast_to(np.asarray(hi_s, float), a1.shape)
-    with np.errstate(all="ignore"):
-        disc = a2 * a2 - 4.0 * a3 * a1
-        sq = np.sqrt(np.maximum(disc, 0.0))
-        quad = (np.abs(a3) > 0) & (disc >= 0)
-        lin = (np.abs(a3) == 0) & (a2 != 0)
-        out = []
-        for sign in (1.0, -1.0):
-            r = np.where(quad, (-a2 + sign * sq) / np.where(quad, 2.0 * a3, 1.0), lo_s)
-            r = np.where(lin, -a1 / np.where(lin, a2, 1.0), r)
-            r = np.where(np.isfinite(r), r, lo_s)
-            out.append(np.clip(r, lo_s, hi_s))
-    return out
-
-
-def _cubic_value(c, s):
-    return ((c[0] * s + c[1]) * s + c[2]) * s + c[3]
-
-
-def _cubic_max(c, piece, lo_s, hi_s):
-    """Largest value of cubic pieces ``c`` on ``s in [lo_s, hi_s]`` and its abscissa
-    ``piece + s``: the ends and the critical points inside."""
-    lo_b = np.broadcast_to(np.asarray(lo_s, float), c[0].shape)
-    hi_b = np.broadcast_to(np.asarray(hi_s, float), c[0].shape)
-    s = np.stack([lo_b, hi_b, *_critical_points(c, lo_s, hi_s)])
-    v = _cubic_value(c, s)
-    j = np.argmax(v, axis=0)
-    cols = np.arange(v.shape[1])
-    return piece + s[j, cols], v[j, cols]
-
-
-def _cubic_root(c, level, lo_s, hi_s, last=False, iterations=60):
-    """The smallest (``last=False``) or largest root of ``cubic - level`` in
-    ``[lo_s, hi_s]`` per column (NaN where the cubic does not cross ``level`` there).
-
-    The interval is cut at the critical points into pieces on which the cubic is
-    monotonic; the root is found in the first (last) piece whose ends lie on both sides
-    of ``level``, by Newton steps kept inside a shrinking bracket (a bisection step
-    wherever Newton would leave it), to round-off.
-    """
-    lo_b = np.broadcast_to(np.asarray(lo_s, float), c[0].shape)
-    hi_b = np.broadcast_to(np.asarray(hi_s, float), c[0].shape)
-    r1, r2 = _critical_points(c, lo_s, hi_s)
-    br = np.stack([lo_b, np.minimum(r1, r2), np.maximum(r1, r2), hi_b])
-    f = _cubic_value(c, br) - level
-    change = (np.sign(f[:-1]) != np.sign(f[1:])) | (f[1:] == 0)
-    order = [2, 1, 0] if last else [0, 1, 2]
-    pick = np.full(f.shape[1], -1)
-    for j in order[::-1]:  # the first in ``order`` wins
-        pick = np.where(change[j], j, pick)
-    cols = np.arange(f.shape[1])
-    pj = np.maximum(pick, 0)
-    a, b = br[pj, cols], br[pj + 1, cols]
-    fa = f[pj, cols]
-    s = 0.5 * (a + b)
-    for _ in range(iterations):
-        fs = _cubic_value(c, s) - level
-        same = np.sign(fs) == np.sign(fa)
-        a, fa = np.where(same, s, a), np.where(same, fs, fa)
-        b = np.where(same, b, s)
-        with np.errstate(all="ignore"):
-            ds = fs / ((3.0 * c[0] * s + 2.0 * c[1]) * s + c[2])
-        nxt = s - ds
-        inside = np.isfinite(nxt) & (nxt >= np.minimum(a, b)) & (nxt <= np.maximum(a, b))
-        nxt = np.where(inside, nxt, 0.5 * (a + b))
-        moved = np.abs(nxt - s) > 4e-16 * np.maximum(np.abs(s), 1.0)
-        s = nxt
-        if not np.any(moved & (pick >= 0)):
-            break
-    return np.where(pick >= 0, s, np.nan)
 
 
 def _snapshot_fwhm(t, d, x, tpk, n_snap=80):

@@ -22,6 +22,14 @@ derivatives are exact for the recorded state, so the measurement is as accurate 
 integrator. A sample whose ``d2y`` is not finite (NaN: e.g. an open contact, where the
 force is not smooth) makes its two intervals cubic; a non-finite ``dy`` falls back to
 the sample-based interpolant.
+
+Cubic pieces
+------------
+:func:`cubic_max` and :func:`cubic_root` work on many cubic pieces at once: ``c`` of shape
+``(4, m)``, highest power first, ``p(s) = ((c[0] s + c[1]) s + c[2]) s + c[3]`` in a local
+coordinate ``s`` (the layout of ``scipy.interpolate.CubicSpline.c``). The not-a-knot cubic
+spline through a profile (:func:`not_a_knot_slopes`, :func:`spline_pieces`) is that of
+``CubicSpline(x, y)`` (its default), computed with numpy alone.
 """
 
 from __future__ import annotations
@@ -40,6 +48,12 @@ __all__ = [
     "crossings",
     "fwhm",
     "time_of_flight",
+    "cubic_critical_points",
+    "cubic_value",
+    "cubic_max",
+    "cubic_root",
+    "not_a_knot_slopes",
+    "spline_pieces",
 ]
 
 
@@ -359,3 +373,169 @@ def time_of_flight(positions, times) -> float:
             f"times={t.tolist()!r}: the peak arrives no later downstream, so there is no speed"
         )
     return float(1.0 / slope)
+
+
+def cubic_critical_points(c, lo_s, hi_s):
+    """Real roots of the derivative of cubic pieces ``c`` (module section "Cubic pieces"),
+    clipped to ``[lo_s, hi_s]``: two arrays of shape (m,) (``lo_s`` where there is none).
+
+    Examples
+    --------
+    >>> c = np.array([[1.0], [0.0], [-3.0], [0.0]])   # s^3 - 3 s: critical points +-1
+    >>> [float(r[0]) for r in cubic_critical_points(c, -2.0, 2.0)]
+    [1.0, -1.0]
+    """
+    a3, a2, a1 = 3.0 * c[0], 2.0 * c[1], c[2]
+    lo_s = np.broadcast_to(np.asarray(lo_s, float), a1.shape)
+    hi_s = np.broadcast_to(np.asarray(hi_s, float), a1.shape)
+    with np.errstate(all="ignore"):
+        disc = a2 * a2 - 4.0 * a3 * a1
+        sq = np.sqrt(np.maximum(disc, 0.0))
+        quad = (np.abs(a3) > 0) & (disc >= 0)
+        lin = (np.abs(a3) == 0) & (a2 != 0)
+        out = []
+        for sign in (1.0, -1.0):
+            r = np.where(quad, (-a2 + sign * sq) / np.where(quad, 2.0 * a3, 1.0), lo_s)
+            r = np.where(lin, -a1 / np.where(lin, a2, 1.0), r)
+            r = np.where(np.isfinite(r), r, lo_s)
+            out.append(np.clip(r, lo_s, hi_s))
+    return out
+
+
+def cubic_value(c, s):
+    """Value of the cubic pieces ``c`` (4, m) at ``s`` (broadcast against (m,))."""
+    return ((c[0] * s + c[1]) * s + c[2]) * s + c[3]
+
+
+def cubic_max(c, piece, lo_s, hi_s):
+    """Largest value of cubic pieces ``c`` on ``s in [lo_s, hi_s]`` and its abscissa
+    ``piece + s``: the ends and the critical points inside.
+
+    Returns
+    -------
+    x, value : ndarray, shape (m,)
+
+    Examples
+    --------
+    >>> c = np.array([[-1.0], [0.0], [0.75], [0.0]])   # -s^3 + 3 s / 4: max at s = 1/2
+    >>> x, v = cubic_max(c, 2.0, 0.0, 1.0)
+    >>> float(x[0]), float(v[0])
+    (2.5, 0.25)
+    """
+    lo_b = np.broadcast_to(np.asarray(lo_s, float), c[0].shape)
+    hi_b = np.broadcast_to(np.asarray(hi_s, float), c[0].shape)
+    s = np.stack([lo_b, hi_b, *cubic_critical_points(c, lo_s, hi_s)])
+    v = cubic_value(c, s)
+    j = np.argmax(v, axis=0)
+    cols = np.arange(v.shape[1])
+    return piece + s[j, cols], v[j, cols]
+
+
+def cubic_root(c, level, lo_s, hi_s, last=False, iterations=60):
+    """The smallest (``last=False``) or largest root of ``cubic - level`` in
+    ``[lo_s, hi_s]`` per column (NaN where the cubic does not cross ``level`` there).
+
+    The interval is cut at the critical points into pieces on which the cubic is
+    monotonic; the root is found in the first (last) piece whose ends lie on both sides
+    of ``level``, by Newton steps kept inside a shrinking bracket (a bisection step
+    wherever Newton would leave it), to round-off.
+
+    Examples
+    --------
+    >>> c = np.array([[1.0], [0.0], [-1.0], [0.0]])   # s^3 - s: roots -1, 0, 1
+    >>> float(cubic_root(c, 0.0, -0.5, 2.0)[0]), float(cubic_root(c, 0.0, -0.5, 2.0, last=True)[0])
+    (0.0, 1.0)
+    """
+    lo_b = np.broadcast_to(np.asarray(lo_s, float), c[0].shape)
+    hi_b = np.broadcast_to(np.asarray(hi_s, float), c[0].shape)
+    r1, r2 = cubic_critical_points(c, lo_s, hi_s)
+    br = np.stack([lo_b, np.minimum(r1, r2), np.maximum(r1, r2), hi_b])
+    f = cubic_value(c, br) - level
+    change = (np.sign(f[:-1]) != np.sign(f[1:])) | (f[1:] == 0)
+    order = [2, 1, 0] if last else [0, 1, 2]
+    pick = np.full(f.shape[1], -1)
+    for j in order[::-1]:  # the first in ``order`` wins
+        pick = np.where(change[j], j, pick)
+    cols = np.arange(f.shape[1])
+    pj = np.maximum(pick, 0)
+    a, b = br[pj, cols], br[pj + 1, cols]
+    fa = f[pj, cols]
+    s = 0.5 * (a + b)
+    for _ in range(iterations):
+        fs = cubic_value(c, s) - level
+        same = np.sign(fs) == np.sign(fa)
+        a, fa = np.where(same, s, a), np.where(same, fs, fa)
+        b = np.where(same, b, s)
+        with np.errstate(all="ignore"):
+            ds = fs / ((3.0 * c[0] * s + 2.0 * c[1]) * s + c[2])
+        nxt = s - ds
+        inside = np.isfinite(nxt) & (nxt >= np.minimum(a, b)) & (nxt <= np.maximum(a, b))
+        nxt = np.where(inside, nxt, 0.5 * (a + b))
+        moved = np.abs(nxt - s) > 4e-16 * np.maximum(np.abs(s), 1.0)
+        s = nxt
+        if not np.any(moved & (pick >= 0)):
+            break
+    return np.where(pick >= 0, s, np.nan)
+
+
+def not_a_knot_slopes(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Slopes dy/dx at the knots of the not-a-knot cubic spline through ``(x, y)``.
+
+    The spline of ``scipy.interpolate.CubicSpline(x, y)`` (its default boundary
+    condition): continuous second derivative at every interior knot, continuous third
+    derivative at the second and the second-last. Two points give the line, three the
+    parabola through them. ``x`` strictly increasing, ``x.size >= 2``. A dense solve:
+    meant for profiles of up to a few hundred knots (:func:`spline_pieces` windows).
+
+    Examples
+    --------
+    >>> x = np.arange(6.0)
+    >>> np.round(not_a_knot_slopes(x, x**3), 12).tolist()   # a cubic is reproduced
+    [0.0, 3.0, 12.0, 27.0, 48.0, 75.0]
+    """
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    n = x.size
+    if n < 2 or y.shape != x.shape:
+        raise ValueError(f"x, y: need two or more matching points (got {x.size} and {y.size})")
+    dx = np.diff(x)
+    sl = np.diff(y) / dx
+    if n == 2:
+        return np.array([sl[0], sl[0]])
+    if n == 3:  # the parabola through the three points
+        a = (sl[1] - sl[0]) / (x[2] - x[0])
+        return np.array([sl[0] - a * dx[0], sl[0] + a * dx[0], sl[1] + a * dx[1]])
+    M = np.zeros((n, n))
+    b = np.empty(n)
+    i = np.arange(1, n - 1)
+    M[i, i - 1] = dx[1:]
+    M[i, i] = 2.0 * (dx[:-1] + dx[1:])
+    M[i, i + 1] = dx[:-1]
+    b[1:-1] = 3.0 * (dx[1:] * sl[:-1] + dx[:-1] * sl[1:])
+    d = x[2] - x[0]
+    M[0, 0], M[0, 1] = dx[1], d
+    b[0] = ((dx[0] + 2.0 * d) * dx[1] * sl[0] + dx[0] ** 2 * sl[1]) / d
+    d = x[-1] - x[-3]
+    M[-1, -2], M[-1, -1] = d, dx[-2]
+    b[-1] = (dx[-1] ** 2 * sl[-2] + (2.0 * d + dx[-1]) * dx[-2] * sl[-1]) / d
+    return np.linalg.solve(M, b)
+
+
+def spline_pieces(x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Cubic pieces (module section "Cubic pieces") of the not-a-knot spline through
+    ``(x, y)``, shape (4, n-1): piece j in the local coordinate ``s = (x - x_j) / h_j``
+    in [0, 1], ``h_j = x_{j+1} - x_j``.
+
+    Examples
+    --------
+    >>> x = np.arange(5.0)
+    >>> c = spline_pieces(x, x**2)
+    >>> float(cubic_value(c[:, 2:3], 0.5)[0])   # x = 2.5
+    6.25
+    """
+    x = np.asarray(x, float)
+    y = np.asarray(y, float)
+    m = not_a_knot_slopes(x, y)
+    h = np.diff(x)
+    y0, y1, m0, m1 = y[:-1], y[1:], m[:-1] * h, m[1:] * h
+    return np.stack([2.0 * (y0 - y1) + m0 + m1, 3.0 * (y1 - y0) - 2.0 * m0 - m1, m0, y0])

@@ -67,7 +67,18 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .primitives import fwhm, level_bracket, refine_peak, time_of_flight
+from .primitives import (
+    cubic_max,
+    cubic_root,
+    fwhm,
+    level_bracket,
+    refine_peak,
+    spline_pieces,
+    time_of_flight,
+)
+
+#: Knots of the spatial profile kept beyond its half-maximum crossings (spatial_fwhm).
+_SPLINE_MARGIN = 24
 
 #: Interpolants between samples (module docstring): "auto" = "hermite" when the
 #: velocities were recorded, else "samples".
@@ -302,9 +313,12 @@ def spatial_fwhm(
     """FWHM of a spatial profile around its largest value, in units of x (default: index).
 
     The pulses are only ~2 beads wide, so by default the profile is
-    interpolated by a cubic spline (``interpolation="cubic"``; the maximum and
-    the half-maximum crossings nearest to it are found on the spline);
-    ``"linear"`` uses straight lines between beads.
+    interpolated by a cubic spline (``interpolation="cubic"``: the not-a-knot spline
+    of :func:`lwa.measure.primitives.spline_pieces`, that of
+    ``scipy.interpolate.CubicSpline``; its maximum on the two bead intervals around the
+    largest value, and the half-maximum crossings nearest to it, solved on its cubic
+    pieces to round-off); ``"linear"`` uses straight lines between beads. NaN if the
+    profile does not fall below half the maximum on both sides.
 
     Examples
     --------
@@ -322,24 +336,42 @@ def spatial_fwhm(
         return fwhm(x, y, i, ymax)
     if interpolation != "cubic":
         raise ValueError(f"interpolation={interpolation!r} is not allowed; use cubic or linear")
-    from scipy.interpolate import CubicSpline
-    from scipy.optimize import brentq, minimize_scalar
-
-    cs = CubicSpline(x, y)
-    lo_b, hi_b = x[max(i - 1, 0)], x[min(i + 1, y.size - 1)]
-    opt = minimize_scalar(
-        lambda z: -cs(z), bounds=(lo_b, hi_b), method="bounded", options={"xatol": 1e-10}
-    )
-    xm, ymax = float(opt.x), float(-opt.fun)
-    half = 0.5 * ymax
-    br = level_bracket(y, i, half)
-    if br is None:
-        return math.nan
-    lo, hi = br
-    f = lambda z: float(cs(z)) - half  # noqa: E731
-    xl = brentq(f, x[lo], min(max(x[lo + 1], x[lo]), xm) if x[lo + 1] < xm else xm, xtol=1e-12)
-    xr = brentq(f, max(x[hi - 1], xm), x[hi], xtol=1e-12)
-    return xr - xl
+    if y.size < 2 or x.shape != y.shape:
+        raise ValueError(f"profile: need two or more values matching x (got {y.size} and {x.size})")
+    # The not-a-knot spline of the whole profile, evaluated on a window of knots around
+    # the peak: the window's own not-a-knot ends change the spline inside it by a factor
+    # (2 - sqrt 3)^m ~ 0.27^m at m knots from them, so with _SPLINE_MARGIN knots beyond
+    # the half-maximum crossings the result is that of the whole profile to ~1e-13 of
+    # the pulse (tests: against scipy.interpolate.CubicSpline on the whole profile).
+    n = y.size
+    w_lo, w_hi = max(0, i - 2 * _SPLINE_MARGIN), min(n - 1, i + 2 * _SPLINE_MARGIN)
+    while True:
+        xs = x[w_lo : w_hi + 1]
+        c = spline_pieces(xs, y[w_lo : w_hi + 1])
+        h = np.diff(xs)
+        best = None  # the spline's maximum on [x[i-1], x[i+1]]: pieces i-1 and i
+        for piece in (i - 1, i):
+            q = piece - w_lo
+            if 0 <= q < c.shape[1]:
+                sm, vm = cubic_max(c[:, q : q + 1], 0.0, 0.0, 1.0)
+                if best is None or vm[0] > best[0]:
+                    best = (float(vm[0]), float(xs[q] + sm[0] * h[q]))
+        ymax, xm = best
+        half = 0.5 * ymax
+        br = level_bracket(y, i, half)
+        if br is None:
+            return math.nan
+        lo, hi = br
+        need_lo, need_hi = max(0, lo - _SPLINE_MARGIN), min(n - 1, hi + _SPLINE_MARGIN)
+        if need_lo >= w_lo and need_hi <= w_hi:
+            break
+        w_lo, w_hi = min(w_lo, need_lo), max(w_hi, need_hi)
+    # the crossings nearest to the maximum: the last one on piece lo left of xm, the
+    # first one on piece hi - 1 right of it
+    ql, qr = lo - w_lo, hi - 1 - w_lo
+    sl = cubic_root(c[:, ql : ql + 1], half, 0.0, min(1.0, (xm - xs[ql]) / h[ql]), last=True)
+    sr = cubic_root(c[:, qr : qr + 1], half, max(0.0, (xm - xs[qr]) / h[qr]), 1.0)
+    return float((xs[qr] + sr[0] * h[qr]) - (xs[ql] + sl[0] * h[ql]))
 
 
 def spatial_fwhm_at(result, time: float, *, interpolant: str = "auto") -> float:
