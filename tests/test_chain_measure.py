@@ -260,3 +260,34 @@ def test_spatial_fwhm_unresolved_and_bad_input():
         spatial_fwhm(np.ones(5), interpolation="quad")
     with pytest.raises(ValueError, match="profile"):
         spatial_fwhm(np.ones(1))
+
+
+@pytest.mark.parametrize(
+    "make, velocity, kw",
+    [
+        (lambda: hertz_chain("steel:ptfe", cell="1:1", beads=38), 1.37, {}),
+        (lambda: hertz_chain("steel", beads=60, precompression=2.0), 0.5, {}),
+        (lambda: hertz_chain("steel", beads=20), 1.0, {"t_end": 2e-5}),  # before the wall
+        (
+            lambda: hertz_chain("steel:ptfe", cell="2:1", beads=90, gravity=False, wall=False),
+            1.0,
+            {"t_end": 6e-4},
+        ),
+    ],
+)
+def test_largest_sensor_force_is_the_maximum_of_the_matrix(make, velocity, kw):
+    from lwa.chain import simulate
+    from lwa.measure.sensors import largest_sensor_force
+
+    r = simulate(make(), velocity, **kw)
+    assert largest_sensor_force(r) == float(np.max(r.sensor_forces()))
+    assert r.largest_sensor_force == largest_sensor_force(r)  # cached on the result
+
+
+def test_largest_sensor_force_of_a_travelling_pulse_everywhere_alike():
+    """Every bead with nearly the same peak: the bound prunes little, the value is exact."""
+    from lwa.chain import nondimensional_chain, simulate
+    from lwa.measure.sensors import largest_sensor_force
+
+    r = simulate(nondimensional_chain([1.0], beads=200, k=1.5), 1.0, kick="bead1", t_end=150.0)
+    assert largest_sensor_force(r) == float(np.max(r.sensor_forces()))

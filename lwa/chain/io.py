@@ -186,6 +186,15 @@ class SimulationResult:
         d = np.maximum(self.u[:, self._col(c)] - lower, 0.0)
         return self.chain.stiffness[c] * d**self.chain.exponent
 
+    @cached_property
+    def largest_sensor_force(self) -> float:
+        """Largest dynamic sensor force of any bead over the record (N), computed once
+        (:func:`lwa.measure.sensors.largest_sensor_force`: the maximum of
+        :meth:`sensor_forces` without the samples x beads matrix)."""
+        from ..measure.sensors import largest_sensor_force
+
+        return largest_sensor_force(self)
+
     @property
     def wall_force(self) -> np.ndarray:
         """Force on the wall F_{n+1}(t) (N), shape (n_s,); zeros without a wall."""

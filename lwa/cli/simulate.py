@@ -448,22 +448,9 @@ def _hertz_range(chain, velocity, kick) -> None:
 
 def _max_sensor_force(res) -> float:
     """Largest dynamic sensor force of any bead over the record (N): the maximum of
-    ``res.sensor_forces()``, computed on blocks of samples (the same values, without the
-    samples x beads matrix and its thousand per-bead passes)."""
-    import numpy as np
-
-    from ..chain.statics import contact_forces_numpy
-
-    ch = res.chain
-    static = res.static.forces
-    s0 = 0.5 * (static[:-1] + static[1:])
-    n1 = res.u.shape[1]
-    rows = max(1, 2_000_000 // n1)
-    best = -np.inf
-    for i in range(0, res.u.shape[0], rows):
-        F = contact_forces_numpy(res.u[i : i + rows], ch.stiffness, ch.exponent, ch.wall)
-        best = max(best, float(np.max(0.5 * (F[:, :-1] + F[:, 1:]) - s0)))
-    return best
+    ``res.sensor_forces()`` (:attr:`lwa.chain.SimulationResult.largest_sensor_force`,
+    shared with the reflection cut-off of :func:`lwa.measure.sensors.summarize`)."""
+    return res.largest_sensor_force
 
 
 def _not_reached(res, s) -> str | None:
