@@ -41,6 +41,20 @@ def test_simulate_never_loads_sympy():
     assert "sympy" not in loaded and "numba" in loaded  # the integrator is compiled
 
 
+def test_simulate_never_loads_scipy():
+    """``lwa simulate`` (integration, summary, reach test) runs without SciPy, numba's
+    probes of it included; SciPy imports normally in the same process afterwards."""
+    names = ("scipy", "scipy.linalg", "scipy.interpolate", "scipy.optimize")
+    code = (
+        "import contextlib, io\nfrom lwa.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    assert main(['simulate', '--beads', '10', '--velocity', '1', '--no-progress']) == 0"
+    )
+    assert _modules_after(code, names) == set()
+    after = code + "\nimport scipy.linalg\nassert scipy.linalg.solve([[2.0]], [1.0])[0] == 0.5"
+    assert _modules_after(after, names) >= {"scipy", "scipy.linalg"}
+
+
 def _modules_after(code: str, names) -> set[str]:
     probe = f"{code}\nimport sys\nprint(' '.join(m for m in {tuple(names)!r} if m in sys.modules))"
     out = subprocess.run(

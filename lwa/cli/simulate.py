@@ -507,6 +507,36 @@ def _summary_dict(s, chain, res, args) -> dict:
     return d
 
 
+#: SciPy modules numba imports only to probe for it (see _load_numba_without_scipy).
+_SCIPY_PROBES = ("scipy", "scipy.linalg.cython_blas")
+
+
+def _load_numba_without_scipy() -> None:
+    """Import numba and its CPU target's array functions without SciPy (~0.25 s).
+
+    ``import numba`` imports ``scipy`` only to check its version, and
+    ``numba.np.arraymath`` (loaded with the CPU target, before any compiled function,
+    cached or not, can run) imports ``scipy.linalg.cython_blas`` only to set a flag that
+    makes ``np.convolve`` / ``np.correlate`` in compiled code use BLAS (its
+    ``_HAVE_BLAS``): none of lwa's kernels calls them. Both imports see SciPy as
+    absent while numba loads; afterwards SciPy imports normally (``np.dot`` and
+    ``np.linalg`` in compiled code import their BLAS when compiled). Only in the
+    ``lwa simulate`` process, which runs lwa's kernels alone; nothing to do if numba or
+    SciPy is already loaded.
+    """
+    if "numba" in sys.modules or any(name in sys.modules for name in _SCIPY_PROBES):
+        return
+    for name in _SCIPY_PROBES:
+        sys.modules[name] = None  # an import of it raises ImportError
+    try:
+        import numba  # noqa: F401
+        import numba.np.arraymath  # noqa: F401
+    finally:
+        for name in _SCIPY_PROBES:
+            if sys.modules.get(name, 0) is None:
+                del sys.modules[name]
+
+
 def run(args) -> int:
     """Execute ``simulate`` for parsed arguments; returns the exit status.
 
@@ -542,6 +572,7 @@ def run(args) -> int:
         raise CLIError("--kick=striker is not allowed: the chain has no striker; use --kick bead1")
     _hertz_range(chain, args.velocity, kick)
     _estimate(args, chain, args.velocity, kick)
+    _load_numba_without_scipy()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
         res = simulate(
