@@ -274,3 +274,40 @@ def test_hermite_measurements_do_not_need_every_step():
     # measured: e1 2e-10..1.3e-9, e4 1.3e-10..1.3e-9, s4 6e-7..3.8e-5
     assert np.all(e4 < 2 * e1 + 1e-10), (e1, e4)
     assert np.all(e4 < 1e-8) and np.max(s4) > 1e-5, (e4, s4)
+
+
+def test_default_duration_without_a_wall_reaches_the_last_bead():
+    """Free end, dimer: the largest contact force never sits at the last contact (the
+    last bead flies off), so the duration ends after the last contact's first peak."""
+    from lwa.measure.sensors import bead_peaks
+
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=200, gravity=False, wall=False)
+    r = simulate(ch, 1.37)
+    assert r.parameters["t_end_attempts"] <= 3
+    p = bead_peaks(r, [100, 199, 200])
+    assert np.all(np.diff(p.times) > 0) and p.times[-1] < 0.95 * r.t[-1]
+    assert r.t[-1] < 2.0 * p.times[-1]  # not doubled on and on
+
+
+def test_default_duration_record_too_large_says_what_to_do():
+    ch = hertz_chain("steel:ptfe", cell="1:1", beads=200, gravity=False, wall=False)
+    dt = 3.2e-7
+    with pytest.raises(ValueError, match=r"default duration t_end=.*GB.*explicit t_end"):
+        simulate(ch, 1.37, dt=dt, sample_interval=dt, max_record_bytes=2.5e7)
+    # the first duration fits, its extension (the pulse is not at the end yet) does not
+    with pytest.raises(ValueError, match=r"default duration, extended to t_end=.*explicit t_end"):
+        simulate(ch, 1.37, dt=dt, sample_interval=dt, max_record_bytes=7.5e7)
+
+
+def test_stop_at_bead_record_sized_from_the_arrival_estimate():
+    """The record of a stop_at_bead run is allocated for the estimated arrival, not for
+    t_end: a t_end whose record would not fit in max_record_bytes runs, and gives the
+    same record as a run whose record had to grow from a short t_end's size."""
+    from lwa.chain import nondimensional_chain
+
+    ch = nondimensional_chain([1.0, 0.5], 300, k=1.5)
+    kw = dict(kick="bead1", stop_at_bead=250, sample_interval=0.05, record_velocities=False)
+    r = simulate(ch, 1.0, t_end=1e5, max_record_bytes=3e7, **kw)  # 1e5 / 0.05 x 301 x 8 B
+    assert r.stopped_early
+    r2 = simulate(ch, 1.0, t_end=2 * r.t[-1], **kw)
+    assert r2.stopped_early and np.array_equal(r.u, r2.u)

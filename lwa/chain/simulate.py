@@ -38,6 +38,7 @@ __all__ = [
     "auto_timestep",
     "shortest_period",
     "default_t_end",
+    "arrival_estimate",
     "package_version",
 ]
 
@@ -166,6 +167,24 @@ def default_t_end(chain: Chain, velocity: float, kick: str = "striker") -> float
     return float(2.0 * np.sum(np.sqrt(m[ok] / klin)))
 
 
+def arrival_estimate(chain: Chain, velocity: float, bead: int, kick: str = "striker") -> float:
+    """Rough time (s) for the pulse to reach ``bead``: the part of :func:`default_t_end`'s
+    sum over the contacts above the bead, ``sum_{c <= bead} sqrt(m_c / k_c)``.
+
+    The true arrival is 1.1-1.9 times this on the paper's and the theory's chains; it
+    sizes the record of a run with ``stop_at_bead``.
+    """
+    f = 0.5 * estimate_peak_force(chain, velocity, kick)
+    f += float(np.max(static_state(chain).forces))
+    k = chain.exponent
+    A = chain.stiffness[1 : bead + 1]
+    m = 0.5 * (chain.masses[1:] + np.concatenate([chain.masses[2:], chain.masses[-1:]]))
+    m = m[:bead]
+    ok = A > 0
+    klin = k * A[ok] ** (1 / k) * f ** ((k - 1) / k)
+    return float(np.sum(np.sqrt(m[ok] / klin)))
+
+
 def _progress_bar(total: int, progress):
     return progress_bar(total, progress, unit="step", unit_scale=True)
 
@@ -213,9 +232,14 @@ def simulate(
         1.3 t_W if that is longer) until, with a wall, ``t_W`` is inside the
         record with 20 % margin, ``t_W`` the time of the first sample at which the
         dynamic wall force has a local maximum of at least half its maximum so far
-        (once it exceeds 1 % of the largest dynamic sensor force); without a wall, until
-        the largest dynamic contact force is at the last bead's contact. At most 7
-        extensions. The sample interval is chosen for the first duration.
+        (once it exceeds 1 % of the largest dynamic sensor force); without a wall, the
+        same with ``t_E``, the first such maximum of the dynamic force of the last
+        contact (beads n-1 and n, against 1 % of the largest dynamic contact force),
+        the run extended to 1.3 t_E once t_E is known, else to the time at which the
+        front (the largest dynamic contact force at the last sample) extrapolates to the
+        last contact, plus 25 % (between 1.2 and 2 times the duration). At most 7
+        extensions. The sample interval is chosen for the first duration. A record that
+        would exceed ``max_record_bytes`` is a ValueError that says so: give t_end.
     dt : float, optional
         Time step (s). Default :func:`auto_timestep`.
     method : {"bm4", "yoshida4", "verlet"}
@@ -237,7 +261,8 @@ def simulate(
         is at the contact below bead ``stop_at_bead`` or further down
         (i.e. the pulse peak has reached that bead). The run still ends at
         ``t_end`` at the latest (default then: 50 x default_t_end; the record grows
-        as needed, so a generous t_end costs no memory). Tested about every 512 steps
+        as needed from twice :func:`arrival_estimate`, so a generous t_end costs no
+        memory). Tested about every 512 steps
         (every sample when samples are 64 or more steps apart).
     record_velocities : bool
         Record the velocities (else ``result.v`` is None).
@@ -338,45 +363,70 @@ class _AutoDuration:
         self.k = chain.exponent
         self.W = static_forces
         self.sensor_static = 0.5 * (static_forces[:-1] + static_forces[1:])
-        self.ref = 0.0  # largest dynamic sensor force so far
-        self.reached_end = False
+        self.ref = 0.0  # largest dynamic sensor force so far (with a wall)
+        self.dmax = None  # largest overlap of every contact so far (without one)
 
     def update(self, u_rows: np.ndarray) -> None:
         n1 = u_rows.shape[1]
         step = max(1, 2_000_000 // n1)
         for i in range(0, u_rows.shape[0], step):
-            F = contact_forces_numpy(u_rows[i : i + step], self.A, self.k)
+            blk = u_rows[i : i + step]
             if self.chain.wall:
+                F = contact_forces_numpy(blk, self.A, self.k)
                 s = 0.5 * (F[:, :-1] + F[:, 1:]) - self.sensor_static
                 self.ref = max(self.ref, float(np.max(s)))
-            else:
-                fd = F[:, :-1] - self.W[:-1]
-                self.reached_end |= bool(np.any(np.argmax(fd, axis=1) >= self.chain.n_beads - 1))
+            else:  # the largest overlap of every contact (cheap: no power)
+                d = np.max(blk[:, :-1] - blk[:, 1:], axis=0)
+                self.dmax = d if self.dmax is None else np.maximum(self.dmax, d)
+
+    def front(self, u_row: np.ndarray) -> int:
+        """Contact of the largest dynamic contact force in one sample (no wall)."""
+        F = contact_forces_numpy(u_row[None, :], self.A, self.k)[0, :-1] - self.W[:-1]
+        return int(np.argmax(F))
+
+    def end_peak_time(self, t: np.ndarray, u_last: np.ndarray, u_end: np.ndarray) -> float:
+        """t_E (s) or inf without a wall: the first local maximum of the dynamic force of
+        the last contact (beads n-1 and n) >= half its maximum, once that maximum exceeds
+        1 % of the largest dynamic contact force so far."""
+        c = self.chain.n_beads - 1
+        w = self.A[c] * np.maximum(u_last - u_end, 0.0) ** self.k - self.W[c]
+        ref = float(np.max(self.A[:-1] * np.maximum(self.dmax, 0.0) ** self.k - self.W[:-1]))
+        return _first_peak_time(t, w, ref)
 
     def wall_peak_time(self, t: np.ndarray, u_wall: np.ndarray) -> float:
         """t_W (s) or inf: first local maximum of the dynamic wall force >= half its max."""
         w = self.A[-1] * np.maximum(u_wall, 0.0) ** self.k - self.W[-1]
-        wmax = float(np.max(w))
-        if not wmax > 0.01 * self.ref:
-            return math.inf
-        i = np.nonzero(
-            (w >= 0.5 * wmax) & (w >= np.append(w[1:], -np.inf)) & (w > np.append(np.inf, w[:-1]))
-        )[0]
-        return float(t[i[0]]) if i.size else math.inf
+        return _first_peak_time(t, w, self.ref)
+
+
+def _first_peak_time(t: np.ndarray, w: np.ndarray, ref: float) -> float:
+    """Time of the first local maximum of ``w`` >= half its maximum (s), or inf if there
+    is none or the maximum is not above 1 % of ``ref``."""
+    wmax = float(np.max(w))
+    if not wmax > 0.01 * ref:
+        return math.inf
+    i = np.nonzero(
+        (w >= 0.5 * wmax) & (w >= np.append(w[1:], -np.inf)) & (w > np.append(np.inf, w[:-1]))
+    )[0]
+    return float(t[i[0]]) if i.size else math.inf
 
 
 def _record_bytes(rows: int, n1: int, record_velocities: bool) -> int:
     return rows * n1 * 8 * (2 if record_velocities else 1) + rows * 8
 
 
-def _check_record(rows, n1, record_velocities, max_record_bytes, every, dt):
+def _check_record(rows, n1, record_velocities, max_record_bytes, every, dt, why=None):
     need = _record_bytes(rows, n1, record_velocities)
     if need > max_record_bytes:
+        what = f"sample_interval={every * dt:.4g} s" if why is None else why + " with samples"
+        what += "" if why is None else f" every {every * dt:.4g} s"
         raise ValueError(
-            f"sample_interval={every * dt:.4g} s would record {rows} samples x {n1} "
+            f"{what} would record {rows} samples x {n1} "
             f"particles = {need / 1e9:.3g} GB (u{' and v' if record_velocities else ''}), above "
-            f"max_record_bytes={max_record_bytes:.3g}; use a larger sample_interval, "
-            "record_velocities=False, a shorter t_end or a larger max_record_bytes"
+            f"max_record_bytes={max_record_bytes:.3g}; use "
+            + ("an explicit t_end or stop_at_bead, " if why else "")
+            + "a larger sample_interval, record_velocities=False, a shorter t_end, "
+            "record_beads or a larger max_record_bytes"
         )
 
 
@@ -486,10 +536,17 @@ def _simulate_once(
     state = np.zeros(4, dtype=np.int64)
     signs_set = False
 
-    # With a stop condition the run usually ends long before n_samples: the record grows
-    # by doubling instead of being allocated for the whole (generous) t_end.
-    rows = n_samples + 1 if stop_at_bead is None else min(n_samples + 1, 1024)
-    _check_record(rows, n_rec, record_velocities, max_record_bytes, every, dt)
+    # With a stop condition the run usually ends long before n_samples: the record is
+    # allocated for twice the estimated arrival at the bead (it grows by doubling if the
+    # pulse is slower), not for the whole (generous) t_end; rows beyond the samples
+    # taken are never written, so they take no memory.
+    if stop_at_bead is None:
+        rows = n_samples + 1
+    else:
+        t_stop = 2.0 * arrival_estimate(chain, v0, stop_at_bead, kick)
+        rows = min(n_samples + 1, int(math.ceil(t_stop / (every * dt))) + 64)
+    why = f"the default duration t_end={t_end:.4g} s" if auto else None
+    _check_record(rows, n_rec, record_velocities, max_record_bytes, every, dt, why)
     out_u = np.empty((rows, n_rec))
     out_v = np.empty((rows, n_rec) if record_velocities else (0, n_rec))
     out_E = np.empty(rows)
@@ -543,7 +600,13 @@ def _simulate_once(
                 nb = min(block, n_samples - done)
                 if done + 1 + nb > out_u.shape[0]:  # grow the record
                     rows = min(n_samples + 1, max(2 * out_u.shape[0], done + 1 + nb))
-                    _check_record(rows, n_rec, record_velocities, max_record_bytes, every, dt)
+                    why = None
+                    if auto:
+                        why = (
+                            f"the default duration, extended to t_end={t_end:.4g} s "
+                            f"({'the wall force has not peaked' if chain.wall else 'the pulse has not reached the last bead'})"  # noqa: E501
+                        )
+                    _check_record(rows, n_rec, record_velocities, max_record_bytes, every, dt, why)
                     out_u = _grow(out_u, rows)
                     out_E = _grow(out_E, rows)
                     if record_velocities:
@@ -619,9 +682,18 @@ def _simulate_once(
                     break
                 t_end = max(2 * t_end, 1.3 * tw) if math.isfinite(tw) else 2 * t_end
             else:
-                if watch.reached_end or attempts >= 8:
+                te = watch.end_peak_time(
+                    np.arange(done + 1) * (every * dt),
+                    out_u[: done + 1, n - 1],
+                    out_u[: done + 1, n],
+                )
+                if (math.isfinite(te) and t_rec >= 1.2 * te) or attempts >= 8:
                     break
-                t_end *= 2
+                if math.isfinite(te):
+                    t_end = max(1.3 * te, 1.05 * t_end)
+                else:  # extrapolate the front's progress to the last contact, 25 % margin
+                    p = max(1, watch.front(out_u[done]))
+                    t_end = min(2 * t_end, max(1.2 * t_end, 1.25 * t_rec * (n - 1) / p))
             attempts += 1
             n_steps_max = max(1, int(math.ceil(t_end / dt - 1e-9)))
             # automatic sampling: the cap holds for the whole record (thin it by 2 and
@@ -669,8 +741,10 @@ def _simulate_once(
             bar.close()
     wall = time.perf_counter() - t0
     ns = done + 1
-    # a record grown (or thinned) beyond its samples is copied, releasing the rest
-    trim = (lambda x: x[:ns].copy()) if out_u.shape[0] > 1.25 * ns else (lambda x: x[:ns])
+    # a record thinned beyond its samples is copied, releasing the rest (the rows of a
+    # grown or generously allocated record beyond ``ns`` were never written)
+    copy = thinned > 0 and out_u.shape[0] > 1.25 * ns
+    trim = (lambda x: x[:ns].copy()) if copy else (lambda x: x[:ns])
     out_u = trim(out_u)
     out_v = trim(out_v) if record_velocities else None
     out_E = trim(out_E)
