@@ -165,3 +165,82 @@ def test_simulate_max_sensor_force_is_that_of_all_sensor_forces(which):
         res = simulate(ch, 1.0, kick="bead1", t_end=150.0, progress=False)
     assert res.u.shape[0] > 100
     assert _max_sensor_force(res) == float(np.max(res.sensor_forces()))
+
+
+def _simulate_json(capsys, *extra):
+    rc, out, err = run(
+        capsys,
+        "simulate",
+        "--materials",
+        "steel:ptfe",
+        "--cell",
+        "1:1",
+        "--beads",
+        "60",
+        "--velocity",
+        "1.37",
+        "--no-progress",
+        "--format",
+        "json",
+        *extra,
+    )
+    return rc, (json.loads(out) if rc == 0 else None), err
+
+
+def test_simulate_record_beads_measures_as_the_full_record(capsys):
+    """--record-beads: the sensors' measurements of a full record, no spatial profile."""
+    t_end = ["--t-end", "2.5e-3", "--sensors", "20,40"]  # the reflection included
+    rc, full, _ = _simulate_json(capsys, *t_end)
+    assert rc == 0
+    for rec in ("sensors", "20,30,40"):
+        rc, part, _ = _simulate_json(capsys, *t_end, "--record-beads", rec)
+        assert rc == 0
+        assert part["record_beads"] == ([20, 40] if rec == "sensors" else [20, 30, 40])
+        assert full["record_beads"] is None
+        for key in ("speed_m_per_s", "peak_force_N", "peak_time_s", "fwhm_time_s"):
+            assert part[key] == pytest.approx(full[key], rel=1e-12, abs=0), key
+        assert full["reflection_time_s"] > 0
+        assert part["reflection_time_s"] == pytest.approx(full["reflection_time_s"], rel=1e-12)
+        assert part["spatial_fwhm_beads"] is None and "spatial_fwhm_beads" in part["not_measured"]
+        assert full["spatial_fwhm_beads"] > 1.0
+
+
+@pytest.mark.parametrize(
+    "extra, message",
+    [
+        (["--record-beads", "20,40"], "--record-beads='20,40' needs --t-end"),
+        (
+            ["--t-end", "1e-3", "--record-beads", "0,20"],
+            "--record-beads='0,20' is not allowed; give beads in 1..60",
+        ),
+        (
+            ["--t-end", "1e-3", "--record-beads", "20,x"],
+            "--record-beads='20,x' is not allowed; give comma-separated",
+        ),
+        (
+            ["--t-end", "1e-3", "--record-beads", "20"],
+            "does not record the default sensors (n/3, 2n/3) 40; add them",
+        ),
+        (
+            ["--t-end", "1e-3", "--sensors", "10,30", "--record-beads", "10,20"],
+            "does not record --sensors 30",
+        ),
+        (
+            ["--t-end", "1e-3", "--record-beads", "sensors", "--stop-at-bead", "50"],
+            "not allowed with --stop-at-bead",
+        ),
+        (
+            ["--t-end", "1e-3", "--record-beads", "sensors", "--spacetime", "st.png"],
+            "not allowed with --spacetime",
+        ),
+        (
+            ["--t-end", "1e-3", "--record-beads", "sensors", "--plot-beads", "5"],
+            "does not record the --plot-beads 5",
+        ),
+    ],
+)
+def test_simulate_record_beads_refused(capsys, tmp_path, monkeypatch, extra, message):
+    monkeypatch.chdir(tmp_path)
+    rc, _, err = _simulate_json(capsys, *extra)
+    assert rc == 2
+    assert message in err and len(err.strip().splitlines()) == 1

@@ -136,6 +136,15 @@ def _configure(p: argparse.ArgumentParser) -> None:
         default=1e-6,
         help="warn if the relative energy drift exceeds this (default 1e-6)",
     )
+    r.add_argument(
+        "--record-beads",
+        default=None,
+        metavar="BEADS",
+        help="record only what the sensor forces of these beads need (comma-separated, "
+        "e.g. 13,24, or 'sensors' for the --sensors beads): memory O(n + samples x beads) "
+        "instead of O(n x samples), so long chains can be recorded every step; needs "
+        "--t-end, not with --stop-at-bead or --spacetime; the spatial FWHM is not measured",
+    )
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     o = p.add_argument_group("output")
     o.add_argument(
@@ -331,10 +340,10 @@ def _text_summary(chain, s, res) -> str:
             f"bead {j:<7d}: peak dynamic force {_fmt(f, unit=force)}, "
             f"temporal FWHM {_fmt(w, '.3f', ' beads')} ({chain.names[j]})"
         )
-    lines.append(
-        f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f', ' beads')} "
-        f"(at the peak time of bead {s.sensors[-1]})"
-    )
+    where = f"at the peak time of bead {s.sensors[-1]}"
+    if res.particles is not None:
+        where = "--record-beads: no profile recorded"
+    lines.append(f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f', ' beads')} ({where})")
     return "\n".join(lines)
 
 
@@ -365,7 +374,45 @@ def _sensors(args, chain) -> list[int] | None:
     return sensors
 
 
-def _estimate(args, chain, velocity, kick):
+def _record_beads(args, chain, sensors, plot_beads) -> list[int] | None:
+    """The beads of ``--record-beads`` (checked against the other options), or None."""
+    if args.record_beads is None:
+        return None
+    n = chain.n_beads
+    opt = f"--record-beads={args.record_beads!r}"
+    sens = sensors if sensors is not None else [max(1, n // 3), max(2, (2 * n) // 3)]
+    if args.record_beads.strip().lower() == "sensors":
+        beads = list(sens)
+    else:
+        beads = _int_list(args.record_beads, "--record-beads")
+        if any(not 1 <= j <= n for j in beads):
+            raise CLIError(f"{opt} is not allowed; give beads in 1..{n} (or 'sensors')")
+    if args.t_end is None:
+        raise CLIError(
+            f"{opt} needs --t-end: the default duration looks at every bead (give the "
+            "duration in s, e.g. that of a run without --record-beads)"
+        )
+    if args.stop_at_bead is not None:
+        raise CLIError(f"{opt} is not allowed with --stop-at-bead (its test looks at every bead)")
+    if args.spacetime:
+        raise CLIError(f"{opt} is not allowed with --spacetime (it draws every bead)")
+    missing = sorted(set(sens) - set(beads))
+    if missing:
+        what = "--sensors" if sensors is not None else "the default sensors (n/3, 2n/3)"
+        raise CLIError(
+            f"{opt} is not allowed: it does not record {what} "
+            f"{','.join(map(str, missing))}; add them (or use --record-beads sensors)"
+        )
+    missing = sorted(set(plot_beads or []) - set(beads))
+    if missing:
+        raise CLIError(
+            f"{opt} is not allowed: it does not record the --plot-beads "
+            f"{','.join(map(str, missing))}; add them"
+        )
+    return sorted(set(beads))
+
+
+def _estimate(args, chain, velocity, kick, recorded=None):
     """dt, estimated steps, bead-steps and memory of the run; refuses what cannot work."""
     from ..chain.simulate import (
         _MAX_RECORD,
@@ -398,15 +445,16 @@ def _estimate(args, chain, velocity, kick):
         t_end = t_ref
     n_steps = max(1.0, t_end / dt)
     particles = chain.n_beads + 1
+    rec = particles if recorded is None else recorded  # the columns of the record
     if not math.isfinite(n_steps * particles):
         n_steps = math.inf
         every = 1.0
     elif args.sample_interval is None:
-        every = max(1.0, math.ceil(n_steps / max(1, _MAX_RECORD // particles)))
+        every = max(1.0, math.ceil(n_steps / max(1, _MAX_RECORD // rec)))
     else:
         every = max(1.0, round(args.sample_interval / dt))
     samples = n_steps / every + 1
-    record = 2 * samples * particles * 8  # displacements and velocities
+    record = 2 * samples * rec * 8  # displacements and velocities
     memory = chain.n_beads * limits.BYTES_PER_BEAD + record * (1 + limits.POSTPROCESS_COPIES)
     limits.check_resources(
         n_steps * particles,
@@ -502,6 +550,7 @@ def _summary_dict(s, chain, res, args) -> dict:
         "exponent": chain.exponent,
         "units": chain.units,
     }
+    d["record_beads"] = res.parameters.get("record_beads")
     d["velocity_m_per_s"] = res.velocity  # key names say SI; units["system"] tells
     d["output"] = args.output
     return d
@@ -570,8 +619,14 @@ def run(args) -> int:
         )
     if kick == "striker" and not chain.has_striker:
         raise CLIError("--kick=striker is not allowed: the chain has no striker; use --kick bead1")
+    record_beads = _record_beads(args, chain, sensors, plot_beads)
+    recorded = None
+    if record_beads is not None:
+        from ..chain.record import sensor_particles
+
+        recorded = int(sensor_particles(record_beads, chain.n_beads).size)
     _hertz_range(chain, args.velocity, kick)
-    _estimate(args, chain, args.velocity, kick)
+    _estimate(args, chain, args.velocity, kick, recorded)
     _load_numba_without_scipy()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
@@ -586,6 +641,7 @@ def run(args) -> int:
             kick=kick,
             stop_at_bead=args.stop_at_bead,
             energy_tolerance=args.energy_tolerance,
+            record_beads=record_beads,
             progress=False if args.no_progress else None,
         )
     for w in caught:
