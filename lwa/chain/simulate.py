@@ -261,7 +261,7 @@ def simulate(
         is at the contact below bead ``stop_at_bead`` or further down
         (i.e. the pulse peak has reached that bead). The run still ends at
         ``t_end`` at the latest (default then: 50 x default_t_end; the record grows
-        as needed from twice :func:`arrival_estimate`, so a generous t_end costs no
+        as needed from twice ``arrival_estimate``, so a generous t_end costs no
         memory). Tested about every 512 steps
         (every sample when samples are 64 or more steps apart).
     record_velocities : bool

@@ -369,7 +369,7 @@ def spatial_fwhm(
 
     The pulses are only ~2 beads wide, so by default the profile is
     interpolated by a cubic spline (``interpolation="cubic"``: the not-a-knot spline
-    of :func:`lwa.measure.primitives.spline_pieces`, that of
+    of ``lwa.measure.primitives.spline_pieces``, that of
     ``scipy.interpolate.CubicSpline``; its maximum on the two bead intervals around the
     largest value, and the half-maximum crossings nearest to it, solved on its cubic
     pieces to round-off); ``"linear"`` uses straight lines between beads. NaN if the
