@@ -99,7 +99,17 @@ def fixed_cost(repeat: int) -> dict:
             continue  # top-level imports only (one space of indentation)
         tops.append((int(cum) / 1e6, name.strip()))
     tops.sort(reverse=True)
+    probe = (
+        "import contextlib, io, sys\nfrom lwa.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    main({sim_cmd[3:]!r})\n"
+        "print(' '.join(m for m in ('numba', 'scipy', 'sympy', 'matplotlib') if m in sys.modules))"
+    )
+    mods = subprocess.run(
+        [sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
     return {
+        "modules_loaded": mods,
         "numpy_s": statistics.median(t_np),
         "simulate_s": statistics.median(t_sim),
         "above_numpy_s": statistics.median(t_sim) - statistics.median(t_np),
@@ -259,13 +269,35 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
     np_step = best["np"] / steps
     np_ms_equal_dt = np_step * 1e-3 / dt
     # the rest of the lwa simulate path on the measured run: summarize() and the reach test
+    # (the largest sensor force, cached on the result: cleared before each timing), on the
+    # measured run (no velocities) and on the run lwa simulate makes (velocities recorded:
+    # the Hermite interpolants)
     from lwa.cli.simulate import _max_sensor_force
     from lwa.measure.sensors import summarize
 
-    post = {"summarize": math.inf, "reach": math.inf}
+    r_cli = simulate(ch, VELOCITY, t_end=t_end, progress=False)
+
+    def fresh(res, fn):
+        def run():
+            res.__dict__.pop("largest_sensor_force", None)
+            fn()
+
+        return run
+
+    post = {"summarize": math.inf, "reach": math.inf, "cli_summarize": math.inf}
+    post["cli_both"] = math.inf
     for _ in range(repeat):
-        post["summarize"] = min(post["summarize"], _best(lambda: summarize(r_def, SENSORS), 1))
-        post["reach"] = min(post["reach"], _best(lambda: _max_sensor_force(r_def), 1))
+        post["summarize"] = min(
+            post["summarize"], _best(fresh(r_def, lambda: summarize(r_def, SENSORS)), 1)
+        )
+        post["reach"] = min(post["reach"], _best(fresh(r_def, lambda: _max_sensor_force(r_def)), 1))
+        post["cli_summarize"] = min(
+            post["cli_summarize"], _best(fresh(r_cli, lambda: summarize(r_cli, SENSORS)), 1)
+        )
+        post["cli_both"] = min(
+            post["cli_both"],
+            _best(fresh(r_cli, lambda: (summarize(r_cli, SENSORS), _max_sensor_force(r_cli))), 1),
+        )
     out = {
         "cli_measurement_s": post,
         "dt_lwa_s": dt,
@@ -314,8 +346,18 @@ def _md(res) -> str:
     L.append(
         f"`lwa simulate --beads 10 --velocity 1`: {fc['simulate_s']:.2f} s, "
         f"`python -c 'import numpy'`: {fc['numpy_s']:.2f} s (medians of "
-        f"{len(fc['all_numpy_s'])}): **{fc['above_numpy_s']:.2f} s above numpy** "
-        "(target <= 0.6 s)."
+        f"{len(fc['all_numpy_s'])}, interleaved): **{fc['above_numpy_s']:.2f} s above numpy** "
+        "(target <= 0.6 s). All runs (s): lwa simulate "
+        + ", ".join(f"{x:.2f}" for x in fc["all_simulate_s"])
+        + "; numpy "
+        + ", ".join(f"{x:.2f}" for x in fc["all_numpy_s"])
+        + "."
+    )
+    L.append("")
+    L.append(
+        "Heavy modules loaded by that run: "
+        + (", ".join(fc["modules_loaded"]) or "none")
+        + " (neither SciPy nor SymPy: numba is loaded without its SciPy probes)."
     )
     L.append("")
     L.append("Largest top-level imports of that run (cumulative, s): ")
@@ -362,9 +404,11 @@ def _md(res) -> str:
     L.append(
         "Not in these costs: the rest of `lwa simulate` on the measured run, "
         f"`lwa.measure.sensors.summarize` {1e3 * cm['summarize']:.0f} ms and the reach test "
-        f"{1e3 * cm['reach']:.0f} ms, against {integ:.0f} ms of integration (both pass "
-        "over every bead of every sample: the spatial FWHM, the reflection time and the "
-        "largest sensor force)."
+        f"{1e3 * cm['reach']:.0f} ms (the largest sensor force over every bead and sample), "
+        f"against {integ:.0f} ms of integration; with the velocities recorded (as `lwa "
+        f"simulate` runs: Hermite interpolants) summarize {1e3 * cm['cli_summarize']:.0f} ms, "
+        f"summarize and the reach test together {1e3 * cm['cli_both']:.0f} ms "
+        f"(**{cm['cli_both'] / (integ / 1e3):.2f}x** the integration; target < 1)."
     )
     L.append("")
     L.append(f"Ratio numpy / lwa at equal dt: {a['ratio_equal_dt']:.1f}x.")
@@ -440,7 +484,7 @@ def main(argv=None) -> dict:
     p.add_argument("--markdown", default=os.path.join(HERE, "RESULTS_simulate.md"))
     args = p.parse_args(argv)
     res = {"machine_start": machine()}
-    res["fixed"] = fixed_cost(max(3, args.repeat))
+    res["fixed"] = fixed_cost(max(7, args.repeat))
     print(json.dumps(res["fixed"], indent=1), flush=True)
     res["accuracy"] = accuracy_and_cost(args.repeat)
     print(json.dumps(res["accuracy"], indent=1), flush=True)

@@ -371,10 +371,10 @@ class _AutoDuration:
         step = max(1, 2_000_000 // n1)
         for i in range(0, u_rows.shape[0], step):
             blk = u_rows[i : i + step]
-            if self.chain.wall:
-                F = contact_forces_numpy(blk, self.A, self.k)
-                s = 0.5 * (F[:, :-1] + F[:, 1:]) - self.sensor_static
-                self.ref = max(self.ref, float(np.max(s)))
+            if self.chain.wall:  # the same maximum as of the sensor-force matrix
+                from ..measure.sensors import largest_sensor_force_of
+
+                self.ref = max(self.ref, largest_sensor_force_of(blk, self.A, self.k, self.W))
             else:  # the largest overlap of every contact (cheap: no power)
                 d = np.max(blk[:, :-1] - blk[:, 1:], axis=0)
                 self.dmax = d if self.dmax is None else np.maximum(self.dmax, d)

@@ -94,6 +94,7 @@ __all__ = [
     "sensor_signal",
     "reflection_time",
     "largest_sensor_force",
+    "largest_sensor_force_of",
     "bead_peaks",
     "time_of_flight_speed",
     "temporal_fwhm",
@@ -222,11 +223,21 @@ def largest_sensor_force(result) -> float:
     if u is None or getattr(result, "particles", None) is not None:
         beads = getattr(result, "recorded_beads", range(1, n + 1))
         return max(float(np.max(result.sensor_force(int(j)))) for j in beads)
-    A = np.asarray(result.chain.stiffness, float)
-    k = float(result.chain.exponent)
     W = result.static.forces
+    return largest_sensor_force_of(u, result.chain.stiffness, result.chain.exponent, W)
+
+
+def largest_sensor_force_of(u: np.ndarray, A: np.ndarray, k: float, W: np.ndarray) -> float:
+    """Largest dynamic sensor force (N) of samples ``u`` (n_s, n+1) of a whole chain.
+
+    As :func:`largest_sensor_force`, from the arrays: contact stiffnesses ``A`` (n+1,;
+    ``A[n]`` the wall, 0 without one), exponent ``k``, static contact forces ``W``.
+    """
+    A = np.asarray(A, float)
+    k = float(k)
     s0 = 0.5 * (W[:-1] + W[1:])  # static sensor force of beads 1..n
     ns, n1 = u.shape
+    n = n1 - 1
     rows = max(1, min(ns, 1_000_000 // n1))
     buf = np.empty((rows, n1))
 
@@ -247,7 +258,8 @@ def largest_sensor_force(result) -> float:
     upper = 0.5 * (fmax[:-1] + fmax[1:]) - s0  # bound on the sensor force of each bead
     # (2) the exact sensor forces of the beads with the largest bounds: the best so far
     top = np.argsort(upper)[-8:] + 1
-    best = max(float(np.max(result.sensor_force(int(j)))) for j in top)
+    every = np.arange(ns)
+    best = max(float(np.max(_sensor_exact(u, A, k, s0, every, int(j)))) for j in top)
     # (3) the rest: only where both overlaps of a bead can still give more than ``best``
     need = upper > best
     need[top - 1] = False
