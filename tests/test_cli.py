@@ -244,3 +244,17 @@ def test_simulate_record_beads_refused(capsys, tmp_path, monkeypatch, extra, mes
     rc, _, err = _simulate_json(capsys, *extra)
     assert rc == 2
     assert message in err and len(err.strip().splitlines()) == 1
+
+
+def test_simulate_record_beads_memory_estimate_and_output(capsys, tmp_path):
+    """The memory check counts the recorded columns only; -o saves the partial record."""
+    from lwa.chain.io import load_result
+
+    limit = ["--t-end", "1.5e-3", "--max-memory", "0.01"]  # the full record: ~17 MB
+    rc, _, err = _simulate_json(capsys, *limit)
+    assert rc == 2 and "--max-memory=0.01" in err
+    path = str(tmp_path / "run.npz")
+    rc, part, _ = _simulate_json(capsys, *limit, "--record-beads", "sensors", "-o", path)
+    assert rc == 0 and part["output"] == path
+    r = load_result(path)
+    assert r.particles.tolist() == [18, 19, 20, 21, 22, 38, 39, 40, 41, 42, 59, 60]
