@@ -136,6 +136,15 @@ def _configure(p: argparse.ArgumentParser) -> None:
         default=1e-6,
         help="warn if the relative energy drift exceeds this (default 1e-6)",
     )
+    r.add_argument(
+        "--record-beads",
+        default=None,
+        metavar="BEADS",
+        help="record only what the sensor forces of these beads need (comma-separated, "
+        "e.g. 13,24, or 'sensors' for the --sensors beads): memory O(n + samples x beads) "
+        "instead of O(n x samples), so long chains can be recorded every step; needs "
+        "--t-end, not with --stop-at-bead or --spacetime; the spatial FWHM is not measured",
+    )
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     o = p.add_argument_group("output")
     o.add_argument(
@@ -331,10 +340,10 @@ def _text_summary(chain, s, res) -> str:
             f"bead {j:<7d}: peak dynamic force {_fmt(f, unit=force)}, "
             f"temporal FWHM {_fmt(w, '.3f', ' beads')} ({chain.names[j]})"
         )
-    lines.append(
-        f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f', ' beads')} "
-        f"(at the peak time of bead {s.sensors[-1]})"
-    )
+    where = f"at the peak time of bead {s.sensors[-1]}"
+    if res.particles is not None:
+        where = "--record-beads: no profile recorded"
+    lines.append(f"spatial FWHM: {_fmt(s.spatial_fwhm_beads, '.3f', ' beads')} ({where})")
     return "\n".join(lines)
 
 
@@ -365,7 +374,45 @@ def _sensors(args, chain) -> list[int] | None:
     return sensors
 
 
-def _estimate(args, chain, velocity, kick):
+def _record_beads(args, chain, sensors, plot_beads) -> list[int] | None:
+    """The beads of ``--record-beads`` (checked against the other options), or None."""
+    if args.record_beads is None:
+        return None
+    n = chain.n_beads
+    opt = f"--record-beads={args.record_beads!r}"
+    sens = sensors if sensors is not None else [max(1, n // 3), max(2, (2 * n) // 3)]
+    if args.record_beads.strip().lower() == "sensors":
+        beads = list(sens)
+    else:
+        beads = _int_list(args.record_beads, "--record-beads")
+        if any(not 1 <= j <= n for j in beads):
+            raise CLIError(f"{opt} is not allowed; give beads in 1..{n} (or 'sensors')")
+    if args.t_end is None:
+        raise CLIError(
+            f"{opt} needs --t-end: the default duration looks at every bead (give the "
+            "duration in s, e.g. that of a run without --record-beads)"
+        )
+    if args.stop_at_bead is not None:
+        raise CLIError(f"{opt} is not allowed with --stop-at-bead (its test looks at every bead)")
+    if args.spacetime:
+        raise CLIError(f"{opt} is not allowed with --spacetime (it draws every bead)")
+    missing = sorted(set(sens) - set(beads))
+    if missing:
+        what = "--sensors" if sensors is not None else "the default sensors (n/3, 2n/3)"
+        raise CLIError(
+            f"{opt} is not allowed: it does not record {what} "
+            f"{','.join(map(str, missing))}; add them (or use --record-beads sensors)"
+        )
+    missing = sorted(set(plot_beads or []) - set(beads))
+    if missing:
+        raise CLIError(
+            f"{opt} is not allowed: it does not record the --plot-beads "
+            f"{','.join(map(str, missing))}; add them"
+        )
+    return sorted(set(beads))
+
+
+def _estimate(args, chain, velocity, kick, recorded=None):
     """dt, estimated steps, bead-steps and memory of the run; refuses what cannot work."""
     from ..chain.simulate import (
         _MAX_RECORD,
@@ -398,15 +445,16 @@ def _estimate(args, chain, velocity, kick):
         t_end = t_ref
     n_steps = max(1.0, t_end / dt)
     particles = chain.n_beads + 1
+    rec = particles if recorded is None else recorded  # the columns of the record
     if not math.isfinite(n_steps * particles):
         n_steps = math.inf
         every = 1.0
     elif args.sample_interval is None:
-        every = max(1.0, math.ceil(n_steps / max(1, _MAX_RECORD // particles)))
+        every = max(1.0, math.ceil(n_steps / max(1, _MAX_RECORD // rec)))
     else:
         every = max(1.0, round(args.sample_interval / dt))
     samples = n_steps / every + 1
-    record = 2 * samples * particles * 8  # displacements and velocities
+    record = 2 * samples * rec * 8  # displacements and velocities
     memory = chain.n_beads * limits.BYTES_PER_BEAD + record * (1 + limits.POSTPROCESS_COPIES)
     limits.check_resources(
         n_steps * particles,
@@ -448,22 +496,9 @@ def _hertz_range(chain, velocity, kick) -> None:
 
 def _max_sensor_force(res) -> float:
     """Largest dynamic sensor force of any bead over the record (N): the maximum of
-    ``res.sensor_forces()``, computed on blocks of samples (the same values, without the
-    samples x beads matrix and its thousand per-bead passes)."""
-    import numpy as np
-
-    from ..chain.statics import contact_forces_numpy
-
-    ch = res.chain
-    static = res.static.forces
-    s0 = 0.5 * (static[:-1] + static[1:])
-    n1 = res.u.shape[1]
-    rows = max(1, 2_000_000 // n1)
-    best = -np.inf
-    for i in range(0, res.u.shape[0], rows):
-        F = contact_forces_numpy(res.u[i : i + rows], ch.stiffness, ch.exponent, ch.wall)
-        best = max(best, float(np.max(0.5 * (F[:, :-1] + F[:, 1:]) - s0)))
-    return best
+    ``res.sensor_forces()`` (:attr:`lwa.chain.SimulationResult.largest_sensor_force`,
+    shared with the reflection cut-off of :func:`lwa.measure.sensors.summarize`)."""
+    return res.largest_sensor_force
 
 
 def _not_reached(res, s) -> str | None:
@@ -515,9 +550,40 @@ def _summary_dict(s, chain, res, args) -> dict:
         "exponent": chain.exponent,
         "units": chain.units,
     }
+    d["record_beads"] = res.parameters.get("record_beads")
     d["velocity_m_per_s"] = res.velocity  # key names say SI; units["system"] tells
     d["output"] = args.output
     return d
+
+
+#: SciPy modules numba imports only to probe for it (see _load_numba_without_scipy).
+_SCIPY_PROBES = ("scipy", "scipy.linalg.cython_blas")
+
+
+def _load_numba_without_scipy() -> None:
+    """Import numba and its CPU target's array functions without SciPy (~0.25 s).
+
+    ``import numba`` imports ``scipy`` only to check its version, and
+    ``numba.np.arraymath`` (loaded with the CPU target, before any compiled function,
+    cached or not, can run) imports ``scipy.linalg.cython_blas`` only to set a flag that
+    makes ``np.convolve`` / ``np.correlate`` in compiled code use BLAS (its
+    ``_HAVE_BLAS``): none of lwa's kernels calls them. Both imports see SciPy as
+    absent while numba loads; afterwards SciPy imports normally (``np.dot`` and
+    ``np.linalg`` in compiled code import their BLAS when compiled). Only in the
+    ``lwa simulate`` process, which runs lwa's kernels alone; nothing to do if numba or
+    SciPy is already loaded.
+    """
+    if "numba" in sys.modules or any(name in sys.modules for name in _SCIPY_PROBES):
+        return
+    for name in _SCIPY_PROBES:
+        sys.modules[name] = None  # an import of it raises ImportError
+    try:
+        import numba  # noqa: F401
+        import numba.np.arraymath  # noqa: F401
+    finally:
+        for name in _SCIPY_PROBES:
+            if sys.modules.get(name, 0) is None:
+                del sys.modules[name]
 
 
 def run(args) -> int:
@@ -553,8 +619,15 @@ def run(args) -> int:
         )
     if kick == "striker" and not chain.has_striker:
         raise CLIError("--kick=striker is not allowed: the chain has no striker; use --kick bead1")
+    record_beads = _record_beads(args, chain, sensors, plot_beads)
+    recorded = None
+    if record_beads is not None:
+        from ..chain.record import sensor_particles
+
+        recorded = int(sensor_particles(record_beads, chain.n_beads).size)
     _hertz_range(chain, args.velocity, kick)
-    _estimate(args, chain, args.velocity, kick)
+    _estimate(args, chain, args.velocity, kick, recorded)
+    _load_numba_without_scipy()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
         res = simulate(
@@ -568,6 +641,7 @@ def run(args) -> int:
             kick=kick,
             stop_at_bead=args.stop_at_bead,
             energy_tolerance=args.energy_tolerance,
+            record_beads=record_beads,
             progress=False if args.no_progress else None,
         )
     for w in caught:

@@ -67,7 +67,18 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .primitives import fwhm, level_bracket, refine_peak, time_of_flight
+from .primitives import (
+    cubic_max,
+    cubic_root,
+    fwhm,
+    level_bracket,
+    refine_peak,
+    spline_pieces,
+    time_of_flight,
+)
+
+#: Knots of the spatial profile kept beyond its half-maximum crossings (spatial_fwhm).
+_SPLINE_MARGIN = 24
 
 #: Interpolants between samples (module docstring): "auto" = "hermite" when the
 #: velocities were recorded, else "samples".
@@ -82,6 +93,8 @@ __all__ = [
     "first_peak",
     "sensor_signal",
     "reflection_time",
+    "largest_sensor_force",
+    "largest_sensor_force_of",
     "bead_peaks",
     "time_of_flight_speed",
     "temporal_fwhm",
@@ -186,34 +199,99 @@ def reflection_time(result) -> float:
     if not ch.wall:
         return math.inf
     wall = result.wall_force - result.static.forces[-1]
-    ref = _largest_sensor_force(result)
+    ref = getattr(result, "largest_sensor_force", None)
+    ref = largest_sensor_force(result) if ref is None else ref
     if not np.max(wall) > 0.01 * ref:
         return math.inf
     return first_peak(result.t, wall, fraction=0.5).time
 
 
-def _largest_sensor_force(result) -> float:
-    """Largest dynamic sensor force over the beads and samples (N), in blocks of beads
-    (memory O(n_s) per block, not O(n_s n)); over the recorded beads for a record of some
-    particles only (``simulate(record_beads=...)``)."""
+def largest_sensor_force(result) -> float:
+    """Largest dynamic sensor force of any bead over the record (N).
+
+    The maximum of ``result.sensor_forces()`` (over the recorded beads for a record of
+    some particles, ``simulate(record_beads=...)``), the same number, found without the
+    samples x beads matrix of forces: the largest overlap of every contact over the
+    samples gives, for bead j, the bound ``(F_{j-1}^max + F_j^max) / 2`` on its sensor
+    force and, at the samples where they occur, exact values; the force is then
+    evaluated only where both contacts' overlaps can still reach the best value found
+    (a few samples per bead for a pulse). Memory O(n_s) per block of beads; cached on a
+    :class:`lwa.chain.SimulationResult` as its ``largest_sensor_force``.
+    """
     n = result.chain.n_beads
     u = getattr(result, "u", None)
     if u is None or getattr(result, "particles", None) is not None:
         beads = getattr(result, "recorded_beads", range(1, n + 1))
         return max(float(np.max(result.sensor_force(int(j)))) for j in beads)
-    A, k = result.chain.stiffness, result.chain.exponent
     W = result.static.forces
-    step = max(1, 2_000_000 // max(u.shape[0], 1))
-    best = -math.inf
-    for lo in range(0, n, step):  # contacts lo .. hi: the sensors of beads lo+1 .. hi
-        hi = min(n, lo + step)
-        lower = u[:, lo + 1 : hi + 2]
-        if hi + 1 > n:  # the wall
-            lower = np.concatenate([lower, np.zeros((u.shape[0], 1))], axis=1)
-        F = A[lo : hi + 1] * np.maximum(u[:, lo : hi + 1] - lower, 0.0) ** k
-        fm = 0.5 * (F[:, :-1] + F[:, 1:]) - 0.5 * (W[lo:hi] + W[lo + 1 : hi + 1])
-        best = max(best, float(np.max(fm)))
+    return largest_sensor_force_of(u, result.chain.stiffness, result.chain.exponent, W)
+
+
+def largest_sensor_force_of(u: np.ndarray, A: np.ndarray, k: float, W: np.ndarray) -> float:
+    """Largest dynamic sensor force (N) of samples ``u`` (n_s, n+1) of a whole chain.
+
+    As :func:`largest_sensor_force`, from the arrays: contact stiffnesses ``A`` (n+1,;
+    ``A[n]`` the wall, 0 without one), exponent ``k``, static contact forces ``W``.
+    """
+    A = np.asarray(A, float)
+    k = float(k)
+    s0 = 0.5 * (W[:-1] + W[1:])  # static sensor force of beads 1..n
+    ns, n1 = u.shape
+    n = n1 - 1
+    rows = max(1, min(ns, 1_000_000 // n1))
+    buf = np.empty((rows, n1))
+
+    def overlaps(lo, c0=0, c1=n1):  # u_c - u_{c+1}, contacts c0..c1-1 (u_{n+1} = 0: wall)
+        blk = u[lo : lo + rows]
+        d = buf[: blk.shape[0], : c1 - c0]
+        hi = min(c1, n1 - 1)
+        np.subtract(blk[:, c0:hi], blk[:, c0 + 1 : hi + 1], out=d[:, : hi - c0])
+        if c1 == n1:
+            d[:, -1] = blk[:, -1]
+        return d
+
+    # (1) the largest overlap of every contact over the samples: a bound per bead
+    dmax = np.full(n1, -np.inf)
+    for lo in range(0, ns, rows):
+        np.maximum(dmax, np.max(overlaps(lo), axis=0), out=dmax)
+    fmax = A * np.maximum(dmax, 0.0) ** k  # the largest force of every contact
+    upper = 0.5 * (fmax[:-1] + fmax[1:]) - s0  # bound on the sensor force of each bead
+    # (2) the exact sensor forces of the beads with the largest bounds: the best so far
+    top = np.argsort(upper)[-8:] + 1
+    every = np.arange(ns)
+    best = max(float(np.max(_sensor_exact(u, A, k, s0, every, int(j)))) for j in top)
+    # (3) the rest: only where both overlaps of a bead can still give more than ``best``
+    need = upper > best
+    need[top - 1] = False
+    if not np.any(need):
+        return best
+    with np.errstate(divide="ignore", invalid="ignore"):
+        th_lo = _overlap_threshold(2.0 * (best + s0) - fmax[1:], A[:-1], k)
+        th_hi = _overlap_threshold(2.0 * (best + s0) - fmax[:-1], A[1:], k)
+    th_lo[~need] = np.inf
+    j0, j1 = int(np.argmax(need)), n - int(np.argmax(need[::-1]))  # beads j0+1 .. j1
+    for lo in range(0, ns, rows):
+        d = overlaps(lo, j0, j1 + 1)  # contacts j0 .. j1
+        r, c = np.nonzero((d[:, :-1] >= th_lo[j0:j1]) & (d[:, 1:] >= th_hi[j0:j1]))
+        if r.size:
+            j = j0 + c + 1
+            best = max(best, float(np.max(_sensor_exact(u, A, k, s0, lo + r, j))))
     return best
+
+
+def _overlap_threshold(force, A, k):
+    """Overlap at which ``A delta^k`` reaches ``force`` (-inf where any overlap does,
+    +inf where none does: ``A = 0``)."""
+    out = np.where(force > 0, (np.maximum(force, 0.0) / A) ** (1.0 / k), -np.inf)
+    return np.where((A > 0) | ~(force > 0), out, np.inf)
+
+
+def _sensor_exact(u, A, k, s0, r, j):
+    """Dynamic sensor force of beads ``j`` at samples ``r`` (N), as ``sensor_force``."""
+    lower = np.where(j < u.shape[1] - 1, u[r, np.minimum(j + 1, u.shape[1] - 1)], 0.0)
+    d_lo = np.maximum(u[r, j - 1] - u[r, j], 0.0)
+    d_hi = np.maximum(u[r, j] - lower, 0.0)
+    return 0.5 * (A[j - 1] * d_lo**k + A[j] * d_hi**k) - s0[j - 1]
 
 
 def bead_peaks(
@@ -302,9 +380,12 @@ def spatial_fwhm(
     """FWHM of a spatial profile around its largest value, in units of x (default: index).
 
     The pulses are only ~2 beads wide, so by default the profile is
-    interpolated by a cubic spline (``interpolation="cubic"``; the maximum and
-    the half-maximum crossings nearest to it are found on the spline);
-    ``"linear"`` uses straight lines between beads.
+    interpolated by a cubic spline (``interpolation="cubic"``: the not-a-knot spline
+    of ``lwa.measure.primitives.spline_pieces``, that of
+    ``scipy.interpolate.CubicSpline``; its maximum on the two bead intervals around the
+    largest value, and the half-maximum crossings nearest to it, solved on its cubic
+    pieces to round-off); ``"linear"`` uses straight lines between beads. NaN if the
+    profile does not fall below half the maximum on both sides.
 
     Examples
     --------
@@ -322,24 +403,42 @@ def spatial_fwhm(
         return fwhm(x, y, i, ymax)
     if interpolation != "cubic":
         raise ValueError(f"interpolation={interpolation!r} is not allowed; use cubic or linear")
-    from scipy.interpolate import CubicSpline
-    from scipy.optimize import brentq, minimize_scalar
-
-    cs = CubicSpline(x, y)
-    lo_b, hi_b = x[max(i - 1, 0)], x[min(i + 1, y.size - 1)]
-    opt = minimize_scalar(
-        lambda z: -cs(z), bounds=(lo_b, hi_b), method="bounded", options={"xatol": 1e-10}
-    )
-    xm, ymax = float(opt.x), float(-opt.fun)
-    half = 0.5 * ymax
-    br = level_bracket(y, i, half)
-    if br is None:
-        return math.nan
-    lo, hi = br
-    f = lambda z: float(cs(z)) - half  # noqa: E731
-    xl = brentq(f, x[lo], min(max(x[lo + 1], x[lo]), xm) if x[lo + 1] < xm else xm, xtol=1e-12)
-    xr = brentq(f, max(x[hi - 1], xm), x[hi], xtol=1e-12)
-    return xr - xl
+    if y.size < 2 or x.shape != y.shape:
+        raise ValueError(f"profile: need two or more values matching x (got {y.size} and {x.size})")
+    # The not-a-knot spline of the whole profile, evaluated on a window of knots around
+    # the peak: the window's own not-a-knot ends change the spline inside it by a factor
+    # (2 - sqrt 3)^m ~ 0.27^m at m knots from them, so with _SPLINE_MARGIN knots beyond
+    # the half-maximum crossings the result is that of the whole profile to ~1e-13 of
+    # the pulse (tests: against scipy.interpolate.CubicSpline on the whole profile).
+    n = y.size
+    w_lo, w_hi = max(0, i - 2 * _SPLINE_MARGIN), min(n - 1, i + 2 * _SPLINE_MARGIN)
+    while True:
+        xs = x[w_lo : w_hi + 1]
+        c = spline_pieces(xs, y[w_lo : w_hi + 1])
+        h = np.diff(xs)
+        best = None  # the spline's maximum on [x[i-1], x[i+1]]: pieces i-1 and i
+        for piece in (i - 1, i):
+            q = piece - w_lo
+            if 0 <= q < c.shape[1]:
+                sm, vm = cubic_max(c[:, q : q + 1], 0.0, 0.0, 1.0)
+                if best is None or vm[0] > best[0]:
+                    best = (float(vm[0]), float(xs[q] + sm[0] * h[q]))
+        ymax, xm = best
+        half = 0.5 * ymax
+        br = level_bracket(y, i, half)
+        if br is None:
+            return math.nan
+        lo, hi = br
+        need_lo, need_hi = max(0, lo - _SPLINE_MARGIN), min(n - 1, hi + _SPLINE_MARGIN)
+        if need_lo >= w_lo and need_hi <= w_hi:
+            break
+        w_lo, w_hi = min(w_lo, need_lo), max(w_hi, need_hi)
+    # the crossings nearest to the maximum: the last one on piece lo left of xm, the
+    # first one on piece hi - 1 right of it
+    ql, qr = lo - w_lo, hi - 1 - w_lo
+    sl = cubic_root(c[:, ql : ql + 1], half, 0.0, min(1.0, (xm - xs[ql]) / h[ql]), last=True)
+    sr = cubic_root(c[:, qr : qr + 1], half, max(0.0, (xm - xs[qr]) / h[qr]), 1.0)
+    return float((xs[qr] + sr[0] * h[qr]) - (xs[ql] + sl[0] * h[ql]))
 
 
 def spatial_fwhm_at(result, time: float, *, interpolant: str = "auto") -> float:
