@@ -51,7 +51,15 @@ import numpy as np
 from ..validate import check_count, check_k, check_positive
 from ._threads import single_thread
 
-__all__ = ["DimerWave", "dimer_wave", "antiresonances", "decay_rate", "Antiresonance"]
+__all__ = [
+    "DimerWave",
+    "dimer_wave",
+    "antiresonances",
+    "decay_rate",
+    "Antiresonance",
+    "cache_key",
+    "SOLVER_VERSION",
+]
 
 
 #: Grids (domain in D, points) of the Fourier search; the best one at the start is used
@@ -179,16 +187,125 @@ def _peak_and_fwhm(x, y):
     return B, xp, float(xr - xl)
 
 
+#: Version of the dimer solver and of its disk-cache entries (part of :func:`cache_key`;
+#: bump on any change of what a solve returns).
+SOLVER_VERSION = "dimer-lm-2"
+
+_FIELDS = (
+    "k",
+    "epsilon",
+    "residual",
+    "tail_amplitude",
+    "peak_strain",
+    "fwhm_strain",
+    "fwhm_force",
+    "amplitude_constant",
+    "length",
+    "n",
+    "iterations",
+)
+
+
+def cache_key(k: float, eps: float, length: float, n: int, iterations: int) -> str:
+    """Hex digest of one cold-start solve (the key of its disk-cache entry).
+
+    The exact inputs (``repr`` of the floats, so two ratios that differ in the last bit
+    have different entries), :data:`SOLVER_VERSION` and the package version.
+
+    Examples
+    --------
+    >>> cache_key(1.5, 0.5, 40.0, 256, 80) == cache_key(1.5, 0.5, 32.0, 256, 80)
+    False
+    """
+    import hashlib
+
+    from .. import __version__
+
+    text = repr(
+        ("dimer wave", float(k), float(eps), float(length), int(n), int(iterations))
+        + (SOLVER_VERSION, __version__)
+    )
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def _from_entry(entry, key_fields) -> DimerWave | None:
+    """The wave of a disk-cache entry, or None when it is not one of ``key_fields``."""
+    try:
+        d = {f: entry[f] for f in _FIELDS}
+        if (d["k"], d["epsilon"], d["length"], d["n"]) != key_fields:
+            return None
+        x = np.asarray(entry["xi"], dtype=float)
+        s = np.asarray(entry["strain"], dtype=float)
+        if x.shape != (d["n"],) or s.shape != (d["n"],):
+            return None
+    except (KeyError, TypeError, ValueError):
+        return None
+    x.setflags(write=False)
+    s.setflags(write=False)
+    return DimerWave(**d, xi=x, strain=s)
+
+
 @lru_cache(maxsize=64)
 def _dimer_wave(k, eps, length, n, iterations):
+    """One cold-start solve, through the disk cache of :mod:`lwa.symbolic.cell_cache`'s
+    directory (``LWA_CACHE_DIR``; ``LWA_NO_CACHE=1`` turns it off)."""
+    from ..symbolic import cell_cache
+
+    use_cache = cell_cache.enabled()
+    if use_cache:
+        digest = cache_key(k, eps, length, n, iterations)
+        entry = cell_cache.load_json(digest)
+        if entry is not None:
+            w = _from_entry(entry, (float(k), float(eps), float(length), int(n)))
+            if w is not None:
+                return w
     with single_thread():
-        return _dimer_wave_inner(k, eps, length, n, iterations)
+        w = _dimer_wave_inner(k, eps, length, n, iterations)
+    if use_cache:
+        cell_cache.store_json(digest, w.to_dict(profile=True))
+    return w
+
+
+@lru_cache(maxsize=8)
+def _normal_operators(eps, length, n):
+    """:func:`_operators` and the products the normal equations need, read-only.
+
+    With ``M = c^2 D2 - A diag(F'(s))`` (the Jacobian's block in the grid values),
+    ``M^T M = c^4 P - c^2 (Q diag(F') + diag(F') Q^T) + diag(F') R diag(F')`` with
+    ``P = D2^T D2``, ``Q = D2^T A``, ``R = A^T A`` fixed on the grid: each
+    Levenberg-Marquardt step assembles ``J^T J`` in O(n^2) instead of O(n^3).
+    """
+    x, D2, A = _operators(eps, length, n)
+    P, Q, R = D2.T @ D2, D2.T @ A, A.T @ A
+    out = (x, D2, A, D2.T.copy(), A.T.copy(), P, Q, R)
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
+def _damped_solve(H, lam, g):
+    """``(H + lam diag(H)) d = -g`` (H symmetric positive semi-definite): Cholesky, LU
+    where the damped matrix is not numerically positive definite."""
+    from scipy.linalg import LinAlgError, cho_factor, cho_solve
+
+    def damped():
+        Hd = H.copy()
+        i = np.arange(H.shape[0])
+        Hd[i, i] *= 1.0 + lam
+        return Hd
+
+    try:
+        c = cho_factor(damped(), overwrite_a=True, check_finite=False)
+        return cho_solve(c, -g, check_finite=False)
+    except LinAlgError:
+        return np.linalg.solve(damped(), -g)
 
 
 def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
+    from ._kernels import assemble_normal
     from .monomer import monomer_wave
 
-    x, D2, A = _operators(eps, length, n)
+    x, D2, A, D2T, AT, P, Q, R = _normal_operators(eps, length, n)
     edge = (np.abs(x) > 0.5 * length - 3.0).astype(float)
     if guess is None:  # the monomer wave at the speed of the mean mass
         s0 = monomer_wave(k, convergence=False).profile(x) * ((1 + eps) / 2) ** (1 / (k - 1))
@@ -196,21 +313,25 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
         s0 = np.array(guess, dtype=float)
     nrm = float(s0 @ s0)
     sq = math.sqrt(nrm)
+    u = s0 / sq
 
     def fun(z):
         s, c2 = z[:-1], z[-1]
         G = np.maximum(s, 0.0) ** k
         return np.concatenate([c2 * (D2 @ s) - A @ G, edge * s, [(s0 @ s - nrm) / sq]])
 
-    def jac(z):
+    def normal(z, E):
+        # J^T J and J^T E of the least-squares system fun (rows: equation, edge, norm)
         s, c2 = z[:-1], z[-1]
         dG = k * np.maximum(s, 0.0) ** (k - 1)
-        J = np.zeros((2 * n + 1, n + 1))
-        J[:n, :n] = c2 * D2 - A * dG[None, :]
-        J[:n, n] = D2 @ s
-        J[n + np.arange(n), np.arange(n)] = edge
-        J[2 * n, :n] = s0 / sq
-        return J
+        b = D2 @ s
+        Mb = c2 * (D2T @ b) - dG * (AT @ b)
+        H = assemble_normal(P, Q, R, u, edge, dG, float(c2), Mb, float(b @ b))
+        E1 = E[:n]
+        g = np.empty(n + 1)
+        g[:n] = c2 * (D2T @ E1) - dG * (AT @ E1) + edge * E[n : 2 * n] + u * E[2 * n]
+        g[n] = b @ E1
+        return H, g
 
     z = np.append(s0, 1.0)
     E = fun(z)
@@ -218,12 +339,10 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
     lam = 1e-4
     it = 0
     for it in range(1, iterations + 1):  # noqa: B007
-        J = jac(z)
-        JTJ = J.T @ J
-        g = J.T @ E
+        H, g = normal(z, E)
         fn = f0
         while lam < 1e10:
-            d = np.linalg.solve(JTJ + lam * np.diag(np.diag(JTJ)), -g)
+            d = _damped_solve(H, lam, g)
             En = fun(z + d)
             fn = float(En @ En)
             if fn < f0:
