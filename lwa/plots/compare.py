@@ -24,11 +24,13 @@ from __future__ import annotations
 
 import os
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
 from ..cell import Cell
 from ..models import get_model
+from ..models.base import Model
 from ..models.longwave import cos_arch
 
 __all__ = [
@@ -40,9 +42,13 @@ __all__ = [
     "plot_profile",
     "model_colour",
     "save_all",
+    "draw",
+    "FIGURES",
+    "LAYOUTS",
 ]
 
 STYLES = {"heavy": "-", "light": "--"}
+_QUANTITIES = ("fwhm_strain", "fwhm_force", "width", "amplitude_constant")
 _LAB = {"heavy": "m1 = heavy", "light": "m1 = light"}
 _YLABELS = {
     "fwhm_strain": "FWHM of the strain  [D]",
@@ -115,7 +121,7 @@ def theory_curves(sw, quantity: str, grid=None) -> tuple[np.ndarray, dict]:
     ``"amplitude_constant"``. Returns ``(grid, {(labelling, model): values})``, NaN
     wherever the model has no pulse (:meth:`lwa.models.Model.curve`).
     """
-    if quantity not in ("fwhm_strain", "fwhm_force", "width", "amplitude_constant"):
+    if quantity not in _QUANTITIES:
         raise ValueError(
             f"quantity={quantity!r} is not allowed; use fwhm_strain, "
             "fwhm_force, width or amplitude_constant"
@@ -125,8 +131,26 @@ def theory_curves(sw, quantity: str, grid=None) -> tuple[np.ndarray, dict]:
     for lab in sw.labellings:
         ot = _theory_on(grid, lab)
         for name in sw.models:
-            out[(lab, name)] = get_model(name).curve(quantity, ot, sw.k)
+            m = get_model(name)
+            if type(m).curve is Model.curve:  # the loop over predict: every quantity at once
+                out[(lab, name)] = _predicted(m, float(sw.k), ot.tobytes())[quantity].copy()
+            else:
+                out[(lab, name)] = m.curve(quantity, ot, sw.k)
     return grid, out
+
+
+@lru_cache(maxsize=16)
+def _predicted(m, k: float, omega: bytes) -> dict:
+    """``{quantity: values}`` of :meth:`Model.curve`'s default (one :meth:`Model.predict`
+    per ratio) for every quantity of :func:`theory_curves` (read-only arrays)."""
+    om = np.frombuffer(omega, dtype=float)
+    preds = [m.predict(Cell((1.0, float(o)), k)) for o in om]
+    out = {}
+    for q in _QUANTITIES:
+        a = np.array([getattr(p, q) for p in preds], dtype=float)
+        a.setflags(write=False)
+        out[q] = a
+    return out
 
 
 def _points(ax, x, y, settled, label, color="k"):
@@ -190,7 +214,9 @@ def _plot_vs_omega(sw, quantity, ylabel, ax, ylim_factor=2.5):
     finite = meas[np.isfinite(meas)]
     if finite.size:
         ax.set_ylim(0, ylim_factor * float(np.max(finite)))
-    ax.set_title(f"k = {sw.k:g}: discrete chain versus long-wavelength theory")
+    # y given: matplotlib then skips the search for a free place above the axes (a
+    # bounding-box pass over every tick label; none are on top, so the place is the same)
+    ax.set_title(f"k = {sw.k:g}: discrete chain versus long-wavelength theory", y=1.0)
     ax.legend(fontsize="x-small", ncol=2, loc="best")
     return data
 
@@ -269,7 +295,7 @@ def plot_errors(sw, ax=None, quantity: str = "fwhm_strain") -> CompareFigureData
     }[quantity]
     ax.set_ylabel(f"relative error of {name}  [%]")
     ax.set_ylim(-lim, lim)
-    ax.set_title(f"k = {sw.k:g}: (theory - measured) / measured; open: not settled")
+    ax.set_title(f"k = {sw.k:g}: (theory - measured) / measured; open: not settled", y=1.0)
     ax.legend(fontsize="x-small", ncol=3, loc="upper center", bbox_to_anchor=(0.5, -0.14))
     return data
 
@@ -342,49 +368,91 @@ def plot_profile(measurement, ax=None, models=None) -> CompareFigureData:
     ax.set_ylabel("strain = overlap / D")
     ax.set_title(
         f"k = {m.k:g}, omega = {m.omega:.3g}: co-moving profile"
-        + ("" if m.settled else " (pulse not settled)")
+        + ("" if m.settled else " (pulse not settled)"),
+        y=1.0,
     )
     ax.legend(fontsize="x-small")
     return data
 
 
-def _save(ax, path, dpi=130):
+#: Fixed subplot parameters (left, right, bottom, top, wspace) of the figures of
+#: :func:`save_all`: the margins ``tight_layout`` finds for them (k = 3/2, 20 ratios) plus
+#: a little room for wider tick labels. A fixed layout costs no extra draw (``tight_layout``
+#: renders the figure once more to measure it: ~45 % of the time of a figure).
+LAYOUTS = {
+    "fwhm": (0.11, 0.975, 0.135, 0.915, 0.2),
+    "fwhm_force": (0.11, 0.975, 0.135, 0.915, 0.2),
+    "amplitude_constant": (0.11, 0.975, 0.135, 0.915, 0.2),
+    "errors": (0.065, 0.952, 0.335, 0.915, 0.255),
+    "profile": (0.12, 0.97, 0.135, 0.915, 0.2),
+}
+
+#: The figures :func:`save_all` writes, in order (``<name>.png``).
+FIGURES = tuple(LAYOUTS)
+
+
+def _profile_index(sw) -> int:
+    """The settled run nearest omega = 0.27 (any run if none settled)."""
+    dist = np.abs(np.log(sw.omegas / 0.27))
+    if np.any(sw.settled):
+        dist = np.where(sw.settled, dist, np.inf)
+    return int(np.argmin(dist))
+
+
+def draw(sw, name: str):
+    """The Axes of figure ``name`` of :func:`save_all` (one of :data:`FIGURES`), laid out.
+
+    Examples
+    --------
+    >>> draw(None, "map")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: name='map' is not allowed; use one of fwhm, fwhm_force, ...
+    """
+    if name not in LAYOUTS:
+        raise ValueError(f"name={name!r} is not allowed; use one of {', '.join(FIGURES)}")
     import matplotlib.pyplot as plt
 
-    fig = ax.figure
-    fig.tight_layout()
-    fig.savefig(path, dpi=dpi)
-    plt.close(fig)
+    if name == "fwhm":
+        ax = plot_fwhm(sw).ax
+    elif name == "fwhm_force":
+        ax = plot_fwhm(sw, quantity="fwhm_force").ax
+    elif name == "amplitude_constant":
+        ax = plot_amplitude_constant(sw).ax
+    elif name == "errors":
+        _, axs = plt.subplots(1, 2, figsize=(12, 4.4))
+        plot_errors(sw, axs[0], "fwhm_strain")
+        plot_errors(sw, axs[1], "amplitude_constant")
+        ax = axs[0]
+    else:
+        ax = plot_profile(sw.comparisons[_profile_index(sw)].runs[0], models=sw.models).ax
+    left, right, bottom, top, wspace = LAYOUTS[name]
+    ax.figure.subplots_adjust(left=left, right=right, bottom=bottom, top=top, wspace=wspace)
+    return ax
 
 
-def save_all(sw, outdir, dpi: int = 130) -> dict:
+def save_all(sw, outdir, dpi: int = 130, names=None) -> dict:
     """Write fwhm.png, fwhm_force.png, amplitude_constant.png, errors.png and profile.png.
 
     ``errors.png`` has two panels (FWHM of the strain; amplitude constant); the profile is
-    the settled run nearest omega = 0.27 (any run if none settled). Returns ``{name: path}``.
+    the settled run nearest omega = 0.27 (any run if none settled). ``names``: a subset
+    of :data:`FIGURES` to write (default all). Each figure has the fixed layout of
+    :data:`LAYOUTS`. Returns ``{name: path}``.
     """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
+    names = FIGURES if names is None else tuple(names)
+    for n in names:
+        if n not in LAYOUTS:
+            raise ValueError(f"names={n!r} is not allowed; use a subset of {', '.join(FIGURES)}")
     os.makedirs(outdir, exist_ok=True)
     out = {}
-    out["fwhm"] = os.path.join(outdir, "fwhm.png")
-    _save(plot_fwhm(sw).ax, out["fwhm"], dpi)
-    out["fwhm_force"] = os.path.join(outdir, "fwhm_force.png")
-    _save(plot_fwhm(sw, quantity="fwhm_force").ax, out["fwhm_force"], dpi)
-    out["amplitude_constant"] = os.path.join(outdir, "amplitude_constant.png")
-    _save(plot_amplitude_constant(sw).ax, out["amplitude_constant"], dpi)
-    fig, axs = plt.subplots(1, 2, figsize=(12, 4.4))
-    plot_errors(sw, axs[0], "fwhm_strain")
-    plot_errors(sw, axs[1], "amplitude_constant")
-    out["errors"] = os.path.join(outdir, "errors.png")
-    _save(axs[0], out["errors"], dpi)
-    dist = np.abs(np.log(sw.omegas / 0.27))
-    if np.any(sw.settled):  # a settled run if there is one
-        dist = np.where(sw.settled, dist, np.inf)
-    i = int(np.argmin(dist))
-    out["profile"] = os.path.join(outdir, "profile.png")
-    _save(plot_profile(sw.comparisons[i].runs[0], models=sw.models).ax, out["profile"], dpi)
+    for n in names:
+        out[n] = os.path.join(outdir, f"{n}.png")
+        ax = draw(sw, n)
+        ax.figure.savefig(out[n], dpi=dpi)
+        plt.close(ax.figure)
     return out
