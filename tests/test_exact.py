@@ -292,3 +292,145 @@ def test_cli_text_prints_no_numbers_for_a_missing_wave(capsys):
     assert "exists = False" in out and "fwhm_strain" not in out
     assert re.search(r"\bnan\b", out) is None
     assert "residual             0.0456" in out  # measured: 0.0456 (tail 0.0735 of the peak)
+
+
+# -- the fast dimer solver against the previous one (tests/_old_dimer.py) -------------------
+# The same Levenberg-Marquardt iteration; J^T J is now assembled from fixed grid products
+# and the damped step solved by Cholesky, so the two differ by round-off in every step.
+# Where the iteration converges (an exact wave, residual < 1e-8) both reach the same
+# minimum: measured <= 1e-13 relative on peak, FWHMs, amplitude constant, 1.4e-7 on the
+# residual (a number at the 1e-10 level). Where no localized wave exists the iteration
+# stops at its 80-step cap or on a slow plateau, and the round-off differences of the
+# two paths show: measured <= 5.2e-6 relative on the residual, 2.6e-6 on peak, FWHMs and
+# amplitude constant (k = 3/2 and 2, 21 ratios, both grids). The bounds are 10x those.
+_NEW_OLD_FIELDS = ("peak_strain", "fwhm_strain", "fwhm_force", "amplitude_constant")
+
+
+def _new_and_old(k, eps, length, n):
+    import sys
+
+    sys.path.insert(0, __file__.rsplit("/", 1)[0])
+    import _old_dimer
+
+    from lwa.exact._threads import single_thread
+    from lwa.exact.dimer import _dimer_wave_inner
+
+    with single_thread():
+        a = _old_dimer._dimer_wave_inner(k, eps, length, n, 80)
+        b = _dimer_wave_inner(k, eps, length, n, 80)
+    return a, b
+
+
+def _rel(a, b, f):
+    return abs(getattr(b, f) / getattr(a, f) - 1)
+
+
+@pytest.mark.parametrize(
+    "k, eps, grid",
+    [(1.5, 0.3428458, (40.0, 256)), (1.5, 0.1547515, (32.0, 256)), (2.0, 0.5, (40.0, 256))],
+)
+def test_dimer_fast_solver_matches_old_quick(k, eps, grid):
+    a, b = _new_and_old(k, eps, *grid)
+    if a.residual < 1e-8:  # an exact wave: the same minimum
+        assert b.residual < 1e-8
+        assert abs(b.residual - a.residual) < 1e-11  # measured 1e-16 .. 1e-17
+        for f in _NEW_OLD_FIELDS:
+            assert _rel(a, b, f) < 1e-12, f  # measured <= 9e-14
+    else:
+        assert _rel(a, b, "residual") < 5e-5
+        assert _rel(a, b, "tail_amplitude") < 5e-5
+        for f in _NEW_OLD_FIELDS:
+            assert _rel(a, b, f) < 3e-5, f
+    np.testing.assert_array_equal(a.xi, b.xi)
+    B = float(np.max(a.strain))
+    tol = 1e-12 if a.residual < 1e-8 else 3e-5
+    assert np.max(np.abs(b.strain - a.strain)) < tol * B
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("k", [1.5, 2.0])
+def test_dimer_fast_solver_matches_old_sweep(k):
+    # the ratios of `lwa compare --omega 0.05:1:20` (but the monomer), both grids; the
+    # speed as the lattice speed of the rescaled profile is 1 by construction, so the
+    # speed enters through the amplitude constant B / V_s^(2/(k-1))
+    for eps in np.linspace(0.05, 0.95, 7):
+        for grid in ((40.0, 256), (32.0, 256)):
+            a, b = _new_and_old(k, float(eps), *grid)
+            assert (a.residual < 1e-8) == (b.residual < 1e-8)
+            assert _rel(a, b, "residual") < 5e-5, (eps, grid)
+            assert _rel(a, b, "tail_amplitude") < 5e-5, (eps, grid)
+            for f in _NEW_OLD_FIELDS:
+                assert _rel(a, b, f) < 3e-5, (eps, grid, f)
+
+
+def test_dimer_normal_equations_equal_dense_product():
+    # the compiled J^T J equals the dense product of the full Jacobian (the old path)
+    from lwa.exact._kernels import assemble_normal
+    from lwa.exact.dimer import _normal_operators
+
+    n, k, eps, L = 64, 1.5, 0.4, 20.0
+    x, D2, A, D2T, AT, P, Q, R = _normal_operators(eps, L, n)
+    rng = np.random.default_rng(1)
+    s = np.exp(-(x**2)) + 0.01 * rng.standard_normal(n)
+    s0 = np.exp(-(x**2) / 2)
+    u = s0 / np.sqrt(s0 @ s0)
+    edge = (np.abs(x) > 0.5 * L - 3.0).astype(float)
+    c2 = 1.3
+    dG = k * np.maximum(s, 0.0) ** (k - 1)
+    J = np.zeros((2 * n + 1, n + 1))
+    J[:n, :n] = c2 * D2 - A * dG[None, :]
+    J[:n, n] = D2 @ s
+    J[n + np.arange(n), np.arange(n)] = edge
+    J[2 * n, :n] = u
+    ref = J.T @ J
+    b = D2 @ s
+    Mb = c2 * (D2T @ b) - dG * (AT @ b)
+    H = assemble_normal(P, Q, R, u, edge, dG, c2, Mb, float(b @ b))
+    assert np.max(np.abs(H - ref)) < 1e-12 * np.max(np.abs(ref))  # round-off
+    assert np.array_equal(H, H.T)
+
+
+# -- the disk cache of solved dimer waves -----------------------------------------------------
+def test_dimer_disk_cache_round_trip(tmp_path, monkeypatch):
+    from lwa.exact import dimer as dm
+
+    monkeypatch.setenv("LWA_CACHE_DIR", str(tmp_path))
+    monkeypatch.delenv("LWA_NO_CACHE", raising=False)
+    dm._dimer_wave.cache_clear()
+    a = dm._dimer_wave(1.5, 0.5, 40.0, 128, 5)
+    files = list(tmp_path.glob("*.json"))
+    assert len(files) == 1 and files[0].stem == dm.cache_key(1.5, 0.5, 40.0, 128, 5)
+    dm._dimer_wave.cache_clear()
+    b = dm._dimer_wave(1.5, 0.5, 40.0, 128, 5)  # read back: the same numbers, bit for bit
+    assert a.to_dict() == b.to_dict()
+    np.testing.assert_array_equal(a.strain, b.strain)
+    np.testing.assert_array_equal(a.xi, b.xi)
+    assert not b.strain.flags.writeable
+    # a corrupt or foreign entry is ignored and solved again
+    files[0].write_text('{"k": 2.0')
+    dm._dimer_wave.cache_clear()
+    c = dm._dimer_wave(1.5, 0.5, 40.0, 128, 5)
+    assert c.to_dict() == a.to_dict()
+    dm._dimer_wave.cache_clear()
+
+
+def test_dimer_disk_cache_off_and_keys(tmp_path, monkeypatch):
+    from lwa.exact import dimer as dm
+
+    monkeypatch.setenv("LWA_CACHE_DIR", str(tmp_path))
+    monkeypatch.setenv("LWA_NO_CACHE", "1")
+    dm._dimer_wave.cache_clear()
+    dm._dimer_wave(1.5, 0.5, 40.0, 128, 3)
+    assert not any(tmp_path.iterdir())
+    dm._dimer_wave.cache_clear()
+    key = dm.cache_key(1.5, 0.5, 40.0, 128, 3)
+    others = {
+        dm.cache_key(2.0, 0.5, 40.0, 128, 3),
+        dm.cache_key(1.5, 0.5 + 1e-16, 40.0, 128, 3),
+        dm.cache_key(1.5, 0.5, 32.0, 128, 3),
+        dm.cache_key(1.5, 0.5, 40.0, 256, 3),
+        dm.cache_key(1.5, 0.5, 40.0, 128, 80),
+    }
+    assert key not in others and len(others) == 5
+    monkeypatch.setattr(dm, "SOLVER_VERSION", "other")
+    assert dm.cache_key(1.5, 0.5, 40.0, 128, 3) != key

@@ -38,7 +38,8 @@ def assemble_normal(P, Q, R, u, edge, dG, c2, Mb, bb):  # pragma: no cover - com
     -------
     H : ndarray, shape (n + 1, n + 1)
         ``c^4 P - c^2 (Q dG + dG Q^T) + dG R dG + u u^T + diag(edge)`` bordered by ``Mb``
-        and ``bb`` (symmetric).
+        and ``bb``; exactly symmetric (``P`` and ``R`` are symmetrised, their products
+        are symmetric only to round-off).
     """
     n = P.shape[0]
     H = np.empty((n + 1, n + 1))
@@ -46,13 +47,15 @@ def assemble_normal(P, Q, R, u, edge, dG, c2, Mb, bb):  # pragma: no cover - com
     for i in range(n):
         gi = dG[i]
         ui = u[i]
-        for j in range(n):
-            H[i, j] = (
-                c4 * P[i, j]
+        for j in range(i, n):  # the upper triangle, mirrored: symmetric by construction
+            h = (
+                c4 * 0.5 * (P[i, j] + P[j, i])
                 - c2 * (Q[i, j] * dG[j] + gi * Q[j, i])
-                + gi * R[i, j] * dG[j]
+                + gi * 0.5 * (R[i, j] + R[j, i]) * dG[j]
                 + ui * u[j]
             )
+            H[i, j] = h
+            H[j, i] = h
         H[i, i] += edge[i]
         H[i, n] = Mb[i]
         H[n, i] = Mb[i]
