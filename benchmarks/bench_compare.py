@@ -77,16 +77,25 @@ def machine() -> dict:
 # --- the CLI in a fresh process ----------------------------------------------------------
 
 
-def command_wall(tree: str, models: str, repeat: int, timeout: float = 240.0) -> dict:
+def command_wall(
+    tree: str, models: str, repeat: int, timeout: float = 240.0, cache: str = "cold"
+) -> dict:
     """Best and all wall times (s) of the compare command run from ``tree``.
 
+    ``cache="cold"``: every run gets an empty disk cache (``LWA_CACHE_DIR``, a fresh
+    temporary directory); ``"warm"``: one unmeasured run fills a cache directory that the
+    measured runs then read (the solved dimer waves of ``lwa.exact``).
     A run still going after ``timeout`` s is killed (its whole process group: the
     command and its workers) and counted as hung (``None`` in ``all_s``).
     """
-    env = dict(os.environ, PYTHONPATH=tree)
     times = []
-    for _ in range(repeat):
-        with tempfile.TemporaryDirectory() as out:
+    shared = tempfile.TemporaryDirectory() if cache == "warm" else None
+    for i in range(repeat + (shared is not None)):
+        with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as own:
+            env = dict(
+                os.environ, PYTHONPATH=tree, LWA_CACHE_DIR=own if shared is None else shared.name
+            )
+            env.pop("LWA_NO_CACHE", None)
             cmd = [sys.executable, "-m", "lwa.cli", "compare", "--k", "3/2", "--omega"]
             cmd += ["0.05:1:20", "--model", models, "-o", out, "--no-progress"]
             t0 = time.perf_counter()
@@ -107,7 +116,10 @@ def command_wall(tree: str, models: str, repeat: int, timeout: float = 240.0) ->
                 continue
             if p.returncode != 0:
                 raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-2000:]}")
-            times.append(time.perf_counter() - t0)
+            if shared is None or i > 0:  # the first warm run only fills the cache
+                times.append(time.perf_counter() - t0)
+    if shared is not None:
+        shared.cleanup()
     done = [t for t in times if t is not None]
     return {"best_s": min(done) if done else None, "all_s": times, "hung": times.count(None)}
 
@@ -214,27 +226,83 @@ def agreement(a: list, b: list) -> dict:
 # --- the stages outside the workers --------------------------------------------------------
 
 
-def stages() -> dict:
-    """Predictions per model for the 20 ratios (serial), and the figures."""
+def _module_from(path: str, name: str):
+    """Import the module file ``path`` under ``name`` (a baseline tree's version)."""
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location(name, path)
+    mod = importlib.util.module_from_spec(spec)
+    sys.modules[name] = mod
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
+    """Predictions per model for the 20 ratios (serial; the exact model cold, warm from
+    the disk cache, and by the previous solver), and the figures (this tree's
+    ``save_all`` against the baseline tree's, same sweep, same process, best of
+    ``repeat``)."""
     from lwa import compare
     from lwa.compare.predictions import theory_predictions
+    from lwa.exact import dimer
+    from lwa.models import exact as exact_model
     from lwa.models import parse_models
 
     pred = {}
-    for name in parse_models("all"):
+    with tempfile.TemporaryDirectory() as cache:
+        os.environ["LWA_CACHE_DIR"] = cache
+        os.environ.pop("LWA_NO_CACHE", None)
+        for name in parse_models("all"):
+            t0 = time.perf_counter()
+            for o in OMEGAS:
+                theory_predictions(o, K, (name,))
+            pred[name + (" (cold: empty disk cache)" if name == "exact" else "")] = (
+                time.perf_counter() - t0
+            )
+        exact_model._predict.cache_clear()
+        dimer._dimer_wave.cache_clear()
         t0 = time.perf_counter()
         for o in OMEGAS:
-            theory_predictions(o, K, (name,))
-        pred[name] = time.perf_counter() - t0
+            theory_predictions(o, K, ("exact",))
+        pred["exact (warm: from the disk cache)"] = time.perf_counter() - t0
+        del os.environ["LWA_CACHE_DIR"]
+    import _old_dimer
+
+    t0 = time.perf_counter()
+    for o in OMEGAS[:-1]:
+        _old_dimer.dimer_wave(K, o)
+    pred["exact (previous solver, tests/_old_dimer.py)"] = time.perf_counter() - t0
     sw = compare.sweep(OMEGAS, K, models=CHEAP_MODELS, progress=False, workers=2)
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from lwa.plots import compare as pc
+
+    old_pc = None
+    if baseline_tree:
+        old_pc = _module_from(
+            os.path.join(baseline_tree, "lwa", "plots", "compare.py"), "lwa.plots._baseline_compare"
+        )
+    figs = {"this tree": math.inf, "baseline": math.inf}
     with tempfile.TemporaryDirectory() as out:
         t0 = time.perf_counter()
         compare.write_outputs(sw, out, figures=False)
         tables = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        compare.write_outputs(sw, out, figures=True)
-        figures = time.perf_counter() - t0 - tables
-    return {"predictions_s": pred, "tables_s": tables, "figures_s": figures}
+        for _ in range(repeat):
+            for name, mod in (("baseline", old_pc), ("this tree", pc)):
+                if mod is None:
+                    continue
+                if hasattr(mod, "_predicted"):
+                    mod._predicted.cache_clear()  # as in a fresh process
+                t0 = time.perf_counter()
+                mod.save_all(sw, out)
+                figs[name] = min(figs[name], time.perf_counter() - t0)
+    return {
+        "predictions_s": pred,
+        "tables_s": tables,
+        "figures_s": figs["this tree"],
+        "figures_baseline_s": None if old_pc is None else figs["baseline"],
+    }
 
 
 def profile_top(n: int = 18) -> str:
@@ -267,19 +335,21 @@ def _md(res: dict) -> str:
         "Ratios are taken within this run."
     )
     L += ["", "## The command (fresh process, figures written, 2 workers)", ""]
-    L.append("| tree | models | best wall (s) | all (s) |")
-    L.append("|---|---|---|---|")
+    L.append("| tree | models | disk cache | best wall (s) | all (s) |")
+    L.append("|---|---|---|---|---|")
     for row in res["command"]:
         best = "hung" if row["best_s"] is None else f"{row['best_s']:.2f}"
         L.append(
-            f"| {row['tree']} | {row['models']} | {best} | "
+            f"| {row['tree']} | {row['models']} | {row.get('cache', 'cold')} | {best} | "
             + ", ".join("hung (killed)" if t is None else f"{t:.2f}" for t in row["all_s"])
             + " |"
         )
     L.append("")
     L.append(
         "Target (issue 12): <= 6 s on 2 cores. A run marked hung was killed after "
-        f"{res['timeout_s']:.0f} s."
+        f"{res['timeout_s']:.0f} s. Disk cache cold: every run starts from an empty "
+        "``LWA_CACHE_DIR`` (the baseline has no cache of dimer waves); warm: the solved "
+        "dimer waves of ``lwa.exact`` are read from the cache an earlier run filled."
     )
     L += ["", "## Worker time of the 60 measurement runs (pool of 2)", ""]
     L.append(
@@ -331,7 +401,12 @@ def _md(res: dict) -> str:
     for name, t in st["predictions_s"].items():
         L.append(f"| predictions of model {name}, 20 ratios, serial | {t:.2f} |")
     L.append(f"| tables (CSV, Markdown, JSON) | {st['tables_s']:.2f} |")
-    L.append(f"| figures (5 PNG, serial in the main process) | {st['figures_s']:.2f} |")
+    if st.get("figures_baseline_s") is not None:
+        L.append(
+            "| figures (5 PNG, serial in the main process), baseline tree | "
+            f"{st['figures_baseline_s']:.2f} |"
+        )
+    L.append(f"| figures (5 PNG, serial in the main process), this tree | {st['figures_s']:.2f} |")
     L += ["", "## Profile of the current measurement (12 runs, one process, by own time)", ""]
     L += ["```", res["profile"], "```", ""]
     return "\n".join(L)
@@ -376,9 +451,10 @@ def main(argv=None) -> dict:
     res["timeout_s"] = args.timeout
     for models in ("all", CHEAP_MODELS):
         for name, tree in trees:
-            r = command_wall(tree, models, args.repeat, args.timeout)
-            res["command"].append({"tree": name, "models": models, **r})
-            print(name, models, r, flush=True)
+            for cache in ("cold", "warm") if (models == "all" and tree == ROOT) else ("cold",):
+                r = command_wall(tree, models, args.repeat, args.timeout, cache)
+                res["command"].append({"tree": name, "models": models, "cache": cache, **r})
+                print(name, models, cache, r, flush=True)
     res["split"] = {w: worker_split(w) for w in ("old", "new")}
     res["agreement"] = agreement(
         res["split"]["old"]["measurements"], res["split"]["new"]["measurements"]
@@ -386,7 +462,7 @@ def main(argv=None) -> dict:
     for w in res["split"].values():
         w.pop("measurements")
     print({k: {q: v for q, v in w.items()} for k, w in res["split"].items()}, flush=True)
-    res["stages"] = stages()
+    res["stages"] = stages(args.baseline_tree)
     res["profile"] = profile_top()
     res["machine_end"] = machine()
     text = _md(res)

@@ -9,6 +9,10 @@ printed with them, as ``os.getloadavg()``):
   (the Newton step's dense solve), so the ratio says how many such solves the wave costs.
 * ``antiresonance n``: :func:`lwa.exact.antiresonances` for k = 3/2 (the decay scan is
   shared, so the first row carries it); target < 30 s each on 2 cores.
+* ``dimer sweep k``: the cold-start dimer solves of ``lwa compare --omega 0.05:1:20``
+  (19 ratios below 1, both grids of :data:`lwa.exact.dimer.SEARCH_GRIDS`, no disk cache)
+  by the current solver and by the previous one (``tests/_old_dimer.py``) in the same
+  run, with the largest relative difference of each reported quantity.
 
 Usage::
 
@@ -28,7 +32,17 @@ from lwa.exact import antiresonances, default_grid, solve_monomer
 from lwa.exact.dimer import decay_rate
 from lwa.exact.monomer import _quantities, residual
 
-__all__ = ["bench_monomer", "bench_antiresonances", "main"]
+__all__ = ["bench_monomer", "bench_antiresonances", "bench_dimer_sweep", "main"]
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+DIMER_FIELDS = (
+    "residual",
+    "tail_amplitude",
+    "peak_strain",
+    "fwhm_strain",
+    "fwhm_force",
+    "amplitude_constant",
+)
 
 
 def bench_monomer(k: float, repeat: int = 3) -> dict:
@@ -65,11 +79,55 @@ def bench_antiresonances(k: float = 1.5, count: int = 3) -> list[dict]:
     ] + [{"total_seconds": total, "per_antiresonance": total / count}]
 
 
+def bench_dimer_sweep(k: float, omegas=None) -> dict:
+    """Cold dimer solves (both grids) of the compare ratios: current against previous."""
+    import sys
+
+    sys.path.insert(0, os.path.join(os.path.dirname(HERE), "tests"))
+    import _old_dimer
+
+    from lwa.exact import monomer_wave
+    from lwa.exact._threads import single_thread
+    from lwa.exact.dimer import SEARCH_GRIDS, _dimer_wave_inner
+
+    om = np.linspace(0.05, 1.0, 20)[:-1] if omegas is None else np.asarray(omegas, float)
+    monomer_wave(k, convergence=False)  # the guess, shared by both
+    _dimer_wave_inner(k, 0.5, 40.0, 64, 2)  # load the compiled kernel
+    t_old = t_new = 0.0
+    worst = dict.fromkeys(DIMER_FIELDS, 0.0)
+    exact_old = exact_new = 0
+    with single_thread():
+        for e in om:
+            for L, n in SEARCH_GRIDS:
+                t = time.perf_counter()
+                a = _old_dimer._dimer_wave_inner(k, float(e), L, n, 80)
+                t1 = time.perf_counter()
+                b = _dimer_wave_inner(k, float(e), L, n, 80)
+                t2 = time.perf_counter()
+                t_old += t1 - t
+                t_new += t2 - t1
+                exact_old += a.residual < 1e-8
+                exact_new += b.residual < 1e-8
+                for f in DIMER_FIELDS:
+                    worst[f] = max(worst[f], abs(getattr(b, f) / getattr(a, f) - 1))
+    return {
+        "k": k,
+        "ratios": int(om.size),
+        "old_s": t_old,
+        "new_s": t_new,
+        "speedup": t_old / t_new,
+        "max_rel_diff": worst,
+        "exact_old": int(exact_old),
+        "exact_new": int(exact_new),
+    }
+
+
 def main(argv=None) -> int:
     p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     p.add_argument("--repeat", type=int, default=3)
     p.add_argument("--antiresonances", type=int, default=3)
     p.add_argument("--json")
+    p.add_argument("--dimer", type=int, default=1, help="0: skip the dimer sweep")
     a = p.parse_args(argv)
     load = os.getloadavg()
     out = {"load": load, "monomer": [], "antiresonances": []}
@@ -91,6 +149,17 @@ def main(argv=None) -> int:
             f"anti-resonances: {rows[-1]['total_seconds']:.1f} s total, "
             f"{rows[-1]['per_antiresonance']:.1f} s each"
         )
+    if a.dimer:
+        out["dimer_sweep"] = []
+        for k in (1.5, 2.0):
+            r = bench_dimer_sweep(k)
+            out["dimer_sweep"].append(r)
+            diffs = ", ".join(f"{f} {v:.1e}" for f, v in r["max_rel_diff"].items())
+            print(
+                f"dimer sweep k={k:g} ({r['ratios']} ratios x 2 grids, cold): previous "
+                f"{r['old_s']:.2f} s, current {r['new_s']:.2f} s ({r['speedup']:.2f}x); "
+                f"exact waves {r['exact_old']}/{r['exact_new']}; max relative difference: " + diffs
+            )
     print(f"load average {os.getloadavg()[0]:.2f} (after)")
     if a.json:
         with open(a.json, "w") as fh:
