@@ -30,6 +30,12 @@ localization condition ``s = 0`` on the outer 3 D of each side of the domain
   over the peak strain: the plateau the best localized profile keeps in its tails
   (~1e-3 near eps_1; round-off for an exact wave).
 
+Each Levenberg-Marquardt step assembles ``J^T J`` from fixed grid products in one
+compiled O(n^2) pass and solves the damped normal equations by Cholesky
+(:func:`_normal_operators`, :func:`lwa.exact._kernels.assemble_normal`); the solved
+waves of a cold start are kept in a disk cache (:func:`cache_key`; the directory of
+:mod:`lwa.symbolic.cell_cache`, ``LWA_CACHE_DIR``, off with ``LWA_NO_CACHE=1``).
+
 Status (measured; see docs/exact.md): the least-squares solve reaches residuals
 ~1e-6 at the published eps_1 = 0.3428 and eps_2 = 0.1548 (limited by the four printed
 digits), but it is slow (5-50 s) and for eps_3 it depends on the grid (it finds the
