@@ -434,3 +434,25 @@ def test_dimer_disk_cache_off_and_keys(tmp_path, monkeypatch):
     assert key not in others and len(others) == 5
     monkeypatch.setattr(dm, "SOLVER_VERSION", "other")
     assert dm.cache_key(1.5, 0.5, 40.0, 128, 3) != key
+
+
+def test_single_thread_covers_scipy_blas_loaded_late():
+    # a fresh process whose first SciPy linear algebra is inside the block: every BLAS
+    # (NumPy's and SciPy's own) runs one thread there (SciPy's ran with all of them
+    # before: the first dimer solve of a worker took 9 s instead of 0.2 s)
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "from threadpoolctl import threadpool_info\n"
+        "from lwa.exact._threads import single_thread\n"
+        "with single_thread():\n"
+        "    import scipy.linalg\n"
+        "    print(max(i['num_threads'] for i in threadpool_info() if i['user_api'] == 'blas'))\n"
+    )
+    env = dict(os.environ, OPENBLAS_NUM_THREADS="", OMP_NUM_THREADS="")
+    out = subprocess.run(
+        [sys.executable, "-c", code], env=env, capture_output=True, text=True, check=True
+    )
+    assert out.stdout.strip() == "1"
