@@ -88,7 +88,10 @@ def command_wall(
     A run still going after ``timeout`` s is killed (its whole process group: the
     command and its workers) and counted as hung (``None`` in ``all_s``).
     """
+    import resource
+
     times = []
+    cpu = []
     shared = tempfile.TemporaryDirectory() if cache == "warm" else None
     for i in range(repeat + (shared is not None)):
         with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as own:
@@ -99,6 +102,7 @@ def command_wall(
             cmd = [sys.executable, "-m", "lwa.cli", "compare", "--k", "3/2", "--omega"]
             cmd += ["0.05:1:20", "--model", models, "-o", out, "--no-progress"]
             t0 = time.perf_counter()
+            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
             p = subprocess.Popen(
                 cmd,
                 env=env,
@@ -118,10 +122,17 @@ def command_wall(
                 raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-2000:]}")
             if shared is None or i > 0:  # the first warm run only fills the cache
                 times.append(time.perf_counter() - t0)
+                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+                cpu.append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
     if shared is not None:
         shared.cleanup()
     done = [t for t in times if t is not None]
-    return {"best_s": min(done) if done else None, "all_s": times, "hung": times.count(None)}
+    return {
+        "best_s": min(done) if done else None,
+        "all_s": times,
+        "hung": times.count(None),
+        "cpu_s": min(cpu) if cpu else None,
+    }
 
 
 # --- the worker split --------------------------------------------------------------------
@@ -335,13 +346,15 @@ def _md(res: dict) -> str:
         "Ratios are taken within this run."
     )
     L += ["", "## The command (fresh process, figures written, 2 workers)", ""]
-    L.append("| tree | models | disk cache | best wall (s) | all (s) |")
-    L.append("|---|---|---|---|---|")
+    L.append("| tree | models | disk cache | best wall (s) | all (s) | CPU, least (s) |")
+    L.append("|---|---|---|---|---|---|")
     for row in res["command"]:
         best = "hung" if row["best_s"] is None else f"{row['best_s']:.2f}"
         L.append(
             f"| {row['tree']} | {row['models']} | {row.get('cache', 'cold')} | {best} | "
             + ", ".join("hung (killed)" if t is None else f"{t:.2f}" for t in row["all_s"])
+            + " | "
+            + ("-" if row.get("cpu_s") is None else f"{row['cpu_s']:.2f}")
             + " |"
         )
     L.append("")
@@ -349,7 +362,9 @@ def _md(res: dict) -> str:
         "Target (issue 12): <= 6 s on 2 cores. A run marked hung was killed after "
         f"{res['timeout_s']:.0f} s. Disk cache cold: every run starts from an empty "
         "``LWA_CACHE_DIR`` (the baseline has no cache of dimer waves); warm: the solved "
-        "dimer waves of ``lwa.exact`` are read from the cache an earlier run filled."
+        "dimer waves of ``lwa.exact`` are read from the cache an earlier run filled. CPU: user "
+        "+ system time of the command and its workers (less sensitive to the load than the "
+        "wall time)."
     )
     L += ["", "## Worker time of the 60 measurement runs (pool of 2)", ""]
     L.append(
