@@ -253,12 +253,18 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
     the disk cache, and by the previous solver), and the figures (this tree's
     ``save_all`` against the baseline tree's, same sweep, same process, best of
     ``repeat``)."""
+    import _old_dimer
+
     from lwa import compare
     from lwa.compare.predictions import theory_predictions
     from lwa.exact import dimer
+    from lwa.exact._threads import single_thread
     from lwa.models import exact as exact_model
     from lwa.models import parse_models
 
+    with single_thread():  # imports, the compiled kernel, the monomer guess: not timed
+        dimer._dimer_wave_inner(K, 0.5, 40.0, 64, 2)
+        _old_dimer._dimer_wave_inner(K, 0.5, 40.0, 64, 2)
     pred = {}
     with tempfile.TemporaryDirectory() as cache:
         os.environ["LWA_CACHE_DIR"] = cache
@@ -277,8 +283,6 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
             theory_predictions(o, K, ("exact",))
         pred["exact (warm: from the disk cache)"] = time.perf_counter() - t0
         del os.environ["LWA_CACHE_DIR"]
-    import _old_dimer
-
     t0 = time.perf_counter()
     for o in OMEGAS[:-1]:
         _old_dimer.dimer_wave(K, o)
