@@ -105,3 +105,17 @@ def test_coeffs_closures_from_the_shipped_table():
 
     assert tuple(_Closures()) == tuple(CLOSURES) and "m1" in _Closures()
     assert "nope" not in _Closures()
+
+
+@pytest.mark.parametrize(
+    "code",
+    [
+        "import lwa.cli.command as c; c.build_parser()",
+        # order 4 at a shipped k prints from lwa/symbolic/generated/coefficients.json
+        "import contextlib, io\nfrom lwa.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        "    assert main(['coeffs', '--k', '3/2', '--closure', 'm2']) == 0",
+    ],
+)
+def test_parser_and_shipped_coeffs_load_no_numpy(code):
+    assert _modules_after(code, ("numpy", "sympy")) == set()

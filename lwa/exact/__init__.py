@@ -14,8 +14,33 @@ Examples
 (1.441515, True)
 """
 
-from .dimer import Antiresonance, DimerWave, antiresonances, decay_rate, dimer_wave
-from .monomer import MonomerWave, default_grid, monomer_wave, solve_monomer
+from importlib import import_module
+
+_EXPORTS = {
+    "Antiresonance": "dimer",
+    "DimerWave": "dimer",
+    "antiresonances": "dimer",
+    "decay_rate": "dimer",
+    "dimer_wave": "dimer",
+    "MonomerWave": "monomer",
+    "default_grid": "monomer",
+    "monomer_wave": "monomer",
+    "solve_monomer": "monomer",
+}
+
+
+def __getattr__(name):
+    """Names load on first use, so that ``lwa.exact.cli`` (the parser) needs no NumPy."""
+    if name in _EXPORTS:
+        value = getattr(import_module(f"{__name__}.{_EXPORTS[name]}"), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__():
+    return sorted(set(globals()) | set(_EXPORTS))
+
 
 __all__ = [
     "MonomerWave",
