@@ -200,6 +200,206 @@ def fused_pass_free(u, v, A, inv_m, dk, ck, k, kind):  # pragma: no cover - comp
     v[j] += ck * ((fa - f + 0.0) * inv_m[j])
 
 
+@njit(cache=True, inline="always")
+def _flag(d, w, s, horizon, wmin):  # pragma: no cover - compiled
+    """1 if :func:`scan_events` counts the contact (overlap d, relative velocity w,
+    stored sign s): its sign changed, or it is predicted to change above ``wmin``."""
+    pos = d > 0.0
+    return (pos != s) | ((pos != (d + horizon * w > 0.0)) & (abs(w) > wmin))
+
+
+@njit(cache=True)
+def fused_pass_ev(
+    u, v, A, inv_m, fext, dk, ck, k, kind, sgn, horizon, wmin, full
+):  # pragma: no cover - compiled
+    """:func:`fused_pass` (same arithmetic, bitwise the same state) that also tests the
+    state it leaves for contact events; ``sgn`` is only read. Needs two particles.
+
+    Returns ``(cnt, nf)``: ``nf`` is the number of particles with ``|v| > wmin / 2``
+    and ``cnt`` the number of contacts whose overlap sign differs from ``sgn`` or, if
+    ``full``, the count of :func:`scan_events` (sign changes and predictions). Without
+    ``full`` the predictions are not tested; they need ``|w| > wmin``, which
+    ``nf = 0`` excludes (``|w| <= |v_c| + |v_c+1|``), so ``cnt > 0 or nf > 0`` is
+    then a superset of a non-zero :func:`scan_events` count. With ``full`` the test
+    of contact c needs the final ``v[c + 1]``: it is made one particle later, with the
+    overlap and velocity above carried in registers. (The two tests are two functions:
+    in one function LLVM vectorises only one of the loops.)
+    """
+    if full:
+        return _pass_ev_full(u, v, A, inv_m, fext, dk, ck, k, kind, sgn, horizon, wmin)
+    return _pass_ev_sign(u, v, A, inv_m, fext, dk, ck, k, kind, sgn, horizon, wmin)
+
+
+@njit(cache=True)
+def fused_pass_free_ev(
+    u, v, A, inv_m, dk, ck, k, kind, sgn, horizon, wmin, full
+):  # pragma: no cover - compiled
+    """:func:`fused_pass_ev` without external forces (see :func:`fused_pass_free`)."""
+    if full:
+        return _pass_free_ev_full(u, v, A, inv_m, dk, ck, k, kind, sgn, horizon, wmin)
+    return _pass_free_ev_sign(u, v, A, inv_m, dk, ck, k, kind, sgn, horizon, wmin)
+
+
+@njit(cache=True)
+def _pass_ev_full(
+    u, v, A, inv_m, fext, dk, ck, k, kind, sgn, horizon, wmin
+):  # pragma: no cover - compiled
+    n1 = u.size
+    vlim = 0.5 * wmin if wmin > 1e-300 else 0.0
+    u0 = u[0] + dk * v[0]
+    u[0] = u0
+    u1 = u[1] + dk * v[1]
+    u[1] = u1
+    dp = u0 - u1
+    fa = _law(dp, A[0], k, kind)
+    vp = v[0] + ck * ((0.0 - fa + fext[0]) * inv_m[0])
+    v[0] = vp
+    u0 = u1
+    nf = 0
+    nf += abs(vp) > vlim
+    cnt = 0
+    for j in range(1, n1 - 1):
+        u1 = u[j + 1] + dk * v[j + 1]
+        u[j + 1] = u1
+        d = u0 - u1
+        f = _law(d, A[j], k, kind)
+        vj = v[j] + ck * ((fa - f + fext[j]) * inv_m[j])
+        v[j] = vj
+        cnt += _flag(dp, vp - vj, sgn[j - 1], horizon, wmin)
+        nf += abs(vj) > vlim
+        fa = f
+        u0 = u1
+        dp = d
+        vp = vj
+    j = n1 - 1
+    f = _law(u0, A[j], k, kind)
+    vj = v[j] + ck * ((fa - f + fext[j]) * inv_m[j])
+    v[j] = vj
+    nf += abs(vj) > vlim
+    cnt += _flag(dp, vp - vj, sgn[j - 1], horizon, wmin)
+    cnt += _flag(u0, vj, sgn[j], horizon, wmin)
+    return cnt, nf
+
+
+@njit(cache=True)
+def _pass_ev_sign(
+    u, v, A, inv_m, fext, dk, ck, k, kind, sgn, horizon, wmin
+):  # pragma: no cover - compiled
+    n1 = u.size
+    vlim = 0.5 * wmin if wmin > 1e-300 else 0.0
+    u0 = u[0] + dk * v[0]
+    u[0] = u0
+    u1 = u[1] + dk * v[1]
+    u[1] = u1
+    dp = u0 - u1
+    fa = _law(dp, A[0], k, kind)
+    vp = v[0] + ck * ((0.0 - fa + fext[0]) * inv_m[0])
+    v[0] = vp
+    u0 = u1
+    nf = 0
+    nf += abs(vp) > vlim
+    cnt = 0
+    cnt += (dp > 0.0) != sgn[0]
+    for j in range(1, n1 - 1):
+        u1 = u[j + 1] + dk * v[j + 1]
+        u[j + 1] = u1
+        d = u0 - u1
+        f = _law(d, A[j], k, kind)
+        vj = v[j] + ck * ((fa - f + fext[j]) * inv_m[j])
+        v[j] = vj
+        cnt += (d > 0.0) != sgn[j]
+        nf += abs(vj) > vlim
+        fa = f
+        u0 = u1
+    j = n1 - 1
+    f = _law(u0, A[j], k, kind)
+    vj = v[j] + ck * ((fa - f + fext[j]) * inv_m[j])
+    v[j] = vj
+    nf += abs(vj) > vlim
+    cnt += (u0 > 0.0) != sgn[j]
+    return cnt, nf
+
+
+@njit(cache=True)
+def _pass_free_ev_full(
+    u, v, A, inv_m, dk, ck, k, kind, sgn, horizon, wmin
+):  # pragma: no cover - compiled
+    n1 = u.size
+    vlim = 0.5 * wmin if wmin > 1e-300 else 0.0
+    u0 = u[0] + dk * v[0]
+    u[0] = u0
+    u1 = u[1] + dk * v[1]
+    u[1] = u1
+    dp = u0 - u1
+    fa = _law(dp, A[0], k, kind)
+    vp = v[0] + ck * ((0.0 - fa + 0.0) * inv_m[0])
+    v[0] = vp
+    u0 = u1
+    nf = 0
+    nf += abs(vp) > vlim
+    cnt = 0
+    for j in range(1, n1 - 1):
+        u1 = u[j + 1] + dk * v[j + 1]
+        u[j + 1] = u1
+        d = u0 - u1
+        f = _law(d, A[j], k, kind)
+        vj = v[j] + ck * ((fa - f + 0.0) * inv_m[j])
+        v[j] = vj
+        cnt += _flag(dp, vp - vj, sgn[j - 1], horizon, wmin)
+        nf += abs(vj) > vlim
+        fa = f
+        u0 = u1
+        dp = d
+        vp = vj
+    j = n1 - 1
+    f = _law(u0, A[j], k, kind)
+    vj = v[j] + ck * ((fa - f + 0.0) * inv_m[j])
+    v[j] = vj
+    nf += abs(vj) > vlim
+    cnt += _flag(dp, vp - vj, sgn[j - 1], horizon, wmin)
+    cnt += _flag(u0, vj, sgn[j], horizon, wmin)
+    return cnt, nf
+
+
+@njit(cache=True)
+def _pass_free_ev_sign(
+    u, v, A, inv_m, dk, ck, k, kind, sgn, horizon, wmin
+):  # pragma: no cover - compiled
+    n1 = u.size
+    vlim = 0.5 * wmin if wmin > 1e-300 else 0.0
+    u0 = u[0] + dk * v[0]
+    u[0] = u0
+    u1 = u[1] + dk * v[1]
+    u[1] = u1
+    dp = u0 - u1
+    fa = _law(dp, A[0], k, kind)
+    vp = v[0] + ck * ((0.0 - fa + 0.0) * inv_m[0])
+    v[0] = vp
+    u0 = u1
+    nf = 0
+    nf += abs(vp) > vlim
+    cnt = 0
+    cnt += (dp > 0.0) != sgn[0]
+    for j in range(1, n1 - 1):
+        u1 = u[j + 1] + dk * v[j + 1]
+        u[j + 1] = u1
+        d = u0 - u1
+        f = _law(d, A[j], k, kind)
+        vj = v[j] + ck * ((fa - f + 0.0) * inv_m[j])
+        v[j] = vj
+        cnt += (d > 0.0) != sgn[j]
+        nf += abs(vj) > vlim
+        fa = f
+        u0 = u1
+    j = n1 - 1
+    f = _law(u0, A[j], k, kind)
+    vj = v[j] + ck * ((fa - f + 0.0) * inv_m[j])
+    v[j] = vj
+    nf += abs(vj) > vlim
+    cnt += (u0 > 0.0) != sgn[j]
+    return cnt, nf
+
+
 @njit(cache=True)
 def _pass_final(u, v, a, m, A, inv_m, fext, dk, ck, k, kind, energy):  # pragma: no cover
     """Last pass of a block: also stores ``a`` and the total energy (``energy[0]``).
@@ -254,6 +454,13 @@ def scan_events(u, v, A, sgn, ev, wmin, horizon):  # pragma: no cover - compiled
     cnt += (pos != sgn[n1 - 1]) | ((pos != (d + horizon * w > 0.0)) & (abs(w) > wmin))
     if cnt == 0:
         return 0
+    return _list_events(u, v, A, sgn, ev, wmin, horizon)
+
+
+@njit(cache=True)
+def _list_events(u, v, A, sgn, ev, wmin, horizon):  # pragma: no cover - compiled
+    """The listing loop of :func:`scan_events` (same arguments and result)."""
+    n1 = u.size
     nev = 0
     for j in range(n1):
         d = u[j] - u[j + 1] if j < n1 - 1 else u[j]
@@ -621,6 +828,7 @@ def advance(
     energy = np.empty(1)
     for j in range(n1):
         v[j] += b0 * a[j]
+    full = False  # event test of the last pass: with predictions (see fused_pass_ev)
     free = True
     for j in range(n1):
         if fext[j] != 0.0:
@@ -635,13 +843,33 @@ def advance(
                 fused_pass(u, v, A, inv_m, fext, drifts[i] * h, kicks[i + 1] * h, k, kind)
         dk = drifts[ns - 1] * h
         ck = kicks[ns] * h
+        nev = 0
         if last:
             _pass_final(u, v, a, m, A, inv_m, fext, dk, ck, k, kind, energy)
-        elif free:
-            fused_pass_free(u, v, A, inv_m, dk, ck + b0, k, kind)
+            if detect:
+                nev = scan_events(u, v, A, sgn, ev, wmin, horizon)
+        elif not (detect and n1 > 1):
+            if free:
+                fused_pass_free(u, v, A, inv_m, dk, ck + b0, k, kind)
+            else:
+                fused_pass(u, v, A, inv_m, fext, dk, ck + b0, k, kind)
+            if detect:
+                nev = scan_events(u, v, A, sgn, ev, wmin, horizon)
         else:
-            fused_pass(u, v, A, inv_m, fext, dk, ck + b0, k, kind)
-        nev = scan_events(u, v, A, sgn, ev, wmin, horizon) if detect else 0
+            if free:
+                cnt, nf = fused_pass_free_ev(
+                    u, v, A, inv_m, dk, ck + b0, k, kind, sgn, horizon, wmin, full
+                )
+            else:
+                cnt, nf = fused_pass_ev(
+                    u, v, A, inv_m, fext, dk, ck + b0, k, kind, sgn, horizon, wmin, full
+                )
+            if full:
+                if cnt > 0:
+                    nev = _list_events(u, v, A, sgn, ev, wmin, horizon)
+            elif cnt > 0 or nf > 0:
+                nev = scan_events(u, v, A, sgn, ev, wmin, horizon)
+            full = nf > 0
         if detect and (nev > 0 or state[0] > 0):
             refine_step(
                 u,
