@@ -229,3 +229,269 @@ def test_local_startup_equals_whole_chain_startup(gravity, monkeypatch):
     np.testing.assert_array_equal(local.u, whole.u)
     np.testing.assert_allclose(local.v, whole.v, rtol=0, atol=1e-12 * np.abs(whole.v).max())
     np.testing.assert_allclose(local.energy, whole.energy, rtol=0, atol=1e-14 * whole.energy_scale)
+
+
+# --- the event test folded into the last pass of a step --------------------------------
+
+
+def _scan_count(u, v, sgn, horizon, wmin):
+    """Contacts counted by ``scan_events`` (numpy, the same IEEE operations)."""
+    d = u - np.append(u[1:], 0.0)
+    w = v - np.append(v[1:], 0.0)
+    pos = d > 0.0
+    return int(np.sum((pos != sgn) | ((pos != (d + horizon * w > 0.0)) & (np.abs(w) > wmin))))
+
+
+def _random_state(rng, n1, slow):
+    """Overlaps and relative velocities scattered around zero (many sign changes and
+    predictions); ``slow``: every |v| <= wmin / 2 = 0.5."""
+    d = rng.choice([-1.0, 1.0], n1) * 10.0 ** rng.uniform(-6, -3, n1)
+    d[rng.random(n1) < 0.1] = 0.0
+    u = np.cumsum(d[::-1])[::-1]
+    v = rng.uniform(-0.5, 0.5, n1) if slow else rng.normal(0.0, 3.0, n1)
+    if not slow:
+        v[rng.random(n1) < 0.2] = 0.0
+    sgn = rng.random(n1) < 0.5
+    return u, v, sgn
+
+
+@pytest.mark.parametrize("k", [1.5, 2.0, 2.5])
+@pytest.mark.parametrize("ext", [False, True])
+@pytest.mark.parametrize("n1", [2, 3, 41])
+def test_pass_event_test_equals_scan(k, ext, n1):
+    """fused_pass_ev leaves bitwise the state of fused_pass; with ``full`` its count is
+    scan_events'; without, it counts the sign changes and the particles faster than
+    wmin / 2, and when there are none of the latter scan_events counts only the sign
+    changes (the superset the kernel relies on)."""
+    from lwa.chain.kernels import fused_pass, fused_pass_ev, fused_pass_free, fused_pass_free_ev
+
+    rng = np.random.default_rng(int(10 * k) + 7 * ext + n1)
+    kind = law_kind(k)
+    A = rng.uniform(0.5, 2.0, n1)
+    A[0] = 0.0 if n1 > 2 else A[0]
+    inv_m = rng.uniform(0.5, 2.0, n1)
+    fext = rng.normal(0.0, 1e-3, n1) if ext else np.zeros(n1)
+    dk, ck, horizon, wmin = 2e-5, 3e-5, 2e-4, 1.0
+    seen = {"sign": 0, "pred": 0, "slow": 0}
+    for trial in range(150):
+        slow = trial % 3 == 0
+        u0, v0, sgn = _random_state(rng, n1, slow)
+        u_ref, v_ref = u0.copy(), v0.copy()
+        if ext:
+            fused_pass(u_ref, v_ref, A, inv_m, fext, dk, ck, k, kind)
+        else:
+            fused_pass_free(u_ref, v_ref, A, inv_m, dk, ck, k, kind)
+        exact = _scan_count(u_ref, v_ref, sgn, horizon, wmin)
+        flips = int(np.sum((u_ref - np.append(u_ref[1:], 0.0) > 0.0) != sgn))
+        fast = int(np.sum(np.abs(v_ref) > 0.5 * wmin))
+        for full in (True, False):
+            u, v = u0.copy(), v0.copy()
+            if ext:
+                cnt, nf = fused_pass_ev(
+                    u, v, A, inv_m, fext, dk, ck, k, kind, sgn, horizon, wmin, full
+                )
+            else:
+                args = (u, v, A, inv_m, dk, ck, k, kind, sgn, horizon, wmin, full)
+                cnt, nf = fused_pass_free_ev(*args)
+            np.testing.assert_array_equal(u, u_ref)
+            np.testing.assert_array_equal(v, v_ref)
+            assert nf == fast
+            assert cnt == (exact if full else flips)
+        if fast == 0:
+            assert exact == flips  # no prediction without a particle faster than wmin / 2
+            seen["slow"] += 1
+        seen["sign"] += flips > 0
+        seen["pred"] += exact > flips
+    assert all(x > 0 for x in seen.values()), seen  # every branch was exercised
+
+
+def _reference_advance(u, v, a, m, A, inv_m, fext, k, h, method, nsteps, sgn, pend, plist, st):
+    """The previous algorithm: the step's passes, then scan_events after every step."""
+    from lwa.chain.kernels import (
+        _pass_final,
+        energy_kernel,
+        fused_pass,
+        fused_pass_free,
+        refine_step,
+        scan_events,
+    )
+
+    kind = law_kind(k)
+    kicks, drifts = method_coefficients(method)
+    ns = drifts.size
+    b0 = kicks[0] * h
+    wmin, look, tail, refine = 1e-3, 2, 2, 16
+    ev = np.empty(u.size, dtype=np.int64)
+    energy = np.empty(1)
+    free = not np.any(fext != 0.0)
+    v += b0 * a
+    for s in range(nsteps):
+        last = s == nsteps - 1
+        for i in range(ns):
+            dk, ck = drifts[i] * h, kicks[i + 1] * h
+            if i == ns - 1 and last:
+                _pass_final(u, v, a, m, A, inv_m, fext, dk, ck, k, kind, energy)
+                continue
+            if i == ns - 1:
+                ck += b0
+            if free:
+                fused_pass_free(u, v, A, inv_m, dk, ck, k, kind)
+            else:
+                fused_pass(u, v, A, inv_m, fext, dk, ck, k, kind)
+        nev = scan_events(u, v, A, sgn, ev, wmin, look * h)
+        if nev > 0 or st[0] > 0:
+            refine_step(
+                u, v, a, m, A, inv_m, fext, k, kind, h, kicks, drifts, not last, sgn, ev, nev,
+                pend, plist, st, refine, wmin, look, tail, 0,
+            )  # fmt: skip
+            if last:
+                energy[0] = energy_kernel(u, v, m, A, k, fext)
+    return energy[0]
+
+
+def _setups():
+    out = []
+    for k in (1.5, 2.0, 2.5):
+        ch = nondimensional_chain((1.0, 0.4), 40, k=k, wall=True)
+        u0 = static_state(ch).displacements.copy()
+        v0 = np.zeros(ch.n_beads + 1)
+        v0[1] = 1.0
+        out.append((f"impact k={k}", ch, u0, v0, 1.0))
+    for grav, pre, v_kick in ((True, 0.3, 1.0), (False, 5.0, 0.05)):
+        ch = hertz_chain("steel:ptfe", cell="1:1", beads=40, gravity=grav, precompression=pre)
+        u0 = static_state(ch).displacements.copy()
+        v0 = np.zeros(ch.n_beads + 1)
+        v0[0] = v_kick
+        out.append((f"hertz gravity={grav} precompression={pre}", ch, u0, v0, v_kick))
+    return out
+
+
+@pytest.mark.parametrize("setup", _setups(), ids=lambda s: s[0])
+@pytest.mark.parametrize("method", ["verlet", "yoshida4", "bm4"])
+def test_advance_event_trigger_equals_scan_every_step(setup, method):
+    """advance() (event test folded into the last pass, scan only when it fires) gives
+    bitwise the trajectory, refinement bookkeeping and signs of the previous algorithm
+    (scan_events after every step), in blocks of 1, 7 and 300 steps, and the stored
+    signs are the overlap signs of the state."""
+    from lwa.chain.simulate import auto_timestep
+
+    _, ch, u0, v0, v_kick = setup
+    k, m, A, f = ch.exponent, ch.masses, ch.stiffness, ch.external_forces
+    inv = 1.0 / m
+    kind = law_kind(k)
+    kicks, drifts = method_coefficients(method)
+    h = auto_timestep(ch, v_kick, kick="bead1", method=method)
+    n1 = u0.size
+    refined = 0
+    for blocks, every in ((300, 1), (1, 300), (43, 7)):
+        runs = []
+        for ref in (False, True):
+            u, v = u0.copy(), v0.copy()
+            a = accelerations(u, A, k, kind, inv, f)
+            sgn = np.zeros(n1, dtype=np.bool_)
+            overlap_signs(u, sgn)
+            pend = np.zeros(n1, dtype=np.int64)
+            plist = np.zeros(n1, dtype=np.int64)
+            st = np.zeros(4, dtype=np.int64)
+            es = []
+            for _ in range(blocks):
+                if ref:
+                    e = _reference_advance(
+                        u, v, a, m, A, inv, f, k, h, method, every, sgn, pend, plist, st
+                    )
+                else:
+                    e = advance(
+                        u, v, a, m, A, inv, f, k, kind, h, kicks, drifts, every, sgn, pend,
+                        plist, st, 16, 1e-3, 2, 2, 0,
+                    )  # fmt: skip
+                es.append(e)
+            s2 = np.zeros(n1, dtype=np.bool_)
+            overlap_signs(u, s2)
+            np.testing.assert_array_equal(sgn, s2)
+            runs.append((u, v, a, np.array(es), st, pend, sgn))
+        for x, y in zip(*runs):
+            np.testing.assert_array_equal(x, y)
+        refined += runs[0][4][1]
+    if "precompression=5.0" not in setup[0]:
+        assert refined > 0  # events happened and were refined
+
+
+def _event_state(n1, events, fast, steps_ahead, speed=5e-3):
+    """Contacts far from contact (overlap +-0.01 alternating, at rest) except ``events``:
+    contact c (the wall is c = n1 - 1) crosses zero during step ``steps_ahead`` at
+    |w| = ``speed`` (h = 1e-2), opening if c is even, closing if odd. ``fast``: particle 2
+    moves at 0.3 inside wide gaps (so the full test is used after the first step)."""
+    d = np.where(np.arange(n1) % 2 == 0, 1e-2, -1e-2)
+    w = np.zeros(n1)
+    for c in events:
+        w[c] = -speed if c % 2 == 0 else speed
+        d[c] = -w[c] * 1e-2 * (steps_ahead - 0.5)
+    v_add = np.zeros(n1)
+    if fast:
+        d[1], d[2] = -10.0, -10.0
+        v_add[2] = 0.3
+    u = np.cumsum(d[::-1])[::-1]
+    v = np.cumsum(w[::-1])[::-1] + v_add
+    return u, v
+
+
+@pytest.mark.parametrize("k", [1.5, 2.0, 2.5])
+@pytest.mark.parametrize("gravity", [False, True])
+@pytest.mark.parametrize("fast", [False, True])
+@pytest.mark.parametrize("when", [1, 2])
+@pytest.mark.parametrize(
+    "events",
+    [(10, 21), (39,), tuple(range(6, 38, 3)), (15, 24)],
+    ids=["open+close", "wall", "many", "slow"],
+)
+def test_advance_detects_and_refines_events(k, gravity, fast, when, events):
+    """Openings and closings in the same step, many events in one step, the wall contact,
+    with and without external forces, in the first or the second step of a block of
+    ``when + 1`` steps, with the sign-only test (``fast=False``: every particle slower than wmin/2
+    before the events) and the full one (a fast particle): every event is detected and
+    refined (the same as the reference that scans after every step), the stored signs
+    follow the state, and contacts away from the events are not refined. "slow": two
+    contacts cross at |w| = 4e-4 < wmin / 2, not an event (nothing is refined), but the
+    signs must follow."""
+    n1 = 40
+    m = np.ones(n1)
+    A = np.ones(n1)
+    fext = np.full(n1, 1e-9) if gravity else np.zeros(n1)
+    kind = law_kind(k)
+    kicks, drifts = method_coefficients("verlet")
+    h = 1e-2
+    slow = events == (15, 24)
+    u0, v0 = _event_state(n1, events, fast, when, 4e-4 if slow else 5e-3)
+    out = []
+    for ref in (False, True):
+        u, v = u0.copy(), v0.copy()
+        a = accelerations(u, A, k, kind, 1 / m, fext)
+        sgn = np.zeros(n1, dtype=np.bool_)
+        overlap_signs(u, sgn)
+        s0 = sgn.copy()
+        pend = np.zeros(n1, dtype=np.int64)
+        plist = np.zeros(n1, dtype=np.int64)
+        st = np.zeros(4, dtype=np.int64)
+        args = (u, v, a, m, A, 1 / m, fext, k)
+        if ref:
+            _reference_advance(*args, h, "verlet", when + 1, sgn, pend, plist, st)
+        else:
+            advance(
+                *args, kind, h, kicks, drifts, when + 1, sgn, pend, plist, st, 16, 1e-3, 2, 2, 0
+            )
+        out.append((u, v, a, sgn, pend, st))
+        np.testing.assert_array_equal(np.nonzero(sgn != s0)[0], events)  # all changed sign
+        s2 = np.zeros(n1, dtype=np.bool_)
+        overlap_signs(u, s2)
+        np.testing.assert_array_equal(sgn, s2)
+        if slow:
+            assert st[1] == 0 and not np.any(pend)
+            continue
+        assert st[1] >= 1 and st[2] >= 1  # refined steps and windows
+        assert np.all(pend[list(events)] > 0)  # still refined for the tail steps
+        near = np.zeros(n1, dtype=bool)
+        for c in events:
+            near[max(0, c - 8) : c + 9] = True
+        assert not np.any(pend[~near])
+    for x, y in zip(*out):
+        np.testing.assert_array_equal(x, y)

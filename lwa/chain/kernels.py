@@ -857,12 +857,21 @@ def advance(
                 nev = scan_events(u, v, A, sgn, ev, wmin, horizon)
         else:
             if free:
-                cnt, nf = fused_pass_free_ev(
-                    u, v, A, inv_m, dk, ck + b0, k, kind, sgn, horizon, wmin, full
+                if full:
+                    cnt, nf = _pass_free_ev_full(
+                        u, v, A, inv_m, dk, ck + b0, k, kind, sgn, horizon, wmin
+                    )
+                else:
+                    cnt, nf = _pass_free_ev_sign(
+                        u, v, A, inv_m, dk, ck + b0, k, kind, sgn, horizon, wmin
+                    )
+            elif full:
+                cnt, nf = _pass_ev_full(
+                    u, v, A, inv_m, fext, dk, ck + b0, k, kind, sgn, horizon, wmin
                 )
             else:
-                cnt, nf = fused_pass_ev(
-                    u, v, A, inv_m, fext, dk, ck + b0, k, kind, sgn, horizon, wmin, full
+                cnt, nf = _pass_ev_sign(
+                    u, v, A, inv_m, fext, dk, ck + b0, k, kind, sgn, horizon, wmin
                 )
             if full:
                 if cnt > 0:
