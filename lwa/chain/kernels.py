@@ -43,14 +43,35 @@ allow reassociation that changes the round-off of the energy sums).
 Contact events
 --------------
 The force ``delta^k`` is not smooth at zero overlap, so a step during which a
-contact opens or closes loses the integrator's order. After every step
-:func:`scan_events` compares the sign of each overlap with the one stored at
-the previous step (a byte per contact) in a branch-free, vectorisable loop,
-and only if something changed lists the contacts that changed sign with a
-relative velocity above ``wmin`` (and those that linear extrapolation
-predicts to change sign within ``look`` steps). The test costs 0.4-0.7 of a
-force pass (benchmarks/RESULTS_chain.md); inside the force pass it made the
-pass 1.5-2x slower. Such a contact is then refined *locally*
+contact opens or closes loses the integrator's order. A step has an event
+where :func:`scan_events` would find one: a contact whose overlap sign differs
+from the one stored at the previous step (a byte per contact), or one that
+linear extrapolation predicts to change sign within ``look`` steps, in both
+cases at a relative velocity ``|w| > wmin``. The test is folded into the
+step's last fused pass (:func:`fused_pass_ev`), on the state that pass leaves
+and with the same floating-point operations as :func:`scan_events`:
+
+* sign test: each overlap's sign against the stored byte (loads only, no
+  stores, no branches), and a count of the particles with ``|v| > wmin / 2``.
+  With none of those no contact has ``|w| > wmin`` (``|w| <= |v_c| +
+  |v_c+1|``, also after rounding), so no prediction can be made and the sign
+  comparison is the whole test (the quiet or resting parts of a run);
+* full test, used in the steps after one with a particle faster than
+  ``wmin / 2`` (behind an impact): scan_events' condition in registers; contact
+  c is tested one particle later, when ``v[c + 1]`` is final.
+
+Only when the test fires does :func:`scan_events` (count and list) run. The
+events found are exactly those of a scan after every step, so trajectories are
+bitwise those of the earlier kernels (tests/test_chain_kernels.py). Cost when
+no event happens (benchmarks/RESULTS_chain.md): {COST}. A separate scan pass
+cost 0.4-0.7 of a force pass (with / without 1.6-1.7 for verlet); the full
+test costs about 0.3 of a pass at 1000 beads (hence the sign test while
+particles are slow); an earlier in-pass test with byte stores and branches
+made the pass 1.5-2x slower. LLVM vectorises these loops only with the first
+particle peeled off the loop and one test variant per function. The last step
+of a block (:func:`_pass_final`, synchronised state and energy) is still
+followed by a separate :func:`scan_events`, so blocks of one step (every step
+recorded) pay it. Contacts with an event are then refined *locally*
 (:func:`refine_step`):
 
 1. The window of beads ``c - M .. c + 1 + M`` (``M = passes + 1``) is taken
@@ -95,6 +116,9 @@ __all__ = [
     "energy_kernel",
     "accelerations",
     "fused_pass",
+    "fused_pass_free",
+    "fused_pass_ev",
+    "fused_pass_free_ev",
     "advance",
     "run_block",
     "refine_step",
