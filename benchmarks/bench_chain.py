@@ -11,7 +11,10 @@ chain (steel:PTFE 1:1 dimer, no gravity) and dt:
 
 Units: "bead-steps/s" = force evaluations of one bead per second (a step of a
 method with s force evaluations on n+1 particles counts s (n+1)). Timings are the
-best of ``--repeat`` runs after a warm-up (compilation excluded).
+best of ``--repeat`` runs after a warm-up (compilation excluded); the kernel and event
+sections take thread CPU time (``time.thread_time``: time spent descheduled on a shared
+machine does not count), and the event-cost runs with and without refinement alternate
+(``5 x --repeat`` rounds of runs 5x shorter).
 
 Usage::
 
@@ -154,13 +157,28 @@ def _state(ch, quiet=False):
     return u, v
 
 
-def _best(fn, repeat):
-    fn(warm=True)
-    best = math.inf
+def _best(fn, repeat, clock=time.perf_counter):
+    """Best time of ``repeat`` runs after a warm-up (wall clock unless told)."""
+    return _best_of({"t": fn}, repeat, clock)["t"]
+
+
+def _cpu(fn, repeat):
+    """:func:`_best` in thread CPU time (``time.thread_time``: time spent descheduled on a
+    shared machine does not count); the kernel and event sections use it."""
+    return _best(fn, repeat, time.thread_time)
+
+
+def _best_of(fns, repeat, clock=time.thread_time):
+    """Best time of each of ``fns`` (name -> run), the runs interleaved (one of each per
+    round) so that a ratio compares runs made at the same time."""
+    for fn in fns.values():
+        fn(warm=True)
+    best = dict.fromkeys(fns, math.inf)
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        fn(warm=False)
-        best = min(best, time.perf_counter() - t0)
+        for name, fn in fns.items():
+            t0 = clock()
+            fn(warm=False)
+            best[name] = min(best[name], clock() - t0)
     return best
 
 
@@ -239,14 +257,14 @@ def bench_kernels(n, steps, repeat):
     dt = auto_timestep(ch, 1.37)
     per = {"verlet": 1, "bm4": 6}
     out = {}
-    out["fused loop"] = steps * (n + 1) / _best(_fused(ch, u0, v0, dt, steps), repeat)
+    out["fused loop"] = steps * (n + 1) / _cpu(_fused(ch, u0, v0, dt, steps), repeat)
     np_steps = max(4, steps // 20)
-    out["numpy verlet"] = np_steps * (n + 1) / _best(_numpy(ch, u0, v0, dt, np_steps), repeat)
+    out["numpy verlet"] = np_steps * (n + 1) / _cpu(_numpy(ch, u0, v0, dt, np_steps), repeat)
     for method in ("verlet", "bm4"):
         s = steps // per[method]
         evals = s * per[method] * (n + 1)
-        out[f"new {method}"] = evals / _best(_new_kernel(ch, u0, v0, dt, method, s, 1), repeat)
-        out[f"old {method}"] = evals / _best(_old_kernel(ch, u0, v0, dt, method, s, 1), repeat)
+        out[f"new {method}"] = evals / _cpu(_new_kernel(ch, u0, v0, dt, method, s, 1), repeat)
+        out[f"old {method}"] = evals / _cpu(_old_kernel(ch, u0, v0, dt, method, s, 1), repeat)
     return out
 
 
@@ -259,10 +277,9 @@ def bench_event_cost(n, steps, repeat):
     for method, s in (("verlet", steps), ("bm4", max(1, steps // 6))):
         for name, mk in (("new", _new_kernel), ("old", _old_kernel)):
             on = mk(ch, u0, v0, dt, method, s, 16)
-            t_on = _best(on, repeat)
+            t = _best_of({"on": on, "off": mk(ch, u0, v0, dt, method, s, 1)}, repeat)
             assert on.refined == 0, f"{name} {method}: events in the quiet set-up"
-            t_off = _best(mk(ch, u0, v0, dt, method, s, 1), repeat)
-            out[f"{name} {method}"] = t_on / t_off
+            out[f"{name} {method}"] = t["on"] / t["off"]
     return out
 
 
@@ -275,7 +292,7 @@ def bench_event_run(n, steps, repeat):
     for method, s in (("verlet", steps), ("bm4", max(1, steps // 6))):
         new = _new_kernel(ch, u0, v0, dt, method, s, 16)
         oldk = _old_kernel(ch, u0, v0, dt, method, s, 16)
-        t_new, t_old = _best(new, repeat), _best(oldk, repeat)
+        t_new, t_old = _cpu(new, repeat), _cpu(oldk, repeat)
         out[method] = {
             "steps": s,
             "new_s": t_new,
@@ -397,7 +414,9 @@ def _md(res) -> str:
         "",
         f"Machine: {m0['nproc']} cores, {m0['cpu']}; Python {m0['python']}. "
         f"Load average (1/5/15 min) at start {m0['load_1_5_15']}, at end {m1['load_1_5_15']}. "
-        f"Best of {res['repeat']} runs; ratios are taken within this run.",
+        f"Best of {res['repeat']} runs (kernel and event sections: thread CPU time; event "
+        f"cost: {5 * res['repeat']} interleaved rounds of runs with and without); ratios are "
+        "taken within this run.",
         "",
         "## Kernels (bead force evaluations per second, impact set-up, refinement off)",
         "",
@@ -515,8 +534,9 @@ def main(argv=None) -> dict:
         n: bench_kernels(n, s // q, args.repeat)
         for n, s in ((38, 600_000), (1000, 60_000), (100_000, 1200))
     }
-    res["event_cost"] = {
-        n: bench_event_cost(n, s // q, args.repeat) for n, s in ((1000, 60_000), (100_000, 1200))
+    res["event_cost"] = {  # 5x shorter runs, 5x more of them (interleaved on / off)
+        n: bench_event_cost(n, s // q // 5, 5 * args.repeat)
+        for n, s in ((1000, 60_000), (100_000, 1200))
     }
     res["event_run"] = {
         n: bench_event_run(n, s // q, args.repeat) for n, s in ((1000, 12_000), (100_000, 1800))
