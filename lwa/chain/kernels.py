@@ -63,16 +63,18 @@ and with the same floating-point operations as :func:`scan_events`:
 Only when the test fires does :func:`scan_events` (count and list) run. The
 events found are exactly those of a scan after every step, so trajectories are
 bitwise those of the earlier kernels (tests/test_chain_kernels.py). Cost when
-no event happens (benchmarks/RESULTS_chain.md): {COST}. A separate scan pass
-cost 0.4-0.7 of a force pass (with / without 1.6-1.7 for verlet); the full
+no event happens: time with / without 1.00-1.03 for verlet and bm4 at 1000 and
+100000 beads (benchmarks/RESULTS_chain.md; was 1.6-1.8 for verlet and 1.1-1.25
+for bm4 with the separate scan, which cost 0.4-0.7 of a force pass); the full
 test costs about 0.3 of a pass at 1000 beads (hence the sign test while
 particles are slow); an earlier in-pass test with byte stores and branches
 made the pass 1.5-2x slower. LLVM vectorises these loops only with the first
 particle peeled off the loop and one test variant per function. The last step
 of a block (:func:`_pass_final`, synchronised state and energy) is still
 followed by a separate :func:`scan_events`, so blocks of one step (every step
-recorded) pay it. Contacts with an event are then refined *locally*
-(:func:`refine_step`):
+recorded) pay it (with / without 1.05-1.15): the test inside that scalar pass
+made such steps slower still (1.5 for verlet at 1000 beads). Contacts with an
+event are then refined *locally* (:func:`refine_step`):
 
 1. The window of beads ``c - M .. c + 1 + M`` (``M = passes + 1``) is taken
    back to the start of the step by running the step's passes backwards on
