@@ -4,8 +4,8 @@ Every figure is measured in one run, against baselines measured in the same run:
 
 * **command**: wall time of ``lwa compare --k 3/2 --omega 0.05:1:20`` (figures written,
   2 workers = the CPUs of the benchmark machine) in a fresh process, for this tree and
-  for a baseline tree (``--baseline-tree``, default ``/work/main`` if it exists; any
-  checkout of lwa), with every model and without the exact model
+  for a baseline tree (``--baseline-tree``: any checkout of lwa, e.g. a ``git worktree``
+  of an earlier commit; none by default), with every model and without the exact model
   (``--model m1,m2,sum,twofield,pade``);
 * **worker split**: the 60 measurement runs of that sweep (20 omegas x kick velocities
   0.5, 1, 2; 250 beads) on a pool of 2 processes, each run timed in the worker: time in
@@ -20,7 +20,7 @@ Every figure is measured in one run, against baselines measured in the same run:
 Usage::
 
     python benchmarks/bench_compare.py [--repeat 2] [--json out.json]
-        [--markdown benchmarks/RESULTS_compare.md] [--baseline-tree /work/main]
+        [--markdown benchmarks/RESULTS_compare.md] [--baseline-tree PATH]
 """
 
 from __future__ import annotations
@@ -333,7 +333,8 @@ def profile_top(n: int = 18) -> str:
     pr.disable()
     s = io.StringIO()
     pstats.Stats(pr, stream=s).sort_stats("tottime").print_stats(n)
-    lines = [ln for ln in s.getvalue().splitlines() if ln.strip()]
+    root = os.path.dirname(HERE) + os.sep  # paths relative to the checkout
+    lines = [ln.replace(root, "") for ln in s.getvalue().splitlines() if ln.strip()]
     start = next(i for i, ln in enumerate(lines) if ln.lstrip().startswith("ncalls"))
     return "\n".join(lines[start:])
 
@@ -443,7 +444,7 @@ def main(argv=None) -> dict:
     )
     p.add_argument(
         "--baseline-tree",
-        default="/work/main" if os.path.isdir("/work/main/lwa") else "",
+        default="",
         help="a checkout of lwa to time the command against ('' for none)",
     )
     p.add_argument("--render", default=None, help="only re-render the markdown from a JSON")
@@ -465,7 +466,7 @@ def main(argv=None) -> dict:
             capture_output=True,
             text=True,
         ).stdout.strip()
-        trees.insert(0, (f"baseline {args.baseline_tree} @ {rev}", args.baseline_tree))
+        trees.insert(0, (f"baseline @ {rev}", args.baseline_tree))
     res["command"] = []
     res["timeout_s"] = args.timeout
     for models in ("all", CHEAP_MODELS):
