@@ -459,6 +459,7 @@ def _md(res) -> str:
             )
         L.append("")
         r = lm["ratio_lammps_over_lwa"]
+        ms = lm["lwa_s_per_simulated_ms"]
         L.append(
             f"Speed at dt = {lm['dt_s']:.3g} s: LAMMPS {1e3 * lm['lammps_s_per_simulated_ms']:.0f} "
             f"ms per simulated ms ({lm['lammps_atom_steps_per_s']:.2e} atom-steps/s); lwa "
@@ -467,7 +468,19 @@ def _md(res) -> str:
             f"{1e3 * lm['lwa_s_per_simulated_ms']['sparse_record']:.1f} ms "
             f"({r['sparse_record']:.1f}x), and without the contact-event refinement "
             f"{1e3 * lm['lwa_s_per_simulated_ms']['sparse_record_no_event_refinement']:.1f} ms "
-            f"({r['sparse_record_no_event_refinement']:.1f}x). Target >= 20x. lwa's runs start "
+            f"({r['sparse_record_no_event_refinement']:.1f}x). Target >= 20x. "
+            + (
+                "With LAMMPS's own method (velocity Verlet, one force evaluation per step, "
+                "where bm4 takes six) lwa costs "
+                f"{1e3 * lm['lwa_s_per_simulated_ms']['verlet_sparse_record']:.1f} ms "
+                f"(**{r['verlet_sparse_record']:.1f}x** faster), without the contact-event "
+                "refinement "
+                f"{1e3 * ms['verlet_sparse_record_no_event_refinement']:.1f}"
+                f" ms ({r['verlet_sparse_record_no_event_refinement']:.1f}x). "
+                if "verlet_sparse_record" in r
+                else ""
+            )
+            + "lwa's runs start "
             "at the impact (marginal cost between 2 and 4 ms), LAMMPS's from the state after "
             "the trajectory check (its cost per step does not depend on the state)."
         )

@@ -8,8 +8,9 @@ import pytest
 HEAVY = ("sympy", "numba", "scipy", "matplotlib")
 
 
-def _loaded(code: str) -> set[str]:
-    probe = f"{code}\nimport sys\nprint(' '.join(m for m in {HEAVY!r} if m in sys.modules))"
+def _loaded(code: str, names=HEAVY) -> set[str]:
+    """Which of ``names`` are in sys.modules after running ``code`` in a fresh process."""
+    probe = f"{code}\nimport sys\nprint(' '.join(m for m in {tuple(names)!r} if m in sys.modules))"
     out = subprocess.run(
         [sys.executable, "-c", probe], capture_output=True, text=True, check=True, timeout=300
     )
@@ -50,17 +51,9 @@ def test_simulate_never_loads_scipy():
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         "    assert main(['simulate', '--beads', '10', '--velocity', '1', '--no-progress']) == 0"
     )
-    assert _modules_after(code, names) == set()
+    assert _loaded(code, names) == set()
     after = code + "\nimport scipy.linalg\nassert scipy.linalg.solve([[2.0]], [1.0])[0] == 0.5"
-    assert _modules_after(after, names) >= {"scipy", "scipy.linalg"}
-
-
-def _modules_after(code: str, names) -> set[str]:
-    probe = f"{code}\nimport sys\nprint(' '.join(m for m in {tuple(names)!r} if m in sys.modules))"
-    out = subprocess.run(
-        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, timeout=300
-    )
-    return set(out.stdout.split())
+    assert _loaded(after, names) >= {"scipy", "scipy.linalg"}
 
 
 @pytest.mark.parametrize(
@@ -73,7 +66,7 @@ def _modules_after(code: str, names) -> set[str]:
 )
 def test_startup_loads_neither_numpy_nor_metadata(code):
     """What every ``lwa`` process pays: neither NumPy (~0.2 s) nor importlib.metadata."""
-    assert _modules_after(code, ("numpy", "importlib.metadata")) == set()
+    assert _loaded(code, ("numpy", "importlib.metadata")) == set()
 
 
 def test_version_on_first_use():
@@ -88,7 +81,7 @@ def test_builtin_command_skips_plugin_discovery():
         "with contextlib.redirect_stdout(io.StringIO()):\n"
         "    assert main(['beta', '--k', '3/2', '--omega', '0.5']) == 0"
     )
-    assert "importlib.metadata" not in _modules_after(code, ("importlib.metadata",))
+    assert "importlib.metadata" not in _loaded(code, ("importlib.metadata",))
     out = subprocess.run(
         [sys.executable, "-m", "lwa.cli", "check", "--help"],
         capture_output=True,
@@ -118,4 +111,4 @@ def test_coeffs_closures_from_the_shipped_table():
     ],
 )
 def test_parser_and_shipped_coeffs_load_no_numpy(code):
-    assert _modules_after(code, ("numpy", "sympy")) == set()
+    assert _loaded(code, ("numpy", "sympy")) == set()

@@ -14,7 +14,7 @@ Examples
 (1.441515, True)
 """
 
-from importlib import import_module
+from .._lazy import lazy_exports
 
 _EXPORTS = {
     "Antiresonance": "dimer",
@@ -29,17 +29,7 @@ _EXPORTS = {
 }
 
 
-def __getattr__(name):
-    """Names load on first use, so that ``lwa.exact.cli`` (the parser) needs no NumPy."""
-    if name in _EXPORTS:
-        value = getattr(import_module(f"{__name__}.{_EXPORTS[name]}"), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 
 __all__ = [

@@ -7,7 +7,8 @@ cheap to import.
 
 import sys
 import types
-from importlib import import_module
+
+from .._lazy import lazy_exports
 
 _EXPORTS = {
     "CellDerivation": "cell",
@@ -33,16 +34,7 @@ _EXPORTS = {
 }
 
 
-def __getattr__(name):
-    if name in _EXPORTS:
-        value = getattr(import_module(f"{__name__}.{_EXPORTS[name]}"), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
-
-
-def __dir__():
-    return sorted(set(globals()) | set(_EXPORTS))
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 
 class _Package(types.ModuleType):
