@@ -29,7 +29,6 @@ import json
 import math
 import os
 import platform
-import shutil
 import subprocess
 import sys
 import time
@@ -545,9 +544,10 @@ def main(argv=None) -> dict:
     res["fixed_cost"] = bench_fixed_cost(args.repeat)
     if args.big:
         res["big"] = bench_big()
-    lmp = shutil.which("lmp") or shutil.which("lmp_serial")
     res["lammps"] = (
-        f"found at {lmp}, comparison not implemented" if lmp else "not installed here; skipped"
+        "the comparison with LAMMPS (trajectory agreement and speed at equal dt) is "
+        "benchmarks/bench_lammps.py, run by benchmarks/bench_simulate.py "
+        "(results in benchmarks/RESULTS_simulate.md)"
     )
     res["machine_end"] = machine()
     text = _md(res)
