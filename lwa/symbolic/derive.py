@@ -10,9 +10,10 @@ from pathlib import Path
 
 import sympy as sp
 
-from .consistency import ConsistencyResult, solve_consistency
+from . import serial
+from .consistency import ConsistencyResult, OrderResult, solve_consistency
 from .pde import CLOSURES, PDEResult, reduce_pde
-from .series import normalise_k
+from .series import Algebra, normalise_k
 from .travelling import TravellingWave, reduce_travelling_wave
 
 __all__ = [
@@ -210,6 +211,10 @@ class Derivation:
         return out
 
 
+# the disk cache and the shipped file store these (lwa.symbolic.serial encodes them by name)
+serial.register(Derivation, ConsistencyResult, OrderResult, PDEResult, TravellingWave, Algebra)
+
+
 def shipped_name(k_text: str, order: int, closure: str) -> str:
     """Name of one derivation in ``SHIPPED_PATH``: ``"3/2 4 m1"``."""
     return f"{k_text} {order} {closure}"
@@ -241,8 +246,6 @@ def _load_shipped(k: sp.Expr, order: int, closure: str) -> Derivation | None:
     name = shipped_name(str(k), order, closure)
     if data is None or name not in data.get("objects", {}):
         return None
-    from . import serial
-
     try:
         d = serial.decode_shared(data, [name])[name]
     except Exception:  # an entry this version cannot read: derive
@@ -267,7 +270,7 @@ def _derive_cached(
     # -(3*p - 2)/2), which would make the printed documents depend on the cache's state
     if not use_disk:
         return _derive_fresh(k, order, closure)
-    from . import cell_cache, serial
+    from . import cell_cache
 
     digest = cell_cache.derive_key(str(k), order, closure)
     entry = cell_cache.load_json(digest)

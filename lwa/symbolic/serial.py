@@ -34,7 +34,7 @@ import dataclasses
 
 import sympy as sp
 
-__all__ = ["encode", "decode", "encode_shared", "decode_shared"]
+__all__ = ["encode", "decode", "encode_shared", "decode_shared", "register"]
 
 #: Names an atom's srepr may use (numbers, symbols and constants of SymPy).
 _ATOMS = {
@@ -58,17 +58,20 @@ _ATOMS = {
 }
 
 
-def _classes() -> dict:
-    from .consistency import ConsistencyResult, OrderResult
-    from .derive import Derivation
-    from .pde import PDEResult
-    from .series import Algebra
-    from .travelling import TravellingWave
+#: The engine's dataclasses that can be encoded, by class name. The modules that define
+#: them do not import this one's users; :mod:`lwa.symbolic.derive` (which imports them
+#: all) registers them, so that this module imports none of the engine.
+_CLASSES: dict[str, type] = {}
 
-    return {
-        c.__name__: c
-        for c in (Derivation, ConsistencyResult, OrderResult, PDEResult, TravellingWave, Algebra)
-    }
+
+def register(*classes: type) -> None:
+    """Make the dataclasses ``classes`` encodable (by class name)."""
+    for c in classes:
+        _CLASSES[c.__name__] = c
+
+
+def _classes() -> dict:
+    return _CLASSES
 
 
 def _encode(obj, expr):
