@@ -28,7 +28,6 @@ import argparse
 import json
 import math
 import os
-import platform
 import subprocess
 import sys
 import time
@@ -39,6 +38,7 @@ from numba import njit
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 
 import _old_kernels as old  # noqa: E402
+from _common import machine, write_results  # noqa: E402
 
 from lwa.chain import hertz_chain, simulate  # noqa: E402
 from lwa.chain.kernels import (  # noqa: E402
@@ -386,26 +386,6 @@ def bench_fixed_cost(repeat):
     return {"numpy_s": base, "simulate_s": full, "above_numpy_s": full - base}
 
 
-def machine() -> dict:
-    model = "unknown"
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    load = os.getloadavg() if hasattr(os, "getloadavg") else (math.nan,) * 3
-    return {
-        "nproc": os.cpu_count(),
-        "cpu": model,
-        "load_1_5_15": [round(x, 2) for x in load],
-        "python": platform.python_version(),
-        "platform": platform.platform(),
-    }
-
-
 def _md(res) -> str:
     m0, m1 = res["machine_start"], res["machine_end"]
     lines = [
@@ -521,11 +501,7 @@ def main(argv=None) -> dict:
     if args.render:
         with open(args.render) as fh:
             res = json.load(fh)
-        text = _md(res)
-        print(text)
-        if args.markdown:
-            with open(args.markdown, "w") as fh:
-                fh.write(text)
+        write_results(res, _md(res), None, args.markdown)
         return res
     q = 4 if args.quick else 1
     res = {"repeat": args.repeat, "machine_start": machine()}
@@ -550,14 +526,7 @@ def main(argv=None) -> dict:
         "(results in benchmarks/RESULTS_simulate.md)"
     )
     res["machine_end"] = machine()
-    text = _md(res)
-    print(text)
-    if args.markdown:
-        with open(args.markdown, "w") as fh:
-            fh.write(text)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=2, default=str)
+    write_results(res, _md(res), args.json, args.markdown)
     return res
 
 

@@ -31,7 +31,6 @@ import io
 import json
 import math
 import os
-import platform
 import pstats
 import signal
 import subprocess
@@ -45,6 +44,9 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
 sys.path.insert(0, os.path.join(ROOT, "tests"))
+sys.path.insert(0, HERE)
+
+from _common import machine, write_results  # noqa: E402
 
 __all__ = ["main"]
 
@@ -52,26 +54,6 @@ OMEGAS = [float(o) for o in np.linspace(0.05, 1.0, 20)]
 VELOCITIES = (0.5, 1.0, 2.0)
 K = 1.5
 CHEAP_MODELS = "m1,m2,sum,twofield,pade"
-
-
-def machine() -> dict:
-    """CPU, cores, load average (1/5/15 min), Python."""
-    model = platform.processor() or ""
-    try:
-        with open("/proc/cpuinfo") as fh:
-            for line in fh:
-                if line.startswith("model name"):
-                    model = line.split(":", 1)[1].strip()
-                    break
-    except OSError:
-        pass
-    load = os.getloadavg() if hasattr(os, "getloadavg") else (math.nan,) * 3
-    return {
-        "nproc": os.cpu_count(),
-        "cpu": model,
-        "load_1_5_15": [round(x, 2) for x in load],
-        "python": platform.python_version(),
-    }
 
 
 # --- the CLI in a fresh process ----------------------------------------------------------
@@ -452,11 +434,7 @@ def main(argv=None) -> dict:
     if args.render:
         with open(args.render) as fh:
             res = json.load(fh)
-        text = _md(res)
-        print(text)
-        if args.markdown:
-            with open(args.markdown, "w") as fh:
-                fh.write(text)
+        write_results(res, _md(res), None, args.markdown)
         return res
     res = {"machine_start": machine()}
     trees = [("this tree", ROOT)]
@@ -485,14 +463,7 @@ def main(argv=None) -> dict:
     res["stages"] = stages(args.baseline_tree)
     res["profile"] = profile_top()
     res["machine_end"] = machine()
-    text = _md(res)
-    print(text)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=1)
-    if args.markdown:
-        with open(args.markdown, "w") as fh:
-            fh.write(text)
+    write_results(res, _md(res), args.json, args.markdown)
     return res
 
 

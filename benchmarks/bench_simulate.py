@@ -49,22 +49,12 @@ sys.path.insert(0, HERE)
 sys.path.insert(0, ROOT)
 
 import bench_lammps  # noqa: E402
+from _common import machine, write_results  # noqa: E402
 
 __all__ = ["main"]
 
 VELOCITY = 1.37
 SENSORS = (50, 100)
-
-
-def machine() -> dict:
-    load = os.getloadavg() if hasattr(os, "getloadavg") else (math.nan,) * 3
-    model = ""
-    try:
-        with open("/proc/cpuinfo") as fh:
-            model = next(ln.split(":", 1)[1].strip() for ln in fh if ln.startswith("model name"))
-    except (OSError, StopIteration):
-        pass
-    return {"nproc": os.cpu_count(), "cpu": model, "load_1_5_15": [round(x, 2) for x in load]}
 
 
 # --- fixed cost -----------------------------------------------------------------------------
@@ -508,14 +498,7 @@ def main(argv=None) -> dict:
     else:
         res["lammps"] = bench_lammps.run(cmd, ms=2.0, repeat=args.repeat)
     res["machine_end"] = machine()
-    text = _md(res)
-    print(text)
-    if args.json:
-        with open(args.json, "w") as fh:
-            json.dump(res, fh, indent=1)
-    if args.markdown:
-        with open(args.markdown, "w") as fh:
-            fh.write(text)
+    write_results(res, _md(res), args.json, args.markdown)
     return res
 
 

@@ -123,6 +123,7 @@ __all__ = [
     "fused_pass_free_ev",
     "advance",
     "run_block",
+    "run_block_columns",
     "refine_step",
     "overlap_signs",
     "scan_events",
@@ -970,7 +971,52 @@ def run_block(
     """``n_samples`` blocks of ``every`` steps (:func:`advance`), recording after each.
 
     Recorded: ``out_u[i0+s]``, ``out_v[i0+s]`` (if ``out_v.shape[0] > 0``) and the
-    energy ``out_E[i0+s]``.
+    energy ``out_E[i0+s]``: :func:`run_block_columns` with every particle of ``u``.
+    """
+    run_block_columns(
+        u, v, a, m, A, inv_m, fext, k, kind, dt, kicks, drifts, n_samples, every,
+        np.arange(u.size), out_u, out_v, out_E, i0, sgn, pending, plist, state, refine,
+        wmin, look, tail, margin,
+    )  # fmt: skip
+
+
+@njit(cache=True)
+def run_block_columns(
+    u,
+    v,
+    a,
+    m,
+    A,
+    inv_m,
+    fext,
+    k,
+    kind,
+    dt,
+    kicks,
+    drifts,
+    n_samples,
+    every,
+    cols,
+    out_u,
+    out_v,
+    out_E,
+    i0,
+    sgn,
+    pending,
+    plist,
+    state,
+    refine,
+    wmin,
+    look,
+    tail,
+    margin,
+):  # pragma: no cover - compiled
+    """``n_samples`` blocks of ``every`` steps (:func:`advance`), recording after each
+    the particles ``cols`` that lie in the integrated arrays.
+
+    Recorded: ``out_u[i0+s, q] = u[cols[q]]`` (and ``out_v`` if ``out_v.shape[0] > 0``)
+    for ``cols[q] < u.size`` (the others are left to the caller: the particles outside a
+    local start-up window), and the energy ``out_E[i0+s]``.
     """
     n1 = u.size
     rec_v = out_v.shape[0] > 0
@@ -1000,9 +1046,10 @@ def run_block(
             margin,
         )
         r = i0 + s
-        for j in range(n1):
-            out_u[r, j] = u[j]
-        if rec_v:
-            for j in range(n1):
-                out_v[r, j] = v[j]
+        for q in range(cols.size):
+            p = cols[q]
+            if p < n1:
+                out_u[r, q] = u[p]
+                if rec_v:
+                    out_v[r, q] = v[p]
         out_E[r] = e
