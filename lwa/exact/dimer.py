@@ -144,22 +144,7 @@ class DimerWave:
 
     def to_dict(self, profile: bool = False) -> dict:
         """JSON-ready dict."""
-        d = {
-            f: getattr(self, f)
-            for f in (
-                "k",
-                "epsilon",
-                "residual",
-                "tail_amplitude",
-                "peak_strain",
-                "fwhm_strain",
-                "fwhm_force",
-                "amplitude_constant",
-                "length",
-                "n",
-                "iterations",
-            )
-        }
+        d = {f: getattr(self, f) for f in _FIELDS}
         if profile:
             d["xi"] = self.xi.tolist()
             d["strain"] = self.strain.tolist()
@@ -197,6 +182,7 @@ def _peak_and_fwhm(x, y):
 #: bump on any change of what a solve returns).
 SOLVER_VERSION = "dimer-lm-2"
 
+#: The scalar fields of a DimerWave (its JSON form and its disk-cache entries).
 _FIELDS = (
     "k",
     "epsilon",
