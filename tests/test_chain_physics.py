@@ -201,3 +201,47 @@ def test_paper_speeds_dimer_and_monomer():
     m = summarize(simulate(hertz_chain("steel", beads=38), 1.37), [13, 24])
     assert 680 < m.speed_m_per_s < 720  # paper: "almost 700 m/s"
     assert m.fwhm_beads_mean == pytest.approx(2.06, abs=0.06)  # paper: 2.06 beads
+
+
+def _event_final(k, method, n_steps, event_refinement, t_end=40.0):
+    # a striker hits a 12-bead dimer: contacts close and open (events) and the beads
+    # separate; the final state carries the error of every event
+    ch = nondimensional_chain([1.0, 0.5], beads=12, k=k, striker_mass=1.0)
+    r = simulate(
+        ch,
+        0.1,
+        method=method,
+        t_end=t_end,
+        dt=t_end / n_steps,
+        event_refinement=event_refinement,
+        energy_tolerance=1.0,
+    )
+    return np.concatenate([r.u[-1], r.v[-1]])
+
+
+@pytest.mark.parametrize("k", [1.5, 2.0])
+def test_event_refinement_default_per_method(k):
+    """The default event refinement is on for bm4 and off for Verlet, as measured here.
+
+    An event costs O(dt^(k+1)), below Verlet's O(dt^2) for k > 1: Verlet converges with
+    slope 2 without the refinement and the refinement changes its error by less than a
+    factor 1.5 (measured 0.90-0.99 at k = 1.5, 0.94-0.99 at k = 2); bm4 without it
+    loses its order and the refinement gains more than 40x (measured 470-2060x at
+    k = 1.5, 49-205x at k = 2).
+    """
+    ref = _event_final(k, "bm4", 64000, 16)
+    steps = [2000, 4000, 8000]
+    off = [np.max(np.abs(_event_final(k, "verlet", n, 1) - ref)) for n in steps]
+    on = [np.max(np.abs(_event_final(k, "verlet", n, 16) - ref)) for n in steps]
+    slope = -np.polyfit(np.log(steps), np.log(off), 1)[0]
+    assert abs(slope - 2.0) < 0.1, (off, slope)
+    for a, b in zip(on, off, strict=True):
+        assert 1 / 1.5 < a / b < 1.5, (on, off)
+    bm_off = [np.max(np.abs(_event_final(k, "bm4", n, 1) - ref)) for n in (500, 1000)]
+    bm_on = [np.max(np.abs(_event_final(k, "bm4", n, 16) - ref)) for n in (500, 1000)]
+    for a, b in zip(bm_on, bm_off, strict=True):
+        assert a * 40 < b, (bm_on, bm_off)
+    ch = nondimensional_chain([1.0, 0.5], beads=4, k=k, striker_mass=1.0)
+    for method, expected in (("verlet", 1), ("bm4", 16), ("yoshida4", 16)):
+        r = simulate(ch, 0.1, method=method, t_end=1.0, energy_tolerance=1.0)
+        assert r.parameters["event_refinement"] == expected

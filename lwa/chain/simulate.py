@@ -32,6 +32,7 @@ from .statics import contact_forces_numpy, potential_energy_numpy, static_state
 
 __all__ = [
     "DEFAULT_STEPS_PER_PERIOD",
+    "DEFAULT_EVENT_REFINEMENT",
     "SimulationResult",
     "simulate",
     "estimate_peak_force",
@@ -47,6 +48,20 @@ DEFAULT_STEPS_PER_PERIOD = {"verlet": 600, "yoshida4": 120, "bm4": 60}
 
 #: Largest number of samples x particles recorded per array by default.
 _MAX_RECORD = 4_000_000
+
+#: Default contact-event refinement per method (``simulate(event_refinement=None)``).
+#: An event (a contact opening or closing inside a step) costs a method an error
+#: O(dt^(k+1)) per event (the force ``delta^k`` has a singular derivative of order
+#: ``ceil(k)`` there), against its smooth error O(dt^p). With ``k > 1`` (every chain of
+#: the package), ``k + 1 > 2``, so velocity Verlet (p = 2) keeps its order without the
+#: refinement and gains little from it; the order-4 methods lose their order at
+#: events for k < 3 and gain 10^2-10^3 from it. Measured (tests/test_chain_physics.py,
+#: test_event_refinement_default_per_method; 12-bead dimer m2/m1 = 1/2, striker, largest
+#: error of the final positions and velocities, 2000-16000 steps for verlet and 500-4000
+#: for bm4): error with / without the refinement, verlet 0.90-0.99 (k = 1.5), 0.76-0.86
+#: (k = 1.2), 0.94-0.99 (k = 2), slope 2.0 both ways; bm4 1/470-1/2060 (k = 1.5),
+#: 1/49-1/205 (k = 2), slopes 3.4 with and 2.7 without (k = 1.5).
+DEFAULT_EVENT_REFINEMENT = {"verlet": 1, "yoshida4": 16, "bm4": 16}
 
 #: Event refinement: steps refined ahead of a predicted and after an actual contact event.
 EVENT_LOOKAHEAD = 2
@@ -210,7 +225,7 @@ def simulate(
     energy_tolerance: float = 1e-6,
     startup_refinement: int = 16,
     startup_periods: float = 2.0,
-    event_refinement: int = 16,
+    event_refinement: int | None = None,
     event_speed: float | None = None,
     max_record_bytes: float = DEFAULT_MAX_RECORD_BYTES,
     record_beads=None,
@@ -275,7 +290,7 @@ def simulate(
         dominates the energy error otherwise). 1 disables it.
     startup_periods : float
         Length of the refined start, in units of :func:`shortest_period`.
-    event_refinement : int
+    event_refinement : int, optional
         Contact events (a contact opening or closing during a step with a
         relative speed above ``event_speed``) are integrated with steps
         ``dt / event_refinement``: the force ``delta^k`` is not smooth at zero
@@ -286,7 +301,11 @@ def simulate(
         an event within ``EVENT_LOOKAHEAD = 2`` steps, for the next
         ``EVENT_LOOKAHEAD + EVENT_TAIL`` steps
         (see :mod:`lwa.chain.kernels`, "Contact events"). The coarse time grid
-        is unchanged. 1 disables it.
+        is unchanged. 1 disables it. Default (None): 16 for ``"bm4"`` and
+        ``"yoshida4"``, 1 for ``"verlet"`` (:data:`DEFAULT_EVENT_REFINEMENT`: an
+        event's error O(dt^(k+1)) is below Verlet's O(dt^2) for every k > 1, and the
+        refinement was measured to change Verlet's error by at most a factor 1.5 while
+        costing it up to 5x in the rattling wake of a pulse).
     event_speed : float, optional
         Threshold relative speed (m/s) for the event refinement; default
         ``1e-3 * velocity``.
@@ -504,6 +523,8 @@ def _simulate_once(
         raise ValueError(
             f"startup_refinement={startup_refinement!r} is not allowed; use an integer >= 1"
         )
+    if event_refinement is None:
+        event_refinement = DEFAULT_EVENT_REFINEMENT[method]
     for name, val in (("event_refinement", event_refinement),):
         if isinstance(val, bool) or not isinstance(val, (int, np.integer)) or val < 1:
             raise ValueError(f"{name}={val!r} is not allowed; use an integer >= 1")
