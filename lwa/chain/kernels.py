@@ -526,23 +526,28 @@ def _acc_at(u, A, k, kind, inv_m, fext, j):  # pragma: no cover - compiled
     return (fa - f + fext[j]) * inv_m[j]
 
 
-@njit(cache=True)
-def _hermite(u0, v0, a0, u1, v1, a1, h, th):  # pragma: no cover - compiled
-    """Quintic Hermite interpolant (positions, velocities, accelerations at both ends) at
-    fraction ``th`` of a step of length h; error O(h^6)."""
+@njit(cache=True, inline="always")
+def _hermite_weights(h, th, wts):  # pragma: no cover - compiled
+    """Weights of the quintic Hermite interpolant (positions, velocities, accelerations at
+    both ends of a step of length h) at fraction ``th`` of the step, error O(h^6): the
+    interpolant is :func:`_hermite_at` (the factors h and h^2 / 2 are in the weights).
+    Computed once per substep for both ghosts of a window."""
     t2 = th * th
     t3 = t2 * th
     t4 = t3 * th
     t5 = t4 * th
     h2 = h * h
-    return (
-        (1 - 10 * t3 + 15 * t4 - 6 * t5) * u0
-        + (th - 6 * t3 + 8 * t4 - 3 * t5) * h * v0
-        + 0.5 * (t2 - 3 * t3 + 3 * t4 - t5) * h2 * a0
-        + (10 * t3 - 15 * t4 + 6 * t5) * u1
-        + (-4 * t3 + 7 * t4 - 3 * t5) * h * v1
-        + 0.5 * (t3 - 2 * t4 + t5) * h2 * a1
-    )
+    wts[0] = 1 - 10 * t3 + 15 * t4 - 6 * t5
+    wts[1] = (th - 6 * t3 + 8 * t4 - 3 * t5) * h
+    wts[2] = 0.5 * (t2 - 3 * t3 + 3 * t4 - t5) * h2
+    wts[3] = 10 * t3 - 15 * t4 + 6 * t5
+    wts[4] = (-4 * t3 + 7 * t4 - 3 * t5) * h
+    wts[5] = 0.5 * (t3 - 2 * t4 + t5) * h2
+
+
+@njit(cache=True, inline="always")
+def _hermite_at(wts, u0, v0, a0, u1, v1, a1):  # pragma: no cover - compiled
+    return wts[0] * u0 + wts[1] * v0 + wts[2] * a0 + wts[3] * u1 + wts[4] * v1 + wts[5] * a1
 
 
 @njit(cache=True)
@@ -581,14 +586,28 @@ def _window(
     r0 = max(0, lo - ns - 3)
     r1 = min(n, hi + ns + 3)
     L = r1 - r0 + 1
-    ru = u[r0 : r1 + 1].copy()
-    rv = v[r0 : r1 + 1].copy()
-    rA = A[r0 : r1 + 1].copy()
+    g0 = lo - 1 if lo > 0 else 0
+    g1 = hi + 1 if hi < n else n
+    W = g1 - g0 + 1
+    # one work buffer (allocations dominated small windows): reversal region, window, weights
+    buf = np.empty(4 * L + 4 * W + 6)
+    ru = buf[0:L]
+    rv = buf[L : 2 * L]
+    rA = buf[2 * L : 3 * L]
+    ra = buf[3 * L : 4 * L]
+    wu = buf[4 * L : 4 * L + W]
+    wv = buf[4 * L + W : 4 * L + 2 * W]
+    wA = buf[4 * L + 2 * W : 4 * L + 3 * W]
+    wa = buf[4 * L + 3 * W : 4 * L + 4 * W]
+    wts = buf[4 * L + 4 * W :]
+    for j in range(L):
+        ru[j] = u[r0 + j]
+        rv[j] = v[r0 + j]
+        rA[j] = A[r0 + j]
     if r1 < n:
         rA[L - 1] = 0.0  # free end (wrong only inside the cone margin)
     rim = inv_m[r0 : r1 + 1]
     rf = fext[r0 : r1 + 1]
-    ra = np.empty(L)
     for i in range(ns - 1, -1, -1):
         ck = kicks[i + 1] * h
         if i == ns - 1 and merged:
@@ -599,11 +618,6 @@ def _window(
             ru[j] -= drifts[i] * h * rv[j]
     _accel(ru, rA, k, kind, rim, rf, ra)
     # start state (true velocities) of the window and its ghosts g0 .. g1
-    g0 = lo - 1 if lo > 0 else 0
-    g1 = hi + 1 if hi < n else n
-    W = g1 - g0 + 1
-    wu = np.empty(W)
-    wv = np.empty(W)
     for j in range(W):
         q = g0 + j - r0
         wu[j] = ru[q]
@@ -631,12 +645,12 @@ def _window(
     for j in range(W - 1):
         ssgn[j] = wu[j] - wu[j + 1] > 0.0
     ssgn[W - 1] = (wu[W - 1] > 0.0) if g1 == n else (u[g1] - u[g1 + 1] > 0.0)
-    wA = A[g0 : g1 + 1].copy()
+    for j in range(W):
+        wA[j] = A[g0 + j]
     if bot:
         wA[W - 1] = 0.0  # the ghost's own lower contact is not part of the window
     wim = inv_m[g0 : g1 + 1]
     wf = fext[g0 : g1 + 1]
-    wa = np.empty(W)
     # 2. refined integration with Hermite ghosts: fused passes with merged kicks as in
     # advance(); before each pass a ghost gets the velocity that drifts it onto its
     # interpolated position (its own kick is discarded)
@@ -653,12 +667,12 @@ def _window(
             if i == ns - 1 and p < refine - 1:
                 ck += b0r
             th += drifts[i]
+            if top or bot:
+                _hermite_weights(h, th / refine, wts)
             if top:
-                wv[0] = (_hermite(us0, vs0, as0, ue0, ve0, aold0, h, th / refine) - wu[0]) / dk
+                wv[0] = (_hermite_at(wts, us0, vs0, as0, ue0, ve0, aold0) - wu[0]) / dk
             if bot:
-                wv[W - 1] = (
-                    _hermite(us1, vs1, as1, ue1, ve1, aold1, h, th / refine) - wu[W - 1]
-                ) / dk
+                wv[W - 1] = (_hermite_at(wts, us1, vs1, as1, ue1, ve1, aold1) - wu[W - 1]) / dk
             fused_pass(wu, wv, wA, wim, wf, dk, ck, k, kind)
     # 3. write back beads lo..hi, then the merged half-kicks
     for j in range(lo, hi + 1):
