@@ -279,8 +279,9 @@ def agreement(ch, spec, lmp_out, every, chunks, sensor):
 def lwa_marginal(ch, dt, steps, repeat=3):
     """lwa's cost (s) of runs of the given step counts: defaults, recording every 100 steps,
     and that without the contact-event refinement, for bm4 (the default: 6 force evaluations
-    per step) and for velocity Verlet (LAMMPS's method: 1 per step); best of ``repeat``, the runs
-    interleaved (the load moves all alike)."""
+    per step); for velocity Verlet (LAMMPS's method: 1 per step) defaults (no event
+    refinement), recording every 100 steps, and that with the event refinement turned on;
+    best of ``repeat``, the runs interleaved (the load moves all alike)."""
     from lwa.chain import simulate
 
     _lwa_run(ch, dt, 20 * dt, 1, "bm4", True)  # warm-up (kernels loaded)
@@ -288,11 +289,13 @@ def lwa_marginal(ch, dt, steps, repeat=3):
         ("defaults", {}),
         ("sparse_record", {"sample_interval": 100 * dt}),
         ("sparse_record_no_event_refinement", {"sample_interval": 100 * dt, "event_refinement": 1}),
-        # LAMMPS's own method (velocity Verlet, one force evaluation per step) at the same dt
+        # LAMMPS's own method (velocity Verlet, one force evaluation per step) at the same dt;
+        # lwa's Verlet has no contact-event refinement by default (DEFAULT_EVENT_REFINEMENT)
+        ("verlet_defaults", {"method": "verlet"}),
         ("verlet_sparse_record", {"sample_interval": 100 * dt, "method": "verlet"}),
         (
-            "verlet_sparse_record_no_event_refinement",
-            {"sample_interval": 100 * dt, "method": "verlet", "event_refinement": 1},
+            "verlet_sparse_record_event_refinement",
+            {"sample_interval": 100 * dt, "method": "verlet", "event_refinement": 16},
         ),
     )
     out = {key: {str(s): math.inf for s in steps} for key, _ in kinds}

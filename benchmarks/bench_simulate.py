@@ -461,19 +461,35 @@ def _md(res) -> str:
             f"({r['sparse_record_no_event_refinement']:.1f}x). Target >= 20x. "
             + (
                 "With LAMMPS's own method (velocity Verlet, one force evaluation per step, "
-                "where bm4 takes six) lwa costs "
-                f"{1e3 * lm['lwa_s_per_simulated_ms']['verlet_sparse_record']:.1f} ms "
-                f"(**{r['verlet_sparse_record']:.1f}x** faster), without the contact-event "
-                "refinement "
-                f"{1e3 * ms['verlet_sparse_record_no_event_refinement']:.1f}"
-                f" ms ({r['verlet_sparse_record_no_event_refinement']:.1f}x). "
-                if "verlet_sparse_record" in r
+                "where bm4 takes six; lwa's Verlet has no contact-event refinement by "
+                "default, see `DEFAULT_EVENT_REFINEMENT`) lwa's defaults cost "
+                f"{1e3 * ms['verlet_defaults']:.1f} ms (**{r['verlet_defaults']:.1f}x** "
+                "faster), recording every 100 steps "
+                f"{1e3 * ms['verlet_sparse_record']:.1f} ms ({r['verlet_sparse_record']:.1f}x), "
+                "with the event refinement turned on "
+                f"{1e3 * ms['verlet_sparse_record_event_refinement']:.1f} ms "
+                f"({r['verlet_sparse_record_event_refinement']:.1f}x). "
+                if "verlet_defaults" in r
                 else ""
             )
             + "lwa's runs start "
             "at the impact (marginal cost between 2 and 4 ms), LAMMPS's from the state after "
             "the trajectory check (its cost per step does not depend on the state)."
         )
+        if a.get("ratio_equal_error") is not None:
+            # LAMMPS integrates velocity Verlet (its trajectory is lwa's Verlet's to 2e-15 m,
+            # above), so it reaches lwa's error at numpy Verlet's dt; its cost per step does
+            # not depend on dt or on the state
+            lam_eq = lm["lammps_s_per_simulated_ms"] * lm["dt_s"] / a["numpy_dt_equal_error_s"]
+            L.append("")
+            L.append(
+                "At equal accuracy: LAMMPS's method reaches lwa's default error "
+                f"({a['lwa_default']['error']:.2e}) at dt = {a['numpy_dt_equal_error_s']:.3g} s "
+                "(numpy Verlet's, above), where LAMMPS would cost "
+                f"{1e3 * lam_eq:.0f} ms per simulated ms (its cost per step scaled by the "
+                f"number of steps), **{lam_eq / lm['lwa_s_per_simulated_ms']['defaults']:.0f}x** "
+                "lwa's defaults (bm4)."
+            )
     L.append("")
     return "\n".join(L)
 
