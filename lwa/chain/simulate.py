@@ -302,7 +302,7 @@ def simulate(
         ``EVENT_LOOKAHEAD + EVENT_TAIL`` steps
         (see :mod:`lwa.chain.kernels`, "Contact events"). The coarse time grid
         is unchanged. 1 disables it. Default (None): 16 for ``"bm4"`` and
-        ``"yoshida4"``, 1 for ``"verlet"`` (:data:`DEFAULT_EVENT_REFINEMENT`: an
+        ``"yoshida4"``, 1 for ``"verlet"`` (``lwa.chain.simulate.DEFAULT_EVENT_REFINEMENT``: an
         event's error O(dt^(k+1)) is below Verlet's O(dt^2) for every k > 1, and the
         refinement was measured to change Verlet's error by at most a factor 1.5 while
         costing it up to 5x in the rattling wake of a pulse).
