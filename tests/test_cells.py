@@ -2,6 +2,10 @@
 the 1:1 dimer engine, Nesterenko's monomer, the doubled dimer cell, the linear acoustic
 dispersion of the lattice (an independent computation), and lwa.theory's numbers."""
 
+import os
+import subprocess
+import sys
+
 import mpmath
 import numpy as np
 import pytest
@@ -282,17 +286,35 @@ def test_disk_cache_round_trip(tmp_path, monkeypatch):
     monkeypatch.setenv("LWA_CACHE_DIR", str(tmp_path))
     cellmod._derive_cell_memo.cache_clear()
     first = derive_cell([1, 3, 2], k="5/2", closure="sum", cache=True)
-    files = list(tmp_path.glob("*.pickle"))
+    files = list(tmp_path.glob("*.json"))
     assert len(files) == 1
     cellmod._derive_cell_memo.cache_clear()
     second = derive_cell([1, 3, 2], k="5/2", closure="sum", cache=True)
     assert second is not first and second == first  # every field (dataclass equality)
     # a corrupt entry is derived again, not trusted
-    files[0].write_bytes(b"not a pickle")
+    files[0].write_bytes(b"not JSON")
     cellmod._derive_cell_memo.cache_clear()
     third = derive_cell([1, 3, 2], k="5/2", closure="sum", cache=True)
     assert third == first
     assert cell_cache.clear() == 1
+
+
+@pytest.mark.parametrize("fmt", ["json", "text"])
+def test_cached_cell_document_is_byte_identical(tmp_path, fmt):
+    """``lwa coeffs`` prints the same document from a fresh and from a cached derivation.
+
+    Symbolic k: a pickled entry came back as ``73/454 - 73*k/454`` where the derivation
+    holds ``-73*(k - 1)/454`` (the rebuilt ``Mul`` distributes its number); the tree codec
+    rebuilds the stored trees. Each run is a fresh process.
+    """
+    env = {**os.environ, "LWA_CACHE_DIR": str(tmp_path)}
+    env.pop("LWA_NO_CACHE", None)
+    cmd = [sys.executable, "-m", "lwa.cli", "coeffs", "--k", "k", "--masses", "1,1,0.27"]
+    cmd += ["--order", "4", "--format", fmt]
+    out = [subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout]
+    assert len(list(tmp_path.glob("*.json"))) >= 1  # the cell derivation was stored
+    out.append(subprocess.run(cmd, env=env, capture_output=True, text=True, check=True).stdout)
+    assert out[0] == out[1]
 
 
 @pytest.mark.parametrize("kk", ["k", "3/2"])

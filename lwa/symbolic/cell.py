@@ -867,14 +867,21 @@ def _sub_plain(expr, rep):
 @lru_cache(maxsize=128)
 def _derive_cell_memo(masses, stiffness, k, order, closure, use_disk):
     if use_disk:
-        from . import cell_cache
+        from . import cell_cache, serial
 
+        serial.register(CellDerivation)
         key = cell_cache.key(masses, stiffness, k, order, closure, ENGINE_VERSION)
-        hit = cell_cache.load(key)
+        hit = cell_cache.load_json(key)
         if hit is not None:
-            return hit
+            try:
+                return serial.decode_shared(hit)["cell"]
+            except Exception:  # written by another version of the codec: derive again
+                pass
         res = _derive_cell_uncached(masses, stiffness, k, order, closure)
-        cell_cache.store(key, res)
+        # the tree codec rebuilds the very same trees: a document printed from a cached
+        # derivation is byte-identical to a fresh one (a pickle is not: its rebuilt
+        # expressions may take another printed form)
+        cell_cache.store_json(key, serial.encode_shared({"cell": res}))
         return res
     return _derive_cell_uncached(masses, stiffness, k, order, closure)
 

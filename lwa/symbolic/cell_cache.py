@@ -4,9 +4,13 @@ Files live in ``$LWA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/lwa/derivations`
 ``~/.cache/lwa/derivations``. The key is the SHA-256 of the exact inputs (``srepr`` of the
 masses, stiffnesses and k; order; closure), the engine version
 (:data:`lwa.symbolic.cell.ENGINE_VERSION`) and the SymPy version, so a changed engine or
-SymPy never reads an old entry. An unreadable or corrupt entry is ignored (and derived
-again); a failed write is silent: the cache only saves time. ``LWA_NO_CACHE=1`` turns it
-off for :func:`lwa.symbolic.cell.derive_cell` (``cache=False`` does the same per call).
+SymPy never reads an old entry. The entry (``<digest>.json``) is the derivation in the
+shared tree codec of :mod:`lwa.symbolic.serial`, which rebuilds the very same expression
+trees (a pickle did not: ``-73*(k - 1)/454`` came back as ``73/454 - 73*k/454``). An
+unreadable or corrupt entry is ignored (and derived again); a failed write is silent: the
+cache only saves time. ``LWA_NO_CACHE=1`` turns it off for
+:func:`lwa.symbolic.cell.derive_cell` (``cache=False`` does the same per call).
+:func:`clear` also removes the ``*.pickle`` entries earlier versions wrote.
 
 The dimer derivations of :func:`lwa.symbolic.derive` live in the same directory, as JSON
 (``<digest>.json``, :func:`derive_key`, :func:`load_json`, :func:`store_json`): the
@@ -24,7 +28,6 @@ from __future__ import annotations
 import hashlib
 import json
 import os
-import pickle
 import tempfile
 from functools import lru_cache
 from pathlib import Path
@@ -36,9 +39,7 @@ __all__ = [
     "derive_key",
     "enabled",
     "key",
-    "load",
     "load_json",
-    "store",
     "store_json",
 ]
 
@@ -121,7 +122,7 @@ def derive_key(k_text: str, order: int, closure: str) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-def _path(digest: str, suffix: str = "pickle") -> Path:
+def _path(digest: str, suffix: str = "json") -> Path:
     return cache_dir() / f"{digest}.{suffix}"
 
 
@@ -150,31 +151,6 @@ def store_json(digest: str, obj) -> None:
                 os.unlink(tmp)
             except Exception:
                 pass
-
-
-def load(digest: str):
-    """The stored object, or None when absent or unreadable."""
-    try:
-        with open(_path(digest), "rb") as fh:
-            return pickle.load(fh)
-    except Exception:  # absent, truncated, or from an incompatible version: derive again
-        return None
-
-
-def store(digest: str, obj) -> None:
-    """Write atomically (temporary file, then rename); errors are ignored."""
-    try:
-        d = cache_dir()
-        d.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(dir=d, suffix=".tmp")
-        with os.fdopen(fd, "wb") as fh:
-            pickle.dump(obj, fh, protocol=pickle.HIGHEST_PROTOCOL)
-        os.replace(tmp, _path(digest))
-    except Exception:  # read-only home, full disk, unpicklable: the cache is optional
-        try:
-            os.unlink(tmp)  # noqa: F821 - only bound when mkstemp succeeded
-        except Exception:
-            pass
 
 
 def clear() -> int:
