@@ -495,3 +495,47 @@ def test_advance_detects_and_refines_events(k, gravity, fast, when, events):
         assert not np.any(pend[~near])
     for x, y in zip(*out):
         np.testing.assert_array_equal(x, y)
+
+
+def test_open_side_steps_are_not_refined():
+    """After a contact opens (and before one closes) its force is zero through the step:
+    those steps keep the coarse step. A striker leaving bead 1 (equal masses, k = 3/2, the
+    start not refined): the final velocities are those of the previous algorithm, which
+    also refined the 2 tail steps after the opening (measured: 8 refined steps then, 5
+    now; same final error 6.7e-9 at 200 steps), and the exchange of velocities is exact
+    to the integrator's error."""
+    ch = nondimensional_chain([1.0], beads=1, k=1.5, striker_mass=1.0)
+    r = simulate(ch, 0.1, t_end=100.0, dt=0.5, startup_refinement=1, energy_tolerance=1.0)
+    assert 0 < r.parameters["refined_steps"] <= 5
+    np.testing.assert_allclose(r.v[-1], [0.0, 0.1], rtol=0, atol=1e-8)
+
+
+@pytest.mark.parametrize("merged", [False, True])
+def test_open_through_sees_a_touch_inside_the_step(merged):
+    """``_open_through``: open at the end and at the start (quadratic back from the end
+    state) is open; closed at the end, or closed only inside the step (a touch that the
+    end values miss), is not."""
+    from lwa.chain.kernels import _open_through
+
+    A = np.array([1.0, 0.0])
+    m = np.ones(2)
+    h = 1.0
+    b0 = 0.25 if merged else 0.0
+
+    def state(d, w, acc):
+        # particle 1 at rest, free, no force on it; particle 0 at u = d relative to it
+        # with relative velocity w; a constant external force gives the acceleration
+        f = np.array([acc, 0.0])
+        v = np.array([w + b0 * acc if merged else w, 0.0])
+        return np.array([d, 0.0]), v, f
+
+    pc = np.array([0], dtype=np.int64)
+    for d, w, acc, expected in (
+        (-0.5, -0.1, 0.0, True),  # separating: open through the step
+        (0.1, -0.1, 0.0, False),  # closed at the end
+        (-0.1, -0.4, 0.0, False),  # was closed at the start (opened inside the step)
+        (-0.05, -0.5, -1.0, False),  # touch: closed at s = 0.5, open at both ends
+    ):
+        u, v, f = state(d, w, acc)
+        got = _open_through(u, v, A, 1.5, 0, 1.0 / m, f, pc, h, b0, merged)
+        assert got is expected, (d, w, acc)

@@ -91,7 +91,18 @@ event are then refined *locally* (:func:`refine_step`):
 3. The window's end state is written back; the merged half-kick of the two
    ghosts is corrected for the new accelerations.
 
-The same is done for ``tail`` further steps after each event. Whole-chain
+The same is done for ``tail`` further steps after each event and for the steps ahead of
+a predicted one, except in the steps through which every contact of the window that is
+due for refinement stays open (:func:`_open_through`: the steps after an opening and
+before a closing): such a contact exerts no force, the flow of the window is as smooth
+there as anywhere else and the coarse step is kept. This removes 2 of the 5 refined
+steps of an isolated event (a striker leaving bead 1 ends with the same velocities to the
+last bit, tests/test_chain_kernels.py) and 28-41 % of the refined windows of a struck
+chain; 11 % of the CPU time at 1000 beads (bm4, 38.2 against 34.0 ms per simulated ms).
+What is given up is the refined steps' smaller smooth error in those windows: on a 12-bead
+dimer struck at k = 3/2 (tests/test_chain_physics.py's set-up, 500, 1000, 2000 steps)
+the final state moves by 19, 9 and 2.5 % of its error, the difference falling as dt^4.7
+(the local error of the coarse steps kept) against the error's dt^3.3. Whole-chain
 re-integration at ``dt / refine`` is never needed, and no copy of the state
 is taken when no event happens. Steps with a refinement are not symplectic
 maps of the whole chain (the split changes with the state), as was the case
@@ -701,6 +712,34 @@ def _window(
 
 
 @njit(cache=True)
+def _open_through(u, v, A, k, kind, inv_m, fext, pc, h, b0, merged):  # pragma: no cover
+    """Whether every contact of ``pc`` was open (overlap <= 0) through the step just taken:
+    open at its end (the stored sign, updated at every sign change, then says it was open
+    at its start too, or the contact would be closed at one end), and the quadratic
+    ``delta - w s + a s^2 / 2`` back from the end state stays <= 0 for ``0 <= s <= h``
+    (no closing and opening within the step; error O(h^3), only a contact that barely
+    touches could be misjudged, where the force is as small as the touch)."""
+    n = u.size - 1
+    for c in pc:
+        d = (u[c] - u[c + 1]) if c < n else u[c]
+        if d > 0.0:
+            return False
+        ac = _acc_at(u, A, k, kind, inv_m, fext, c)
+        ac1 = _acc_at(u, A, k, kind, inv_m, fext, c + 1) if c < n else 0.0
+        acc = ac - ac1
+        w = (v[c] - v[c + 1]) if c < n else v[c]
+        if merged:  # stored velocities hold the next step's first half-kick
+            w -= b0 * acc
+        if d - w * h + 0.5 * acc * h * h > 0.0:  # at the start of the step
+            return False
+        if acc < 0.0:  # a maximum of the quadratic inside the step
+            s = w / acc
+            if 0.0 < s < h and d - w * s + 0.5 * acc * s * s > 0.0:
+                return False
+    return True
+
+
+@njit(cache=True)
 def refine_step(
     u,
     v,
@@ -765,13 +804,20 @@ def refine_step(
     new = np.empty(min(n + 1, npend * (2 * M + gap + 6)), dtype=np.int64)
     nnew = 0
     i = 0
+    refined = False
     while i < npend:
+        i0 = i
         lo = max(0, plist[i] - M)
         hi = min(n, plist[i] + 1 + M)
         i += 1
         while i < npend and plist[i] - M - hi <= gap:
             hi = min(n, plist[i] + 1 + M)
             i += 1
+        if _open_through(u, v, A, k, kind, inv_m, fext, plist[i0:i], h, kicks[0] * h, merged):
+            # open side (the steps after an opening, before a closing): the pending
+            # contacts exert no force through the step, the coarse step is kept
+            continue
+        refined = True
         nnew = _window(
             u,
             v,
@@ -796,7 +842,8 @@ def refine_step(
         )
         state[2] += 1
         state[3] += (hi - lo + 1) * refine
-    state[1] += 1
+    if refined:
+        state[1] += 1
     j = 0
     for i in range(npend):
         c = plist[i]

@@ -299,7 +299,8 @@ def simulate(
         for the step of the event and the ``EVENT_TAIL = 2`` steps after it, and
         from the end of a step at which linear extrapolation of the overlap predicts
         an event within ``EVENT_LOOKAHEAD = 2`` steps, for the next
-        ``EVENT_LOOKAHEAD + EVENT_TAIL`` steps
+        ``EVENT_LOOKAHEAD + EVENT_TAIL`` steps, except the steps through which those
+        contacts stay open (no force: after an opening, before a closing)
         (see :mod:`lwa.chain.kernels`, "Contact events"). The coarse time grid
         is unchanged. 1 disables it. Default (None): 16 for ``"bm4"`` and
         ``"yoshida4"``, 1 for ``"verlet"`` (``lwa.chain.simulate.DEFAULT_EVENT_REFINEMENT``: an
