@@ -43,8 +43,14 @@ __all__ = [
     "package_version",
 ]
 
-#: Default number of time steps per shortest linearised contact period, per method.
-DEFAULT_STEPS_PER_PERIOD = {"verlet": 600, "yoshida4": 120, "bm4": 60}
+#: Default number of time steps per shortest linearised contact period, per method: each
+#: method's default run stays within the default ``energy_tolerance = 1e-6``. Largest
+#: relative energy drift over seven runs (steel, 40 beads, at 1 and 5 m/s; steel:PTFE 1:1,
+#: 80 beads; steel:PTFE 2:1, 60 beads, no gravity; bronze:glass, steel:rubber and
+#: steel:nylon 1:1, 40 beads; striker, wall, gravity otherwise): bm4 at 60 3.4e-9; verlet
+#: at 600 4.4e-6 (exceeded it), at 1500 7.3e-7; yoshida4 at 120 1.3e-6 (exceeded it), at
+#: 150 2.0e-7.
+DEFAULT_STEPS_PER_PERIOD = {"verlet": 1500, "yoshida4": 150, "bm4": 60}
 
 #: Largest number of samples x particles recorded per array by default.
 _MAX_RECORD = 4_000_000
