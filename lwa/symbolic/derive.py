@@ -295,7 +295,7 @@ def _derive_fresh(k: sp.Expr, order: int, closure: str) -> Derivation:
         return Derivation(k, order, closure, dict(cons.b), residuals, cons, None, tau=tau)
     pde = reduce_pde(cons, closure)
     wave = reduce_travelling_wave(pde.G, pde.H, pde.I, k)
-    beta_omega = sp.factor(sp.simplify(wave.beta.subs(S["m2"], S["omega"] * S["m1"])))
+    beta_omega = _beta_omega(wave.beta, (pde.G, pde.H, pde.I))
     return Derivation(
         k,
         order,
@@ -311,6 +311,34 @@ def _derive_fresh(k: sp.Expr, order: int, closure: str) -> Derivation:
         wave=wave,
         beta_omega=beta_omega,
     )
+
+
+def _beta_omega_reference(beta: sp.Expr) -> sp.Expr:
+    """beta in terms of ``omega = m2/m1`` by expression rewriting (``simplify``)."""
+    S = SYMBOLS
+    return sp.factor(sp.simplify(beta.subs(S["m2"], S["omega"] * S["m1"])))
+
+
+def _degree_zero(expr: sp.Expr) -> bool:
+    """Whether ``expr`` (a rational function of m1, m2 and other symbols) is homogeneous
+    of degree 0 in (m1, m2)."""
+    from sympy.polys.polyutils import _sort_gens
+
+    gens = _sort_gens(expr.free_symbols | {SYMBOLS["m1"], SYMBOLS["m2"]})
+    v = sp.QQ.frac_field(*gens).field.from_expr(expr)
+    at = [gens.index(SYMBOLS["m1"]), gens.index(SYMBOLS["m2"])]
+    degrees = [{sum(m[i] for i in at) for m in f.monoms()} for f in (v.numer, v.denom)]
+    return len(degrees[0]) == len(degrees[1]) == 1 and degrees[0] == degrees[1]
+
+
+def _beta_omega(beta: sp.Expr, ghi) -> sp.Expr:
+    """beta in terms of ``omega = m2/m1``: with G, H, I homogeneous of degree 0 in the
+    masses (so is beta) it is beta at ``m1 = 1, m2 = omega``, factored; the same
+    expression as :func:`_beta_omega_reference` (tests/test_symbolic.py)."""
+    S = SYMBOLS
+    if not all(_degree_zero(e) for e in ghi):  # pragma: no cover - b_n are of degree 0
+        return _beta_omega_reference(beta)
+    return sp.factor(beta.subs(S["m2"], S["omega"] * S["m1"]).subs(S["m1"], 1))
 
 
 def derive(k="k", order: int = 4, closure: str = "m1", cache=None, shipped=None) -> Derivation:

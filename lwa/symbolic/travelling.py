@@ -25,12 +25,17 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import sympy as sp
+from sympy import QQ
+from sympy.polys.polyutils import _sort_gens
+from sympy.polys.rings import ring
 
 from ..errors import NoSolitaryWave
+from .consistency import factored
 
 __all__ = [
     "TravellingWave",
     "reduce_travelling_wave",
+    "reduce_travelling_wave_reference",
     "wave_field",
     "arch_ode_residual",
     "NoSolitaryWave",
@@ -155,13 +160,24 @@ def reduce_travelling_wave(G, H, I, k, *, tidy: bool = True) -> TravellingWave:
     >>> sp.simplify(tw.beta - (k - 1) / (2 * sp.sqrt(G + H + I)))
     0
     """
-    return _reduce_memo(sp.sympify(G), sp.sympify(H), sp.sympify(I), sp.sympify(k), bool(tidy))
+    return _reduce_memo(*map(sp.sympify, (G, H, I, k)), bool(tidy), False)
+
+
+def reduce_travelling_wave_reference(G, H, I, k, *, tidy: bool = True) -> TravellingWave:
+    """:func:`reduce_travelling_wave` by expression rewriting (the reference route).
+
+    The derivation with ``simplify`` at every step and the substituted fields tidied with
+    ``factor(cancel(...))`` on expressions. Slower (about 5x at the paper's G, H, I);
+    kept so that the two implementations can be compared (``tests/test_symbolic.py``)
+    and timed (``benchmarks/bench_symbolic.py``). Same parameters and result.
+    """
+    return _reduce_memo(*map(sp.sympify, (G, H, I, k)), bool(tidy), True)
 
 
 @lru_cache(maxsize=64)
-def _reduce_memo(G, H, I, k, tidy: bool) -> TravellingWave:
+def _reduce_memo(G, H, I, k, tidy: bool, reference: bool) -> TravellingWave:
     # memoised: derivations of every order >= 4 share G, H, I (and so the wave)
-    generic = _reduce_generic(k)
+    generic = (_reduce_generic_reference if reference else _reduce_generic)(k)
     rep = {_G: G, _H: H, _I: I}
     if all(a == b for a, b in rep.items()):
         return generic
@@ -169,10 +185,11 @@ def _reduce_memo(G, H, I, k, tidy: bool) -> TravellingWave:
     roots = None
     for name in TravellingWave.__dataclass_fields__:
         if name in ("p1", "p2"):
-            roots = _roots(G, H, I) if roots is None else roots
+            if roots is None:
+                roots = (_roots_reference if reference else _roots)(G, H, I)
             values[name] = roots[0 if name == "p1" else 1]
         else:
-            values[name] = wave_field(name, G, H, I, k, tidy=tidy)
+            values[name] = _wave_field(name, G, H, I, k, tidy, reference)
     return TravellingWave(**values)
 
 
@@ -191,7 +208,12 @@ def wave_field(name: str, G, H, I, k, *, tidy: bool = True) -> sp.Expr:
     """
     if name not in TravellingWave.__dataclass_fields__:
         raise ValueError(f"name={name!r}: not a field of TravellingWave")
-    generic = _reduce_generic(k)
+    return _wave_field(name, G, H, I, k, tidy, False)
+
+
+def _wave_field(name: str, G, H, I, k, tidy: bool, reference: bool) -> sp.Expr:
+    generic = (_reduce_generic_reference if reference else _reduce_generic)(k)
+    tidied = _factor_cancel_reference if reference else _factor_cancel
     rep = {_G: G, _H: H, _I: I}
     val = getattr(generic, name)
     if name == "k":
@@ -199,31 +221,246 @@ def wave_field(name: str, G, H, I, k, *, tidy: bool = True) -> sp.Expr:
     if name in ("G", "H", "I"):
         return rep[val]
     if name in ("p1", "p2"):
-        return _roots(G, H, I)[0 if name == "p1" else 1]
+        return (_roots_reference if reference else _roots)(G, H, I)[0 if name == "p1" else 1]
     if name in ("beta_of_p", "B_of_p") and not tidy:
         return val.subs(rep)
     if name in ("B", "B_over_Vs", "beta_of_p", "B_of_p"):
         # (ratio)**(exponent): tidy the ratio, keep the power
         return val.subs(rep).replace(
             lambda e: e.is_Pow and not e.exp.is_Integer,
-            lambda e: sp.Pow(sp.factor(sp.cancel(e.base)), e.exp),
+            lambda e: sp.Pow(tidied(e.base), e.exp),
         )
-    return sp.factor(sp.cancel(val.subs(rep)))
+    return tidied(val.subs(rep))
 
 
-def _roots(G, H, I):
+def _factor_cancel_reference(expr: sp.Expr) -> sp.Expr:
+    return sp.factor(sp.cancel(expr))
+
+
+def _is_rational_function(expr: sp.Expr) -> bool:
+    """Built of symbols and rational numbers by +, * and integer powers only."""
+    if expr.is_Symbol or expr.is_Rational:
+        return True
+    if expr.is_Pow:
+        return expr.exp.is_Integer and _is_rational_function(expr.base)
+    if expr.is_Add or expr.is_Mul:
+        return all(_is_rational_function(a) for a in expr.args)
+    return False
+
+
+def _factor_cancel(expr: sp.Expr) -> sp.Expr:
+    """``sympy.factor(sympy.cancel(expr))``, the same tree; for a rational function of
+    its symbols computed in polynomial arithmetic over QQ(symbols) (the generators in
+    SymPy's default order, :func:`lwa.symbolic.consistency.factored`)."""
+    if expr.is_number or not _is_rational_function(expr):
+        return _factor_cancel_reference(expr)
+    field = QQ.frac_field(*_sort_gens(expr.free_symbols))
+    return factored(field.field.from_expr(expr))
+
+
+def _roots(G, H, I, reference: bool = False):
     """Roots of the quadratic of beq8 for given G, H, I, written over a common
-    denominator (which cancels) so that the radicand is a polynomial."""
+    denominator (which cancels) so that the radicand is a polynomial. ``reference``:
+    the rational parts tidied by ``factor(cancel(...))`` on expressions (the same
+    trees)."""
+    tidied = _factor_cancel_reference if reference else _factor_cancel
     a2, a1, a0 = (sp.together(sp.cancel(e)) for e in (G + H + I, H + 3 * I, 2 * I))
     common = sp.lcm(*(sp.fraction(e)[1] for e in (a2, a1, a0)))
-    n2, n1, n0 = (sp.factor(sp.cancel(e * common)) for e in (a2, a1, a0))
-    root = sp.sqrt(sp.factor(sp.expand(n1**2 - 4 * n2 * n0)))
+    n2, n1, n0 = (tidied(e * common) for e in (a2, a1, a0))
+    radicand = n1**2 - 4 * n2 * n0
+    radicand = sp.factor(sp.expand(radicand)) if reference else tidied(radicand)
+    root = sp.sqrt(radicand)
     return tuple(sp.factor(n1 + sign * root) / (2 * n2) for sign in (1, -1))
+
+
+def _roots_reference(G, H, I):
+    return _roots(G, H, I, reference=True)
+
+
+def _linear_HI(den: sp.Expr, flip: str) -> sp.Expr:
+    """A polynomial ``den`` linear in H and I (no other term) as ``H*cH + I*cI``.
+
+    The rational content of ``cI`` stands in front of ``I``. With ``flip="sign"`` the
+    I-term is written ``-I*(-cI)`` when ``cI`` has a leading minus sign; with
+    ``flip="ops"`` the form is the first with the fewest operations
+    (:func:`sympy.count_ops`) of: that, ``den`` expanded, and the flipped form. These are
+    the forms ``simplify`` chooses in :func:`_reduce_generic_reference`
+    (tests/test_symbolic.py compares the two routes).
+    """
+    poly = sp.Poly(den, _H, _I)
+    if set(poly.monoms()) - {(1, 0), (0, 1)}:  # pragma: no cover
+        raise RuntimeError(f"expected a form linear in H and I, got {den}")
+    cH, cI = poly.coeff_monomial(_H), poly.coeff_monomial(_I)
+
+    def term(sign, c):  # sign * I * c with the rational content of c in front
+        con, prim = c.as_content_primitive()
+        return sp.Mul(sign * con, _I, prim)
+
+    natural = _H * cH + term(1, cI)
+    if flip == "sign":
+        return _H * cH + term(-1, -cI) if cI.could_extract_minus_sign() else natural
+    # the first of the fewest operations among: natural, expanded, flipped
+    candidates = [natural, sp.expand(natural)]
+    if cI.could_extract_minus_sign():
+        candidates.append(_H * cH + term(-1, -cI))
+    return min(candidates, key=sp.count_ops)
+
+
+def _ratio_HI(value: sp.Expr, flip: str) -> tuple[sp.Expr, sp.Expr]:
+    """``value = num / den`` (cancelled) with ``den`` linear in H and I: ``(num, den)``,
+    the denominator written by :func:`_linear_HI`."""
+    num, den = sp.fraction(sp.cancel(value))
+    if sp.Poly(den, _H).LC().could_extract_minus_sign():
+        num, den = -num, sp.expand(-den)
+    return num, _linear_HI(den, flip)
+
+
+def _root_value(num, den, quad, p) -> sp.Expr:
+    """The value of ``num / den`` (polynomials of a ring with generator ``p``) on a root
+    of ``quad``, shown to be the same on both roots (ring form of :func:`_reduce_mod`).
+
+    With ``L`` the leading coefficient of ``quad`` in p, ``prem(f) = L^e_f (f mod quad)``
+    (``e_f = deg_p f - 1``); for ``f mod quad = f1 p + f0`` the value on a root is
+    ``n1 / d1`` (``n0 / d0`` when ``d1 = 0``) and it is root-independent iff
+    ``n0 d1 - n1 d0 = 0``.
+    """
+    i = p.ring.gens.index(p)
+    lead = quad.coeff_wrt(p, 2)
+
+    def reduce(f):
+        e = max(f.degree(i) - 1, 0)
+        r = f.prem(quad, p) if f.degree(i) >= 2 else f
+        return r.coeff_wrt(p, 1), r.coeff_wrt(p, 0), e
+
+    n1, n0, en = reduce(num)
+    d1, d0, ed = reduce(den)
+    if n0 * d1 - n1 * d0:  # pragma: no cover
+        raise RuntimeError("beta or B depends on the root p")
+    top, bottom = (n1, d1) if d1 else (n0, d0)
+    if ed >= en:
+        top *= lead ** (ed - en)
+    else:
+        bottom *= lead ** (en - ed)
+    return sp.factor(sp.cancel(top.as_expr() / bottom.as_expr()))
 
 
 @lru_cache(maxsize=32)
 def _reduce_generic(k) -> TravellingWave:
-    """The reduction with G, H, I free symbols (the derivation proper)."""
+    """The reduction with G, H, I free symbols (the derivation proper).
+
+    Polynomial arithmetic over ``QQ[p, G, H, I, V_s(, k)]`` with targeted rewrites of
+    the results; the same expressions as :func:`_reduce_generic_reference` (expression
+    rewriting with ``simplify``), which tests/test_symbolic.py compares it with.
+    """
+    G, H, I = _G, _H, _I
+    gens = [_p, G, H, I, _Vs] + ([k] if not k.is_number else [])
+    R = ring(gens + list(sp.symbols("z0 z1 z2 z3", positive=True)), QQ)[0]
+    pr, Gr, Hr, Ir, Vr = R.gens[:5]
+    kr = R.gens[5] if len(gens) == 6 else R(sp.Rational(k))
+    z0, z1, z2, z3 = R.gens[-4:]
+    zs = (z0, z1, z2, z3)
+    # Steps 1-2: v = z^p. The n-th derivative of v is z^(p-n) P_n(z, z', z'', z''') with
+    # P_0 = 1 and, by the chain rule, d/dxi [z^(p-n) P] = z^(p-n-1) [(p - n) z' P + z P']
+    # where P' = sum_j dP/dz_j z_(j+1).
+    P = [R.one]
+    for n in range(3):
+        dP = sum((P[n].diff(zs[j]) * zs[j + 1] for j in range(3)), R.zero)
+        P.append((pr - n) * z1 * P[n] + z0 * dP)
+    # v^(k-1) v' + G v^(k-3) v'^3 + H v^(k-2) v' v'' + I v^(k-1) v''' = z^(kp-3) Q
+    Q = z0**2 * P[1] + Gr * P[1] ** 3 + Hr * P[1] * P[2] + Ir * P[3]
+    # z1**3 sits at z^(kp-3); z1*z2 at z^(kp-2); z3 and z1 at z^(kp-1)
+    slots = {(0, 3, 0, 0): 0, (1, 1, 1, 0): 1, (2, 0, 0, 1): 2, (2, 1, 0, 0): 3}
+    nz = len(gens)
+    c = [R.zero] * 4
+    for monom, coeff in Q.terms():
+        slot = slots.get(monom[nz:])
+        if slot is None:  # pragma: no cover
+            raise RuntimeError(f"unexpected term of the ODE: {monom}")
+        c[slot] += R({monom[:nz] + (0, 0, 0, 0): coeff})
+    c_cube, c_12, c_3, c_1 = c
+    quad_r, rest = c_cube.div(pr)
+    if rest:  # pragma: no cover
+        raise RuntimeError("the z'^3 coefficient is not p times a quadratic in p")
+    quad = quad_r.as_expr()
+    disc = sp.discriminant(quad, _p)
+    if sp.degree(quad, _p) != 2 or disc == 0:  # pragma: no cover
+        raise RuntimeError(f"expected two distinct roots for p of {quad}")
+    lead = sp.Poly(quad, _p).LC()
+    mid = -sp.Poly(quad, _p).coeff_monomial(_p)
+    p1 = (mid + sp.sqrt(disc)) / (2 * lead)
+    p2 = (mid - sp.sqrt(disc)) / (2 * lead)
+    # Step 3: the integrating factor z^a makes z^a (c_3 z^(kp-1) z''' + c_12 z^(kp-2) z' z'')
+    # the derivative of c_3 z^(kp-1+a) z'' iff c_3 (kp - 1 + a) = c_12. Integrating once
+    # (constants zero),  V^2 p z^(p+a)/(p+a) = c_1 z^(kp+a)/(kp+a) + c_3 z^(kp-1+a) z'',
+    # and dividing by c_3 z^(kp-1+a): z'' = mu z^eta - sigma z with eta = p - kp + 1,
+    #   mu = V^2 p / ((p + a) c_3) = V^2 p / (c_12 + (p - kp + 1) c_3),
+    #   sigma = c_1 / ((kp + a) c_3) = c_1 / (c_12 + c_3).
+    c12e, c3e = c_12.as_expr(), c_3.as_expr()
+    a = sp.expand(c12e / c3e - k * _p + 1)
+    eta = sp.expand(_p + a - (k * _p - 1 + a))
+    mu_num_r = Vr**2 * pr
+    mu_den_r = c_12 + (pr - kr * pr + 1) * c_3
+    sigma_den_r = c_12 + c_3
+    mu_num, mu_den = _ratio_HI(mu_num_r.as_expr() / mu_den_r.as_expr(), "ops")
+    mu = mu_num / mu_den
+    sigma_num, X = _ratio_HI(c_1.as_expr() / sigma_den_r.as_expr(), "ops")
+    sigma = sigma_num / X
+    # Step 4: z = C cos^s(beta xi). With c = cos(beta xi) and c'^2 = beta^2 (1 - c^2),
+    # z'' = C s (s - 1) beta^2 c^(s-2) - C s^2 beta^2 c^s; matching z'' = mu z^eta - sigma z:
+    # c^s: beta^2 = sigma / s^2; c^(s-2): s eta = s - 2 and C^(1-eta) = mu / (s (s-1) beta^2).
+    s = 2 / sp.factor(1 - eta)
+    beta_p = sp.sqrt(sigma / s**2)
+    # mu / (s (s - 1) beta^2) = mu s / ((s - 1) sigma), s / (s - 1) = 2 / (2 - 2/s)
+    if mu_den.could_extract_minus_sign():
+        Y, X_sign = -mu_den, X
+    else:
+        Y, X_sign = _linear_HI(sp.expand(mu_den), "sign"), -X
+    Bk1 = _content(2 * mu_num * X_sign / (Y * (2 / s - 2)))
+    C_val = Bk1 ** (1 / (1 - eta))
+    B_p = sp.powsimp(C_val**_p, force=True)
+    # root-independent reductions modulo quad
+    one_minus_eta_r = kr * pr - pr
+    beta_sq = _root_value(c_1 * one_minus_eta_r**2, 4 * sigma_den_r, quad_r, pr)
+    Bk1_val = _root_value(
+        2 * mu_num_r * sigma_den_r, mu_den_r * (2 - one_minus_eta_r) * c_1, quad_r, pr
+    )
+    beta = sp.sqrt(beta_sq).subs(sp.Abs(k - 1), k - 1)  # k > 1
+    B = sp.powsimp(Bk1_val ** (1 / (k - 1)), force=True)
+    B_over = sp.factor(sp.cancel(Bk1_val / _Vs**2)) ** (1 / (k - 1))
+    cond_beta = sp.factor(G + H + I)
+    num, den = sp.fraction(sp.together(Bk1_val / _Vs**2))
+    cond_B = sp.factor(sp.expand(den * sp.sign(num) if num.is_number else den))
+    return TravellingWave(
+        k=k,
+        G=G,
+        H=H,
+        I=I,
+        p1=p1,
+        p2=p2,
+        a=a,
+        mu=mu,
+        eta=eta,
+        sigma=sigma,
+        s=s,
+        beta=sp.factor(beta),
+        B=B,
+        B_over_Vs=B_over,
+        beta_of_p=beta_p,
+        B_of_p=B_p,
+        condition_beta=cond_beta,
+        condition_B=cond_B,
+    )
+
+
+def _content(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with the rational contents of its sums pulled out."""
+    return sp.Mul(*expr.as_content_primitive())
+
+
+@lru_cache(maxsize=32)
+def _reduce_generic_reference(k) -> TravellingWave:
+    """:func:`_reduce_generic` by expression rewriting (``simplify``; the reference
+    route): the same expressions, 10-20 times slower."""
     G, H, I = _G, _H, _I
     # Step 1-2: v = z^p in the ODE; z and its derivatives as plain symbols
     z0, z1, z2, z3 = sp.symbols("z0 z1 z2 z3", positive=True)
