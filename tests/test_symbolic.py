@@ -310,6 +310,114 @@ def test_factored_is_sympy_factor(num, den, symbolic_k):
     assert _same(factored(v), want)
 
 
+# -- the travelling-wave reduction: polynomial route against the simplify route ---------
+
+#: exponents of the shipped derivations and tables, one that is not shipped (7/3), and
+#: (generic wave only) exponents where simplify chooses other forms of mu and B_of_p
+WAVE_KS = ["k", "3/2", 2, "5/2", 3, "7/3"]
+WAVE_KS_MORE = [4, 5, 6, 10, 12, "5/4", "6/5", "11/3", "101/100"]
+
+
+def _same_wave(a, b) -> bool:
+    from lwa.symbolic.travelling import TravellingWave
+
+    return all(_same(getattr(a, n), getattr(b, n)) for n in TravellingWave.__dataclass_fields__)
+
+
+def _check_generic_wave(kk):
+    # the reduction with G, H, I free symbols: every field the same tree as by simplify
+    from lwa.symbolic.travelling import _G, _H, _I, reduce_travelling_wave_reference
+
+    kv = normalise_k(kk)
+    new = reduce_travelling_wave(_G, _H, _I, kv)
+    old = reduce_travelling_wave_reference(_G, _H, _I, kv)
+    assert _same_wave(new, old)
+    assert new.B_over_Vs.has(_G) and new.mu.has(Vs)  # not a trivial object
+
+
+@pytest.mark.parametrize("kk", WAVE_KS)
+def test_generic_wave_equals_simplify_route(kk):
+    _check_generic_wave(kk)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("kk", WAVE_KS_MORE)
+def test_generic_wave_equals_simplify_route_more_exponents(kk):
+    _check_generic_wave(kk)
+
+
+def _check_derivation_routes(kk, order):
+    import importlib
+
+    fresh = importlib.import_module("lwa.symbolic.derive")._derive_fresh
+    kv = normalise_k(kk)
+    for closure in ("m1", "m2", "sum"):
+        new = fresh(kv, order, closure)
+        old = fresh(kv, order, closure, reference=True)
+        assert new.consistency.ring_data is not None and old.consistency.ring_data is None
+        assert (new.wave is None) == (old.wave is None) == (order < 4)
+        if order >= 4:
+            assert _same_wave(new.wave, old.wave)
+            assert _same(new.beta_omega, old.beta_omega) and new.beta_omega.has(om)
+        names = list(new.quantities())
+        assert names == list(old.quantities())
+        assert all(_same(new.quantities()[n], old.quantities()[n]) for n in names)
+        assert new.printed == old.printed  # what lwa coeffs and the documents print
+
+
+@pytest.mark.parametrize(("kk", "order"), [("k", 4), ("7/3", 4), ("3/2", 3)])
+def test_derivation_equals_reference_route(kk, order):
+    _check_derivation_routes(kk, order)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("order", [1, 2, 3, 4, 5, 6])
+@pytest.mark.parametrize("kk", WAVE_KS)
+def test_derivation_equals_reference_route_every_order(kk, order):
+    _check_derivation_routes(kk, order)
+
+
+@pytest.mark.parametrize("closure", ["bead1", "sum"])
+def test_cell_wave_equals_simplify_route(closure):
+    # the trimer of derivations/cell_trimer_k3_2.md: its G, H, I in the share symbols,
+    # reduced untidied (as CellDerivation.wave) and field by field (as its beta, B, ...)
+    from lwa.symbolic.cell import derive_cell
+    from lwa.symbolic.travelling import (
+        TravellingWave,
+        _wave_field,
+        reduce_travelling_wave_reference,
+    )
+
+    d = derive_cell(sp.symbols("m1 m2 m3", positive=True), k="3/2", closure=closure, cache=False)
+    G, H, I = d.ghi_shares
+    new = reduce_travelling_wave(G, H, I, d.k, tidy=False)
+    old = reduce_travelling_wave_reference(G, H, I, d.k, tidy=False)
+    assert _same_wave(new, old)
+    for name in TravellingWave.__dataclass_fields__:
+        for tidy in (True, False):
+            assert _same(
+                _wave_field(name, G, H, I, d.k, tidy, False),
+                _wave_field(name, G, H, I, d.k, tidy, True),
+            ), (name, tidy)
+
+
+def test_factor_cancel_is_sympy_factor_of_cancel():
+    from lwa.symbolic.travelling import _factor_cancel, _is_rational_function
+
+    x, y = sp.symbols("x y", positive=True)
+    for e in (
+        (x**2 - y**2) / (6 * x + 6 * y) + sp.Rational(1, 3),
+        -(x - 2 * y) ** 3 / (4 * (x * y - 1)),
+        (2 * x * k - k) / (3 * m1 - 3 * m2) ** 2,
+    ):
+        assert _is_rational_function(e)
+        assert _same(_factor_cancel(e), sp.factor(sp.cancel(e)))
+    for e in (sp.sqrt(x + 1) / (x + 1), x ** (k - 1) * (x + 1), sp.Abs(x - y) / 2, sp.sqrt(3)):
+        assert _same(_factor_cancel(e), sp.factor(sp.cancel(e)))  # the SymPy route
+    assert not _is_rational_function(sp.sqrt(x + 1) / (x + 1))
+    assert not _is_rational_function(x ** (k - 1))
+
+
 # -- the disk cache ---------------------------------------------------------------------
 
 

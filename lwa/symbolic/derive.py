@@ -11,10 +11,19 @@ from pathlib import Path
 import sympy as sp
 
 from . import serial
-from .consistency import ConsistencyResult, OrderResult, solve_consistency
+from .consistency import (
+    ConsistencyResult,
+    OrderResult,
+    solve_consistency,
+    solve_consistency_reference,
+)
 from .pde import CLOSURES, PDEResult, reduce_pde
 from .series import Algebra, normalise_k
-from .travelling import TravellingWave, reduce_travelling_wave
+from .travelling import (
+    TravellingWave,
+    reduce_travelling_wave,
+    reduce_travelling_wave_reference,
+)
 
 __all__ = [
     "Derivation",
@@ -286,16 +295,26 @@ def _derive_cached(
     return d
 
 
-def _derive_fresh(k: sp.Expr, order: int, closure: str) -> Derivation:
-    cons = solve_consistency(k, order)
+def _derive_fresh(k: sp.Expr, order: int, closure: str, reference: bool = False) -> Derivation:
+    """Derive (k, order, closure). ``reference``: by the expression-rewriting routes
+    (:func:`~lwa.symbolic.consistency.solve_consistency_reference`,
+    :func:`~lwa.symbolic.pde.reduce_pde_reference`,
+    :func:`~lwa.symbolic.travelling.reduce_travelling_wave_reference` and ``simplify``
+    for beta(omega)); the same expressions, slower (tests/test_symbolic.py compares
+    them)."""
+    cons = (solve_consistency_reference if reference else solve_consistency)(k, order)
     residuals = cons.leftovers
     S = SYMBOLS
     tau = sp.Symbol("t", positive=True) * sp.sqrt(2 * k * S["D"] ** (k + 1) / (S["m1"] + S["m2"]))
     if order < 4:
         return Derivation(k, order, closure, dict(cons.b), residuals, cons, None, tau=tau)
-    pde = reduce_pde(cons, closure)
-    wave = reduce_travelling_wave(pde.G, pde.H, pde.I, k)
-    beta_omega = _beta_omega(wave.beta, (pde.G, pde.H, pde.I))
+    pde = reduce_pde(cons, closure)  # the reference route without ring data
+    if reference:
+        wave = reduce_travelling_wave_reference(pde.G, pde.H, pde.I, k)
+        beta_omega = _beta_omega_reference(wave.beta)
+    else:
+        wave = reduce_travelling_wave(pde.G, pde.H, pde.I, k)
+        beta_omega = _beta_omega(wave.beta, (pde.G, pde.H, pde.I))
     return Derivation(
         k,
         order,

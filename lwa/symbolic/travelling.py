@@ -341,7 +341,7 @@ def _root_value(num, den, quad, p) -> sp.Expr:
         top *= lead ** (ed - en)
     else:
         bottom *= lead ** (en - ed)
-    return sp.factor(sp.cancel(top.as_expr() / bottom.as_expr()))
+    return _factor_cancel(top.as_expr() / bottom.as_expr())
 
 
 @lru_cache(maxsize=32)
@@ -426,7 +426,7 @@ def _reduce_generic(k) -> TravellingWave:
     )
     beta = sp.sqrt(beta_sq).subs(sp.Abs(k - 1), k - 1)  # k > 1
     B = sp.powsimp(Bk1_val ** (1 / (k - 1)), force=True)
-    B_over = sp.factor(sp.cancel(Bk1_val / _Vs**2)) ** (1 / (k - 1))
+    B_over = _factor_cancel(Bk1_val / _Vs**2) ** (1 / (k - 1))
     cond_beta = sp.factor(G + H + I)
     num, den = sp.fraction(sp.together(Bk1_val / _Vs**2))
     cond_B = sp.factor(sp.expand(den * sp.sign(num) if num.is_number else den))
