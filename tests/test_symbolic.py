@@ -407,7 +407,7 @@ def test_factor_cancel_is_sympy_factor_of_cancel():
     x, y = sp.symbols("x y", positive=True)
     for e in (
         (x**2 - y**2) / (6 * x + 6 * y) + sp.Rational(1, 3),
-        -(x - 2 * y) ** 3 / (4 * (x * y - 1)),
+        -((x - 2 * y) ** 3) / (4 * (x * y - 1)),
         (2 * x * k - k) / (3 * m1 - 3 * m2) ** 2,
     ):
         assert _is_rational_function(e)
