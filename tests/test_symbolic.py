@@ -310,6 +310,36 @@ def test_factored_is_sympy_factor(num, den, symbolic_k):
     assert _same(factored(v), want)
 
 
+@settings(max_examples=60, deadline=None)
+@given(
+    num=st.lists(st.integers(-3, 3), min_size=8, max_size=8),
+    den=st.lists(st.integers(-3, 3), min_size=8, max_size=8),
+    scale=st.sampled_from([1, 2, -3, sp.Rational(1, 6), sp.Rational(-4, 9)]),
+    symbolic_k=st.booleans(),
+)
+def test_expanded_terms_are_sympy_expand_of_factored(num, den, scale, symbolic_k):
+    # the consistency series' coefficients: built term by term against sympy.expand
+    from sympy.polys.polyutils import _sort_gens
+
+    from lwa.symbolic.consistency import expanded_terms, factored
+
+    gens = _sort_gens([m1, m2, k] if symbolic_k else [m1, m2])
+    K = sp.QQ.frac_field(*gens).field
+    x = K.gens
+
+    def poly(c):
+        mons = [x[0], x[1], x[0] * x[1], x[-1] ** 2, x[0] ** 2 * x[-1], x[1] ** 3, x[0] + x[1]]
+        return c[0] + sum(ci * mi for ci, mi in zip(c[1:], mons)) * (x[0] + x[1]) ** 2
+
+    d = poly(den)
+    if not d:
+        return
+    v = poly(num) * K(scale) / d
+    r2, r3 = sp.symbols("r2 r3")
+    want = sp.expand(factored(v) * r2 * r3**2)
+    assert _same(sp.Add(*expanded_terms(v, r2 * r3**2)), want)
+
+
 # -- the travelling-wave reduction: polynomial route against the simplify route ---------
 
 #: exponents of the shipped derivations and tables, one that is not shipped (7/3), and

@@ -30,6 +30,7 @@ They are returned, never dropped.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -373,6 +374,44 @@ def factored(v) -> sp.Expr:
     return _keep_coeff(coeff, sp.Mul(*factors))
 
 
+def _primitive(f):
+    """``(c, g)`` with ``f = c g``, g with coprime integer coefficients and a positive
+    leading coefficient: the product of the factors of ``f.factor_list()``, c its
+    coefficient (f over QQ, not zero)."""
+    dom = f.ring.domain
+    _, fz = f.clear_denoms()
+    content = 0
+    for c in fz.itercoeffs():
+        content = math.gcd(content, int(dom.numer(c)))
+    g = fz.quo_ground(dom(content))
+    if dom.is_negative(g.LC):
+        g = -g
+    return dom.quo(f.LC, g.LC), g
+
+
+def expanded_terms(v, extra: sp.Expr = sp.S.One) -> list:
+    """The terms of ``sympy.expand(factored(v) * extra)`` (v in ``QQ(m1, m2[, k])``,
+    ``extra`` a monomial in other symbols), built without factoring the numerator or
+    expanding expressions: ``expand`` multiplies out the numerator's factors and puts
+    every term over the expanded denominator (its factors times the denominator of the
+    rational coefficient)."""
+    if not v:
+        return []
+    cn, num = _primitive(v.numer)
+    cd, den = _primitive(v.denom)
+    dom = v.field.domain
+    coeff = dom.quo(cn, cd)
+    p, q = dom.numer(coeff), dom.denom(coeff)
+    over = sp.Pow((den * q).as_expr(), -1) if (den * q) != 1 else sp.S.One
+    gens = v.field.symbols
+    out = []
+    for mon, c in num.terms():
+        factors = [dom.to_sympy(c * p), extra, over]
+        factors += [g**e for g, e in zip(gens, mon) if e]
+        out.append(sp.Mul(*factors))
+    return out
+
+
 def _r_key(rexp) -> tuple:
     return tuple((i + 2, e) for i, e in enumerate(rexp) if e)
 
@@ -438,18 +477,16 @@ def solve_consistency(k, order: int = 4) -> ConsistencyResult:
     def coeffs(series):
         exprs, elems = {}, {}
         for n in range(0, order):
-            expr = sp.Integer(0)
+            parts = []
             terms = {}
             for rexp, g in ev.split(A.coeff_D(series, n)).items():
                 v = ev.value(g)[0]
                 if not v:
                     continue
                 terms[rexp] = v
-                c = ev.factored(v)
-                for i, e in _r_key(rexp):
-                    c *= rsyms[i - 2] ** e
-                expr += c
-            exprs[n] = sp.expand(expr)
+                rmon = sp.Mul(*(rsyms[i - 2] ** e for i, e in _r_key(rexp)))
+                parts += expanded_terms(v, rmon)
+            exprs[n] = sp.Add(*parts)
             elems[n] = Rr(terms)
         return exprs, elems
 
