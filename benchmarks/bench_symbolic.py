@@ -8,11 +8,13 @@ Usage::
 Measures, in one run (every derivation in a fresh interpreter with SymPy already
 imported and the disk cache off, ``LWA_NO_CACHE=1``):
 
-* ``derive("k", N, "m1")`` for N in ``--orders`` by the engine, the shipped derivations
-  off (``LWA_NO_SHIPPED=1``): by the default route (polynomial arithmetic over
-  ``QQ(m1, m2, k)``) and by the reference route of the same tree
-  (``solve_consistency_reference`` and, through it, ``reduce_pde_reference``: expression
-  rewriting), against the targets 1 s (order 4) and 10 s (order 8);
+* ``derive(k, N, "m1")`` cold for k in ``"k"``, ``"3/2"``, ``"7/3"`` and N in ``--orders``,
+  the shipped derivations off (``LWA_NO_SHIPPED=1``), with and without the import of the
+  engine: by the default route (polynomial arithmetic over ``QQ(m1, m2[, k])`` and
+  targeted rewrites) and, for symbolic k, by the reference route of the same tree
+  (``_derive_fresh(..., reference=True)``: ``solve_consistency_reference``,
+  ``reduce_pde_reference``, ``reduce_travelling_wave_reference``, ``simplify``), against
+  the targets 1 s (order 4) and 10 s (order 8);
 * what a user's first ``derive(k, 4, "m1")`` costs: for shipped exponents (``"k"``,
   ``"3/2"``; read from ``lwa/symbolic/generated/derivations.json``) and for an exponent
   that is not shipped (``"7/3"``, derived), against the target 1 s; with and without
@@ -58,17 +60,23 @@ route, k, order = sys.argv[1], sys.argv[2], int(sys.argv[3])
 import lwa
 t0 = time.perf_counter()
 from lwa.symbolic import derive
-if route == "reference":
+if route == "reference":  # every expression-rewriting route, k normalised as derive does
     import importlib
-    from lwa.symbolic.consistency import solve_consistency_reference
-    importlib.import_module("lwa.symbolic.derive").solve_consistency = solve_consistency_reference
-t = time.perf_counter()
-derive(k, order, "m1")
+    mod = importlib.import_module("lwa.symbolic.derive")
+    from lwa.symbolic.series import normalise_k
+    t = time.perf_counter()
+    mod._derive_fresh(normalise_k(k), order, "m1", reference=True)
+else:
+    t = time.perf_counter()
+    derive(k, order, "m1")
 t1 = time.perf_counter()
 print(lwa.__file__, t1 - t, t1 - t0)
 """
 
 TARGETS = {4: 1.0, 8: 10.0}
+
+#: exponents of the cold derivations: symbolic, one shipped, one not shipped
+COLD_KS = ("k", "3/2", "7/3")
 
 
 def paper_beta_k32():
@@ -121,14 +129,6 @@ def _env(src: Path | None = None, **extra) -> dict:
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     env.update(extra)
     return env
-
-
-def cold_derive(
-    route: str, order: int, src: Path | None = None, k: str = "k", shipped: bool = False
-) -> float:
-    """Seconds of ``derive(k, order)`` in a fresh interpreter, disk cache off (and the
-    shipped derivations off unless ``shipped``)."""
-    return cold_derive_both(route, order, src, k, shipped)[0]
 
 
 def cold_derive_both(
@@ -211,29 +211,31 @@ def main(argv=None):
 
     # -- derive, cold, every route ------------------------------------------------------
     derive_rows = []
-    for order in orders:
-        row = {"order": order, "target_s": TARGETS.get(order)}
-        runs: dict = {"ring": [], "reference": [], "baseline": []}
-        slow = 1 if order >= 8 else args.repeat  # the slow routes once at order 8
-        for r in range(args.repeat):  # interleaved, so that a change of load hits all
-            runs["ring"].append(cold_derive("default", order))
-            if r < slow:
-                runs["reference"].append(cold_derive("reference", order))
+    for k in COLD_KS:
+        for order in orders:
+            row = {"k": k, "order": order, "target_s": TARGETS.get(order)}
+            runs: dict = {"now": [], "reference": [], "baseline": []}
+            slow = 1 if order >= 8 else args.repeat  # the slow route once at order 8
+            for r in range(args.repeat):  # interleaved, so that a change of load hits all
+                runs["now"].append(cold_derive_both("default", order, k=k))
                 if base is not None:
-                    runs["baseline"].append(cold_derive("default", order, base))
-        row["runs"] = runs
-        row["ring_s"] = median(runs["ring"])
-        row["reference_s"] = median(runs["reference"])
-        if base is not None:
-            row["baseline_s"] = median(runs["baseline"])
-        derive_rows.append(row)
-        print(
-            f"derive(k, order {order}) cold: ring {row['ring_s']:.2f} s, reference route "
-            f"{row['reference_s']:.2f} s"
-            + (f", baseline {row['baseline_s']:.2f} s" if base else "")
-            + (f"  (target {row['target_s']:g} s)" if row["target_s"] else ""),
-            flush=True,
-        )
+                    runs["baseline"].append(cold_derive_both("default", order, base, k=k))
+                if k == "k" and r < slow:
+                    runs["reference"].append(cold_derive_both("reference", order, k=k))
+            row["runs"] = runs
+            for route, times in runs.items():
+                if times:
+                    row[f"{route}_s"] = median([t[0] for t in times])
+                    row[f"{route}_with_import_s"] = median([t[1] for t in times])
+            derive_rows.append(row)
+            print(
+                f"derive({k!r}, order {order}) cold: {row['now_s']:.3f} s "
+                f"({row['now_with_import_s']:.3f} s with the import)"
+                + (f", previous {row['baseline_s']:.3f} s" if base else "")
+                + (f", reference route {row['reference_s']:.2f} s" if runs["reference"] else "")
+                + (f"  (target {row['target_s']:g} s)" if row["target_s"] else ""),
+                flush=True,
+            )
     res["derive"] = derive_rows
 
     # -- a user's first derive(k, 4): shipped exponents and one that is not ------------
@@ -331,34 +333,39 @@ def markdown(res: dict, base: Path | None) -> str:
         f"Load before: `{res['load_before']}`  ",
         f"Load after: `{res['load_after']}`",
         "",
-        '## `derive("k", N, "m1")` by the engine, fresh interpreter, SymPy imported, disk '
-        "cache and shipped derivations off",
+        '## `derive(k, N, "m1")` cold: fresh interpreter, SymPy imported, disk cache and '
+        "shipped derivations off",
         "",
-        "`ring`: the default route (consistency solve and PDE in polynomial arithmetic over "
-        "QQ(m1, m2, k)); `reference`: the same code with the expression-rewriting "
-        "consistency solve and PDE (`solve_consistency_reference`, `reduce_pde_reference`)"
+        "`now`: the default route (consistency solve, PDE and travelling-wave reduction in "
+        "polynomial arithmetic with targeted rewrites); `with import`: the same with the "
+        "import of the engine (`from lwa.symbolic import derive`)"
         + ("; `previous`: the previous version, run from its own tree" if base else "")
-        + ". Both routes give the same expression trees (tests/test_symbolic.py). Routes "
-        "interleaved; at order 8 the slow routes ran once.",
+        + "; `reference` (symbolic k): the expression-rewriting routes of this tree "
+        "(`solve_consistency_reference`, `reduce_pde_reference`, "
+        "`reduce_travelling_wave_reference`, `simplify` for beta(omega)). All routes give "
+        "the same expression trees (tests/test_symbolic.py). Routes interleaved; at order 8 "
+        "the reference route ran once.",
         "",
     ]
-    head = "| order | ring [s] | reference [s] | reference / ring |"
+    head = "| k | order | now [s] | now with import [s] |"
     sep = "|---|---|---|---|"
     if base:
-        head += " previous [s] | previous / ring |"
-        sep += "---|---|"
-    head += " target [s] | met |"
-    sep += "---|---|"
+        head += " previous [s] | previous with import [s] | previous / now |"
+        sep += "---|---|---|"
+    head += " reference [s] | target [s] | met (with import) |"
+    sep += "---|---|---|"
     L += [head, sep]
     for r in res["derive"]:
         t = r["target_s"]
-        line = (
-            f"| {r['order']} | {r['ring_s']:.2f} | {r['reference_s']:.2f} | "
-            f"{r['reference_s'] / r['ring_s']:.1f}x |"
-        )
+        line = f"| {r['k']} | {r['order']} | {r['now_s']:.3f} | {r['now_with_import_s']:.3f} |"
         if base:
-            line += f" {r['baseline_s']:.2f} | {r['baseline_s'] / r['ring_s']:.1f}x |"
-        line += f" {t:g} | {'yes' if r['ring_s'] <= t else 'no'} |" if t else " - | - |"
+            line += (
+                f" {r['baseline_s']:.3f} | {r['baseline_with_import_s']:.3f} | "
+                f"{r['baseline_s'] / r['now_s']:.1f}x |"
+            )
+        line += f" {r['reference_s']:.2f} |" if "reference_s" in r else " - |"
+        met = "yes" if t and r["now_with_import_s"] <= t else "no"
+        line += f" {t:g} | {met} |" if t else " - | - |"
         L.append(line)
     L += [
         "",
