@@ -17,6 +17,15 @@ step 2, which proves they are the same for both roots and yields their short for
 
     beta = (k - 1) / (2 sqrt(G + H + I)),
     B**(k-1) = 2 (G + H + I) V_s^2 / (2 (G + H + I) - (k - 1) (H + (4 - k) I)).
+
+The steps run in polynomial arithmetic (the chain rule on ``z^(p-n) P_n`` over
+``QQ[p, G, H, I, V_s(, k)]``, the reductions modulo the quadratic by pseudo-remainders),
+and the results are written by targeted rewrites (content, sign and collection in H and
+I) in the forms ``simplify`` gives them; the substituted fields are tidied by
+``factor(cancel(...))`` computed over ``QQ(symbols)``.
+:func:`reduce_travelling_wave_reference` is the same reduction by expression rewriting
+(``simplify`` at every step); tests/test_symbolic.py checks that both give the same
+expression trees.
 """
 
 from __future__ import annotations
@@ -405,9 +414,13 @@ def _reduce_generic(k) -> TravellingWave:
     mu = mu_num / mu_den
     sigma_num, X = _ratio_HI(c_1.as_expr() / sigma_den_r.as_expr(), "ops")
     sigma = sigma_num / X
-    # Step 4: z = C cos^s(beta xi). With c = cos(beta xi) and c'^2 = beta^2 (1 - c^2),
-    # z'' = C s (s - 1) beta^2 c^(s-2) - C s^2 beta^2 c^s; matching z'' = mu z^eta - sigma z:
+    # Step 4: z = C cos^s(beta xi): z'' = C s (s - 1) beta^2 c^(s-2) - C s^2 beta^2 c^s
+    # (c = cos(beta xi), _cos_power_second_derivative); matching z'' = mu z^eta - sigma z:
     # c^s: beta^2 = sigma / s^2; c^(s-2): s eta = s - 2 and C^(1-eta) = mu / (s (s-1) beta^2).
+    d2 = _cos_power_second_derivative()
+    s_, b_ = sp.symbols("s beta")
+    if d2 != {0: -(s_**2) * b_**2, -2: s_ * (s_ - 1) * b_**2}:  # pragma: no cover
+        raise RuntimeError(f"unexpected second derivative of cos^s: {d2}")
     s = 2 / sp.factor(1 - eta)
     beta_p = sp.sqrt(sigma / s**2)
     # mu / (s (s - 1) beta^2) = mu s / ((s - 1) sigma), s / (s - 1) = 2 / (2 - 2/s)
@@ -450,6 +463,38 @@ def _reduce_generic(k) -> TravellingWave:
         condition_beta=cond_beta,
         condition_B=cond_B,
     )
+
+
+@lru_cache(maxsize=1)
+def _cos_power_second_derivative() -> dict:
+    """``d^2/dxi^2 cos^s(beta xi) = sum_j coeff_j cos^(s+j)(beta xi)`` as ``{j: coeff_j}``.
+
+    With ``c = cos(beta xi)`` and ``sn = sin(beta xi)``: ``d/dxi c^(s+j) sn^q =
+    -(s+j) beta c^(s+j-1) sn^(q+1) + q beta c^(s+j+1) sn^(q-1)``, then ``sn^2 = 1 - c^2``.
+    """
+    s, beta = sp.symbols("s beta")
+    R = ring([s, beta], QQ)[0]
+    sr, br = R.gens
+
+    def d(terms):  # {(j, q): coefficient}: coefficient c^(s+j) sn^q
+        out: dict = {}
+        for (j, q), c in terms.items():
+            for key, f in (((j - 1, q + 1), -(sr + j) * br), ((j + 1, q - 1), q * br)):
+                if key[1] >= 0 and f:
+                    out[key] = out.get(key, R.zero) + c * f
+        return out
+
+    second = d(d({(0, 0): R.one}))
+    reduced: dict = {}
+    for (j, q), c in second.items():
+        if q == 2:  # sn^2 = 1 - c^2
+            reduced[j] = reduced.get(j, R.zero) + c
+            reduced[j + 2] = reduced.get(j + 2, R.zero) - c
+        elif q == 0:
+            reduced[j] = reduced.get(j, R.zero) + c
+        else:  # pragma: no cover
+            raise RuntimeError(f"odd power of sin in the second derivative: {q}")
+    return {j: sp.factor(c.as_expr()) for j, c in reduced.items() if c}
 
 
 def _content(expr: sp.Expr) -> sp.Expr:
