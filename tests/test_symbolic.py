@@ -448,6 +448,28 @@ def test_factor_cancel_is_sympy_factor_of_cancel():
     assert not _is_rational_function(x ** (k - 1))
 
 
+@settings(max_examples=60, deadline=None)
+@given(
+    num=st.lists(st.integers(-4, 4), min_size=6, max_size=6),
+    den=st.lists(st.integers(-4, 4), min_size=6, max_size=6),
+    scale=st.sampled_from([1, -1, sp.Rational(2, 3), sp.Rational(-5, 6)]),
+)
+def test_factor_cancel_matches_sympy_on_random_rational_functions(num, den, scale):
+    from lwa.symbolic.travelling import _factor_cancel
+
+    x = sp.Symbol("x", positive=True)
+    mons = [1, x, m1, x * m1, k * m2**2, (x + m1) ** 2]
+
+    def poly(c):
+        return sum(ci * mi for ci, mi in zip(c, mons)) * (x - k)
+
+    d = poly(den)
+    if d == 0:
+        return
+    e = scale * poly(num) / d + sp.Rational(1, 2) / (x + m1)
+    assert _same(_factor_cancel(e), sp.factor(sp.cancel(e)))
+
+
 # -- the disk cache ---------------------------------------------------------------------
 
 
