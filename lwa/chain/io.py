@@ -88,6 +88,9 @@ class SimulationResult:
         default): every particle, column p is particle p. With a subset, the per-contact
         and per-bead methods work where their particles were recorded (else a
         ValueError names the particle) and the whole-chain matrices are not available.
+    streamed : lwa.chain.stream.StreamedPeaks or None
+        The peaks of every bead measured during the run (``simulate(stream_peaks=True)``,
+        :mod:`lwa.chain.stream`); None otherwise. Not saved by :meth:`save`.
     """
 
     chain: Chain
@@ -107,6 +110,7 @@ class SimulationResult:
     wall_time: float = 0.0
     parameters: dict = field(default_factory=dict)
     particles: np.ndarray | None = None
+    streamed: object = None
 
     @property
     def n_particles(self) -> int:

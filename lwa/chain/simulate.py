@@ -214,6 +214,7 @@ def simulate(
     event_speed: float | None = None,
     max_record_bytes: float = DEFAULT_MAX_RECORD_BYTES,
     record_beads=None,
+    stream_peaks: bool = False,
     progress: bool | None = None,
 ) -> SimulationResult:
     """Integrate the chain's equations of motion (eq. (motion), general exponent k).
@@ -304,6 +305,18 @@ def simulate(
         temporal FWHM) are those of a full record; the other beads and whole-chain
         profiles are not available (a ValueError names the particle). Needs
         ``t_end``; not with ``stop_at_bead``. Default: every particle.
+    stream_peaks : bool
+        Measure the peak of every bead's dynamic sensor force during the run
+        (:mod:`lwa.chain.stream`: an observer updated after every recorded sample, O(1)
+        numbers per bead): ``result.streamed`` (a :class:`lwa.chain.stream.StreamedPeaks`)
+        holds the peak times (s) and forces (N) of beads 1..n before the reflection
+        cut-off, the cut-off t_R (s) and the largest dynamic sensor force (N), the
+        numbers :func:`lwa.measure.sensors.bead_peaks` (Hermite interpolant, fraction
+        0.5) gives on a full record, to round-off; those measurements then use them, so
+        with ``record_beads`` every bead's peak is known without its history. Needs a
+        fixed sample grid: ``t_end`` or ``sample_interval``, and no ``stop_at_bead``.
+        Costs about one force evaluation per recorded sample
+        (benchmarks/RESULTS_stream.md). Default False.
     progress : bool, optional
         tqdm progress bar; default: on only if stderr is a terminal.
 
@@ -337,6 +350,7 @@ def simulate(
         event_speed=event_speed,
         max_record_bytes=max_record_bytes,
         record_beads=record_beads,
+        stream_peaks=stream_peaks,
         progress=progress,
     )
     _warn_drift(res, energy_tolerance)
@@ -450,6 +464,7 @@ def _simulate_once(
     max_record_bytes,
     progress,
     record_beads=None,
+    stream_peaks=False,
 ):
     v0 = _check_velocity(velocity)
     i_kick = _kicked(chain, kick)
@@ -475,6 +490,14 @@ def _simulate_once(
                 f"record_beads={record_beads!r} needs t_end and no stop_at_bead (the default "
                 "duration and the stop test look at every bead)"
             )
+    if not isinstance(stream_peaks, (bool, np.bool_)):
+        raise ValueError(f"stream_peaks={stream_peaks!r} is not allowed; use True or False")
+    if stream_peaks and (stop_at_bead is not None or (t_end is None and sample_interval is None)):
+        raise ValueError(
+            f"stream_peaks=True with t_end={t_end!r}, sample_interval={sample_interval!r}, "
+            f"stop_at_bead={stop_at_bead!r} is not allowed; it needs a fixed sample grid: "
+            "give t_end or sample_interval, and no stop_at_bead"
+        )
     n_rec = n + 1 if cols is None else cols.size
     auto = t_end is None and stop_at_bead is None
     if t_end is None:
@@ -557,6 +580,13 @@ def _simulate_once(
     e_el0 = float(potential_energy_numpy(u, A, k))
     out_E[0] = e_kin0 + e_el0 - float(np.sum(fext * u))
     e_scale = e_kin0 + e_el0
+    stream = None
+    if stream_peaks:
+        from .stream import StreamState, run_block_stream
+
+        stream = StreamState(chain, st.forces)
+        stream.observe(u, v)
+        cols_all = cols if cols is not None else np.arange(n + 1)
 
     # The refined start integrates only the particles that its numerical cone can reach
     # (each force evaluation couples nearest neighbours): beyond them the chain is at
@@ -639,7 +669,12 @@ def _simulate_once(
                     _EVENT_MARGIN,
                 )
                 head = (*arrays, k, kind, h, kicks, drifts, nb, nsub)
-                if cols is None:
+                if stream is not None:
+                    run_block_stream(
+                        *head, cols_all, out_u, out_v, out_E, done + 1, *ev_args, u, v,
+                        *stream.observer_args(),
+                    )  # fmt: skip
+                elif cols is None:
                     run_block(*head, out_u, out_v, out_E, done + 1, *ev_args)
                 else:
                     run_block_columns(*head, cols, out_u, out_v, out_E, done + 1, *ev_args)
@@ -764,6 +799,7 @@ def _simulate_once(
         "refined_bead_substeps": int(state[3]),
         "startup_steps": min(startup_steps_rec, (ns - 1) * every),
         "record_beads": None if cols is None else [int(j) for j in np.atleast_1d(record_beads)],
+        "stream_peaks": bool(stream_peaks),
     }
     if auto:
         params["t_end_attempts"] = attempts
@@ -786,4 +822,5 @@ def _simulate_once(
         wall_time=wall,
         parameters=params,
         particles=cols,
+        streamed=None if stream is None else stream.finish(every * dt, chain.wall),
     )

@@ -194,7 +194,13 @@ def sensor_signal(result, j: int, interpolant: str = "auto"):
 
 
 def reflection_time(result) -> float:
-    """Reflection cut-off t_R (s): first maximum of the dynamic wall force (see module doc)."""
+    """Reflection cut-off t_R (s): first maximum of the dynamic wall force (see module doc).
+
+    The streamed value of a run with ``stream_peaks=True`` (the same to round-off).
+    """
+    streamed = getattr(result, "streamed", None)
+    if streamed is not None:
+        return streamed.reflection_time
     ch = result.chain
     if not ch.wall:
         return math.inf
@@ -216,8 +222,12 @@ def largest_sensor_force(result) -> float:
     force and, at the samples where they occur, exact values; the force is then
     evaluated only where both contacts' overlaps can still reach the best value found
     (a few samples per bead for a pulse). Memory O(n_s) per block of beads; cached on a
-    :class:`lwa.chain.SimulationResult` as its ``largest_sensor_force``.
+    :class:`lwa.chain.SimulationResult` as its ``largest_sensor_force``. A run with
+    ``stream_peaks=True`` measured it during the run, over every bead (that value).
     """
+    streamed = getattr(result, "streamed", None)
+    if streamed is not None:
+        return streamed.largest_sensor_force
     n = result.chain.n_beads
     u = getattr(result, "u", None)
     if u is None or getattr(result, "particles", None) is not None:
@@ -308,16 +318,36 @@ def bead_peaks(
         See :func:`first_peak`.
     interpolant : {"auto", "hermite", "samples"}
         Interpolant between samples (module docstring); "auto": quintic Hermite when
-        the velocities were recorded.
+        the velocities were recorded, or when the peaks were streamed.
 
     Returns
     -------
     BeadPeaks
         ``times`` in s, ``forces`` in N, ``reflection_time`` t_R in s.
+
+    Notes
+    -----
+    A run with ``simulate(stream_peaks=True)`` measured every bead's peak during the
+    run (:mod:`lwa.chain.stream`, Hermite, fraction 0.5): with ``interpolant`` "auto"
+    or "hermite" and ``fraction=0.5`` those numbers are returned (the measurement of
+    the full record to round-off), also for beads whose history was not recorded.
     """
     _check_interpolant(interpolant)
     n = result.chain.n_beads
     beads = np.arange(1, n + 1) if beads is None else np.asarray(list(beads), int)
+    streamed = getattr(result, "streamed", None)
+    if streamed is not None and interpolant != "samples" and fraction == streamed.fraction:
+        for j in beads:
+            result._check_bead(int(j))
+        bad = np.intersect1d(beads, streamed.overflowed)
+        if bad.size:
+            raise ValueError(
+                f"beads {bad.tolist()}: the streamed peak is unknown (more candidate "
+                "maxima than lwa.chain.stream.CANDIDATES); simulate without stream_peaks"
+            )
+        return BeadPeaks(
+            beads, streamed.times[beads - 1], streamed.forces[beads - 1], streamed.reflection_time
+        )
     tr = reflection_time(result)
     times, forces = [], []
     for j in beads:

@@ -1,0 +1,155 @@
+"""Streamed peaks (lwa.chain.stream): the measurement of a full record, during the run."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from lwa.chain import default_t_end, hertz_chain, nondimensional_chain, simulate
+from lwa.chain.stream import stream_first_peak
+from lwa.measure.sensors import bead_peaks, first_peak, largest_sensor_force, reflection_time
+
+#: The observer computes the sensor signals with the C library's pow, the full record's
+#: measurement with numpy's (one unit in the last place apart in a few per cent of the
+#: values): peak forces agree to a few ulp, peak times to ~1e-14 relative (measured:
+#: <= 5e-15 and <= 2e-16 on these chains).
+RTOL_TIME = 1e-13
+RTOL_FORCE = 1e-14
+
+CHAINS = {
+    "monomer, wall, k=3/2": (lambda: hertz_chain("steel", beads=30, gravity=False), 1.0, {}),
+    "dimer 1:1, wall, gravity, k=3/2": (
+        lambda: hertz_chain("steel:ptfe", cell="1:1", beads=38),
+        1.37,
+        {},
+    ),
+    "dimer 2:1, wall, gravity, k=3/2": (
+        lambda: hertz_chain("steel:ptfe", cell="2:1", beads=38),
+        1.37,
+        {},
+    ),
+    "dimer, no wall, k=2": (
+        lambda: nondimensional_chain([1.0, 0.5], beads=60, k=2.0),
+        1.0,
+        {"kick": "bead1"},
+    ),
+    "monomer, no wall, k=3/2": (
+        lambda: nondimensional_chain([1.0], beads=60, k=1.5),
+        1.0,
+        {"kick": "bead1"},
+    ),
+    "dimer, no wall, k=2, verlet, every 3rd step": (
+        lambda: nondimensional_chain([1.0, 3.0], beads=40, k=2.0),
+        1.0,
+        {"kick": "bead1", "method": "verlet", "every": 3, "energy_tolerance": 1e-5},
+    ),
+}
+
+
+def _run(name, **extra):
+    make, velocity, kw = CHAINS[name]
+    kw = dict(kw)
+    chain = make()
+    t_end = 1.5 * default_t_end(chain, velocity, kw.get("kick", "striker"))
+    every = kw.pop("every", None)
+    if every is not None:
+        extra["sample_interval"] = every * simulate(chain, velocity, t_end=t_end * 1e-3, **kw).dt
+    return simulate(chain, velocity, t_end=t_end, stream_peaks=True, progress=False, **kw, **extra)
+
+
+@pytest.mark.parametrize("name", list(CHAINS))
+def test_streamed_peaks_are_the_full_record_measurement(name):
+    r = _run(name)
+    s = r.streamed
+    full = dataclasses.replace(r, streamed=None)  # the measurement of the record
+    p = bead_peaks(full, interpolant="hermite")
+    if r.chain.wall:
+        assert math.isfinite(p.reflection_time)  # the window ends inside the record
+    assert s.reflection_time == pytest.approx(reflection_time(full), rel=1e-15)
+    assert s.largest_sensor_force == pytest.approx(largest_sensor_force(full), rel=RTOL_FORCE)
+    assert s.overflowed.size == 0
+    np.testing.assert_allclose(s.times, p.times, rtol=RTOL_TIME, atol=0)
+    np.testing.assert_allclose(s.forces, p.forces, rtol=RTOL_FORCE, atol=0)
+    # the same sample starts every refinement
+    assert np.all(np.abs(r.t[s.index] - p.times) <= r.t[1])
+    # the measurements use the streamed numbers
+    q = bead_peaks(r)
+    np.testing.assert_array_equal(q.times, s.times)
+    assert reflection_time(r) == s.reflection_time
+
+
+def test_stream_leaves_the_trajectory_bitwise():
+    make, velocity, _ = CHAINS["dimer 1:1, wall, gravity, k=3/2"]
+    chain = make()
+    a = simulate(chain, velocity, t_end=6e-4, progress=False)
+    b = simulate(chain, velocity, t_end=6e-4, stream_peaks=True, progress=False)
+    np.testing.assert_array_equal(a.u, b.u)
+    np.testing.assert_array_equal(a.v, b.v)
+    np.testing.assert_array_equal(a.energy, b.energy)
+    assert a.streamed is None and b.streamed is not None
+
+
+def test_record_beads_with_stream_gives_every_peak():
+    make, velocity, _ = CHAINS["dimer 1:1, wall, gravity, k=3/2"]
+    chain = make()
+    t_end = 1.5 * default_t_end(chain, velocity)
+    full = simulate(chain, velocity, t_end=t_end, stream_peaks=True, progress=False)
+    few = simulate(
+        chain, velocity, t_end=t_end, stream_peaks=True, record_beads=[13, 24], progress=False
+    )
+    assert few.u.shape[1] < full.u.shape[1]
+    p = bead_peaks(few)  # every bead, though only 13 and 24 were recorded
+    np.testing.assert_array_equal(p.times, full.streamed.times)
+    np.testing.assert_array_equal(p.forces, full.streamed.forces)
+    with pytest.raises(ValueError, match="particle"):
+        bead_peaks(few, interpolant="samples")  # the record cannot measure bead 1
+
+
+def test_bad_stream_input():
+    chain = hertz_chain("steel", beads=10, gravity=False)
+    with pytest.raises(ValueError, match=r"stream_peaks='yes' is not allowed; use True or False"):
+        simulate(chain, 1.0, t_end=1e-5, stream_peaks="yes")
+    with pytest.raises(ValueError, match=r"stream_peaks=True .*stop_at_bead=5.* fixed sample"):
+        simulate(chain, 1.0, stop_at_bead=5, stream_peaks=True)
+    with pytest.raises(ValueError, match=r"t_end=None, sample_interval=None.*give t_end"):
+        simulate(chain, 1.0, stream_peaks=True)
+    r = simulate(chain, 1.0, t_end=5e-5, stream_peaks=True, progress=False)
+    with pytest.raises(ValueError, match="bead 11 is outside the chain"):
+        bead_peaks(r, [11])
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.lists(st.integers(-3, 6), min_size=2, max_size=40),
+    st.sampled_from([0.5, 0.3, 1.0]),
+)
+def test_observer_state_machine_is_first_peak(values, fraction):
+    """Plateaus, ties, maxima at either end, negative maxima: the observer of one signal
+    picks the sample first_peak picks (when it keeps few enough candidates)."""
+    y = np.array(values, float)
+    dy = np.full(y.size, np.nan)  # no derivatives: the parabola around the sample
+    got = stream_first_peak(1.0, y, dy, dy, fraction)
+    t = np.arange(y.size, dtype=float)
+    p = first_peak(t, y, fraction=fraction)
+    if got is None:  # more than CANDIDATES records within the fraction of the maximum
+        return
+    assert (got[2], got[0], got[1]) == (p.index, p.time, p.value)
+
+
+def test_observer_with_derivatives_and_overflow():
+    t = np.arange(400) * 0.01
+    y = np.exp(-((t - 2.0) ** 2)) + 0.3 * np.exp(-((t - 0.5) ** 2) / 0.01)
+    dy = np.gradient(y, t)
+    d2y = np.gradient(dy, t)
+    tp, yp, i = stream_first_peak(0.01, y, dy, d2y)
+    p = first_peak(t, y, dy=dy, d2y=d2y)
+    assert (tp, yp, i) == (p.time, p.value, p.index)
+    # a staircase of growing maxima, all within a factor 2: more than CANDIDATES live
+    ramp = np.concatenate([[1.0 + 0.1 * q, 0.9] for q in range(8)])
+    z = np.full(ramp.size, np.nan)
+    assert stream_first_peak(1.0, ramp, z, z) is None
