@@ -64,219 +64,249 @@ __all__ = [
     "StreamedPeaks",
     "run_block_stream",
     "observe_sample",
+    "finish_stream",
     "stream_signals",
     "stream_first_peak",
-    "finish_stream",
 ]
 
 #: Candidates kept per signal (see the module docstring).
 CANDIDATES = 4
 
 _K = CANDIDATES
-# float state per signal: M, L, last two samples (y, dy, d2y) x 2, argmax data (9),
-# candidates (K x 9)
-_F_M, _F_L, _F_P, _F_AZ, _F_QZ = 0, 1, 2, 8, 17
+# float state, one row per field, one column per signal (beads 0..n-1, the wall n):
+# running maximum, maximum of the local maxima, the largest sample's three samples
+# (y, dy, d2y at i-1, i, i+1) and the candidates' (K x 9)
+_F_M, _F_L, _F_AZ, _F_QZ = 0, 1, 2, 11
 _NF = _F_QZ + 9 * _K
-# int state per signal: queue length, argmax sample, overflow flag, candidate samples
-# (K), candidate slots (K), slot in use (K)
+# int state: number of candidates, largest sample, overflow flag, candidate samples (K),
+# their slots (K), slots in use (K)
 _I_QN, _I_AI, _I_OV, _I_QI, _I_QS, _I_FM = 0, 1, 2, 3, 3 + _K, 3 + 2 * _K
 _NI = 3 + 3 * _K
+#: Samples kept per signal (ring): the newest, the one being pushed and two before it.
+_RING = 4
 
 
 @njit(cache=True, inline="always")
-def _pw(d, e):  # pragma: no cover - compiled
-    """``d ** e`` with numpy's shortcuts for array ** scalar (1, -1, 0, 0.5, 2)."""
-    if e == 1.0:
-        return d
-    if e == 2.0:
-        return d * d
-    if e == 0.5:
-        return math.sqrt(d)
-    if e == 0.0:
-        return 1.0
-    if e == -1.0:
-        return 1.0 / d
-    return d**e
+def _powers(d, k, kind):  # pragma: no cover - compiled
+    """``(d^k, d^(k-1), d^(k-2))`` for ``d > 0`` (k = 3/2: one sqrt; k = 2: none)."""
+    if kind == 0:
+        sq = math.sqrt(d)
+        return d * sq, sq, 1.0 / sq
+    if kind == 1:
+        return d * d, d, 1.0
+    return d**k, d ** (k - 1.0), d ** (k - 2.0)
 
 
-@njit(cache=True)
-def stream_signals(u, v, masses, A, fext, k, W, sw, F, dc, acc, z):  # pragma: no cover
-    """Sensor signals of one state: ``z[j-1] = (y, dy/dt, d^2y/dt^2)`` of bead j (N, N/s,
-    N/s^2; NaN curvature where one of its contacts is open) and ``z[n]`` the dynamic wall
-    force with its derivatives. ``W`` static contact forces, ``sw`` static sensor forces;
-    ``F, dc, acc`` scratch of n + 1 (contact forces, overlaps, accelerations)."""
+@njit(cache=True, inline="always")
+def _contact(d, A, k, kind, w, da):  # pragma: no cover - compiled
+    """Rate and curvature of a contact force (N/s, N/s^2) and whether it is open."""
+    if d > 0.0:
+        _, dk1, dk2 = _powers(d, k, kind)
+        kA = k * A
+        return kA * dk1 * w, kA * ((k - 1.0) * dk2 * w * w + dk1 * da), False
+    return 0.0, 0.0, A > 0.0
+
+
+@njit(cache=True, inline="always")
+def _force(d, A, k, kind):  # pragma: no cover - compiled
+    if d > 0.0:
+        return A * _powers(d, k, kind)[0]
+    return A * 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def stream_signals(u, v, masses, A, fext, k, kind, W, sw, zr, slot):  # pragma: no cover
+    """Sensor signals of one state into ``zr[slot, :, s]``: ``(y, dy/dt, d^2y/dt^2)`` of
+    bead s + 1 (N, N/s, N/s^2; NaN curvature where one of its contacts is open), as
+    :meth:`lwa.chain.SimulationResult.sensor_force_data`, and ``zr[slot, 0, n]`` the
+    dynamic wall force (N). ``W`` static contact forces, ``sw`` static sensor forces.
+    One pass over the chain (accelerations and contact rates carried in registers)."""
     n1 = u.size
     n = n1 - 1
+    zr[slot, 0, n] = _force(max(u[n], 0.0), A[n], k, kind) - W[n]
+    zr[slot, 1, n] = 0.0
+    zr[slot, 2, n] = 0.0
+    fm1 = 0.0  # F_{c-1}, its overlap (0 where A = 0) and the acceleration of c-1
+    dm1 = 0.0
+    am1 = 0.0
+    fm2 = 0.0  # F_{c-2}, the rate, curvature and openness of contact c-2
+    rm2 = 0.0
+    cm2 = 0.0
+    om2 = False
     for c in range(n1):
         lo = u[c + 1] if c < n else 0.0
         d = max(u[c] - lo, 0.0)
-        F[c] = A[c] * _pw(d, k)
-        dc[c] = d if A[c] != 0.0 else 0.0
-    acc[0] = (fext[0] - F[0]) / masses[0]
-    for p in range(1, n1):
-        acc[p] = ((fext[p] - F[p]) + F[p - 1]) / masses[p]
-    # contact rates and curvatures, then the beads' means (contacts j-1 and j)
-    rp = 0.0
-    cp = 0.0
-    op = False
-    for c in range(n1):
-        d = dc[c]
-        kA = k * A[c]
-        w = v[c] - (v[c + 1] if c < n else 0.0)
-        if d > 0.0:
-            dk1 = _pw(d, k - 1.0)
-            r = kA * dk1 * w
-            da = acc[c] - (acc[c + 1] if c < n else 0.0)
-            cu = kA * ((k - 1.0) * _pw(d, k - 2.0) * w * w + dk1 * da)
+        f = _force(d, A[c], k, kind)
+        dcol = d if A[c] != 0.0 else 0.0
+        if c == 0:
+            acc = (fext[0] - f) / masses[0]
         else:
-            r = 0.0
-            cu = 0.0
-        op_c = A[c] > 0.0 and not (d > 0.0)
-        if c > 0:
-            j = c  # bead j = c: contacts c-1 and c
-            z[j - 1, 0] = 0.5 * (F[c - 1] + F[c]) - sw[j - 1]
-            z[j - 1, 1] = 0.5 * (rp + r)
-            z[j - 1, 2] = np.nan if (op or op_c) else 0.5 * (cp + cu)
-        rp = r
-        cp = cu
-        op = op_c
-    z[n, 0] = F[n] - W[n]
-    z[n, 1] = rp
-    z[n, 2] = cp
+            acc = ((fext[c] - f) + fm1) / masses[c]
+            r1, c1, o1 = _contact(dm1, A[c - 1], k, kind, v[c - 1] - v[c], am1 - acc)
+            if c >= 2:  # bead c - 1: contacts c - 2 and c - 1
+                s = c - 2
+                zr[slot, 0, s] = 0.5 * (fm2 + fm1) - sw[s]
+                zr[slot, 1, s] = 0.5 * (rm2 + r1)
+                zr[slot, 2, s] = np.nan if (om2 or o1) else 0.5 * (cm2 + c1)
+            fm2 = fm1
+            rm2 = r1
+            cm2 = c1
+            om2 = o1
+        fm1 = f
+        dm1 = dcol
+        am1 = acc
+    r1, c1, o1 = _contact(dm1, A[n], k, kind, v[n], am1)  # the wall contact
+    s = n - 1
+    zr[slot, 0, s] = 0.5 * (fm2 + fm1) - sw[s]
+    zr[slot, 1, s] = 0.5 * (rm2 + r1)
+    zr[slot, 2, s] = np.nan if (om2 or o1) else 0.5 * (cm2 + c1)
 
 
 @njit(cache=True, inline="always")
-def _push(fs, is_, s, y, dy, d2y, m, frac):  # pragma: no cover - compiled
-    """Push sample m (y, dy, d2y) into the state of signal s. Returns the slot of a
-    candidate added for sample m - 1 (-1: none)."""
+def _push(fs, is_, zr, s, p, frac):  # pragma: no cover - compiled
+    """Push sample p (in the ring) into the state of signal s. Returns the slot of a
+    candidate added for sample p - 1 (-1: none)."""
+    r0 = p % _RING
+    r1 = (p + _RING - 1) % _RING
+    r2 = (p + _RING - 2) % _RING
+    y = zr[r0, 0, s]
     added = -1
-    if m >= 1:
-        y1 = fs[s, _F_P + 3]
-        if (m == 1 or y1 > fs[s, _F_P]) and y1 >= y:  # sample m-1 is a local maximum
-            if y1 > fs[s, _F_L]:
-                fs[s, _F_L] = y1
-                if y1 >= frac * fs[s, _F_M]:
-                    q = is_[s, _I_QN]
+    if p >= 1:
+        y1 = zr[r1, 0, s]
+        if (p == 1 or y1 > zr[r2, 0, s]) and y1 >= y:  # sample p-1 is a local maximum
+            if y1 > fs[_F_L, s]:
+                fs[_F_L, s] = y1
+                if y1 >= frac * fs[_F_M, s]:
+                    q = is_[_I_QN, s]
                     if q == _K:
-                        is_[s, _I_OV] = 1
+                        is_[_I_OV, s] = 1
                     else:
                         slot = 0
-                        while is_[s, _I_FM + slot] != 0:
+                        while is_[_I_FM + slot, s] != 0:
                             slot += 1
-                        is_[s, _I_FM + slot] = 1
-                        is_[s, _I_QS + q] = slot
-                        is_[s, _I_QI + q] = m - 1
+                        is_[_I_FM + slot, s] = 1
+                        is_[_I_QS + q, s] = slot
+                        is_[_I_QI + q, s] = p - 1
                         b = _F_QZ + 9 * q
-                        for t in range(6):
-                            fs[s, b + t] = fs[s, _F_P + t]
-                        fs[s, b + 6] = y
-                        fs[s, b + 7] = dy
-                        fs[s, b + 8] = d2y
-                        is_[s, _I_QN] = q + 1
+                        for t in range(3):
+                            fs[b + t, s] = zr[r2, t, s]
+                            fs[b + 3 + t, s] = zr[r1, t, s]
+                            fs[b + 6 + t, s] = zr[r0, t, s]
+                        is_[_I_QN, s] = q + 1
                         added = slot
-        if is_[s, _I_AI] == m - 1:  # the sample after the largest one
-            fs[s, _F_AZ + 6] = y
-            fs[s, _F_AZ + 7] = dy
-            fs[s, _F_AZ + 8] = d2y
-    if m == 0 or y > fs[s, _F_M]:
-        fs[s, _F_M] = y
-        is_[s, _I_AI] = m
+        if is_[_I_AI, s] == p - 1:  # the sample after the largest one
+            for t in range(3):
+                fs[_F_AZ + 6 + t, s] = zr[r0, t, s]
+    if p == 0 or y > fs[_F_M, s]:
+        fs[_F_M, s] = y
+        is_[_I_AI, s] = p
         for t in range(3):
-            fs[s, _F_AZ + t] = fs[s, _F_P + 3 + t]
-        fs[s, _F_AZ + 3] = y
-        fs[s, _F_AZ + 4] = dy
-        fs[s, _F_AZ + 5] = d2y
+            fs[_F_AZ + t, s] = zr[r1, t, s]
+            fs[_F_AZ + 3 + t, s] = zr[r0, t, s]
         # drop the candidates that can no longer reach fraction * max
         thr = frac * y
-        q = is_[s, _I_QN]
+        q = is_[_I_QN, s]
         drop = 0
-        while drop < q and fs[s, _F_QZ + 9 * drop + 3] < thr:
-            is_[s, _I_FM + is_[s, _I_QS + drop]] = 0
+        while drop < q and fs[_F_QZ + 9 * drop + 3, s] < thr:
+            is_[_I_FM + is_[_I_QS + drop, s], s] = 0
             drop += 1
         if drop > 0:
             for r in range(q - drop):
-                is_[s, _I_QI + r] = is_[s, _I_QI + r + drop]
-                is_[s, _I_QS + r] = is_[s, _I_QS + r + drop]
+                is_[_I_QI + r, s] = is_[_I_QI + r + drop, s]
+                is_[_I_QS + r, s] = is_[_I_QS + r + drop, s]
                 for t in range(9):
-                    fs[s, _F_QZ + 9 * r + t] = fs[s, _F_QZ + 9 * (r + drop) + t]
-            is_[s, _I_QN] = q - drop
-    for t in range(3):
-        fs[s, _F_P + t] = fs[s, _F_P + 3 + t]
-    fs[s, _F_P + 3] = y
-    fs[s, _F_P + 4] = dy
-    fs[s, _F_P + 5] = d2y
+                    fs[_F_QZ + 9 * r + t, s] = fs[_F_QZ + 9 * (r + drop) + t, s]
+            is_[_I_QN, s] = q - drop
     return added
 
 
 @njit(cache=True, inline="always")
-def _answer(fs, is_, s, m, nxt, nxt_ok, frac, out):  # pragma: no cover - compiled
-    """Peak of signal s over its pushed samples 0 .. m-1 into ``out`` (10,): the sample
-    index (-1: overflowed) and (y, dy, d2y) at the samples i-1, i, i+1 (NaN if absent);
-    ``nxt`` the sample m (``nxt_ok``: it exists)."""
-    if is_[s, _I_OV] != 0:
-        out[0] = -1.0
+def _answer(fs, is_, zr, s, c, nxt_ok, frac, out, oi, ow):  # pragma: no cover - compiled
+    """Peak of signal s over its pushed samples 0 .. c-1 into ``out[oi, ow, :, s]``: the
+    sample index (-1: overflowed) and (y, dy, d2y) at the samples i-1, i, i+1 (NaN where
+    absent); the sample c is in the ring if ``nxt_ok``."""
+    if is_[_I_OV, s] != 0:
+        out[oi, ow, 0, s] = -1.0
         for t in range(9):
-            out[1 + t] = np.nan
+            out[oi, ow, 1 + t, s] = np.nan
         return
-    thr = frac * fs[s, _F_M]
-    if is_[s, _I_QN] > 0:  # the first candidate (all are >= thr)
-        out[0] = is_[s, _I_QI]
+    if is_[_I_QN, s] > 0:  # the first candidate (all are >= fraction * max)
+        out[oi, ow, 0, s] = is_[_I_QI, s]
         for t in range(9):
-            out[1 + t] = fs[s, _F_QZ + t]
+            out[oi, ow, 1 + t, s] = fs[_F_QZ + t, s]
         return
-    y1 = fs[s, _F_P + 3]
-    if (m == 1 or y1 > fs[s, _F_P]) and y1 >= thr:  # the last sample, still rising
-        out[0] = m - 1
-        for t in range(6):
-            out[1 + t] = fs[s, _F_P + t]
+    r1 = (c + _RING - 1) % _RING
+    r2 = (c + _RING - 2) % _RING
+    rn = c % _RING
+    y1 = zr[r1, 0, s]
+    if (c == 1 or y1 > zr[r2, 0, s]) and y1 >= frac * fs[_F_M, s]:  # the last, rising
+        out[oi, ow, 0, s] = c - 1
+        for t in range(3):
+            out[oi, ow, 1 + t, s] = zr[r2, t, s] if c >= 2 else np.nan
+            out[oi, ow, 4 + t, s] = zr[r1, t, s]
     else:  # no local maximum reaches the threshold: the largest sample
-        out[0] = is_[s, _I_AI]
+        out[oi, ow, 0, s] = is_[_I_AI, s]
         for t in range(6):
-            out[1 + t] = fs[s, _F_AZ + t]
-        if is_[s, _I_AI] != m - 1:
+            out[oi, ow, 1 + t, s] = fs[_F_AZ + t, s]
+        if is_[_I_AI, s] != c - 1:
             for t in range(3):
-                out[7 + t] = fs[s, _F_AZ + 6 + t]
+                out[oi, ow, 7 + t, s] = fs[_F_AZ + 6 + t, s]
             return
     for t in range(3):
-        out[7 + t] = nxt[t] if nxt_ok else np.nan
+        out[oi, ow, 7 + t, s] = zr[rn, t, s] if nxt_ok else np.nan
 
 
 @njit(cache=True)
 def observe_sample(
-    u, v, masses, A, fext, k, W, sw, frac, fs, is_, buf, snap, meta, scr, z
+    u, v, masses, A, fext, k, kind, W, sw, frac, fs, is_, zr, snap, meta
 ):  # pragma: no cover - compiled
-    """Observe one recorded state (see the module docstring). ``meta[0]`` counts the samples
-    observed; ``fs, is_`` the signal states (beads 0..n-1, wall n), ``buf`` the beads'
-    last sample (pushed one sample late), ``snap`` the beads' peaks stored with the wall's
-    candidates, ``scr`` (3, n+1) and ``z`` (n+1, 3) scratch."""
+    """Observe one recorded state of the whole chain (see the module docstring).
+
+    ``meta[0]`` counts the samples observed; ``fs, is_`` the signal states (beads
+    0..n-1, the wall n), ``zr`` the ring of the last samples, ``snap`` the beads' peaks
+    stored with the wall's candidates. The wall is pushed at once, the beads one sample
+    late.
+    """
     n = u.size - 1
     m = meta[0]
-    stream_signals(u, v, masses, A, fext, k, W, sw, scr[0], scr[1], scr[2], z)
-    slot = _push(fs, is_, n, z[n, 0], z[n, 1], z[n, 2], m, frac)
+    slot_m = m % _RING
+    stream_signals(u, v, masses, A, fext, k, kind, W, sw, zr, slot_m)
+    slot = _push(fs, is_, zr, n, m, frac)
     if m >= 1:
-        if slot >= 0:  # window 0 .. m-2 (the wall's maximum at m-1 not included)
-            for s in range(n):
-                _answer(fs, is_, s, m - 1, buf[s], True, frac, snap[slot, 0, s])
+        p = m - 1  # the beads' sample pushed now
+        r0 = p % _RING
+        r1 = (p + _RING - 1) % _RING
+        r2 = (p + _RING - 2) % _RING
         for s in range(n):
-            _push(fs, is_, s, buf[s, 0], buf[s, 1], buf[s, 2], m - 1, frac)
-        if slot >= 0:  # window 0 .. m-1
-            for s in range(n):
-                _answer(fs, is_, s, m, z[s], True, frac, snap[slot, 1, s])
-    for s in range(n):
-        for t in range(3):
-            buf[s, t] = z[s, t]
+            # the common case (no local maximum, no new maximum) without a call: a call
+            # with array arguments costs tens of ns (reference counts)
+            y = zr[r0, 0, s]
+            y1 = zr[r1, 0, s]
+            if not (
+                slot >= 0
+                or p <= 1
+                or y > fs[_F_M, s]
+                or (y1 > zr[r2, 0, s] and y1 >= y and y1 > fs[_F_L, s])
+                or is_[_I_AI, s] == p - 1
+            ):
+                continue
+            if slot >= 0:  # window 0 .. m-2 (without the wall's maximum at m-1)
+                _answer(fs, is_, zr, s, m - 1, True, frac, snap, slot, 0)
+            _push(fs, is_, zr, s, p, frac)
+            if slot >= 0:  # window 0 .. m-1
+                _answer(fs, is_, zr, s, m, True, frac, snap, slot, 1)
     meta[0] = m + 1
 
 
 @njit(cache=True)
-def finish_stream(n, frac, fs, is_, buf, meta, out):  # pragma: no cover - compiled
-    """Push the beads' last sample; ``out`` (n+1, 10): the peaks over the whole record."""
+def finish_stream(n, frac, fs, is_, zr, meta, out):  # pragma: no cover - compiled
+    """Push the beads' last sample; ``out[0, 0, :, s]``: the peaks over the whole record
+    (beads s < n, the wall s = n)."""
     m = meta[0]
     for s in range(n):
-        _push(fs, is_, s, buf[s, 0], buf[s, 1], buf[s, 2], m - 1, frac)
-    dummy = np.empty(3)
+        _push(fs, is_, zr, s, m - 1, frac)
     for s in range(n + 1):
-        _answer(fs, is_, s, m, dummy, False, frac, out[s])
+        _answer(fs, is_, zr, s, m, False, frac, out, 0, 0)
 
 
 @njit(cache=True)
@@ -314,21 +344,18 @@ def run_block_stream(
     masses,
     Ao,
     fexto,
-    ko,
     W,
     sw,
     frac,
     fs,
     is_,
-    buf,
+    zr,
     snap,
     meta,
-    scr,
-    z,
 ):  # pragma: no cover - compiled
     """:func:`lwa.chain.kernels.run_block_columns` (same arguments first, same trajectory
-    and record) with :func:`observe_sample` on the whole chain (``uo, vo`` of which
-    ``u, v`` may be the leading part, the local start-up) after every sample."""
+    and record) with :func:`observe_sample` on the whole chain (``uo, vo``, of which
+    ``u, v`` may be the leading part: the local start-up) after every sample."""
     n1 = u.size
     rec_v = out_v.shape[0] > 0
     for s in range(n_samples):
@@ -364,22 +391,26 @@ def run_block_stream(
                 if rec_v:
                     out_v[r, q] = v[p]
         out_E[r] = e
-        observe_sample(uo, vo, masses, Ao, fexto, ko, W, sw, frac, fs, is_, buf, snap, meta, scr, z)
+        observe_sample(uo, vo, masses, Ao, fexto, k, kind, W, sw, frac, fs, is_, zr, snap, meta)
 
 
 @njit(cache=True)
 def _stream_series(y, dy, d2y, frac):  # pragma: no cover - compiled
-    fs = np.zeros((1, _NF))
-    fs[0, _F_M] = -np.inf
-    fs[0, _F_L] = -np.inf
-    fs[0, _F_P : _F_P + 6] = np.nan
-    is_ = np.zeros((1, _NI), dtype=np.int64)
-    is_[0, _I_AI] = -1
-    for m in range(y.size):
-        _push(fs, is_, 0, y[m], dy[m], d2y[m], m, frac)
-    out = np.empty(10)
-    _answer(fs, is_, 0, y.size, np.empty(3), False, frac, out)
-    return out
+    fs = np.zeros((_NF, 1))
+    fs[_F_M, 0] = -np.inf
+    fs[_F_L, 0] = -np.inf
+    is_ = np.zeros((_NI, 1), dtype=np.int64)
+    is_[_I_AI, 0] = -1
+    zr = np.full((_RING, 3, 1), np.nan)
+    for p in range(y.size):
+        r = p % _RING
+        zr[r, 0, 0] = y[p]
+        zr[r, 1, 0] = dy[p]
+        zr[r, 2, 0] = d2y[p]
+        _push(fs, is_, zr, 0, p, frac)
+    out = np.empty((1, 1, 10, 1))
+    _answer(fs, is_, zr, 0, y.size, False, frac, out, 0, 0)
+    return out[0, 0, :, 0]
 
 
 def stream_first_peak(t_step: float, y, dy, d2y, fraction: float = 0.5):
@@ -413,10 +444,15 @@ class StreamState:
     static_forces : ndarray, shape (n+1,)
         Static contact forces (N), the reference of the dynamic forces.
     fraction : float
-        Threshold of the first peak relative to the maximum (:func:`first_peak`).
+        Threshold of the first peak relative to the maximum
+        (:func:`lwa.measure.sensors.first_peak`), in (0, 1].
     """
 
     def __init__(self, chain, static_forces, fraction: float = 0.5):
+        from .methods import law_kind
+
+        if not (0 < fraction <= 1):
+            raise ValueError(f"fraction={fraction!r} is not allowed; it must lie in (0, 1]")
         n = chain.n_beads
         self.n = n
         self.fraction = float(fraction)
@@ -427,17 +463,20 @@ class StreamState:
         self.A = np.ascontiguousarray(chain.stiffness, dtype=float)
         self.fext = np.ascontiguousarray(chain.external_forces, dtype=float)
         self.k = float(chain.exponent)
-        self.fs = np.zeros((n + 1, _NF))
-        self.fs[:, _F_M] = -np.inf
-        self.fs[:, _F_L] = -np.inf
-        self.fs[:, _F_P : _F_P + 6] = np.nan
-        self.is_ = np.zeros((n + 1, _NI), dtype=np.int64)
-        self.is_[:, _I_AI] = -1
-        self.buf = np.zeros((n, 3))
-        self.snap = np.full((_K, 2, n, 10), np.nan)
+        self.kind = law_kind(self.k)
+        self.fs = np.zeros((_NF, n + 1))
+        self.fs[_F_M] = -np.inf
+        self.fs[_F_L] = -np.inf
+        self.is_ = np.zeros((_NI, n + 1), dtype=np.int64)
+        self.is_[_I_AI] = -1
+        self.zr = np.full((_RING, 3, n + 1), np.nan)
+        self.snap = np.zeros((_K, 2, 10, n))
         self.meta = np.zeros(2, dtype=np.int64)
-        self.scr = np.empty((3, n + 1))
-        self.z = np.empty((n + 1, 3))
+
+    @property
+    def nbytes(self) -> int:
+        """Memory of the observer's arrays (bytes)."""
+        return sum(x.nbytes for x in (self.fs, self.is_, self.zr, self.snap, self.sw))
 
     def observer_args(self) -> tuple:
         """The trailing arguments of :func:`run_block_stream` after ``uo, vo``."""
@@ -445,34 +484,35 @@ class StreamState:
             self.masses,
             self.A,
             self.fext,
-            self.k,
             self.W,
             self.sw,
             self.fraction,
             self.fs,
             self.is_,
-            self.buf,
+            self.zr,
             self.snap,
             self.meta,
-            self.scr,
-            self.z,
         )
 
     def observe(self, u, v) -> None:
         """Observe one state of the whole chain (the initial one)."""
-        observe_sample(u, v, *self.observer_args())
+        observe_sample(
+            u, v, self.masses, self.A, self.fext, self.k, self.kind, self.W, self.sw,
+            self.fraction, self.fs, self.is_, self.zr, self.snap, self.meta,
+        )  # fmt: skip
 
     def finish(self, dt_sample: float, wall: bool) -> StreamedPeaks:
-        """The measurements after the last sample (``dt_sample``: time between samples)."""
+        """The measurements after the last sample (``dt_sample``: time between samples, s;
+        ``wall``: the chain has one)."""
         n = self.n
-        out = np.empty((n + 1, 10))
-        finish_stream(n, self.fraction, self.fs, self.is_, self.buf, self.meta, out)
+        out = np.empty((1, 1, 10, n + 1))
+        finish_stream(n, self.fraction, self.fs, self.is_, self.zr, self.meta, out)
         ns = int(self.meta[0])
-        largest = float(np.max(self.fs[:n, _F_M]))
+        largest = float(np.max(self.fs[_F_M, :n]))
         t_r = math.inf
-        peaks = out[:n]
-        w_out = out[n]
-        if wall and self.fs[n, _F_M] > 0.01 * largest:
+        peaks = out[0, 0, :, :n]
+        w_out = out[0, 0, :, n]
+        if wall and self.fs[_F_M, n] > 0.01 * largest:
             i_w = int(w_out[0])
             if i_w < 0:
                 raise ValueError(
@@ -482,19 +522,24 @@ class StreamState:
             t_r = _refine(i_w, w_out, ns, dt_sample, derivatives=False)[0]
             t = np.arange(ns) * dt_sample
             n_r = int(np.searchsorted(t, t_r, side="right"))
-            if n_r < ns:
-                q = int(np.flatnonzero(self.is_[n, _I_QI : _I_QI + self.is_[n, _I_QN]] == i_w)[0])
-                slot = int(self.is_[n, _I_QS + q])
-                if n_r not in (i_w, i_w + 1):  # the parabola's vertex is within a sample
-                    raise AssertionError(f"reflection window {n_r} not next to sample {i_w}")
+            if n_r < ns:  # the window ends before the record: the beads' stored peaks
+                qn = int(self.is_[_I_QN, n])
+                q = np.flatnonzero(self.is_[_I_QI : _I_QI + qn, n] == i_w)
+                if q.size == 0 or n_r not in (i_w, i_w + 1):
+                    raise ValueError(
+                        f"stream_peaks: no stored peaks for the reflection at sample {i_w} "
+                        "(the wall force has no local maximum reaching half its maximum); "
+                        "simulate with stream_peaks=False"
+                    )
+                slot = int(self.is_[_I_QS + int(q[0]), n])
                 peaks = self.snap[slot, n_r - i_w]
         times = np.full(n, np.nan)
         forces = np.full(n, np.nan)
-        index = np.asarray(peaks[:, 0], dtype=np.int64)
+        index = np.asarray(peaks[0], dtype=np.int64)
         for s in range(n):
             if index[s] >= 0:
-                times[s], forces[s] = _refine(int(index[s]), peaks[s], ns, dt_sample)
-        overflow = np.flatnonzero(self.is_[:n, _I_OV] != 0) + 1
+                times[s], forces[s] = _refine(int(index[s]), peaks[:, s], ns, dt_sample)
+        overflow = np.flatnonzero(self.is_[_I_OV, :n] != 0) + 1
         return StreamedPeaks(
             beads=np.arange(1, n + 1),
             times=times,
