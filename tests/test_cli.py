@@ -205,6 +205,30 @@ def test_simulate_record_beads_measures_as_the_full_record(capsys):
         assert full["spatial_fwhm_beads"] > 1.0
 
 
+def test_simulate_stream_peaks(capsys):
+    """--stream-peaks: every bead's peak, those of a full record at the sensors."""
+    t_end = ["--t-end", "2.5e-3", "--sensors", "20,40"]
+    rc, full, _ = _simulate_json(capsys, *t_end)
+    assert rc == 0 and "streamed_peaks" not in full
+    rc, part, _ = _simulate_json(capsys, *t_end, "--stream-peaks", "--record-beads", "sensors")
+    assert rc == 0
+    sp = part["streamed_peaks"]
+    assert sp["beads"] == list(range(1, 61)) and sp["not_measured"] == []
+    assert len(sp["peak_time_s"]) == len(sp["peak_force_N"]) == 60
+    for q, j in enumerate((20, 40)):
+        assert sp["peak_time_s"][j - 1] == pytest.approx(full["peak_time_s"][q], rel=1e-12)
+        assert sp["peak_force_N"][j - 1] == pytest.approx(full["peak_force_N"][q], rel=1e-12)
+    assert sp["reflection_time_s"] == pytest.approx(full["reflection_time_s"], rel=1e-12)
+    times = sp["peak_time_s"][:55]
+    assert all(b > a for a, b in zip(times, times[1:]))  # the pulse travels down the chain
+    for extra, message in (
+        ([], "--stream-peaks is not allowed without --t-end or --sample-interval"),
+        (["--t-end", "1e-3", "--stop-at-bead", "50"], "is not allowed with --stop-at-bead=50"),
+    ):
+        rc, _, err = _simulate_json(capsys, "--stream-peaks", *extra)
+        assert rc == 2 and message in err and len(err.strip().splitlines()) == 1
+
+
 @pytest.mark.parametrize(
     "extra, message",
     [

@@ -145,6 +145,13 @@ def _configure(p: argparse.ArgumentParser) -> None:
         "instead of O(n x samples), so long chains can be recorded every step; needs "
         "--t-end, not with --stop-at-bead or --spacetime; the spatial FWHM is not measured",
     )
+    r.add_argument(
+        "--stream-peaks",
+        action="store_true",
+        help="measure the peak time and force of every bead during the run (O(1) numbers "
+        "per bead, lwa.chain.stream): JSON 'streamed_peaks', also with --record-beads; "
+        "needs --t-end or --sample-interval, not with --stop-at-bead",
+    )
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
     o = p.add_argument_group("output")
     o.add_argument(
@@ -339,6 +346,13 @@ def _text_summary(chain, s, res) -> str:
         lines.append(
             f"bead {j:<7d}: peak dynamic force {_fmt(f, unit=force)}, "
             f"temporal FWHM {_fmt(w, '.3f', ' beads')} ({chain.names[j]})"
+        )
+    sp = res.streamed
+    if sp is not None:
+        tr = "none" if math.isinf(sp.reflection_time) else _fmt(sp.reflection_time, unit=" s")
+        lines.append(
+            f"streamed    : peaks of beads 1..{sp.beads.size}, largest dynamic sensor force "
+            f"{_fmt(sp.largest_sensor_force, unit=force)}, reflection time {tr} (--format json)"
         )
     where = f"at the peak time of bead {s.sensors[-1]}"
     if res.particles is not None:
@@ -551,6 +565,20 @@ def _summary_dict(s, chain, res, args) -> dict:
         "units": chain.units,
     }
     d["record_beads"] = res.parameters.get("record_beads")
+    sp = res.streamed
+    if sp is not None:
+        d["streamed_peaks"] = {
+            "beads": sp.beads.tolist(),
+            "peak_time_s": sp.times.tolist(),
+            "peak_force_N": sp.forces.tolist(),
+            "reflection_time_s": None if math.isinf(sp.reflection_time) else sp.reflection_time,
+            "largest_sensor_force_N": sp.largest_sensor_force,
+            "not_measured": sp.overflowed.tolist(),
+        }
+        d["conventions"]["streamed_peaks"] = (
+            "first peak (>= half the maximum, t <= reflection time) of every bead's dynamic "
+            "sensor force, measured during the run; null: not measured"
+        )
     d["velocity_m_per_s"] = res.velocity  # key names say SI; units["system"] tells
     d["output"] = args.output
     return d
@@ -620,6 +648,18 @@ def run(args) -> int:
     if kick == "striker" and not chain.has_striker:
         raise CLIError("--kick=striker is not allowed: the chain has no striker; use --kick bead1")
     record_beads = _record_beads(args, chain, sensors, plot_beads)
+    if args.stream_peaks and (
+        args.stop_at_bead is not None or (args.t_end is None and args.sample_interval is None)
+    ):
+        raise CLIError(
+            "--stream-peaks is not allowed "
+            + (
+                f"with --stop-at-bead={args.stop_at_bead}"
+                if args.stop_at_bead is not None
+                else "without --t-end or --sample-interval"
+            )
+            + ": it needs a fixed sample grid"
+        )
     recorded = None
     if record_beads is not None:
         from ..chain.record import sensor_particles
@@ -642,6 +682,7 @@ def run(args) -> int:
             stop_at_bead=args.stop_at_bead,
             energy_tolerance=args.energy_tolerance,
             record_beads=record_beads,
+            stream_peaks=bool(args.stream_peaks),
             progress=False if args.no_progress else None,
         )
     for w in caught:
