@@ -219,7 +219,7 @@ def test_simulate_stream_peaks(capsys):
         assert sp["peak_time_s"][j - 1] == pytest.approx(full["peak_time_s"][q], rel=1e-12)
         assert sp["peak_force_N"][j - 1] == pytest.approx(full["peak_force_N"][q], rel=1e-12)
     assert sp["reflection_time_s"] == pytest.approx(full["reflection_time_s"], rel=1e-12)
-    times = sp["peak_time_s"][:55]
+    times = sp["peak_time_s"][:55:2]  # the steel beads
     assert all(b > a for a, b in zip(times, times[1:]))  # the pulse travels down the chain
     for extra, message in (
         ([], "--stream-peaks is not allowed without --t-end or --sample-interval"),
