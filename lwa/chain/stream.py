@@ -35,11 +35,14 @@ i+1, so the window ends at one of them) are stored with it; a dropped wall candi
 frees its two stores. Bead states are therefore updated one sample late (the window
 ``0 .. i-1`` is needed when sample i + 1 arrives).
 
-Memory: about ``(8 + 10 CANDIDATES + 20 CANDIDATES) x 8`` bytes per bead (states and the
-two stores of every wall candidate): about 1 kB per bead, independent of the number of
-samples. A signal with more than :data:`CANDIDATES` live candidates (a force that rises
-in more than that many records within a factor 2, e.g. a train of growing pulses) is
-flagged and its peak is NaN (a full record measures it).
+Memory: about ``(30 + 30 CANDIDATES) x 8`` bytes per bead (states, ring, and the
+two stores of every wall candidate): about 1.2 kB per bead (``StreamState.nbytes``),
+independent of the number of samples. With :data:`CANDIDATES` candidates kept, a new one
+drops the oldest (the smallest): the peak is then unknown (NaN, ``overflowed``) only if
+that dropped value reaches ``fraction`` of the final maximum (a force rising through
+more than that many records within a factor 2, e.g. a train of growing pulses); the
+wall's local maxima below half of 1 % of the largest sensor force so far are not
+candidates (they cannot be t_R, which needs a wall force above that).
 
 Agreement with the measurement of a full record: the same samples, candidates and
 interpolant; the signals are computed here with the arithmetic of
@@ -74,14 +77,14 @@ CANDIDATES = 4
 
 _K = CANDIDATES
 # float state, one row per field, one column per signal (beads 0..n-1, the wall n):
-# running maximum, maximum of the local maxima, the largest sample's three samples
-# (y, dy, d2y at i-1, i, i+1) and the candidates' (K x 9)
-_F_M, _F_L, _F_AZ, _F_QZ = 0, 1, 2, 11
+# running maximum, maximum of the local maxima, largest candidate dropped for room, the
+# largest sample's three samples (y, dy, d2y at i-1, i, i+1) and the candidates' (K x 9)
+_F_M, _F_L, _F_OV, _F_AZ, _F_QZ = 0, 1, 2, 3, 12
 _NF = _F_QZ + 9 * _K
-# int state: number of candidates, largest sample, overflow flag, candidate samples (K),
-# their slots (K), slots in use (K)
-_I_QN, _I_AI, _I_OV, _I_QI, _I_QS, _I_FM = 0, 1, 2, 3, 3 + _K, 3 + 2 * _K
-_NI = 3 + 3 * _K
+# int state: number of candidates, largest sample, candidate samples (K), their slots
+# (K), slots in use (K)
+_I_QN, _I_AI, _I_QI, _I_QS, _I_FM = 0, 1, 2, 2 + _K, 2 + 2 * _K
+_NI = 2 + 3 * _K
 #: Samples kept per signal (ring): the newest, the one being pushed and two before it.
 _RING = 4
 
@@ -163,9 +166,13 @@ def stream_signals(u, v, masses, A, fext, k, kind, W, sw, zr, slot):  # pragma: 
 
 
 @njit(cache=True, inline="always")
-def _push(fs, is_, zr, s, p, frac):  # pragma: no cover - compiled
+def _push(fs, is_, zr, s, p, frac, floor):  # pragma: no cover - compiled
     """Push sample p (in the ring) into the state of signal s. Returns the slot of a
-    candidate added for sample p - 1 (-1: none)."""
+    candidate added for sample p - 1 (-1: none). Local maxima y with ``2 y <= floor``
+    are not candidates (the wall's: below half of 1 % of the largest sensor force, they
+    cannot be t_R). With :data:`CANDIDATES` already kept, the oldest (smallest) one
+    makes room; the largest dropped value is kept (``_answer``: a peak that it could
+    have been is unknown)."""
     r0 = p % _RING
     r1 = (p + _RING - 1) % _RING
     r2 = (p + _RING - 2) % _RING
@@ -176,24 +183,26 @@ def _push(fs, is_, zr, s, p, frac):  # pragma: no cover - compiled
         if (p == 1 or y1 > zr[r2, 0, s]) and y1 >= y:  # sample p-1 is a local maximum
             if y1 > fs[_F_L, s]:
                 fs[_F_L, s] = y1
-                if y1 >= frac * fs[_F_M, s]:
+                if y1 >= frac * fs[_F_M, s] and 2.0 * y1 > floor:
                     q = is_[_I_QN, s]
-                    if q == _K:
-                        is_[_I_OV, s] = 1
-                    else:
-                        slot = 0
-                        while is_[_I_FM + slot, s] != 0:
-                            slot += 1
-                        is_[_I_FM + slot, s] = 1
-                        is_[_I_QS + q, s] = slot
-                        is_[_I_QI + q, s] = p - 1
-                        b = _F_QZ + 9 * q
-                        for t in range(3):
-                            fs[b + t, s] = zr[r2, t, s]
-                            fs[b + 3 + t, s] = zr[r1, t, s]
-                            fs[b + 6 + t, s] = zr[r0, t, s]
-                        is_[_I_QN, s] = q + 1
-                        added = slot
+                    if q == _K:  # drop the oldest
+                        fs[_F_OV, s] = max(fs[_F_OV, s], fs[_F_QZ + 3, s])
+                        is_[_I_FM + is_[_I_QS, s], s] = 0
+                        _shift(fs, is_, s, q, 1)
+                        q -= 1
+                    slot = 0
+                    while is_[_I_FM + slot, s] != 0:
+                        slot += 1
+                    is_[_I_FM + slot, s] = 1
+                    is_[_I_QS + q, s] = slot
+                    is_[_I_QI + q, s] = p - 1
+                    b = _F_QZ + 9 * q
+                    for t in range(3):
+                        fs[b + t, s] = zr[r2, t, s]
+                        fs[b + 3 + t, s] = zr[r1, t, s]
+                        fs[b + 6 + t, s] = zr[r0, t, s]
+                    is_[_I_QN, s] = q + 1
+                    added = slot
         if is_[_I_AI, s] == p - 1:  # the sample after the largest one
             for t in range(3):
                 fs[_F_AZ + 6 + t, s] = zr[r0, t, s]
@@ -211,13 +220,19 @@ def _push(fs, is_, zr, s, p, frac):  # pragma: no cover - compiled
             is_[_I_FM + is_[_I_QS + drop, s], s] = 0
             drop += 1
         if drop > 0:
-            for r in range(q - drop):
-                is_[_I_QI + r, s] = is_[_I_QI + r + drop, s]
-                is_[_I_QS + r, s] = is_[_I_QS + r + drop, s]
-                for t in range(9):
-                    fs[_F_QZ + 9 * r + t, s] = fs[_F_QZ + 9 * (r + drop) + t, s]
+            _shift(fs, is_, s, q, drop)
             is_[_I_QN, s] = q - drop
     return added
+
+
+@njit(cache=True, inline="always")
+def _shift(fs, is_, s, q, drop):  # pragma: no cover - compiled
+    """Remove the first ``drop`` of the ``q`` candidates of signal s (slots not freed)."""
+    for r in range(q - drop):
+        is_[_I_QI + r, s] = is_[_I_QI + r + drop, s]
+        is_[_I_QS + r, s] = is_[_I_QS + r + drop, s]
+        for t in range(9):
+            fs[_F_QZ + 9 * r + t, s] = fs[_F_QZ + 9 * (r + drop) + t, s]
 
 
 @njit(cache=True, inline="always")
@@ -225,7 +240,7 @@ def _answer(fs, is_, zr, s, c, nxt_ok, frac, out, oi, ow):  # pragma: no cover -
     """Peak of signal s over its pushed samples 0 .. c-1 into ``out[oi, ow, :, s]``: the
     sample index (-1: overflowed) and (y, dy, d2y) at the samples i-1, i, i+1 (NaN where
     absent); the sample c is in the ring if ``nxt_ok``."""
-    if is_[_I_OV, s] != 0:
+    if fs[_F_OV, s] >= frac * fs[_F_M, s]:  # a dropped candidate could be the peak
         out[oi, ow, 0, s] = -1.0
         for t in range(9):
             out[oi, ow, 1 + t, s] = np.nan
@@ -258,7 +273,7 @@ def _answer(fs, is_, zr, s, c, nxt_ok, frac, out, oi, ow):  # pragma: no cover -
 
 @njit(cache=True)
 def observe_sample(
-    u, v, masses, A, fext, k, kind, W, sw, frac, fs, is_, zr, snap, meta
+    u, v, masses, A, fext, k, kind, W, sw, frac, fs, is_, zr, snap, meta, big
 ):  # pragma: no cover - compiled
     """Observe one recorded state of the whole chain (see the module docstring).
 
@@ -271,7 +286,7 @@ def observe_sample(
     m = meta[0]
     slot_m = m % _RING
     stream_signals(u, v, masses, A, fext, k, kind, W, sw, zr, slot_m)
-    slot = _push(fs, is_, zr, n, m, frac)
+    slot = _push(fs, is_, zr, n, m, frac, 0.01 * big[0])
     if m >= 1:
         p = m - 1  # the beads' sample pushed now
         r0 = p % _RING
@@ -292,7 +307,9 @@ def observe_sample(
                 continue
             if slot >= 0:  # window 0 .. m-2 (without the wall's maximum at m-1)
                 _answer(fs, is_, zr, s, m - 1, True, frac, snap, slot, 0)
-            _push(fs, is_, zr, s, p, frac)
+            _push(fs, is_, zr, s, p, frac, -np.inf)
+            if fs[_F_M, s] > big[0]:
+                big[0] = fs[_F_M, s]
             if slot >= 0:  # window 0 .. m-1
                 _answer(fs, is_, zr, s, m, True, frac, snap, slot, 1)
     meta[0] = m + 1
@@ -304,7 +321,7 @@ def finish_stream(n, frac, fs, is_, zr, meta, out):  # pragma: no cover - compil
     (beads s < n, the wall s = n)."""
     m = meta[0]
     for s in range(n):
-        _push(fs, is_, zr, s, m - 1, frac)
+        _push(fs, is_, zr, s, m - 1, frac, -np.inf)
     for s in range(n + 1):
         _answer(fs, is_, zr, s, m, False, frac, out, 0, 0)
 
@@ -352,6 +369,7 @@ def run_block_stream(
     zr,
     snap,
     meta,
+    big,
 ):  # pragma: no cover - compiled
     """:func:`lwa.chain.kernels.run_block_columns` (same arguments first, same trajectory
     and record) with :func:`observe_sample` on the whole chain (``uo, vo``, of which
@@ -391,7 +409,9 @@ def run_block_stream(
                 if rec_v:
                     out_v[r, q] = v[p]
         out_E[r] = e
-        observe_sample(uo, vo, masses, Ao, fexto, k, kind, W, sw, frac, fs, is_, zr, snap, meta)
+        observe_sample(
+            uo, vo, masses, Ao, fexto, k, kind, W, sw, frac, fs, is_, zr, snap, meta, big
+        )
 
 
 @njit(cache=True)
@@ -399,6 +419,7 @@ def _stream_series(y, dy, d2y, frac):  # pragma: no cover - compiled
     fs = np.zeros((_NF, 1))
     fs[_F_M, 0] = -np.inf
     fs[_F_L, 0] = -np.inf
+    fs[_F_OV, 0] = -np.inf
     is_ = np.zeros((_NI, 1), dtype=np.int64)
     is_[_I_AI, 0] = -1
     zr = np.full((_RING, 3, 1), np.nan)
@@ -407,7 +428,7 @@ def _stream_series(y, dy, d2y, frac):  # pragma: no cover - compiled
         zr[r, 0, 0] = y[p]
         zr[r, 1, 0] = dy[p]
         zr[r, 2, 0] = d2y[p]
-        _push(fs, is_, zr, 0, p, frac)
+        _push(fs, is_, zr, 0, p, frac, -np.inf)
     out = np.empty((1, 1, 10, 1))
     _answer(fs, is_, zr, 0, y.size, False, frac, out, 0, 0)
     return out[0, 0, :, 0]
@@ -416,7 +437,7 @@ def _stream_series(y, dy, d2y, frac):  # pragma: no cover - compiled
 def stream_first_peak(t_step: float, y, dy, d2y, fraction: float = 0.5):
     """The observer of one signal on a whole series: ``(time, value, index)`` of its peak
     (:func:`lwa.measure.sensors.first_peak` of the samples ``t = i t_step``, Hermite), or
-    None if the series has more than :data:`CANDIDATES` candidates at once.
+    None if a candidate dropped for room (module docstring) could have been the peak.
 
     Examples
     --------
@@ -467,11 +488,13 @@ class StreamState:
         self.fs = np.zeros((_NF, n + 1))
         self.fs[_F_M] = -np.inf
         self.fs[_F_L] = -np.inf
+        self.fs[_F_OV] = -np.inf
         self.is_ = np.zeros((_NI, n + 1), dtype=np.int64)
         self.is_[_I_AI] = -1
         self.zr = np.full((_RING, 3, n + 1), np.nan)
         self.snap = np.zeros((_K, 2, 10, n))
         self.meta = np.zeros(2, dtype=np.int64)
+        self.big = np.full(1, -np.inf)  # largest bead maximum so far
 
     @property
     def nbytes(self) -> int:
@@ -492,13 +515,14 @@ class StreamState:
             self.zr,
             self.snap,
             self.meta,
+            self.big,
         )
 
     def observe(self, u, v) -> None:
         """Observe one state of the whole chain (the initial one)."""
         observe_sample(
             u, v, self.masses, self.A, self.fext, self.k, self.kind, self.W, self.sw,
-            self.fraction, self.fs, self.is_, self.zr, self.snap, self.meta,
+            self.fraction, self.fs, self.is_, self.zr, self.snap, self.meta, self.big,
         )  # fmt: skip
 
     def finish(self, dt_sample: float, wall: bool) -> StreamedPeaks:
@@ -516,8 +540,9 @@ class StreamState:
             i_w = int(w_out[0])
             if i_w < 0:
                 raise ValueError(
-                    f"stream_peaks: the wall force has more than {CANDIDATES} candidate "
-                    "maxima; measure the reflection time on a full record (stream_peaks=False)"
+                    f"stream_peaks: the wall force had more than {CANDIDATES} candidate "
+                    "maxima at once; measure the reflection time on a full record "
+                    "(stream_peaks=False)"
                 )
             t_r = _refine(i_w, w_out, ns, dt_sample, derivatives=False)[0]
             t = np.arange(ns) * dt_sample
@@ -539,7 +564,7 @@ class StreamState:
         for s in range(n):
             if index[s] >= 0:
                 times[s], forces[s] = _refine(int(index[s]), peaks[:, s], ns, dt_sample)
-        overflow = np.flatnonzero(self.is_[_I_OV, :n] != 0) + 1
+        overflow = np.flatnonzero(index < 0) + 1
         return StreamedPeaks(
             beads=np.arange(1, n + 1),
             times=times,
@@ -590,7 +615,8 @@ class StreamedPeaks:
     largest_sensor_force : float
         Largest dynamic sensor force of any bead over the record (N).
     overflowed : ndarray of int
-        Beads with more than :data:`CANDIDATES` candidate maxima at once (no peak).
+        Beads whose peak is unknown: a candidate dropped for room (more than
+        :data:`CANDIDATES` at once) could have been it.
     fraction : float
         Threshold of the first peak relative to the maximum.
     """
