@@ -153,3 +153,42 @@ def test_observer_with_derivatives_and_overflow():
     ramp = np.concatenate([[1.0 + 0.1 * q, 0.9] for q in range(8)])
     z = np.full(ramp.size, np.nan)
     assert stream_first_peak(1.0, ramp, z, z) is None
+
+
+@pytest.mark.parametrize("name", ["dimer 1:1, wall, gravity, k=3/2", "dimer, no wall, k=2"])
+def test_stream_signals_are_the_sensor_force_data(name):
+    """The observer's signals: SimulationResult.sensor_force_data to round-off (C library
+    pow/sqrt against numpy's power; measured: 1 ulp of the contact forces, rates equal,
+    curvatures 2e-16 of their maximum where the pulse is), the same open contacts."""
+    from lwa.chain.stream import StreamState, stream_signals
+
+    make, velocity, kw = CHAINS[name]
+    chain = make()
+    kick = kw.get("kick", "striker")
+    t_end = 0.5 * default_t_end(chain, velocity, kick)
+    r = simulate(chain, velocity, t_end=t_end, kick=kick, progress=False)
+    o = StreamState(chain, r.static.forces)
+    n = chain.n_beads
+    z = np.empty((r.t.size, 3, n + 1))
+    for i in range(r.t.size):
+        stream_signals(r.u[i], r.v[i], o.masses, o.A, o.fext, o.k, o.kind, o.W, o.sw, o.zr, 0)
+        z[i] = o.zr[0]
+    eps = np.finfo(float).eps
+    F, R = r.contact_forces, r.contact_force_rates
+    big = r.largest_sensor_force
+    reached = 0
+    for j in range(1, n + 1):
+        y, dy, d2y = r.sensor_force_data(j, derivatives=True)
+        # y and dy: to the round-off of the two contacts' terms (the static part cancels)
+        assert np.all(np.abs(z[:, 0, j - 1] - y) <= 4 * eps * (F[:, j - 1] + F[:, j]))
+        assert np.all(np.abs(z[:, 1, j - 1] - dy) <= 4 * eps * (abs(R[:, j - 1]) + abs(R[:, j])))
+        np.testing.assert_array_equal(np.isnan(z[:, 2, j - 1]), np.isnan(d2y))
+        if np.max(y) > 1e-3 * big:  # where the pulse is (elsewhere the static loads cancel)
+            reached += 1
+            ok = np.isfinite(d2y)
+            np.testing.assert_allclose(
+                z[ok, 2, j - 1], d2y[ok], rtol=0, atol=1e-14 * np.max(np.abs(d2y[ok]))
+            )
+    assert reached >= n // 3
+    wall = r.wall_force - r.static.forces[-1]
+    assert np.all(np.abs(z[:, 0, n] - wall) <= 4 * eps * r.wall_force)

@@ -308,7 +308,7 @@ def simulate(
     stream_peaks : bool
         Measure the peak of every bead's dynamic sensor force during the run
         (:mod:`lwa.chain.stream`: an observer updated after every recorded sample, O(1)
-        numbers per bead): ``result.streamed`` (a :class:`lwa.chain.stream.StreamedPeaks`)
+        numbers per bead): ``result.streamed`` (a ``lwa.chain.stream.StreamedPeaks``)
         holds the peak times (s) and forces (N) of beads 1..n before the reflection
         cut-off, the cut-off t_R (s) and the largest dynamic sensor force (N), the
         numbers :func:`lwa.measure.sensors.bead_peaks` (Hermite interpolant, fraction
