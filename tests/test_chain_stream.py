@@ -192,3 +192,20 @@ def test_stream_signals_are_the_sensor_force_data(name):
     assert reached >= n // 3
     wall = r.wall_force - r.static.forces[-1]
     assert np.all(np.abs(z[:, 0, n] - wall) <= 4 * eps * r.wall_force)
+
+
+def test_streamed_peaks_are_saved(tmp_path):
+    from lwa.chain.io import load_result
+
+    chain = hertz_chain("steel", beads=12, gravity=False)
+    r = simulate(chain, 1.0, t_end=1e-4, stream_peaks=True, record_beads=[4, 8], progress=False)
+    r.save(tmp_path / "run.npz")
+    back = load_result(tmp_path / "run.npz")
+    for key in ("times", "forces", "index", "overflowed", "beads"):
+        np.testing.assert_array_equal(getattr(back.streamed, key), getattr(r.streamed, key))
+    for key in ("reflection_time", "largest_sensor_force", "fraction"):
+        assert getattr(back.streamed, key) == getattr(r.streamed, key)
+    np.testing.assert_array_equal(bead_peaks(back).times, r.streamed.times)
+    r0 = simulate(chain, 1.0, t_end=1e-4, progress=False)
+    r0.save(tmp_path / "plain.npz")
+    assert load_result(tmp_path / "plain.npz").streamed is None

@@ -90,7 +90,7 @@ class SimulationResult:
         ValueError names the particle) and the whole-chain matrices are not available.
     streamed : lwa.chain.stream.StreamedPeaks or None
         The peaks of every bead measured during the run (``simulate(stream_peaks=True)``,
-        :mod:`lwa.chain.stream`); None otherwise. Not saved by :meth:`save`.
+        :mod:`lwa.chain.stream`); None otherwise. Saved by :meth:`save`.
     """
 
     chain: Chain
@@ -472,6 +472,13 @@ class SimulationResult:
             "wall_time_s": self.wall_time,
             "parameters": self.parameters,
             "particles": None if self.particles is None else self.particles.tolist(),
+            "streamed": None
+            if self.streamed is None
+            else {
+                "reflection_time_s": self.streamed.reflection_time,
+                "largest_sensor_force_N": self.streamed.largest_sensor_force,
+                "fraction": self.streamed.fraction,
+            },
         }
 
     def save(self, path) -> None:
@@ -491,7 +498,9 @@ def save_result(result, path) -> None:
     """Write ``result`` (a SimulationResult) to ``path`` (.npz, compressed).
 
     A record of some particles only (``particles``) has no ``contact_forces`` and
-    ``sensor_forces`` arrays; its metadata lists the particles.
+    ``sensor_forces`` arrays; its metadata lists the particles. Streamed peaks
+    (``streamed``) are stored as ``streamed_times`` (s), ``streamed_forces`` (N),
+    ``streamed_index`` and ``streamed_overflowed``, their scalars in the metadata.
     """
     full = result.particles is None
     arrays = {
@@ -507,6 +516,12 @@ def save_result(result, path) -> None:
         arrays["sensor_forces"] = result.sensor_forces()
     if result.v is not None:
         arrays["v"] = result.v
+    sp = result.streamed
+    if sp is not None:
+        arrays["streamed_times"] = sp.times
+        arrays["streamed_forces"] = sp.forces
+        arrays["streamed_index"] = sp.index
+        arrays["streamed_overflowed"] = sp.overflowed
     meta = json.dumps(result.metadata, default=float)
     np.savez_compressed(path, metadata=np.array(meta), **arrays)
 
@@ -522,6 +537,21 @@ def load_result(path):
     with np.load(path, allow_pickle=False) as z:
         meta = json.loads(str(z["metadata"]))
         st = StaticState(z["static_displacements"], z["static_overlaps"], z["static_forces"])
+        streamed = None
+        if meta.get("streamed") is not None:
+            from .stream import StreamedPeaks
+
+            sm = meta["streamed"]
+            streamed = StreamedPeaks(
+                beads=np.arange(1, z["streamed_times"].size + 1),
+                times=z["streamed_times"],
+                forces=z["streamed_forces"],
+                index=z["streamed_index"],
+                reflection_time=float(sm["reflection_time_s"]),
+                largest_sensor_force=float(sm["largest_sensor_force_N"]),
+                overflowed=z["streamed_overflowed"],
+                fraction=float(sm["fraction"]),
+            )
         return SimulationResult(
             chain=Chain.from_dict(meta["chain"]),
             t=z["t"],
@@ -542,4 +572,5 @@ def load_result(path):
             particles=(
                 None if meta.get("particles") is None else np.array(meta["particles"], np.int64)
             ),
+            streamed=streamed,
         )
