@@ -33,6 +33,11 @@ CHAINS = {
         1.37,
         {},
     ),
+    "dimer, wall, striker, k=2": (
+        lambda: nondimensional_chain([1.0, 0.4], beads=50, k=2.0, striker_mass=2.0, wall=True),
+        1.0,
+        {},
+    ),
     "dimer, no wall, k=2": (
         lambda: nondimensional_chain([1.0, 0.5], beads=60, k=2.0),
         1.0,
