@@ -88,6 +88,19 @@ def test_streamed_peaks_are_the_full_record_measurement(name):
     assert reflection_time(r) == s.reflection_time
 
 
+def test_stream_with_the_default_duration():
+    """The default duration (extended during the run) with a fixed sample interval."""
+    chain = hertz_chain("steel:ptfe", cell="1:1", beads=38)
+    dt = simulate(chain, 1.37, t_end=1e-6, progress=False).dt
+    r = simulate(chain, 1.37, sample_interval=2 * dt, stream_peaks=True, progress=False)
+    assert r.parameters["t_end_attempts"] >= 1 and r.parameters["record_thinned"] == 0
+    p = bead_peaks(dataclasses.replace(r, streamed=None))
+    assert math.isfinite(p.reflection_time)
+    assert r.streamed.reflection_time == pytest.approx(p.reflection_time, rel=1e-15)
+    np.testing.assert_allclose(r.streamed.times, p.times, rtol=RTOL_TIME, atol=0)
+    np.testing.assert_allclose(r.streamed.forces, p.forces, rtol=RTOL_FORCE, atol=0)
+
+
 def test_stream_leaves_the_trajectory_bitwise():
     make, velocity, _ = CHAINS["dimer 1:1, wall, gravity, k=3/2"]
     chain = make()

@@ -822,5 +822,5 @@ def _simulate_once(
         wall_time=wall,
         parameters=params,
         particles=cols,
-        streamed=None if stream is None else stream.finish(every * dt, chain.wall),
+        streamed=None if stream is None else stream.finish(every * dt, chain.wall, ns),
     )

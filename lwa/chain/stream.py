@@ -25,9 +25,10 @@ the threshold), so only *records* (local maxima above all earlier ones) are cand
 and a record below ``fraction`` times the running maximum can never qualify again (the
 maximum only grows). Each signal keeps the candidates that can (at most
 :data:`CANDIDATES`, increasing values between ``fraction * max`` and ``max``) with the
-value, rate and curvature of their three samples, its running maximum, the maximum of its
-local maxima and its last two samples: the first candidate is the peak of the record so
-far. The window ``t <= t_R`` ends at the wall's first peak, known only at the end: the
+value, rate and curvature of their three samples, its running maximum (with its
+samples, for a record without a qualifying local maximum), the maximum of its local
+maxima and a ring of its last four samples: the first candidate is the peak of the
+record so far. The window ``t <= t_R`` ends at the wall's first peak, known only at the end: the
 wall's candidates are kept the same way, and whenever one is added (a wall local maximum
 at sample i, seen at sample i + 1) the peaks of all beads for the windows ``0 .. i-1``
 and ``0 .. i`` (``t_R`` is the vertex of the parabola through the wall's samples i-1, i,
@@ -35,7 +36,7 @@ i+1, so the window ends at one of them) are stored with it; a dropped wall candi
 frees its two stores. Bead states are therefore updated one sample late (the window
 ``0 .. i-1`` is needed when sample i + 1 arrives).
 
-Memory: about ``(30 + 30 CANDIDATES) x 8`` bytes per bead (states, ring, and the
+Memory: ``(27 + 32 CANDIDATES) x 8`` bytes per bead (states, ring, and the
 two stores of every wall candidate): about 1.2 kB per bead (``StreamState.nbytes``),
 independent of the number of samples. With :data:`CANDIDATES` candidates kept, a new one
 drops the oldest (the smallest): the peak is then unknown (NaN, ``overflowed``) only if
@@ -45,11 +46,13 @@ wall's local maxima below half of 1 % of the largest sensor force so far are not
 candidates (they cannot be t_R, which needs a wall force above that).
 
 Agreement with the measurement of a full record: the same samples, candidates and
-interpolant; the signals are computed here with the arithmetic of
-:meth:`lwa.chain.SimulationResult.sensor_force_data` but with the C library's ``pow``
-where numpy uses its own vectorised one (they differ by one unit in the last place in a
-few per cent of the values), so peak forces and times agree to round-off (tests:
-``tests/test_chain_stream.py``).
+interpolant; the signals are computed with the arithmetic of
+:meth:`lwa.chain.SimulationResult.sensor_force_data` except the powers (k = 3/2:
+``d sqrt(d)``, ``sqrt(d)``, ``1 / sqrt(d)``; k = 2: products; else the C library's
+``pow``), where numpy's vectorised ``power`` differs by about one unit in the last place,
+so peak forces and times agree to round-off: measured <= 1e-14 relative in time and a
+few ulp in force (``tests/test_chain_stream.py``). The observer costs about one pass with
+a square root and two divisions per contact and sample (benchmarks/RESULTS_stream.md).
 """
 
 from __future__ import annotations
@@ -525,9 +528,14 @@ class StreamState:
             self.fraction, self.fs, self.is_, self.zr, self.snap, self.meta, self.big,
         )  # fmt: skip
 
-    def finish(self, dt_sample: float, wall: bool) -> StreamedPeaks:
+    def finish(self, dt_sample: float, wall: bool, n_samples: int) -> StreamedPeaks:
         """The measurements after the last sample (``dt_sample``: time between samples, s;
-        ``wall``: the chain has one)."""
+        ``wall``: the chain has one; ``n_samples``: the samples of the record, which the
+        observer must have seen)."""
+        if int(self.meta[0]) != n_samples:
+            raise RuntimeError(
+                f"the observer saw {int(self.meta[0])} samples, the record has {n_samples}"
+            )
         n = self.n
         out = np.empty((1, 1, 10, n + 1))
         finish_stream(n, self.fraction, self.fs, self.is_, self.zr, self.meta, out)
