@@ -305,7 +305,7 @@ def observe_sample(
                 slot >= 0
                 or p <= 1
                 or y > fs[_F_M, s]
-                or (y1 > zr[r2, 0, s] and y1 >= y and y1 > fs[_F_L, s])
+                or (y1 >= y and y1 > zr[r2, 0, s] and y1 > fs[_F_L, s])
                 or is_[_I_AI, s] == p - 1
             ):
                 continue
