@@ -83,7 +83,7 @@ def _runner(ch, method, every, steps, stream):
         head = (u, v, a, m, A, inv, f, k, kind, dt, kicks, drifts, nsamp, every, cols)
         ev = (sgn, pend, plist, state, 16, 1.37e-3, EVENT_LOOKAHEAD, EVENT_TAIL, 0)
         if stream:
-            obs = StreamState(ch, st.forces)
+            obs = StreamState(ch, st.forces, every * dt)
             obs.observe(u, v)
             args = (*head, out_u, out_v, out_E, 1, *ev, u, v, *obs.observer_args())
             return lambda: run_block_stream(*args)

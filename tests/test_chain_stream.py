@@ -185,7 +185,7 @@ def test_stream_signals_are_the_sensor_force_data(name):
     kick = kw.get("kick", "striker")
     t_end = 0.5 * default_t_end(chain, velocity, kick)
     r = simulate(chain, velocity, t_end=t_end, kick=kick, progress=False)
-    o = StreamState(chain, r.static.forces)
+    o = StreamState(chain, r.static.forces, float(r.t[1]))
     n = chain.n_beads
     z = np.empty((r.t.size, 3, n + 1))
     for i in range(r.t.size):

@@ -584,7 +584,7 @@ def _simulate_once(
     if stream_peaks:
         from .stream import StreamState, run_block_stream
 
-        stream = StreamState(chain, st.forces)
+        stream = StreamState(chain, st.forces, every * dt)
         stream.observe(u, v)
         cols_all = cols if cols is not None else np.arange(n + 1)
 

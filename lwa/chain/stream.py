@@ -30,14 +30,15 @@ samples, for a record without a qualifying local maximum), the maximum of its lo
 maxima and a ring of its last four samples: the first candidate is the peak of the
 record so far. The window ``t <= t_R`` ends at the wall's first peak, known only at the end: the
 wall's candidates are kept the same way, and whenever one is added (a wall local maximum
-at sample i, seen at sample i + 1) the peaks of all beads for the windows ``0 .. i-1``
-and ``0 .. i`` (``t_R`` is the vertex of the parabola through the wall's samples i-1, i,
-i+1, so the window ends at one of them) are stored with it; a dropped wall candidate
-frees its two stores. Bead states are therefore updated one sample late (the window
-``0 .. i-1`` is needed when sample i + 1 arrives).
+at sample i, seen at sample i + 1) the peaks of all beads for the window it would end
+are stored with it: ``t_R`` is the vertex of the parabola through the wall's samples
+i-1, i, i+1 (computed here with the arithmetic of
+:func:`lwa.measure.primitives.refine_peak`), so the window is ``0 .. i-1`` or
+``0 .. i``; a dropped wall candidate frees its store. Bead states are therefore updated
+one sample late (the window ``0 .. i-1`` is needed when sample i + 1 arrives).
 
-Memory: ``(27 + 32 CANDIDATES) x 8`` bytes per bead (states, ring, and the
-two stores of every wall candidate): about 1.2 kB per bead (``StreamState.nbytes``),
+Memory: ``(27 + 22 CANDIDATES) x 8`` bytes per bead (states, ring, and the
+store of every wall candidate): about 0.9 kB per bead (``StreamState.nbytes``),
 independent of the number of samples. With :data:`CANDIDATES` candidates kept, a new one
 drops the oldest (the smallest): the peak is then unknown (NaN, ``overflowed``) only if
 that dropped value reaches ``fraction`` of the final maximum (a force rising through
@@ -275,22 +276,54 @@ def _answer(fs, is_, zr, s, c, nxt_ok, frac, out, oi, ow):  # pragma: no cover -
         out[oi, ow, 7 + t, s] = zr[rn, t, s] if nxt_ok else np.nan
 
 
+@njit(cache=True, error_model="numpy")
+def _window_end(i, y0, y1, y2, h):  # pragma: no cover - compiled
+    """Samples ``t <= t_R`` for the wall's maximum at sample i (samples i-1, i, i+1 of
+    values y0, y1, y2, spacing h): t_R is the vertex of the parabola through them,
+    :func:`lwa.measure.primitives.refine_peak`'s arithmetic, so i or i + 1 (-1: i + 2)."""
+    if i <= 0:
+        return 1
+    t0 = (i - 1) * h
+    t1 = i * h
+    t2 = (i + 1) * h
+    denom = (t0 - t1) * (t0 - t2) * (t1 - t2)
+    a = (t2 * (y1 - y0) + t1 * (y0 - y2) + t0 * (y2 - y1)) / denom
+    b = (t2 * t2 * (y0 - y1) + t1 * t1 * (y2 - y0) + t0 * t0 * (y1 - y2)) / denom
+    tv = t1
+    if a < 0:
+        v = -b / (2 * a)
+        if t0 <= v <= t2:
+            tv = v
+    if tv < t1:
+        return i
+    if tv < t2:
+        return i + 1
+    return -1
+
+
 @njit(cache=True)
 def observe_sample(
     u, v, masses, A, fext, k, kind, W, sw, frac, fs, is_, zr, snap, meta, big
 ):  # pragma: no cover - compiled
     """Observe one recorded state of the whole chain (see the module docstring).
 
-    ``meta[0]`` counts the samples observed; ``fs, is_`` the signal states (beads
-    0..n-1, the wall n), ``zr`` the ring of the last samples, ``snap`` the beads' peaks
-    stored with the wall's candidates. The wall is pushed at once, the beads one sample
-    late.
+    ``meta[0]`` counts the samples observed, ``meta[1 + slot]`` the samples of the window
+    whose peaks ``snap[slot]`` stores (the wall's candidate of that slot); ``fs, is_``
+    the signal states (beads 0..n-1, the wall n), ``zr`` the ring of the last samples;
+    ``big``: the largest bead maximum so far and the time between samples (s). The wall
+    is pushed at once, the beads one sample late.
     """
     n = u.size - 1
     m = meta[0]
     slot_m = m % _RING
     stream_signals(u, v, masses, A, fext, k, kind, W, sw, zr, slot_m)
     slot = _push(fs, is_, zr, n, m, frac, 0.01 * big[0])
+    win = -2
+    if slot >= 0:  # the window t <= t_R if the new wall candidate (sample m-1) is t_R
+        i = m - 1
+        y0 = zr[(m + _RING - 2) % _RING, 0, n]
+        win = _window_end(i, y0, zr[(m + _RING - 1) % _RING, 0, n], zr[slot_m, 0, n], big[1])
+        meta[1 + slot] = win
     if m >= 1:
         p = m - 1  # the beads' sample pushed now
         r0 = p % _RING
@@ -309,13 +342,13 @@ def observe_sample(
                 or is_[_I_AI, s] == p - 1
             ):
                 continue
-            if slot >= 0:  # window 0 .. m-2 (without the wall's maximum at m-1)
+            if win == m - 1:  # window 0 .. m-2 (without the wall's maximum at m-1)
                 _answer(fs, is_, zr, s, m - 1, True, frac, snap, slot, 0)
             _push(fs, is_, zr, s, p, frac, -np.inf)
             if fs[_F_M, s] > big[0]:
                 big[0] = fs[_F_M, s]
-            if slot >= 0:  # window 0 .. m-1
-                _answer(fs, is_, zr, s, m, True, frac, snap, slot, 1)
+            if win == m:  # window 0 .. m-1
+                _answer(fs, is_, zr, s, m, True, frac, snap, slot, 0)
     meta[0] = m + 1
 
 
@@ -468,12 +501,14 @@ class StreamState:
     chain : Chain
     static_forces : ndarray, shape (n+1,)
         Static contact forces (N), the reference of the dynamic forces.
+    dt_sample : float
+        Time between samples (s).
     fraction : float
         Threshold of the first peak relative to the maximum
         (:func:`lwa.measure.sensors.first_peak`), in (0, 1].
     """
 
-    def __init__(self, chain, static_forces, fraction: float = 0.5):
+    def __init__(self, chain, static_forces, dt_sample: float, fraction: float = 0.5):
         from .methods import law_kind
 
         if not (0 < fraction <= 1):
@@ -496,9 +531,9 @@ class StreamState:
         self.is_ = np.zeros((_NI, n + 1), dtype=np.int64)
         self.is_[_I_AI] = -1
         self.zr = np.full((_RING, 3, n + 1), np.nan)
-        self.snap = np.zeros((_K, 2, 10, n))
-        self.meta = np.zeros(2, dtype=np.int64)
-        self.big = np.full(1, -np.inf)  # largest bead maximum so far
+        self.snap = np.zeros((_K, 1, 10, n))
+        self.meta = np.zeros(1 + _K, dtype=np.int64)
+        self.big = np.array([-np.inf, float(dt_sample)])  # largest bead maximum, spacing
 
     @property
     def nbytes(self) -> int:
@@ -566,7 +601,12 @@ class StreamState:
                         "simulate with stream_peaks=False"
                     )
                 slot = int(self.is_[_I_QS + int(q[0]), n])
-                peaks = self.snap[slot, n_r - i_w]
+                if int(self.meta[1 + slot]) != n_r:
+                    raise RuntimeError(
+                        f"stream_peaks: window of {int(self.meta[1 + slot])} samples stored, "
+                        f"t_R = {t_r!r} s ends it after {n_r}"
+                    )
+                peaks = self.snap[slot, 0]
         times = np.full(n, np.nan)
         forces = np.full(n, np.nan)
         index = np.asarray(peaks[0], dtype=np.int64)
