@@ -227,3 +227,26 @@ def test_streamed_peaks_are_saved(tmp_path):
     r0 = simulate(chain, 1.0, t_end=1e-4, progress=False)
     r0.save(tmp_path / "plain.npz")
     assert load_result(tmp_path / "plain.npz").streamed is None
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    st.integers(0, 5000),
+    st.floats(0.1, 10.0),
+    st.floats(0.0, 1.0),
+    st.floats(0.0, 1.0),
+    st.floats(1e-9, 1e-3),
+)
+def test_window_end_is_that_of_refine_peak(i, y1, a0, a2, h):
+    """The stored window of a wall candidate: the samples t <= t_R, t_R the parabola's
+    vertex through the samples i-1, i, i+1 (refine_peak), for local maxima at sample i."""
+    from lwa.chain.stream import _window_end
+    from lwa.measure.primitives import refine_peak
+
+    y0, y2 = y1 * a0 * (1 - 1e-12), y1 * a2  # y1 > y0, y1 >= y2: a local maximum
+    lo = max(i - 1, 0)
+    t = np.arange(lo, i + 2) * h
+    y = np.array([y0, y1, y2])[lo - i + 1 :]
+    t_r = refine_peak(t, y, i - lo)[0]
+    n = int(np.searchsorted(np.arange(i + 2) * h, t_r, side="right"))
+    assert _window_end(i, y0, y1, y2, h) == (n if n <= i + 1 else -1)
