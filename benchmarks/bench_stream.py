@@ -106,6 +106,9 @@ def _memory_case(beads: int) -> dict:
     ch = hertz_chain("steel:ptfe", cell="1:1", beads=beads)
     t_end = 1.5 * default_t_end(ch, 1.37)
     out = {"beads": beads}
+    small = hertz_chain("steel:ptfe", cell="1:1", beads=20)  # compile outside the tracing
+    for kw in ({}, {"record_beads": [5, 10], "stream_peaks": True}):
+        simulate(small, 1.37, t_end=1e-5, sample_interval=1e-6, progress=False, **kw)
     grid = None
     for name in ("full", "stream"):
         tracemalloc.start()

@@ -315,7 +315,7 @@ def simulate(
         0.5) gives on a full record, to round-off; those measurements then use them, so
         with ``record_beads`` every bead's peak is known without its history. Needs a
         fixed sample grid: ``t_end`` or ``sample_interval``, and no ``stop_at_bead``.
-        Costs about 9 ns per bead and recorded sample at 1000 beads (3-4 force
+        Costs about 8 ns per bead and recorded sample at 1000 beads (some 3 force
         passes; benchmarks/RESULTS_stream.md). Default False.
     progress : bool, optional
         tqdm progress bar; default: on only if stderr is a terminal.
