@@ -197,8 +197,10 @@ def test_stream_signals_are_the_sensor_force_data(name):
     reached = 0
     for j in range(1, n + 1):
         y, dy, d2y = r.sensor_force_data(j, derivatives=True)
-        # y and dy: to the round-off of the two contacts' terms (the static part cancels)
-        assert np.all(np.abs(z[:, 0, j - 1] - y) <= 4 * eps * (F[:, j - 1] + F[:, j]))
+        # y and dy: to the round-off of the two contacts' terms and of the static forces
+        # subtracted from them (an open contact's term is 0, its static force is not)
+        S = r.static.forces[j - 1] + r.static.forces[j]
+        assert np.all(np.abs(z[:, 0, j - 1] - y) <= 4 * eps * (F[:, j - 1] + F[:, j] + S))
         assert np.all(np.abs(z[:, 1, j - 1] - dy) <= 4 * eps * (abs(R[:, j - 1]) + abs(R[:, j])))
         np.testing.assert_array_equal(np.isnan(z[:, 2, j - 1]), np.isnan(d2y))
         if np.max(y) > 1e-3 * big:  # where the pulse is (elsewhere the static loads cancel)
