@@ -458,7 +458,7 @@ def _md(res) -> str:
             f"{1e3 * lm['lwa_s_per_simulated_ms']['sparse_record']:.1f} ms "
             f"({r['sparse_record']:.1f}x), and without the contact-event refinement "
             f"{1e3 * lm['lwa_s_per_simulated_ms']['sparse_record_no_event_refinement']:.1f} ms "
-            f"({r['sparse_record_no_event_refinement']:.1f}x). Target >= 20x. "
+            f"({r['sparse_record_no_event_refinement']:.1f}x). "
             + (
                 "With LAMMPS's own method (velocity Verlet, one force evaluation per step, "
                 "where bm4 takes six; lwa's Verlet has no contact-event refinement by "
@@ -468,7 +468,11 @@ def _md(res) -> str:
                 f"{1e3 * ms['verlet_sparse_record']:.1f} ms ({r['verlet_sparse_record']:.1f}x), "
                 "with the event refinement turned on "
                 f"{1e3 * ms['verlet_sparse_record_event_refinement']:.1f} ms "
-                f"({r['verlet_sparse_record_event_refinement']:.1f}x). "
+                f"({r['verlet_sparse_record_event_refinement']:.1f}x). Target (equal dt) "
+                ">= 20x: "
+                + ("met" if r["verlet_defaults"] >= 20 else "not met")
+                + " by LAMMPS's own method; bm4 at equal dt does six times the force "
+                "evaluations (its accuracy is compared below). "
                 if "verlet_defaults" in r
                 else ""
             )
