@@ -364,12 +364,13 @@ def test_dimer_fast_solver_matches_old_sweep(k):
 
 
 def test_dimer_normal_equations_equal_dense_product():
-    # the compiled J^T J equals the dense product of the full Jacobian (the old path)
-    from lwa.exact._kernels import assemble_normal
+    # the compiled J^T J (its lower triangle, mirrored) equals the dense product of the
+    # full Jacobian (the old path)
+    from lwa.exact._kernels import assemble_normal, mirror_lower
     from lwa.exact.dimer import _normal_operators
 
     n, k, eps, L = 64, 1.5, 0.4, 20.0
-    x, D2, A, D2T, AT, P, Q, R = _normal_operators(eps, L, n)
+    x, D2, A, D2T, AT, Ps, Q, QT, Rs = _normal_operators(eps, L, n)
     rng = np.random.default_rng(1)
     s = np.exp(-(x**2)) + 0.01 * rng.standard_normal(n)
     s0 = np.exp(-(x**2) / 2)
@@ -385,9 +386,30 @@ def test_dimer_normal_equations_equal_dense_product():
     ref = J.T @ J
     b = D2 @ s
     Mb = c2 * (D2T @ b) - dG * (AT @ b)
-    H = assemble_normal(P, Q, R, u, edge, dG, c2, Mb, float(b @ b))
-    assert np.max(np.abs(H - ref)) < 1e-12 * np.max(np.abs(ref))  # round-off
+    H = np.full((n + 1, n + 1), np.nan)
+    assemble_normal(Ps, Q, QT, Rs, u, edge, dG, c2, Mb, float(b @ b), H)
+    low = np.tril_indices(n + 1)
+    assert np.isnan(H[np.triu_indices(n + 1, 1)]).all()  # the upper triangle is not written
+    assert np.max(np.abs(H[low] - ref[low])) < 1e-12 * np.max(np.abs(ref))  # round-off
+    mirror_lower(H)
     assert np.array_equal(H, H.T)
+
+
+def test_dimer_damped_solve_cholesky_and_lu_fallback():
+    # (H + lam diag(H)) d = -g from the lower triangle of H: by Cholesky for a positive
+    # definite H, by LU where the damped matrix is indefinite (Cholesky fails)
+    from lwa.exact.dimer import _damped_solve
+
+    rng = np.random.default_rng(2)
+    m = 9
+    B = rng.standard_normal((m, m))
+    g = rng.standard_normal(m)
+    for H in (B @ B.T + m * np.eye(m), B + B.T):  # positive definite; indefinite
+        lam = 1e-3
+        ref = np.linalg.solve(H + lam * np.diag(np.diag(H)), -g)
+        lower = np.tril(H) + np.triu(np.full((m, m), np.nan), 1)  # only the lower is read
+        d = _damped_solve(lower, lam, g, np.empty((m, m)))
+        assert np.max(np.abs(d - ref)) < 1e-10 * np.max(np.abs(ref))
 
 
 # -- the disk cache of solved dimer waves -----------------------------------------------------

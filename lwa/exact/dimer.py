@@ -265,39 +265,49 @@ def _normal_operators(eps, length, n):
     With ``M = c^2 D2 - A diag(F'(s))`` (the Jacobian's block in the grid values),
     ``M^T M = c^4 P - c^2 (Q diag(F') + diag(F') Q^T) + diag(F') R diag(F')`` with
     ``P = D2^T D2``, ``Q = D2^T A``, ``R = A^T A`` fixed on the grid: each
-    Levenberg-Marquardt step assembles ``J^T J`` in O(n^2) instead of O(n^3).
+    Levenberg-Marquardt step assembles ``J^T J`` in O(n^2) instead of O(n^3). Returned:
+    ``x, D2, A, D2^T, A^T`` and, for :func:`lwa.exact._kernels.assemble_normal`,
+    ``(P + P^T)/2, Q, Q^T, (R + R^T)/2`` (C-contiguous).
     """
     x, D2, A = _operators(eps, length, n)
     P, Q, R = D2.T @ D2, D2.T @ A, A.T @ A
-    out = (x, D2, A, D2.T.copy(), A.T.copy(), P, Q, R)
+    Ps, Rs = 0.5 * (P + P.T), 0.5 * (R + R.T)
+    out = (x, D2, A, D2.T.copy(), A.T.copy(), Ps, Q, Q.T.copy(), Rs)
     for a in out:
         a.setflags(write=False)
     return out
 
 
-def _damped_solve(H, lam, g):
-    """``(H + lam diag(H)) d = -g`` (H symmetric positive semi-definite): Cholesky, LU
-    where the damped matrix is not numerically positive definite."""
-    from scipy.linalg import LinAlgError, cho_factor, cho_solve
+def _damped_solve(H, lam, g, work):
+    """``(H + lam diag(H)) d = -g`` for symmetric positive semi-definite ``H`` given by
+    its lower triangle (:func:`lwa.exact._kernels.assemble_normal`): Cholesky (LAPACK
+    ``potrf``/``potrs`` on the transposed, Fortran-ordered view, no copy), LU where the
+    damped matrix is not numerically positive definite. ``work``: scratch of H's shape.
+    """
+    from scipy.linalg import lapack
 
-    def damped():
-        Hd = H.copy()
-        i = np.arange(H.shape[0])
-        Hd[i, i] *= 1.0 + lam
-        return Hd
+    from ._kernels import mirror_lower
 
-    try:
-        c = cho_factor(damped(), overwrite_a=True, check_finite=False)
-        return cho_solve(c, -g, check_finite=False)
-    except LinAlgError:
-        return np.linalg.solve(damped(), -g)
+    np.copyto(work, H)
+    i = np.arange(H.shape[0])
+    work[i, i] *= 1.0 + lam
+    # work.T is Fortran-ordered; its upper triangle is the lower one of work
+    c, info = lapack.dpotrf(work.T, lower=0, overwrite_a=1, clean=0)
+    if info == 0:
+        d, info = lapack.dpotrs(c, -g, lower=0)
+        if info == 0:
+            return d
+    np.copyto(work, H)
+    mirror_lower(work)
+    work[i, i] *= 1.0 + lam
+    return np.linalg.solve(work, -g)
 
 
 def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
     from ._kernels import assemble_normal
     from .monomer import monomer_wave
 
-    x, D2, A, D2T, AT, P, Q, R = _normal_operators(eps, length, n)
+    x, D2, A, D2T, AT, Ps, Q, QT, Rs = _normal_operators(eps, length, n)
     edge = (np.abs(x) > 0.5 * length - 3.0).astype(float)
     if guess is None:  # the monomer wave at the speed of the mean mass
         s0 = monomer_wave(k, convergence=False).profile(x) * ((1 + eps) / 2) ** (1 / (k - 1))
@@ -308,37 +318,45 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
     u = s0 / sq
 
     def fun(z):
+        # the residuals (rows: equation, edge, norm) and D2 s (reused by normal)
         s, c2 = z[:-1], z[-1]
         G = np.maximum(s, 0.0) ** k
-        return np.concatenate([c2 * (D2 @ s) - A @ G, edge * s, [(s0 @ s - nrm) / sq]])
+        b = D2 @ s
+        E = np.empty(2 * n + 1)
+        E[:n] = c2 * b - A @ G
+        E[n : 2 * n] = edge * s
+        E[2 * n] = (s0 @ s - nrm) / sq
+        return E, b
 
-    def normal(z, E):
-        # J^T J and J^T E of the least-squares system fun (rows: equation, edge, norm)
+    H = np.empty((n + 1, n + 1))
+    work = np.empty((n + 1, n + 1))
+
+    def normal(z, E, b):
+        # J^T J (lower triangle, into H) and J^T E of the least-squares system fun
         s, c2 = z[:-1], z[-1]
         dG = k * np.maximum(s, 0.0) ** (k - 1)
-        b = D2 @ s
         Mb = c2 * (D2T @ b) - dG * (AT @ b)
-        H = assemble_normal(P, Q, R, u, edge, dG, float(c2), Mb, float(b @ b))
+        assemble_normal(Ps, Q, QT, Rs, u, edge, dG, float(c2), Mb, float(b @ b), H)
         E1 = E[:n]
         g = np.empty(n + 1)
         g[:n] = c2 * (D2T @ E1) - dG * (AT @ E1) + edge * E[n : 2 * n] + u * E[2 * n]
         g[n] = b @ E1
-        return H, g
+        return g
 
     z = np.append(s0, 1.0)
-    E = fun(z)
+    E, b = fun(z)
     f0 = float(E @ E)
     lam = 1e-4
     it = 0
     for it in range(1, iterations + 1):  # noqa: B007
-        H, g = normal(z, E)
+        g = normal(z, E, b)
         fn = f0
         while lam < 1e10:
-            d = _damped_solve(H, lam, g)
-            En = fun(z + d)
+            d = _damped_solve(H, lam, g, work)
+            En, bn = fun(z + d)
             fn = float(En @ En)
             if fn < f0:
-                z, E = z + d, En
+                z, E, b = z + d, En, bn
                 lam = max(lam / 5, 1e-14)
                 break
             lam *= 5
@@ -346,7 +364,7 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
             break
         f0 = fn
     s, c2 = z[:-1], float(z[-1])
-    lhs = c2 * (D2 @ s)
+    lhs = c2 * b
     res = float(np.max(np.abs(E[:n])) / np.max(np.abs(lhs)))
     s1 = s / c2 ** (1 / (k - 1))
     B, _, fw_s = _peak_and_fwhm(x, s1)

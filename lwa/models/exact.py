@@ -26,10 +26,29 @@ import numpy as np
 from ..cell import Cell
 from .base import Model, register
 
-__all__ = ["ExactModel", "DIMER_TOLERANCE"]
+__all__ = ["ExactModel", "DIMER_TOLERANCE", "light_over_heavy"]
 
 #: Residual below which the dimer solver's profile counts as an exact localized wave.
 DIMER_TOLERANCE = 1e-8
+
+
+def light_over_heavy(masses) -> float:
+    """The light/heavy mass ratio ``eps <= 1`` of a 1:1 dimer cell ``(m1, m2)``.
+
+    Computed as ``1 / max(m2/m1, m1/m2)``: the same float for both labellings of a
+    chain, ``(1, w)`` and ``(1, max(w, 1/w))`` (:func:`lwa.compare.labelled_cell`), so the
+    dimer is solved once per chain. ``min(w, 1/w)`` is not: ``1/(1/w)`` differs from
+    ``w`` in the last bit for some ``w`` (0.4 - 2**-54, for one), and the solver returns
+    round-off-different numbers for the two.
+
+    Examples
+    --------
+    >>> w = 0.39999999999999997
+    >>> light_over_heavy((1.0, w)) == light_over_heavy((1.0, 1 / w)) == 0.4
+    True
+    """
+    a, b = float(masses[0]), float(masses[1])
+    return 1.0 / max(b / a, a / b)
 
 
 @lru_cache(maxsize=256)
@@ -56,7 +75,7 @@ def _predict(k: float, masses: tuple) -> dict:
         }
     from ..exact.dimer import dimer_wave
 
-    eps = min(masses[1] / masses[0], masses[0] / masses[1])
+    eps = light_over_heavy(masses)
     d = dimer_wave(k, eps)
     extra = {
         "residual": d.residual,
