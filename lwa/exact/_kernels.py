@@ -9,7 +9,6 @@ of :func:`lwa.exact.dimer._damped_solve` reads.
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 __all__ = ["assemble_normal"]
@@ -54,10 +53,7 @@ def assemble_normal(Ps, Q, QT, Rs, u, edge, dG, c2, Mb, bb, H):  # pragma: no co
         for j in range(i + 1):  # (i, j) = the upper element (j, i): a = j, b = i
             gj = dG[j]
             H[i, j] = (
-                c4 * Ps[i, j]
-                - c2 * (QT[i, j] * gi + gj * Q[i, j])
-                + gj * Rs[i, j] * gi
-                + u[j] * ui
+                c4 * Ps[i, j] - c2 * (QT[i, j] * gi + gj * Q[i, j]) + gj * Rs[i, j] * gi + u[j] * ui
             )
         H[i, i] += edge[i]
         H[n, i] = Mb[i]
