@@ -296,17 +296,24 @@ def test_cli_text_prints_no_numbers_for_a_missing_wave(capsys):
 
 # -- the fast dimer solver against the previous one (tests/_old_dimer.py) -------------------
 # The same Levenberg-Marquardt iteration; J^T J is now assembled from fixed grid products
-# and the damped step solved by Cholesky, so the two differ by round-off in every step.
-# Where the iteration converges (an exact wave, residual < 1e-8) both reach the same
-# minimum: measured <= 1e-13 relative on peak, FWHMs, amplitude constant, 1.4e-7 on the
-# residual (a number at the 1e-10 level). Where no localized wave exists the iteration
-# stops at its 80-step cap or on a slow plateau, and the round-off differences of the
-# two paths show: measured <= 5.2e-6 relative on the residual, 2.6e-6 on peak, FWHMs and
-# amplitude constant (k = 3/2 and 2, 21 ratios, both grids). The bounds are 10x those.
+# and the damped step solved by Cholesky, so the two differ by round-off in every step;
+# and the current solver stops where the sum of squares stagnates (lwa.exact.dimer.
+# _stalled), the old one at its 80-step cap or when one step gains < 1e-12 of it.
+# * Against the old path cut at the same iteration (the old solver with the new one's
+#   iteration count as cap), round-off only: exact waves (residual < 1e-8) <= 4e-14
+#   relative on peak, FWHMs, amplitude constant, 1.7e-7 on the residual (a number at the
+#   1e-10 level); no localized wave <= 9.3e-9 on the residual, 3e-9 on the tail
+#   amplitude, 9e-10 on peak, FWHMs, amplitude constant and profile.
+# * Against the old solver at its cap: exact waves the same (the stop is at the
+#   round-off floor); no localized wave: the residual moved by <= 4.5e-4 relative, the tail
+#   amplitude 6.6e-4, peak, FWHMs, amplitude constant and profile 3.3e-4.
+# (Measured for k = 3/2 and 2, 14 ratios, both grids.) The bounds are 10x those.
 _NEW_OLD_FIELDS = ("peak_strain", "fwhm_strain", "fwhm_force", "amplitude_constant")
 
 
 def _new_and_old(k, eps, length, n):
+    """The current solve, the old one at the 80-step cap and the old one cut where the
+    current one stopped."""
     import sys
 
     sys.path.insert(0, __file__.rsplit("/", 1)[0])
@@ -316,13 +323,43 @@ def _new_and_old(k, eps, length, n):
     from lwa.exact.dimer import _dimer_wave_inner
 
     with single_thread():
-        a = _old_dimer._dimer_wave_inner(k, eps, length, n, 80)
         b = _dimer_wave_inner(k, eps, length, n, 80)
-    return a, b
+        a80 = _old_dimer._dimer_wave_inner(k, eps, length, n, 80)
+        cut = _old_dimer._dimer_wave_inner(k, eps, length, n, b.iterations)
+    return a80, cut, b
 
 
 def _rel(a, b, f):
     return abs(getattr(b, f) / getattr(a, f) - 1)
+
+
+def _profile_rel(a, b):
+    np.testing.assert_array_equal(a.xi, b.xi)
+    return float(np.max(np.abs(b.strain - a.strain)) / np.max(a.strain))
+
+
+def _check_new_old(a80, cut, b, where):
+    assert b.iterations <= a80.iterations, where
+    assert (a80.residual < 1e-8) == (b.residual < 1e-8), where  # the verdict
+    for a in (cut, a80):
+        if a80.residual < 1e-8:  # an exact wave: the same minimum
+            assert abs(b.residual - a.residual) < 1e-11, where  # measured <= 1e-16
+            for f in _NEW_OLD_FIELDS:
+                assert _rel(a, b, f) < 1e-12, (where, f)  # measured <= 4e-14
+            assert _profile_rel(a, b) < 1e-12, where
+    if a80.residual >= 1e-8:
+        # the old path cut at the same iteration: round-off
+        assert _rel(cut, b, "residual") < 1e-7, where
+        assert _rel(cut, b, "tail_amplitude") < 3e-8, where
+        for f in _NEW_OLD_FIELDS:
+            assert _rel(cut, b, f) < 1e-8, (where, f)
+        assert _profile_rel(cut, b) < 1e-8, where
+        # the old solver at its cap: what the stagnation stop moved
+        assert _rel(a80, b, "residual") < 5e-3, where
+        assert _rel(a80, b, "tail_amplitude") < 7e-3, where
+        for f in _NEW_OLD_FIELDS:
+            assert _rel(a80, b, f) < 4e-3, (where, f)
+        assert _profile_rel(a80, b) < 4e-3, where
 
 
 @pytest.mark.parametrize(
@@ -330,21 +367,7 @@ def _rel(a, b, f):
     [(1.5, 0.3428458, (40.0, 256)), (1.5, 0.1547515, (32.0, 256)), (2.0, 0.5, (40.0, 256))],
 )
 def test_dimer_fast_solver_matches_old_quick(k, eps, grid):
-    a, b = _new_and_old(k, eps, *grid)
-    if a.residual < 1e-8:  # an exact wave: the same minimum
-        assert b.residual < 1e-8
-        assert abs(b.residual - a.residual) < 1e-11  # measured 1e-16 .. 1e-17
-        for f in _NEW_OLD_FIELDS:
-            assert _rel(a, b, f) < 1e-12, f  # measured <= 9e-14
-    else:
-        assert _rel(a, b, "residual") < 5e-5
-        assert _rel(a, b, "tail_amplitude") < 5e-5
-        for f in _NEW_OLD_FIELDS:
-            assert _rel(a, b, f) < 3e-5, f
-    np.testing.assert_array_equal(a.xi, b.xi)
-    B = float(np.max(a.strain))
-    tol = 1e-12 if a.residual < 1e-8 else 3e-5
-    assert np.max(np.abs(b.strain - a.strain)) < tol * B
+    _check_new_old(*_new_and_old(k, eps, *grid), (k, eps, grid))
 
 
 @pytest.mark.slow
@@ -355,12 +378,57 @@ def test_dimer_fast_solver_matches_old_sweep(k):
     # speed enters through the amplitude constant B / V_s^(2/(k-1))
     for eps in np.linspace(0.05, 0.95, 7):
         for grid in ((40.0, 256), (32.0, 256)):
-            a, b = _new_and_old(k, float(eps), *grid)
-            assert (a.residual < 1e-8) == (b.residual < 1e-8)
-            assert _rel(a, b, "residual") < 5e-5, (eps, grid)
-            assert _rel(a, b, "tail_amplitude") < 5e-5, (eps, grid)
-            for f in _NEW_OLD_FIELDS:
-                assert _rel(a, b, f) < 3e-5, (eps, grid, f)
+            _check_new_old(*_new_and_old(k, float(eps), *grid), (k, eps, grid))
+
+
+def test_dimer_stall_criterion():
+    # f[-1 - m] - f[-1] <= tol * f[-1] with m = STALL_ITERATIONS, tol = STALL_TOLERANCE
+    from lwa.exact.dimer import STALL_ITERATIONS as m
+    from lwa.exact.dimer import STALL_TOLERANCE as tol
+    from lwa.exact.dimer import _stalled
+
+    assert not _stalled([1.0] * m)  # fewer than m iterations: never
+    assert _stalled([1.0] * (m + 1))  # no progress at all over m iterations
+    f = 2.0
+    assert _stalled([f * (1 + 0.99 * tol)] + [f] * m)  # gained just under tol
+    assert not _stalled([f * (1 + 1.01 * tol)] + [f] * m)  # just over
+    # only the last m steps count: a large early gain does not prevent the stop
+    assert _stalled([10.0, f * (1 + 0.5 * tol)] + [f] * m)
+    # a long slow descent at 1.01 tol per m steps never stalls
+    g = [1.0]
+    for _ in range(4 * m):
+        g.append(g[-1] / (1 + 1.01 * tol) ** (1 / m))
+        assert not _stalled(g)
+
+
+def test_dimer_solver_stops_at_the_first_stall():
+    # k = 2, eps = 0.5 (no localized wave): the solve stops at the first iteration where
+    # the sum of squares stagnates, before the old solver's stop; with the stall stop
+    # off (tolerance -1: never met) it runs the old solver's iterations
+    import sys
+
+    sys.path.insert(0, __file__.rsplit("/", 1)[0])
+    import _old_dimer
+
+    from lwa.exact import dimer as dm
+    from lwa.exact._threads import single_thread
+
+    with single_thread():
+        trace = []
+        w = dm._dimer_wave_inner(2.0, 0.5, 40.0, 256, 80, trace=trace)
+        assert len(trace) == w.iterations + 1 and w.residual > 1e-3
+        assert dm._stalled(trace)
+        assert not any(dm._stalled(trace[:i]) for i in range(len(trace)))
+        assert all(b < a for a, b in zip(trace, trace[1:]))  # accepted steps only
+        old = _old_dimer._dimer_wave_inner(2.0, 0.5, 40.0, 256, 80)
+        assert w.iterations < old.iterations
+        try:
+            dm.STALL_TOLERANCE, saved = -1.0, dm.STALL_TOLERANCE
+            off = dm._dimer_wave_inner(2.0, 0.5, 40.0, 256, 80)
+        finally:
+            dm.STALL_TOLERANCE = saved
+    assert off.iterations == old.iterations
+    assert abs(off.residual / old.residual - 1) < 5e-5  # round-off of the two paths
 
 
 def test_dimer_normal_equations_equal_dense_product():

@@ -30,8 +30,19 @@ localization condition ``s = 0`` on the outer 3 D of each side of the domain
   over the peak strain: the plateau the best localized profile keeps in its tails
   (~1e-3 near eps_1; round-off for an exact wave).
 
-Each Levenberg-Marquardt step assembles ``J^T J`` from fixed grid products in one
-compiled O(n^2) pass and solves the damped normal equations by Cholesky
+The solve stops at the first of: ``iterations`` steps (80 by default); a step that gains
+at most 1e-12 of the sum of squares of the residuals (or a damping that reached 1e10);
+**stagnation**, the sum of squares fell by at most :data:`STALL_TOLERANCE` (1e-6) of
+itself over the last :data:`STALL_ITERATIONS` (5) steps (:func:`_stalled`). Where a
+localized wave exists the sum of squares falls to the round-off floor (~1e-17) and the
+stop moves the wave by <= 1e-12 relative; where none exists the best localized profile is the
+iterate at the stop, and ``residual``, ``tail_amplitude`` are those of that iterate
+(the stagnation stop moved them by <= 1.5e-3 relative against the 80-step cap, measured
+on 132 ratios for k = 3/2 and 2; no "wave / no wave" verdict changed; from
+``SOLVER_VERSION`` "dimer-lm-3" on).
+
+Each Levenberg-Marquardt step assembles ``J^T J`` (its lower triangle) from fixed grid
+products in one compiled O(n^2) pass and solves the damped normal equations by Cholesky
 (:func:`_normal_operators`, :func:`lwa.exact._kernels.assemble_normal`); the solved
 waves of a cold start are kept in a disk cache (:func:`cache_key`; the directory of
 :mod:`lwa.symbolic.cell_cache`, ``LWA_CACHE_DIR``, off with ``LWA_NO_CACHE=1``).
@@ -65,6 +76,8 @@ __all__ = [
     "Antiresonance",
     "cache_key",
     "SOLVER_VERSION",
+    "STALL_ITERATIONS",
+    "STALL_TOLERANCE",
 ]
 
 
@@ -117,6 +130,8 @@ class DimerWave:
     amplitude_constant : float
         ``B / V_s^(2/(k-1))`` with ``V_s = c / sqrt(2k/(1 + eps))`` (tau of eq4).
     length, n, iterations : float, int, int
+        Domain (D), grid points, Levenberg-Marquardt iterations done (at most the cap;
+        fewer at convergence or stagnation, see :mod:`lwa.exact.dimer`).
     xi, strain : ndarray
         The profile ``s_a`` at ``c = 1`` (``s_b(xi) = s_a(-xi)``).
     """
@@ -180,7 +195,7 @@ def _peak_and_fwhm(x, y):
 
 #: Version of the dimer solver and of its disk-cache entries (part of :func:`cache_key`;
 #: bump on any change of what a solve returns).
-SOLVER_VERSION = "dimer-lm-2"
+SOLVER_VERSION = "dimer-lm-3"
 
 #: The scalar fields of a DimerWave (its JSON form and its disk-cache entries).
 _FIELDS = (
@@ -303,7 +318,35 @@ def _damped_solve(H, lam, g, work):
     return np.linalg.solve(work, -g)
 
 
-def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
+#: Stagnation stop of the Levenberg-Marquardt solve: it stops once the sum of squares
+#: fell by at most ``STALL_TOLERANCE`` of itself over the last ``STALL_ITERATIONS``
+#: iterations (see :func:`_stalled`).
+STALL_ITERATIONS = 5
+STALL_TOLERANCE = 1e-6
+
+
+def _stalled(f_hist) -> bool:
+    """True when the sum of squares stagnates: ``f[-1 - m] - f[-1] <= tol * f[-1]`` with
+    ``m = STALL_ITERATIONS``, ``tol = STALL_TOLERANCE`` (``f_hist``: the sum of squares at
+    the start and after each iteration; False while there are fewer than ``m`` steps).
+
+    Examples
+    --------
+    >>> _stalled([1.0, 0.5, 0.4, 0.3, 0.2, 0.1])
+    False
+    >>> _stalled([1.0, 0.3, 0.3 - 1e-8, 0.3 - 2e-8, 0.3 - 3e-8, 0.3 - 4e-8, 0.3 - 5e-8])
+    True
+    """
+    m = STALL_ITERATIONS
+    return len(f_hist) > m and f_hist[-1 - m] - f_hist[-1] <= STALL_TOLERANCE * f_hist[-1]
+
+
+def _dimer_wave_inner(k, eps, length, n, iterations, guess=None, trace=None):
+    """One Levenberg-Marquardt solve from ``guess`` (default: the scaled monomer wave).
+
+    ``trace``: a list, if given, receives the sum of squares at the start and after each
+    iteration (the sequence :func:`_stalled` tests).
+    """
     from ._kernels import assemble_normal
     from .monomer import monomer_wave
 
@@ -346,6 +389,8 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
     z = np.append(s0, 1.0)
     E, b = fun(z)
     f0 = float(E @ E)
+    f_hist = [] if trace is None else trace  # the sum of squares: start, each iteration
+    f_hist.append(f0)
     lam = 1e-4
     it = 0
     for it in range(1, iterations + 1):  # noqa: B007
@@ -361,6 +406,9 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
                 break
             lam *= 5
         if f0 - fn <= 1e-12 * f0 or lam >= 1e10:
+            break
+        f_hist.append(fn)
+        if _stalled(f_hist):
             break
         f0 = fn
     s, c2 = z[:-1], float(z[-1])
@@ -410,7 +458,8 @@ def dimer_wave(
         Domain (D) and grid points. Default: the best (smallest residual) of
         :data:`SEARCH_GRIDS` (the cold start falls into a wrong basin on some grids).
     iterations : int
-        Levenberg-Marquardt iterations at most.
+        Levenberg-Marquardt iterations at most (the solve stops earlier at convergence or
+        stagnation; see the module docstring).
 
     Examples
     --------
