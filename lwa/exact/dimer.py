@@ -91,7 +91,11 @@ def _check_eps(eps) -> float:
     return min(e, 1.0 / e)
 
 
-def _operators(eps, length, n):
+@lru_cache(maxsize=4)
+def _grid_operators(length, n):
+    """The ratio-independent operators of a grid, read-only: ``x``, the spectral second
+    derivative ``D2``, the reflected shifts ``Tp R``, ``Tm R`` (``(R f)_j = f(-x_j)``) and
+    ``P = D2^T D2``."""
     h = length / n
     x = (np.arange(n) - n // 2) * h
     q = 2 * np.pi * np.fft.fftfreq(n, d=h)
@@ -103,10 +107,20 @@ def _operators(eps, length, n):
     D2 = spec(-(q**2))
     j = np.arange(n)
     refl = (n - j) % n  # (R f)_j = f(-x_j)
-    Tp = spec(np.exp(1j * q))
-    Tm = spec(np.exp(-1j * q))
+    TpR = spec(np.exp(1j * q))[refl]
+    TmR = spec(np.exp(-1j * q))[refl]
+    out = (x, D2, TpR, TmR, D2.T @ D2)
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
+def _operators(eps, length, n):
+    """``x``, ``D2`` and the advance-delay operator ``A = Tp R - (1 + 1/eps) + Tm R / eps``
+    of the grid (``x`` and ``D2`` read-only, shared by every ratio)."""
+    x, D2, TpR, TmR, _ = _grid_operators(length, n)
     mu = 1.0 / eps
-    A = Tp[refl] - (1.0 + mu) * eye + mu * Tm[refl]
+    A = TpR - (1.0 + mu) * np.eye(n) + mu * TmR
     return x, D2, A
 
 
@@ -285,7 +299,8 @@ def _normal_operators(eps, length, n):
     ``(P + P^T)/2, Q, Q^T, (R + R^T)/2`` (C-contiguous).
     """
     x, D2, A = _operators(eps, length, n)
-    P, Q, R = D2.T @ D2, D2.T @ A, A.T @ A
+    P = _grid_operators(length, n)[4]
+    Q, R = D2.T @ A, A.T @ A
     Ps, Rs = 0.5 * (P + P.T), 0.5 * (R + R.T)
     out = (x, D2, A, D2.T.copy(), A.T.copy(), Ps, Q, Q.T.copy(), Rs)
     for a in out:
