@@ -117,6 +117,17 @@ def command_wall(
     }
 
 
+def _has_dimer_cache(tree: str) -> bool:
+    """Whether the checkout ``tree`` keeps solved dimer waves in a disk cache (then its
+    command is timed warm too)."""
+    path = os.path.join(tree, "lwa", "exact", "dimer.py")
+    try:
+        with open(path) as fh:
+            return "def cache_key(" in fh.read()
+    except OSError:
+        return False
+
+
 # --- the worker split --------------------------------------------------------------------
 
 
@@ -265,6 +276,7 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
             theory_predictions(o, K, ("exact",))
         pred["exact (warm: from the disk cache)"] = time.perf_counter() - t0
         del os.environ["LWA_CACHE_DIR"]
+    solves = _exact_solves()
     t0 = time.perf_counter()
     for o in OMEGAS[:-1]:
         _old_dimer.dimer_wave(K, o)
@@ -296,9 +308,30 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
                 figs[name] = min(figs[name], time.perf_counter() - t0)
     return {
         "predictions_s": pred,
+        "exact_solves": solves,
         "tables_s": tables,
         "figures_s": figs["this tree"],
         "figures_baseline_s": None if old_pc is None else figs["baseline"],
+    }
+
+
+def _exact_solves() -> dict | None:
+    """The dimer solves behind the exact model's predictions for the sweep (read back from
+    the in-process cache the predictions filled): how many, and their Levenberg-Marquardt
+    iterations (``None`` where this tree's solver keeps no such record)."""
+    from lwa.exact import dimer
+    from lwa.models import exact as exact_model
+
+    if not hasattr(exact_model, "light_over_heavy"):
+        return None
+    eps = {exact_model.light_over_heavy((1.0, o)) for o in OMEGAS if o != 1.0}
+    waves = [dimer._dimer_wave(K, e, L, n, 80) for e in sorted(eps) for L, n in dimer.SEARCH_GRIDS]
+    its = [w.iterations for w in waves]
+    return {
+        "solver_version": dimer.SOLVER_VERSION,
+        "solves": len(waves),
+        "iterations": int(sum(its)),
+        "at_cap": int(sum(i == 80 for i in its)),
     }
 
 
@@ -348,8 +381,9 @@ def _md(res: dict) -> str:
     L.append(
         "Target (issue 12): <= 6 s on 2 cores. A run marked hung was killed after "
         f"{res['timeout_s']:.0f} s. Disk cache cold: every run starts from an empty "
-        "``LWA_CACHE_DIR`` (the baseline has no cache of dimer waves); warm: the solved "
-        "dimer waves of ``lwa.exact`` are read from the cache an earlier run filled. CPU: user "
+        "``LWA_CACHE_DIR``; warm: the solved "
+        "dimer waves of ``lwa.exact`` are read from the cache an earlier run filled (a "
+        "baseline that keeps no such cache is timed cold only). CPU: user "
         "+ system time of the command and its workers (less sensitive to the load than the "
         "wall time)."
     )
@@ -403,12 +437,23 @@ def _md(res: dict) -> str:
     for name, t in st["predictions_s"].items():
         L.append(f"| predictions of model {name}, 20 ratios, serial | {t:.2f} |")
     L.append(f"| tables (CSV, Markdown, JSON) | {st['tables_s']:.2f} |")
+    ex = st.get("exact_solves")
     if st.get("figures_baseline_s") is not None:
         L.append(
             "| figures (5 PNG, serial in the main process), baseline tree | "
             f"{st['figures_baseline_s']:.2f} |"
         )
     L.append(f"| figures (5 PNG, serial in the main process), this tree | {st['figures_s']:.2f} |")
+    if ex is not None:
+        L.append("")
+        L.append(
+            f"The exact model's cold predictions are {ex['solves']} dimer solves (19 mass "
+            "ratios below 1, both grids of ``lwa.exact.dimer.SEARCH_GRIDS``; the two "
+            f"labellings of a chain share them) with {ex['iterations']} Levenberg-Marquardt "
+            f"iterations, {ex['at_cap']} of them at the 80-step cap; solver "
+            f"``{ex['solver_version']}``, which stops where the sum of squares stagnates "
+            "(see ``lwa.exact.dimer``)."
+        )
     L += ["", "## Profile of the current measurement (12 runs, one process, by own time)", ""]
     L += ["```", res["profile"], "```", ""]
     return "\n".join(L)
@@ -449,7 +494,8 @@ def main(argv=None) -> dict:
     res["timeout_s"] = args.timeout
     for models in ("all", CHEAP_MODELS):
         for name, tree in trees:
-            for cache in ("cold", "warm") if (models == "all" and tree == ROOT) else ("cold",):
+            warm = models == "all" and (tree == ROOT or _has_dimer_cache(tree))
+            for cache in ("cold", "warm") if warm else ("cold",):
                 r = command_wall(tree, models, args.repeat, args.timeout, cache)
                 res["command"].append({"tree": name, "models": models, "cache": cache, **r})
                 print(name, models, cache, r, flush=True)
