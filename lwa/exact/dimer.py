@@ -33,13 +33,14 @@ localization condition ``s = 0`` on the outer 3 D of each side of the domain
 The solve stops at the first of: ``iterations`` steps (80 by default); a step that gains
 at most 1e-12 of the sum of squares of the residuals (or a damping that reached 1e10);
 **stagnation**, the sum of squares fell by at most :data:`STALL_TOLERANCE` (1e-6) of
-itself over the last :data:`STALL_ITERATIONS` (5) steps (:func:`_stalled`). Where a
+itself over the last :data:`STALL_ITERATIONS` (5) steps (``_stalled``). Where a
 localized wave exists the sum of squares falls to the round-off floor (~1e-17) and the
-stop moves the wave by <= 1e-12 relative; where none exists the best localized profile is the
-iterate at the stop, and ``residual``, ``tail_amplitude`` are those of that iterate
-(the stagnation stop moved them by <= 1.5e-3 relative against the 80-step cap, measured
-on 132 ratios for k = 3/2 and 2; no "wave / no wave" verdict changed; from
-``SOLVER_VERSION`` "dimer-lm-3" on).
+stop moves the wave by <= 1e-12 relative; where none exists the best localized profile
+is the iterate at the stop, and ``residual``, ``tail_amplitude`` are those of that
+iterate. Against the 80-step cap the stagnation stop moved them by <= 2e-3 relative on
+each grid (the 19 ratios of ``lwa compare --omega 0.05:1:20``, k = 3/2 and 2) and the
+best of the two grids by <= 1.5e-3 (132 ratios, k = 3/2 and 2); no "wave / no wave"
+verdict changed (``SOLVER_VERSION`` "dimer-lm-3" on; docs/exact.md).
 
 Each Levenberg-Marquardt step assembles ``J^T J`` (its lower triangle) from fixed grid
 products in one compiled O(n^2) pass and solves the damped normal equations by Cholesky
@@ -335,7 +336,7 @@ def _damped_solve(H, lam, g, work):
 
 #: Stagnation stop of the Levenberg-Marquardt solve: it stops once the sum of squares
 #: fell by at most ``STALL_TOLERANCE`` of itself over the last ``STALL_ITERATIONS``
-#: iterations (see :func:`_stalled`).
+#: iterations (``_stalled``).
 STALL_ITERATIONS = 5
 STALL_TOLERANCE = 1e-6
 
