@@ -3,9 +3,10 @@
 Every figure is measured in one run, against baselines measured in the same run:
 
 * **command**: wall time of ``lwa compare --k 3/2 --omega 0.05:1:20`` (figures written,
-  2 workers = the CPUs of the benchmark machine) in a fresh process, for this tree and
-  for a baseline tree (``--baseline-tree``: any checkout of lwa, e.g. a ``git worktree``
-  of an earlier commit; none by default), with every model and without the exact model
+  2 workers = the CPUs of the benchmark machine) in a fresh process, the runs of every
+  configuration interleaved, for this tree and for a baseline tree (``--baseline-tree``:
+  any checkout of lwa, e.g. a ``git worktree`` of an earlier commit; none by default),
+  with every model and without the exact model
   (``--model m1,m2,sum,twofield,pade``);
 * **worker split**: the 60 measurement runs of that sweep (20 omegas x kick velocities
   0.5, 1, 2; 250 beads) on a pool of 2 processes, each run timed in the worker: time in
@@ -59,62 +60,88 @@ CHEAP_MODELS = "m1,m2,sum,twofield,pade"
 # --- the CLI in a fresh process ----------------------------------------------------------
 
 
+def _command_run(tree: str, models: str, cache_dir: str, timeout: float):
+    """One run of the compare command from ``tree`` with disk cache ``cache_dir``: its
+    wall and CPU time (s), ``(None, None)`` if it was killed after ``timeout`` s (its
+    whole process group: the command and its workers)."""
+    import resource
+
+    with tempfile.TemporaryDirectory() as out:
+        env = dict(os.environ, PYTHONPATH=tree, LWA_CACHE_DIR=cache_dir)
+        env.pop("LWA_NO_CACHE", None)
+        cmd = [sys.executable, "-m", "lwa.cli", "compare", "--k", "3/2", "--omega"]
+        cmd += ["0.05:1:20", "--model", models, "-o", out, "--no-progress"]
+        t0 = time.perf_counter()
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        p = subprocess.Popen(
+            cmd,
+            env=env,
+            cwd=out,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            start_new_session=True,
+        )
+        try:
+            _, err = p.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+            return None, None
+        if p.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-2000:]}")
+        wall = time.perf_counter() - t0
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return wall, r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime
+
+
+def command_walls(configs, repeat: int, timeout: float = 240.0) -> list[dict]:
+    """Best and all wall times (s) of the compare command for each ``(tree, models,
+    cache)`` of ``configs``, the runs interleaved (run i of every configuration, then run
+    i + 1), so that a change of the machine's load falls on all of them alike.
+
+    ``cache="cold"``: every run gets an empty disk cache (``LWA_CACHE_DIR``, a fresh
+    temporary directory); ``"warm"``: one unmeasured run first fills a cache directory
+    that the measured runs then read (the solved dimer waves of ``lwa.exact``). A run
+    still going after ``timeout`` s is killed and counted as hung (``None`` in ``all_s``).
+    """
+    shared = {}
+    for c in configs:
+        if c[2] == "warm":
+            shared[c] = tempfile.TemporaryDirectory()
+            _command_run(c[0], c[1], shared[c].name, timeout)
+    runs = {c: [] for c in configs}
+    try:
+        for _ in range(repeat):
+            for c in configs:
+                if c in shared:
+                    runs[c].append(_command_run(c[0], c[1], shared[c].name, timeout))
+                else:
+                    with tempfile.TemporaryDirectory() as own:
+                        runs[c].append(_command_run(c[0], c[1], own, timeout))
+    finally:
+        for d in shared.values():
+            d.cleanup()
+    out = []
+    for c in configs:
+        times = [w for w, _ in runs[c]]
+        cpu = [u for _, u in runs[c] if u is not None]
+        done = [t for t in times if t is not None]
+        out.append(
+            {
+                "best_s": min(done) if done else None,
+                "all_s": times,
+                "hung": times.count(None),
+                "cpu_s": min(cpu) if cpu else None,
+            }
+        )
+    return out
+
+
 def command_wall(
     tree: str, models: str, repeat: int, timeout: float = 240.0, cache: str = "cold"
 ) -> dict:
-    """Best and all wall times (s) of the compare command run from ``tree``.
-
-    ``cache="cold"``: every run gets an empty disk cache (``LWA_CACHE_DIR``, a fresh
-    temporary directory); ``"warm"``: one unmeasured run fills a cache directory that the
-    measured runs then read (the solved dimer waves of ``lwa.exact``).
-    A run still going after ``timeout`` s is killed (its whole process group: the
-    command and its workers) and counted as hung (``None`` in ``all_s``).
-    """
-    import resource
-
-    times = []
-    cpu = []
-    shared = tempfile.TemporaryDirectory() if cache == "warm" else None
-    for i in range(repeat + (shared is not None)):
-        with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as own:
-            env = dict(
-                os.environ, PYTHONPATH=tree, LWA_CACHE_DIR=own if shared is None else shared.name
-            )
-            env.pop("LWA_NO_CACHE", None)
-            cmd = [sys.executable, "-m", "lwa.cli", "compare", "--k", "3/2", "--omega"]
-            cmd += ["0.05:1:20", "--model", models, "-o", out, "--no-progress"]
-            t0 = time.perf_counter()
-            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            p = subprocess.Popen(
-                cmd,
-                env=env,
-                cwd=out,
-                stdout=subprocess.DEVNULL,
-                stderr=subprocess.PIPE,
-                start_new_session=True,
-            )
-            try:
-                _, err = p.communicate(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.communicate()
-                times.append(None)
-                continue
-            if p.returncode != 0:
-                raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-2000:]}")
-            if shared is None or i > 0:  # the first warm run only fills the cache
-                times.append(time.perf_counter() - t0)
-                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-                cpu.append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
-    if shared is not None:
-        shared.cleanup()
-    done = [t for t in times if t is not None]
-    return {
-        "best_s": min(done) if done else None,
-        "all_s": times,
-        "hung": times.count(None),
-        "cpu_s": min(cpu) if cpu else None,
-    }
+    """:func:`command_walls` of the one configuration ``(tree, models, cache)``."""
+    return command_walls([(tree, models, cache)], repeat, timeout)[0]
 
 
 def _has_dimer_cache(tree: str) -> bool:
@@ -492,13 +519,16 @@ def main(argv=None) -> dict:
         trees.insert(0, (f"baseline @ {rev}", args.baseline_tree))
     res["command"] = []
     res["timeout_s"] = args.timeout
+    configs = []
     for models in ("all", CHEAP_MODELS):
         for name, tree in trees:
             warm = models == "all" and (tree == ROOT or _has_dimer_cache(tree))
             for cache in ("cold", "warm") if warm else ("cold",):
-                r = command_wall(tree, models, args.repeat, args.timeout, cache)
-                res["command"].append({"tree": name, "models": models, "cache": cache, **r})
-                print(name, models, cache, r, flush=True)
+                configs.append((name, tree, models, cache))
+    walls = command_walls([c[1:] for c in configs], args.repeat, args.timeout)
+    for (name, _, models, cache), r in zip(configs, walls):
+        res["command"].append({"tree": name, "models": models, "cache": cache, **r})
+        print(name, models, cache, r, flush=True)
     res["split"] = {w: worker_split(w) for w in ("old", "new")}
     res["agreement"] = agreement(
         res["split"]["old"]["measurements"], res["split"]["new"]["measurements"]
