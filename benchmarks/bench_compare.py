@@ -406,7 +406,8 @@ def _md(res: dict) -> str:
         )
     L.append("")
     L.append(
-        "Target (issue 12): <= 6 s on 2 cores. A run marked hung was killed after "
+        "Target (issue 12): <= 6 s on 2 cores. The runs of the rows are interleaved (run "
+        "1 of every row, then run 2, ...). A run marked hung was killed after "
         f"{res['timeout_s']:.0f} s. Disk cache cold: every run starts from an empty "
         "``LWA_CACHE_DIR``; warm: the solved "
         "dimer waves of ``lwa.exact`` are read from the cache an earlier run filled (a "
@@ -477,7 +478,7 @@ def _md(res: dict) -> str:
             f"The exact model's cold predictions are {ex['solves']} dimer solves (19 mass "
             "ratios below 1, both grids of ``lwa.exact.dimer.SEARCH_GRIDS``; the two "
             f"labellings of a chain share them) with {ex['iterations']} Levenberg-Marquardt "
-            f"iterations, {ex['at_cap']} of them at the 80-step cap; solver "
+            f"iterations in all; {ex['at_cap']} of the solves ran to the 80-step cap. Solver "
             f"``{ex['solver_version']}``, which stops where the sum of squares stagnates "
             "(see ``lwa.exact.dimer``)."
         )
