@@ -3,9 +3,10 @@
 Every figure is measured in one run, against baselines measured in the same run:
 
 * **command**: wall time of ``lwa compare --k 3/2 --omega 0.05:1:20`` (figures written,
-  2 workers = the CPUs of the benchmark machine) in a fresh process, for this tree and
-  for a baseline tree (``--baseline-tree``: any checkout of lwa, e.g. a ``git worktree``
-  of an earlier commit; none by default), with every model and without the exact model
+  2 workers = the CPUs of the benchmark machine) in a fresh process, the runs of every
+  configuration interleaved, for this tree and for a baseline tree (``--baseline-tree``:
+  any checkout of lwa, e.g. a ``git worktree`` of an earlier commit; none by default),
+  with every model and without the exact model
   (``--model m1,m2,sum,twofield,pade``);
 * **worker split**: the 60 measurement runs of that sweep (20 omegas x kick velocities
   0.5, 1, 2; 250 beads) on a pool of 2 processes, each run timed in the worker: time in
@@ -59,62 +60,99 @@ CHEAP_MODELS = "m1,m2,sum,twofield,pade"
 # --- the CLI in a fresh process ----------------------------------------------------------
 
 
+def _command_run(tree: str, models: str, cache_dir: str, timeout: float):
+    """One run of the compare command from ``tree`` with disk cache ``cache_dir``: its
+    wall and CPU time (s), ``(None, None)`` if it was killed after ``timeout`` s (its
+    whole process group: the command and its workers)."""
+    import resource
+
+    with tempfile.TemporaryDirectory() as out:
+        env = dict(os.environ, PYTHONPATH=tree, LWA_CACHE_DIR=cache_dir)
+        env.pop("LWA_NO_CACHE", None)
+        cmd = [sys.executable, "-m", "lwa.cli", "compare", "--k", "3/2", "--omega"]
+        cmd += ["0.05:1:20", "--model", models, "-o", out, "--no-progress"]
+        t0 = time.perf_counter()
+        r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        p = subprocess.Popen(
+            cmd,
+            env=env,
+            cwd=out,
+            stdout=subprocess.DEVNULL,
+            stderr=subprocess.PIPE,
+            start_new_session=True,
+        )
+        try:
+            _, err = p.communicate(timeout=timeout)
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.communicate()
+            return None, None
+        if p.returncode != 0:
+            raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-2000:]}")
+        wall = time.perf_counter() - t0
+        r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return wall, r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime
+
+
+def command_walls(configs, repeat: int, timeout: float = 240.0) -> list[dict]:
+    """Best and all wall times (s) of the compare command for each ``(tree, models,
+    cache)`` of ``configs``, the runs interleaved (run i of every configuration, then run
+    i + 1), so that a change of the machine's load falls on all of them alike.
+
+    ``cache="cold"``: every run gets an empty disk cache (``LWA_CACHE_DIR``, a fresh
+    temporary directory); ``"warm"``: one unmeasured run first fills a cache directory
+    that the measured runs then read (the solved dimer waves of ``lwa.exact``). A run
+    still going after ``timeout`` s is killed and counted as hung (``None`` in ``all_s``).
+    """
+    shared = {}
+    for c in configs:
+        if c[2] == "warm":
+            shared[c] = tempfile.TemporaryDirectory()
+            _command_run(c[0], c[1], shared[c].name, timeout)
+    runs = {c: [] for c in configs}
+    try:
+        for _ in range(repeat):
+            for c in configs:
+                if c in shared:
+                    runs[c].append(_command_run(c[0], c[1], shared[c].name, timeout))
+                else:
+                    with tempfile.TemporaryDirectory() as own:
+                        runs[c].append(_command_run(c[0], c[1], own, timeout))
+    finally:
+        for d in shared.values():
+            d.cleanup()
+    out = []
+    for c in configs:
+        times = [w for w, _ in runs[c]]
+        cpu = [u for _, u in runs[c] if u is not None]
+        done = [t for t in times if t is not None]
+        out.append(
+            {
+                "best_s": min(done) if done else None,
+                "all_s": times,
+                "hung": times.count(None),
+                "cpu_s": min(cpu) if cpu else None,
+            }
+        )
+    return out
+
+
 def command_wall(
     tree: str, models: str, repeat: int, timeout: float = 240.0, cache: str = "cold"
 ) -> dict:
-    """Best and all wall times (s) of the compare command run from ``tree``.
+    """:func:`command_walls` of the one configuration ``(tree, models, cache)``."""
+    return command_walls([(tree, models, cache)], repeat, timeout)[0]
 
-    ``cache="cold"``: every run gets an empty disk cache (``LWA_CACHE_DIR``, a fresh
-    temporary directory); ``"warm"``: one unmeasured run fills a cache directory that the
-    measured runs then read (the solved dimer waves of ``lwa.exact``).
-    A run still going after ``timeout`` s is killed (its whole process group: the
-    command and its workers) and counted as hung (``None`` in ``all_s``).
-    """
-    import resource
 
-    times = []
-    cpu = []
-    shared = tempfile.TemporaryDirectory() if cache == "warm" else None
-    for i in range(repeat + (shared is not None)):
-        with tempfile.TemporaryDirectory() as out, tempfile.TemporaryDirectory() as own:
-            env = dict(
-                os.environ, PYTHONPATH=tree, LWA_CACHE_DIR=own if shared is None else shared.name
-            )
-            env.pop("LWA_NO_CACHE", None)
-            cmd = [sys.executable, "-m", "lwa.cli", "compare", "--k", "3/2", "--omega"]
-            cmd += ["0.05:1:20", "--model", models, "-o", out, "--no-progress"]
-            t0 = time.perf_counter()
-            r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
-            p = subprocess.Popen(
-                cmd,
-                env=env,
-                cwd=out,
-                stdout=subprocess.DEVNULL,
-                stderr=subprocess.PIPE,
-                start_new_session=True,
-            )
-            try:
-                _, err = p.communicate(timeout=timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.communicate()
-                times.append(None)
-                continue
-            if p.returncode != 0:
-                raise RuntimeError(f"{' '.join(cmd)} failed: {err.decode()[-2000:]}")
-            if shared is None or i > 0:  # the first warm run only fills the cache
-                times.append(time.perf_counter() - t0)
-                r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
-                cpu.append(r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime)
-    if shared is not None:
-        shared.cleanup()
-    done = [t for t in times if t is not None]
-    return {
-        "best_s": min(done) if done else None,
-        "all_s": times,
-        "hung": times.count(None),
-        "cpu_s": min(cpu) if cpu else None,
-    }
+def _has_dimer_cache(tree: str) -> bool:
+    """Whether the checkout ``tree`` keeps solved dimer waves in a disk cache (then its
+    command is timed warm too)."""
+    path = os.path.join(tree, "lwa", "exact", "dimer.py")
+    try:
+        with open(path) as fh:
+            return "def cache_key(" in fh.read()
+    except OSError:
+        return False
 
 
 # --- the worker split --------------------------------------------------------------------
@@ -265,6 +303,7 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
             theory_predictions(o, K, ("exact",))
         pred["exact (warm: from the disk cache)"] = time.perf_counter() - t0
         del os.environ["LWA_CACHE_DIR"]
+    solves = _exact_solves()
     t0 = time.perf_counter()
     for o in OMEGAS[:-1]:
         _old_dimer.dimer_wave(K, o)
@@ -296,9 +335,30 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
                 figs[name] = min(figs[name], time.perf_counter() - t0)
     return {
         "predictions_s": pred,
+        "exact_solves": solves,
         "tables_s": tables,
         "figures_s": figs["this tree"],
         "figures_baseline_s": None if old_pc is None else figs["baseline"],
+    }
+
+
+def _exact_solves() -> dict | None:
+    """The dimer solves behind the exact model's predictions for the sweep (read back from
+    the in-process cache the predictions filled): how many, and their Levenberg-Marquardt
+    iterations (``None`` where this tree's solver keeps no such record)."""
+    from lwa.exact import dimer
+    from lwa.models import exact as exact_model
+
+    if not hasattr(exact_model, "light_over_heavy"):
+        return None
+    eps = {exact_model.light_over_heavy((1.0, o)) for o in OMEGAS if o != 1.0}
+    waves = [dimer._dimer_wave(K, e, L, n, 80) for e in sorted(eps) for L, n in dimer.SEARCH_GRIDS]
+    its = [w.iterations for w in waves]
+    return {
+        "solver_version": dimer.SOLVER_VERSION,
+        "solves": len(waves),
+        "iterations": int(sum(its)),
+        "at_cap": int(sum(i == 80 for i in its)),
     }
 
 
@@ -346,10 +406,12 @@ def _md(res: dict) -> str:
         )
     L.append("")
     L.append(
-        "Target (issue 12): <= 6 s on 2 cores. A run marked hung was killed after "
+        "Target (issue 12): <= 6 s on 2 cores. The runs of the rows are interleaved (run "
+        "1 of every row, then run 2, ...). A run marked hung was killed after "
         f"{res['timeout_s']:.0f} s. Disk cache cold: every run starts from an empty "
-        "``LWA_CACHE_DIR`` (the baseline has no cache of dimer waves); warm: the solved "
-        "dimer waves of ``lwa.exact`` are read from the cache an earlier run filled. CPU: user "
+        "``LWA_CACHE_DIR``; warm: the solved "
+        "dimer waves of ``lwa.exact`` are read from the cache an earlier run filled (a "
+        "baseline that keeps no such cache is timed cold only). CPU: user "
         "+ system time of the command and its workers (less sensitive to the load than the "
         "wall time)."
     )
@@ -403,12 +465,23 @@ def _md(res: dict) -> str:
     for name, t in st["predictions_s"].items():
         L.append(f"| predictions of model {name}, 20 ratios, serial | {t:.2f} |")
     L.append(f"| tables (CSV, Markdown, JSON) | {st['tables_s']:.2f} |")
+    ex = st.get("exact_solves")
     if st.get("figures_baseline_s") is not None:
         L.append(
             "| figures (5 PNG, serial in the main process), baseline tree | "
             f"{st['figures_baseline_s']:.2f} |"
         )
     L.append(f"| figures (5 PNG, serial in the main process), this tree | {st['figures_s']:.2f} |")
+    if ex is not None:
+        L.append("")
+        L.append(
+            f"The exact model's cold predictions are {ex['solves']} dimer solves (19 mass "
+            "ratios below 1, both grids of ``lwa.exact.dimer.SEARCH_GRIDS``; the two "
+            f"labellings of a chain share them) with {ex['iterations']} Levenberg-Marquardt "
+            f"iterations in all; {ex['at_cap']} of the solves ran to the 80-step cap. Solver "
+            f"``{ex['solver_version']}``, which stops where the sum of squares stagnates "
+            "(see ``lwa.exact.dimer``)."
+        )
     L += ["", "## Profile of the current measurement (12 runs, one process, by own time)", ""]
     L += ["```", res["profile"], "```", ""]
     return "\n".join(L)
@@ -447,12 +520,16 @@ def main(argv=None) -> dict:
         trees.insert(0, (f"baseline @ {rev}", args.baseline_tree))
     res["command"] = []
     res["timeout_s"] = args.timeout
+    configs = []
     for models in ("all", CHEAP_MODELS):
         for name, tree in trees:
-            for cache in ("cold", "warm") if (models == "all" and tree == ROOT) else ("cold",):
-                r = command_wall(tree, models, args.repeat, args.timeout, cache)
-                res["command"].append({"tree": name, "models": models, "cache": cache, **r})
-                print(name, models, cache, r, flush=True)
+            warm = models == "all" and (tree == ROOT or _has_dimer_cache(tree))
+            for cache in ("cold", "warm") if warm else ("cold",):
+                configs.append((name, tree, models, cache))
+    walls = command_walls([c[1:] for c in configs], args.repeat, args.timeout)
+    for (name, _, models, cache), r in zip(configs, walls):
+        res["command"].append({"tree": name, "models": models, "cache": cache, **r})
+        print(name, models, cache, r, flush=True)
     res["split"] = {w: worker_split(w) for w in ("old", "new")}
     res["agreement"] = agreement(
         res["split"]["old"]["measurements"], res["split"]["new"]["measurements"]

@@ -30,8 +30,20 @@ localization condition ``s = 0`` on the outer 3 D of each side of the domain
   over the peak strain: the plateau the best localized profile keeps in its tails
   (~1e-3 near eps_1; round-off for an exact wave).
 
-Each Levenberg-Marquardt step assembles ``J^T J`` from fixed grid products in one
-compiled O(n^2) pass and solves the damped normal equations by Cholesky
+The solve stops at the first of: ``iterations`` steps (80 by default); a step that gains
+at most 1e-12 of the sum of squares of the residuals (or a damping that reached 1e10);
+**stagnation**, the sum of squares fell by at most :data:`STALL_TOLERANCE` (1e-6) of
+itself over the last :data:`STALL_ITERATIONS` (5) steps (``_stalled``). Where a
+localized wave exists the sum of squares falls to the round-off floor (~1e-17) and the
+stop moves the wave by <= 1e-12 relative; where none exists the best localized profile
+is the iterate at the stop, and ``residual``, ``tail_amplitude`` are those of that
+iterate. Against the 80-step cap the stagnation stop moved them by <= 2e-3 relative on
+each grid (the 19 ratios of ``lwa compare --omega 0.05:1:20``, k = 3/2 and 2) and the
+best of the two grids by <= 1.5e-3 (132 ratios, k = 3/2 and 2); no "wave / no wave"
+verdict changed (``SOLVER_VERSION`` "dimer-lm-3" on; docs/exact.md).
+
+Each Levenberg-Marquardt step assembles ``J^T J`` (its lower triangle) from fixed grid
+products in one compiled O(n^2) pass and solves the damped normal equations by Cholesky
 (:func:`_normal_operators`, :func:`lwa.exact._kernels.assemble_normal`); the solved
 waves of a cold start are kept in a disk cache (:func:`cache_key`; the directory of
 :mod:`lwa.symbolic.cell_cache`, ``LWA_CACHE_DIR``, off with ``LWA_NO_CACHE=1``).
@@ -65,6 +77,8 @@ __all__ = [
     "Antiresonance",
     "cache_key",
     "SOLVER_VERSION",
+    "STALL_ITERATIONS",
+    "STALL_TOLERANCE",
 ]
 
 
@@ -78,7 +92,11 @@ def _check_eps(eps) -> float:
     return min(e, 1.0 / e)
 
 
-def _operators(eps, length, n):
+@lru_cache(maxsize=4)
+def _grid_operators(length, n):
+    """The ratio-independent operators of a grid, read-only: ``x``, the spectral second
+    derivative ``D2``, the reflected shifts ``Tp R``, ``Tm R`` (``(R f)_j = f(-x_j)``) and
+    ``P = D2^T D2``."""
     h = length / n
     x = (np.arange(n) - n // 2) * h
     q = 2 * np.pi * np.fft.fftfreq(n, d=h)
@@ -90,10 +108,20 @@ def _operators(eps, length, n):
     D2 = spec(-(q**2))
     j = np.arange(n)
     refl = (n - j) % n  # (R f)_j = f(-x_j)
-    Tp = spec(np.exp(1j * q))
-    Tm = spec(np.exp(-1j * q))
+    TpR = spec(np.exp(1j * q))[refl]
+    TmR = spec(np.exp(-1j * q))[refl]
+    out = (x, D2, TpR, TmR, D2.T @ D2)
+    for a in out:
+        a.setflags(write=False)
+    return out
+
+
+def _operators(eps, length, n):
+    """``x``, ``D2`` and the advance-delay operator ``A = Tp R - (1 + 1/eps) + Tm R / eps``
+    of the grid (``x`` and ``D2`` read-only, shared by every ratio)."""
+    x, D2, TpR, TmR, _ = _grid_operators(length, n)
     mu = 1.0 / eps
-    A = Tp[refl] - (1.0 + mu) * eye + mu * Tm[refl]
+    A = TpR - (1.0 + mu) * np.eye(n) + mu * TmR
     return x, D2, A
 
 
@@ -117,6 +145,8 @@ class DimerWave:
     amplitude_constant : float
         ``B / V_s^(2/(k-1))`` with ``V_s = c / sqrt(2k/(1 + eps))`` (tau of eq4).
     length, n, iterations : float, int, int
+        Domain (D), grid points, Levenberg-Marquardt iterations done (at most the cap;
+        fewer at convergence or stagnation, see :mod:`lwa.exact.dimer`).
     xi, strain : ndarray
         The profile ``s_a`` at ``c = 1`` (``s_b(xi) = s_a(-xi)``).
     """
@@ -180,7 +210,7 @@ def _peak_and_fwhm(x, y):
 
 #: Version of the dimer solver and of its disk-cache entries (part of :func:`cache_key`;
 #: bump on any change of what a solve returns).
-SOLVER_VERSION = "dimer-lm-2"
+SOLVER_VERSION = "dimer-lm-3"
 
 #: The scalar fields of a DimerWave (its JSON form and its disk-cache entries).
 _FIELDS = (
@@ -265,39 +295,78 @@ def _normal_operators(eps, length, n):
     With ``M = c^2 D2 - A diag(F'(s))`` (the Jacobian's block in the grid values),
     ``M^T M = c^4 P - c^2 (Q diag(F') + diag(F') Q^T) + diag(F') R diag(F')`` with
     ``P = D2^T D2``, ``Q = D2^T A``, ``R = A^T A`` fixed on the grid: each
-    Levenberg-Marquardt step assembles ``J^T J`` in O(n^2) instead of O(n^3).
+    Levenberg-Marquardt step assembles ``J^T J`` in O(n^2) instead of O(n^3). Returned:
+    ``x, D2, A, D2^T, A^T`` and, for :func:`lwa.exact._kernels.assemble_normal`,
+    ``(P + P^T)/2, Q, Q^T, (R + R^T)/2`` (C-contiguous).
     """
     x, D2, A = _operators(eps, length, n)
-    P, Q, R = D2.T @ D2, D2.T @ A, A.T @ A
-    out = (x, D2, A, D2.T.copy(), A.T.copy(), P, Q, R)
+    P = _grid_operators(length, n)[4]
+    Q, R = D2.T @ A, A.T @ A
+    Ps, Rs = 0.5 * (P + P.T), 0.5 * (R + R.T)
+    out = (x, D2, A, D2.T.copy(), A.T.copy(), Ps, Q, Q.T.copy(), Rs)
     for a in out:
         a.setflags(write=False)
     return out
 
 
-def _damped_solve(H, lam, g):
-    """``(H + lam diag(H)) d = -g`` (H symmetric positive semi-definite): Cholesky, LU
-    where the damped matrix is not numerically positive definite."""
-    from scipy.linalg import LinAlgError, cho_factor, cho_solve
+def _damped_solve(H, lam, g, work):
+    """``(H + lam diag(H)) d = -g`` for symmetric positive semi-definite ``H`` given by
+    its lower triangle (:func:`lwa.exact._kernels.assemble_normal`): Cholesky (LAPACK
+    ``potrf``/``potrs`` on the transposed, Fortran-ordered view, no copy), LU where the
+    damped matrix is not numerically positive definite. ``work``: scratch of H's shape.
+    """
+    from scipy.linalg import lapack
 
-    def damped():
-        Hd = H.copy()
-        i = np.arange(H.shape[0])
-        Hd[i, i] *= 1.0 + lam
-        return Hd
+    from ._kernels import mirror_lower
 
-    try:
-        c = cho_factor(damped(), overwrite_a=True, check_finite=False)
-        return cho_solve(c, -g, check_finite=False)
-    except LinAlgError:
-        return np.linalg.solve(damped(), -g)
+    np.copyto(work, H)
+    i = np.arange(H.shape[0])
+    work[i, i] *= 1.0 + lam
+    # work.T is Fortran-ordered; its upper triangle is the lower one of work
+    c, info = lapack.dpotrf(work.T, lower=0, overwrite_a=1, clean=0)
+    if info == 0:
+        d, info = lapack.dpotrs(c, -g, lower=0)
+        if info == 0:
+            return d
+    np.copyto(work, H)
+    mirror_lower(work)
+    work[i, i] *= 1.0 + lam
+    return np.linalg.solve(work, -g)
 
 
-def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
+#: Stagnation stop of the Levenberg-Marquardt solve: it stops once the sum of squares
+#: fell by at most ``STALL_TOLERANCE`` of itself over the last ``STALL_ITERATIONS``
+#: iterations (``_stalled``).
+STALL_ITERATIONS = 5
+STALL_TOLERANCE = 1e-6
+
+
+def _stalled(f_hist) -> bool:
+    """True when the sum of squares stagnates: ``f[-1 - m] - f[-1] <= tol * f[-1]`` with
+    ``m = STALL_ITERATIONS``, ``tol = STALL_TOLERANCE`` (``f_hist``: the sum of squares at
+    the start and after each iteration; False while there are fewer than ``m`` steps).
+
+    Examples
+    --------
+    >>> _stalled([1.0, 0.5, 0.4, 0.3, 0.2, 0.1])
+    False
+    >>> _stalled([1.0, 0.3, 0.3 - 1e-8, 0.3 - 2e-8, 0.3 - 3e-8, 0.3 - 4e-8, 0.3 - 5e-8])
+    True
+    """
+    m = STALL_ITERATIONS
+    return len(f_hist) > m and f_hist[-1 - m] - f_hist[-1] <= STALL_TOLERANCE * f_hist[-1]
+
+
+def _dimer_wave_inner(k, eps, length, n, iterations, guess=None, trace=None):
+    """One Levenberg-Marquardt solve from ``guess`` (default: the scaled monomer wave).
+
+    ``trace``: a list, if given, receives the sum of squares at the start and after each
+    iteration (the sequence :func:`_stalled` tests).
+    """
     from ._kernels import assemble_normal
     from .monomer import monomer_wave
 
-    x, D2, A, D2T, AT, P, Q, R = _normal_operators(eps, length, n)
+    x, D2, A, D2T, AT, Ps, Q, QT, Rs = _normal_operators(eps, length, n)
     edge = (np.abs(x) > 0.5 * length - 3.0).astype(float)
     if guess is None:  # the monomer wave at the speed of the mean mass
         s0 = monomer_wave(k, convergence=False).profile(x) * ((1 + eps) / 2) ** (1 / (k - 1))
@@ -308,45 +377,58 @@ def _dimer_wave_inner(k, eps, length, n, iterations, guess=None):
     u = s0 / sq
 
     def fun(z):
+        # the residuals (rows: equation, edge, norm) and D2 s (reused by normal)
         s, c2 = z[:-1], z[-1]
         G = np.maximum(s, 0.0) ** k
-        return np.concatenate([c2 * (D2 @ s) - A @ G, edge * s, [(s0 @ s - nrm) / sq]])
+        b = D2 @ s
+        E = np.empty(2 * n + 1)
+        E[:n] = c2 * b - A @ G
+        E[n : 2 * n] = edge * s
+        E[2 * n] = (s0 @ s - nrm) / sq
+        return E, b
 
-    def normal(z, E):
-        # J^T J and J^T E of the least-squares system fun (rows: equation, edge, norm)
+    H = np.empty((n + 1, n + 1))
+    work = np.empty((n + 1, n + 1))
+
+    def normal(z, E, b):
+        # J^T J (lower triangle, into H) and J^T E of the least-squares system fun
         s, c2 = z[:-1], z[-1]
         dG = k * np.maximum(s, 0.0) ** (k - 1)
-        b = D2 @ s
         Mb = c2 * (D2T @ b) - dG * (AT @ b)
-        H = assemble_normal(P, Q, R, u, edge, dG, float(c2), Mb, float(b @ b))
+        assemble_normal(Ps, Q, QT, Rs, u, edge, dG, float(c2), Mb, float(b @ b), H)
         E1 = E[:n]
         g = np.empty(n + 1)
         g[:n] = c2 * (D2T @ E1) - dG * (AT @ E1) + edge * E[n : 2 * n] + u * E[2 * n]
         g[n] = b @ E1
-        return H, g
+        return g
 
     z = np.append(s0, 1.0)
-    E = fun(z)
+    E, b = fun(z)
     f0 = float(E @ E)
+    f_hist = [] if trace is None else trace  # the sum of squares: start, each iteration
+    f_hist.append(f0)
     lam = 1e-4
     it = 0
     for it in range(1, iterations + 1):  # noqa: B007
-        H, g = normal(z, E)
+        g = normal(z, E, b)
         fn = f0
         while lam < 1e10:
-            d = _damped_solve(H, lam, g)
-            En = fun(z + d)
+            d = _damped_solve(H, lam, g, work)
+            En, bn = fun(z + d)
             fn = float(En @ En)
             if fn < f0:
-                z, E = z + d, En
+                z, E, b = z + d, En, bn
                 lam = max(lam / 5, 1e-14)
                 break
             lam *= 5
         if f0 - fn <= 1e-12 * f0 or lam >= 1e10:
             break
+        f_hist.append(fn)
+        if _stalled(f_hist):
+            break
         f0 = fn
     s, c2 = z[:-1], float(z[-1])
-    lhs = c2 * (D2 @ s)
+    lhs = c2 * b
     res = float(np.max(np.abs(E[:n])) / np.max(np.abs(lhs)))
     s1 = s / c2 ** (1 / (k - 1))
     B, _, fw_s = _peak_and_fwhm(x, s1)
@@ -392,7 +474,8 @@ def dimer_wave(
         Domain (D) and grid points. Default: the best (smallest residual) of
         :data:`SEARCH_GRIDS` (the cold start falls into a wrong basin on some grids).
     iterations : int
-        Levenberg-Marquardt iterations at most.
+        Levenberg-Marquardt iterations at most (the solve stops earlier at convergence or
+        stagnation; see the module docstring).
 
     Examples
     --------
