@@ -455,3 +455,28 @@ def test_n1_n2_cells_reduce_to_the_monomer_and_label_by_weight():
     assert labelled_cell(0.5, 1.5, "light", "2:1").masses == (0.5, 1.0, 1.0)
     with pytest.raises(ValueError, match="cell='2:1:1'"):
         measure_pulse(0.5, 1.5, cell="2:1:1")
+
+
+@pytest.mark.parametrize("k", [1.5, 2.0, 2.5, 1.3])
+@pytest.mark.parametrize("noise", [0.0, 0.02])
+def test_compiled_arch_fit_equals_the_numpy_one(k, noise):
+    """The compiled Levenberg-Marquardt arch fit against the numpy one it replaced
+    (tests/_lm_numpy.py, kept verbatim): same parameters to the order of the sums
+    (sequential against numpy's pairwise), same residuals; k = 1.3 takes the non-integer
+    power path."""
+    import _lm_numpy
+
+    from lwa.compare.pulse import _levenberg_marquardt
+
+    rng = np.random.default_rng(int(10 * k) + int(100 * noise))
+    power = 2.0 / (k - 1.0)
+    xi = np.sort(rng.uniform(-6, 6, 4000))
+    y = 0.8 * np.clip(np.cos(0.45 * (xi - 0.2)), 0, None) ** power
+    y = y + noise * rng.standard_normal(xi.size) * (y > 0)
+    p0 = np.array([0.7, 0.5, 0.0])
+    p_new, r_new = _levenberg_marquardt(xi, y, power, p0)
+    p_old, r_old = _lm_numpy.levenberg_marquardt_numpy(xi, y, power, p0)
+    np.testing.assert_allclose(p_new, p_old, rtol=1e-10, atol=1e-12)
+    np.testing.assert_allclose(r_new, r_old, rtol=0, atol=1e-10 * np.max(np.abs(y)))
+    if noise == 0:
+        np.testing.assert_allclose(p_new, [0.8, 0.45, 0.2], rtol=1e-9)

@@ -7,10 +7,18 @@ difference, one for the clip and one more for a column-wise argmax).
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numba import njit
 
-__all__ = ["overlaps_and_peaks", "profile_samples", "profile_bins", "bin_sums"]
+__all__ = [
+    "overlaps_and_peaks",
+    "profile_samples",
+    "profile_bins",
+    "bin_sums",
+    "levenberg_marquardt_arch",
+]
 
 
 @njit(cache=True)
@@ -123,3 +131,148 @@ def profile_bins(xi, edges, width):  # pragma: no cover
             j += 1
         out[n] = min(max(j, 0), nb - 1)
     return out
+
+
+@njit(cache=True)
+def _arch_eval(xi, y, q, power, c, cp1, r):  # pragma: no cover - compiled
+    """``c = cos(beta (xi - xi0))`` on the arch (0 outside), ``cp1 = c**(power - 1)``, the
+    residuals ``r = B c**power - y`` at ``q = (B, beta, xi0)``, written into ``c, cp1, r``;
+    returns the cost ``sum(r**2)``."""
+    e = power - 1.0
+    whole = e == int(e) and 0 <= e <= 8
+    ne = int(e)
+    half = 0.5 * np.pi
+    cost = 0.0
+    for i in range(xi.size):
+        ph = q[1] * (xi[i] - q[2])
+        cc = math.cos(ph) if abs(ph) <= half else 0.0
+        if cc < 0.0:
+            cc = 0.0
+        if whole:
+            cq = 1.0
+            for _ in range(ne):
+                cq *= cc
+        else:
+            cq = cc**e if cc > 0.0 else 0.0
+        c[i] = cc
+        cp1[i] = cq
+        ri = q[0] * (cc * cq) - y[i]
+        r[i] = ri
+        cost += ri * ri
+    return cost
+
+
+@njit(cache=True)
+def _solve3(M, b):  # pragma: no cover - compiled
+    """``M x = b`` for a 3x3 system by Gaussian elimination with partial pivoting; NaN
+    where M is singular."""
+    a = M.copy()
+    x = b.copy()
+    for col in range(3):
+        piv = col
+        for row in range(col + 1, 3):
+            if abs(a[row, col]) > abs(a[piv, col]):
+                piv = row
+        if a[piv, col] == 0.0 or not np.isfinite(a[piv, col]):
+            return np.full(3, np.nan)
+        if piv != col:
+            for j in range(3):
+                a[col, j], a[piv, j] = a[piv, j], a[col, j]
+            x[col], x[piv] = x[piv], x[col]
+        for row in range(col + 1, 3):
+            f = a[row, col] / a[col, col]
+            for j in range(col, 3):
+                a[row, j] -= f * a[col, j]
+            x[row] -= f * x[col]
+    for row in range(2, -1, -1):
+        s = x[row]
+        for j in range(row + 1, 3):
+            s -= a[row, j] * x[j]
+        x[row] = s / a[row, row]
+    return x
+
+
+@njit(cache=True)
+def levenberg_marquardt_arch(xi, y, power, p0, xtol, ftol, max_iter):  # pragma: no cover
+    """Least squares of ``B c**power - y``, ``c = cos(beta (xi - xi0))`` on the arch, over
+    ``p = (B, beta, xi0)``: Levenberg-Marquardt with the analytic Jacobian and Marquardt's
+    scaling, MINPACK's stopping tests (see :func:`lwa.compare.pulse._levenberg_marquardt`).
+    One pass over the samples per Jacobian and one per trial step, no temporaries.
+
+    Returns the parameters and the residuals.
+    """
+    n = xi.size
+    c = np.empty(n)
+    cp1 = np.empty(n)
+    r = np.empty(n)
+    tc = np.empty(n)
+    tcp1 = np.empty(n)
+    tr = np.empty(n)
+    p = p0.copy()
+    cost = _arch_eval(xi, y, p, power, c, cp1, r)
+    lam = 1e-3
+    A = np.empty((3, 3))
+    g = np.empty(3)
+    for _ in range(max_iter):
+        s00 = s01 = s02 = s11 = s12 = s22 = 0.0
+        g0 = g1 = g2 = 0.0
+        for i in range(n):
+            dx = xi[i] - p[2]
+            ph = p[1] * dx
+            cc = c[i]
+            sin = math.copysign(math.sqrt(max(1.0 - cc * cc, 0.0)), ph)
+            dph = -p[0] * power * cp1[i] * sin
+            a0 = cc * cp1[i]
+            a1 = dph * dx
+            a2 = -dph * p[1]
+            s00 += a0 * a0
+            s01 += a0 * a1
+            s02 += a0 * a2
+            s11 += a1 * a1
+            s12 += a1 * a2
+            s22 += a2 * a2
+            g0 += a0 * r[i]
+            g1 += a1 * r[i]
+            g2 += a2 * r[i]
+        A[0, 0], A[0, 1], A[0, 2] = s00, s01, s02
+        A[1, 0], A[1, 1], A[1, 2] = s01, s11, s12
+        A[2, 0], A[2, 1], A[2, 2] = s02, s12, s22
+        g[0], g[1], g[2] = g0, g1, g2
+        diag = np.empty(3)
+        for i in range(3):
+            diag[i] = max(A[i, i], 1e-300)
+        done = False
+        while True:
+            M = A.copy()
+            for i in range(3):
+                M[i, i] += lam * diag[i]
+            step = _solve3(M, -g)
+            q = p + step
+            finite = np.all(np.isfinite(step))
+            cost_new = _arch_eval(xi, y, q, power, tc, tcp1, tr) if finite else np.inf
+            if cost_new <= cost:
+                small = True
+                for i in range(3):
+                    if abs(step[i]) > xtol * (abs(p[i]) + xtol):
+                        small = False
+                sAs = 0.0
+                sDs = 0.0
+                for i in range(3):
+                    sDs += step[i] * diag[i] * step[i]
+                    for j in range(3):
+                        sAs += step[i] * A[i, j] * step[j]
+                pred = (sAs + 2.0 * lam * sDs) / cost
+                act = 1.0 - cost_new / cost if cost > 0 else 0.0
+                done = small or (act <= ftol and pred <= ftol) or cost_new == 0.0
+                p, cost = q, cost_new
+                c, tc = tc, c
+                cp1, tcp1 = tcp1, cp1
+                r, tr = tr, r
+                lam = max(lam / 10.0, 1e-12)
+                break
+            lam *= 10.0
+            if lam > 1e16:
+                return p, r
+        if done:
+            return p, r
+    return p, r
