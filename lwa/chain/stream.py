@@ -64,7 +64,7 @@ import math
 import numpy as np
 from numba import njit
 
-from .kernels import advance
+from .kernels import run_block_columns
 
 __all__ = [
     "CANDIDATES",
@@ -411,41 +411,11 @@ def run_block_stream(
     """:func:`lwa.chain.kernels.run_block_columns` (same arguments first, same trajectory
     and record) with :func:`observe_sample` on the whole chain (``uo, vo``, of which
     ``u, v`` may be the leading part: the local start-up) after every sample."""
-    n1 = u.size
-    rec_v = out_v.shape[0] > 0
     for s in range(n_samples):
-        e = advance(
-            u,
-            v,
-            a,
-            m,
-            A,
-            inv_m,
-            fext,
-            k,
-            kind,
-            dt,
-            kicks,
-            drifts,
-            every,
-            sgn,
-            pending,
-            plist,
-            state,
-            refine,
-            wmin,
-            look,
-            tail,
-            margin,
-        )
-        r = i0 + s
-        for q in range(cols.size):
-            p = cols[q]
-            if p < n1:
-                out_u[r, q] = u[p]
-                if rec_v:
-                    out_v[r, q] = v[p]
-        out_E[r] = e
+        run_block_columns(
+            u, v, a, m, A, inv_m, fext, k, kind, dt, kicks, drifts, 1, every, cols, out_u,
+            out_v, out_E, i0 + s, sgn, pending, plist, state, refine, wmin, look, tail, margin,
+        )  # fmt: skip
         observe_sample(
             uo, vo, masses, Ao, fexto, k, kind, W, sw, frac, fs, is_, zr, snap, meta, big
         )

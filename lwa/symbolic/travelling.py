@@ -391,13 +391,7 @@ def _reduce_generic(k) -> TravellingWave:
     if rest:  # pragma: no cover
         raise RuntimeError("the z'^3 coefficient is not p times a quadratic in p")
     quad = quad_r.as_expr()
-    disc = sp.discriminant(quad, _p)
-    if sp.degree(quad, _p) != 2 or disc == 0:  # pragma: no cover
-        raise RuntimeError(f"expected two distinct roots for p of {quad}")
-    lead = sp.Poly(quad, _p).LC()
-    mid = -sp.Poly(quad, _p).coeff_monomial(_p)
-    p1 = (mid + sp.sqrt(disc)) / (2 * lead)
-    p2 = (mid - sp.sqrt(disc)) / (2 * lead)
+    p1, p2 = _p_roots(quad)
     # Step 3: the integrating factor z^a makes z^a (c_3 z^(kp-1) z''' + c_12 z^(kp-2) z' z'')
     # the derivative of c_3 z^(kp-1+a) z'' iff c_3 (kp - 1 + a) = c_12. Integrating once
     # (constants zero),  V^2 p z^(p+a)/(p+a) = c_1 z^(kp+a)/(kp+a) + c_3 z^(kp-1+a) z'',
@@ -437,9 +431,31 @@ def _reduce_generic(k) -> TravellingWave:
     Bk1_val = _root_value(
         2 * mu_num_r * sigma_den_r, mu_den_r * (2 - one_minus_eta_r) * c_1, quad_r, pr
     )
+    B_over = _factor_cancel(Bk1_val / _Vs**2) ** (1 / (k - 1))
+    return _wave(
+        k, (G, H, I), (p1, p2, a, mu, eta, sigma, s), beta_sq, Bk1_val, B_over, beta_p, B_p
+    )
+
+
+def _p_roots(quad):
+    """The two roots ``(mid +- sqrt(disc)) / (2 lead)`` of the quadratic ``quad`` in p
+    (both routes print them in this form)."""
+    disc = sp.discriminant(quad, _p)
+    if sp.degree(quad, _p) != 2 or disc == 0:  # pragma: no cover
+        raise RuntimeError(f"expected two distinct roots for p of {quad}")
+    lead = sp.Poly(quad, _p).LC()
+    mid = -sp.Poly(quad, _p).coeff_monomial(_p)
+    return (mid + sp.sqrt(disc)) / (2 * lead), (mid - sp.sqrt(disc)) / (2 * lead)
+
+
+def _wave(k, GHI, params, beta_sq, Bk1_val, B_over, beta_p, B_p) -> TravellingWave:
+    """The :class:`TravellingWave` of both routes from their reduced values: beta from
+    beta^2, B from B^(k-1), the conditions (G + H + I and the denominator of
+    B^(k-1) / V_s^2, with the sign of its numerator when that is a number)."""
+    G, H, I = GHI
+    p1, p2, a, mu, eta, sigma, s = params
     beta = sp.sqrt(beta_sq).subs(sp.Abs(k - 1), k - 1)  # k > 1
     B = sp.powsimp(Bk1_val ** (1 / (k - 1)), force=True)
-    B_over = _factor_cancel(Bk1_val / _Vs**2) ** (1 / (k - 1))
     cond_beta = sp.factor(G + H + I)
     num, den = sp.fraction(sp.together(Bk1_val / _Vs**2))
     cond_B = sp.factor(sp.expand(den * sp.sign(num) if num.is_number else den))
@@ -549,13 +565,7 @@ def _reduce_generic_reference(k) -> TravellingWave:
     c_3 = sp.factor(poly1.coeff_monomial(z3))
     c_1 = sp.factor(poly1.coeff_monomial(z1))
     quad = sp.expand(sp.cancel(c_cube / _p))
-    disc = sp.discriminant(quad, _p)
-    if sp.degree(quad, _p) != 2 or disc == 0:  # pragma: no cover
-        raise RuntimeError(f"expected two distinct roots for p of {quad}")
-    lead = sp.Poly(quad, _p).LC()
-    mid = -sp.Poly(quad, _p).coeff_monomial(_p)
-    p1 = (mid + sp.sqrt(disc)) / (2 * lead)
-    p2 = (mid - sp.sqrt(disc)) / (2 * lead)
+    p1, p2 = _p_roots(quad)
     # Step 3: integrating factor z^a: z^a (c_3 z^(kp-1) z''' + c_12 z^(kp-2) z' z'') is
     # d/dxi [c_3 z^(kp-1+a) z''] iff c_3 (kp - 1 + a) = c_12
     a_sym = sp.Symbol("a")
@@ -610,31 +620,9 @@ def _reduce_generic_reference(k) -> TravellingWave:
     Bk1_val, obstruction_B = _reduce_mod(Bk1, quad)
     if obstruction_beta != 0 or obstruction_B != 0:  # pragma: no cover
         raise RuntimeError("beta or B depends on the root p")
-    beta = sp.sqrt(beta_sq).subs(sp.Abs(k - 1), k - 1)  # k > 1
-    B = sp.powsimp(Bk1_val ** (1 / (k - 1)), force=True)
     B_over = sp.simplify(Bk1_val / _Vs**2) ** (1 / (k - 1))
-    cond_beta = sp.factor(G + H + I)
-    num, den = sp.fraction(sp.together(Bk1_val / _Vs**2))
-    cond_B = sp.factor(sp.expand(den * sp.sign(num) if num.is_number else den))
-    return TravellingWave(
-        k=k,
-        G=G,
-        H=H,
-        I=I,
-        p1=p1,
-        p2=p2,
-        a=a,
-        mu=mu,
-        eta=eta,
-        sigma=sigma,
-        s=s,
-        beta=sp.factor(beta),
-        B=B,
-        B_over_Vs=B_over,
-        beta_of_p=beta_p,
-        B_of_p=B_p,
-        condition_beta=cond_beta,
-        condition_B=cond_B,
+    return _wave(
+        k, (G, H, I), (p1, p2, a, mu, eta, sigma, s), beta_sq, Bk1_val, B_over, beta_p, B_p
     )
 
 
