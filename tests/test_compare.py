@@ -480,3 +480,33 @@ def test_compiled_arch_fit_equals_the_numpy_one(k, noise):
     np.testing.assert_allclose(r_new, r_old, rtol=0, atol=1e-10 * np.max(np.abs(y)))
     if noise == 0:
         np.testing.assert_allclose(p_new, [0.8, 0.45, 0.2], rtol=1e-9)
+
+
+def test_while_running_is_called_once_after_every_submit():
+    """``sweep(while_running=...)`` runs once, after the last task is submitted (a pool
+    has started its workers by then), or before the runs when serial; results as without."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    class Counting(ThreadPoolExecutor):
+        submitted = 0
+
+        def submit(self, fn, /, *args, **kwargs):
+            Counting.submitted += 1
+            return super().submit(fn, *args, **kwargs)
+
+    seen = []
+    kw = dict(velocities=(1.0,), beads=BEADS, models=["m1"], progress=False)
+    with Counting(max_workers=2) as ex:
+        s = sweep(
+            [0.3, 1.0],
+            1.5,
+            executor=ex,
+            while_running=lambda: seen.append(Counting.submitted),
+            **kw,
+        )
+    assert seen == [4]  # 2 predictions and 2 runs
+    serial = []
+    t = sweep([0.3, 1.0], 1.5, workers=1, while_running=lambda: serial.append(1), **kw)
+    assert serial == [1]
+    for a, b in zip(s.comparisons, t.comparisons, strict=True):
+        assert a.fwhm_strain == b.fwhm_strain and a.amplitude_constant == b.amplitude_constant

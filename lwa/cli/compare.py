@@ -252,6 +252,10 @@ def run(args) -> int:
         event_refinement=args.event_refinement,
         progress=False if args.no_progress else None,
     )
+    if not args.no_figures:  # matplotlib is imported while the workers run
+        from ..plots.compare import prepare
+
+        kwargs["while_running"] = prepare
     if args.scheduler is None:
         sw = compare.sweep(omegas, k, workers=args.workers, **kwargs)
     else:  # a dask cluster (imports lwa.distributed only here)

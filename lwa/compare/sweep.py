@@ -93,6 +93,7 @@ def sweep(
     progress: bool | None = None,
     closures=None,
     cell=None,
+    while_running=None,
 ) -> Sweep:
     """Compare theory and simulation over mass ratios, runs in parallel.
 
@@ -125,6 +126,10 @@ def sweep(
         tqdm bar over the runs (default: on if stderr is a terminal).
     cell : str or (int, int), optional
         ``"N1:N2"``: N1 beads of mass 1 and N2 of mass omega per cell (default 1:1).
+    while_running : callable, optional
+        Called once, without arguments, in this process after every task is submitted,
+        while the workers run them (e.g. the imports the figures will need:
+        :func:`lwa.plots.compare.prepare`); with ``workers=1``, before the runs.
 
     Returns
     -------
@@ -162,6 +167,8 @@ def sweep(
     own = None
     try:
         if executor is None and n_workers == 1:
+            if while_running is not None:
+                while_running()
             predictions = [_predict_task(*a) for a in pred_tasks]
             for i, a in enumerate(tasks):
                 results[i] = _run_task(*a)
@@ -175,6 +182,10 @@ def sweep(
                 ex = executor
             pred_futs = [ex.submit(_predict_task, *a) for a in pred_tasks]
             futs = [ex.submit(_run_task, *a) for a in tasks]
+            if while_running is not None:
+                # the workers exist (a fork-context pool starts them all at its first
+                # submit), so nothing this does is inherited half-done by a child
+                while_running()
             index = {id(f): i for i, f in enumerate(futs)}
             from concurrent.futures import Future, as_completed
 

@@ -42,6 +42,7 @@ __all__ = [
     "plot_profile",
     "model_colour",
     "save_all",
+    "prepare",
     "draw",
     "FIGURES",
     "LAYOUTS",
@@ -429,6 +430,19 @@ def draw(sw, name: str):
     left, right, bottom, top, wspace = LAYOUTS[name]
     ax.figure.subplots_adjust(left=left, right=right, bottom=bottom, top=top, wspace=wspace)
     return ax
+
+
+def prepare() -> None:
+    """Import what :func:`save_all` needs (matplotlib with the Agg backend, pyplot, the
+    font list), so that a caller can do it while it waits for the results
+    (``lwa compare`` passes it to :func:`lwa.compare.sweep` as ``while_running``)."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot  # noqa: F401
+    from matplotlib import font_manager
+
+    font_manager.findfont(font_manager.FontProperties())
 
 
 def save_all(sw, outdir, dpi: int = 130, names=None) -> dict:
