@@ -483,8 +483,9 @@ def test_compiled_arch_fit_equals_the_numpy_one(k, noise):
 
 
 def test_while_running_is_called_once_after_every_submit():
-    """``sweep(while_running=...)`` runs once, after the last task is submitted (a pool
-    has started its workers by then), or before the runs when serial; results as without."""
+    """``sweep(while_running=...)`` runs once with the sweep's plan, after the last task is
+    submitted (a pool has started its workers by then), or before the runs when serial;
+    results as without."""
     from concurrent.futures import ThreadPoolExecutor
 
     class Counting(ThreadPoolExecutor):
@@ -501,12 +502,14 @@ def test_while_running_is_called_once_after_every_submit():
             [0.3, 1.0],
             1.5,
             executor=ex,
-            while_running=lambda: seen.append(Counting.submitted),
+            while_running=lambda plan: seen.append((Counting.submitted, plan)),
             **kw,
         )
-    assert seen == [4]  # 2 predictions and 2 runs
+    assert [n for n, _ in seen] == [4]  # 2 predictions and 2 runs
+    plan = seen[0][1]
+    assert plan.omegas.tolist() == [0.3, 1.0] and plan.k == 1.5 and plan.models == ("m1",)
     serial = []
-    t = sweep([0.3, 1.0], 1.5, workers=1, while_running=lambda: serial.append(1), **kw)
+    t = sweep([0.3, 1.0], 1.5, workers=1, while_running=lambda plan: serial.append(1), **kw)
     assert serial == [1]
     for a, b in zip(s.comparisons, t.comparisons, strict=True):
         assert a.fwhm_strain == b.fwhm_strain and a.amplitude_constant == b.amplitude_constant

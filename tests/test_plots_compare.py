@@ -103,3 +103,23 @@ def test_drawn_data_unchanged_by_the_layout(sw):
     for a, b in zip(lines, ref):
         np.testing.assert_array_equal(a.get_ydata(), b.get_ydata())
     plt.close("all")
+
+
+def test_prepare_computes_the_curves_the_figures_draw(sw):
+    """``prepare(plan)`` before the sweep exists computes the very curves that
+    :func:`theory_curves` of the finished sweep returns (they are then read back)."""
+    from lwa.compare.results import SweepPlan
+    from lwa.plots import compare as pc
+
+    pc._predicted.cache_clear()
+    fresh = {q: pc.theory_curves(sw, q)[1] for q in ("fwhm_strain", "amplitude_constant")}
+    pc._predicted.cache_clear()
+    pc.prepare(SweepPlan(sw.omegas.copy(), sw.k, sw.models))
+    info = pc._predicted.cache_info()
+    assert info.currsize > 0
+    for q, curves in fresh.items():
+        _, again = pc.theory_curves(sw, q)
+        assert set(again) == {(lab, m) for lab in sw.labellings for m in sw.models}
+        for key in curves:
+            np.testing.assert_array_equal(again[key], curves[key])
+    assert pc._predicted.cache_info().misses == info.misses  # all read from prepare's

@@ -252,7 +252,7 @@ def run(args) -> int:
         event_refinement=args.event_refinement,
         progress=False if args.no_progress else None,
     )
-    if not args.no_figures:  # matplotlib is imported while the workers run
+    if not args.no_figures:  # matplotlib and the theory curves while the workers run
         from ..plots.compare import prepare
 
         kwargs["while_running"] = prepare

@@ -104,7 +104,7 @@ from .pulse import (
     fit_arch,
     measure_pulse,
 )
-from .results import Comparison, Sweep, symmetry_table
+from .results import Comparison, Sweep, SweepPlan, symmetry_table
 from .sweep import compare_point, sweep
 
 __all__ = [
@@ -117,6 +117,7 @@ __all__ = [
     "TheoryPoint",
     "Comparison",
     "Sweep",
+    "SweepPlan",
     "measure_pulse",
     "fit_arch",
     "labelled_cell",

@@ -14,7 +14,7 @@ from .. import theory
 from .predictions import LABELLINGS
 from .pulse import jsonable
 
-__all__ = ["Comparison", "Sweep", "symmetry_table"]
+__all__ = ["Comparison", "Sweep", "SweepPlan", "symmetry_table"]
 
 
 @dataclass
@@ -190,6 +190,18 @@ class Comparison:
                 row[p + "err_beta"] = self.error("beta", lab, c)
                 row[p + "reason"] = tp.reason
         return row
+
+
+@dataclass(frozen=True)
+class SweepPlan:
+    """What a sweep will hold, known before its runs: the mass ratios (sorted), k, the
+    models and the labellings (the attributes of :class:`Sweep` that do not depend on the
+    measurements); given to ``sweep(while_running=...)``."""
+
+    omegas: np.ndarray
+    k: float
+    models: tuple
+    labellings: tuple = LABELLINGS
 
 
 @dataclass

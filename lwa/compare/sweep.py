@@ -17,7 +17,7 @@ from ..progress import progress_bar
 from ..validate import check_count, check_k, check_omega, check_positive, check_velocities
 from .predictions import theory_predictions
 from .pulse import DEFAULT_BEADS, DEFAULT_VELOCITIES, check_beads, check_cell, measure_pulse
-from .results import Comparison, Sweep
+from .results import Comparison, Sweep, SweepPlan
 
 __all__ = ["compare_point", "sweep"]
 
@@ -127,9 +127,10 @@ def sweep(
     cell : str or (int, int), optional
         ``"N1:N2"``: N1 beads of mass 1 and N2 of mass omega per cell (default 1:1).
     while_running : callable, optional
-        Called once, without arguments, in this process after every task is submitted,
-        while the workers run them (e.g. the imports the figures will need:
-        :func:`lwa.plots.compare.prepare`); with ``workers=1``, before the runs.
+        Called once, with the :class:`lwa.compare.SweepPlan` of the sweep, in this
+        process after every task is submitted, while the workers run them (e.g. what the
+        figures will need: :func:`lwa.plots.compare.prepare`); with ``workers=1``, before
+        the runs.
 
     Returns
     -------
@@ -162,13 +163,14 @@ def sweep(
     # runs, and first: the exact dimer solver takes ~1 s per ratio (a thread of this
     # process would be one core's worth of them), the runs ~0.1 s each
     pred_tasks = [(float(o), k, names, cell) for o in om]
+    plan = SweepPlan(np.array([float(o) for o in om]), k, names)
     results = [None] * len(tasks)
     predictions = [None] * len(om)
     own = None
     try:
         if executor is None and n_workers == 1:
             if while_running is not None:
-                while_running()
+                while_running(plan)
             predictions = [_predict_task(*a) for a in pred_tasks]
             for i, a in enumerate(tasks):
                 results[i] = _run_task(*a)
@@ -185,7 +187,7 @@ def sweep(
             if while_running is not None:
                 # the workers exist (a fork-context pool starts them all at its first
                 # submit), so nothing this does is inherited half-done by a child
-                while_running()
+                while_running(plan)
             index = {id(f): i for i, f in enumerate(futs)}
             from concurrent.futures import Future, as_completed
 

@@ -432,10 +432,18 @@ def draw(sw, name: str):
     return ax
 
 
-def prepare() -> None:
+def prepare(plan=None) -> None:
     """Import what :func:`save_all` needs (matplotlib with the Agg backend, pyplot, the
-    font list), so that a caller can do it while it waits for the results
-    (``lwa compare`` passes it to :func:`lwa.compare.sweep` as ``while_running``)."""
+    font list) and, given the plan of a sweep, compute the theory curves its figures draw
+    (:func:`theory_curves` keeps them), so that a caller can do both while it waits for
+    the results: ``lwa compare`` passes it to :func:`lwa.compare.sweep` as
+    ``while_running``. The figures are the same either way.
+
+    Parameters
+    ----------
+    plan : lwa.compare.SweepPlan or lwa.compare.Sweep, optional
+        The sweep's mass ratios, k, models and labellings.
+    """
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -443,6 +451,9 @@ def prepare() -> None:
     from matplotlib import font_manager
 
     font_manager.findfont(font_manager.FontProperties())
+    if plan is not None:
+        for q in ("fwhm_strain", "fwhm_force", "amplitude_constant"):
+            theory_curves(plan, q)
 
 
 def save_all(sw, outdir, dpi: int = 130, names=None) -> dict:
