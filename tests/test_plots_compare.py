@@ -1,5 +1,7 @@
 """The figures of lwa compare (lwa.plots.compare): selection, fixed layouts, the data drawn."""
 
+import os
+
 import matplotlib
 
 matplotlib.use("Agg")
@@ -123,3 +125,28 @@ def test_prepare_computes_the_curves_the_figures_draw(sw):
         for key in curves:
             np.testing.assert_array_equal(again[key], curves[key])
     assert pc._predicted.cache_info().misses == info.misses  # all read from prepare's
+
+
+def test_parallel_figures_are_the_serial_ones(sw, tmp_path, monkeypatch):
+    """write_outputs draws half the figures in a forked child (where it can fork): the
+    same files (bytes) and paths as drawing them all here."""
+    from lwa.compare.outputs import _can_fork, write_outputs
+
+    log = tmp_path / "pids"
+    save_all = pc.save_all
+
+    def logged(*args, **kwargs):
+        with open(log, "a") as fh:
+            fh.write(f"{os.getpid()}\n")
+        return save_all(*args, **kwargs)
+
+    monkeypatch.setattr(pc, "save_all", logged)
+    a = write_outputs(sw, tmp_path / "par", parallel=True)
+    pids = set(log.read_text().split())
+    assert len(pids) == (2 if _can_fork() else 1)
+    b = write_outputs(sw, tmp_path / "ser", parallel=False)
+    assert list(a) == list(b)
+    for key in a:
+        assert os.path.basename(a[key]) == os.path.basename(b[key])
+        if key in pc.FIGURES or key == "csv":
+            assert open(a[key], "rb").read() == open(b[key], "rb").read(), key

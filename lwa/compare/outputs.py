@@ -7,6 +7,7 @@ import io
 import json
 import math
 import os
+import sys
 
 from .. import theory
 from .predictions import LABELLINGS
@@ -152,8 +153,22 @@ def write_json(sw: Sweep, path=None, profiles: bool = False) -> str:
     return text
 
 
-def write_outputs(sw: Sweep, outdir, figures: bool = True) -> dict:
+def _can_fork() -> bool:
+    """Linux, and this process runs no other thread (a thread could hold a lock the child
+    would need: a dask client's, an import's)."""
+    import threading
+
+    return sys.platform.startswith("linux") and threading.active_count() == 1
+
+
+def write_outputs(sw: Sweep, outdir, figures: bool = True, parallel: bool = True) -> dict:
     """Write ``table.csv``, ``table.md``, ``sweep.json`` and the figures into ``outdir``.
+
+    With ``parallel`` (Linux, and no other thread running in this process: a forked
+    process shares the sweep without copying it) a child process draws the last figures
+    of :data:`lwa.plots.compare.FIGURES` while this one writes the tables and draws the
+    first ones; the files are those of a serial run. A child that fails is followed by
+    drawing its figures here (so that an error is raised in this process).
 
     Returns ``{name: path}``.
     """
@@ -163,11 +178,27 @@ def write_outputs(sw: Sweep, outdir, figures: bool = True) -> dict:
         "md": os.path.join(outdir, "table.md"),
         "json": os.path.join(outdir, "sweep.json"),
     }
+    child, rest = None, ()
+    if figures:
+        from ..plots import compare as pc
+
+        names = pc.FIGURES
+        if parallel and _can_fork() and len(names) > 1:
+            import multiprocessing
+
+            half = len(names) // 2
+            names, rest = names[:half], names[half:]
+            ctx = multiprocessing.get_context("fork")
+            child = ctx.Process(target=pc.save_all, args=(sw, outdir), kwargs={"names": rest})
+            child.start()
     write_csv(sw, paths["csv"])
     write_markdown(sw, paths["md"])
     write_json(sw, paths["json"], profiles=True)
     if figures:
-        from ..plots import compare as pc
-
-        paths.update(pc.save_all(sw, outdir))
+        paths.update(pc.save_all(sw, outdir, names=names))
+        if child is not None:
+            child.join()
+            if child.exitcode != 0:
+                pc.save_all(sw, outdir, names=rest)
+            paths.update({n: os.path.join(outdir, f"{n}.png") for n in rest})
     return paths
