@@ -200,5 +200,5 @@ def write_outputs(sw: Sweep, outdir, figures: bool = True, parallel: bool = True
             child.join()
             if child.exitcode != 0:
                 pc.save_all(sw, outdir, names=rest)
-            paths.update({n: os.path.join(outdir, f"{n}.png") for n in rest})
+            paths.update({n: pc.figure_path(outdir, n) for n in rest})
     return paths

@@ -42,6 +42,7 @@ __all__ = [
     "plot_profile",
     "model_colour",
     "save_all",
+    "figure_path",
     "prepare",
     "draw",
     "FIGURES",
@@ -456,6 +457,11 @@ def prepare(plan=None) -> None:
             theory_curves(plan, q)
 
 
+def figure_path(outdir, name: str) -> str:
+    """The file :func:`save_all` writes figure ``name`` to."""
+    return os.path.join(outdir, f"{name}.png")
+
+
 def save_all(sw, outdir, dpi: int = 130, names=None) -> dict:
     """Write fwhm.png, fwhm_force.png, amplitude_constant.png, errors.png and profile.png.
 
@@ -476,7 +482,7 @@ def save_all(sw, outdir, dpi: int = 130, names=None) -> dict:
     os.makedirs(outdir, exist_ok=True)
     out = {}
     for n in names:
-        out[n] = os.path.join(outdir, f"{n}.png")
+        out[n] = figure_path(outdir, n)
         ax = draw(sw, n)
         ax.figure.savefig(out[n], dpi=dpi)
         plt.close(ax.figure)

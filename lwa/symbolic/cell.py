@@ -81,6 +81,7 @@ import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 from sympy.polys.rings import ring
 
+from . import serial
 from .consistency import monomial
 from .derive import check_order
 from .series import normalise_k
@@ -860,6 +861,9 @@ def _derive_cell_uncached(masses, stiffness, k, order, closure) -> CellDerivatio
     return CellDerivation(**out)
 
 
+serial.register(CellDerivation)  # its disk-cache entries are in the tree codec
+
+
 def _sub_plain(expr, rep):
     return expr.subs(rep) if rep else expr
 
@@ -867,9 +871,8 @@ def _sub_plain(expr, rep):
 @lru_cache(maxsize=128)
 def _derive_cell_memo(masses, stiffness, k, order, closure, use_disk):
     if use_disk:
-        from . import cell_cache, serial
+        from . import cell_cache
 
-        serial.register(CellDerivation)
         key = cell_cache.key(masses, stiffness, k, order, closure, ENGINE_VERSION)
         hit = cell_cache.load_json(key)
         if hit is not None:
