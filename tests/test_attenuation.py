@@ -1,0 +1,164 @@
+"""The adiabatic attenuation law (lwa.exact.attenuation) against exact waves, its own
+closed form and an independent damped-chain integration (SciPy DOP853)."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from lwa.exact import monomer_wave
+from lwa.exact.attenuation import (
+    Damping,
+    attenuation,
+    attenuation_si,
+    travelling_wave,
+)
+
+LAWS = [
+    ("viscoelastic", {"tau": 0.01}),
+    ("dashpot", {"gamma": 0.01}),
+    ("hunt-crossley", {"alpha": 0.01}),
+    ("power", {"gamma": 0.01, "alpha": 1.75}),
+]
+
+
+@pytest.mark.parametrize("k", [1.5, 2.0, 2.5])
+def test_sampled_energy_is_the_exact_wave_energy(k):
+    w = travelling_wave(1.0, k)
+    assert w.energy == pytest.approx(monomer_wave(k, convergence=False).energy, rel=1e-12)
+    assert w.energy_spread < 1e-11  # an exact wave conserves energy at every phase
+
+
+def test_exact_dimer_wave_conserves_energy_at_the_first_antiresonance():
+    w = travelling_wave(0.342846, 1.5)
+    assert w.source == "exact dimer"
+    assert w.energy_spread < 1e-7
+    assert set(w.sensor_peak) == {0, 1}
+
+
+def test_no_exact_wave_between_antiresonances():
+    with pytest.raises(ValueError, match="no localized exact travelling wave"):
+        travelling_wave(0.25, 1.5)
+
+
+@pytest.mark.parametrize("k", [1.5, 2.0])
+@pytest.mark.parametrize("law,params", LAWS)
+def test_loss_scales_with_the_stated_power_of_c(law, params, k):
+    """W(c) = w1 c^p, p = (2b + a(k+1) + 2)/(k-1), measured as a log-log slope."""
+    w = travelling_wave(1.0, k)
+    d = Damping(law, params)
+    _, b, a = d.terms(k)
+    cs = np.array([0.5, 0.8, 1.3, 2.0])
+    W = [w.loss_per_contact(c, d, clip=False) for c in cs]
+    slope = np.polyfit(np.log(cs), np.log(W), 1)[0]
+    assert slope == pytest.approx((2 * b + a * (k + 1) + 2) / (k - 1), rel=1e-10)
+
+
+@pytest.mark.parametrize("law,params", LAWS)
+def test_quadrature_and_closed_form_agree_without_clip_effect(law, params):
+    a = attenuation(1.0, 1.5, damping=Damping(law, params), beads=[1, 60, 120], speed=1.0)
+    # the clip acts only in the doubly exponential tails of the exact wave
+    np.testing.assert_allclose(a.speed, a.closed_form_speed, rtol=2e-3)
+    assert np.all(np.diff(a.speed) < 0)
+
+
+def test_viscoelastic_closed_form_is_one_over_c_linear():
+    d = Damping("viscoelastic", {"tau": 0.01})
+    a = attenuation(1.0, 1.5, damping=d, beads=[1, 41, 81, 121], speed=1.0)
+    inv = 1.0 / a.closed_form_speed
+    np.testing.assert_allclose(np.diff(inv), np.diff(inv)[0], rtol=1e-10)
+
+
+def test_no_damping_keeps_the_pulse():
+    a = attenuation(1.0, 1.5, damping=Damping(), beads=[5, 100], force=2.0)
+    np.testing.assert_allclose(a.peak_force, 2.0, rtol=1e-12)
+
+
+def test_drag_decreases_speed_linearly():
+    a = attenuation(1.0, 2.0, damping=Damping(drag=1e-3), beads=[1, 51, 101], speed=1.0)
+    np.testing.assert_allclose(np.diff(a.speed), np.diff(a.speed)[0], rtol=1e-8)
+
+
+def _damped_chain(k, law, params, beads, v0, t_end):
+    """Independent reference: the damped chain by DOP853 (a kick of bead 1)."""
+    eta, b, a = Damping(law, params).terms(k)
+    n = beads
+
+    def forces(u, v):
+        r = np.maximum(u[:-1] - u[1:], 0.0)
+        rd = v[:-1] - v[1:]
+        f = np.where(r > 0, eta * r**b * rd * np.abs(rd) ** (a - 1), 0.0)
+        return np.maximum(0.0, r**k + f)
+
+    def rhs(_, y):
+        F = forces(y[:n], y[n:])
+        acc = np.zeros(n)
+        acc[:-1] -= F
+        acc[1:] += F
+        return np.concatenate([y[n:], acc])
+
+    y0 = np.zeros(2 * n)
+    y0[n] = v0
+    ts = np.linspace(0, t_end, int(t_end * 100))
+    s = solve_ivp(rhs, (0, t_end), y0, method="DOP853", rtol=1e-10, atol=1e-13, t_eval=ts)
+    F = forces(s.y[:n], s.y[n:])
+    sensor = 0.5 * (F[:-1] + F[1:])  # row i: bead i + 2 (1-based)
+    return sensor.max(axis=1)
+
+
+@pytest.mark.parametrize(
+    "law,params", [("viscoelastic", {"tau": 0.005}), ("dashpot", {"gamma": 0.004})]
+)
+def test_weakly_damped_monomer_against_an_independent_integration(law, params):
+    """Peak sensor force of a kicked damped chain after 30 and 80 more beads (k = 3/2)."""
+    beads = np.array([20, 50, 100])
+    sim = _damped_chain(1.5, law, params, 110, 1.0, 150.0)[beads - 2]
+    assert sim[-1] < 0.9 * sim[0]  # the damping is visible
+    pred = attenuation(1.0, 1.5, damping=Damping(law, params), beads=beads, force=sim[0])
+    np.testing.assert_allclose(pred.peak_force, sim, rtol=0.01)
+
+
+def test_si_speed_of_the_elastic_steel_pulse():
+    """Units: the peak sensor force of the 1.37 m/s steel chain gives its speed.
+
+    lwa simulate --materials steel --cell 1 --beads 150 --striker steel --velocity 1.37
+    --no-gravity --no-wall --sensors 10,50,100,140 measures 48.6166 N and 697.404 m/s.
+    """
+    a = attenuation_si(["steel"], damping=Damping(), beads=[10, 140], force=48.61659)
+    assert a.speed[0] == pytest.approx(697.404, rel=1e-4)
+    assert a.to_dict()["peak_force_N"][1] == pytest.approx(48.61659, rel=1e-12)
+
+
+def test_si_parameters_map_to_the_time_unit():
+    a = attenuation_si(
+        ["steel"], damping=Damping("viscoelastic", {"tau": 5e-8}), beads=[1, 2], force=45.7
+    )
+    T0 = a.info["time_unit_s"]
+    assert a.info["nondimensional"]["tau"] == pytest.approx(5e-8 / T0, rel=1e-15)
+    from lwa.chain.materials import get_material, hertz_coefficient
+
+    steel = get_material("steel")
+    A = hertz_coefficient(steel, steel)
+    assert a.info["force_unit_N"] == pytest.approx(A * steel.diameter**1.5, rel=1e-15)
+    assert T0 == pytest.approx(math.sqrt(steel.mass / (A * steel.diameter**0.5)), rel=1e-15)
+
+
+@pytest.mark.parametrize(
+    "kwargs,match",
+    [
+        ({"beads": [10, 5], "force": 1.0}, "increasing"),
+        ({"beads": [10, 20]}, "exactly one"),
+        ({"beads": [10, 20], "force": -1.0}, "force"),
+    ],
+)
+def test_bad_input_names_the_parameter(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        attenuation(1.0, 1.5, damping=Damping(), **kwargs)
+
+
+def test_bad_law_names_the_parameter():
+    with pytest.raises(ValueError, match="law='viscous'"):
+        Damping("viscous", {"tau": 1.0})
+    with pytest.raises(ValueError, match="give exactly tau"):
+        Damping("viscoelastic", {"gamma": 1.0})
