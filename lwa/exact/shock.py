@@ -1,0 +1,210 @@
+"""Steady shocks of a damped chain driven by a piston, and the critical damping.
+
+A piston pushing bead 1 at constant velocity ``v_p`` drives a steady shock into the
+chain at rest. Behind it every bead moves at ``v_p`` and every contact carries the
+strain ``r_f``; mass and momentum balance across the front (Rankine-Hugoniot) give
+
+    v_p = c r_f,    F(r_f) = M c^2 r_f,    so  r_f = (M v_p^2)^(1/(k+1)),
+    c = sqrt(r_f^(k-1) / M),
+
+with ``F(r) = r^k``, ``c`` in contacts per unit time and ``M`` the mean bead mass
+(non-dimensional chain of :func:`lwa.chain.nondimensional_chain`: unit stiffness,
+spacing 1; masses ``(1, omega)`` per cell, ``omega = 1`` the monomer).
+
+Linearized about the state behind the front, a contact with damping force ``f``
+carries ``kappa rho + gamma_eff rho_dot`` with ``kappa = k r_f^(k-1)`` and
+
+* dashpot ``gamma rdot``: ``gamma_eff = gamma``;
+* viscoelastic ``tau d(r^k)/dt``: ``gamma_eff = tau kappa``;
+* Hunt-Crossley ``alpha r^k rdot``: ``gamma_eff = alpha r_f^k``;
+* the power law ``gamma |rdot|^a``, a > 1: ``gamma_eff = 0`` (no linear damping: the
+  approach to the state behind stays oscillatory at every gamma).
+
+For ``rho ~ exp(lambda (n - c t))`` only ``g = gamma_eff c / kappa`` enters. The lattice
+(the 1:1 dimer's two beads, the monomer at ``omega = 1``) gives
+
+    (lambda^2 + 2 s)(omega lambda^2 + 2 s) = 4 s^2 cosh^2(lambda),  s = k M (1 - g lambda),
+
+(for the monomer, whose steady front has one profile ``r_n = R(n - c t)``, the
+factor ``lambda^2 = 4 k (1 - g lambda) sinh^2(lambda/2)``), and the long-wave equation
+(the linear part of eq4 with the dispersion ``I`` of :func:`lwa.theory.pde_coefficients`,
+D = 1)
+
+    1/k = (1 - g lambda)(1 + I lambda^2)  ->  I lambda^2 - g lambda + (1 - 1/k) = 0
+
+(to the order of eq4, dropping ``g I lambda^3``). The front behind the shock decays as
+the root of smallest positive real part: oscillatory when it is complex, monotone when
+it is real. The critical ``g_c`` separates the two: ``g_c = 2 sqrt(I (1 - 1/k))`` in
+the long-wave equation (monomer: ``sqrt((k-1)/(3k))``), and from the lattice roots by
+bisection.
+
+Measured (k = 3/2, monomer; docs/dissipation_theory.md): a matrix-pencil fit of the
+strain behind the front of a piston-driven chain recovers the lattice's dominant root to
+1 % (g = 0.1, 0.2); the lattice ``g_c = 0.2632`` and the long-wave ``1/3`` differ by 27 %
+because the front's exponents are not small (``|lambda| ~ 2`` per contact). The two agree
+as k -> 1 (1 % at k = 1.01).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..validate import check_k, check_positive
+
+__all__ = [
+    "ShockState",
+    "shock_state",
+    "front_exponents",
+    "critical_g",
+    "critical_damping",
+]
+
+
+@dataclass(frozen=True)
+class ShockState:
+    """The state behind a steady shock (non-dimensional, module conventions).
+
+    Attributes
+    ----------
+    strain : float
+        ``r_f``, the overlap of every contact behind the front.
+    speed : float
+        ``c``, the front's speed in contacts per unit time.
+    kappa : float
+        ``k r_f^(k-1)``, the linearized contact stiffness behind the front.
+    mean_mass : float
+        ``M``.
+    """
+
+    strain: float
+    speed: float
+    kappa: float
+    mean_mass: float
+
+
+def shock_state(v_piston: float, omega: float = 1.0, k: float = 1.5) -> ShockState:
+    """Rankine-Hugoniot state behind the shock of a piston at speed ``v_piston``.
+
+    Examples
+    --------
+    >>> s = shock_state(0.1, 1.0, 1.5)
+    >>> round(s.speed * s.strain, 12)
+    0.1
+    """
+    v = check_positive(v_piston, "v_piston", "a piston speed > 0")
+    omega = check_positive(omega, "omega", "a mass ratio > 0")
+    k = check_k(k)
+    M = 0.5 * (1.0 + omega)
+    r = (M * v * v) ** (1.0 / (k + 1.0))
+    c = math.sqrt(r ** (k - 1.0) / M)
+    return ShockState(strain=r, speed=c, kappa=k * r ** (k - 1.0), mean_mass=M)
+
+
+def _det(lam, g, omega, k):
+    """The lattice determinant and its derivative in ``lambda`` (vectorised)."""
+    M = 0.5 * (1.0 + omega)
+    s = k * M * (1.0 - g * lam)
+    ds = -k * M * g
+    if omega == 1.0:  # the monomer: r_n = R(n - c t), one profile (the first factor)
+        sh = np.sinh(0.5 * lam)
+        d = lam * lam - 4 * s * sh * sh
+        dd = 2 * lam - 4 * ds * sh * sh - 4 * s * sh * np.cosh(0.5 * lam)
+        return d, dd
+    P, Q = lam * lam + 2 * s, omega * lam * lam + 2 * s
+    ch, sh = np.cosh(lam), np.sinh(lam)
+    d = P * Q - 4 * s * s * ch * ch
+    dd = (2 * lam + 2 * ds) * Q + P * (2 * omega * lam + 2 * ds)
+    dd = dd - 8 * s * ds * ch * ch - 8 * s * s * ch * sh
+    return d, dd
+
+
+def front_exponents(g: float, omega: float = 1.0, k: float = 1.5, *, re_max: float = 4.0):
+    """Roots ``lambda`` (Re > 0, ``lambda != 0``) of the lattice equation, smallest real
+    part first.
+
+    Newton's method from a grid of starts in ``0 < Re <= re_max``, ``0 <= Im <= 2 pi``
+    (all starts at once); a root is kept when the determinant there is below 1e-10 of
+    the size of its terms. Complex roots are listed once (with Im > 0).
+    """
+    re, im = np.meshgrid(np.linspace(0.05, re_max, 24), np.linspace(0.0, 2 * np.pi, 24))
+    z = (re + 1j * im).ravel()
+    with np.errstate(all="ignore"):
+        for _ in range(80):
+            d, dd = _det(z, g, omega, k)
+            z = z - d / dd
+        d, _ = _det(z, g, omega, k)
+        scale = np.abs(z) ** 4 + np.abs(np.cosh(z)) ** 2 + 1.0
+        ok = np.isfinite(z) & (np.abs(d) < 1e-10 * scale) & (z.real > 1e-6) & (np.abs(z) > 1e-4)
+    roots = []
+    for w in z[ok]:
+        w = complex(w.real, abs(w.imag)) if abs(w.imag) > 1e-9 else complex(w.real, 0.0)
+        if all(abs(w - v) > 1e-7 * max(1.0, abs(w)) for v in roots):
+            roots.append(w)
+    return sorted(roots, key=lambda w: (w.real, w.imag))
+
+
+def _monotone(g, omega, k):
+    roots = front_exponents(g, omega, k)
+    return bool(roots) and roots[0].imag == 0.0
+
+
+def critical_g(omega: float = 1.0, k: float = 1.5, method: str = "lattice") -> float:
+    """``g_c``: the damping at which the front behind the shock stops oscillating.
+
+    Parameters
+    ----------
+    omega : float
+        Mass ratio of the 1:1 dimer (1: the monomer).
+    k : float
+        Contact exponent, > 1.
+    method : {"lattice", "longwave"}
+        The lattice equation (bisection to 1e-10) or the long-wave closed form
+        ``2 sqrt(I (1 - 1/k))``.
+
+    Examples
+    --------
+    >>> round(critical_g(1.0, 1.5, "longwave"), 12) == round(math.sqrt(1 / 9), 12)
+    True
+    """
+    k = check_k(k)
+    omega = check_positive(omega, "omega", "a mass ratio > 0")
+    if method == "longwave":
+        I = (omega**2 - omega + 1.0) / (3.0 * (omega + 1.0) ** 2)
+        return 2.0 * math.sqrt(I * (1.0 - 1.0 / k))
+    if method != "lattice":
+        raise ValueError(f"method={method!r} is not allowed; give 'lattice' or 'longwave'")
+    lo, hi = 1e-3, 0.5
+    while not _monotone(hi, omega, k):
+        lo, hi = hi, 2 * hi
+        if hi > 1e3:
+            raise ValueError(f"no monotone front found for omega={omega!r}, k={k!r}")
+    while hi - lo > 1e-10 * hi:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if _monotone(mid, omega, k) else (mid, hi)
+    return 0.5 * (lo + hi)
+
+
+def critical_damping(
+    law: str, v_piston: float, omega: float = 1.0, k: float = 1.5, method: str = "lattice"
+) -> float:
+    """The critical parameter of a damping law for a piston at speed ``v_piston``.
+
+    Returns ``gamma_c`` (dashpot), ``tau_c`` (viscoelastic) or ``alpha_c``
+    (hunt-crossley), non-dimensional (module conventions).
+    """
+    st = shock_state(v_piston, omega, k)
+    g = critical_g(omega, k, method)
+    gamma_eff = g * st.kappa / st.speed
+    if law == "dashpot":
+        return gamma_eff
+    if law == "viscoelastic":
+        return gamma_eff / st.kappa
+    if law == "hunt-crossley":
+        return gamma_eff / st.strain**k
+    raise ValueError(
+        f"law={law!r} is not allowed; give 'dashpot', 'viscoelastic' or 'hunt-crossley' "
+        "(the power law has no linear damping behind the front)"
+    )
