@@ -9,6 +9,10 @@ The pages are the Markdown guides in ``docs/*.md`` (MyST), the derivation docume
 ``derivations/`` (included verbatim, their ``$...$`` maths rendered by MathJax), an API
 reference generated from the numpydoc docstrings and a gallery of examples
 (``docs/examples/plot_*.py``) that sphinx-gallery executes on every build.
+
+MathJax is served from the built site (``_static/mathjax/``, MathJax 3.2.2 from the
+``sphinx-mathjax-offline`` package of the ``docs`` extra), so the formulas render without
+a network; ``tests/test_docs.py`` checks that no page loads MathJax from elsewhere.
 """
 
 import os
@@ -54,6 +58,8 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.mathjax",
+    # a copy of MathJax in the built site (sets mathjax_path to _static/mathjax/tex-chtml.js)
+    "sphinx-mathjax-offline",
     "sphinx.ext.viewcode",
     "numpydoc",
     "myst_parser",
@@ -143,6 +149,9 @@ html_theme_options = {
     "secondary_sidebar_items": ["page-toc"],
 }
 html_static_path = []
+# pages without sub-pages (the guides, the derivations) get no primary sidebar: the
+# theme's "Section Navigation" would be an empty heading there
+html_sidebars = {"*": [], "derivations/*": []}
 html_show_sourcelink = False
 
 
