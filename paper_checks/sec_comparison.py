@@ -10,6 +10,7 @@ import math
 
 import numpy as np
 
+from .claims import statement
 from .context import drop_velocity, fit_exponent, formation_bead, peak_table
 from .registry import Outcome, check, rounding_tolerance
 
@@ -111,13 +112,11 @@ def _g0(ctx):
     )
 
 
-@check(
+@statement(
     "comparison.gamma_gravity_lower",
     section=SECTION,
     location="Fig. compare(a)",
     claim="the inclusion of gravity decreases the exponent gamma",
-    paper=True,
-    comparator="bool",
     topics=("V_s ~ F_m^0.1666",),
 )
 def _gg(ctx):
@@ -131,14 +130,12 @@ def _gg(ctx):
     )
 
 
-@check(
+@statement(
     "comparison.gravity_rubber",
     section=SECTION,
     location="Fig. compare(a)",
     claim="gravity has a larger effect on the exponent in dimers with very light particles "
     "(steel:rubber) than in steel:PTFE",
-    paper=True,
-    comparator="bool",
     topics=("V_s ~ F_m^0.1666",),
 )
 def _gr(ctx):
@@ -349,13 +346,11 @@ for _key, (_txt, _line) in _LINES.items():
     _make_err(_key, _txt, _line)
 
 
-@check(
+@statement(
     "comparison.fwhm_errors_consistent",
     section=SECTION,
     location="Fig. compare(b)",
     claim="the three errors 22.8%, 9.2%, 2.5% refer to one computational-average FWHM",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("FWHM errors 22.8/9.2/2.5", "inconsistency"),
 )
@@ -381,13 +376,11 @@ def _consistent(ctx):
     )
 
 
-@check(
+@statement(
     "comparison.fwhm_best_true_ratio",
     section=SECTION,
     location="Fig. compare(b)",
     claim="the average FWHM is best captured by the theory with the correct mass ratio",
-    paper=True,
-    comparator="bool",
     topics=("FWHM errors 22.8/9.2/2.5",),
 )
 def _best(ctx):
@@ -433,13 +426,11 @@ def _steady(ctx):
     )
 
 
-@check(
+@statement(
     "comparison.forces_alternate",
     section=SECTION,
     location="Fig. compare(b)",
     claim="the maximum dynamic forces alternate from one bead to the next (different materials)",
-    paper=True,
-    comparator="bool",
     topics=("FWHM errors 22.8/9.2/2.5",),
 )
 def _alt(ctx):

@@ -22,121 +22,17 @@ import numpy as np
 
 from lwa.chain import STANDARD_GRAVITY
 
+from .claims import Quote, chain_numbers, chain_summary, statement
 from .context import drop_velocity, formation_bead, peak_table, trailing_ratio
 from .registry import Outcome, check, rounding_tolerance
 
-__all__ = ["SECTION", "speed_outcome", "fwhm_outcome", "experiment_row"]
+__all__ = ["SECTION"]
 
 SECTION = "Chains of Dimers: 1:1 Dimers"
 
 
-def _pairs(n, gap):
-    return [(j, j + gap) for j in range(4, n - gap - 1)]
-
-
-def speed_outcome(
-    ctx,
-    materials,
-    cell,
-    beads,
-    striker,
-    velocity,
-    sensors,
-    *,
-    alt_velocity=None,
-    convention="",
-    gravity=True,
-    alt_pairs=(),
-):
-    """Time-of-flight speed with its sensitivity to sensors, gravity and impact velocity."""
-    from lwa.measure.sensors import time_of_flight_speed
-
-    r = ctx.run(materials, cell, beads, striker=striker, velocity=velocity, gravity=gravity)
-    s = ctx.summary(
-        materials, cell, beads, sensors, striker=striker, velocity=velocity, gravity=gravity
-    )
-    gap = sensors[1] - sensors[0]
-    sp = [time_of_flight_speed(r, a, b) for a, b in _pairs(beads, gap)]
-    sens = {
-        f"all {gap}-bead pairs: min": float(np.nanmin(sp)),
-        f"all {gap}-bead pairs: max": float(np.nanmax(sp)),
-    }
-    for a, b in alt_pairs:
-        sens[f"sensors {a}/{b}"] = time_of_flight_speed(r, a, b)
-    sens["no gravity"] = ctx.summary(
-        materials, cell, beads, sensors, striker=striker, velocity=velocity, gravity=False
-    ).speed_m_per_s
-    if alt_velocity is not None:
-        for label, v in alt_velocity.items():
-            sens[label] = ctx.summary(
-                materials, cell, beads, sensors, striker=striker, velocity=v
-            ).speed_m_per_s
-    return Outcome(
-        s.speed_m_per_s,
-        convention=f"{materials} {cell}, {beads} beads, {striker} striker at "
-        f"{velocity:.3f} m/s, gravity, sensors {sensors[0]}/{sensors[1]}"
-        + (f"; {convention}" if convention else ""),
-        sensitivity=sens,
-        evidence=f"energy drift {r.energy_drift:.1e}",
-        extra={"summary": s.to_dict()},
-    )
-
-
-def fwhm_outcome(ctx, materials, cell, beads, striker, velocity, sensors, convention=""):
-    """Mean temporal FWHM (beads) at the sensors, with spatial and per-sensor alternatives."""
-    s = ctx.summary(materials, cell, beads, sensors, striker=striker, velocity=velocity)
-    sg = ctx.summary(
-        materials, cell, beads, sensors, striker=striker, velocity=velocity, gravity=False
-    )
-    return Outcome(
-        s.fwhm_beads_mean,
-        convention=f"temporal FWHM x speed / bead spacing, mean over sensors "
-        f"{sensors[0]}/{sensors[1]}" + (f"; {convention}" if convention else ""),
-        sensitivity={
-            "spatial FWHM (beads)": s.spatial_fwhm_beads,
-            **{f"sensor {j}": f for j, f in zip(sensors, s.fwhm_beads)},
-            "no gravity": sg.fwhm_beads_mean,
-        },
-    )
-
-
-def experiment_row(id, *, location, claim, paper, unit, model, section=SECTION, topics=()):
-    """Register an experimental number: "not checkable" (no dissipation in the model), with
-    the model's value beside it for reference.
-
-    Parameters
-    ----------
-    model : callable
-        ``model(ctx) -> float``: the corresponding value of the model.
-    """
-
-    @check(
-        id,
-        section=section,
-        location=location,
-        claim=claim,
-        paper=paper,
-        comparator="rel",
-        tol="speed" if "m/s" in unit else "fwhm",
-        unit=unit,
-        kind="experiment",
-        topics=topics,
-    )
-    def f(ctx):
-        v = model(ctx)
-        return Outcome(
-            v,
-            not_checkable="experimental measurement; the model (eq. motion) has no "
-            "dissipation and no sensor dynamics, so the paper's own numerics differ "
-            "from it too",
-            evidence=f"model value {v:.4g} {unit} ({(v - paper) / paper:+.1%} vs experiment)",
-        )
-
-    return f
-
-
-def _speed(ctx, *a):
-    return ctx.summary(*a[:3], a[5], striker=a[3], velocity=a[4])
+def _speed(ctx, *chain):
+    return chain_summary(ctx, chain)
 
 
 SP = ("steel:ptfe", "1:1", 38, "steel", 1.37, [13, 24])
@@ -147,39 +43,26 @@ PN = ("ptfe:nylon", "1:1", 33, "ptfe", drop_velocity(0.025), [11, 22])
 SR = ("steel:rubber", "1:1", 19, "steel", 1.37, [6, 12])
 
 
-@check(
-    "dimer11.steel_ptfe.speed",
+chain_numbers(
+    "dimer11.steel_ptfe",
+    SP,
     section=SECTION,
-    location="Sec. 1:1 Dimers, last paragraphs",
-    claim="1:1 steel:PTFE, steel striker 1.37 m/s: 168.1 m/s numerically (sensors 13, 24)",
-    paper=168.1,
-    unit="m/s",
-    tol="speed",
     topics=("numerics: 1:1 dimers",),
-)
-def _sp_speed(ctx):
-    return speed_outcome(ctx, *SP)
-
-
-experiment_row(
-    "dimer11.steel_ptfe.speed_exp",
-    location="Sec. 1:1 Dimers",
-    claim="1:1 steel:PTFE: 127.8 m/s experimentally",
-    paper=127.8,
-    unit="m/s",
-    model=lambda ctx: _speed(ctx, *SP).speed_m_per_s,
-    topics=("numerics: 1:1 dimers",),
+    speed=Quote(
+        168.1,
+        "1:1 steel:PTFE, steel striker 1.37 m/s: 168.1 m/s numerically (sensors 13, 24)",
+        "Sec. 1:1 Dimers, last paragraphs",
+    ),
+    speed_exp=Quote(127.8, "1:1 steel:PTFE: 127.8 m/s experimentally", "Sec. 1:1 Dimers"),
 )
 
 
-@check(
+@statement(
     "dimer11.steel_ptfe.material_order",
     section=SECTION,
     location="Fig. oneone caption",
     claim="'particle 24 represents a PTFE bead and the other curves represent steel beads' "
     "(fixes bead 1 = steel)",
-    paper=True,
-    comparator="bool",
     topics=("numerics: 1:1 dimers",),
 )
 def _order(ctx):
@@ -195,33 +78,25 @@ def _order(ctx):
     )
 
 
-@check(
-    "dimer11.uniform.speed",
+chain_numbers(
+    "dimer11.uniform",
+    ST,
     section=SECTION,
-    location="Sec. 1:1 Dimers",
-    claim="uniform steel chain, steel striker 1.37 m/s: 'almost 700 m/s' numerically",
-    paper=700.0,
-    unit="m/s",
-    tol="speed",
-    reason="'almost 700' read as 700",
     topics=("numerics: uniform chain",),
+    speed=Quote(
+        700.0,
+        "uniform steel chain, steel striker 1.37 m/s: 'almost 700 m/s' numerically",
+        "Sec. 1:1 Dimers",
+        reason="'almost 700' read as 700",
+        convention="38 beads and sensors 13/24 assumed (not stated)",
+    ),
+    fwhm=Quote(
+        2.06,
+        "uniform chain: FWHM of about 2.06 cells (2.06 beads) numerically",
+        "Sec. 1:1 Dimers",
+        convention="38-bead steel chain at 1.37 m/s assumed",
+    ),
 )
-def _u_speed(ctx):
-    return speed_outcome(ctx, *ST, convention="38 beads and sensors 13/24 assumed (not stated)")
-
-
-@check(
-    "dimer11.uniform.fwhm",
-    section=SECTION,
-    location="Sec. 1:1 Dimers",
-    claim="uniform chain: FWHM of about 2.06 cells (2.06 beads) numerically",
-    paper=2.06,
-    unit="beads",
-    tol="fwhm",
-    topics=("numerics: uniform chain",),
-)
-def _u_fwhm(ctx):
-    return fwhm_outcome(ctx, *ST, convention="38-bead steel chain at 1.37 m/s assumed")
 
 
 @check(
@@ -252,13 +127,11 @@ def _formation(ctx):
     )
 
 
-@check(
+@statement(
     "dimer11.steel_rubber.wider_slower",
     section=SECTION,
     location="Fig. oneone(c,d)",
     claim="steel:rubber (19 beads): the pulse becomes much wider and slower than in steel:PTFE",
-    paper=True,
-    comparator="bool",
     topics=("numerics: 1:1 dimers",),
 )
 def _rubber(ctx):
@@ -279,68 +152,31 @@ def _rubber(ctx):
     )
 
 
-@check(
-    "dimer11.steel_bronze.speed",
+chain_numbers(
+    "dimer11.steel_bronze",
+    SB,
     section=SECTION,
-    location="Fig. oneone2(a,b), Sec. 1:1 Dimers",
-    claim="steel:bronze, steel striker 1.21 m/s (caption): 544.0 m/s numerically",
-    paper=544.0,
-    unit="m/s",
-    tol="speed",
     topics=("numerics: 1:1 dimers",),
-)
-def _sb_speed(ctx):
-    return speed_outcome(
-        ctx,
-        *SB,
+    speed=Quote(
+        544.0,
+        "steel:bronze, steel striker 1.21 m/s (caption): 544.0 m/s numerically",
+        "Fig. oneone2(a,b), Sec. 1:1 Dimers",
         alt_velocity={"9.5 cm drop, 1.365 m/s": drop_velocity(0.095)},
         convention="38 beads (2nd paragraph), impact velocity 1.21 m/s from the "
         "caption (a velocity is what the model needs; the 9.5 cm "
         "height contradicts it), sensors 13/24 assumed",
-    )
-
-
-@check(
-    "dimer11.steel_bronze.fwhm",
-    section=SECTION,
-    location="Sec. 1:1 Dimers",
-    claim="steel:bronze FWHM 2.06 beads numerically",
-    paper=2.06,
-    unit="beads",
-    tol="fwhm",
-    topics=("numerics: 1:1 dimers",),
-)
-def _sb_fwhm(ctx):
-    return fwhm_outcome(ctx, *SB)
-
-
-experiment_row(
-    "dimer11.steel_bronze.speed_exp",
-    location="Sec. 1:1 Dimers",
-    claim="steel:bronze 499.2 m/s experimentally",
-    paper=499.2,
-    unit="m/s",
-    model=lambda ctx: _speed(ctx, *SB).speed_m_per_s,
-    topics=("numerics: 1:1 dimers",),
-)
-experiment_row(
-    "dimer11.steel_bronze.fwhm_exp",
-    location="Sec. 1:1 Dimers",
-    claim="steel:bronze FWHM 2.03 beads experimentally",
-    paper=2.03,
-    unit="beads",
-    model=lambda ctx: _speed(ctx, *SB).fwhm_beads_mean,
-    topics=("numerics: 1:1 dimers",),
+    ),
+    fwhm=Quote(2.06, "steel:bronze FWHM 2.06 beads numerically", "Sec. 1:1 Dimers"),
+    speed_exp=Quote(499.2, "steel:bronze 499.2 m/s experimentally", "Sec. 1:1 Dimers"),
+    fwhm_exp=Quote(2.03, "steel:bronze FWHM 2.03 beads experimentally", "Sec. 1:1 Dimers"),
 )
 
 
-@check(
+@statement(
     "dimer11.steel_bronze.bead_count",
     section=SECTION,
     location="Sec. 1:1 Dimers, two consecutive paragraphs",
     claim="steel:bronze chain: '33 total particles' and 'included 38 total particles'",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("inconsistency",),
 )
@@ -379,67 +215,30 @@ def _drop(ctx):
     )
 
 
-@check(
-    "dimer11.ptfe_glass.speed",
+chain_numbers(
+    "dimer11.ptfe_glass",
+    PG,
     section=SECTION,
-    location="Fig. oneone2(c,d), Sec. 1:1 Dimers",
-    claim="PTFE:glass (34 beads), glass striker 1.17 m/s: 221.4 m/s numerically",
-    paper=221.4,
-    unit="m/s",
-    tol="speed",
     topics=("numerics: 1:1 dimers",),
-)
-def _pg_speed(ctx):
-    return speed_outcome(
-        ctx,
-        *PG,
+    speed=Quote(
+        221.4,
+        "PTFE:glass (34 beads), glass striker 1.17 m/s: 221.4 m/s numerically",
+        "Fig. oneone2(c,d), Sec. 1:1 Dimers",
         convention="bead 1 PTFE (first named); sensors 12/23 "
         "assumed (Fig. direct shows particle 12)",
-    )
-
-
-@check(
-    "dimer11.ptfe_glass.fwhm",
-    section=SECTION,
-    location="Sec. 1:1 Dimers",
-    claim="PTFE:glass FWHM 2.10 beads numerically",
-    paper=2.10,
-    unit="beads",
-    tol="fwhm",
-    topics=("numerics: 1:1 dimers",),
-)
-def _pg_fwhm(ctx):
-    return fwhm_outcome(ctx, *PG)
-
-
-experiment_row(
-    "dimer11.ptfe_glass.speed_exp",
-    location="Sec. 1:1 Dimers",
-    claim="PTFE:glass 151.7 m/s experimentally",
-    paper=151.7,
-    unit="m/s",
-    model=lambda ctx: _speed(ctx, *PG).speed_m_per_s,
-    topics=("numerics: 1:1 dimers",),
-)
-experiment_row(
-    "dimer11.ptfe_glass.fwhm_exp",
-    location="Sec. 1:1 Dimers",
-    claim="PTFE:glass FWHM 1.99 beads experimentally",
-    paper=1.99,
-    unit="beads",
-    model=lambda ctx: _speed(ctx, *PG).fwhm_beads_mean,
-    topics=("numerics: 1:1 dimers",),
+    ),
+    fwhm=Quote(2.10, "PTFE:glass FWHM 2.10 beads numerically", "Sec. 1:1 Dimers"),
+    speed_exp=Quote(151.7, "PTFE:glass 151.7 m/s experimentally", "Sec. 1:1 Dimers"),
+    fwhm_exp=Quote(1.99, "PTFE:glass FWHM 1.99 beads experimentally", "Sec. 1:1 Dimers"),
 )
 
 
-@check(
+@statement(
     "dimer11.ptfe_nylon.difficulty",
     section=SECTION,
     location="Sec. 1:1 Dimers",
     claim="PTFE:nylon (33 beads, PTFE striker dropped from 2.5 cm) has greater difficulty in "
     "forming and supporting solitary waves",
-    paper=True,
-    comparator="bool",
     topics=("numerics: 1:1 dimers",),
 )
 def _pn(ctx):
@@ -478,13 +277,11 @@ def _pn(ctx):
     )
 
 
-@check(
+@statement(
     "dimer11.similar_mass_width",
     section=SECTION,
     location="Sec. 1:1 Dimers",
     claim="steel:bronze and PTFE:glass (similar masses): width similar to the uniform chain",
-    paper=True,
-    comparator="bool",
     topics=("numerics: 1:1 dimers",),
 )
 def _similar(ctx):
@@ -498,13 +295,11 @@ def _similar(ctx):
     )
 
 
-@check(
+@statement(
     "dimer11.dimer_width",
     section=SECTION,
     location="Secs. 1:1 Dimers, Comparison",
     claim="dimer (steel:PTFE) FWHM is larger in particles but smaller in cells than the monomer's",
-    paper=True,
-    comparator="bool",
     topics=("numerics: 1:1 dimers",),
 )
 def _dwidth(ctx):

@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from .claims import statement
 from .context import formation_bead, leading_dominance, material_of, peak_table, trailing_ratio
 from .registry import Outcome, check
 
@@ -104,13 +105,11 @@ def equivalent_sensors(n1: int, j1: int = 13, gap: int = 11) -> tuple:
     return (j1, j1 + m * per)
 
 
-@check(
+@statement(
     "dimerN.speed_increases",
     section=SECTION,
     location="Sec. N1:1 and 1:N2 Dimers",
     claim="the pulse speed increases with increasing N1 (numerics)",
-    paper=True,
-    comparator="bool",
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _speed_n1(ctx):
@@ -152,13 +151,11 @@ def _speed_n1(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.width_cells_decreases",
     section=SECTION,
     location="Sec. N1:1 and 1:N2 Dimers",
     claim="the width in cells decreases gradually with N1 (numerics and experiments)",
-    paper=True,
-    comparator="bool",
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _wcells(ctx):
@@ -173,13 +170,11 @@ def _wcells(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.fwhm_smaller_N1_4",
     section=SECTION,
     location="Sec. N1:1 and 1:N2 Dimers",
     claim="'For the numerics, the FWHM seems to be steady at first, but it is smaller for N1 = 4'",
-    paper=True,
-    comparator="bool",
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _n14(ctx):
@@ -192,13 +187,11 @@ def _n14(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.cells_5to1_vs_1to1",
     section=SECTION,
     location="Sec. N1:1 and 1:N2 Dimers",
     claim="5:1 pulses are of smaller spatial width in cells than the 1:1 dimer's",
-    paper=True,
-    comparator="bool",
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _c51(ctx):
@@ -259,14 +252,12 @@ for _cell, _n in _STAB.items():
     _make(_cell, _n)
 
 
-@check(
+@statement(
     "dimerN.stabilization_chain_length",
     section=SECTION,
     location="Sec. N1:1 and 1:N2 Dimers vs Fig. none",
     claim="'it takes 12 cells for the 5:1 configuration' to stabilize, for the "
     "38-bead chains studied",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("stabilization lengths", "inconsistency"),
 )
@@ -279,13 +270,11 @@ def _stablen(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.robust_N1_22",
     section=SECTION,
     location="Sec. N1:1 and 1:N2 Dimers",
     claim="robust pulses for N1:1 with N1 as high as 22 in numerics",
-    paper=True,
-    comparator="bool",
     long=True,
     topics=("pulse formation N1:1",),
 )
@@ -305,14 +294,12 @@ def _n22(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.2to1_second_bead",
     section=SECTION,
     location="Fig. none, Sec. N1:1 and 1:N2",
     claim="in the 2:1 chain the second steel bead of a cell has a cleaner, more "
     "solitary-like shape than the first or third bead",
-    paper=True,
-    comparator="bool",
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _21(ctx):
@@ -332,13 +319,11 @@ def _21(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.1to2_solitary",
     section=SECTION,
     location="Fig. onen(a,b)",
     claim="1:2: solitary waves again, with some additional smaller-amplitude structures",
-    paper=True,
-    comparator="bool",
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _12(ctx):
@@ -354,14 +339,12 @@ def _12(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.1to5_trains",
     section=SECTION,
     location="Fig. onen(c,d)",
     claim="1:5 (38 beads): no robust individual solitary pulses, but trains of pulses of "
     "different amplitudes",
-    paper=True,
-    comparator="bool",
     topics=("trains of pulses 1:5",),
 )
 def _15(ctx):
@@ -382,13 +365,11 @@ def _15(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.fig_onen_materials",
     section=SECTION,
     location="Fig. onen caption",
     claim="'In (b,d), particle 14 is PTFE and particle 26 is steel' (1:5 chain)",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("inconsistency",),
 )
@@ -411,14 +392,12 @@ def _onen(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.fig_none_materials",
     section=SECTION,
     location="Fig. none caption",
     claim="2:1 and 5:1: 'particle 24 represents a PTFE bead and the other curves represent "
     "steel beads'",
-    paper=True,
-    comparator="bool",
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _none(ctx):
@@ -426,13 +405,11 @@ def _none(ctx):
     return Outcome(a == b == "ptfe", convention="bead 1 steel", sensitivity={"2:1": a, "5:1": b})
 
 
-@check(
+@statement(
     "dimerN.long_15to1_localized",
     section=SECTION,
     location="Fig. longchains(a)",
     claim="15:1, 1000 beads, steel striker 1.37 m/s, g = 0: well-formed localized pulses",
-    paper=True,
-    comparator="bool",
     long=True,
     topics=("long chains",),
 )
@@ -461,14 +438,12 @@ def _l15(ctx):
     )
 
 
-@check(
+@statement(
     "dimerN.long_15to1_fluctuates",
     section=SECTION,
     location="Fig. longchains(a)",
     claim="15:1: the pulse shape never stabilizes fully (fluctuations in the peak), unlike "
     "smaller N1",
-    paper=True,
-    comparator="bool",
     long=True,
     topics=("long chains",),
 )
@@ -499,14 +474,12 @@ def _cv_per_position(tab, per):
     return float(np.nanmean(cvs))
 
 
-@check(
+@statement(
     "dimerN.long_1to10",
     section=SECTION,
     location="Fig. longchains(b)",
     claim="1:10, 500 beads, PTFE striker 1.37 m/s, g = 0: a larger peak, but not a pulse "
     "significantly larger than its surrounding peaks",
-    paper=True,
-    comparator="bool",
     long=True,
     topics=("long chains",),
 )

@@ -10,6 +10,7 @@ import numpy as np
 
 from lwa.chain import STANDARD_GRAVITY
 
+from .claims import statement
 from .registry import Outcome, check
 
 __all__ = ["SECTION", "PAPER_TABLE"]
@@ -27,13 +28,11 @@ PAPER_TABLE = {
 }
 
 
-@check(
+@statement(
     "setup.table_parameters",
     section="Experimental Setup",
     location="Table parameters",
     claim="mass, E, nu of the six materials; all spheres 4.76 mm in diameter",
-    paper=True,
-    comparator="bool",
     topics=("numerics setup",),
 )
 def _table(ctx):
@@ -61,13 +60,11 @@ def _table(ctx):
     )
 
 
-@check(
+@statement(
     "setup.staticsetup_units",
     section=SECTION,
     location="eq. staticsetup",
     claim="F_2 = m_n A_{n,n+1} (u_n - u_{n+1})^{3/2} is the wall force balancing F_1 = sum m_j g",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("inconsistency",),
 )
@@ -127,13 +124,11 @@ def _equilib(ctx):
     )
 
 
-@check(
+@statement(
     "setup.delta1_striker",
     section=SECTION,
     location="eq. motion",
     claim="delta_1 = 0, while 'the particle j = 0 represents the steel striker'",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("inconsistency",),
 )
@@ -151,13 +146,11 @@ def _delta1(ctx):
     )
 
 
-@check(
+@statement(
     "setup.sensor_beads",
     section="Chains of Dimers",
     location="Secs. 1:1 Dimers, Comparison",
     claim="sensor beads used for speeds and F_m",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("inconsistency",),
 )

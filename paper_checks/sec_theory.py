@@ -14,6 +14,7 @@ import math
 import numpy as np
 import sympy as sp
 
+from .claims import statement
 from .registry import Outcome, check, rounding_tolerance
 
 __all__ = ["paper_beta_k32", "SECTION"]
@@ -133,14 +134,12 @@ for _n in (1, 2, 3, 4):
     _make(_n)
 
 
-@check(
+@statement(
     "theory.consistency_order",
     section=SECTION,
     location="eq. eq3, beq1-beq4",
     claim="Comparing the PDEs of the two species at orders D^k..D^(k+3) gives b1-b4 "
     "(i.e. the two equations are made identical at each order)",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("b1-b4", "inconsistency"),
 )
@@ -398,14 +397,12 @@ def _eq6(ctx):
     )
 
 
-@check(
+@statement(
     "theory.beta_short_form",
     section=SECTION,
     location="eq. eq6",
     claim="beta = sqrt(sigma)(1 - eta)/2 is the same for both roots p1, p2 ('this does not "
     "change the essence of the results')",
-    paper=True,
-    comparator="bool",
     kind=THEORY,
     topics=("beta, B, s",),
 )
@@ -706,14 +703,12 @@ def _fsym(ctx):
     )
 
 
-@check(
+@statement(
     "theory.omega_symmetry",
     section=SECTION,
     location=FIG,
     claim="'there is an inherent asymmetry in the quantity beta ... one should not expect "
     "beta to be symmetric about omega = 1' (width in units of D)",
-    paper=True,
-    comparator="bool",
     kind=THEORY,
     topics=("figure statements", "inconsistency"),
 )

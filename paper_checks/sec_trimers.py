@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import numpy as np
 
+from .claims import experiment_row, fwhm_outcome, speed_outcome, statement
 from .context import drop_velocity, material_of, rise_fall_asymmetry
 from .registry import TOLERANCES, Outcome, check, rounding_tolerance
-from .sec_dimers11 import experiment_row, fwhm_outcome, speed_outcome
 
 __all__ = ["SECTION", "TRIMERS"]
 
@@ -184,14 +184,12 @@ for _key, _h, _v in (("sgn", 0.04, 0.89), ("spr", 0.15, 1.72)):
     _maked(_key, _h, _v)
 
 
-@check(
+@statement(
     "trimer.caption_materials",
     section=SECTION,
     location="Figs. oneoneone, othertrimers, directtrimer captions",
     claim="bead 12 PTFE, 20 bronze, 28 steel (steel:bronze:PTFE); "
     "7 steel, 17 PTFE (steel:PTFE:rubber); 13 steel (steel:glass:nylon)",
-    paper=True,
-    comparator="bool",
     topics=("numerics: trimers",),
 )
 def _mats(ctx):
@@ -209,14 +207,12 @@ def _mats(ctx):
     )
 
 
-@check(
+@statement(
     "trimer.name_typo",
     section=SECTION,
     location="Sec. Chains of Trimers, 2nd-last paragraph",
     claim="'clearly discerned both experimentally and numerically for the steel:bronze:PTFE and "
     "Steel:PTFE:nylon chains'",
-    paper=True,
-    comparator="bool",
     kind="inconsistency",
     topics=("inconsistency",),
 )
@@ -230,14 +226,12 @@ def _typo(ctx):
     )
 
 
-@check(
+@statement(
     "trimer.skewness",
     section=SECTION,
     location="Sec. Chains of Trimers",
     claim="pulses are not perfectly symmetric near the top of the chains; the skewness "
     "disappears as the pulse moves down",
-    paper=True,
-    comparator="bool",
     topics=("numerics: trimers",),
 )
 def _skew(ctx):

@@ -244,3 +244,32 @@ def test_context_cache_is_bounded_and_reintegrates_the_same_numbers():
     assert big.run("steel", "1", 12, velocity=1.0, **kw) is r1 and big.integrations == 2
     with pytest.raises(ValueError, match="cache_bytes=-1"):
         Context(cache_bytes=-1)
+
+
+def test_the_claim_helpers_register_what_they_say():
+    from paper_checks import claims
+    from paper_checks.registry import REGISTRY, TOLERANCES
+
+    chain = ("steel:ptfe", "1:1", 38, "steel", 1.37, [13, 24])
+    ids = ["t.statement", "t.chain.speed", "t.chain.fwhm", "t.chain.speed_exp", "t.chain.fwhm_exp"]
+    try:
+        claims.statement("t.statement", section="S", location="L", claim="C")(lambda ctx: None)
+        q = claims.Quote(1.0, "c", "l", reason="why")
+        claims.chain_numbers(
+            "t.chain", chain, section="S", topics=(), speed=q, fwhm=q, speed_exp=q, fwhm_exp=q
+        )
+        assert [i for i in REGISTRY if i.startswith("t.")] == ids  # in this order
+        s = REGISTRY["t.statement"][0]
+        assert (s.paper, s.comparator) == (True, "bool")
+        speed, fwhm = REGISTRY["t.chain.speed"][0], REGISTRY["t.chain.fwhm"][0]
+        assert (speed.unit, speed.tolerance) == ("m/s", TOLERANCES["speed"][0])
+        assert speed.tolerance_reason.endswith("; why")
+        assert (fwhm.unit, fwhm.tolerance) == ("beads", TOLERANCES["fwhm"][0])
+        for i, unit in (("t.chain.speed_exp", "m/s"), ("t.chain.fwhm_exp", "beads")):
+            c = REGISTRY[i][0]
+            assert (c.kind, c.unit, c.paper) == ("experiment", unit, 1.0)
+        with pytest.raises(ValueError, match="duplicate"):
+            claims.chain_numbers("t.chain", chain, section="S", topics=(), speed=q)
+    finally:
+        for i in ids:
+            REGISTRY.pop(i, None)
