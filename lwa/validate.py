@@ -1,16 +1,35 @@
-"""The one set of input validators every layer of lwa uses.
+"""The one set of input validators and parsers of user text every layer of lwa uses.
 
 Each validator returns the cleaned value or raises :class:`ValueError` with a one-line
 message that names the parameter, the value given and what is allowed. The CLI turns
 that message into one line on stderr and exit status 2. Nothing beyond the standard
 library is imported at load (NumPy only inside the array checks), so any layer, the
 command-line parser included, can use it without pulling in NumPy or SymPy.
+
+User text is parsed by a small grammar, never evaluated (no ``eval``, ``exec``,
+``sympify`` or ``parse_expr`` anywhere on its path)::
+
+    number   := sign? digits ("." digits?)? exponent? | sign? "." digits exponent?
+    exponent := ("e" | "E") sign? digit{1,3}
+    fraction := number ("/" number)?          (spaces around "/" allowed)
+    list     := fraction ("," fraction)*
+    range    := fraction ":" fraction ":" digits
+    cell     := digits (":" digits)*
+
+Digits are the ASCII digits 0-9 (no other scripts, no ``_`` separators). A number
+becomes the exact :class:`fractions.Fraction` of its decimal digits (``0.2787`` is
+2787/10000: no float round trip, no guessing of radicals), and it must lie in the range
+of a double (``1e999``, ``nan``, ``inf`` are refused), so every value the grammar lets
+through is also a finite float. Texts longer than :data:`MAX_TEXT` characters are
+refused before matching.
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+import re
+import sys
 from fractions import Fraction
 from typing import TYPE_CHECKING
 
@@ -18,6 +37,13 @@ if TYPE_CHECKING:
     import numpy as np
 
 __all__ = [
+    "MAX_TEXT",
+    "parse_fraction",
+    "parse_positive",
+    "parse_exponent",
+    "parse_list",
+    "parse_range",
+    "parse_counts",
     "check_k",
     "check_omega",
     "check_masses",
@@ -31,14 +57,235 @@ __all__ = [
 # this module needs NumPy only for the array checks and imports it there.
 _REAL = numbers.Real
 
+#: Longest user text any parser here reads (longer texts are refused before matching).
+MAX_TEXT = 200
+
+_NUM = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,3})?"
+_NUMBER = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]{1,3}))?", re.ASCII)
+_FRACTION = re.compile(rf"\s*({_NUM})\s*(?:/\s*({_NUM})\s*)?", re.ASCII)
+_RANGE = re.compile(
+    rf"\s*({_NUM}(?:\s*/\s*{_NUM})?)\s*:\s*({_NUM}(?:\s*/\s*{_NUM})?)\s*:\s*"
+    r"([0-9]{1,12})\s*",
+    re.ASCII,
+)
+_COUNTS = re.compile(r"\s*[0-9]{1,6}(?:\s*:\s*[0-9]{1,6})*\s*", re.ASCII)
+
+#: The magnitudes a parsed number may have: those of a normal double.
+_TINY = Fraction(sys.float_info.min)
+_HUGE = Fraction(sys.float_info.max)
+
+
+def _show_text(text) -> str:
+    """``repr(text)``, shortened to 60 characters (a refused text may be long)."""
+    r = repr(text)
+    return r if len(r) <= 60 else r[:57] + "..."
+
+
+def _decimal(text: str) -> Fraction:
+    """The exact value of one matched decimal (a string of the ``number`` rule)."""
+    m = _NUMBER.fullmatch(text)
+    sign, whole, frac, exp = m.groups()
+    frac = frac or ""
+    value = Fraction(int((whole or "0") + frac), 10 ** len(frac))
+    if exp:
+        e = int(exp)
+        value = value * 10**e if e >= 0 else value / 10**-e
+    return -value if sign == "-" else value
+
+
+def _in_range(value: Fraction) -> bool:
+    return value == 0 or _TINY <= abs(value) <= _HUGE
+
+
+def parse_fraction(text, name: str, what: str = "give a number like 0.27, 1e-3 or 3/2"):
+    """An exact number from user text: a decimal or a fraction ``p/q`` of decimals.
+
+    The grammar is in the module docstring; nothing is evaluated. The value is the exact
+    :class:`~fractions.Fraction` of the digits and lies within the range of a double.
+
+    Parameters
+    ----------
+    text : str
+        The user's text.
+    name : str
+        The parameter or option named in the error message.
+    what : str
+        What is allowed, for the error message.
+
+    Returns
+    -------
+    fractions.Fraction
+
+    Raises
+    ------
+    ValueError
+        ``"{name}={text!r} is not allowed; {what}"`` for anything else (``nan``, ``inf``,
+        ``1e999``, ``1/0``, expressions, non-ASCII digits, an empty text).
+
+    Examples
+    --------
+    >>> parse_fraction("0.2787", "m2")
+    Fraction(2787, 10000)
+    >>> parse_fraction(" 3 / 2 ", "k")
+    Fraction(3, 2)
+    >>> parse_fraction("__import__('os')", "k")
+    Traceback (most recent call last):
+    ...
+    ValueError: k="__import__('os')" is not allowed; give a number like 0.27, 1e-3 or 3/2
+    """
+    bad = ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
+    if not isinstance(text, str) or len(text) > MAX_TEXT:
+        raise bad
+    m = _FRACTION.fullmatch(text)
+    if m is None:
+        raise bad
+    value = _decimal(m.group(1))
+    if m.group(2) is not None:
+        den = _decimal(m.group(2))
+        if den == 0:
+            raise bad
+        value = value / den
+    if not _in_range(value):
+        raise ValueError(
+            f"{name}={_show_text(text)} is not allowed; {what} (the value is outside the "
+            "range of a double, 2.2e-308 to 1.8e308 in magnitude)"
+        )
+    return value
+
+
+def parse_positive(text, name: str, what: str = "give a finite number > 0, like 0.27 or 1/3"):
+    """An exact number > 0 from user text (:func:`parse_fraction`).
+
+    Examples
+    --------
+    >>> parse_positive("1e-100", "m1") == Fraction(1, 10**100)
+    True
+    """
+    value = parse_fraction(text, name, what)
+    if not value > 0:
+        raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
+    return value
+
+
+def parse_exponent(text, name: str = "k", symbolic: bool = False):
+    """A contact exponent from user text: a number > 1, or the symbol ``k`` if allowed.
+
+    Returns a :class:`~fractions.Fraction`, or the string ``"k"`` (``symbolic=True``).
+
+    Examples
+    --------
+    >>> parse_exponent("3/2"), parse_exponent("k", symbolic=True)
+    (Fraction(3, 2), 'k')
+    >>> parse_exponent("1")
+    Traceback (most recent call last):
+    ...
+    ValueError: k='1' is not allowed; the contact exponent must be a finite number > 1 \
+(k = 1 is the linear chain), like 3/2 or 2.5
+    """
+    what = "the contact exponent must be a finite number > 1 (k = 1 is the linear chain)"
+    what += ", like 3/2 or 2.5" + (", or the symbol k" if symbolic else "")
+    if isinstance(text, str) and text.strip() == "k":
+        if symbolic:
+            return "k"
+        raise ValueError(
+            f"{name}={text!r} is not allowed; this command needs a number (e.g. 3/2), "
+            "not the symbol k"
+        )
+    value = parse_fraction(text, name, what)
+    if not value > 1:
+        raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
+    return value
+
+
+def parse_list(text, name: str, item=parse_fraction, what: str = "numbers", **kwargs) -> list:
+    """A comma-separated list of items of user text, each read by ``item(t, name, ...)``.
+
+    No empty item; the error names the whole text and the item refused.
+
+    Examples
+    --------
+    >>> parse_list("1, 1, 0.27", "masses", parse_positive)
+    [Fraction(1, 1), Fraction(1, 1), Fraction(27, 100)]
+    """
+    if not isinstance(text, str) or len(text) > MAX_TEXT * 50:
+        raise ValueError(f"{name}={_show_text(text)} is not allowed; give comma-separated {what}")
+    items = text.split(",")
+    if any(not t.strip() for t in items):
+        raise ValueError(
+            f"{name}={_show_text(text)} is not allowed; an item of the list is empty "
+            f"(give comma-separated {what})"
+        )
+    out = []
+    for t in items:
+        try:
+            out.append(item(t, name, **kwargs))
+        except ValueError as exc:
+            detail = str(exc).split("; ", 1)[-1]
+            raise ValueError(
+                f"{name}={_show_text(text)} is not allowed; the item {_show_text(t.strip())}: "
+                f"{detail}"
+            ) from None
+    return out
+
+
+def parse_range(text, name: str, max_count: int = 1_000_000):
+    """A range ``start:stop:count`` of user text: two exact numbers and a count.
+
+    Examples
+    --------
+    >>> parse_range("0.05:1:20", "omega")
+    (Fraction(1, 20), Fraction(1, 1), 20)
+    """
+    what = "give a range start:stop:count such as 0.05:1:20"
+    if not isinstance(text, str) or len(text) > MAX_TEXT:
+        raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
+    m = _RANGE.fullmatch(text)
+    if m is None:
+        raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
+    a = parse_fraction(m.group(1), name, what)
+    b = parse_fraction(m.group(2), name, what)
+    n = int(m.group(3))
+    if not 1 <= n <= max_count:
+        raise ValueError(
+            f"{name}={_show_text(text)} is not allowed; the count must be in 1..{max_count}"
+        )
+    return a, b, n
+
+
+def parse_counts(text, name: str = "cell", n: int | None = None, maximum: int = 20):
+    """Bead counts per material of a cell, ``"N1:N2..."`` (each in 1..``maximum``).
+
+    ``n``: the number of counts required (one per material), or None for any.
+
+    Examples
+    --------
+    >>> parse_counts("2:1", n=2)
+    (2, 1)
+    >>> parse_counts("2:1:1", n=2)
+    Traceback (most recent call last):
+    ...
+    ValueError: cell='2:1:1' is not allowed; give 2 bead counts in 1..20 separated by ':', like 2:1
+    """
+    like = "like 2:1" if n in (None, 2) else "like " + ":".join(["1"] * n)
+    how = "bead counts" if n is None else f"{n} bead count{'s' if n != 1 else ''}"
+    what = f"give {how} in 1..{maximum} separated by ':', {like}"
+    if isinstance(text, (tuple, list)) and all(
+        isinstance(c, numbers.Integral) and not isinstance(c, bool) for c in text
+    ):
+        counts = tuple(int(c) for c in text)
+    elif isinstance(text, str) and len(text) <= MAX_TEXT and _COUNTS.fullmatch(text):
+        counts = tuple(int(c) for c in text.split(":"))
+    else:
+        raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
+    if (n is not None and len(counts) != n) or any(not 1 <= c <= maximum for c in counts):
+        raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
+    return counts
+
 
 def _number(name: str, value, what: str) -> float:
     """``value`` as a float, accepting ``"p/q"`` strings; a ValueError naming ``name``."""
     if isinstance(value, str):
-        try:
-            return float(Fraction(value.strip()))
-        except (ValueError, ZeroDivisionError):
-            raise ValueError(f"{name}={value!r} is not allowed; {what}") from None
+        return float(parse_fraction(value, name, what))
     if isinstance(value, bool) or not isinstance(value, _REAL):
         raise ValueError(f"{name}={value!r} is not allowed; {what}")
     return float(value)

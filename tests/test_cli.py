@@ -102,7 +102,7 @@ def test_parse_omega():
         (["beta", "--omega", "8", "--k", "3"], "no arch solution"),
         (["beta", "--omega", "1", "--D", "-1"], "--D=-1.0"),
         (["coeffs", "--k", "3/2", "--order", "0"], "order=0"),
-        (["coeffs", "--k", "3/2", "--m1", "-1"], "--m1=-1.0"),
+        (["coeffs", "--k", "3/2", "--m1", "-1"], "--m1='-1' is not allowed"),
         (["plot-beta", "-o", "x.gif"], ".png, .pdf or .svg"),
         (["plot-beta", "-o", "/nonexistent/dir/x.png"], "cannot write, the folder"),
         (["plot-beta", "--k", "k"], "needs a number"),

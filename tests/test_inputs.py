@@ -78,7 +78,7 @@ REFUSED = [
     (["beta", "--masses", "1,0.5", "--D", "2"], "--D=2.0 cannot be combined with --masses"),
     (["beta", "--masses", "1,8", "--k", "3"], "has no pulse for k=3, cell masses 1, 8"),
     (["coeffs", "--order", "50"], "give an integer in [1, 12] (the time grows about 1.9x"),
-    (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1=inf is not allowed"),
+    (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1='inf' is not allowed"),
     (["compare", "--omega", "1e6", "--velocities", "1"], "of memory; the limit is --max-memory"),
     (["compare", "--k", "1e6", "--omega", "0.5"], "--k='1e6' is not allowed for the chain"),
     (["compare", "--omega", "0.5", "-o", "afile/c"], "-o='afile/c': cannot create the folder"),
@@ -311,3 +311,22 @@ def test_simulate_height_uses_the_chain_gravity(here, capsys):
     d = json.loads(out)
     assert rc == 0 and d["velocity_m_per_s"] == pytest.approx(math.sqrt(2 * 4.9 * 0.1), rel=1e-14)
     assert d["chain"]["gravity_m_per_s2"] == 4.9
+
+
+@pytest.mark.parametrize(
+    "text", ["k", " k ", "3/2", "1.5", "2", "2.50", "10/4", "1.005", "7/4", "3", "1e1"]
+)
+def test_cli_exact_k_is_the_engine_k(text):
+    """The CLI's exact k (lwa.validate's grammar) is the engine's normalise_k of the text."""
+    from lwa.cli.parsers import parse_exact_k
+    from lwa.symbolic.series import normalise_k
+
+    assert str(parse_exact_k(text)) == str(normalise_k(text))
+
+
+@pytest.mark.parametrize("text", ["1", "0.5", "sqrt(2)", "3/0", "-2", "x", "nan", "1e999"])
+def test_cli_exact_k_refused(text):
+    from lwa.cli.parsers import CLIError, parse_exact_k
+
+    with pytest.raises(CLIError, match="--k="):
+        parse_exact_k(text)

@@ -752,22 +752,6 @@ def test_coeffs_shipped_route_equals_derived(monkeypatch, capsys):
     assert _coeffs_output(capsys, "--k", "1.5", "--format", "json") == shipped
 
 
-@pytest.mark.parametrize(
-    "text", ["k", " k ", "3/2", "1.5", "2", "2.50", "10/4", "1.005", "7/4", "3"]
-)
-def test_exact_k_text_is_normalise_k(text):
-    from lwa.cli.theory import _exact_k_text
-
-    assert _exact_k_text(text) == str(normalise_k(text))
-
-
-@pytest.mark.parametrize("text", ["1", "0.5", "1.001", "sqrt(2)", "3/0", "1e1", "-2", "x"])
-def test_exact_k_text_leaves_the_rest_to_the_parser(text):
-    from lwa.cli.theory import _exact_k_text
-
-    assert _exact_k_text(text) is None
-
-
 def test_coeffs_order_estimates_come_from_the_measured_table(capsys):
     from lwa.cli import theory as th
     from lwa.cli.command import main

@@ -9,9 +9,8 @@ of the mean bead spacing D (the bead diameter for ``--materials``).
 from __future__ import annotations
 
 import json
-import math
 
-from .parsers import CLIError, finite_json, parse_k, parse_numbers
+from .parsers import CLIError, finite_json, parse_cell, parse_exact_list, parse_k
 
 __all__ = ["add_cell_arguments", "cell_from_args", "beta_cell", "coeffs_cell"]
 
@@ -40,6 +39,19 @@ def add_cell_arguments(p) -> None:
 
 #: Largest ratio of the masses (or stiffnesses) of a cell (as --omega <= 1e12).
 MAX_RATIO = 1e12
+#: Most beads of a cell given with --masses (as the bead counts of --cell, 1..20 each).
+MAX_BEADS = 40
+
+
+def _check_materials(text: str, option: str = "--materials") -> str:
+    """A non-empty ``a:b`` list of material names (no empty name)."""
+    names = [n.strip() for n in text.split(":")]
+    if not text.strip() or any(not n for n in names):
+        raise CLIError(
+            f"{option}={text!r} is not allowed; give material names separated by ':', like "
+            "steel:ptfe"
+        )
+    return text
 
 
 def cell_from_args(args, k_text: str | None = None):
@@ -51,33 +63,53 @@ def cell_from_args(args, k_text: str | None = None):
             raise CLIError("--stiffness/--cell need --masses or --materials")
         return None
     if args.materials is not None:
-        if args.masses is not None or args.stiffness is not None:
-            raise CLIError("--materials cannot be combined with --masses/--stiffness")
+        for other in ("masses", "stiffness"):
+            if getattr(args, other) is not None:
+                raise CLIError(
+                    f"--materials cannot be combined with --{other}: the materials give the "
+                    "masses and the contact stiffnesses"
+                )
+        _check_materials(args.materials)
+        cell = parse_cell(args.cell, "--cell", n=len(args.materials.split(":")))
         if k_text is not None and parse_k(k_text) != 1.5:
             raise CLIError(f"--k={k_text!r}: --materials means Hertz contacts, k = 3/2")
         try:
-            return Cell.from_materials(args.materials, args.cell)
+            return Cell.from_materials(args.materials, cell)
         except ValueError as exc:
             raise CLIError(str(exc).replace("cell=", "--cell=", 1)) from None
     if args.cell is not None:
         raise CLIError("--cell goes with --materials; with --masses list every bead of the cell")
-    masses = parse_numbers(args.masses, "--masses")
-    stiff = None if args.stiffness is None else parse_numbers(args.stiffness, "--stiffness")
+    masses, stiff = exact_cell(args)
     k = 1.5 if k_text is None else parse_k(k_text)
-    for opt, vals in (("--masses", masses), ("--stiffness", stiff or [1.0])):
-        pos = [v for v in vals if v > 0 and math.isfinite(v)]
-        if len(pos) == len(vals) and max(pos) / min(pos) > MAX_RATIO:
+    for opt, vals in (("--masses", masses), ("--stiffness", stiff or [1])):
+        if max(vals) / min(vals) > MAX_RATIO:
             raise CLIError(
-                f"{opt}={','.join(f'{v:g}' for v in vals)} is not allowed; the largest over "
-                f"the smallest must be <= {MAX_RATIO:g} (beyond it the closed forms overflow "
-                "and the curves have reached their limit)"
+                f"{opt}={','.join(f'{float(v):g}' for v in vals)} is not allowed; the largest "
+                f"over the smallest must be <= {MAX_RATIO:g} (beyond it the closed forms "
+                "overflow and the curves have reached their limit)"
             )
     try:
-        return Cell(tuple(masses), k, stiff)
+        return Cell(
+            tuple(float(m) for m in masses), k, None if stiff is None else [float(a) for a in stiff]
+        )
     except ValueError as exc:
         raise CLIError(
             str(exc).replace("masses=", "--masses=").replace("stiffness=", "--stiffness=")
         ) from None
+
+
+def exact_cell(args):
+    """The exact masses and stiffnesses of ``--masses`` / ``--stiffness`` (Fractions of
+    their decimal digits; stiffness None when not given)."""
+    if len(args.masses.split(",")) > MAX_BEADS:
+        raise CLIError(
+            f"--masses={args.masses!r} is not allowed; give at most {MAX_BEADS} beads per cell"
+        )
+    masses = parse_exact_list(args.masses, "--masses", "finite masses > 0")
+    stiff = None
+    if args.stiffness is not None:
+        stiff = parse_exact_list(args.stiffness, "--stiffness", "finite stiffnesses > 0")
+    return masses, stiff
 
 
 def beta_cell(args, cell, model_name: str) -> int:
@@ -119,13 +151,23 @@ def beta_cell(args, cell, model_name: str) -> int:
     return 0
 
 
-def coeffs_cell(args, cell) -> int:
-    """``lwa coeffs`` for a cell: the N-bead derivation (exact in the given numbers)."""
+def coeffs_cell(args, cell, k) -> int:
+    """``lwa coeffs`` for a cell: the N-bead derivation, exact in the given numbers.
+
+    ``k``: the string ``"k"`` or an exact Fraction (:func:`lwa.cli.parsers.parse_exact_k`);
+    with ``--masses`` the masses and stiffnesses are the Fractions of their decimal digits.
+    """
+    import sympy as sp
+
     from ..symbolic import derive_cell
 
     closure = {"m1": "bead1", "m2": "bead2"}.get(args.closure, args.closure)
-    k = args.k if args.k != "k" else "k"
-    d = derive_cell(list(cell.masses), list(cell.stiffness), k=k, order=args.order, closure=closure)
+    if args.masses is not None:
+        masses, stiff = exact_cell(args)
+    else:
+        masses, stiff = list(cell.masses), list(cell.stiffness)
+    kk = sp.Symbol("k", positive=True) if k == "k" else sp.Rational(k.numerator, k.denominator)
+    d = derive_cell(masses, stiff, k=kk, order=args.order, closure=closure)
     rec = d.to_dict()
     verdict = None
     if k != "k":  # the models' existence verdict, the one lwa beta uses

@@ -35,8 +35,11 @@ A warning is printed when ``delta / R > WARN_OVERLAP`` (5 %: the contact radius
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
+import signal
+import threading
 
 from .parsers import CLIError
 
@@ -52,6 +55,8 @@ __all__ = [
     "hertz_overlap",
     "format_bytes",
     "format_seconds",
+    "TIME_BUDGET_S",
+    "time_budget",
 ]
 
 #: Default limit on n_steps x (n + 1) of one command (about 8 min at BEAD_STEPS_PER_S).
@@ -67,6 +72,54 @@ POSTPROCESS_COPIES = 3
 #: Overlap / radius above which the Hertz range warning is printed: the contact radius
 #: a = sqrt(R delta / 2) of two equal spheres is then R/6 (Hertz assumes a << R).
 WARN_OVERLAP = 0.05
+
+
+#: Default time budget of a derivation a command starts (exact SymPy work), seconds.
+TIME_BUDGET_S = 120.0
+
+
+class _OverBudget(BaseException):
+    """Raised by the alarm inside the budgeted block (a BaseException, so that no
+    ``except Exception`` of the library swallows it)."""
+
+
+@contextlib.contextmanager
+def time_budget(seconds: float | None, what: str, hint: str):
+    """Run the block for at most ``seconds`` (wall clock), else a one-line CLIError.
+
+    The message names ``what`` ran out of time and ``hint`` (what to change, e.g. the
+    option that raises the budget). Uses ``SIGALRM``: active in the main thread of a
+    POSIX process; elsewhere (or for ``seconds=None``) the block runs unbounded. Pure
+    Python work (SymPy) is interrupted between bytecodes.
+
+    Examples
+    --------
+    >>> with time_budget(5, "the derivation", "raise --time-budget"):
+    ...     pass
+    """
+    usable = (
+        seconds is not None
+        and hasattr(signal, "SIGALRM")
+        and threading.current_thread() is threading.main_thread()
+    )
+    if not usable:
+        yield
+        return
+
+    def _alarm(signum, frame):
+        raise _OverBudget
+
+    previous = signal.signal(signal.SIGALRM, _alarm)
+    signal.setitimer(signal.ITIMER_REAL, float(seconds))
+    try:
+        yield
+    except _OverBudget:
+        raise CLIError(
+            f"{what} did not finish within its time budget of {format_seconds(seconds)}; {hint}"
+        ) from None
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
 
 
 def format_bytes(n: float) -> str:

@@ -11,12 +11,24 @@ import argparse
 import math
 from typing import TYPE_CHECKING
 
-from ..validate import check_count, check_k, check_omega, check_velocities
+from ..validate import (
+    check_count,
+    check_velocities,
+    parse_counts,
+    parse_exponent,
+    parse_fraction,
+    parse_list,
+    parse_positive,
+    parse_range,
+)
 
 __all__ = [
     "CLIError",
     "parse_k",
     "parse_exact_k",
+    "parse_exact",
+    "parse_exact_list",
+    "parse_cell",
     "parse_omega",
     "parse_numbers",
     "parse_velocities",
@@ -40,39 +52,56 @@ def _reword(exc: ValueError, name: str, option: str) -> CLIError:
 
 
 def parse_k(text: str, option: str = "--k") -> float:
-    """A numeric contact exponent > 1 (``3/2``, ``2.5``).
+    """A numeric contact exponent > 1 (``3/2``, ``2.5``), read by the grammar of
+    :mod:`lwa.validate` (never evaluated).
 
     Examples
     --------
     >>> parse_k("3/2")
     1.5
     """
-    if isinstance(text, str) and text.strip() == "k":
-        raise CLIError(f"{option}={text!r}: this command needs a number (e.g. 3/2), not a symbol")
     try:
-        return check_k(text)
+        return float(parse_exponent(text, option))
     except ValueError as exc:
-        raise _reword(exc, "k", option) from None
+        raise CLIError(str(exc)) from None
 
 
 def parse_exact_k(text: str, option: str = "--k"):
-    """An exact contact exponent for the symbolic engine: ``"k"`` (symbolic) or a number.
+    """An exact contact exponent: the string ``"k"`` (symbolic) or a Fraction > 1.
 
-    Returns a SymPy Rational or the Symbol ``k`` (imports SymPy).
+    Read by :func:`lwa.validate.parse_exponent` (a grammar; nothing is evaluated).
+
+    Examples
+    --------
+    >>> parse_exact_k("1.5"), parse_exact_k("k")
+    (Fraction(3, 2), 'k')
     """
-    from ..symbolic.series import normalise_k
-
     try:
-        return normalise_k(text)
+        return parse_exponent(text, option, symbolic=True)
     except ValueError as exc:
-        raise _reword(exc, "k", option) from None
+        raise CLIError(str(exc)) from None
+
+
+def parse_exact(text: str, option: str, what: str = "give a finite number > 0, like 0.27"):
+    """An exact positive number of user text (a Fraction of its decimal digits).
+
+    Examples
+    --------
+    >>> parse_exact("0.2787", "--m2")
+    Fraction(2787, 10000)
+    """
+    try:
+        return parse_positive(text, option, what)
+    except ValueError as exc:
+        raise CLIError(str(exc)) from None
 
 
 def parse_omega(text: str, option: str = "--omega", positive: bool = False) -> np.ndarray:
     """A number, a comma list ``0.1,0.5,1`` or a range ``start:stop:count``.
 
     ``positive=True`` requires every value > 0 (simulated chains); otherwise >= 0 is
-    allowed (the theory's m2/m1 -> 0 limit). At most 10^6 values.
+    allowed (the theory's m2/m1 -> 0 limit). At most 10^6 values. Read by the grammar of
+    :mod:`lwa.validate`: ``nan``, ``inf`` and anything but numbers are refused.
 
     Examples
     --------
@@ -81,61 +110,75 @@ def parse_omega(text: str, option: str = "--omega", positive: bool = False) -> n
     >>> parse_omega("1,,2")
     Traceback (most recent call last):
     ...
-    lwa.cli.parsers.CLIError: --omega='1,,2' is not allowed; an item of the list is empty
+    lwa.cli.parsers.CLIError: --omega='1,,2' is not allowed; an item of the list is empty \
+(give comma-separated mass ratios m2/m1 >= 0)
     """
     import numpy as np  # here, so that building the parser does not load NumPy
 
-    allowed = (
-        "give a number, a comma-separated list (0.1,0.5) or a range start:stop:count (0.05:1:20)"
-    )
+    sign = "> 0" if positive else ">= 0"
+    what = f"give mass ratios m2/m1 {sign}"
     try:
-        if ":" in text:
-            parts = text.split(":")
-            if len(parts) != 3:
-                raise ValueError
-            a, b = float(parts[0]), float(parts[1])
-            n = int(parts[2])
-            if not 1 <= n <= 1_000_000:
-                raise CLIError(f"{option}={text!r} is not allowed; the count must be in 1..1000000")
-            values = np.linspace(a, b, n)
+        if isinstance(text, str) and ":" in text:
+            a, b, n = parse_range(text, option)
+            exact = [a, b]
+            values = np.linspace(float(a), float(b), n)
         else:
-            items = text.split(",")
-            if any(not t.strip() for t in items):
-                raise CLIError(f"{option}={text!r} is not allowed; an item of the list is empty")
-            values = np.array([float(t) for t in items])
-    except CLIError:
-        raise
-    except ValueError:
-        raise CLIError(f"{option}={text!r} is not allowed; {allowed}") from None
-    if positive:
-        try:
-            return check_omega(values)
-        except ValueError as exc:
-            raise CLIError(f"{option}={text!r}: {exc}") from None
-    bad = values[~(np.isfinite(values) & (values >= 0))]
-    if bad.size:
+            exact = parse_list(text, option, parse_fraction, f"mass ratios m2/m1 {sign}")
+            values = np.array([float(v) for v in exact])
+    except ValueError as exc:
         raise CLIError(
-            f"{option}={text!r} is not allowed; the mass ratio m2/m1 must be finite and >= 0 "
-            f"(got {float(bad[0])!r})"
-        )
+            str(exc)
+            + (
+                ""
+                if "empty" in str(exc)
+                else " (a number, a comma-separated list 0.1,0.5 or a range start:stop:count "
+                "0.05:1:20)"
+            )
+        ) from None
+    bad = [v for v in exact if not (v > 0 if positive else v >= 0)]
+    if bad:
+        raise CLIError(f"{option}={text!r} is not allowed; {what} (got {float(bad[0])!r})")
     return values
 
 
 def parse_numbers(text: str, option: str, kind=float, what: str = "numbers") -> list:
     """A comma-separated list of numbers (no empty items): ``--masses 1,1,0.27``.
 
+    ``kind=float``: finite numbers of the grammar of :mod:`lwa.validate`, as floats;
+    ``kind=int``: integers (ASCII digits).
+
     Examples
     --------
     >>> parse_numbers("1,1,0.27", "--masses")
     [1.0, 1.0, 0.27]
     """
-    items = text.split(",")
     try:
-        if any(not t.strip() for t in items):
-            raise ValueError
-        return [kind(t) for t in items]
+        if kind is int:
+            return [int(v) for v in parse_list(text, option, _integer, what)]
+        return [float(v) for v in parse_list(text, option, parse_fraction, what)]
     except ValueError:
         raise CLIError(f"{option}={text!r} is not allowed; give comma-separated {what}") from None
+
+
+def parse_exact_list(text: str, option: str, what: str = "finite numbers > 0") -> list:
+    """A comma-separated list of exact numbers > 0 (Fractions of their decimal digits).
+
+    Examples
+    --------
+    >>> parse_exact_list("1,0.27", "--masses")
+    [Fraction(1, 1), Fraction(27, 100)]
+    """
+    try:
+        return parse_list(text, option, parse_positive, what)
+    except ValueError as exc:
+        raise CLIError(str(exc)) from None
+
+
+def _integer(text: str, name: str) -> int:
+    t = text.strip()
+    if not (t.isascii() and t.isdigit() and len(t) <= 12):
+        raise ValueError(f"{name}={text!r} is not allowed; give an integer")
+    return int(t)
 
 
 def parse_velocities(text: str, option: str = "--velocities") -> tuple[float, ...]:
@@ -147,17 +190,30 @@ def parse_velocities(text: str, option: str = "--velocities") -> tuple[float, ..
     (0.5, 1.0, 2.0)
     """
     try:
-        items = [float(t) for t in text.split(",")]
-    except ValueError:
-        raise CLIError(
-            f"{option}={text!r} is not allowed; give comma-separated numbers > 0 such as 0.5,1,2"
-        ) from None
-    try:
+        items = [float(v) for v in parse_list(text, option, parse_positive)]
         return check_velocities(items)
     except ValueError:
         raise CLIError(
             f"{option}={text!r} is not allowed; give comma-separated numbers > 0 such as 0.5,1,2"
         ) from None
+
+
+def parse_cell(text: str, option: str = "--cell", n: int | None = None, maximum: int = 20):
+    """Bead counts ``N1:N2...`` of a cell (:func:`lwa.validate.parse_counts`), as text.
+
+    Returns the normalised text ``"2:1"`` (what the library functions take), or None.
+
+    Examples
+    --------
+    >>> parse_cell(" 2 : 1 ", n=2)
+    '2:1'
+    """
+    if text is None:
+        return None
+    try:
+        return ":".join(map(str, parse_counts(text, option, n, maximum)))
+    except ValueError as exc:
+        raise CLIError(str(exc)) from None
 
 
 def parse_int(value, option: str, minimum: int = 1, maximum: int | None = None) -> int:

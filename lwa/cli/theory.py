@@ -8,17 +8,18 @@ from __future__ import annotations
 
 import json
 import math
-import re
 import sys
 from fractions import Fraction
 from pathlib import Path
 
+from . import limits
 from .cells import add_cell_arguments
-from .limits import format_seconds
+from .limits import format_seconds, time_budget
 from .parsers import (
     CLIError,
     add_model_argument,
     finite_json,
+    parse_exact,
     parse_exact_k,
     parse_int,
     parse_k,
@@ -75,7 +76,7 @@ def _existence(args, k, given):
     from ..cell import Cell
     from ..models import get_model
 
-    omega = given["m2"] / given["m1"]
+    omega = float(given["m2"] / given["m1"])
     return get_model(args.closure).existence(Cell((1.0, omega), float(k)))
 
 
@@ -87,22 +88,21 @@ def _plain(expr) -> str:
     return text.replace("I", "sqrt(-1)") if expr.has(sp.I) else text
 
 
-def _exact_k_text(text: str) -> str | None:
-    """``str(normalise_k(text))`` for ``"k"``, an integer, ``p/q`` or a plain decimal, read
-    without SymPy; None for anything else or for a k the engine refuses (the full parser
-    then gives the answer or the error)."""
-    t = text.strip()
-    if t == "k":
-        return "k"
-    if not re.fullmatch(r"[0-9]+(/[0-9]+|\.[0-9]+)?", t):
-        return None
-    try:
-        value = Fraction(t)
-    except (ValueError, ZeroDivisionError):
-        return None
-    if not value > 1 or 1 / (value - 1) > 200:
-        return None
-    return str(value)
+#: Largest 1/(k-1) of the exact results (the powers they carry; k >= 1.005).
+MAX_INV_K = 200
+
+
+def _exact_k(args):
+    """``--k`` of coeffs: the string ``"k"`` or an exact Fraction (checked against
+    :data:`MAX_INV_K`)."""
+    k = parse_exact_k(args.k)
+    if k != "k" and 1 / (k - 1) > MAX_INV_K:
+        raise CLIError(
+            f"--k={args.k!r}: the exact results carry powers 1/(k-1) = {float(1 / (k - 1)):.6g}, "
+            f"too large to print exactly (allowed: 1/(k-1) <= {MAX_INV_K}, i.e. k >= 1.005); "
+            "lwa beta gives the numbers for any k > 1"
+        )
+    return k
 
 
 _SHIPPED_TABLE = Path(__file__).resolve().parents[1] / "symbolic" / "generated"
@@ -163,7 +163,7 @@ def _shipped_printed(k_text: str, closure: str) -> dict | None:
     return {"str": {n: entry[n] for n in names}, "latex": None, "residuals": residuals}
 
 
-def _coeffs_fast(args) -> int | None:
+def _coeffs_fast(args, k) -> int | None:
     """Print ``lwa coeffs`` from the disk cache or, for the tables shipped with the
     package (order 4), from lwa/symbolic/generated/coefficients.json, without importing
     SymPy. None when neither holds the answer (then the engine derives it)."""
@@ -173,9 +173,7 @@ def _coeffs_fast(args) -> int | None:
     order = args.order
     if isinstance(order, bool) or not isinstance(order, int) or not 1 <= order <= MAX_ORDER:
         return None
-    k_text = _exact_k_text(args.k)
-    if k_text is None:
-        return None
+    k_text = str(k)
     from ..symbolic import cell_cache
 
     printed = None
@@ -189,19 +187,53 @@ def _coeffs_fast(args) -> int | None:
     return _coeffs_write(args, k_text, printed)
 
 
+def _budget(args, what: str):
+    """The time budget of a derivation of ``args`` (``--time-budget``)."""
+    return time_budget(
+        args.time_budget,
+        what,
+        "give a lower --order, a k with a smaller denominator or numbers with fewer digits, "
+        f"or raise --time-budget (seconds, now {args.time_budget:g})",
+    )
+
+
+def _coeffs_inputs(args) -> dict:
+    """The exact --m1, --m2, --D (Fractions), refused with a cell (they would be ignored)."""
+    given = {}
+    for n in ("m1", "m2", "D"):
+        v = getattr(args, n)
+        if v is None:
+            continue
+        for cell_opt in ("masses", "materials"):
+            if getattr(args, cell_opt) is not None:
+                raise CLIError(
+                    f"--{n} cannot be combined with --{cell_opt}: give the masses of the "
+                    f"cell in --{cell_opt} alone (--m1/--m2/--D are the dimer's symbols)"
+                )
+        given[n] = parse_exact(v, f"--{n}", "it must be a finite number > 0, like 0.27 or 1/3")
+    return given
+
+
 def _coeffs(args) -> int:
     from .cells import cell_from_args, coeffs_cell
 
-    fast = _coeffs_fast(args)
+    k = _exact_k(args)  # the first input read: refused text stops here
+    given = _coeffs_inputs(args)
+    args.time_budget = limits.finite_option(
+        args.time_budget,
+        "--time-budget",
+        "give seconds, a finite number > 0",
+        minimum=0,
+        strict=True,
+    )
+    fast = _coeffs_fast(args, k)
     if fast is not None:
         return fast
-    from ..symbolic import derive
-
-    cell = cell_from_args(args, None if args.k == "k" else args.k)
+    cell = cell_from_args(args, None if k == "k" else args.k)
     if cell is not None:
         parse_int(args.order, "--order", minimum=1, maximum=MAX_ORDER)
-        return coeffs_cell(args, cell)
-    k = parse_exact_k(args.k)
+        with _budget(args, "the cell derivation"):
+            return coeffs_cell(args, cell, k)
     if isinstance(args.order, int) and args.order > MAX_ORDER:
         raise CLIError(
             f"--order={args.order} is not allowed; give an integer in [1, {MAX_ORDER}] (the "
@@ -216,50 +248,60 @@ def _coeffs(args) -> int:
             f"{format_seconds(_order_seconds(8))})",
             file=sys.stderr,
         )
-    for n in ("m1", "m2", "D"):
-        v = getattr(args, n)
-        if v is not None and not (v > 0 and math.isfinite(v)):
-            raise CLIError(f"--{n}={v!r} is not allowed; it must be a finite number > 0")
-    if k.is_number and 1 / (k - 1) > 200:
-        raise CLIError(
-            f"--k={args.k!r}: the exact results carry powers 1/(k-1) = {float(1 / (k - 1)):.6g}, "
-            "too large to print exactly (allowed: 1/(k-1) <= 200, i.e. k >= 1.005); "
-            "lwa beta gives the numbers for any k > 1"
-        )
-    try:
-        return _coeffs_print(args, k, derive(k, args.order, args.closure))
-    except ValueError as exc:
-        if "integer string conversion" not in str(exc):
-            raise
-        raise CLIError(
-            f"--k={args.k!r}: the exact results carry powers 1/(k-1) = {float(1 / (k - 1)):.6g} "
-            "too large to print exactly; use a k further from 1"
-        ) from None
+    import sympy as sp
+
+    from ..symbolic import derive
+
+    kk = sp.Symbol("k", positive=True) if k == "k" else sp.Rational(k.numerator, k.denominator)
+    with _budget(args, f"the derivation of order {args.order}"):
+        try:
+            d = derive(kk, args.order, args.closure)
+        except ValueError as exc:
+            if "integer string conversion" not in str(exc):
+                raise
+            raise CLIError(
+                f"--k={args.k!r}: the exact results carry powers 1/(k-1) = "
+                f"{float(1 / (k - 1)):.6g} too large to print exactly; use a k further from 1"
+            ) from None
+        return _coeffs_print(args, kk, d, given)
 
 
-def _coeffs_print(args, k, d) -> int:
+def _numeric_value(expr):
+    """A float for a real finite number, else the exact text (symbols left, complex)."""
+    import sympy as sp
+
+    if expr.is_number:
+        try:
+            val = complex(expr)
+        except (TypeError, ValueError, OverflowError):
+            val = None
+        if val is not None and val.imag == 0 and math.isfinite(val.real):
+            return val.real
+        if expr.has(sp.zoo, sp.nan, sp.oo, -sp.oo):
+            return None
+        return _plain(expr)
+    return _plain(sp.cancel(expr))  # a rational function of the symbols left: no radicals
+
+
+def _coeffs_print(args, k, d, given) -> int:
     import sympy as sp
 
     from ..symbolic import SYMBOLS
 
     out = d.quantities()
     numeric = None
-    given = {n: getattr(args, n) for n in ("m1", "m2", "D") if getattr(args, n) is not None}
-    for n, v in given.items():
-        if not (v > 0 and math.isfinite(v)):
-            raise CLIError(f"--{n}={v!r} is not allowed; it must be a finite number > 0")
     verdict = None
     if given:
-        rep = {SYMBOLS[n]: sp.nsimplify(v) for n, v in given.items()}
+        rep = {SYMBOLS[n]: sp.Rational(v.numerator, v.denominator) for n, v in given.items()}
         verdict = _existence(args, k, given)
         numeric = {}
         for name, e in out.items():
             if verdict is not None and not verdict[0] and name in _WAVE:
                 numeric[name] = None  # no arch: the travelling-wave quantities do not exist
                 continue
-            val = sp.simplify(sp.sympify(e).subs(rep))
-            numeric[name] = float(val) if val.is_number and val.is_real else _plain(val)
-    return _coeffs_write(args, str(k), d.printed, numeric, given, verdict)
+            numeric[name] = _numeric_value(e.subs(rep))
+    shown = {n: float(v) for n, v in given.items()}
+    return _coeffs_write(args, str(k), d.printed, numeric, shown, verdict)
 
 
 def _coeffs_write(args, k_text, printed, numeric=None, given=None, verdict=None) -> int:
@@ -447,25 +489,40 @@ def _beta(args) -> int:
 
 def _exact_beta(text, k, D, closure, n, numeric):
     """beta as an exact SymPy string for omega given as plain numbers (decimal strings are
-    read exactly). None where the exact form is longer than 80 characters or does not agree
-    with the numeric value to 1e-9 (a check of the closed form against its evaluation)."""
+    read exactly, by the grammar of :mod:`lwa.validate`). None where the exact form is
+    longer than 80 characters, does not agree with the numeric value to 1e-9 (a check of
+    the closed form against its evaluation) or takes longer than :data:`EXACT_BETA_S`."""
+    if ":" in text:
+        return [None] * n
+    try:
+        with time_budget(EXACT_BETA_S, "the exact beta", "(not shown)"):
+            return _exact_beta_values(text, k, D, closure, numeric)
+    except CLIError:
+        return [None] * n
+
+
+#: Time budget of the exact forms of ``lwa beta`` (an extra: left out when exceeded), s.
+EXACT_BETA_S = 5.0
+
+
+def _exact_beta_values(text, k, D, closure, numeric):
     import sympy as sp
 
     from ..generated.closed_forms import EXPRESSIONS
     from ..symbolic import SYMBOLS
+    from ..validate import parse_list
 
-    if ":" in text:
-        return [None] * n
+    # the generated closed form (library text, not user text)
     expr = sp.sympify(EXPRESSIONS[closure]["beta"], locals=SYMBOLS)
-    kk = sp.Rational(repr(k))
+    kk = sp.Rational(*Fraction(repr(k)).as_integer_ratio())
+    dd = sp.Rational(*Fraction(repr(D)).as_integer_ratio())
     out = []
-    items = [t.strip() for t in text.split(",") if t.strip()]
-    for t, num in zip(items, numeric, strict=True):
+    for t, num in zip(parse_list(text, "--omega"), numeric, strict=True):
         val = expr.subs(
             {
-                SYMBOLS["omega"]: sp.Rational(t),
+                SYMBOLS["omega"]: sp.Rational(*t.as_integer_ratio()),
                 SYMBOLS["k"]: kk,
-                SYMBOLS["D"]: sp.Rational(repr(D)),
+                SYMBOLS["D"]: dd,
             }
         )
         val = sp.radsimp(sp.simplify(val))
@@ -520,9 +577,18 @@ def add_parsers(sub) -> None:
         choices=_Closures(),
         help="which equation of motion the PDE is read from (m1: the paper's)",
     )
-    p.add_argument("--m1", type=float, help="mass of the bead at x (numeric values)")
-    p.add_argument("--m2", type=float, help="mass of the bead at x + D")
-    p.add_argument("--D", type=float, help="bead spacing")
+    p.add_argument(
+        "--m1", default=None, help="mass of the bead at x (numeric values; exact decimals)"
+    )
+    p.add_argument("--m2", default=None, help="mass of the bead at x + D")
+    p.add_argument("--D", default=None, help="bead spacing")
+    p.add_argument(
+        "--time-budget",
+        type=float,
+        default=limits.TIME_BUDGET_S,
+        metavar="S",
+        help=f"stop the derivation after this many seconds (default {limits.TIME_BUDGET_S:g})",
+    )
     add_cell_arguments(p)
     p.add_argument("--format", **fmt)
     p.set_defaults(func=_coeffs)

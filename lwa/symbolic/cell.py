@@ -81,6 +81,7 @@ import sympy as sp
 from sympy.polys.matrices import DomainMatrix
 from sympy.polys.rings import ring
 
+from ..validate import parse_fraction
 from . import serial
 from .consistency import monomial
 from .derive import check_order
@@ -119,7 +120,9 @@ def _exact(value, name: str):
             raise ValueError(f"{name}={value!r}: must be finite and > 0")
         return sp.Rational(repr(value))
     try:
-        expr = sp.sympify(value, rational=True) if isinstance(value, str) else sp.sympify(value)
+        if isinstance(value, str):  # user text: read by a grammar, never evaluated
+            value = sp.Rational(*parse_fraction(value, name).as_integer_ratio())
+        expr = sp.sympify(value)
     except (sp.SympifyError, TypeError, ValueError) as exc:
         raise ValueError(
             f"{name}={value!r}: must be a positive number or a SymPy expression"
@@ -137,9 +140,9 @@ def _exact(value, name: str):
 def normalise_masses(masses) -> tuple:
     """The bead masses of one cell as a tuple of exact SymPy numbers or expressions.
 
-    Floats become the exact decimal they print as; strings are parsed by SymPy; numbers
-    must be finite and > 0. Only ratios matter to the theory (G, H, I, beta are
-    homogeneous of degree 0 in the masses).
+    Floats become the exact decimal they print as; strings are read by the grammar of
+    lwa.validate (decimals, p/q); numbers must be finite and > 0. Only ratios matter to
+    the theory (G, H, I, beta are homogeneous of degree 0 in the masses).
 
     Examples
     --------

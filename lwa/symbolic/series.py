@@ -27,6 +27,8 @@ import numpy as np
 import sympy as sp
 from sympy.polys.rings import PolyElement, ring
 
+from ..validate import parse_fraction
+
 __all__ = ["Algebra", "normalise_k"]
 
 
@@ -37,8 +39,8 @@ def normalise_k(k) -> sp.Expr:
     ----------
     k : sympy.Symbol, int, float, str or sympy.Rational
         Contact exponent of the power law ``F = delta**k``. Floats are converted to the
-        exact decimal they print as (``1.7 -> 17/10``); strings are parsed by SymPy
-        (``"3/2"``). Numeric values must satisfy ``k > 1``.
+        exact decimal they print as (``1.7 -> 17/10``); strings are read by the grammar
+        of lwa.validate (``"3/2"``). Numeric values must satisfy ``k > 1``.
 
     Returns
     -------
@@ -67,7 +69,7 @@ def normalise_k(k) -> sp.Expr:
         elif isinstance(k, str):
             if k.strip() == "k":
                 return sp.Symbol("k", positive=True)
-            value = sp.Rational(sp.nsimplify(sp.sympify(k), rational=True))
+            value = sp.Rational(*parse_fraction(k, "k").as_integer_ratio())  # a grammar
         else:
             value = sp.Rational(k)
     except (TypeError, ValueError, sp.SympifyError) as exc:
