@@ -72,6 +72,10 @@ def _as_client(scheduler):
     return scheduler
 
 
+#: Seconds to wait for a scheduler at an address to answer (dask's own default is 30 s).
+CONNECT_TIMEOUT = 3.0
+
+
 def _timeout(timeout) -> dict:
     # Client(timeout=None) is refused by dask: leave it out to get dask's default
     return {} if timeout is None else {"timeout": timeout}
@@ -179,7 +183,8 @@ def executor(
         Threads per LocalCluster worker (each run is single-threaded).
     timeout : float or str, optional
         How long to wait for the scheduler to answer (seconds, or a dask duration such as
-        ``"10s"``; default: dask's ``distributed.comm.timeouts.connect``, 30 s).
+        ``"10s"``; default: :data:`CONNECT_TIMEOUT`, 3 s, for an address; dask's
+        ``distributed.comm.timeouts.connect`` for the LocalCluster).
     **cluster_kwargs
         Passed to ``distributed.LocalCluster`` (e.g. ``memory_limit="4GiB"``,
         ``dashboard_address=":8787"``; the dashboard is off unless asked for).
@@ -231,10 +236,13 @@ def executor(
                 f"{scheduler!r} has its own workers"
             )
         distributed = _import_distributed(scheduler)
+        wait = CONNECT_TIMEOUT if timeout is None else timeout
         try:
-            client = distributed.Client(scheduler, **_timeout(timeout))
+            client = distributed.Client(scheduler, timeout=wait)
         except OSError as exc:
-            raise OSError(f"scheduler={scheduler!r}: {exc}") from exc
+            raise OSError(
+                f"scheduler={scheduler!r}: {exc}; is a scheduler running at that address?"
+            ) from exc
         return DaskExecutor(client)
     n = _check_n_workers(n_workers)
     if (

@@ -154,24 +154,6 @@ def test_cli_nondimensional_text(capsys):
     assert 0.7 < d["speed_m_per_s"] < 0.85  # measured 0.7673 D per time unit
 
 
-@pytest.mark.parametrize(
-    "argv,match",
-    [
-        (["--materials", "steel:foo", "--velocity", "1"], "foo"),
-        (["--velocity", "1", "--beads", "0"], "beads=0"),
-        (["--velocity", "0"], "velocity"),
-        (["--velocity", "1", "--sensors", "13,50"], "--sensors"),
-        (["--materials", "steel:ptfe", "--cell", "2:1:1", "--velocity", "1"], "cell"),
-        (["--k", "0.9", "--velocity", "1"], "--k='0.9'"),
-        (["--masses", "1,-2", "--velocity", "1"], "masses"),
-    ],
-)
-def test_cli_errors_exit_2(argv, match, capsys):
-    assert main(argv) == 2
-    err = capsys.readouterr().err
-    assert match in err and err.count("\n") == 1 and "Traceback" not in err
-
-
 def test_add_parser_registers_simulate(capsys):
     parser = argparse.ArgumentParser(prog="lwa")
     add_parsers(parser.add_subparsers(dest="command"))

@@ -94,29 +94,6 @@ def test_parse_omega():
     assert len(parse_omega("0:1:20")) == 20
 
 
-@pytest.mark.parametrize(
-    "argv, text",
-    [
-        (["beta", "--omega", "x"], "--omega='x'"),
-        (["beta", "--omega", "1", "--k", "1"], "--k="),
-        (["beta", "--omega", "8", "--k", "3"], "no arch solution"),
-        (["beta", "--omega", "1", "--D", "-1"], "--D=-1.0"),
-        (["coeffs", "--k", "3/2", "--order", "0"], "order=0"),
-        (["coeffs", "--k", "3/2", "--m1", "-1"], "--m1='-1' is not allowed"),
-        (["plot-beta", "-o", "x.gif"], ".png, .pdf or .svg"),
-        (["plot-beta", "-o", "/nonexistent/dir/x.png"], "cannot write, the folder"),
-        (["plot-beta", "--k", "k"], "needs a number"),
-        (["beta", "--omega", "1", "--k", "k"], "needs a number"),
-        (["beta", "--omega", ","], "--omega=','"),
-        (["coeffs", "--k", "1.001"], "too large to print exactly"),
-    ],
-)
-def test_bad_input_one_line(capsys, argv, text):
-    rc, out, err = run(capsys, *argv)
-    assert rc == 2
-    assert text in err and "Traceback" not in err and len(err.strip().splitlines()) == 1
-
-
 def test_plot_beta_writes_file(tmp_path, capsys):
     out = tmp_path / "beta.png"
     rc, _, _ = run(capsys, "plot-beta", "-o", str(out), "--k", "3/2", "2", "--closure", "m1", "sum")
@@ -221,53 +198,6 @@ def test_simulate_stream_peaks(capsys):
     assert sp["reflection_time_s"] == pytest.approx(full["reflection_time_s"], rel=1e-12)
     times = sp["peak_time_s"][:55:2]  # the steel beads
     assert all(b > a for a, b in zip(times, times[1:]))  # the pulse travels down the chain
-    for extra, message in (
-        ([], "--stream-peaks is not allowed without --t-end or --sample-interval"),
-        (["--t-end", "1e-3", "--stop-at-bead", "50"], "is not allowed with --stop-at-bead=50"),
-    ):
-        rc, _, err = _simulate_json(capsys, "--stream-peaks", *extra)
-        assert rc == 2 and message in err and len(err.strip().splitlines()) == 1
-
-
-@pytest.mark.parametrize(
-    "extra, message",
-    [
-        (["--record-beads", "20,40"], "--record-beads='20,40' needs --t-end"),
-        (
-            ["--t-end", "1e-3", "--record-beads", "0,20"],
-            "--record-beads='0,20' is not allowed; give beads in 1..60",
-        ),
-        (
-            ["--t-end", "1e-3", "--record-beads", "20,x"],
-            "--record-beads='20,x' is not allowed; give comma-separated",
-        ),
-        (
-            ["--t-end", "1e-3", "--record-beads", "20"],
-            "does not record the default sensors (n/3, 2n/3) 40; add them",
-        ),
-        (
-            ["--t-end", "1e-3", "--sensors", "10,30", "--record-beads", "10,20"],
-            "does not record --sensors 30",
-        ),
-        (
-            ["--t-end", "1e-3", "--record-beads", "sensors", "--stop-at-bead", "50"],
-            "not allowed with --stop-at-bead",
-        ),
-        (
-            ["--t-end", "1e-3", "--record-beads", "sensors", "--spacetime", "st.png"],
-            "not allowed with --spacetime",
-        ),
-        (
-            ["--t-end", "1e-3", "--record-beads", "sensors", "--plot-beads", "5"],
-            "does not record the --plot-beads 5",
-        ),
-    ],
-)
-def test_simulate_record_beads_refused(capsys, tmp_path, monkeypatch, extra, message):
-    monkeypatch.chdir(tmp_path)
-    rc, _, err = _simulate_json(capsys, *extra)
-    assert rc == 2
-    assert message in err and len(err.strip().splitlines()) == 1
 
 
 def test_simulate_record_beads_memory_estimate_and_output(capsys, tmp_path):

@@ -1,4 +1,4 @@
-"""Every input gets a result or a one-line error (issue 13's table), checked in-process.
+"""Every input gets a result or a one-line error, checked in-process.
 
 Each refused case asserts: exit status 2, exactly one line on stderr that names the option
 or the limit, no traceback, and no file written (the checks run before any work). Each
@@ -35,73 +35,196 @@ def _run(capsys, argv):
 
 
 SIM = ["simulate", "--velocity", "1", "--no-progress"]
+#: The 60-bead steel:PTFE chain of the --record-beads and --stream-peaks cases.
+REC = ["simulate", "--materials", "steel:ptfe", "--cell", "1:1", "--beads", "60"]
+REC += ["--velocity", "1.37", "--no-progress", "--format", "json"]
+ND = ["simulate", "--velocity", "1", "--no-progress", "--k", "2", "--masses", "1,0.5"]
 
-# argv -> substring of the one-line error (exit 2). 'afile' is a file in the working folder.
-REFUSED = [
-    (SIM + ["-o", "afile/run.npz"], "-o='afile/run.npz': cannot write, the folder"),
-    (SIM + ["--plot", "afile/a.png"], "--plot='afile/a.png': cannot write"),
-    (SIM + ["--spacetime", "afile/st.png"], "--spacetime='afile/st.png': cannot write"),
-    (SIM + ["-o", "run.txt"], "-o='run.txt' is not allowed; the file name must end in .npz"),
-    (SIM + ["--plot", "forces.txt"], "must end in .png, .pdf or .svg"),
-    (SIM + ["--dt", "1"], "--dt=1.0 is not allowed; it must resolve the shortest contact period"),
-    (SIM + ["--t-end", "1e-9"], "the pulse did not reach sensor bead 12"),
-    (SIM + ["--t-end", "1e-4"], "the pulse did not reach sensor bead 25"),
-    (SIM + ["--sensors", "36,38", "--stop-at-bead", "20"], "every sensor must be <= 20"),
+# The one table of the command line's answers to bad, conflicting or unusual input:
+# (argv, exit status, a substring of the answer). Exit 2: the substring is in the one line
+# on stderr (nothing on stdout, no traceback, no file written); exit 0: it is in stdout.
+# 'afile' is a file in the working folder.
+CASES = [
+    # -- output paths
+    (SIM + ["-o", "afile/run.npz"], 2, "-o='afile/run.npz': cannot write, the folder"),
+    (SIM + ["--plot", "afile/a.png"], 2, "--plot='afile/a.png': cannot write"),
+    (SIM + ["--spacetime", "afile/st.png"], 2, "--spacetime='afile/st.png': cannot write"),
+    (SIM + ["-o", "run.txt"], 2, "-o='run.txt' is not allowed; the file name must end in .npz"),
+    (SIM + ["--plot", "forces.txt"], 2, "must end in .png, .pdf or .svg"),
+    (["plot-beta", "-o", "x.gif"], 2, ".png, .pdf or .svg"),
+    (["plot-beta", "-o", "/nonexistent/dir/x.png"], 2, "cannot write, the folder"),
+    (["compare", "--omega", "0.5", "-o", "afile/c"], 2, "-o='afile/c': cannot create the folder"),
+    (["exact", "-o", "afile/x.csv"], 2, "-o='afile/x.csv': cannot write"),
+    (["exact", "--plot", "x.txt"], 2, "must end in .png, .pdf or .svg"),
+    (["check", "-o", "afile/rep"], 2, "-o='afile/rep': cannot create the folder"),
+    # -- simulate: values, resources, reach
+    (SIM + ["--dt", "1"], 2, "--dt=1.0 is not allowed; it must resolve the shortest contact"),
+    (SIM + ["--t-end", "1e-9"], 2, "the pulse did not reach sensor bead 12"),
+    (SIM + ["--t-end", "1e-4"], 2, "the pulse did not reach sensor bead 25"),
+    (SIM + ["--sensors", "36,38", "--stop-at-bead", "20"], 2, "every sensor must be <= 20"),
+    (SIM + ["--sensors", "24,13"], 2, "--sensors='24,13' is not allowed; give at least two"),
+    (SIM + ["--sensors", "13,50"], 2, "--sensors='13,50' is not allowed"),
+    (SIM + ["--k", "1e6", "--masses", "1,1"], 2, "--k='1e6' is not allowed for the chain"),
+    (SIM + ["--k", "0.9"], 2, "--k='0.9' is not allowed"),
+    (SIM + ["--masses", "1,-2"], 2, "--masses='1,-2' is not allowed"),
+    (SIM + ["--beads", "100000000"], 2, "needs about 20 GB of memory; the limit is --max-memory=2"),
+    (SIM + ["--beads", "1e9"], 2, "needs about 200 GB of memory"),
+    (SIM + ["--beads", "2.5"], 2, "--beads='2.5' is not allowed; give an integer >= 2"),
+    (SIM + ["--beads", "1"], 2, "--beads=1 is not allowed; give an integer >= 2 (the speed is"),
+    (SIM + ["--beads", "0"], 2, "--beads=0 is not allowed"),
+    (SIM + ["--dt", "1e-12"], 2, "the limit is --max-bead-steps=1e+10"),
+    (SIM + ["--t-end", "1e3"], 2, "the limit is --max-bead-steps=1e+10"),
+    (SIM + ["--plot-beads", "0,50"], 2, "--plot-beads='0,50' is not allowed; give beads in 1..38"),
+    (SIM + ["--sample-interval", "1"], 2, "--sample-interval=1.0 is not allowed"),
+    (SIM + ["--kick", "striker", "--striker", "none"], 2, "the chain has no striker"),
+    (SIM + ["--gravity", "nan"], 2, "argument --gravity: 'nan' is not allowed; give a finite"),
+    (SIM + ["--precompression", "-1"], 2, "--precompression=-1.0 is not allowed"),
+    (SIM + ["--energy-tolerance", "inf"], 2, "argument --energy-tolerance: 'inf' is not allowed"),
+    (SIM + ["--velocity", "0"], 2, "--velocity=0.0 is not allowed"),
+    (["simulate", "--velocity", "1e9"], 2, "x the bead radius at the contact of beads 37 and 38"),
+    (["simulate", "--height", "1e9"], 2, "x the bead radius"),
+    (SIM + ["--precompression", "1e9"], 2, "the Hertz contact law is meaningless beyond"),
+    (SIM + ["--gravity", "1e9"], 2, "the Hertz contact law is meaningless beyond"),
+    (SIM + ["--materials", "steel:foo"], 2, "foo"),
+    (SIM + ["--materials", "steel:ptfe", "--cell", "2:1:1"], 2, "--cell='2:1:1' is not allowed"),
+    (SIM + ["--materials", "steel:ptfe", "--cell", "0:1"], 2, "--cell='0:1' is not allowed"),
+    (SIM + ["--materials", "steel:ptfe", "--cell", "21:1"], 2, "give 2 bead counts in 1..20"),
+    # -- simulate: conflicting or ignored options (both named)
+    (SIM + ["--materials", ""], 2, "--materials='' is not allowed; give material names"),
+    (SIM + ["--materials", "steel:"], 2, "--materials='steel:' is not allowed"),
+    (SIM + ["--sequence", "steel,,ptfe"], 2, "--sequence='steel,,ptfe' is not allowed"),
     (
-        SIM + ["--sensors", "24,13"],
-        "--sensors='24,13' is not allowed; give at least two increasing",
+        SIM + ["--no-gravity", "--gravity", "9.8"],
+        2,
+        "--no-gravity cannot be combined with --gravity",
     ),
-    (SIM + ["--k", "1e6", "--masses", "1,1"], "--k='1e6' is not allowed for the chain"),
-    (SIM + ["--beads", "100000000"], "needs about 20 GB of memory; the limit is --max-memory=2"),
-    (SIM + ["--beads", "1e9"], "needs about 200 GB of memory"),
-    (SIM + ["--beads", "2.5"], "--beads='2.5' is not allowed; give an integer >= 2"),
-    (SIM + ["--beads", "1"], "--beads=1 is not allowed; give an integer >= 2 (the speed is timed"),
-    (SIM + ["--dt", "1e-12"], "the limit is --max-bead-steps=1e+10"),
-    (SIM + ["--t-end", "1e3"], "the limit is --max-bead-steps=1e+10"),
-    (SIM + ["--plot-beads", "0,50"], "--plot-beads='0,50' is not allowed; give beads in 1..38"),
-    (SIM + ["--sample-interval", "1"], "--sample-interval=1.0 is not allowed"),
-    (SIM + ["--kick", "striker", "--striker", "none"], "the chain has no striker"),
-    (SIM + ["--gravity", "nan"], "--gravity=nan is not allowed; give the gravitational accel"),
-    (SIM + ["--precompression", "-1"], "--precompression=-1.0 is not allowed"),
-    (SIM + ["--energy-tolerance", "inf"], "--energy-tolerance=inf is not allowed"),
-    (["simulate", "--velocity", "1e9"], "x the bead radius at the contact of beads 37 and 38"),
-    (["simulate", "--height", "1e9"], "x the bead radius"),
-    (SIM + ["--precompression", "1e9"], "the Hertz contact law is meaningless beyond"),
-    (SIM + ["--gravity", "1e9"], "the Hertz contact law is meaningless beyond"),
-    (["beta", "--omega", "1e100"], "--omega='1e100' is not allowed; give mass ratios 0 <= omega"),
-    (["beta", "--omega", "1e160"], "--omega='1e160' is not allowed"),
-    (["beta", "--omega", "0.5", "--D", "1e-300"], "--D=1e-300 is not allowed"),
-    (["beta", "--omega", "0.1:1:100000000"], "the count must be in 1..1000000"),
-    (["beta", "--omega", "1,,2"], "--omega='1,,2' is not allowed; an item of the list is empty"),
-    (["beta", "--omega", "3", "--k", "2"], "so B is not finite and positive"),
-    (["beta", "--masses", "1,1e200"], "the largest over the smallest must be <= 1e+12"),
-    (["beta", "--masses", "1,0.5", "--D", "2"], "--D=2.0 cannot be combined with --masses"),
-    (["beta", "--masses", "1,8", "--k", "3"], "has no pulse for k=3, cell masses 1, 8"),
-    (["coeffs", "--order", "50"], "give an integer in [1, 12] (the time grows about 1.9x"),
-    (["coeffs", "--k", "3/2", "--m1", "inf"], "--m1='inf' is not allowed"),
-    (["compare", "--omega", "1e6", "--velocities", "1"], "of memory; the limit is --max-memory"),
-    (["compare", "--k", "1e6", "--omega", "0.5"], "--k='1e6' is not allowed for the chain"),
-    (["compare", "--omega", "0.5", "-o", "afile/c"], "-o='afile/c': cannot create the folder"),
-    (["compare", "--omega", "0.5", "--max-bead-steps", "1e3"], "--max-bead-steps=1e+03"),
-    (["exact", "--k", "1e6"], "--k='1e6' is not allowed for lwa exact; give 1.01 <= k <= 50"),
-    (["exact", "--k", "1.0000001"], "is not allowed for lwa exact"),
-    (["exact", "--omega", "1e100"], "--omega=1e+100 is not allowed for lwa exact"),
-    (["exact", "-o", "afile/x.csv"], "-o='afile/x.csv': cannot write"),
-    (["exact", "--plot", "x.txt"], "must end in .png, .pdf or .svg"),
-    (["check", "-o", "afile/rep"], "-o='afile/rep': cannot create the folder"),
-    (["check", "--jobs", "0"], "--jobs=0 is not allowed"),
+    (
+        SIM + ["--sequence", "steel,ptfe", "--materials", "steel"],
+        2,
+        "--sequence cannot be combined with --materials",
+    ),
+    (
+        SIM + ["--sequence", "steel,ptfe", "--cell", "2:1"],
+        2,
+        "--sequence cannot be combined with --cell",
+    ),
+    (ND + ["--materials", "steel"], 2, "--materials cannot be combined with --k/--masses"),
+    (ND + ["--gravity", "9.8"], 2, "--gravity cannot be combined with --k/--masses"),
+    (ND + ["--precompression", "1"], 2, "--precompression cannot be combined with --k/--masses"),
+    (SIM + ["--kappa", "2"], 2, "--kappa goes with --k/--masses"),
+    (SIM + ["--striker-mass", "1"], 2, "--striker-mass goes with --k/--masses"),
+    # -- simulate: --record-beads and --stream-peaks
+    (REC + ["--record-beads", "20,40"], 2, "--record-beads='20,40' needs --t-end"),
+    (REC + ["--t-end", "1e-3", "--record-beads", "0,20"], 2, "give beads in 1..60"),
+    (REC + ["--t-end", "1e-3", "--record-beads", "20,x"], 2, "--record-beads='20,x' is not allo"),
+    (REC + ["--t-end", "1e-3", "--record-beads", "20"], 2, "the default sensors (n/3, 2n/3) 40"),
+    (
+        REC + ["--t-end", "1e-3", "--sensors", "10,30", "--record-beads", "10,20"],
+        2,
+        "does not record --sensors 30",
+    ),
+    (
+        REC + ["--t-end", "1e-3", "--record-beads", "sensors", "--stop-at-bead", "50"],
+        2,
+        "not allowed with --stop-at-bead",
+    ),
+    (
+        REC + ["--t-end", "1e-3", "--record-beads", "sensors", "--spacetime", "st.png"],
+        2,
+        "not allowed with --spacetime",
+    ),
+    (
+        REC + ["--t-end", "1e-3", "--record-beads", "sensors", "--plot-beads", "5"],
+        2,
+        "does not record the --plot-beads 5",
+    ),
+    (REC + ["--stream-peaks"], 2, "--stream-peaks is not allowed without --t-end or --sample-int"),
+    (
+        REC + ["--stream-peaks", "--t-end", "1e-3", "--stop-at-bead", "50"],
+        2,
+        "is not allowed with --stop-at-bead=50",
+    ),
+    # -- beta
+    (["beta", "--omega", "x"], 2, "--omega='x'"),
+    (["beta", "--omega", ","], 2, "--omega=','"),
+    (
+        ["beta", "--omega", "1e100"],
+        2,
+        "--omega='1e100' is not allowed; give mass ratios 0 <= omega",
+    ),
+    (["beta", "--omega", "1e160"], 2, "--omega='1e160' is not allowed"),
+    (["beta", "--omega", "0.5", "--D", "1e-300"], 2, "--D=1e-300 is not allowed"),
+    (["beta", "--omega", "1", "--D", "-1"], 2, "--D='-1' is not allowed; give a bead spacing"),
+    (["beta", "--omega", "0.1:1:100000000"], 2, "the count must be in 1..1000000"),
+    (["beta", "--omega", "1,,2"], 2, "--omega='1,,2' is not allowed; an item of the list is empty"),
+    (["beta", "--omega", "inf:1:3"], 2, "--omega='inf:1:3' is not allowed; give a range"),
+    (["beta", "--omega", "nan"], 2, "--omega='nan' is not allowed"),
+    (["beta", "--omega", "-1"], 2, "--omega='-1' is not allowed; give mass ratios m2/m1 >= 0"),
+    (["beta", "--omega", "3", "--k", "2"], 2, "so B is not finite and positive"),
+    (["beta", "--omega", "8", "--k", "3"], 2, "no arch solution"),
+    (["beta", "--omega", "1", "--k", "1"], 2, "--k='1' is not allowed"),
+    (["beta", "--omega", "1", "--k", "k"], 2, "needs a number"),
+    (["beta", "--masses", "1,1e200"], 2, "the largest over the smallest must be <= 1e+12"),
+    (["beta", "--masses", "1,0.5", "--D", "2"], 2, "--D=2.0 cannot be combined with --masses"),
+    (["beta", "--masses", "1,8", "--k", "3"], 2, "has no pulse for k=3, cell masses 1, 8"),
+    (["beta", "--masses", "1,0.5", "--omega", "1"], 2, "--omega cannot be combined with --masses"),
+    (["beta", "--materials", ""], 2, "--materials='' is not allowed; give material names"),
+    (["beta", "--materials", "steel", "--masses", "1"], 2, "--materials cannot be combined with"),
+    (["beta", "--omega", "1", "--model", "nosuch"], 2, "--model"),
+    (["beta", "--model", "twofield", "--omega", "0.5"], 0, "infinite support: the profile has"),
+    (["beta", "--model", "pade", "--omega", "1"], 0, "pi/beta = inf: infinite support"),
+    (["beta", "--model", "all", "--omega", "1"], 0, "model = exact"),
+    (["beta", "--model", "all", "--masses", "1,0.5"], 0, "model = twofield"),
+    (["beta", "--omega", "0.5", "--k", "1.0000001"], 0, "k = 1.0000001, D = 1, model = m1"),
+    # -- plot-beta
+    (["plot-beta", "--k", "k"], 2, "needs a number"),
+    (["plot-beta", "--model", "pade"], 2, "--model pade: no beta to plot"),
+    # -- coeffs
+    (["coeffs", "--order", "50"], 2, "give an integer in [1, 12] (the time grows about 1.9x"),
+    (["coeffs", "--k", "3/2", "--order", "0"], 2, "order=0"),
+    (["coeffs", "--k", "3/2", "--m1", "inf"], 2, "--m1='inf' is not allowed"),
+    (["coeffs", "--k", "3/2", "--m1", "-1"], 2, "--m1='-1' is not allowed"),
+    (["coeffs", "--k", "3/2", "--m2", "1e-999"], 2, "outside the range of a double"),
+    (["coeffs", "--k", "1.001"], 2, "too large to print exactly"),
+    (["coeffs", "--k", "3/2", "--m1", "1", "--masses", "1,2"], 2, "--m1 cannot be combined with"),
+    (["coeffs", "--m2", "1", "--materials", "steel:ptfe"], 2, "--m2 cannot be combined with --mat"),
+    (["coeffs", "--materials", ""], 2, "--materials='' is not allowed"),
+    (["coeffs", "--k", "3/2", "--time-budget", "0"], 2, "--time-budget=0.0 is not allowed"),
+    (["coeffs", "--k", "3/2", "--m1", "1", "--m2", "0.2787", "--D", "1"], 0, "beta = 0.41565"),
+    (["coeffs", "--k", "3/2", "--m1", "1e-100", "--m2", "1e-100"], 0, "b2 = 0.5\n"),
+    (["coeffs", "--k", "3/2", "--m1", "1e-200", "--m2", "1e-200", "--D", "1"], 0, "b2 = 0.5\n"),
+    # -- compare
+    (["compare", "--omega", "1e6", "--velocities", "1"], 2, "of memory; the limit is --max-mem"),
+    (["compare", "--k", "1e6", "--omega", "0.5"], 2, "--k='1e6' is not allowed for the chain"),
+    (["compare", "--k", "1.0000001"], 2, "--k='1.0000001' is not allowed for lwa compare"),
+    (["compare", "--omega", "0.5", "--max-bead-steps", "1e3"], 2, "--max-bead-steps=1e+03"),
+    (["compare", "--cell", "2:1:1"], 2, "--cell='2:1:1' is not allowed; give 2 bead counts"),
+    (["compare", "--scheduler-timeout", "2"], 2, "--scheduler-timeout goes with --scheduler"),
+    # -- exact and check
+    (["exact", "--k", "1e6"], 2, "--k='1e6' is not allowed for lwa exact; give 1.01 <= k <= 50"),
+    (["exact", "--k", "1.0000001"], 2, "is not allowed for lwa exact"),
+    (["exact", "--omega", "1e100"], 2, "--omega=1e+100 is not allowed for lwa exact"),
+    (["check", "--jobs", "0"], 2, "--jobs=0 is not allowed"),
 ]
 
 
-@pytest.mark.parametrize(("argv", "message"), REFUSED, ids=[" ".join(a) for a, _ in REFUSED])
-def test_refused_with_one_line(here, capsys, argv, message):
+def _case_id(case) -> str:
+    return " ".join(case[0]).replace(" --no-progress", "")[:90]
+
+
+@pytest.mark.parametrize(("argv", "code", "message"), CASES, ids=[_case_id(c) for c in CASES])
+def test_cli_input_table(here, capsys, argv, code, message):
     before = sorted(os.listdir(here))
     rc, out, err = _run(capsys, argv)
+    assert rc == code, err
+    assert "Traceback" not in err
+    if code == 0:
+        assert message in out
+        return
     lines = [ln for ln in err.splitlines() if "warning:" not in ln]
-    assert rc == 2, err
     assert len(lines) == 1 and lines[0].startswith(f"lwa {argv[0]}: error: "), err
     assert message in lines[0]
-    assert "Traceback" not in err and out == ""
+    assert out == ""
     assert sorted(os.listdir(here)) == before  # nothing written
 
 

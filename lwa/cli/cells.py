@@ -112,42 +112,65 @@ def exact_cell(args):
     return masses, stiff
 
 
-def beta_cell(args, cell, model_name: str) -> int:
-    """``lwa beta`` for a cell: the model's prediction (JSON keys as for omega)."""
+def beta_cell(args, cell, model_names) -> int:
+    """``lwa beta`` for a cell: each model's prediction (JSON keys as for omega).
+
+    One model: its record (exit 2 where it has no pulse). Several (``--model all``): one
+    record per model under ``models``, those without a pulse with their reason; exit 2
+    only when none has a pulse.
+    """
     from ..models import get_model
 
+    if isinstance(model_names, str):
+        model_names = (model_names,)
     if args.D != 1.0:
         raise CLIError(
             f"--D={args.D!r} cannot be combined with --masses/--materials: a cell's lengths are "
             "in units of its mean bead spacing D (the bead diameter with --materials)"
         )
-    p = get_model(model_name).predict(cell)
-    if not p.exists:  # as for --omega: no result, one line, exit 2
+    preds = {name: get_model(name).predict(cell) for name in model_names}
+    if not any(p.exists for p in preds.values()):  # as for --omega: one line, exit 2
+        name, p = next(iter(preds.items()))
+        which = f"model {name!r} has" if len(preds) == 1 else "no model has a pulse;"
         raise CLIError(
-            f"model {model_name!r} has no pulse for k={cell.k:.15g}, cell masses "
+            f"{which} no pulse for k={cell.k:.15g}, cell masses "
             f"{', '.join(f'{m:g}' for m in cell.masses)}: {p.reason}"
+            if len(preds) == 1
+            else f"no model ({', '.join(preds)}) has a pulse for k={cell.k:.15g}, cell masses "
+            f"{', '.join(f'{m:g}' for m in cell.masses)}; {name}: {p.reason}"
         )
-    row = p.to_dict()
-    row.pop("model")
-    out = {
+    rows = {}
+    for name, p in preds.items():
+        row = p.to_dict()
+        row.pop("model")
+        rows[name] = row
+    head = {
         "masses": list(cell.masses),
         "stiffness": list(cell.stiffness),
         "k": cell.k,
         "D": cell.spacing,
-        "model": model_name,
-        **row,
-        "units": _UNITS
-        + ("; D in m, masses in kg, stiffness in N/m^(3/2)" if args.materials else ""),
     }
+    units = _UNITS + ("; D in m, masses in kg, stiffness in N/m^(3/2)" if args.materials else "")
     if args.format == "json":
+        if len(rows) == 1:
+            name, row = next(iter(rows.items()))
+            out = {**head, "model": name, **row, "units": units}
+        else:
+            out = {**head, "models": [{"model": n, **r} for n, r in rows.items()], "units": units}
         print(json.dumps(finite_json(out), indent=2, allow_nan=False))
         return 0
-    head = f"cell masses = {', '.join(f'{m:g}' for m in cell.masses)}"
-    head += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k:.15g}"
-    print(head + f"; model = {model_name}  (lengths in units of D = {cell.spacing:g})")
-    for q in ("beta", "width", "fwhm_strain", "fwhm_force", "amplitude_constant"):
-        v = row[q]
-        print(f"{q:>20} = {'--' if v is None else format(v, '.6g')}")
+    for j, (name, row) in enumerate(rows.items()):
+        if j:
+            print()
+        line = f"cell masses = {', '.join(f'{m:g}' for m in cell.masses)}"
+        line += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k:.15g}"
+        print(line + f"; model = {name}  (lengths in units of D = {cell.spacing:g})")
+        if not row["exists"]:
+            print(f"{'no pulse':>20}: {row['reason']}")
+            continue
+        for q in ("beta", "width", "fwhm_strain", "fwhm_force", "amplitude_constant"):
+            v = row[q]
+            print(f"{q:>20} = {'--' if v is None else format(v, '.6g')}")
     return 0
 
 

@@ -19,6 +19,9 @@ from .parsers import (
     CLIError,
     add_model_argument,
     finite_json,
+    integer_arg,
+    number_arg,
+    parse_cell,
     parse_int,
     parse_k,
     parse_omega,
@@ -52,6 +55,14 @@ def _configure(p: argparse.ArgumentParser) -> None:
         "scheduler address tcp://host:port (needs the distributed extra)",
     )
     p.add_argument(
+        "--scheduler-timeout",
+        type=number_arg,
+        default=None,
+        metavar="S",
+        help="seconds to wait for the scheduler at --scheduler ADDRESS to answer (default "
+        "lwa.distributed.CONNECT_TIMEOUT, 3 s)",
+    )
+    p.add_argument(
         "--cell",
         default="1:1",
         help="N1:N2 cell of the simulated chain: N1 beads of mass 1, then N2 of mass omega "
@@ -59,9 +70,12 @@ def _configure(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument("-o", "--output", default="compare", help="output folder (default compare/)")
     p.add_argument(
-        "--workers", type=int, default=None, help="parallel processes (default: the CPUs available)"
+        "--workers",
+        type=integer_arg,
+        default=None,
+        help="parallel processes (default: the CPUs available)",
     )
-    p.add_argument("--beads", type=int, default=250, help="chain length (default 250)")
+    p.add_argument("--beads", type=integer_arg, default=250, help="chain length (default 250)")
     p.add_argument(
         "--velocities",
         default="0.5,1,2",
@@ -69,7 +83,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--event-refinement",
-        type=int,
+        type=integer_arg,
         default=1,
         help="contact-event sub-steps of the integrator (default 1; see docs)",
     )
@@ -83,14 +97,14 @@ def _configure(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--max-bead-steps",
-        type=float,
+        type=number_arg,
         default=limits.MAX_BEAD_STEPS,
         help=f"refuse sweeps estimated above this many time steps x particles in all "
         f"(default {limits.MAX_BEAD_STEPS:g})",
     )
     p.add_argument(
         "--max-memory",
-        type=float,
+        type=number_arg,
         default=limits.MAX_MEMORY_GB,
         metavar="GB",
         help="refuse sweeps whose runs in parallel are estimated above this memory, GB "
@@ -130,6 +144,10 @@ UNITS = {
     "null": "no value: the model has no pulse there (see *_reason) or not measured",
 }
 
+
+#: Smallest contact exponent of ``lwa compare`` (the exact model's range starts there too;
+#: at k = 1 + 1e-7 the measured amplitude constant divides by V_s^(2e7) = 0).
+MIN_K = 1.01
 
 #: Decay of the amplitude per 100 beads above which a settled omega is flagged.
 DECAY_WARN = 0.05
@@ -217,6 +235,12 @@ def run(args) -> int:
 
     k = parse_k(args.k)
     omegas = parse_omega(args.omega, positive=True)
+    args.cell = parse_cell(args.cell, "--cell", n=2)
+    limits.finite_option(
+        args.scheduler_timeout, "--scheduler-timeout", "give seconds > 0", minimum=0, strict=True
+    )
+    if args.scheduler_timeout is not None and args.scheduler is None:
+        raise CLIError("--scheduler-timeout goes with --scheduler (a dask cluster); give both")
     models = selected_models(args.model)
     velocities = parse_velocities(args.velocities)
     if args.workers is not None:
@@ -227,6 +251,13 @@ def run(args) -> int:
         raise CLIError(f"--omega={args.omega!r}: at most 1000 mass ratios per sweep")
     from .simulate import MAX_K_CHAIN
 
+    if k < MIN_K:
+        raise CLIError(
+            f"--k={args.k!r} is not allowed for lwa compare; give k >= {MIN_K:g}: the pulse "
+            "width grows as 1/(k-1) (about 5 D x 0.5/(k-1)), beyond any chain of --beads <= "
+            "100000 near k = 1, and the measured B/V_s^(2/(k-1)) leaves the range of a double "
+            "(lwa beta gives the theory for any k > 1)"
+        )
     if k > MAX_K_CHAIN:
         raise CLIError(
             f"--k={args.k!r} is not allowed for the chain; give 1 < k <= {MAX_K_CHAIN:g} "
@@ -262,7 +293,11 @@ def run(args) -> int:
         from ..distributed import executor
 
         try:
-            ex = executor(args.scheduler, n_workers=args.workers)
+            ex = executor(
+                args.scheduler,
+                n_workers=args.workers,
+                **({} if args.scheduler_timeout is None else {"timeout": args.scheduler_timeout}),
+            )
         except (ValueError, ImportError, OSError) as exc:
             msg = str(exc).replace("scheduler=", "--scheduler=", 1)
             raise CLIError(msg.replace("n_workers", "--workers", 1)) from None

@@ -10,9 +10,6 @@ anti-resonant mass ratios) and otherwise how far it is from existing; --antireso
 locates the first N anti-resonances. Lengths in units of D (bead spacing)."""
 
 
-#: Contact exponents of ``lwa exact`` (tested: k = 1.01 in 2 s, k = 50 in 12 s; k = 1 + 1e-7
-#: overflows, k = 100 takes more than a minute, k = 1e6 runs out of memory).
-K_RANGE = (1.01, 50.0)
 #: Mass ratios of ``lwa exact`` (as ``lwa beta``; 1e100 overflows).
 OMEGA_RANGE = (1e-12, 1e12)
 
@@ -20,6 +17,7 @@ OMEGA_RANGE = (1e-12, 1e12)
 def run(args) -> int:
     """Check the inputs and the outputs before any work, then run :func:`lwa.exact.cli.run`."""
     from ..exact.cli import run as run_exact
+    from ..models.exact import K_RANGE  # the exact solver's range (one home)
     from . import limits
     from .parsers import CLIError, parse_k
 

@@ -33,6 +33,8 @@ __all__ = [
     "parse_numbers",
     "parse_velocities",
     "parse_int",
+    "number_arg",
+    "integer_arg",
     "LazyHelp",
     "add_model_argument",
     "selected_models",
@@ -214,6 +216,37 @@ def parse_cell(text: str, option: str = "--cell", n: int | None = None, maximum:
         return ":".join(map(str, parse_counts(text, option, n, maximum)))
     except ValueError as exc:
         raise CLIError(str(exc)) from None
+
+
+def number_arg(text: str) -> float:
+    """argparse ``type=`` of a numeric option: a finite number of the grammar of
+    :mod:`lwa.validate` as a float (``nan``, ``inf``, ``1e999``, non-ASCII digits and
+    expressions are refused; argparse names the option in its one-line error).
+
+    Examples
+    --------
+    >>> number_arg("1e-3"), number_arg("3/2")
+    (0.001, 1.5)
+    """
+    try:
+        return float(parse_fraction(text, "value", "give a finite number like 0.5, 1e-3 or 3/2"))
+    except ValueError as exc:
+        raise argparse.ArgumentTypeError(str(exc).split("=", 1)[1]) from None
+
+
+def integer_arg(text: str) -> int:
+    """argparse ``type=`` of an integer option: ASCII digits (an optional sign).
+
+    Examples
+    --------
+    >>> integer_arg("250")
+    250
+    """
+    t = text.strip() if isinstance(text, str) else ""
+    body = t[1:] if t[:1] in "+-" else t
+    if not (body.isascii() and body.isdigit() and len(body) <= 18):
+        raise argparse.ArgumentTypeError(f"{text!r} is not allowed; give an integer like 4")
+    return int(t)
 
 
 def parse_int(value, option: str, minimum: int = 1, maximum: int | None = None) -> int:

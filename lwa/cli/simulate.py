@@ -21,7 +21,17 @@ import sys
 import warnings
 
 from . import limits
-from .parsers import CLIError, finite_json, parse_int, parse_k, parse_numbers
+from .parsers import (
+    CLIError,
+    finite_json,
+    integer_arg,
+    number_arg,
+    parse_cell,
+    parse_exact_list,
+    parse_int,
+    parse_k,
+    parse_numbers,
+)
 
 __all__ = ["add_parsers", "run"]
 
@@ -59,7 +69,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
     g.add_argument("--no-gravity", action="store_true", help="horizontal chain (g = 0)")
     g.add_argument(
         "--gravity",
-        type=float,
+        type=number_arg,
         default=None,
         metavar="G",
         help="gravitational acceleration in m/s^2 (default 9.80665)",
@@ -68,7 +78,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
     g.add_argument("--wall-material", default="steel", help="wall material (default steel)")
     g.add_argument(
         "--precompression",
-        type=float,
+        type=number_arg,
         default=0.0,
         metavar="F0",
         help="constant force on bead 1 towards the wall, N (default 0)",
@@ -76,10 +86,10 @@ def _configure(p: argparse.ArgumentParser) -> None:
     n = p.add_argument_group("non-dimensional mode")
     n.add_argument("--k", default=None, help="contact exponent k > 1 (F = kappa d^k), e.g. 3/2")
     n.add_argument("--masses", default=None, help="masses of the cell, e.g. 1,0.5")
-    n.add_argument("--kappa", type=float, default=1.0, help="contact stiffness (default 1)")
+    n.add_argument("--kappa", type=number_arg, default=1.0, help="contact stiffness (default 1)")
     n.add_argument(
         "--striker-mass",
-        type=float,
+        type=number_arg,
         default=None,
         help="striker mass (default: no striker, bead 1 gets the velocity)",
     )
@@ -87,12 +97,12 @@ def _configure(p: argparse.ArgumentParser) -> None:
     v = r.add_mutually_exclusive_group(required=True)
     v.add_argument(
         "--velocity",
-        type=float,
+        type=number_arg,
         help="impact velocity of the striker (or of bead 1), m/s, towards the wall",
     )
     v.add_argument(
         "--height",
-        type=float,
+        type=number_arg,
         help="drop height of the striker (m); impact velocity sqrt(2 g h) with the chain's g "
         "(--gravity, default 9.80665 m/s^2; 9.80665 also with --no-gravity)",
     )
@@ -104,11 +114,11 @@ def _configure(p: argparse.ArgumentParser) -> None:
     )
     r.add_argument(
         "--t-end",
-        type=float,
+        type=number_arg,
         default=None,
         help="duration in s (default: until the pulse has reflected from the wall)",
     )
-    r.add_argument("--dt", type=float, default=None, help="time step in s (default automatic)")
+    r.add_argument("--dt", type=number_arg, default=None, help="time step in s (default automatic)")
     r.add_argument(
         "--method",
         choices=("bm4", "yoshida4", "verlet"),
@@ -117,22 +127,25 @@ def _configure(p: argparse.ArgumentParser) -> None:
     )
     r.add_argument(
         "--steps-per-period",
-        type=float,
+        type=number_arg,
         default=None,
         help="steps per shortest contact period for the automatic dt",
     )
     r.add_argument(
         "--sample-interval",
-        type=float,
+        type=number_arg,
         default=None,
         help="time between recorded samples, s (default: every step, capped)",
     )
     r.add_argument(
-        "--stop-at-bead", type=int, default=None, help="stop when the pulse peak reaches this bead"
+        "--stop-at-bead",
+        type=integer_arg,
+        default=None,
+        help="stop when the pulse peak reaches this bead",
     )
     r.add_argument(
         "--energy-tolerance",
-        type=float,
+        type=number_arg,
         default=1e-6,
         help="warn if the relative energy drift exceeds this (default 1e-6)",
     )
@@ -179,7 +192,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
     lim = p.add_argument_group("limits (checked before the run)")
     lim.add_argument(
         "--max-bead-steps",
-        type=float,
+        type=number_arg,
         default=limits.MAX_BEAD_STEPS,
         help="refuse runs estimated above this many time steps x particles "
         f"(default {limits.MAX_BEAD_STEPS:g}, about "
@@ -187,7 +200,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
     )
     lim.add_argument(
         "--max-memory",
-        type=float,
+        type=number_arg,
         default=limits.MAX_MEMORY_GB,
         metavar="GB",
         help=f"refuse runs estimated above this memory, GB (default {limits.MAX_MEMORY_GB:g})",
@@ -211,15 +224,19 @@ MAX_K_CHAIN = 100.0
 
 
 def _count(text, option: str, minimum: int, why: str = "") -> int:
-    """An integer option given as ``38`` or ``1e8`` (an integer value)."""
+    """An integer option given as ``38`` or ``1e8`` (an integer value; the grammar of
+    :mod:`lwa.validate`)."""
+    from ..validate import parse_fraction
+
+    what = f"give an integer >= {minimum}{why}"
     try:
-        x = float(text)
-    except (TypeError, ValueError):
-        x = math.nan
-    if not (math.isfinite(x) and x == int(x)):
-        raise CLIError(f"{option}={text!r} is not allowed; give an integer >= {minimum}{why}")
+        x = parse_fraction(text, option, what)
+    except ValueError:
+        raise CLIError(f"{option}={text!r} is not allowed; {what}") from None
+    if x.denominator != 1:
+        raise CLIError(f"{option}={text!r} is not allowed; {what}")
     if x < minimum:
-        raise CLIError(f"{option}={int(x)} is not allowed; give an integer >= {minimum}{why}")
+        raise CLIError(f"{option}={int(x)} is not allowed; {what}")
     return int(x)
 
 
@@ -272,9 +289,58 @@ def _check_floats(args) -> None:
         f(getattr(args, opt), name, "give a finite number > 0", minimum=0, strict=True)
 
 
+def _check_conflicts(args) -> None:
+    """Refuse options that contradict each other or that the run would ignore (both named)."""
+    if args.no_gravity and args.gravity is not None:
+        raise CLIError(
+            f"--no-gravity cannot be combined with --gravity={args.gravity!r}: give one "
+            "(--no-gravity is g = 0)"
+        )
+    if args.sequence is not None:
+        for other in ("materials", "cell"):
+            if getattr(args, other) is not None:
+                raise CLIError(
+                    f"--sequence cannot be combined with --{other}: --sequence lists every "
+                    "bead's material, --materials/--cell describe a periodic cell"
+                )
+    nondim = args.k is not None or args.masses is not None
+    if nondim:
+        for other in ("materials", "sequence"):
+            if getattr(args, other) is not None:
+                raise CLIError(
+                    f"--{other} cannot be combined with --k/--masses (non-dimensional mode)"
+                )
+        si_only = [
+            ("--gravity", args.gravity is not None),
+            ("--precompression", args.precompression != 0),
+        ]
+        for opt, given in si_only:
+            if given:
+                raise CLIError(
+                    f"{opt} cannot be combined with --k/--masses: the non-dimensional chain "
+                    "has no gravity and no precompression"
+                )
+    else:
+        for opt, given in (("--kappa", args.kappa != 1.0), ("--striker-mass", args.striker_mass)):
+            if given is not None and given is not False:
+                raise CLIError(
+                    f"{opt} goes with --k/--masses (non-dimensional mode); in SI mode the "
+                    "materials give the stiffness and --striker the striker"
+                )
+    for opt in ("materials", "sequence"):
+        text = getattr(args, opt)
+        sep = ":" if opt == "materials" else ","
+        if text is not None and (not text.strip() or any(not t.strip() for t in text.split(sep))):
+            raise CLIError(
+                f"--{opt}={text!r} is not allowed; give material names separated by "
+                f"'{sep}', like {'steel:ptfe' if sep == ':' else 'steel,ptfe,steel'}"
+            )
+
+
 def _build_chain(args):
     from ..chain.lattice import hertz_chain, nondimensional_chain
 
+    _check_conflicts(args)
     nondim = args.k is not None or args.masses is not None
     seq = [s.strip() for s in args.sequence.split(",")] if args.sequence else None
     if args.beads is not None:
@@ -290,11 +356,9 @@ def _build_chain(args):
             "anyway)"
         )
     if nondim:
-        if args.materials is not None or args.sequence is not None:
-            raise ValueError(
-                "--materials/--sequence cannot be combined with --k/--masses (non-dimensional mode)"
-            )
-        masses = _float_list(args.masses, "--masses") if args.masses is not None else [1.0]
+        masses = [1.0]
+        if args.masses is not None:
+            masses = [float(m) for m in parse_exact_list(args.masses, "--masses", "masses > 0")]
         k = 1.5 if args.k is None else parse_k(args.k)
         if k > MAX_K_CHAIN:
             raise CLIError(
@@ -307,15 +371,16 @@ def _build_chain(args):
             beads=beads,
             k=k,
             kappa=args.kappa,
-            cell=args.cell,
+            cell=parse_cell(args.cell, "--cell", n=len(masses)),
             striker_mass=args.striker_mass,
             wall=not args.no_wall,
         )
     gravity = False if args.no_gravity else (True if args.gravity is None else args.gravity)
     striker = None if args.striker.strip().lower() == "none" else args.striker
+    materials = args.materials or "steel"
     return hertz_chain(
-        args.materials or "steel",
-        cell=args.cell,
+        materials,
+        cell=parse_cell(args.cell, "--cell", n=len(materials.split(":"))),
         beads=beads,
         sequence=seq,
         striker=striker,

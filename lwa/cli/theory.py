@@ -19,6 +19,8 @@ from .parsers import (
     CLIError,
     add_model_argument,
     finite_json,
+    integer_arg,
+    number_arg,
     parse_exact,
     parse_exact_k,
     parse_int,
@@ -376,19 +378,53 @@ def _why(model, omega: float, k: float) -> str:
     return model.existence(Cell((1.0, float(omega)), k))[1]
 
 
-def _beta(args) -> int:
+def _beta_rows(model, omega, k: float, args) -> list[dict]:
+    """The rows of ``lwa beta`` for one model: one per omega (beta, width, FWHMs, ...)."""
     import numpy as np
 
-    from ..models import get_model
-    from .cells import beta_cell, cell_from_args
+    with np.errstate(all="ignore"):
+        vals = {q: model.curve(q, omega, k) for q in _QUANTITIES}
+    rows = []
+    for i, o in enumerate(omega):
+        ok = bool(np.isfinite(vals["beta"][i]) or np.isfinite(vals["fwhm_strain"][i]))
+        row = {"omega": float(o), "exists": ok}
+        for q in _QUANTITIES:
+            v = float(vals[q][i])
+            if q == "beta":
+                v = v / args.D
+            elif q != "amplitude_constant":
+                v = v * args.D
+            row[q] = v if ok and np.isfinite(v) else None
+            if not (ok and np.isinf(v)):  # NaN: the model does not give it
+                continue
+            if q == "width" and not np.isfinite(vals["beta"][i]):
+                # a profile without an arch (no beta) whose tails are exponential: its
+                # support is infinite, which is the model's answer, not an overflow
+                row["width_note"] = "infinite support: the profile has exponential tails"
+            elif q == "amplitude_constant":
+                row["amplitude_constant_note"] = (
+                    f"B/V_s^(2/(k-1)) overflows double precision for k = {k:.15g}"
+                )
+            else:
+                raise CLIError(
+                    f"--k={args.k!r}, --omega={float(o):g}: {q} = {v} is outside the "
+                    "floating-point range; give k further from 1"
+                )
+        if not ok:
+            row["why"] = _why(model, float(o), k)
+        rows.append(row)
+    if len(rows) <= 10 and hasattr(model, "closure"):
+        exact = _exact_beta(
+            args.omega, k, args.D, model.closure, len(rows), [r["beta"] for r in rows]
+        )
+        for r, e in zip(rows, exact):
+            if r["exists"] and e is not None:
+                r["beta_exact"] = e
+    return rows
 
-    cell = cell_from_args(args, args.k)
-    if cell is not None:
-        if args.omega is not None:
-            raise CLIError("--omega cannot be combined with --masses/--materials")
-        return beta_cell(args, cell, selected_models(args.model, multiple=False)[0])
-    if args.omega is None:
-        raise CLIError("give --omega (the mass ratio m2/m1) or a cell (--masses / --materials)")
+
+def _beta_omega(args):
+    """(omega, k) of ``lwa beta --omega`` (checked)."""
     omega = parse_omega(args.omega)
     k = parse_k(args.k)
     big = omega[omega > MAX_OMEGA]
@@ -403,88 +439,120 @@ def _beta(args) -> int:
             f"--D={args.D!r} is not allowed; give a bead spacing {D_RANGE[0]:g} <= D <= "
             f"{D_RANGE[1]:g} (lengths scale with D, so D = 1 gives every value in units of D)"
         )
-    name = selected_models(args.model, multiple=False)[0]
-    model = get_model(name)
-    with np.errstate(all="ignore"):
-        vals = {q: model.curve(q, omega, k) for q in _QUANTITIES}
-    rows = []
-    for i, o in enumerate(omega):
-        ok = bool(np.isfinite(vals["beta"][i]) or np.isfinite(vals["fwhm_strain"][i]))
-        row = {"omega": float(o), "exists": ok}
-        for q in _QUANTITIES:
-            v = float(vals[q][i])
-            if q == "beta":
-                v = v / args.D
-            elif q != "amplitude_constant":
-                v = v * args.D
-            row[q] = v if ok and np.isfinite(v) else None
-            if ok and np.isinf(v):  # NaN: the model does not give it; inf: overflow
-                if q != "amplitude_constant":
-                    raise CLIError(
-                        f"--k={args.k!r}, --omega={float(o):g}: {q} = {v} is outside the "
-                        "floating-point range; give k further from 1"
-                    )
-                row["amplitude_constant_note"] = (
-                    f"B/V_s^(2/(k-1)) overflows double precision for k = {k:.15g}"
-                )
-        if not ok:
-            row["why"] = _why(model, float(o), k)
-        rows.append(row)
-    if len(rows) <= 10 and hasattr(model, "closure"):
-        exact = _exact_beta(
-            args.omega, k, args.D, model.closure, len(rows), [r["beta"] for r in rows]
-        )
-        for r, e in zip(rows, exact):
-            if r["exists"] and e is not None:
-                r["beta_exact"] = e
-    if not any(r["exists"] for r in rows):
+    return omega, k
+
+
+def _beta(args) -> int:
+    from ..models import get_model
+    from .cells import beta_cell, cell_from_args
+
+    d_range = f"give a bead spacing {D_RANGE[0]:g} <= D <= {D_RANGE[1]:g}"
+    args.D = float(parse_exact(args.D, "--D", d_range))
+    limits.finite_option(
+        args.time_budget,
+        "--time-budget",
+        "give seconds, a finite number > 0",
+        minimum=0,
+        strict=True,
+    )
+    names = selected_models(args.model, multiple=False)
+    budget = time_budget(
+        args.time_budget,
+        "lwa beta",
+        "give fewer --omega values or models (the exact model solves the chain for each "
+        f"omega), or raise --time-budget (seconds, now {args.time_budget:g})",
+    )
+    cell = cell_from_args(args, args.k)
+    if cell is not None:
+        if args.omega is not None:
+            raise CLIError("--omega cannot be combined with --masses/--materials")
+        with budget:
+            return beta_cell(args, cell, names)
+    if args.omega is None:
+        raise CLIError("give --omega (the mass ratio m2/m1) or a cell (--masses / --materials)")
+    omega, k = _beta_omega(args)
+    with budget:
+        tables = {name: _beta_rows(get_model(name), omega, k, args) for name in names}
+    if not any(r["exists"] for rows in tables.values() for r in rows):
+        name, rows = next(iter(tables.items()))
+        which = f"model {name!r}" if len(names) == 1 else f"no model ({', '.join(names)})"
+        verb = "has" if len(names) == 1 else "has a"
         raise CLIError(
-            f"model {name!r} has no pulse for k={k:.15g}, omega={rows[0]['omega']:g}: "
-            + rows[0]["why"]
+            f"{which} {verb} no pulse for k={k:.15g}, omega={rows[0]['omega']:g}: " + rows[0]["why"]
         )
-    meta = {
-        "k": k,
-        "D": args.D,
-        "model": name,
-        "units": "beta in 1/[D]; width = pi/beta and FWHMs in units of [D]; amplitude_constant "
-        "= B/V_s^(2/(k-1)) with B the peak strain and V_s in the rescaled time of eq4",
-    }
-    if args.format == "json":
-        print(
-            json.dumps(
-                finite_json({**meta, "rows": rows} if len(rows) > 1 else {**meta, **rows[0]}),
-                indent=2,
-                allow_nan=False,
-            )
-        )
-    elif args.format == "latex":
-        print("\\begin{tabular}{rrrrr}")
-        print("$\\omega$ & $\\beta$ & $\\pi/\\beta$ & FWHM$_v$ & FWHM$_F$ \\\\ \\hline")
-        for r in rows:
-            vals_r = [r["beta"], r["width"], r["fwhm_strain"], r["fwhm_force"]]
-            print(
-                f"{r['omega']:.6g} & "
-                + " & ".join("--" if v is None else f"{v:.6g}" for v in vals_r)
-                + " \\\\"
-            )
-        print("\\end{tabular}")
-    else:
-        print(
-            f"k = {k:.15g}, D = {args.D:g}, model = {name}  (omega = m2/m1; beta in units of 1/D, "
-            "pi/beta and the FWHMs in units of D)"
-        )
-        print(f"{'omega':>10} {'beta':>12} {'pi/beta':>12} {'FWHM strain':>12} {'FWHM force':>12}")
-        for r in rows:
-            if r["exists"]:
-                cells = [r[q] for q in ("beta", "width", "fwhm_strain", "fwhm_force")]
-                print(
-                    f"{r['omega']:>10.6g} "
-                    + " ".join(f"{v:>12.6g}" if v is not None else f"{'--':>12}" for v in cells)
-                    + (f"   beta = {r['beta_exact']}" if r.get("beta_exact") else "")
-                )
-            else:
-                print(f"{r['omega']:>10.6g}   no pulse ({r['why']})")
+    _beta_write(args, k, tables)
     return 0
+
+
+def _beta_write(args, k: float, tables: dict) -> None:
+    """Print the tables of ``lwa beta`` (one per model) as text, LaTeX or JSON."""
+    units = (
+        "beta in 1/[D]; width = pi/beta and FWHMs in units of [D]; amplitude_constant "
+        "= B/V_s^(2/(k-1)) with B the peak strain and V_s in the rescaled time of eq4"
+    )
+    meta = {"k": k, "D": args.D}
+    if args.format == "json":
+        blocks = []
+        for name, rows in tables.items():
+            body = {"rows": rows} if len(rows) > 1 else rows[0]
+            blocks.append({"model": name, **body})
+        if len(blocks) == 1:
+            payload = {**meta, **blocks[0], "units": units}
+        else:
+            payload = {**meta, "models": blocks, "units": units}
+        print(json.dumps(finite_json(payload), indent=2, allow_nan=False))
+        return
+    for j, (name, rows) in enumerate(tables.items()):
+        if j:
+            print()
+        if args.format == "latex":
+            _beta_latex(name, rows, len(tables) > 1)
+        else:
+            _beta_text(args, k, name, rows)
+
+
+def _beta_latex(name: str, rows: list[dict], label: bool) -> None:
+    if label:
+        print(f"% model {name}")
+    print("\\begin{tabular}{rrrrr}")
+    print("$\\omega$ & $\\beta$ & $\\pi/\\beta$ & FWHM$_v$ & FWHM$_F$ \\\\ \\hline")
+    for r in rows:
+        vals_r = [r["beta"], r["width"], r["fwhm_strain"], r["fwhm_force"]]
+        if r.get("width_note"):
+            vals_r[1] = math.inf
+        print(
+            f"{r['omega']:.6g} & "
+            + " & ".join(
+                "$\\infty$" if v == math.inf else ("--" if v is None else f"{v:.6g}")
+                for v in vals_r
+            )
+            + " \\\\"
+        )
+    print("\\end{tabular}")
+
+
+def _beta_text(args, k: float, name: str, rows: list[dict]) -> None:
+    print(
+        f"k = {k:.15g}, D = {args.D:g}, model = {name}  (omega = m2/m1; beta in units of 1/D, "
+        "pi/beta and the FWHMs in units of D)"
+    )
+    print(f"{'omega':>10} {'beta':>12} {'pi/beta':>12} {'FWHM strain':>12} {'FWHM force':>12}")
+    notes = set()
+    for r in rows:
+        if not r["exists"]:
+            print(f"{r['omega']:>10.6g}   no pulse ({r['why']})")
+            continue
+        cells = []
+        for q in ("beta", "width", "fwhm_strain", "fwhm_force"):
+            if q == "width" and r.get("width_note"):
+                cells.append(f"{'inf':>12}")
+                notes.add(r["width_note"])
+            else:
+                cells.append(f"{r[q]:>12.6g}" if r[q] is not None else f"{'--':>12}")
+        exact = f"   beta = {r['beta_exact']}" if r.get("beta_exact") else ""
+        print(f"{r['omega']:>10.6g} " + " ".join(cells) + exact)
+    for note in sorted(notes):
+        print(f"pi/beta = inf: {note}")
 
 
 def _exact_beta(text, k, D, closure, n, numeric):
@@ -536,6 +604,27 @@ def _exact_beta_values(text, k, D, closure, numeric):
 
 
 # -- plot-beta --------------------------------------------------------------------------
+def _models_with_beta(values) -> tuple[str, ...]:
+    """The models of ``--model`` that have a beta (an arch): ``all`` means all of those;
+    a model named explicitly without one is refused (its pulse has no wavenumber)."""
+    from ..models import get_model
+    from ..models.base import Model
+
+    names = selected_models(values)
+    has = [n for n in names if type(get_model(n)).beta is not Model.beta]
+    asked_all = any("all" in str(v).split(",") for v in values)
+    if not asked_all and len(has) < len(names):
+        without = [n for n in names if n not in has]
+        raise CLIError(
+            f"--model {' '.join(without)}: no beta to plot (the model's pulse has no arch "
+            f"wavenumber; lwa beta --model {without[0]} gives its FWHMs); models with a beta: "
+            + ", ".join(
+                n for n in selected_models(["all"]) if type(get_model(n)).beta is not Model.beta
+            )
+        )
+    return tuple(has)
+
+
 def _plot_beta(args) -> int:
     import matplotlib
 
@@ -545,7 +634,7 @@ def _plot_beta(args) -> int:
     from ..plots.theory import plot_beta
 
     ks = [parse_k(k) for k in args.k]
-    names = selected_models(args.model)
+    names = _models_with_beta(args.model)
     from .limits import check_output_file
 
     check_output_file(args.output, "-o", (".png", ".pdf", ".svg"))
@@ -570,7 +659,9 @@ def add_parsers(sub) -> None:
 
     p = sub.add_parser("coeffs", help="b1..bN, G, H, I and the travelling-wave reduction")
     p.add_argument("--k", default="k", help="contact exponent (3/2, 2.5, ...) or 'k' (symbolic)")
-    p.add_argument("--order", type=int, default=4, help="number N of coefficients b1..bN (<= 12)")
+    p.add_argument(
+        "--order", type=integer_arg, default=4, help="number N of coefficients b1..bN (<= 12)"
+    )
     p.add_argument(
         "--closure",
         default="m1",
@@ -584,7 +675,7 @@ def add_parsers(sub) -> None:
     p.add_argument("--D", default=None, help="bead spacing")
     p.add_argument(
         "--time-budget",
-        type=float,
+        type=number_arg,
         default=limits.TIME_BUDGET_S,
         metavar="S",
         help=f"stop the derivation after this many seconds (default {limits.TIME_BUDGET_S:g})",
@@ -594,14 +685,35 @@ def add_parsers(sub) -> None:
     p.set_defaults(func=_coeffs)
 
     p = sub.add_parser("beta", help="beta, pi/beta, FWHMs and B/V_s^p of a model for omega")
-    p.add_argument("--k", default="3/2")
+    p.add_argument(
+        "--k",
+        default="3/2",
+        help="contact exponent > 1: a number (3/2, 2.5; default 3/2, Hertz; numbers only, "
+        "where coeffs also takes the symbol k)",
+    )
     p.add_argument(
         "--omega", default=None, help="m2/m1: number, list a,b,c or range start:stop:count"
     )
-    p.add_argument("--D", type=float, default=1.0)
+    p.add_argument(
+        "--D",
+        default="1",
+        help=f"bead spacing, {D_RANGE[0]:g} <= D <= {D_RANGE[1]:g} (default 1: lengths in "
+        "units of D)",
+    )
     add_model_argument(p, default="m1", multiple=False)
     add_cell_arguments(p)
-    p.add_argument("--format", **fmt)
+    p.add_argument(
+        "--time-budget",
+        type=number_arg,
+        default=limits.TIME_BUDGET_S,
+        metavar="S",
+        help=f"stop after this many seconds (default {limits.TIME_BUDGET_S:g})",
+    )
+    p.add_argument(
+        "--format",
+        **fmt,
+        help="text (a table per model), latex (a tabular per model) or json",
+    )
     p.set_defaults(func=_beta)
 
     p = sub.add_parser("plot-beta", help="figure of beta versus omega^(1/3) (paper Fig. beta_fig1)")

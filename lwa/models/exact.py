@@ -26,6 +26,10 @@ import numpy as np
 from ..cell import Cell
 from .base import Model, register
 
+#: Contact exponents the exact solver covers (tested: k = 1.01 in 2 s, k = 50 in 12 s;
+#: k = 1 + 1e-7 overflows, k = 100 takes more than a minute, k = 1e6 runs out of memory).
+K_RANGE = (1.01, 50.0)
+
 __all__ = ["ExactModel", "DIMER_TOLERANCE", "light_over_heavy"]
 
 #: Residual below which the dimer solver's profile counts as an exact localized wave.
@@ -131,6 +135,8 @@ class ExactModel(Model):
             return None, "the exact solver covers equal contact stiffnesses only"
         if c.n > 2:
             return None, f"the exact solver covers monomers and 1:1 dimers (got {c.n} beads)"
+        if not K_RANGE[0] <= c.k <= K_RANGE[1]:
+            return None, f"the exact solver covers {K_RANGE[0]:g} <= k <= {K_RANGE[1]:g}"
         return _predict(float(c.k), tuple(float(m) for m in c.masses)), ""
 
     def existence(self, cell: Cell) -> tuple[bool, str]:
