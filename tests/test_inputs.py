@@ -453,3 +453,221 @@ def test_cli_exact_k_refused(text):
 
     with pytest.raises(CLIError, match="--k="):
         parse_exact_k(text)
+
+
+# -- no user text is evaluated ------------------------------------------------------------
+#: Texts a user (or an attacker) may type where a number is expected.
+HOSTILE = [
+    "__import__('os').system('touch PWNED')",
+    "open('PWNED', 'w').write('x')",
+    "(lambda: open('PWNED', 'w'))()",
+    "exec(\"open('PWNED', 'w')\")",
+    "Rational(3, 2)",
+    "sqrt(2)",
+    "k + 1",
+    "9**9**9",
+    "10**10**10",
+    "1e999",
+    "-1e999",
+    "1e-999",
+    "nan",
+    "inf",
+    "-inf",
+    "",
+    " ",
+    "\u0663",  # ARABIC-INDIC DIGIT THREE (float() reads it as 3)
+    "\uff11.\uff15",  # fullwidth 1.5
+    "1_5",
+    "0x10",
+    "3/0",
+    "1/2/3",
+    "3/2\x00",
+    "1" * 5000,
+]
+
+#: Every option that reads user text as a number (X: the hostile text), and its name.
+PARSED = [
+    (["coeffs", "--k=X"], "--k"),
+    (["coeffs", "--k=3/2", "--m1=X", "--m2=1"], "--m1"),
+    (["coeffs", "--k=3/2", "--m1=1", "--m2=X"], "--m2"),
+    (["coeffs", "--k=3/2", "--m1=1", "--m2=1", "--D=X"], "--D"),
+    (["coeffs", "--k=3/2", "--masses=X"], "--masses"),
+    (["coeffs", "--k=3/2", "--masses=1,X"], "--masses"),
+    (["coeffs", "--k=3/2", "--masses=1,1", "--stiffness=X"], "--stiffness"),
+    (["coeffs", "--materials=steel:ptfe", "--cell=X"], "--cell"),
+    (["coeffs", "--k=3/2", "--order=X"], "--order"),
+    (["beta", "--k=X", "--omega=0.5"], "--k"),
+    (["beta", "--omega=X"], "--omega"),
+    (["beta", "--omega=0.5,X"], "--omega"),
+    (["beta", "--omega=0:X:3"], "--omega"),
+    (["beta", "--omega=0.5", "--D=X"], "--D"),
+    (["beta", "--masses=X"], "--masses"),
+    (["beta", "--masses=1,0.5", "--stiffness=X"], "--stiffness"),
+    (["beta", "--materials=steel:ptfe", "--cell=X"], "--cell"),
+    (["plot-beta", "--k=X"], "--k"),
+    (["simulate", "--velocity=X"], "--velocity"),
+    (SIM + ["--k=X", "--masses=1,0.5"], "--k"),
+    (SIM + ["--masses=X"], "--masses"),
+    (SIM + ["--materials=steel:ptfe", "--cell=X"], "--cell"),
+    (SIM + ["--beads=X"], "--beads"),
+    (SIM + ["--sensors=X"], "--sensors"),
+    (SIM + ["--gravity=X"], "--gravity"),
+    (["compare", "--k=X"], "--k"),
+    (["compare", "--omega=X"], "--omega"),
+    (["compare", "--velocities=X"], "--velocities"),
+    (["compare", "--cell=X"], "--cell"),
+    (["compare", "--beads=X"], "--beads"),
+    (["exact", "--k=X"], "--k"),
+    (["exact", "--omega=X"], "--omega"),
+]
+
+
+class _Evaluated(BaseException):
+    """A user text reached an evaluator (a BaseException: no ``except Exception`` hides it)."""
+
+
+@pytest.fixture
+def evaluators(monkeypatch):
+    """Make sympify, parse_expr, eval and exec raise when handed the current user text.
+
+    The text is "handed" when an argument equals it, or contains it (texts of 4 or more
+    characters); every such call is recorded in the returned list.
+    """
+    import builtins
+    import sys
+
+    import sympy
+    import sympy.parsing.sympy_parser
+
+    sympify_module = sys.modules["sympy.core.sympify"]  # sympy.core.sympify is the function
+
+    state = {"text": None, "hits": []}
+
+    def guard(name, real):
+        def wrapper(*args, **kwargs):
+            text = state["text"]
+            for a in (*args, *kwargs.values()):
+                if isinstance(a, str) and text is not None:
+                    if a == text or (len(text.strip()) >= 4 and text in a):
+                        state["hits"].append((name, a[:80]))
+                        raise _Evaluated(name)
+            return real(*args, **kwargs)
+
+        return wrapper
+
+    for owner, name in (
+        (sympy, "sympify"),
+        (sympify_module, "sympify"),
+        (sympy, "parse_expr"),
+        (sympy.parsing.sympy_parser, "parse_expr"),
+        (builtins, "eval"),
+        (builtins, "exec"),
+    ):
+        monkeypatch.setattr(owner, name, guard(f"{owner.__name__}.{name}", getattr(owner, name)))
+    return state
+
+
+@pytest.mark.parametrize("text", HOSTILE, ids=[repr(t)[:40] for t in HOSTILE])
+@pytest.mark.parametrize(("template", "option"), PARSED, ids=[" ".join(a) for a, _ in PARSED])
+def test_hostile_text_is_refused_not_evaluated(here, capsys, evaluators, template, option, text):
+    """Exit 2, one line on stderr naming the option, no file created, and the text never
+    handed to sympify / parse_expr / eval / exec."""
+    argv = [a.replace("X", text) if a.endswith("X") or "X:" in a else a for a in template]
+    before = sorted(os.listdir(here))
+    evaluators["text"] = text
+    try:
+        rc, out, err = _run(capsys, argv)
+    finally:
+        evaluators["text"] = None
+    assert evaluators["hits"] == []
+    assert rc == 2, (argv, out[:200], err)
+    lines = err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"lwa {argv[0]}: error: "), err
+    assert option in lines[0] and "Traceback" not in err and out == ""
+    assert not os.path.exists(here / "PWNED")
+    assert sorted(os.listdir(here)) == before
+
+
+#: Functions that evaluate text (or read it through an evaluator).
+_EVALUATORS = {"sympify", "S", "parse_expr", "eval", "exec", "compile", "nsimplify", "__import__"}
+#: Constructors that fall back to sympify for a text they cannot read themselves.
+_READERS = {"Rational", "Float", "Integer", "Number"}
+
+
+def _evaluator_calls(path) -> list[str]:
+    """Calls in ``path`` that could evaluate user text (see the test below)."""
+    import ast
+
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    found = []
+    for node in ast.walk(tree):
+        if not isinstance(node, ast.Call):
+            continue
+        f = node.func
+        name = f.attr if isinstance(f, ast.Attribute) else getattr(f, "id", None)
+        first = node.args[0] if node.args else None
+        if name == "compile" and isinstance(f, ast.Attribute):
+            continue  # re.compile of a pattern, not the builtin
+        if name in _EVALUATORS:
+            # allowed: the generated closed forms, library text (EXPRESSIONS[...][...])
+            root = first
+            while isinstance(root, ast.Subscript):
+                root = root.value
+            if not (isinstance(root, ast.Name) and root.id == "EXPRESSIONS"):
+                found.append(f"{path.name}:{node.lineno} {name}(...)")
+        elif name in _READERS and len(node.args) == 1 and not node.keywords:
+            if not isinstance(first, (ast.Starred, ast.Constant)):
+                found.append(f"{path.name}:{node.lineno} {name}(<one argument>)")
+    return found
+
+
+def test_cli_and_validate_call_no_evaluator():
+    """lwa/cli and lwa/validate call no sympify / parse_expr / eval / exec / compile /
+    nsimplify (the one exception: the generated closed forms, library text), and no SymPy
+    number constructor with a lone argument that could be text (those fall back to
+    sympify)."""
+    from pathlib import Path
+
+    import lwa
+
+    root = Path(lwa.__file__).parent
+    files = [root / "validate.py", *sorted((root / "cli").glob("*.py"))]
+    assert len(files) > 5
+    assert [c for p in files for c in _evaluator_calls(p)] == []
+
+
+def test_evaluator_scan_finds_a_sympify(tmp_path):
+    """The scan above is not blind: it reports the calls it forbids."""
+    src = tmp_path / "bad.py"
+    src.write_text("import sympy as sp\nsp.sympify(text)\nsp.Rational(t)\neval(x)\n")
+    assert len(_evaluator_calls(src)) == 3
+
+
+# -- budgets ------------------------------------------------------------------------------
+@settings(
+    max_examples=8, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture]
+)
+@given(
+    m2=st.integers(1, 9999).map(lambda n: f"0.{n:04d}"),
+    k=st.sampled_from(["3/2", "2", "5/2", "7/4"]),
+)
+def test_coeffs_four_digit_ratios_within_budget(capsys, m2, k):
+    """Any four-digit mass ratio: coeffs finishes within its time budget (20 s here; it
+    exits 2 with the budget message otherwise) with finite numbers or null."""
+    argv = ["coeffs", "--k", k, "--m1", "1", "--m2", m2, "--D", "1", "--format", "json"]
+    rc, out, err = _run(capsys, argv + ["--time-budget", "20"])
+    assert rc == 0, err
+    d = json.loads(out)
+    assert _finite_or_null(d)
+    assert d["numeric"]["b2"] == pytest.approx(1 / (1 + float(m2)), rel=1e-15)
+
+
+def test_coeffs_time_budget_stops_the_derivation(capsys, monkeypatch):
+    """A derivation past its budget ends with one line naming what to change."""
+    monkeypatch.setenv("LWA_NO_CACHE", "1")
+    argv = ["coeffs", "--k", "13/7", "--order", "7", "--time-budget", "0.05"]
+    rc, out, err = _run(capsys, argv)
+    assert rc == 2 and out == ""
+    assert err.count("\n") == 1
+    assert "the derivation of order 7 did not finish within its time budget of 0.05 s" in err
+    assert "give a lower --order" in err and "raise --time-budget" in err

@@ -427,7 +427,7 @@ def _text_summary(chain, s, res) -> str:
 
 
 def _sensors(args, chain) -> list[int] | None:
-    if not args.sensors:
+    if args.sensors is None:
         n = chain.n_beads
         default = [max(1, n // 3), max(2, (2 * n) // 3)]  # as lwa.measure.sensors.summarize
         if args.stop_at_bead is not None and default[-1] > args.stop_at_bead:
@@ -705,7 +705,9 @@ def run(args) -> int:
     if args.stop_at_bead is not None:
         parse_int(args.stop_at_bead, "--stop-at-bead", minimum=1, maximum=chain.n_beads)
     sensors = _sensors(args, chain)
-    plot_beads = _int_list(args.plot_beads, "--plot-beads") if args.plot_beads else None
+    plot_beads = None
+    if args.plot_beads is not None:
+        plot_beads = _int_list(args.plot_beads, "--plot-beads")
     if plot_beads is not None and any(not 1 <= j <= chain.n_beads for j in plot_beads):
         raise CLIError(
             f"--plot-beads={args.plot_beads!r} is not allowed; give beads in 1..{chain.n_beads}"
