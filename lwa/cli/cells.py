@@ -9,9 +9,8 @@ of the mean bead spacing D (the bead diameter for ``--materials``).
 from __future__ import annotations
 
 import json
-import math
 
-from .parsers import CLIError, finite_json, parse_k, parse_numbers
+from .parsers import CLIError, finite_json, parse_cell, parse_exact_list, parse_k
 
 __all__ = ["add_cell_arguments", "cell_from_args", "beta_cell", "coeffs_cell"]
 
@@ -40,6 +39,19 @@ def add_cell_arguments(p) -> None:
 
 #: Largest ratio of the masses (or stiffnesses) of a cell (as --omega <= 1e12).
 MAX_RATIO = 1e12
+#: Most beads of a cell given with --masses (as the bead counts of --cell, 1..20 each).
+MAX_BEADS = 40
+
+
+def _check_materials(text: str, option: str = "--materials") -> str:
+    """A non-empty ``a:b`` list of material names (no empty name)."""
+    names = [n.strip() for n in text.split(":")]
+    if not text.strip() or any(not n for n in names):
+        raise CLIError(
+            f"{option}={text!r} is not allowed; give material names separated by ':', like "
+            "steel:ptfe"
+        )
+    return text
 
 
 def cell_from_args(args, k_text: str | None = None):
@@ -51,81 +63,134 @@ def cell_from_args(args, k_text: str | None = None):
             raise CLIError("--stiffness/--cell need --masses or --materials")
         return None
     if args.materials is not None:
-        if args.masses is not None or args.stiffness is not None:
-            raise CLIError("--materials cannot be combined with --masses/--stiffness")
+        for other in ("masses", "stiffness"):
+            if getattr(args, other) is not None:
+                raise CLIError(
+                    f"--materials cannot be combined with --{other}: the materials give the "
+                    "masses and the contact stiffnesses"
+                )
+        _check_materials(args.materials)
+        cell = parse_cell(args.cell, "--cell", n=len(args.materials.split(":")))
         if k_text is not None and parse_k(k_text) != 1.5:
             raise CLIError(f"--k={k_text!r}: --materials means Hertz contacts, k = 3/2")
         try:
-            return Cell.from_materials(args.materials, args.cell)
+            return Cell.from_materials(args.materials, cell)
         except ValueError as exc:
             raise CLIError(str(exc).replace("cell=", "--cell=", 1)) from None
     if args.cell is not None:
         raise CLIError("--cell goes with --materials; with --masses list every bead of the cell")
-    masses = parse_numbers(args.masses, "--masses")
-    stiff = None if args.stiffness is None else parse_numbers(args.stiffness, "--stiffness")
+    masses, stiff = exact_cell(args)
     k = 1.5 if k_text is None else parse_k(k_text)
-    for opt, vals in (("--masses", masses), ("--stiffness", stiff or [1.0])):
-        pos = [v for v in vals if v > 0 and math.isfinite(v)]
-        if len(pos) == len(vals) and max(pos) / min(pos) > MAX_RATIO:
+    for opt, vals in (("--masses", masses), ("--stiffness", stiff or [1])):
+        if max(vals) / min(vals) > MAX_RATIO:
             raise CLIError(
-                f"{opt}={','.join(f'{v:g}' for v in vals)} is not allowed; the largest over "
-                f"the smallest must be <= {MAX_RATIO:g} (beyond it the closed forms overflow "
-                "and the curves have reached their limit)"
+                f"{opt}={','.join(f'{float(v):g}' for v in vals)} is not allowed; the largest "
+                f"over the smallest must be <= {MAX_RATIO:g} (beyond it the closed forms "
+                "overflow and the curves have reached their limit)"
             )
     try:
-        return Cell(tuple(masses), k, stiff)
+        return Cell(
+            tuple(float(m) for m in masses), k, None if stiff is None else [float(a) for a in stiff]
+        )
     except ValueError as exc:
         raise CLIError(
             str(exc).replace("masses=", "--masses=").replace("stiffness=", "--stiffness=")
         ) from None
 
 
-def beta_cell(args, cell, model_name: str) -> int:
-    """``lwa beta`` for a cell: the model's prediction (JSON keys as for omega)."""
+def exact_cell(args):
+    """The exact masses and stiffnesses of ``--masses`` / ``--stiffness`` (Fractions of
+    their decimal digits; stiffness None when not given)."""
+    if len(args.masses.split(",")) > MAX_BEADS:
+        raise CLIError(
+            f"--masses={args.masses!r} is not allowed; give at most {MAX_BEADS} beads per cell"
+        )
+    masses = parse_exact_list(args.masses, "--masses", "finite masses > 0")
+    stiff = None
+    if args.stiffness is not None:
+        stiff = parse_exact_list(args.stiffness, "--stiffness", "finite stiffnesses > 0")
+    return masses, stiff
+
+
+def beta_cell(args, cell, model_names) -> int:
+    """``lwa beta`` for a cell: each model's prediction (JSON keys as for omega).
+
+    One model: its record (exit 2 where it has no pulse). Several (``--model all``): one
+    record per model under ``models``, those without a pulse with their reason; exit 2
+    only when none has a pulse.
+    """
     from ..models import get_model
 
+    if isinstance(model_names, str):
+        model_names = (model_names,)
     if args.D != 1.0:
         raise CLIError(
             f"--D={args.D!r} cannot be combined with --masses/--materials: a cell's lengths are "
             "in units of its mean bead spacing D (the bead diameter with --materials)"
         )
-    p = get_model(model_name).predict(cell)
-    if not p.exists:  # as for --omega: no result, one line, exit 2
+    preds = {name: get_model(name).predict(cell) for name in model_names}
+    if not any(p.exists for p in preds.values()):  # as for --omega: one line, exit 2
+        name, p = next(iter(preds.items()))
+        which = f"model {name!r} has" if len(preds) == 1 else "no model has a pulse;"
         raise CLIError(
-            f"model {model_name!r} has no pulse for k={cell.k:.15g}, cell masses "
+            f"{which} no pulse for k={cell.k:.15g}, cell masses "
             f"{', '.join(f'{m:g}' for m in cell.masses)}: {p.reason}"
+            if len(preds) == 1
+            else f"no model ({', '.join(preds)}) has a pulse for k={cell.k:.15g}, cell masses "
+            f"{', '.join(f'{m:g}' for m in cell.masses)}; {name}: {p.reason}"
         )
-    row = p.to_dict()
-    row.pop("model")
-    out = {
+    rows = {}
+    for name, p in preds.items():
+        row = p.to_dict()
+        row.pop("model")
+        rows[name] = row
+    head = {
         "masses": list(cell.masses),
         "stiffness": list(cell.stiffness),
         "k": cell.k,
         "D": cell.spacing,
-        "model": model_name,
-        **row,
-        "units": _UNITS
-        + ("; D in m, masses in kg, stiffness in N/m^(3/2)" if args.materials else ""),
     }
+    units = _UNITS + ("; D in m, masses in kg, stiffness in N/m^(3/2)" if args.materials else "")
     if args.format == "json":
+        if len(rows) == 1:
+            name, row = next(iter(rows.items()))
+            out = {**head, "model": name, **row, "units": units}
+        else:
+            out = {**head, "models": [{"model": n, **r} for n, r in rows.items()], "units": units}
         print(json.dumps(finite_json(out), indent=2, allow_nan=False))
         return 0
-    head = f"cell masses = {', '.join(f'{m:g}' for m in cell.masses)}"
-    head += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k:.15g}"
-    print(head + f"; model = {model_name}  (lengths in units of D = {cell.spacing:g})")
-    for q in ("beta", "width", "fwhm_strain", "fwhm_force", "amplitude_constant"):
-        v = row[q]
-        print(f"{q:>20} = {'--' if v is None else format(v, '.6g')}")
+    for j, (name, row) in enumerate(rows.items()):
+        if j:
+            print()
+        line = f"cell masses = {', '.join(f'{m:g}' for m in cell.masses)}"
+        line += f"; stiffness = {', '.join(f'{a:g}' for a in cell.stiffness)}; k = {cell.k:.15g}"
+        print(line + f"; model = {name}  (lengths in units of D = {cell.spacing:g})")
+        if not row["exists"]:
+            print(f"{'no pulse':>20}: {row['reason']}")
+            continue
+        for q in ("beta", "width", "fwhm_strain", "fwhm_force", "amplitude_constant"):
+            v = row[q]
+            print(f"{q:>20} = {'--' if v is None else format(v, '.6g')}")
     return 0
 
 
-def coeffs_cell(args, cell) -> int:
-    """``lwa coeffs`` for a cell: the N-bead derivation (exact in the given numbers)."""
+def coeffs_cell(args, cell, k) -> int:
+    """``lwa coeffs`` for a cell: the N-bead derivation, exact in the given numbers.
+
+    ``k``: the string ``"k"`` or an exact Fraction (:func:`lwa.cli.parsers.parse_exact_k`);
+    with ``--masses`` the masses and stiffnesses are the Fractions of their decimal digits.
+    """
+    import sympy as sp
+
     from ..symbolic import derive_cell
 
     closure = {"m1": "bead1", "m2": "bead2"}.get(args.closure, args.closure)
-    k = args.k if args.k != "k" else "k"
-    d = derive_cell(list(cell.masses), list(cell.stiffness), k=k, order=args.order, closure=closure)
+    if args.masses is not None:
+        masses, stiff = exact_cell(args)
+    else:
+        masses, stiff = list(cell.masses), list(cell.stiffness)
+    kk = sp.Symbol("k", positive=True) if k == "k" else sp.Rational(k.numerator, k.denominator)
+    d = derive_cell(masses, stiff, k=kk, order=args.order, closure=closure)
     rec = d.to_dict()
     verdict = None
     if k != "k":  # the models' existence verdict, the one lwa beta uses
