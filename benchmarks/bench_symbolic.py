@@ -10,11 +10,8 @@ imported and the disk cache off, ``LWA_NO_CACHE=1``):
 
 * ``derive(k, N, "m1")`` cold for k in ``"k"``, ``"3/2"``, ``"7/3"`` and N in ``--orders``,
   the shipped derivations off (``LWA_NO_SHIPPED=1``), with and without the import of the
-  engine: by the default route (polynomial arithmetic over ``QQ(m1, m2[, k])`` and
-  targeted rewrites) and, for symbolic k, by the reference route of the same tree
-  (``_derive_fresh(..., reference=True)``: ``solve_consistency_reference``,
-  ``reduce_pde_reference``, ``reduce_travelling_wave_reference``, ``simplify``), against
-  the targets 1 s (order 4) and 10 s (order 8);
+  engine (the two-bead cell solved in polynomial arithmetic over ``QQ(m1, m2[, k])``,
+  targeted rewrites), against the targets 1 s (order 4) and 10 s (order 8);
 * what a user's first ``derive(k, 4, "m1")`` costs: for shipped exponents (``"k"``,
   ``"3/2"``; read from ``lwa/symbolic/generated/derivations.json``) and for an exponent
   that is not shipped (``"7/3"``, derived), against the target 1 s; with and without
@@ -60,15 +57,8 @@ route, k, order = sys.argv[1], sys.argv[2], int(sys.argv[3])
 import lwa
 t0 = time.perf_counter()
 from lwa.symbolic import derive
-if route == "reference":  # every expression-rewriting route, k normalised as derive does
-    import importlib
-    mod = importlib.import_module("lwa.symbolic.derive")
-    from lwa.symbolic.series import normalise_k
-    t = time.perf_counter()
-    mod._derive_fresh(normalise_k(k), order, "m1", reference=True)
-else:
-    t = time.perf_counter()
-    derive(k, order, "m1")
+t = time.perf_counter()
+derive(k, order, "m1")
 t1 = time.perf_counter()
 print(lwa.__file__, t1 - t, t1 - t0)
 """
@@ -214,14 +204,11 @@ def main(argv=None):
     for k in COLD_KS:
         for order in orders:
             row = {"k": k, "order": order, "target_s": TARGETS.get(order)}
-            runs: dict = {"now": [], "reference": [], "baseline": []}
-            slow = 1 if order >= 8 else args.repeat  # the slow route once at order 8
-            for r in range(args.repeat):  # interleaved, so that a change of load hits all
+            runs: dict = {"now": [], "baseline": []}
+            for _ in range(args.repeat):  # interleaved, so that a change of load hits all
                 runs["now"].append(cold_derive_both("default", order, k=k))
                 if base is not None:
                     runs["baseline"].append(cold_derive_both("default", order, base, k=k))
-                if k == "k" and r < slow:
-                    runs["reference"].append(cold_derive_both("reference", order, k=k))
             row["runs"] = runs
             for route, times in runs.items():
                 if times:
@@ -232,7 +219,6 @@ def main(argv=None):
                 f"derive({k!r}, order {order}) cold: {row['now_s']:.3f} s "
                 f"({row['now_with_import_s']:.3f} s with the import)"
                 + (f", previous {row['baseline_s']:.3f} s" if base else "")
-                + (f", reference route {row['reference_s']:.2f} s" if runs["reference"] else "")
                 + (f"  (target {row['target_s']:g} s)" if row["target_s"] else ""),
                 flush=True,
             )
@@ -340,11 +326,7 @@ def markdown(res: dict, base: Path | None) -> str:
         "polynomial arithmetic with targeted rewrites); `with import`: the same with the "
         "import of the engine (`from lwa.symbolic import derive`)"
         + ("; `previous`: the previous version, run from its own tree" if base else "")
-        + "; `reference` (symbolic k): the expression-rewriting routes of this tree "
-        "(`solve_consistency_reference`, `reduce_pde_reference`, "
-        "`reduce_travelling_wave_reference`, `simplify` for beta(omega)). All routes give "
-        "the same expression trees (tests/test_symbolic.py). Routes interleaved; at order 8 "
-        "the reference route ran once.",
+        + ". Routes interleaved.",
         "",
     ]
     head = "| k | order | now [s] | now with import [s] |"
@@ -352,8 +334,8 @@ def markdown(res: dict, base: Path | None) -> str:
     if base:
         head += " previous [s] | previous with import [s] | previous / now |"
         sep += "---|---|---|"
-    head += " reference [s] | target [s] | met (with import) |"
-    sep += "---|---|---|"
+    head += " target [s] | met (with import) |"
+    sep += "---|---|"
     L += [head, sep]
     for r in res["derive"]:
         t = r["target_s"]
@@ -363,7 +345,6 @@ def markdown(res: dict, base: Path | None) -> str:
                 f" {r['baseline_s']:.3f} | {r['baseline_with_import_s']:.3f} | "
                 f"{r['baseline_s'] / r['now_s']:.1f}x |"
             )
-        line += f" {r['reference_s']:.2f} |" if "reference_s" in r else " - |"
         met = "yes" if t and r["now_with_import_s"] <= t else "no"
         line += f" {t:g} | {met} |" if t else " - | - |"
         L.append(line)

@@ -110,7 +110,7 @@ def render_paper_cells() -> str:
             def rot(x, r=r):
                 return list(x[r:]) + list(x[:r])
 
-            p1 = cell_prediction(rot(masses), rot(stiff), k="3/2", closure="bead1")
+            p1 = cell_prediction(rot(masses), rot(stiff), k="3/2", closure="m1")
             ps = cell_prediction(rot(masses), rot(stiff), k="3/2", closure="sum")
             speed = ps.speed_factor_per_D * D ** ((ps.k + 1) / 2)
             L.append(

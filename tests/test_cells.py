@@ -6,15 +6,16 @@ import os
 import subprocess
 import sys
 
+import _paper as P
 import mpmath
 import numpy as np
 import pytest
 import sympy as sp
 
 from lwa import theory
-from lwa.symbolic import arch_ode_residual, cell_cache, derive
+from lwa.symbolic import arch_ode_residual, cell_cache, consistency
 from lwa.symbolic import cell as cellmod
-from lwa.symbolic.cell import cell_symbols, derive_cell, solve_cell_consistency
+from lwa.symbolic.cell import cell_closures, cell_symbols, derive_cell, solve_cell_consistency
 from lwa.symbolic.cell_numeric import cell_prediction
 from lwa.symbolic.consistency import monomial
 from lwa.symbolic.series import normalise_k
@@ -35,31 +36,49 @@ def _same(a, b):
     return sp.simplify(a - b) == 0
 
 
-# -- N = 2 is the dimer engine ----------------------------------------------------------
+# -- N = 2 is the paper's dimer --------------------------------------------------------
 @pytest.mark.parametrize("kk", KS)
 @pytest.mark.parametrize("closure", ["m1", "m2", "sum"])
-def test_dimer_equals_dimer_engine(kk, closure):
+def test_two_bead_cell_is_the_papers_dimer(kk, closure):
+    # beq1-beq4 for every closure, beq5-beq7 and eq4's time scale for the paper's m1
     (m1, m2), _ = cell_symbols(2)
+    kv = normalise_k(kk)
     c = derive_cell((m1, m2), k=kk, closure=closure)
-    d = derive(kk, 4, closure)
-    assert all(_same(c.b[2][n], d.b[n]) for n in range(1, 5))
-    for name in ("G", "H", "I"):
-        assert _same(getattr(c, name), getattr(d, name)), name
-    assert _same(c.tau, d.tau)
-    assert _same(c.beta, d.wave.beta)
-    # leftovers: the dimer's E = m2 S R1 - m1 R2 is the cell's E_2
-    assert set(c.leftovers) == set(d.residuals) == {3}
-    left = c.leftovers[3][2]
-    assert set(left) == set(d.residuals[3])
-    assert all(_same(left[m], d.residuals[3][m]) for m in left)
+    rep = {P.k: kv, P.m1: m1, P.m2: m2, P.D: D}
+    assert all(_same(c.b[2][n], P.B[n].subs(rep)) for n in range(1, 5))
+    assert _same(c.tau, t * P.TAU.subs(rep))
+    assert _same(c.I, P.I.subs(rep))  # I is common to the closures
+    if closure == "m1":
+        assert _same(c.G, P.G.subs(rep)) and _same(c.H, P.H.subs(rep))
+    else:  # the other closures differ from the paper's by multiples of the leftovers
+        assert not _same(c.G, P.G.subs(rep))
+        assert _same(c.G.subs(m2, m1), P.G.subs(rep).subs(m2, m1))
+    # the ansatz first fails at D^(k+3), for the monomer it does not; no D^1 term
+    assert set(c.leftovers) == {3} and set(c.leftovers[3]) == {2}
+    assert all(_same(v.subs(m2, m1), 0) for v in c.leftovers[3][2].values())
     assert c.odd_terms == {}
 
 
-def test_dimer_names_are_bead_names():
+def test_two_bead_cell_beta_is_the_papers_k32_formula():
+    w = sp.Symbol("w", positive=True)
+    c = derive_cell((1, w), k="3/2", closure="m1")
+    paper = P.beta_k32().subs({P.om: w, P.D: D})
+    assert sp.simplify(sp.radsimp(paper**2 - c.beta**2)) == 0
+    for x in ("1/20", "2733/10000", "1", "37/10", "50"):
+        diff = (paper - c.beta).subs({w: sp.Rational(x), D: 1})
+        assert abs(sp.N(diff, 50)) < 1e-40
+    assert _same(c.beta.subs(w, 1), sp.sqrt(10) / (5 * D))  # the monomer (the text)
+
+
+def test_closure_names():
+    assert cell_closures(1) == ("m1", "sum") and cell_closures(2) == ("m1", "m2", "sum")
+    assert cell_closures(3) == ("bead1", "bead2", "bead3", "sum")
     assert derive_cell([1, 2], k="3/2", closure="m1") is derive_cell([1, 2], k="3/2")
-    assert derive_cell([1, 2], k="3/2", closure="m2") is derive_cell(
-        [1, 2], k="3/2", closure="bead2"
+    # a cell of three or more beads takes the paper's m1, m2 for its first two beads
+    assert derive_cell([1, 2, 3], k="3/2", closure="m2") is derive_cell(
+        [1, 2, 3], k="3/2", closure="bead2"
     )
+    assert derive_cell([1, 2, 3], k="3/2").closure == "bead1"
 
 
 # -- identical beads: Nesterenko ---------------------------------------------------------
@@ -68,7 +87,7 @@ def test_dimer_names_are_bead_names():
 def test_identical_beads_give_the_monomer(kk, N):
     m = sp.Symbol("m", positive=True)
     kv = normalise_k(kk)
-    for closure in [f"bead{i}" for i in range(1, N + 1)] + ["sum"]:
+    for closure in cell_closures(N):
         c = derive_cell([m] * N, k=kk, closure=closure)
         for i in range(2, N + 1):
             for n in range(1, 5):
@@ -149,7 +168,7 @@ def test_I_and_time_scale_match_the_lattice_dispersion(masses, stiffness, kk):
     a2, a4 = _bloch_branch(masses, kappas)
     T2 = (c.tau / t) ** 2  # N k K D^(k+1) / M
     assert _same(a2, T2.subs(D, 1))
-    for closure in [f"bead{i}" for i in range(1, N + 1)] + ["sum"]:
+    for closure in cell_closures(N):
         cc = derive_cell(masses, stiffness, k=kk, closure=closure)
         assert _same(a4, -T2.subs(D, 1) * cc.I.subs(D, 1)), closure
 
@@ -183,7 +202,7 @@ def test_cyclic_relabelling_trimer(kk):
 
 def test_odd_term_only_without_mirror_symmetry():
     (m1, m2, m3), _ = cell_symbols(3)
-    c = derive_cell((m1, m2, m3), k="k", closure="bead1")
+    c = derive_cell((m1, m2, m3), k="k", closure="m1")
     ((mon, coeff),) = c.odd_terms.items()
     assert mon == monomial({2: 2}, k)  # u_x^(k-2) u_xx^2
     assert _same(coeff, -(k - 1) * (m2 - m3) / (2 * (m1 + m2 + m3)))
@@ -266,7 +285,8 @@ def test_prediction_reports_missing_arch():
         (dict(masses=[1, 2], stiffness=[1]), "stiffness"),
         (dict(masses=[1, 2], stiffness=[1, 0]), r"stiffness\[1\]=0"),
         (dict(masses=[1, 2, 3], closure="bead4"), "closure='bead4'"),
-        (dict(masses=[1, 2, 3], closure="m1"), "closure='m1'"),
+        (dict(masses=[1, 2], closure="bead1"), "closure='bead1'"),
+        (dict(masses=[1], closure="m2"), "closure='m2'"),
         (dict(masses=[1, 2], k=1), "k=1"),
         (dict(masses=[1, 2], order=0), "order=0"),
     ],
@@ -322,10 +342,10 @@ def test_solve_verified_by_full_recomputation(kk):
     # the solve probes the linear structure once; recomputing every E_i with all b's
     # substituted must leave no target monomial, and the forces must agree
     ms, _ = cell_symbols(3)
-    targets, drho = cellmod._verify(ms, False, normalise_k(kk), 4)
+    targets, drho = consistency.verify(ms, False, normalise_k(kk), 4)
     assert targets and all(t == 0 for t in targets)
     assert all(d == 0 for d in drho)
-    targets, drho = cellmod._verify(
+    targets, drho = consistency.verify(
         tuple(sp.Integer(x) for x in (1, 2, 5)), True, normalise_k(kk), 4
     )
     assert all(t == 0 for t in targets) and all(d == 0 for d in drho)

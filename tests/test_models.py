@@ -85,10 +85,10 @@ def test_closure_models_equal_theory(k, closure):
 def test_closure_models_on_any_cell(closure):
     """Cells other than the equal-stiffness dimer go through the N-bead engine; on a dimer
     that engine gives the closed forms' numbers, and a repeated cell is the same chain."""
-    from lwa.models.longwave import _CELL_CLOSURES, _cell_prediction
+    from lwa.models.longwave import _cell_prediction
 
     for omega in (0.27, 0.5, 2.0):
-        p = _cell_prediction((1.0, omega), (1.0, 1.0), 1.5, _CELL_CLOSURES[closure])
+        p = _cell_prediction((1.0, omega), (1.0, 1.0), 1.5, closure)
         if not theory.exists(omega, 1.5, closure):
             assert not p.exists
             continue

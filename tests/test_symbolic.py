@@ -1,6 +1,7 @@
 """The symbolic engine against the paper (Porter et al., 'Highly nonlinear solitary waves
 in heterogeneous periodic granular media', Theoretical Analysis, eq3-eq6, beq1-beq9a)."""
 
+import _paper as P
 import mpmath
 import numpy as np
 import pytest
@@ -13,27 +14,10 @@ from lwa.symbolic.series import normalise_k
 
 k, m1, m2, D, om, Vs = (SYMBOLS[n] for n in ("k", "m1", "m2", "D", "omega", "V_s"))
 
-# The paper's formulas, used only as the reference the derivation is compared against.
-PAPER_B = {
-    1: sp.Integer(1),
-    2: m1 / (m1 + m2),
-    3: (2 * m1 - m2) / (3 * (m1 + m2)),
-    4: m1 * (m1**2 - m1 * m2 + m2**2) / (3 * (m1 + m2) ** 3),
-}
-PAPER_G = D**2 * (2 - 3 * k + k**2) * m1**2 / (6 * (m1 + m2) ** 2)
-PAPER_H = D**2 * 2 * (k - 1) * (2 * m1**2 + m1 * m2 - m2**2) / (6 * (m1 + m2) ** 2)
-PAPER_I = D**2 * 2 * (m1**2 - m1 * m2 + m2**2) / (6 * (m1 + m2) ** 2)
-PAPER_TAU = sp.sqrt(2 * k * D ** (k + 1) / (m1 + m2))
-
-
-def paper_beta_k32():
-    r = sp.sqrt(4 - 4 * om + 13 * om**2 - 18 * om**3 + 9 * om**4)
-    inner = ((1 + om) ** 2 * (15 - 4 * om + 4 * om**2)) / (
-        D**2 * (34 - 42 * om + 59 * om**2 - 34 * om**3 + 17 * om**4 + (-8 + 5 * om - 5 * om**2) * r)
-    )
-    return (30 - 8 * om + 8 * om**2) ** -1 * (
-        sp.sqrt(3) * (8 - 5 * om + 5 * om**2 - r) * sp.sqrt(inner)
-    )
+# The paper's formulas (tests/_paper.py), used only as the reference the derivation is
+# compared against.
+PAPER_B, PAPER_G, PAPER_H, PAPER_I, PAPER_TAU = P.B, P.G, P.H, P.I, P.TAU
+paper_beta_k32 = P.beta_k32
 
 
 @pytest.fixture(scope="module")
@@ -231,7 +215,7 @@ def test_monomer_width_5_sites_and_limit_10_sites(dk):
     assert np.isclose(float(sp.pi / (b_mono * D)), 5 * np.pi / np.sqrt(10), rtol=1e-14)
 
 
-# -- the ring route against the expression route (one implementation against another) ----
+# -- helpers ---------------------------------------------------------------------------
 
 
 def _same(a, b) -> bool:
@@ -241,45 +225,6 @@ def _same(a, b) -> bool:
 
 def _same_dict(a: dict, b: dict) -> bool:
     return list(a) == list(b) and all(_same(a[x], b[x]) for x in a)
-
-
-def _check_routes(kk, order):
-    from lwa.symbolic.consistency import solve_consistency, solve_consistency_reference
-    from lwa.symbolic.pde import reduce_pde, reduce_pde_reference
-
-    kv = normalise_k(kk)
-    new, old = solve_consistency(kv, order), solve_consistency_reference(kv, order)
-    assert new.ring_data is not None and old.ring_data is None
-    assert _same_dict(new.b, old.b)
-    assert _same_dict(new.rho1, old.rho1) and _same_dict(new.rho2, old.rho2)
-    assert len(new.orders) == len(old.orders) == order
-    for a, b in zip(new.orders, old.orders):
-        assert (a.n, a.unknown) == (b.n, b.unknown)
-        assert _same(a.equation, b.equation) and _same(a.solution, b.solution)
-        assert _same_dict(a.leftovers, b.leftovers)
-    for closure in ("m1", "m2", "sum"):
-        pn, po = reduce_pde(new, closure), reduce_pde_reference(old, closure)
-        assert _same_dict(pn.q, po.q)
-        assert list(pn.terms) == list(po.terms)
-        assert all(_same_dict(pn.terms[n], po.terms[n]) for n in po.terms)
-        for name in ("G", "H", "I"):
-            x, y = getattr(pn, name), getattr(po, name)
-            assert (x is None and y is None) or _same(x, y)
-        # without ring data the default entry point takes the reference route
-        assert _same_dict(reduce_pde(old, closure).q, po.q)
-
-
-@pytest.mark.parametrize("order", [1, 2, 3, 4, 5])
-@pytest.mark.parametrize("kk", ["k", "3/2", 2, "5/2"])
-def test_ring_route_equals_expression_route(kk, order):
-    _check_routes(kk, order)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("order", [6, 8])
-@pytest.mark.parametrize("kk", ["k", "3/2", 2, "5/2"])
-def test_ring_route_equals_expression_route_high_order(kk, order):
-    _check_routes(kk, order)
 
 
 @settings(max_examples=60, deadline=None)
@@ -376,35 +321,20 @@ def test_generic_wave_equals_simplify_route_more_exponents(kk):
     _check_generic_wave(kk)
 
 
-def _check_derivation_routes(kk, order):
-    import importlib
+@pytest.mark.parametrize("kk", ["k", "3/2", 2])
+@pytest.mark.parametrize("closure", ["m1", "m2", "sum"])
+def test_derivation_is_the_two_bead_cell(kk, closure):
+    # the dimer's derivation is the two-bead cell's, written in the paper's notation
+    from lwa.symbolic.cell import derive_cell
 
-    fresh = importlib.import_module("lwa.symbolic.derive")._derive_fresh
-    kv = normalise_k(kk)
-    for closure in ("m1", "m2", "sum"):
-        new = fresh(kv, order, closure)
-        old = fresh(kv, order, closure, reference=True)
-        assert new.consistency.ring_data is not None and old.consistency.ring_data is None
-        assert (new.wave is None) == (old.wave is None) == (order < 4)
-        if order >= 4:
-            assert _same_wave(new.wave, old.wave)
-            assert _same(new.beta_omega, old.beta_omega) and new.beta_omega.has(om)
-        names = list(new.quantities())
-        assert names == list(old.quantities())
-        assert all(_same(new.quantities()[n], old.quantities()[n]) for n in names)
-        assert new.printed == old.printed  # what lwa coeffs and the documents print
-
-
-@pytest.mark.parametrize(("kk", "order"), [("k", 4), ("7/3", 4), ("3/2", 3)])
-def test_derivation_equals_reference_route(kk, order):
-    _check_derivation_routes(kk, order)
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("order", [1, 2, 3, 4, 5, 6])
-@pytest.mark.parametrize("kk", WAVE_KS)
-def test_derivation_equals_reference_route_every_order(kk, order):
-    _check_derivation_routes(kk, order)
+    d = derive(kk, 4, closure, cache=False, shipped=False)
+    c = derive_cell((m1, m2), k=kk, closure=closure, cache=False)
+    assert _same_dict(d.b, c.b[2])
+    assert all(_same(getattr(d, n), getattr(c, n)) for n in ("G", "H", "I"))
+    assert _same(d.wave.beta, c.beta) and _same(d.wave.B_over_Vs, c.B_over_Vs)
+    assert _same_dict(d.residuals[3], c.leftovers[3][2]) and set(c.leftovers) == {3}
+    assert _same_dict(d.pde.q, c.q) and c.odd_terms == {}
+    assert _same(sp.expand(d.tau), sp.expand(c.tau))
 
 
 @pytest.mark.parametrize("closure", ["bead1", "sum"])

@@ -123,7 +123,7 @@ def coeffs_cell(args, cell) -> int:
     """``lwa coeffs`` for a cell: the N-bead derivation (exact in the given numbers)."""
     from ..symbolic import derive_cell
 
-    closure = {"m1": "bead1", "m2": "bead2"}.get(args.closure, args.closure)
+    closure = args.closure
     k = args.k if args.k != "k" else "k"
     d = derive_cell(list(cell.masses), list(cell.stiffness), k=k, order=args.order, closure=closure)
     rec = d.to_dict()

@@ -12,8 +12,8 @@ For two-bead cells with equal contact stiffnesses (and the monomer) the numbers 
 the generated closed forms through :mod:`lwa.theory` (no SymPy at run time). Any other
 cell (N beads, per-contact stiffness) goes through the N-bead engine
 :func:`lwa.symbolic.cell_numeric.cell_prediction` (SymPy, one derivation per set of
-masses, cached on disk): ``m1`` is then the equation of the cell's first bead
-(``bead1``), ``m2`` that of the second, ``sum`` the momentum sum over the cell; lengths
+masses, cached on disk): ``m1`` is then the equation of the cell's first bead, ``m2``
+that of the second, ``sum`` the momentum sum over the cell; lengths
 are in units of the mean bead spacing D. For three or more beads the answer depends on
 which bead is listed first (``derivations/paper_cells.md``).
 """
@@ -28,9 +28,6 @@ import numpy as np
 from .. import theory
 from ..cell import Cell
 from .base import Model, register
-
-#: The N-bead engine's closure for each closure model (the dimer names generalized).
-_CELL_CLOSURES = {"m1": "bead1", "m2": "bead2", "sum": "sum"}
 
 __all__ = ["ClosureModel", "CLOSURE_STYLES", "cos_arch"]
 
@@ -96,10 +93,9 @@ class ClosureModel(Model):
     def _cell(self, cell: Cell):
         """The N-bead engine's prediction, or ``(None, reason)`` when it does not apply."""
         c = cell.reduced()
-        closure = _CELL_CLOSURES.get(self.closure)
-        if closure is None or (closure == "bead2" and c.n < 2):
+        if self.closure not in ("m1", "m2", "sum") or (self.closure == "m2" and c.n < 2):
             return None, f"closure {self.closure} has no equivalent for a {c.n}-bead cell"
-        return _cell_prediction(c.masses, c.stiffness, c.k, closure), ""
+        return _cell_prediction(c.masses, c.stiffness, c.k, self.closure), ""
 
     def existence(self, cell: Cell) -> tuple[bool, str]:
         omega, _ = self._omega(cell)

@@ -12,8 +12,8 @@ from .._lazy import lazy_exports
 
 _EXPORTS = {
     "CellDerivation": "cell",
-    "cell_closures": "cell",
-    "cell_symbols": "cell",
+    "cell_closures": "pde",
+    "cell_symbols": "consistency",
     "derive_cell": "cell",
     "CellPrediction": "cell_numeric",
     "cell_prediction": "cell_numeric",

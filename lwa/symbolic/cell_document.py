@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import sympy as sp
 
-from .cell import cell_symbols, derive_cell, normalise_masses
+from .cell import derive_cell
 from .codegen import HEADER
+from .consistency import cell_symbols, normalise_masses
 from .series import normalise_k
 
 __all__ = ["cell_derivation_markdown"]

@@ -26,13 +26,8 @@ from functools import lru_cache
 import mpmath
 import sympy as sp
 
-from .cell import (
-    _pde,
-    check_closure_cell,
-    normalise_masses,
-    normalise_stiffness,
-)
-from .derive import check_order
+from .consistency import check_order, normalise_masses, normalise_stiffness
+from .pde import check_closure, pde_series
 from .series import normalise_k
 from .travelling import _G, _H, _I, _reduce_generic
 
@@ -115,7 +110,7 @@ def _wave_functions(k):
 
 
 def cell_prediction(
-    masses, stiffness=None, k=1.5, closure: str = "bead1", order: int = 4
+    masses, stiffness=None, k=1.5, closure: str = "m1", order: int = 4
 ) -> CellPrediction:
     """Predicted pulse of the long-wave theory for one periodic cell.
 
@@ -128,8 +123,9 @@ def cell_prediction(
         the next cell); None for equal contacts.
     k : float or str, default 1.5
         Contact exponent (> 1), read exactly (1.5 -> 3/2).
-    closure : str, default "bead1"
-        ``beadI`` or ``sum`` (``m1``/``m2`` for a dimer), see :mod:`lwa.symbolic.cell`.
+    closure : str, default "m1"
+        ``m1``, ``m2``, ``beadI`` (N >= 3) or ``sum``, see
+        :func:`lwa.symbolic.pde.check_closure`.
     order : int, default 4
         Order of the consistency solve (>= 4).
 
@@ -155,8 +151,8 @@ def cell_prediction(
     order = check_order(order)
     if order < 4:
         raise ValueError(f"order={order!r}: G, H, I need order >= 4")
-    canon = check_closure_cell(closure, N)
-    q, terms, GHI, share_syms = _pde(ms, st is not None, kk, order, canon)
+    canon = check_closure(closure, N)
+    q, terms, GHI, share_syms = pde_series(ms, st is not None, kk, order, canon)
     with mpmath.workdps(_DPS):
         kf = mpmath.mpf(kk.p) / kk.q
         if st is None:
@@ -170,7 +166,7 @@ def cell_prediction(
         rep[sp.Symbol("D", positive=True)] = 1
 
         def num(e):
-            return mpmath.mpf(sp.N(sp.sympify(e).subs(rep), _DPS))
+            return mpmath.mpf(sp.N(sp.sympify(e, strict=True).subs(rep), _DPS))
 
         G, H, I = (num(e) for e in GHI)
         odd = max((abs(num(c)) for c in terms.get(1, {}).values()), default=mpmath.mpf(0))

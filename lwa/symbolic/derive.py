@@ -11,19 +11,10 @@ from pathlib import Path
 import sympy as sp
 
 from . import serial
-from .consistency import (
-    ConsistencyResult,
-    OrderResult,
-    solve_consistency,
-    solve_consistency_reference,
-)
-from .pde import CLOSURES, PDEResult, reduce_pde
+from .consistency import ConsistencyResult, OrderResult, check_order, solve_consistency
+from .pde import CLOSURES, PDEResult, check_closure, reduce_pde
 from .series import Algebra, normalise_k
-from .travelling import (
-    TravellingWave,
-    reduce_travelling_wave,
-    reduce_travelling_wave_reference,
-)
+from .travelling import TravellingWave, reduce_travelling_wave
 
 __all__ = [
     "Derivation",
@@ -32,8 +23,6 @@ __all__ = [
     "SHIPPED",
     "SHIPPED_KS",
     "SHIPPED_PATH",
-    "check_order",
-    "check_closure",
     "shipped_name",
 ]
 
@@ -59,25 +48,6 @@ SYMBOLS = {
     "omega": sp.Symbol("omega", positive=True),
     "p": sp.Symbol("p"),
 }
-
-
-def check_order(order) -> int:
-    if isinstance(order, bool) or not isinstance(order, int) or order < 1:
-        raise ValueError(
-            f"order={order!r}: the number of consistency coefficients must be an "
-            "integer >= 1 (4 is the paper's; G, H, I need order >= 4)"
-        )
-    return order
-
-
-def check_closure(closure) -> str:
-    if closure not in CLOSURES:
-        raise ValueError(
-            f"closure={closure!r}: allowed closures are {', '.join(CLOSURES)} "
-            "(m1: equation of the m1 bead, the paper's; m2: of the m2 bead; "
-            "sum: their momentum-conserving sum)"
-        )
-    return closure
 
 
 @dataclass(frozen=True)
@@ -164,11 +134,9 @@ class Derivation:
 
     def beta_curve(self, r2_max: float = 10.0, n: int = 2001):
         """beta of this derivation on the paper's Fig. beta_fig1 axes (R1 = 1, R2 =
-        omega^(1/3), equal densities, D = R1 + R2), as a
-        :class:`lwa.plots.theory.BetaFigureData` (numeric k only; NaN where no arch)."""
+        omega^(1/3), equal densities, D = R1 + R2): ``(omega^(1/3), beta)`` as arrays
+        (numeric k only; NaN where no arch)."""
         import numpy as np
-
-        from ..plots.theory import BetaFigureData
 
         if self.beta_omega is None or not self.k.is_number:
             raise ValueError(
@@ -179,16 +147,18 @@ class Derivation:
         with np.errstate(invalid="ignore", divide="ignore"):
             y = np.asarray(f(x**3 + 0j, 1.0 + x), dtype=complex)
         beta = np.where(np.abs(y.imag) <= 1e-12 * np.abs(y.real), y.real, np.nan)
-        return BetaFigureData(x, {(str(self.k), self.closure): beta})
+        return x, beta
 
     def plot(self, ax=None, inset: bool = True, r2_max: float = 10.0):
         """Fig. beta_fig1 for this derivation (:func:`lwa.plots.theory.draw_beta`).
 
         Returns the :class:`~lwa.plots.theory.BetaFigureData` drawn.
         """
-        from ..plots.theory import draw_beta
+        from ..plots.theory import BetaFigureData, draw_beta
 
-        return draw_beta(self.beta_curve(r2_max), ax=ax, inset=inset, r2_max=r2_max)
+        x, beta = self.beta_curve(r2_max)
+        data = BetaFigureData(x, {(str(self.k), self.closure): beta})
+        return draw_beta(data, ax=ax, inset=inset, r2_max=r2_max)
 
     def subs(self, **values) -> dict:
         """The main quantities with numbers (or expressions) substituted.
@@ -295,26 +265,16 @@ def _derive_cached(
     return d
 
 
-def _derive_fresh(k: sp.Expr, order: int, closure: str, reference: bool = False) -> Derivation:
-    """Derive (k, order, closure). ``reference``: by the expression-rewriting routes
-    (:func:`~lwa.symbolic.consistency.solve_consistency_reference`,
-    :func:`~lwa.symbolic.pde.reduce_pde_reference`,
-    :func:`~lwa.symbolic.travelling.reduce_travelling_wave_reference` and ``simplify``
-    for beta(omega)); the same expressions, slower (tests/test_symbolic.py compares
-    them)."""
-    cons = (solve_consistency_reference if reference else solve_consistency)(k, order)
+def _derive_fresh(k: sp.Expr, order: int, closure: str) -> Derivation:
+    """Derive (k, order, closure): the two-bead cell (m1, m2) in the paper's notation."""
+    cons = solve_consistency(k, order)
     residuals = cons.leftovers
     S = SYMBOLS
     tau = sp.Symbol("t", positive=True) * sp.sqrt(2 * k * S["D"] ** (k + 1) / (S["m1"] + S["m2"]))
     if order < 4:
         return Derivation(k, order, closure, dict(cons.b), residuals, cons, None, tau=tau)
-    pde = reduce_pde(cons, closure)  # the reference route without ring data
-    if reference:
-        wave = reduce_travelling_wave_reference(pde.G, pde.H, pde.I, k)
-        beta_omega = _beta_omega_reference(wave.beta)
-    else:
-        wave = reduce_travelling_wave(pde.G, pde.H, pde.I, k)
-        beta_omega = _beta_omega(wave.beta, (pde.G, pde.H, pde.I))
+    pde = reduce_pde(cons, closure)
+    wave = reduce_travelling_wave(pde.G, pde.H, pde.I, k)
     return Derivation(
         k,
         order,
@@ -328,23 +288,19 @@ def _derive_fresh(k: sp.Expr, order: int, closure: str, reference: bool = False)
         I=pde.I,
         tau=tau,
         wave=wave,
-        beta_omega=beta_omega,
+        beta_omega=_beta_omega(wave.beta, (pde.G, pde.H, pde.I)),
     )
-
-
-def _beta_omega_reference(beta: sp.Expr) -> sp.Expr:
-    """beta in terms of ``omega = m2/m1`` by expression rewriting (``simplify``)."""
-    S = SYMBOLS
-    return sp.factor(sp.simplify(beta.subs(S["m2"], S["omega"] * S["m1"])))
 
 
 def _degree_zero(expr: sp.Expr) -> bool:
     """Whether ``expr`` (a rational function of m1, m2 and other symbols) is homogeneous
-    of degree 0 in (m1, m2)."""
+    of degree 0 in (m1, m2) (zero is)."""
     from sympy.polys.polyutils import _sort_gens
 
     gens = _sort_gens(expr.free_symbols | {SYMBOLS["m1"], SYMBOLS["m2"]})
     v = sp.QQ.frac_field(*gens).field.from_expr(expr)
+    if not v:  # zero (G at k = 2) is homogeneous of every degree
+        return True
     at = [gens.index(SYMBOLS["m1"]), gens.index(SYMBOLS["m2"])]
     degrees = [{sum(m[i] for i in at) for m in f.monoms()} for f in (v.numer, v.denom)]
     return len(degrees[0]) == len(degrees[1]) == 1 and degrees[0] == degrees[1]
@@ -352,11 +308,10 @@ def _degree_zero(expr: sp.Expr) -> bool:
 
 def _beta_omega(beta: sp.Expr, ghi) -> sp.Expr:
     """beta in terms of ``omega = m2/m1``: with G, H, I homogeneous of degree 0 in the
-    masses (so is beta) it is beta at ``m1 = 1, m2 = omega``, factored; the same
-    expression as :func:`_beta_omega_reference` (tests/test_symbolic.py)."""
+    masses (so is beta) it is beta at ``m1 = 1, m2 = omega``, factored."""
     S = SYMBOLS
     if not all(_degree_zero(e) for e in ghi):  # pragma: no cover - b_n are of degree 0
-        return _beta_omega_reference(beta)
+        raise RuntimeError("G, H, I are not homogeneous of degree 0 in the masses")
     return sp.factor(beta.subs(S["m2"], S["omega"] * S["m1"]).subs(S["m1"], 1))
 
 
@@ -405,5 +360,5 @@ def derive(k="k", order: int = 4, closure: str = "m1", cache=None, shipped=None)
     if shipped is None:
         shipped = not os.environ.get("LWA_NO_SHIPPED")
     return _derive_cached(
-        normalise_k(k), check_order(order), check_closure(closure), bool(cache), bool(shipped)
+        normalise_k(k), check_order(order), check_closure(closure, 2), bool(cache), bool(shipped)
     )

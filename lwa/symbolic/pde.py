@@ -1,49 +1,100 @@
-"""Closures: the reduced PDE for u taken from eq1, eq2 or their momentum-conserving sum.
+"""Closures: the reduced PDE for u read from one bead's equation or from the cell's sum.
 
 With the consistency coefficients substituted, each equation of motion gives u_tt as a
-series. In the paper's rescaled time ``tau = t sqrt(2 k D^(k+1) / (m1 + m2))`` (eq4)
+series. In the rescaled time ``tau = t sqrt(N k K D^(k+1) / M)`` (eq4 for the dimer)
 
     u_tautau = u_x^k [ r2 + D q1 + D^2 q2 + ... ]
 
 and the paper's PDE (eq4) reads ``q2 = G' r2^3 + H' r2 r3 + I' r4`` with
-``G = D^2 G'`` etc. The three closures are
+``G = D^2 G'`` etc. A closure is the equation the PDE is read from:
 
-* ``m1``: ``m1 u_tt = R1`` (the equation of the m1 bead; the paper's choice, see tests),
-* ``m2``: ``m2 S u_tt = R2`` with ``S = sum_j b_j D^j d^j/dx^j`` (``w_tt = S u_tt``),
-* ``sum``: ``(m1 + m2 S) u_tt = R1 + R2``, the total force on a cell, which conserves
+* ``m1``: bead 1's equation ``m_1 u_tt = R_1`` (the paper's choice for the dimer);
+* ``m2``: bead 2's, ``m_2 S_2 u_tt = R_2`` with ``S_i = sum_j b^(i)_j D^j d^j/dx^j``;
+* for cells of N >= 3 beads, ``bead1`` .. ``beadN`` (``m1`` and ``m2`` name bead 1 and
+  bead 2 there too);
+* ``sum``: ``(sum_i m_i S_i) u_tt = sum_i R_i``, the total force on a cell, which conserves
   momentum.
 
-They agree wherever the consistency condition holds; they differ by multiples of its
-leftovers (first nonzero at ``D^(k+3)``, so in G and H but never in I or in q1).
+Closure names
+-------------
+The paper's names ``m1``, ``m2`` and ``sum`` are the names of a cell of one or two beads
+(:data:`CLOSURES`); a cell of three or more beads names its beads' equations ``bead1`` ..
+``beadN``, and accepts ``m1`` and ``m2`` for its first two. :func:`check_closure` is the
+one place that maps a name to its bead.
+
+They agree wherever the consistency condition holds and differ by multiples of its
+leftovers (for the dimer first nonzero at ``D^(k+3)``, so in G and H but never in I or in
+q1). For N >= 3 a bead closure may carry a D^1 term (``q1``) that eq4 lacks.
 """
 
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import sympy as sp
 
-from .consistency import ConsistencyResult, _weight_monomials, factored, monomial
+from .consistency import ConsistencyResult, by_monomial, factored, poly_expr, solved
 
-__all__ = ["CLOSURES", "PDEResult", "reduce_pde", "reduce_pde_reference"]
+__all__ = ["CLOSURES", "PDEResult", "cell_closures", "check_closure", "reduce_pde"]
 
+#: The closures of the dimer (and of any cell of one or two beads, ``m2`` needing two).
 CLOSURES = ("m1", "m2", "sum")
 
+_D = sp.Symbol("D", positive=True)
+_m1, _m2 = sp.symbols("m1 m2", positive=True)
 
-def _dx(expr: sp.Expr, k, rsyms) -> sp.Expr:
-    """x-derivative of ``u_x^k * expr`` divided by ``u_x^k`` (expr polynomial in r's)."""
-    r2 = rsyms[0]
-    out = k * r2 * expr
-    for i, rn in enumerate(rsyms[:-1]):
-        out += (rsyms[i + 1] - rn * r2) * sp.diff(expr, rn)
-    if sp.diff(expr, rsyms[-1]) != 0:  # pragma: no cover
-        raise RuntimeError("derivative beyond the truncation order")
-    return sp.expand(out)
+
+def cell_closures(n: int) -> tuple:
+    """The canonical closure names of a cell of n beads.
+
+    Examples
+    --------
+    >>> cell_closures(2), cell_closures(3)
+    (('m1', 'm2', 'sum'), ('bead1', 'bead2', 'bead3', 'sum'))
+    """
+    if n <= 2:
+        return CLOSURES[:n] + ("sum",)
+    return tuple(f"bead{i}" for i in range(1, n + 1)) + ("sum",)
+
+
+def check_closure(closure, n: int = 2) -> str:
+    """The canonical name of ``closure`` for a cell of n beads (``m1 -> bead1``,
+    ``m2 -> bead2`` for n >= 3).
+
+    Raises
+    ------
+    ValueError
+        When the cell has no such closure.
+
+    Examples
+    --------
+    >>> check_closure("m1", 3), check_closure("m2")
+    ('bead1', 'm2')
+    """
+    allowed = cell_closures(n)
+    aliases = {"m1": "bead1", "m2": "bead2"} if n >= 3 else {}
+    name = aliases.get(closure, closure) if isinstance(closure, str) else closure
+    if name not in allowed:
+        names = ", ".join(allowed + tuple(aliases))
+        raise ValueError(
+            f"closure={closure!r}: allowed closures for a cell of {n} bead(s) are {names} "
+            "(m1: the equation of the first bead, the paper's; m2: of the second; beadI: "
+            "of bead I; sum: the momentum-conserving sum over the cell)"
+        )
+    return name
+
+
+def closure_bead(name: str):
+    """The bead index (0-based) of a canonical closure name, None for ``sum``."""
+    if name == "sum":
+        return None
+    return int(name[4:] if name.startswith("bead") else name[1:]) - 1
 
 
 @dataclass(frozen=True)
 class PDEResult:
-    """The reduced PDE of one closure.
+    """The reduced PDE of one closure of the dimer.
 
     Attributes
     ----------
@@ -67,13 +118,71 @@ class PDEResult:
     I: sp.Expr = None
 
 
-def reduce_pde(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
-    """The PDE in the paper's rescaled time for a given closure.
+def _closure_Q(s, bead, top):
+    """Coefficients Q_0..Q_top of ``u_tautau / u_x^k`` (ring elements without D) for the
+    equation of bead ``bead`` (0-based) or, for None, the sum over the cell."""
+    A = s.algebra
+    F = A.domain
+    masses, ops, rho = s.masses, s.ops, s.rho
+    N = len(masses)
+    M = sp.Add(*masses)
+    # u_tt = K D^k u_x^k rho / m and u_tautau = u_tt M / (N k K D^(k+1)): scale M / (N k)
+    scale = A.c(M / N) * A.ring(F.one / A.kk.LC)
+    mass = [A.element(m) for m in masses]
+    if bead is None:
+        lead = A.c(M)
+        series = sum(rho, A.ring.zero)
+        coef = {
+            j: A.ring(sum((mass[i] * ops[i][j] for i in range(N)), F.zero))
+            for j in range(1, top + 1)
+        }
+    else:
+        lead = A.c(masses[bead])
+        series = rho[bead]
+        coef = {j: A.ring(mass[bead] * ops[bead][j]) for j in range(1, top + 1)}
+    inv_lead = A.ring(F.one / lead.LC)
+    Q = []
+    for n in range(0, top + 1):
+        acc = A.coeff_D(series, n + 1) * scale
+        for j in range(1, n + 1):
+            if not coef[j]:
+                continue
+            dq = Q[n - j]
+            for _ in range(j):
+                dq = A.dx(dq)
+            acc -= coef[j] * dq
+        Q.append(acc * inv_lead)
+    return Q
 
-    Runs in polynomial arithmetic over ``QQ(m1, m2[, k])`` on the ring data of ``cons``
-    (``lwa.symbolic.consistency.RingData``); only the final coefficients become SymPy
-    expressions. Without ring data (a result of the reference route) it falls back to
-    ``reduce_pde_reference``, which gives the same expressions.
+
+@lru_cache(maxsize=128)
+def pde_series(masses, hetero: bool, k, order, closure):
+    """``(q, terms, (G, H, I) or None, share symbols)`` of one closure (canonical name),
+    written in the share symbols when ``hetero``."""
+    s = solved(masses, hetero, k, order)
+    A = s.algebra
+    top = order - 2
+    Q = _closure_Q(s, closure_bead(closure), top)
+    if Q and Q[0] != A.r(2):  # pragma: no cover - the time scale is the momentum sum's
+        raise RuntimeError(f"leading order of the PDE is not u_x^(k-1) u_xx: {Q[0]}")
+    q = {n: poly_expr(A, p) for n, p in enumerate(Q)}
+    terms = {n: by_monomial(A, p, k) for n, p in enumerate(Q)}
+    GHI = None
+    if top >= 2:
+        mons = dict(Q[2].terms())
+
+        def pick(powers):
+            key = [0] * (1 + A.order)
+            for n, e in powers.items():
+                key[n - 1] = e
+            return sp.factor(_D**2 * factored(mons.get(tuple(key), A.domain.zero)))
+
+        GHI = (pick({2: 3}), pick({2: 1, 3: 1}), pick({4: 1}))
+    return q, terms, GHI, s.share_syms
+
+
+def reduce_pde(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
+    """The PDE of the dimer in the paper's rescaled time for a given closure.
 
     Parameters
     ----------
@@ -86,129 +195,9 @@ def reduce_pde(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
     -------
     PDEResult
     """
-    if closure not in CLOSURES:
-        raise ValueError(f"closure={closure!r}: allowed closures are {', '.join(CLOSURES)}")
-    rd = cons.ring_data
-    if rd is None:
-        return reduce_pde_reference(cons, closure)
-    k, N = cons.k, cons.order
-    D = sp.Symbol("D", positive=True)
-    R = rd.ring
-    gens = R.gens  # r_2 .. r_{N+1}
-    rsyms = list(R.symbols)
-    top = N - 2
-    m1, m2, kk = rd.m1, rd.m2, rd.k
-    scale = (m1 + m2) / (2 * kk)
-
-    def dx(f):  # x-derivative of u_x^k f divided by u_x^k
-        r2 = gens[0]
-        out = f * r2 * kk
-        for i, rn in enumerate(gens[:-1]):
-            df = f.diff(rn)
-            if df:
-                out += (gens[i + 1] - rn * r2) * df
-        if f.diff(gens[-1]):  # pragma: no cover
-            raise RuntimeError("derivative beyond the truncation order")
-        return out
-
-    if closure == "m1":
-        Q = {n: rd.rho1[n + 1] * (scale / m1) for n in range(0, top + 1)}
-    else:
-        if closure == "m2":
-            Y = {n: rd.rho2[n + 1] * (scale / m2) for n in range(0, top + 1)}
-            inv_lead, coeff = rd.field.field.one, rd.field.field.one
-        else:
-            Y = {n: (rd.rho1[n + 1] + rd.rho2[n + 1]) * scale for n in range(0, top + 1)}
-            inv_lead, coeff = 1 / (m1 + m2), m2
-        Q = {}
-        for n in range(0, top + 1):
-            acc = Y[n]
-            for j in range(1, n + 1):
-                dq = Q[n - j]
-                for _ in range(j):
-                    dq = dx(dq)
-                acc -= dq * (coeff * rd.b[j])
-            Q[n] = acc * inv_lead
-    q, terms, coeffs2 = {}, {}, {}
-    for n, Qn in Q.items():
-        clean = {}
-        poly_expr = sp.Integer(0)
-        for exps, c in Qn.terms():  # lex order, as sympy.Poly(..., r2, r3, ...).terms()
-            mon = tuple((i + 2, e) for i, e in enumerate(exps) if e)
-            cf = factored(c)
-            clean[monomial(dict(mon), k)] = cf
-            term = cf
-            for i, a in mon:
-                term *= rsyms[i - 2] ** a
-            poly_expr += term
-            if n == 2:
-                coeffs2[mon] = c
-        q[n] = poly_expr
-        terms[n] = clean
-    res = dict(closure=closure, q=q, terms=terms)
-    if top >= 2:
-        zero = rd.field.field.zero
-        res["G"] = sp.factor(D**2 * factored(coeffs2.get(((2, 3),), zero)))
-        res["H"] = sp.factor(D**2 * factored(coeffs2.get(((2, 1), (3, 1)), zero)))
-        res["I"] = sp.factor(D**2 * factored(coeffs2.get(((4, 1),), zero)))
-    return PDEResult(**res)
-
-
-def reduce_pde_reference(cons: ConsistencyResult, closure: str = "m1") -> PDEResult:
-    """:func:`reduce_pde` by expression rewriting (``expand`` / ``cancel`` on the
-    expressions ``cons.rho1``, ``cons.rho2``): the reference route, kept so that the two
-    implementations can be compared and timed. Same parameters and result."""
-    if closure not in CLOSURES:
-        raise ValueError(f"closure={closure!r}: allowed closures are {', '.join(CLOSURES)}")
-    k, N = cons.k, cons.order
-    m1, m2, D = sp.symbols("m1 m2 D", positive=True)
-    rsyms = [sp.Symbol(f"r{n}") for n in range(2, N + 2)]
-    top = N - 2  # highest D-order of q known from orders up to D^(k+N-1)
-    scale = (m1 + m2) / (2 * k)  # u_tt = D^(k+1) u_x^k * (2k/(m1+m2)) * Q
-    b = cons.b
-
-    def shifted(series):  # rho / D, as {n: expr}
-        return {n: series[n + 1] for n in range(0, top + 1)}
-
-    if closure == "m1":
-        Y = shifted(cons.rho1)
-        Q = {n: sp.expand(Y[n] * scale / m1) for n in Y}
-    else:
-        if closure == "m2":
-            Y = {n: c * scale / m2 for n, c in shifted(cons.rho2).items()}
-            lead, coeff = sp.Integer(1), sp.Integer(1)  # S Q = Y
-        else:
-            Y = {n: (cons.rho1[n + 1] + cons.rho2[n + 1]) * scale for n in range(0, top + 1)}
-            lead, coeff = m1 + m2, m2  # (m1 + m2 S) Q = Y
-        Q = {}
-        for n in range(0, top + 1):
-            acc = Y[n]
-            for j in range(1, n + 1):
-                dq = Q[n - j]
-                for _ in range(j):
-                    dq = _dx(dq, k, rsyms)
-                acc -= coeff * b[j] * dq
-            Q[n] = sp.expand(sp.cancel(sp.expand(acc) / lead))
-    q = {}
-    terms = {}
-    for n, expr in Q.items():
-        mons = _weight_monomials(expr, rsyms)
-        clean = {}
-        poly_expr = sp.Integer(0)
-        for mon, c in mons.items():
-            c = sp.factor(sp.cancel(c))
-            if c != 0:
-                clean[monomial(dict(mon), k)] = c
-                term = c
-                for i, a in mon:
-                    term *= rsyms[i - 2] ** a
-                poly_expr += term
-        q[n] = poly_expr
-        terms[n] = clean
-    res = dict(closure=closure, q=q, terms=terms)
-    if top >= 2:
-        mons = _weight_monomials(q[2], rsyms)
-        res["G"] = sp.factor(D**2 * mons.get(((2, 3),), 0))
-        res["H"] = sp.factor(D**2 * mons.get(((2, 1), (3, 1)), 0))
-        res["I"] = sp.factor(D**2 * mons.get(((4, 1),), 0))
+    closure = check_closure(closure, 2)
+    q, terms, GHI, _ = pde_series((_m1, _m2), False, cons.k, cons.order, closure)
+    res = dict(closure=closure, q=dict(q), terms=dict(terms))
+    if GHI is not None:
+        res.update(G=GHI[0], H=GHI[1], I=GHI[2])
     return PDEResult(**res)
