@@ -184,7 +184,7 @@ def coeffs_cell(args, cell, k) -> int:
 
     from ..symbolic import derive_cell
 
-    closure = {"m1": "bead1", "m2": "bead2"}.get(args.closure, args.closure)
+    closure = args.closure
     if args.masses is not None:
         masses, stiff = exact_cell(args)
     else:
