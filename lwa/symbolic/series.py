@@ -101,7 +101,7 @@ def normalise_k(k) -> sp.Expr:
     k : sympy.Symbol, int, float, str or sympy.Rational
         Contact exponent of the power law ``F = delta**k``. Floats are converted to the
         exact decimal they print as (``1.7 -> 17/10``); a string is ``"k"`` (symbolic) or
-        a number literal (``"3/2"``, see :func:`exact`). Numeric values must be > 1.
+        a number literal (``"3/2"``, see ``exact``). Numeric values must be > 1.
 
     Returns
     -------
