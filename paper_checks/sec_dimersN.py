@@ -24,6 +24,7 @@ __all__ = [
     "count_pulses",
     "late_dominance",
     "equivalent_sensors",
+    "settled_speed",
 ]
 
 SECTION = "Chains of Dimers: N1:1 and 1:N2 Dimers"
@@ -105,6 +106,50 @@ def equivalent_sensors(n1: int, j1: int = 13, gap: int = 11) -> tuple:
     return (j1, j1 + m * per)
 
 
+#: A pulse counts as settled between two beads of the same species, cells apart, when
+#: the speeds over the two halves of the interval agree to SETTLED_SPEED, the first peak
+#: above half maximum is the largest peak (the two peak rules give speeds within
+#: SETTLED_PEAK_RULE), and the peak force changes by less than SETTLED_FORCE.
+SETTLED_SPEED, SETTLED_PEAK_RULE, SETTLED_FORCE = 0.01, 1e-3, 0.05
+
+
+def settled_speed(result, a: int, b: int, mid: int | None = None) -> dict:
+    """Time-of-flight speed between beads ``a < b`` and the measures of
+    :data:`SETTLED_SPEED`, :data:`SETTLED_PEAK_RULE`, :data:`SETTLED_FORCE`.
+
+    Returns
+    -------
+    dict
+        ``speed`` (m/s, first peak above half maximum), ``largest_peak_speed`` (m/s,
+        the largest peak's time of flight), ``halves`` (relative difference of the
+        speeds over a->mid and mid->b; None without ``mid``), ``peak_rule`` (relative
+        difference of the two speeds), ``force_change`` (relative change of the force
+        of the first peak above half maximum from a to b, signed), ``settled`` (bool).
+    """
+    from lwa.measure.sensors import bead_peaks, time_of_flight_speed
+
+    v = time_of_flight_speed(result, a, b)
+    largest = time_of_flight_speed(result, a, b, fraction=1.0)
+    f = bead_peaks(result, [a, b]).forces
+    halves = None
+    if mid is not None:
+        h1, h2 = time_of_flight_speed(result, a, mid), time_of_flight_speed(result, mid, b)
+        halves = abs(h2 / h1 - 1)
+    out = dict(
+        speed=v,
+        largest_peak_speed=largest,
+        halves=halves,
+        peak_rule=abs(largest / v - 1),
+        force_change=float(f[1] / f[0] - 1),
+    )
+    out["settled"] = bool(
+        (halves is None or halves <= SETTLED_SPEED)
+        and out["peak_rule"] <= SETTLED_PEAK_RULE
+        and abs(out["force_change"]) < SETTLED_FORCE
+    )
+    return out
+
+
 @statement(
     "dimerN.speed_increases",
     section=SECTION,
@@ -113,41 +158,79 @@ def equivalent_sensors(n1: int, j1: int = 13, gap: int = 11) -> tuple:
     topics=("numerics: N1:1 and 1:N2",),
 )
 def _speed_n1(ctx):
-    from lwa.measure.sensors import time_of_flight_speed
-
     ns = range(1, 8)
-    eq = {n: equivalent_sensors(n) for n in ns}
-    sp = {n: _summ(ctx, f"{n}:1", sensors=eq[n]).speed_m_per_s for n in ns}
-    sens = {f"{n}:1 sensors {eq[n][0]}/{eq[n][1]} (m/s)": sp[n] for n in ns}
-    sens |= {f"{n}:1 sensors 13/24": _summ(ctx, f"{n}:1").speed_m_per_s for n in ns}
-    sens |= {
-        f"{n}:1 no gravity": _summ(ctx, f"{n}:1", sensors=eq[n], gravity=False).speed_m_per_s
-        for n in ns
-    }
-    steady = {}
-    for n in ns:  # horizontal 32-cell chain, settled pulse, cells 17 -> 27
+    settled = {}
+    for n in ns:  # horizontal 32-cell chain, no wall in the record: cells 17 -> 22 -> 27
         per = n + 1
         r = ctx.run("steel:ptfe", f"{n}:1", 32 * per, striker="steel", velocity=1.37, gravity=False)
-        steady[n] = time_of_flight_speed(r, 16 * per + 1, 26 * per + 1)
-    sens |= {f"{n}:1 horizontal 32 cells, cells 17->27": steady[n] for n in ns}
-    v = [sp[n] for n in ns]
+        settled[n] = settled_speed(r, 16 * per + 1, 26 * per + 1, mid=21 * per + 1)
+    eq = {n: equivalent_sensors(n) for n in ns}
+    short = {  # the paper's 38-bead vertical chains, at equivalent sensors
+        n: settled_speed(
+            ctx.run("steel:ptfe", f"{n}:1", 38, striker="steel", velocity=1.37), *eq[n]
+        )
+        for n in ns
+    }
+    sens = {f"{n}:1 settled, 32 cells, cells 17->27 (m/s)": settled[n]["speed"] for n in ns}
+    sens |= {f"{n}:1 32 cells: halves 17->22, 22->27 differ by": settled[n]["halves"] for n in ns}
+    sens |= {f"{n}:1 32 cells: peak force change 17->27": settled[n]["force_change"] for n in ns}
+    for n in ns:
+        a, b = eq[n]
+        state = "settled" if short[n]["settled"] else "not settled"
+        sens[f"{n}:1 38 beads ({state}), sensors {a}/{b}, first peak above half max (m/s)"] = short[
+            n
+        ]["speed"]
+        sens[f"{n}:1 38 beads ({state}), sensors {a}/{b}, largest peak (m/s)"] = short[n][
+            "largest_peak_speed"
+        ]
+    sens |= {f"{n}:1 38 beads, sensors 13/24": _summ(ctx, f"{n}:1").speed_m_per_s for n in ns}
+    sens |= {
+        f"{n}:1 38 beads, no gravity": _summ(
+            ctx, f"{n}:1", sensors=eq[n], gravity=False
+        ).speed_m_per_s
+        for n in ns
+    }
+    v = [settled[n]["speed"] for n in ns]
     ok = all(b > a for a, b in zip(v, v[1:]))
-    vs = [steady[n] for n in ns]
+    unsettled = [n for n in ns if not settled[n]["settled"]]
+    forming = [n for n in ns if not short[n]["settled"]]
+    evidence = (
+        "settled speeds (32-cell chains) "
+        + ", ".join(f"{x:.1f}" for x in v)
+        + f" m/s for N1 = 1..7: {'monotonic' if ok else 'not monotonic'}. In the paper's "
+        f"38-bead chains the pulse has settled between the sensors only for N1 = "
+        + ", ".join(str(n) for n in ns if short[n]["settled"])
+        + "; for N1 = "
+        + ", ".join(str(n) for n in forming)
+        + " it is still forming: "
+        + "; ".join(
+            f"{n}:1 {short[n]['speed']:.1f} m/s (largest peak {short[n]['largest_peak_speed']:.1f}"
+            f" m/s, peak force {short[n]['force_change']:+.0%})"
+            for n in forming
+        )
+        + ". Those are speeds of a pulse that is still forming, not of the settled pulse "
+        "the claim is about"
+    )
     return Outcome(
         ok,
-        convention="38 beads, gravity, steel striker 1.37 m/s, N1 = 1..7 (7: the "
-        "largest N1 of the experiments); sensors at the same position in the cell, "
-        "a whole number of cells apart (the interval closest to the 11 beads of 13/24): "
-        "between non-equivalent beads the intra-cell phase of the peak biases the "
-        "time of flight",
+        convention="the claim is about the pulse: its speed is measured where it has "
+        "settled, in horizontal 32-cell chains (steel striker 1.37 m/s, no gravity, no "
+        "wall inside the record), by time of flight between the first beads of cells 17 "
+        "and 27; settled: the speeds over cells 17->22 and 22->27 agree to "
+        f"{SETTLED_SPEED:.0%}, the first peak above half maximum is the largest peak "
+        f"(speeds within {SETTLED_PEAK_RULE:.1%}), the peak force changes by less than "
+        f"{SETTLED_FORCE:.0%}. N1 = 1..7 (7: the largest N1 of the experiments). The "
+        "paper's 38-bead vertical chains (sensors at the same position in the cell, a "
+        "whole number of cells apart, the interval closest to the 11 beads of 13/24) "
+        "are reported beside them with the same criterion",
         sensitivity=sens,
-        evidence=(
-            "monotonic in the settled horizontal chains"
-            if all(b > a for a, b in zip(vs, vs[1:]))
-            else "not monotonic in the settled horizontal chains either"
-        )
-        + "; the 38-bead values depend strongly on the "
-        "sensor pair (see the 13/24 values)",
+        evidence=evidence,
+        not_checkable=(
+            None
+            if not unsettled
+            else "the pulse of the 32-cell chains has not settled for N1 = "
+            + ", ".join(map(str, unsettled))
+        ),
     )
 
 

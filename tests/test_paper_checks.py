@@ -273,3 +273,19 @@ def test_the_claim_helpers_register_what_they_say():
     finally:
         for i in ids:
             REGISTRY.pop(i, None)
+
+
+def test_settled_speed_tells_a_settled_pulse_from_a_forming_one():
+    from paper_checks.context import Context
+    from paper_checks.sec_dimersN import settled_speed
+
+    ctx = Context(quick=True)
+    long = ctx.run("steel:ptfe", "1:1", 64, striker="steel", velocity=1.37, gravity=False)
+    s = settled_speed(long, 33, 53, mid=43)
+    assert s["settled"] and s["halves"] < 0.01 and s["peak_rule"] < 1e-3
+    assert s["speed"] == pytest.approx(163.66, rel=1e-3)
+    # the paper's 38-bead 7:1 chain: the first peak above half maximum at bead 13 runs
+    # ahead of the pulse, whose largest peak moves at about 159 m/s
+    short = settled_speed(ctx.run("steel:ptfe", "7:1", 38, striker="steel", velocity=1.37), 13, 21)
+    assert not short["settled"]
+    assert short["speed"] > 300 and short["largest_peak_speed"] == pytest.approx(159.0, rel=1e-2)
