@@ -22,7 +22,8 @@ bare integers (``1000 beads``) are not figures. The test fails when
   figure and carries no such comment;
 * a key is unknown, or its RESULTS file no longer holds the row or sentence it reads.
 
-The paper-check counts of the README ("105 rows ... 65 reproduced, ...") are checked
+The same rules hold for the pages of ``docs/`` listed in :data:`PAGES`. The paper-check
+counts of the README ("105 rows ... 65 reproduced, ...") are checked
 against the baselines in ``paper_checks/expected_*.json``.
 """
 
@@ -310,6 +311,9 @@ SOURCES = {
     "compare.cold_without_exact": lambda: _cell(
         "compare", _CMD, ("this tree", "m1,m2,sum,twofield,pade", "cold"), "best wall (s)"
     ),
+    "compare.worker_ms_per_run": lambda: _cell(
+        "compare", "## Worker time", ("new",), "per run (ms)"
+    ),
     "compare.integration_new": lambda: _find("compare", r"integration old \d+%, new (\d+)%"),
     "compare.integration_old": lambda: _find("compare", r"integration old (\d+)%"),
     # RESULTS_symbolic.md
@@ -334,7 +338,8 @@ SOURCES = {
 
 
 def figure_problems(text: str) -> list[str]:
-    """Every disagreement of the figures of ``text`` (a README) with :data:`SOURCES`."""
+    """Every disagreement of the figures of ``text`` (a README or a page of ``docs/``)
+    with :data:`SOURCES`."""
     problems = []
     for b in blocks(text):
         where = f"README line {b['line']}"
@@ -375,14 +380,20 @@ def test_readme_repeats_no_paragraph():
     assert repeated_blocks(README.read_text()) == []
 
 
-def test_every_readme_figure_is_the_one_of_its_results_file():
-    assert figure_problems(README.read_text()) == []
+#: Pages that quote benchmark figures under the same rules as the README.
+PAGES = [README, ROOT / "docs" / "clusters.md", ROOT / "docs" / "paper_checks.md"]
+
+
+@pytest.mark.parametrize("page", PAGES, ids=lambda p: p.name)
+def test_every_figure_is_the_one_of_its_results_file(page):
+    assert figure_problems(page.read_text()) == []
 
 
 def test_every_source_is_quoted():
-    # no key is defined and left unused (a figure removed from the README without its
-    # key, or a key misspelt in the README, shows here or in the test above)
-    assert sorted(set(SOURCES) - set(used_keys(README.read_text()))) == []
+    # no key is defined and left unused (a figure removed from a page without its key,
+    # or a key misspelt in a page, shows here or in the test above)
+    used = {k for page in PAGES for k in used_keys(page.read_text())}
+    assert sorted(set(SOURCES) - used) == []
 
 
 # -- the checks above fail when they should ------------------------------------------------
