@@ -44,7 +44,7 @@ __all__ = [
 
 VERDICTS = ("reproduced", "not reproduced", "not checkable")
 
-#: The claim list of issue 4; every topic must be covered by at least one registered row.
+#: The topics of the paper's claims that the rows must cover (each by at least one row).
 ISSUE_TOPICS = (
     "b1-b4",
     "tau, G, H, I",
@@ -144,7 +144,7 @@ class Claim:
     kind : str
         ``"theory"``, ``"numerics"``, ``"experiment"`` or ``"inconsistency"``.
     topics : tuple of str
-        Items of issue 4's claim list this row covers.
+        Topics of :data:`ISSUE_TOPICS` this row covers.
     """
 
     id: str

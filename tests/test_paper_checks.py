@@ -12,7 +12,7 @@ from paper_checks.registry import ISSUE_TOPICS, Claim, Outcome, decide
 from paper_checks.report import RESULTS_KEYS, ROW_KEYS
 from paper_checks.runner import QUICK_SKIP, load_sections
 
-#: Claims named explicitly in issue 4 -> an id that must exist in the registry.
+#: Claims the checks must cover -> an id that must exist in the registry.
 REQUIRED_IDS = [
     "theory.b1",
     "theory.b2",
@@ -67,7 +67,7 @@ REQUIRED_IDS = [
     "comparison.fwhm_error_heavy",
     "comparison.fwhm_error_true",
     "comparison.fwhm_steady_bead4",
-    # inconsistencies the chain engineer reported
+    # inconsistencies found in the paper
     "setup.staticsetup_units",
     "setup.delta1_striker",
     "dimer11.steel_bronze.bead_count",
