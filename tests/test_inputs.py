@@ -671,3 +671,25 @@ def test_coeffs_time_budget_stops_the_derivation(capsys, monkeypatch):
     assert err.count("\n") == 1
     assert "the derivation of order 7 did not finish within its time budget of 0.05 s" in err
     assert "give a lower --order" in err and "raise --time-budget" in err
+
+
+def test_time_budgets_nest():
+    """An inner budget (the exact forms of lwa beta) neither disarms nor extends the outer
+    one: the inner fires at its own time, the outer at its own."""
+    import time
+
+    from lwa.cli.limits import time_budget
+    from lwa.cli.parsers import CLIError
+
+    t0 = time.monotonic()
+    with pytest.raises(CLIError, match="outer did not finish within its time budget"):
+        with time_budget(0.4, "outer", "h"):
+            with pytest.raises(CLIError, match="inner did not finish"):
+                with time_budget(0.05, "inner", "h"):
+                    while True:
+                        pass
+            t_inner = time.monotonic() - t0
+            while True:
+                pass
+    t_outer = time.monotonic() - t0
+    assert 0.05 <= t_inner < 0.3 and 0.4 <= t_outer < 1.0

@@ -40,6 +40,7 @@ import math
 import os
 import signal
 import threading
+import time
 
 from .parsers import CLIError
 
@@ -109,8 +110,10 @@ def time_budget(seconds: float | None, what: str, hint: str):
     def _alarm(signum, frame):
         raise _OverBudget
 
+    start = time.monotonic()
+    outer, _ = signal.getitimer(signal.ITIMER_REAL)  # an enclosing budget's time left
     previous = signal.signal(signal.SIGALRM, _alarm)
-    signal.setitimer(signal.ITIMER_REAL, float(seconds))
+    signal.setitimer(signal.ITIMER_REAL, min(float(seconds), outer) if outer else float(seconds))
     try:
         yield
     except _OverBudget:
@@ -120,6 +123,8 @@ def time_budget(seconds: float | None, what: str, hint: str):
     finally:
         signal.setitimer(signal.ITIMER_REAL, 0)
         signal.signal(signal.SIGALRM, previous)
+        if outer:  # re-arm the enclosing budget with what is left of it
+            signal.setitimer(signal.ITIMER_REAL, max(outer - (time.monotonic() - start), 1e-3))
 
 
 def format_bytes(n: float) -> str:
