@@ -667,8 +667,8 @@ def test_coeffs_time_budget_stops_the_derivation(capsys, monkeypatch):
     monkeypatch.setenv("LWA_NO_CACHE", "1")
     argv = ["coeffs", "--k", "13/7", "--order", "7", "--time-budget", "0.05"]
     rc, out, err = _run(capsys, argv)
-    assert rc == 2 and out == ""
-    assert err.count("\n") == 1
+    assert rc == 2 and out == "", err
+    assert err.count("\n") == 1, err
     assert "the derivation of order 7 did not finish within its time budget of 0.05 s" in err
     assert "give a lower --order" in err and "raise --time-budget" in err
 

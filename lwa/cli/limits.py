@@ -108,6 +108,9 @@ def time_budget(seconds: float | None, what: str, hint: str):
         return
 
     def _alarm(signum, frame):
+        # fire again shortly, in case this one lands where exceptions are ignored (a
+        # __del__ or a weakref callback) and is swallowed
+        signal.setitimer(signal.ITIMER_REAL, 0.05)
         raise _OverBudget
 
     start = time.monotonic()
@@ -117,6 +120,7 @@ def time_budget(seconds: float | None, what: str, hint: str):
     try:
         yield
     except _OverBudget:
+        signal.setitimer(signal.ITIMER_REAL, 0)
         raise CLIError(
             f"{what} did not finish within its time budget of {format_seconds(seconds)}; {hint}"
         ) from None
