@@ -42,7 +42,8 @@ def add_parser(subparsers) -> argparse.ArgumentParser:
     )
     p.add_argument("--no-figures", action="store_true", help="do not draw the figures")
     p.add_argument(
-        "--jobs",
+        "--workers",
+        dest="jobs",
         type=int,
         default=2,
         help="processes (full mode: the long chains run in a worker; default 2)",
@@ -75,7 +76,7 @@ def run(args) -> int:
     from .runner import run_checks
 
     if isinstance(args.jobs, bool) or args.jobs < 1:
-        raise ValueError(f"--jobs={args.jobs!r} is not allowed; give an integer >= 1")
+        raise ValueError(f"--workers={args.jobs!r} is not allowed; give an integer >= 1")
     check_output_dir(args.output, "-o")
     t0 = time.perf_counter()
     ctx = Context(quick=args.quick)

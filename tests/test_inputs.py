@@ -5,6 +5,7 @@ or the limit, no traceback, and no file written (the checks run before any work)
 accepted case asserts the numbers printed.
 """
 
+import importlib.metadata
 import json
 import math
 import os
@@ -34,6 +35,7 @@ def _run(capsys, argv):
     return rc, out.out, out.err
 
 
+_VERSION = importlib.metadata.version("lwa")
 SIM = ["simulate", "--velocity", "1", "--no-progress"]
 #: The 60-bead steel:PTFE chain of the --record-beads and --stream-peaks cases.
 REC = ["simulate", "--materials", "steel:ptfe", "--cell", "1:1", "--beads", "60"]
@@ -191,8 +193,8 @@ CASES = [
     (["coeffs", "--materials", ""], 2, "--materials='' is not allowed"),
     (["coeffs", "--k", "3/2", "--time-budget", "0"], 2, "--time-budget=0.0 is not allowed"),
     (["coeffs", "--k", "3/2", "--m1", "1", "--m2", "0.2787", "--D", "1"], 0, "beta = 0.41565"),
-    (["coeffs", "--k", "3/2", "--m1", "1e-100", "--m2", "1e-100"], 0, "b2 = 0.5\n"),
-    (["coeffs", "--k", "3/2", "--m1", "1e-200", "--m2", "1e-200", "--D", "1"], 0, "b2 = 0.5\n"),
+    (["coeffs", "--k", "3/2", "--m1", "1e-100", "--m2", "1e-100"], 0, "b2 = 0.5 b3 = "),
+    (["coeffs", "--k", "3/2", "--m1", "1e-200", "--m2", "1e-200", "--D", "1"], 0, "b2 = 0.5 b3 = "),
     # -- compare
     (["compare", "--omega", "1e6", "--velocities", "1"], 2, "of memory; the limit is --max-mem"),
     (["compare", "--k", "1e6", "--omega", "0.5"], 2, "--k='1e6' is not allowed for the chain"),
@@ -204,7 +206,21 @@ CASES = [
     (["exact", "--k", "1e6"], 2, "--k='1e6' is not allowed for lwa exact; give 1.01 <= k <= 50"),
     (["exact", "--k", "1.0000001"], 2, "is not allowed for lwa exact"),
     (["exact", "--omega", "1e100"], 2, "--omega=1e+100 is not allowed for lwa exact"),
-    (["check", "--jobs", "0"], 2, "--jobs=0 is not allowed"),
+    (["check", "--workers", "0"], 2, "--workers=0 is not allowed"),
+    (["check", "--jobs", "1"], 2, "unrecognized arguments: --jobs"),
+    # -- conventions: the version, limits and units in --help
+    (["--version"], 0, f"lwa {_VERSION}"),
+    (["compare", "--help"], 0, "chain length, 140..100000 (default 250)"),
+    (["compare", "--help"], 0, "contact-event sub-steps of the integrator, 1..1024"),
+    (["compare", "--help"], 0, "then N2 of mass omega, each 1..20"),
+    (["exact", "--help"], 0, "1:1 dimer; 1 <= N <= 6"),
+    (["exact", "--help"], 0, "(default 3/2); 1.01 <= k <= 50"),
+    (["simulate", "--help"], 0, "m/s in SI mode, D per time unit"),
+    (["beta", "--help"], 0, "bead spacing, 1e-100 <= D <= 1e+100"),
+    (["beta", "--help"], 0, "where coeffs also takes the symbol k"),
+    (["beta", "--help"], 0, "latex (a tabular per model) or json"),
+    (["coeffs", "--help"], 0, "lwa beta's default is 3/2"),
+    (["check", "--help"], 0, "--workers"),
 ]
 
 
@@ -219,7 +235,7 @@ def test_cli_input_table(here, capsys, argv, code, message):
     assert rc == code, err
     assert "Traceback" not in err
     if code == 0:
-        assert message in out
+        assert message in " ".join(out.split())  # help texts wrap at the terminal width
         return
     lines = [ln for ln in err.splitlines() if "warning:" not in ln]
     assert len(lines) == 1 and lines[0].startswith(f"lwa {argv[0]}: error: "), err

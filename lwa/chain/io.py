@@ -36,13 +36,10 @@ __all__ = ["SimulationResult", "save_result", "load_result", "load_metadata", "p
 
 
 def package_version() -> str:
-    """Installed version of lwa (importlib.metadata), or 'unknown'."""
-    try:
-        from importlib.metadata import version
+    """Installed version of lwa: :data:`lwa.__version__` (its one home)."""
+    import lwa
 
-        return version("lwa")
-    except Exception:  # noqa: BLE001 - any failure means "not installed"
-        return "unknown"
+    return lwa.__version__
 
 
 @dataclass(eq=False)

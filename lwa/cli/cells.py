@@ -25,7 +25,11 @@ _UNITS = (
 def add_cell_arguments(p) -> None:
     """``--masses``, ``--stiffness``, ``--materials``, ``--cell`` (a cell instead of omega)."""
     g = p.add_argument_group("periodic cell (instead of --omega / --m1 --m2)")
-    g.add_argument("--masses", default=None, help="masses of the beads of one cell, e.g. 1,1,0.27")
+    g.add_argument(
+        "--masses",
+        default=None,
+        help=f"masses of the beads of one cell (at most {MAX_BEADS} beads), e.g. 1,1,0.27",
+    )
     g.add_argument(
         "--stiffness",
         default=None,
@@ -34,7 +38,9 @@ def add_cell_arguments(p) -> None:
     g.add_argument(
         "--materials", default=None, help="the paper's materials, e.g. steel:ptfe (SI, Hertz)"
     )
-    g.add_argument("--cell", default=None, help="beads of each material per cell, e.g. 2:1")
+    g.add_argument(
+        "--cell", default=None, help="beads of each material per cell, each 1..20, e.g. 2:1"
+    )
 
 
 #: Largest ratio of the masses (or stiffnesses) of a cell (as --omega <= 1e12).

@@ -30,6 +30,19 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{cmd}: error: {message} (see {cmd} --help)\n")
 
 
+class _Version(argparse.Action):
+    """``lwa --version``: the version of :data:`lwa.__version__` (read only when asked)."""
+
+    def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, **kw):
+        super().__init__(option_strings, dest=dest, default=default, nargs=0, **kw)
+
+    def __call__(self, parser, namespace, values, option_string=None):
+        import lwa
+
+        print(f"lwa {lwa.__version__}")
+        parser.exit(0)
+
+
 def _builtin_parser():
     """The parser with the built-in sub-commands only, and its sub-parsers action."""
     ap = _Parser(
@@ -37,6 +50,7 @@ def _builtin_parser():
         description="Long-wavelength theory of solitary waves in granular chains, "
         "and the discrete chain it is checked against.",
     )
+    ap.add_argument("--version", action=_Version, help="print the version of lwa and exit")
     sub = ap.add_subparsers(dest="command", required=True)
     for name in COMMAND_MODULES:
         try:
@@ -69,9 +83,11 @@ def main(argv=None) -> int:
     """Entry point of the ``lwa`` console script."""
     argv = sys.argv[1:] if argv is None else list(argv)
     ap, sub = _builtin_parser()
-    if not argv or argv[0] not in sub.choices:  # help, a plug-in's command or a typo
+    if not argv or argv[0] not in sub.choices and argv[0] != "--version":  # help, plug-in, typo
         _add_plugins(sub)
-    args = ap.parse_args(argv)
+    args, extra = ap.parse_known_args(argv)
+    if extra:  # named by the sub-command they were given to
+        sub.choices[args.command].error(f"unrecognized arguments: {' '.join(extra)}")
     try:
         return int(args.func(args) or 0)
     except (CLIError, ValueError) as exc:  # bad input, detected by the CLI or the library

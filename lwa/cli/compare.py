@@ -39,7 +39,9 @@ omega > 1 is the same chain as 1/omega (a check of the discrete symmetry)."""
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--k", default="3/2", help="contact exponent > 1 (3/2, 2, 2.5, ...)")
+    p.add_argument(
+        "--k", default="3/2", help="contact exponent, 1.01 <= k <= 100 (3/2, 2, 2.5, ...)"
+    )
     p.add_argument(
         "--omega",
         default="0.05:1:20",
@@ -65,8 +67,8 @@ def _configure(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--cell",
         default="1:1",
-        help="N1:N2 cell of the simulated chain: N1 beads of mass 1, then N2 of mass omega "
-        "(default 1:1)",
+        help="N1:N2 cell of the simulated chain: N1 beads of mass 1, then N2 of mass omega, "
+        "each 1..20 (default 1:1)",
     )
     p.add_argument("-o", "--output", default="compare", help="output folder (default compare/)")
     p.add_argument(
@@ -75,7 +77,9 @@ def _configure(p: argparse.ArgumentParser) -> None:
         default=None,
         help="parallel processes (default: the CPUs available)",
     )
-    p.add_argument("--beads", type=integer_arg, default=250, help="chain length (default 250)")
+    p.add_argument(
+        "--beads", type=integer_arg, default=250, help="chain length, 140..100000 (default 250)"
+    )
     p.add_argument(
         "--velocities",
         default="0.5,1,2",
@@ -85,7 +89,7 @@ def _configure(p: argparse.ArgumentParser) -> None:
         "--event-refinement",
         type=integer_arg,
         default=1,
-        help="contact-event sub-steps of the integrator (default 1; see docs)",
+        help="contact-event sub-steps of the integrator, 1..1024 (default 1; see docs)",
     )
     p.add_argument("--no-figures", action="store_true", help="write only the tables")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")

@@ -49,4 +49,30 @@ def add_parsers(subparsers) -> None:
         "exact", help="exact travelling waves of the discrete chain", description=_DESCRIPTION
     )
     add_arguments(p)
+    _help_limits(p)
     p.set_defaults(func=run)
+
+
+def _k_range() -> str:
+    from ..models.exact import K_RANGE  # loaded only when the help is printed
+
+    return f"{K_RANGE[0]:g} <= k <= {K_RANGE[1]:g}"
+
+
+#: The limits checked by :func:`run` (and by :func:`lwa.exact.cli.run` for N), shown in help.
+_LIMITS = {
+    "--k": _k_range,
+    "--omega": lambda: f"{OMEGA_RANGE[0]:g} <= omega <= {OMEGA_RANGE[1]:g}",
+    "--antiresonances": lambda: "1 <= N <= 6",
+}
+
+
+def _help_limits(p) -> None:
+    """Append the allowed range to the help of the options of :data:`_LIMITS`."""
+    from .parsers import LazyHelp
+
+    for action in p._actions:  # argparse keeps the options' actions there
+        for opt in action.option_strings:
+            if opt in _LIMITS and action.help:
+                text, limit = action.help, _LIMITS[opt]
+                action.help = LazyHelp(lambda text=text, limit=limit: f"{text}; {limit()}")

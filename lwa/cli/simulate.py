@@ -57,7 +57,11 @@ def _configure(p: argparse.ArgumentParser) -> None:
         help="materials separated by ':' (steel, ptfe, rubber, bronze, glass, nylon); "
         "bead 1 is the first one (default steel)",
     )
-    g.add_argument("--cell", default=None, help="beads of each material per cell, e.g. 2:1")
+    g.add_argument(
+        "--cell",
+        default=None,
+        help="beads of each material (or of each --masses value) per cell, each 1..20, e.g. 2:1",
+    )
     g.add_argument(
         "--sequence",
         default=None,
@@ -84,7 +88,9 @@ def _configure(p: argparse.ArgumentParser) -> None:
         help="constant force on bead 1 towards the wall, N (default 0)",
     )
     n = p.add_argument_group("non-dimensional mode")
-    n.add_argument("--k", default=None, help="contact exponent k > 1 (F = kappa d^k), e.g. 3/2")
+    n.add_argument(
+        "--k", default=None, help="contact exponent, 1 < k <= 100 (F = kappa d^k), e.g. 3/2"
+    )
     n.add_argument("--masses", default=None, help="masses of the cell, e.g. 1,0.5")
     n.add_argument("--kappa", type=number_arg, default=1.0, help="contact stiffness (default 1)")
     n.add_argument(
@@ -98,7 +104,8 @@ def _configure(p: argparse.ArgumentParser) -> None:
     v.add_argument(
         "--velocity",
         type=number_arg,
-        help="impact velocity of the striker (or of bead 1), m/s, towards the wall",
+        help="impact velocity of the striker (or of bead 1) towards the wall: m/s in SI mode, "
+        "D per time unit in non-dimensional mode (--k/--masses)",
     )
     v.add_argument(
         "--height",

@@ -658,7 +658,12 @@ def add_parsers(sub) -> None:
     fmt = {"choices": ["text", "latex", "json"], "default": "text"}
 
     p = sub.add_parser("coeffs", help="b1..bN, G, H, I and the travelling-wave reduction")
-    p.add_argument("--k", default="k", help="contact exponent (3/2, 2.5, ...) or 'k' (symbolic)")
+    p.add_argument(
+        "--k",
+        default="k",
+        help="contact exponent: a number with 1/(k-1) <= 200 (3/2, 2.5, ...) or the symbol k "
+        "(the default: results for any k; lwa beta's default is 3/2)",
+    )
     p.add_argument(
         "--order", type=integer_arg, default=4, help="number N of coefficients b1..bN (<= 12)"
     )
