@@ -206,6 +206,13 @@ CASES = [
     (["exact", "--k", "1e6"], 2, "--k='1e6' is not allowed for lwa exact; give 1.01 <= k <= 50"),
     (["exact", "--k", "1.0000001"], 2, "is not allowed for lwa exact"),
     (["exact", "--omega", "1e100"], 2, "--omega=1e+100 is not allowed for lwa exact"),
+    (
+        ["exact", "--k", "2.345", "--time-budget", "0.001"],
+        2,
+        "lwa exact did not finish within its time budget of 0.001 s; give fewer",
+    ),
+    (["exact", "--time-budget", "nan"], 2, "argument --time-budget: 'nan' is not allowed"),
+    (["beta", "--omega", "1", "--time-budget", "-1"], 2, "--time-budget=-1.0 is not allowed"),
     (["check", "--workers", "0"], 2, "--workers=0 is not allowed"),
     (["check", "--jobs", "1"], 2, "unrecognized arguments: --jobs"),
     # -- conventions: the version, limits and units in --help

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from .parsers import number_arg
+
 __all__ = ["add_parsers"]
 
 _DESCRIPTION = """The travelling wave of the discrete chain, computed to round-off: the
@@ -10,6 +12,9 @@ anti-resonant mass ratios) and otherwise how far it is from existing; --antireso
 locates the first N anti-resonances. Lengths in units of D (bead spacing)."""
 
 
+#: Default time budget of ``lwa exact``, s (--antiresonances 6 took 54 s on a loaded
+#: 2-core machine).
+TIME_BUDGET_S = 300.0
 #: Mass ratios of ``lwa exact`` (as ``lwa beta``; 1e100 overflows).
 OMEGA_RANGE = (1e-12, 1e12)
 
@@ -38,7 +43,20 @@ def run(args) -> int:
         )
     limits.check_output_file(args.output, "-o", (".csv", ".txt"))
     limits.check_output_file(args.plot, "--plot", (".png", ".pdf", ".svg"))
-    return run_exact(args)
+    limits.finite_option(
+        args.time_budget,
+        "--time-budget",
+        "give seconds, a finite number > 0",
+        minimum=0,
+        strict=True,
+    )
+    with limits.time_budget(
+        args.time_budget,
+        "lwa exact",
+        "give fewer --antiresonances or a k nearer 3/2, or raise --time-budget (seconds, now "
+        f"{args.time_budget:g})",
+    ):
+        return run_exact(args)
 
 
 def add_parsers(subparsers) -> None:
@@ -50,6 +68,13 @@ def add_parsers(subparsers) -> None:
     )
     add_arguments(p)
     _help_limits(p)
+    p.add_argument(
+        "--time-budget",
+        type=number_arg,
+        default=TIME_BUDGET_S,
+        metavar="S",
+        help=f"stop after this many seconds (default {TIME_BUDGET_S:g})",
+    )
     p.set_defaults(func=run)
 
 
