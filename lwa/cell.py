@@ -19,7 +19,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .validate import check_k, check_masses, check_positive, check_stiffness
+from .validate import check_k, check_masses, check_positive, check_stiffness, parse_counts
 
 __all__ = ["Cell"]
 
@@ -88,18 +88,7 @@ class Cell:
         from .chain.materials import get_material, hertz_coefficient
 
         names = [n.strip() for n in str(materials).split(":")]
-        if cell is None:
-            counts = [1] * len(names)
-        else:
-            try:
-                counts = [int(c) for c in str(cell).split(":")]
-            except ValueError:
-                counts = []
-            if len(counts) != len(names) or any(c < 1 for c in counts):
-                raise ValueError(
-                    f"cell={cell!r} is not allowed; give one count >= 1 per material "
-                    f"({len(names)} for {materials!r}), like 2:1"
-                )
+        counts = [1] * len(names) if cell is None else parse_counts(cell, "cell", len(names))
         mats = [get_material(n) for n, c in zip(names, counts) for _ in range(c)]
         n = len(mats)
         stiffness = [hertz_coefficient(mats[i], mats[(i + 1) % n]) for i in range(n)]

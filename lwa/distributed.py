@@ -183,7 +183,7 @@ def executor(
         Threads per LocalCluster worker (each run is single-threaded).
     timeout : float or str, optional
         How long to wait for the scheduler to answer (seconds, or a dask duration such as
-        ``"10s"``; default: :data:`CONNECT_TIMEOUT`, 3 s, for an address; dask's
+        ``"10s"``; default: ``CONNECT_TIMEOUT``, 3 s, for an address; dask's
         ``distributed.comm.timeouts.connect`` for the LocalCluster).
     **cluster_kwargs
         Passed to ``distributed.LocalCluster`` (e.g. ``memory_limit="4GiB"``,

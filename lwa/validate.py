@@ -17,7 +17,7 @@ User text is parsed by a small grammar, never evaluated (no ``eval``, ``exec``,
     cell     := digits (":" digits)*
 
 Digits are the ASCII digits 0-9 (no other scripts, no ``_`` separators). A number
-becomes the exact :class:`fractions.Fraction` of its decimal digits (``0.2787`` is
+becomes the exact ``fractions.Fraction`` of its decimal digits (``0.2787`` is
 2787/10000: no float round trip, no guessing of radicals), and it must lie in the range
 of a double (``1e999``, ``nan``, ``inf`` are refused), so every value the grammar lets
 through is also a finite float. Texts longer than :data:`MAX_TEXT` characters are
@@ -101,7 +101,7 @@ def parse_fraction(text, name: str, what: str = "give a number like 0.27, 1e-3 o
     """An exact number from user text: a decimal or a fraction ``p/q`` of decimals.
 
     The grammar is in the module docstring; nothing is evaluated. The value is the exact
-    :class:`~fractions.Fraction` of the digits and lies within the range of a double.
+    ``fractions.Fraction`` of the digits and lies within the range of a double.
 
     Parameters
     ----------
@@ -170,7 +170,7 @@ def parse_positive(text, name: str, what: str = "give a finite number > 0, like 
 def parse_exponent(text, name: str = "k", symbolic: bool = False):
     """A contact exponent from user text: a number > 1, or the symbol ``k`` if allowed.
 
-    Returns a :class:`~fractions.Fraction`, or the string ``"k"`` (``symbolic=True``).
+    Returns a ``fractions.Fraction``, or the string ``"k"`` (``symbolic=True``).
 
     Examples
     --------

@@ -36,7 +36,7 @@ __all__ = ["SimulationResult", "save_result", "load_result", "load_metadata", "p
 
 
 def package_version() -> str:
-    """Installed version of lwa: :data:`lwa.__version__` (its one home)."""
+    """Installed version of lwa: ``lwa.__version__`` (its one home)."""
     import lwa
 
     return lwa.__version__

@@ -31,7 +31,7 @@ class _Parser(argparse.ArgumentParser):
 
 
 class _Version(argparse.Action):
-    """``lwa --version``: the version of :data:`lwa.__version__` (read only when asked)."""
+    """``lwa --version``: the version of ``lwa.__version__`` (read only when asked)."""
 
     def __init__(self, option_strings, dest=argparse.SUPPRESS, default=argparse.SUPPRESS, **kw):
         super().__init__(option_strings, dest=dest, default=default, nargs=0, **kw)
