@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from .parsers import number_arg
+
 __all__ = ["add_parsers"]
 
 _DESCRIPTION = """The travelling wave of the discrete chain, computed to round-off: the
@@ -10,6 +12,9 @@ anti-resonant mass ratios) and otherwise how far it is from existing; --antireso
 locates the first N anti-resonances. Lengths in units of D (bead spacing)."""
 
 
+#: Default time budget of ``lwa exact``, s (--antiresonances 6 took 54 s on a loaded
+#: 2-core machine).
+TIME_BUDGET_S = 300.0
 #: Mass ratios of ``lwa exact`` (as ``lwa beta``; 1e100 overflows).
 OMEGA_RANGE = (1e-12, 1e12)
 
@@ -38,7 +43,20 @@ def run(args) -> int:
         )
     limits.check_output_file(args.output, "-o", (".csv", ".txt"))
     limits.check_output_file(args.plot, "--plot", (".png", ".pdf", ".svg"))
-    return run_exact(args)
+    limits.finite_option(
+        args.time_budget,
+        "--time-budget",
+        "give seconds, a finite number > 0",
+        minimum=0,
+        strict=True,
+    )
+    with limits.time_budget(
+        args.time_budget,
+        "lwa exact",
+        "give fewer --antiresonances or a k nearer 3/2, or raise --time-budget (seconds, now "
+        f"{args.time_budget:g})",
+    ):
+        return run_exact(args)
 
 
 def add_parsers(subparsers) -> None:
@@ -49,4 +67,37 @@ def add_parsers(subparsers) -> None:
         "exact", help="exact travelling waves of the discrete chain", description=_DESCRIPTION
     )
     add_arguments(p)
+    _help_limits(p)
+    p.add_argument(
+        "--time-budget",
+        type=number_arg,
+        default=TIME_BUDGET_S,
+        metavar="S",
+        help=f"stop after this many seconds (default {TIME_BUDGET_S:g})",
+    )
     p.set_defaults(func=run)
+
+
+def _k_range() -> str:
+    from ..models.exact import K_RANGE  # loaded only when the help is printed
+
+    return f"{K_RANGE[0]:g} <= k <= {K_RANGE[1]:g}"
+
+
+#: The limits checked by :func:`run` (and by :func:`lwa.exact.cli.run` for N), shown in help.
+_LIMITS = {
+    "--k": _k_range,
+    "--omega": lambda: f"{OMEGA_RANGE[0]:g} <= omega <= {OMEGA_RANGE[1]:g}",
+    "--antiresonances": lambda: "1 <= N <= 6",
+}
+
+
+def _help_limits(p) -> None:
+    """Append the allowed range to the help of the options of :data:`_LIMITS`."""
+    from .parsers import LazyHelp
+
+    for action in p._actions:  # argparse keeps the options' actions there
+        for opt in action.option_strings:
+            if opt in _LIMITS and action.help:
+                text, limit = action.help, _LIMITS[opt]
+                action.help = LazyHelp(lambda text=text, limit=limit: f"{text}; {limit()}")
