@@ -2,7 +2,7 @@
 
 Usage::
 
-    python derivations/generate.py              # JSON, LaTeX, numpy module, derivations
+    python derivations/generate.py              # JSON, LaTeX, numpy module
     python derivations/generate.py --check      # exit 1 if a checked-in copy is stale
     python derivations/generate.py --derivation --k 3/2 -o derivations/k3_2.md
     python derivations/generate.py --tables --k 7/4 --order 6 -o tables/   # any k
@@ -10,11 +10,8 @@ Usage::
     python derivations/generate.py --paper-cells       # derivations/paper_cells.md
 
 The module is a thin user of :mod:`lwa.symbolic`; nothing here derives anything itself.
-Every file is derived afresh (the disk cache of derivations and the shipped derivations
-are switched off: ``LWA_NO_CACHE=1``, ``LWA_NO_SHIPPED=1``), so that ``--check`` tests
-the engine, not a cache. ``lwa/symbolic/generated/derivations.json`` holds the
-derivations themselves (:data:`lwa.symbolic.derive.SHIPPED`), which
-:func:`lwa.symbolic.derive` then reads instead of deriving.
+Every file is derived afresh (the disk cache of derivations is switched off:
+``LWA_NO_CACHE=1``), so that ``--check`` tests the engine, not a cache.
 """
 
 from __future__ import annotations
@@ -36,7 +33,6 @@ FILES = {
     "symbolic/generated/coefficients.json": codegen.render_json,
     "symbolic/generated/coefficients.tex": codegen.render_tex,
     "generated/closed_forms.py": codegen.render_module,
-    "symbolic/generated/derivations.json": codegen.render_derivations,
 }
 
 #: The paper's periodic chains beyond the 1:1 dimer: (materials, cell counts).
@@ -174,9 +170,8 @@ def main(argv=None) -> int:
     )
     ap.add_argument("-o", "--output", help="output file for --derivation (default stdout)")
     args = ap.parse_args(argv)
-    # derive afresh: write and check what the engine gives, not a cache or a shipped copy
+    # derive afresh: write and check what the engine gives, not a cache
     os.environ["LWA_NO_CACHE"] = "1"
-    os.environ["LWA_NO_SHIPPED"] = "1"
     docs = [
         n
         for n, flag in (

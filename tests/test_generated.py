@@ -1,6 +1,5 @@
 """Checked-in generated files are what the engine derives now (SymPy's ask_generated style)."""
 
-import json
 from pathlib import Path
 
 import mpmath
@@ -17,10 +16,8 @@ LWA = Path(codegen.__file__).parents[1]
 @pytest.fixture(autouse=True)
 def _engine_not_cache(monkeypatch):
     # the staleness tests compare the checked-in files with what the engine derives, not
-    # with what a disk cache or the shipped derivations hold (tests/test_symbolic.py
-    # checks those separately)
+    # with what the disk cache holds (tests/test_symbolic.py checks that separately)
     monkeypatch.setenv("LWA_NO_CACHE", "1")
-    monkeypatch.setenv("LWA_NO_SHIPPED", "1")
 
 
 @pytest.mark.parametrize(
@@ -29,7 +26,6 @@ def _engine_not_cache(monkeypatch):
         ("symbolic/generated/coefficients.json", codegen.render_json),
         ("symbolic/generated/coefficients.tex", codegen.render_tex),
         ("generated/closed_forms.py", codegen.render_module),
-        ("symbolic/generated/derivations.json", codegen.render_derivations),
     ],
 )
 def test_checked_in_copy_is_fresh(name, render):
@@ -53,39 +49,30 @@ def test_generate_check_derives_afresh_and_finds_stale_copies(tmp_path, monkeypa
 
     dmod = importlib.import_module("lwa.symbolic.derive")
     gen = _generate_module()
-    monkeypatch.delenv("LWA_NO_SHIPPED")  # main() must switch the shipped copies off itself
-    monkeypatch.delenv("LWA_NO_CACHE")
+    monkeypatch.delenv("LWA_NO_CACHE")  # main() must switch the disk cache off itself
     calls = []
     real = dmod._derive_cached
 
-    def spy(k, order, closure, use_disk, use_shipped=True):
-        calls.append((use_disk, use_shipped))
-        return real(k, order, closure, use_disk, use_shipped)
+    def spy(k, order, closure, use_disk):
+        calls.append(use_disk)
+        return real(k, order, closure, use_disk)
 
     monkeypatch.setattr(dmod, "_derive_cached", spy)
     assert gen.main(["--check"]) == 0
-    assert calls and set(calls) == {(False, False)}  # no disk cache, no shipped copy
-    # a copy whose shipped derivations differ in one node is stale
+    assert calls and set(calls) == {False}  # no disk cache
+    # a copy whose table differs in one coefficient is stale
     for name in gen.FILES:
         (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)
         (tmp_path / name).write_text((LWA / name).read_text())
-    path = tmp_path / "symbolic/generated/derivations.json"
+    path = tmp_path / "symbolic/generated/coefficients.tex"
     text = path.read_text()
-    old = '\n"Integer(3)",\n'
-    assert text.count(old) == 1
-    path.write_text(text.replace(old, '\n"Integer(4)",\n'))
+    old = "  b_{1} &= 1 \\\\\n"
+    assert text.count(old) == 15
+    path.write_text(text.replace(old, "  b_{1} &= 2 \\\\\n", 1))
     monkeypatch.setattr(gen, "ROOT", tmp_path)
     assert gen.main(["--check"]) == 1
     path.write_text(text)
     assert gen.main(["--check"]) == 0
-
-
-def test_shipped_file_names_its_versions():
-    data = json.loads((LWA / "symbolic/generated/derivations.json").read_text())
-    from lwa.symbolic.cell_cache import DIMER_ENGINE_VERSION
-
-    assert data["engine"] == DIMER_ENGINE_VERSION and data["sympy"] == sp.__version__
-    assert "python derivations/generate.py" in data["generator"]
 
 
 @pytest.mark.parametrize("closure", ["m1", "m2", "sum"])

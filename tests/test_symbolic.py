@@ -327,7 +327,7 @@ def test_derivation_is_the_two_bead_cell(kk, closure):
     # the dimer's derivation is the two-bead cell's, written in the paper's notation
     from lwa.symbolic.cell import derive_cell
 
-    d = derive(kk, 4, closure, cache=False, shipped=False)
+    d = derive(kk, 4, closure, cache=False)
     c = derive_cell((m1, m2), k=kk, closure=closure, cache=False)
     assert _same_dict(d.b, c.b[2])
     assert all(_same(getattr(d, n), getattr(c, n)) for n in ("G", "H", "I"))
@@ -409,7 +409,6 @@ def cache_dir(tmp_path, monkeypatch):
 
     monkeypatch.setenv("LWA_CACHE_DIR", str(tmp_path))
     monkeypatch.delenv("LWA_NO_CACHE", raising=False)
-    monkeypatch.setenv("LWA_NO_SHIPPED", "1")  # the disk cache, not the shipped derivations
     _derive_cached.cache_clear()
     yield tmp_path
     _derive_cached.cache_clear()
@@ -458,21 +457,25 @@ def test_cached_derivation_is_the_same_trees(cache_dir, monkeypatch):
     warm = derive("5/2", 5, "sum")
     assert warm is not fresh
     assert warm == fresh and warm.wave == fresh.wave and warm.pde == fresh.pde
-    assert serial.encode(warm) == serial.encode(fresh)
+    assert serial.encode_shared({"d": warm}) == serial.encode_shared({"d": fresh})
     assert warm.printed == fresh.printed
     for o, p in zip(warm.consistency.orders, fresh.consistency.orders):
         assert _same(o.solution, p.solution) and _same_dict(o.leftovers, p.leftovers)
 
 
 def test_corrupt_cache_entry_is_derived_again(cache_dir):
+    import json
+
     d = derive("3/2", 2, "m1")
     (entry,) = cache_dir.glob("*.json")
-    entry.write_text('{"derivation": {"f": "os.system", "x": []}}')
+    # a node that is code, not the srepr of an atom: parsed (and refused), never run
+    code = "__import__('os').system('true')"
+    entry.write_text(json.dumps({"nodes": [code], "objects": {"value": {"n": 0}}}))
     from lwa.symbolic.derive import _derive_cached
 
     _derive_cached.cache_clear()
     assert derive("3/2", 2, "m1") == d
-    assert "os.system" not in entry.read_text()  # rewritten with the fresh derivation
+    assert "system" not in entry.read_text()  # rewritten with the fresh derivation
 
 
 def test_no_cache_environment_writes_nothing(cache_dir, monkeypatch):
@@ -488,144 +491,42 @@ def test_serial_keeps_unevaluated_forms():
     p = SYMBOLS["p"]
     e = sp.Mul(sp.Rational(-1, 2), 3 * p - 2, evaluate=False)
     assert str(sp.sympify(str(e))) == "1 - 3*p/2"  # what a re-parse would print
-    obj = {e: (1, None, "x"), sp.sqrt(2) * k: [sp.Abs(k - 1)]}
-    back = serial.decode(serial.encode(obj))
+    obj = {e: (1, None, "x"), sp.sqrt(2) * k: [sp.Abs(k - 1)], "f": sp.Float("0.1", 30)}
+    back = serial.decode_shared(serial.encode_shared({"o": obj}))["o"]
     assert list(back) == list(obj) and str(list(back)[0]) == "-(3*p - 2)/2"
     assert back[sp.sqrt(2) * k] == (sp.Abs(k - 1),)  # sequences come back as tuples
+    assert sp.srepr(back["f"]) == sp.srepr(obj["f"])
+    bad = {"nodes": ["Integer(1)", ["sympify", 0]], "objects": {"o": {"n": 1}}}
     with pytest.raises(ValueError, match="not a SymPy class"):
-        serial.decode({"f": "sympify", "x": [{"a": "Integer(1)"}]})
+        serial.decode_shared(bad)
 
 
-# -- the shipped derivations (lwa/symbolic/generated/derivations.json) ------------------
-
-
-@pytest.fixture
-def shipped_on(cache_dir, monkeypatch):
-    """Shipped derivations read (and the disk cache on, in an empty directory: a shipped
-    derivation must not touch it)."""
-    from lwa.symbolic.derive import _shipped_file
-
-    monkeypatch.delenv("LWA_NO_SHIPPED", raising=False)
-    _shipped_file.cache_clear()
-    yield cache_dir
-    _shipped_file.cache_clear()
-
-
-def _fresh_counter(monkeypatch):
-    """Count the derivations :func:`derive` makes (they still run)."""
-    import importlib
-
-    dmod = importlib.import_module("lwa.symbolic.derive")
-    calls = []
-    real = dmod._derive_fresh
-
-    def counted(*args):
-        calls.append(args)
-        return real(*args)
-
-    dmod._derive_cached.cache_clear()
-    monkeypatch.setattr(dmod, "_derive_fresh", counted)
-    return calls
-
-
-@pytest.mark.parametrize("kk", ["k", "3/2"])
-@pytest.mark.parametrize("closure", ["m1", "m2", "sum"])
-def test_shipped_derivation_is_the_fresh_trees(shipped_on, monkeypatch, kk, closure):
+@pytest.mark.parametrize(
+    "text",
+    [
+        "__import__('os').system('true')",
+        "Symbol(__import__('os'))",
+        "Integer(1) + Integer(2)",
+        "Symbol('x', positive=print('hi'))",
+        "exec",
+        "Integer",
+    ],
+)
+def test_serial_atoms_are_parsed_not_evaluated(text):
     from lwa.symbolic import serial
-    from lwa.symbolic.derive import _derive_fresh
 
-    fresh = _derive_fresh(normalise_k(kk), 4, closure)
-    _forbid_deriving(monkeypatch)
-    d = derive(kk, 4, closure)
-    assert d is not fresh
-    assert d == fresh and d.wave == fresh.wave and d.pde == fresh.pde
-    for name, e in fresh.quantities().items():
-        assert sp.srepr(d.quantities()[name]) == sp.srepr(e), name
-    assert serial.encode(d) == serial.encode(fresh)
-    assert d.printed == fresh.printed
-    for o, p in zip(d.consistency.orders, fresh.consistency.orders, strict=True):
-        assert _same(o.solution, p.solution) and _same_dict(o.leftovers, p.leftovers)
-    assert list(shipped_on.iterdir()) == []  # the disk cache was not touched
+    with pytest.raises(ValueError, match="not the srepr of a SymPy atom"):
+        serial.parse_atom(text)
 
 
-def test_shipped_derivations_print_the_checked_in_documents(shipped_on, monkeypatch):
-    from pathlib import Path
+def test_serial_atoms_round_trip():
+    from lwa.symbolic import serial
 
-    from lwa.symbolic import codegen
-    from lwa.symbolic.document import derivation_markdown
-
-    _forbid_deriving(monkeypatch)  # every document below is printed from shipped trees
-    root = Path(__file__).resolve().parents[1]
-    for name, kk in (("derivation_k.md", "k"), ("derivation_k3_2.md", "3/2")):
-        assert derivation_markdown(kk, 4, "m1") == (root / "derivations" / name).read_text()
-    for name, render in (
-        ("symbolic/generated/coefficients.json", codegen.render_json),
-        ("symbolic/generated/coefficients.tex", codegen.render_tex),
-        ("generated/closed_forms.py", codegen.render_module),
-        ("symbolic/generated/derivations.json", codegen.render_derivations),
-    ):
-        assert render() == (root / "lwa" / name).read_text(), name
-    assert list(shipped_on.iterdir()) == []
-
-
-def test_shipped_covers_the_tables():
-    from lwa.symbolic import codegen
-    from lwa.symbolic.derive import SHIPPED, _shipped_file
-
-    want = {(kk, 4, c) for kk in codegen.TABLE_KS for c in ("m1", "m2", "sum")}
-    assert set(SHIPPED) == want
-    from lwa.symbolic.derive import shipped_name
-
-    assert set(_shipped_file()["objects"]) == {shipped_name(*e) for e in SHIPPED}
-
-
-def _shipped_copy(tmp_path, monkeypatch, edit):
-    """Point derive() at an edited copy of the shipped file."""
-    import importlib
-    import json
-
-    dmod = importlib.import_module("lwa.symbolic.derive")
-    data = json.loads(dmod.SHIPPED_PATH.read_text())
-    edit(data)
-    path = tmp_path / "derivations.json"
-    path.write_text(json.dumps(data))
-    monkeypatch.setattr(dmod, "SHIPPED_PATH", path)
-    dmod._shipped_file.cache_clear()
-
-
-@pytest.mark.parametrize("field, value", [("sympy", "1.0"), ("engine", "dimer-0"), ("objects", {})])
-def test_shipped_file_of_other_versions_is_derived(shipped_on, monkeypatch, field, value):
-    # another SymPy derives other trees (simplify and the printers change): the shipped
-    # trees are read only under the SymPy and engine versions that wrote them
-    calls = _fresh_counter(monkeypatch)
-    _shipped_copy(shipped_on, monkeypatch, lambda data: data.__setitem__(field, value))
-    d = derive("3/2", 4, "m1")
-    assert len(calls) == 1
-    assert d.b[4] == PAPER_B[4]
-
-
-def test_corrupt_shipped_entry_is_derived(shipped_on, monkeypatch):
-    def corrupt(data):
-        data["nodes"][0] = "os.system('true')"
-
-    calls = _fresh_counter(monkeypatch)
-    _shipped_copy(shipped_on, monkeypatch, corrupt)
-    assert derive("k", 4, "m2").b[2] == m1 / (m1 + m2)
-    assert len(calls) == 1
-
-
-def test_unshipped_inputs_are_derived(shipped_on, monkeypatch):
-    calls = _fresh_counter(monkeypatch)
-    derive("3/2", 4, "m1")  # shipped
-    assert calls == []
-    derive("3/2", 3, "m1")  # another order
-    derive("7/3", 2, "sum")  # another exponent
-    derive("3/2", 4, "m2", shipped=False)
-    assert [c[:2] for c in calls] == [
-        (sp.Rational(3, 2), 3),
-        (sp.Rational(7, 3), 2),
-        (sp.Rational(3, 2), 4),
-    ]
+    x = sp.Symbol("x", negative=True, integer=True)
+    atoms = (x, k, sp.Rational(-3, 7), sp.Integer(-12), sp.Float("2.5", 40), sp.pi, sp.I, sp.zoo)
+    for atom in atoms:
+        back = serial.parse_atom(sp.srepr(atom))
+        assert back == atom and sp.srepr(back) == sp.srepr(atom)
 
 
 def test_shared_serial_form_keeps_unevaluated_forms():
@@ -668,7 +569,7 @@ def test_shipped_table_prints_as_derived(kk, closure):
     from lwa.cli.theory import _shipped_printed
 
     shipped = _shipped_printed(kk, closure)
-    d = derive(kk, 4, closure, cache=False, shipped=False)
+    d = derive(kk, 4, closure, cache=False)
     assert shipped["str"] == d.printed["str"]
     assert [r[:3] for r in shipped["residuals"]] == [r[:3] for r in d.printed["residuals"]]
 

@@ -60,7 +60,7 @@ __all__ = [
 
 #: Version of the cell engine; part of the key of the disk cache (bump on any change of
 #: what the engine returns).
-ENGINE_VERSION = "cell-1"
+ENGINE_VERSION = "cell-2"
 
 _D = sp.Symbol("D", positive=True)
 _t = sp.Symbol("t", positive=True)
@@ -248,23 +248,19 @@ def _sub_plain(expr, rep):
 
 @lru_cache(maxsize=128)
 def _derive_cell_memo(masses, stiffness, k, order, closure, use_disk):
-    if use_disk:
-        from . import cell_cache
+    if not use_disk:
+        return _derive_cell_uncached(masses, stiffness, k, order, closure)
+    from . import cell_cache
 
-        key = cell_cache.key(masses, stiffness, k, order, closure, ENGINE_VERSION)
-        hit = cell_cache.load_json(key)
-        if hit is not None:
-            try:
-                return serial.decode_shared(hit)["cell"]
-            except Exception:  # written by another version of the codec: derive again
-                pass
-        res = _derive_cell_uncached(masses, stiffness, k, order, closure)
-        # the tree codec rebuilds the very same trees: a document printed from a cached
-        # derivation is byte-identical to a fresh one (a pickle is not: its rebuilt
-        # expressions may take another printed form)
-        cell_cache.store_json(key, serial.encode_shared({"cell": res}))
-        return res
-    return _derive_cell_uncached(masses, stiffness, k, order, closure)
+    # the tree codec rebuilds the very same trees: a document printed from a cached
+    # derivation is byte-identical to a fresh one (a pickle's may take another form)
+    key = cell_cache.key(masses, stiffness, k, order, closure, ENGINE_VERSION)
+    hit = cell_cache.load(key)
+    if isinstance(hit, CellDerivation):
+        return hit
+    res = _derive_cell_uncached(masses, stiffness, k, order, closure)
+    cell_cache.store(key, res)
+    return res
 
 
 def derive_cell(

@@ -1,26 +1,20 @@
-"""A content-addressed disk cache of derivations (safe to delete at any time).
+"""The one disk cache of derivations: content-addressed, safe to delete at any time.
 
 Files live in ``$LWA_CACHE_DIR`` if set, else ``$XDG_CACHE_HOME/lwa/derivations``, else
-``~/.cache/lwa/derivations``. The key is the SHA-256 of the exact inputs (``srepr`` of the
-masses, stiffnesses and k; order; closure), the engine version
-(:data:`lwa.symbolic.cell.ENGINE_VERSION`) and the SymPy version, so a changed engine or
-SymPy never reads an old entry. The entry (``<digest>.json``) is the derivation in the
-shared tree codec of :mod:`lwa.symbolic.serial`, which rebuilds the very same expression
-trees (a pickle did not: ``-73*(k - 1)/454`` came back as ``73/454 - 73*k/454``). An
-unreadable or corrupt entry is ignored (and derived again); a failed write is silent: the
-cache only saves time. ``LWA_NO_CACHE=1`` turns it off for
-:func:`lwa.symbolic.cell.derive_cell` (``cache=False`` does the same per call).
-:func:`clear` also removes the ``*.pickle`` entries earlier versions wrote.
-
-The dimer derivations of :func:`lwa.symbolic.derive` live in the same directory, as JSON
-(``<digest>.json``, :func:`derive_key`, :func:`load_json`, :func:`store_json`): the
-derivation in the tree codec of :mod:`lwa.symbolic.serial` (which rebuilds the very same
-expression trees, so a document printed from a cached derivation is byte-identical to a
-freshly derived one) and the printed strings ``lwa coeffs`` writes, which it prints
-without importing SymPy. Their key is the SHA-256 of k as printed (``"k"``, ``"3/2"``),
-the order, the closure, :data:`DIMER_ENGINE_VERSION`, the package version and the SymPy
-version. ``LWA_NO_CACHE=1`` turns this cache off too. This module does not import SymPy
-until :func:`key` is called.
+``~/.cache/lwa/derivations``. An entry (``<digest>.json``, :func:`store` and :func:`load`)
+is one derivation in the tree codec of :mod:`lwa.symbolic.serial`, which rebuilds the very
+same expression trees (a pickle did not: ``-73*(k - 1)/454`` came back as
+``73/454 - 73*k/454``), so a document printed from a cached derivation is byte-identical
+to a fresh one. The key of a cell's derivation (:func:`key`) is the SHA-256 of the exact
+inputs (``srepr`` of the masses, stiffnesses and k; order; closure), the engine version
+(:data:`lwa.symbolic.cell.ENGINE_VERSION`) and the SymPy version; that of a dimer's
+derivation (:func:`derive_key`, computed without SymPy) of k as printed (``"k"``,
+``"3/2"``), the order, the closure, :data:`DIMER_ENGINE_VERSION`, the package version and
+the SymPy version. A dimer's entry also holds the strings ``lwa coeffs`` prints, which it
+prints without importing SymPy. An unreadable or corrupt entry is ignored (and derived
+again); a failed write is silent: the cache only saves time. ``LWA_NO_CACHE=1`` turns it
+off (``cache=False`` does the same per call). This module does not import SymPy until
+:func:`key`, :func:`load` or :func:`store` is called.
 """
 
 from __future__ import annotations
@@ -39,13 +33,15 @@ __all__ = [
     "derive_key",
     "enabled",
     "key",
+    "load",
     "load_json",
+    "store",
     "store_json",
 ]
 
 #: Version of the dimer engine (:func:`lwa.symbolic.derive`) and of its cache entries;
 #: part of :func:`derive_key` (bump on any change of what a derivation holds or prints).
-DIMER_ENGINE_VERSION = "dimer-1"
+DIMER_ENGINE_VERSION = "dimer-2"
 
 
 def enabled() -> bool:
@@ -151,6 +147,29 @@ def store_json(digest: str, obj) -> None:
                 os.unlink(tmp)
             except Exception:
                 pass
+
+
+def load(digest: str):
+    """The derivation stored under ``digest`` (:func:`store`), or None when absent,
+    unreadable or written in another form (then the caller derives it again)."""
+    from . import serial
+
+    entry = load_json(digest)
+    if not isinstance(entry, dict):
+        return None
+    try:
+        return serial.decode_shared(entry, ["value"])["value"]
+    except Exception:  # another codec's entry, a corrupt file: derive again
+        return None
+
+
+def store(digest: str, obj, **extra) -> None:
+    """Store the derivation ``obj`` under ``digest`` in the tree codec of
+    :mod:`lwa.symbolic.serial` (``{"nodes", "objects": {"value"}}``), with the JSON-ready
+    ``extra`` entries beside it (the ``printed`` strings ``lwa coeffs`` reads)."""
+    from . import serial
+
+    store_json(digest, {**serial.encode_shared({"value": obj}), **extra})
 
 
 def clear() -> int:

@@ -1,5 +1,4 @@
-"""Render derived results as checked-in files: JSON tables, LaTeX tables, a numpy module,
-and the shipped derivations themselves.
+"""Render derived results as checked-in files: JSON tables, LaTeX tables, a numpy module.
 
 ``derivations/generate.py`` writes what these functions return into
 ``lwa/symbolic/generated/`` and ``lwa/generated/``; ``tests/test_generated.py`` fails
@@ -13,7 +12,7 @@ import json
 import sympy as sp
 from sympy.printing.numpy import NumPyPrinter
 
-from .derive import SHIPPED, SHIPPED_KS, SYMBOLS, Derivation, derive, shipped_name
+from .derive import SYMBOLS, Derivation, derive
 from .pde import CLOSURES
 
 __all__ = [
@@ -22,13 +21,12 @@ __all__ = [
     "render_json",
     "render_tex",
     "render_module",
-    "render_derivations",
     "NUMERIC_QUANTITIES",
     "omega_form",
 ]
 
-#: Exponents with checked-in tables (symbolic k first): those whose derivations ship.
-TABLE_KS = SHIPPED_KS
+#: Exponents with checked-in tables, as printed (symbolic k first).
+TABLE_KS = ("k", "3/2", "2", "5/2", "3")
 
 #: Quantities compiled into the numeric module, as functions of (omega, k, D).
 NUMERIC_QUANTITIES = ("G", "H", "I", "beta", "B_over_Vs", "condition_beta", "condition_B")
@@ -165,47 +163,3 @@ def render_module(order: int = 4) -> str:
         out.append(f"    {c!r}: {{{names}}},")
     out.append("}")
     return "\n".join(out) + "\n"
-
-
-def render_derivations(entries=SHIPPED) -> str:
-    """JSON text of the derivations ``entries`` (``(k, order, closure)``, default
-    :data:`lwa.symbolic.derive.SHIPPED`) in the shared-node form of
-    :func:`lwa.symbolic.serial.encode_shared`, with the versions that wrote it; what
-    :func:`lwa.symbolic.derive` reads for a shipped (k, order, closure).
-
-    One table node per line, one derivation per line, so that a change of the engine
-    shows as a readable diff.
-    """
-    from . import serial
-    from .cell_cache import DIMER_ENGINE_VERSION
-
-    objs = {shipped_name(str(k), order, c): derive(k, order, c) for k, order, c in entries}
-    for name, d in objs.items():  # the name must be what derive() looks up
-        if name != shipped_name(str(d.k), d.order, d.closure):
-            raise ValueError(f"entries: k={name.split()[0]!r} is not k as printed ({d.k})")
-    data = serial.encode_shared(objs)
-    head = {
-        "generator": f"{HEADER} (python derivations/generate.py)",
-        "about": (
-            "Derivations lwa.symbolic.derive(k, order, closure) in the shared-node form "
-            "of lwa.symbolic.serial (decode_shared); derive() reads an entry when the "
-            "engine and SymPy versions below are the running ones, and derives otherwise."
-        ),
-        "engine": DIMER_ENGINE_VERSION,
-        "sympy": sp.__version__,
-    }
-    dump = json.dumps
-    lines = ["{"]
-    lines += [f" {dump(n)}: {dump(v)}," for n, v in head.items()]
-    lines.append(' "nodes": [')
-    lines.append(",\n".join(dump(n, separators=(",", ":")) for n in data["nodes"]))
-    lines.append(" ],")
-    lines.append(' "objects": {')
-    lines.append(
-        ",\n".join(
-            f"{dump(name)}: {dump(v, separators=(',', ':'))}" for name, v in data["objects"].items()
-        )
-    )
-    lines.append(" }")
-    lines.append("}")
-    return "\n".join(lines) + "\n"

@@ -673,8 +673,6 @@ class ConsistencyResult:
     rho1, rho2 : dict
         ``{n: expr in r2, r3, ...}``: coefficient of ``D^(k+n) u_x^k`` in R1 (R2), the
         force on the m1 (m2) bead, with the b's substituted.
-    algebra : Algebra
-        The series algebra of the solve.
     """
 
     k: sp.Expr
@@ -683,7 +681,6 @@ class ConsistencyResult:
     orders: tuple
     rho1: dict
     rho2: dict
-    algebra: Algebra = field(repr=False, compare=False, default=None)
 
     @property
     def leftovers(self) -> dict:
@@ -756,4 +753,4 @@ def solve_consistency(k, order: int = 4) -> ConsistencyResult:
             out[n] = sp.Add(*parts)
         return out
 
-    return ConsistencyResult(k, order, bvals, tuple(orders), *map(coeffs, s.rho), A)
+    return ConsistencyResult(k, order, bvals, tuple(orders), *map(coeffs, s.rho))

@@ -2,41 +2,19 @@
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, field
 from functools import cached_property, lru_cache
-from pathlib import Path
 
 import sympy as sp
 
 from . import serial
 from .consistency import ConsistencyResult, OrderResult, check_order, solve_consistency
-from .pde import CLOSURES, PDEResult, check_closure, reduce_pde
-from .series import Algebra, normalise_k
+from .pde import PDEResult, check_closure, reduce_pde
+from .series import normalise_k
 from .travelling import TravellingWave, reduce_travelling_wave
 
-__all__ = [
-    "Derivation",
-    "derive",
-    "SYMBOLS",
-    "SHIPPED",
-    "SHIPPED_KS",
-    "SHIPPED_PATH",
-    "shipped_name",
-]
-
-#: Exponents whose derivations (and tables, :data:`lwa.symbolic.codegen.TABLE_KS`) ship
-#: with the package, as printed (symbolic k first).
-SHIPPED_KS = ("k", "3/2", "2", "5/2", "3")
-
-#: The derivations shipped with the package, ``(k, order, closure)`` with k as printed:
-#: ``SHIPPED_KS`` at the order of the tables and documents (4), every closure.
-#: Written by derivations/generate.py.
-SHIPPED = tuple((k, 4, c) for k in SHIPPED_KS for c in CLOSURES)
-
-#: The file that holds them (the shared-node form of :mod:`lwa.symbolic.serial`).
-SHIPPED_PATH = Path(__file__).resolve().parent / "generated" / "derivations.json"
+__all__ = ["Derivation", "derive", "SYMBOLS"]
 
 #: The symbols every derived expression is written in.
 SYMBOLS = {
@@ -190,60 +168,12 @@ class Derivation:
         return out
 
 
-# the disk cache and the shipped file store these (lwa.symbolic.serial encodes them by name)
-serial.register(Derivation, ConsistencyResult, OrderResult, PDEResult, TravellingWave, Algebra)
-
-
-def shipped_name(k_text: str, order: int, closure: str) -> str:
-    """Name of one derivation in ``SHIPPED_PATH``: ``"3/2 4 m1"``."""
-    return f"{k_text} {order} {closure}"
-
-
-@lru_cache(maxsize=1)
-def _shipped_file() -> dict | None:
-    """The parsed ``SHIPPED_PATH``, or None when absent, unreadable, or written by
-    another dimer engine version or another SymPy version (a derivation's trees depend on
-    the SymPy that derived them: under another version, deriving gives what that version
-    gives, and the shipped trees would not be what :func:`derive` returns there)."""
-    from .cell_cache import DIMER_ENGINE_VERSION
-
-    try:
-        data = json.loads(SHIPPED_PATH.read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    if not isinstance(data, dict):
-        return None
-    if data.get("engine") != DIMER_ENGINE_VERSION or data.get("sympy") != sp.__version__:
-        return None
-    return data
-
-
-def _load_shipped(k: sp.Expr, order: int, closure: str) -> Derivation | None:
-    """The shipped derivation of (k, order, closure), or None (not shipped, other
-    versions, or an entry this version cannot read)."""
-    data = _shipped_file()
-    name = shipped_name(str(k), order, closure)
-    if data is None or name not in data.get("objects", {}):
-        return None
-    try:
-        d = serial.decode_shared(data, [name])[name]
-    except Exception:  # an entry this version cannot read: derive
-        return None
-    if isinstance(d, Derivation) and d.k == k and d.order == order and d.closure == closure:
-        return d
-    return None
+# the disk cache stores these (lwa.symbolic.serial encodes them by name)
+serial.register(Derivation, ConsistencyResult, OrderResult, PDEResult, TravellingWave)
 
 
 @lru_cache(maxsize=128)
-def _derive_cached(
-    k: sp.Expr, order: int, closure: str, use_disk: bool, use_shipped: bool = True
-) -> Derivation:
-    # the shipped derivations first (they are part of the package, written and checked by
-    # derivations/generate.py): the disk cache is not touched for them
-    if use_shipped:
-        d = _load_shipped(k, order, closure)
-        if d is not None:
-            return d
+def _derive_cached(k: sp.Expr, order: int, closure: str, use_disk: bool) -> Derivation:
     # the disk cache stores expression trees node by node (lwa.symbolic.serial), not
     # pickles: an unpickled expression can print in another, equal form (1 - 3*p/2 for
     # -(3*p - 2)/2), which would make the printed documents depend on the cache's state
@@ -252,16 +182,11 @@ def _derive_cached(
     from . import cell_cache
 
     digest = cell_cache.derive_key(str(k), order, closure)
-    entry = cell_cache.load_json(digest)
-    if entry is not None:
-        try:
-            d = serial.decode(entry["derivation"])
-            if d.k == k and d.order == order and d.closure == closure:
-                return d
-        except Exception:  # an entry this version cannot read: derive again
-            pass
+    d = cell_cache.load(digest)
+    if isinstance(d, Derivation) and (d.k, d.order, d.closure) == (k, order, closure):
+        return d
     d = _derive_fresh(k, order, closure)
-    cell_cache.store_json(digest, {"derivation": serial.encode(d), "printed": d.printed})
+    cell_cache.store(digest, d, printed=d.printed)
     return d
 
 
@@ -315,14 +240,18 @@ def _beta_omega(beta: sp.Expr, ghi) -> sp.Expr:
     return sp.factor(beta.subs(S["m2"], S["omega"] * S["m1"]).subs(S["m1"], 1))
 
 
-def derive(k="k", order: int = 4, closure: str = "m1", cache=None, shipped=None) -> Derivation:
+def derive(k="k", order: int = 4, closure: str = "m1", cache=None) -> Derivation:
     """Derive the long-wavelength theory of the 1:1 dimer for contact exponent k.
+
+    The dimer is the cell of two beads of masses m1, m2 (:func:`lwa.symbolic.derive_cell`
+    solves the same lattice); this is its derivation written in the paper's notation
+    (eq1-eq6, beq1-beq9a).
 
     Parameters
     ----------
     k : str, number or sympy.Symbol, default "k"
         Contact exponent (> 1) or ``"k"`` for a symbolic exponent; floats are read as
-        the decimal they print as.
+        the decimal they print as, strings as a number literal (``"3/2"``).
     order : int, default 4
         Number of consistency coefficients b_1..b_N; G, H, I need ``order >= 4``.
     closure : {"m1", "m2", "sum"}, default "m1"
@@ -332,20 +261,11 @@ def derive(k="k", order: int = 4, closure: str = "m1", cache=None, shipped=None)
         closure and the versions of the engine, the package and SymPy); None reads the
         environment (off when ``LWA_NO_CACHE`` is set). A cached derivation is the same
         expression trees as a fresh one (:mod:`lwa.symbolic.serial`).
-    shipped : bool or None
-        Read the derivations shipped with the package
-        (:data:`lwa.symbolic.derive.SHIPPED`, in
-        :data:`lwa.symbolic.derive.SHIPPED_PATH`) when (k, order, closure) is one of
-        them and the file was written by this dimer engine version and this SymPy
-        version (otherwise, derive); the disk cache is then not touched. None reads the
-        environment (off when ``LWA_NO_SHIPPED`` is set; derivations/generate.py sets it
-        to derive afresh).
-        A shipped derivation is the same expression trees as a fresh one.
 
     Returns
     -------
     Derivation
-        Memoised per ``(k, order, closure)`` (and the two switches) in the process.
+        Memoised per ``(k, order, closure, cache)`` in the process.
 
     Examples
     --------
@@ -357,8 +277,6 @@ def derive(k="k", order: int = 4, closure: str = "m1", cache=None, shipped=None)
     """
     if cache is None:
         cache = not os.environ.get("LWA_NO_CACHE")
-    if shipped is None:
-        shipped = not os.environ.get("LWA_NO_SHIPPED")
     return _derive_cached(
-        normalise_k(k), check_order(order), check_closure(closure, 2), bool(cache), bool(shipped)
+        normalise_k(k), check_order(order), check_closure(closure, 2), bool(cache)
     )

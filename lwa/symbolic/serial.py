@@ -1,42 +1,37 @@
-"""Text form of derived results that rebuilds the very same SymPy expression trees.
+"""JSON form of derived results that rebuilds the very same SymPy expression trees.
 
 A pickled (or re-parsed) SymPy expression is rebuilt through its evaluating constructors,
 which may rewrite it into another, equal form: ``-(3*p - 2)/2`` comes back as
-``1 - 3*p/2`` because ``Mul(-1/2, 3*p - 2)`` distributes the number. Printed documents
-(``derivations/*.md``, the tables of ``lwa/symbolic/generated/``) would then depend on
-whether a result was derived or read back. This codec stores every expression as its
-tree, node by node (``func`` and ``args`` in their stored order, atoms by ``srepr``), and
-rebuilds it with ``evaluate=False``, so the rebuilt tree is identical to the stored one
-(``==``, ``srepr`` and every printer agree).
+``1 - 3*p/2`` because ``Mul(-1/2, 3*p - 2)`` distributes the number. A document printed
+from a cached derivation would then differ from a fresh one. This codec stores every
+distinct subexpression once, in a table of nodes (an atom, or ``[func, i, j, ...]`` with
+the table indices of its arguments in their stored order), and rebuilds each node with
+``evaluate=False``: the rebuilt tree is identical to the stored one (``==``, ``srepr`` and
+every printer agree).
 
-The encoded form is plain JSON: ``{"a": srepr}`` an atom, ``{"f": name, "x": [...]}`` a
-compound expression, ``{"d": [[key, value], ...]}`` a dict (keys of any type, insertion
-order kept), ``{"t": [...]}`` a tuple, ``{"c": class, "v": {field: value}}`` one of the
-dataclasses of :mod:`lwa.symbolic`; ints, strings and None stand for themselves.
+An atom is stored as its ``srepr`` (``"Symbol('k', positive=True)"``, ``"Rational(3,
+2)"``) and read back by a small parser of exactly that grammar (a call of one of
+:data:`_ATOMS` with literal arguments, or one of its constants): the file is data, never
+evaluated. Structures around the expressions: ``{"d": [[key, value], ...]}`` a dict (keys
+of any type, insertion order kept), ``{"t": [...]}`` a tuple, ``{"c": class, "v": {field:
+value}}`` one of the registered dataclasses, ``{"n": index}`` an expression; ints, strings
+and None stand for themselves.
 
-:func:`encode_shared` / :func:`decode_shared` write the same structure with every distinct
-subexpression stored once, in a table of nodes (an atom's ``srepr``, or ``[func, i, j,
-...]`` with the table indices of its arguments) that several objects share; an expression
-is then ``{"n": index}``. Derived expressions repeat subtrees (``m1 + m2``, powers of D)
-many times, so the table is several times smaller than the tree form and decodes faster
-(each node is built once). The shipped derivations (``lwa/symbolic/generated/
-derivations.json``) are written this way.
-
-Neither form depends on the SymPy version beyond the names and argument conventions of
-its classes; what does depend on it is the tree a derivation produces (``simplify`` and
-the printers change between versions), which is why the shipped derivations and the disk
-cache are only read under the SymPy version that wrote them.
+The trees a derivation produces depend on the SymPy version (``simplify`` and the
+printers change), which is why the disk cache is keyed by it.
 """
 
 from __future__ import annotations
 
+import ast
 import dataclasses
 
 import sympy as sp
 
-__all__ = ["encode", "decode", "encode_shared", "decode_shared", "register"]
+__all__ = ["encode_shared", "decode_shared", "register"]
 
-#: Names an atom's srepr may use (numbers, symbols and constants of SymPy).
+#: The SymPy names an atom's srepr may use: classes (called with literal arguments) and
+#: constants.
 _ATOMS = {
     name: getattr(sp, name)
     for name in (
@@ -56,11 +51,10 @@ _ATOMS = {
         "Catalan",
     )
 }
+_CALLS = {"Symbol", "Dummy", "Integer", "Rational", "Float"}
 
-
-#: The engine's dataclasses that can be encoded, by class name. The modules that define
-#: them do not import this one's users; :mod:`lwa.symbolic.derive` (which imports them
-#: all) registers them, so that this module imports none of the engine.
+#: The engine's dataclasses that can be encoded, by class name (registered by the
+#: modules that store them, so that this module imports none of the engine).
 _CLASSES: dict[str, type] = {}
 
 
@@ -68,10 +62,6 @@ def register(*classes: type) -> None:
     """Make the dataclasses ``classes`` encodable (by class name)."""
     for c in classes:
         _CLASSES[c.__name__] = c
-
-
-def _classes() -> dict:
-    return _CLASSES
 
 
 def _encode(obj, expr):
@@ -85,35 +75,10 @@ def _encode(obj, expr):
     if isinstance(obj, (tuple, list)):
         return {"t": [_encode(v, expr) for v in obj]}
     name = type(obj).__name__
-    if name == "Algebra":  # rebuilt from its inputs (its ring is a cached property)
-        return {"c": name, "v": {"order": obj.order, "k": _encode(obj.k, expr)}}
-    if dataclasses.is_dataclass(obj) and name in _classes():
-        values = {}
-        for f in dataclasses.fields(obj):
-            if f.name == "ring_data":  # arithmetic state, not a result: not stored
-                continue
-            values[f.name] = _encode(getattr(obj, f.name), expr)
+    if dataclasses.is_dataclass(obj) and _CLASSES.get(name) is type(obj):
+        values = {f.name: _encode(getattr(obj, f.name), expr) for f in dataclasses.fields(obj)}
         return {"c": name, "v": values}
     raise TypeError(f"cannot encode {type(obj).__name__}")
-
-
-def encode(obj):
-    """JSON-ready form of ``obj`` (expressions, dicts, tuples, the engine's dataclasses).
-
-    Examples
-    --------
-    >>> p = sp.Symbol("p")
-    >>> e = sp.Mul(sp.Rational(-1, 2), 3 * p - 2, evaluate=False)
-    >>> decode(encode(e)) == e, str(decode(encode(e)))
-    (True, '-(3*p - 2)/2')
-    """
-
-    def tree(e):
-        if not e.args:
-            return {"a": sp.srepr(e)}
-        return {"f": type(e).__name__, "x": [tree(a) for a in e.args]}
-
-    return _encode(obj, tree)
 
 
 def encode_shared(objs: dict) -> dict:
@@ -134,9 +99,6 @@ def encode_shared(objs: dict) -> dict:
     nodes: list = []
     index: dict = {}
 
-    def shared(e):
-        return {"n": node(e)}
-
     def node(e):
         if not e.args:
             item = sp.srepr(e)
@@ -150,8 +112,48 @@ def encode_shared(objs: dict) -> dict:
             nodes.append(item)
         return i
 
-    out = {name: _encode(obj, shared) for name, obj in objs.items()}
+    out = {name: _encode(obj, lambda e: {"n": node(e)}) for name, obj in objs.items()}
     return {"nodes": nodes, "objects": out}
+
+
+def _literal(node):
+    if isinstance(node, ast.Constant) and isinstance(node.value, (str, int, bool)):
+        return node.value
+    if (  # a negative integer: -3
+        isinstance(node, ast.UnaryOp)
+        and isinstance(node.op, ast.USub)
+        and isinstance(node.operand, ast.Constant)
+        and type(node.operand.value) is int
+    ):
+        return -node.operand.value
+    raise ValueError("not a literal")
+
+
+def parse_atom(text: str):
+    """The SymPy atom whose ``srepr`` is ``text`` (parsed, not evaluated).
+
+    Examples
+    --------
+    >>> parse_atom("Symbol('k', positive=True)"), parse_atom("Rational(-3, 2)")
+    (k, -3/2)
+    >>> parse_atom("__import__('os')")
+    Traceback (most recent call last):
+    ...
+    ValueError: "__import__('os')" is not the srepr of a SymPy atom
+    """
+    try:
+        tree = ast.parse(text, mode="eval").body
+        if isinstance(tree, ast.Name) and tree.id in _ATOMS and tree.id not in _CALLS:
+            return _ATOMS[tree.id]
+        if isinstance(tree, ast.Call) and isinstance(tree.func, ast.Name):
+            if tree.func.id in _CALLS:
+                args = [_literal(a) for a in tree.args]
+                kwargs = {kw.arg: _literal(kw.value) for kw in tree.keywords if kw.arg}
+                if len(kwargs) == len(tree.keywords):
+                    return _ATOMS[tree.func.id](*args, **kwargs)
+    except (SyntaxError, ValueError, TypeError):
+        pass
+    raise ValueError(f"{text!r} is not the srepr of a SymPy atom")
 
 
 def _func(name: str):
@@ -159,40 +161,6 @@ def _func(name: str):
     if not (isinstance(cls, type) and issubclass(cls, sp.Basic)):
         raise ValueError(f"{name!r} is not a SymPy class")
     return cls
-
-
-def _decode(data, expr):
-    """Inverse of :func:`_encode`; ``expr`` decodes each encoded expression."""
-    classes = _classes()
-
-    def rec(x):
-        if x is None or isinstance(x, (bool, int, str)):
-            return x
-        if "a" in x or "f" in x or "n" in x:
-            return expr(x)
-        if "d" in x:
-            return {rec(k): rec(v) for k, v in x["d"]}
-        if "t" in x:
-            return tuple(rec(v) for v in x["t"])
-        cls = classes[x["c"]]
-        return cls(**{k: rec(v) for k, v in x["v"].items()})
-
-    return rec(data)
-
-
-def _atom(text: str):
-    return eval(text, {"__builtins__": {}}, _ATOMS)  # srepr of an atom
-
-
-def decode(data):
-    """Inverse of :func:`encode`: the same objects, expression trees node for node."""
-
-    def tree(x):
-        if "a" in x:
-            return _atom(x["a"])
-        return _func(x["f"])(*(tree(a) for a in x["x"]), evaluate=False)
-
-    return _decode(data, tree)
 
 
 def decode_shared(data: dict, names=None) -> dict:
@@ -206,14 +174,23 @@ def decode_shared(data: dict, names=None) -> dict:
         if e is None:
             item = nodes[i]
             if isinstance(item, str):
-                e = _atom(item)
+                e = parse_atom(item)
             else:
                 e = _func(item[0])(*(node(j) for j in item[1:]), evaluate=False)
             built[i] = e
         return e
 
+    def rec(x):
+        if x is None or isinstance(x, (bool, int, str)):
+            return x
+        if "n" in x:
+            return node(x["n"])
+        if "d" in x:
+            return {rec(k): rec(v) for k, v in x["d"]}
+        if "t" in x:
+            return tuple(rec(v) for v in x["t"])
+        cls = _CLASSES[x["c"]]
+        return cls(**{k: rec(v) for k, v in x["v"].items()})
+
     objects = data["objects"]
-    return {
-        name: _decode(objects[name], lambda x: node(x["n"]))
-        for name in (objects if names is None else names)
-    }
+    return {name: rec(objects[name]) for name in (objects if names is None else names)}
