@@ -86,7 +86,8 @@ def render_paper_cells() -> str:
         "the contact force, all in units of D (beads). `labelling` lists the cell from "
         "the bead that carries u (bead 1); every cyclic relabelling describes the same "
         "chain, and the theory's answer depends on it. `odd` is the size of the D^1 term "
-        "that the bead-1 closure adds to eq4 (dropped; 0 when bead 1 is a mirror centre). "
+        "that the bead-1 closure adds to eq4 (0 when bead 1 is a mirror centre); where it "
+        "is not 0 the arch of eq6 does not solve that closure's PDE, and it has no arch. "
         "`c [m/s]` is sqrt(N k K D^(k+1)/M), the physical speed per unit V_s. "
         "'-' marks no arch (the failed condition is given by `lwa.symbolic.cell_numeric`).",
         "",

@@ -399,3 +399,21 @@ def test_to_dict_round_trips():
     assert d["closure"] == "sum" and d["stiffness"] == ["1", "4", "9"]
     assert set(d["b"]) == {"2", "3"} and set(d["b"]["2"]) == {"1", "2", "3", "4"}
     assert "mean bead spacing" in d["conventions"]
+
+
+def test_no_arch_where_the_odd_term_is_not_zero():
+    # (1, 1, 0.27): bead 1 sits between 0.27 and 1, so its equation carries the D^1 term
+    # -(k - 1)(m2 - m3) / (2M) u_x^(k-2) u_xx^2 = -73/908 at k = 3/2, which eq4 lacks
+    c = derive_cell([1, 1, 0.27], k="3/2", closure="m1")
+    assert c.odd_terms == {monomial({2: 2}, sp.Rational(3, 2)): sp.Rational(-73, 908)}
+    p = cell_prediction([1, 1, 0.27], closure="m1")
+    assert not p.exists and p.beta is None and p.width is None
+    assert "D^1 term" in p.reason and "-0.0803965" in p.reason
+    assert p.odd_term == pytest.approx(73 / 908, rel=1e-15)
+    # the sum closure has no odd term; bead 1 between equal neighbours neither
+    assert cell_prediction([1, 1, 0.27], closure="sum").exists
+    mirror = cell_prediction([1, 0.27, 0.27], closure="m1")
+    assert mirror.exists and mirror.odd_term == 0 and mirror.beta > 0
+    # contacts break the mirror too: bead 1's left contact (A_3) differs from its right (A_1)
+    assert cell_prediction([1, 0.27, 0.27], [1, 2, 1], closure="m1").exists
+    assert not cell_prediction([1, 0.27, 0.27], [2, 1, 1], closure="m1").exists

@@ -99,8 +99,9 @@ def test_closure_models_on_any_cell(closure):
     two = m.predict(Cell((1.0, 0.5)))
     four = m.predict(Cell((1.0, 0.5, 1.0, 0.5)))
     assert (four.beta, four.fwhm_strain) == (two.beta, two.fwhm_strain)
-    tri = m.predict(Cell((1.0, 1.0, 0.27)))
-    assert tri.exists and 2.0 < tri.fwhm_strain < 3.0  # engine: 2.594 (m1), 2.547 (sum)
+    tri = m.predict(Cell((1.0, 1.0, 0.27)))  # beads 1 and 2 have unequal neighbours:
+    assert tri.exists == (closure == "sum")  # m1, m2 carry a D^1 term eq4 lacks, no arch
+    assert not tri.exists or 2.0 < tri.fwhm_strain < 3.0  # engine: 2.547 (sum)
     hetero = m.predict(Cell((1.0, 0.5), stiffness=(1.0, 2.0)))
     assert hetero.exists != math.isnan(hetero.beta)
 
@@ -204,11 +205,14 @@ def test_lwa_beta_for_cells(capsys):
     from lwa.cli import main
     from lwa.symbolic.cell_numeric import cell_prediction
 
-    assert main(["beta", "--materials", "steel:ptfe", "--cell", "2:1", "--format", "json"]) == 0
+    argv = ["beta", "--materials", "steel:ptfe", "--cell", "2:1", "--format", "json"]
+    assert main([*argv, "--model", "sum"]) == 0
     d = json.loads(capsys.readouterr().out)
     c = Cell.from_materials("steel:ptfe", "2:1")
-    want = cell_prediction(c.masses, c.stiffness, 1.5, "bead1")
-    assert d["width"] == want.width and round(d["width"], 2) == 12.22  # paper_cells.md
+    want = cell_prediction(c.masses, c.stiffness, 1.5, "sum")
+    assert d["width"] == want.width and round(d["width"], 2) == 11.28  # paper_cells.md
+    # its m1 closure has a D^1 term eq4 lacks: no arch (paper_cells.md)
+    assert main(argv) == 2 and "D^1 term" in capsys.readouterr().err
     assert d["D"] == pytest.approx(4.76e-3) and d["masses"] == [0.45e-3, 0.45e-3, 0.123e-3]
     assert main(["beta", "--masses", "1,1,0.27", "--model", "sum", "--format", "json"]) == 0
     d = json.loads(capsys.readouterr().out)

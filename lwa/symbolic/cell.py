@@ -15,8 +15,10 @@ another bead. Exact statements (tests/test_cells.py):
 * For N >= 3 the ansatz already leaves leftovers at ``D^(k+2)`` (the dimer's first are at
   ``D^(k+3)``) unless all beads are equal; the bead closures then carry a D^1 term
   ``u_x^(k-2) u_xx^2`` that eq4 lacks (for the trimer ``-(k-1)(m2 - m3)/(2M)``). It
-  vanishes when bead 1 is a mirror centre of the chain and for the sum closure; it is
-  reported in :attr:`CellDerivation.odd_terms` and dropped from the travelling wave.
+  vanishes when bead 1 is a mirror centre of the chain and for the sum closure. It is
+  reported in :attr:`CellDerivation.odd_terms`; the arch of eq6 solves eq4, which lacks
+  it, so wherever it is not zero the closure has no arch
+  (:func:`lwa.symbolic.cell_numeric.cell_prediction` says so, with the term).
 * The bead-1 closure gives the same G, H, I for mirror-image labellings (u on a bead
   whose left and right neighbours are swapped); the sum closure does not (its cell is
   the N beads to the right of bead 1).
@@ -98,8 +100,12 @@ class CellDerivation:
     G, H, I : sympy.Expr or None
         Coefficients of eq4 (including ``D**2``); None for order < 4.
     odd_terms : dict
-        ``terms[1]``: the D^1 correction, absent from eq4; empty for every cell tested
-        (it vanishes by the symmetry of the acoustic dispersion).
+        ``terms[1]``: the D^1 term of this closure, absent from eq4. Empty for the sum
+        closure, the dimer and cells whose first bead is a mirror centre; not empty for a
+        bead closure whose bead's neighbours differ (for masses (1, 1, 27/100) at
+        k = 3/2 the ``m1`` closure has ``-73/908 u_xx**2/sqrt(u_x)``). Where it is not
+        zero the PDE is not eq4 and the closure has no arch: the fields below are those
+        of eq4 without it, and must not be read as a prediction there.
     tau : sympy.Expr
         The rescaled time in t.
     beta, B_over_Vs : sympy.Expr or None
@@ -107,7 +113,7 @@ class CellDerivation:
         :func:`lwa.symbolic.travelling.reduce_travelling_wave` for these G, H, I.
     condition_beta, condition_B : sympy.Expr or None
         Must both be positive for the arch to exist (``G + H + I`` and
-        ``2(G+H+I) - (k-1)(H + (4-k) I)``).
+        ``2(G+H+I) - (k-1)(H + (4-k) I)``), and ``odd_terms`` must vanish.
     ghi_shares, share_values
         G, H, I in the share symbols ``c1..c(N-1)`` and their values (unequal
         stiffness only), from which the fields above are computed.

@@ -119,8 +119,9 @@ def cell_derivation_markdown(
             L.append(
                 "This closure has a $D^1$ term that eq4 lacks ("
                 + ", ".join(f"{_m(c)} {_m(m)}" for m, c in d.odd_terms.items())
-                + "); it is a multiple of the $D^{k+2}$ leftovers and is dropped from the "
-                "travelling wave below."
+                + "); it is a multiple of the $D^{k+2}$ leftovers. The arch below solves "
+                "eq4, which lacks it: this closure has an arch only where the term "
+                "vanishes."
             )
             L.append("")
         L += [

@@ -27,7 +27,7 @@ import mpmath
 import sympy as sp
 
 from .consistency import check_order, normalise_masses, normalise_stiffness
-from .pde import check_closure, pde_series
+from .pde import check_closure, closure_bead, pde_series
 from .series import normalise_k
 from .travelling import _G, _H, _I, _reduce_generic
 
@@ -45,7 +45,8 @@ class CellPrediction:
     N, k, closure, order
         Cell size, contact exponent (float), canonical closure and order.
     exists : bool
-        Whether the arch of eq6 exists: ``G + H + I > 0`` and B finite and positive.
+        Whether the arch of eq6 exists: the closure has no D^1 term (``odd_term`` zero),
+        ``G + H + I > 0`` and B finite and positive.
     reason : str
         Empty when it exists, else the condition that failed.
     beta : float or None
@@ -59,9 +60,9 @@ class CellPrediction:
     G, H, I : float
         Coefficients of eq4 in units of D^2.
     odd_term : float
-        Largest absolute coefficient of the D^1 correction this closure adds to eq4 (dropped
-        from the travelling wave); 0 for the sum closure, the dimer and cells
-        mirror-symmetric about bead 1.
+        Largest absolute coefficient (units of D) of the D^1 term this closure adds to
+        eq4; 0 for the sum closure, the dimer and cells mirror-symmetric about bead 1.
+        Where it is not 0 there is no arch (``exists`` False).
     shares : tuple of float
         Compression shares c_i (sum N).
     K : float
@@ -97,6 +98,37 @@ class CellPrediction:
 def _fwhm_factor(power: float) -> float:
     # the same half-maximum of cos^power as lwa.theory._fwhm_factor (tests tie the two)
     return 2.0 * float(mpmath.acos(mpmath.mpf(2) ** (-1 / mpmath.mpf(power))))
+
+
+#: An odd coefficient below this (in units of D, at the 30 digits of the evaluation) is
+#: zero: the cell's exact odd terms are rational in the masses and stiffness shares.
+ODD_ZERO = mpmath.mpf(10) ** (5 - _DPS)
+
+
+def _no_arch(closure, odd_terms, cb, cB) -> str:
+    """Why the arch of eq6 does not exist ('' when it does).
+
+    The arch solves eq4, whose D-expansion has no D^1 term: where a closure carries one
+    (``odd_terms``, a cell whose first bead's neighbours differ) the PDE is not eq4 and
+    the arch does not solve it, so there is no arch. Otherwise the arch exists where
+    ``G + H + I > 0`` (beta real) and ``2(G+H+I) - (k-1)(H + (4-k) I) > 0`` (B finite and
+    positive)."""
+    big = {m: c for m, c in odd_terms.items() if abs(c) > ODD_ZERO}
+    if big:
+        terms = " + ".join(f"({float(c):.6g} D) {m}" for m, c in big.items())
+        bead = closure_bead(closure) + 1
+        return (
+            f"the PDE of bead {bead}'s equation has the D^1 term {terms} that eq4 lacks "
+            f"(bead {bead}'s neighbours differ), so the arch of eq6 does not solve it"
+        )
+    if not cb > 0:
+        return f"G + H + I = {float(cb):.6g} D^2 <= 0, so beta is not real"
+    if not cB > 0:
+        return (
+            f"2(G+H+I) - (k-1)(H + (4-k) I) = {float(cB):.6g} D^2 <= 0, so B is not "
+            "finite and positive"
+        )
+    return ""
 
 
 @lru_cache(maxsize=64)
@@ -169,19 +201,13 @@ def cell_prediction(
             return mpmath.mpf(sp.N(sp.sympify(e, strict=True).subs(rep), _DPS))
 
         G, H, I = (num(e) for e in GHI)
-        odd = max((abs(num(c)) for c in terms.get(1, {}).values()), default=mpmath.mpf(0))
+        odd_terms = {m: num(c) for m, c in terms.get(1, {}).items()}
+        odd = max((abs(c) for c in odd_terms.values()), default=mpmath.mpf(0))
         f = _wave_functions(kk)
         cb = G + H + I
         cB = f["condition_B"](G, H, I)
-        exists = bool(cb > 0 and cB > 0)
-        reason = ""
-        if not cb > 0:
-            reason = f"G + H + I = {float(cb):.6g} D^2 <= 0, so beta is not real"
-        elif not cB > 0:
-            reason = (
-                f"2(G+H+I) - (k-1)(H + (4-k) I) = {float(cB):.6g} D^2 <= 0, so B is not "
-                "finite and positive"
-            )
+        reason = _no_arch(canon, odd_terms, cb, cB)
+        exists = not reason
         beta = width = fs = ff = amp = None
         if exists:
             b = (kf - 1) / (2 * mpmath.sqrt(cb))

@@ -11,7 +11,7 @@ import sympy as sp
 from . import serial
 from .consistency import ConsistencyResult, OrderResult, check_order, solve_consistency
 from .pde import PDEResult, check_closure, reduce_pde
-from .series import normalise_k
+from .series import exact, normalise_k
 from .travelling import TravellingWave, reduce_travelling_wave
 
 __all__ = ["Derivation", "derive", "SYMBOLS"]
@@ -156,9 +156,7 @@ class Derivation:
                 raise ValueError(f"{n}={v!r}: can substitute m1, m2, D, V_s (and k)")
             if isinstance(v, (int, float)) and not v > 0:
                 raise ValueError(f"{n}={v!r}: must be > 0")
-        rep = {
-            SYMBOLS[n]: sp.nsimplify(v) if isinstance(v, float) else v for n, v in values.items()
-        }
+        rep = {SYMBOLS[n]: exact(v, n) for n, v in values.items()}
         out = {f"b{n}": sp.simplify(e.subs(rep)) for n, e in self.b.items()}
         if self.wave is not None:
             for name in ("G", "H", "I"):

@@ -169,7 +169,7 @@ def reduce_travelling_wave(G, H, I, k, *, tidy: bool = True) -> TravellingWave:
     >>> sp.simplify(tw.beta - (k - 1) / (2 * sp.sqrt(G + H + I)))
     0
     """
-    return _reduce_memo(*map(sp.sympify, (G, H, I, k)), bool(tidy), False)
+    return _reduce_memo(*_exprs(G=G, H=H, I=I, k=k), bool(tidy), False)
 
 
 def reduce_travelling_wave_reference(G, H, I, k, *, tidy: bool = True) -> TravellingWave:
@@ -180,7 +180,17 @@ def reduce_travelling_wave_reference(G, H, I, k, *, tidy: bool = True) -> Travel
     kept so that the two implementations can be compared (``tests/test_symbolic.py``)
     and timed (``benchmarks/bench_symbolic.py``). Same parameters and result.
     """
-    return _reduce_memo(*map(sp.sympify, (G, H, I, k)), bool(tidy), True)
+    return _reduce_memo(*_exprs(G=G, H=H, I=I, k=k), bool(tidy), True)
+
+
+def _exprs(**values) -> list:
+    """The values as SymPy expressions; text is refused (it is never sympified)."""
+    out = []
+    for name, v in values.items():
+        if isinstance(v, (str, bytes)):
+            raise TypeError(f"{name}={v!r}: give a number or a SymPy expression, not text")
+        out.append(sp.sympify(v, strict=True))
+    return out
 
 
 @lru_cache(maxsize=64)
