@@ -2,7 +2,7 @@
 
 Usage::
 
-    python derivations/generate.py              # JSON, LaTeX, numpy module, derivations
+    python derivations/generate.py              # JSON, LaTeX, numpy module
     python derivations/generate.py --check      # exit 1 if a checked-in copy is stale
     python derivations/generate.py --derivation --k 3/2 -o derivations/k3_2.md
     python derivations/generate.py --tables --k 7/4 --order 6 -o tables/   # any k
@@ -10,11 +10,8 @@ Usage::
     python derivations/generate.py --paper-cells       # derivations/paper_cells.md
 
 The module is a thin user of :mod:`lwa.symbolic`; nothing here derives anything itself.
-Every file is derived afresh (the disk cache of derivations and the shipped derivations
-are switched off: ``LWA_NO_CACHE=1``, ``LWA_NO_SHIPPED=1``), so that ``--check`` tests
-the engine, not a cache. ``lwa/symbolic/generated/derivations.json`` holds the
-derivations themselves (:data:`lwa.symbolic.derive.SHIPPED`), which
-:func:`lwa.symbolic.derive` then reads instead of deriving.
+Every file is derived afresh (the disk cache of derivations is switched off:
+``LWA_NO_CACHE=1``), so that ``--check`` tests the engine, not a cache.
 """
 
 from __future__ import annotations
@@ -36,7 +33,6 @@ FILES = {
     "symbolic/generated/coefficients.json": codegen.render_json,
     "symbolic/generated/coefficients.tex": codegen.render_tex,
     "generated/closed_forms.py": codegen.render_module,
-    "symbolic/generated/derivations.json": codegen.render_derivations,
 }
 
 #: The paper's periodic chains beyond the 1:1 dimer: (materials, cell counts).
@@ -90,7 +86,8 @@ def render_paper_cells() -> str:
         "the contact force, all in units of D (beads). `labelling` lists the cell from "
         "the bead that carries u (bead 1); every cyclic relabelling describes the same "
         "chain, and the theory's answer depends on it. `odd` is the size of the D^1 term "
-        "that the bead-1 closure adds to eq4 (dropped; 0 when bead 1 is a mirror centre). "
+        "that the bead-1 closure adds to eq4 (0 when bead 1 is a mirror centre); where it "
+        "is not 0 the arch of eq6 does not solve that closure's PDE, and it has no arch. "
         "`c [m/s]` is sqrt(N k K D^(k+1)/M), the physical speed per unit V_s. "
         "'-' marks no arch (the failed condition is given by `lwa.symbolic.cell_numeric`).",
         "",
@@ -174,9 +171,8 @@ def main(argv=None) -> int:
     )
     ap.add_argument("-o", "--output", help="output file for --derivation (default stdout)")
     args = ap.parse_args(argv)
-    # derive afresh: write and check what the engine gives, not a cache or a shipped copy
+    # derive afresh: write and check what the engine gives, not a cache
     os.environ["LWA_NO_CACHE"] = "1"
-    os.environ["LWA_NO_SHIPPED"] = "1"
     docs = [
         n
         for n, flag in (
