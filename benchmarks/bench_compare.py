@@ -166,7 +166,7 @@ def _timed_run(which: str, omega: float, velocity: float):
     if which == "old":
         import _old_pulse as mod
     else:
-        from lwa.compare import pulse as mod
+        from lwa.measure import pulse as mod
     real = lwa.chain.simulate
     spent = [0.0, 0.0]
 

@@ -1,4 +1,4 @@
-"""The numpy Levenberg-Marquardt arch fit that :func:`lwa.compare.pulse._levenberg_marquardt`
+"""The numpy Levenberg-Marquardt arch fit that :func:`lwa.measure.pulse._levenberg_marquardt`
 replaced by a compiled one, kept verbatim as the reference of tests/test_compare.py."""
 
 import math

@@ -171,7 +171,7 @@ def test_measurement_agrees_with_the_scalar_reference(omega, k):
 def test_profile_bins_equal_digitize():
     # the arithmetic bin index of the co-moving profile is numpy's digitize on the grid,
     # also on the edges, one ulp either side of them and outside the range
-    from lwa.compare.pulse import _BIN, _XI_RANGE, _bins
+    from lwa.measure.pulse import _BIN, _XI_RANGE, _bins
 
     edges = np.arange(-_XI_RANGE, _XI_RANGE + _BIN / 2, _BIN)
     rng = np.random.default_rng(7)
@@ -193,7 +193,7 @@ def test_cubic_root_is_the_nearest_crossing():
     # the snapshot FWHM takes the crossing nearest to the maximum when a spline piece
     # crosses half maximum more than once: the smallest root on the right, the largest
     # on the left (against numpy.roots on random cubics)
-    from lwa.compare.pulse import _cubic_root
+    from lwa.measure.pulse import _cubic_root
 
     rng = np.random.default_rng(3)
     C = rng.normal(size=(4, 400))
@@ -221,7 +221,7 @@ def test_snapshot_fwhm_takes_the_nearest_crossings():
     crossing it met first, and the mean moved by 0.67 %."""
     from scipy.interpolate import CubicSpline
 
-    from lwa.compare.pulse import _contact_stats_masked, _snapshot_fwhm
+    from lwa.measure.pulse import _contact_stats_masked, _snapshot_fwhm
 
     m = measure_pulse(0.15, 1.5, 1.0, keep_result=True)
     res = m.result
@@ -466,7 +466,7 @@ def test_compiled_arch_fit_equals_the_numpy_one(k, noise):
     power path."""
     import _lm_numpy
 
-    from lwa.compare.pulse import _levenberg_marquardt
+    from lwa.measure.pulse import _levenberg_marquardt
 
     rng = np.random.default_rng(int(10 * k) + int(100 * noise))
     power = 2.0 / (k - 1.0)

@@ -98,7 +98,7 @@ def test_simulation_agrees_with_exact_monomer(k):
     #   k=2.0: 7.2e-5, 1.5e-4, 3e-7;  k=2.5: 5.4e-5, 1.7e-4, 2e-7
     # (the FWHMs carry the linear interpolation of the half-maximum crossings between
     # time steps, ~20 per bead passage; the amplitude constant the parabolic peak)
-    from lwa.compare import measure_pulse
+    from lwa.measure import measure_pulse
 
     m = measure_pulse(1.0, k=k)
     w = monomer_wave(k)
@@ -201,8 +201,8 @@ def test_dimer_exact_wave_at_eps1_converged_and_matches_simulation():
     # eps_1 = 0.3428458 (the Fourier minimum): the least-squares profile is exact
     # (residual 4.8e-10, limited by the 7 digits of eps) and resolved: the quantities
     # agree to 1e-9 on 256, 384 points (measured 1e-10)
-    from lwa.compare import measure_pulse
     from lwa.exact import dimer_wave
+    from lwa.measure import measure_pulse
 
     w = dimer_wave(1.5, 0.3428458)
     w2 = dimer_wave(1.5, 0.3428458, length=40.0, n=384)

@@ -221,7 +221,7 @@ REACHED = {
 
 @pytest.mark.parametrize("key", sorted(REACHED))  # ~1 s each (250-bead chain)
 def test_errors_against_the_chain(key):
-    from lwa.compare import measure_pulse
+    from lwa.measure import measure_pulse
 
     model, k, omega = key
     meas = measure_pulse(omega, k=k, velocity=1.0)

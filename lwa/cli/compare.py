@@ -122,7 +122,7 @@ UNITS = {
     "*_err_*": "relative error (theory - measured) / measured, a fraction (0.1 = +10 %)",
     "decay_per_100, settle_*, split, wake, alternation, double_hump, fit_rms*": "fractions",
     "settled": "fwhm_strain and amplitude_constant change by < 1 % between the two halves "
-    "of the window, wake < 0.5, split < 0.2 (lwa.compare.pulse.measure_pulse); the decay "
+    "of the window, wake < 0.5, split < 0.2 (lwa.measure.pulse.measure_pulse); the decay "
     "of the amplitude is not part of it (see decay_per_100); errors are summarised over "
     "settled omegas only",
     "energy_drift": "max |E(t) - E(0)| / E(0)",
@@ -171,7 +171,7 @@ def _summary(sw) -> str:
 def _estimate(args, omegas, k, velocities) -> None:
     """Refuse a sweep whose estimated bead-steps or memory exceed the limits.
 
-    Each run (:func:`lwa.compare.pulse.measure_pulse`) samples every step of the automatic
+    Each run (:func:`lwa.measure.pulse.measure_pulse`) samples every step of the automatic
     dt until the pulse reaches bead ``beads - 20``, about ``0.6 x default_t_end`` (the
     default duration reaches the wall with a margin of 1.6); the record of displacements
     (``samples x (beads + 1) x 8`` bytes) grows by doubling, so up to twice that is held.
@@ -180,7 +180,7 @@ def _estimate(args, omegas, k, velocities) -> None:
 
     from ..chain import nondimensional_chain
     from ..chain.simulate import auto_timestep, default_t_end
-    from ..compare.pulse import cell_masses
+    from ..measure.pulse import cell_masses
 
     steps = []
     for o in omegas:

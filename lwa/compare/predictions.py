@@ -80,7 +80,7 @@ def labelled_cell(omega: float, k: float, labelling: str, cell=None) -> Cell:
     >>> labelled_cell(0.5, 1.5, "light", "2:1").masses
     (0.5, 1.0, 1.0)
     """
-    from .pulse import cell_masses, check_cell
+    from ..measure.pulse import cell_masses, check_cell
 
     omega = check_positive(omega, "omega", "a finite mass ratio > 0")
     if labelling not in LABELLINGS:

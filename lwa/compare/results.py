@@ -11,8 +11,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import theory
+from ..measure.pulse import jsonable
 from .predictions import LABELLINGS
-from .pulse import jsonable
 
 __all__ = ["Comparison", "Sweep", "SweepPlan", "symmetry_table"]
 

@@ -12,11 +12,17 @@ from concurrent.futures import Executor, ProcessPoolExecutor
 
 import numpy as np
 
+from ..measure.pulse import (
+    DEFAULT_BEADS,
+    DEFAULT_VELOCITIES,
+    check_beads,
+    check_cell,
+    measure_pulse,
+)
 from ..models import parse_models
 from ..progress import progress_bar
 from ..validate import check_count, check_k, check_omega, check_positive, check_velocities
 from .predictions import theory_predictions
-from .pulse import DEFAULT_BEADS, DEFAULT_VELOCITIES, check_beads, check_cell, measure_pulse
 from .results import Comparison, Sweep, SweepPlan
 
 __all__ = ["compare_point", "sweep"]

@@ -53,7 +53,7 @@ Status (measured; see docs/exact.md): the least-squares solve reaches residuals
 digits), but it is slow (5-50 s) and for eps_3 it depends on the grid (it finds the
 localized wave on some grids only). :func:`antiresonances` therefore locates the
 anti-resonances with the direct-simulation measure (``decay_per_100`` of
-:func:`lwa.compare.measure_pulse`, the relative loss of amplitude per 100 beads), which
+:func:`lwa.measure.measure_pulse`, the relative loss of amplitude per 100 beads), which
 is robust; it is also unsigned (~ (eps - eps_n)^2), so the minima are located by a
 parabola through the samples around each one, not by a sign change.
 """
@@ -504,13 +504,13 @@ def dimer_wave(
 # -- anti-resonances by direct simulation ---------------------------------------------------
 @lru_cache(maxsize=1024)
 def decay_rate(k: float, eps: float, beads: int = 250) -> float:
-    """``decay_per_100`` of the simulated dimer pulse (:func:`lwa.compare.measure_pulse`).
+    """``decay_per_100`` of the simulated dimer pulse (:func:`lwa.measure.measure_pulse`).
 
     The relative loss of peak strain per 100 beads of the pulse launched by a kick of a
     heavy bead (mass 1) into the chain (1, eps); ~1e-8 (the measurement floor) at an
     anti-resonance, ~ 12 (eps - eps_1)^2 near eps_1 for k = 3/2.
     """
-    from ..compare import measure_pulse
+    from ..measure.pulse import measure_pulse
 
     return float(measure_pulse(float(eps), k=float(k), beads=int(beads)).decay_per_100)
 

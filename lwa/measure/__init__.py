@@ -1,4 +1,5 @@
-"""Measurements: primitives (peaks, crossings, time of flight) and the chain's sensors."""
+"""Measurements: primitives (peaks, crossings, time of flight), the chain's sensors and
+the settled pulse (:func:`measure_pulse`, :func:`is_settled`)."""
 
 from .primitives import (
     crossings,
@@ -11,6 +12,7 @@ from .primitives import (
     refine_peaks,
     time_of_flight,
 )
+from .pulse import ArchFit, Profile, PulseMeasurement, fit_arch, measure_pulse
 
 __all__ = [
     "crossings",
@@ -22,4 +24,9 @@ __all__ = [
     "refine_peak",
     "refine_peaks",
     "time_of_flight",
+    "ArchFit",
+    "Profile",
+    "PulseMeasurement",
+    "fit_arch",
+    "measure_pulse",
 ]

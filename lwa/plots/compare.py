@@ -29,9 +29,9 @@ from functools import lru_cache
 import numpy as np
 
 from ..cell import Cell
+from ..measure.arch import cos_arch
 from ..models import get_model
 from ..models.base import Model
-from ..models.longwave import cos_arch
 
 __all__ = [
     "CompareFigureData",

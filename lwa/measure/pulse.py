@@ -1,8 +1,76 @@
-"""Measurement of the settled solitary pulse of the simulated 1:1 dimer.
+"""Measurement of the settled solitary pulse of a simulated dimer (or N1:N2) chain.
 
-See :mod:`lwa.compare` for every definition (window, peak, speed, profile, FWHM, shape,
-settling, alternation). The primitives (refined peaks, half-maximum crossings) are those of
-:mod:`lwa.measure.primitives`.
+The chain: the non-dimensional dimer of eq1-eq2 (contact force ``delta**k``, unit
+stiffness, masses ``1`` and ``omega`` alternating, bead 1 of mass 1 kicked, no striker,
+no wall, no gravity), integrated by :func:`lwa.chain.simulate`. The primitives (refined
+peaks, half-maximum crossings) are those of :mod:`lwa.measure.primitives`.
+
+Definitions
+-----------
+Positions are in units of D (bead-centre spacing; bead ``j`` sits at ``x = j``, contact
+``c`` between beads ``c`` and ``c+1`` at ``x = c + 1/2``). Only the contacts of a
+*window* far from the kick are used (default: contacts ``0.2 n .. n - 40`` of an
+``n``-bead chain; the run stops when the pulse peak reaches bead ``n - 20``, so every
+window contact has seen the whole pulse go by). The state is sampled at every time step
+(~20 per bead passage).
+
+* **Peak** of contact ``c``: the maximum of its overlap history ``delta_c(t)``, refined by
+  the parabola through the three samples around it (time ``t_c``, value ``B_c``). The
+  peak strain ``B`` is the mean of ``B_c`` over the window (overlap/D; the theory's
+  ``v = u_x``); the peak force is the mean of ``B_c**k``.
+* **Speed** ``c``: least-squares line through ``(x_c, t_c)``, ``c = 1/slope`` (D per time
+  unit), i.e. a time of flight over the ~160 contacts of the window; ``V_s`` is ``c`` in
+  the rescaled time tau of eq4, ``V_s = c / sqrt(2k/(1 + omega))``
+  (:func:`lwa.theory.rescaled_speed`). The peak trajectory ``X(t)`` is the quadratic
+  through ``(t_c, x_c)`` (a decaying pulse slows down).
+* **Profile**: every sample ``(xi, delta_c(t))`` of every window contact, with
+  ``xi = x_c - X(t)`` (co-moving coordinate, ``xi > 0`` ahead of the peak), divided by
+  the slowly decaying amplitude ``A(X(t))`` (log-linear fit of ``B_c``) and multiplied
+  by ``B``; binned on a 0.05 D grid (:class:`Profile`: mean, spread, count). The samples
+  cover every phase of the pulse relative to the lattice (~10^5 samples), so the
+  lattice-sampling bias of a single snapshot of a 2-3 bead pulse averages out.
+* **FWHM** (strain and force, units of D): each window contact's temporal FWHM
+  (half-maximum crossings nearest to its peak, linear between time steps) times the local
+  speed ``dX/dt``; the median over each kind of contact (odd/even), then the mean of the
+  two kinds (the median ignores the few contacts whose history has a wake above half the
+  peak). This is the paper's time-history method and has no lattice-sampling bias.
+  Cross-checks: ``fwhm_strain_profile``, the FWHM of the co-moving mean profile (which
+  averages over lattice phases; for small omega the two contacts around a light bead
+  carry the same overlap 1 D apart, and the phase average smears that pair, widening it
+  by up to ~7 %), and ``fwhm_strain_snapshot``, the mean spline FWHM of ~80
+  instantaneous profiles (the lattice-biased estimate).
+* **Shape**: least-squares fit of ``B cos^(2/(k-1))(beta (xi - xi0))`` (zero outside one
+  arch; free ``B, beta, xi0``) to the raw samples of the core of the pulse (from the
+  maximum of the mean profile outwards while it stays above 1 % of it and has not passed
+  a minimum below 1/4 of it, so the radiation behind a dimer pulse is left out);
+  ``fit.rms`` is the rms residual of the samples over ``B`` (including the scatter of the
+  discrete pulse about its mean profile), ``fit.rms_mean`` that of the mean profile (the
+  shape error alone).
+* **Settling**: the window is cut in two halves and every quantity re-measured in each;
+  ``settle`` holds the relative changes (second half minus first, over the mean).
+  ``settled`` requires an absolute change below 1 % for the strain FWHM and for
+  ``B / V_s^(2/(k-1))``, a wake (largest mean-profile value outside the main hump)
+  below half the peak, and a ``split`` (relative difference of the FWHMs of the two
+  kinds of contact) below 20 % (above it one kind sees a second hump above half maximum:
+  the pulse is not a single arch). The peak itself is not required to be stable: a dimer pulse
+  sheds radiation and decays (``decay_per_100`` is the relative loss of ``B`` per 100
+  beads: < 0.1 % near the special ratios of exact solitary waves, tens of % for
+  intermediate ratios), while its scale-free shape stays put (the chain is scale
+  invariant).
+* **Alternation**: contacts of the two kinds (heavy bead above or below the light one)
+  peak differently; ``alternation = B_odd / B_even - 1`` (odd ``c``: bead ``c`` has mass 1).
+
+``event_refinement=1`` (no contact-event sub-stepping) is the default: it is ~15x faster
+for chains with rattling light beads, and its relative energy drift (~1e-7) changes the
+measured widths and amplitude constant by < 1e-5 relative (checked in the tests), far
+below the effects measured here.
+
+Examples
+--------
+>>> from lwa.measure import measure_pulse
+>>> m = measure_pulse(1.0, k=1.5, beads=160)
+>>> round(m.fwhm_strain, 2), round(m.amplitude_constant, 2)     # monomer
+(1.73, 3.35)
 """
 
 from __future__ import annotations
@@ -14,11 +82,11 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .. import theory
-from ..measure.primitives import cubic_max as _cubic_max
-from ..measure.primitives import cubic_root as _cubic_root
-from ..measure.primitives import fwhm, level_walk, refine_peaks
-from ..models.longwave import cos_arch
 from ..validate import check_count, check_k, check_positive
+from .arch import cos_arch
+from .primitives import cubic_max as _cubic_max
+from .primitives import cubic_root as _cubic_root
+from .primitives import fwhm, level_walk, refine_peaks
 
 __all__ = [
     "DEFAULT_BEADS",
@@ -29,6 +97,9 @@ __all__ = [
     "fit_arch",
     "measure_pulse",
     "jsonable",
+    "check_beads",
+    "check_cell",
+    "cell_masses",
 ]
 
 #: Default chain length (window contacts 50..210).
@@ -271,7 +342,7 @@ def _levenberg_marquardt(xi, y, power, p, xtol=1e-12, ftol=1e-12, max_iter=300):
     the cost are both below ``ftol`` (MINPACK's tests). The same minimum as MINPACK's
     ``lmder`` with these tolerances (agreement ~1e-8 relative, the conditioning of the
     fit), without its per-call overhead on 2e4 samples. Compiled
-    (:func:`lwa.compare._kernels.levenberg_marquardt_arch`: one pass over the samples per
+    (:func:`lwa.measure._kernels.levenberg_marquardt_arch`: one pass over the samples per
     Jacobian and per trial step; the numpy version it replaced, kept in
     ``tests/_lm_numpy.py``, gives the same parameters to 3e-9 relative on 2e4 noisy
     samples, the order of the sums; 1.7-3.8x faster at k = 3/2, 2, 5/2).
@@ -303,7 +374,7 @@ def _double_hump(y, i, peak, depth=0.1):
 
 def _bins(xi):
     """Bin centres of the profile grid and the bin of each sample (that of ``digitize``;
-    :func:`lwa.compare._kernels.profile_bins`)."""
+    :func:`lwa.measure._kernels.profile_bins`)."""
     from ._kernels import profile_bins
 
     edges = np.arange(-_XI_RANGE, _XI_RANGE + _BIN / 2, _BIN)
@@ -626,6 +697,98 @@ def _profile(t, d, stats):
     )
 
 
+def _check_window(window, beads):
+    """First and last measured contact; default ``(max(40, round(0.2 beads)), beads - 40)``."""
+    if window is None:
+        window = (max(40, int(round(0.2 * beads))), beads - 40)
+    lo, hi = (int(w) for w in window)
+    if not (40 <= lo and hi <= beads - 25 and hi - lo >= 60):
+        raise ValueError(
+            f"window={window!r} is not allowed; need 40 <= first, last <= "
+            f"beads - 25 = {beads - 25} and last - first >= 60"
+        )
+    return lo, hi
+
+
+def _run_chain(ch, velocity, beads, *, method, steps_per_period, event_refinement, where=""):
+    """Integrate the kicked chain, sampled every step, until the pulse peak reaches bead
+    ``beads - 20`` (the duration doubled up to three times if it has not)."""
+    from ..chain import simulate
+    from ..chain.simulate import auto_timestep, default_t_end
+
+    dt = auto_timestep(
+        ch, float(velocity), method=method, steps_per_period=steps_per_period, kick="bead1"
+    )
+    # an explicit duration: with stop_at_bead alone simulate() preallocates 50 x the
+    # default duration, which does not fit in memory for long chains sampled every step
+    t_end = 3.0 * default_t_end(ch, float(velocity), "bead1")
+    for _ in range(4):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", RuntimeWarning)
+            res = simulate(
+                ch,
+                float(velocity),
+                kick="bead1",
+                dt=dt,
+                method=method,
+                t_end=t_end,
+                sample_interval=dt,
+                stop_at_bead=beads - 20,
+                record_velocities=False,
+                event_refinement=int(event_refinement),
+                progress=False,
+            )
+        if res.stopped_early:
+            return res
+        t_end *= 2.0
+    raise RuntimeError(  # pragma: no cover - the pulse always arrives
+        f"the pulse did not reach bead {beads - 20} ({where})"
+    )
+
+
+def _settle(t, d, x, k, omega, sel, contacts, cell, per, lo, hi):
+    """Relative change, second half of the window minus first, over their mean, of the
+    strain and force FWHMs, the peak strain, the speed and the amplitude constant."""
+    mid = (lo + hi) // 2
+    first, second = (
+        _window_stats(t, d, x, k, omega, sel & part, contacts, cell, per, profile=False)
+        for part in (contacts < mid, contacts >= mid)
+    )
+    settle = {}
+    for q in ("fwhm_strain", "fwhm_force", "peak_strain", "speed", "amplitude_constant"):
+        a, b = first[q], second[q]
+        settle[q] = float((b - a) / (0.5 * (a + b)))
+    return settle
+
+
+def _alternation(B_c, kind) -> float:
+    """``B_odd / B_even - 1`` for two kinds of contact, else the largest over the smallest
+    mean peak strain of a kind minus 1."""
+    B_kind = np.array([np.mean(B_c[kind == j]) for j in range(kind.max() + 1)])
+    if B_kind.size == 2:
+        return float(B_kind[0] / B_kind[1] - 1.0)
+    return float(B_kind.max() / B_kind.min() - 1.0)
+
+
+def _shape(full, k):
+    """The binned co-moving :class:`Profile` and the :class:`ArchFit` on its core."""
+    xi_s, y_s = full["xi"], full["y"]
+    centres, mean, spread, cnt = full["centres"], full["mean"], full["spread"], full["cnt"]
+    prof = Profile(centres, mean, spread, cnt.astype(int))
+    a, b, ip = full["core"]
+    lo_e, hi_e = centres[a] - _BIN / 2, centres[b] + _BIN / 2
+    core = (xi_s >= lo_e) & (xi_s <= hi_e)
+    fw = full["fwhm_strain"]
+    g_beta = 2.0 * math.acos(2.0 ** (-(k - 1.0) / 2.0)) / fw if fw > 0 else math.nan
+    guess = (full["peak_strain"], g_beta, float(centres[ip])) if math.isfinite(g_beta) else None
+    fit = fit_arch(xi_s[core], y_s[core], k, guess=guess)
+    inb = (centres >= fit.xi_range[0]) & (centres <= fit.xi_range[1]) & (cnt > 0)
+    if np.any(inb):
+        res_m = cos_arch(centres[inb], fit.B, fit.beta, 2.0 / (k - 1.0), fit.xi0) - mean[inb]
+        fit.rms_mean = float(np.sqrt(np.mean(res_m**2)) / fit.B)
+    return prof, fit
+
+
 def measure_pulse(
     omega: float,
     k: float = 1.5,
@@ -682,51 +845,24 @@ def measure_pulse(
     >>> m.settled, round(m.fit.rms_mean, 2)
     (True, 0.11)
     """
-    from ..chain import nondimensional_chain, simulate
+    from ..chain import nondimensional_chain
 
     k = check_k(k)
     omega = check_positive(omega, "omega", "a finite mass ratio > 0")
     beads = check_beads(beads)
     velocity = check_positive(velocity, "velocity", "a finite kick velocity > 0")
-    if window is None:
-        window = (max(40, int(round(0.2 * beads))), beads - 40)
-    lo, hi = (int(w) for w in window)
-    if not (40 <= lo and hi <= beads - 25 and hi - lo >= 60):
-        raise ValueError(
-            f"window={window!r} is not allowed; need 40 <= first, last <= "
-            f"beads - 25 = {beads - 25} and last - first >= 60"
-        )
+    lo, hi = _check_window(window, beads)
     cell = check_cell(cell)
     ch = nondimensional_chain(cell_masses(omega, cell), beads, k=k)
-    from ..chain.simulate import auto_timestep, default_t_end
-
-    dt = auto_timestep(
-        ch, float(velocity), method=method, steps_per_period=steps_per_period, kick="bead1"
+    res = _run_chain(
+        ch,
+        velocity,
+        beads,
+        method=method,
+        steps_per_period=steps_per_period,
+        event_refinement=event_refinement,
+        where=f"omega={omega}, k={k}",
     )
-    # an explicit duration: with stop_at_bead alone simulate() preallocates 50 x the
-    # default duration, which does not fit in memory for long chains sampled every step
-    t_end = 3.0 * default_t_end(ch, float(velocity), "bead1")
-    for _ in range(4):
-        with warnings.catch_warnings():
-            warnings.simplefilter("ignore", RuntimeWarning)
-            res = simulate(
-                ch,
-                float(velocity),
-                kick="bead1",
-                dt=dt,
-                method=method,
-                t_end=t_end,
-                sample_interval=dt,
-                stop_at_bead=beads - 20,
-                record_velocities=False,
-                event_refinement=int(event_refinement),
-                progress=False,
-            )
-        if res.stopped_early:
-            break
-        t_end *= 2.0
-    else:  # pragma: no cover - the pulse always arrives
-        raise RuntimeError(f"the pulse did not reach bead {beads - 20} (omega={omega}, k={k})")
     t = res.t
     # overlaps of contacts c0..c1 only (the window and a margin for the snapshots)
     c0, c1 = lo - 15, min(hi + 15, beads - 1)
@@ -738,16 +874,7 @@ def measure_pulse(
     sel = (contacts >= lo) & (contacts <= hi)
     per = _contact_stats_masked(t, d, sel, k, imax)
     full = _window_stats(t, d, x, k, omega, sel, contacts, cell, per)
-    mid = (lo + hi) // 2
-    halves = [
-        _window_stats(t, d, x, k, omega, sel & part, contacts, cell, per, profile=False)
-        for part in (contacts < mid, contacts >= mid)
-    ]
-    first, second = halves
-    settle = {}
-    for q in ("fwhm_strain", "fwhm_force", "peak_strain", "speed", "amplitude_constant"):
-        a, b = first[q], second[q]
-        settle[q] = float((b - a) / (0.5 * (a + b)))
+    settle = _settle(t, d, x, k, omega, sel, contacts, cell, per, lo, hi)
     kinds = np.asarray(full["fwhm_strain_kinds"])
     split = float(np.ptp(kinds) / np.mean(kinds))
     settled = bool(
@@ -757,30 +884,9 @@ def measure_pulse(
         and split < 0.2
     )
     B_c, xs = full["B_c"], full["x"]
-    kind = _kind(contacts[sel], len(cell_masses(omega, cell)))
-    B_kind = np.array([np.mean(B_c[kind == j]) for j in range(kind.max() + 1)])
-    if B_kind.size == 2:
-        alternation = float(B_kind[0] / B_kind[1] - 1.0)
-    else:
-        alternation = float(B_kind.max() / B_kind.min() - 1.0)
+    alternation = _alternation(B_c, _kind(contacts[sel], len(cell_masses(omega, cell))))
     decay = float(-np.polyfit(xs, np.log(B_c), 1)[0] * 100.0)
-
-    # co-moving profile and the arch fit on its core
-    xi_s, y_s = full["xi"], full["y"]
-    centres, mean, spread, cnt = full["centres"], full["mean"], full["spread"], full["cnt"]
-    prof = Profile(centres, mean, spread, cnt.astype(int))
-    a, b, ip = full["core"]
-    lo_e, hi_e = centres[a] - _BIN / 2, centres[b] + _BIN / 2
-    core = (xi_s >= lo_e) & (xi_s <= hi_e)
-    fw = full["fwhm_strain"]
-    g_beta = 2.0 * math.acos(2.0 ** (-(k - 1.0) / 2.0)) / fw if fw > 0 else math.nan
-    guess = (full["peak_strain"], g_beta, float(centres[ip])) if math.isfinite(g_beta) else None
-    fit = fit_arch(xi_s[core], y_s[core], k, guess=guess)
-    inb = (centres >= fit.xi_range[0]) & (centres <= fit.xi_range[1]) & (cnt > 0)
-    if np.any(inb):
-        res_m = cos_arch(centres[inb], fit.B, fit.beta, 2.0 / (k - 1.0), fit.xi0) - mean[inb]
-        fit.rms_mean = float(np.sqrt(np.mean(res_m**2)) / fit.B)
-    snap = _snapshot_fwhm(t, d, x, full["tpk"])
+    prof, fit = _shape(full, k)
     meas = PulseMeasurement(
         omega=omega,
         k=k,
@@ -796,7 +902,7 @@ def measure_pulse(
         fwhm_strain_kinds=full["fwhm_strain_kinds"],
         fwhm_strain_profile=full["fwhm_strain_profile"],
         fwhm_force_profile=full["fwhm_force_profile"],
-        fwhm_strain_snapshot=snap,
+        fwhm_strain_snapshot=_snapshot_fwhm(t, d, x, full["tpk"]),
         amplitude_constant=full["amplitude_constant"],
         wake=full["wake"],
         split=split,
@@ -804,7 +910,7 @@ def measure_pulse(
         alternation=alternation,
         decay_per_100=decay,
         settle=settle,
-        settled=bool(settled),
+        settled=settled,
         fit=fit,
         profile=prof,
         energy_drift=float(res.energy_drift),

@@ -1,4 +1,4 @@
-"""Compiled helper of the settled-pulse measurement (:mod:`lwa.compare.pulse`).
+"""Compiled helper of the settled-pulse measurement (:mod:`lwa.measure.pulse`).
 
 One pass over the recorded displacements gives the overlaps of the measured contacts and
 the sample of each contact's largest overlap (numpy needs a copy for the slice
@@ -196,7 +196,7 @@ def _solve3(M, b):  # pragma: no cover - compiled
 def levenberg_marquardt_arch(xi, y, power, p0, xtol, ftol, max_iter):  # pragma: no cover
     """Least squares of ``B c**power - y``, ``c = cos(beta (xi - xi0))`` on the arch, over
     ``p = (B, beta, xi0)``: Levenberg-Marquardt with the analytic Jacobian and Marquardt's
-    scaling, MINPACK's stopping tests (see :func:`lwa.compare.pulse._levenberg_marquardt`).
+    scaling, MINPACK's stopping tests (see :func:`lwa.measure.pulse._levenberg_marquardt`).
     One pass over the samples per Jacobian and one per trial step, no temporaries.
 
     Returns the parameters and the residuals.
