@@ -167,8 +167,9 @@ def write_outputs(sw: Sweep, outdir, figures: bool = True, parallel: bool = True
     With ``parallel`` (Linux, and no other thread running in this process: a forked
     process shares the sweep without copying it) a child process draws the last figures
     of :data:`lwa.plots.compare.FIGURES` while this one writes the tables and draws the
-    first ones; the files are those of a serial run. A child that fails is followed by
-    drawing its figures here (so that an error is raised in this process).
+    first ones (both through :meth:`Sweep.plot_files`); the files are those of a serial
+    run. A child that fails is followed by drawing its figures here (so that an error is
+    raised in this process).
 
     Returns ``{name: path}``.
     """
@@ -178,27 +179,22 @@ def write_outputs(sw: Sweep, outdir, figures: bool = True, parallel: bool = True
         "md": os.path.join(outdir, "table.md"),
         "json": os.path.join(outdir, "sweep.json"),
     }
-    child, rest = None, ()
-    if figures:
-        from ..plots import compare as pc
+    child, mine = None, (0, 1)
+    if figures and parallel and _can_fork() and len(sw.plot_files(outdir, draw=False)) > 1:
+        import multiprocessing
 
-        names = pc.FIGURES
-        if parallel and _can_fork() and len(names) > 1:
-            import multiprocessing
-
-            half = len(names) // 2
-            names, rest = names[:half], names[half:]
-            ctx = multiprocessing.get_context("fork")
-            child = ctx.Process(target=pc.save_all, args=(sw, outdir), kwargs={"names": rest})
-            child.start()
+        mine = (0, 2)
+        ctx = multiprocessing.get_context("fork")
+        child = ctx.Process(target=sw.plot_files, args=(outdir,), kwargs={"part": (1, 2)})
+        child.start()
     write_csv(sw, paths["csv"])
     write_markdown(sw, paths["md"])
     write_json(sw, paths["json"], profiles=True)
     if figures:
-        paths.update(pc.save_all(sw, outdir, names=names))
+        paths.update(sw.plot_files(outdir, part=mine))
         if child is not None:
             child.join()
             if child.exitcode != 0:
-                pc.save_all(sw, outdir, names=rest)
-            paths.update({n: pc.figure_path(outdir, n) for n in rest})
+                sw.plot_files(outdir, part=(1, 2))
+            paths.update(sw.plot_files(outdir, part=(1, 2), draw=False))
     return paths
