@@ -45,7 +45,12 @@ def _cmp(sw, omega):
 
 def test_small_sweep_settles_and_exponent(small_sweep):
     for c in small_sweep.comparisons:
-        assert c.settled, c.omega
+        # 0.27 lies between the first two anti-resonances: the pulse keeps its shape but
+        # radiates 7.3 % of its amplitude per 100 beads (measured), more than a settled
+        # pulse may lose
+        assert c.settled == (c.omega != 0.27), c.omega
+        assert c.unsettled == (() if c.settled else ("decay",)), c.omega
+        assert (c.measured()["decay_per_100"] <= 0.05) == c.settled
         # the discrete chain is exactly scale invariant: B ~ V_s^(2/(k-1)) = V_s^4
         assert abs(c.exponent - 4.0) < 1e-6  # measured 4.0000000 (|dev| < 1e-8)
         assert all(r.energy_drift < 1e-5 for r in c.runs)  # measured <= 3.4e-7
@@ -142,16 +147,28 @@ def _numbers(d, pre=""):
 def test_measurement_agrees_with_the_scalar_reference(omega, k):
     """The vectorised measurement against the per-contact / per-snapshot loops it replaced
     (tests/_old_pulse.py, kept verbatim), on the same deterministic run: every field of
-    the measurement and of its profile."""
+    the measurement and of its profile. The reference predates the stated definitions of
+    the decay (a fraction of B per 100 beads, per kind of contact; the reference's is the
+    log rate of all contacts together) and of settled (which now bounds the decay): those
+    are checked against their definitions from the reference's numbers."""
     import _old_pulse
 
-    new = _numbers(measure_pulse(omega, k, 1.0, beads=BEADS).to_dict(profile=True))
-    old = _numbers(_old_pulse.measure_pulse(omega, k, 1.0, beads=BEADS).to_dict(profile=True))
-    assert set(new) == set(old)
+    from lwa.measure.pulse import SETTLED_DECAY
+
+    m = measure_pulse(omega, k, 1.0, beads=BEADS)
+    new = _numbers(m.to_dict(profile=True))
+    ref = _old_pulse.measure_pulse(omega, k, 1.0, beads=BEADS)
+    old = _numbers(ref.to_dict(profile=True))
+    assert set(new) == set(old) | {f"unsettled[{i}]" for i in range(len(m.unsettled))}
+    # one rate for both kinds where the pulse is steady (to the ~1e-7 floor of the fit)
+    assert m.decay_per_100 >= -np.expm1(-ref.decay_per_100) * (1 - 3e-4) - 1e-6
+    if ref.settled and abs(m.decay_per_100) < 0.3:
+        assert m.decay_per_100 == pytest.approx(-np.expm1(-ref.decay_per_100), rel=1e-3, abs=1e-6)
+    assert m.settled == (ref.settled and m.decay_per_100 <= SETTLED_DECAY)
     compared = 0
     for key, a in old.items():
         b = new[key]
-        if key == "wall_time":
+        if key in ("wall_time", "decay_per_100", "settled"):
             continue
         if a is None or isinstance(a, (bool, str)) or b is None:
             assert a == b, key
@@ -283,7 +300,8 @@ def test_plot_data_matches_sweep(small_sweep):
         fig.curves[("light", "sum")], theory.fwhm_strain(np.maximum(g, 1 / g), 1.5, 1.0, "sum")
     )
     assert np.all(np.isnan(fig.curves[("heavy", "m2")][g < 0.65]))  # no arch below 0.6547
-    assert len(fig.curves) == 2 * len(sw.models) and fig.settled.all()
+    assert len(fig.curves) == 2 * len(sw.models)
+    assert fig.settled.tolist() == [c.settled for c in sw.comparisons] == [True, False, True]
     if "exact" in sw.models:  # finite only at the monomer (dimer waves exist at isolated ratios)
         ex = fig.curves[("heavy", "exact")]
         assert np.all(np.isnan(ex[g != 1.0])) and ex[g == 1.0] == pytest.approx(1.7257127, abs=1e-7)

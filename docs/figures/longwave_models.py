@@ -7,9 +7,12 @@ Usage::
 Runs :func:`lwa.compare.sweep` for k = 3/2, 2, 5/2 on omega = 0.05, 0.10, ..., 1 and 0.27
 (about 1 min on 2 cores; ``--cache`` reuses or writes the measured numbers), evaluates
 every registered model on the same cells (the m1 closure with the heavy bead as m1, as in
-the paper) and writes ``longwave_models_fwhm.png`` and the Markdown table to stdout.
-Errors are (model - measured)/measured; "worst" is over the settled omega <= 1; the
-monomer columns are against the exact travelling wave (:func:`lwa.exact.monomer_wave`).
+the paper) and writes ``longwave_models_fwhm.png`` and, to stdout, the Markdown tables:
+the models' errors, the measured decay and settling of every omega, and the settled
+widths that bound a model whose width does not increase with omega. Errors are
+(model - measured)/measured; "worst" is over the settled omega <= 1 (settled: the
+definition of :func:`lwa.measure.settled_failures`); the monomer columns are against the
+exact travelling wave (:func:`lwa.exact.monomer_wave`).
 """
 
 from __future__ import annotations
@@ -30,7 +33,8 @@ OMEGAS = tuple(sorted({*np.round(np.linspace(0.05, 1.0, 20), 4).tolist(), 0.27})
 
 
 def measured(cache: Path | None) -> dict:
-    """``{k: [row, ...]}`` with omega, fwhm_strain, fwhm_force, amplitude_constant, settled."""
+    """``{k: [row, ...]}`` with omega, fwhm_strain, fwhm_force, amplitude_constant, settled,
+    unsettled (the failed criteria) and decay_per_100."""
     if cache is not None and cache.exists():
         data = json.loads(cache.read_text())
         return {float(k): rows for k, rows in data.items()}
@@ -38,7 +42,7 @@ def measured(cache: Path | None) -> dict:
 
     out = {}
     for k in KS:
-        sw = sweep(OMEGAS, k, closures="m1", progress=False)
+        sw = sweep(OMEGAS, k, models="m1", progress=False)
         out[k] = [
             dict(
                 omega=c.omega,
@@ -46,6 +50,8 @@ def measured(cache: Path | None) -> dict:
                 fwhm_force=c.fwhm_force,
                 amplitude_constant=c.amplitude_constant,
                 settled=c.settled,
+                unsettled=list(c.unsettled),
+                decay_per_100=c.measured()["decay_per_100"],
             )
             for c in sw.comparisons
         ]
@@ -100,6 +106,56 @@ def table(data: dict) -> str:
     return "\n".join(lines)
 
 
+def settling_table(data: dict) -> str:
+    """Decay per 100 beads and settled (and which criteria fail) at every omega and k;
+    "without the decay bound": the verdict of the other criteria alone."""
+    lines = [
+        "| omega | " + " | ".join(f"k = {k:g}: decay / 100 beads, settled" for k in KS) + " |",
+        "|---|" + "---|" * len(KS),
+    ]
+    for i, om in enumerate(data[KS[0]]):
+        cells = [f"{om['omega']:g}"]
+        for k in KS:
+            r = data[k][i]
+            others = [f for f in r["unsettled"] if f != "decay"]
+            verdict = "yes" if r["settled"] else "no (" + ", ".join(r["unsettled"]) + ")"
+            if not r["settled"] and not others:
+                verdict += "; yes without the decay bound"
+            cells.append(f"{100 * r['decay_per_100']:.2f} % {verdict}")
+        lines.append("| " + " | ".join(cells) + " |")
+    return "\n".join(lines)
+
+
+def monotone_bound(data: dict, lo: float = 0.0, hi: float = 0.45, tol: float = 0.05) -> str:
+    """For each k, the pair of settled omegas ``a < b`` in ``[lo, hi]`` that most constrains a
+    model whose width does not increase with omega: such a model is within ``tol`` of both
+    only if ``(1 + tol) w_a >= (1 - tol) w_b``."""
+    lines = []
+    for k in KS:
+        rows = [r for r in data[k] if r["settled"] and lo <= r["omega"] <= hi]
+        best = None
+        for a in rows:
+            for b in rows:
+                if a["omega"] < b["omega"]:
+                    gap = (1 - tol) * b["fwhm_strain"] - (1 + tol) * a["fwhm_strain"]
+                    if best is None or gap > best[0]:
+                        best = (gap, a, b)
+        widths = ", ".join(f"{r['fwhm_strain']:.3f} ({r['omega']:g})" for r in rows)
+        if best is None:
+            lines.append(f"* k = {k:g}: fewer than two settled omegas in [{lo:g}, {hi:g}]")
+            continue
+        gap, a, b = best
+        verdict = "excluded" if gap > 0 else "not excluded"
+        lines.append(
+            f"* k = {k:g}: settled widths {widths} D; strongest pair "
+            f"{a['omega']:g} -> {b['omega']:g}: (1 + {tol:g}) x {a['fwhm_strain']:.3f} = "
+            f"{(1 + tol) * a['fwhm_strain']:.3f} against (1 - {tol:g}) x "
+            f"{b['fwhm_strain']:.3f} = {(1 - tol) * b['fwhm_strain']:.3f}: a model whose "
+            f"width does not increase is {verdict}"
+        )
+    return "\n".join(lines)
+
+
 def figure(data: dict, path: Path):
     import matplotlib
 
@@ -144,6 +200,10 @@ def main(argv=None):
     args = ap.parse_args(argv)
     data = measured(args.cache)
     print(table(data))
+    print()
+    print(settling_table(data))
+    print()
+    print(monotone_bound(data))
     figure(data, args.output / "longwave_models_fwhm.png")
 
 

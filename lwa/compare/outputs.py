@@ -26,7 +26,8 @@ def write_csv(sw: Sweep, path=None) -> str:
     ``fwhm_strain_snapshot``, ``fwhm_force``, ``amplitude_constant``, ``exponent``,
     ``exponent_theory``, ``beta_fit``, ``fit_rms``, ``fit_rms_mean``, ``wake``, ``split``,
     ``double_hump``, ``alternation``, ``decay_per_100``, ``settle_fwhm``, ``settle_peak``,
-    ``settle_constant``, ``settled``, ``energy_drift``, ``wall_time`` (see
+    ``settle_constant``, ``settled``, ``unsettled`` (the failed settling criteria, joined
+    by ``+``), ``energy_drift``, ``wall_time`` (see
     :class:`~lwa.compare.PulseMeasurement`); then for each labelling (heavy, light) and
     model the model's
     ``omega, exists, beta, width, fwhm_strain, fwhm_force, amplitude_constant``, the
@@ -84,7 +85,7 @@ def markdown_table(sw: Sweep) -> str:
         lines.append("| " + " | ".join(head) + " |")
         lines.append("|" + "---|" * len(head))
         for cmp in sw.comparisons:
-            flag = "" if cmp.settled else " (not settled)"
+            flag = "" if cmp.settled else f" (not settled: {', '.join(cmp.unsettled)})"
             if max(r.double_hump for r in cmp.runs) > 0.5:
                 flag += " (2 humps)"
             cells = [f"{cmp.omega:.4g}", f"{getattr(cmp, mq):.4g}{flag}"]

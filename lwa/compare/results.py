@@ -80,6 +80,11 @@ class Comparison:
         return all(r.settled for r in self.runs)
 
     @property
+    def unsettled(self) -> tuple[str, ...]:
+        """The settling criteria failed by any run (:func:`lwa.measure.settled_failures`)."""
+        return tuple(dict.fromkeys(f for r in self.runs for f in r.unsettled))
+
+    @property
     def exponent(self) -> float:
         """Fitted exponent p of ``B = C V_s^p`` over the runs (NaN with one velocity)."""
         if len(self.runs) < 2:
@@ -124,6 +129,7 @@ class Comparison:
             "fwhm_force": self.fwhm_force,
             "amplitude_constant": self.amplitude_constant,
             "settled": self.settled,
+            "unsettled": list(self.unsettled),
             "decay_per_100": float(np.mean([r.decay_per_100 for r in self.runs])),
         }
 
@@ -170,6 +176,7 @@ class Comparison:
                 np.max([abs(r.settle["amplitude_constant"]) for r in self.runs])
             ),
             "settled": self.settled,
+            "unsettled": "+".join(self.unsettled),
             "energy_drift": float(np.max([r.energy_drift for r in self.runs])),
             "wall_time": float(np.sum([r.wall_time for r in self.runs])),
         }

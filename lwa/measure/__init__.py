@@ -1,5 +1,5 @@
 """Measurements: primitives (peaks, crossings, time of flight), the chain's sensors and
-the settled pulse (:func:`measure_pulse`, :func:`is_settled`)."""
+the settled pulse (:func:`measure_pulse`; the definition of settled: :func:`settled_failures`)."""
 
 from .primitives import (
     crossings,
@@ -12,7 +12,16 @@ from .primitives import (
     refine_peaks,
     time_of_flight,
 )
-from .pulse import ArchFit, Profile, PulseMeasurement, fit_arch, measure_pulse
+from .pulse import (
+    SETTLED_DECAY,
+    ArchFit,
+    Profile,
+    PulseMeasurement,
+    decay_fraction,
+    fit_arch,
+    measure_pulse,
+    settled_failures,
+)
 
 __all__ = [
     "crossings",
@@ -29,4 +38,7 @@ __all__ = [
     "PulseMeasurement",
     "fit_arch",
     "measure_pulse",
+    "SETTLED_DECAY",
+    "decay_fraction",
+    "settled_failures",
 ]

@@ -46,17 +46,27 @@ window contact has seen the whole pulse go by). The state is sampled at every ti
   ``fit.rms`` is the rms residual of the samples over ``B`` (including the scatter of the
   discrete pulse about its mean profile), ``fit.rms_mean`` that of the mean profile (the
   shape error alone).
+* **Decay** (``decay_per_100``): the fraction of the pulse's amplitude (the peak strain
+  ``B_c``) lost per 100 beads, ``1 - exp(100 s)`` with ``s`` the least-squares slope of
+  ``ln B_c`` against the contact position ``x_c`` over the window, fitted separately for
+  each kind of contact (the sublattices of a dimer), ``s`` the mean of the kinds' slopes
+  (:func:`decay_fraction`). Below ~1e-6 at the anti-resonances and at the monomer; tens
+  of % between them. The peak force ``B_c**k`` loses ``1 - (1 - decay_per_100)**k``.
 * **Settling**: the window is cut in two halves and every quantity re-measured in each;
-  ``settle`` holds the relative changes (second half minus first, over the mean).
-  ``settled`` requires an absolute change below 1 % for the strain FWHM and for
-  ``B / V_s^(2/(k-1))``, a wake (largest mean-profile value outside the main hump)
-  below half the peak, and a ``split`` (relative difference of the FWHMs of the two
-  kinds of contact) below 20 % (above it one kind sees a second hump above half maximum:
-  the pulse is not a single arch). The peak itself is not required to be stable: a dimer pulse
-  sheds radiation and decays (``decay_per_100`` is the relative loss of ``B`` per 100
-  beads: < 0.1 % near the special ratios of exact solitary waves, tens of % for
-  intermediate ratios), while its scale-free shape stays put (the chain is scale
-  invariant).
+  ``settle`` holds the relative changes (second half minus first, over the mean). A pulse
+  is **settled** (:func:`settled_failures`, the one definition of the package) only if
+
+  - it loses at most :data:`SETTLED_DECAY` (5 %) of its amplitude per 100 beads;
+  - its width has converged over the window: the strain FWHM, and ``B / V_s^(2/(k-1))``,
+    change by less than :data:`SETTLED_CHANGE` (1 %) between the halves;
+  - it is one hump: the wake (largest mean-profile value outside the main hump) is below
+    :data:`SETTLED_WAKE` (half the peak), and the ``split`` (relative difference of the
+    FWHMs of the kinds of contact) below :data:`SETTLED_SPLIT` (20 %; above it one kind
+    sees a second hump above half maximum).
+
+  ``unsettled`` names the criteria a pulse fails. The amplitude constant of a radiating
+  pulse depends on how far it has run, so such a pulse is not the steady wave a model
+  describes, however steady its shape (docs/compare.md).
 * **Alternation**: contacts of the two kinds (heavy bead above or below the light one)
   peak differently; ``alternation = B_odd / B_even - 1`` (odd ``c``: bead ``c`` has mass 1).
 
@@ -97,6 +107,12 @@ __all__ = [
     "fit_arch",
     "measure_pulse",
     "jsonable",
+    "SETTLED_DECAY",
+    "SETTLED_CHANGE",
+    "SETTLED_WAKE",
+    "SETTLED_SPLIT",
+    "decay_fraction",
+    "settled_failures",
     "check_beads",
     "check_cell",
     "cell_masses",
@@ -208,17 +224,20 @@ class PulseMeasurement:
     alternation : float
         ``B_odd / B_even - 1``.
     decay_per_100 : float
-        Relative loss of ``B`` per 100 beads (fit over the window).
+        Fraction of ``B`` lost per 100 beads (:func:`decay_fraction`).
     settle : dict
         Relative change, second half of the window minus first, of ``fwhm_strain``,
         ``fwhm_force``, ``peak_strain``, ``speed``, ``amplitude_constant``.
     settled : bool
+        Whether the pulse is settled (:func:`settled_failures` is empty).
     fit : ArchFit
     profile : Profile
     energy_drift, wall_time, dt : float
     n_steps : int
     cell : (int, int)
         Bead counts N1:N2 of the cell (N1 of mass 1, N2 of mass ``omega``).
+    unsettled : tuple of str
+        The settling criteria the pulse fails (:func:`settled_failures`; empty: settled).
     """
 
     omega: float
@@ -251,6 +270,7 @@ class PulseMeasurement:
     dt: float
     n_steps: int
     cell: tuple = (1, 1)
+    unsettled: tuple = ()
 
     def plot(self, ax=None, models=None):
         """The co-moving profile, the fitted arch and each model's profile
@@ -697,6 +717,75 @@ def _profile(t, d, stats):
     )
 
 
+#: Largest fraction of its amplitude a settled pulse loses per 100 beads.
+SETTLED_DECAY = 0.05
+#: Largest relative change of the strain FWHM and of ``B / V_s^(2/(k-1))`` between the
+#: two halves of the window for a settled pulse.
+SETTLED_CHANGE = 0.01
+#: Largest wake (relative to the peak) of a settled pulse.
+SETTLED_WAKE = 0.5
+#: Largest split of the FWHMs of the kinds of contact of a settled pulse.
+SETTLED_SPLIT = 0.2
+
+
+def decay_fraction(x, peaks, kind) -> float:
+    """Fraction of the amplitude lost per 100 beads (mean log rate of the kinds of contact).
+
+    Parameters
+    ----------
+    x : array_like
+        Positions (D) of the window contacts.
+    peaks : array_like
+        Their peak strains ``B_c`` (any positive amplitude: ``B_c**k`` gives the force's).
+    kind : array_like of int
+        The kind of each contact (its position in the cell).
+
+    Returns
+    -------
+    float
+        ``1 - exp(100 s)``, ``s`` the mean over the kinds of the least-squares slope of
+        ``ln peaks`` against ``x`` over the contacts of one kind (negative: the pulse grows).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> x = np.arange(50, 210) + 0.5
+    >>> B = 0.9 ** (x / 100) * np.where(np.arange(160) % 2, 1.0, 1.1)  # two sublattices
+    >>> round(decay_fraction(x, B, np.arange(160) % 2), 12)
+    0.1
+    """
+    x, lnB, kind = np.asarray(x, float), np.log(np.asarray(peaks, float)), np.asarray(kind)
+    slopes = [np.polyfit(x[kind == j], lnB[kind == j], 1)[0] for j in np.unique(kind)]
+    return float(-np.expm1(100.0 * np.mean(slopes)))
+
+
+def settled_failures(decay_per_100, settle, wake, split) -> tuple[str, ...]:
+    """The settling criteria a pulse fails (empty: the pulse is settled).
+
+    The one definition of a settled pulse (see :mod:`lwa.measure.pulse`): ``"decay"``
+    (it loses more than :data:`SETTLED_DECAY` of its amplitude per 100 beads),
+    ``"width"`` (its strain FWHM changes by :data:`SETTLED_CHANGE` or more between the
+    halves of the window), ``"amplitude_constant"`` (so does ``B / V_s^(2/(k-1))``),
+    ``"wake"`` (a wake of :data:`SETTLED_WAKE` of the peak or more), ``"split"`` (the kinds
+    of contact differ in FWHM by :data:`SETTLED_SPLIT` or more). NaN fails.
+
+    Examples
+    --------
+    >>> settled_failures(0.002, {"fwhm_strain": 0.001, "amplitude_constant": 0.002}, 0.1, 0.01)
+    ()
+    >>> settled_failures(0.38, {"fwhm_strain": 0.0, "amplitude_constant": 0.0007}, 0.1, 0.01)
+    ('decay',)
+    """
+    ok = {
+        "decay": decay_per_100 <= SETTLED_DECAY,
+        "width": abs(settle["fwhm_strain"]) < SETTLED_CHANGE,
+        "amplitude_constant": abs(settle["amplitude_constant"]) < SETTLED_CHANGE,
+        "wake": wake < SETTLED_WAKE,
+        "split": split < SETTLED_SPLIT,
+    }
+    return tuple(name for name, good in ok.items() if not good)
+
+
 def _check_window(window, beads):
     """First and last measured contact; default ``(max(40, round(0.2 beads)), beads - 40)``."""
     if window is None:
@@ -842,8 +931,8 @@ def measure_pulse(
     Examples
     --------
     >>> m = measure_pulse(0.25, k=2.0, beads=160)
-    >>> m.settled, round(m.fit.rms_mean, 2)
-    (True, 0.11)
+    >>> m.settled, m.unsettled, round(m.decay_per_100, 3), round(m.fit.rms_mean, 2)
+    (False, ('decay',), 0.067, 0.11)
     """
     from ..chain import nondimensional_chain
 
@@ -877,15 +966,11 @@ def measure_pulse(
     settle = _settle(t, d, x, k, omega, sel, contacts, cell, per, lo, hi)
     kinds = np.asarray(full["fwhm_strain_kinds"])
     split = float(np.ptp(kinds) / np.mean(kinds))
-    settled = bool(
-        abs(settle["fwhm_strain"]) < 0.01
-        and abs(settle["amplitude_constant"]) < 0.01
-        and full["wake"] < 0.5
-        and split < 0.2
-    )
     B_c, xs = full["B_c"], full["x"]
-    alternation = _alternation(B_c, _kind(contacts[sel], len(cell_masses(omega, cell))))
-    decay = float(-np.polyfit(xs, np.log(B_c), 1)[0] * 100.0)
+    kind = _kind(contacts[sel], len(cell_masses(omega, cell)))
+    alternation = _alternation(B_c, kind)
+    decay = decay_fraction(xs, B_c, kind)
+    failures = settled_failures(decay, settle, full["wake"], split)
     prof, fit = _shape(full, k)
     meas = PulseMeasurement(
         omega=omega,
@@ -910,7 +995,7 @@ def measure_pulse(
         alternation=alternation,
         decay_per_100=decay,
         settle=settle,
-        settled=settled,
+        settled=not failures,
         fit=fit,
         profile=prof,
         energy_drift=float(res.energy_drift),
@@ -918,6 +1003,7 @@ def measure_pulse(
         dt=float(res.dt),
         n_steps=int(res.n_steps),
         cell=cell,
+        unsettled=failures,
     )
     if keep_result:
         meas.result = res
