@@ -270,6 +270,31 @@ def test_model_exact_at_eps2():
     assert p.exists and p.extra["residual"] < 1e-8
 
 
+def test_existence_threshold_has_a_stated_scale():
+    """The residual grows linearly with the relative distance from an anti-resonance, and
+    DIMER_TOLERANCE accepts ratios within 2e-5 relative of one: every 6-significant-digit
+    rounding of eps_1, eps_2, eps_3 (k = 3/2) and 0.154754 (1.6e-5 from eps_2) are waves;
+    the published four digits 0.1548 (3.1e-4 from eps_2) and a ratio between
+    anti-resonances are not."""
+    from lwa.exact.dimer import dimer_wave
+    from lwa.models.exact import DIMER_TOLERANCE
+
+    assert DIMER_TOLERANCE == 1e-6
+    eps2 = 0.1547515
+    r = [dimer_wave(1.5, eps2 * (1 + d)).residual for d in (1e-5, 1e-4)]
+    assert 5 < r[1] / r[0] < 20  # linear (measured 15.3: 2.2e-7, 3.4e-6)
+    assert r[1] / 1e-4 < 0.05  # R_2 = residual per relative distance (measured 0.034)
+    model = get_model("exact")
+    for eps in (0.342846, 0.154752, 0.0901278, 0.154754):
+        p = model.predict(Cell.dimer(eps, 1.5))
+        assert p.exists, (eps, p.extra["residual"])
+        assert p.extra["residual"] < DIMER_TOLERANCE
+    for eps in (0.1548, 0.25):
+        p = model.predict(Cell.dimer(eps, 1.5))
+        assert not p.exists and p.extra["residual"] > 5 * DIMER_TOLERANCE, eps
+        assert "2e-5 relative" in p.reason
+
+
 @pytest.mark.slow
 def test_cli_antiresonances_json(capsys):
     assert run(_args(["--k", "3/2", "--antiresonances", "2", "--format", "json"])) == 0

@@ -48,14 +48,23 @@ products in one compiled O(n^2) pass and solves the damped normal equations by C
 waves of a cold start are kept in a disk cache (:func:`cache_key`; the directory of
 :mod:`lwa.symbolic.cell_cache`, ``LWA_CACHE_DIR``, off with ``LWA_NO_CACHE=1``).
 
-Status (measured; see docs/exact.md): the least-squares solve reaches residuals
-~1e-6 at the published eps_1 = 0.3428 and eps_2 = 0.1548 (limited by the four printed
-digits), but it is slow (5-50 s) and for eps_3 it depends on the grid (it finds the
-localized wave on some grids only). :func:`antiresonances` therefore locates the
-anti-resonances with the direct-simulation measure (``decay_per_100`` of
-:func:`lwa.measure.measure_pulse`, the relative loss of amplitude per 100 beads), which
-is robust; it is also unsigned (~ (eps - eps_n)^2), so the minima are located by a
-parabola through the samples around each one, not by a sign change.
+Anti-resonances (:func:`antiresonances`): each eps_n is bracketed by a minimum of the
+simulated decay (``decay_per_100`` of :func:`lwa.measure.measure_pulse`, the fraction of
+amplitude lost per 100 beads; unsigned, ~ (eps - eps_n)^2, so the minima are located by
+parabolas through samples around each one, not by a sign change), then located by
+minimizing the residual of the best localized profile (bounded Brent, each solve
+warm-started from the best so far; the residual is unsigned too). The minima are exact
+localized waves: residuals 8e-12, 5e-10 and 1e-9 at eps_1, eps_2, eps_3 for k = 3/2
+(docs/exact.md).
+
+Existence at a given ratio: the residual grows linearly with the distance from the
+nearest anti-resonance, ``residual ~ R_n |eps - eps_n| / eps_n`` (measured R_n = 0.011,
+0.034, 0.048 for n = 1, 2, 3 at k = 3/2 and 0.0019, 0.0035, 0.0040 at k = 2), so a ratio
+given to finitely many digits never reaches the round-off residual of the exact
+minimum. :data:`lwa.models.exact.DIMER_TOLERANCE` (1e-6) states the scale: it accepts
+ratios within 2e-5 relative of an anti-resonance (at least four times the rounding of a
+ratio given to 6 significant digits, 5e-6), where the best localized profile keeps a
+tail below 1e-4 of its peak.
 """
 
 from __future__ import annotations

@@ -8,7 +8,8 @@
   ratios (:mod:`lwa.exact.dimer`). The model reports ``exists=False`` with the reason
   and the non-existence measure in ``extra`` (``tail_amplitude``, ``residual``)
   everywhere the dimer solver does not reach a localized solution within
-  :data:`DIMER_TOLERANCE`.
+  :data:`DIMER_TOLERANCE` (a stated scale: ratios within 2e-5 relative of an
+  anti-resonance pass, so does any anti-resonance given to 6 significant digits).
 
 ``extra`` keys (JSON-ready): ``residual`` (max-norm residual of the advance-delay
 equation over the max of its terms), ``tail_amplitude`` (0 for the exact monomer wave;
@@ -28,8 +29,13 @@ from .base import Model, register
 
 __all__ = ["ExactModel", "DIMER_TOLERANCE", "light_over_heavy"]
 
-#: Residual below which the dimer solver's profile counts as an exact localized wave.
-DIMER_TOLERANCE = 1e-8
+#: Residual below which the dimer solver's best localized profile counts as a travelling
+#: wave: the residual grows linearly with the relative distance from the nearest
+#: anti-resonance (``R_n |eps - eps_n| / eps_n``, R_n <= 0.05 measured for the first three
+#: at k = 3/2 and 2; :mod:`lwa.exact.dimer`), so 1e-6 accepts ratios within 2e-5 relative
+#: of an anti-resonance: every ratio given to 6 significant digits (rounding <= 5e-6)
+#: with a margin of 4 (away from the anti-resonances the residual is 1e-3 .. 1e-2).
+DIMER_TOLERANCE = 1e-6
 
 
 def light_over_heavy(masses) -> float:
@@ -90,8 +96,10 @@ def _predict(k: float, masses: tuple) -> dict:
             "reason": (
                 f"no localized travelling wave of the 1:1 dimer at light/heavy = {eps:.6g}, "
                 f"k = {k:g}: the best localized profile leaves a residual {d.residual:.3g} "
-                f"(tail amplitude {d.tail_amplitude:.3g} of the peak); exact solitary waves "
-                "exist only at the anti-resonances (lwa.exact.antiresonances)"
+                f"(tail amplitude {d.tail_amplitude:.3g} of the peak), above the "
+                f"{DIMER_TOLERANCE:g} of a ratio within 2e-5 relative of an anti-resonance; "
+                "exact solitary waves exist only at the anti-resonances "
+                "(lwa.exact.antiresonances)"
             ),
             "extra": extra,
         }
