@@ -35,7 +35,6 @@ _EXPORTS = {
     "Prediction": ("lwa.models", "Prediction"),
     "get_model": ("lwa.models", "get_model"),
     "model_names": ("lwa.models", "model_names"),
-    "register_model": ("lwa.models", "register"),
     # numeric theory
     "amplitude": ("lwa.theory", "amplitude"),
     "amplitude_constant": ("lwa.theory", "amplitude_constant"),
@@ -49,9 +48,8 @@ _EXPORTS = {
     "rescaled_speed": ("lwa.theory", "rescaled_speed"),
     "width": ("lwa.theory", "width"),
     # theory versus simulation
-    "compare_sweep": ("lwa.compare", "sweep"),
     "compare_point": ("lwa.compare", "compare_point"),
-    "measure_pulse": ("lwa.compare", "measure_pulse"),
+    "measure_pulse": ("lwa.measure", "measure_pulse"),
 }
 
 

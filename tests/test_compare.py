@@ -360,7 +360,7 @@ def test_any_k_and_executor():
 
     with ThreadPoolExecutor(max_workers=1) as ex:
         sw = sweep(
-            [1.0], 2.5, velocities=(1.0,), beads=160, executor=ex, progress=False, closures="m1"
+            [1.0], 2.5, velocities=(1.0,), beads=160, executor=ex, progress=False, models="m1"
         )
     c = sw.comparisons[0]
     assert c.settled and sw.settings["workers"] == "ThreadPoolExecutor"

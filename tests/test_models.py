@@ -184,6 +184,8 @@ def test_toy_model_in_lwa_compare(toy, tmp_path, capsys):
     row = d["rows"][0]
     for key in ("fwhm_strain", "fwhm_force", "amplitude_constant", "settled", "decay_per_100"):
         assert key in row
+    # the predictions live only in the list (the CSV flattens them)
+    assert not [key for key in row if key.startswith(("heavy_", "light_"))]
     preds = {(p["model"], p["labelling"]): p for p in row["predictions"]}
     assert set(preds) == {(m, lab) for m in ("m1", "toy") for lab in ("heavy", "light")}
     # heavy labelling: the cell (1, 0.5); light: (1, 2)
@@ -197,6 +199,8 @@ def test_toy_model_in_lwa_compare(toy, tmp_path, capsys):
         got = next(csv.DictReader(fh))
     want = (2.5 - row["fwhm_strain"]) / row["fwhm_strain"]
     assert float(got["heavy_toy_err_fwhm_strain"]) == pytest.approx(want, rel=1e-7)
+    assert preds[("toy", "heavy")]["err_fwhm_strain"] == pytest.approx(want, rel=1e-12)
+    assert got["heavy_toy_fwhm_force"] == "" and preds[("toy", "heavy")]["err_fwhm_force"] is None
 
 
 def test_lwa_beta_for_cells(capsys):

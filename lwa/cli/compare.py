@@ -119,15 +119,18 @@ UNITS = {
     "amplitude_constant": "B / V_s^(2/(k-1)), dimensionless",
     "exponent": "fitted p of B ~ V_s^p over the kick velocities (theory 2/(k-1))",
     "beta, beta_fit": "1/D",
-    "*_err_*": "relative error (theory - measured) / measured, a fraction (0.1 = +10 %)",
-    "decay_per_100, settle_*, split, wake, alternation, double_hump, fit_rms*": "fractions",
-    "settled": "fwhm_strain and amplitude_constant change by < 1 % between the two halves "
-    "of the window, wake < 0.5, split < 0.2 (lwa.measure.pulse.measure_pulse); the decay "
-    "of the amplitude is not part of it (see decay_per_100); errors are summarised over "
-    "settled omegas only",
+    "err_*": "in each of predictions: relative error (theory - measured) / measured, a "
+    "fraction (0.1 = +10 %)",
+    "decay_per_100": "fraction of the amplitude (peak strain) lost per 100 beads: 1 - exp(100 s), "
+    "s the slope of ln B_c against x_c over the window, per kind of contact, averaged",
+    "settle_*, split, wake, alternation, double_hump, fit_rms*": "fractions",
+    "settled": "the pulse loses at most 5 % of its amplitude per 100 beads (decay_per_100) "
+    "and its fwhm_strain and amplitude_constant change by < 1 % between the two halves of "
+    "the window, wake < 0.5, split < 0.2 (lwa.measure.settled_failures; unsettled names "
+    "the failed criteria); errors are summarised over settled omegas only",
     "energy_drift": "max |E(t) - E(0)| / E(0)",
     "wall_time, elapsed_s": "s (wall clock)",
-    "null": "no value: the model has no pulse there (see *_reason) or not measured",
+    "null": "no value: the model has no pulse there (see its reason) or not measured",
 }
 
 

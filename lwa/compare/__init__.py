@@ -37,8 +37,14 @@ from ..measure.pulse import (
     fit_arch,
     measure_pulse,
 )
-from ..validate import check_k, check_omega
-from .outputs import markdown_table, write_csv, write_json, write_markdown, write_outputs
+from .outputs import (
+    flat_row,
+    markdown_table,
+    write_csv,
+    write_json,
+    write_markdown,
+    write_outputs,
+)
 from .predictions import LABELLINGS, TheoryPoint, labelled_cell, theory_point, theory_predictions
 from .results import Comparison, Sweep, SweepPlan, symmetry_table
 from .sweep import compare_point, sweep
@@ -62,9 +68,8 @@ __all__ = [
     "compare_point",
     "sweep",
     "symmetry_table",
-    "check_omega",
-    "check_k",
     "write_csv",
+    "flat_row",
     "write_markdown",
     "write_json",
     "write_outputs",

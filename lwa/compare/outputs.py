@@ -13,7 +13,14 @@ from .. import theory
 from .predictions import LABELLINGS
 from .results import Sweep, symmetry_table
 
-__all__ = ["write_csv", "markdown_table", "write_markdown", "write_json", "write_outputs"]
+__all__ = [
+    "write_csv",
+    "flat_row",
+    "markdown_table",
+    "write_markdown",
+    "write_json",
+    "write_outputs",
+]
 
 
 def write_csv(sw: Sweep, path=None) -> str:
@@ -34,7 +41,7 @@ def write_csv(sw: Sweep, path=None) -> str:
     relative errors ``err_fwhm_strain, err_fwhm_force, err_amplitude_constant, err_beta``
     (``(theory - measured)/measured``; empty where no solution) and ``reason``.
     """
-    rows = sw.rows()
+    rows = [flat_row(r) for r in sw.rows()]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(rows[0].keys()), lineterminator="\n")
     w.writeheader()
@@ -54,6 +61,45 @@ def write_csv(sw: Sweep, path=None) -> str:
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(text)
     return text
+
+
+#: The columns of each prediction in the flat CSV row (after the measured ones).
+PREDICTION_COLUMNS = (
+    "omega",
+    "exists",
+    "beta",
+    "width",
+    "fwhm_strain",
+    "fwhm_force",
+    "amplitude_constant",
+    "err_fwhm_strain",
+    "err_fwhm_force",
+    "err_amplitude_constant",
+    "err_beta",
+    "reason",
+)
+
+
+def flat_row(record: dict) -> dict:
+    """A JSON row (:meth:`Comparison.record`) as one flat CSV row: the measured quantities,
+    then ``{labelling}_{model}_{column}`` for every prediction and
+    :data:`PREDICTION_COLUMNS` (None as NaN).
+
+    Examples
+    --------
+    >>> rec = {"omega": 0.5, "predictions": [{"model": "m1", "labelling": "heavy",
+    ...        "fwhm_strain": 2.0, "err_beta": None}]}
+    >>> r = flat_row(rec)
+    >>> r["omega"], r["heavy_m1_fwhm_strain"], r["heavy_m1_err_beta"]
+    (0.5, 2.0, nan)
+    """
+    out = {k: v for k, v in record.items() if k != "predictions"}
+    for p in record.get("predictions", ()):
+        pre = f"{p['labelling']}_{p['model']}_"
+        for q in PREDICTION_COLUMNS:
+            v = p.get(q)
+            out[pre + q] = math.nan if v is None else v
+    return out
 
 
 def _pct(e) -> str:
@@ -106,7 +152,7 @@ def markdown_table(sw: Sweep) -> str:
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for cmp in sw.comparisons:
-        r = cmp.row(sw.models)
+        r = cmp.row()
         lines.append(
             f"| {cmp.omega:.4g} | {r['beta_fit']:.4f} | {r['fit_rms']:.1%}; "
             f"{r['fit_rms_mean']:.1%} | "

@@ -49,11 +49,6 @@ class TheoryPoint:
     reason: str = ""
     extra: dict = field(default_factory=dict)
 
-    @property
-    def closure(self) -> str:
-        """The model's name (the closures of the paper's theory are models)."""
-        return self.model
-
     def to_dict(self) -> dict:
         """JSON-ready: model, labelling, exists, the numbers (None where none), reason."""
         out = {"model": self.model, "labelling": self.labelling, "omega": self.omega}

@@ -133,20 +133,32 @@ class Comparison:
             "decay_per_100": float(np.mean([r.decay_per_100 for r in self.runs])),
         }
 
-    def record(self) -> dict:
-        """JSON row: the flat :meth:`row` plus ``predictions``, one object per model and
-        labelling (``model, labelling, exists, beta, fwhm_strain, fwhm_force,
-        amplitude_constant``, null where the model has no pulse; see
-        :class:`~lwa.compare.predictions.TheoryPoint`)."""
-        out = self.row()
-        out["predictions"] = [tp.to_dict() for tp in self.theory.values()]
+    def prediction(self, labelling: str, model: str) -> dict:
+        """One model's entry of :meth:`record`'s ``predictions``: the
+        :class:`~lwa.compare.predictions.TheoryPoint` (``model, labelling, omega, exists,
+        beta, width, fwhm_strain, fwhm_force, amplitude_constant, reason`` and the model's
+        extra keys; null where the model has no pulse) and the relative errors
+        ``err_fwhm_strain, err_fwhm_force, err_amplitude_constant, err_beta``
+        (:meth:`error`)."""
+        out = self.theory[(labelling, model)].to_dict()
+        for q in ("fwhm_strain", "fwhm_force", "amplitude_constant", "beta"):
+            e = self.error(q, labelling, model)
+            out["err_" + q] = float(e) if math.isfinite(e) else None
         return out
 
-    def row(self, models=None) -> dict:
-        """One flat table row (see :func:`lwa.compare.write_csv` for the columns)."""
+    def record(self, models=None) -> dict:
+        """JSON row: the measured quantities of :meth:`row` and ``predictions``, one
+        object per labelling and model (:meth:`prediction`), in table order."""
         models = self.models() if models is None else tuple(models)
+        out = self.row()
+        out["predictions"] = [self.prediction(lab, c) for lab in LABELLINGS for c in models]
+        return out
+
+    def row(self) -> dict:
+        """The measured quantities, one flat dict (the first columns of
+        :func:`lwa.compare.write_csv`; the predictions are in :meth:`record`)."""
         r0 = self.runs[0]
-        row = {
+        return {
             "k": self.k,
             "omega": self.omega,
             "omega_heavy": self.heavy_omega,
@@ -180,23 +192,6 @@ class Comparison:
             "energy_drift": float(np.max([r.energy_drift for r in self.runs])),
             "wall_time": float(np.sum([r.wall_time for r in self.runs])),
         }
-        for lab in LABELLINGS:
-            for c in models:
-                tp = self.theory[(lab, c)]
-                p = f"{lab}_{c}_"
-                row[p + "omega"] = tp.omega
-                row[p + "exists"] = tp.exists
-                row[p + "beta"] = tp.beta
-                row[p + "width"] = tp.width
-                row[p + "fwhm_strain"] = tp.fwhm_strain
-                row[p + "fwhm_force"] = tp.fwhm_force
-                row[p + "amplitude_constant"] = tp.amplitude_constant
-                row[p + "err_fwhm_strain"] = self.error("fwhm_strain", lab, c)
-                row[p + "err_fwhm_force"] = self.error("fwhm_force", lab, c)
-                row[p + "err_amplitude_constant"] = self.error("amplitude_constant", lab, c)
-                row[p + "err_beta"] = self.error("beta", lab, c)
-                row[p + "reason"] = tp.reason
-        return row
 
 
 @dataclass(frozen=True)
@@ -237,18 +232,14 @@ class Sweep:
         return LABELLINGS
 
     @property
-    def closures(self) -> tuple:
-        """Alias of :attr:`models` (the closures of the paper's theory are models)."""
-        return self.models
-
-    @property
     def omegas(self) -> np.ndarray:
         """The mass ratios of the sweep, sorted."""
         return np.array([c.omega for c in self.comparisons])
 
     def rows(self) -> list[dict]:
-        """One flat dict per omega (the CSV rows)."""
-        return [c.row(self.models) for c in self.comparisons]
+        """One JSON row per omega: the measured quantities and ``predictions``
+        (:meth:`Comparison.record`)."""
+        return [c.record(self.models) for c in self.comparisons]
 
     def errors(self, quantity: str, labelling: str, model: str) -> np.ndarray:
         """Relative error of one model/labelling at every omega (NaN: no solution)."""
@@ -315,7 +306,7 @@ class Sweep:
                 "k": self.k,
                 "models": list(self.models),
                 "settings": self.settings,
-                "rows": [c.record() for c in self.comparisons],
+                "rows": self.rows(),
                 "runs": [[r.to_dict(profile=profiles) for r in c.runs] for c in self.comparisons],
                 "symmetry": symmetry_table(self),
             }

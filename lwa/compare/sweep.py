@@ -53,14 +53,13 @@ def compare_point(
     models="all",
     event_refinement: int = 1,
     steps_per_period: float | None = None,
-    closures=None,
     cell=None,
 ) -> Comparison:
     """Measure the pulse at one mass ratio (one run per velocity) and add every model.
 
     ``models`` selects registered models (``"all"``, names, or a comma-separated
-    string); ``closures`` is an alias of ``models``. ``cell="N1:N2"`` simulates N1 beads
-    of mass 1 and N2 of mass ``omega`` per cell (default 1:1).
+    string). ``cell="N1:N2"`` simulates N1 beads of mass 1 and N2 of mass ``omega`` per
+    cell (default 1:1).
 
     Examples
     --------
@@ -71,7 +70,7 @@ def compare_point(
     k = check_k(k)
     omega = check_positive(omega, "omega", "a finite mass ratio > 0")
     vs = check_velocities(velocities)
-    names = parse_models(models if closures is None else closures)
+    names = parse_models(models)
     cell = check_cell(cell)
     runs = [_run_task(omega, k, v, beads, event_refinement, steps_per_period, cell) for v in vs]
     return Comparison(omega, k, runs, theory_predictions(omega, k, names, cell))
@@ -97,7 +96,6 @@ def sweep(
     event_refinement: int = 1,
     steps_per_period: float | None = None,
     progress: bool | None = None,
-    closures=None,
     cell=None,
     while_running=None,
 ) -> Sweep:
@@ -111,8 +109,7 @@ def sweep(
     k : float
         Contact exponent (> 1).
     models : "all" or str or sequence
-        Registered models (:func:`lwa.models.model_names`) held against the chain;
-        ``closures`` is an alias.
+        Registered models (:func:`lwa.models.model_names`) held against the chain.
     velocities : sequence of float
         Kick velocities; one run each per omega (the exponent is fitted over them).
     beads : int
@@ -151,7 +148,7 @@ def sweep(
     k = check_k(k)
     om = np.sort(check_omega(omegas))
     vs = check_velocities(velocities)
-    names = parse_models(models if closures is None else closures)
+    names = parse_models(models)
     beads = check_beads(beads)
     if workers is not None:
         check_count(workers, "workers", minimum=1)
