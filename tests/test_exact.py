@@ -98,7 +98,7 @@ def test_simulation_agrees_with_exact_monomer(k):
     #   k=2.0: 7.2e-5, 1.5e-4, 3e-7;  k=2.5: 5.4e-5, 1.7e-4, 2e-7
     # (the FWHMs carry the linear interpolation of the half-maximum crossings between
     # time steps, ~20 per bead passage; the amplitude constant the parabolic peak)
-    from lwa.compare import measure_pulse
+    from lwa.measure import measure_pulse
 
     m = measure_pulse(1.0, k=k)
     w = monomer_wave(k)
@@ -201,8 +201,8 @@ def test_dimer_exact_wave_at_eps1_converged_and_matches_simulation():
     # eps_1 = 0.3428458 (the Fourier minimum): the least-squares profile is exact
     # (residual 4.8e-10, limited by the 7 digits of eps) and resolved: the quantities
     # agree to 1e-9 on 256, 384 points (measured 1e-10)
-    from lwa.compare import measure_pulse
     from lwa.exact import dimer_wave
+    from lwa.measure import measure_pulse
 
     w = dimer_wave(1.5, 0.3428458)
     w2 = dimer_wave(1.5, 0.3428458, length=40.0, n=384)
@@ -268,6 +268,31 @@ def test_model_exact_at_eps2():
     # into a wrong basin (residual 1.2e-2); the best of the two grids is exact
     p = get_model("exact").predict(Cell.dimer(0.1547515))
     assert p.exists and p.extra["residual"] < 1e-8
+
+
+def test_existence_threshold_has_a_stated_scale():
+    """The residual grows linearly with the relative distance from an anti-resonance, and
+    DIMER_TOLERANCE accepts ratios within 2e-5 relative of one: every 6-significant-digit
+    rounding of eps_1, eps_2, eps_3 (k = 3/2) and 0.154754 (1.6e-5 from eps_2) are waves;
+    the published four digits 0.1548 (3.1e-4 from eps_2) and a ratio between
+    anti-resonances are not."""
+    from lwa.exact.dimer import dimer_wave
+    from lwa.models.exact import DIMER_TOLERANCE
+
+    assert DIMER_TOLERANCE == 1e-6
+    eps2 = 0.1547515
+    r = [dimer_wave(1.5, eps2 * (1 + d)).residual for d in (1e-5, 1e-4)]
+    assert 5 < r[1] / r[0] < 20  # linear (measured 15.3: 2.2e-7, 3.4e-6)
+    assert r[1] / 1e-4 < 0.05  # R_2 = residual per relative distance (measured 0.034)
+    model = get_model("exact")
+    for eps in (0.342846, 0.154752, 0.0901278, 0.154754):
+        p = model.predict(Cell.dimer(eps, 1.5))
+        assert p.exists, (eps, p.extra["residual"])
+        assert p.extra["residual"] < DIMER_TOLERANCE
+    for eps in (0.1548, 0.25):
+        p = model.predict(Cell.dimer(eps, 1.5))
+        assert not p.exists and p.extra["residual"] > 5 * DIMER_TOLERANCE, eps
+        assert "2e-5 relative" in p.reason
 
 
 @pytest.mark.slow

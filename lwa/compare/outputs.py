@@ -13,7 +13,14 @@ from .. import theory
 from .predictions import LABELLINGS
 from .results import Sweep, symmetry_table
 
-__all__ = ["write_csv", "markdown_table", "write_markdown", "write_json", "write_outputs"]
+__all__ = [
+    "write_csv",
+    "flat_row",
+    "markdown_table",
+    "write_markdown",
+    "write_json",
+    "write_outputs",
+]
 
 
 def write_csv(sw: Sweep, path=None) -> str:
@@ -26,14 +33,15 @@ def write_csv(sw: Sweep, path=None) -> str:
     ``fwhm_strain_snapshot``, ``fwhm_force``, ``amplitude_constant``, ``exponent``,
     ``exponent_theory``, ``beta_fit``, ``fit_rms``, ``fit_rms_mean``, ``wake``, ``split``,
     ``double_hump``, ``alternation``, ``decay_per_100``, ``settle_fwhm``, ``settle_peak``,
-    ``settle_constant``, ``settled``, ``energy_drift``, ``wall_time`` (see
+    ``settle_constant``, ``settled``, ``unsettled`` (the failed settling criteria, joined
+    by ``+``), ``energy_drift``, ``wall_time`` (see
     :class:`~lwa.compare.PulseMeasurement`); then for each labelling (heavy, light) and
     model the model's
     ``omega, exists, beta, width, fwhm_strain, fwhm_force, amplitude_constant``, the
     relative errors ``err_fwhm_strain, err_fwhm_force, err_amplitude_constant, err_beta``
     (``(theory - measured)/measured``; empty where no solution) and ``reason``.
     """
-    rows = sw.rows()
+    rows = [flat_row(r) for r in sw.rows()]
     buf = io.StringIO()
     w = csv.DictWriter(buf, fieldnames=list(rows[0].keys()), lineterminator="\n")
     w.writeheader()
@@ -53,6 +61,45 @@ def write_csv(sw: Sweep, path=None) -> str:
         with open(path, "w", encoding="utf-8") as fh:
             fh.write(text)
     return text
+
+
+#: The columns of each prediction in the flat CSV row (after the measured ones).
+PREDICTION_COLUMNS = (
+    "omega",
+    "exists",
+    "beta",
+    "width",
+    "fwhm_strain",
+    "fwhm_force",
+    "amplitude_constant",
+    "err_fwhm_strain",
+    "err_fwhm_force",
+    "err_amplitude_constant",
+    "err_beta",
+    "reason",
+)
+
+
+def flat_row(record: dict) -> dict:
+    """A JSON row (:meth:`Comparison.record`) as one flat CSV row: the measured quantities,
+    then ``{labelling}_{model}_{column}`` for every prediction and
+    :data:`PREDICTION_COLUMNS` (None as NaN).
+
+    Examples
+    --------
+    >>> rec = {"omega": 0.5, "predictions": [{"model": "m1", "labelling": "heavy",
+    ...        "fwhm_strain": 2.0, "err_beta": None}]}
+    >>> r = flat_row(rec)
+    >>> r["omega"], r["heavy_m1_fwhm_strain"], r["heavy_m1_err_beta"]
+    (0.5, 2.0, nan)
+    """
+    out = {k: v for k, v in record.items() if k != "predictions"}
+    for p in record.get("predictions", ()):
+        pre = f"{p['labelling']}_{p['model']}_"
+        for q in PREDICTION_COLUMNS:
+            v = p.get(q)
+            out[pre + q] = math.nan if v is None else v
+    return out
 
 
 def _pct(e) -> str:
@@ -84,7 +131,7 @@ def markdown_table(sw: Sweep) -> str:
         lines.append("| " + " | ".join(head) + " |")
         lines.append("|" + "---|" * len(head))
         for cmp in sw.comparisons:
-            flag = "" if cmp.settled else " (not settled)"
+            flag = "" if cmp.settled else f" (not settled: {', '.join(cmp.unsettled)})"
             if max(r.double_hump for r in cmp.runs) > 0.5:
                 flag += " (2 humps)"
             cells = [f"{cmp.omega:.4g}", f"{getattr(cmp, mq):.4g}{flag}"]
@@ -105,7 +152,7 @@ def markdown_table(sw: Sweep) -> str:
         "|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for cmp in sw.comparisons:
-        r = cmp.row(sw.models)
+        r = cmp.row()
         lines.append(
             f"| {cmp.omega:.4g} | {r['beta_fit']:.4f} | {r['fit_rms']:.1%}; "
             f"{r['fit_rms_mean']:.1%} | "
@@ -167,8 +214,9 @@ def write_outputs(sw: Sweep, outdir, figures: bool = True, parallel: bool = True
     With ``parallel`` (Linux, and no other thread running in this process: a forked
     process shares the sweep without copying it) a child process draws the last figures
     of :data:`lwa.plots.compare.FIGURES` while this one writes the tables and draws the
-    first ones; the files are those of a serial run. A child that fails is followed by
-    drawing its figures here (so that an error is raised in this process).
+    first ones (both through :meth:`Sweep.plot_files`); the files are those of a serial
+    run. A child that fails is followed by drawing its figures here (so that an error is
+    raised in this process).
 
     Returns ``{name: path}``.
     """
@@ -178,27 +226,22 @@ def write_outputs(sw: Sweep, outdir, figures: bool = True, parallel: bool = True
         "md": os.path.join(outdir, "table.md"),
         "json": os.path.join(outdir, "sweep.json"),
     }
-    child, rest = None, ()
-    if figures:
-        from ..plots import compare as pc
+    child, mine = None, (0, 1)
+    if figures and parallel and _can_fork() and len(sw.plot_files(outdir, draw=False)) > 1:
+        import multiprocessing
 
-        names = pc.FIGURES
-        if parallel and _can_fork() and len(names) > 1:
-            import multiprocessing
-
-            half = len(names) // 2
-            names, rest = names[:half], names[half:]
-            ctx = multiprocessing.get_context("fork")
-            child = ctx.Process(target=pc.save_all, args=(sw, outdir), kwargs={"names": rest})
-            child.start()
+        mine = (0, 2)
+        ctx = multiprocessing.get_context("fork")
+        child = ctx.Process(target=sw.plot_files, args=(outdir,), kwargs={"part": (1, 2)})
+        child.start()
     write_csv(sw, paths["csv"])
     write_markdown(sw, paths["md"])
     write_json(sw, paths["json"], profiles=True)
     if figures:
-        paths.update(pc.save_all(sw, outdir, names=names))
+        paths.update(sw.plot_files(outdir, part=mine))
         if child is not None:
             child.join()
             if child.exitcode != 0:
-                pc.save_all(sw, outdir, names=rest)
-            paths.update({n: pc.figure_path(outdir, n) for n in rest})
+                sw.plot_files(outdir, part=(1, 2))
+            paths.update(sw.plot_files(outdir, part=(1, 2), draw=False))
     return paths

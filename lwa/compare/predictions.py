@@ -49,11 +49,6 @@ class TheoryPoint:
     reason: str = ""
     extra: dict = field(default_factory=dict)
 
-    @property
-    def closure(self) -> str:
-        """The model's name (the closures of the paper's theory are models)."""
-        return self.model
-
     def to_dict(self) -> dict:
         """JSON-ready: model, labelling, exists, the numbers (None where none), reason."""
         out = {"model": self.model, "labelling": self.labelling, "omega": self.omega}
@@ -80,7 +75,7 @@ def labelled_cell(omega: float, k: float, labelling: str, cell=None) -> Cell:
     >>> labelled_cell(0.5, 1.5, "light", "2:1").masses
     (0.5, 1.0, 1.0)
     """
-    from .pulse import cell_masses, check_cell
+    from ..measure.pulse import cell_masses, check_cell
 
     omega = check_positive(omega, "omega", "a finite mass ratio > 0")
     if labelling not in LABELLINGS:

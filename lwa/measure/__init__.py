@@ -1,4 +1,5 @@
-"""Measurements: primitives (peaks, crossings, time of flight) and the chain's sensors."""
+"""Measurements: primitives (peaks, crossings, time of flight), the chain's sensors and
+the settled pulse (:func:`measure_pulse`; the definition of settled: :func:`settled_failures`)."""
 
 from .primitives import (
     crossings,
@@ -11,6 +12,16 @@ from .primitives import (
     refine_peaks,
     time_of_flight,
 )
+from .pulse import (
+    SETTLED_DECAY,
+    ArchFit,
+    Profile,
+    PulseMeasurement,
+    decay_fraction,
+    fit_arch,
+    measure_pulse,
+    settled_failures,
+)
 
 __all__ = [
     "crossings",
@@ -22,4 +33,12 @@ __all__ = [
     "refine_peak",
     "refine_peaks",
     "time_of_flight",
+    "ArchFit",
+    "Profile",
+    "PulseMeasurement",
+    "fit_arch",
+    "measure_pulse",
+    "SETTLED_DECAY",
+    "decay_fraction",
+    "settled_failures",
 ]
