@@ -228,16 +228,23 @@ def unregister(name: str) -> None:
     _REGISTRY.pop(name, None)
 
 
-def model_names() -> tuple[str, ...]:
-    """Names of all registered models, in registration order."""
+def _ordered() -> list:
+    """The registered models: the built-in ones in the order of :data:`BUILTIN_MODULES`
+    (whichever was imported first), then the others in registration order."""
     _load_builtins()
-    return tuple(_REGISTRY)
+    rank = {mod: i for i, mod in enumerate(BUILTIN_MODULES)}
+    return sorted(_REGISTRY.values(), key=lambda m: rank.get(type(m).__module__, len(rank)))
+
+
+def model_names() -> tuple[str, ...]:
+    """Names of all registered models (built-in ones first, see :func:`models`)."""
+    return tuple(m.name for m in _ordered())
 
 
 def models() -> tuple[Model, ...]:
-    """All registered models, in registration order."""
-    _load_builtins()
-    return tuple(_REGISTRY.values())
+    """All registered models: the built-in ones in the order of :data:`BUILTIN_MODULES`,
+    then the others in registration order."""
+    return tuple(_ordered())
 
 
 def get_model(name) -> Model:
