@@ -11,7 +11,7 @@ Every figure is measured in one run, against baselines measured in the same run:
 * **worker split**: the 60 measurement runs of that sweep (20 omegas x kick velocities
   0.5, 1, 2; 250 beads) on a pool of 2 processes, each run timed in the worker: time in
   :func:`lwa.chain.simulate` (the integration, with its recording and stop test) against
-  the whole task; for the current :func:`lwa.compare.measure_pulse` and for the
+  the whole task; for the current :func:`lwa.measure.measure_pulse` and for the
   measurement before the vectorised rewrite (``tests/_old_pulse.py``), which also checks
   that the two give the same numbers;
 * **stages**: the parts of the sweep outside the workers: the models' predictions per
@@ -192,7 +192,7 @@ def _timed_run(which: str, omega: float, velocity: float):
 
 
 def _warm(_):
-    from lwa.compare import measure_pulse
+    from lwa.measure import measure_pulse
 
     measure_pulse(0.5, K, 1.0, beads=160)
     return os.getpid()
@@ -364,7 +364,7 @@ def _exact_solves() -> dict | None:
 
 def profile_top(n: int = 18) -> str:
     """cProfile of 12 measurement runs in this process (after a warm-up), top by tottime."""
-    from lwa.compare import measure_pulse
+    from lwa.measure import measure_pulse
 
     measure_pulse(0.5, K, 1.0)
     pr = cProfile.Profile()

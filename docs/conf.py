@@ -157,6 +157,7 @@ DOCUMENTED_MODULES = [
     "lwa.theory",
     "lwa.models",
     "lwa.chain",
+    "lwa.measure",
     "lwa.compare",
     "lwa.distributed",
 ]

@@ -1,7 +1,7 @@
 """The settled-pulse measurement of lwa.compare as it was before the vectorised rewrite.
 
 Kept verbatim (imports made absolute) as the reference that tests/test_compare.py holds
-the current :func:`lwa.compare.measure_pulse` against: the same simulated record measured
+the current :func:`lwa.measure.measure_pulse` against: the same simulated record measured
 by the per-contact loops, the per-snapshot spline FWHM (SciPy spline, bounded maximum,
 Brent roots), the arch fit with a finite-difference Jacobian and the two half-windows
 measured in full.

@@ -19,12 +19,12 @@ from lwa import theory  # noqa: E402
 from lwa.compare import (  # noqa: E402
     compare_point,
     markdown_table,
-    measure_pulse,
     sweep,
     symmetry_table,
     theory_predictions,
     write_csv,
 )
+from lwa.measure import measure_pulse  # noqa: E402
 from lwa.models import parse_models  # noqa: E402
 
 BEADS = 200

@@ -92,7 +92,7 @@ def test_scaling_law(k, c):
 
 @pytest.mark.parametrize("k", KS)
 def test_simulation_agrees_with_exact_monomer(k):
-    # the settled pulse of lwa.compare.measure_pulse (omega = 1) against the exact wave:
+    # the settled pulse of lwa.measure.measure_pulse (omega = 1) against the exact wave:
     # this checks the measurement. Measured relative differences:
     #   k=1.5: fwhm_strain 8.6e-5, fwhm_force 1.4e-4, amplitude_constant 4e-7
     #   k=2.0: 7.2e-5, 1.5e-4, 3e-7;  k=2.5: 5.4e-5, 1.7e-4, 2e-7

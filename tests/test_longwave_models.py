@@ -206,7 +206,7 @@ def test_errors_against_the_exact_monomer_wave(key):
 
 # -- agreement with the chain ----------------------------------------------------------------
 # (model, k, omega) -> error of strain FWHM and of B/V_s^(2/(k-1)) against the settled pulse
-# of lwa.compare.measure_pulse (250 beads, velocity 1), as measured; the bound is the
+# of lwa.measure.measure_pulse (250 beads, velocity 1), as measured; the bound is the
 # measured value +- 0.3 points (run-to-run variation of the measurement is < 0.1 point).
 REACHED = {
     ("pade", 1.5, 1.0): (+2.2, -0.7),

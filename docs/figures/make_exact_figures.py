@@ -17,7 +17,7 @@ import numpy as np  # noqa: E402
 
 import lwa.exact as ex  # noqa: E402
 from lwa.cell import Cell  # noqa: E402
-from lwa.compare import measure_pulse  # noqa: E402
+from lwa.measure import measure_pulse  # noqa: E402
 from lwa.models import get_model  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))

@@ -28,15 +28,6 @@ Examples
 (1.73, 3.35)
 """
 
-from ..measure.pulse import (
-    DEFAULT_BEADS,
-    DEFAULT_VELOCITIES,
-    ArchFit,
-    Profile,
-    PulseMeasurement,
-    fit_arch,
-    measure_pulse,
-)
 from .outputs import (
     flat_row,
     markdown_table,
@@ -51,17 +42,10 @@ from .sweep import compare_point, sweep
 
 __all__ = [
     "LABELLINGS",
-    "DEFAULT_VELOCITIES",
-    "DEFAULT_BEADS",
-    "Profile",
-    "ArchFit",
-    "PulseMeasurement",
     "TheoryPoint",
     "Comparison",
     "Sweep",
     "SweepPlan",
-    "measure_pulse",
-    "fit_arch",
     "labelled_cell",
     "theory_point",
     "theory_predictions",

@@ -35,7 +35,7 @@ def write_csv(sw: Sweep, path=None) -> str:
     ``double_hump``, ``alternation``, ``decay_per_100``, ``settle_fwhm``, ``settle_peak``,
     ``settle_constant``, ``settled``, ``unsettled`` (the failed settling criteria, joined
     by ``+``), ``energy_drift``, ``wall_time`` (see
-    :class:`~lwa.compare.PulseMeasurement`); then for each labelling (heavy, light) and
+    :class:`~lwa.measure.pulse.PulseMeasurement`); then for each labelling (heavy, light) and
     model the model's
     ``omega, exists, beta, width, fwhm_strain, fwhm_force, amplitude_constant``, the
     relative errors ``err_fwhm_strain, err_fwhm_force, err_amplitude_constant, err_beta``
@@ -83,7 +83,7 @@ PREDICTION_COLUMNS = (
 def flat_row(record: dict) -> dict:
     """A JSON row (:meth:`Comparison.record`) as one flat CSV row: the measured quantities,
     then ``{labelling}_{model}_{column}`` for every prediction and
-    :data:`PREDICTION_COLUMNS` (None as NaN).
+    ``PREDICTION_COLUMNS`` (None as NaN).
 
     Examples
     --------

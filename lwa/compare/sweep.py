@@ -124,7 +124,7 @@ def sweep(
         Processes of the default executor (default: the CPUs available; more only
         oversubscribes, the kernels are single-threaded).
     event_refinement, steps_per_period
-        Passed to :func:`measure_pulse`.
+        Passed to :func:`lwa.measure.measure_pulse`.
     progress : bool, optional
         tqdm bar over the runs (default: on if stderr is a terminal).
     cell : str or (int, int), optional

@@ -45,7 +45,7 @@ CONVENTIONS = {
         "light/heavy mass ratios < 1 of exact dimer solitary waves, largest first; "
         "epsilon minimizes the residual of the best localized Fourier profile (measure "
         "'residual', unsigned: bounded Brent), bracketed by the minima of decay_per_100 "
-        "of the simulated pulse (lwa.compare.measure_pulse; epsilon_simulation)"
+        "of the simulated pulse (lwa.measure.measure_pulse; epsilon_simulation)"
     ),
 }
 

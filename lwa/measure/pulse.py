@@ -50,19 +50,24 @@ window contact has seen the whole pulse go by). The state is sampled at every ti
   ``B_c``) lost per 100 beads, ``1 - exp(100 s)`` with ``s`` the least-squares slope of
   ``ln B_c`` against the contact position ``x_c`` over the window, fitted separately for
   each kind of contact (the sublattices of a dimer), ``s`` the mean of the kinds' slopes
-  (:func:`decay_fraction`). Below ~1e-6 at the anti-resonances and at the monomer; tens
-  of % between them. The peak force ``B_c**k`` loses ``1 - (1 - decay_per_100)**k``.
+  (:func:`~lwa.measure.decay_fraction`). Below ~1e-6 at the anti-resonances and at
+  the monomer; tens of % between them. The peak force ``B_c**k`` loses
+  ``1 - (1 - decay_per_100)**k``.
 * **Settling**: the window is cut in two halves and every quantity re-measured in each;
   ``settle`` holds the relative changes (second half minus first, over the mean). A pulse
-  is **settled** (:func:`settled_failures`, the one definition of the package) only if
+  is **settled** (:func:`~lwa.measure.settled_failures`, the one definition of the
+  package) only if
 
-  - it loses at most :data:`SETTLED_DECAY` (5 %) of its amplitude per 100 beads;
+  - it loses at most 5 % of its amplitude per 100 beads
+    (``SETTLED_DECAY``);
   - its width has converged over the window: the strain FWHM, and ``B / V_s^(2/(k-1))``,
-    change by less than :data:`SETTLED_CHANGE` (1 %) between the halves;
+    change by less than 1 % between the halves
+    (``SETTLED_CHANGE``);
   - it is one hump: the wake (largest mean-profile value outside the main hump) is below
-    :data:`SETTLED_WAKE` (half the peak), and the ``split`` (relative difference of the
-    FWHMs of the kinds of contact) below :data:`SETTLED_SPLIT` (20 %; above it one kind
-    sees a second hump above half maximum).
+    half the peak (``SETTLED_WAKE``), and the ``split`` (relative
+    difference of the FWHMs of the kinds of contact) below 20 %
+    (``SETTLED_SPLIT``; above it one kind sees a second hump
+    above half maximum).
 
   ``unsettled`` names the criteria a pulse fails. The amplitude constant of a radiating
   pulse depends on how far it has run, so such a pulse is not the steady wave a model
@@ -224,12 +229,12 @@ class PulseMeasurement:
     alternation : float
         ``B_odd / B_even - 1``.
     decay_per_100 : float
-        Fraction of ``B`` lost per 100 beads (:func:`decay_fraction`).
+        Fraction of ``B`` lost per 100 beads (:func:`~lwa.measure.decay_fraction`).
     settle : dict
         Relative change, second half of the window minus first, of ``fwhm_strain``,
         ``fwhm_force``, ``peak_strain``, ``speed``, ``amplitude_constant``.
     settled : bool
-        Whether the pulse is settled (:func:`settled_failures` is empty).
+        Whether the pulse is settled (:func:`~lwa.measure.settled_failures` is empty).
     fit : ArchFit
     profile : Profile
     energy_drift, wall_time, dt : float
@@ -237,7 +242,8 @@ class PulseMeasurement:
     cell : (int, int)
         Bead counts N1:N2 of the cell (N1 of mass 1, N2 of mass ``omega``).
     unsettled : tuple of str
-        The settling criteria the pulse fails (:func:`settled_failures`; empty: settled).
+        The settling criteria the pulse fails
+        (:func:`~lwa.measure.settled_failures`; empty: settled).
     """
 
     omega: float
@@ -762,12 +768,18 @@ def decay_fraction(x, peaks, kind) -> float:
 def settled_failures(decay_per_100, settle, wake, split) -> tuple[str, ...]:
     """The settling criteria a pulse fails (empty: the pulse is settled).
 
-    The one definition of a settled pulse (see :mod:`lwa.measure.pulse`): ``"decay"``
-    (it loses more than :data:`SETTLED_DECAY` of its amplitude per 100 beads),
-    ``"width"`` (its strain FWHM changes by :data:`SETTLED_CHANGE` or more between the
-    halves of the window), ``"amplitude_constant"`` (so does ``B / V_s^(2/(k-1))``),
-    ``"wake"`` (a wake of :data:`SETTLED_WAKE` of the peak or more), ``"split"`` (the kinds
-    of contact differ in FWHM by :data:`SETTLED_SPLIT` or more). NaN fails.
+    The one definition of a settled pulse (see :mod:`lwa.measure.pulse`):
+
+    - ``"decay"``: it loses more than ``SETTLED_DECAY`` of its
+      amplitude per 100 beads;
+    - ``"width"``: its strain FWHM changes by ``SETTLED_CHANGE``
+      or more between the halves of the window;
+    - ``"amplitude_constant"``: so does ``B / V_s^(2/(k-1))``;
+    - ``"wake"``: a wake of ``SETTLED_WAKE`` of the peak or more;
+    - ``"split"``: the kinds of contact differ in FWHM by
+      ``SETTLED_SPLIT`` or more.
+
+    NaN fails.
 
     Examples
     --------

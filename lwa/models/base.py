@@ -228,16 +228,26 @@ def unregister(name: str) -> None:
     _REGISTRY.pop(name, None)
 
 
-def model_names() -> tuple[str, ...]:
-    """Names of all registered models, in registration order."""
+def _ordered() -> list[Model]:
+    """The registered models: the built-ins in the order of :data:`BUILTIN_MODULES`
+    (whichever of their modules was imported first), then the others in registration
+    order."""
     _load_builtins()
-    return tuple(_REGISTRY)
+    rank = {mod: i for i, mod in enumerate(BUILTIN_MODULES)}
+    return sorted(
+        _REGISTRY.values(), key=lambda m: rank.get(type(m).__module__, len(BUILTIN_MODULES))
+    )
+
+
+def model_names() -> tuple[str, ...]:
+    """Names of all registered models: the built-ins in table order, then the others in
+    registration order."""
+    return tuple(m.name for m in _ordered())
 
 
 def models() -> tuple[Model, ...]:
-    """All registered models, in registration order."""
-    _load_builtins()
-    return tuple(_REGISTRY.values())
+    """All registered models, in the order of :func:`model_names`."""
+    return tuple(_ordered())
 
 
 def get_model(name) -> Model:
@@ -255,7 +265,7 @@ def get_model(name) -> Model:
         return _REGISTRY[name]
     except (KeyError, TypeError):
         raise ValueError(
-            f"model={name!r} is not allowed; registered models are {', '.join(_REGISTRY)}"
+            f"model={name!r} is not allowed; registered models are {', '.join(model_names())}"
         ) from None
 
 
@@ -269,20 +279,23 @@ def parse_models(spec="all", name: str = "model") -> tuple[str, ...]:
     """
     _load_builtins()
     if isinstance(spec, str):
-        items = list(_REGISTRY) if spec.strip() == "all" else [s.strip() for s in spec.split(",")]
+        if spec.strip() == "all":
+            items = list(model_names())
+        else:
+            items = [s.strip() for s in spec.split(",")]
     elif isinstance(spec, Iterable):
         items = [s.name if isinstance(s, Model) else s for s in spec]
         if "all" in items:
-            items = list(_REGISTRY)
+            items = list(model_names())
     else:
         items = [spec]
     if not items or any(i == "" for i in items):
         raise ValueError(
-            f"{name}={spec!r} is not allowed; use 'all' or names from {', '.join(_REGISTRY)}"
+            f"{name}={spec!r} is not allowed; use 'all' or names from {', '.join(model_names())}"
         )
     for i in items:
         if i not in _REGISTRY:
             raise ValueError(
-                f"{name}={i!r} is not allowed; use 'all' or names from {', '.join(_REGISTRY)}"
+                f"{name}={i!r} is not allowed; use 'all' or names from {', '.join(model_names())}"
             )
     return tuple(dict.fromkeys(items))
