@@ -238,8 +238,8 @@ def test_dimer_least_squares_near_published_antiresonances():
 @pytest.mark.slow
 def test_antiresonances_k32_published_and_simulated():
     # Jayaprakash et al., PRE 83, 036606 (2011): 0.3428, 0.1548, 0.0901 (Hertz).
-    # Fourier minima (measured): 0.3428458, 0.1547515, 0.0901278 (residuals 6e-12,
-    # 2e-11, 9e-10); simulated decay minima 0.342848, 0.15477, 0.09001.
+    # Fourier minima (measured): 0.3428458, 0.1547515, 0.0901278 (residuals 1.8e-10,
+    # 7.9e-10, 1.1e-9); simulated decay minima 0.342848, 0.154771, 0.090008.
     from lwa.exact import antiresonances
 
     found = antiresonances(1.5, 3)

@@ -54,7 +54,7 @@ amplitude lost per 100 beads; unsigned, ~ (eps - eps_n)^2, so the minima are loc
 parabolas through samples around each one, not by a sign change), then located by
 minimizing the residual of the best localized profile (bounded Brent, each solve
 warm-started from the best so far; the residual is unsigned too). The minima are exact
-localized waves: residuals 8e-12, 5e-10 and 1e-9 at eps_1, eps_2, eps_3 for k = 3/2
+localized waves: residuals 1.8e-10, 7.9e-10 and 1.1e-9 at eps_1, eps_2, eps_3 for k = 3/2
 (docs/exact.md).
 
 Existence at a given ratio: the residual grows linearly with the distance from the
