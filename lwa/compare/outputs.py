@@ -81,8 +81,8 @@ PREDICTION_COLUMNS = (
 
 
 def flat_row(record: dict) -> dict:
-    """A JSON row (:meth:`Comparison.record`) as one flat CSV row: the measured quantities,
-    then ``{labelling}_{model}_{column}`` for every prediction and
+    """A JSON row (:meth:`Comparison.record`) as one flat CSV row: the measured quantities
+    (``unsettled`` joined by ``+``), then ``{labelling}_{model}_{column}`` for every prediction and
     ``PREDICTION_COLUMNS`` (None as NaN).
 
     Examples
@@ -94,6 +94,8 @@ def flat_row(record: dict) -> dict:
     (0.5, 2.0, nan)
     """
     out = {k: v for k, v in record.items() if k != "predictions"}
+    if isinstance(out.get("unsettled"), list):
+        out["unsettled"] = "+".join(out["unsettled"])
     for p in record.get("predictions", ()):
         pre = f"{p['labelling']}_{p['model']}_"
         for q in PREDICTION_COLUMNS:

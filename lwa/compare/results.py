@@ -188,7 +188,7 @@ class Comparison:
                 np.max([abs(r.settle["amplitude_constant"]) for r in self.runs])
             ),
             "settled": self.settled,
-            "unsettled": "+".join(self.unsettled),
+            "unsettled": list(self.unsettled),
             "energy_drift": float(np.max([r.energy_drift for r in self.runs])),
             "wall_time": float(np.sum([r.wall_time for r in self.runs])),
         }
