@@ -166,6 +166,7 @@ DOCUMENTED_MODULES = [
     "lwa.theory",
     "lwa.models",
     "lwa.chain",
+    "lwa.measure",
     "lwa.compare",
     "lwa.distributed",
 ]
