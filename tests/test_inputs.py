@@ -191,6 +191,8 @@ CASES = [
     (["coeffs", "--k", "3/2", "--m1", "1", "--masses", "1,2"], 2, "--m1 cannot be combined with"),
     (["coeffs", "--m2", "1", "--materials", "steel:ptfe"], 2, "--m2 cannot be combined with --mat"),
     (["coeffs", "--materials", ""], 2, "--materials='' is not allowed"),
+    (["coeffs", "--k", "3/2", "--m1", "1e-300", "--m2", "1"], 2, "the larger over the smaller"),
+    (["coeffs", "--m1", "1e300", "--m2", "1e-300"], 2, "must be <= 1e+12"),
     (["coeffs", "--k", "3/2", "--time-budget", "0"], 2, "--time-budget=0.0 is not allowed"),
     (["coeffs", "--k", "3/2", "--m1", "1", "--m2", "0.2787", "--D", "1"], 0, "beta = 0.41565"),
     (["coeffs", "--k", "3/2", "--m1", "1e-100", "--m2", "1e-100"], 0, "b2 = 0.5 b3 = "),
@@ -685,6 +687,9 @@ def test_coeffs_four_digit_ratios_within_budget(capsys, m2, k):
     assert d["numeric"]["b2"] == pytest.approx(1 / (1 + float(m2)), rel=1e-15)
 
 
+# the alarm may land in a gc callback of hypothesis, which ignores (and reports) it; the
+# budget then fires again 50 ms later (lwa.cli.limits.time_budget)
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
 def test_coeffs_time_budget_stops_the_derivation(capsys, monkeypatch):
     """A derivation past its budget ends with one line naming what to change."""
     monkeypatch.setenv("LWA_NO_CACHE", "1")

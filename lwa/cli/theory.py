@@ -213,6 +213,16 @@ def _coeffs_inputs(args) -> dict:
                     f"cell in --{cell_opt} alone (--m1/--m2/--D are the dimer's symbols)"
                 )
         given[n] = parse_exact(v, f"--{n}", "it must be a finite number > 0, like 0.27 or 1/3")
+    if "m1" in given and "m2" in given:
+        from .cells import MAX_RATIO
+
+        ratio = max(given["m1"], given["m2"]) / min(given["m1"], given["m2"])
+        if ratio > MAX_RATIO:
+            raise CLIError(
+                f"--m1={args.m1!r}, --m2={args.m2!r} are not allowed; the larger over the "
+                f"smaller must be <= {MAX_RATIO:g} (as lwa beta's omega: beyond it the closed "
+                "forms overflow and the curves have reached their limit)"
+            )
     return given
 
 
