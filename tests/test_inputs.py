@@ -219,6 +219,7 @@ CASES = [
     (["check", "--jobs", "1"], 2, "unrecognized arguments: --jobs"),
     # -- conventions: the version, limits and units in --help
     (["--version"], 0, f"lwa {_VERSION}"),
+    (["--help"], 0, "is a file for simulate (.npz), exact (.csv) and plot-beta"),
     (["compare", "--help"], 0, "chain length, 140..100000 (default 250)"),
     (["compare", "--help"], 0, "contact-event sub-steps of the integrator, 1..1024"),
     (["compare", "--help"], 0, "then N2 of mass omega, each 1..20"),

@@ -49,6 +49,9 @@ def _builtin_parser():
         prog="lwa",
         description="Long-wavelength theory of solitary waves in granular chains, "
         "and the discrete chain it is checked against.",
+        epilog="-o/--output is a file for simulate (.npz), exact (.csv) and plot-beta (.png, "
+        ".pdf, .svg), and a folder for compare and check. Bad input: one line on stderr, "
+        "exit status 2.",
     )
     ap.add_argument("--version", action=_Version, help="print the version of lwa and exit")
     sub = ap.add_subparsers(dest="command", required=True)
