@@ -722,3 +722,24 @@ def test_time_budgets_nest():
                 pass
     t_outer = time.monotonic() - t0
     assert 0.05 <= t_inner < 0.3 and 0.4 <= t_outer < 1.0
+
+
+def test_beta_model_all_is_every_model(capsys):
+    """beta --model all: one block per registered model, each the rows of --model NAME
+    alone; the split models (twofield, pade) give their FWHMs where their profile has
+    exponential tails (width null, with the note), as compare shows them."""
+    from lwa.models import model_names
+
+    argv = ["beta", "--omega", "0.5,1", "--format", "json"]
+    rc, out, _ = _run(capsys, argv + ["--model", "all"])
+    blocks = json.loads(out)["models"]
+    assert rc == 0 and [b["model"] for b in blocks] == list(model_names())
+    for b in blocks:
+        rc, one, _ = _run(capsys, argv + ["--model", b["model"]])
+        if rc == 0:
+            assert json.loads(one)["rows"] == b["rows"], b["model"]
+        else:  # that model alone has no pulse at either omega: exit 2, as before
+            assert not any(r["exists"] for r in b["rows"])
+    twofield = next(b for b in blocks if b["model"] == "twofield")["rows"][0]
+    assert twofield["exists"] and twofield["fwhm_strain"] > 0 and twofield["width"] is None
+    assert twofield["width_note"].startswith("infinite support")
