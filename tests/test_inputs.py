@@ -6,6 +6,7 @@ accepted case asserts the numbers printed.
 """
 
 import importlib.metadata
+import importlib.util
 import json
 import math
 import os
@@ -181,6 +182,7 @@ CASES = [
     # -- plot-beta
     (["plot-beta", "--k", "k"], 2, "needs a number"),
     (["plot-beta", "--model", "pade"], 2, "--model pade: no beta to plot"),
+    (["plot-beta", "--model", "all", "-o", "all.png"], 0, "wrote all.png"),
     # -- coeffs
     (["coeffs", "--order", "50"], 2, "give an integer in [1, 12] (the time grows about 1.9x"),
     (["coeffs", "--k", "3/2", "--order", "0"], 2, "order=0"),
@@ -204,6 +206,14 @@ CASES = [
     (["compare", "--omega", "0.5", "--max-bead-steps", "1e3"], 2, "--max-bead-steps=1e+03"),
     (["compare", "--cell", "2:1:1"], 2, "--cell='2:1:1' is not allowed; give 2 bead counts"),
     (["compare", "--scheduler-timeout", "2"], 2, "--scheduler-timeout goes with --scheduler"),
+    pytest.param(
+        ["compare", "--omega", "0.5", "--scheduler", "tcp://127.0.0.1:1", "--no-figures"],
+        2,
+        "after 3 s; is a scheduler running at that address?",
+        marks=pytest.mark.skipif(
+            importlib.util.find_spec("distributed") is None, reason="the distributed extra"
+        ),
+    ),
     # -- exact and check
     (["exact", "--k", "1e6"], 2, "--k='1e6' is not allowed for lwa exact; give 1.01 <= k <= 50"),
     (["exact", "--k", "1.0000001"], 2, "is not allowed for lwa exact"),
@@ -235,7 +245,8 @@ CASES = [
 
 
 def _case_id(case) -> str:
-    return " ".join(case[0]).replace(" --no-progress", "")[:90]
+    argv = case.values[0] if hasattr(case, "values") else case[0]  # a pytest.param
+    return " ".join(argv).replace(" --no-progress", "")[:90]
 
 
 @pytest.mark.parametrize(("argv", "code", "message"), CASES, ids=[_case_id(c) for c in CASES])
