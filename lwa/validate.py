@@ -13,7 +13,7 @@ User text is parsed by a small grammar, never evaluated (no ``eval``, ``exec``,
     exponent := ("e" | "E") sign? digit{1,3}
     fraction := number ("/" number)?          (spaces around "/" allowed)
     list     := fraction ("," fraction)*
-    range    := fraction ":" fraction ":" digits
+    range    := fraction ":" fraction ":" digits   (start:stop:count)
     cell     := digits (":" digits)*
 
 Digits are the ASCII digits 0-9 (no other scripts, no ``_`` separators). A number
@@ -63,11 +63,6 @@ MAX_TEXT = 200
 _NUM = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,3})?"
 _NUMBER = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]{1,3}))?", re.ASCII)
 _FRACTION = re.compile(rf"\s*({_NUM})\s*(?:/\s*({_NUM})\s*)?", re.ASCII)
-_RANGE = re.compile(
-    rf"\s*({_NUM}(?:\s*/\s*{_NUM})?)\s*:\s*({_NUM}(?:\s*/\s*{_NUM})?)\s*:\s*"
-    r"([0-9]{1,12})\s*",
-    re.ASCII,
-)
 _COUNTS = re.compile(r"\s*[0-9]{1,6}(?:\s*:\s*[0-9]{1,6})*\s*", re.ASCII)
 
 #: The magnitudes a parsed number may have: those of a normal double.
@@ -237,14 +232,26 @@ def parse_range(text, name: str, max_count: int = 1_000_000):
     (Fraction(1, 20), Fraction(1, 1), 20)
     """
     what = "give a range start:stop:count such as 0.05:1:20"
-    if not isinstance(text, str) or len(text) > MAX_TEXT:
+    if not isinstance(text, str) or len(text) > MAX_TEXT or text.count(":") != 2:
         raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
-    m = _RANGE.fullmatch(text)
-    if m is None:
-        raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
-    a = parse_fraction(m.group(1), name, what)
-    b = parse_fraction(m.group(2), name, what)
-    n = int(m.group(3))
+    ends = []
+    for label, part in zip(("start", "stop"), text.split(":")[:2]):
+        try:
+            ends.append(parse_fraction(part, name))
+        except ValueError as exc:
+            detail = str(exc).split("; ", 1)[-1]
+            raise ValueError(
+                f"{name}={_show_text(text)} is not allowed; the {label} "
+                f"{_show_text(part.strip())}: {detail}"
+            ) from None
+    a, b = ends
+    count = text.split(":")[2].strip()
+    if not (count.isascii() and count.isdigit() and len(count) <= 12):
+        raise ValueError(
+            f"{name}={_show_text(text)} is not allowed; the count {_show_text(count)} must be "
+            f"an integer in 1..{max_count}"
+        )
+    n = int(count)
     if not 1 <= n <= max_count:
         raise ValueError(
             f"{name}={_show_text(text)} is not allowed; the count must be in 1..{max_count}"

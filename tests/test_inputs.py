@@ -160,7 +160,7 @@ CASES = [
     (["beta", "--omega", "1", "--D", "-1"], 2, "--D='-1' is not allowed; give a bead spacing"),
     (["beta", "--omega", "0.1:1:100000000"], 2, "the count must be in 1..1000000"),
     (["beta", "--omega", "1,,2"], 2, "--omega='1,,2' is not allowed; an item of the list is empty"),
-    (["beta", "--omega", "inf:1:3"], 2, "--omega='inf:1:3' is not allowed; give a range"),
+    (["beta", "--omega", "inf:1:3"], 2, "--omega='inf:1:3' is not allowed; the start 'inf'"),
     (["beta", "--omega", "nan"], 2, "--omega='nan' is not allowed"),
     (["beta", "--omega", "-1"], 2, "--omega='-1' is not allowed; give mass ratios m2/m1 >= 0"),
     (["beta", "--omega", "3", "--k", "2"], 2, "so B is not finite and positive"),

@@ -132,7 +132,7 @@ def parse_omega(text: str, option: str = "--omega", positive: bool = False) -> n
             str(exc)
             + (
                 ""
-                if "empty" in str(exc)
+                if "empty" in str(exc) or ":" in text
                 else " (a number, a comma-separated list 0.1,0.5 or a range start:stop:count "
                 "0.05:1:20)"
             )
