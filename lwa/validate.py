@@ -21,7 +21,8 @@ becomes the exact ``fractions.Fraction`` of its decimal digits (``0.2787`` is
 2787/10000: no float round trip, no guessing of radicals), and it must lie in the range
 of a double (``1e999``, ``nan``, ``inf`` are refused), so every value the grammar lets
 through is also a finite float. Texts longer than :data:`MAX_TEXT` characters are
-refused before matching.
+refused before matching, and numbers of more than :data:`MAX_DIGITS` significant
+digits are refused (every digit enlarges the exact results).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MAX_TEXT",
+    "MAX_DIGITS",
     "parse_fraction",
     "parse_positive",
     "parse_exponent",
@@ -59,6 +61,8 @@ _REAL = numbers.Real
 
 #: Longest user text any parser here reads (longer texts are refused before matching).
 MAX_TEXT = 200
+#: Most significant digits of one number (a size budget of the exact results).
+MAX_DIGITS = 30
 
 _NUM = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,3})?"
 _NUMBER = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]{1,3}))?", re.ASCII)
@@ -86,6 +90,12 @@ def _decimal(text: str) -> Fraction:
         e = int(exp)
         value = value * 10**e if e >= 0 else value / 10**-e
     return -value if sign == "-" else value
+
+
+def _digits(text: str) -> int:
+    """Significant digits of one matched decimal (leading and trailing zeros aside)."""
+    mantissa = re.split("[eE]", text)[0].lstrip("+-").replace(".", "")
+    return len(mantissa.strip("0"))
 
 
 def _in_range(value: Fraction) -> bool:
@@ -134,6 +144,12 @@ def parse_fraction(text, name: str, what: str = "give a number like 0.27, 1e-3 o
     m = _FRACTION.fullmatch(text)
     if m is None:
         raise bad
+    for part in (m.group(1), m.group(2)):
+        if part is not None and _digits(part) > MAX_DIGITS:
+            raise ValueError(
+                f"{name}={_show_text(text)} is not allowed; {what} (at most {MAX_DIGITS} "
+                "significant digits: exact results grow with every digit)"
+            )
     value = _decimal(m.group(1))
     if m.group(2) is not None:
         den = _decimal(m.group(2))

@@ -189,6 +189,7 @@ CASES = [
     (["coeffs", "--k", "3/2", "--m1", "inf"], 2, "--m1='inf' is not allowed"),
     (["coeffs", "--k", "3/2", "--m1", "-1"], 2, "--m1='-1' is not allowed"),
     (["coeffs", "--k", "3/2", "--m2", "1e-999"], 2, "outside the range of a double"),
+    (["coeffs", "--m2", "0." + "3" * 31], 2, "at most 30 significant digits"),
     (["coeffs", "--k", "1.001"], 2, "too large to print exactly"),
     (["coeffs", "--k", "3/2", "--m1", "1", "--masses", "1,2"], 2, "--m1 cannot be combined with"),
     (["coeffs", "--m2", "1", "--materials", "steel:ptfe"], 2, "--m2 cannot be combined with --mat"),
