@@ -5,7 +5,6 @@ or the limit, no traceback, and no file written (the checks run before any work)
 accepted case asserts the numbers printed.
 """
 
-import importlib.metadata
 import importlib.util
 import json
 import math
@@ -15,6 +14,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import lwa
 from lwa.cli import main
 
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
@@ -36,7 +36,7 @@ def _run(capsys, argv):
     return rc, out.out, out.err
 
 
-_VERSION = importlib.metadata.version("lwa")
+_VERSION = lwa.__version__  # the one home of the version
 SIM = ["simulate", "--velocity", "1", "--no-progress"]
 #: The 60-bead steel:PTFE chain of the --record-beads and --stream-peaks cases.
 REC = ["simulate", "--materials", "steel:ptfe", "--cell", "1:1", "--beads", "60"]
