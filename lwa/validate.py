@@ -13,7 +13,7 @@ User text is parsed by a small grammar, never evaluated (no ``eval``, ``exec``,
     exponent := ("e" | "E") sign? digit{1,3}
     fraction := number ("/" number)?          (spaces around "/" allowed)
     list     := fraction ("," fraction)*
-    range    := fraction ":" fraction ":" digits
+    range    := fraction ":" fraction ":" digits   (start:stop:count)
     cell     := digits (":" digits)*
 
 Digits are the ASCII digits 0-9 (no other scripts, no ``_`` separators). A number
@@ -21,7 +21,8 @@ becomes the exact ``fractions.Fraction`` of its decimal digits (``0.2787`` is
 2787/10000: no float round trip, no guessing of radicals), and it must lie in the range
 of a double (``1e999``, ``nan``, ``inf`` are refused), so every value the grammar lets
 through is also a finite float. Texts longer than :data:`MAX_TEXT` characters are
-refused before matching.
+refused before matching, and numbers of more than :data:`MAX_DIGITS` significant
+digits are refused (every digit enlarges the exact results).
 """
 
 from __future__ import annotations
@@ -38,6 +39,7 @@ if TYPE_CHECKING:
 
 __all__ = [
     "MAX_TEXT",
+    "MAX_DIGITS",
     "parse_fraction",
     "parse_positive",
     "parse_exponent",
@@ -59,15 +61,12 @@ _REAL = numbers.Real
 
 #: Longest user text any parser here reads (longer texts are refused before matching).
 MAX_TEXT = 200
+#: Most significant digits of one number (a size budget of the exact results).
+MAX_DIGITS = 30
 
 _NUM = r"[+-]?(?:[0-9]+(?:\.[0-9]*)?|\.[0-9]+)(?:[eE][+-]?[0-9]{1,3})?"
 _NUMBER = re.compile(r"([+-]?)([0-9]*)(?:\.([0-9]*))?(?:[eE]([+-]?[0-9]{1,3}))?", re.ASCII)
 _FRACTION = re.compile(rf"\s*({_NUM})\s*(?:/\s*({_NUM})\s*)?", re.ASCII)
-_RANGE = re.compile(
-    rf"\s*({_NUM}(?:\s*/\s*{_NUM})?)\s*:\s*({_NUM}(?:\s*/\s*{_NUM})?)\s*:\s*"
-    r"([0-9]{1,12})\s*",
-    re.ASCII,
-)
 _COUNTS = re.compile(r"\s*[0-9]{1,6}(?:\s*:\s*[0-9]{1,6})*\s*", re.ASCII)
 
 #: The magnitudes a parsed number may have: those of a normal double.
@@ -91,6 +90,12 @@ def _decimal(text: str) -> Fraction:
         e = int(exp)
         value = value * 10**e if e >= 0 else value / 10**-e
     return -value if sign == "-" else value
+
+
+def _digits(text: str) -> int:
+    """Significant digits of one matched decimal (leading and trailing zeros aside)."""
+    mantissa = re.split("[eE]", text)[0].lstrip("+-").replace(".", "")
+    return len(mantissa.strip("0"))
 
 
 def _in_range(value: Fraction) -> bool:
@@ -139,6 +144,12 @@ def parse_fraction(text, name: str, what: str = "give a number like 0.27, 1e-3 o
     m = _FRACTION.fullmatch(text)
     if m is None:
         raise bad
+    for part in (m.group(1), m.group(2)):
+        if part is not None and _digits(part) > MAX_DIGITS:
+            raise ValueError(
+                f"{name}={_show_text(text)} is not allowed; {what} (at most {MAX_DIGITS} "
+                "significant digits: exact results grow with every digit)"
+            )
     value = _decimal(m.group(1))
     if m.group(2) is not None:
         den = _decimal(m.group(2))
@@ -237,14 +248,26 @@ def parse_range(text, name: str, max_count: int = 1_000_000):
     (Fraction(1, 20), Fraction(1, 1), 20)
     """
     what = "give a range start:stop:count such as 0.05:1:20"
-    if not isinstance(text, str) or len(text) > MAX_TEXT:
+    if not isinstance(text, str) or len(text) > MAX_TEXT or text.count(":") != 2:
         raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
-    m = _RANGE.fullmatch(text)
-    if m is None:
-        raise ValueError(f"{name}={_show_text(text)} is not allowed; {what}")
-    a = parse_fraction(m.group(1), name, what)
-    b = parse_fraction(m.group(2), name, what)
-    n = int(m.group(3))
+    ends = []
+    for label, part in zip(("start", "stop"), text.split(":")[:2]):
+        try:
+            ends.append(parse_fraction(part, name))
+        except ValueError as exc:
+            detail = str(exc).split("; ", 1)[-1]
+            raise ValueError(
+                f"{name}={_show_text(text)} is not allowed; the {label} "
+                f"{_show_text(part.strip())}: {detail}"
+            ) from None
+    a, b = ends
+    count = text.split(":")[2].strip()
+    if not (count.isascii() and count.isdigit() and len(count) <= 12):
+        raise ValueError(
+            f"{name}={_show_text(text)} is not allowed; the count {_show_text(count)} must be "
+            f"an integer in 1..{max_count}"
+        )
+    n = int(count)
     if not 1 <= n <= max_count:
         raise ValueError(
             f"{name}={_show_text(text)} is not allowed; the count must be in 1..{max_count}"

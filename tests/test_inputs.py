@@ -5,7 +5,7 @@ or the limit, no traceback, and no file written (the checks run before any work)
 accepted case asserts the numbers printed.
 """
 
-import importlib.metadata
+import importlib.util
 import json
 import math
 import os
@@ -14,6 +14,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+import lwa
 from lwa.cli import main
 
 pytestmark = pytest.mark.filterwarnings("ignore::RuntimeWarning")
@@ -35,7 +36,7 @@ def _run(capsys, argv):
     return rc, out.out, out.err
 
 
-_VERSION = importlib.metadata.version("lwa")
+_VERSION = lwa.__version__  # the one home of the version
 SIM = ["simulate", "--velocity", "1", "--no-progress"]
 #: The 60-bead steel:PTFE chain of the --record-beads and --stream-peaks cases.
 REC = ["simulate", "--materials", "steel:ptfe", "--cell", "1:1", "--beads", "60"]
@@ -159,7 +160,7 @@ CASES = [
     (["beta", "--omega", "1", "--D", "-1"], 2, "--D='-1' is not allowed; give a bead spacing"),
     (["beta", "--omega", "0.1:1:100000000"], 2, "the count must be in 1..1000000"),
     (["beta", "--omega", "1,,2"], 2, "--omega='1,,2' is not allowed; an item of the list is empty"),
-    (["beta", "--omega", "inf:1:3"], 2, "--omega='inf:1:3' is not allowed; give a range"),
+    (["beta", "--omega", "inf:1:3"], 2, "--omega='inf:1:3' is not allowed; the start 'inf'"),
     (["beta", "--omega", "nan"], 2, "--omega='nan' is not allowed"),
     (["beta", "--omega", "-1"], 2, "--omega='-1' is not allowed; give mass ratios m2/m1 >= 0"),
     (["beta", "--omega", "3", "--k", "2"], 2, "so B is not finite and positive"),
@@ -181,16 +182,20 @@ CASES = [
     # -- plot-beta
     (["plot-beta", "--k", "k"], 2, "needs a number"),
     (["plot-beta", "--model", "pade"], 2, "--model pade: no beta to plot"),
+    (["plot-beta", "--model", "all", "-o", "all.png"], 0, "wrote all.png"),
     # -- coeffs
     (["coeffs", "--order", "50"], 2, "give an integer in [1, 12] (the time grows about 1.9x"),
     (["coeffs", "--k", "3/2", "--order", "0"], 2, "order=0"),
     (["coeffs", "--k", "3/2", "--m1", "inf"], 2, "--m1='inf' is not allowed"),
     (["coeffs", "--k", "3/2", "--m1", "-1"], 2, "--m1='-1' is not allowed"),
     (["coeffs", "--k", "3/2", "--m2", "1e-999"], 2, "outside the range of a double"),
+    (["coeffs", "--m2", "0." + "3" * 31], 2, "at most 30 significant digits"),
     (["coeffs", "--k", "1.001"], 2, "too large to print exactly"),
     (["coeffs", "--k", "3/2", "--m1", "1", "--masses", "1,2"], 2, "--m1 cannot be combined with"),
     (["coeffs", "--m2", "1", "--materials", "steel:ptfe"], 2, "--m2 cannot be combined with --mat"),
     (["coeffs", "--materials", ""], 2, "--materials='' is not allowed"),
+    (["coeffs", "--k", "3/2", "--m1", "1e-300", "--m2", "1"], 2, "the larger over the smaller"),
+    (["coeffs", "--m1", "1e300", "--m2", "1e-300"], 2, "must be <= 1e+12"),
     (["coeffs", "--k", "3/2", "--time-budget", "0"], 2, "--time-budget=0.0 is not allowed"),
     (["coeffs", "--k", "3/2", "--m1", "1", "--m2", "0.2787", "--D", "1"], 0, "beta = 0.41565"),
     (["coeffs", "--k", "3/2", "--m1", "1e-100", "--m2", "1e-100"], 0, "b2 = 0.5 b3 = "),
@@ -202,6 +207,14 @@ CASES = [
     (["compare", "--omega", "0.5", "--max-bead-steps", "1e3"], 2, "--max-bead-steps=1e+03"),
     (["compare", "--cell", "2:1:1"], 2, "--cell='2:1:1' is not allowed; give 2 bead counts"),
     (["compare", "--scheduler-timeout", "2"], 2, "--scheduler-timeout goes with --scheduler"),
+    pytest.param(
+        ["compare", "--omega", "0.5", "--scheduler", "tcp://127.0.0.1:1", "--no-figures"],
+        2,
+        "after 3 s; is a scheduler running at that address?",
+        marks=pytest.mark.skipif(
+            importlib.util.find_spec("distributed") is None, reason="the distributed extra"
+        ),
+    ),
     # -- exact and check
     (["exact", "--k", "1e6"], 2, "--k='1e6' is not allowed for lwa exact; give 1.01 <= k <= 50"),
     (["exact", "--k", "1.0000001"], 2, "is not allowed for lwa exact"),
@@ -217,6 +230,7 @@ CASES = [
     (["check", "--jobs", "1"], 2, "unrecognized arguments: --jobs"),
     # -- conventions: the version, limits and units in --help
     (["--version"], 0, f"lwa {_VERSION}"),
+    (["--help"], 0, "is a file for simulate (.npz), exact (.csv) and plot-beta"),
     (["compare", "--help"], 0, "chain length, 140..100000 (default 250)"),
     (["compare", "--help"], 0, "contact-event sub-steps of the integrator, 1..1024"),
     (["compare", "--help"], 0, "then N2 of mass omega, each 1..20"),
@@ -232,7 +246,8 @@ CASES = [
 
 
 def _case_id(case) -> str:
-    return " ".join(case[0]).replace(" --no-progress", "")[:90]
+    argv = case.values[0] if hasattr(case, "values") else case[0]  # a pytest.param
+    return " ".join(argv).replace(" --no-progress", "")[:90]
 
 
 @pytest.mark.parametrize(("argv", "code", "message"), CASES, ids=[_case_id(c) for c in CASES])
@@ -685,6 +700,9 @@ def test_coeffs_four_digit_ratios_within_budget(capsys, m2, k):
     assert d["numeric"]["b2"] == pytest.approx(1 / (1 + float(m2)), rel=1e-15)
 
 
+# the alarm may land in a gc callback of hypothesis, which ignores (and reports) it; the
+# budget then fires again 50 ms later (lwa.cli.limits.time_budget)
+@pytest.mark.filterwarnings("ignore::pytest.PytestUnraisableExceptionWarning")
 def test_coeffs_time_budget_stops_the_derivation(capsys, monkeypatch):
     """A derivation past its budget ends with one line naming what to change."""
     monkeypatch.setenv("LWA_NO_CACHE", "1")
@@ -716,3 +734,24 @@ def test_time_budgets_nest():
                 pass
     t_outer = time.monotonic() - t0
     assert 0.05 <= t_inner < 0.3 and 0.4 <= t_outer < 1.0
+
+
+def test_beta_model_all_is_every_model(capsys):
+    """beta --model all: one block per registered model, each the rows of --model NAME
+    alone; the split models (twofield, pade) give their FWHMs where their profile has
+    exponential tails (width null, with the note), as compare shows them."""
+    from lwa.models import model_names
+
+    argv = ["beta", "--omega", "0.5,1", "--format", "json"]
+    rc, out, _ = _run(capsys, argv + ["--model", "all"])
+    blocks = json.loads(out)["models"]
+    assert rc == 0 and [b["model"] for b in blocks] == list(model_names())
+    for b in blocks:
+        rc, one, _ = _run(capsys, argv + ["--model", b["model"]])
+        if rc == 0:
+            assert json.loads(one)["rows"] == b["rows"], b["model"]
+        else:  # that model alone has no pulse at either omega: exit 2, as before
+            assert not any(r["exists"] for r in b["rows"])
+    twofield = next(b for b in blocks if b["model"] == "twofield")["rows"][0]
+    assert twofield["exists"] and twofield["fwhm_strain"] > 0 and twofield["width"] is None
+    assert twofield["width_note"].startswith("infinite support")
