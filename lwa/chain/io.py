@@ -111,6 +111,46 @@ class SimulationResult:
     parameters: dict = field(default_factory=dict)
     particles: np.ndarray | None = None
     streamed: object = None
+    contact_law: object = None
+    drag: float = 0.0
+    dissipated: np.ndarray | None = None
+    dissipated_contacts: np.ndarray | None = None
+    law_parameters: tuple | None = None
+
+    @property
+    def damped(self) -> bool:
+        """Whether the run has a dissipative contact law or drag (``contact_law``, ``drag``):
+        its contact forces are the total forces, which need the velocities."""
+        return self.contact_law is not None
+
+    @property
+    def dissipated_fraction(self) -> float:
+        """Energy dissipated by the end of the run over the initial energy (kinetic +
+        elastic); 0 for an elastic run."""
+        if self.dissipated is None or not self.energy_scale > 0:
+            return 0.0
+        return float(self.dissipated[-1] / self.energy_scale)
+
+    @property
+    def dissipated_J(self) -> float | None:
+        """Energy dissipated by the end of the run (J); None for a non-dimensional chain."""
+        if self.chain.units != "SI":
+            return None
+        return 0.0 if self.dissipated is None else float(self.dissipated[-1])
+
+    def _total(self, c: int, d, lower_v):
+        """Total force of contact c (the law's, after the clip) from overlaps d."""
+        if self.v is None:
+            raise ValueError(
+                "the contact forces of a damped run need the velocities; simulate with "
+                "record_velocities=True"
+            )
+        p1, p2 = self.law_parameters
+        w = self.v[:, self._col(c)] - lower_v
+        F, _ = self.contact_law.forces(
+            d, w, self.chain.stiffness[c], self.chain.exponent, p1[c], p2[c]
+        )
+        return F, w
 
     @property
     def n_particles(self) -> int:
@@ -173,6 +213,8 @@ class SimulationResult:
         The paper's F_j (contact above bead j) is column j-1; column n is the wall force.
         """
         self._full("contact_forces")
+        if self.damped:
+            return np.stack([self.contact_force(c) for c in range(self.n_particles)], axis=1)
         return contact_forces_numpy(
             self.u, self.chain.stiffness, self.chain.exponent, self.chain.wall
         )
@@ -187,6 +229,9 @@ class SimulationResult:
         if not 0 <= c < n1:
             raise ValueError(f"contact {c!r} is outside the chain; allowed: 0..{n1 - 1}")
         lower = self.u[:, self._col(c + 1)] if c < n1 - 1 else 0.0
+        if self.damped:
+            lower_v = self.v[:, self._col(c + 1)] if c < n1 - 1 and self.v is not None else 0.0
+            return self._total(c, self.u[:, self._col(c)] - lower, lower_v)[0]
         d = np.maximum(self.u[:, self._col(c)] - lower, 0.0)
         return self.chain.stiffness[c] * d**self.chain.exponent
 
@@ -195,6 +240,8 @@ class SimulationResult:
         """Largest dynamic sensor force of any bead over the record (N), computed once
         (:func:`lwa.measure.sensors.largest_sensor_force`: the maximum of
         :meth:`sensor_forces` without the samples x beads matrix)."""
+        if self.damped:  # the total forces need the velocities: bead by bead
+            return max(float(np.max(self.sensor_force(int(j)))) for j in self.recorded_beads)
         from ..measure.sensors import largest_sensor_force
 
         return largest_sensor_force(self)
@@ -215,7 +262,9 @@ class SimulationResult:
 
         ``F_m = (F_j + F_{j+1}) / 2`` in the paper's notation: the mean of the
         two contacts of bead j (columns j-1 and j here). With ``dynamic=True``
-        its static value (from gravity/precompression) is subtracted.
+        its static value (from gravity/precompression) is subtracted. With a
+        dissipative contact law these are the total contact forces (elastic + damping,
+        after the clip at zero), as a gauge inside the bead would read them.
         """
         j = self._check_bead(j)
         f = 0.5 * (self.contact_force(j - 1) + self.contact_force(j))
@@ -254,6 +303,8 @@ class SimulationResult:
                 "contact_force_rates need the velocities; simulate with record_velocities=True"
             )
         self._full("contact_force_rates")
+        if self.damped:
+            return np.stack([self.contact_force_rate(c) for c in range(self.n_particles)], 1)
         k = self.chain.exponent
         d = self.overlaps
         lower = np.concatenate([self.v[:, 1:], np.zeros((self.v.shape[0], 1))], axis=1)
@@ -272,6 +323,10 @@ class SimulationResult:
         samples whose peak time is accurate to O(dt^5) (the cubic one: O(dt^3)), so the
         integrator's order is the limit. Needs the velocities.
         """
+        if self.damped:
+            raise ValueError(
+                "contact_force_curvatures are not available for a damped run (the rates are)"
+            )
         R = self.contact_force_rates  # checks the velocities
         ch = self.chain
         k, A = ch.exponent, ch.stiffness
@@ -309,6 +364,8 @@ class SimulationResult:
         acc = ch.external_forces[p] - self.contact_force(p)
         if p > 0:
             acc += self.contact_force(p - 1)
+        if self.drag:
+            acc = acc - self.drag * self.v[:, self._col(p)]
         return acc / ch.masses[p]
 
     def contact_force_rate(self, c: int) -> np.ndarray:
@@ -322,6 +379,15 @@ class SimulationResult:
                 "contact_force_rates need the velocities; simulate with record_velocities=True"
             )
         k = self.chain.exponent
+        if self.damped:
+            n1 = self.n_particles
+            lu = self.u[:, self._col(c + 1)] if c < n1 - 1 else 0.0
+            lv = self.v[:, self._col(c + 1)] if c < n1 - 1 else 0.0
+            d = self.u[:, self._col(c)] - lu
+            w = self.v[:, self._col(c)] - lv
+            dw = self._acceleration(c) - self._acceleration(c + 1)
+            p1, p2 = self.law_parameters
+            return self.contact_law.force_rates(d, w, dw, self.chain.stiffness[c], k, p1[c], p2[c])
         d = self._column_overlap(c)
         lower = self.v[:, self._col(c + 1)] if c < self.n_particles - 1 else 0.0
         with np.errstate(divide="ignore", invalid="ignore"):
@@ -384,6 +450,8 @@ class SimulationResult:
         if not derivatives:
             return y, None, None
         dy = self.sensor_force_rate(j)
+        if self.damped:  # cubic Hermite: the total force's second derivative is not kept
+            return y, dy, None
         d2y = self.sensor_force_curvature(j)
         A = self.chain.stiffness
         opened = np.zeros(y.shape, dtype=bool)
@@ -413,6 +481,13 @@ class SimulationResult:
                 self.u[i : i + 1], self.chain.stiffness, self.chain.exponent, self.chain.wall
             )[0]
         i = min(int(np.searchsorted(t, time, side="right")) - 1, t.size - 2)
+        if self.damped:  # cubic Hermite of the total forces (values and rates)
+            sl = slice(i, i + 2)
+            F = np.stack([self.contact_force(c)[sl] for c in range(self.n_particles)], 1)
+            R = np.stack([self.contact_force_rate(c)[sl] for c in range(self.n_particles)], 1)
+            h = float(t[i + 1] - t[i])
+            coef = _hermite(h, F[0], F[1], R[0], R[1], None, None, False)
+            return np.polynomial.polynomial.polyval((time - float(t[i])) / h, coef)
         rows = SimulationResult(
             chain=self.chain,
             t=t[i : i + 2],
@@ -472,6 +547,10 @@ class SimulationResult:
             "wall_time_s": self.wall_time,
             "parameters": self.parameters,
             "particles": None if self.particles is None else self.particles.tolist(),
+            "contact_law": None if self.contact_law is None else self.contact_law.to_dict(),
+            "drag_kg_per_s": self.drag,
+            "dissipated_fraction": self.dissipated_fraction,
+            "dissipated_J": self.dissipated_J,
             "streamed": None
             if self.streamed is None
             else {
@@ -516,6 +595,9 @@ def save_result(result, path) -> None:
         arrays["sensor_forces"] = result.sensor_forces()
     if result.v is not None:
         arrays["v"] = result.v
+    if result.dissipated is not None:
+        arrays["dissipated"] = result.dissipated
+        arrays["dissipated_contacts"] = result.dissipated_contacts
     sp = result.streamed
     if sp is not None:
         arrays["streamed_times"] = sp.times
@@ -552,8 +634,23 @@ def load_result(path):
                 overflowed=z["streamed_overflowed"],
                 fraction=float(sm["fraction"]),
             )
+        chain = Chain.from_dict(meta["chain"])
+        law = params = None
+        if meta.get("contact_law") is not None:
+            from .contacts import contact_law
+
+            cl = meta["contact_law"]
+            law = contact_law(cl["law"], **cl["parameters"], materials=cl["per_material"])
+            params = law.contact_parameters(chain, meta["velocity_m_per_s"])[:2]
         return SimulationResult(
-            chain=Chain.from_dict(meta["chain"]),
+            contact_law=law,
+            law_parameters=params,
+            drag=meta.get("drag_kg_per_s", 0.0),
+            dissipated=z["dissipated"] if "dissipated" in z.files else None,
+            dissipated_contacts=(
+                z["dissipated_contacts"] if "dissipated_contacts" in z.files else None
+            ),
+            chain=chain,
             t=z["t"],
             u=z["u"],
             v=z["v"] if "v" in z.files else None,

@@ -237,6 +237,8 @@ def simulate(
     record_beads=None,
     stream_peaks: bool = False,
     progress: bool | None = None,
+    damping=None,
+    drag: float = 0.0,
 ) -> SimulationResult:
     """Integrate the chain's equations of motion (eq. (motion), general exponent k).
 
@@ -345,6 +347,25 @@ def simulate(
         passes; benchmarks/RESULTS_stream.md). Default False.
     progress : bool, optional
         tqdm progress bar; default: on only if stderr is a terminal.
+    damping : str or lwa.chain.contacts.ContactLaw, optional
+        A dissipative contact law, ``"LAW:PARAM=VALUE[,PARAM=VALUE]"`` (e.g.
+        ``"viscoelastic:tau=1e-6"``, :mod:`lwa.chain.contacts` and docs/dissipation.md),
+        or None / ``"elastic"`` for the paper's elastic law. With a dissipative law or
+        ``drag > 0`` the run uses the fourth-order Runge-Kutta integrator of
+        :mod:`lwa.chain.dissipative` (``method`` "bm4", the default, or "rk4"; dt by
+        default T_min / 120), records every particle (not with ``record_beads``,
+        ``stream_peaks`` or ``stop_at_bead``), and its default duration is twice
+        :func:`default_t_end`; ``startup_refinement``, ``startup_periods`` and
+        ``event_speed`` do not apply (contact events are located, see that module).
+        The sensor force of a bead is then the mean of its two total contact forces
+        (elastic + damping, after the clip at zero). ``result.energy`` is kinetic +
+        elastic - external work potential + dissipated energy, so ``energy_drift`` is
+        the closure of the energy balance; ``result.dissipated`` (J, per sample),
+        ``dissipated_fraction``, ``dissipated_J`` and ``dissipated_contacts`` (J per
+        contact) give the losses.
+    drag : float
+        On-site drag coefficient C (kg/s): a force ``-C v_j`` on every particle, the
+        striker included (air, the walls of a guide). Default 0.
 
     Returns
     -------
@@ -358,6 +379,18 @@ def simulate(
     >>> r.stopped_early, r.energy_drift < 1e-8
     (True, True)
     """
+    law = _dissipative_law(damping, drag)
+    if law is not None:
+        res = _simulate_dissipative(
+            chain, velocity, law, float(drag), t_end=t_end, dt=dt, method=method,
+            steps_per_period=steps_per_period, sample_interval=sample_interval, kick=kick,
+            record_velocities=record_velocities, event_refinement=event_refinement,
+            max_record_bytes=max_record_bytes,
+            refused={"stop_at_bead": stop_at_bead, "record_beads": record_beads,
+                     "stream_peaks": stream_peaks or None},
+        )  # fmt: skip
+        _warn_drift(res, energy_tolerance)
+        return res
     res = _simulate_once(
         chain,
         velocity,
@@ -381,6 +414,112 @@ def simulate(
     )
     _warn_drift(res, energy_tolerance)
     return res
+
+
+def _dissipative_law(damping, drag):
+    """The contact law of a dissipative run, or None for the elastic path."""
+    if (
+        isinstance(drag, bool)
+        or not isinstance(drag, (int, float, np.floating))
+        or not (math.isfinite(drag) and drag >= 0)
+    ):
+        raise ValueError(f"drag={drag!r} is not allowed; the drag coefficient must be >= 0 (kg/s)")
+    from .contacts import ContactLaw, parse_contact_law
+
+    law = None
+    if damping is not None:
+        law = damping if isinstance(damping, ContactLaw) else parse_contact_law(damping)
+    if (law is None or law.elastic) and drag == 0:
+        return None
+    return law if law is not None else parse_contact_law("elastic")
+
+
+def _simulate_dissipative(chain, velocity, law, drag, *, t_end, dt, method, steps_per_period,
+                          sample_interval, kick, record_velocities, event_refinement,
+                          max_record_bytes, refused):  # fmt: skip
+    """simulate() with a dissipative law or drag (see its ``damping``)."""
+    from . import dissipative as dis
+
+    v0 = _check_velocity(velocity)
+    i_kick = _kicked(chain, kick)
+    for name, val in refused.items():
+        if val is not None:
+            raise ValueError(
+                f"{name}={val!r} is not allowed with damping={str(law)!r} or drag={drag:g}; "
+                "a damped run records every particle on a fixed sample grid"
+            )
+    if method not in ("bm4", "rk4"):
+        raise ValueError(
+            f"method={method!r} is not allowed with a dissipative law or drag; use 'rk4' "
+            "(the default 'bm4' selects it): the symplectic methods assume position forces"
+        )
+    period = shortest_period(chain, v0, kick)
+    if dt is None:
+        spp = dis.DEFAULT_STEPS_PER_PERIOD if steps_per_period is None else steps_per_period
+        if not (spp > 0):
+            raise ValueError(
+                f"steps_per_period={steps_per_period!r} is not allowed; it must be > 0"
+            )
+        dt = period / spp
+    elif not (math.isfinite(dt) and dt > 0):
+        raise ValueError(f"dt={dt!r} is not allowed; the time step must be > 0 (s)")
+    if t_end is None:
+        t_end = 2.0 * default_t_end(chain, v0, kick)
+    elif not (math.isfinite(t_end) and t_end > 0):
+        raise ValueError(f"t_end={t_end!r} is not allowed; the duration must be > 0 (s)")
+    n_steps = max(1, int(math.ceil(t_end / dt - 1e-9)))
+    n1 = chain.n_beads + 1
+    if sample_interval is None:
+        every = max(1, int(math.ceil(n_steps / max(1, _MAX_RECORD // n1))))
+    elif not (math.isfinite(sample_interval) and sample_interval > 0):
+        raise ValueError(f"sample_interval={sample_interval!r} is not allowed; it must be > 0 (s)")
+    else:
+        every = max(1, int(round(sample_interval / dt)))
+    n_steps = every * int(math.ceil(n_steps / every))
+    _check_record(n_steps // every + 1, n1, record_velocities, max_record_bytes, every, dt)
+    ref = dis.DEFAULT_REFINE if event_refinement is None else event_refinement
+    if isinstance(ref, bool) or not isinstance(ref, (int, np.integer)) or ref < 1:
+        raise ValueError(f"event_refinement={ref!r} is not allowed; use an integer >= 1")
+    out = dis.run_dissipative(
+        chain, law, drag, v0, i_kick, dt=dt, n_steps=n_steps, every=every, period=period,
+        record_velocities=True, refine=int(ref),
+    )  # fmt: skip
+    ns = out["u"].shape[0]
+    E = out["energy"]
+    drift = float(np.max(np.abs(E - E[0])) / out["scale"]) if out["scale"] > 0 else 0.0
+    params = {
+        "t_end_s": n_steps * dt,
+        "sample_interval_s": every * dt,
+        "steps_per_period": steps_per_period,
+        "event_refinement": int(ref),
+        "mapped_time_after_closing_s": dis.DEFAULT_TAU_PERIODS * period,
+        **out["counters"],
+        "contact_law": str(law),
+        "drag_kg_per_s": drag,
+        "drag_dissipated_J": out["drag_J"],
+    }
+    return SimulationResult(
+        chain=chain,
+        t=np.arange(ns) * (every * dt),
+        u=out["u"],
+        v=out["v"] if record_velocities else out["v"],
+        energy=E,
+        energy_drift=drift,
+        energy_scale=out["scale"],
+        dt=float(dt),
+        n_steps=n_steps,
+        method="rk4",
+        velocity=v0,
+        kick=kick,
+        static=out["static"],
+        wall_time=out["wall_time"],
+        parameters=params,
+        contact_law=law,
+        drag=drag,
+        dissipated=out["dissipated"],
+        dissipated_contacts=out["per_contact"],
+        law_parameters=(out["p1"], out["p2"]),
+    )
 
 
 def _warn_drift(res, energy_tolerance, stacklevel=3):

@@ -153,6 +153,24 @@ def _configure(p: argparse.ArgumentParser) -> None:
         "needs --t-end or --sample-interval, not with --stop-at-bead",
     )
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
+    d = p.add_argument_group("dissipation (docs/dissipation.md)")
+    d.add_argument(
+        "--damping",
+        default=None,
+        metavar="LAW:PARAM=VALUE[,...]",
+        help="dissipative contact law: viscoelastic:tau=T (s), dashpot:gamma=G (kg/s), "
+        "hunt-crossley:alpha=A (s/m), power:gamma=G,alpha=X, restitution:e=E; "
+        "PARAM.MATERIAL=VALUE for one material (harmonic mean for unlike pairs); the "
+        "total force is clipped at zero; integrated by RK4 with located contact events",
+    )
+    d.add_argument(
+        "--drag", type=float, default=0.0, metavar="C", help="on-site drag -C v, kg/s (default 0)"
+    )
+    d.add_argument(
+        "--dissipated-per-contact",
+        action="store_true",
+        help="JSON: the energy dissipated in every contact (J)",
+    )
     o = p.add_argument_group("output")
     o.add_argument(
         "--sensors",
@@ -338,7 +356,13 @@ def _text_summary(chain, s, res) -> str:
         f"striker {chain.names[0]}, wall {'yes' if chain.wall else 'no'}, "
         f"g = {chain.gravity:g}{' m/s^2' if si else ''}, k = {chain.exponent:.15g}",
         f"integration : {s.method}, dt = {_fmt(s.dt, unit=' s' if si else ' time units')}, "
-        f"{s.n_steps} steps, relative energy drift = {s.energy_drift:.2e}",
+        f"{s.n_steps} steps, relative energy drift = {s.energy_drift:.2e}"
+        + (
+            f"\ndissipation : {res.contact_law}, drag {res.drag:g}"
+            f"{' kg/s' if si else ''}, dissipated fraction {res.dissipated_fraction:.4g}"
+            if res.damped
+            else ""
+        ),
         f"speed       : {_fmt(s.speed_m_per_s, unit=' m/s' if si else ' D per time unit')} "
         f"(time of flight, beads {s.sensors[0]} -> {s.sensors[-1]})",
     ]
@@ -579,6 +603,18 @@ def _summary_dict(s, chain, res, args) -> dict:
             "first peak (>= half the maximum, t <= reflection time) of every bead's dynamic "
             "sensor force, measured during the run; null: not measured"
         )
+    d["contact_law"] = None if res.contact_law is None else res.contact_law.to_dict()
+    d["drag_kg_per_s"] = res.drag
+    d["dissipated_fraction"] = res.dissipated_fraction
+    d["dissipated_J"] = res.dissipated_J
+    if getattr(args, "dissipated_per_contact", False) and res.dissipated_contacts is not None:
+        d["dissipated_per_contact_J"] = res.dissipated_contacts.tolist()
+    d["conventions"]["dissipated_fraction"] = (
+        "energy dissipated by the end of the run over the initial kinetic + elastic energy"
+    )
+    d["conventions"]["sensor_force"] = (
+        "mean of the bead's two total contact forces (elastic + damping, clipped at zero)"
+    )
     d["velocity_m_per_s"] = res.velocity  # key names say SI; units["system"] tells
     d["output"] = args.output
     return d
@@ -627,6 +663,10 @@ def run(args) -> int:
     from ..measure.sensors import summarize
 
     _check_floats(args)
+    if args.damping is not None:  # parsed before the run (a grammar, never evaluated)
+        from ..chain.contacts import parse_contact_law
+
+        parse_contact_law(args.damping)
     limits.check_output_file(args.output, "-o", (".npz",))
     limits.check_output_file(args.plot, "--plot", (".png", ".pdf", ".svg"))
     limits.check_output_file(args.spacetime, "--spacetime", (".png", ".pdf", ".svg"))
@@ -684,6 +724,8 @@ def run(args) -> int:
             record_beads=record_beads,
             stream_peaks=bool(args.stream_peaks),
             progress=False if args.no_progress else None,
+            damping=args.damping,
+            drag=args.drag,
         )
     for w in caught:
         print(f"lwa simulate: warning: {w.message}", file=sys.stderr)
