@@ -71,8 +71,9 @@ def reference(
         A = A.copy()
         A[:] = A
         r = solve_ivp(rhs, (0.0, float(np.max(t_eval))), y0, method="DOP853", rtol=rtol,
-                      atol=atol if atol is not None else 1e-20, t_eval=t_eval)  # fmt: skip
-        out = r.y.T
+                      atol=atol if atol is not None else 1e-20, dense_output=True)  # fmt: skip
+        out = r.sol(np.asarray(t_eval, float)).T
+        reference.sol = r.sol
         return out[:, :n1], out[:, n1 : 2 * n1], out[:, 2 * n1], out[:, 2 * n1 + 1], regimes
     for c in range(n1):
         if A[c] == 0:

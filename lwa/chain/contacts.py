@@ -410,5 +410,5 @@ def restitution_beta(e: float, k: float) -> float:
             if hi > 1e8:
                 raise ValueError(f"restitution: e={e:g} is too small to calibrate")
         _BETA_CACHE[key] = brentq(lambda b: _restitution_of(b, k) - e, 0.0, hi, xtol=1e-15,
-                                  rtol=4e-16)  # fmt: skip
+                                  rtol=1e-15)  # fmt: skip
     return _BETA_CACHE[key]

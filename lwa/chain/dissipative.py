@@ -49,7 +49,6 @@ constants); the state is a few arrays: ``u, v``, ``en`` (rows ``E_c`` and ``E_q`
 
 from __future__ import annotations
 
-import functools
 import math
 
 import numpy as np
@@ -632,20 +631,16 @@ def make_stepper(code: int, k: float, drag: float, method: str = "rk4"):
     return _stepper(int(code), int(law_kind(k)), float(k), float(drag))
 
 
-@functools.lru_cache(maxsize=32)
 def _stepper(code: int, kind: int, k: float, drag: float):
-    c0, c1, c2, c3 = float(code), float(kind), k, drag
-
-    @njit
-    def step(u, v, en, work, par, cfg, reg, tstar, plist, ist, nsteps):  # pragma: no cover
-        law = np.empty(4)
-        law[0], law[1], law[2], law[3] = c0, c1, c2, c3
-        advance_rk4(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, nsteps)
+    # A Python closure over the law's constants around the compiled kernel: a numba
+    # closure would be compiled again in every process (it cannot be cached on disk;
+    # about 10 s per law on a loaded 2-core machine), the cached kernel once.
+    law = np.array([float(code), float(kind), k, drag])
 
     def run(u, v, state, par, cfg, nsteps):
         s = state
-        step(u, v, s["en"], s["work"], par, cfg, s["reg"], s["tstar"], s["plist"], s["ist"],
-             nsteps)  # fmt: skip
+        advance_rk4(u, v, s["en"], s["work"], par, law, cfg, s["reg"], s["tstar"], s["plist"],
+                    s["ist"], nsteps)  # fmt: skip
 
     run.law = (code, kind, k, drag)
     return run
@@ -653,7 +648,7 @@ def _stepper(code: int, kind: int, k: float, drag: float):
 
 #: Default steps per shortest contact period of the dissipative path (RK4), chosen so
 #: that the default runs close their energy balance to 1e-8 (docs/dissipation.md).
-DEFAULT_STEPS_PER_PERIOD = 120
+DEFAULT_STEPS_PER_PERIOD = 200
 
 #: Default sub-steps per step in a refined window, and the length of the mapped
 #: integration after a closing in shortest contact periods.

@@ -353,7 +353,7 @@ def simulate(
         or None / ``"elastic"`` for the paper's elastic law. With a dissipative law or
         ``drag > 0`` the run uses the fourth-order Runge-Kutta integrator of
         :mod:`lwa.chain.dissipative` (``method`` "bm4", the default, or "rk4"; dt by
-        default T_min / 120), records every particle (not with ``record_beads``,
+        default T_min / 200), records every particle (not with ``record_beads``,
         ``stream_peaks`` or ``stop_at_bead``), and its default duration is twice
         :func:`default_t_end`; ``startup_refinement``, ``startup_periods`` and
         ``event_speed`` do not apply (contact events are located, see that module).
