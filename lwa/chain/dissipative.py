@@ -60,7 +60,7 @@ __all__ = ["make_stepper", "new_state", "MARGIN"]
 MARGIN = 5
 
 # cfg entries
-_H, _TAU, _REF, _DREF, _FREF, _T = 0, 1, 2, 3, 4, 5
+_H, _TAU, _REF, _DREF, _FREF, _T, _WMIN = 0, 1, 2, 3, 4, 5, 6
 
 
 @njit(cache=True, inline="always")
@@ -443,8 +443,10 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
         tev = math.inf
         cev = -1
         for c in range(c_lo, c_hi + 1):
-            rb = _wstate(yb, c, wp, law, cfg)[0]
-            if rb != rw[c]:
+            rb, _, _, wb = _wstate(yb, c, wp, law, cfg)
+            if rb != rw[c] and abs(wb) <= cfg[_WMIN]:
+                rw[c] = rb  # too slow to matter: not located
+            elif rb != rw[c]:
                 te = _locate(y, ta, tb, ts, fc, c, rw[c], rb, cfg, wp, law, gd, gl, gh, sc, ytr)
                 if te < tev:
                     tev = te
@@ -485,7 +487,7 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
 
 
 @njit(cache=True)
-def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist):  # pragma: no cover
+def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, scan):  # pragma: no cover
     """Refine the step just taken around its events and the pending closings."""
     n1 = u.size
     n = n1 - 1
@@ -494,7 +496,8 @@ def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist):  # pragma: n
     mark = np.zeros(n1, dtype=np.bool_)
     Us = np.empty(n1)
     Vs = np.empty(n1)
-    for st in range(4):
+    wmin = cfg[_WMIN]
+    for st in range(4 if scan else 0):
         for j in range(n1):
             if st == 0:
                 Us[j] = u[j] + 0.5 * h * v[j]
@@ -509,8 +512,12 @@ def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist):  # pragma: n
                 Us[j] = u1[j]
                 Vs[j] = v1[j]
         for c in range(n1):
-            if _regime_of(Us, Vs, c, par, law) != reg[c]:
-                mark[c] = True
+            if not mark[c] and _regime_of(Us, Vs, c, par, law) != reg[c]:
+                w = Vs[c] - Vs[c + 1] if c < n else Vs[c]
+                if abs(w) > wmin:  # slower events: their force is too small to matter
+                    mark[c] = True
+                elif st == 3:
+                    reg[c] = _regime_of(Us, Vs, c, par, law)
     npend = ist[0]
     for i in range(npend):
         mark[plist[i]] = True
@@ -555,13 +562,14 @@ def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist):  # pragma: n
 
 
 @njit(cache=True)
-def _late(u, v, par, law, reg, tstar, plist, ist, t):  # pragma: no cover - compiled
+def _late(u, v, par, law, cfg, reg, tstar, plist, ist, t):  # pragma: no cover - compiled
     """Regimes that changed unseen (within round-off of a step end): stored anew; a
     contact that closed becomes pending from t."""
     for c in range(u.size):
         r = _regime_of(u, v, c, par, law)
         if r != reg[c]:
-            if reg[c] == 0:
+            w = v[c] - v[c + 1] if c < u.size - 1 else v[c]
+            if reg[c] == 0 and abs(w) > cfg[_WMIN]:
                 tstar[c] = t
                 dup = False
                 for q in range(ist[0]):
@@ -582,10 +590,10 @@ def advance_rk4(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, nsteps): 
     for _ in range(nsteps):
         c1, cnt = _coarse(u, v, en, work, par, law, h, reg)
         if detect and c1 > 0:
-            _late(u, v, par, law, reg, tstar, plist, ist, cfg[_T])
+            _late(u, v, par, law, cfg, reg, tstar, plist, ist, cfg[_T])
             cnt = 1
         if detect and (cnt > 0 or ist[0] > 0):
-            _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist)
+            _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, cnt > 0)
         u[:] = work[0]
         v[:] = work[1]
         cfg[_T] += h
@@ -663,7 +671,7 @@ def _contact_energies(u, A, k):
 
 def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, period,
                     record_velocities=True, refine=DEFAULT_REFINE,
-                    tau_periods=DEFAULT_TAU_PERIODS):  # fmt: skip
+                    tau_periods=DEFAULT_TAU_PERIODS, event_speed=None):  # fmt: skip
     """Integrate a chain with a dissipative law (see the module docstring).
 
     Returns a dict of the record: ``u``, ``v``, ``energy`` (kinetic + elastic - external
@@ -687,6 +695,7 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
     v = np.zeros(n1)
     v[i_kick] = velocity
     stepper = make_stepper(code, k, float(drag))
+    event_speed = 1e-3 * velocity if event_speed is None else float(event_speed)
     state = new_state(n1)
     # regimes of the static state (contacts loaded by gravity / precompression push)
     from .contacts import _forces
@@ -700,7 +709,7 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
                1e-300)  # fmt: skip
     Amax = float(np.max(A[A > 0])) if np.any(A > 0) else 1.0
     dref = (fref / Amax) ** (1.0 / k)
-    cfg = np.array([dt, tau_periods * period, float(refine), dref, fref, 0.0])
+    cfg = np.array([dt, tau_periods * period, float(refine), dref, fref, 0.0, event_speed])
     if refine <= 0:
         cfg[_REF] = 0.0
     n_samples = int(math.ceil(n_steps / every))

@@ -355,8 +355,9 @@ def simulate(
         :mod:`lwa.chain.dissipative` (``method`` "bm4", the default, or "rk4"; dt by
         default T_min / 200), records every particle (not with ``record_beads``,
         ``stream_peaks`` or ``stop_at_bead``), and its default duration is twice
-        :func:`default_t_end`; ``startup_refinement``, ``startup_periods`` and
-        ``event_speed`` do not apply (contact events are located, see that module).
+        :func:`default_t_end`; ``startup_refinement`` and ``startup_periods`` do not
+        apply (contact events are located, see that module; events slower than
+        ``event_speed`` are not).
         The sensor force of a bead is then the mean of its two total contact forces
         (elastic + damping, after the clip at zero). ``result.energy`` is kinetic +
         elastic - external work potential + dissipated energy, so ``energy_drift`` is
@@ -385,7 +386,7 @@ def simulate(
             chain, velocity, law, float(drag), t_end=t_end, dt=dt, method=method,
             steps_per_period=steps_per_period, sample_interval=sample_interval, kick=kick,
             record_velocities=record_velocities, event_refinement=event_refinement,
-            max_record_bytes=max_record_bytes,
+            max_record_bytes=max_record_bytes, event_speed=event_speed,
             refused={"stop_at_bead": stop_at_bead, "record_beads": record_beads,
                      "stream_peaks": stream_peaks or None},
         )  # fmt: skip
@@ -436,7 +437,7 @@ def _dissipative_law(damping, drag):
 
 def _simulate_dissipative(chain, velocity, law, drag, *, t_end, dt, method, steps_per_period,
                           sample_interval, kick, record_velocities, event_refinement,
-                          max_record_bytes, refused):  # fmt: skip
+                          max_record_bytes, event_speed, refused):  # fmt: skip
     """simulate() with a dissipative law or drag (see its ``damping``)."""
     from . import dissipative as dis
 
@@ -482,7 +483,7 @@ def _simulate_dissipative(chain, velocity, law, drag, *, t_end, dt, method, step
         raise ValueError(f"event_refinement={ref!r} is not allowed; use an integer >= 1")
     out = dis.run_dissipative(
         chain, law, drag, v0, i_kick, dt=dt, n_steps=n_steps, every=every, period=period,
-        record_velocities=True, refine=int(ref),
+        record_velocities=True, refine=int(ref), event_speed=event_speed,
     )  # fmt: skip
     ns = out["u"].shape[0]
     E = out["energy"]
@@ -492,6 +493,7 @@ def _simulate_dissipative(chain, velocity, law, drag, *, t_end, dt, method, step
         "sample_interval_s": every * dt,
         "steps_per_period": steps_per_period,
         "event_refinement": int(ref),
+        "event_speed_m_per_s": 1e-3 * v0 if event_speed is None else float(event_speed),
         "mapped_time_after_closing_s": dis.DEFAULT_TAU_PERIODS * period,
         **out["counters"],
         "contact_law": str(law),
