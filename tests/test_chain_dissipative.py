@@ -14,7 +14,7 @@ from _dissipative_reference import _forces, reference
 from lwa.chain import hertz_chain, simulate
 from lwa.chain.contacts import parse_contact_law
 from lwa.chain.dissipative import run_dissipative
-from lwa.chain.simulate import shortest_period
+from lwa.chain.simulate import estimate_peak_force, shortest_period
 
 LAWS = [
     "viscoelastic:tau=1e-7",
@@ -43,7 +43,10 @@ def _pair_errors(spec, spps, periods=3.0):
     errs = []
     for spp in spps:
         ns = int(round(periods * spp))
-        out = run_dissipative(ch, law, 0.0, 1.0, 0, dt=t_end / ns, n_steps=ns, every=ns, period=T)
+        out = run_dissipative(
+            ch, law, 0.0, 1.0, 0, dt=t_end / ns, n_steps=ns, every=ns, period=T,
+            force_scale=estimate_peak_force(ch, 1.0),
+        )  # fmt: skip
         errs.append(abs(out["v"][-1, 1] - v_ref[-1, 1]))
     return np.array(errs)
 

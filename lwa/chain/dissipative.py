@@ -671,8 +671,12 @@ def _contact_energies(u, A, k):
 
 def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, period,
                     record_velocities=True, refine=DEFAULT_REFINE,
-                    tau_periods=DEFAULT_TAU_PERIODS, event_speed=None):  # fmt: skip
+                    tau_periods=DEFAULT_TAU_PERIODS, event_speed=None,
+                    force_scale=1.0):  # fmt: skip
     """Integrate a chain with a dissipative law (see the module docstring).
+
+    ``force_scale`` (N) scales the switching functions of the event location (the
+    impact force estimate, :func:`lwa.chain.simulate.estimate_peak_force`).
 
     Returns a dict of the record: ``u``, ``v``, ``energy`` (kinetic + elastic - external
     work potential + dissipated, J), ``dissipated`` (J, per sample), ``per_contact``
@@ -703,10 +707,7 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
     lower = np.append(u[1:], 0.0)
     F0, _ = _forces(code, u - lower, v - np.append(v[1:], 0.0), A, k, p1, p2)
     state["reg"][:] = (F0 > 0).astype(np.int8)
-    from .simulate import estimate_peak_force
-
-    fref = max(estimate_peak_force(chain, velocity, "striker" if i_kick == 0 else "bead1"),
-               1e-300)  # fmt: skip
+    fref = max(float(force_scale), 1e-300)
     Amax = float(np.max(A[A > 0])) if np.any(A > 0) else 1.0
     dref = (fref / Amax) ** (1.0 / k)
     cfg = np.array([dt, tau_periods * period, float(refine), dref, fref, 0.0, event_speed])

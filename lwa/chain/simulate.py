@@ -484,6 +484,7 @@ def _simulate_dissipative(chain, velocity, law, drag, *, t_end, dt, method, step
     out = dis.run_dissipative(
         chain, law, drag, v0, i_kick, dt=dt, n_steps=n_steps, every=every, period=period,
         record_velocities=True, refine=int(ref), event_speed=event_speed,
+        force_scale=estimate_peak_force(chain, v0, kick),
     )  # fmt: skip
     ns = out["u"].shape[0]
     E = out["energy"]
