@@ -240,9 +240,7 @@ class SimulationResult:
         """Largest dynamic sensor force of any bead over the record (N), computed once
         (:func:`lwa.measure.sensors.largest_sensor_force`: the maximum of
         :meth:`sensor_forces` without the samples x beads matrix)."""
-        if self.damped:  # the total forces need the velocities: bead by bead
-            return max(float(np.max(self.sensor_force(int(j)))) for j in self.recorded_beads)
-        from ..measure.sensors import largest_sensor_force
+        from ..measure.primitives import largest_sensor_force
 
         return largest_sensor_force(self)
 

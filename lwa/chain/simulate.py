@@ -554,7 +554,7 @@ class _AutoDuration:
         for i in range(0, u_rows.shape[0], step):
             blk = u_rows[i : i + step]
             if self.chain.wall:  # the same maximum as of the sensor-force matrix
-                from ..measure.sensors import largest_sensor_force_of
+                from ..measure.primitives import largest_sensor_force_of
 
                 self.ref = max(self.ref, largest_sensor_force_of(blk, self.A, self.k, self.W))
             else:  # the largest overlap of every contact (cheap: no power)

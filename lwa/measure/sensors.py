@@ -71,6 +71,8 @@ from .primitives import (
     cubic_max,
     cubic_root,
     fwhm,
+    largest_sensor_force,
+    largest_sensor_force_of,
     level_bracket,
     refine_peak,
     spline_pieces,
@@ -210,98 +212,6 @@ def reflection_time(result) -> float:
     if not np.max(wall) > 0.01 * ref:
         return math.inf
     return first_peak(result.t, wall, fraction=0.5).time
-
-
-def largest_sensor_force(result) -> float:
-    """Largest dynamic sensor force of any bead over the record (N).
-
-    The maximum of ``result.sensor_forces()`` (over the recorded beads for a record of
-    some particles, ``simulate(record_beads=...)``), the same number, found without the
-    samples x beads matrix of forces: the largest overlap of every contact over the
-    samples gives, for bead j, the bound ``(F_{j-1}^max + F_j^max) / 2`` on its sensor
-    force and, at the samples where they occur, exact values; the force is then
-    evaluated only where both contacts' overlaps can still reach the best value found
-    (a few samples per bead for a pulse). Memory O(n_s) per block of beads; cached on a
-    :class:`lwa.chain.SimulationResult` as its ``largest_sensor_force``. A run with
-    ``stream_peaks=True`` measured it during the run, over every bead (that value).
-    """
-    streamed = getattr(result, "streamed", None)
-    if streamed is not None:
-        return streamed.largest_sensor_force
-    n = result.chain.n_beads
-    u = getattr(result, "u", None)
-    if u is None or getattr(result, "particles", None) is not None:
-        beads = getattr(result, "recorded_beads", range(1, n + 1))
-        return max(float(np.max(result.sensor_force(int(j)))) for j in beads)
-    W = result.static.forces
-    return largest_sensor_force_of(u, result.chain.stiffness, result.chain.exponent, W)
-
-
-def largest_sensor_force_of(u: np.ndarray, A: np.ndarray, k: float, W: np.ndarray) -> float:
-    """Largest dynamic sensor force (N) of samples ``u`` (n_s, n+1) of a whole chain.
-
-    As :func:`largest_sensor_force`, from the arrays: contact stiffnesses ``A`` (n+1,;
-    ``A[n]`` the wall, 0 without one), exponent ``k``, static contact forces ``W``.
-    """
-    A = np.asarray(A, float)
-    k = float(k)
-    s0 = 0.5 * (W[:-1] + W[1:])  # static sensor force of beads 1..n
-    ns, n1 = u.shape
-    n = n1 - 1
-    rows = max(1, min(ns, 1_000_000 // n1))
-    buf = np.empty((rows, n1))
-
-    def overlaps(lo, c0=0, c1=n1):  # u_c - u_{c+1}, contacts c0..c1-1 (u_{n+1} = 0: wall)
-        blk = u[lo : lo + rows]
-        d = buf[: blk.shape[0], : c1 - c0]
-        hi = min(c1, n1 - 1)
-        np.subtract(blk[:, c0:hi], blk[:, c0 + 1 : hi + 1], out=d[:, : hi - c0])
-        if c1 == n1:
-            d[:, -1] = blk[:, -1]
-        return d
-
-    # (1) the largest overlap of every contact over the samples: a bound per bead
-    dmax = np.full(n1, -np.inf)
-    for lo in range(0, ns, rows):
-        np.maximum(dmax, np.max(overlaps(lo), axis=0), out=dmax)
-    fmax = A * np.maximum(dmax, 0.0) ** k  # the largest force of every contact
-    upper = 0.5 * (fmax[:-1] + fmax[1:]) - s0  # bound on the sensor force of each bead
-    # (2) the exact sensor forces of the beads with the largest bounds: the best so far
-    top = np.argsort(upper)[-8:] + 1
-    every = np.arange(ns)
-    best = max(float(np.max(_sensor_exact(u, A, k, s0, every, int(j)))) for j in top)
-    # (3) the rest: only where both overlaps of a bead can still give more than ``best``
-    need = upper > best
-    need[top - 1] = False
-    if not np.any(need):
-        return best
-    with np.errstate(divide="ignore", invalid="ignore"):
-        th_lo = _overlap_threshold(2.0 * (best + s0) - fmax[1:], A[:-1], k)
-        th_hi = _overlap_threshold(2.0 * (best + s0) - fmax[:-1], A[1:], k)
-    th_lo[~need] = np.inf
-    j0, j1 = int(np.argmax(need)), n - int(np.argmax(need[::-1]))  # beads j0+1 .. j1
-    for lo in range(0, ns, rows):
-        d = overlaps(lo, j0, j1 + 1)  # contacts j0 .. j1
-        r, c = np.nonzero((d[:, :-1] >= th_lo[j0:j1]) & (d[:, 1:] >= th_hi[j0:j1]))
-        if r.size:
-            j = j0 + c + 1
-            best = max(best, float(np.max(_sensor_exact(u, A, k, s0, lo + r, j))))
-    return best
-
-
-def _overlap_threshold(force, A, k):
-    """Overlap at which ``A delta^k`` reaches ``force`` (-inf where any overlap does,
-    +inf where none does: ``A = 0``)."""
-    out = np.where(force > 0, (np.maximum(force, 0.0) / A) ** (1.0 / k), -np.inf)
-    return np.where((A > 0) | ~(force > 0), out, np.inf)
-
-
-def _sensor_exact(u, A, k, s0, r, j):
-    """Dynamic sensor force of beads ``j`` at samples ``r`` (N), as ``sensor_force``."""
-    lower = np.where(j < u.shape[1] - 1, u[r, np.minimum(j + 1, u.shape[1] - 1)], 0.0)
-    d_lo = np.maximum(u[r, j - 1] - u[r, j], 0.0)
-    d_hi = np.maximum(u[r, j] - lower, 0.0)
-    return 0.5 * (A[j - 1] * d_lo**k + A[j] * d_hi**k) - s0[j - 1]
 
 
 def bead_peaks(
