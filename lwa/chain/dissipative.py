@@ -8,9 +8,10 @@ and an optional on-site drag,
 
 with ``w_c = u_c' - u_{c+1}'``. The symplectic schemes of :mod:`lwa.chain.kernels`
 assume forces of the positions alone, so this path uses the classical fourth-order
-Runge-Kutta method on ``(u, v, E_c, E_q)``: ``E_c`` is the energy dissipated in contact
-c, ``d E_c/dt = (F_c - F_el,c) w_c`` (the damping force's power, and, once clipped, the
-elastic energy the clip removes), ``E_q`` that of the drag, ``d E_q/dt = C v^2``; they
+Runge-Kutta method on ``(u, v, W_c, Q_j)``: ``W_c`` is the work of contact c's total
+force on its relative motion, ``d W_c/dt = F_c w_c`` (constant while the force is zero,
+so no singular integrand at an opening), and the energy dissipated in the contact is
+``W_c - A_c delta_c^(k+1)/(k+1)``; ``Q_j`` is the drag's, ``d Q_j/dt = C v_j^2``. They
 are integrated to the method's order with the motion, so kinetic + elastic + dissipated
 energy closes to the integrator's accuracy.
 
@@ -33,16 +34,21 @@ delta_ref, F_pre / F_ref)`` with ``F_pre`` the force before the clip, or ``w``) 
 ``1e-13`` of a step. After a closing at ``t*`` the window is integrated in the variable
 ``s`` with ``t = t* + tau s^4`` for ``tau`` (default half the shortest contact
 period, ``4 refine tau / dt`` uniform steps in s per unit s, never coarser than the
-sub-steps): ``delta^(1/2)`` and ``delta^(3/2)`` are then smooth in s, so the
-integration keeps its order through the closing (tests/test_chain_dissipative.py
-measures the slope). The steps within ``tau`` after a closing are refined the same way
-(the pending contacts). Openings are clip events for the viscoelastic and dashpot laws
-(the total force reaches zero before the overlap does) and need only their location;
+sub-steps; at stage states with ``delta <= 0`` the contact that just closed uses its
+pushing branch): ``delta^(1/2)``, ``delta^(3/2)`` and the dashpot's jump are then smooth
+in s, so the integration keeps its order through the closing
+(tests/test_chain_dissipative.py measures the slope). Events at a relative speed below
+``event_speed`` (the soft closings ahead of a pulse, the chatter of a wake) are neither
+located nor refined, as in :mod:`lwa.chain.kernels`. The steps within ``tau`` after a
+closing are refined the same way (the pending contacts). Openings are clip events for
+the viscoelastic and dashpot laws (the total force reaches zero before the overlap does)
+and need only their location;
 the elastic and Hunt-Crossley openings at ``delta = 0`` and the power law's ``w = 0``
 are located but integrated in plain sub-steps (their singular side precedes the event).
 
-Kernels are built by :func:`make_stepper` (a factory closing over the law and method
-constants); the state is a few arrays: ``u, v``, ``en`` (rows ``E_c`` and ``E_q``),
+Kernels are built by :func:`make_stepper` (a factory closing over the law's constants
+around the compiled kernel, which takes them as one array and is cached on disk); the
+state is a few arrays: ``u, v``, ``en`` (rows ``W_c`` and ``Q_j``),
 ``par`` (rows ``A``, ``1/m``, ``f``, the law's ``p1`` and ``p2`` per contact), ``reg``
 (regimes), ``tstar`` (last closing time of each contact) and the scratch ``work``.
 """
