@@ -1,6 +1,7 @@
 """The adiabatic attenuation law (lwa.exact.attenuation) against exact waves, its own
 closed form and an independent damped-chain integration (SciPy DOP853)."""
 
+import json
 import math
 
 import numpy as np
@@ -162,3 +163,38 @@ def test_bad_law_names_the_parameter():
         Damping("viscous", {"tau": 1.0})
     with pytest.raises(ValueError, match="give exactly tau"):
         Damping("viscoelastic", {"gamma": 1.0})
+
+
+def test_cli_json_si(capsys):
+    from lwa.cli import main
+
+    argv = "attenuation --materials steel --cell 1 --damping viscoelastic:tau=5e-8 --force 45.7"
+    rc = main(argv.split() + ["--beads", "10,50,100,140", "--format", "json"])
+    d = json.loads(capsys.readouterr().out)
+    assert rc == 0 and d["units"] == "SI" and d["wave"] == "exact monomer"
+    assert d["peak_force_N"][0] == pytest.approx(45.7, rel=1e-12)
+    ref = attenuation_si(
+        ["steel"],
+        damping=Damping("viscoelastic", {"tau": 5e-8}),
+        beads=[10, 50, 100, 140],
+        force=45.7,
+    )
+    np.testing.assert_allclose(d["peak_force_N"], ref.peak_force, rtol=1e-14)
+    np.testing.assert_allclose(d["speed_m_per_s"], ref.speed, rtol=1e-14)
+    assert np.all(np.diff(d["peak_force_N"]) < 0)
+
+
+def test_contact_law_text_maps_to_the_family():
+    d = Damping.from_contact_law("hunt-crossley:alpha=0.2", 0.1, k=1.5)
+    assert (d.law, d.params, d.drag) == ("hunt-crossley", {"alpha": 0.2}, 0.1)
+    assert Damping.from_contact_law("elastic", k=1.5).law is None
+
+
+def test_plot_draws_the_data():
+    import matplotlib
+
+    matplotlib.use("Agg")
+    a = attenuation(1.0, 1.5, damping=Damping("dashpot", {"gamma": 0.01}), beads=[1, 50], speed=1)
+    ax = a.plot()
+    np.testing.assert_allclose(ax.lines[0].get_ydata(), a.peak_force)
+    np.testing.assert_allclose(ax.lines[0].get_xdata(), a.beads)

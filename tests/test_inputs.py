@@ -215,6 +215,35 @@ CASES = [
     (["beta", "--omega", "1", "--time-budget", "-1"], 2, "--time-budget=-1.0 is not allowed"),
     (["check", "--workers", "0"], 2, "--workers=0 is not allowed"),
     (["check", "--jobs", "1"], 2, "unrecognized arguments: --jobs"),
+    # -- attenuation
+    (["attenuation", "--beads", "10,5", "--speed", "1"], 2, "--beads='10,5' is not allowed"),
+    (
+        ["attenuation", "--beads", "1,2", "--speed", "1", "--damping", "viscous:tau=1"],
+        2,
+        "contact law 'viscous' is not allowed",
+    ),
+    (
+        ["attenuation", "--beads", "1,2", "--speed", "1", "--damping", "restitution:e=0.9"],
+        2,
+        "needs the impact velocity",
+    ),
+    (["attenuation", "--materials", "steel", "--beads", "1,2"], 2, "--force (N,"),
+    (
+        ["attenuation", "--materials", "steel", "--k", "2", "--force", "1", "--beads", "1,2"],
+        2,
+        "--k is not allowed with --materials",
+    ),
+    (["attenuation", "--beads", "1,2", "--speed", "1", "--force", "1"], 2, "exactly one of"),
+    (
+        ["attenuation", "--beads", "1,2", "--speed", "1", "--omega", "0.25"],
+        2,
+        "no localized exact travelling wave",
+    ),
+    (
+        ["attenuation", "--materials", "steel:ptfe:rubber", "--force", "1", "--beads", "1,2"],
+        2,
+        "give one material",
+    ),
     # -- conventions: the version, limits and units in --help
     (["--version"], 0, f"lwa {_VERSION}"),
     (["compare", "--help"], 0, "chain length, 140..100000 (default 250)"),

@@ -18,7 +18,13 @@ from .parsers import CLIError
 __all__ = ["COMMAND_MODULES", "build_parser", "main"]
 
 #: Modules whose ``add_parsers(subparsers)`` registers the built-in sub-commands.
-COMMAND_MODULES = ("lwa.cli.theory", "lwa.cli.simulate", "lwa.cli.compare", "lwa.cli.exact")
+COMMAND_MODULES = (
+    "lwa.cli.theory",
+    "lwa.cli.simulate",
+    "lwa.cli.compare",
+    "lwa.cli.exact",
+    "lwa.cli.attenuation",
+)
 
 
 class _Parser(argparse.ArgumentParser):

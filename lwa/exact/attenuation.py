@@ -60,6 +60,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 
@@ -123,6 +124,49 @@ class Damping:
                 raise ValueError(f"alpha={self.params['alpha']!r} is not allowed; give alpha > 0")
         if not (math.isfinite(self.drag) and self.drag >= 0):
             raise ValueError(f"drag={self.drag!r} is not allowed; give a finite C >= 0")
+
+    @classmethod
+    def from_contact_law(cls, law, drag: float = 0.0, *, k: float, velocity=None, chain=None):
+        """The damping of a :class:`lwa.chain.contacts.ContactLaw` (or its text).
+
+        Parameters
+        ----------
+        law : str or ContactLaw
+            ``"LAW:PARAM=VALUE[,...]"`` of :mod:`lwa.chain.contacts`; ``restitution`` is
+            its Hunt-Crossley law with ``alpha = beta(e, k) / velocity``.
+        drag : float
+            On-site drag C.
+        k : float
+            Contact exponent.
+        velocity : float, optional
+            The impact velocity (needed by ``restitution`` only).
+        chain : lwa.chain.Chain, optional
+            Where per-material parameters are given: the chain whose first contact
+            (bead 1 and bead 2, mixed by the law's rule) the wave's contacts share.
+        """
+        from ..chain.contacts import parse_contact_law, restitution_beta
+
+        law = parse_contact_law(law)
+        if law.elastic:
+            return cls(None, {}, drag)
+        if law.name == "restitution":
+            if velocity is None:
+                raise ValueError(
+                    "damping=restitution needs the impact velocity it is calibrated at; "
+                    "give velocity="
+                )
+            a = restitution_beta(law.params["e"], k) / check_positive(velocity, "velocity")
+            return cls("hunt-crossley", {"alpha": a}, drag)
+        params = dict(law.params)
+        if law.materials:
+            if chain is None:
+                raise ValueError(f"damping={str(law)!r}: per-material values need the chain")
+            p1, _, _ = law.contact_parameters(chain, 1.0 if velocity is None else velocity)
+            key = {"viscoelastic": "tau", "dashpot": "gamma", "hunt-crossley": "alpha"}.get(
+                law.name, "gamma"
+            )
+            params[key] = float(p1[1])
+        return cls(law.name, params, drag)
 
     def terms(self, k: float) -> tuple[float, float, float] | None:
         """``(eta, b, a)`` of the contact damping, or None."""
@@ -296,6 +340,12 @@ def travelling_wave(omega: float = 1.0, k: float = 1.5, *, wave: str = "exact", 
     omega = check_positive(omega, "omega", "a mass ratio > 0")
     if wave not in ("exact", "longwave"):
         raise ValueError(f"wave={wave!r} is not allowed; give 'exact' or 'longwave'")
+    return _travelling_wave(omega, k, wave, int(phases))
+
+
+@lru_cache(maxsize=32)
+def _travelling_wave(omega: float, k: float, wave: str, phases: int):
+    """:func:`travelling_wave` after its checks (cached)."""
     if wave == "exact" and omega == 1.0:
         from .monomer import monomer_wave
 
@@ -498,7 +548,13 @@ def attenuation(
         closed_form_peak_force=fpk * cf**pf,
         closed_form_speed=cf,
         wave=w.source,
-        info={"energy_spread": w.energy_spread, "closed_form": w.closed_form(damping)},
+        info={
+            "energy_spread": w.energy_spread,
+            "closed_form_terms": [{"K": K, "q": q} for K, q in w.closed_form(damping)],
+            "conventions": "peak sensor force: max over time of the mean of a bead's two "
+            "contact forces; speed: the pulse's speed at the bead; closed_form_terms: "
+            "dc/dn = -sum K c^q (non-dimensional lattice speed c, contacts per time unit)",
+        },
     )
 
 
