@@ -5,6 +5,10 @@
 * :func:`dimer_wave`: the best localized travelling wave of the 1:1 dimer (least squares
   in Fourier space); exact only at the anti-resonances.
 * :func:`antiresonances`: the anti-resonant mass ratios of the 1:1 dimer.
+* :func:`attenuation`: the adiabatic attenuation law of a weakly damped pulse, from the
+  energy of these waves (:mod:`lwa.exact.attenuation`).
+* :func:`critical_g`: the damping at which a piston-driven shock front stops
+  oscillating (:mod:`lwa.exact.shock`).
 
 Examples
 --------
@@ -17,6 +21,16 @@ Examples
 from .._lazy import lazy_exports
 
 _EXPORTS = {
+    "Attenuation": "attenuation",
+    "Damping": "attenuation",
+    "attenuation": "attenuation",
+    "attenuation_si": "attenuation",
+    "travelling_wave": "attenuation",
+    "ShockState": "shock",
+    "critical_damping": "shock",
+    "critical_g": "shock",
+    "front_exponents": "shock",
+    "shock_state": "shock",
     "Antiresonance": "dimer",
     "DimerWave": "dimer",
     "antiresonances": "dimer",
@@ -42,4 +56,14 @@ __all__ = [
     "Antiresonance",
     "antiresonances",
     "decay_rate",
+    "Damping",
+    "Attenuation",
+    "attenuation",
+    "attenuation_si",
+    "travelling_wave",
+    "ShockState",
+    "shock_state",
+    "front_exponents",
+    "critical_g",
+    "critical_damping",
 ]

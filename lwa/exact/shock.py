@@ -38,11 +38,9 @@ it is real. The critical ``g_c`` separates the two: ``g_c = 2 sqrt(I (1 - 1/k))`
 the long-wave equation (monomer: ``sqrt((k-1)/(3k))``), and from the lattice roots by
 bisection.
 
-Measured (k = 3/2, monomer; docs/dissipation_theory.md): a matrix-pencil fit of the
-strain behind the front of a piston-driven chain recovers the lattice's dominant root to
-1 % (g = 0.1, 0.2); the lattice ``g_c = 0.2632`` and the long-wave ``1/3`` differ by 27 %
-because the front's exponents are not small (``|lambda| ~ 2`` per contact). The two agree
-as k -> 1 (1 % at k = 1.01).
+
+How the lattice and long-wave values compare with each other and with a piston-driven
+chain: docs/dissipation_theory.md.
 """
 
 from __future__ import annotations
