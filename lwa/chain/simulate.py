@@ -353,7 +353,9 @@ def simulate(
         or None / ``"elastic"`` for the paper's elastic law. With a dissipative law or
         ``drag > 0`` the run uses the fourth-order Runge-Kutta integrator of
         :mod:`lwa.chain.dissipative` (``method`` "bm4", the default, or "rk4"; dt by
-        default T_min / 200), records every particle (not with ``record_beads``,
+        default T_min / 200), records every particle and the velocities (the total
+        forces need them; ``record_velocities`` and ``progress`` do not apply; not with
+        ``record_beads``,
         ``stream_peaks`` or ``stop_at_bead``), and its default duration is twice
         :func:`default_t_end`; ``startup_refinement`` and ``startup_periods`` do not
         apply (contact events are located, see that module; events slower than
@@ -477,7 +479,7 @@ def _simulate_dissipative(chain, velocity, law, drag, *, t_end, dt, method, step
     else:
         every = max(1, int(round(sample_interval / dt)))
     n_steps = every * int(math.ceil(n_steps / every))
-    _check_record(n_steps // every + 1, n1, record_velocities, max_record_bytes, every, dt)
+    _check_record(n_steps // every + 1, n1, True, max_record_bytes, every, dt)
     ref = dis.DEFAULT_REFINE if event_refinement is None else event_refinement
     if isinstance(ref, bool) or not isinstance(ref, (int, np.integer)) or ref < 1:
         raise ValueError(f"event_refinement={ref!r} is not allowed; use an integer >= 1")
@@ -505,7 +507,7 @@ def _simulate_dissipative(chain, velocity, law, drag, *, t_end, dt, method, step
         chain=chain,
         t=np.arange(ns) * (every * dt),
         u=out["u"],
-        v=out["v"] if record_velocities else out["v"],
+        v=out["v"],
         energy=E,
         energy_drift=drift,
         energy_scale=out["scale"],
