@@ -116,20 +116,34 @@ def test_closures_differ_by_leftovers(dk):
     kk=st.fractions(1, 4, max_denominator=20).filter(lambda x: x > 1),
 )
 def test_both_roots_give_same_beta_and_B(g, h, i, kk):
+    """beta and B from either root p of beq8 equal the root-free short forms (40 digits).
+
+    The expressions are evaluated in mpmath (``lambdify``), not by SymPy substitution,
+    whose exact powers of large rationals can take minutes to factor."""
     G, H, I = sp.symbols("G H I", positive=True)
     tw = reduce_travelling_wave(G, H, I, k)
     p = SYMBOLS["p"]
-    vals = {G: sp.Rational(g), H: sp.Rational(h), I: sp.Rational(i) / 100, k: sp.Rational(kk)}
-    if not (sp.Rational(g) + sp.Rational(h) + vals[I] > 0) or not (tw.condition_B.subs(vals) > 0):
-        return  # beta not real or B not positive: no arch (tested elsewhere)
-    for root in (tw.p1, tw.p2):  # roots may be complex: beta and B are still the same
-        r = root.subs(vals)
-        if sp.N(r * (kk - 1), 30) == 2 or r == 0:
-            continue  # s(s-1) = 0: the p-form is singular on this root
-        beta_r = sp.N(tw.beta_of_p.subs(vals).subs(p, r), 40)
-        B_r = sp.N(tw.B_of_p.subs(vals).subs({p: r, Vs: 1}), 40)
-        assert abs(beta_r - sp.N(tw.beta.subs(vals), 40)) < 1e-25
-        assert abs(B_r - sp.N(tw.B.subs(vals).subs(Vs, 1), 40)) < 1e-25 * (1 + abs(B_r))
+    args = (G, H, I, k, p, Vs)
+
+    def f(expr):
+        return sp.lambdify(args, expr, modules="mpmath")
+
+    with mpmath.workdps(40):
+        vals = [mpmath.mpf(g.numerator) / g.denominator, mpmath.mpf(h.numerator) / h.denominator]
+        vals += [mpmath.mpf(i.numerator) / (100 * i.denominator)]
+        vals += [mpmath.mpf(kk.numerator) / kk.denominator]
+        cond = f(tw.condition_B)(*vals, 0, 1)
+        if not (sum(vals[:3]) > 0) or not (mpmath.re(cond) > 0):
+            return  # beta not real or B not positive: no arch (tested elsewhere)
+        beta, B = f(tw.beta)(*vals, 0, 1), f(tw.B)(*vals, 0, 1)
+        for root in (tw.p1, tw.p2):  # roots may be complex: beta and B are still the same
+            r = f(root)(*vals, 0, 1)
+            if abs(r * (vals[3] - 1) - 2) < 1e-30 or r == 0:
+                continue  # s(s-1) = 0: the p-form is singular on this root
+            beta_r = f(tw.beta_of_p)(*vals, r, 1)
+            B_r = f(tw.B_of_p)(*vals, r, 1)
+            assert abs(beta_r - beta) < 1e-25
+            assert abs(B_r - B) < 1e-25 * (1 + abs(B_r))
 
 
 def test_arch_solves_ode_symbolically_k32():
