@@ -12,16 +12,23 @@ from .primitives import (
     refine_peaks,
     time_of_flight,
 )
-from .pulse import (
-    SETTLED_DECAY,
-    ArchFit,
-    Profile,
-    PulseMeasurement,
-    decay_fraction,
-    fit_arch,
-    measure_pulse,
-    settled_failures,
-)
+from .._lazy import lazy_exports
+
+# the settled-pulse measurement loads on first use (lwa simulate never needs it)
+_EXPORTS = {
+    name: "pulse"
+    for name in (
+        "SETTLED_DECAY",
+        "ArchFit",
+        "Profile",
+        "PulseMeasurement",
+        "decay_fraction",
+        "fit_arch",
+        "measure_pulse",
+        "settled_failures",
+    )
+}
+__getattr__, __dir__ = lazy_exports(__name__, _EXPORTS)
 
 __all__ = [
     "crossings",
