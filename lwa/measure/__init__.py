@@ -1,6 +1,7 @@
 """Measurements: primitives (peaks, crossings, time of flight), the chain's sensors and
 the settled pulse (:func:`measure_pulse`; the definition of settled: :func:`settled_failures`)."""
 
+from .._lazy import lazy_exports
 from .primitives import (
     crossings,
     fwhm,
@@ -12,7 +13,6 @@ from .primitives import (
     refine_peaks,
     time_of_flight,
 )
-from .._lazy import lazy_exports
 
 # the settled-pulse measurement loads on first use (lwa simulate never needs it)
 _EXPORTS = {
