@@ -62,8 +62,15 @@ CASES = [
     (["check", "-o", "afile/rep"], 2, "-o='afile/rep': cannot create the folder"),
     # -- simulate: values, resources, reach
     (SIM + ["--dt", "1"], 2, "--dt=1.0 is not allowed; it must resolve the shortest contact"),
-    (SIM + ["--t-end", "1e-9"], 2, "the pulse did not reach sensor bead 12"),
-    (SIM + ["--t-end", "1e-4"], 2, "the pulse did not reach sensor bead 25"),
+    (SIM + ["--t-end", "1e-9"], 2, "--t-end=1e-09 is too short for sensor bead 25"),
+    (SIM + ["--t-end", "1e-4"], 2, "the pulse needs at least 0.000147 s to reach it"),
+    (SIM + ["--t-end", "1.5e-4"], 2, "the pulse did not reach sensor bead 25"),
+    (
+        ["simulate", "--beads", "2000", "--velocity", "1", "--record-beads", "sensors"]
+        + ["--stream-peaks", "--t-end", "3e-3", "--no-progress"],
+        2,
+        "--t-end=0.003 is too short for sensor bead 1333",
+    ),
     (SIM + ["--sensors", "36,38", "--stop-at-bead", "20"], 2, "every sensor must be <= 20"),
     (SIM + ["--sensors", "24,13"], 2, "--sensors='24,13' is not allowed; give at least two"),
     (SIM + ["--sensors", "13,50"], 2, "--sensors='13,50' is not allowed"),

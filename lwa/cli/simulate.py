@@ -722,6 +722,30 @@ def _load_numba_without_scipy() -> None:
                 del sys.modules[name]
 
 
+def _check_reach(args, chain, sensors, kick) -> None:
+    """Refuse, before the run, a sensor the pulse cannot reach within ``--t-end``.
+
+    :func:`lwa.chain.simulate.arrival_estimate` is a lower bound of the arrival (the true
+    arrival is 1.1-1.9 times it on the paper's and the theory's chains), so a sensor
+    beyond it is refused only where the pulse surely does not arrive; one between the
+    bound and the true arrival is reported after the run.
+    """
+    if args.t_end is None:
+        return
+    from ..chain.simulate import arrival_estimate
+
+    n = chain.n_beads
+    far = max(sensors) if sensors else max(2, (2 * n) // 3)  # the default sensors' last
+    est = arrival_estimate(chain, args.velocity, far, kick)
+    if est > args.t_end:
+        unit = "s" if chain.units == "SI" else "time units"
+        raise CLIError(
+            f"--t-end={args.t_end:g} is too short for sensor bead {far}: the pulse needs at "
+            f"least {est:.3g} {unit} to reach it (a lower bound); give a larger --t-end "
+            "or nearer --sensors"
+        )
+
+
 def run(args) -> int:
     """Execute ``simulate`` for parsed arguments; returns the exit status.
 
@@ -761,6 +785,7 @@ def run(args) -> int:
         )
     if kick == "striker" and not chain.has_striker:
         raise CLIError("--kick=striker is not allowed: the chain has no striker; use --kick bead1")
+    _check_reach(args, chain, sensors, kick)
     record_beads = _record_beads(args, chain, sensors, plot_beads)
     if args.stream_peaks and (
         args.stop_at_bead is not None or (args.t_end is None and args.sample_interval is None)
