@@ -32,7 +32,7 @@ quintic Hermite interpolant of their coarse step. In the window the step is spli
 located by the Illinois method on the contact's switching function (``min(delta /
 delta_ref, F_pre / F_ref)`` with ``F_pre`` the force before the clip, or ``w``) to
 ``1e-13`` of a step. After a closing at ``t*`` the window is integrated in the variable
-``s`` with ``t = t* + tau s^4`` for ``tau`` (default half the shortest contact
+``s`` with ``t = t* + tau s^4`` for ``tau`` (default one shortest contact
 period, ``4 refine tau / dt`` uniform steps in s per unit s, never coarser than the
 sub-steps; at stage states with ``delta <= 0`` the contact that just closed uses its
 pushing branch): ``delta^(1/2)``, ``delta^(3/2)`` and the dashpot's jump are then smooth
@@ -667,7 +667,7 @@ DEFAULT_STEPS_PER_PERIOD = 200
 #: Default sub-steps per step in a refined window, and the length of the mapped
 #: integration after a closing in shortest contact periods.
 DEFAULT_REFINE = 4
-DEFAULT_TAU_PERIODS = 0.5
+DEFAULT_TAU_PERIODS = 1.0
 
 
 def _contact_energies(u, A, k):
