@@ -612,6 +612,11 @@ def _summary_dict(s, chain, res, args) -> dict:
     d["conventions"]["dissipated_fraction"] = (
         "energy dissipated by the end of the run over the initial kinetic + elastic energy"
     )
+    if res.damped:
+        d["conventions"]["energy_drift"] = (
+            "max |E(t) - E(0)| / (initial kinetic + elastic energy), E = kinetic + elastic "
+            "- external work potential + dissipated energy: the closure of the balance"
+        )
     d["conventions"]["sensor_force"] = (
         "mean of the bead's two total contact forces (elastic + damping, clipped at zero)"
     )
