@@ -45,7 +45,12 @@ __all__ = [
 ]
 
 #: Modules whose import registers the built-in models (in table order).
-BUILTIN_MODULES = ("lwa.models.longwave", "lwa.models.twofield", "lwa.models.exact")
+BUILTIN_MODULES = (
+    "lwa.models.longwave",
+    "lwa.models.twofield",
+    "lwa.models.exact",
+    "lwa.models.branch",
+)
 
 _NAN = math.nan
 
