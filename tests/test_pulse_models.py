@@ -76,3 +76,23 @@ def test_profile_scales_with_speed():
     v1, v2 = m.profile(xi, cell, 1.0), m.profile(xi, cell, 2.0)
     assert np.allclose(v2, v1 * 2.0 ** (2 / (2.0 - 1)))
     assert v1.max() == pytest.approx(m.predict(cell).amplitude_constant, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_docs_tables_are_the_scripts(tmp_path):
+    """docs/pulse_models.md's tables are what docs/figures/pulse_models.py writes."""
+    import importlib.util
+    import re
+    import shutil
+    from pathlib import Path
+
+    docs = Path(__file__).parents[1] / "docs"
+    spec = importlib.util.spec_from_file_location("pulse_models", docs / "figures/pulse_models.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    shutil.copy(docs / "pulse_models.md", tmp_path / "pulse_models.md")
+    (tmp_path / "figures").mkdir()
+    script.main(["--cache", str(docs / "figures/pulse_models_chain.json"), "-o", str(tmp_path)])
+    block = re.compile(r"<!-- tables:begin -->.*<!-- tables:end -->", re.S)
+    new = block.search((tmp_path / "pulse_models.md").read_text()).group(0)
+    assert new == block.search((docs / "pulse_models.md").read_text()).group(0)
