@@ -23,7 +23,10 @@ model; ``--no-passage`` skips it): the heavy beads move as the best localized pr
 and is integrated through it (its own equation, Hertz contacts); the energy it keeps,
 ``e``, is taken from the pulse once per cell (2 beads), ``E ~ B^(k+1)``, so
 ``decay_per_100 = 1 - exp(-50 e / ((k+1) E))`` with ``E`` the wave's energy. The same
-with the light beads prescribed and a heavy bead integrated gives ``e_heavy``.
+with the light beads prescribed and a heavy bead integrated gives ``e_heavy``. Third,
+the heavy beads move as the *exact* wave of a neighbouring anti-resonance ``eps_n`` and
+the light bead of mass omega is integrated (the pulse near ``eps_n`` as the exact wave
+with a light bead of the wrong mass; zero at ``eps_n`` by construction).
 """
 
 from __future__ import annotations
@@ -48,7 +51,9 @@ OMEGAS = {
     2.5: (0.05, 0.1, 0.112922, 0.2, 0.25, 0.3, 0.328571, 0.4, 0.5, 0.7, 0.8, 0.9, 0.95, 1.0),
 }  # fmt: skip
 QUESTION = (0.05, 0.1, 0.154754, 0.2, 0.3, 0.342846, 0.4, 0.8, 0.9, 1.0, 3.7037)
-PASSAGE_OMEGAS = (0.1, 0.154754, 0.2, 0.25, 0.3, 0.342846, 0.4)
+PASSAGE_OMEGAS = (0.1, 0.154754, 0.2, 0.25, 0.27, 0.3, 0.342846, 0.4, 0.45, 0.5)
+#: The first anti-resonances (Fourier minima of lwa.exact.antiresonances, docs/exact.md).
+ANTIRESONANCES = {1.5: (0.3428458, 0.1547515, 0.0901278)}
 
 
 def measured(cache: Path | None) -> dict:
@@ -187,14 +192,19 @@ def summary(data: dict, errs: dict, question_only: bool) -> str:
     return "\n".join(lines)
 
 
-def passage(k: float, eps: float) -> dict:
-    """The passage estimate of the radiation (module docstring)."""
+def passage(k: float, eps: float, eps_n: float | None = None) -> dict:
+    """The passage estimate of the radiation (module docstring).
+
+    With ``eps_n``: the heavy beads move as the exact wave of the anti-resonance
+    ``eps_n`` and the light bead (mass ``eps``) is integrated through it (``light``;
+    ``heavy`` is then not computed).
+    """
     from scipy.integrate import solve_ivp
     from scipy.interpolate import CubicSpline
 
     from lwa.exact import dimer_wave
 
-    d = dimer_wave(k, eps)
+    d = dimer_wave(k, eps if eps_n is None else eps_n)
     xi, s = d.xi, d.strain
     L = xi[-1] - xi[0]
 
@@ -226,6 +236,16 @@ def passage(k: float, eps: float) -> dict:
     )
     u1, v1 = sol.y[:, -1]
     e_light = 0.5 * eps * v1**2 + V(U0(t1) - u1) + V(u1 - U0(t1 - 2))
+    tq = np.arange(t0, t1, 0.01)
+    vh_, vl_ = U0.derivative()(tq), U0.derivative()(tq) + np.gradient(sa(-tq), tq)
+    dens = 0.5 * vh_**2 + 0.5 * eps * vl_**2 + V(sa(-tq)) + V(sa(tq - 1))
+    E = 0.5 * np.trapezoid(dens, tq)  # sum over the cells at one time, c = 1, cell 2 D
+
+    def rate(e):
+        return 1.0 - math.exp(-50.0 * e / ((k + 1) * E))
+
+    if eps_n is not None:
+        return dict(light=rate(float(e_light)))
     sol = solve_ivp(
         lambda t, y: [y[1], F(light(t) - y[0]) - F(y[0] - light(t - 2))],
         (t0, t1 + 2),
@@ -243,11 +263,6 @@ def passage(k: float, eps: float) -> dict:
         - V(light(t1 + 2) - rest)
         - V(rest - light(t1))
     )
-    tq = np.arange(t0, t1, 0.01)
-    vh_, vl_ = U0.derivative()(tq), U0.derivative()(tq) + np.gradient(sa(-tq), tq)
-    dens = 0.5 * vh_**2 + 0.5 * eps * vl_**2 + V(sa(-tq)) + V(sa(tq - 1))
-    E = 0.5 * np.trapezoid(dens, tq)  # sum over the cells at one time, c = 1, cell 2 D
-    rate = lambda e: 1.0 - math.exp(-50.0 * e / ((k + 1) * E))  # noqa: E731
     return dict(
         residual=d.residual,
         tail=d.tail_amplitude,
@@ -257,18 +272,31 @@ def passage(k: float, eps: float) -> dict:
 
 
 def passage_table(data: dict) -> str:
-    """The passage estimate against the chain's decay at k = 3/2."""
+    """The passage estimates against the chain's decay at k = 3/2."""
     rows = {r["omega"]: r for r in data[1.5]}
     lines = [
-        "| omega | chain decay / 100 | light bead kept | heavy bead kept | "
-        "dimer_wave residual | tail_amplitude |",
-        "|---|---|---|---|---|---|",
+        "| omega | chain decay / 100 | best localized profile: light bead | "
+        "same: heavy bead | exact wave of the anti-resonance above | "
+        "exact wave of the anti-resonance below | dimer_wave residual | tail_amplitude |",
+        "|---|---|---|---|---|---|---|---|",
     ]
+
+    def est(w, en, chain):
+        if en is None:
+            return "–"
+        d = passage(1.5, w, en)["light"]
+        rel = f", {_pct(d / chain - 1, 0)}" if chain > 0.005 else ""
+        return f"{100 * d:.3g} % (eps_n = {en:g}{rel})"
+
     for w in PASSAGE_OMEGAS:
         p = passage(1.5, w)
+        chain = rows[w]["decay_per_100"]
+        above = min((e for e in ANTIRESONANCES[1.5] if e > w * (1 + 1e-4)), default=None)
+        below = max((e for e in ANTIRESONANCES[1.5] if e < w * (1 - 1e-4)), default=None)
         lines.append(
-            f"| {w:g} | {100 * rows[w]['decay_per_100']:.2f} % | {100 * p['light']:.3g} % | "
-            f"{100 * p['heavy']:.3g} % | {p['residual']:.2g} | {p['tail']:.2g} |"
+            f"| {w:g} | {100 * chain:.2f} % | {100 * p['light']:.3g} % | "
+            f"{100 * p['heavy']:.3g} % | {est(w, above, chain)} | {est(w, below, chain)} | "
+            f"{p['residual']:.2g} | {p['tail']:.2g} |"
         )
     return "\n".join(lines)
 
