@@ -53,7 +53,11 @@ OMEGAS = {
 QUESTION = (0.05, 0.1, 0.154754, 0.2, 0.3, 0.342846, 0.4, 0.8, 0.9, 1.0, 3.7037)
 PASSAGE_OMEGAS = (0.1, 0.154754, 0.2, 0.25, 0.27, 0.3, 0.342846, 0.4, 0.45, 0.5)
 #: The first anti-resonances (Fourier minima of lwa.exact.antiresonances, docs/exact.md).
-ANTIRESONANCES = {1.5: (0.3428458, 0.1547515, 0.0901278)}
+ANTIRESONANCES = {
+    1.5: (0.3428458, 0.1547515, 0.0901278),
+    2.0: (0.3308563, 0.1189814, 0.0679564),
+    2.5: (0.3285713, 0.1129219, 0.0622467),
+}
 
 
 def measured(cache: Path | None) -> dict:
@@ -301,6 +305,37 @@ def passage_table(data: dict) -> str:
     return "\n".join(lines)
 
 
+def nearest_table(data: dict) -> str:
+    """The exact wave of the nearest anti-resonance (in omega) against the settled chain.
+
+    Rows: the settled omega from the lowest tabulated anti-resonance to 0.45 (the slaved
+    side of the radiating band).
+    """
+    from lwa.exact import dimer_wave
+
+    lines = [
+        "| k | omega | nearest eps_n | FWHM | B/V_s^p | target met |",
+        "|---|---|---|---|---|---|",
+    ]
+    for k in sorted(data):
+        ars = ANTIRESONANCES[k]
+        for r in data[k]:
+            w = r["omega"]
+            if not r["settled"] or not min(ars) <= w <= 0.45:
+                continue
+            e = min(ars, key=lambda a: abs(a - w))
+            x = dimer_wave(k, e)
+            err = (
+                x.fwhm_strain / r["fwhm_strain"] - 1,
+                x.amplitude_constant / r["amplitude_constant"] - 1,
+            )
+            lines.append(
+                f"| {k:g} | {w:g} | {e:g} | {_pct(err[0])} | {_pct(err[1])} |"
+                f"{_mark(err, target(r, k)) or ' –'} |"
+            )
+    return "\n".join(lines)
+
+
 def figure(data: dict, path: Path):
     """FWHM, amplitude constant and decay against omega; anti-resonances marked."""
     import matplotlib
@@ -360,6 +395,12 @@ def main(argv=None):
         parts += [title, "", row_table(data, errs, k), ""]
     if not args.no_passage:
         parts += ["Passage estimate of the radiation, k = 3/2:", "", passage_table(data), ""]
+    parts += [
+        "The exact wave of the nearest anti-resonance (a direction, not registered):",
+        "",
+        nearest_table(data),
+        "",
+    ]
     doc = args.output / "pulse_models.md"
     text = doc.read_text()
     block = "<!-- tables:begin -->\n" + "\n".join(parts) + "<!-- tables:end -->"
