@@ -791,3 +791,21 @@ def test_beta_model_all_is_every_model(capsys):
     twofield = next(b for b in blocks if b["model"] == "twofield")["rows"][0]
     assert twofield["exists"] and twofield["fwhm_strain"] > 0 and twofield["width"] is None
     assert twofield["width_note"].startswith("infinite support")
+
+
+def test_default_record_resolves_the_pulse_on_a_long_chain(capsys):
+    """Where the record of every particle would sample coarser than T/2, the sensors are
+    recorded every step instead (the 1e6-bead case of the same chain measures the same
+    697.41 m/s; this 20000-bead run is its cheap stand-in)."""
+    argv = "simulate --materials steel --cell 1 --beads 20000 --striker steel --velocity 1.37"
+    argv += " --no-gravity --no-wall --t-end 0.002 --sensors 20,100 --format json --no-progress"
+    rc, out, err = _run(capsys, argv.split())
+    assert rc == 0, err
+    d = json.loads(out)
+    assert d["record_beads"] == [20, 100]
+    assert "recorded the sensors only" in d["conventions"]["record_beads"]
+    assert d["speed_m_per_s"] == pytest.approx(697.409, rel=1e-5)
+    # a shorter chain keeps the record of every particle
+    rc, out, err = _run(capsys, argv.replace("20000", "200").split())
+    assert rc == 0, err
+    assert "record_beads" not in json.loads(out)["conventions"]

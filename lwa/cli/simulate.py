@@ -522,6 +522,44 @@ def _record_beads(args, chain, sensors, plot_beads) -> list[int] | None:
     return sorted(set(beads))
 
 
+def _default_record(args, chain, sensors, plot_beads, kick) -> list[int] | None:
+    """The sensors (and plotted beads), recorded every step, where the default record of
+    every particle would sample coarser than T/2 (T the shortest contact period: what the
+    peaks and widths need, as for --sample-interval); else None (every particle).
+
+    The record of every particle holds at most ~4e6 numbers per array, so on long chains
+    its interval grows with the chain; the sensors alone are recorded densely instead.
+    Only with a fixed duration (--t-end) and where nothing needs every bead (no
+    --stop-at-bead, --spacetime or damping, whose path records every particle).
+    """
+    if (
+        args.t_end is None
+        or args.stop_at_bead is not None
+        or args.spacetime
+        or args.sample_interval is not None
+        or args.damping is not None
+        or args.drag
+    ):
+        return None
+    from ..chain.simulate import _MAX_RECORD, DEFAULT_STEPS_PER_PERIOD, shortest_period
+
+    period = shortest_period(chain, args.velocity, kick)
+    spp = args.steps_per_period or DEFAULT_STEPS_PER_PERIOD[args.method]
+    dt = period / spp if args.dt is None else args.dt
+    n_steps = max(1.0, args.t_end / dt)
+    every = max(1.0, math.ceil(n_steps / max(1, _MAX_RECORD // (chain.n_beads + 1))))
+    if every * dt <= period / 2:
+        return None
+    n = chain.n_beads
+    sens = sensors if sensors is not None else [max(1, n // 3), max(2, (2 * n) // 3)]
+    args.record_note = (
+        f"recorded the sensors only (every particle would be sampled every {every * dt:.3g}"
+        f"{' s' if chain.units == 'SI' else ''}, coarser than T/2 = {period / 2:.3g}; "
+        "give --sample-interval to record every particle)"
+    )
+    return sorted(set(sens) | set(plot_beads or []))
+
+
 def _estimate(args, chain, velocity, kick, recorded=None):
     """dt, estimated steps, bead-steps and memory of the run; refuses what cannot work."""
     from ..chain.simulate import (
@@ -661,6 +699,8 @@ def _summary_dict(s, chain, res, args) -> dict:
         "units": chain.units,
     }
     d["record_beads"] = res.parameters.get("record_beads")
+    if getattr(args, "record_note", None):
+        d["conventions"]["record_beads"] = args.record_note
     sp = res.streamed
     if sp is not None:
         d["streamed_peaks"] = {
@@ -792,6 +832,8 @@ def run(args) -> int:
         raise CLIError("--kick=striker is not allowed: the chain has no striker; use --kick bead1")
     _check_reach(args, chain, sensors, kick)
     record_beads = _record_beads(args, chain, sensors, plot_beads)
+    if record_beads is None:
+        record_beads = _default_record(args, chain, sensors, plot_beads, kick)
     if args.stream_peaks and (
         args.stop_at_bead is not None or (args.t_end is None and args.sample_interval is None)
     ):
