@@ -7,8 +7,8 @@
   ``PREFIX.speed``, ``PREFIX.fwhm``, ``PREFIX.speed_exp`` and ``PREFIX.fwhm_exp``, with
   their tolerance classes and the measurements :func:`speed_outcome` and
   :func:`fwhm_outcome`.
-* :func:`experiment_row`: one experimental number ("not checkable": the model has no
-  dissipation), with the model's value beside it.
+* :func:`experiment_row`: one experimental number, predicted by the dissipative chain
+  fitted once on steel:PTFE (:mod:`paper_checks.experiments`).
 
 A chain is the tuple ``(materials, cell, beads, striker, velocity, sensors)``.
 """
@@ -135,15 +135,30 @@ def fwhm_outcome(ctx, materials, cell, beads, striker, velocity, sensors, conven
     )
 
 
-def experiment_row(id, *, location, claim, paper, unit, model, section, topics=()):
-    """Register an experimental number: "not checkable" (no dissipation in the model), with
-    the model's value beside it for reference.
+def experiment_row(
+    id, *, location, claim, paper, unit, chain, measure, paper_sim, section, topics=()
+):
+    """Register an experimental number, predicted by the dissipative chain fitted once
+    (:mod:`paper_checks.experiments`): the primary model's value at the chain's sensors
+    against the experiment, tolerance class "experiment"; the fit chain's own speed is
+    "not checkable" (the fit's target). Run in the full check only (``long``).
 
     Parameters
     ----------
-    model : callable
-        ``model(ctx) -> float``: the corresponding value of the model.
+    chain : tuple
+        (materials, cell, beads, striker, velocity, sensors).
+    measure : {"speed", "fwhm"}
+        Time-of-flight speed at the sensors (m/s) or mean temporal FWHM (beads).
+    paper_sim : float or None
+        The paper's own simulation value of the same number (for the sensitivity).
     """
+    from . import experiments as ex
+
+    if measure not in ("speed", "fwhm"):
+        raise ValueError(f"measure={measure!r} is not allowed; use 'speed' or 'fwhm'")
+    attr = "speed_m_per_s" if measure == "speed" else "fwhm_beads_mean"
+    key = tuple(chain[:5]) + (tuple(chain[5]),)
+    is_target = measure == "speed" and key == ex.FIT_CHAIN
 
     @check(
         id,
@@ -152,19 +167,43 @@ def experiment_row(id, *, location, claim, paper, unit, model, section, topics=(
         claim=claim,
         paper=paper,
         comparator="rel",
-        tol="speed" if "m/s" in unit else "fwhm",
+        tol="experiment",
         unit=unit,
+        long=True,
         kind="experiment",
         topics=topics,
     )
     def f(ctx):
-        v = model(ctx)
+        fit = ex.fitted(ctx, ex.PRIMARY)
+        value = getattr(ex.predict(ctx, chain, ex.PRIMARY, fit.value), attr)
+        elastic = getattr(ex.predict(ctx, chain, ex.PRIMARY, None), attr)
+        sens = {"paper simulation": paper_sim, "lwa elastic": elastic}
+        for label, tau in zip(("-", "+"), fit.band):
+            sens[f"tau = {tau:.3g} s (target {label}{ex.TARGET_BAND:.0%})"] = getattr(
+                ex.predict(ctx, chain, ex.PRIMARY, tau), attr
+            )
+        try:
+            alt = ex.fitted(ctx, ex.ALTERNATIVE)
+        except ValueError as exc:
+            sens["restitution"] = f"no fit: {exc}"
+        else:
+            sens[f"restitution e = {alt.value:.4g} (same fit chain)"] = getattr(
+                ex.predict(ctx, chain, ex.ALTERNATIVE, alt.value), attr
+            )
+        materials, cell, beads, striker, velocity, sensors = chain
         return Outcome(
-            v,
-            not_checkable="experimental measurement; the model (eq. motion) has no "
-            "dissipation and no sensor dynamics, so the paper's own numerics differ "
-            "from it too",
-            evidence=f"model value {v:.4g} {unit} ({(v - paper) / paper:+.1%} vs experiment)",
+            value,
+            convention=f"{ex.law_text(ex.PRIMARY, fit.value)} (one tau for every material) "
+            f"fitted once on steel:PTFE 1:1; {materials} {cell}, {beads} beads, {striker} "
+            f"striker at {velocity:.3f} m/s, gravity, sensors {sensors[0]}/{sensors[1]}",
+            sensitivity=sens,
+            evidence=("the fit's target; " if is_target else "")
+            + fit.describe()
+            + f"; elastic {elastic:.4g} {unit} ({(elastic - paper) / paper:+.1%} vs experiment)",
+            not_checkable="the fit's target (a check that cannot fail is not a verdict)"
+            if is_target
+            else None,
+            extra={"fit": {"model": fit.model, "value": fit.value, "band": list(fit.band)}},
         )
 
     return f
@@ -251,9 +290,9 @@ def chain_numbers(
         def _fwhm(ctx):
             return fwhm_outcome(ctx, *chain, convention=fwhm.convention)
 
-    for q, suffix, unit, measure in (
-        (speed_exp, "speed_exp", "m/s", lambda s: s.speed_m_per_s),
-        (fwhm_exp, "fwhm_exp", "beads", lambda s: s.fwhm_beads_mean),
+    for q, sim, suffix, unit, measure in (
+        (speed_exp, speed, "speed_exp", "m/s", "speed"),
+        (fwhm_exp, fwhm, "fwhm_exp", "beads", "fwhm"),
     ):
         if q is not None:
             experiment_row(
@@ -262,7 +301,9 @@ def chain_numbers(
                 claim=q.claim,
                 paper=q.paper,
                 unit=unit,
-                model=lambda ctx, measure=measure: measure(chain_summary(ctx, chain)),
+                chain=chain,
+                measure=measure,
+                paper_sim=None if sim is None else sim.paper,
                 section=section,
                 topics=topics,
             )

@@ -58,16 +58,22 @@ def differences(expected: dict, got: dict) -> list[str]:
 
 
 def main(argv=None) -> int:
-    """``python -m paper_checks.expected REPORT_DIR [--long]``: rewrite a baseline.
+    """``python -m paper_checks.expected REPORT_DIR [--long [--merge]]``: rewrite a baseline.
 
     Without ``--long`` from a ``lwa check --quick`` report (every row); with ``--long``
-    the long-chain rows of a full report (``lwa check --only`` those ids).
+    the long-chain rows of a full report (``lwa check --only`` those ids). ``--merge``
+    (with ``--long``) replaces only the rows the report holds and keeps the baseline's
+    other rows (a report of ``lwa check --only`` some of the long rows).
     """
     argv = sys.argv[1:] if argv is None else list(argv)
     long = "--long" in argv
-    argv = [a for a in argv if a != "--long"]
-    if len(argv) != 1:
-        print("usage: python -m paper_checks.expected REPORT_DIR [--long]", file=sys.stderr)
+    merge = "--merge" in argv
+    argv = [a for a in argv if a not in ("--long", "--merge")]
+    if len(argv) != 1 or (merge and not long):
+        print(
+            "usage: python -m paper_checks.expected REPORT_DIR [--long [--merge]]",
+            file=sys.stderr,
+        )
         return 2
     payload = json.loads((Path(argv[0]) / "results.json").read_text())
     if bool(payload.get("quick")) == long:
@@ -79,8 +85,11 @@ def main(argv=None) -> int:
     reg = load_sections()
     rows = [r for r in payload["rows"] if not long or reg[r["id"]][0].long]
     path = BASELINE_LONG if long else BASELINE
-    path.write_text(json.dumps(snapshot(rows), indent=1, sort_keys=True) + "\n")
-    print(f"wrote {path} ({len(rows)} rows)")
+    new = snapshot(rows)
+    if merge:
+        new = {**json.loads(path.read_text()), **new}
+    path.write_text(json.dumps(new, indent=1, sort_keys=True) + "\n")
+    print(f"wrote {path} ({len(new)} rows)")
     return 0
 
 

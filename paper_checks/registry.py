@@ -95,6 +95,14 @@ TOLERANCES: dict[str, tuple[float, str]] = {
         "least-squares exponent: the drop heights, their number and the fit range are unstated",
     ),
     "roughly": (0.25, "'roughly N' with an unstated criterion for 'stable'"),
+    "experiment": (
+        0.10,
+        "a prediction of a laboratory number by a dissipative chain fitted once on another "
+        "chain: the experiments' own spread is unstated (no error bars), and the moduli, "
+        "striker speeds, sensor beads and alignment of the set-ups carry errors of several "
+        "per cent each (e.g. the PTFE modulus: 1.46 GPa in the table, 0.6 GPa in a figure) "
+        "that the model does not fit; 10 % is the target set for these predictions",
+    ),
 }
 
 

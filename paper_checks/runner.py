@@ -27,6 +27,11 @@ SECTION_MODULES = (
 )
 
 QUICK_SKIP = "not run in quick mode (long chain; run `lwa check` without --quick)"
+#: The reason of an experimental row in quick mode (the dissipative fit is too slow).
+EXPERIMENT_SKIP = (
+    "full check only: the dissipative model is fitted on the steel:PTFE chain by a root "
+    "search of damped integrations (run `lwa check` without --quick)"
+)
 
 
 def load_sections() -> dict:
@@ -76,7 +81,8 @@ def run_checks(ctx, *, only=None, progress: bool | None = None) -> list[Row]:
             bar.set_description(cid[:40])
         t0 = time.perf_counter()
         if claim.long and ctx.quick:
-            rows.append(decide(claim, None, skipped=QUICK_SKIP))
+            why = EXPERIMENT_SKIP if claim.kind == "experiment" else QUICK_SKIP
+            rows.append(decide(claim, None, skipped=why))
         else:
             try:
                 out = func(ctx)
@@ -97,6 +103,6 @@ def count_verdicts(rows) -> dict:
     out = {v: 0 for v in VERDICTS}
     for r in rows:
         out[r.verdict] += 1
-    out["skipped_quick"] = sum(1 for r in rows if r.reason == QUICK_SKIP)
+    out["skipped_quick"] = sum(1 for r in rows if r.reason in (QUICK_SKIP, EXPERIMENT_SKIP))
     out["inconsistencies"] = sum(1 for r in rows if r.kind == "inconsistency")
     return out

@@ -120,34 +120,42 @@ for _key, _paper, _dec, _unit in (
 
     _makew(_key, _paper, _dec, _unit)
 
-for _id, _claim, _paper, _unit, _fn in (
+for _id, _key, _claim, _paper, _unit, _measure, _sim in (
     (
         "trimer.sbp.speed_exp",
+        "sbp",
         "steel:bronze:PTFE: about 115 m/s experimentally",
         115.0,
         "m/s",
-        lambda ctx: _summ(ctx, "sbp").speed_m_per_s,
+        "speed",
+        160.0,
     ),
     (
         "trimer.sbp.fwhm_exp",
+        "sbp",
         "steel:bronze:PTFE: FWHM about 4.2 particles experimentally",
         4.2,
         "particles",
-        lambda ctx: _summ(ctx, "sbp").fwhm_beads_mean,
+        "fwhm",
+        4.3,
     ),
     (
         "trimer.sgn.speed_exp",
+        "sgn",
         "steel:glass:nylon: about 220 m/s experimentally",
         220.0,
         "m/s",
-        lambda ctx: _summ(ctx, "sgn").speed_m_per_s,
+        "speed",
+        286.0,
     ),
     (
         "trimer.spr.speed_exp",
+        "spr",
         "steel:PTFE:rubber: about 33.9 m/s experimentally",
         33.9,
         "m/s",
-        lambda ctx: _summ(ctx, "spr").speed_m_per_s,
+        "speed",
+        56.0,
     ),
 ):
     experiment_row(
@@ -156,7 +164,9 @@ for _id, _claim, _paper, _unit, _fn in (
         claim=_claim,
         paper=_paper,
         unit=_unit,
-        model=_fn,
+        chain=TRIMERS[_key],
+        measure=_measure,
+        paper_sim=_sim,
         section=SECTION,
         topics=("numerics: trimers",),
     )

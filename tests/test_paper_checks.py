@@ -10,7 +10,7 @@ import pytest
 
 from paper_checks.registry import ISSUE_TOPICS, Claim, Outcome, decide
 from paper_checks.report import RESULTS_KEYS, ROW_KEYS
-from paper_checks.runner import QUICK_SKIP, load_sections
+from paper_checks.runner import EXPERIMENT_SKIP, QUICK_SKIP, load_sections
 
 #: Claims the checks must cover -> an id that must exist in the registry.
 REQUIRED_IDS = [
@@ -181,8 +181,10 @@ def test_quick_run_writes_report(quick_report):
     for row in payload["rows"]:
         assert set(ROW_KEYS) <= set(row)
         assert row["verdict"] in ("reproduced", "not reproduced", "not checkable")
-        if reg[row["id"]][0].long:
-            assert row["verdict"] == "not checkable" and row["reason"] == QUICK_SKIP
+        claim = reg[row["id"]][0]
+        if claim.long:
+            skip = EXPERIMENT_SKIP if claim.kind == "experiment" else QUICK_SKIP
+            assert row["verdict"] == "not checkable" and row["reason"] == skip
     c = payload["counts"]
     assert c["reproduced"] + c["not reproduced"] + c["not checkable"] == len(reg)
     md = (out / "report.md").read_text()
