@@ -113,6 +113,12 @@ class Fit:
         Integrations of the fit chain in the root search.
     seconds : float
         Wall time of the fit (root search and slope).
+    chain : tuple
+        The fit chain (materials, cell, beads, striker, velocity, sensors).
+    target : float
+        The speed fitted to (m/s).
+    log : list of (float, float)
+        ``(parameter, speed)`` of every evaluation, in order.
     """
 
     model: str
@@ -123,14 +129,18 @@ class Fit:
     slope: float
     evaluations: int
     seconds: float
+    chain: tuple = FIT_CHAIN
+    target: float = FIT_TARGET
     log: list = field(default_factory=list)
 
     def describe(self) -> str:
         """One line: the fitted value, its 2 % sensitivity, the fit chain and the cost."""
         lo, hi = sorted(self.band)
+        materials, cell, beads, _, _, sensors = self.chain
         return (
-            f"{self.model} {self.parameter} = {self.value:.4g} fitted once on steel:PTFE 1:1 "
-            f"(38 beads, sensors 13/24) to {FIT_TARGET} m/s (simulated {self.speed:.2f} "
+            f"{self.model} {self.parameter} = {self.value:.4g} fitted once on {materials} "
+            f"{cell} ({beads} beads, sensors {sensors[0]}/{sensors[1]}) to {self.target:g} "
+            f"m/s (simulated {self.speed:.2f} "
             f"m/s); target +-{TARGET_BAND:.0%} <-> {self.parameter} in [{lo:.3g}, {hi:.3g}] "
             f"(a sensitivity, not a statistical error: the paper gives no error bar); "
             f"{self.evaluations} integrations, {self.seconds:.0f} s"
@@ -188,9 +198,8 @@ def fit_model(ctx, model: str, *, chain=FIT_CHAIN, target: float = FIT_TARGET) -
         math.exp(x + (math.log(target * (1 + s)) - math.log(v0)) / slope)
         for s in (-TARGET_BAND, TARGET_BAND)
     )
-    return Fit(
-        model, name, math.exp(x), v0, band, slope, evaluations, time.perf_counter() - t0, log
-    )
+    seconds = time.perf_counter() - t0
+    return Fit(model, name, math.exp(x), v0, band, slope, evaluations, seconds, chain, target, log)
 
 
 def fitted(ctx, model: str = PRIMARY) -> Fit:
