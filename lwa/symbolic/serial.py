@@ -11,7 +11,7 @@ every printer agree).
 
 An atom is stored as its ``srepr`` (``"Symbol('k', positive=True)"``, ``"Rational(3,
 2)"``) and read back by a small parser of exactly that grammar (a call of one of
-:data:`_ATOMS` with literal arguments, or one of its constants): the file is data, never
+``_ATOMS`` with literal arguments, or one of its constants): the file is data, never
 evaluated. Structures around the expressions: ``{"d": [[key, value], ...]}`` a dict (keys
 of any type, insertion order kept), ``{"t": [...]}`` a tuple, ``{"c": class, "v": {field:
 value}}`` one of the registered dataclasses, ``{"n": index}`` an expression; ints, strings

@@ -20,7 +20,7 @@ A truncated series is a ring element with ``D`` as its first generator; terms of
 
 Exact inputs
 ------------
-:func:`exact` is the one conversion of the engine's inputs (masses, stiffnesses, k) to
+``exact`` is the one conversion of the engine's inputs (masses, stiffnesses, k) to
 exact SymPy values. Text is never given to SymPy: a string is read only as the symbol
 ``"k"`` (for the exponent) or as a number literal by :class:`fractions.Fraction`
 (``"3/2"``, ``"2.5"``), the reading :mod:`lwa.validate` gives ``"p/q"`` text.
@@ -99,7 +99,7 @@ def normalise_k(k) -> sp.Expr:
     k : sympy.Symbol, int, float, str or sympy.Rational
         Contact exponent of the power law ``F = delta**k``. Floats are converted to the
         exact decimal they print as (``1.7 -> 17/10``); a string is ``"k"`` (symbolic) or
-        a number literal (``"3/2"``, see :func:`exact`). Numeric values must be > 1.
+        a number literal (``"3/2"``, see ``exact``). Numeric values must be > 1.
 
     Returns
     -------
