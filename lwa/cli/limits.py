@@ -12,10 +12,8 @@ bead) plus the recorded samples (``samples x (n + 1) x 8`` bytes per recorded ar
 :data:`POSTPROCESS_COPIES` for the force arrays derived from them). Refused beyond
 ``--max-bead-steps`` (default :data:`MAX_BEAD_STEPS`) or ``--max-memory`` (GB, default
 :data:`MAX_MEMORY_GB`); the message gives the estimate and the option that lifts the limit.
-Times are quoted at :data:`BEAD_STEPS_PER_S` (measured: 2.3e7 bead-steps/s for a
-1000-bead Hertz chain on one core of a loaded 2-core machine, load average 7; again
-2.2e7-2.7e7 with the fused kernels at load 2, whole ``simulate`` calls of 1-2 ms of
-steel:PTFE with the default recording, which dominates the cost).
+Times are quoted at :data:`BEAD_STEPS_PER_S` (where that rate comes from:
+docs/measured_constants.md).
 
 Hertz range
 -----------

@@ -35,11 +35,8 @@ __all__ = ["add_parsers"]
 # -- coeffs -----------------------------------------------------------------------------
 #: Largest --order of coeffs.
 MAX_ORDER = 12
-#: Measured seconds of a cold ``derive("k", N)`` (symbolic k, the slowest exponent; disk
-#: cache and shipped derivations off), one process on a 2-core machine at load average
-#: 3.4-3.8: the consistency solve grows with N, the travelling-wave reduction (about 1-2 s
-#: of every order >= 4) does not. ``--k 3/2`` took 1.8, 2.6, 2.8, 3.8, 5.2, 5.4, 8.2,
-#: 17.3 s for N = 5..12 in the same run.
+#: Seconds of a cold ``derive("k", N)`` (symbolic k, the slowest exponent), the estimate
+#: coeffs warns from (how they were measured: docs/measured_constants.md).
 ORDER_SECONDS = {5: 2.2, 6: 3.3, 7: 4.9, 8: 4.7, 9: 10.1, 10: 14.5, 11: 21.7, 12: 49.3}
 #: Growth per order beyond the measured orders: 1.84 per order from 10 to 12, 2.27 from
 #: 11 to 12 in the table; rounded to the slower side.
