@@ -215,16 +215,23 @@ class Algebra:
         return self.ring({(0,) + m[1:]: c for m, c in p.items() if m[0] == j})
 
     def binomial_power(self, X: PolyElement, exponent: PolyElement, top: int) -> PolyElement:
-        """``(1 + X)**exponent`` as a truncated binomial series (X = O(D)), to D**top."""
-        result = self.ring.one
-        term = self.ring.one
-        for m in range(1, top + 1):
-            # term <- term * X * (exponent - m + 1) / m   (binomial coefficient times X**m)
-            term = self.truncate(term * X, top) * (exponent - (m - 1)) * self.c(sp.Rational(1, m))
-            if not term:
-                break
-            result += term
-        return result
+        """``(1 + X)**exponent`` as a truncated series (X = O(D)), to D**top.
+
+        By J. C. P. Miller's recurrence for a power of a series ``f = 1 + X``:
+        ``n g_n = sum_{j=1..n} ((exponent + 1) j - n) f_j g_(n-j)``, ``g_0 = 1``, one
+        product of D-free coefficients per term instead of powers of the whole series.
+        """
+        f = [self.coeff_D(X, j) for j in range(top + 1)]
+        if f[0]:  # pragma: no cover - the compressions' series start at their share
+            raise ValueError("binomial_power needs X = O(D)")
+        g = [self.ring.one]
+        for n in range(1, top + 1):
+            acc = self.ring.zero
+            for j in range(1, n + 1):
+                if f[j] and g[n - j]:
+                    acc += ((exponent + 1) * j - n) * f[j] * g[n - j]
+            g.append(acc * self.c(sp.Rational(1, n)))
+        return sum((g[n] * self.D**n for n in range(top + 1) if g[n]), self.ring.zero)
 
     def dx(self, f: PolyElement, weight: PolyElement | None = None) -> PolyElement:
         """Total x-derivative of ``u_x**weight * f`` divided by ``u_x**weight``.
