@@ -9,12 +9,11 @@ Measures, in one run (every derivation in a fresh interpreter with SymPy already
 imported and the disk cache off, ``LWA_NO_CACHE=1``):
 
 * ``derive(k, N, "m1")`` cold for k in ``"k"``, ``"3/2"``, ``"7/3"`` and N in ``--orders``,
-  the shipped derivations off (``LWA_NO_SHIPPED=1``), with and without the import of the
+  with and without the import of the
   engine (the two-bead cell solved in polynomial arithmetic over ``QQ(m1, m2[, k])``,
   targeted rewrites), against the targets 1 s (order 4) and 10 s (order 8);
-* what a user's first ``derive(k, 4, "m1")`` costs: for shipped exponents (``"k"``,
-  ``"3/2"``; read from ``lwa/symbolic/generated/derivations.json``) and for an exponent
-  that is not shipped (``"7/3"``, derived), against the target 1 s; with and without
+* what a user's first ``derive(k, 4, "m1")`` costs (``"k"``, ``"3/2"``, ``"7/3"``; every
+  derivation is derived, none ships), against the target 1 s; with and without
   the import of the engine's modules;
 * with ``--baseline-src DIR`` (a checkout of an earlier version, e.g. the main branch) the
   same derivations by that code, run from DIR;
@@ -226,7 +225,7 @@ def main(argv=None):
 
     # -- a user's first derive(k, 4): shipped exponents and one that is not ------------
     first_rows = []
-    cases = (("k", True), ("3/2", True), ("7/3", False))
+    cases = (("k", False), ("3/2", False), ("7/3", False))  # nothing ships: all derived
     runs = {k: [] for k, _ in cases}
     for _ in range(args.repeat):  # interleaved
         for k, _shipped in cases:
@@ -242,7 +241,7 @@ def main(argv=None):
         }
         first_rows.append(row)
         print(
-            f"first derive({k!r}, 4) ({'shipped: read' if shipped else 'not shipped: derived'}): "
+            f"first derive({k!r}, 4) (derived): "
             f"{row['derive_s']:.3f} s, {row['with_import_s']:.3f} s with the engine's import "
             "(target 1 s)",
             flush=True,
@@ -319,8 +318,7 @@ def markdown(res: dict, base: Path | None) -> str:
         f"Load before: `{res['load_before']}`  ",
         f"Load after: `{res['load_after']}`",
         "",
-        '## `derive(k, N, "m1")` cold: fresh interpreter, SymPy imported, disk cache and '
-        "shipped derivations off",
+        '## `derive(k, N, "m1")` cold: fresh interpreter, SymPy imported, disk cache off',
         "",
         "`now`: the default route (consistency solve, PDE and travelling-wave reduction in "
         "polynomial arithmetic with targeted rewrites); `with import`: the same with the "
@@ -350,12 +348,11 @@ def markdown(res: dict, base: Path | None) -> str:
         L.append(line)
     L += [
         "",
-        '## A first `derive(k, 4, "m1")`: shipped exponents and one that is not',
+        '## A first `derive(k, 4, "m1")`',
         "",
-        "Fresh interpreter, SymPy imported, disk cache off, shipped derivations on (the "
-        "default). A shipped (k, order, closure) is read from "
-        "`lwa/symbolic/generated/derivations.json` (the same expression trees as a fresh "
-        "derivation, tests/test_symbolic.py); k = 7/3 is not shipped and is derived. "
+        "Fresh interpreter, SymPy imported, disk cache off. No derivation ships with the "
+        "package: the one engine derives every cell (`lwa coeffs` prints its order-4 "
+        "tables of k, 3/2, 2, 5/2, 3 from `lwa/symbolic/generated/coefficients.json`). "
         "`derive`: the call; `with import`: the call and the import of the engine's "
         "modules (`from lwa.symbolic import derive`).",
         "",
@@ -363,7 +360,7 @@ def markdown(res: dict, base: Path | None) -> str:
         "|---|---|---|---|---|---|",
     ]
     for r in res["first_derive"]:
-        how = "read (shipped)" if r["shipped"] else "derived (not shipped)"
+        how = "read (shipped)" if r["shipped"] else "derived"
         L.append(
             f"| {r['k']} | {how} | {r['derive_s']:.3f} | {r['with_import_s']:.3f} | 1 | "
             f"{'yes' if r['with_import_s'] <= 1.0 else 'no'} |"

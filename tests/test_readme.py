@@ -327,11 +327,9 @@ SOURCES = {
     "symbolic.k73_4": lambda: _cell("symbolic", _DER, ("7/3", "4"), "now [s]"),
     "symbolic.k32_4_previous": lambda: _cell("symbolic", _DER, ("3/2", "4"), "previous [s]"),
     "symbolic.k73_4_previous": lambda: _cell("symbolic", _DER, ("7/3", "4"), "previous [s]"),
-    "symbolic.shipped_k": lambda: _cell("symbolic", _FIRST, ("k", "read (shipped)"), "derive [s]"),
-    "symbolic.unshipped_73": lambda: _cell(
-        "symbolic", _FIRST, ("7/3", "derived (not shipped)"), "derive [s]"
-    ),
-    "symbolic.second_coeffs": lambda: _span(_second_coeffs()),
+    "symbolic.first_k": lambda: _cell("symbolic", _FIRST, ("k", "derived"), "derive [s]"),
+    "symbolic.first_73": lambda: _cell("symbolic", _FIRST, ("7/3", "derived"), "derive [s]"),
+    "symbolic.second_coeffs": lambda: max(_second_coeffs()),
     "symbolic.import_numpy": lambda: _find("symbolic", r'`python -c "import numpy"` ([\d.]+) s'),
     "symbolic.beta_rate": lambda: _find("symbolic", r"`lwa.theory.beta`: ([\d.e+]+) evaluations"),
 }
