@@ -107,6 +107,50 @@ def attenuation_table(rows) -> str:
     return "\n".join(out)
 
 
+def _fits(b, f):
+    """Least-squares fits of ln F(n): exponential ``a - n/L`` and power law
+    ``a - p ln(n + n0)`` (n0 by a bounded scalar search); rms residuals of ln F."""
+    from scipy.optimize import minimize_scalar
+
+    y = np.log(f)
+    A = np.vstack([np.ones_like(b), b]).T
+    ce, *_ = np.linalg.lstsq(A, y, rcond=None)
+    rms_e = float(np.sqrt(np.mean((A @ ce - y) ** 2)))
+
+    def power(n0):
+        X = np.vstack([np.ones_like(b), np.log(b + n0)]).T
+        c, *_ = np.linalg.lstsq(X, y, rcond=None)
+        return float(np.sqrt(np.mean((X @ c - y) ** 2))), c
+
+    r = minimize_scalar(lambda n0: power(n0)[0], bounds=(-b[0] + 1e-3, 1e5), method="bounded")
+    rms_p, cp = power(r.x)
+    return {"L": -1 / ce[1], "rms_exp": rms_e, "p": -cp[1], "n0": r.x, "rms_pow": rms_p}
+
+
+def fit_table(rows) -> str:
+    """The simulated attenuation along the chain fitted as an exponential and as a power
+    law (the viscoelastic law predicts ``F ~ (n + n0)^(-2k/(k-1))``, exponent 6 at
+    k = 3/2, from ``1/c`` linear in n)."""
+    out = [
+        "| omega | tau | exponential: L (beads), rms of ln F | power law: exponent, n0, "
+        "rms of ln F | better |",
+        "|---|---|---|---|---|",
+    ]
+    for r in rows:
+        if r["tau"] == 0:
+            continue
+        b = np.array(r["curve"]["beads"], float)
+        f = np.array(r["curve"]["force"])
+        keep = (b >= START) & (((b - 1) % 2 == 0) if r["omega"] != 1.0 else True)
+        q = _fits(b[keep], f[keep])
+        better = "power law" if q["rms_pow"] < q["rms_exp"] else "exponential"
+        out.append(
+            f"| {r['omega']:g} | {r['tau']:g} | {q['L']:.0f}, {q['rms_exp']:.1e} | "
+            f"{q['p']:.2f}, {q['n0']:.0f}, {q['rms_pow']:.1e} | {better} |"
+        )
+    return "\n".join(out)
+
+
 def critical_table() -> str:
     from lwa.exact.shock import critical_g
 
@@ -168,6 +212,8 @@ def main(argv=None) -> None:
     args = ap.parse_args(argv)
     rows = attenuation_rows(args.cache)
     print(attenuation_table(rows))
+    print()
+    print(fit_table(rows))
     print()
     print(critical_table())
     print(figure(rows, args.outdir))
