@@ -204,13 +204,11 @@ class BranchModel(Model):
     style = {"color": "tab:olive", "linestyle": "-"}
 
     def _get(self, cell: Cell):
-        from .exact import _predict, light_over_heavy
+        from .exact import _predict, dimer_scope, light_over_heavy
 
-        c = cell.reduced()
-        if not c.uniform_stiffness:
-            return None, "the branch model covers equal contact stiffnesses only"
-        if c.n > 2:
-            return None, f"the branch model covers monomers and 1:1 dimers (got {c.n} beads)"
+        c, why = dimer_scope(cell, "the branch model")
+        if c is None:
+            return None, why
         k = float(c.k)
         masses = tuple(float(m) for m in c.masses)
         ex = _predict(k, masses)

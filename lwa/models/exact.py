@@ -62,6 +62,17 @@ def light_over_heavy(masses) -> float:
 
 
 @lru_cache(maxsize=256)
+def dimer_scope(cell: Cell, who: str):
+    """``(reduced cell, "")`` for a monomer or 1:1 dimer of equal stiffnesses, else
+    ``(None, why)`` (``who`` names the model in the reason)."""
+    c = cell.reduced()
+    if not c.uniform_stiffness:
+        return None, f"{who} covers equal contact stiffnesses only"
+    if c.n > 2:
+        return None, f"{who} covers monomers and 1:1 dimers (got {c.n} beads)"
+    return c, ""
+
+
 def _predict(k: float, masses: tuple) -> dict:
     """Everything the model says for one (k, masses), cached."""
     from ..exact import monomer_wave
@@ -138,11 +149,9 @@ class ExactModel(Model):
     style = {"color": "k", "linestyle": "--"}
 
     def _get(self, cell: Cell):
-        c = cell.reduced()
-        if not c.uniform_stiffness:
-            return None, "the exact solver covers equal contact stiffnesses only"
-        if c.n > 2:
-            return None, f"the exact solver covers monomers and 1:1 dimers (got {c.n} beads)"
+        c, why = dimer_scope(cell, "the exact solver")
+        if c is None:
+            return None, why
         if not K_RANGE[0] <= c.k <= K_RANGE[1]:
             return None, f"the exact solver covers {K_RANGE[0]:g} <= k <= {K_RANGE[1]:g}"
         return _predict(float(c.k), tuple(float(m) for m in c.masses)), ""
