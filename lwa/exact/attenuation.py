@@ -144,7 +144,7 @@ class Damping:
             Where per-material parameters are given: the chain whose first contact
             (bead 1 and bead 2, mixed by the law's rule) the wave's contacts share.
         """
-        from ..chain.contacts import parse_contact_law, restitution_beta
+        from ..chain.contacts import CONTACT_LAWS, parse_contact_law, restitution_beta
 
         law = parse_contact_law(law)
         if law.elastic:
@@ -162,10 +162,7 @@ class Damping:
             if chain is None:
                 raise ValueError(f"damping={str(law)!r}: per-material values need the chain")
             p1, _, _ = law.contact_parameters(chain, 1.0 if velocity is None else velocity)
-            key = {"viscoelastic": "tau", "dashpot": "gamma", "hunt-crossley": "alpha"}.get(
-                law.name, "gamma"
-            )
-            params[key] = float(p1[1])
+            params[CONTACT_LAWS[law.name].per_material[0]] = float(p1[1])
         return cls(law.name, params, drag)
 
     def terms(self, k: float) -> tuple[float, float, float] | None:
