@@ -198,8 +198,8 @@ def _new_kernel(ch, u0, v0, dt, method, steps, refine):
         st = np.zeros(4, dtype=np.int64)
         ns = 2 if warm else steps
         advance(
-            u, v, a, m, A, inv, f, k, law_kind(k), dt, kicks, drifts, ns, sgn, pend, plist,
-            st, refine, 1.37e-3, 2, 2, 0,
+            (u, v, a), (m, A, inv, f), (k, law_kind(k)), (kicks, drifts), dt, ns,
+            (sgn, pend, plist, st), (refine, 1.37e-3, 2, 2, 0),
         )  # fmt: skip
         run.refined = int(st[1])
 

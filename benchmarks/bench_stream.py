@@ -80,14 +80,16 @@ def _runner(ch, method, every, steps, stream):
         out_v = np.empty((rows, cols.size))
         out_E = np.empty(rows)
         nsamp = 1 if warm else ns
-        head = (u, v, a, m, A, inv, f, k, kind, dt, kicks, drifts, nsamp, every, cols)
-        ev = (sgn, pend, plist, state, 16, 1.37e-3, EVENT_LOOKAHEAD, EVENT_TAIL, 0)
+        head = ((u, v, a), (m, A, inv, f), (k, kind), (kicks, drifts), dt, nsamp, every)
+        rec = (cols, out_u, out_v, out_E)
+        evs = (sgn, pend, plist, state)
+        cfg = (16, 1.37e-3, EVENT_LOOKAHEAD, EVENT_TAIL, 0)
         if stream:
             obs = StreamState(ch, st.forces, every * dt)
             obs.observe(u, v)
-            args = (*head, out_u, out_v, out_E, 1, *ev, u, v, *obs.observer_args())
+            args = (*head, rec, 1, evs, cfg, (u, v), obs.observer_args())
             return lambda: run_block_stream(*args)
-        args = (*head, out_u, out_v, out_E, 1, *ev)
+        args = (*head, rec, 1, evs, cfg)
         return lambda: run_block_columns(*args)
 
     return prepare

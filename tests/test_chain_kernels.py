@@ -57,9 +57,10 @@ def _advance(ch, u, v, h, nsteps, method, refine=1):
     pending = np.zeros(n1, dtype=np.int64)
     plist = np.zeros(n1, dtype=np.int64)
     state = np.zeros(4, dtype=np.int64)
+    evs = (sgn, pending, plist, state)
     e = advance(
-        u, v, a, m, A, inv, f, k, law_kind(k), h, kicks, drifts, nsteps, sgn, pending, plist,
-        state, refine, 0.0, 2, 2, 0,
+        (u, v, a), (m, A, inv, f), (k, law_kind(k)), (kicks, drifts), h, nsteps, evs,
+        (refine, 0.0, 2, 2, 0),
     )  # fmt: skip
     return u, v, a, e, state
 
@@ -341,8 +342,8 @@ def _reference_advance(u, v, a, m, A, inv_m, fext, k, h, method, nsteps, sgn, pe
         nev = scan_events(u, v, A, sgn, ev, wmin, look * h)
         if nev > 0 or st[0] > 0:
             refine_step(
-                u, v, a, m, A, inv_m, fext, k, kind, h, kicks, drifts, not last, sgn, ev, nev,
-                pend, plist, st, refine, wmin, look, tail, 0,
+                (u, v, a), (m, A, inv_m, fext), (k, kind), (kicks, drifts), h, not last,
+                (sgn, pend, plist, st), ev, nev, (refine, wmin, look, tail, 0),
             )  # fmt: skip
             if last:
                 energy[0] = energy_kernel(u, v, m, A, k, fext)
@@ -401,8 +402,8 @@ def test_advance_event_trigger_equals_scan_every_step(setup, method):
                     )
                 else:
                     e = advance(
-                        u, v, a, m, A, inv, f, k, kind, h, kicks, drifts, every, sgn, pend,
-                        plist, st, 16, 1e-3, 2, 2, 0,
+                        (u, v, a), (m, A, inv, f), (k, kind), (kicks, drifts), h, every,
+                        (sgn, pend, plist, st), (16, 1e-3, 2, 2, 0),
                     )  # fmt: skip
                 es.append(e)
             s2 = np.zeros(n1, dtype=np.bool_)
@@ -477,8 +478,9 @@ def test_advance_detects_and_refines_events(k, gravity, fast, when, events):
             _reference_advance(*args, h, "verlet", when + 1, sgn, pend, plist, st)
         else:
             advance(
-                *args, kind, h, kicks, drifts, when + 1, sgn, pend, plist, st, 16, 1e-3, 2, 2, 0
-            )
+                (u, v, a), (m, A, 1 / m, fext), (k, kind), (kicks, drifts), h, when + 1,
+                (sgn, pend, plist, st), (16, 1e-3, 2, 2, 0),
+            )  # fmt: skip
         out.append((u, v, a, sgn, pend, st))
         np.testing.assert_array_equal(np.nonzero(sgn != s0)[0], events)  # all changed sign
         s2 = np.zeros(n1, dtype=np.bool_)

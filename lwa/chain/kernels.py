@@ -133,6 +133,9 @@ __all__ = [
     "fused_pass_ev",
     "fused_pass_free_ev",
     "advance",
+    "event_arrays",
+    "make_block_runner",
+    "BlockRunner",
     "run_block",
     "run_block_columns",
     "refine_step",
@@ -562,33 +565,17 @@ def _hermite_at(wts, u0, v0, a0, u1, v1, a1):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _window(
-    u,
-    v,
-    a,
-    m,
-    A,
-    inv_m,
-    fext,
-    k,
-    kind,
-    h,
-    kicks,
-    drifts,
-    merged,
-    lo,
-    hi,
-    refine,
-    sgn,
-    wmin,
-    new,
-    nnew,
-):  # noqa: E501  # pragma: no cover
+def _window(st, ch, law, sch, h, merged, lo, hi, refine, sgn, wmin, new, nnew):  # pragma: no cover
     """Redo the last coarse step on beads lo..hi with ``refine`` substeps (see module doc).
 
-    Returns the updated count ``nnew`` of contacts with an event inside the refined step
-    (listed in ``new``).
+    ``st = (u, v, a)``, ``ch = (m, A, inv_m, fext)``, ``law = (k, kind)``, ``sch = (kicks,
+    drifts)`` (see :func:`advance`). Returns the updated count ``nnew`` of contacts with an
+    event inside the refined step (listed in ``new``).
     """
+    u, v, a = st
+    m, A, inv_m, fext = ch
+    k, kind = law
+    kicks, drifts = sch
     n1 = u.size
     n = n1 - 1
     ns = drifts.size
@@ -740,32 +727,7 @@ def _open_through(u, v, A, k, kind, inv_m, fext, pc, h, b0, merged):  # pragma: 
 
 
 @njit(cache=True)
-def refine_step(
-    u,
-    v,
-    a,
-    m,
-    A,
-    inv_m,
-    fext,
-    k,
-    kind,
-    h,
-    kicks,
-    drifts,
-    merged,
-    sgn,
-    ev,
-    nev,
-    pending,
-    plist,
-    state,
-    refine,
-    wmin,
-    look,
-    tail,
-    margin,
-):  # pragma: no cover - compiled
+def refine_step(st, ch, law, sch, h, merged, evs, ev, nev, cfg):  # pragma: no cover - compiled
     """Local refinement of the step just taken (see the module docstring).
 
     ``ev[:nev]`` are the contacts with an event in this step, ``plist[:state[0]]`` the
@@ -775,7 +737,15 @@ def refine_step(
     predicted (listed as ``-1 - c``) to open or close within ``look`` steps are refined
     for the ``look + tail`` steps after this one. ``margin`` beads on each side of a
     contact are refined (``<= 0``: the default ``passes + 1``; ``>= n``: the whole chain).
+    ``st, ch, law, sch`` as in :func:`advance`, ``evs = (sgn, pending, plist, state)``,
+    ``cfg = (refine, wmin, look, tail, margin)``.
     """
+    u, v, a = st
+    m, A, inv_m, fext = ch
+    k, kind = law
+    kicks, drifts = sch
+    sgn, pending, plist, state = evs
+    refine, wmin, look, tail, margin = cfg
     n = u.size - 1
     ns = drifts.size
     npend = state[0]
@@ -818,28 +788,7 @@ def refine_step(
             # contacts exert no force through the step, the coarse step is kept
             continue
         refined = True
-        nnew = _window(
-            u,
-            v,
-            a,
-            m,
-            A,
-            inv_m,
-            fext,
-            k,
-            kind,
-            h,
-            kicks,
-            drifts,
-            merged,
-            lo,
-            hi,
-            refine,
-            sgn,
-            wmin,
-            new,
-            nnew,
-        )
+        nnew = _window(st, ch, law, sch, h, merged, lo, hi, refine, sgn, wmin, new, nnew)
         state[2] += 1
         state[3] += (hi - lo + 1) * refine
     if refined:
@@ -875,38 +824,31 @@ def _add_pending(lst, nl, sign, count, pending, plist, state, npend):  # pragma:
 
 
 @njit(cache=True)
-def advance(
-    u,
-    v,
-    a,
-    m,
-    A,
-    inv_m,
-    fext,
-    k,
-    kind,
-    h,
-    kicks,
-    drifts,
-    nsteps,
-    sgn,
-    pending,
-    plist,
-    state,
-    refine,
-    wmin,
-    look,
-    tail,
-    margin,
-):  # pragma: no cover - compiled
+def advance(st, ch, law, sch, h, nsteps, evs, cfg):  # pragma: no cover - compiled
     """Advance ``nsteps`` steps of size h; returns the total energy at the end (J).
 
-    ``u, v, a`` are synchronised (``a`` valid at ``u``) on entry and on exit.
-    ``refine > 1`` turns the event detection and local refinement on (``sgn`` must
-    hold the overlap signs of ``u``, see :func:`overlap_signs`); ``state``, ``look``
-    and ``tail`` as in :func:`refine_step` (``state[0] = 0`` and ``pending = 0`` for a
-    fresh run).
+    The state is in a few tuples of arrays (:func:`make_block_runner` builds them):
+
+    * ``st = (u, v, a)``: positions (m), velocities (m/s), accelerations (m/s^2) of the
+      particles 0..n (striker first), synchronised (``a`` valid at ``u``) on entry and on
+      exit;
+    * ``ch = (m, A, inv_m, fext)``: masses (kg), contact stiffnesses (N/m^k), inverse
+      masses, constant external forces (N);
+    * ``law = (k, kind)``: the exponent and its specialisation (:func:`law_kind`);
+    * ``sch = (kicks, drifts)``: the method's coefficients (:func:`method_coefficients`);
+    * ``evs = (sgn, pending, plist, state)``: the event bookkeeping (``state[0] = 0`` and
+      ``pending = 0`` for a fresh run; ``sgn`` must hold the overlap signs of ``u``, see
+      :func:`overlap_signs`);
+    * ``cfg = (refine, wmin, look, tail, margin)``: ``refine > 1`` turns the event
+      detection and local refinement on (:func:`refine_step`).
     """
+    u, v, a = st
+    m, A, inv_m, fext = ch
+    k, kind = law
+    kicks, drifts = sch
+    sgn = evs[0]
+    state = evs[3]
+    refine, wmin, look = cfg[0], cfg[1], cfg[2]
     ns = drifts.size
     detect = refine > 1
     b0 = kicks[0] * h
@@ -968,144 +910,40 @@ def advance(
                 nev = scan_events(u, v, A, sgn, ev, wmin, horizon)
             full = nf > 0
         if detect and (nev > 0 or state[0] > 0):
-            refine_step(
-                u,
-                v,
-                a,
-                m,
-                A,
-                inv_m,
-                fext,
-                k,
-                kind,
-                h,
-                kicks,
-                drifts,
-                not last,
-                sgn,
-                ev,
-                nev,
-                pending,
-                plist,
-                state,
-                refine,
-                wmin,
-                look,
-                tail,
-                margin,
-            )
+            refine_step(st, ch, law, sch, h, not last, evs, ev, nev, cfg)
             if last:
                 energy[0] = energy_kernel(u, v, m, A, k, fext)
     return energy[0]
 
 
 @njit(cache=True)
-def run_block(
-    u,
-    v,
-    a,
-    m,
-    A,
-    inv_m,
-    fext,
-    k,
-    kind,
-    dt,
-    kicks,
-    drifts,
-    n_samples,
-    every,
-    out_u,
-    out_v,
-    out_E,
-    i0,
-    sgn,
-    pending,
-    plist,
-    state,
-    refine,
-    wmin,
-    look,
-    tail,
-    margin,
-):  # pragma: no cover - compiled
+def run_block(st, ch, law, sch, h, n_samples, every, out, i0, evs, cfg):  # pragma: no cover
     """``n_samples`` blocks of ``every`` steps (:func:`advance`), recording after each.
 
-    Recorded: ``out_u[i0+s]``, ``out_v[i0+s]`` (if ``out_v.shape[0] > 0``) and the
-    energy ``out_E[i0+s]``: :func:`run_block_columns` with every particle of ``u``.
+    ``out = (out_u, out_v, out_E)``: recorded ``out_u[i0+s]``, ``out_v[i0+s]`` (if
+    ``out_v.shape[0] > 0``) and the energy ``out_E[i0+s]``: :func:`run_block_columns`
+    with every particle of ``u``.
     """
-    run_block_columns(
-        u, v, a, m, A, inv_m, fext, k, kind, dt, kicks, drifts, n_samples, every,
-        np.arange(u.size), out_u, out_v, out_E, i0, sgn, pending, plist, state, refine,
-        wmin, look, tail, margin,
-    )  # fmt: skip
+    rec = (np.arange(st[0].size), out[0], out[1], out[2])
+    run_block_columns(st, ch, law, sch, h, n_samples, every, rec, i0, evs, cfg)
 
 
 @njit(cache=True)
-def run_block_columns(
-    u,
-    v,
-    a,
-    m,
-    A,
-    inv_m,
-    fext,
-    k,
-    kind,
-    dt,
-    kicks,
-    drifts,
-    n_samples,
-    every,
-    cols,
-    out_u,
-    out_v,
-    out_E,
-    i0,
-    sgn,
-    pending,
-    plist,
-    state,
-    refine,
-    wmin,
-    look,
-    tail,
-    margin,
-):  # pragma: no cover - compiled
+def run_block_columns(st, ch, law, sch, h, n_samples, every, rec, i0, evs, cfg):  # pragma: no cover
     """``n_samples`` blocks of ``every`` steps (:func:`advance`), recording after each
     the particles ``cols`` that lie in the integrated arrays.
 
-    Recorded: ``out_u[i0+s, q] = u[cols[q]]`` (and ``out_v`` if ``out_v.shape[0] > 0``)
-    for ``cols[q] < u.size`` (the others are left to the caller: the particles outside a
-    local start-up window), and the energy ``out_E[i0+s]``.
+    ``rec = (cols, out_u, out_v, out_E)``: recorded ``out_u[i0+s, q] = u[cols[q]]`` (and
+    ``out_v`` if ``out_v.shape[0] > 0``) for ``cols[q] < u.size`` (the others are left to
+    the caller: the particles outside a local start-up window), and the energy
+    ``out_E[i0+s]``. The other arguments as in :func:`advance`.
     """
+    u, v = st[0], st[1]
+    cols, out_u, out_v, out_E = rec
     n1 = u.size
     rec_v = out_v.shape[0] > 0
     for s in range(n_samples):
-        e = advance(
-            u,
-            v,
-            a,
-            m,
-            A,
-            inv_m,
-            fext,
-            k,
-            kind,
-            dt,
-            kicks,
-            drifts,
-            every,
-            sgn,
-            pending,
-            plist,
-            state,
-            refine,
-            wmin,
-            look,
-            tail,
-            margin,
-        )
+        e = advance(st, ch, law, sch, h, every, evs, cfg)
         r = i0 + s
         for q in range(cols.size):
             p = cols[q]
@@ -1114,3 +952,131 @@ def run_block_columns(
                 if rec_v:
                     out_v[r, q] = v[p]
         out_E[r] = e
+
+
+# --- factories ---------------------------------------------------------------------------
+
+
+def event_arrays(n1: int) -> tuple:
+    """Fresh event bookkeeping ``(sgn, pending, plist, state)`` for ``n1`` particles.
+
+    ``state`` counts ``[n_pending, refined_steps, windows, refined_bead_substeps]``
+    (see :func:`refine_step`).
+    """
+    return (
+        np.zeros(n1, dtype=np.bool_),
+        np.zeros(n1, dtype=np.int64),
+        np.zeros(n1, dtype=np.int64),
+        np.zeros(4, dtype=np.int64),
+    )
+
+
+class BlockRunner:
+    """Recording steps over one chain's constants, built by :func:`make_block_runner`.
+
+    Calling it, ``runner(u, v, a, h, n_samples, every, out, i0)``, advances the state
+    ``u, v, a`` (synchronised on entry and exit, see :func:`advance`) by ``n_samples``
+    blocks of ``every`` steps of size ``h`` (s) and records after each block into
+    ``out = (out_u, out_v, out_E)`` at rows ``i0, i0 + 1, ...`` (:func:`run_block_columns`;
+    with an observer :func:`lwa.chain.stream.run_block_stream`). ``events`` is the event
+    bookkeeping it shares with other runners of the same run (:func:`event_arrays`).
+    """
+
+    __slots__ = ("chain", "law", "scheme", "events", "config", "columns", "observer")
+
+    def __init__(self, chain, law, scheme, events, config, columns, observer):
+        self.chain = chain
+        self.law = law
+        self.scheme = scheme
+        self.events = events
+        self.config = config
+        self.columns = columns
+        self.observer = observer
+
+    def __call__(self, u, v, a, h, n_samples, every, out, i0) -> None:
+        st = (u, v, a)
+        cols = np.arange(u.size) if self.columns is None else self.columns
+        rec = (cols, out[0], out[1], out[2])
+        args = (st, self.chain, self.law, self.scheme, float(h), int(n_samples), int(every))
+        if self.observer is None:
+            run_block_columns(*args, rec, int(i0), self.events, self.config)
+        else:
+            from .stream import run_block_stream
+
+            whole, obs = self.observer
+            run_block_stream(*args, rec, int(i0), self.events, self.config, whole, obs)
+
+
+def make_block_runner(
+    masses,
+    stiffness,
+    external_forces,
+    k: float,
+    method: str,
+    *,
+    refine: int = 1,
+    event_speed: float = 0.0,
+    lookahead: int = 2,
+    tail: int = 2,
+    margin: int = 0,
+    events: tuple | None = None,
+    columns=None,
+    observer=None,
+) -> BlockRunner:
+    """Build the compiled recording loop over one chain's constants.
+
+    Parameters
+    ----------
+    masses, stiffness, external_forces : array_like, shape (n+1,)
+        Particle masses (kg, striker first), contact stiffnesses ``A_c`` (N/m^k, contact
+        c below particle c, the last one the wall's; 0 for no contact) and constant
+        external forces (N, weight and precompression).
+    k : float
+        Contact exponent (``F = A max(delta, 0)^k``).
+    method : {"bm4", "yoshida4", "verlet"}
+        The integrator (:func:`method_coefficients`).
+    refine : int
+        Event refinement (substeps of a refined step; 1: off), see :func:`refine_step`.
+    event_speed : float
+        Smallest relative speed of an event (m/s).
+    lookahead, tail : int
+        Steps refined ahead of a predicted and after an actual event.
+    margin : int
+        Beads refined on each side of an event contact (0: ``passes + 1``).
+    events : tuple, optional
+        Event bookkeeping shared with another runner (:func:`event_arrays`); default new.
+    columns : array_like of int, optional
+        The particles recorded (default every one).
+    observer : tuple, optional
+        ``((u_whole, v_whole), obs)`` of :func:`lwa.chain.stream.run_block_stream`: a
+        streaming observer updated after every recorded sample.
+
+    Returns
+    -------
+    BlockRunner
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from lwa.chain.kernels import accelerations, law_kind, make_block_runner
+    >>> m, A, f = np.ones(3), np.array([1.0, 1.0, 0.0]), np.zeros(3)
+    >>> run = make_block_runner(m, A, f, 1.5, "bm4")
+    >>> u, v = np.zeros(3), np.array([1.0, 0.0, 0.0])
+    >>> a = accelerations(u, A, 1.5, law_kind(1.5), 1 / m, f)
+    >>> out = (np.empty((2, 3)), np.empty((2, 3)), np.empty(2))
+    >>> run(u, v, a, 1e-3, 2, 10, out, 0)
+    >>> bool(abs(out[2][1] - 0.5) < 1e-9)  # the energy, m v^2 / 2
+    True
+    """
+    m = np.ascontiguousarray(masses, dtype=float)
+    A = np.ascontiguousarray(stiffness, dtype=float)
+    fext = np.ascontiguousarray(external_forces, dtype=float)
+    kf = float(k)
+    chain = (m, A, 1.0 / m, fext)
+    law = (kf, law_kind(kf))
+    scheme = method_coefficients(method)
+    if events is None:
+        events = event_arrays(m.size)
+    config = (int(refine), float(event_speed), int(lookahead), int(tail), int(margin))
+    cols = None if columns is None else np.ascontiguousarray(columns, dtype=np.int64)
+    return BlockRunner(chain, law, scheme, events, config, cols, observer)

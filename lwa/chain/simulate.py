@@ -710,8 +710,12 @@ def _simulate_once(
     if not (energy_tolerance > 0):
         raise ValueError(f"energy_tolerance={energy_tolerance!r} is not allowed; it must be > 0")
 
-    from .kernels import accelerations, overlap_signs, run_block  # numba: on first use only
-    from .record import run_block_columns
+    from .kernels import (  # numba: on first use only
+        accelerations,
+        event_arrays,
+        make_block_runner,
+        overlap_signs,
+    )
 
     st = static_state(chain)
     m = np.ascontiguousarray(chain.masses, dtype=float)
@@ -724,11 +728,9 @@ def _simulate_once(
     v = np.zeros(n + 1)
     v[i_kick] = v0
     a = accelerations(u, A, k, kind, inv_m, fext)
-    # event bookkeeping (see kernels.refine_step)
-    sgn = np.zeros(n + 1, dtype=np.bool_)
-    pending = np.zeros(n + 1, dtype=np.int64)
-    plist = np.zeros(n + 1, dtype=np.int64)
-    state = np.zeros(4, dtype=np.int64)
+    # event bookkeeping (see kernels.refine_step), shared by the start-up and main runners
+    evs = event_arrays(n + 1)
+    sgn, state = evs[0], evs[3]
     signs_set = False
 
     # With a stop condition the run usually ends long before n_samples: the record is
@@ -753,12 +755,13 @@ def _simulate_once(
     out_E[0] = e_kin0 + e_el0 - float(np.sum(fext * u))
     e_scale = e_kin0 + e_el0
     stream = None
+    observer = None
     if stream_peaks:
-        from .stream import StreamState, run_block_stream
+        from .stream import StreamState
 
         stream = StreamState(chain, st.forces, every * dt)
         stream.observe(u, v)
-        cols_all = cols if cols is not None else np.arange(n + 1)
+        observer = ((u, v), stream.observer_args())
 
     # The refined start integrates only the particles that its numerical cone can reach
     # (each force evaluation couples nearest neighbours): beyond them the chain is at
@@ -778,6 +781,16 @@ def _simulate_once(
             - float(np.sum(f_sub * u[:W]))
         )
         startup_sub = (W, A_sub, f_sub, out_E[0] - e_sub0)
+    ev_cfg = dict(event_speed=wmin, lookahead=EVENT_LOOKAHEAD, tail=EVENT_TAIL)
+    ev_cfg.update(margin=_EVENT_MARGIN, events=evs, columns=cols, observer=observer)
+    run_main = make_block_runner(m, A, fext, k, method, refine=int(event_refinement), **ev_cfg)
+    if startup_sub is None:
+        run_start = make_block_runner(m, A, fext, k, method, refine=1, **ev_cfg)
+    else:  # the startup on the particles its numerical cone can reach
+        W = startup_sub[0]
+        run_start = make_block_runner(
+            m[:W], startup_sub[1], startup_sub[2], k, method, refine=1, **ev_cfg
+        )
 
     bar = _progress_bar(n_samples * every, progress)
     if stop_at_bead is not None:
@@ -817,39 +830,15 @@ def _simulate_once(
                 if done < startup_samples:
                     nb = min(nb, startup_samples - done)
                     r = int(startup_refinement)
-                    h, nsub, ref = dt / r, every * r, 1
+                    h, nsub, runner = dt / r, every * r, run_start
                     sub = startup_sub
                 else:
                     if not signs_set:
                         overlap_signs(u, sgn)
                         signs_set = True
-                    h, nsub, ref = dt, every, int(event_refinement)
-                if sub is None:
-                    arrays = (u, v, a, m, A, inv_m, fext)
-                else:  # the startup on the particles its numerical cone can reach
-                    W = sub[0]
-                    arrays = (u[:W], v[:W], a[:W], m[:W], sub[1], inv_m[:W], sub[2])
-                ev_args = (
-                    sgn,
-                    pending,
-                    plist,
-                    state,
-                    ref,
-                    wmin,
-                    EVENT_LOOKAHEAD,
-                    EVENT_TAIL,
-                    _EVENT_MARGIN,
-                )
-                head = (*arrays, k, kind, h, kicks, drifts, nb, nsub)
-                if stream is not None:
-                    run_block_stream(
-                        *head, cols_all, out_u, out_v, out_E, done + 1, *ev_args, u, v,
-                        *stream.observer_args(),
-                    )  # fmt: skip
-                elif cols is None:
-                    run_block(*head, out_u, out_v, out_E, done + 1, *ev_args)
-                else:
-                    run_block_columns(*head, cols, out_u, out_v, out_E, done + 1, *ev_args)
+                    h, nsub, runner = dt, every, run_main
+                W = u.size if sub is None else sub[0]
+                runner(u[:W], v[:W], a[:W], h, nb, nsub, (out_u, out_v, out_E), done + 1)
                 if sub is not None:
                     rows_ = slice(done + 1, done + 1 + nb)
                     if cols is None:
@@ -917,11 +906,7 @@ def _simulate_once(
                         np.empty((1 if record_velocities else 0, n + 1)),
                         np.empty(1),
                     )
-                    run_block(
-                        u, v, a, m, A, inv_m, fext, k, kind, dt, kicks, drifts, 1, every,
-                        *extra, 0, sgn, pending, plist, state, int(event_refinement), wmin,
-                        EVENT_LOOKAHEAD, EVENT_TAIL, _EVENT_MARGIN,
-                    )  # fmt: skip
+                    run_main(u, v, a, dt, 1, every, extra, 0)
                     if bar is not None:
                         bar.update(every)
                 keep = (done + 2) // 2

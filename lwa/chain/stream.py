@@ -302,17 +302,21 @@ def _window_end(i, y0, y1, y2, h):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def observe_sample(
-    u, v, masses, A, fext, k, kind, W, sw, frac, fs, is_, zr, snap, meta, big
-):  # pragma: no cover - compiled
+def observe_sample(u, v, law, obs):  # pragma: no cover - compiled
     """Observe one recorded state of the whole chain (see the module docstring).
 
+    ``law = (k, kind)``; ``obs = (masses, A, fext, W, sw, frac, fs, is_, zr, snap, meta,
+    big)`` (:meth:`StreamState.observer_args`): the chain's masses (kg), stiffnesses and
+    external forces (N), the static contact and sensor forces (N), the threshold fraction
+    and the observer's state arrays.
     ``meta[0]`` counts the samples observed, ``meta[1 + slot]`` the samples of the window
     whose peaks ``snap[slot]`` stores (the wall's candidate of that slot); ``fs, is_``
     the signal states (beads 0..n-1, the wall n), ``zr`` the ring of the last samples;
     ``big``: the largest bead maximum so far and the time between samples (s). The wall
     is pushed at once, the beads one sample late.
     """
+    k, kind = law
+    masses, A, fext, W, sw, frac, fs, is_, zr, snap, meta, big = obs
     n = u.size - 1
     m = meta[0]
     slot_m = m % _RING
@@ -365,60 +369,16 @@ def finish_stream(n, frac, fs, is_, zr, meta, out):  # pragma: no cover - compil
 
 @njit(cache=True)
 def run_block_stream(
-    u,
-    v,
-    a,
-    m,
-    A,
-    inv_m,
-    fext,
-    k,
-    kind,
-    dt,
-    kicks,
-    drifts,
-    n_samples,
-    every,
-    cols,
-    out_u,
-    out_v,
-    out_E,
-    i0,
-    sgn,
-    pending,
-    plist,
-    state,
-    refine,
-    wmin,
-    look,
-    tail,
-    margin,
-    uo,
-    vo,
-    masses,
-    Ao,
-    fexto,
-    W,
-    sw,
-    frac,
-    fs,
-    is_,
-    zr,
-    snap,
-    meta,
-    big,
+    st, ch, law, sch, h, n_samples, every, rec, i0, evs, cfg, whole, obs
 ):  # pragma: no cover - compiled
     """:func:`lwa.chain.kernels.run_block_columns` (same arguments first, same trajectory
-    and record) with :func:`observe_sample` on the whole chain (``uo, vo``, of which
-    ``u, v`` may be the leading part: the local start-up) after every sample."""
+    and record) with :func:`observe_sample` on the whole chain (``whole = (uo, vo)``, of
+    which ``st``'s ``u, v`` may be the leading part: the local start-up) after every
+    sample; ``obs`` as in :func:`observe_sample`."""
+    uo, vo = whole
     for s in range(n_samples):
-        run_block_columns(
-            u, v, a, m, A, inv_m, fext, k, kind, dt, kicks, drifts, 1, every, cols, out_u,
-            out_v, out_E, i0 + s, sgn, pending, plist, state, refine, wmin, look, tail, margin,
-        )  # fmt: skip
-        observe_sample(
-            uo, vo, masses, Ao, fexto, k, kind, W, sw, frac, fs, is_, zr, snap, meta, big
-        )
+        run_block_columns(st, ch, law, sch, h, 1, every, rec, i0 + s, evs, cfg)
+        observe_sample(uo, vo, law, obs)
 
 
 @njit(cache=True)
@@ -511,7 +471,7 @@ class StreamState:
         return sum(x.nbytes for x in (self.fs, self.is_, self.zr, self.snap, self.sw))
 
     def observer_args(self) -> tuple:
-        """The trailing arguments of :func:`run_block_stream` after ``uo, vo``."""
+        """The argument ``obs`` of :func:`observe_sample` and :func:`run_block_stream`."""
         return (
             self.masses,
             self.A,
@@ -529,10 +489,7 @@ class StreamState:
 
     def observe(self, u, v) -> None:
         """Observe one state of the whole chain (the initial one)."""
-        observe_sample(
-            u, v, self.masses, self.A, self.fext, self.k, self.kind, self.W, self.sw,
-            self.fraction, self.fs, self.is_, self.zr, self.snap, self.meta, self.big,
-        )  # fmt: skip
+        observe_sample(u, v, (self.k, self.kind), self.observer_args())
 
     def finish(self, dt_sample: float, wall: bool, n_samples: int) -> StreamedPeaks:
         """The measurements after the last sample (``dt_sample``: time between samples, s;
