@@ -1,112 +1,22 @@
 """Numba kernels: fused single-pass symplectic integrators with local event refinement.
 
-The equations of motion are eq. (motion) of the paper with a general
-exponent k,
+The equations of motion are eq. (motion) of the paper with a general exponent k,
 
     m_j u_j'' = F_{j-1} - F_j + f_j,   F_c = A_c max(u_c - u_{c+1}, 0)^k,
 
-(contact c below particle c, ``u_{n+1} = 0`` for the wall, ``f_j`` the
-constant external force: weight and precompression). The Hamiltonian
+(contact c below particle c, ``u_{n+1} = 0`` for the wall, ``f_j`` the constant external
+force: weight and precompression). Methods (:data:`METHODS`): ``"verlet"`` (order 2, one
+force pass per step), ``"yoshida4"`` (order 4, 3 passes), ``"bm4"`` (default; Blanes &
+Moan's SRKN_6^b, order 4, 6 passes). Contacts that open or close within a step are
+refined locally (:func:`refine_step`), so the order-4 methods keep their order through
+the impacts. The state travels in a few tuples of arrays (``st``, ``ch``, ``law``,
+``sch``, ``evs``, ``cfg``, ``rec``; see :func:`advance`), and :func:`make_block_runner`
+builds the recording loop over one chain's constants.
 
-    E = sum_j m_j v_j^2 / 2 + sum_c A_c delta_c^(k+1) / (k+1) - sum_j f_j u_j
-
-is conserved exactly by the flow and to O(dt^p) (no secular drift) by the
-symplectic schemes below.
-
-Integrators are compositions of kicks ``v += b_i dt a(u)`` and drifts
-``u += a_i dt v``:
-
-* ``"verlet"``: velocity Verlet, order 2, 1 force evaluation per step.
-* ``"yoshida4"``: Yoshida's triple jump of Verlet, order 4, 3 evaluations.
-* ``"bm4"`` (default): Blanes & Moan (2002) optimised symmetric
-  Runge-Kutta-Nystrom method SRKN_6^b, order 4, 6 evaluations per step
-  (first-same-as-last), error constant ~1000x smaller than Yoshida's.
-
-Implementation
---------------
-Every force evaluation is one pass over the chain (:func:`fused_pass`): for
-particle j it drifts ``u[j+1]``, evaluates the contact force below j from the
-already drifted ``u[j]`` and ``u[j+1]``, and kicks ``v[j]`` with the
-acceleration ``(F_{j-1} - F_j + f_j) / m_j``; the force above j is carried in
-a register. The last kick of a step and the first of the next are merged into
-one (``b_last + b_1``), so a Verlet step is exactly one pass. Inside a block
-of steps the stored ``v`` is therefore the velocity plus ``b_1 dt a(u)``; the
-state is synchronised (true ``v``, ``a`` valid at ``u``) at block ends, where
-samples are recorded. The total energy is accumulated in the block's last
-pass (elastic energy as ``F_c delta_c / (k+1)``, no extra power). Chains
-without external forces use :func:`fused_pass_free`, which does not read them.
-
-k = 3/2 is specialised to ``delta * sqrt(delta)`` and k = 2 to
-``delta * delta``; other k use ``delta ** k``. No ``fastmath`` (it would
-allow reassociation that changes the round-off of the energy sums).
-
-Contact events
---------------
-The force ``delta^k`` is not smooth at zero overlap, so a step during which a
-contact opens or closes loses the integrator's order. A step has an event
-where :func:`scan_events` would find one: a contact whose overlap sign differs
-from the one stored at the previous step (a byte per contact), or one that
-linear extrapolation predicts to change sign within ``look`` steps, in both
-cases at a relative velocity ``|w| > wmin``. The test is folded into the
-step's last fused pass (:func:`fused_pass_ev`), on the state that pass leaves
-and with the same floating-point operations as :func:`scan_events`:
-
-* sign test: each overlap's sign against the stored byte (loads only, no
-  stores, no branches), and a count of the particles with ``|v| > wmin / 2``.
-  With none of those no contact has ``|w| > wmin`` (``|w| <= |v_c| +
-  |v_c+1|``, also after rounding), so no prediction can be made and the sign
-  comparison is the whole test (the quiet or resting parts of a run);
-* full test, used in the steps after one with a particle faster than
-  ``wmin / 2`` (behind an impact): scan_events' condition in registers; contact
-  c is tested one particle later, when ``v[c + 1]`` is final.
-
-Only when the test fires does :func:`scan_events` (count and list) run. The
-events found are exactly those of a scan after every step, so trajectories are
-bitwise those of the earlier kernels (tests/test_chain_kernels.py). Cost when
-no event happens: time with / without 1.00-1.03 for verlet and bm4 at 1000 and
-100000 beads (benchmarks/RESULTS_chain.md; was 1.6-1.8 for verlet and 1.1-1.25
-for bm4 with the separate scan, which cost 0.4-0.7 of a force pass); the full
-test costs about 0.3 of a pass at 1000 beads (hence the sign test while
-particles are slow); an earlier in-pass test with byte stores and branches
-made the pass 1.5-2x slower. LLVM vectorises these loops only with the first
-particle peeled off the loop and one test variant per function. The last step
-of a block (:func:`_pass_final`, synchronised state and energy) is still
-followed by a separate :func:`scan_events`, so blocks of one step (every step
-recorded) pay it (with / without 1.05-1.15): the test inside that scalar pass
-made such steps slower still (1.5 for verlet at 1000 beads). Contacts with an
-event are then refined *locally* (:func:`refine_step`):
-
-1. The window of beads ``c - M .. c + 1 + M`` (``M = passes + 1``) is taken
-   back to the start of the step by running the step's passes backwards on
-   the window and ``passes + 2`` more beads on each side. A composition of
-   kicks and drifts is exactly invertible and each pass couples only nearest
-   neighbours, so the window's start state is recovered to round-off (the
-   wrong free ends influence at most ``passes`` beads).
-2. The window is integrated again with ``refine`` steps of ``dt / refine``;
-   the two particles just outside it (ghosts) follow the quintic Hermite
-   interpolant of their coarse-step positions, velocities and accelerations
-   (error O(dt^6)). With ``M = passes + 1`` no particle outside the window depends,
-   within one step, on the contact that had the event, so outside the window
-   the coarse step is already the right one.
-3. The window's end state is written back; the merged half-kick of the two
-   ghosts is corrected for the new accelerations.
-
-The same is done for ``tail`` further steps after each event and for the steps ahead of
-a predicted one, except in the steps through which every contact of the window that is
-due for refinement stays open (:func:`_open_through`: the steps after an opening and
-before a closing): such a contact exerts no force, the flow of the window is as smooth
-there as anywhere else and the coarse step is kept. This removes 2 of the 5 refined
-steps of an isolated event (a striker leaving bead 1 ends with the same velocities to the
-last bit, tests/test_chain_kernels.py) and 28-41 % of the refined windows of a struck
-chain; 11 % of the CPU time at 1000 beads (bm4, 38.2 against 34.0 ms per simulated ms).
-What is given up is the refined steps' smaller smooth error in those windows: on a 12-bead
-dimer struck at k = 3/2 (tests/test_chain_physics.py's set-up, 500, 1000, 2000 steps)
-the final state moves by 19, 9 and 2.5 % of its error, the difference falling as dt^4.7
-(the local error of the coarse steps kept) against the error's dt^3.3. Whole-chain
-re-integration at ``dt / refine`` is never needed, and no copy of the state
-is taken when no event happens. Steps with a refinement are not symplectic
-maps of the whole chain (the split changes with the state), as was the case
-for the previous whole-chain refinement.
+Contract: the trajectories are deterministic to the bit for given inputs (no
+``fastmath``), and the event test folded into the last pass finds exactly the events of
+a scan after every step. The algorithms, the event refinement and the measured costs are
+described in docs/integrators.md.
 """
 
 from __future__ import annotations
@@ -566,7 +476,7 @@ def _hermite_at(wts, u0, v0, a0, u1, v1, a1):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def _window(st, ch, law, sch, h, merged, lo, hi, refine, sgn, wmin, new, nnew):  # pragma: no cover
-    """Redo the last coarse step on beads lo..hi with ``refine`` substeps (see module doc).
+    """Redo the last coarse step on beads lo..hi with ``refine`` substeps (docs/integrators.md).
 
     ``st = (u, v, a)``, ``ch = (m, A, inv_m, fext)``, ``law = (k, kind)``, ``sch = (kicks,
     drifts)`` (see :func:`advance`). Returns the updated count ``nnew`` of contacts with an
@@ -728,7 +638,7 @@ def _open_through(u, v, A, k, kind, inv_m, fext, pc, h, b0, merged):  # pragma: 
 
 @njit(cache=True)
 def refine_step(st, ch, law, sch, h, merged, evs, ev, nev, cfg):  # pragma: no cover - compiled
-    """Local refinement of the step just taken (see the module docstring).
+    """Local refinement of the step just taken (docs/integrators.md).
 
     ``ev[:nev]`` are the contacts with an event in this step, ``plist[:state[0]]`` the
     contacts still to be refined (``pending[c]`` steps left, this one included).

@@ -1,6 +1,6 @@
 """Integrator coefficients and contact-law kinds (pure Python: no numba needed).
 
-The kernels of :mod:`lwa.chain.kernels` take these tables; see its docstring for
+The kernels of :mod:`lwa.chain.kernels` take these tables; see docs/integrators.md for
 the methods and their orders.
 
 Examples

@@ -1,60 +1,18 @@
 """Streamed measurements: the peak of every bead's sensor force, found during the run.
 
-:func:`lwa.chain.simulate` with ``stream_peaks=True`` runs :func:`run_block_stream`, the
-recording loop of :func:`lwa.chain.kernels.run_block_columns` (the same calls of
-:func:`lwa.chain.kernels.advance`, so the same trajectory) with an observer updated after
-every recorded sample. The observer holds O(1) numbers per bead, whatever the number of
-samples, and gives, after the run, what :func:`lwa.measure.sensors.bead_peaks` measures on
-a full record (``interpolant="hermite"``, ``fraction=0.5``): the peak time and peak
-force of every bead before the reflection cut-off ``t_R``, ``t_R`` itself and the
-largest dynamic sensor force (:func:`lwa.measure.sensors.largest_sensor_force`).
+:func:`run_block_stream` is the recording loop of
+:func:`lwa.chain.kernels.run_block_columns` (the same trajectory) with an observer
+(:func:`observe_sample`) updated after every recorded sample. It holds O(1) numbers per
+bead (:attr:`StreamState.nbytes`, about 0.9 kB per bead), whatever the number of samples,
+and gives after the run what :func:`lwa.measure.sensors.bead_peaks` measures on a full
+record (``interpolant="hermite"``, ``fraction=0.5``): the peak time (s) and peak force (N)
+of every bead before the reflection cut-off ``t_R``, ``t_R`` itself and the largest
+dynamic sensor force (N), to round-off (a few ulp; the powers are computed differently).
 
-Definitions (those of :mod:`lwa.measure.sensors`)
--------------------------------------------------
-The signal of bead j is its dynamic sensor force ``y = (F_{j-1} + F_j) / 2 - static``
-with its rate and curvature (:meth:`lwa.chain.SimulationResult.sensor_force_data`), the
-wall's the dynamic wall force. The peak of a signal over the samples ``0 .. n-1`` is the
-first local maximum ``y_i >= fraction * max(y_0 .. y_{n-1})`` (sample ``n-1`` counts
-when ``y_{n-1} > y_{n-2}``), refined on the quintic Hermite interpolant of the samples
-``i-1, i, i+1`` of the whole record (:func:`lwa.measure.primitives.refine_peak`).
-
-How the stream finds it
------------------------
-The first qualifying local maximum exceeds every earlier local maximum (those are below
-the threshold), so only *records* (local maxima above all earlier ones) are candidates,
-and a record below ``fraction`` times the running maximum can never qualify again (the
-maximum only grows). Each signal keeps the candidates that can (at most
-:data:`CANDIDATES`, increasing values between ``fraction * max`` and ``max``) with the
-value, rate and curvature of their three samples, its running maximum (with its
-samples, for a record without a qualifying local maximum), the maximum of its local
-maxima and a ring of its last four samples: the first candidate is the peak of the
-record so far. The window ``t <= t_R`` ends at the wall's first peak, known only at the end: the
-wall's candidates are kept the same way, and whenever one is added (a wall local maximum
-at sample i, seen at sample i + 1) the peaks of all beads for the window it would end
-are stored with it: ``t_R`` is the vertex of the parabola through the wall's samples
-i-1, i, i+1 (computed here with the arithmetic of
-:func:`lwa.measure.primitives.refine_peak`), so the window is ``0 .. i-1`` or
-``0 .. i``; a dropped wall candidate frees its store. Bead states are therefore updated
-one sample late (the window ``0 .. i-1`` is needed when sample i + 1 arrives).
-
-Memory: ``(27 + 22 CANDIDATES) x 8`` bytes per bead (states, ring, and the
-store of every wall candidate): about 0.9 kB per bead (``StreamState.nbytes``),
-independent of the number of samples. With :data:`CANDIDATES` candidates kept, a new one
-drops the oldest (the smallest): the peak is then unknown (NaN, ``overflowed``) only if
-that dropped value reaches ``fraction`` of the final maximum (a force rising through
-more than that many records within a factor 2, e.g. a train of growing pulses); the
-wall's local maxima below half of 1 % of the largest sensor force so far are not
-candidates (they cannot be t_R, which needs a wall force above that).
-
-Agreement with the measurement of a full record: the same samples, candidates and
-interpolant; the signals are computed with the arithmetic of
-:meth:`lwa.chain.SimulationResult.sensor_force_data` except the powers (k = 3/2:
-``d sqrt(d)``, ``sqrt(d)``, ``1 / sqrt(d)``; k = 2: products; else the C library's
-``pow``), where numpy's vectorised ``power`` differs by about one unit in the last place,
-so peak forces and times agree to round-off: measured <= 1e-14 relative in time and a
-few ulp in force (``tests/test_chain_stream.py``). The observer costs one pass with a
-square root and two divisions per contact and sample, about 8 ns per bead at 1000 beads
-(benchmarks/RESULTS_stream.md).
+The signal of bead j is its dynamic sensor force ``(F_{j-1} + F_j) / 2 - static``; the
+peak is the first local maximum above ``fraction`` of the maximum, refined on the quintic
+Hermite interpolant. How the stream finds it with :data:`CANDIDATES` candidates per signal,
+and when a peak is unknown (NaN, ``overflowed``): docs/integrators.md.
 """
 
 from __future__ import annotations
@@ -77,7 +35,7 @@ __all__ = [
     "stream_first_peak",
 ]
 
-#: Candidates kept per signal (see the module docstring).
+#: Candidates kept per signal (docs/integrators.md).
 CANDIDATES = 4
 
 _K = CANDIDATES
@@ -303,7 +261,7 @@ def _window_end(i, y0, y1, y2, h):  # pragma: no cover - compiled
 
 @njit(cache=True)
 def observe_sample(u, v, law, obs):  # pragma: no cover - compiled
-    """Observe one recorded state of the whole chain (see the module docstring).
+    """Observe one recorded state of the whole chain (docs/integrators.md).
 
     ``law = (k, kind)``; ``obs = (masses, A, fext, W, sw, frac, fs, is_, zr, snap, meta,
     big)`` (:meth:`StreamState.observer_args`): the chain's masses (kg), stiffnesses and
@@ -404,7 +362,7 @@ def _stream_series(y, dy, d2y, frac):  # pragma: no cover - compiled
 def stream_first_peak(t_step: float, y, dy, d2y, fraction: float = 0.5):
     """The observer of one signal on a whole series: ``(time, value, index)`` of its peak
     (:func:`lwa.measure.sensors.first_peak` of the samples ``t = i t_step``, Hermite), or
-    None if a candidate dropped for room (module docstring) could have been the peak.
+    None if a candidate dropped for room (docs/integrators.md) could have been the peak.
 
     Examples
     --------
@@ -424,7 +382,7 @@ def stream_first_peak(t_step: float, y, dy, d2y, fraction: float = 0.5):
 
 
 class StreamState:
-    """The observer's arrays for a chain of n beads (see the module docstring).
+    """The observer's arrays for a chain of n beads (docs/integrators.md).
 
     Parameters
     ----------
