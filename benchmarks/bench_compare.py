@@ -12,7 +12,7 @@ Every figure is measured in one run, against baselines measured in the same run:
   0.5, 1, 2; 250 beads) on a pool of 2 processes, each run timed in the worker: time in
   :func:`lwa.chain.simulate` (the integration, with its recording and stop test) against
   the whole task; for the current :func:`lwa.measure.measure_pulse` and for the
-  measurement before the vectorised rewrite (``tests/_old_pulse.py``), which also checks
+  measurement before the vectorised rewrite (``tests/support/old_pulse.py``), which also checks
   that the two give the same numbers;
 * **stages**: the parts of the sweep outside the workers: the models' predictions per
   mass ratio (the exact dimer solver dominates) and the figures;
@@ -44,7 +44,8 @@ import numpy as np
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.dirname(HERE)
-sys.path.insert(0, os.path.join(ROOT, "tests"))
+# the repository root last (for tests.support; lwa still resolves as before)
+sys.path.append(ROOT)
 sys.path.insert(0, HERE)
 
 from _common import machine, write_results  # noqa: E402
@@ -164,7 +165,7 @@ def _timed_run(which: str, omega: float, velocity: float):
     import lwa.chain
 
     if which == "old":
-        import _old_pulse as mod
+        from tests.support import old_pulse as mod
     else:
         from lwa.measure import pulse as mod
     real = lwa.chain.simulate
@@ -273,14 +274,13 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
     the disk cache, and by the previous solver), and the figures (this tree's
     ``save_all`` against the baseline tree's, same sweep, same process, best of
     ``repeat``)."""
-    import _old_dimer
-
     from lwa import compare
     from lwa.compare.predictions import theory_predictions
     from lwa.exact import dimer
     from lwa.exact._threads import single_thread
     from lwa.models import exact as exact_model
     from lwa.models import parse_models
+    from tests.support import old_dimer as _old_dimer
 
     with single_thread():  # imports, the compiled kernel, the monomer guess: not timed
         dimer._dimer_wave_inner(K, 0.5, 40.0, 64, 2)
@@ -307,7 +307,7 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
     t0 = time.perf_counter()
     for o in OMEGAS[:-1]:
         _old_dimer.dimer_wave(K, o)
-    pred["exact (previous solver, tests/_old_dimer.py)"] = time.perf_counter() - t0
+    pred["exact (previous solver, tests/support/old_dimer.py)"] = time.perf_counter() - t0
     sw = compare.sweep(OMEGAS, K, models=CHEAP_MODELS, progress=False, workers=2)
     import matplotlib
 

@@ -11,7 +11,7 @@ printed with them, as ``os.getloadavg()``):
   shared, so the first row carries it); target < 30 s each on 2 cores.
 * ``dimer sweep k``: the cold-start dimer solves of ``lwa compare --omega 0.05:1:20``
   (19 ratios below 1, both grids of :data:`lwa.exact.dimer.SEARCH_GRIDS`, no disk cache)
-  by the current solver and by the previous one (``tests/_old_dimer.py``) in the same
+  by the current solver and by the previous one (``tests/support/old_dimer.py``) in the same
   run, with the largest relative difference of each reported quantity.
 
 Usage::
@@ -83,12 +83,11 @@ def bench_dimer_sweep(k: float, omegas=None) -> dict:
     """Cold dimer solves (both grids) of the compare ratios: current against previous."""
     import sys
 
-    sys.path.insert(0, os.path.join(os.path.dirname(HERE), "tests"))
-    import _old_dimer
-
+    sys.path.append(os.path.dirname(HERE))  # the repository root, for tests.support
     from lwa.exact import monomer_wave
     from lwa.exact._threads import single_thread
     from lwa.exact.dimer import SEARCH_GRIDS, _dimer_wave_inner
+    from tests.support import old_dimer as _old_dimer
 
     om = np.linspace(0.05, 1.0, 20)[:-1] if omegas is None else np.asarray(omegas, float)
     monomer_wave(k, convergence=False)  # the guess, shared by both

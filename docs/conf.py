@@ -12,7 +12,7 @@ reference generated from the numpydoc docstrings and a gallery of examples
 
 MathJax is served from the built site (``_static/mathjax/``, MathJax 3.2.2 from the
 ``sphinx-mathjax-offline`` package of the ``docs`` extra), so the formulas render without
-a network; ``tests/test_docs.py`` checks that no page loads MathJax from elsewhere.
+a network; ``tests/docs/test_site.py`` checks that no page loads MathJax from elsewhere.
 """
 
 import os

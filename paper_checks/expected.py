@@ -1,7 +1,7 @@
 """The checked-in verdicts and values of the quick paper checks (a regression baseline).
 
 ``expected_quick.json`` holds, for every claim, the verdict and the computed value of
-``lwa check --quick``. ``tests/test_paper_checks.py`` fails when a verdict changes or a
+``lwa check --quick``. ``tests/paper_checks/test_claims.py`` fails when a verdict changes or a
 computed number moves by more than :data:`RTOL`; after a deliberate change, rewrite the
 baseline with ``python -m paper_checks.expected REPORT_DIR`` (from ``lwa check --quick -o
 REPORT_DIR``) and say why in the commit.

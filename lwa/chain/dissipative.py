@@ -37,7 +37,7 @@ period, ``4 refine tau / dt`` uniform steps in s per unit s, never coarser than 
 sub-steps; at stage states with ``delta <= 0`` the contact that just closed uses its
 pushing branch): ``delta^(1/2)``, ``delta^(3/2)`` and the dashpot's jump are then smooth
 in s, so the integration keeps its order through the closing
-(tests/test_chain_dissipative.py measures the slope). Events at a relative speed below
+(tests/chain/test_dissipative.py measures the slope). Events at a relative speed below
 ``event_speed`` (the soft closings ahead of a pulse, the chatter of a wake) are neither
 located nor refined, as in :mod:`lwa.chain.kernels`. The steps within ``tau`` after a
 closing are refined the same way (the pending contacts). Openings are clip events for

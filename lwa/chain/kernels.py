@@ -62,7 +62,7 @@ and with the same floating-point operations as :func:`scan_events`:
 
 Only when the test fires does :func:`scan_events` (count and list) run. The
 events found are exactly those of a scan after every step, so trajectories are
-bitwise those of the earlier kernels (tests/test_chain_kernels.py). Cost when
+bitwise those of the earlier kernels (tests/chain/test_kernels.py). Cost when
 no event happens: time with / without 1.00-1.03 for verlet and bm4 at 1000 and
 100000 beads (benchmarks/RESULTS_chain.md; was 1.6-1.8 for verlet and 1.1-1.25
 for bm4 with the separate scan, which cost 0.4-0.7 of a force pass); the full
@@ -97,10 +97,10 @@ due for refinement stays open (:func:`_open_through`: the steps after an opening
 before a closing): such a contact exerts no force, the flow of the window is as smooth
 there as anywhere else and the coarse step is kept. This removes 2 of the 5 refined
 steps of an isolated event (a striker leaving bead 1 ends with the same velocities to the
-last bit, tests/test_chain_kernels.py) and 28-41 % of the refined windows of a struck
+last bit, tests/chain/test_kernels.py) and 28-41 % of the refined windows of a struck
 chain; 11 % of the CPU time at 1000 beads (bm4, 38.2 against 34.0 ms per simulated ms).
 What is given up is the refined steps' smaller smooth error in those windows: on a 12-bead
-dimer struck at k = 3/2 (tests/test_chain_physics.py's set-up, 500, 1000, 2000 steps)
+dimer struck at k = 3/2 (tests/chain/test_physics.py's set-up, 500, 1000, 2000 steps)
 the final state moves by 19, 9 and 2.5 % of its error, the difference falling as dt^4.7
 (the local error of the coarse steps kept) against the error's dt^3.3. Whole-chain
 re-integration at ``dt / refine`` is never needed, and no copy of the state

@@ -61,7 +61,7 @@ _MAX_RECORD = 4_000_000
 #: ``ceil(k)`` there), against its smooth error O(dt^p). With ``k > 1`` (every chain of
 #: the package), ``k + 1 > 2``, so velocity Verlet (p = 2) keeps its order without the
 #: refinement and gains little from it; the order-4 methods lose their order at
-#: events for k < 3 and gain 10^2-10^3 from it. Measured (tests/test_chain_physics.py,
+#: events for k < 3 and gain 10^2-10^3 from it. Measured (tests/chain/test_physics.py,
 #: test_event_refinement_default_per_method; 12-bead dimer m2/m1 = 1/2, striker, largest
 #: error of the final positions and velocities, 2000-16000 steps for verlet and 500-4000
 #: for bm4): error with / without the refinement, verlet 0.90-0.99 (k = 1.5), 0.76-0.86

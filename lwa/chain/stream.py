@@ -52,7 +52,7 @@ interpolant; the signals are computed with the arithmetic of
 ``d sqrt(d)``, ``sqrt(d)``, ``1 / sqrt(d)``; k = 2: products; else the C library's
 ``pow``), where numpy's vectorised ``power`` differs by about one unit in the last place,
 so peak forces and times agree to round-off: measured <= 1e-14 relative in time and a
-few ulp in force (``tests/test_chain_stream.py``). The observer costs one pass with a
+few ulp in force (``tests/chain/test_stream.py``). The observer costs one pass with a
 square root and two divisions per contact and sample, about 8 ns per bead at 1000 beads
 (benchmarks/RESULTS_stream.md).
 """

@@ -370,7 +370,7 @@ def _levenberg_marquardt(xi, y, power, p, xtol=1e-12, ftol=1e-12, max_iter=300):
     fit), without its per-call overhead on 2e4 samples. Compiled
     (:func:`lwa.measure._kernels.levenberg_marquardt_arch`: one pass over the samples per
     Jacobian and per trial step; the numpy version it replaced, kept in
-    ``tests/_lm_numpy.py``, gives the same parameters to 3e-9 relative on 2e4 noisy
+    ``tests/support/lm_numpy.py``, gives the same parameters to 3e-9 relative on 2e4 noisy
     samples, the order of the sums; 1.7-3.8x faster at k = 3/2, 2, 5/2).
 
     Returns the parameters and the residuals.

@@ -8,7 +8,7 @@ of two beads (:func:`lwa.symbolic.derive` is its derivation in the paper's notat
 What the theory does with the labelling of the cell
 ---------------------------------------------------
 A cyclic relabelling (another bead first) describes the same chain but puts u on
-another bead. Exact statements (tests/test_cells.py):
+another bead. Exact statements (tests/symbolic/test_cells.py):
 
 * ``tau`` and ``I`` (the linear dispersion, checked against the lattice's acoustic
   branch) do not depend on the labelling or the closure; G and H, hence beta and B, do.

@@ -1,7 +1,7 @@
 """Render derived results as checked-in files: JSON tables, LaTeX tables, a numpy module.
 
 ``derivations/generate.py`` writes what these functions return into
-``lwa/symbolic/generated/`` and ``lwa/generated/``; ``tests/test_generated.py`` fails
+``lwa/symbolic/generated/`` and ``lwa/generated/``; ``tests/generated/test_up_to_date.py`` fails
 when a checked-in copy differs from what the engine derives now.
 """
 

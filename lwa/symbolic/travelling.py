@@ -24,7 +24,7 @@ and the results are written by targeted rewrites (content, sign and collection i
 I) in the forms ``simplify`` gives them; the substituted fields are tidied by
 ``factor(cancel(...))`` computed over ``QQ(symbols)``.
 :func:`reduce_travelling_wave_reference` is the same reduction by expression rewriting
-(``simplify`` at every step); tests/test_symbolic.py checks that both give the same
+(``simplify`` at every step); tests/symbolic/test_engine.py checks that both give the same
 expression trees.
 """
 
@@ -177,7 +177,7 @@ def reduce_travelling_wave_reference(G, H, I, k, *, tidy: bool = True) -> Travel
 
     The derivation with ``simplify`` at every step and the substituted fields tidied with
     ``factor(cancel(...))`` on expressions. Slower (about 5x at the paper's G, H, I);
-    kept so that the two implementations can be compared (``tests/test_symbolic.py``)
+    kept so that the two implementations can be compared (``tests/symbolic/test_engine.py``)
     and timed (``benchmarks/bench_symbolic.py``). Same parameters and result.
     """
     return _reduce_memo(*_exprs(G=G, H=H, I=I, k=k), bool(tidy), True)
@@ -304,7 +304,7 @@ def _linear_HI(den: sp.Expr, flip: str) -> sp.Expr:
     ``flip="ops"`` the form is the first with the fewest operations
     (:func:`sympy.count_ops`) of: that, ``den`` expanded, and the flipped form. These are
     the forms ``simplify`` chooses in :func:`_reduce_generic_reference`
-    (tests/test_symbolic.py compares the two routes).
+    (tests/symbolic/test_engine.py compares the two routes).
     """
     poly = sp.Poly(den, _H, _I)
     if set(poly.monoms()) - {(1, 0), (0, 1)}:  # pragma: no cover
@@ -369,7 +369,7 @@ def _reduce_generic(k) -> TravellingWave:
 
     Polynomial arithmetic over ``QQ[p, G, H, I, V_s(, k)]`` with targeted rewrites of
     the results; the same expressions as :func:`_reduce_generic_reference` (expression
-    rewriting with ``simplify``), which tests/test_symbolic.py compares it with.
+    rewriting with ``simplify``), which tests/symbolic/test_engine.py compares it with.
     """
     G, H, I = _G, _H, _I
     gens = [_p, G, H, I, _Vs] + ([k] if not k.is_number else [])

@@ -1,1 +1,4 @@
-"""Files written by derivations/generate.py. Do not edit; tests/test_generated.py checks them."""
+"""Files written by derivations/generate.py.
+
+Do not edit; tests/generated/test_up_to_date.py checks them.
+"""

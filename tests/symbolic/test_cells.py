@@ -6,7 +6,6 @@ import os
 import subprocess
 import sys
 
-import _paper as P
 import mpmath
 import numpy as np
 import pytest
@@ -19,6 +18,8 @@ from lwa.symbolic.cell import cell_closures, cell_symbols, derive_cell, solve_ce
 from lwa.symbolic.cell_numeric import cell_prediction
 from lwa.symbolic.consistency import monomial
 from lwa.symbolic.series import normalise_k
+from tests.support import REPO
+from tests.support import paper as P
 
 k, D = sp.Symbol("k", positive=True), sp.Symbol("D", positive=True)
 t = sp.Symbol("t", positive=True)
@@ -354,9 +355,8 @@ def test_solve_verified_by_full_recomputation(kk):
 # -- generated documents ------------------------------------------------------------------
 def _generate_module():
     import importlib.util
-    from pathlib import Path
 
-    path = Path(__file__).resolve().parents[1] / "derivations" / "generate.py"
+    path = REPO / "derivations" / "generate.py"
     spec = importlib.util.spec_from_file_location("lwa_derivations_generate", path)
     mod = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(mod)

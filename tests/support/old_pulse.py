@@ -1,6 +1,6 @@
 """The settled-pulse measurement of lwa.compare as it was before the vectorised rewrite.
 
-Kept verbatim (imports made absolute) as the reference that tests/test_compare.py holds
+Kept verbatim (imports made absolute) as the reference that tests/compare/test_sweep.py holds
 the current :func:`lwa.measure.measure_pulse` against: the same simulated record measured
 by the per-contact loops, the per-snapshot spline FWHM (SciPy spline, bounded maximum,
 Brent roots), the arch fit with a finite-difference Jacobian and the two half-windows

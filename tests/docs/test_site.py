@@ -28,8 +28,9 @@ from pathlib import Path
 import pytest
 
 import lwa
+from tests.support import REPO
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = REPO
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
 
 

@@ -1,7 +1,7 @@
 """The dimer travelling-wave solver of lwa.exact as it was before the fast normal equations.
 
 Kept (imports made absolute, the anti-resonance search left out) as the reference that
-tests/test_exact.py holds the current :func:`lwa.exact.dimer_wave` against: the same
+tests/exact/test_waves.py holds the current :func:`lwa.exact.dimer_wave` against: the same
 Levenberg-Marquardt iteration with ``J^T J`` formed by a dense product of the full
 Jacobian each step and the damped normal equations solved by LU.
 """

@@ -146,14 +146,13 @@ def _numbers(d, pre=""):
 )
 def test_measurement_agrees_with_the_scalar_reference(omega, k):
     """The vectorised measurement against the per-contact / per-snapshot loops it replaced
-    (tests/_old_pulse.py, kept verbatim), on the same deterministic run: every field of
+    (tests/support/old_pulse.py, kept verbatim), on the same deterministic run: every field of
     the measurement and of its profile. The reference predates the stated definitions of
     the decay (a fraction of B per 100 beads, per kind of contact; the reference's is the
     log rate of all contacts together) and of settled (which now bounds the decay): those
     are checked against their definitions from the reference's numbers."""
-    import _old_pulse
-
     from lwa.measure.pulse import SETTLED_DECAY
+    from tests.support import old_pulse as _old_pulse
 
     m = measure_pulse(omega, k, 1.0, beads=BEADS)
     new = _numbers(m.to_dict(profile=True))
@@ -479,12 +478,11 @@ def test_n1_n2_cells_reduce_to_the_monomer_and_label_by_weight():
 @pytest.mark.parametrize("noise", [0.0, 0.02])
 def test_compiled_arch_fit_equals_the_numpy_one(k, noise):
     """The compiled Levenberg-Marquardt arch fit against the numpy one it replaced
-    (tests/_lm_numpy.py, kept verbatim): same parameters to the order of the sums
+    (tests/support/lm_numpy.py, kept verbatim): same parameters to the order of the sums
     (sequential against numpy's pairwise), same residuals; k = 1.3 takes the non-integer
     power path."""
-    import _lm_numpy
-
     from lwa.measure.pulse import _levenberg_marquardt
+    from tests.support import lm_numpy as _lm_numpy
 
     rng = np.random.default_rng(int(10 * k) + int(100 * noise))
     power = 2.0 / (k - 1.0)

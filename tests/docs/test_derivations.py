@@ -1,12 +1,11 @@
 """The checked-in derivation documents are what the engine writes now (staleness test)."""
 
-from pathlib import Path
-
 import pytest
 
 from lwa.symbolic.document import derivation_markdown
+from tests.support import REPO
 
-DERIVATIONS = Path(__file__).resolve().parents[1] / "derivations"
+DERIVATIONS = REPO / "derivations"
 
 
 @pytest.mark.parametrize("name, k", [("derivation_k.md", "k"), ("derivation_k3_2.md", "3/2")])

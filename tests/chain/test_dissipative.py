@@ -1,7 +1,7 @@
 """The dissipative path (lwa.chain.contacts, lwa.chain.dissipative) against an independent
-integration (SciPy's DOP853 on the same ODE written in numpy, tests/_dissipative_reference.py),
-its convergence order through contact openings, its energy balance and the restitution
-calibration."""
+integration (SciPy's DOP853 on the same ODE written in numpy,
+tests/support/dissipative_reference.py), its convergence order through contact openings, its
+energy balance and the restitution calibration."""
 
 from __future__ import annotations
 
@@ -9,12 +9,12 @@ import math
 
 import numpy as np
 import pytest
-from _dissipative_reference import _forces, reference
 
 from lwa.chain import hertz_chain, simulate
 from lwa.chain.contacts import parse_contact_law
 from lwa.chain.dissipative import run_dissipative
 from lwa.chain.simulate import estimate_peak_force, shortest_period
+from tests.support.dissipative_reference import _forces, reference
 
 LAWS = [
     "viscoelastic:tau=1e-7",

@@ -1,5 +1,5 @@
 """The numpy Levenberg-Marquardt arch fit that :func:`lwa.measure.pulse._levenberg_marquardt`
-replaced by a compiled one, kept verbatim as the reference of tests/test_compare.py."""
+replaced by a compiled one, kept verbatim as the reference of tests/compare/test_sweep.py."""
 
 import math
 

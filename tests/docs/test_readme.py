@@ -33,11 +33,12 @@ import json
 import re
 import sys
 from collections import Counter
-from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parents[1]
+from tests.support import REPO
+
+ROOT = REPO
 README = ROOT / "README.md"
 BENCH = ROOT / "benchmarks"
 
@@ -353,7 +354,7 @@ def figure_problems(text: str) -> list[str]:
             continue
         for fig, key in zip(figs, keys):
             if key not in SOURCES:
-                problems.append(f"{where}: unknown key {key!r} (tests/test_readme.py SOURCES)")
+                problems.append(f"{where}: unknown key {key!r} (tests/docs/test_readme.py SOURCES)")
                 continue
             try:
                 value = SOURCES[key]()

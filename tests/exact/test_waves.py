@@ -319,7 +319,7 @@ def test_cli_text_prints_no_numbers_for_a_missing_wave(capsys):
     assert "residual             0.0456" in out  # measured: 0.0456 (tail 0.0735 of the peak)
 
 
-# -- the fast dimer solver against the previous one (tests/_old_dimer.py) -------------------
+# -- the fast dimer solver against the previous one (tests/support/old_dimer.py) -------------------
 # The same Levenberg-Marquardt iteration; J^T J is now assembled from fixed grid products
 # and the damped step solved by Cholesky, so the two differ by round-off in every step;
 # and the current solver stops where the sum of squares stagnates (lwa.exact.dimer.
@@ -339,13 +339,9 @@ _NEW_OLD_FIELDS = ("peak_strain", "fwhm_strain", "fwhm_force", "amplitude_consta
 def _new_and_old(k, eps, length, n):
     """The current solve, the old one at the 80-step cap and the old one cut where the
     current one stopped."""
-    import sys
-
-    sys.path.insert(0, __file__.rsplit("/", 1)[0])
-    import _old_dimer
-
     from lwa.exact._threads import single_thread
     from lwa.exact.dimer import _dimer_wave_inner
+    from tests.support import old_dimer as _old_dimer
 
     with single_thread():
         b = _dimer_wave_inner(k, eps, length, n, 80)
@@ -430,13 +426,9 @@ def test_dimer_solver_stops_at_the_first_stall():
     # k = 2, eps = 0.5 (no localized wave): the solve stops at the first iteration where
     # the sum of squares stagnates, before the old solver's stop; with the stall stop
     # off (tolerance -1: never met) it runs the old solver's iterations
-    import sys
-
-    sys.path.insert(0, __file__.rsplit("/", 1)[0])
-    import _old_dimer
-
     from lwa.exact import dimer as dm
     from lwa.exact._threads import single_thread
+    from tests.support import old_dimer as _old_dimer
 
     with single_thread():
         trace = []

@@ -1,7 +1,6 @@
 """The symbolic engine against the paper (Porter et al., 'Highly nonlinear solitary waves
 in heterogeneous periodic granular media', Theoretical Analysis, eq3-eq6, beq1-beq9a)."""
 
-import _paper as P
 import mpmath
 import numpy as np
 import pytest
@@ -11,10 +10,12 @@ from hypothesis import strategies as st
 
 from lwa.symbolic import SYMBOLS, arch_ode_residual, derive, reduce_travelling_wave
 from lwa.symbolic.series import normalise_k
+from tests.support import REPO
+from tests.support import paper as P
 
 k, m1, m2, D, om, Vs = (SYMBOLS[n] for n in ("k", "m1", "m2", "D", "omega", "V_s"))
 
-# The paper's formulas (tests/_paper.py), used only as the reference the derivation is
+# The paper's formulas (tests/support/paper.py), used only as the reference the derivation is
 # compared against.
 PAPER_B, PAPER_G, PAPER_H, PAPER_I, PAPER_TAU = P.B, P.G, P.H, P.I, P.TAU
 paper_beta_k32 = P.beta_k32
@@ -447,7 +448,7 @@ def test_cold_and_warm_cache_give_byte_identical_documents(cache_dir, monkeypatc
     from lwa.symbolic import codegen
     from lwa.symbolic.document import derivation_markdown
 
-    docs = Path(__file__).resolve().parents[1] / "derivations"
+    docs = REPO / "derivations"
     cold_doc = derivation_markdown("k", 4, "m1")
     cold_json = codegen.render_json(ks=("k", "3/2"))
     assert len(list(cache_dir.glob("*.json"))) == 6  # 2 exponents x 3 closures, stored

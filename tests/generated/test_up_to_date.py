@@ -16,7 +16,7 @@ LWA = Path(codegen.__file__).parents[1]
 @pytest.fixture(autouse=True)
 def _engine_not_cache(monkeypatch):
     # the staleness tests compare the checked-in files with what the engine derives, not
-    # with what the disk cache holds (tests/test_symbolic.py checks that separately)
+    # with what the disk cache holds (tests/symbolic/test_engine.py checks that separately)
     monkeypatch.setenv("LWA_NO_CACHE", "1")
 
 

@@ -7,6 +7,7 @@ from lwa.cell import Cell
 from lwa.exact import monomer_wave
 from lwa.models import get_model, model_names
 from lwa.models.branch import branch_symbol, branch_wave, slaving_ratio
+from tests.support import REPO
 
 
 def test_registered():
@@ -84,9 +85,8 @@ def test_docs_tables_are_the_scripts(tmp_path):
     import importlib.util
     import re
     import shutil
-    from pathlib import Path
 
-    docs = Path(__file__).parents[1] / "docs"
+    docs = REPO / "docs"
     spec = importlib.util.spec_from_file_location("pulse_models", docs / "figures/pulse_models.py")
     script = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(script)
