@@ -360,14 +360,20 @@ def _profile_rel(a, b):
 
 
 def _check_new_old(a80, cut, b, where):
-    assert b.iterations <= a80.iterations, where
     assert (a80.residual < 1e-8) == (b.residual < 1e-8), where  # the verdict
+    if a80.residual >= 1e-8:  # the stagnation stop: never later than the old solver's
+        assert b.iterations <= a80.iterations, where
+    # (an exact wave stops at the round-off floor, at an iteration that depends on the
+    # platform's round-off: 19 and 21 for the two solvers on one CPU, 21 and 19 on
+    # another; what must agree there is the wave, checked below)
     for a in (cut, a80):
         if a80.residual < 1e-8:  # an exact wave: the same minimum
             assert abs(b.residual - a.residual) < 1e-11, where  # measured <= 1e-16
+            # the two solves stop at the round-off floor, which certifies the wave to
+            # its residual (~5e-10): measured <= 4e-14 on one CPU, 1.25e-12 on another
             for f in _NEW_OLD_FIELDS:
-                assert _rel(a, b, f) < 1e-12, (where, f)  # measured <= 4e-14
-            assert _profile_rel(a, b) < 1e-12, where
+                assert _rel(a, b, f) < b.residual, (where, f)
+            assert _profile_rel(a, b) < b.residual, where
     if a80.residual >= 1e-8:
         # the old path cut at the same iteration: round-off
         assert _rel(cut, b, "residual") < 1e-7, where
