@@ -24,6 +24,7 @@ from .parsers import (
     parse_cell,
     parse_int,
     parse_k,
+    parse_numbers,
     parse_omega,
     parse_velocities,
     selected_models,
@@ -82,14 +83,29 @@ def _configure(p: argparse.ArgumentParser) -> None:
     )
     p.add_argument(
         "--velocities",
-        default="0.5,1,2",
-        help="kick velocities of bead 1, one run each (default 0.5,1,2)",
+        default=None,
+        help="kick velocities of bead 1, one run each (default 0.5,1,2; with --damping 1)",
     )
     p.add_argument(
         "--event-refinement",
         type=integer_arg,
         default=1,
         help="contact-event sub-steps of the integrator, 1..1024 (default 1; see docs)",
+    )
+    p.add_argument(
+        "--damping",
+        default=None,
+        metavar="LAW:PARAM=VALUE",
+        help="a dissipative contact law with non-dimensional parameters (e.g. "
+        "viscoelastic:tau=0.005, dashpot:gamma=0.01; see lwa simulate --help): instead of "
+        "the elastic models, hold the adiabatic attenuation law (lwa attenuation) against "
+        "the damped chain's peak sensor force after --after beads (1:1 cell only)",
+    )
+    p.add_argument(
+        "--after",
+        default="50,130",
+        help=f"with --damping: beads after bead {DEFAULT_START_BEAD} (where the law starts "
+        "from the simulated peak force) at which the law is compared (default 50,130)",
     )
     p.add_argument("--no-figures", action="store_true", help="write only the tables")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -151,6 +167,29 @@ UNITS = {
     "null": "no value: the model has no pulse there (see its reason) or not measured",
 }
 
+
+#: First bead of ``lwa compare --damping`` (lwa.compare.damped.DEFAULT_START).
+DEFAULT_START_BEAD = 20
+
+#: Largest chain of ``lwa compare --damping`` (its integrator records every particle).
+MAX_DAMPED_BEADS = 2000
+
+#: Units and conventions of ``lwa compare --damping --format json``.
+DAMPED_UNITS = {
+    "system": UNITS["system"],
+    "damping": "the contact law, non-dimensional parameters (tau in time units, gamma in "
+    "mass / time units)",
+    "beads": "the start bead, then the compared beads",
+    "simulated, predicted": "peak dynamic sensor force at beads (mean of the bead's two total "
+    "contact forces, elastic + damping, clipped at zero; unit stiffness): the chain's and "
+    "the adiabatic attenuation law's from the start bead",
+    "errors": "(predicted - simulated) / simulated at the compared beads, a fraction",
+    "fall": "1 - simulated[-1] / simulated[0]",
+    "wave": "the travelling wave of the law: exact (monomer, anti-resonances) or longwave "
+    "(the m1 arch)",
+    "dissipated_fraction": "energy dissipated by the end of the run / initial energy",
+    "energy_drift": "max |kinetic + elastic + dissipated - initial| / initial",
+}
 
 #: Smallest contact exponent of ``lwa compare`` (the exact model's range starts there too;
 #: at k = 1 + 1e-7 the measured amplitude constant divides by V_s^(2e7) = 0).
@@ -236,6 +275,101 @@ def _estimate(args, omegas, k, velocities) -> None:
     )
 
 
+def _refuse_with_damping(args) -> None:
+    """Options of the elastic comparison that ``--damping`` does not use are refused."""
+    given = {
+        "--model": args.model != ["all"],
+        "--cell": args.cell not in (None, "1:1"),
+        "--scheduler": args.scheduler is not None,
+        "--event-refinement": args.event_refinement != 1,
+    }
+    for opt, yes in given.items():
+        if yes:
+            raise CLIError(
+                f"{opt} does not go with --damping (the damped comparison runs the 1:1 "
+                "chain in this process, with the dissipative integrator, against the "
+                "attenuation law); drop one of them"
+            )
+    parse_int(args.beads, "--beads", minimum=140, maximum=MAX_DAMPED_BEADS)
+
+
+def _run_damped(args, omegas, k, velocities) -> int:
+    """``lwa compare --damping``: the attenuation law against the damped chain."""
+    from ..chain.contacts import parse_contact_law
+    from ..compare.damped import compare_damped
+
+    try:
+        law = parse_contact_law(args.damping)  # a grammar, never evaluated
+    except ValueError as exc:
+        raise CLIError(f"--damping={args.damping!r}: {exc}") from None
+    if law.elastic:
+        raise CLIError(f"--damping={args.damping!r} is elastic; give a dissipative law")
+    if law.materials:
+        raise CLIError(
+            f"--damping={args.damping!r} has per-material values; the non-dimensional chain "
+            "has no materials: give one value"
+        )
+    after = [int(x) for x in parse_numbers(args.after, "--after", int, "beads like 50,130")]
+    if not after or any(a <= 0 for a in after) or sorted(set(after)) != after:
+        raise CLIError(f"--after={args.after!r}: give increasing bead counts > 0, e.g. 50,130")
+    last = DEFAULT_START_BEAD + after[-1]
+    if args.beads < last + 10:
+        raise CLIError(
+            f"--beads={args.beads} is too short for --after={args.after}: the chain must reach "
+            f"bead {last + 10} (10 beads past the last compared bead {last})"
+        )
+    limits.check_output_dir(args.output, "-o")
+    t0 = time.perf_counter()
+    rows = [
+        compare_damped(float(o), k, law, velocity=float(v), beads=args.beads, after=after)
+        for o in omegas
+        for v in velocities
+    ]
+    paths = {}
+    if not args.no_figures:
+        paths["damped"] = _damped_figure(rows, args.output)
+    elapsed = time.perf_counter() - t0
+    if args.format == "json":
+        d = {"k": k, "damping": str(law), "rows": [r.to_dict() for r in rows]}
+        d.update(outputs=paths, elapsed_s=elapsed, units=DAMPED_UNITS)
+        print(json.dumps(finite_json(d), indent=1, allow_nan=False))
+        return 0
+    head = " | ".join(f"F({b}) sim / law (err)" for b in rows[0].beads[1:])
+    print(f"| omega | v0 | wave | F({rows[0].beads[0]}) | {head} | fall | dissipated |")
+    print("|" + "---|" * (6 + len(rows[0].beads) - 1))
+    for r in rows:
+        cells = " | ".join(
+            f"{s:.4g} / {p:.4g} ({e:+.1%})"
+            for s, p, e in zip(r.simulated[1:], r.predicted[1:], r.errors)
+        )
+        print(
+            f"| {r.omega:g} | {r.velocity:g} | {r.wave} | {r.simulated[0]:.4g} | {cells} | "
+            f"{r.fall:.0%} | {r.dissipated_fraction:.0%} |"
+        )
+    print(f"k = {k:g}, {law}; wrote {', '.join(sorted(paths.values())) or 'no files'} in "
+          f"{elapsed:.1f} s")  # fmt: skip
+    return 0
+
+
+def _damped_figure(rows, outdir) -> str:
+    import os
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    os.makedirs(outdir, exist_ok=True)
+    fig, axes = plt.subplots(1, len(rows), figsize=(4.2 * len(rows), 3.6), squeeze=False)
+    for ax, r in zip(axes[0], rows):
+        r.plot(ax=ax)
+    fig.tight_layout()
+    path = os.path.join(outdir, "damped.png")
+    fig.savefig(path, dpi=120)
+    plt.close(fig)
+    return path
+
+
 def run(args) -> int:
     """Run ``lwa compare`` from parsed arguments; returns the exit status."""
     from .. import compare
@@ -249,10 +383,14 @@ def run(args) -> int:
     if args.scheduler_timeout is not None and args.scheduler is None:
         raise CLIError("--scheduler-timeout goes with --scheduler (a dask cluster); give both")
     models = selected_models(args.model)
-    velocities = parse_velocities(args.velocities)
+    default_v = "1" if args.damping is not None else "0.5,1,2"
+    velocities = parse_velocities(default_v if args.velocities is None else args.velocities)
     if args.workers is not None:
         parse_int(args.workers, "--workers", minimum=1)
-    parse_int(args.beads, "--beads", minimum=140, maximum=100_000)
+    if args.damping is not None:
+        _refuse_with_damping(args)
+    else:
+        parse_int(args.beads, "--beads", minimum=140, maximum=100_000)
     parse_int(args.event_refinement, "--event-refinement", minimum=1, maximum=1024)
     if omegas.size > 1000:
         raise CLIError(f"--omega={args.omega!r}: at most 1000 mass ratios per sweep")
@@ -279,6 +417,8 @@ def run(args) -> int:
             minimum=0,
             strict=True,
         )
+    if args.damping is not None:
+        return _run_damped(args, omegas, k, velocities)
     limits.check_output_dir(args.output, "-o")
     _estimate(args, omegas, k, velocities)
     t0 = time.perf_counter()

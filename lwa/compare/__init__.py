@@ -28,6 +28,7 @@ Examples
 (1.73, 3.35)
 """
 
+from .damped import DampedComparison, compare_damped
 from .outputs import (
     flat_row,
     markdown_table,
@@ -50,6 +51,8 @@ __all__ = [
     "theory_point",
     "theory_predictions",
     "compare_point",
+    "compare_damped",
+    "DampedComparison",
     "sweep",
     "symmetry_table",
     "write_csv",

@@ -487,3 +487,27 @@ def save_all(sw, outdir, dpi: int = 130, names=None) -> dict:
         ax.figure.savefig(out[n], dpi=dpi)
         plt.close(ax.figure)
     return out
+
+
+def plot_damped(comparison, ax=None):
+    """The damped pulse's peak sensor force along the chain against the attenuation law.
+
+    Dots: the simulated peak force of every bead (for a dimer, the beads of the start
+    bead's type, filled, and the others, open); line: the law from the start bead
+    (:class:`lwa.compare.damped.DampedComparison`). Returns the axes.
+    """
+    ax = _axes(ax)
+    c = comparison.curve
+    b = np.asarray(c["beads"])
+    f = np.asarray(c["force"])
+    same = np.isin(b, c["law_beads"])
+    (dots,) = ax.plot(b[same], f[same], ".", ms=4, label=f"chain, omega = {comparison.omega:g}")
+    if not same.all():
+        ax.plot(b[~same], f[~same], ".", ms=3, mfc="none", color=dots.get_color())
+    ax.plot(c["law_beads"], c["law_force"], "-", lw=1, color=dots.get_color(),
+            label=f"attenuation law ({comparison.wave})")  # fmt: skip
+    ax.set_xlabel("bead")
+    ax.set_ylabel("peak dynamic sensor force (non-dimensional)")
+    ax.set_title(f"k = {comparison.k:g}, {comparison.damping}", fontsize=9)
+    ax.legend(fontsize=7)
+    return ax

@@ -214,6 +214,32 @@ CASES = [
     (["compare", "--omega", "0.5", "--max-bead-steps", "1e3"], 2, "--max-bead-steps=1e+03"),
     (["compare", "--cell", "2:1:1"], 2, "--cell='2:1:1' is not allowed; give 2 bead counts"),
     (["compare", "--scheduler-timeout", "2"], 2, "--scheduler-timeout goes with --scheduler"),
+    (["compare", "--damping", "elastic", "--omega", "1"], 2, "--damping='elastic' is elastic"),
+    (
+        ["compare", "--damping", "viscoelastic:tau=1e-3", "--model", "m1"],
+        2,
+        "--model does not go with --damping",
+    ),
+    (
+        ["compare", "--damping", "viscoelastic:tau=1e-3", "--cell", "2:1"],
+        2,
+        "--cell does not go with --damping",
+    ),
+    (
+        ["compare", "--damping", "viscoelastic:tau=1e-3", "--omega", "1", "--after", "130,50"],
+        2,
+        "--after='130,50': give increasing bead counts > 0",
+    ),
+    (
+        ["compare", "--damping", "viscoelastic:tau=1e-3", "--omega", "1", "--beads", "150"],
+        2,
+        "--beads=150 is too short for --after=50,130: the chain must reach bead 160",
+    ),
+    (
+        ["compare", "--damping", "viscoelastic:tau=1e-3", "--beads", "3000"],
+        2,
+        "--beads",
+    ),
     pytest.param(
         ["compare", "--omega", "0.5", "--scheduler", "tcp://127.0.0.1:1", "--no-figures"],
         2,
@@ -591,6 +617,8 @@ PARSED = [
     (["compare", "--velocities=X"], "--velocities"),
     (["compare", "--cell=X"], "--cell"),
     (["compare", "--beads=X"], "--beads"),
+    (["compare", "--damping=X"], "--damping"),
+    (["compare", "--damping=viscoelastic:tau=1e-3", "--after=X"], "--after"),
     (["exact", "--k=X"], "--k"),
     (["exact", "--omega=X"], "--omega"),
 ]
