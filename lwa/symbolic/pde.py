@@ -122,12 +122,23 @@ def _closure_Q(s, bead, top):
     """Coefficients Q_0..Q_top of ``u_tautau / u_x^k`` (ring elements without D) for the
     equation of bead ``bead`` (0-based) or, for None, the sum over the cell."""
     A = s.algebra
+    M = sp.Add(*s.masses)
+    # u_tt = K D^k u_x^k rho / m and u_tautau = u_tt M / (N k K D^(k+1)): scale M / (N k)
+    scale = A.c(M / len(s.masses)) * A.ring(A.domain.one / A.kk.LC)
+    return closure_series(A, s.masses, s.ops, s.rho, bead, top, scale)
+
+
+def closure_series(A, masses, ops, rho, bead, top, scale):
+    """Coefficients Q_0..Q_top of one closure for the bead forces ``rho`` (series in D of
+    the ring of ``A``): ``lead Q_n = scale [D^(n+1)] series - sum_j coef_j dx^j Q_(n-j)``
+    with ``lead``, ``series`` and ``coef_j`` of bead ``bead`` (0-based) or, for None, of the
+    sum over the cell (``m_i S_i u_tt = R_i``, the S_i moved to the right). ``A.dx`` is the
+    x-derivative of the weight the forces carry (u_x^k for the elastic forces; see
+    :mod:`lwa.symbolic.damping` for the dissipative ones); ``ops`` are field elements of
+    ``A``'s domain."""
     F = A.domain
-    masses, ops, rho = s.masses, s.ops, s.rho
     N = len(masses)
     M = sp.Add(*masses)
-    # u_tt = K D^k u_x^k rho / m and u_tautau = u_tt M / (N k K D^(k+1)): scale M / (N k)
-    scale = A.c(M / N) * A.ring(F.one / A.kk.LC)
     mass = [A.element(m) for m in masses]
     if bead is None:
         lead = A.c(M)
