@@ -8,6 +8,7 @@ Usage::
     python derivations/generate.py --tables --k 7/4 --order 6 -o tables/   # any k
     python derivations/generate.py --cell-derivation   # derivations/cell_trimer_k3_2.md
     python derivations/generate.py --paper-cells       # derivations/paper_cells.md
+    python derivations/generate.py --damping-derivation   # derivations/damping_dimer.md
 
 The module is a thin user of :mod:`lwa.symbolic`; nothing here derives anything itself.
 Every file is derived afresh (the disk cache of derivations is switched off:
@@ -21,7 +22,7 @@ import os
 import sys
 from pathlib import Path
 
-from lwa.symbolic import CLOSURES, codegen
+from lwa.symbolic import CLOSURES, codegen, damping_document
 from lwa.symbolic.document import derivation_markdown
 
 ROOT = Path(__file__).resolve().parents[1] / "lwa"
@@ -33,6 +34,7 @@ FILES = {
     "symbolic/generated/coefficients.json": codegen.render_json,
     "symbolic/generated/coefficients.tex": codegen.render_tex,
     "generated/closed_forms.py": codegen.render_module,
+    "symbolic/generated/damping.json": damping_document.render_json,
 }
 
 #: The paper's periodic chains beyond the 1:1 dimer: (materials, cell counts).
@@ -123,6 +125,7 @@ def render_paper_cells() -> str:
 DOCS = {
     "cell_trimer_k3_2.md": render_cell_derivation,
     "paper_cells.md": render_paper_cells,
+    "damping_dimer.md": damping_document.damping_markdown,
 }
 
 
@@ -169,6 +172,11 @@ def main(argv=None) -> int:
         action="store_true",
         help="write derivations/paper_cells.md (the paper's N1:N2 dimers and trimers)",
     )
+    ap.add_argument(
+        "--damping-derivation",
+        action="store_true",
+        help="write derivations/damping_dimer.md (the dissipative terms, symbolic k)",
+    )
     ap.add_argument("-o", "--output", help="output file for --derivation (default stdout)")
     args = ap.parse_args(argv)
     # derive afresh: write and check what the engine gives, not a cache
@@ -178,6 +186,7 @@ def main(argv=None) -> int:
         for n, flag in (
             ("cell_trimer_k3_2.md", args.cell_derivation),
             ("paper_cells.md", args.paper_cells),
+            ("damping_dimer.md", args.damping_derivation),
         )
         if flag
     ]
