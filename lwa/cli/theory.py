@@ -227,6 +227,10 @@ def _coeffs(args) -> int:
     from .cells import cell_from_args, coeffs_cell
 
     k = _exact_k(args)  # the first input read: refused text stops here
+    if getattr(args, "damping", None) is not None:
+        from .damping import coeffs_damped
+
+        return coeffs_damped(args, k, _coeffs)
     given = _coeffs_inputs(args)
     args.time_budget = limits.finite_option(
         args.time_budget,
@@ -693,6 +697,14 @@ def add_parsers(sub) -> None:
         help=f"stop the derivation after this many seconds (default {limits.TIME_BUDGET_S:g})",
     )
     add_cell_arguments(p)
+    p.add_argument(
+        "--damping",
+        default=None,
+        metavar="LAW",
+        help="also print the dissipative terms of the PDE for a contact law with damping: "
+        "viscoelastic, dashpot, hunt-crossley, power, bare (symbolic parameters) or "
+        "LAW:PARAM=VALUE as lwa simulate --law (first order in the damping, physical time)",
+    )
     p.add_argument("--format", **fmt)
     p.set_defaults(func=_coeffs)
 
