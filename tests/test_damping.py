@@ -205,6 +205,12 @@ def test_coeffs_damping_text_and_json(capsys, monkeypatch):
     assert damp["prefactor"] == "3*D**(5/2)/2000000"
     assert damp["terms"]["0"] == {"u_xt*u_xx/sqrt(u_x)": "1/2", "sqrt(u_x)*u_xxt": "1"}
     assert "first order in the damping" in damp["conventions"]
+    rc, out, _ = run(
+        capsys, "coeffs", "--k", "2", "--damping", "hunt-crossley", "--format", "latex"
+    )
+    assert rc == 0 and out.count("\\begin{align*}") == 2
+    assert "\\text{coefficient of } D^{0}\\,u_{x}^{2} u_{xxt} &= 1" in out
+    assert "\\text{dissipative leftover } D^{3}\\,E_{2}" in out
 
 
 @pytest.mark.parametrize(
@@ -232,3 +238,25 @@ def test_coeffs_damping_refuses_unequal_contacts_and_numeric_masses(capsys):
     assert rc == 2 and "--damping" in err and "stiffness" in err
     rc, _, err = run(capsys, "coeffs", "--damping", "dashpot", "--m1", "1")
     assert rc == 2 and "--m1" in err and "--damping" in err
+
+
+@pytest.mark.parametrize("law", list(DAMPING_LAWS))
+def test_dimer_closures_agree_in_the_linear_terms_and_where_no_leftover(law):
+    d = derive_damping((m1, m2), k="k", law=law)
+    gens = [sp.Symbol(f"{c}{n}") for c in "rs" for n in range(2, 6)]
+
+    def linear(p):
+        poly = sp.Poly(sp.expand(p), *gens)
+        return {mon: sp.factor(c) for mon, c in poly.terms() if sum(mon) == 1}
+
+    lin = {c: linear(per[2]) for c, per in d.p.items()}
+    assert lin["m1"] == lin["m2"] == lin["sum"] and lin["m1"]
+    # the nonlinear laws' closures differ where the D^3 leftovers are not zero ...
+    if law in ("hunt-crossley", "power", "viscoelastic"):
+        assert sp.expand(d.p["m1"][2] - d.p["m2"][2]) != 0 and 3 in d.leftovers
+    else:  # the dashpot leaves none: one PDE
+        assert d.leftovers == {} and d.p["m1"] == d.p["m2"] == d.p["sum"]
+    # ... and agree for equal masses, where there is no leftover
+    eq = derive_damping((m1, m1), k="k", law=law)
+    assert eq.leftovers == {}
+    assert eq.p["m1"] == eq.p["m2"] == eq.p["sum"]

@@ -103,6 +103,12 @@ def _damping_record(args, k, masses, stiffness) -> dict:
             for n, t in d.terms[args.closure].items()
             for m, c in t.items()
         ],
+        "leftovers": [
+            [n, i, sp.latex(m), sp.latex(c)]
+            for n, per in d.leftovers.items()
+            for i, mons in per.items()
+            for m, c in mons.items()
+        ],
     }
     return rec
 
@@ -113,7 +119,13 @@ def _write_damping(args, rec) -> None:
         lat = rec["_latex"]
         print("\\begin{align*}")
         rows = [f"  \\text{{dissipative prefactor}} &= {lat['prefactor']} \\\\"]
-        rows += [f"  D^{{{n}}}\\,{m} &: {c} \\\\" for n, m, c in lat["terms"]]
+        rows += [
+            f"  \\text{{coefficient of }} D^{{{n}}}\\,{m} &= {c} \\\\" for n, m, c in lat["terms"]
+        ]
+        rows += [
+            f"  \\text{{dissipative leftover }} D^{{{n}}}\\,E_{{{i}}}\\,{m} &= {c} \\\\"
+            for n, i, m, c in lat["leftovers"]
+        ]
         rows[-1] = rows[-1].rstrip(" \\")
         print("\n".join(rows))
         print("\\end{align*}")

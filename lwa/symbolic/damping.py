@@ -57,10 +57,16 @@ ones are. They vanish identically
 * for the dashpot with equal contacts: its E^d is the part of E^el linear in the r_n
   (with r_n -> s_n, divided by k), which the b's set to zero at every order.
 
-The nonlinear laws (Hunt-Crossley, power) leave leftovers where the elastic ansatz does
-(for the dimer from the relative order ``D^3``, beyond the ``D^2`` of G, H, I; for cells
-of N >= 3 unequal beads from ``D^2``). With unequal stiffnesses the damping forces of a
-law other than the viscoelastic differ between the contacts of a bead already at leading
+The nonlinear laws (Hunt-Crossley, power) leave leftovers where the elastic ansatz does:
+for the dimer at ``D^3`` of E (as the elastic ones at ``D^(k+3)``), for cells of N >= 3
+unequal beads from ``D^2``. Their monomials are nonlinear (``u_xx^3``, ``u_xx u_xxxt``,
+...), which no constant b can produce, so no correction inside the ansatz eq3 removes them
+(a correction would need b's that depend on the strain and its rate, outside eq3). They
+enter the orders kept only through the choice of closure: for the dimer the closures'
+``P_2`` differ in their nonlinear terms by multiples of the ``D^3`` leftovers, exactly as
+G and H differ for the elastic ones, and agree in the linear ones (``u_4xt`` and, for
+the viscoelastic law, ``u_4x u_xt``). With unequal stiffnesses the damping forces of a law
+other than the viscoelastic differ between the contacts of a bead already at leading
 order (the strain rates share the compliance, the damping does not): the slaving then
 needs a rate-dependent compression share at first order in the damping, which is not
 derived here; :func:`derive_damping` refuses that case.

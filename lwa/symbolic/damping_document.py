@@ -125,7 +125,10 @@ def damping_markdown(k="k", order: int = 4) -> str:
         "($u_{xt}^{[b]} = \\mathrm{sign}(u_{xt})|u_{xt}|^b$), expanded in $D$ exactly as the "
         "elastic force is. The consistency coefficients $b_n$ are the elastic ones (the "
         "ansatz eq3 gains no unknown at first order in $C$); what the damping adds to the "
-        "consistency condition is reported as dissipative leftovers.",
+        "consistency condition is reported as dissipative leftovers. Their monomials "
+        "are nonlinear, so no constant $b_n$ removes them; they enter the orders kept "
+        "through the choice of closure only (the closures' $P_2$ differ by multiples of "
+        "the $D^3$ leftovers, as $G$ and $H$ do by multiples of the elastic ones).",
         "",
         "In physical time $t$, for each closure,",
         "$$u_{tt} = \\frac{2kD^{k+1}}{m_1+m_2} u_x^k\\sum_n D^n Q_n "
