@@ -260,3 +260,72 @@ def test_dimer_closures_agree_in_the_linear_terms_and_where_no_leftover(law):
     eq = derive_damping((m1, m1), k="k", law=law)
     assert eq.leftovers == {}
     assert eq.p["m1"] == eq.p["m2"] == eq.p["sum"]
+
+
+def _lattice_check(masses, law, values):
+    """Relative errors at D = 0.02 and 0.01 of the series force on bead 1 (to D^3 relative)
+    against the lattice's damping force on bead 1, evaluated directly (mpmath, 50 digits)
+    on smooth fields u(x) = x + sin(x)/5, u_t(x) = x/2 + 3 sin(13 x/10)/10 at x = 2/5 with
+    the other beads placed by the ansatz (bead 2 at w = S u, the next cells shifted)."""
+    import mpmath as mp
+
+    mp.mp.dps = 50
+    x = sp.Symbol("x")
+    fields = (x + sp.sin(x) / 5, x / 2 + sp.Rational(3, 10) * sp.sin(sp.Rational(13, 10) * x))
+    order = 4
+    kk = dmod.normalise_k("3/2")
+    spec = damping_law(law, values, kk)
+    dm = dmod._damped(tuple(sp.S(m) for m in masses), False, kk, order, spec.a, spec.b)
+    a, b, N = mp.mpf(sp.Rational(spec.a)), mp.mpf(sp.Rational(spec.b)), len(masses)
+    U, V = (
+        [mp.mpf(sp.N(sp.diff(f, x, j).subs(x, sp.Rational(2, 5)), 50)) for j in range(12)]
+        for f in fields
+    )
+
+    def rational(c):
+        return mp.mpf(int(c.numerator)) / int(c.denominator)
+
+    def series(p, D):
+        tot = mp.mpf(0)
+        for m, c in p.terms():
+            t = rational(c) * D ** m[0]
+            for n, e in zip(range(2, order + 2), m[1 : 1 + order]):
+                t *= (U[n] / U[1]) ** e
+            for n, e in zip(range(2, order + 2), m[1 + order :]):
+                t *= (V[n] / V[1]) ** e
+            tot += t
+        return tot
+
+    def bead(i, shift, dd, D):  # w_(i+1)(x + shift D) = sum_n b_n D^n d^n u (x + shift D)
+        taylor = [
+            sum(dd[n + j] * (shift * D) ** j / mp.factorial(j) for j in range(8)) for n in range(5)
+        ]
+        return sum(rational(c) * D**n * taylor[n] for n, c in enumerate(dm.ops[i]) if c)
+
+    def force(d, w):
+        return d**a * mp.sign(w) * abs(w) ** b
+
+    errs = []
+    for D in (mp.mpf("0.02"), mp.mpf("0.01")):
+        right = [bead(1, 0, f, D) if N > 1 else bead(0, 1, f, D) for f in (U, V)]
+        here = [bead(0, 0, f, D) for f in (U, V)]
+        left = [bead(N - 1, -N, f, D) for f in (U, V)]
+        direct = force(right[0] - here[0], right[1] - here[1])
+        direct -= force(here[0] - left[0], here[1] - left[1])
+        approx = D ** (a + b) * U[1] ** a * V[1] ** b * series(dm.rho[0], D)
+        errs.append(abs(direct - approx) / abs(direct))
+    return errs
+
+
+@pytest.mark.parametrize(
+    "law, values",
+    [("dashpot", {}), ("viscoelastic", {}), ("hunt-crossley", {}), ("power", {"alpha": 1.75})],
+)
+@pytest.mark.parametrize("masses, power", [((1,), 4), ((1, sp.Rational(1, 2)), 3)])
+def test_series_against_the_lattice_damping_force(masses, power, law, values):
+    # the series holds every order to D^3 relative: its error falls as D^4 for the monomer
+    # (whose odd orders vanish) and as D^3 for the dimer; a wrong term at any order kept
+    # would make it fall no faster than D^3 (monomer) or D^2 (dimer)
+    e1, e2 = _lattice_check(masses, law, values)
+    assert e1 < 1e-5
+    assert abs(float(e1 / e2) / 2**power - 1) < 0.05
