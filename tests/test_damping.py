@@ -236,6 +236,8 @@ def test_coeffs_damping_refuses_unequal_contacts_and_numeric_masses(capsys):
         capsys, "coeffs", "--damping", "dashpot", "--masses", "1,2", "--stiffness", "1,3"
     )
     assert rc == 2 and "--damping" in err and "stiffness" in err
+    rc, _, err = run(capsys, "coeffs", "--damping", "dashpot", "--order", "1")
+    assert rc == 2 and "--order=1" in err and "--damping" in err
     rc, _, err = run(capsys, "coeffs", "--damping", "dashpot", "--m1", "1")
     assert rc == 2 and "--m1" in err and "--damping" in err
 

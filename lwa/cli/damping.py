@@ -168,6 +168,11 @@ def coeffs_damped(args, k, elastic) -> int:
                 "printed exact in the symbols; give the cell's numbers with --masses"
             )
     parse_damping(args.damping)  # refuse bad text before any derivation
+    if isinstance(args.order, int) and args.order < 2:
+        raise CLIError(
+            f"--order={args.order} is not allowed with --damping; give an integer >= 2 (the "
+            "dissipative terms start at the order after the leading one)"
+        )
     args.time_budget = finite_option(
         args.time_budget, "--time-budget", "give seconds, a finite number > 0", minimum=0,
         strict=True,
