@@ -2,7 +2,7 @@
 
 ``derivations/generate.py`` writes :func:`render_json` into
 ``lwa/symbolic/generated/damping.json`` and :func:`damping_markdown` into
-``derivations/damping_dimer.md``; ``tests/test_damping.py`` fails when a checked-in copy
+``derivations/damping_dimer.md``; ``tests/symbolic/test_damping.py`` fails when a checked-in copy
 differs from what :mod:`lwa.symbolic.damping` derives now.
 """
 
