@@ -710,12 +710,8 @@ def _simulate_once(
     if not (energy_tolerance > 0):
         raise ValueError(f"energy_tolerance={energy_tolerance!r} is not allowed; it must be > 0")
 
-    from .kernels import (  # numba: on first use only
-        accelerations,
-        event_arrays,
-        make_block_runner,
-        overlap_signs,
-    )
+    from .kernels import accelerations, overlap_signs  # numba: on first use only
+    from .runner import event_arrays, make_block_runner
 
     st = static_state(chain)
     m = np.ascontiguousarray(chain.masses, dtype=float)
