@@ -40,7 +40,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import _old_kernels as old  # noqa: E402
 from _common import machine, write_results  # noqa: E402
 
-from lwa.chain import hertz_chain, simulate  # noqa: E402
+from lwa.chain import BeadKick, Record, hertz_chain, simulate  # noqa: E402
 from lwa.chain.kernels import (  # noqa: E402
     accelerations,
     advance,
@@ -271,7 +271,7 @@ def bench_event_cost(n, steps, repeat):
     """Event refinement on a run where no contact opens or closes: time(on) / time(off)."""
     ch = _chain(n, quiet=True)
     u0, v0 = _state(ch, quiet=True)
-    dt = auto_timestep(ch, 1e-3, kick="bead1")
+    dt = auto_timestep(ch, BeadKick(1e-3))
     out = {}
     for method, s in (("verlet", steps), ("bm4", max(1, steps // 6))):
         for name, mk in (("new", _new_kernel), ("old", _old_kernel)):
@@ -351,7 +351,7 @@ def bench_big(n=1_000_000, t_end=1e-3):
 
     ch = _chain(n)
     t0 = time.perf_counter()
-    r = simulate(ch, 1.37, t_end=t_end, record_velocities=False, progress=False)
+    r = simulate(ch, 1.37, t_end=t_end, record=Record(velocities=False), progress=False)
     wall = time.perf_counter() - t0
     rss = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1e6  # kB -> GB (Linux)
     return {

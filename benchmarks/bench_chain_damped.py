@@ -31,12 +31,12 @@ def main(argv=None) -> int:
     p.add_argument("--json", default=None)
     p.add_argument("--markdown", default=None)
     args = p.parse_args(argv)
-    from lwa.chain import hertz_chain, simulate
+    from lwa.chain import Record, hertz_chain, simulate
     from lwa.chain.simulate import auto_timestep
 
     ch = hertz_chain("steel", beads=args.beads, wall=False, gravity=False)
     dt = auto_timestep(ch, 1.37)
-    kw = {"t_end": 1e-3, "dt": dt, "sample_interval": 1e-5, "energy_tolerance": 1.0}
+    kw = {"t_end": 1e-3, "dt": dt, "record": Record(interval=1e-5), "energy_tolerance": 1.0}
     for law in LAWS:  # compile / load the kernels
         simulate(ch, 1.37, t_end=2e-5, dt=dt, damping=law, energy_tolerance=1.0)
     best = {str(law): float("inf") for law in LAWS}

@@ -237,12 +237,12 @@ def run_lammps(cmd, spec) -> dict:
 
 
 def _lwa_run(ch, dt, t_end, every, method, refine):
-    from lwa.chain import simulate
+    from lwa.chain import Record, Refinement, simulate
 
-    kw = {} if refine else {"startup_refinement": 1, "event_refinement": 1}
+    ref = Refinement() if refine else Refinement(startup=1, events=1)
     return simulate(
-        ch, VELOCITY, dt=dt, t_end=t_end, method=method, sample_interval=every * dt,
-        progress=False, **kw,
+        ch, VELOCITY, dt=dt, t_end=t_end, method=method, record=Record(interval=every * dt),
+        refinement=ref, progress=False,
     )  # fmt: skip
 
 
@@ -282,20 +282,22 @@ def lwa_marginal(ch, dt, steps, repeat=3):
     per step); for velocity Verlet (LAMMPS's method: 1 per step) defaults (no event
     refinement), recording every 100 steps, and that with the event refinement turned on;
     best of ``repeat``, the runs interleaved (the load moves all alike)."""
-    from lwa.chain import simulate
+    from lwa.chain import Record, Refinement, simulate
 
     _lwa_run(ch, dt, 20 * dt, 1, "bm4", True)  # warm-up (kernels loaded)
+    sparse = Record(interval=100 * dt)
+    no_events = Refinement(events=1)
     kinds = (
         ("defaults", {}),
-        ("sparse_record", {"sample_interval": 100 * dt}),
-        ("sparse_record_no_event_refinement", {"sample_interval": 100 * dt, "event_refinement": 1}),
+        ("sparse_record", {"record": sparse}),
+        ("sparse_record_no_event_refinement", {"record": sparse, "refinement": no_events}),
         # LAMMPS's own method (velocity Verlet, one force evaluation per step) at the same dt;
         # lwa's Verlet has no contact-event refinement by default (DEFAULT_EVENT_REFINEMENT)
         ("verlet_defaults", {"method": "verlet"}),
-        ("verlet_sparse_record", {"sample_interval": 100 * dt, "method": "verlet"}),
+        ("verlet_sparse_record", {"record": sparse, "method": "verlet"}),
         (
             "verlet_sparse_record_event_refinement",
-            {"sample_interval": 100 * dt, "method": "verlet", "event_refinement": 16},
+            {"record": sparse, "method": "verlet", "refinement": Refinement(events=16)},
         ),
     )
     out = {key: {str(s): math.inf for s in steps} for key, _ in kinds}

@@ -128,15 +128,14 @@ def _measure(t, f1, f2, distance):
 
 def lwa_measure(ch, t_end, dt=None, sample_interval=None, **kw):
     """lwa simulate's measurement of a run (defaults unless dt / sample_interval / kw)."""
-    from lwa.chain import simulate
+    from lwa.chain import Record, simulate
 
     r = simulate(
         ch,
         VELOCITY,
         t_end=t_end,
         dt=dt,
-        sample_interval=sample_interval,
-        record_velocities=False,
+        record=Record(interval=sample_interval, velocities=False),
         progress=False,
         **kw,
     )
@@ -199,14 +198,14 @@ def _best(fn, repeat):
 
 
 def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
-    from lwa.chain import simulate
+    from lwa.chain import Record, Refinement, simulate
     from lwa.chain.simulate import auto_timestep
     from lwa.measure.sensors import first_peak
 
     ch = _chain()
     dt = auto_timestep(ch, VELOCITY)
     # duration: the peak passes sensor 100 (from a coarse run), plus 30 %
-    r = simulate(ch, VELOCITY, t_end=6e-3, sample_interval=4 * dt, progress=False)
+    r = simulate(ch, VELOCITY, t_end=6e-3, record=Record(interval=4 * dt), progress=False)
     t_end = 1.3 * first_peak(r.t, r.sensor_force(SENSORS[-1])).time
     ref, _ = lwa_measure(ch, t_end, dt=dt / 4, sample_interval=dt / 4)
     ref2, _ = lwa_measure(ch, t_end, dt=dt / 2, sample_interval=dt / 2)
@@ -216,7 +215,7 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
 
     lwa_def, r_def = lwa_measure(ch, t_end)
     lwa_every, _ = lwa_measure(ch, t_end, sample_interval=dt)
-    lwa_noref, _ = lwa_measure(ch, t_end, event_refinement=1)
+    lwa_noref, _ = lwa_measure(ch, t_end, refinement=Refinement(events=1))
     scan = []
     for m in range(max_m + 1):
         h = dt / 2**m
@@ -244,7 +243,9 @@ def accuracy_and_cost(repeat: int, max_m: int = 5) -> dict:
     runs = {
         "0": lambda: simulate(ch, VELOCITY, t_end=20 * dt, progress=False),
         "run": lambda: simulate(ch, VELOCITY, t_end=t_end, progress=False),
-        "noref": lambda: simulate(ch, VELOCITY, t_end=t_end, event_refinement=1, progress=False),
+        "noref": lambda: simulate(
+            ch, VELOCITY, t_end=t_end, refinement=Refinement(events=1), progress=False
+        ),
         "a": lambda: simulate(ch, VELOCITY, t_end=t_a, progress=False),
         "b": lambda: simulate(ch, VELOCITY, t_end=t_b, progress=False),
         "np": lambda: numpy_verlet(ch, dt, steps, record=True),

@@ -7,7 +7,7 @@ the same dt, and record the same columns (the particles of sensors n/3 and 2n/3,
 :func:`lwa.chain.kernels.run_block_columns`, ``stream`` is
 :func:`lwa.chain.stream.run_block_stream` (the same loop with the observer of every
 bead after each sample). Samples every step (the observer's worst case: the default of
-``simulate(record_beads=...)`` on short runs) and every 10 steps. Figures: time per
+``simulate(record=Record(beads=...))`` on short runs) and every 10 steps. Figures: time per
 step of each, and their ratio; thread CPU time, best of ``--repeat`` interleaved
 rounds after a warm-up (compilation excluded). Only the ratios are meaningful; the
 load is stated.
@@ -100,15 +100,16 @@ def _memory_case(beads: int) -> dict:
     import dataclasses
     import tracemalloc
 
-    from lwa.chain import default_t_end, simulate
+    from lwa.chain import Record, StreamPeaks, default_t_end, simulate
     from lwa.measure.sensors import bead_peaks
 
     ch = hertz_chain("steel:ptfe", cell="1:1", beads=beads)
     t_end = 1.5 * default_t_end(ch, 1.37)
     out = {"beads": beads}
     small = hertz_chain("steel:ptfe", cell="1:1", beads=20)  # compile outside the tracing
-    for kw in ({}, {"record_beads": [5, 10], "stream_peaks": True}):
-        simulate(small, 1.37, t_end=1e-5, sample_interval=1e-6, progress=False, **kw)
+    for beads, obs in ((None, ()), ([5, 10], (StreamPeaks(),))):
+        rec = Record(interval=1e-6, beads=beads)
+        simulate(small, 1.37, t_end=1e-5, record=rec, observers=obs, progress=False)
     grid = None
     for name in ("full", "stream"):
         tracemalloc.start()
@@ -121,8 +122,8 @@ def _memory_case(beads: int) -> dict:
         else:
             sens = [beads // 3, 2 * beads // 3]
             r = simulate(
-                ch, 1.37, t_end=t_end, sample_interval=grid, record_beads=sens,
-                stream_peaks=True, progress=False,
+                ch, 1.37, t_end=t_end, record=Record(interval=grid, beads=sens),
+                observers=[StreamPeaks()], progress=False,
             )  # fmt: skip
             times, forces = r.streamed.times, r.streamed.forces
         out[f"{name}_s"] = time.perf_counter() - t0
@@ -209,8 +210,8 @@ def main(argv=None) -> dict:
         "",
         "Same chain, `t_end` = 1.5 default duration (the reflection included), the same "
         "sample grid (that of the full record's default); `full`: `simulate` then "
-        "`bead_peaks` of every bead on the record; `stream`: `simulate(record_beads=[n/3, "
-        "2n/3], stream_peaks=True)`. Peak memory traced by tracemalloc (numpy arrays "
+        "`bead_peaks` of every bead on the record; `stream`: `simulate(record=Record(beads=[n/3, "
+        "2n/3]), observers=[StreamPeaks()])`. Peak memory traced by tracemalloc (numpy arrays "
         "included) during the run and the measurement; wall time.",
         "",
         "| beads | samples | full: peak memory (MB) | stream: peak memory (MB) | full (s) "

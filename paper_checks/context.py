@@ -214,19 +214,18 @@ class Context:
             if key not in self._cache and key not in self._futures:
                 self._futures[key] = pool.submit(_run_job, *args, job)
 
-    def run_nondim(self, masses, beads, *, velocity=1.0, k=1.5, stop_at_bead=None, **kw):
-        """Integrate a non-dimensional chain (theory units; bead 1 kicked, no wall)."""
-        from lwa.chain import nondimensional_chain, simulate
+    def run_nondim(self, masses, beads, *, velocity=1.0, k=1.5, **kw):
+        """Integrate a non-dimensional chain (theory units; bead 1 kicked, no wall); ``kw``
+        go to :func:`lwa.chain.simulate` (observers as a tuple: the cache key hashes them)."""
+        from lwa.chain import BeadKick, nondimensional_chain, simulate
 
-        key = ("nd", tuple(masses), beads, velocity, k, stop_at_bead, tuple(sorted(kw.items())))
+        key = ("nd", tuple(masses), beads, velocity, k, tuple(sorted(kw.items())))
 
         def compute():
             chain = nondimensional_chain(list(masses), beads, k=k)
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", RuntimeWarning)
-                return simulate(
-                    chain, velocity, kick="bead1", stop_at_bead=stop_at_bead, progress=False, **kw
-                )
+                return simulate(chain, BeadKick(velocity), progress=False, **kw)
 
         return self._fetch(key, compute)
 

@@ -40,7 +40,7 @@ def long_run_job(cell, beads, striker, *, samples=600, event_refinement=16) -> d
     """Arguments of :meth:`Context.run` for a horizontal long chain (no gravity, wall far
     away), stopped when the pulse peak reaches bead ``beads - 20``, with ~``samples``
     snapshots for a space-time diagram."""
-    from lwa.chain import default_t_end, hertz_chain
+    from lwa.chain import Record, Refinement, StopAtBead, default_t_end, hertz_chain
 
     ch = hertz_chain("steel:ptfe", cell, beads, striker=striker, gravity=False)
     return dict(
@@ -50,9 +50,9 @@ def long_run_job(cell, beads, striker, *, samples=600, event_refinement=16) -> d
         striker=striker,
         velocity=1.37,
         gravity=False,
-        stop_at_bead=beads - 20,
-        sample_interval=default_t_end(ch, 1.37) / samples,
-        event_refinement=event_refinement,
+        observers=(StopAtBead(beads - 20),),
+        record=Record(interval=default_t_end(ch, 1.37) / samples),
+        refinement=Refinement(events=event_refinement),
     )
 
 

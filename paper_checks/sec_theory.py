@@ -714,13 +714,14 @@ def _fsym(ctx):
 )
 def _osym(ctx):
     from lwa import theory
+    from lwa.chain import StopAtBead
     from lwa.symbolic import CLOSURES
 
     from .context import peak_table
 
     res = {}
     for om_, masses in ((0.5, (1.0, 0.5)), (2.0, (1.0, 2.0))):
-        r = ctx.run_nondim(masses, 240, velocity=1.0, stop_at_bead=200)
+        r = ctx.run_nondim(masses, 240, velocity=1.0, observers=(StopAtBead(200),))
         tab = peak_table(r, range(140, 181))
         res[om_] = float(np.nanmean(tab["fwhm_beads"]))
     ratio = res[0.5] / res[2.0]

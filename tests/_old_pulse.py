@@ -16,6 +16,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from lwa import theory
+from lwa.chain import BeadKick, Record, Refinement, StopAtBead
 from lwa.measure.primitives import fwhm, level_walk, refine_peaks
 from lwa.models.longwave import cos_arch
 from lwa.validate import check_count, check_k, check_positive
@@ -527,26 +528,24 @@ def measure_pulse(
     from lwa.chain.simulate import auto_timestep, default_t_end
 
     dt = auto_timestep(
-        ch, float(velocity), method=method, steps_per_period=steps_per_period, kick="bead1"
+        ch, BeadKick(float(velocity)), method=method, steps_per_period=steps_per_period
     )
     # an explicit duration: with stop_at_bead alone simulate() preallocates 50 x the
     # default duration, which does not fit in memory for long chains sampled every step
-    t_end = 3.0 * default_t_end(ch, float(velocity), "bead1")
+    t_end = 3.0 * default_t_end(ch, BeadKick(float(velocity)))
     for _ in range(4):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             res = simulate(
                 ch,
-                float(velocity),
-                kick="bead1",
+                BeadKick(float(velocity)),
                 dt=dt,
                 method=method,
                 t_end=t_end,
-                sample_interval=dt,
-                stop_at_bead=beads - 20,
-                record_velocities=False,
-                event_refinement=int(event_refinement),
                 progress=False,
+                record=Record(interval=dt, velocities=False),
+                refinement=Refinement(events=int(event_refinement)),
+                observers=[StopAtBead(beads - 20)],
             )
         if res.stopped_early:
             break

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from lwa.chain import hertz_chain, simulate
+from lwa.chain import Record, StopAtBead, StreamPeaks, hertz_chain, simulate
 from lwa.chain.contacts import CONTACT_LAWS, parse_contact_law, restitution_beta
 
 
@@ -70,9 +70,18 @@ def test_restitution_beta_monotone():
     [
         ({"drag": -1.0}, "drag=-1.0 is not allowed; the drag coefficient must be >= 0 (kg/s)"),
         ({"method": "verlet"}, "method='verlet' is not allowed with a dissipative law"),
-        ({"stop_at_bead": 3}, "stop_at_bead=3 is not allowed with damping="),
-        ({"stream_peaks": True, "t_end": 1e-5}, "stream_peaks=True is not allowed with damping="),
-        ({"record_beads": [2], "t_end": 1e-5}, "record_beads=[2] is not allowed with damping="),
+        (
+            {"observers": [StopAtBead(3)]},
+            "observers=[StopAtBead(bead=3)] is not allowed with damping=",
+        ),
+        (
+            {"observers": [StreamPeaks()], "t_end": 1e-5},
+            "observers=[StreamPeaks(fraction=0.5)] is not allowed with damping=",
+        ),
+        (
+            {"record": Record(beads=[2]), "t_end": 1e-5},
+            "Record(beads=(2,)) is not allowed with damping=",
+        ),
     ],
 )
 def test_simulate_refusals(kwargs, message):

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from _dissipative_reference import _forces, reference
 
-from lwa.chain import hertz_chain, simulate
+from lwa.chain import Record, Striker, hertz_chain, simulate
 from lwa.chain.contacts import parse_contact_law
 from lwa.chain.dissipative import run_dissipative
 from lwa.chain.simulate import estimate_peak_force, shortest_period
@@ -44,7 +44,7 @@ def _pair_errors(spec, spps, periods=3.0):
     for spp in spps:
         ns = int(round(periods * spp))
         out = run_dissipative(
-            ch, law, 0.0, 1.0, 0, dt=t_end / ns, n_steps=ns, every=ns, period=T,
+            ch, law, 0.0, Striker(1.0), dt=t_end / ns, n_steps=ns, every=ns, period=T,
             force_scale=estimate_peak_force(ch, 1.0),
         )  # fmt: skip
         errs.append(abs(out["v"][-1, 1] - v_ref[-1, 1]))
@@ -144,7 +144,7 @@ def test_small_chain_against_dop853_to_1e8(spec):
     ch = hertz_chain("steel:ptfe", beads=8, gravity=False)
     law = parse_contact_law(spec)
     T = shortest_period(ch, 1.0)
-    r = simulate(ch, 1.0, t_end=1e-4, damping=spec, dt=T / 800, sample_interval=1e-4)
+    r = simulate(ch, 1.0, t_end=1e-4, damping=spec, dt=T / 800, record=Record(interval=1e-4))
     _, v, _, _, _ = reference(ch, law, 1.0, r.t, restart=False)
     assert np.max(np.abs(r.v[-1] - v[-1])) < 1e-8
 
@@ -154,7 +154,7 @@ def test_drag_energy_and_reference():
     balance closes."""
     ch = hertz_chain("steel", beads=6, wall=False, gravity=False)
     law = parse_contact_law("elastic")
-    r = simulate(ch, 1.0, t_end=1e-4, drag=1.0, sample_interval=1e-4)
+    r = simulate(ch, 1.0, t_end=1e-4, drag=1.0, record=Record(interval=1e-4))
     u, v, W, Q, _ = reference(ch, law, 1.0, r.t, drag=1.0, restart=False)
     assert abs(r.parameters["drag_dissipated_J"] - Q[-1]) / Q[-1] < 1e-6
     assert np.max(np.abs(r.v[-1] - v[-1])) < 1e-7

@@ -6,7 +6,7 @@ import json
 import numpy as np
 import pytest
 
-from lwa.chain import Material, hertz_chain, nondimensional_chain, simulate
+from lwa.chain import Material, StopAtBead, hertz_chain, nondimensional_chain, simulate
 from lwa.chain.io import load_metadata, load_result
 from lwa.cli import main as lwa_main
 from lwa.cli.simulate import add_parsers
@@ -59,8 +59,8 @@ def test_bad_material_and_run_input():
             simulate(ch, v)
     with pytest.raises(ValueError, match="method='rk4'"):
         simulate(ch, 1.0, method="rk4")
-    with pytest.raises(ValueError, match="stop_at_bead=9"):
-        simulate(ch, 1.0, stop_at_bead=9)
+    with pytest.raises(ValueError, match=r"StopAtBead\(bead=9\) is outside the chain"):
+        simulate(ch, 1.0, observers=[StopAtBead(9)])
     r = simulate(ch, 1.0)
     with pytest.raises(ValueError, match="outside the chain"):
         r.sensor_force(6)

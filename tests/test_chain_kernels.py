@@ -7,7 +7,15 @@ import warnings
 import numpy as np
 import pytest
 
-from lwa.chain import hertz_chain, nondimensional_chain, simulate
+from lwa.chain import (
+    BeadKick,
+    Record,
+    Refinement,
+    Striker,
+    hertz_chain,
+    nondimensional_chain,
+    simulate,
+)
 from lwa.chain.kernels import (
     accelerations,
     advance,
@@ -118,8 +126,8 @@ def test_energy_error_convergence_slope(method, order):
     errs = []
     for n in steps:
         r = simulate(
-            ch, 0.02, kick="bead1", method=method, t_end=t_end, dt=t_end / n,
-            startup_refinement=1, event_refinement=1, energy_tolerance=1.0,
+            ch, BeadKick(0.02), method=method, t_end=t_end, dt=t_end / n, energy_tolerance=1.0,
+            refinement=Refinement(startup=1, events=1),
         )  # fmt: skip
         errs.append(r.energy_drift)
     slope = -np.polyfit(np.log(steps), np.log(errs), 1)[0]
@@ -146,18 +154,18 @@ def test_local_event_refinement_matches_whole_chain_refinement(k, monkeypatch):
 
     if k == 1.5:
         ch = hertz_chain("steel:ptfe", cell="1:1", beads=38, gravity=False)
-        v0, kick = 1.37, "striker"
+        exc = Striker(1.37)
     else:
         ch = nondimensional_chain((1.0, 0.5), 60, k=k, wall=True)
-        v0, kick = 1.0, "bead1"
-    dt = auto_timestep(ch, v0, kick=kick)
-    common = dict(kick=kick, t_end=2.0 * default_t_end(ch, v0, kick), dt=dt)
+        exc = BeadKick(1.0)
+    dt = auto_timestep(ch, exc)
+    common = dict(t_end=2.0 * default_t_end(ch, exc), dt=dt)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RuntimeWarning)
-        local = simulate(ch, v0, **common)
-        off = simulate(ch, v0, event_refinement=1, **common)
+        local = simulate(ch, exc, **common)
+        off = simulate(ch, exc, refinement=Refinement(events=1), **common)
         monkeypatch.setattr(sim_module, "_EVENT_MARGIN", ch.n_beads + 1)
-        whole = simulate(ch, v0, **common)
+        whole = simulate(ch, exc, **common)
     assert local.parameters["refined_steps"] > 0
     scale = np.abs(whole.u).max()
     err_local = np.abs(local.u - whole.u).max() / scale
@@ -189,10 +197,10 @@ def test_auto_duration_single_run_contains_reflection():
 
 def test_record_cap_error():
     ch = hertz_chain("steel", beads=200)
-    with pytest.raises(ValueError, match="sample_interval=.*max_record_bytes"):
-        simulate(ch, 1.0, t_end=1e-3, sample_interval=1e-9, max_record_bytes=1e6)
-    with pytest.raises(ValueError, match="max_record_bytes=0"):
-        simulate(ch, 1.0, max_record_bytes=0)
+    with pytest.raises(ValueError, match=r"Record\(interval=.*Record\(max_bytes="):
+        simulate(ch, 1.0, t_end=1e-3, record=Record(interval=1e-9, max_bytes=1e6))
+    with pytest.raises(ValueError, match=r"Record\(max_bytes=0\) is not allowed"):
+        Record(max_bytes=0)
 
 
 def test_materials_and_chains_import_without_numba():
@@ -222,7 +230,7 @@ def test_local_startup_equals_whole_chain_startup(gravity, monkeypatch):
     ch = hertz_chain(
         "steel:ptfe", cell="1:1", beads=3000, gravity=gravity, precompression=0.5 * gravity
     )
-    kw = dict(t_end=3e-5, startup_periods=0.2)  # cone 1155 particles < 3001
+    kw = dict(t_end=3e-5, refinement=Refinement(startup_periods=0.2))  # cone 1155 < 3001
     local = simulate(ch, 1.37, **kw)
     monkeypatch.setattr(sim_module, "_LOCAL_STARTUP", False)
     whole = simulate(ch, 1.37, **kw)
@@ -380,7 +388,7 @@ def test_advance_event_trigger_equals_scan_every_step(setup, method):
     inv = 1.0 / m
     kind = law_kind(k)
     kicks, drifts = method_coefficients(method)
-    h = auto_timestep(ch, v_kick, kick="bead1", method=method)
+    h = auto_timestep(ch, BeadKick(v_kick), method=method)
     n1 = u0.size
     refined = 0
     for blocks, every in ((300, 1), (1, 300), (43, 7)):
@@ -505,7 +513,9 @@ def test_open_side_steps_are_not_refined():
     now; same final error 6.7e-9 at 200 steps), and the exchange of velocities is exact
     to the integrator's error."""
     ch = nondimensional_chain([1.0], beads=1, k=1.5, striker_mass=1.0)
-    r = simulate(ch, 0.1, t_end=100.0, dt=0.5, startup_refinement=1, energy_tolerance=1.0)
+    r = simulate(
+        ch, 0.1, t_end=100.0, dt=0.5, energy_tolerance=1.0, refinement=Refinement(startup=1)
+    )
     assert 0 < r.parameters["refined_steps"] <= 5
     np.testing.assert_allclose(r.v[-1], [0.0, 0.1], rtol=0, atol=1e-8)
 

@@ -5,7 +5,7 @@ from types import SimpleNamespace
 import numpy as np
 import pytest
 
-from lwa.chain import hertz_chain
+from lwa.chain import BeadKick, Record, hertz_chain
 from lwa.measure.sensors import (
     bead_peaks,
     first_peak,
@@ -118,14 +118,14 @@ def test_peak_table_uniform_chain():
 
 
 def test_record_beads_holds_the_full_records_columns():
-    """simulate(record_beads=...) records bitwise the columns a full record holds, and
+    """simulate(record=Record(beads=...)) records bitwise the columns a full record holds, and
     the sensor measurements at those beads are the full record's."""
     from lwa.chain import simulate
     from lwa.chain.record import sensor_particles
 
     ch = hertz_chain("steel:ptfe", "1:1", 38, striker="steel")
     full = simulate(ch, 1.37, t_end=2e-3)
-    part = simulate(ch, 1.37, t_end=2e-3, record_beads=[13, 24])
+    part = simulate(ch, 1.37, t_end=2e-3, record=Record(beads=[13, 24]))
     cols = sensor_particles([13, 24], 38)
     assert (
         part.particles.tolist() == cols.tolist() == [11, 12, 13, 14, 15, 22, 23, 24, 25, 26, 37, 38]
@@ -155,18 +155,18 @@ def test_record_beads_save_load_and_bad_input(tmp_path):
     from lwa.chain.io import load_result
 
     ch = hertz_chain("steel", beads=12, gravity=False)
-    r = simulate(ch, 1.0, t_end=5e-5, record_beads=[6])
+    r = simulate(ch, 1.0, t_end=5e-5, record=Record(beads=[6]))
     path = tmp_path / "r.npz"
     r.save(path)
     back = load_result(path)
     assert back.particles.tolist() == r.particles.tolist() == [4, 5, 6, 7, 8, 11, 12]
     np.testing.assert_array_equal(back.sensor_force(6), r.sensor_force(6))
-    with pytest.raises(ValueError, match="needs t_end"):
-        simulate(ch, 1.0, record_beads=[6])
+    with pytest.raises(ValueError, match=r"Record\(beads=\(6,\)\) is not allowed with the default"):
+        simulate(ch, 1.0, record=Record(beads=[6]))
     with pytest.raises(ValueError, match="bead 13 is outside the chain"):
-        simulate(ch, 1.0, t_end=1e-5, record_beads=[13])
-    with pytest.raises(ValueError, match=r"record_beads=\[\] is not allowed"):
-        simulate(ch, 1.0, t_end=1e-5, record_beads=[])
+        simulate(ch, 1.0, t_end=1e-5, record=Record(beads=[13]))
+    with pytest.raises(ValueError, match=r"Record\(beads=\[\]\) is not allowed"):
+        Record(beads=[])
 
 
 def test_automatic_record_stays_within_its_cap(monkeypatch):
@@ -289,5 +289,5 @@ def test_largest_sensor_force_of_a_travelling_pulse_everywhere_alike():
     from lwa.chain import nondimensional_chain, simulate
     from lwa.measure.sensors import largest_sensor_force
 
-    r = simulate(nondimensional_chain([1.0], beads=200, k=1.5), 1.0, kick="bead1", t_end=150.0)
+    r = simulate(nondimensional_chain([1.0], beads=200, k=1.5), BeadKick(1.0), t_end=150.0)
     assert largest_sensor_force(r) == float(np.max(r.sensor_forces()))

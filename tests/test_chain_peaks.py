@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from lwa.chain import hertz_chain, simulate
+from lwa.chain import BeadKick, Record, Refinement, StopAtBead, hertz_chain, simulate
 from lwa.measure import crossings, refine_peak
 from lwa.measure.sensors import first_peak, summarize
 
@@ -59,7 +59,7 @@ def _run(dt):
     # precompressed: contacts stay closed, the flow is smooth (the order is visible)
     ch = hertz_chain("steel", beads=40, gravity=False, precompression=2.0, striker=None)
     return simulate(
-        ch, 0.05, kick="bead1", dt=dt, t_end=1.2e-4, startup_refinement=1, event_refinement=1
+        ch, BeadKick(0.05), dt=dt, t_end=1.2e-4, refinement=Refinement(startup=1, events=1)
     )
 
 
@@ -109,8 +109,8 @@ def test_contact_force_rates_match_finite_differences():
 
 
 def test_contact_force_rates_need_velocities():
-    r = simulate(hertz_chain("steel", beads=5), 1.0, t_end=1e-5, record_velocities=False)
-    with pytest.raises(ValueError, match="record_velocities"):
+    r = simulate(hertz_chain("steel", beads=5), 1.0, t_end=1e-5, record=Record(velocities=False))
+    with pytest.raises(ValueError, match=r"Record\(velocities=True\)"):
         r.sensor_force_rate(2)
 
 
@@ -248,7 +248,7 @@ def test_measurements_converge_at_the_order_of_verlet():
 
 def test_measurements_without_velocities_use_the_samples():
     ch = hertz_chain("steel", beads=20, gravity=False)
-    r = simulate(ch, 1.0, record_velocities=False)
+    r = simulate(ch, 1.0, record=Record(velocities=False))
     rv = simulate(ch, 1.0)
     assert summarize(r, [7, 14]) == summarize(rv, [7, 14], interpolant="samples")
     assert summarize(rv, [7, 14]) == summarize(rv, [7, 14], interpolant="hermite")
@@ -265,7 +265,7 @@ def test_hermite_measurements_do_not_need_every_step():
     samples' parabola and straight lines lose an order of magnitude."""
     ch = hertz_chain("steel:ptfe", "1:1", 38, striker="steel")
     r1 = simulate(ch, 1.37)
-    r4 = simulate(ch, 1.37, t_end=float(r1.t[-1]), sample_interval=4 * r1.dt)
+    r4 = simulate(ch, 1.37, t_end=float(r1.t[-1]), record=Record(interval=4 * r1.dt))
     ref = simulate(ch, 1.37, dt=r1.dt / 8, t_end=float(r1.t[-1]))
     q = _quantities(ref, "hermite")[:5]
     e1 = np.abs(_quantities(r1, "hermite")[:5] / q - 1)
@@ -293,21 +293,23 @@ def test_default_duration_record_too_large_says_what_to_do():
     ch = hertz_chain("steel:ptfe", cell="1:1", beads=200, gravity=False, wall=False)
     dt = 3.2e-7
     with pytest.raises(ValueError, match=r"default duration t_end=.*GB.*explicit t_end"):
-        simulate(ch, 1.37, dt=dt, sample_interval=dt, max_record_bytes=2.5e7)
+        simulate(ch, 1.37, dt=dt, record=Record(interval=dt, max_bytes=2.5e7))
     # the first duration fits, its extension (the pulse is not at the end yet) does not
     with pytest.raises(ValueError, match=r"default duration, extended to t_end=.*explicit t_end"):
-        simulate(ch, 1.37, dt=dt, sample_interval=dt, max_record_bytes=7.5e7)
+        simulate(ch, 1.37, dt=dt, record=Record(interval=dt, max_bytes=7.5e7))
 
 
 def test_stop_at_bead_record_sized_from_the_arrival_estimate():
-    """The record of a stop_at_bead run is allocated for the estimated arrival, not for
-    t_end: a t_end whose record would not fit in max_record_bytes runs, and gives the
+    """The record of a StopAtBead run is allocated for the estimated arrival, not for
+    t_end: a t_end whose record would not fit in Record.max_bytes runs, and gives the
     same record as a run whose record had to grow from a short t_end's size."""
     from lwa.chain import nondimensional_chain
 
     ch = nondimensional_chain([1.0, 0.5], 300, k=1.5)
-    kw = dict(kick="bead1", stop_at_bead=250, sample_interval=0.05, record_velocities=False)
-    r = simulate(ch, 1.0, t_end=1e5, max_record_bytes=3e7, **kw)  # 1e5 / 0.05 x 301 x 8 B
+    kw = dict(observers=[StopAtBead(250)])
+    rec = Record(interval=0.05, velocities=False, max_bytes=3e7)  # 1e5 / 0.05 x 301 x 8 B
+    r = simulate(ch, BeadKick(1.0), t_end=1e5, record=rec, **kw)
     assert r.stopped_early
-    r2 = simulate(ch, 1.0, t_end=2 * r.t[-1], **kw)
+    rec2 = Record(interval=0.05, velocities=False)
+    r2 = simulate(ch, BeadKick(1.0), t_end=2 * r.t[-1], record=rec2, **kw)
     assert r2.stopped_early and np.array_equal(r.u, r2.u)

@@ -6,6 +6,10 @@ from scipy.integrate import solve_ivp
 
 from lwa.chain import (
     MATERIALS,
+    BeadKick,
+    Record,
+    Refinement,
+    StopAtBead,
     hertz_chain,
     hertz_coefficient,
     nondimensional_chain,
@@ -128,14 +132,12 @@ def _smooth_final(method, n_steps, t_end=2e-4):
     )
     r = simulate(
         ch,
-        0.02,
-        kick="bead1",
+        BeadKick(0.02),
         method=method,
         t_end=t_end,
         dt=t_end / n_steps,
-        startup_refinement=1,
-        event_refinement=1,
         energy_tolerance=1.0,
+        refinement=Refinement(startup=1, events=1),
     )
     assert r.n_steps == n_steps
     return r.u[-1]
@@ -153,7 +155,7 @@ def test_order_of_convergence(method, order):
 def test_kernel_against_dop853():
     ch = hertz_chain("steel:ptfe", cell="1:1", beads=6, gravity=True, striker="steel")
     t_end = 1.5e-4
-    r = simulate(ch, 1.0, t_end=t_end, sample_interval=5e-6)
+    r = simulate(ch, 1.0, t_end=t_end, record=Record(interval=5e-6))
     m, A, f = ch.masses, ch.stiffness, ch.external_forces
     n1 = m.size
 
@@ -175,7 +177,7 @@ def test_kernel_against_dop853():
 
 def test_nondimensional_dimer_general_k_and_stop():
     ch = nondimensional_chain([1.0, 0.5], beads=120, k=2.5)
-    r = simulate(ch, 1.0, kick="bead1", stop_at_bead=80, sample_interval=0.5)
+    r = simulate(ch, BeadKick(1.0), record=Record(interval=0.5), observers=[StopAtBead(80)])
     assert r.stopped_early
     assert r.energy_drift < 1e-8
     Fd = r.contact_forces[-1, :-1]
@@ -213,8 +215,8 @@ def _event_final(k, method, n_steps, event_refinement, t_end=40.0):
         method=method,
         t_end=t_end,
         dt=t_end / n_steps,
-        event_refinement=event_refinement,
         energy_tolerance=1.0,
+        refinement=Refinement(events=event_refinement),
     )
     return np.concatenate([r.u[-1], r.v[-1]])
 

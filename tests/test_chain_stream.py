@@ -10,7 +10,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from lwa.chain import default_t_end, hertz_chain, nondimensional_chain, simulate
+from lwa.chain import (
+    BeadKick,
+    Record,
+    StopAtBead,
+    StreamPeaks,
+    default_t_end,
+    hertz_chain,
+    nondimensional_chain,
+    simulate,
+)
 from lwa.chain.stream import stream_first_peak
 from lwa.measure.sensors import bead_peaks, first_peak, largest_sensor_force, reflection_time
 
@@ -40,18 +49,18 @@ CHAINS = {
     ),
     "dimer, no wall, k=2": (
         lambda: nondimensional_chain([1.0, 0.5], beads=60, k=2.0),
-        1.0,
-        {"kick": "bead1"},
+        BeadKick(1.0),
+        {},
     ),
     "monomer, no wall, k=3/2": (
         lambda: nondimensional_chain([1.0], beads=60, k=1.5),
-        1.0,
-        {"kick": "bead1"},
+        BeadKick(1.0),
+        {},
     ),
     "dimer, no wall, k=2, verlet, every 3rd step": (
         lambda: nondimensional_chain([1.0, 3.0], beads=40, k=2.0),
-        1.0,
-        {"kick": "bead1", "method": "verlet", "every": 3, "energy_tolerance": 1e-5},
+        BeadKick(1.0),
+        {"method": "verlet", "every": 3, "energy_tolerance": 1e-5},
     ),
 }
 
@@ -60,11 +69,14 @@ def _run(name, **extra):
     make, velocity, kw = CHAINS[name]
     kw = dict(kw)
     chain = make()
-    t_end = 1.5 * default_t_end(chain, velocity, kw.get("kick", "striker"))
+    t_end = 1.5 * default_t_end(chain, velocity)
     every = kw.pop("every", None)
     if every is not None:
-        extra["sample_interval"] = every * simulate(chain, velocity, t_end=t_end * 1e-3, **kw).dt
-    return simulate(chain, velocity, t_end=t_end, stream_peaks=True, progress=False, **kw, **extra)
+        dt = simulate(chain, velocity, t_end=t_end * 1e-3, **kw).dt
+        extra["record"] = Record(interval=every * dt)
+    return simulate(
+        chain, velocity, t_end=t_end, progress=False, observers=[StreamPeaks()], **kw, **extra
+    )
 
 
 @pytest.mark.parametrize("name", list(CHAINS))
@@ -92,7 +104,9 @@ def test_stream_with_the_default_duration():
     """The default duration (extended during the run) with a fixed sample interval."""
     chain = hertz_chain("steel:ptfe", cell="1:1", beads=38)
     dt = simulate(chain, 1.37, t_end=1e-6, progress=False).dt
-    r = simulate(chain, 1.37, sample_interval=2 * dt, stream_peaks=True, progress=False)
+    r = simulate(
+        chain, 1.37, progress=False, record=Record(interval=2 * dt), observers=[StreamPeaks()]
+    )
     assert r.parameters["t_end_attempts"] >= 1 and r.parameters["record_thinned"] == 0
     p = bead_peaks(dataclasses.replace(r, streamed=None))
     assert math.isfinite(p.reflection_time)
@@ -105,7 +119,7 @@ def test_stream_leaves_the_trajectory_bitwise():
     make, velocity, _ = CHAINS["dimer 1:1, wall, gravity, k=3/2"]
     chain = make()
     a = simulate(chain, velocity, t_end=6e-4, progress=False)
-    b = simulate(chain, velocity, t_end=6e-4, stream_peaks=True, progress=False)
+    b = simulate(chain, velocity, t_end=6e-4, progress=False, observers=[StreamPeaks()])
     np.testing.assert_array_equal(a.u, b.u)
     np.testing.assert_array_equal(a.v, b.v)
     np.testing.assert_array_equal(a.energy, b.energy)
@@ -116,9 +130,14 @@ def test_record_beads_with_stream_gives_every_peak():
     make, velocity, _ = CHAINS["dimer 1:1, wall, gravity, k=3/2"]
     chain = make()
     t_end = 1.5 * default_t_end(chain, velocity)
-    full = simulate(chain, velocity, t_end=t_end, stream_peaks=True, progress=False)
+    full = simulate(chain, velocity, t_end=t_end, progress=False, observers=[StreamPeaks()])
     few = simulate(
-        chain, velocity, t_end=t_end, stream_peaks=True, record_beads=[13, 24], progress=False
+        chain,
+        velocity,
+        t_end=t_end,
+        progress=False,
+        record=Record(beads=[13, 24]),
+        observers=[StreamPeaks()],
     )
     assert few.u.shape[1] < full.u.shape[1]
     p = bead_peaks(few)  # every bead, though only 13 and 24 were recorded
@@ -130,13 +149,17 @@ def test_record_beads_with_stream_gives_every_peak():
 
 def test_bad_stream_input():
     chain = hertz_chain("steel", beads=10, gravity=False)
-    with pytest.raises(ValueError, match=r"stream_peaks='yes' is not allowed; use True or False"):
-        simulate(chain, 1.0, t_end=1e-5, stream_peaks="yes")
-    with pytest.raises(ValueError, match=r"stream_peaks=True .*stop_at_bead=5.* fixed sample"):
-        simulate(chain, 1.0, stop_at_bead=5, stream_peaks=True)
-    with pytest.raises(ValueError, match=r"t_end=None, sample_interval=None.*give t_end"):
-        simulate(chain, 1.0, stream_peaks=True)
-    r = simulate(chain, 1.0, t_end=5e-5, stream_peaks=True, progress=False)
+    with pytest.raises(ValueError, match=r"StreamPeaks\(fraction='yes'\) is not allowed"):
+        StreamPeaks("yes")
+    with pytest.raises(TypeError, match=r"observers: 'yes' is not allowed"):
+        simulate(chain, 1.0, t_end=1e-5, observers=["yes"])
+    msg = r"StreamPeaks\(fraction=0.5\) with StopAtBead\(bead=5\) .* fixed sample grid"
+    with pytest.raises(ValueError, match=msg):
+        simulate(chain, 1.0, observers=[StopAtBead(5), StreamPeaks()])
+    msg = r"with the default duration and Record\(interval=None\) .*give t_end"
+    with pytest.raises(ValueError, match=msg):
+        simulate(chain, 1.0, observers=[StreamPeaks()])
+    r = simulate(chain, 1.0, t_end=5e-5, progress=False, observers=[StreamPeaks()])
     with pytest.raises(ValueError, match="bead 11 is outside the chain"):
         bead_peaks(r, [11])
 
@@ -182,9 +205,8 @@ def test_stream_signals_are_the_sensor_force_data(name):
 
     make, velocity, kw = CHAINS[name]
     chain = make()
-    kick = kw.get("kick", "striker")
-    t_end = 0.5 * default_t_end(chain, velocity, kick)
-    r = simulate(chain, velocity, t_end=t_end, kick=kick, progress=False)
+    t_end = 0.5 * default_t_end(chain, velocity)
+    r = simulate(chain, velocity, t_end=t_end, progress=False)
     o = StreamState(chain, r.static.forces, float(r.t[1]))
     n = chain.n_beads
     z = np.empty((r.t.size, 3, n + 1))
@@ -218,7 +240,14 @@ def test_streamed_peaks_are_saved(tmp_path):
     from lwa.chain.io import load_result
 
     chain = hertz_chain("steel", beads=12, gravity=False)
-    r = simulate(chain, 1.0, t_end=1e-4, stream_peaks=True, record_beads=[4, 8], progress=False)
+    r = simulate(
+        chain,
+        1.0,
+        t_end=1e-4,
+        progress=False,
+        record=Record(beads=[4, 8]),
+        observers=[StreamPeaks()],
+    )
     r.save(tmp_path / "run.npz")
     back = load_result(tmp_path / "run.npz")
     for key in ("times", "forces", "index", "overflowed", "beads"):

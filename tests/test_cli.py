@@ -5,6 +5,7 @@ import json
 import pytest
 import sympy as sp
 
+from lwa.chain import BeadKick
 from lwa.cli import main, parse_omega
 from lwa.symbolic import SYMBOLS
 
@@ -139,7 +140,7 @@ def test_simulate_max_sensor_force_is_that_of_all_sensor_forces(which):
         res = simulate(ch, 1.0, progress=False)
     else:
         ch = nondimensional_chain([1.0, 0.5], 120, k=2.0, wall=False)
-        res = simulate(ch, 1.0, kick="bead1", t_end=150.0, progress=False)
+        res = simulate(ch, BeadKick(1.0), t_end=150.0, progress=False)
     assert res.u.shape[0] > 100
     assert _max_sensor_force(res) == float(np.max(res.sensor_forces()))
 

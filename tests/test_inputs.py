@@ -394,7 +394,7 @@ def test_hertz_overlap_bounds_the_simulated_overlap():
     from lwa.cli.limits import hertz_overlap
 
     ch = hertz_chain("steel:ptfe", cell="1:1", beads=20)
-    bound, _, _ = hertz_overlap(ch, 1.37, "striker")
+    bound, _, _ = hertz_overlap(ch, 1.37)
     reached = float(np.max(simulate(ch, 1.37).overlaps))
     assert reached < bound < 1.5 * reached
 

@@ -11,6 +11,7 @@ from hypothesis import strategies as st
 
 from lwa import theory
 from lwa.cell import Cell
+from lwa.chain import BeadKick
 from lwa.measure import fwhm
 from lwa.models import Model, get_model, model_names, parse_models, register, unregister
 from lwa.validate import check_k, check_masses, check_stiffness
@@ -259,7 +260,7 @@ def test_result_objects_plot_the_data_they_hold():
     np.testing.assert_array_equal(data.lines[0].get_ydata(), y)
     with pytest.raises(ValueError, match="numeric k"):
         derive("k").beta_curve()
-    r = simulate(nondimensional_chain([1.0], 20, k=1.5), 1.0, kick="bead1")
+    r = simulate(nondimensional_chain([1.0], 20, k=1.5), BeadKick(1.0))
     ax, _ = r.plot([5, 10])
     assert len(ax.lines) >= 2
     plt.close("all")

@@ -12,12 +12,12 @@ the sensor force :math:`F_m = (F_j + F_{j+1})/2`). See :doc:`/chain` for the con
 
 import matplotlib.pyplot as plt
 
-from lwa.chain import hertz_chain, simulate
+from lwa.chain import Striker, hertz_chain, simulate
 from lwa.measure.sensors import summarize
 from lwa.plots.chain import plot_forces
 
 chain = hertz_chain("steel:ptfe", cell="1:1", beads=38, striker="steel")
-run = simulate(chain, velocity=1.37, progress=False)  # m/s; dt and duration automatic
+run = simulate(chain, Striker(1.37), progress=False)  # m/s; dt and duration automatic
 s = summarize(run, sensors=[13, 24])
 
 print(f"speed {s.speed_m_per_s:.1f} m/s (paper's numerics: 168.1 m/s)")

@@ -37,12 +37,12 @@ CASES = {  # omega: (wave, taus)
 
 def simulated_peaks(omega: float, tau: float) -> dict:
     """Peak sensor force of every bead of the kicked, damped chain."""
-    from lwa.chain import nondimensional_chain, simulate
+    from lwa.chain import BeadKick, nondimensional_chain, simulate
     from lwa.measure.sensors import peak_table
 
     chain = nondimensional_chain((1.0, omega), BEADS, k=K)
     law = f"viscoelastic:tau={tau!r}" if tau > 0 else None
-    res = simulate(chain, 1.0, kick="bead1", damping=law, progress=False)
+    res = simulate(chain, BeadKick(1.0), damping=law, progress=False)
     tab = peak_table(res, range(START, STOPS[-1] + 1))
     return {
         "beads": [int(b) for b in tab["beads"]],

@@ -675,11 +675,13 @@ def _contact_energies(u, A, k):
     return A * d ** (k + 1.0) / (k + 1.0)
 
 
-def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, period,
+def run_dissipative(chain, law, drag, excitation, *, dt, n_steps, every, period,
                     record_velocities=True, refine=DEFAULT_REFINE,
                     tau_periods=DEFAULT_TAU_PERIODS, event_speed=None,
                     force_scale=1.0):  # fmt: skip
-    """Integrate a chain with a dissipative law (see the module docstring).
+    """Integrate a chain with a dissipative law (see the module docstring), started by
+    ``excitation`` (an :class:`lwa.chain.Excitation`: its initial state from the static
+    equilibrium, and its velocity, m/s, which sets the law's parameters).
 
     ``force_scale`` (N) scales the switching functions of the event location (the
     impact force estimate, :func:`lwa.chain.simulate.estimate_peak_force`).
@@ -699,11 +701,10 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
     A = np.ascontiguousarray(chain.stiffness, dtype=float)
     k = float(chain.exponent)
     fext = np.ascontiguousarray(chain.external_forces, dtype=float)
+    velocity = excitation.velocity
     p1, p2, code = law.contact_parameters(chain, velocity)
     par = np.ascontiguousarray(np.stack([A, 1.0 / m, fext, p1, p2]))
-    u = st.displacements.copy()
-    v = np.zeros(n1)
-    v[i_kick] = velocity
+    u, v = excitation.initial_state(chain, st)
     stepper = make_stepper(code, k, float(drag))
     event_speed = 1e-3 * velocity if event_speed is None else float(event_speed)
     state = new_state(n1)

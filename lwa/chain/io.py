@@ -76,17 +76,17 @@ class SimulationResult:
     static : StaticState
         The static equilibrium the run started from.
     stopped_early : bool
-        True if a stop condition (``stop_at_bead``) ended the run.
+        True if a stopping observer (:class:`lwa.chain.StopAtBead`) ended the run.
     wall_time : float
         Integration wall-clock time (s).
     particles : ndarray of int or None
-        The particles whose columns ``u`` and ``v`` hold (``simulate(record_beads=...)``,
+        The particles whose columns ``u`` and ``v`` hold (``simulate(record=Record(beads=...))``,
         :mod:`lwa.chain.record`): column q is particle ``particles[q]``. None (the
         default): every particle, column p is particle p. With a subset, the per-contact
         and per-bead methods work where their particles were recorded (else a
         ValueError names the particle) and the whole-chain matrices are not available.
     streamed : lwa.chain.stream.StreamedPeaks or None
-        The peaks of every bead measured during the run (``simulate(stream_peaks=True)``,
+        The peaks of every bead measured during the run (``simulate(observers=[StreamPeaks()])``,
         :mod:`lwa.chain.stream`); None otherwise. Saved by :meth:`save`.
     """
 
@@ -140,7 +140,7 @@ class SimulationResult:
         if self.v is None:
             raise ValueError(
                 "the contact forces of a damped run need the velocities; simulate with "
-                "record_velocities=True"
+                "Record(velocities=True)"
             )
         p1, p2 = self.law_parameters
         w = self.v[:, self._col(c)] - lower_v
@@ -162,7 +162,7 @@ class SimulationResult:
         if q >= self.particles.size or self.particles[q] != p:
             raise ValueError(
                 f"particle {p} was not recorded; recorded: {self.particles.tolist()} "
-                "(simulate with the bead in record_beads, or without record_beads)"
+                "(simulate with the bead in Record(beads=...), or without it)"
             )
         return q
 
@@ -182,7 +182,7 @@ class SimulationResult:
         if self.particles is not None:
             raise ValueError(
                 f"{what} needs every particle; this run recorded only "
-                f"{self.particles.tolist()} (simulate without record_beads)"
+                f"{self.particles.tolist()} (simulate without Record(beads=...))"
             )
 
     def plot(self, beads=None, ax=None, **kwargs):
@@ -284,7 +284,7 @@ class SimulationResult:
         between samples: peak values to O(dt^4), peak times to O(dt^3) (a parabola
         through three samples: O(dt^2)); with :attr:`contact_force_curvatures` too, a
         quintic one reaches the integrator's order. Needs the velocities
-        (``record_velocities``).
+        (``Record(velocities=...)``).
 
         Examples
         --------
@@ -295,7 +295,7 @@ class SimulationResult:
         """
         if self.v is None:
             raise ValueError(
-                "contact_force_rates need the velocities; simulate with record_velocities=True"
+                "contact_force_rates need the velocities; simulate with Record(velocities=True)"
             )
         self._full("contact_force_rates")
         if self.damped:
@@ -371,7 +371,7 @@ class SimulationResult:
             return self.contact_force_rates[:, c]
         if self.v is None:
             raise ValueError(
-                "contact_force_rates need the velocities; simulate with record_velocities=True"
+                "contact_force_rates need the velocities; simulate with Record(velocities=True)"
             )
         k = self.chain.exponent
         if self.damped:
@@ -397,7 +397,7 @@ class SimulationResult:
             return self.contact_force_curvatures[:, c]
         if self.v is None:
             raise ValueError(
-                "contact_force_rates need the velocities; simulate with record_velocities=True"
+                "contact_force_rates need the velocities; simulate with Record(velocities=True)"
             )
         ch = self.chain
         k, A = ch.exponent, ch.stiffness[c]

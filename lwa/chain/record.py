@@ -1,7 +1,7 @@
 """Recording a subset of the particles: the particles a sensor needs (the compiled loop is
 :func:`lwa.chain.kernels.run_block_columns`, re-exported here).
 
-:func:`lwa.chain.simulate` with ``record_beads`` records, at every sample, the
+:func:`lwa.chain.simulate` with ``record=Record(beads=...)`` records, at every sample, the
 positions and velocities of only the particles that the sensor forces of those beads,
 their rates and their curvatures depend on (:func:`sensor_particles`), and the total
 energy; memory O(N + what is recorded) instead of O(N x samples). The integration
@@ -39,12 +39,12 @@ def sensor_particles(beads, n_beads: int) -> np.ndarray:
     """
     beads = [beads] if np.isscalar(beads) else list(beads)
     if not beads:
-        raise ValueError("record_beads=[] is not allowed; give at least one bead 1..n")
+        raise ValueError("Record(beads=[]) is not allowed; give at least one bead 1..n")
     out = {n_beads - 1, n_beads}
     for j in beads:
         if isinstance(j, bool) or not isinstance(j, (int, np.integer)) or not 1 <= j <= n_beads:
             raise ValueError(
-                f"record_beads: bead {j!r} is outside the chain; allowed: 1..{n_beads}"
+                f"Record(beads=...): bead {j!r} is outside the chain; allowed: 1..{n_beads}"
             )
         out.update(range(max(0, j - 2), min(n_beads, j + 2) + 1))
     return np.array(sorted(p for p in out if p >= 0), dtype=np.int64)

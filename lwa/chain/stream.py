@@ -1,13 +1,14 @@
 """Streamed measurements: the peak of every bead's sensor force, found during the run.
 
-:func:`lwa.chain.simulate` with ``stream_peaks=True`` runs :func:`run_block_stream`, the
-recording loop of :func:`lwa.chain.kernels.run_block_columns` (the same calls of
+:func:`lwa.chain.simulate` with the observer :class:`lwa.chain.StreamPeaks` runs
+:func:`run_block_stream`, the recording loop of
+:func:`lwa.chain.kernels.run_block_columns` (the same calls of
 :func:`lwa.chain.kernels.advance`, so the same trajectory) with an observer updated after
 every recorded sample. The observer holds O(1) numbers per bead, whatever the number of
 samples, and gives, after the run, what :func:`lwa.measure.sensors.bead_peaks` measures on
-a full record (``interpolant="hermite"``, ``fraction=0.5``): the peak time and peak
-force of every bead before the reflection cut-off ``t_R``, ``t_R`` itself and the
-largest dynamic sensor force (:func:`lwa.measure.sensors.largest_sensor_force`).
+a full record (``interpolant="hermite"``, ``fraction=0.5``): the peak time and peak force
+of every bead before the reflection cut-off ``t_R``, ``t_R`` itself and the largest
+dynamic sensor force (:func:`lwa.measure.sensors.largest_sensor_force`).
 
 Definitions (those of :mod:`lwa.measure.sensors`)
 -------------------------------------------------
@@ -554,9 +555,9 @@ class StreamState:
             i_w = int(w_out[0])
             if i_w < 0:
                 raise ValueError(
-                    f"stream_peaks: the wall force had more than {CANDIDATES} candidate "
+                    f"StreamPeaks: the wall force had more than {CANDIDATES} candidate "
                     "maxima at once; measure the reflection time on a full record "
-                    "(stream_peaks=False)"
+                    "(without StreamPeaks)"
                 )
             t_r = _refine(i_w, w_out, ns, dt_sample, derivatives=False)[0]
             t = np.arange(ns) * dt_sample
@@ -566,14 +567,14 @@ class StreamState:
                 q = np.flatnonzero(self.is_[_I_QI : _I_QI + qn, n] == i_w)
                 if q.size == 0 or n_r not in (i_w, i_w + 1):
                     raise ValueError(
-                        f"stream_peaks: no stored peaks for the reflection at sample {i_w} "
+                        f"StreamPeaks: no stored peaks for the reflection at sample {i_w} "
                         "(the wall force has no local maximum reaching half its maximum); "
-                        "simulate with stream_peaks=False"
+                        "simulate without StreamPeaks"
                     )
                 slot = int(self.is_[_I_QS + int(q[0]), n])
                 if int(self.meta[1 + slot]) != n_r:
                     raise RuntimeError(
-                        f"stream_peaks: window of {int(self.meta[1 + slot])} samples stored, "
+                        f"StreamPeaks: window of {int(self.meta[1 + slot])} samples stored, "
                         f"t_R = {t_r!r} s ends it after {n_r}"
                     )
                 peaks = self.snap[slot, 0]
@@ -613,7 +614,7 @@ def _refine(i: int, row: np.ndarray, ns: int, dt_sample: float, derivatives: boo
 
 
 class StreamedPeaks:
-    """Peaks of every bead measured during the run (``simulate(stream_peaks=True)``).
+    """Peaks of every bead measured during the run (``simulate(observers=[StreamPeaks()])``).
 
     The numbers :func:`lwa.measure.sensors.bead_peaks` gives on a full record with
     ``interpolant="hermite"`` and ``fraction=0.5`` (see :mod:`lwa.chain.stream`).

@@ -203,7 +203,7 @@ def _estimate(args, omegas, k, velocities) -> None:
     """
     import os
 
-    from ..chain import nondimensional_chain
+    from ..chain import BeadKick, nondimensional_chain
     from ..chain.simulate import auto_timestep, default_t_end
     from ..measure.pulse import cell_masses
 
@@ -211,8 +211,8 @@ def _estimate(args, omegas, k, velocities) -> None:
     for o in omegas:
         masses = cell_masses(float(o), args.cell) if args.cell else [1.0, float(o)]
         ch = nondimensional_chain(masses, args.beads, k=k)
-        v = min(velocities)
-        steps.append(0.6 * default_t_end(ch, v, "bead1") / auto_timestep(ch, v, kick="bead1"))
+        kick = BeadKick(min(velocities))
+        steps.append(0.6 * default_t_end(ch, kick) / auto_timestep(ch, kick))
     particles = args.beads + 1
     total = sum(steps) * len(velocities) * particles
     workers = args.workers or os.cpu_count() or 1

@@ -218,26 +218,29 @@ about 2.78 h at 2e+07 bead-steps/s; the limit is --max-bead-steps=1e+10 (raise i
         )
 
 
-def hertz_overlap(chain, velocity: float, kick: str) -> tuple[float, float, int]:
+def hertz_overlap(chain, excitation) -> tuple[float, float, int]:
     """Upper estimate of the largest overlap (m), its ratio to the smaller radius, the contact.
 
     For each contact c: the static overlap plus the overlap that would store the whole
     kinetic energy ``E = m v^2 / 2`` of the kicked particle in that one contact,
     ``A_c delta^(k+1) / (k+1) = E`` (energy conservation bounds every dynamic overlap by
-    it). Contacts with zero stiffness are skipped.
+    it). Contacts with zero stiffness are skipped. ``excitation``: an
+    :class:`lwa.chain.Excitation` or an impact velocity > 0 (m/s) of the striker.
 
     Examples
     --------
     >>> from lwa.chain import hertz_chain
-    >>> d, ratio, c = hertz_overlap(hertz_chain("steel", beads=10), 1.0, "striker")
+    >>> d, ratio, c = hertz_overlap(hertz_chain("steel", beads=10), 1.0)
     >>> 1e-6 < d < 1e-4, ratio < 0.01
     (True, True)
     """
     import numpy as np
 
+    from ..chain.excitations import as_excitation
     from ..chain.statics import static_state
 
-    i = 0 if kick == "striker" else 1
+    exc = as_excitation(chain, excitation)
+    i, velocity = exc.particle, exc.velocity
     energy = 0.5 * float(chain.masses[i]) * velocity * velocity
     k = chain.exponent
     A = np.asarray(chain.stiffness, float)

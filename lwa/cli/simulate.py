@@ -50,6 +50,19 @@ def _int_list(text: str, name: str) -> list[int]:
 
 
 def _configure(p: argparse.ArgumentParser) -> None:
+    _chain_options(p)
+    _nondimensional_options(p)
+    r = p.add_argument_group("run")
+    _run_options(r)
+    _record_options(r)
+    _dissipation_options(p)
+    _output_options(p)
+    _limit_options(p)
+    p.set_defaults(func=run)
+
+
+def _chain_options(p: argparse.ArgumentParser) -> None:
+    """The chain in SI mode: materials, cell, beads, striker, gravity, wall."""
     g = p.add_argument_group("chain (SI mode)")
     g.add_argument(
         "--materials",
@@ -87,6 +100,10 @@ def _configure(p: argparse.ArgumentParser) -> None:
         metavar="F0",
         help="constant force on bead 1 towards the wall, N (default 0)",
     )
+
+
+def _nondimensional_options(p: argparse.ArgumentParser) -> None:
+    """The non-dimensional chain: exponent, masses, stiffness, striker mass."""
     n = p.add_argument_group("non-dimensional mode")
     n.add_argument(
         "--k", default=None, help="contact exponent, 1 < k <= 100 (F = kappa d^k), e.g. 3/2"
@@ -99,7 +116,10 @@ def _configure(p: argparse.ArgumentParser) -> None:
         default=None,
         help="striker mass (default: no striker, bead 1 gets the velocity)",
     )
-    r = p.add_argument_group("run")
+
+
+def _run_options(r) -> None:
+    """The excitation and the integrator (the "run" group)."""
     v = r.add_mutually_exclusive_group(required=True)
     v.add_argument(
         "--velocity",
@@ -138,6 +158,10 @@ def _configure(p: argparse.ArgumentParser) -> None:
         default=None,
         help="steps per shortest contact period for the automatic dt",
     )
+
+
+def _record_options(r) -> None:
+    """The record, the observers and the energy check (the "run" group)."""
     r.add_argument(
         "--sample-interval",
         type=number_arg,
@@ -173,6 +197,10 @@ def _configure(p: argparse.ArgumentParser) -> None:
         "needs --t-end or --sample-interval, not with --stop-at-bead",
     )
     r.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _dissipation_options(p: argparse.ArgumentParser) -> None:
+    """Damping law and drag."""
     d = p.add_argument_group("dissipation (docs/dissipation.md)")
     d.add_argument(
         "--damping",
@@ -191,6 +219,10 @@ def _configure(p: argparse.ArgumentParser) -> None:
         action="store_true",
         help="JSON: the energy dissipated in every contact (J)",
     )
+
+
+def _output_options(p: argparse.ArgumentParser) -> None:
+    """Sensors, files, figures and the summary format."""
     o = p.add_argument_group("output")
     o.add_argument(
         "--sensors",
@@ -214,6 +246,10 @@ def _configure(p: argparse.ArgumentParser) -> None:
     o.add_argument("--plot-beads", default=None, help="beads for --plot (default: the sensors)")
     o.add_argument("--spacetime", default=None, metavar="ST.png", help="space-time diagram")
     o.add_argument("--format", choices=("text", "json"), default="text", help="summary format")
+
+
+def _limit_options(p: argparse.ArgumentParser) -> None:
+    """Limits checked before the run."""
     lim = p.add_argument_group("limits (checked before the run)")
     lim.add_argument(
         "--max-bead-steps",
@@ -230,7 +266,6 @@ def _configure(p: argparse.ArgumentParser) -> None:
         metavar="GB",
         help=f"refuse runs estimated above this memory, GB (default {limits.MAX_MEMORY_GB:g})",
     )
-    p.set_defaults(func=run)
 
 
 def add_parsers(subparsers) -> None:
@@ -522,7 +557,7 @@ def _record_beads(args, chain, sensors, plot_beads) -> list[int] | None:
     return sorted(set(beads))
 
 
-def _default_record(args, chain, sensors, plot_beads, kick) -> list[int] | None:
+def _default_record(args, chain, sensors, plot_beads, excitation) -> list[int] | None:
     """The sensors (and plotted beads), recorded every step, where the default record of
     every particle would sample coarser than T/2 (T the shortest contact period: what the
     peaks and widths need, as for --sample-interval); else None (every particle).
@@ -543,10 +578,12 @@ def _default_record(args, chain, sensors, plot_beads, kick) -> list[int] | None:
         return None
     from ..chain.simulate import _MAX_RECORD, DEFAULT_STEPS_PER_PERIOD, shortest_period
 
-    period = shortest_period(chain, args.velocity, kick)
+    period = shortest_period(chain, excitation)
     spp = args.steps_per_period or DEFAULT_STEPS_PER_PERIOD[args.method]
     dt = period / spp if args.dt is None else args.dt
     n_steps = max(1.0, args.t_end / dt)
+    if not math.isfinite(n_steps):  # refused by _estimate (too many steps)
+        return None
     every = max(1.0, math.ceil(n_steps / max(1, _MAX_RECORD // (chain.n_beads + 1))))
     if every * dt <= period / 2:
         return None
@@ -560,7 +597,7 @@ def _default_record(args, chain, sensors, plot_beads, kick) -> list[int] | None:
     return sorted(set(sens) | set(plot_beads or []))
 
 
-def _estimate(args, chain, velocity, kick, recorded=None):
+def _estimate(args, chain, excitation, recorded=None):
     """dt, estimated steps, bead-steps and memory of the run; refuses what cannot work."""
     from ..chain.simulate import (
         _MAX_RECORD,
@@ -569,7 +606,7 @@ def _estimate(args, chain, velocity, kick, recorded=None):
         shortest_period,
     )
 
-    period = shortest_period(chain, velocity, kick)
+    period = shortest_period(chain, excitation)
     spp = args.steps_per_period or DEFAULT_STEPS_PER_PERIOD[args.method]
     dt = period / spp if args.dt is None else args.dt
     if dt > period / 10:
@@ -584,7 +621,7 @@ def _estimate(args, chain, velocity, kick, recorded=None):
             f"need samples at least every T/2 = {period / 2:.3g}"
             f"{' s' if chain.units == 'SI' else ''} (T the shortest contact period)"
         )
-    t_ref = default_t_end(chain, velocity, kick)
+    t_ref = default_t_end(chain, excitation)
     if args.t_end is not None:
         t_end = args.t_end
     elif args.stop_at_bead is not None:  # stops when the peak reaches the bead
@@ -615,10 +652,10 @@ def _estimate(args, chain, velocity, kick, recorded=None):
     return t_ref, dt
 
 
-def _hertz_range(chain, velocity, kick) -> None:
+def _hertz_range(chain, excitation) -> None:
     if chain.units != "SI":
         return
-    delta, ratio, c = limits.hertz_overlap(chain, velocity, kick)
+    delta, ratio, c = limits.hertz_overlap(chain, excitation)
     n = chain.n_beads
     where = (
         f"the contact of bead {n} with the wall"
@@ -767,7 +804,7 @@ def _load_numba_without_scipy() -> None:
                 del sys.modules[name]
 
 
-def _check_reach(args, chain, sensors, kick) -> None:
+def _check_reach(args, chain, sensors, excitation) -> None:
     """Refuse, before the run, a sensor the pulse cannot reach within ``--t-end``.
 
     :func:`lwa.chain.simulate.arrival_estimate` is a lower bound of the arrival (the true
@@ -781,7 +818,7 @@ def _check_reach(args, chain, sensors, kick) -> None:
 
     n = chain.n_beads
     far = max(sensors) if sensors else max(2, (2 * n) // 3)  # the default sensors' last
-    est = arrival_estimate(chain, args.velocity, far, kick)
+    est = arrival_estimate(chain, excitation, far)
     if est > args.t_end:
         unit = "s" if chain.units == "SI" else "time units"
         raise CLIError(
@@ -789,6 +826,18 @@ def _check_reach(args, chain, sensors, kick) -> None:
             f"least {est:.3g} {unit} to reach it (a lower bound); give a larger --t-end "
             "or nearer --sensors"
         )
+
+
+def _observers(args) -> list:
+    """The run's observers from the options: --stop-at-bead, --stream-peaks."""
+    from ..chain.observers import StopAtBead, StreamPeaks
+
+    out = []
+    if args.stop_at_bead is not None:
+        out.append(StopAtBead(args.stop_at_bead))
+    if args.stream_peaks:
+        out.append(StreamPeaks())
+    return out
 
 
 def run(args) -> int:
@@ -800,6 +849,8 @@ def run(args) -> int:
     is an error too (the run is still saved with ``-o``); a width that cannot be resolved
     is printed as "not measured" (JSON null, listed in ``not_measured``).
     """
+    from ..chain.excitations import BeadKick, Striker
+    from ..chain.options import Record
     from ..chain.simulate import simulate
     from ..measure.sensors import summarize
 
@@ -830,10 +881,11 @@ def run(args) -> int:
         )
     if kick == "striker" and not chain.has_striker:
         raise CLIError("--kick=striker is not allowed: the chain has no striker; use --kick bead1")
-    _check_reach(args, chain, sensors, kick)
+    excitation = (Striker if kick == "striker" else BeadKick)(args.velocity)
+    _check_reach(args, chain, sensors, excitation)
     record_beads = _record_beads(args, chain, sensors, plot_beads)
     if record_beads is None:
-        record_beads = _default_record(args, chain, sensors, plot_beads, kick)
+        record_beads = _default_record(args, chain, sensors, plot_beads, excitation)
     if args.stream_peaks and (
         args.stop_at_bead is not None or (args.t_end is None and args.sample_interval is None)
     ):
@@ -851,24 +903,21 @@ def run(args) -> int:
         from ..chain.record import sensor_particles
 
         recorded = int(sensor_particles(record_beads, chain.n_beads).size)
-    _hertz_range(chain, args.velocity, kick)
-    _estimate(args, chain, args.velocity, kick, recorded)
+    _hertz_range(chain, excitation)
+    _estimate(args, chain, excitation, recorded)
     _load_numba_without_scipy()
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", RuntimeWarning)
         res = simulate(
             chain,
-            args.velocity,
+            excitation,
             t_end=args.t_end,
             dt=args.dt,
             method=args.method,
             steps_per_period=args.steps_per_period,
-            sample_interval=args.sample_interval,
-            kick=kick,
-            stop_at_bead=args.stop_at_bead,
+            record=Record(interval=args.sample_interval, beads=record_beads),
+            observers=_observers(args),
             energy_tolerance=args.energy_tolerance,
-            record_beads=record_beads,
-            stream_peaks=bool(args.stream_peaks),
             progress=False if args.no_progress else None,
             damping=args.damping,
             drag=args.drag,

@@ -551,14 +551,14 @@ def largest_sensor_force(result) -> float:
     """Largest dynamic sensor force of any bead over the record (N).
 
     The maximum of ``result.sensor_forces()`` (over the recorded beads for a record of
-    some particles, ``simulate(record_beads=...)``), the same number, found without the
+    some particles, ``simulate(record=Record(beads=...))``), the same number, found without the
     samples x beads matrix of forces: the largest overlap of every contact over the
     samples gives, for bead j, the bound ``(F_{j-1}^max + F_j^max) / 2`` on its sensor
     force and, at the samples where they occur, exact values; the force is then
     evaluated only where both contacts' overlaps can still reach the best value found
     (a few samples per bead for a pulse). Memory O(n_s) per block of beads; cached on a
     :class:`lwa.chain.SimulationResult` as its ``largest_sensor_force``. A run with
-    ``stream_peaks=True`` measured it during the run, over every bead (that value).
+    :class:`lwa.chain.StreamPeaks` measured it during the run, over every bead (that value).
     """
     streamed = getattr(result, "streamed", None)
     if streamed is not None:

@@ -814,29 +814,26 @@ def _check_window(window, beads):
 def _run_chain(ch, velocity, beads, *, method, steps_per_period, event_refinement, where=""):
     """Integrate the kicked chain, sampled every step, until the pulse peak reaches bead
     ``beads - 20`` (the duration doubled up to three times if it has not)."""
-    from ..chain import simulate
+    from ..chain import BeadKick, Record, Refinement, StopAtBead, simulate
     from ..chain.simulate import auto_timestep, default_t_end
 
-    dt = auto_timestep(
-        ch, float(velocity), method=method, steps_per_period=steps_per_period, kick="bead1"
-    )
-    # an explicit duration: with stop_at_bead alone simulate() preallocates 50 x the
+    kick = BeadKick(float(velocity))
+    dt = auto_timestep(ch, kick, method=method, steps_per_period=steps_per_period)
+    # an explicit duration: with StopAtBead alone simulate() preallocates 50 x the
     # default duration, which does not fit in memory for long chains sampled every step
-    t_end = 3.0 * default_t_end(ch, float(velocity), "bead1")
+    t_end = 3.0 * default_t_end(ch, kick)
     for _ in range(4):
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", RuntimeWarning)
             res = simulate(
                 ch,
-                float(velocity),
-                kick="bead1",
+                kick,
                 dt=dt,
                 method=method,
                 t_end=t_end,
-                sample_interval=dt,
-                stop_at_bead=beads - 20,
-                record_velocities=False,
-                event_refinement=int(event_refinement),
+                record=Record(interval=dt, velocities=False),
+                refinement=Refinement(events=int(event_refinement)),
+                observers=[StopAtBead(beads - 20)],
                 progress=False,
             )
         if res.stopped_early:

@@ -24,7 +24,7 @@ Interpolant between samples
     the recorded positions, velocities and accelerations): its error is O(h^6) for
     sample spacing h, so peak times, peak forces and half-maximum crossings are as
     accurate as the integrator (order 4 for the default ``bm4``). Without velocities
-    (``record_velocities=False``), or with ``interpolant="samples"``: the parabola
+    (``Record(velocities=False)``), or with ``interpolant="samples"``: the parabola
     through the three samples around the peak and straight lines between samples for
     the crossings, errors O(h^2). See :mod:`lwa.measure.primitives`, "Interpolants".
 Time-of-flight speed
@@ -188,7 +188,7 @@ def sensor_signal(result, j: int, interpolant: str = "auto"):
     recorded = getattr(result, "v", None) is not None
     if interpolant == "hermite" and not recorded:
         raise ValueError(
-            "interpolant='hermite' needs the velocities; simulate with record_velocities=True"
+            "interpolant='hermite' needs the velocities; simulate with Record(velocities=True)"
         )
     if interpolant == "samples" or not recorded:
         return result.sensor_force(j), None, None
@@ -198,7 +198,7 @@ def sensor_signal(result, j: int, interpolant: str = "auto"):
 def reflection_time(result) -> float:
     """Reflection cut-off t_R (s): first maximum of the dynamic wall force (see module doc).
 
-    The streamed value of a run with ``stream_peaks=True`` (the same to round-off).
+    The streamed value of a run with :class:`lwa.chain.StreamPeaks` (the same to round-off).
     """
     streamed = getattr(result, "streamed", None)
     if streamed is not None:
@@ -237,7 +237,7 @@ def bead_peaks(
 
     Notes
     -----
-    A run with ``simulate(stream_peaks=True)`` measured every bead's peak during the
+    A run with ``simulate(observers=[StreamPeaks()])`` measured every bead's peak during the
     run (:mod:`lwa.chain.stream`, Hermite, fraction 0.5): with ``interpolant`` "auto"
     or "hermite" and ``fraction=0.5`` those numbers are returned (the measurement of
     the full record to round-off), also for beads whose history was not recorded.
@@ -253,7 +253,7 @@ def bead_peaks(
         if bad.size:
             raise ValueError(
                 f"beads {bad.tolist()}: the streamed peak is unknown (more candidate "
-                "maxima than lwa.chain.stream.CANDIDATES); simulate without stream_peaks"
+                "maxima than lwa.chain.stream.CANDIDATES); simulate without StreamPeaks"
             )
         return BeadPeaks(
             beads, streamed.times[beads - 1], streamed.forces[beads - 1], streamed.reflection_time
@@ -418,7 +418,7 @@ class PulseSummary:
         Mean of ``fwhm_beads``.
     spatial_fwhm_beads : float
         Spatial FWHM at the peak time of the last sensor (NaN for a record of the
-        sensors only, ``simulate(record_beads=...)``).
+        sensors only, ``simulate(record=Record(beads=...))``).
     reflection_time_s : float or None
         Reflection cut-off (None if none).
     energy_drift, n_steps, dt : float, int, float

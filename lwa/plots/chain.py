@@ -135,7 +135,7 @@ def plot_spacetime(
         z, lab = result.overlaps[:, 1:], "overlap δ"
     elif quantity == "velocity":
         if result.v is None:
-            raise ValueError("quantity='velocity' needs a run with record_velocities=True")
+            raise ValueError("quantity='velocity' needs a run with Record(velocities=True)")
         z, lab = result.v[:, 1:], "velocity"
     else:
         raise ValueError(f"quantity={quantity!r} is not allowed; use force, overlap or velocity")
