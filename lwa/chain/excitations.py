@@ -117,7 +117,7 @@ class Striker(Excitation):
     --------
     >>> from lwa.chain import Striker, hertz_chain, simulate
     >>> r = simulate(hertz_chain("steel", beads=10), Striker(1.0), t_end=5e-5)
-    >>> r.kick, r.v[0, 0]
+    >>> r.kick, float(r.v[0, 0])
     ('striker', 1.0)
     """
 
@@ -146,7 +146,7 @@ class BeadKick(Excitation):
     --------
     >>> from lwa.chain import BeadKick, nondimensional_chain, simulate
     >>> r = simulate(nondimensional_chain([1.0, 0.5], beads=20), BeadKick(1.0), t_end=10.0)
-    >>> r.kick, r.v[0, 1]
+    >>> r.kick, float(r.v[0, 1])
     ('bead1', 1.0)
     """
 

@@ -298,7 +298,12 @@ def _set_up(run: Run, t_end, dt, steps_per_period) -> None:
     for o in run.observers:
         o.check(run)
     if t_end is None:
-        t_end = next(d for o in run.observers if (d := o.default_duration(run)) is not None)
+        t_end = next((d for o in run.observers if (d := o.default_duration(run))), None)
+        if t_end is None:
+            raise ValueError(
+                f"t_end=None is not allowed with observers={run.observers!r}: none of them "
+                "gives a default duration; give t_end (s)"
+            )
     elif not (math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end={t_end!r} is not allowed; the duration must be > 0 (s)")
     run.t_end = t_end
