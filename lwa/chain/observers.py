@@ -160,8 +160,8 @@ class StopAtBead(Observer):
     contact below ``bead`` or further down (the pulse peak has reached the bead).
 
     The run still ends at ``t_end`` at the latest (default then: 50 x
-    :func:`lwa.chain.simulate.default_t_end`; the record grows as needed from twice
-    :func:`lwa.chain.simulate.arrival_estimate`, so a generous t_end costs no memory).
+    :func:`lwa.chain.default_t_end`; the record grows as needed from twice
+    ``lwa.chain.simulate.arrival_estimate``, so a generous t_end costs no memory).
     Tested about every 512 steps (every sample when samples are 64 or more steps
     apart). Needs the whole record: not with ``Record(beads=...)``.
 
@@ -230,9 +230,9 @@ class StopAtBead(Observer):
 class StreamPeaks(Observer):
     """Measure the peak of every bead's dynamic sensor force during the run.
 
-    Wraps :class:`lwa.chain.stream.StreamState` (O(1) numbers per bead, updated inside
+    Wraps ``lwa.chain.stream.StreamState`` (O(1) numbers per bead, updated inside
     the compiled loop after every recorded sample): ``result.streamed`` (a
-    :class:`lwa.chain.stream.StreamedPeaks`) holds the peak times (s) and forces (N) of
+    ``lwa.chain.stream.StreamedPeaks``) holds the peak times (s) and forces (N) of
     beads 1..n before the reflection cut-off, the cut-off t_R (s) and the largest dynamic
     sensor force (N), the numbers :func:`lwa.measure.sensors.bead_peaks` (Hermite
     interpolant) gives on a full record, to round-off; those measurements then use
@@ -298,7 +298,7 @@ class StreamPeaks(Observer):
 class UntilReflection(Observer):
     """The default duration: extend the run until the pulse has reached the end.
 
-    Starting from :func:`lwa.chain.simulate.default_t_end` (or the given ``t_end``), the
+    Starting from :func:`lwa.chain.default_t_end` (or the given ``t_end``), the
     run is extended (to twice the duration, or 1.3 t_W if that is longer) until, with a
     wall, ``t_W`` is inside the record with 20 % margin, ``t_W`` the time of the first
     sample at which the dynamic wall force has a local maximum of at least half its

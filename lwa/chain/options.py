@@ -114,7 +114,7 @@ class Refinement:
         Hertz force is not smooth, and dominates the energy error otherwise). 1 disables
         it. Default 16.
     startup_periods : float
-        Length of the refined start, in units of :func:`lwa.chain.simulate.shortest_period`,
+        Length of the refined start, in units of ``lwa.chain.simulate.shortest_period``,
         >= 0. Default 2.
     events : int, optional
         Contact events (a contact opening or closing during a step with a relative speed
@@ -127,8 +127,8 @@ class Refinement:
         ``EVENT_LOOKAHEAD + EVENT_TAIL`` steps, except the steps through which those
         contacts stay open (see :mod:`lwa.chain.kernels`, "Contact events"). 1 disables
         it. Default (None): 16 for ``"bm4"`` and ``"yoshida4"``, 1 for ``"verlet"``
-        (:data:`lwa.chain.simulate.DEFAULT_EVENT_REFINEMENT`); for a damped run
-        :data:`lwa.chain.dissipative.DEFAULT_REFINE`.
+        (``lwa.chain.simulate.DEFAULT_EVENT_REFINEMENT``); for a damped run
+        ``lwa.chain.dissipative.DEFAULT_REFINE``.
     event_speed : float, optional
         Threshold relative speed (m/s) of the event refinement, >= 0; default
         ``1e-3 * velocity``.
