@@ -72,7 +72,8 @@ class SimulationResult:
     velocity : float
         Initial velocity (m/s) of the kicked particle.
     kick : str
-        'striker' or 'bead1'.
+        The excitation's name (:mod:`lwa.chain.excitations`): 'striker'
+        (:class:`lwa.chain.Striker`) or 'bead1' (:class:`lwa.chain.BeadKick`).
     static : StaticState
         The static equilibrium the run started from.
     stopped_early : bool
