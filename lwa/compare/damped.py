@@ -118,12 +118,12 @@ def _wave_for(omega: float, k: float) -> str:
 
 def _simulated_peaks(omega, k, damping, velocity, beads, start, cell):
     """Peak dynamic sensor force of beads ``start..beads-10`` of the damped chain."""
-    from ..chain import nondimensional_chain, simulate
+    from ..chain import BeadKick, nondimensional_chain, simulate
     from ..measure.pulse import cell_masses
     from ..measure.sensors import peak_table
 
     chain = nondimensional_chain(cell_masses(omega, cell), beads, k=k)
-    res = simulate(chain, velocity, kick="bead1", damping=damping, progress=False)
+    res = simulate(chain, BeadKick(velocity), damping=damping, progress=False)
     tab = peak_table(res, range(start, beads - 9))
     return chain, res, [int(b) for b in tab["beads"]], [float(f) for f in tab["force"]]
 
