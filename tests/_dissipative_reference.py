@@ -22,6 +22,8 @@ def _forces(law, d, w, A, k, p1, p2):
             g = fe * (1.0 + p1 * w)
         elif name == 4:
             g = fe + p1 * np.sign(w) * np.abs(w) ** p2
+        elif name == 5:  # Tsuji, p1 = eta sqrt(m_eff A)
+            g = fe + p1 * np.sqrt(dp ** (k - 1.0)) * w
         else:
             g = fe
     return np.where(closed & (A > 0), np.maximum(g, 0.0), 0.0), g

@@ -15,6 +15,7 @@ law                     total force while delta > 0                             
 ``dashpot:gamma``       ``max(0, A delta^k + gamma w)``                             kg/s
 ``hunt-crossley:alpha`` ``max(0, A delta^k (1 + alpha w))``                         s/m
 ``power:gamma,alpha``    ``max(0, A delta^k + gamma sign(w) |w|^alpha)``             N (s/m)^alpha
+``tsuji:eta``           ``max(0, A delta^k + eta sqrt(m_eff A delta^(k-1)) w)``     1
 ``restitution:e``       Hunt-Crossley with ``alpha`` calibrated to the coefficient  --
                         of restitution ``e`` at the impact velocity (below)
 ======================  =========================================================  ========
@@ -23,6 +24,12 @@ law                     total force while delta > 0                             
 by Carretero-Gonzalez, Khatri, Porter, Kevrekidis and Daraio (PRL 102, 024102, 2009),
 whose exponent was about 1.75 (``gamma`` in units N (s/m)^alpha of the chain's units).
 The elastic power law of the paper is registered as ``elastic`` (``hertz``).
+``tsuji`` is the damping of Tsuji, Tanaka and Ishida (Powder Technol. 71, 239, 1992) in
+LAMMPS's form (``pair_style granular``, ``damping tsuji`` and ``coeff_restitution``):
+the damping coefficient is ``eta sqrt(m_eff F_el / delta)``, with ``m_eff`` the reduced
+mass of the pair (the bead's mass at the wall) and ``F_el = A delta^k``; for Hertz it
+grows as ``delta^(1/4)``. ``eta`` is dimensionless (:mod:`lwa.chain.lammps_map` gives
+it from LAMMPS's coefficient of restitution).
 
 On-site drag ``-C v_j`` on every particle (striker included; C in kg/s) is a separate
 option (``simulate(drag=C)``), not a contact law.
@@ -78,6 +85,7 @@ __all__ = [
     "contact_law",
     "restitution_beta",
     "law_code",
+    "reduced_masses",
 ]
 
 _NUMBER = re.compile(r"[+-]?(?:\d+(?:\.\d*)?|\.\d+)(?:[eE][+-]?\d+)?")
@@ -103,14 +111,14 @@ CONTACT_LAWS: dict[str, _Spec] = {
         {"tau": ("s", 0.0, math.inf, False)},
         "max(0, A delta^k + A tau k delta^(k-1) w)",
         ("tau",),
-        "viscoelastic (eta_n0 = A tau k ... see docs/dissipation.md)",
+        "viscoelastic (Hertz: tau = eta_n0 m_eff / (2 E_eff); lwa.chain.lammps_map)",
     ),
     "dashpot": _Spec(
         2,
         {"gamma": ("kg/s", 0.0, math.inf, False)},
         "max(0, A delta^k + gamma w)",
         ("gamma",),
-        "velocity (eta_n0 = gamma)",
+        "velocity (eta_n0 = gamma); mass_velocity (eta_n0 m_eff = gamma)",
     ),
     "hunt-crossley": _Spec(
         3,
@@ -131,7 +139,14 @@ CONTACT_LAWS: dict[str, _Spec] = {
         {"e": ("1", 0.0, 1.0, True)},
         "Hunt-Crossley, alpha = beta(e, k) / v0",
         (),
-        "coeff_restitution (LAMMPS calibrates a linear-spring damping, see docs)",
+        "none (LAMMPS's coeff_restitution is the tsuji law with eta(e), see docs)",
+    ),
+    "tsuji": _Spec(
+        5,
+        {"eta": ("1", 0.0, math.inf, False)},
+        "max(0, A delta^k + eta sqrt(m_eff A delta^(k-1)) w)",
+        ("eta",),
+        "tsuji (eta = Marshall's polynomial of e) and coeff_restitution (eta from e)",
     ),
 }
 
@@ -140,7 +155,7 @@ _ALIASES = {"hertz": "elastic", "power-law": "power", "hc": "hunt-crossley", "kk
 
 def law_code(name: str) -> int:
     """Kernel code of a registered law (0 elastic, 1 viscoelastic, 2 dashpot,
-    3 Hunt-Crossley, 4 power law)."""
+    3 Hunt-Crossley, 4 power law, 5 Tsuji)."""
     return CONTACT_LAWS[name].code
 
 
@@ -198,8 +213,10 @@ class ContactLaw:
         """Per-contact parameter arrays ``(p1, p2)`` (shape (n+1,)) and the kernel code.
 
         ``p1``: tau (viscoelastic), gamma (dashpot, power law), alpha (Hunt-Crossley and
-        restitution); ``p2``: the power-law exponent. Unlike pairs mix by the harmonic
-        mean (module docstring). ``velocity``: the impact velocity (for restitution).
+        restitution), ``eta sqrt(m_eff A)`` (Tsuji; kg^(1/2) N^(1/2) m^(-k/2), with
+        ``m_eff`` the pair's reduced mass, the bead's own at the wall); ``p2``: the
+        power-law exponent. Unlike pairs mix by the harmonic mean (module docstring).
+        ``velocity``: the impact velocity (for restitution).
         """
         n1 = chain.n_beads + 1
         p1 = np.zeros(n1)
@@ -225,13 +242,16 @@ class ContactLaw:
                 p1[c] = 2 * a * b / (a + b) if a + b > 0 else 0.0
             if self.name == "power":
                 p2[:] = self.params["alpha"]
+            elif self.name == "tsuji":
+                p1 *= np.sqrt(reduced_masses(chain) * chain.stiffness)
         return p1, p2, self.code
 
-    def forces(self, d, w, A, k, p1, p2):
+    def forces(self, d, w, A, k, p1, p2, clip=True):
         """Total and elastic contact forces (N) for overlaps ``d`` and rates ``w``
         (arrays broadcasting with the per-contact ``A, p1, p2``); numpy reference of the
-        compiled kernels."""
-        return _forces(self.code, d, w, A, k, p1, p2)
+        compiled kernels. ``clip=False``: the total force before the clip at zero (it
+        may be negative, an attraction; the kernels never use it)."""
+        return _forces(self.code, d, w, A, k, p1, p2, clip)
 
     def force_rates(self, d, w, dw, A, k, p1, p2):
         """d/dt of the total force (N/s) given ``d``, ``w`` and ``dw = d w / dt``; 0 where
@@ -239,7 +259,17 @@ class ContactLaw:
         return _rates(self.code, d, w, dw, A, k, p1, p2)
 
 
-def _forces(code, d, w, A, k, p1, p2):
+def reduced_masses(chain) -> np.ndarray:
+    """Reduced mass ``m_c m_(c+1) / (m_c + m_(c+1))`` of each contact (kg), shape (n+1,);
+    the wall contact (the last) has the bead's own mass (the wall does not move)."""
+    m = np.asarray(chain.masses, float)
+    out = np.empty(m.size)
+    out[:-1] = m[:-1] * m[1:] / (m[:-1] + m[1:])
+    out[-1] = m[-1]
+    return out
+
+
+def _forces(code, d, w, A, k, p1, p2, clip=True):
     d = np.asarray(d, float)
     closed = d > 0
     dp = np.where(closed, d, 0.0)
@@ -253,9 +283,11 @@ def _forces(code, d, w, A, k, p1, p2):
             g = fe + p1 * w
         elif code == 3:
             g = fe * (1.0 + p1 * w)
+        elif code == 5:
+            g = fe + p1 * dp ** (0.5 * (k - 1.0)) * w
         else:
             g = fe + p1 * np.sign(w) * np.abs(w) ** p2
-    F = np.where(closed, np.maximum(g, 0.0), 0.0)
+    F = np.where(closed, np.maximum(g, 0.0) if clip else g, 0.0)
     return F, np.where(closed, fe, 0.0)
 
 
@@ -273,6 +305,9 @@ def _rates(code, d, w, dw, A, k, p1, p2):
             r = fe1 + p1 * dw
         elif code == 3:
             r = fe1 * (1.0 + p1 * w) + A * dp**k * p1 * dw
+        elif code == 5:
+            h = 0.5 * (k - 1.0)
+            r = fe1 + p1 * (h * dp ** (h - 1.0) * w * w + dp**h * dw)
         else:
             r = fe1 + p1 * p2 * np.abs(w) ** (p2 - 1.0) * dw
     return np.where(F > 0, r, 0.0)

@@ -92,6 +92,8 @@ def _contact(d, w, Aj, p1, p2, code, kind, k):  # pragma: no cover - compiled
         g = fe * (1.0 + p1 * w)
     elif code == 4:
         g = fe + p1 * math.copysign(abs(w) ** p2, w)
+    elif code == 5:  # Tsuji: p1 = eta sqrt(m_eff A), damping ~ delta^((k-1)/2)
+        g = fe + p1 * math.sqrt(dk1) * w
     else:
         g = fe
     return max(g, 0.0), fe, g
