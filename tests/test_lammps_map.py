@@ -85,13 +85,14 @@ def test_lwa_law_is_lammps_force(name, model):
                 assert abs(float(F) - (fne + fd)) < 1e-12 * (fne + abs(fd))
 
 
-@pytest.mark.parametrize("name", ["steel", "steel:ptfe"])
-@pytest.mark.parametrize("model", list(COEFFS))
+@pytest.mark.parametrize(
+    ("name", "model"),
+    [(n, m) for n in ("steel", "steel:ptfe") for m in COEFFS
+     if (n, m) != ("steel:ptfe", "viscoelastic")],  # no lwa law: test above
+)  # fmt: skip
 def test_round_trip(name, model):
     """LAMMPS's coefficient -> lwa's law -> LAMMPS's coefficient on every contact."""
     ch = _chain(name)
-    if model == "viscoelastic" and name == "steel:ptfe":
-        pytest.skip("no lwa law (test_lwa_law_is_lammps_force)")
     c = COEFFS[model]
     back = lammps_from_lwa(ch, lwa_from_lammps(ch, model, c), model)
     assert np.isnan(back[-1])  # no wall: no last contact

@@ -37,9 +37,9 @@ gives a value per material and mixes unlike pairs by the harmonic mean of the va
 values LAMMPS uses and solves for the per-material lwa values whose harmonic means give
 them; it raises if none do to 1e-12. With one value of ``eta_n0`` and one bead mass per
 material, ``mass_velocity`` is always exact (the harmonic mean of ``eta_n0 m_a / 2``
-and ``eta_n0 m_b / 2`` is ``eta_n0 m_eff``), and so is ``viscoelastic`` on a chain whose
-contacts are of at most two kinds per material (the striker on the steel:PTFE dimer:
-steel-steel and steel-PTFE).
+and ``eta_n0 m_b / 2`` is ``eta_n0 m_eff``). ``viscoelastic`` is exact on a monodisperse
+chain; on the steel:PTFE dimer it is not representable (the steel-PTFE contact's ``tau``
+exceeds twice the steel-steel one's, beyond any harmonic mean).
 
 LAMMPS versions after 22 Jul 2025 multiply Tsuji's ``P(e)`` by ``sqrt(2)`` ("effective
 mass convention as in Tsuji 1992"): ``tsuji_sqrt2=True``. The benchmark
