@@ -22,7 +22,9 @@ Every figure is a ratio against a baseline measured in the same run.
   of :func:`lwa.chain.simulate`), per simulated ms; also its marginal cost between 2 and
   6 ms (it grows with time: the contact-event refinement follows the rattling wake);
   best of ``--repeat``, interleaved. The numpy Verlet costs the same at every step.
-* **LAMMPS**: :mod:`bench_lammps` (skipped with a message where there is none).
+* **LAMMPS**: :mod:`bench_lammps` (skipped with a message where there is none). The
+  damped chain against LAMMPS's damping models is :mod:`bench_lammps_damped`, run alone
+  (accuracy only, no timing).
 
 Usage::
 
