@@ -179,7 +179,8 @@ def _configure(p: argparse.ArgumentParser) -> None:
         default=None,
         metavar="LAW:PARAM=VALUE[,...]",
         help="dissipative contact law: viscoelastic:tau=T (s), dashpot:gamma=G (kg/s), "
-        "hunt-crossley:alpha=A (s/m), power:gamma=G,alpha=X, restitution:e=E; "
+        "hunt-crossley:alpha=A (s/m), power:gamma=G,alpha=X, restitution:e=E, "
+        "tsuji:eta=H (1; LAMMPS's tsuji and coeff_restitution); "
         "PARAM.MATERIAL=VALUE for one material (harmonic mean for unlike pairs); the "
         "total force is clipped at zero; integrated by RK4 with located contact events",
     )
