@@ -285,10 +285,10 @@ def replica(x0, v0, rad, m, types, materials, model, coeff, limit, dt, every, ch
 
 def _simulate(ch, law, dt, t_end, every):
     """The one call of :func:`lwa.chain.simulate` (a striker at VELOCITY)."""
-    from lwa.chain import simulate
+    from lwa.chain import Record, simulate
 
-    return simulate(ch, VELOCITY, damping=law, dt=dt, t_end=t_end, sample_interval=every * dt,
-                    progress=False)  # fmt: skip
+    return simulate(ch, VELOCITY, damping=law, dt=dt, t_end=t_end,
+                    record=Record(interval=every * dt), progress=False)  # fmt: skip
 
 
 def _chain(materials, beads):

@@ -9,7 +9,7 @@ import math
 import numpy as np
 import pytest
 
-from lwa.chain import hertz_chain, simulate
+from lwa.chain import Record, hertz_chain, simulate
 from lwa.chain.contacts import parse_contact_law
 from lwa.chain.lammps_map import (
     LAMMPS_DAMPING,
@@ -194,7 +194,7 @@ def test_tsuji_chain_against_dop853():
     spec = f"tsuji:eta={restitution_eta(0.9)!r}"
     law = parse_contact_law(spec)
     T = shortest_period(ch, 1.0)
-    r = simulate(ch, 1.0, t_end=1e-4, damping=spec, dt=T / 800, sample_interval=1e-4)
+    r = simulate(ch, 1.0, t_end=1e-4, damping=spec, dt=T / 800, record=Record(interval=1e-4))
     _, v, _, _, _ = reference(ch, law, 1.0, r.t, restart=False)
     assert np.max(np.abs(r.v[-1] - v[-1])) < 1e-8
     assert r.energy_drift < 1e-8
