@@ -186,9 +186,8 @@ def test_tsuji_chain_against_dop853():
     """A struck 8-bead steel:PTFE chain against a wall with the Tsuji law: the state after
     0.1 ms agrees with DOP853 to 1e-8 of the striker's speed at 800 steps per period,
     and the energy balance closes."""
-    from tests.support.dissipative_reference import reference
-
     from lwa.chain.simulate import shortest_period
+    from tests.support.dissipative_reference import reference
 
     ch = hertz_chain("steel:ptfe", beads=8, gravity=False)
     spec = f"tsuji:eta={restitution_eta(0.9)!r}"
