@@ -13,7 +13,9 @@ force on its relative motion, ``d W_c/dt = F_c w_c`` (constant while the force i
 so no singular integrand at an opening), and the energy dissipated in the contact is
 ``W_c - A_c delta_c^(k+1)/(k+1)``; ``Q_j`` is the drag's, ``d Q_j/dt = C v_j^2``. They
 are integrated to the method's order with the motion, so kinetic + elastic + dissipated
-energy closes to the integrator's accuracy.
+energy closes to the integrator's accuracy. A piston (:mod:`lwa.chain.piston`) is
+particle 0 with ``1/m_0 = 0``; its drag slot ``Q_0`` then holds its work,
+``d Q_0/dt = F_0 v_0`` (:func:`_piston_stage`, :func:`_piston_window`).
 
 A step is four passes over the chain (one per stage), each computing the stage state,
 the contact forces and the accelerations; each also compares every contact's regime
@@ -153,7 +155,26 @@ def _stage(u0, v0, aU, aV, cf, par, law, aout, pw, qw, reg):  # pragma: no cover
         fa = F
         Uc = Un
         Vc = Vn
+    if im[0] == 0.0:  # a piston (lwa.chain.piston): its drag slot holds its power F_0 V
+        _piston_stage(u0, v0, aU, aV, cf, par, law, qw)
     return cnt
+
+
+@njit(cache=True)
+def _piston_stage(u0, v0, aU, aV, cf, par, law, qw):  # pragma: no cover - compiled
+    """Replace the drag power of particle 0 in ``qw`` (a stage of :func:`_stage`) by the
+    power ``F_0 V`` of a piston (``1/m_0 = 0``: no acceleration, no drag on the chain)."""
+    cu, cuu, cv, wp = cf[0], cf[1], cf[2], cf[3]
+    U0 = u0[0] + cu * v0[0] + cuu * aU[0]
+    V0 = v0[0] + cv * aV[0]
+    U1 = u0[1] + cu * v0[1] + cuu * aU[1]
+    V1 = v0[1] + cv * aV[1]
+    F = _contact(U0 - U1, V0 - V1, par[0, 0], par[3, 0], par[4, 0], int(law[0]), int(law[1]),
+                 law[2])[0]  # fmt: skip
+    if cf[4] > 0.0:
+        qw[0] = F * V0
+    else:
+        qw[0] += wp * (F * V0 - law[3] * V0 * V0)
 
 
 @njit(cache=True)
@@ -264,6 +285,18 @@ def _wderiv(U, V, wp, law, gl, gh, fc, dV, dE, dQ):  # pragma: no cover - compil
     if gl:
         dV[0] = 0.0
         dQ[0] = 0.0
+    elif wp[1, 0] == 0.0:  # particle 0 is a piston: its power F_0 V (see _piston_stage)
+        dQ[0] = _piston_window(U, V, wp, law, fc) * V[0]
+
+
+@njit(cache=True)
+def _piston_window(U, V, wp, law, fc):  # pragma: no cover - compiled
+    """Force of window contact 0 on the piston (as :func:`_wderiv` computes it)."""
+    d = U[0] - U[1]
+    if fc == 0 and d <= 0.0:
+        d = 1e-300
+    return _contact(d, V[0] - V[1], wp[0, 0], wp[3, 0], wp[4, 0], int(law[0]), int(law[1]),
+                    law[2])[0]  # fmt: skip
 
 
 @njit(cache=True)
@@ -670,6 +703,22 @@ DEFAULT_REFINE = 4
 DEFAULT_TAU_PERIODS = 1.0
 
 
+def _piston_energy(m, u, v, A, k, fext, en):
+    """(balance, dissipated, kinetic + elastic) of a piston-driven chain.
+
+    The balance is kinetic + elastic - external work potential + dissipated - W_p of the
+    beads (particles 1..n), ``W_p = en[1, 0] = int F_0 V dt`` the piston's work (the
+    drag slot of particle 0, :func:`_piston_stage`); it stays at its initial value.
+    """
+    from .statics import potential_energy_numpy
+
+    kin = 0.5 * float(np.sum(m[1:] * v[1:] * v[1:]))
+    pot = float(potential_energy_numpy(u, A, k))
+    diss = float(en[0].sum() + en[1, 1:].sum()) - pot
+    bal = kin + pot - float(np.sum(fext[1:] * u[1:])) + diss - float(en[1, 0])
+    return bal, diss, kin + pot
+
+
 def _contact_energies(u, A, k):
     d = np.maximum(u - np.append(u[1:], 0.0), 0.0)
     return A * d ** (k + 1.0) / (k + 1.0)
@@ -678,15 +727,18 @@ def _contact_energies(u, A, k):
 def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, period,
                     record_velocities=True, refine=DEFAULT_REFINE,
                     tau_periods=DEFAULT_TAU_PERIODS, event_speed=None,
-                    force_scale=1.0):  # fmt: skip
+                    force_scale=1.0, piston=False):  # fmt: skip
     """Integrate a chain with a dissipative law (see the module docstring).
 
     ``force_scale`` (N) scales the switching functions of the event location (the
     impact force estimate, :func:`lwa.chain.simulate.estimate_peak_force`).
+    ``piston=True``: particle 0 is a piston moving at ``velocity`` (:mod:`lwa.chain.piston`;
+    ``i_kick`` must be 0), and ``energy`` subtracts its work (:func:`_piston_energy`).
 
     Returns a dict of the record: ``u``, ``v``, ``energy`` (kinetic + elastic - external
-    work potential + dissipated, J), ``dissipated`` (J, per sample), ``per_contact``
-    (J, dissipated in each contact by the end), ``drag_J``, ``static``, ``p1``, ``p2``,
+    work potential + dissipated, J; with a piston minus its work), ``dissipated`` (J, per
+    sample), ``per_contact`` (J, dissipated in each contact by the end), ``drag_J``,
+    ``piston_work`` (J, by the end; 0 without a piston), ``static``, ``p1``, ``p2``,
     ``counters`` and ``wall_time``.
     """
     import time
@@ -704,6 +756,8 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
     u = st.displacements.copy()
     v = np.zeros(n1)
     v[i_kick] = velocity
+    if piston:  # infinite mass: never accelerated, u_0 = u_0(0) + V t
+        par[1, 0] = 0.0
     stepper = make_stepper(code, k, float(drag))
     event_speed = 1e-3 * velocity if event_speed is None else float(event_speed)
     state = new_state(n1)
@@ -733,10 +787,12 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
         # energy. en[1, j] is the drag's dissipated energy of particle j.
         kin = 0.5 * float(np.sum(m * v * v))
         pot = float(potential_energy_numpy(u, A, k))
+        if piston:
+            return _piston_energy(m, u, v, A, k, fext, state["en"])
         diss = float(state["en"].sum()) - pot
         return kin + pot - float(np.sum(fext * u)) + diss, diss, kin + pot
 
-    e0, _, scale = energy()
+    e0, _, scale = energy()  # a piston's run: also the largest work it did (below)
     out_u[0] = u
     if record_velocities:
         out_v[0] = v
@@ -749,6 +805,8 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
         if record_velocities:
             out_v[s + 1] = v
         out_E[s + 1], out_D[s + 1], _ = energy()
+        if piston:
+            scale = max(scale, float(state["en"][1, 0]))
     wall = time.perf_counter() - t0
     ist = state["ist"]
     return {
@@ -757,7 +815,8 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
         "energy": out_E,
         "dissipated": out_D,
         "per_contact": state["en"][0] - _contact_energies(u, A, k),
-        "drag_J": float(state["en"][1].sum()),
+        "drag_J": float(state["en"][1, int(piston) :].sum()),
+        "piston_work": float(state["en"][1, 0]) if piston else 0.0,
         "static": st,
         "p1": p1,
         "p2": p2,

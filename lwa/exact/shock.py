@@ -58,6 +58,7 @@ __all__ = [
     "front_exponents",
     "critical_g",
     "critical_damping",
+    "law_parameter",
 ]
 
 
@@ -193,8 +194,23 @@ def critical_damping(
     Returns ``gamma_c`` (dashpot), ``tau_c`` (viscoelastic) or ``alpha_c``
     (hunt-crossley), non-dimensional (module conventions).
     """
+    return law_parameter(law, critical_g(omega, k, method), v_piston, omega, k)
+
+
+def law_parameter(law: str, g: float, v_piston: float, omega: float = 1.0, k: float = 1.5):
+    """The parameter of a damping law whose linearised damping behind the shock is ``g``.
+
+    ``gamma`` (dashpot), ``tau`` (viscoelastic) or ``alpha`` (hunt-crossley) with
+    ``gamma_eff = g kappa / c`` (module docstring), non-dimensional.
+
+    Examples
+    --------
+    >>> st = shock_state(0.1, 1.0, 1.5)
+    >>> round(law_parameter("viscoelastic", 0.2, 0.1) * st.speed, 12)
+    0.2
+    """
+    g = check_positive(g, "g", "a damping g > 0")
     st = shock_state(v_piston, omega, k)
-    g = critical_g(omega, k, method)
     gamma_eff = g * st.kappa / st.speed
     if law == "dashpot":
         return gamma_eff

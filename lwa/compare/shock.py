@@ -1,0 +1,129 @@
+"""The critical damping of a steady shock: derived (:mod:`lwa.exact.shock`) against the
+transition measured in piston-driven discrete chains (:mod:`lwa.measure.shock`).
+
+A non-dimensional chain (unit stiffness, masses ``(1, omega)`` per cell, bead 1 of mass
+1) is driven by a piston at ``velocity`` (:func:`lwa.chain.piston.simulate_piston`)
+with a damping law whose linearised damping behind the shock is ``g``
+(:func:`lwa.exact.shock.law_parameter`); the front is measured at one contact. The
+problem is scale-free at fixed ``g`` for the dashpot, viscoelastic and Hunt-Crossley
+laws (``r -> R r``, ``t -> R^(-(k-1)/2) t`` maps the runs of two piston speeds onto
+each other), so ``velocity`` only sets the units. The measured critical ``g`` is the
+midpoint of the final bisection bracket of :func:`lwa.measure.shock.bisect_transition`
+on "the oscillation count is not zero".
+
+Results and the discussion: docs/dissipation_theory.md.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+__all__ = ["ShockTransition", "piston_front", "measured_critical_g"]
+
+#: Defaults of the measurement (docs/dissipation_theory.md): chain length, contact,
+#: samples per contact of front travel.
+DEFAULT_BEADS = 120
+DEFAULT_CONTACT = 40
+SAMPLES_PER_CONTACT = 50
+
+
+@dataclass(frozen=True)
+class ShockTransition:
+    """The measured and derived critical ``g`` of one chain and law.
+
+    Attributes
+    ----------
+    k, omega : float
+        Contact exponent and mass ratio.
+    law : str
+        Damping law.
+    measured : float
+        Midpoint of the final bracket (g).
+    resolution : float
+        Half-width of the final bracket (g).
+    lattice, longwave : float
+        :func:`lwa.exact.shock.critical_g` by the lattice roots and the long-wave form.
+    contact, beads : int
+        Where and on how long a chain it was measured.
+    threshold : float
+        Threshold of the oscillation count.
+    """
+
+    k: float
+    omega: float
+    law: str
+    measured: float
+    resolution: float
+    lattice: float
+    longwave: float
+    contact: int
+    beads: int
+    threshold: float
+
+    @property
+    def lattice_difference(self) -> float:
+        """``lattice / measured - 1``."""
+        return self.lattice / self.measured - 1.0
+
+    @property
+    def longwave_difference(self) -> float:
+        """``longwave / measured - 1``."""
+        return self.longwave / self.measured - 1.0
+
+
+def piston_front(k, g, *, omega=1.0, law="dashpot", velocity=0.1, beads=DEFAULT_BEADS,
+                 contact=DEFAULT_CONTACT, threshold=None, steps_per_period=None):  # fmt: skip
+    """Drive a non-dimensional chain with a piston and measure the front at ``contact``.
+
+    The run lasts until the front is 5 contacts from the free end
+    (``(beads - 5) / c``), sampled ``SAMPLES_PER_CONTACT`` times per contact of front
+    travel. Returns ``(FrontMeasure, SimulationResult)``.
+    """
+    from ..chain import nondimensional_chain
+    from ..chain.piston import simulate_piston
+    from ..exact.shock import law_parameter, shock_state
+    from ..measure.shock import DEFAULT_THRESHOLD, measure_front
+
+    st = shock_state(velocity, omega, k)
+    p = law_parameter(law, g, velocity, omega, k)
+    key = {"dashpot": "gamma", "viscoelastic": "tau", "hunt-crossley": "alpha"}[law]
+    masses = (1.0,) if omega == 1.0 else (1.0, float(omega))
+    ch = nondimensional_chain(masses, beads=beads, k=k, striker_mass=1.0)
+    res = simulate_piston(
+        ch, velocity, damping=f"{law}:{key}={p!r}", t_end=(beads - 5) / st.speed,
+        sample_interval=1.0 / (SAMPLES_PER_CONTACT * st.speed), steps_per_period=steps_per_period,
+    )  # fmt: skip
+    th = DEFAULT_THRESHOLD if threshold is None else threshold
+    return measure_front(res, contact, th), res
+
+
+def measured_critical_g(k, *, omega=1.0, law="dashpot", beads=DEFAULT_BEADS,
+                        contact=DEFAULT_CONTACT, threshold=None, resolution=2e-3, lo=None,
+                        hi=None, velocity=0.1):  # fmt: skip
+    """Bisect the ``g`` at which the front at ``contact`` stops oscillating.
+
+    ``lo``, ``hi`` default to ``0.3`` and ``2`` times the larger derived value;
+    ``resolution`` is the final bracket's width in g. Returns a :class:`ShockTransition`.
+    """
+    from ..exact.shock import critical_g
+    from ..measure.shock import DEFAULT_THRESHOLD, bisect_transition
+
+    lat, lw = critical_g(omega, k, "lattice"), critical_g(omega, k, "longwave")
+    th = DEFAULT_THRESHOLD if threshold is None else threshold
+    lo = 0.3 * max(lat, lw) if lo is None else lo
+    hi = 2.0 * max(lat, lw) if hi is None else hi
+
+    def oscillates(g):
+        m, _ = piston_front(k, g, omega=omega, law=law, velocity=velocity, beads=beads,
+                            contact=contact, threshold=th)  # fmt: skip
+        return m.oscillations > 0
+
+    a, b = bisect_transition(oscillates, lo, hi, resolution)
+    g = 0.5 * (a + b)
+    if not math.isfinite(g):
+        raise ValueError(f"no transition found in [{lo}, {hi}]")
+    return ShockTransition(
+        k=float(k), omega=float(omega), law=law, measured=g, resolution=0.5 * (b - a),
+        lattice=lat, longwave=lw, contact=int(contact), beads=int(beads), threshold=th,
+    )  # fmt: skip
