@@ -104,6 +104,19 @@ def test_measured_transition_k15():
     assert 0.2246 < 0.9 * critical_g(1.0, 1.5)
 
 
+@pytest.mark.parametrize(
+    "law, measured", [("dashpot", 0.2441), ("hunt-crossley", 0.3987)], ids=["dashpot", "hc"]
+)
+def test_measured_transition_k2(law, measured):
+    """k = 2, contact 40 of 120, threshold 1e-3 (bisection bracket +-0.0003): the dashpot's
+    count drops to zero at g = 0.2441, 39 % below the lattice g_c = 0.3979; the
+    Hunt-Crossley law's at 0.3987, 0.2 % above it (docs/dissipation_theory.md)."""
+    lo = piston_front(2.0, measured - 0.0015, law=law)[0]
+    hi = piston_front(2.0, measured + 0.0015, law=law)[0]
+    assert lo.oscillations > 0
+    assert hi.oscillations == 0
+
+
 def test_front_is_narrowest_near_the_transition():
     """k = 3/2, contact 30 of 70: the settling width (rise + oscillations beyond 1e-3) is
     11.19, 5.37 and 10.07 contacts at g = 0.1, 0.2, 0.3 (narrowest near the transition,
