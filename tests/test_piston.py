@@ -127,6 +127,18 @@ def test_front_is_narrowest_near_the_transition():
     assert [x.oscillations > 0 for x in m] == [True, True, False]
 
 
+@pytest.mark.parametrize("law", ["dashpot", "viscoelastic", "hunt-crossley"])
+def test_front_is_scale_free(law):
+    """At fixed g the front does not depend on the piston's speed (docs: r -> R r,
+    t -> R^(-(k-1)/2) t): V = 0.1 and 0.7 give the same overshoot and widths to 1e-9."""
+    a = piston_front(1.5, 0.2216, law=law, velocity=0.1, beads=70, contact=30)[0]
+    b = piston_front(1.5, 0.2216, law=law, velocity=0.7, beads=70, contact=30)[0]
+    assert a.oscillations == b.oscillations > 0
+    assert abs(a.overshoot - b.overshoot) < 1e-9
+    assert a.width == pytest.approx(b.width, rel=1e-9)
+    assert a.settling == pytest.approx(b.settling, rel=1e-9)
+
+
 def test_count_and_bisection():
     assert count_oscillations([-0.5, -0.1, 0.02, -0.0005, 0.003, -0.002], 1e-3) == 2
     assert count_oscillations([-0.5, -0.1, -0.01, -0.0001], 1e-3) == 0
