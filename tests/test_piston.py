@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from lwa.chain import nondimensional_chain, simulate
+from lwa.chain import hertz_chain, nondimensional_chain, simulate
 from lwa.chain.piston import Piston, front_state, simulate_piston
 from lwa.compare.shock import piston_front
 from lwa.exact.shock import critical_g, law_parameter, shock_state
@@ -41,6 +41,17 @@ def test_energy_closure_with_drag_and_a_dimer():
     assert np.all(r.v[:, 0] == V)
     assert r.energy_drift < 1e-8
     assert r.parameters["drag_dissipated_J"] > 0
+
+
+def test_energy_closure_of_an_si_chain_with_gravity_and_a_wall():
+    """Steel, 20 beads, gravity, wall: the piston's weight is not counted (it is driven);
+    the closure holds through the reflection at the wall (3 crossing times)."""
+    ch = hertz_chain("steel", beads=20, striker="steel")
+    r = simulate_piston(ch, 0.1, damping="viscoelastic:tau=1e-6")
+    assert r.energy_drift < 1e-8
+    r = simulate_piston(ch, 0.1, damping="viscoelastic:tau=1e-6", t_end=3 * r.t[-1])
+    assert r.energy_drift < 1e-8
+    assert np.max(r.wall_force) > 2 * front_state(ch, 0.1)[0]
 
 
 def test_piston_work_is_the_integral_of_the_contact_force():
