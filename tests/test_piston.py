@@ -10,8 +10,13 @@ from scipy.integrate import solve_ivp
 from lwa.chain import hertz_chain, nondimensional_chain, simulate
 from lwa.chain.piston import Piston, front_state, simulate_piston
 from lwa.compare.shock import piston_front
-from lwa.exact.shock import critical_g, law_parameter, shock_state
-from lwa.measure.shock import bisect_transition, count_oscillations, measure_front
+from lwa.exact.shock import critical_g, front_exponents, law_parameter, shock_state
+from lwa.measure.shock import (
+    bisect_transition,
+    count_oscillations,
+    measure_front,
+    tail_exponents,
+)
 
 V = 0.1
 
@@ -126,6 +131,20 @@ def test_measured_transition_k2(law, measured):
     hi = piston_front(2.0, measured + 0.0015, law=law)[0]
     assert lo.oscillations > 0
     assert hi.oscillations == 0
+
+
+def test_tail_holds_the_lattice_complex_root_where_the_count_is_zero():
+    """k = 3/2, dashpot, g = 0.9 g_c (above the measured transition, 0.85 g_c): no
+    half-oscillation beyond 1e-3, but the matrix pencil of the tail finds the lattice's
+    complex root 1.804 + 2.610i (fitted 1.811 + 2.487i: 3.9 % of |lambda|; at 0.6 g_c the
+    fit is within 0.1 %)."""
+    g = 0.9 * critical_g(1.0, 1.5)
+    m, r = piston_front(1.5, g, beads=160)
+    assert m.oscillations == 0
+    pred = front_exponents(g, 1.0, 1.5)[0]
+    assert pred.imag > 0
+    fit = [z for z in tail_exponents(r, 40) if z.imag > 0.5]
+    assert min(abs(z - pred) for z in fit) < 0.05 * abs(pred)
 
 
 def test_front_is_narrowest_near_the_transition():

@@ -14,7 +14,9 @@ overlap behind the shock, samples every 1/50 of a contact of front travel). The 
 critical g is the midpoint of the bisection bracket on "the oscillation count is not zero"
 (:func:`lwa.compare.shock.measured_critical_g`, bracket width 1e-3). The last rows
 repeat the monomer's dashpot measurement at contacts 80 (170 beads) and 160 (250 beads)
-and with threshold 1e-4. ``--cache`` keeps the scans and bisections in a JSON file.
+and with threshold 1e-4. A second table fits the tail's exponents by a matrix pencil
+(:func:`lwa.measure.shock.tail_exponents`) against the lattice roots. ``--cache`` keeps
+the scans and bisections in a JSON file.
 
 Writes ``shock_transition.png`` and prints the Markdown table.
 """
@@ -80,6 +82,33 @@ def transitions(stored: dict) -> dict:
         stored[key] = {"measured": t.measured, "resolution": t.resolution,
                        "lattice": t.lattice, "longwave": t.longwave}  # fmt: skip
     return stored
+
+
+TAIL = (0.6, 0.9, 0.95, 1.2)  # g / g_c(lattice) of the tail fits (dashpot, contact 40 of 160)
+
+
+def tail_table() -> str:
+    """Matrix-pencil exponents of the tail (:func:`lwa.measure.shock.tail_exponents`)
+    against the two lattice roots of smallest real part."""
+    from lwa.compare.shock import piston_front
+    from lwa.exact.shock import critical_g, front_exponents
+    from lwa.measure.shock import tail_exponents
+
+    def fmt(zs):
+        return ", ".join(f"{z.real:.3f}" + (f"+{z.imag:.3f}i" if z.imag else "") for z in zs)
+
+    out = [
+        "| k | g / g_c | oscillations | fitted (pencil, order 4) | lattice roots |",
+        "|---|---|---|---|---|",
+    ]
+    for k in KS:
+        gc = critical_g(1.0, k)
+        for f in TAIL:
+            m, r = piston_front(k, f * gc, beads=160)
+            fit = tail_exponents(r, 40)
+            out.append(f"| {k:g} | {f:g} | {m.oscillations} | {fmt(fit)} | "
+                       f"{fmt(front_exponents(f * gc, 1.0, k)[:2])} |")  # fmt: skip
+    return "\n".join(out)
 
 
 def table(stored: dict) -> str:
@@ -154,6 +183,8 @@ def main(argv=None) -> None:
     if args.cache is not None:
         args.cache.write_text(json.dumps(stored))
     print(table(stored))
+    print()
+    print(tail_table())
     print(figure(stored, args.outdir))
 
 

@@ -28,6 +28,10 @@ the piston a long-wave remnant relaxes slowly behind the front (about 2e-5 of
 ``delta^f`` at k = 3/2 and 1e-4 at k = 2, 40-80 contacts behind the front, with the
 dashpot law near the transition), so the default is 1e-3.
 
+:func:`tail_exponents` fits the exponents ``lambda`` of ``x - 1 ~ exp(-lambda s)`` behind the
+front (``s`` in contacts behind the arrival) by a matrix pencil, to hold them against the
+lattice roots of :func:`lwa.exact.shock.front_exponents`.
+
 :func:`bisect_transition` finds the damping at which the count drops to zero: the
 bracket ``[lo, hi]`` (oscillating at lo, none at hi) is halved until
 ``hi - lo <= resolution`` (absolute, in the unit of the damping parameter).
@@ -42,7 +46,13 @@ import numpy as np
 
 from ..chain.piston import front_state
 
-__all__ = ["FrontMeasure", "measure_front", "count_oscillations", "bisect_transition"]
+__all__ = [
+    "FrontMeasure",
+    "measure_front",
+    "count_oscillations",
+    "bisect_transition",
+    "tail_exponents",
+]
 
 #: Default threshold of the oscillation count (relative to delta^f).
 DEFAULT_THRESHOLD = 1e-3
@@ -213,3 +223,50 @@ def bisect_transition(oscillates, lo: float, hi: float, resolution: float):
         else:
             hi = mid
     return lo, hi
+
+
+def tail_exponents(result, contact: int, window=(3.0, 11.0), order: int = 4, *,
+                   late=(15.0, 80.0), stride: int = 4):  # fmt: skip
+    """Exponents of the approach to the state behind the front, by a matrix pencil.
+
+    ``x - 1`` at ``contact`` against ``s = c_b (t - t_a)`` (contacts behind the arrival)
+    is detrended by a cubic in s fitted over ``late`` (where the fast modes have decayed
+    below round-off and the slowly relaxing remnant of the piston's start is left), then
+    every ``stride``-th sample in ``window`` is fitted by ``order`` exponentials
+    (matrix pencil: the SVD of the Hankel matrix, the ``order`` leading right singular
+    vectors). Returns the ``lambda`` (per contact; ``x - 1 ~ exp(-lambda s)``) with
+    ``Im >= 0``, sorted by real part; a complex pair is listed once. The fit needs the
+    record to cover ``late`` and the modes to stand above the detrending's error: a
+    measurement to compare with, not a replacement for the roots.
+    """
+    from ..chain.piston import front_state
+
+    ch = result.chain
+    F, speed = front_state(ch, result.velocity)
+    c = int(contact)
+    d_f = (F / ch.stiffness[c]) ** (1.0 / ch.exponent)
+    x = (result.u[:, result._col(c)] - result.u[:, result._col(c + 1)]) / d_f
+    ta = _first_crossing(result.t, x, 0.5)
+    s = speed * (result.t - ta)
+    lt = (s >= late[0]) & (s <= late[1])
+    if s[-1] < late[1] or np.count_nonzero(lt) < 8:
+        raise ValueError(
+            f"late={late!r} is not covered: the record ends {s[-1]:.3g} contacts behind the "
+            f"front at contact {c}"
+        )
+    y = x - 1.0 - np.polyval(np.polyfit(s[lt], x[lt] - 1.0, 3), s)
+    idx = np.nonzero((s >= window[0]) & (s <= window[1]))[0][::stride]
+    seg = y[idx]
+    h = s[idx[1]] - s[idx[0]]
+    L = seg.size // 2
+    Y = np.array([seg[i : i + L + 1] for i in range(seg.size - L)])
+    _, _, Vh = np.linalg.svd(Y, full_matrices=False)
+    V = Vh[:order].conj().T
+    z = np.linalg.eigvals(np.linalg.pinv(V[:-1]) @ V[1:]).astype(complex)
+    lam = -np.log(z) / h
+    out = []
+    for w in sorted(lam, key=lambda w: (w.real, abs(w.imag))):
+        w = complex(w.real, abs(w.imag))
+        if all(abs(w - v) > 1e-9 * max(1.0, abs(w)) for v in out):
+            out.append(w)
+    return out
