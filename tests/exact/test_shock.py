@@ -7,7 +7,14 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from lwa.exact.shock import _det, critical_damping, critical_g, front_exponents, shock_state
+from lwa.exact.shock import (
+    _det,
+    critical_damping,
+    critical_g,
+    front_exponents,
+    law_parameter,
+    shock_state,
+)
 
 
 def _piston_chain(k, g, vp=0.1, beads=70, contacts=60.0):
@@ -104,3 +111,11 @@ def test_critical_parameters_of_the_laws():
     )
     with pytest.raises(ValueError, match="law='power'"):
         critical_damping("power", 0.1)
+
+
+def test_law_parameter_inverts_the_linearised_damping():
+    st = shock_state(0.1, 1.0, 2.0)
+    assert law_parameter("dashpot", 0.3, 0.1, 1.0, 2.0) * st.speed / st.kappa == pytest.approx(0.3)
+    assert law_parameter("hunt-crossley", 0.3, 0.1, 1.0, 2.0) * st.strain**2 == pytest.approx(
+        0.3 * st.kappa / st.speed
+    )

@@ -1,0 +1,72 @@
+"""The critical damping measured in piston-driven chains (lwa.compare.shock): the far
+state, the measured transitions of docs/dissipation_theory.md, the widths, scale-freedom."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from lwa.chain.piston import front_state
+from lwa.compare.shock import piston_front
+from lwa.exact.shock import critical_g, shock_state
+
+V = 0.1
+
+
+def test_far_state_is_the_rankine_hugoniot_state():
+    """At contact 40 of 120 (g = 0.5, k = 3/2, monotone), when the front is 75 contacts
+    on: the overlap is r_f and beads 1..34 move at V to 1e-4 (the slowly relaxing
+    remnant of the piston's start is 3e-5 there)."""
+    m, r = piston_front(1.5, 0.5)
+    assert abs(m.far_state) < 1e-4
+    assert np.max(np.abs(r.v[-1, 1:35] / V - 1)) < 1e-4
+    F, c = front_state(r.chain, V)
+    st = shock_state(V, 1.0, 1.5)
+    assert F == pytest.approx(st.strain**1.5, rel=1e-13)
+    assert c == pytest.approx(st.speed, rel=1e-13)
+
+
+def test_measured_transition_k15():
+    """The measured transition (docs/dissipation_theory.md): at k = 3/2, contact 40 of 120,
+    threshold 1e-3, the oscillation count drops to zero at g = 0.2231 (bisection bracket
+    +-0.0003): it oscillates at 0.2231 - 0.0015 and not at 0.2231 + 0.0015, i.e. 15 %
+    below the lattice g_c = 0.2632 (and 33 % below the long-wave 1/3)."""
+    lo, hi = piston_front(1.5, 0.2216)[0], piston_front(1.5, 0.2246)[0]
+    assert lo.oscillations > 0 and lo.overshoot > 1e-3
+    assert hi.oscillations == 0
+    assert 0.2246 < 0.9 * critical_g(1.0, 1.5)
+
+
+@pytest.mark.parametrize(
+    "law, measured", [("dashpot", 0.2441), ("hunt-crossley", 0.3987)], ids=["dashpot", "hc"]
+)
+def test_measured_transition_k2(law, measured):
+    """k = 2, contact 40 of 120, threshold 1e-3 (bisection bracket +-0.0003): the dashpot's
+    count drops to zero at g = 0.2441, 39 % below the lattice g_c = 0.3979; the
+    Hunt-Crossley law's at 0.3987, 0.2 % above it (docs/dissipation_theory.md)."""
+    lo = piston_front(2.0, measured - 0.0015, law=law)[0]
+    hi = piston_front(2.0, measured + 0.0015, law=law)[0]
+    assert lo.oscillations > 0
+    assert hi.oscillations == 0
+
+
+def test_front_is_narrowest_near_the_transition():
+    """k = 3/2, contact 30 of 70: the settling width (rise + oscillations beyond 1e-3) is
+    11.19, 5.37 and 10.07 contacts at g = 0.1, 0.2, 0.3 (narrowest near the transition,
+    0.22), while the 10-90 % rise grows with g (1.45, 2.23, 3.26)."""
+    m = [piston_front(1.5, g, beads=70, contact=30)[0] for g in (0.1, 0.2, 0.3)]
+    assert m[1].settling < 0.6 * min(m[0].settling, m[2].settling)
+    assert m[0].width < m[1].width < m[2].width
+    assert [x.oscillations > 0 for x in m] == [True, True, False]
+
+
+@pytest.mark.parametrize("law", ["dashpot", "viscoelastic", "hunt-crossley"])
+def test_front_is_scale_free(law):
+    """At fixed g the front does not depend on the piston's speed (docs: r -> R r,
+    t -> R^(-(k-1)/2) t): V = 0.1 and 0.7 give the same overshoot and widths to 1e-9."""
+    a = piston_front(1.5, 0.2216, law=law, velocity=0.1, beads=70, contact=30)[0]
+    b = piston_front(1.5, 0.2216, law=law, velocity=0.7, beads=70, contact=30)[0]
+    assert a.oscillations == b.oscillations > 0
+    assert abs(a.overshoot - b.overshoot) < 1e-9
+    assert a.width == pytest.approx(b.width, rel=1e-9)
+    assert a.settling == pytest.approx(b.settling, rel=1e-9)
