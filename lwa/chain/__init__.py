@@ -1,14 +1,14 @@
 """Discrete granular chain: materials, lattices, statics, integrators, measurements.
 
 :func:`simulate` is the driver: a chain, an excitation (:class:`Striker`,
-:class:`BeadKick`), a record (:class:`Record`), refinements (:class:`Refinement`) and
-observers (:class:`StopAtBead`, :class:`StreamPeaks`, :class:`UntilReflection`,
-:class:`ProgressBar`).
+:class:`BeadKick`, :class:`Piston`), a record (:class:`Record`), refinements
+(:class:`Refinement`) and observers (:class:`StopAtBead`, :class:`StreamPeaks`,
+:class:`UntilReflection`, :class:`ProgressBar`).
 
 See ``docs/chain.md`` for the conventions (indices, signs, units).
 """
 
-from .excitations import BeadKick, Excitation, Striker
+from .excitations import BeadKick, Excitation, Piston, Striker
 from .lattice import STANDARD_GRAVITY, Chain, drop_velocity, hertz_chain, nondimensional_chain
 from .materials import (
     MATERIALS,
@@ -25,6 +25,7 @@ from .statics import StaticState, static_residual, static_state
 
 __all__ = [
     "BeadKick",
+    "Piston",
     "Excitation",
     "MATERIALS",
     "PAPER_DIAMETER",

@@ -10,6 +10,9 @@ towards the wall) and builds the initial state from the static equilibrium
   equilibrium, the striker just touching bead 1 (zero overlap) and moving towards the
   wall with the impact velocity. With gravity the striker feels it too.
 - :class:`BeadKick`: bead 1 gets the velocity; the striker, if any, stays at rest.
+- :class:`Piston`: particle 0 becomes a piston of infinite mass moving at the velocity
+  for the whole run (``prescribed``): the excitation of a steady shock
+  (:mod:`lwa.chain.piston`).
 
 A positive number where an excitation is expected means ``Striker(velocity)`` on a chain
 with a striker (:func:`as_excitation`) and is refused on a chain without one.
@@ -39,7 +42,7 @@ from typing import ClassVar
 
 import numpy as np
 
-__all__ = ["Excitation", "Striker", "BeadKick", "as_excitation"]
+__all__ = ["Excitation", "Striker", "BeadKick", "Piston", "as_excitation"]
 
 
 def _check_velocity(velocity, cls: str) -> float:
@@ -67,11 +70,14 @@ class Excitation:
         Label of the excitation in the result (``SimulationResult.kick``).
     particle : int
         Index of the excited particle (0 the striker, j bead j).
+    prescribed : bool
+        The particle keeps its velocity for the whole run (infinite mass: a piston).
     """
 
     velocity: float
     name: ClassVar[str] = ""
     particle: ClassVar[int] = -1
+    prescribed: ClassVar[bool] = False
 
     def __post_init__(self):
         if type(self) is Excitation:
@@ -152,6 +158,45 @@ class BeadKick(Excitation):
 
     name: ClassVar[str] = "bead1"
     particle: ClassVar[int] = 1
+
+
+@dataclass(frozen=True)
+class Piston(Excitation):
+    """A piston of infinite mass (particle 0) pushes bead 1 at ``velocity`` for the whole run.
+
+    The chain starts at rest in static equilibrium, the piston just touching bead 1; the
+    piston is never accelerated (``u_0 = u_0(0) + V t``), and its work enters the energy
+    balance (:mod:`lwa.chain.piston`). It needs the contact between particle 0 and bead 1,
+    i.e. a chain built with a striker (whose mass the piston ignores). The run uses the
+    Runge-Kutta integrator of :mod:`lwa.chain.dissipative` with any contact law.
+
+    Parameters
+    ----------
+    velocity : float
+        Piston velocity (m/s, or the chain's unit, towards the wall), > 0.
+
+    Examples
+    --------
+    >>> from lwa.chain import Piston, nondimensional_chain, simulate
+    >>> ch = nondimensional_chain(1.0, beads=20, k=1.5, striker_mass=1.0)
+    >>> r = simulate(ch, Piston(0.1), damping="dashpot:gamma=0.1", t_end=40.0)
+    >>> r.kick, bool(abs(r.u[-1, 0] - r.u[0, 0] - 0.1 * r.t[-1]) < 1e-12)
+    ('piston', True)
+    """
+
+    name: ClassVar[str] = "piston"
+    particle: ClassVar[int] = 0
+    prescribed: ClassVar[bool] = True
+
+    def check(self, chain) -> None:
+        """Refuse a chain without a contact between particle 0 and bead 1."""
+        if not chain.stiffness[0] > 0:
+            raise ValueError(
+                f"{self!r} is not allowed: the chain has no contact between particle 0 and "
+                "bead 1 (stiffness[0] = 0), through which the piston pushes; build it with a "
+                "striker (nondimensional_chain(..., striker_mass=1.0), hertz_chain(..., "
+                "striker=...)), whose mass the piston ignores"
+            )
 
 
 def as_excitation(chain, excitation) -> Excitation:

@@ -200,7 +200,13 @@ def simulate(
     if not (energy_tolerance > 0):
         raise ValueError(f"energy_tolerance={energy_tolerance!r} is not allowed; it must be > 0")
     law = _dissipative_law(damping, drag)
-    if law is not None:
+    if exc.prescribed:  # a piston: the Runge-Kutta path with its work in the balance
+        res = _simulate_piston(
+            chain, exc, law, float(drag), t_end=t_end, dt=dt, method=method,
+            steps_per_period=steps_per_period, record=record, refinement=refinement,
+            observers=observers,
+        )  # fmt: skip
+    elif law is not None:
         res = _simulate_dissipative(
             chain, exc, law, float(drag), t_end=t_end, dt=dt, method=method,
             steps_per_period=steps_per_period, record=record, refinement=refinement,
@@ -703,6 +709,32 @@ def _dissipative_grid(chain, exc, law, drag, *, t_end, dt, method, steps_per_per
     if err is not None:
         raise err
     return dt, n_steps, every, period
+
+
+def _simulate_piston(chain, exc, law, drag, *, t_end, dt, method, steps_per_period, record,
+                     refinement, observers):  # fmt: skip
+    """simulate() with a :class:`lwa.chain.Piston` (:func:`lwa.chain.piston.run_piston`)."""
+    from .contacts import parse_contact_law
+    from .piston import run_piston
+
+    if method not in ("bm4", "rk4"):
+        raise ValueError(
+            f"method={method!r} is not allowed with {exc!r}: a piston runs the fourth-order "
+            "Runge-Kutta integrator of lwa.chain.dissipative (method 'bm4', the default, "
+            "or 'rk4')"
+        )
+    others = [o for o in observers if not isinstance(o, ProgressBar)]
+    if others or record.beads is not None or not record.velocities:
+        what = others[0] if others else f"record={record!r}"
+        raise ValueError(
+            f"{what} is not allowed with {exc!r}: a piston's run records every particle "
+            "and velocity, on its own grid (give t_end, dt, Record(interval=...))"
+        )
+    law = parse_contact_law("elastic") if law is None else law
+    return run_piston(
+        chain, exc, law, drag, t_end=t_end, dt=dt, steps_per_period=steps_per_period,
+        record=record, refinement=refinement,
+    )  # fmt: skip
 
 
 def _simulate_dissipative(chain, exc, law, drag, *, t_end, dt, method, steps_per_period,
