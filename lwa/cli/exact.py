@@ -8,8 +8,11 @@ __all__ = ["add_parsers"]
 
 _DESCRIPTION = """The travelling wave of the discrete chain, computed to round-off: the
 monomer's solitary wave for any k, the 1:1 dimer's localized wave where it exists (the
-anti-resonant mass ratios) and otherwise how far it is from existing; --antiresonances N
-locates the first N anti-resonances. Lengths in units of D (bead spacing)."""
+anti-resonant mass ratios) and otherwise how far it is from existing and the radiating pulse
+(the exact wave of a bracketing anti-resonance as its core: core FWHM and amplitude
+constant, the tail left behind over the peak strain, and the predicted decay per 100
+beads; see lwa.exact.radiation); --antiresonances N locates the first N anti-resonances.
+Lengths in units of D (bead spacing)."""
 
 
 #: Default time budget of ``lwa exact``, s (--antiresonances 6 took 54 s on a loaded

@@ -5,6 +5,9 @@
 * :func:`dimer_wave`: the best localized travelling wave of the 1:1 dimer (least squares
   in Fourier space); exact only at the anti-resonances.
 * :func:`antiresonances`: the anti-resonant mass ratios of the 1:1 dimer.
+* :func:`radiation_rate`: how fast the dimer's pulse radiates between the
+  anti-resonances, by the tangent chain about the exact wave of an anti-resonance
+  (:mod:`lwa.exact.radiation`).
 * :func:`attenuation`: the adiabatic attenuation law of a weakly damped pulse, from the
   energy of these waves (:mod:`lwa.exact.attenuation`).
 * :func:`critical_g`: the damping at which a piston-driven shock front stops
@@ -36,6 +39,10 @@ _EXPORTS = {
     "antiresonances": "dimer",
     "decay_rate": "dimer",
     "dimer_wave": "dimer",
+    "RadiationRate": "radiation",
+    "TailResponse": "radiation",
+    "radiation_rate": "radiation",
+    "tail_response": "radiation",
     "MonomerWave": "monomer",
     "default_grid": "monomer",
     "monomer_wave": "monomer",
@@ -56,6 +63,10 @@ __all__ = [
     "Antiresonance",
     "antiresonances",
     "decay_rate",
+    "RadiationRate",
+    "TailResponse",
+    "radiation_rate",
+    "tail_response",
     "Damping",
     "Attenuation",
     "attenuation",

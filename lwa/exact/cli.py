@@ -40,6 +40,26 @@ CONVENTIONS = {
         "localized profile over its peak"
     ),
     "energy": "energy of the wave of lattice speed 1 (unit masses and stiffness, D = 1)",
+    "radiating": (
+        "where no localized wave exists (1:1 dimer): the radiating pulse by the tangent-chain "
+        "theory of lwa.exact.radiation, the exact wave of the bracketing anti-resonance "
+        "(anchor, light/heavy) whose expansion radiates least, perturbed by the light "
+        "bead's change of mass; null with a reason where the light bead is not slaved "
+        "(lwa.models.branch.slaving_ratio >= 1) or below the smallest located "
+        "anti-resonance"
+    ),
+    "core_fwhm_strain": "FWHM of the core's strain profile (the anchor's exact wave), in D",
+    "core_fwhm_force": "FWHM of the core's contact-force profile, in D",
+    "core_amplitude_constant": "B / V_s^(2/(k-1)) of the core (as amplitude_constant)",
+    "tail_amplitude_radiated": (
+        "the tail left behind the radiating pulse: the overlap ((k+1) e)^(1/(k+1)) that "
+        "holds its energy per cell e in one contact, over the core's peak strain B "
+        "(both at the same speed; scale free)"
+    ),
+    "decay_per_100": (
+        "predicted fraction of the peak strain lost per 100 beads, "
+        "1 - exp(-C_n (eps - eps_n)^2) (as lwa compare measures it)"
+    ),
     "omega": "mass ratio m2/m1 of the 1:1 dimer (1: monomer); light/heavy = min(omega, 1/omega)",
     "antiresonances": (
         "light/heavy mass ratios < 1 of exact dimer solitary waves, largest first; "
@@ -97,6 +117,8 @@ def _result(k, omega):
     for key in ("energy", "length", "n"):
         if key in p.extra:
             out[key] = p.extra[key]
+    if omega != 1.0 and not p.exists and p.extra:
+        out["radiating"] = _radiating(k, omega)
     wave = None
     if omega == 1.0:
         from .monomer import monomer_wave
@@ -108,6 +130,52 @@ def _result(k, omega):
 
         wave = dimer_wave(k, omega)
     return out, wave
+
+
+def _radiating(k, omega) -> dict:
+    """The radiating pulse at a non-anti-resonant dimer ratio (see CONVENTIONS)."""
+    from ..models.branch import slaving_ratio
+    from ..models.exact import light_over_heavy
+    from .dimer import dimer_wave
+    from .radiation import radiation_rate
+
+    eps = light_over_heavy((1.0, omega))
+    rho = slaving_ratio(k, eps)
+    out = {"slaving_ratio": rho, "anchor": None, "n": None, "reason": ""}
+    if not rho < 1.0:
+        out["reason"] = (
+            f"the light bead is not slaved (slaving ratio {rho:.3g} >= 1): no anti-resonance "
+            "anchors the expansion"
+        )
+        return out
+    r = radiation_rate(k, eps)
+    if r.anchor is None:
+        out["reason"] = r.reason
+        return out
+    core = dimer_wave(k, r.anchor.epsilon)
+    out.update(
+        anchor=r.anchor.epsilon,
+        n=r.anchor.n,
+        core_fwhm_strain=core.fwhm_strain,
+        core_fwhm_force=core.fwhm_force,
+        core_amplitude_constant=core.amplitude_constant,
+        tail_amplitude_radiated=r.tail_amplitude,
+        decay_per_100=r.decay_per_100,
+    )
+    return out
+
+
+def _print_radiating(rad) -> None:
+    print("  radiating pulse (tangent chain about an anti-resonance):")
+    if rad["anchor"] is None:
+        print(f"    no prediction: {rad['reason']}")
+        return
+    print(f"    anchor eps_{rad['n']} = {rad['anchor']:.7g} (light/heavy)")
+    for key in ("core_fwhm_strain", "core_fwhm_force"):
+        print(f"    {key:24s} {rad[key]:.6g} D")
+    print(f"    {'core_amplitude_constant':24s} {rad['core_amplitude_constant']:.6g}")
+    print(f"    {'tail_amplitude_radiated':24s} {rad['tail_amplitude_radiated']:.3g} of the peak")
+    print(f"    {'decay_per_100':24s} {rad['decay_per_100']:.3%} of the peak per 100 beads")
 
 
 def run(args) -> int:
@@ -181,6 +249,8 @@ def run(args) -> int:
             print(f"  {'amplitude_constant':20s} {amp:.10g}  (B / V_s^(2/(k-1)))")
         print(f"  {'residual':20s} {out['residual']:.3g}")
         print(f"  {'tail_amplitude':20s} {out['tail_amplitude']:.3g}")
+        if "radiating" in out:
+            _print_radiating(out["radiating"])
         if "energy" in out:
             print(f"  {'energy':20s} {out['energy']:.10g}  (lattice speed 1)")
             print(f"  domain {out['length']:g} D, {out['n']} points")

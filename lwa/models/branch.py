@@ -42,8 +42,19 @@ numbers (the model is evaluated at ``eps = light/heavy``,
    depends on omega and k only); it crosses 1 at omega ~ 0.50 (k = 3/2), ~ 0.62 (k = 2),
    ~ 0.82 (k = 5/2), in the band where the chain's pulse radiates.
 
+**Radiation** (``decay_per_100``, the fraction of the peak strain lost per 100 beads):
+0 in the exact regime (a travelling wave does not radiate); in the folded regime the
+tangent-chain theory of :mod:`lwa.exact.radiation` (the pulse as the exact wave of a
+bracketing anti-resonance, all of which lie in the folded regime, perturbed by the light
+bead's change of mass; second order in that change); None in the extended regime, where
+the light bead is not slaved and no anti-resonance anchors an expansion, and where
+:func:`lwa.exact.radiation.radiation_rate` has no prediction.
+
 ``extra`` keys: ``regime`` (``"exact"``, ``"folded"``, ``"extended"``),
-``slaving_ratio``, ``decay_per_100`` (None: the model does not predict the radiation).
+``slaving_ratio``, ``decay_per_100`` (fraction per 100 beads, or None),
+``radiation_anchor`` (the anti-resonance light/heavy ratio expanded about, or None) and
+``radiation_tail`` (the tail amplitude of
+:meth:`lwa.exact.radiation.TailResponse.tail_amplitude`, or None).
 """
 
 from __future__ import annotations
@@ -275,8 +286,22 @@ class BranchModel(Model):
         if p is None:
             return {}
         rho = p["slaving_ratio"]
-        return {
+        out = {
             "regime": p["regime"],
             "slaving_ratio": None if not math.isfinite(rho) else float(rho),
             "decay_per_100": None,
+            "radiation_anchor": None,
+            "radiation_tail": None,
         }
+        if p["regime"] == "exact":
+            out["decay_per_100"] = 0.0
+        elif p["regime"] == "folded":
+            from ..exact.radiation import radiation_rate
+            from .exact import light_over_heavy
+
+            r = radiation_rate(float(cell.k), light_over_heavy(cell.reduced().masses))
+            if r.anchor is not None:
+                out["decay_per_100"] = r.decay_per_100
+                out["radiation_anchor"] = r.anchor.epsilon
+                out["radiation_tail"] = r.tail_amplitude
+        return out

@@ -14,7 +14,10 @@
 ``extra`` keys (JSON-ready): ``residual`` (max-norm residual of the advance-delay
 equation over the max of its terms), ``tail_amplitude`` (0 for the exact monomer wave;
 see :mod:`lwa.exact.dimer` for the dimer), ``length`` and ``n`` (domain in D, grid
-points), ``energy`` (monomer: energy of the wave of lattice speed 1, unit masses).
+points), ``energy`` (monomer: energy of the wave of lattice speed 1, unit masses),
+``decay_per_100`` (0 where the wave exists: a travelling wave does not radiate; None
+elsewhere, where this model has no pulse; the radiation between the anti-resonances is
+predicted by the ``branch`` model, :mod:`lwa.exact.radiation`).
 """
 
 from __future__ import annotations
@@ -92,6 +95,7 @@ def _predict(k: float, masses: tuple) -> dict:
                 "length": w.length,
                 "n": w.n,
                 "energy": w.energy,
+                "decay_per_100": 0.0,
             },
         }
     from ..exact.dimer import dimer_wave
@@ -104,6 +108,7 @@ def _predict(k: float, masses: tuple) -> dict:
         "length": d.length,
         "n": d.n,
         "epsilon": eps,
+        "decay_per_100": None,
     }
     if not d.residual < DIMER_TOLERANCE:
         return {
@@ -118,6 +123,7 @@ def _predict(k: float, masses: tuple) -> dict:
             ),
             "extra": extra,
         }
+    extra["decay_per_100"] = 0.0
     return {
         "exists": True,
         "reason": "",
