@@ -129,3 +129,35 @@ def test_table_entry_recomputes():
     fresh = radiation._tail_response(K, t.epsilon, 1)
     for key, v in asdict(t).items():
         assert getattr(fresh, key) == pytest.approx(v, rel=1e-6, abs=1e-9), key
+
+
+def test_wave_energy_is_the_monomers():
+    # the energy from the strain profile (the E of C_n) against the monomer solver's own
+    # (measured 2.823481 against 2.823487)
+    import numpy as np
+
+    from lwa.exact import monomer_wave
+
+    w = monomer_wave(K)
+    E = radiation.wave_energy(K, 1.0, w.xi, np.asarray(w.strain))
+    assert E == pytest.approx(w.energy, rel=1e-5)
+
+
+@pytest.mark.slow
+def test_docs_radiation_block_is_the_scripts(tmp_path):
+    """docs/pulse_models.md's radiation table is what docs/figures/radiation.py writes."""
+    import importlib.util
+    import re
+    import shutil
+    from pathlib import Path
+
+    docs = Path(__file__).parents[1] / "docs"
+    spec = importlib.util.spec_from_file_location("radiation_doc", docs / "figures/radiation.py")
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    shutil.copy(docs / "pulse_models.md", tmp_path / "pulse_models.md")
+    (tmp_path / "figures").mkdir()
+    script.main(["-o", str(tmp_path)])
+    block = re.compile(r"<!-- radiation:begin -->.*<!-- radiation:end -->", re.S)
+    new = block.search((tmp_path / "pulse_models.md").read_text()).group(0)
+    assert new == block.search((docs / "pulse_models.md").read_text()).group(0)
