@@ -316,7 +316,7 @@ def test_cli_text_prints_no_numbers_for_a_missing_wave(capsys):
 
     assert "exists = False" in out and re.search(r"^  fwhm_strain", out, re.M) is None
     assert re.search(r"\bnan\b", out) is None
-    # the radiating pulse instead (tests/test_radiation.py): its core's width, its tail
+    # the radiating pulse instead (tests/exact/test_radiation.py): its core's width, its tail
     assert "core_fwhm_strain" in out and "tail_amplitude_radiated" in out
     assert "residual             0.0456" in out  # measured: 0.0456 (tail 0.0735 of the peak)
 

@@ -18,6 +18,7 @@ from lwa.exact import radiation
 from lwa.exact.radiation import antiresonance_tails, radiation_rate
 from lwa.measure.pulse import measure_pulse
 from lwa.models import get_model
+from tests.support import REPO
 
 K = 1.5
 
@@ -149,9 +150,8 @@ def test_docs_radiation_block_is_the_scripts(tmp_path):
     import importlib.util
     import re
     import shutil
-    from pathlib import Path
 
-    docs = Path(__file__).parents[1] / "docs"
+    docs = REPO / "docs"
     spec = importlib.util.spec_from_file_location("radiation_doc", docs / "figures/radiation.py")
     script = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(script)
