@@ -53,7 +53,8 @@ class DampedComparison:
         ``delta^k`` with unit stiffness), from the chain and from the law (equal at
         ``start`` by construction).
     wave : str
-        The travelling wave the law used (``"exact"`` or ``"longwave"``).
+        The travelling wave the law used: ``"exact monomer"``, ``"exact dimer"`` (an
+        anti-resonance) or ``"long-wave m1 arch"``.
     dissipated_fraction : float
         Energy dissipated by the end of the run over the initial energy.
     energy_drift : float
@@ -169,7 +170,7 @@ def compare_damped(
     --------
     >>> c = compare_damped(1.0, 1.5, "viscoelastic:tau=0.005", beads=80, after=(30,))
     >>> c.wave, abs(c.errors[0]) < 0.05
-    ('exact', True)
+    ('exact monomer', True)
     """
     from ..chain.contacts import parse_contact_law
     from ..exact.attenuation import Damping, attenuation

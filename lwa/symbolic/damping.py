@@ -144,6 +144,11 @@ REFUSED = {
         "the long-wave PDE does not know; give hunt-crossley:alpha=VALUE (the same law with "
         "alpha fixed)"
     ),
+    "tsuji": (
+        "its coefficient eta sqrt(m_eff A) delta^((k-1)/2) holds each contact's reduced mass "
+        "m_eff = m_i m_j/(m_i + m_j), which the engine's constant-coefficient damping terms "
+        "do not carry; not derived"
+    ),
 }
 
 
