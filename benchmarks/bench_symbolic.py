@@ -17,7 +17,8 @@ imported and the disk cache off, ``LWA_NO_CACHE=1``):
   the import of the engine's modules;
 * with ``--baseline-src DIR`` (a checkout of an earlier version, e.g. the main branch) the
   same derivations by that code, run from DIR;
-* a second process's ``lwa coeffs --k k --order 6`` (and ``--k 3/2 --order 8``) with a
+* a second process's ``lwa coeffs --k 3/2`` (order 4, the default), ``--k k --order 6``
+  and ``--k 3/2 --order 8`` with a
   warm disk cache (a temporary ``LWA_CACHE_DIR`` filled by a first run), against the
   target 0.3 s and against ``python -c "import numpy"`` and ``lwa coeffs --help`` (the
   fixed cost of any command) measured in the same run; and the first run (cache empty);
@@ -64,7 +65,7 @@ print(lwa.__file__, t1 - t, t1 - t0)
 
 TARGETS = {4: 1.0, 8: 10.0}
 
-#: exponents of the cold derivations: symbolic, one shipped, one not shipped
+#: exponents of the cold derivations: symbolic, one of the generated tables, one not in them
 COLD_KS = ("k", "3/2", "7/3")
 
 
@@ -114,20 +115,17 @@ def _env(src: Path | None = None, **extra) -> dict:
     env = dict(os.environ)
     env["PYTHONPATH"] = _cwd(src)
     env.pop("LWA_NO_CACHE", None)
-    env.pop("LWA_NO_SHIPPED", None)
     env.pop("PYTHONDONTWRITEBYTECODE", None)
     env.update(extra)
     return env
 
 
 def cold_derive_both(
-    route: str, order: int, src: Path | None = None, k: str = "k", shipped: bool = False
+    route: str, order: int, src: Path | None = None, k: str = "k"
 ) -> tuple[float, float]:
     """(seconds of ``derive(k, order)``, the same with the import of
     ``lwa.symbolic.derive``) in a fresh interpreter with SymPy imported, disk cache off."""
     extra = {"LWA_NO_CACHE": "1"}
-    if not shipped:
-        extra["LWA_NO_SHIPPED"] = "1"
     out = subprocess.run(
         [sys.executable, "-c", COLD, route, k, str(order)],
         capture_output=True,
@@ -223,17 +221,16 @@ def main(argv=None):
             )
     res["derive"] = derive_rows
 
-    # -- a user's first derive(k, 4): shipped exponents and one that is not ------------
+    # -- a user's first derive(k, 4): nothing ships, every exponent is derived ---------
     first_rows = []
-    cases = (("k", False), ("3/2", False), ("7/3", False))  # nothing ships: all derived
-    runs = {k: [] for k, _ in cases}
+    cases = ("k", "3/2", "7/3")
+    runs = {k: [] for k in cases}
     for _ in range(args.repeat):  # interleaved
-        for k, _shipped in cases:
-            runs[k].append(cold_derive_both("default", 4, k=k, shipped=True))
-    for k, shipped in cases:
+        for k in cases:
+            runs[k].append(cold_derive_both("default", 4, k=k))
+    for k in cases:
         row = {
             "k": k,
-            "shipped": shipped,
             "runs": runs[k],
             "derive_s": median([r[0] for r in runs[k]]),
             "with_import_s": median([r[1] for r in runs[k]]),
@@ -263,7 +260,7 @@ def main(argv=None):
         )
         res["python_import_numpy_s"] = numpy_s
         res["lwa_coeffs_help_s"] = help_s
-        for k, order in (("k", 6), ("3/2", 8)):
+        for k, order in (("3/2", 4), ("k", 6), ("3/2", 8)):
             cmd = [sys.executable, "-m", "lwa.cli", "coeffs", "--k", k, "--order", str(order)]
             first = wall(cmd, env)  # derives and fills the cache
             warm = median([wall(cmd, env) for _ in range(args.repeat + 2)])
@@ -351,8 +348,8 @@ def markdown(res: dict, base: Path | None) -> str:
         '## A first `derive(k, 4, "m1")`',
         "",
         "Fresh interpreter, SymPy imported, disk cache off. No derivation ships with the "
-        "package: the one engine derives every cell (`lwa coeffs` prints its order-4 "
-        "tables of k, 3/2, 2, 5/2, 3 from `lwa/symbolic/generated/coefficients.json`). "
+        "package: the one engine derives every cell (and a first `lwa coeffs` derives "
+        "too, then stores the derivation in the disk cache the next processes print from). "
         "`derive`: the call; `with import`: the call and the import of the engine's "
         "modules (`from lwa.symbolic import derive`).",
         "",
@@ -360,9 +357,8 @@ def markdown(res: dict, base: Path | None) -> str:
         "|---|---|---|---|---|---|",
     ]
     for r in res["first_derive"]:
-        how = "read (shipped)" if r["shipped"] else "derived"
         L.append(
-            f"| {r['k']} | {how} | {r['derive_s']:.3f} | {r['with_import_s']:.3f} | 1 | "
+            f"| {r['k']} | derived | {r['derive_s']:.3f} | {r['with_import_s']:.3f} | 1 | "
             f"{'yes' if r['with_import_s'] <= 1.0 else 'no'} |"
         )
     L += [

@@ -1,5 +1,6 @@
 """Imports run one way and a command loads only what it uses (checked in a fresh process)."""
 
+import os
 import subprocess
 import sys
 
@@ -8,11 +9,17 @@ import pytest
 HEAVY = ("sympy", "numba", "scipy", "matplotlib")
 
 
-def _loaded(code: str, names=HEAVY) -> set[str]:
-    """Which of ``names`` are in sys.modules after running ``code`` in a fresh process."""
+def _loaded(code: str, names=HEAVY, env=None) -> set[str]:
+    """Which of ``names`` are in sys.modules after running ``code`` in a fresh process
+    (environment ``env``, default this one's)."""
     probe = f"{code}\nimport sys\nprint(' '.join(m for m in {tuple(names)!r} if m in sys.modules))"
     out = subprocess.run(
-        [sys.executable, "-c", probe], capture_output=True, text=True, check=True, timeout=300
+        [sys.executable, "-c", probe],
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=300,
+        env=env,
     )
     return set(out.stdout.split())
 
@@ -91,24 +98,23 @@ def test_builtin_command_skips_plugin_discovery():
     assert out.returncode == 0 and "--quick" in out.stdout
 
 
-def test_coeffs_closures_from_the_shipped_table():
-    """``lwa coeffs --closure`` choices come from the shipped table, equal to CLOSURES."""
-    from lwa.cli.theory import _Closures
-    from lwa.symbolic import CLOSURES
-
-    assert tuple(_Closures()) == tuple(CLOSURES) and "m1" in _Closures()
-    assert "nope" not in _Closures()
+def test_parser_loads_no_numpy():
+    """Building the parser (``--closure`` choices from :mod:`lwa.symbolic.closures`, the
+    models' help on demand) loads neither NumPy nor SymPy."""
+    assert _loaded("import lwa.cli.command as c; c.build_parser()", ("numpy", "sympy")) == set()
 
 
-@pytest.mark.parametrize(
-    "code",
-    [
-        "import lwa.cli.command as c; c.build_parser()",
-        # order 4 at a shipped k prints from lwa/symbolic/generated/coefficients.json
-        "import contextlib, io\nfrom lwa.cli import main\n"
-        "with contextlib.redirect_stdout(io.StringIO()):\n"
-        "    assert main(['coeffs', '--k', '3/2', '--closure', 'm2']) == 0",
-    ],
-)
-def test_parser_and_shipped_coeffs_load_no_numpy(code):
-    assert _loaded(code, ("numpy", "sympy")) == set()
+def test_second_coeffs_process_loads_neither_numpy_nor_sympy(tmp_path):
+    """A second ``lwa coeffs`` prints from the disk cache a first one filled, loading neither
+    NumPy nor SymPy (what keeps it within its 0.3 s, see benchmarks/bench_symbolic.py)."""
+    argv = ["coeffs", "--k", "3/2", "--order", "2", "--closure", "m2", "--format", "json"]
+    env = dict(os.environ, LWA_CACHE_DIR=str(tmp_path))
+    env.pop("LWA_NO_CACHE", None)
+    cmd = [sys.executable, "-m", "lwa.cli", *argv]
+    first = subprocess.run(cmd, env=env, capture_output=True, text=True, check=True, timeout=300)
+    code = (
+        "import contextlib, io\nfrom lwa.cli import main\nout = io.StringIO()\n"
+        f"with contextlib.redirect_stdout(out):\n    assert main({argv!r}) == 0\n"
+        f"assert out.getvalue() == {first.stdout!r}"
+    )
+    assert _loaded(code, ("numpy", "sympy"), env=env) == set()

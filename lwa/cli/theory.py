@@ -10,8 +10,8 @@ import json
 import math
 import sys
 from fractions import Fraction
-from pathlib import Path
 
+from ..symbolic.closures import CLOSURES
 from . import limits
 from .cells import add_cell_arguments
 from .limits import format_seconds, time_budget
@@ -104,68 +104,10 @@ def _exact_k(args):
     return k
 
 
-_SHIPPED_TABLE = Path(__file__).resolve().parents[1] / "symbolic" / "generated"
-_SHIPPED_TABLE = _SHIPPED_TABLE / "coefficients.json"
-
-
-def _shipped_table() -> dict:
-    """lwa/symbolic/generated/coefficients.json, read once per process."""
-    global _SHIPPED_DATA
-    if _SHIPPED_DATA is None:
-        _SHIPPED_DATA = json.loads(_SHIPPED_TABLE.read_text(encoding="utf-8"))
-    return _SHIPPED_DATA
-
-
-_SHIPPED_DATA = None
-
-
-class _Closures:
-    """The closures as argparse ``choices``, read from the shipped table when first needed.
-
-    The table is written by derivations/generate.py from :data:`lwa.symbolic.CLOSURES`
-    (its staleness test keeps them equal); reading it costs ~1 ms, where the closed forms
-    or the engine would load NumPy or SymPy in every ``lwa`` process.
-    """
-
-    def _names(self) -> tuple[str, ...]:
-        return tuple(_shipped_table()["tables"]["k"])
-
-    def __contains__(self, name) -> bool:
-        return name in self._names()
-
-    def __iter__(self):
-        return iter(self._names())
-
-    def __len__(self) -> int:
-        return len(self._names())
-
-
-def _shipped_printed(k_text: str, closure: str) -> dict | None:
-    """The printed strings of ``derive(k, 4, closure)`` from the shipped table
-    lwa/symbolic/generated/coefficients.json (``str`` forms only), or None."""
-    try:
-        data = _shipped_table()
-        entry = data["tables"][k_text][closure]
-    except (OSError, ValueError, KeyError):
-        return None
-    if data.get("order") != 4:
-        return None
-    names = [n for n in entry if n.startswith("b") and n[1:].isdigit()]
-    names.append("tau")
-    names += ["G", "H", "I", "p1", "p2", "a", "mu", "eta", "sigma", "s", "beta", "B"]
-    names.append("beta_omega")
-    residuals = [
-        [int(n), m, c, None, None]
-        for n, left in entry["residuals"].items()
-        for m, c in left.items()
-    ]
-    return {"str": {n: entry[n] for n in names}, "latex": None, "residuals": residuals}
-
-
 def _coeffs_fast(args, k) -> int | None:
-    """Print ``lwa coeffs`` from the disk cache or, for the tables shipped with the
-    package (order 4), from lwa/symbolic/generated/coefficients.json, without importing
-    SymPy. None when neither holds the answer (then the engine derives it)."""
+    """Print ``lwa coeffs`` from the disk cache (the strings a first derivation stored
+    with it), without importing SymPy; None when the cache does not hold the answer (then
+    the engine derives it, and stores it)."""
     options = ("materials", "masses", "stiffness", "cell", "m1", "m2", "D")
     if any(getattr(args, n, None) is not None for n in options):
         return None
@@ -175,12 +117,10 @@ def _coeffs_fast(args, k) -> int | None:
     k_text = str(k)
     from ..symbolic import cell_cache
 
-    printed = None
-    if cell_cache.enabled():
-        entry = cell_cache.load_json(cell_cache.derive_key(k_text, order, args.closure))
-        printed = entry.get("printed") if isinstance(entry, dict) else None
-    if printed is None and order == 4 and args.format != "latex":
-        printed = _shipped_printed(k_text, args.closure)
+    if not cell_cache.enabled():
+        return None
+    entry = cell_cache.load_json(cell_cache.derive_key(k_text, order, args.closure))
+    printed = entry.get("printed") if isinstance(entry, dict) else None
     if printed is None:
         return None
     return _coeffs_write(args, k_text, printed)
@@ -319,7 +259,7 @@ def _coeffs_print(args, k, d, given) -> int:
 
 def _coeffs_write(args, k_text, printed, numeric=None, given=None, verdict=None) -> int:
     """Write the printed strings of a derivation (:attr:`Derivation.printed`) in the
-    format of ``args``: one writer for the derived, cached and shipped routes."""
+    format of ``args``: one writer for the derived and the cached routes."""
     strs = printed["str"]
     residuals: dict = {}
     for n, m, c, _, _ in printed["residuals"]:
@@ -681,7 +621,7 @@ def add_parsers(sub) -> None:
     p.add_argument(
         "--closure",
         default="m1",
-        choices=_Closures(),
+        choices=CLOSURES,
         help="which equation of motion the PDE is read from (m1: the paper's)",
     )
     p.add_argument(

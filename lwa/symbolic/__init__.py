@@ -1,7 +1,8 @@
 """The long-wavelength theory, exact (SymPy): lattice -> consistency -> PDE -> arch.
 
 Every name is imported on first use (as in :mod:`lwa`), so that the submodules that need
-no SymPy (:mod:`lwa.symbolic.cell_cache`, which ``lwa coeffs`` reads its cache with) stay
+no SymPy (:mod:`lwa.symbolic.cell_cache`, which ``lwa coeffs`` reads its cache with, and
+:mod:`lwa.symbolic.closures`, the choices of its ``--closure``) stay
 cheap to import.
 """
 
@@ -23,7 +24,7 @@ _EXPORTS = {
     "SYMBOLS": "derive",
     "Derivation": "derive",
     "derive": "derive",
-    "CLOSURES": "pde",
+    "CLOSURES": "closures",
     "PDEResult": "pde",
     "reduce_pde": "pde",
     "normalise_k": "series",

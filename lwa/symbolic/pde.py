@@ -34,12 +34,10 @@ from functools import lru_cache
 
 import sympy as sp
 
+from .closures import CLOSURES
 from .consistency import ConsistencyResult, by_monomial, factored, poly_expr, solved
 
 __all__ = ["CLOSURES", "PDEResult", "cell_closures", "check_closure", "reduce_pde"]
-
-#: The closures of the dimer (and of any cell of one or two beads, ``m2`` needing two).
-CLOSURES = ("m1", "m2", "sum")
 
 _D = sp.Symbol("D", positive=True)
 _m1, _m2 = sp.symbols("m1 m2", positive=True)

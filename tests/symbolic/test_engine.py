@@ -302,7 +302,7 @@ def test_expanded_terms_are_sympy_expand_of_factored(num, den, scale, symbolic_k
 
 # -- the travelling-wave reduction: polynomial route against the simplify route ---------
 
-#: exponents of the shipped derivations and tables, one that is not shipped (7/3), and
+#: exponents of the generated tables (lwa/symbolic/generated), one that is not in them (7/3), and
 #: (generic wave only) exponents where simplify chooses other forms of mu and B_of_p
 WAVE_KS = ["k", "3/2", 2, "5/2", 3, "7/3"]
 WAVE_KS_MORE = [4, 5, 6, 10, 12, "5/4", "6/5", "11/3", "101/100"]
@@ -557,7 +557,7 @@ def test_shared_serial_form_keeps_unevaluated_forms():
     assert len(data["nodes"]) == len({repr(n) for n in data["nodes"]})  # each node once
 
 
-# -- lwa coeffs from the cache and from the shipped tables ------------------------------
+# -- lwa coeffs from the cache ----------------------------------------------------------
 
 
 def _coeffs_output(capsys, *argv):
@@ -576,26 +576,6 @@ def test_coeffs_from_cache_equals_derived(cache_dir, monkeypatch, capsys, fmt):
 
     monkeypatch.setitem(sys.modules, "sympy", None)  # the cached route never imports SymPy
     assert _coeffs_output(capsys, *argv) == derived
-
-
-@pytest.mark.parametrize("kk", ["k", "3/2"])
-@pytest.mark.parametrize("closure", ["m1", "m2", "sum"])
-def test_shipped_table_prints_as_derived(kk, closure):
-    from lwa.cli.theory import _shipped_printed
-
-    shipped = _shipped_printed(kk, closure)
-    d = derive(kk, 4, closure, cache=False)
-    assert shipped["str"] == d.printed["str"]
-    assert [r[:3] for r in shipped["residuals"]] == [r[:3] for r in d.printed["residuals"]]
-
-
-def test_coeffs_shipped_route_equals_derived(monkeypatch, capsys):
-    import lwa.cli.theory as th
-
-    monkeypatch.setenv("LWA_NO_CACHE", "1")
-    shipped = _coeffs_output(capsys, "--k", "1.5", "--format", "json")
-    monkeypatch.setattr(th, "_shipped_printed", lambda *a: None)
-    assert _coeffs_output(capsys, "--k", "1.5", "--format", "json") == shipped
 
 
 def test_coeffs_order_estimates_come_from_the_measured_table(capsys):
