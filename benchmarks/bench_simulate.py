@@ -6,7 +6,10 @@ Every figure is a ratio against a baseline measured in the same run.
 * **fixed cost**: wall time of ``lwa simulate --beads 10 --velocity 1 --no-progress`` (the
   paper's steel chain, striker, wall, gravity; a fresh process, the numba cache warm)
   minus that of ``python -c "import numpy"``, median of ``--repeat`` runs each; and the
-  largest imports of the run (``python -X importtime``).
+  largest imports of the run (``python -X importtime``). The same command with numba
+  imported first, as it loads by itself (its SciPy probes run), interleaved with them:
+  what ``lwa.cli.simulate._load_numba_without_scipy`` saves (``--fixed-only`` runs this
+  section alone and writes no results page).
 * **marginal cost at equal accuracy**, 1000 beads (steel:PTFE 1:1 dimer of the paper's
   beads, steel striker at 1.37 m/s, no gravity, no wall). The measurement is that of
   ``lwa simulate`` (:func:`lwa.measure.sensors.first_peak` on the dynamic sensor force):
@@ -29,7 +32,7 @@ Every figure is a ratio against a baseline measured in the same run.
 Usage::
 
     python benchmarks/bench_simulate.py [--repeat 3] [--lammps-python PATH] [--json out.json]
-        [--markdown benchmarks/RESULTS_simulate.md]
+        [--markdown benchmarks/RESULTS_simulate.md] [--fixed-only]
 """
 
 from __future__ import annotations
@@ -62,12 +65,39 @@ SENSORS = (50, 100)
 # --- fixed cost -----------------------------------------------------------------------------
 
 
+#: ``lwa simulate`` with numba imported first, as it loads by itself (SciPy with it): the
+#: general import, against which :func:`lwa.cli.simulate._load_numba_without_scipy` is
+#: measured (it does nothing once numba is loaded).
+NUMBA_FIRST = (
+    "import numba, numba.np.arraymath, runpy, sys\n"
+    "sys.argv = ['lwa', *sys.argv[1:]]\n"
+    "runpy.run_module('lwa.cli', run_name='__main__')"
+)
+
+
+def _loaded_heavy(env, argv, first: str = "") -> list[str]:
+    """The heavy modules in ``sys.modules`` after ``lwa`` ``argv`` in a fresh process
+    (after the code ``first``)."""
+    probe = (
+        f"{first}import contextlib, io, sys\nfrom lwa.cli import main\n"
+        "with contextlib.redirect_stdout(io.StringIO()):\n"
+        f"    main({argv!r})\n"
+        "print(' '.join(m for m in ('numba', 'scipy', 'sympy', 'matplotlib') if m in sys.modules))"
+    )
+    return subprocess.run(
+        [sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True
+    ).stdout.split()
+
+
 def fixed_cost(repeat: int) -> dict:
-    """Median wall times (s) of a fresh numpy import and of a 10-bead lwa simulate."""
+    """Median wall times (s) of a fresh numpy import and of a 10-bead lwa simulate, with
+    numba loaded without its SciPy probes (what the command does) and as it loads by
+    itself (:data:`NUMBA_FIRST`), the three interleaved."""
     env = dict(os.environ, PYTHONPATH=ROOT)
     numpy_cmd = [sys.executable, "-c", "import numpy"]
-    sim_cmd = [sys.executable, "-m", "lwa.cli", "simulate", "--beads", "10", "--velocity", "1"]
-    sim_cmd.append("--no-progress")
+    argv = ["simulate", "--beads", "10", "--velocity", "1", "--no-progress"]
+    sim_cmd = [sys.executable, "-m", "lwa.cli", *argv]
+    general_cmd = [sys.executable, "-c", NUMBA_FIRST, *argv]
 
     def wall(cmd):
         t0 = time.perf_counter()
@@ -75,10 +105,12 @@ def fixed_cost(repeat: int) -> dict:
         return time.perf_counter() - t0
 
     wall(sim_cmd)  # the numba cache is warm from here on
-    t_np, t_sim = [], []
-    for _ in range(repeat):  # interleaved: the load moves both alike
+    wall(general_cmd)
+    t_np, t_sim, t_gen = [], [], []
+    for _ in range(repeat):  # interleaved: the load moves all alike
         t_np.append(wall(numpy_cmd))
         t_sim.append(wall(sim_cmd))
+        t_gen.append(wall(general_cmd))
     r = subprocess.run(
         [sys.executable, "-X", "importtime", *sim_cmd[1:]], env=env, capture_output=True, text=True
     )
@@ -91,23 +123,23 @@ def fixed_cost(repeat: int) -> dict:
             continue  # top-level imports only (one space of indentation)
         tops.append((int(cum) / 1e6, name.strip()))
     tops.sort(reverse=True)
-    probe = (
-        "import contextlib, io, sys\nfrom lwa.cli import main\n"
-        "with contextlib.redirect_stdout(io.StringIO()):\n"
-        f"    main({sim_cmd[3:]!r})\n"
-        "print(' '.join(m for m in ('numba', 'scipy', 'sympy', 'matplotlib') if m in sys.modules))"
-    )
-    mods = subprocess.run(
-        [sys.executable, "-c", probe], env=env, capture_output=True, text=True, check=True
-    ).stdout.split()
     return {
-        "modules_loaded": mods,
+        "modules_loaded": _loaded_heavy(env, argv),
         "numpy_s": statistics.median(t_np),
         "simulate_s": statistics.median(t_sim),
         "above_numpy_s": statistics.median(t_sim) - statistics.median(t_np),
         "all_numpy_s": t_np,
         "all_simulate_s": t_sim,
         "largest_imports_s": tops[:10],
+        "numba_general": {
+            "simulate_s": statistics.median(t_gen),
+            "above_numpy_s": statistics.median(t_gen) - statistics.median(t_np),
+            "all_simulate_s": t_gen,
+            "ratio_to_probes_skipped": statistics.median(
+                [g / s for g, s in zip(t_gen, t_sim, strict=True)]
+            ),
+            "modules_loaded": _loaded_heavy(env, argv, "import numba, numba.np.arraymath\n"),
+        },
     }
 
 
@@ -352,6 +384,17 @@ def _md(res) -> str:
         + (", ".join(fc["modules_loaded"]) or "none")
         + " (neither SciPy nor SymPy: numba is loaded without its SciPy probes)."
     )
+    gen = fc["numba_general"]
+    L.append("")
+    L.append(
+        "The same command with numba loaded as it loads by itself (imported first, its "
+        "SciPy probes run: `lwa.cli.simulate._load_numba_without_scipy` then does nothing; "
+        f"loads {', '.join(gen['modules_loaded']) or 'none'}): {gen['simulate_s']:.2f} s, "
+        f"**{gen['above_numpy_s']:.2f} s above numpy**; median of the runs' ratios to the "
+        f"command as it runs {gen['ratio_to_probes_skipped']:.2f}x. All runs (s): "
+        + ", ".join(f"{x:.2f}" for x in gen["all_simulate_s"])
+        + "."
+    )
     L.append("")
     L.append("Largest top-level imports of that run (cumulative, s): ")
     L.append(", ".join(f"{name} {t:.3f}" for t, name in fc["largest_imports_s"]) + ".")
@@ -508,10 +551,17 @@ def main(argv=None) -> dict:
     p.add_argument("--lammps-ld-path", default=None, help="LD_LIBRARY_PATH for it")
     p.add_argument("--json", default=None)
     p.add_argument("--markdown", default=os.path.join(HERE, "RESULTS_simulate.md"))
+    p.add_argument(
+        "--fixed-only",
+        action="store_true",
+        help="only the fixed cost (with and without numba's SciPy probes); no results page",
+    )
     args = p.parse_args(argv)
     res = {"machine_start": machine()}
-    res["fixed"] = fixed_cost(max(7, args.repeat))
+    res["fixed"] = fixed_cost(args.repeat if args.fixed_only else max(7, args.repeat))
     print(json.dumps(res["fixed"], indent=1), flush=True)
+    if args.fixed_only:
+        return res
     res["accuracy"] = accuracy_and_cost(args.repeat)
     print(json.dumps(res["accuracy"], indent=1), flush=True)
     cmd, why = bench_lammps.find_lammps(args.lammps_python, args.lammps_ld_path)

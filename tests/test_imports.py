@@ -81,6 +81,31 @@ def test_version_on_first_use():
     subprocess.run([sys.executable, "-c", code], check=True, timeout=300)
 
 
+def test_simulate_prints_the_same_with_numba_loaded_as_it_loads_by_itself():
+    """What ``lwa simulate`` prints with numba loaded without its SciPy probes (the
+    command's way) equals what it prints with numba imported first, SciPy and all (the
+    general import, which ``_load_numba_without_scipy`` then leaves alone)."""
+    argv = ["simulate", "--materials", "steel", "--cell", "1", "--beads", "20"]
+    argv += ["--velocity", "1", "--t-end", "1e-4", "--sensors", "5,10", "--format", "json"]
+    argv.append("--no-progress")
+    run = "import runpy, sys\nsys.argv = ['lwa', *sys.argv[1:]]\ntry:\n"
+    run += "    runpy.run_module('lwa.cli', run_name='__main__')\nfinally:\n"
+    run += "    print('scipy' in sys.modules, file=sys.stderr)\n"
+    outs = {}
+    for first in ("", "import numba, numba.np.arraymath\n"):
+        code = first + run
+        out = subprocess.run(
+            [sys.executable, "-c", code, *argv],
+            capture_output=True,
+            text=True,
+            timeout=300,
+        )
+        assert out.returncode == 0, out.stderr
+        outs[out.stderr.split()[-1]] = out.stdout
+    assert set(outs) == {"False", "True"}  # without SciPy, and with it
+    assert outs["False"] == outs["True"] and '"velocity_m_per_s"' in outs["False"]
+
+
 def test_builtin_command_skips_plugin_discovery():
     """``lwa coeffs`` does not scan entry points; ``lwa check`` (a plug-in) still works."""
     code = (

@@ -779,8 +779,11 @@ def _summary_dict(s, chain, res, args) -> dict:
 _SCIPY_PROBES = ("scipy", "scipy.linalg.cython_blas")
 
 
+# Kept for the fixed-cost target of lwa simulate: benchmarks/bench_simulate.py ("fixed
+# cost", --fixed-only) times the command with and without it (RESULTS_simulate.md);
+# tests/test_imports.py checks that both print the same.
 def _load_numba_without_scipy() -> None:
-    """Import numba and its CPU target's array functions without SciPy (~0.25 s).
+    """Import numba and its CPU target's array functions without SciPy.
 
     ``import numba`` imports ``scipy`` only to check its version, and
     ``numba.np.arraymath`` (loaded with the CPU target, before any compiled function,
