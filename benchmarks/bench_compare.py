@@ -328,8 +328,9 @@ def stages(baseline_tree: str = "", repeat: int = 2) -> dict:
             for name, mod in (("baseline", old_pc), ("this tree", pc)):
                 if mod is None:
                     continue
-                if hasattr(mod, "_predicted"):
-                    mod._predicted.cache_clear()  # as in a fresh process
+                for cache in ("_predicted", "_own_curve"):  # as in a fresh process
+                    if hasattr(mod, cache):
+                        getattr(mod, cache).cache_clear()
                 t0 = time.perf_counter()
                 mod.save_all(sw, out)
                 figs[name] = min(figs[name], time.perf_counter() - t0)

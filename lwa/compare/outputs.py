@@ -7,7 +7,6 @@ import io
 import json
 import math
 import os
-import sys
 
 from .. import theory
 from .predictions import LABELLINGS
@@ -202,23 +201,12 @@ def write_json(sw: Sweep, path=None, profiles: bool = False) -> str:
     return text
 
 
-def _can_fork() -> bool:
-    """Linux, and this process runs no other thread (a thread could hold a lock the child
-    would need: a dask client's, an import's)."""
-    import threading
+def write_outputs(sw: Sweep, outdir, figures: bool = True) -> dict:
+    """Write ``table.csv``, ``table.md``, ``sweep.json`` and (with ``figures``) the figures
+    of :func:`lwa.plots.compare.save_all` into ``outdir``.
 
-    return sys.platform.startswith("linux") and threading.active_count() == 1
-
-
-def write_outputs(sw: Sweep, outdir, figures: bool = True, parallel: bool = True) -> dict:
-    """Write ``table.csv``, ``table.md``, ``sweep.json`` and the figures into ``outdir``.
-
-    With ``parallel`` (Linux, and no other thread running in this process: a forked
-    process shares the sweep without copying it) a child process draws the last figures
-    of :data:`lwa.plots.compare.FIGURES` while this one writes the tables and draws the
-    first ones (both through :meth:`Sweep.plot_files`); the files are those of a serial
-    run. A child that fails is followed by drawing its figures here (so that an error is
-    raised in this process).
+    The figures draw the theory curves :func:`lwa.plots.compare.prepare` computed while
+    the sweep ran, where it was given as ``while_running`` (as ``lwa compare`` does).
 
     Returns ``{name: path}``.
     """
@@ -228,22 +216,9 @@ def write_outputs(sw: Sweep, outdir, figures: bool = True, parallel: bool = True
         "md": os.path.join(outdir, "table.md"),
         "json": os.path.join(outdir, "sweep.json"),
     }
-    child, mine = None, (0, 1)
-    if figures and parallel and _can_fork() and len(sw.plot_files(outdir, draw=False)) > 1:
-        import multiprocessing
-
-        mine = (0, 2)
-        ctx = multiprocessing.get_context("fork")
-        child = ctx.Process(target=sw.plot_files, args=(outdir,), kwargs={"part": (1, 2)})
-        child.start()
     write_csv(sw, paths["csv"])
     write_markdown(sw, paths["md"])
     write_json(sw, paths["json"], profiles=True)
     if figures:
-        paths.update(sw.plot_files(outdir, part=mine))
-        if child is not None:
-            child.join()
-            if child.exitcode != 0:
-                sw.plot_files(outdir, part=(1, 2))
-            paths.update(sw.plot_files(outdir, part=(1, 2), draw=False))
+        paths.update(sw.plot_files(outdir))
     return paths

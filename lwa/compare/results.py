@@ -284,20 +284,12 @@ class Sweep:
 
         return pc.plot_errors(self, ax=ax, quantity=quantity)
 
-    def plot_files(self, outdir, part=(0, 1), draw: bool = True) -> dict:
-        """Draw and write part ``i`` of ``n`` of the figures of
-        :func:`lwa.plots.compare.save_all` into ``outdir``; returns ``{name: path}``.
-
-        ``part=(i, n)`` cuts :data:`lwa.plots.compare.FIGURES` into ``n`` consecutive
-        parts (the first ``len // n`` figures, ...); ``draw=False`` only returns the paths.
-        """
+    def plot_files(self, outdir) -> dict:
+        """Draw and write the figures of :func:`lwa.plots.compare.save_all` into
+        ``outdir``; returns ``{name: path}``."""
         from ..plots import compare as pc
 
-        i, n = part
-        names = pc.FIGURES[i * len(pc.FIGURES) // n : (i + 1) * len(pc.FIGURES) // n]
-        if not draw:
-            return {name: pc.figure_path(outdir, name) for name in names}
-        return pc.save_all(self, outdir, names=names)
+        return pc.save_all(self, outdir)
 
     def to_dict(self, profiles: bool = False) -> dict:
         """Rows (each with its ``predictions``), every run and the symmetry table, JSON-ready."""

@@ -136,9 +136,19 @@ def theory_curves(sw, quantity: str, grid=None) -> tuple[np.ndarray, dict]:
             m = get_model(name)
             if type(m).curve is Model.curve:  # the loop over predict: every quantity at once
                 out[(lab, name)] = _predicted(m, float(sw.k), ot.tobytes())[quantity].copy()
-            else:
-                out[(lab, name)] = m.curve(quantity, ot, sw.k)
+            else:  # the model's own curve (closed forms, or branch's costly solves)
+                out[(lab, name)] = _own_curve(m, quantity, float(sw.k), ot.tobytes()).copy()
     return grid, out
+
+
+@lru_cache(maxsize=64)
+def _own_curve(m, quantity: str, k: float, omega: bytes) -> np.ndarray:
+    """:meth:`Model.curve` of a model that defines its own, as a read-only array: kept,
+    like :func:`_predicted`, so that the figures draw the curves :func:`prepare` computed
+    while the sweep ran instead of computing them again."""
+    a = np.array(m.curve(quantity, np.frombuffer(omega, dtype=float), k), dtype=float)
+    a.setflags(write=False)
+    return a
 
 
 @lru_cache(maxsize=16)

@@ -1,7 +1,5 @@
 """The figures of lwa compare (lwa.plots.compare): selection, fixed layouts, the data drawn."""
 
-import os
-
 import matplotlib
 
 matplotlib.use("Agg")
@@ -44,10 +42,11 @@ def test_theory_curves_equal_each_models_curve(sw):
 
 
 def test_theory_curves_returns_writable_copies(sw):
-    _, a = pc.theory_curves(sw, "fwhm_strain")
-    a[("heavy", "twofield")][:] = -1.0
-    _, b = pc.theory_curves(sw, "fwhm_strain")
-    assert not np.any(b[("heavy", "twofield")] == -1.0)
+    for name in ("twofield", "m1"):  # a default curve, a model's own (both kept)
+        _, a = pc.theory_curves(sw, "fwhm_strain")
+        a[("heavy", name)][:] = -1.0
+        _, b = pc.theory_curves(sw, "fwhm_strain")
+        assert not np.any(b[("heavy", name)] == -1.0)
 
 
 def test_fixed_layouts_keep_every_artist_inside_the_figure(sw):
@@ -113,40 +112,18 @@ def test_prepare_computes_the_curves_the_figures_draw(sw):
     from lwa.compare.results import SweepPlan
     from lwa.plots import compare as pc
 
-    pc._predicted.cache_clear()
+    caches = (pc._predicted, pc._own_curve)  # the default curve's, the models' own
+    for c in caches:
+        c.cache_clear()
     fresh = {q: pc.theory_curves(sw, q)[1] for q in ("fwhm_strain", "amplitude_constant")}
-    pc._predicted.cache_clear()
+    for c in caches:
+        c.cache_clear()
     pc.prepare(SweepPlan(sw.omegas.copy(), sw.k, sw.models))
-    info = pc._predicted.cache_info()
-    assert info.currsize > 0
+    misses = [c.cache_info().misses for c in caches]
+    assert all(m > 0 for m in misses)  # both kinds of model are in the sweep
     for q, curves in fresh.items():
         _, again = pc.theory_curves(sw, q)
         assert set(again) == {(lab, m) for lab in sw.labellings for m in sw.models}
         for key in curves:
             np.testing.assert_array_equal(again[key], curves[key])
-    assert pc._predicted.cache_info().misses == info.misses  # all read from prepare's
-
-
-def test_parallel_figures_are_the_serial_ones(sw, tmp_path, monkeypatch):
-    """write_outputs draws half the figures in a forked child (where it can fork): the
-    same files (bytes) and paths as drawing them all here."""
-    from lwa.compare.outputs import _can_fork, write_outputs
-
-    log = tmp_path / "pids"
-    save_all = pc.save_all
-
-    def logged(*args, **kwargs):
-        with open(log, "a") as fh:
-            fh.write(f"{os.getpid()}\n")
-        return save_all(*args, **kwargs)
-
-    monkeypatch.setattr(pc, "save_all", logged)
-    a = write_outputs(sw, tmp_path / "par", parallel=True)
-    pids = set(log.read_text().split())
-    assert len(pids) == (2 if _can_fork() else 1)
-    b = write_outputs(sw, tmp_path / "ser", parallel=False)
-    assert list(a) == list(b)
-    for key in a:
-        assert os.path.basename(a[key]) == os.path.basename(b[key])
-        if key in pc.FIGURES or key == "csv":
-            assert open(a[key], "rb").read() == open(b[key], "rb").read(), key
+    assert [c.cache_info().misses for c in caches] == misses  # all read from prepare's
