@@ -109,8 +109,8 @@ def _memory_case(beads: int) -> dict:
     t_end = 1.5 * default_t_end(ch, 1.37)
     out = {"beads": beads}
     small = hertz_chain("steel:ptfe", cell="1:1", beads=20)  # compile outside the tracing
-    for beads, obs in ((None, ()), ([5, 10], (StreamPeaks(),))):
-        rec = Record(interval=1e-6, beads=beads)
+    for rb, obs in ((None, ()), ([5, 10], (StreamPeaks(),))):
+        rec = Record(interval=1e-6, beads=rb)
         simulate(small, 1.37, t_end=1e-5, record=rec, observers=obs, progress=False)
     grid = None
     for name in ("full", "stream"):
