@@ -76,6 +76,7 @@ def dimer_scope(cell: Cell, who: str):
     return c, ""
 
 
+@lru_cache(maxsize=256)
 def _predict(k: float, masses: tuple) -> dict:
     """Everything the model says for one (k, masses), cached."""
     from ..exact import monomer_wave
