@@ -130,7 +130,7 @@ def _fwhm(x, y):
     return float(side(1) - side(-1)), peak
 
 
-@lru_cache(maxsize=512)
+@lru_cache(maxsize=4096)
 def branch_wave(k: float, eps: float, kind: str) -> dict:
     """The wave of one branch model at ``lambda = 1`` (``k V_s^2 = 1``).
 
@@ -275,7 +275,7 @@ class BranchModel(Model):
             if w == 1.0:
                 out[idx] = getattr(self.predict(Cell.monomer(k)), quantity)
                 continue
-            eps = min(w, 1.0 / w)
+            eps = round(min(w, 1.0 / w), 12)  # omega and 1/omega: one solve
             kind = "folded" if slaving_ratio(k, eps) < 1.0 else "extended"
             if quantity in ("fwhm_strain", "fwhm_force", "amplitude_constant"):
                 out[idx] = branch_wave(float(k), eps, kind)[quantity]
