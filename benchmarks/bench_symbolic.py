@@ -125,7 +125,9 @@ def cold_derive_both(
 ) -> tuple[float, float]:
     """(seconds of ``derive(k, order)``, the same with the import of
     ``lwa.symbolic.derive``) in a fresh interpreter with SymPy imported, disk cache off."""
-    extra = {"LWA_NO_CACHE": "1"}
+    # LWA_NO_SHIPPED: a baseline tree that shipped derivations (54205c7 and before) reads
+    # them otherwise, and its "cold" derive would time a file read; this tree ships none
+    extra = {"LWA_NO_CACHE": "1", "LWA_NO_SHIPPED": "1"}
     out = subprocess.run(
         [sys.executable, "-c", COLD, route, k, str(order)],
         capture_output=True,
