@@ -16,9 +16,21 @@ are integrated to the method's order with the motion, so kinetic + elastic + dis
 energy closes to the integrator's accuracy.
 
 A step is four passes over the chain (one per stage), each computing the stage state,
-the contact forces and the accelerations; each also compares every contact's regime
-(0: no force, open or clipped; 1: pushing; 3: pushing with ``w < 0`` for the power law,
-whose ``|w|^alpha`` is not smooth at ``w = 0``) with the one stored at the step's start.
+the contact forces and the accelerations in one loop (the contact above a particle is
+carried in a register, as in :mod:`lwa.chain.kernels`); the fourth also forms the step's
+end state and adds its energies. The steps alternate between two state buffers, so
+nothing is copied or allocated in a step. Each pass also counts the contacts whose
+regime (0: no force, open or clipped; 1: pushing; 3: pushing with ``w < 0`` for the
+power law, whose ``|w|^alpha`` is not smooth at ``w = 0``) differs from the one stored
+at the step's start: a comparison without stores or branches; only when a count is not
+zero are the contacts listed (:func:`_refine`). For the viscoelastic, dashpot and
+Hunt-Crossley laws (and drag alone) at k = 3/2 the force is evaluated without branches
+(:func:`_force`: the other laws' terms multiplied by exact zeros, the same result to the
+bit), so LLVM vectorises the passes; the power law and other exponents use the same
+passes with the branching evaluation. ``W_c`` and ``Q_j`` are accumulated per contact
+and particle (an array store each; a sum over the chain would be a floating-point
+reduction, which LLVM does not vectorise without reassociation). Recording and the
+energies of a sample are compiled too (:func:`record_rk4`, :func:`energies`).
 
 Contact events
 --------------
@@ -106,79 +118,237 @@ def _regime(F, w, code):  # pragma: no cover - compiled
     return 1
 
 
-@njit(cache=True)
-def _stage(u0, v0, aU, aV, cf, par, law, aout, pw, qw, reg):  # pragma: no cover
-    """One RK4 stage over the chain at ``U = u0 + cf0 v0 + cf1 aU``, ``V = v0 + cf2 aV``:
-    accelerations into ``aout``, powers ``pw`` (contacts) and ``qw`` (drag) accumulated
-    with weight ``cf3`` (``cf4 = 1``: overwritten); returns the count of contacts whose
-    regime differs from ``reg``."""
+@njit(cache=True, inline="always")
+def _force(d, w, Aj, q1, q2, code, kind, k, lin):  # pragma: no cover - compiled
+    """Total force of one contact. ``lin`` (laws 0-3, k = 3/2): branch-free, so the
+    passes vectorise, with the floating-point operations of :func:`_contact` (the terms
+    of the other laws are multiplied by exact zeros; the same force to the bit)."""
+    if lin:
+        f1 = 1.0 if code == 1 else 0.0
+        f2 = 1.0 if code == 2 else 0.0
+        f3 = 1.0 if code == 3 else 0.0
+        dp = max(d, 0.0)
+        s = math.sqrt(dp)
+        fe = Aj * dp * s
+        g = fe * (1.0 + f3 * q1 * w) + (Aj * (f1 * q1) * k * s + f2 * q1) * w
+        # a product with the 0/1 mask, not a conditional expression: numba's IR of the
+        # latter keeps LLVM from vectorising the loop
+        return max(g, 0.0) * ((d > 0.0) & (Aj != 0.0))
+    return _contact(d, w, Aj, q1, q2, code, kind, k)[0]
+
+
+@njit(cache=True, inline="always")
+def _mismatch(F, w, r, code, lin):  # pragma: no cover - compiled
+    """1 if the regime of a contact (force F, rate w) differs from ``r``."""
+    if lin:
+        return (F > 0.0) != (r != 0)
+    return _regime(F, w, code) != r
+
+
+@njit(cache=True, inline="always")
+def _stage_body(
+    u, v, aU, aV, cu, cuu, cv, wp, aout, par, law, pq, reg, first, lin, dg
+):  # pragma: no cover - compiled
+    """One RK4 stage over the chain at ``U = u + cu v + cuu aU``, ``V = v + cv aV``
+    (``first``: ``U = u``, ``V = v``): accelerations into ``aout``, the contact powers
+    ``F w`` into ``pq[0]`` and the drag's ``C V^2`` into ``pq[1]`` (only if ``dg``)
+    accumulated with weight ``wp`` (``first``: stored). Returns the number of contacts
+    whose regime differs from ``reg``. One pass; the contact above is carried."""
     code = int(law[0])
     kind = int(law[1])
     k = law[2]
     drag = law[3]
-    cu, cuu, cv, wp = cf[0], cf[1], cf[2], cf[3]
-    first = cf[4] > 0.0
-    A = par[0]
-    im = par[1]
-    fx = par[2]
-    q1 = par[3]
-    q2 = par[4]
-    n1 = u0.size
-    Uc = u0[0] + cu * v0[0] + cuu * aU[0]
-    Vc = v0[0] + cv * aV[0]
+    A, im, fx, q1, q2 = par[0], par[1], par[2], par[3], par[4]
+    pw, qw = pq[0], pq[1]
+    n1 = u.size
+    if first:
+        Uc = u[0]
+        Vc = v[0]
+    else:
+        Uc = u[0] + cu * v[0] + cuu * aU[0]
+        Vc = v[0] + cv * aV[0]
     fa = 0.0
     cnt = 0
-    for c in range(n1):
-        if c < n1 - 1:
-            Un = u0[c + 1] + cu * v0[c + 1] + cuu * aU[c + 1]
-            Vn = v0[c + 1] + cv * aV[c + 1]
-            d = Uc - Un
-            w = Vc - Vn
-        else:
-            Un = 0.0
-            Vn = 0.0
-            d = Uc
-            w = Vc
-        F, fe, g = _contact(d, w, A[c], q1[c], q2[c], code, kind, k)
-        aout[c] = (fa - F + fx[c] - drag * Vc) * im[c]
-        P = F * w
-        Q = drag * Vc * Vc
+    for c in range(n1 - 1):
         if first:
-            pw[c] = P
-            qw[c] = Q
+            Un = u[c + 1]
+            Vn = v[c + 1]
         else:
-            pw[c] += wp * P
-            qw[c] += wp * Q
-        cnt += _regime(F, w, code) != reg[c]
+            Un = u[c + 1] + cu * v[c + 1] + cuu * aU[c + 1]
+            Vn = v[c + 1] + cv * aV[c + 1]
+        d = Uc - Un
+        w = Vc - Vn
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        aout[c] = (fa - F + fx[c] - drag * Vc) * im[c]
+        if first:
+            pw[c] = F * w
+        else:
+            pw[c] += wp * (F * w)
+        if dg:
+            if first:
+                qw[c] = drag * Vc * Vc
+            else:
+                qw[c] += wp * (drag * Vc * Vc)
+        cnt += _mismatch(F, w, reg[c], code, lin)
         fa = F
         Uc = Un
         Vc = Vn
+    c = n1 - 1  # the wall contact (u_{n+1} = 0)
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    aout[c] = (fa - F + fx[c] - drag * Vc) * im[c]
+    if first:
+        pw[c] = F * Vc
+    else:
+        pw[c] += wp * (F * Vc)
+    if dg:
+        if first:
+            qw[c] = drag * Vc * Vc
+        else:
+            qw[c] += wp * (drag * Vc * Vc)
+    cnt += _mismatch(F, Vc, reg[c], code, lin)
     return cnt
 
 
-@njit(cache=True)
-def _coarse(u, v, en, work, par, law, h, reg):  # pragma: no cover - compiled
-    """One RK4 step of the whole chain from (u, v) into work[0], work[1] (u, v untouched);
-    en += the step's dissipated energies. Returns (mismatches at the start, in the step)."""
-    a1, a2, a3, a4 = work[2], work[3], work[4], work[5]
-    pw, qw = work[6], work[7]
-    cf = np.zeros(5)
-    cf[4] = 1.0
-    c1 = _stage(u, v, a1, a1, cf, par, law, a1, pw, qw, reg)
-    cf[:] = (0.5 * h, 0.0, 0.5 * h, 2.0, 0.0)
-    c2 = _stage(u, v, a1, a1, cf, par, law, a2, pw, qw, reg)
-    cf[:] = (0.5 * h, 0.25 * h * h, 0.5 * h, 2.0, 0.0)
-    c3 = _stage(u, v, a1, a2, cf, par, law, a3, pw, qw, reg)
-    cf[:] = (h, 0.5 * h * h, h, 1.0, 0.0)
-    c4 = _stage(u, v, a2, a3, cf, par, law, a4, pw, qw, reg)
-    u1, v1 = work[0], work[1]
+@njit(cache=True, inline="always")
+def _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, lin, dg):  # pragma: no cover
+    """The fourth stage (``U = u + h v + h^2/2 a2``, ``V = v + h a3``) and, in the same
+    pass, the step's end state into ``u1, v1`` and its energies into ``en``; returns the
+    stage's regime mismatches."""
+    code = int(law[0])
+    kind = int(law[1])
+    k = law[2]
+    drag = law[3]
+    A, im, fx, q1, q2 = par[0], par[1], par[2], par[3], par[4]
+    pw, qw = pq[0], pq[1]
+    e0, e1 = en[0], en[1]
+    cuu = 0.5 * h * h
     h6 = h / 6.0
     hh6 = h * h / 6.0
-    for j in range(u.size):
-        u1[j] = u[j] + h * v[j] + hh6 * (a1[j] + a2[j] + a3[j])
-        v1[j] = v[j] + h6 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j])
-        en[0, j] += h6 * pw[j]
-        en[1, j] += h6 * qw[j]
+    n1 = u.size
+    uc = u[0]
+    vc = v[0]
+    Uc = uc + h * vc + cuu * a2[0]
+    Vc = vc + h * a3[0]
+    fa = 0.0
+    cnt = 0
+    for c in range(n1 - 1):
+        un = u[c + 1]
+        vn = v[c + 1]
+        Un = un + h * vn + cuu * a2[c + 1]
+        Vn = vn + h * a3[c + 1]
+        d = Uc - Un
+        w = Vc - Vn
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        a4 = (fa - F + fx[c] - drag * Vc) * im[c]
+        u1[c] = uc + h * vc + hh6 * (a1[c] + a2[c] + a3[c])
+        v1[c] = vc + h6 * (a1[c] + 2.0 * a2[c] + 2.0 * a3[c] + a4)
+        p = pw[c] + F * w
+        pw[c] = p
+        e0[c] += h6 * p
+        if dg:
+            q = qw[c] + drag * Vc * Vc
+            qw[c] = q
+            e1[c] += h6 * q
+        cnt += _mismatch(F, w, reg[c], code, lin)
+        fa = F
+        uc = un
+        vc = vn
+        Uc = Un
+        Vc = Vn
+    c = n1 - 1
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    a4 = (fa - F + fx[c] - drag * Vc) * im[c]
+    u1[c] = uc + h * vc + hh6 * (a1[c] + a2[c] + a3[c])
+    v1[c] = vc + h6 * (a1[c] + 2.0 * a2[c] + 2.0 * a3[c] + a4)
+    p = pw[c] + F * Vc
+    pw[c] = p
+    e0[c] += h6 * p
+    if dg:
+        q = qw[c] + drag * Vc * Vc
+        qw[c] = q
+        e1[c] += h6 * q
+    cnt += _mismatch(F, Vc, reg[c], code, lin)
+    return cnt
+
+
+# The passes, one compiled function per variant: f(ast: laws 0-3 at k = 3/2, branch-free)
+# or g(eneral); d: with drag (the drag's power is accumulated). LLVM vectorises a loop
+# only when it has a single variant of the body (as in lwa.chain.kernels).
+
+
+@njit(cache=True)
+def _s1_f(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, True, False)
+
+
+@njit(cache=True)
+def _s1_fd(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, True, True)
+
+
+@njit(cache=True)
+def _s1_g(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, False, True)
+
+
+@njit(cache=True)
+def _s_f(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, True,
+                       False)  # fmt: skip
+
+
+@njit(cache=True)
+def _s_fd(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, True,
+                       True)  # fmt: skip
+
+
+@njit(cache=True)
+def _s_g(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, False,
+                       True)  # fmt: skip
+
+
+@njit(cache=True)
+def _s4_f(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, True, False)
+
+
+@njit(cache=True)
+def _s4_fd(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, True, True)
+
+
+@njit(cache=True)
+def _s4_g(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, False, True)
+
+
+@njit(cache=True)
+def _coarse(u, v, u1, v1, en, work, par, law, h, reg):  # pragma: no cover - compiled
+    """One RK4 step of the whole chain from (u, v) into (u1, v1) (u, v untouched), in
+    four passes (the last also forms the end state); en += the step's energies.
+    Returns (regime mismatches at the start, in the stages 2-4)."""
+    a1, a2, a3 = work[2], work[3], work[4]
+    pq = work[6:8]
+    fast = law[4] > 0.0
+    dg = law[3] != 0.0
+    hh = 0.5 * h
+    if fast and not dg:
+        c1 = _s1_f(u, v, a1, par, law, pq, reg)
+        c2 = _s_f(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_f(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_f(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    elif fast:
+        c1 = _s1_fd(u, v, a1, par, law, pq, reg)
+        c2 = _s_fd(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_fd(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_fd(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    else:
+        c1 = _s1_g(u, v, a1, par, law, pq, reg)
+        c2 = _s_g(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_g(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_g(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
     return c1, c2 + c3 + c4
 
 
@@ -397,7 +567,7 @@ def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  
 
 
 @njit(cache=True)
-def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: no cover
+def _window(u, v, u1, v1, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: no cover
     """Integrate particles lo..hi again over the step (see the module docstring);
     returns the number of closings found (their contacts in ``new``)."""
     n = u.size - 1
@@ -407,7 +577,7 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
     g0 = lo - 1 if gl else lo
     g1 = hi + 1 if gh else hi
     L = g1 - g0 + 1
-    u1, v1, a1 = work[0], work[1], work[2]
+    a1 = work[2]
     pw, qw = work[6], work[7]
     wp = np.empty((5, L))
     for i in range(5):
@@ -492,38 +662,83 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
     return nnew
 
 
+@njit(cache=True, inline="always")
+def _flag_body(sv, par, law, reg, wmin, fl, lin):  # pragma: no cover - compiled
+    """Regime test of every contact at the state ``U = u + cu v + cuu aU``, ``V = v + cv
+    aV`` (``sv``; the arithmetic of the passes): ``fl[c]`` = 0 (no change), 1 (a change
+    at ``|w| > wmin``), 2 (a slower one); returns the number of changes."""
+    u, v, aU, aV, cu, cuu, cv = sv
+    code = int(law[0])
+    kind = int(law[1])
+    k = law[2]
+    A, q1, q2 = par[0], par[3], par[4]
+    n1 = u.size
+    Uc = u[0] + cu * v[0] + cuu * aU[0]
+    Vc = v[0] + cv * aV[0]
+    cnt = 0
+    for c in range(n1 - 1):
+        Un = u[c + 1] + cu * v[c + 1] + cuu * aU[c + 1]
+        Vn = v[c + 1] + cv * aV[c + 1]
+        d = Uc - Un
+        w = Vc - Vn
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        m = _mismatch(F, w, reg[c], code, lin)
+        fl[c] = m * (1 + (abs(w) <= wmin))
+        cnt += m
+        Uc = Un
+        Vc = Vn
+    c = n1 - 1
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    m = _mismatch(F, Vc, reg[c], code, lin)
+    fl[c] = m * (1 + (abs(Vc) <= wmin))
+    return cnt + m
+
+
 @njit(cache=True)
-def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, scan):  # pragma: no cover
+def _flags_f(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
+    return _flag_body(sv, par, law, reg, wmin, fl, True)
+
+
+@njit(cache=True)
+def _flags_g(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
+    return _flag_body(sv, par, law, reg, wmin, fl, False)
+
+
+@njit(cache=True)
+def _refine(
+    u, v, u1, v1, en, work, par, law, cfg, reg, tstar, plist, ist, scan
+):  # pragma: no cover - compiled
     """Refine the step just taken around its events and the pending closings."""
     n1 = u.size
     n = n1 - 1
     h, t0, tau = cfg[_H], cfg[_T], cfg[_TAU]
-    u1, v1, a1, a2, a3 = work[0], work[1], work[2], work[3], work[4]
+    a1, a2, a3 = work[2], work[3], work[4]
     mark = np.zeros(n1, dtype=np.bool_)
-    Us = np.empty(n1)
-    Vs = np.empty(n1)
+    fl = np.empty(n1, dtype=np.int8)
     wmin = cfg[_WMIN]
+    fast = law[4] > 0.0
+    hh = 0.5 * h
     for st in range(4 if scan else 0):
-        for j in range(n1):
-            if st == 0:
-                Us[j] = u[j] + 0.5 * h * v[j]
-                Vs[j] = v[j] + 0.5 * h * a1[j]
-            elif st == 1:
-                Us[j] = u[j] + 0.5 * h * v[j] + 0.25 * h * h * a1[j]
-                Vs[j] = v[j] + 0.5 * h * a2[j]
-            elif st == 2:
-                Us[j] = u[j] + h * v[j] + 0.5 * h * h * a2[j]
-                Vs[j] = v[j] + h * a3[j]
-            else:
-                Us[j] = u1[j]
-                Vs[j] = v1[j]
-        for c in range(n1):
-            if not mark[c] and _regime_of(Us, Vs, c, par, law) != reg[c]:
-                w = Vs[c] - Vs[c + 1] if c < n else Vs[c]
-                if abs(w) > wmin:  # slower events: their force is too small to matter
-                    mark[c] = True
-                elif st == 3:
-                    reg[c] = _regime_of(Us, Vs, c, par, law)
+        # the states of the passes: stages 2, 3, 4 and the end (u1, v1)
+        if st == 0:
+            sv = (u, v, a1, a1, hh, 0.0, hh)
+        elif st == 1:
+            sv = (u, v, a1, a2, hh, 0.25 * h * h, hh)
+        elif st == 2:
+            sv = (u, v, a2, a3, h, 0.5 * h * h, h)
+        else:
+            sv = (u1, v1, a1, a1, 0.0, 0.0, 0.0)
+        if fast:
+            nf = _flags_f(sv, par, law, reg, wmin, fl)
+        else:
+            nf = _flags_g(sv, par, law, reg, wmin, fl)
+        for c in range(n1 if nf > 0 else 0):
+            if fl[c] == 0 or mark[c]:
+                continue
+            if fl[c] == 1:
+                mark[c] = True
+            elif st == 3:  # slower events: their force is too small to matter
+                reg[c] = _regime_of(u1, v1, c, par, law)
     npend = ist[0]
     for i in range(npend):
         mark[plist[i]] = True
@@ -542,7 +757,7 @@ def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, scan):  # pra
             if mark[c2]:
                 hi = min(n, c2 + 1 + M)
             c2 += 1
-        nnew += _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new[nnew:])
+        nnew += _window(u, v, u1, v1, en, work, par, law, cfg, reg, tstar, lo, hi, new[nnew:])
         ist[2] += 1
         c = c2
     ist[1] += 1
@@ -590,19 +805,76 @@ def _late(u, v, par, law, cfg, reg, tstar, plist, ist, t):  # pragma: no cover -
 @njit(cache=True)
 def advance_rk4(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, nsteps):  # pragma: no cover
     """``nsteps`` RK4 steps of size cfg[0] with event refinement (``cfg[2] > 0``);
-    cfg[5] is the time, advanced."""
+    cfg[5] is the time, advanced. The steps alternate between (u, v) and work[0:2] as
+    start and end state (no copy per step)."""
     h = cfg[_H]
     detect = cfg[_REF] > 0
-    for _ in range(nsteps):
-        c1, cnt = _coarse(u, v, en, work, par, law, h, reg)
+    for s in range(nsteps):
+        if s % 2 == 0:
+            x0, x1 = (u, v), (work[0], work[1])
+        else:
+            x0, x1 = (work[0], work[1]), (u, v)
+        c1, cnt = _coarse(x0[0], x0[1], x1[0], x1[1], en, work, par, law, h, reg)
         if detect and c1 > 0:
-            _late(u, v, par, law, cfg, reg, tstar, plist, ist, cfg[_T])
+            _late(x0[0], x0[1], par, law, cfg, reg, tstar, plist, ist, cfg[_T])
             cnt = 1
         if detect and (cnt > 0 or ist[0] > 0):
-            _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, cnt > 0)
+            _refine(x0[0], x0[1], x1[0], x1[1], en, work, par, law, cfg, reg, tstar, plist,
+                    ist, cnt > 0)  # fmt: skip
+        cfg[_T] += h
+    if nsteps % 2 == 1:
         u[:] = work[0]
         v[:] = work[1]
-        cfg[_T] += h
+
+
+@njit(cache=True)
+def energies(u, v, m, par, law, en):  # pragma: no cover - compiled
+    """(total, dissipated, kinetic + elastic) energy (J) of the state: kinetic + elastic -
+    external work potential + dissipated, the dissipated energy being the contacts' work
+    ``W_c`` (``en[0]``) less their elastic energy, plus the drag's (``en[1]``)."""
+    A, fx = par[0], par[2]
+    kind = int(law[1])
+    k = law[2]
+    n1 = u.size
+    kin = 0.0
+    ext = 0.0
+    work = 0.0
+    for j in range(n1):
+        kin += 0.5 * m[j] * v[j] * v[j]
+        ext += fx[j] * u[j]
+        work += en[0, j] + en[1, j]
+    pot = 0.0
+    for c in range(n1):
+        lo = u[c + 1] if c < n1 - 1 else 0.0
+        d = max(u[c] - lo, 0.0)
+        if kind == 0:
+            e = d * d * math.sqrt(d)
+        elif kind == 1:
+            e = d * d * d
+        else:
+            e = d ** (k + 1.0)
+        pot += A[c] * e / (k + 1.0)
+    diss = work - pot
+    return kin + pot - ext + diss, diss, kin + pot
+
+
+@njit(cache=True)
+def record_rk4(u, v, st, par, law, cfg, m, rec, every):  # pragma: no cover - compiled
+    """Blocks of ``every`` steps (:func:`advance_rk4`, ``st`` its state arrays ``(en,
+    work, reg, tstar, plist, ist)``), recording after each into ``rec = (out_u, out_v,
+    out_E, out_D)`` rows 1, 2, ... (``out_v`` with no rows: not recorded) the state and
+    :func:`energies`."""
+    en, work, reg, tstar, plist, ist = st
+    out_u, out_v, out_E, out_D = rec
+    rv = out_v.shape[0] > 0
+    for s in range(out_E.size - 1):
+        advance_rk4(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, every)
+        out_u[s + 1] = u
+        if rv:
+            out_v[s + 1] = v
+        E, D, _ = energies(u, v, m, par, law, en)
+        out_E[s + 1] = E
+        out_D[s + 1] = D
 
 
 def new_state(n1: int):
@@ -649,14 +921,25 @@ def _stepper(code: int, kind: int, k: float, drag: float):
     # A Python closure over the law's constants around the compiled kernel: a numba
     # closure would be compiled again in every process (it cannot be cached on disk;
     # about 10 s per law on a loaded 2-core machine), the cached kernel once.
-    law = np.array([float(code), float(kind), k, drag])
+    fast = code in (0, 1, 2, 3) and kind == 0
+    law = np.array([float(code), float(kind), k, drag, float(fast)])
 
     def run(u, v, state, par, cfg, nsteps):
         s = state
         advance_rk4(u, v, s["en"], s["work"], par, law, cfg, s["reg"], s["tstar"], s["plist"],
                     s["ist"], nsteps)  # fmt: skip
 
+    def record(u, v, state, par, cfg, m, rec, every):
+        s = state
+        st = (s["en"], s["work"], s["reg"], s["tstar"], s["plist"], s["ist"])
+        record_rk4(u, v, st, par, law, cfg, m, rec, every)
+
+    def energy(u, v, state, par, m):
+        return energies(u, v, m, par, law, state["en"])
+
     run.law = (code, kind, k, drag)
+    run.record = record
+    run.energy = energy
     return run
 
 
@@ -691,7 +974,7 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
     """
     import time
 
-    from .statics import potential_energy_numpy, static_state
+    from .statics import static_state
 
     st = static_state(chain)
     n1 = chain.n_beads + 1
@@ -726,29 +1009,19 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
     out_E = np.empty(rows)
     out_D = np.empty(rows)
 
-    def energy():
-        # en[0, c] is the work of contact c's total force on its relative motion,
-        # W_c = int F_c w_c dt (constant while the force is zero, so no singular
-        # integrand at an opening); the energy dissipated in it is W_c - its elastic
-        # energy. en[1, j] is the drag's dissipated energy of particle j.
-        kin = 0.5 * float(np.sum(m * v * v))
-        pot = float(potential_energy_numpy(u, A, k))
-        diss = float(state["en"].sum()) - pot
-        return kin + pot - float(np.sum(fext * u)) + diss, diss, kin + pot
-
-    e0, _, scale = energy()
+    # en[0, c] is the work of contact c's total force on its relative motion,
+    # W_c = int F_c w_c dt (constant while the force is zero, so no singular integrand at
+    # an opening); the energy dissipated in it is W_c - its elastic energy. en[1, j] is
+    # the drag's dissipated energy of particle j.
+    e0, _, scale = stepper.energy(u, v, state, par, m)
     out_u[0] = u
     if record_velocities:
         out_v[0] = v
     out_E[0] = e0
     out_D[0] = 0.0
+    rec = (out_u, out_v if record_velocities else np.empty((0, n1)), out_E, out_D)
     t0 = time.perf_counter()
-    for s in range(n_samples):
-        stepper(u, v, state, par, cfg, every)
-        out_u[s + 1] = u
-        if record_velocities:
-            out_v[s + 1] = v
-        out_E[s + 1], out_D[s + 1], _ = energy()
+    stepper.record(u, v, state, par, cfg, m, rec, every)
     wall = time.perf_counter() - t0
     ist = state["ist"]
     return {
