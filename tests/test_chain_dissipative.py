@@ -34,12 +34,12 @@ def _slope(spps, errs):
     return -float(np.polyfit(np.log(spps), np.log(errs), 1)[0])
 
 
-def _pair_errors(spec, spps, periods=3.0):
+def _pair_errors(spec, spps, periods=3.0, rtol=1e-12):
     ch = _pair()
     law = parse_contact_law(spec)
     T = shortest_period(ch, 1.0)
     t_end = periods * T
-    _, v_ref, _, _, _ = reference(ch, law, 1.0, [t_end])
+    _, v_ref, _, _, _ = reference(ch, law, 1.0, [t_end], rtol=rtol)
     errs = []
     for spp in spps:
         ns = int(round(periods * spp))
@@ -61,6 +61,34 @@ def test_fourth_order_through_closing_and_opening(spec):
     slope = _slope(spps, errs)
     # measured: viscoelastic 4.2, dashpot 4.0 over 30..240 steps per period
     assert slope > 3.6, (slope, errs)
+
+
+@pytest.mark.parametrize(
+    "spec",
+    [
+        "viscoelastic:tau=1e-6",
+        "dashpot:gamma=0.5",
+        "power:gamma=0.5,alpha=1.75",
+        "hunt-crossley:alpha=0.3",
+        "restitution:e=0.9",
+        "elastic",
+    ],
+)
+def test_fourth_order_at_every_opening(spec):
+    """Every law through the closing, the loading and the opening (3 shortest periods):
+    the final velocity's error against DOP853 falls as dt^4. Hunt-Crossley, restitution
+    and the elastic law open at delta = 0 with a force ~ (t* - t)^(3/2) (their clip
+    cannot act first: in a collision 1 + alpha w stays positive), integrated in the
+    mapped time before the predicted opening; the others open at their clip. Measured
+    fits over 20..80 steps per period: viscoelastic 3.80, dashpot 3.70, power 3.71,
+    Hunt-Crossley 4.17, restitution 3.78, elastic 3.76 (without the mapped time before
+    the opening: 2.31, 2.41 and 3.06 for the last three, errors 6.3e-8, 3.7e-8 and 2.5e-7
+    at 20 steps). The reference at rtol 1e-13: at 1e-12 its own error (6e-13 for
+    Hunt-Crossley) is reached by 120 steps per period."""
+    spps = np.array([20, 30, 40, 60, 80])
+    errs = _pair_errors(spec, spps, rtol=1e-13)
+    assert _slope(spps, errs) > 3.5, (spec, errs)
+    assert errs[-1] < 3e-11, (spec, errs)  # measured 7.5e-12 to 1.8e-11
 
 
 def test_fourth_order_at_the_closing_alone():

@@ -53,16 +53,27 @@ in s, so the integration keeps its order through the closing
 ``event_speed`` (the soft closings ahead of a pulse, the chatter of a wake) are neither
 located nor refined, as in :mod:`lwa.chain.kernels`. The steps within ``tau`` after a
 closing are refined the same way (the pending contacts). Openings are clip events for
-the viscoelastic and dashpot laws (the total force reaches zero before the overlap does)
-and need only their location;
-the elastic and Hunt-Crossley openings at ``delta = 0`` and the power law's ``w = 0``
-are located but integrated in plain sub-steps (their singular side precedes the event).
+the viscoelastic, dashpot and power laws (the total force reaches zero before the overlap
+does: a kink) and need only their location. The elastic and Hunt-Crossley (restitution)
+laws open at ``delta = 0`` with a force ``~ (t* - t)^k`` before the event (their clip
+cannot act first where only the contact's own force separates the beads: ``1 + alpha w``
+stays positive), so that side is integrated in the variable s of ``t = te - tau_o s^2``
+(``s^4`` at k other than 3/2 and 2), ``te`` the predicted opening: every
+``_PREDICT_EVERY`` steps the pushing contacts separating faster than ``event_speed`` whose
+overlap's second-order extrapolation (the start accelerations) is not positive within
+``tau_o`` (default a quarter of the shortest period) plus those steps are listed
+(:func:`_openings`, a branch-free count first), their estimate ``te`` renewed at each
+step's start and their windows refined until the contact exerts no force. Without it
+the order at these openings was 2.3-2.4 (tests/test_chain_dissipative.py). The power
+law's ``w = 0`` is located but integrated in plain sub-steps.
 
 Kernels are built by :func:`make_stepper` (a factory closing over the law's constants
 around the compiled kernel, which takes them as one array and is cached on disk); the
 state is a few arrays: ``u, v``, ``en`` (rows ``W_c`` and ``Q_j``),
 ``par`` (rows ``A``, ``1/m``, ``f``, the law's ``p1`` and ``p2`` per contact), ``reg``
-(regimes), ``tstar`` (last closing time of each contact) and the scratch ``work``.
+(regimes), ``tstar`` (rows: last closing time and predicted opening time of each
+contact), ``plist`` (rows: pending closings and predicted openings), ``ist`` (counters)
+and the scratch ``work``.
 """
 
 from __future__ import annotations
@@ -78,7 +89,10 @@ __all__ = ["make_stepper", "new_state", "MARGIN"]
 MARGIN = 5
 
 # cfg entries
-_H, _TAU, _REF, _DREF, _FREF, _T, _WMIN = 0, 1, 2, 3, 4, 5, 6
+_H, _TAU, _REF, _DREF, _FREF, _T, _WMIN, _TAUO = 0, 1, 2, 3, 4, 5, 6, 7
+
+#: Steps between two tests for openings ahead (:func:`_openings`).
+_PREDICT_EVERY = 2
 
 
 @njit(cache=True, inline="always")
@@ -446,22 +460,27 @@ def _set_ghosts(U, V, t, gd, gl, gh, h):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _wint(y, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover - compiled
-    """Integrate the window state ``y`` (rows U, V, E, Q) from ta to tb (times within
-    the coarse step); ``ts`` the latest closing (relative time; -inf: none): within
-    ``tau`` after it the variable s of ``t = ts + tau s^4`` is stepped uniformly; ``fc``
-    the window contact that closed at ts in this step (its pushing branch is used at
-    stage states with ``delta <= 0``), or -1."""
-    h, tau, r = cfg[_H], cfg[_TAU], cfg[_REF]
+def _wseg(y, ta, tb, mode, tr, fc, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover
+    """Integrate the window state ``y`` (rows U, V, E, Q) from ta to tb (times within the
+    coarse step) in uniform steps of t (``mode`` 0), of s with ``t = tr + tau s^4``
+    (1: after a closing at tr) or with ``t = tr - tau s^4`` (2: before an opening at
+    tr, ``tb <= tr``); ``fc`` the window contact that closed in this step (its pushing
+    branch is used at stage states with ``delta <= 0``), or -1."""
+    h, r = cfg[_H], cfg[_REF]
+    tau = cfg[_TAU] if mode == 1 else cfg[_TAUO]
     if tb <= ta:
         return
     L = y.shape[1]
     n_plain = max(1, int(math.ceil(r * (tb - ta) / h - 1e-9)))
-    mapped = ta - ts < tau
+    mapped = mode != 0
+    sg = 1.0 if mode == 1 else -1.0
+    # the exponent of the map: 4 after a closing; 2 before an opening at k = 3/2 or 2
+    # (the motion is a series in (t* - t)^(1/2) there), 4 at other k
+    p = 2.0 if mode == 2 and law[1] < 2.0 else 4.0
     if mapped:
-        sa = (max(ta - ts, 0.0) / tau) ** 0.25
-        sb = ((tb - ts) / tau) ** 0.25
-        ns = max(n_plain, int(math.ceil((sb - sa) * 4.0 * r * tau / h - 1e-9)))
+        sa = (max(sg * (ta - tr), 0.0) / tau) ** (1.0 / p)
+        sb = (max(sg * (tb - tr), 0.0) / tau) ** (1.0 / p)
+        ns = max(n_plain, int(math.ceil(sg * (sb - sa) * p * r * tau / h - 1e-9)))
         ds = (sb - sa) / ns
     else:
         sa = ta
@@ -476,10 +495,13 @@ def _wint(y, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover 
         s0 = sa + i * ds
         for st in range(4):
             s = s0 + cs[st] * ds
-            if mapped:
+            if mapped and p == 4.0:
                 s2 = s * s
-                t = ts + tau * s2 * s2
-                jac = 4.0 * tau * s2 * s
+                t = tr + sg * tau * s2 * s2
+                jac = sg * 4.0 * tau * s2 * s
+            elif mapped:
+                t = tr + sg * tau * s * s
+                jac = sg * 2.0 * tau * s
             else:
                 t = s
                 jac = 1.0
@@ -502,8 +524,38 @@ def _wint(y, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover 
             V[j] += ds / 6.0 * (kV[0, j] + 2.0 * kV[1, j] + 2.0 * kV[2, j] + kV[3, j])
             E[j] += ds / 6.0 * (kE[0, j] + 2.0 * kE[1, j] + 2.0 * kE[2, j] + kE[3, j])
             Q[j] += ds / 6.0 * (kQ[0, j] + 2.0 * kQ[1, j] + 2.0 * kQ[2, j] + kQ[3, j])
-    t_end = ts + tau * (sa + ns * ds) ** 4 if mapped else tb
+    t_end = tr + sg * tau * (sa + ns * ds) ** p if mapped else tb
     _set_ghosts(U, V, t_end, gd, gl, gh, h)
+
+
+@njit(cache=True)
+def _wint(y, ta, tb, mp, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover - compiled
+    """Integrate the window state ``y`` from ta to tb (times within the coarse step);
+    ``mp = (ts, fc, te)``: ``ts`` the latest closing (relative time; -inf: none), within
+    ``tau`` after which the variable s of ``t = ts + tau s^4`` is stepped uniformly;
+    ``fc`` the window contact that closed at ts in this step, or -1; ``te`` the predicted
+    opening at ``delta = 0`` (inf: none), within ``tau`` before which the variable s of
+    ``t = te - tau s^4`` is (the two meet half-way between ts and te)."""
+    ts, fc, te = mp
+    tau = cfg[_TAU]
+    if not (te < math.inf and te > ts and te > ta):
+        _wseg(y, ta, tb, 1 if ta - ts < tau else 0, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+        return
+    rs = te - cfg[_TAUO]
+    if ts + tau > rs:
+        rs = 0.5 * (ts + te)
+    a = ta
+    while a < tb:
+        b = tb
+        if a < rs < b:
+            b = rs
+        elif a < te < b:
+            b = te
+        if a >= rs and b <= te:
+            _wseg(y, a, b, 2, te, fc, cfg, wp, law, gd, gl, gh, sc)
+        else:
+            _wseg(y, a, b, 1 if a - ts < tau else 0, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+        a = b
 
 
 @njit(cache=True)
@@ -523,7 +575,7 @@ def _wstate(y, c, wp, law, cfg):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  # pragma: no cover
+def _locate(y0, ta, tb, mp, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  # pragma: no cover
     """Earliest time in (ta, tb] at which window contact c leaves regime r0 (Illinois on
     its switching function); returns it, ``ytr`` holding the state just after it."""
     wsign = int(law[0]) == 4 and r0 + r1 == 4  # 1 <-> 3: the sign of w
@@ -534,7 +586,7 @@ def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  
         return ta
     lo, hi = ta, tb
     ytr[:] = y0
-    _wint(ytr, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+    _wint(ytr, ta, tb, mp, cfg, wp, law, gd, gl, gh, sc)
     _, p, d, w = _wstate(ytr, c, wp, law, cfg)
     phi = w if wsign else p
     yhi = ytr.copy()
@@ -546,7 +598,7 @@ def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  
         if not (lo < th < hi):
             th = 0.5 * (lo + hi)
         ytr[:] = y0
-        _wint(ytr, ta, th, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+        _wint(ytr, ta, th, mp, cfg, wp, law, gd, gl, gh, sc)
         _, p, d, w = _wstate(ytr, c, wp, law, cfg)
         q = w if wsign else p
         if (q > 0.0) == (phi > 0.0) and q != 0.0:
@@ -564,6 +616,15 @@ def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  
             side = -1
     ytr[:] = yhi
     return hi
+
+
+@njit(cache=True)
+def _next_opening(tstar, c0, c1, t0):  # pragma: no cover - compiled
+    """Earliest predicted opening of the contacts c0..c1 relative to t0 (inf: none)."""
+    te = math.inf
+    for c in range(c0, c1 + 1):
+        te = min(te, tstar[1, c] - t0)
+    return te
 
 
 @njit(cache=True)
@@ -604,9 +665,10 @@ def _window(u, v, u1, v1, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # 
     ts = -math.inf
     fc = -1
     for c in range(L):
-        if tstar[g0 + c] - t0 > ts and c_lo <= c <= c_hi:
-            ts = tstar[g0 + c] - t0
+        if tstar[0, g0 + c] - t0 > ts and c_lo <= c <= c_hi:
+            ts = tstar[0, g0 + c] - t0
         rw[c] = reg[g0 + c]
+    te = _next_opening(tstar, g0 + c_lo, g0 + c_hi, t0)
     r = cfg[_REF]
     nnew = 0
     ta = 0.0
@@ -615,7 +677,7 @@ def _window(u, v, u1, v1, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # 
         guard += 1
         tb = min(h, (math.floor(ta / h * r + 1e-9) + 1.0) * h / r)
         yb[:] = y
-        _wint(yb, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+        _wint(yb, ta, tb, (ts, fc, te), cfg, wp, law, gd, gl, gh, sc)
         tev = math.inf
         cev = -1
         for c in range(c_lo, c_hi + 1):
@@ -623,9 +685,10 @@ def _window(u, v, u1, v1, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # 
             if rb != rw[c] and abs(wb) <= cfg[_WMIN]:
                 rw[c] = rb  # too slow to matter: not located
             elif rb != rw[c]:
-                te = _locate(y, ta, tb, ts, fc, c, rw[c], rb, cfg, wp, law, gd, gl, gh, sc, ytr)
-                if te < tev:
-                    tev = te
+                mp = (ts, fc, te)
+                tl = _locate(y, ta, tb, mp, c, rw[c], rb, cfg, wp, law, gd, gl, gh, sc, ytr)
+                if tl < tev:
+                    tev = tl
                     cev = c
                     best[:] = ytr
         if cev < 0:
@@ -646,9 +709,12 @@ def _window(u, v, u1, v1, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # 
             if dd <= 1e-6 * cfg[_DREF]:
                 ts = tev
                 fc = cev
-                tstar[g0 + cev] = t0 + tev
+                tstar[0, g0 + cev] = t0 + tev
                 new[nnew] = g0 + cev
                 nnew += 1
+        elif r_new == 0 and tstar[1, g0 + cev] < math.inf:
+            tstar[1, g0 + cev] = math.inf  # the predicted opening (or a clip) is passed
+            te = _next_opening(tstar, g0 + c_lo, g0 + c_hi, t0)
         ta = tev
     # write back
     for j in range(lo, hi + 1):
@@ -741,7 +807,9 @@ def _refine(
                 reg[c] = _regime_of(u1, v1, c, par, law)
     npend = ist[0]
     for i in range(npend):
-        mark[plist[i]] = True
+        mark[plist[0, i]] = True
+    for i in range(ist[4]):  # predicted openings
+        mark[plist[1, i]] = True
     M = MARGIN
     new = np.empty(n1, dtype=np.int64)
     nnew = 0
@@ -764,19 +832,19 @@ def _refine(
     # pending closings: still within tau after the step
     j = 0
     for i in range(npend):
-        p = plist[i]
-        if tstar[p] + tau > t0 + h:
-            plist[j] = p
+        p = plist[0, i]
+        if tstar[0, p] + tau > t0 + h:
+            plist[0, j] = p
             j += 1
     for i in range(nnew):
         p = new[i]
         dup = False
         for q in range(j):
-            if plist[q] == p:
+            if plist[0, q] == p:
                 dup = True
                 break
-        if not dup and tstar[p] + tau > t0 + h:
-            plist[j] = p
+        if not dup and tstar[0, p] + tau > t0 + h:
+            plist[0, j] = p
             j += 1
     ist[0] = j
     ist[3] += nnew
@@ -791,15 +859,84 @@ def _late(u, v, par, law, cfg, reg, tstar, plist, ist, t):  # pragma: no cover -
         if r != reg[c]:
             w = v[c] - v[c + 1] if c < u.size - 1 else v[c]
             if reg[c] == 0 and abs(w) > cfg[_WMIN]:
-                tstar[c] = t
+                tstar[0, c] = t
                 dup = False
                 for q in range(ist[0]):
-                    if plist[q] == c:
+                    if plist[0, q] == c:
                         dup = True
                 if not dup:
-                    plist[ist[0]] = c
+                    plist[0, ist[0]] = c
                     ist[0] += 1
             reg[c] = r
+
+
+@njit(cache=True, inline="always")
+def _time_to_open(d, w, a):  # pragma: no cover - compiled
+    """Time until ``d + w t + a t^2 / 2`` reaches zero (inf: it does not while w < 0)."""
+    q = w * w - 2.0 * a * d
+    return 2.0 * d / (-w + math.sqrt(max(q, 0.0))) if q >= 0.0 and w < 0.0 else math.inf
+
+
+@njit(cache=True)
+def _predicted(u, v, acc, reg, top, hor, wmin):  # pragma: no cover - compiled
+    """Number of pushing contacts not yet predicted (``top = inf``) whose overlap's
+    second-order extrapolation is not positive ``hor`` ahead, at a rate ``w < -wmin``
+    (branch-free, no square root)."""
+    n1 = u.size
+    cnt = 0
+    for c in range(n1):
+        lo = c + 1 if c < n1 - 1 else c
+        f = 1.0 if c < n1 - 1 else 0.0  # the wall contact: u_{n+1} = 0
+        d = u[c] - f * u[lo]
+        w = v[c] - f * v[lo]
+        a = acc[c] - f * acc[lo]
+        near = d + hor * w + 0.5 * a * hor * hor <= 0.0  # a zero in (0, hor]
+        cnt += (reg[c] != 0) & (d > 0.0) & (w < -wmin) & near & (top[c] == math.inf)
+    return cnt
+
+
+@njit(cache=True)
+def _openings(u, v, acc, par, cfg, reg, tstar, plist, ist, scan):  # pragma: no cover - compiled
+    """Predicted openings at ``delta = 0`` (laws whose force before it is ``~ delta^k``):
+    the estimates ``tstar[1, c]`` (the time at which the second-order extrapolation of
+    the overlap from the state (u, v, accelerations acc) at t reaches zero) of the listed
+    contacts renewed (dropped once a contact exerts no force or its overlap grows), and,
+    with ``scan``, the contacts newly predicted within ``tau_o`` plus two steps listed."""
+    t0, tau, wmin, h = cfg[_T], cfg[_TAUO], cfg[_WMIN], cfg[_H]
+    n1 = u.size
+    A = par[0]
+    top = tstar[1]
+    j = 0
+    for i in range(ist[4]):
+        c = plist[1, i]
+        lo = c + 1 if c < n1 - 1 else c
+        f = 1.0 if c < n1 - 1 else 0.0
+        d = u[c] - f * u[lo]
+        w = v[c] - f * v[lo]
+        te = _time_to_open(d, w, acc[c] - f * acc[lo])
+        if reg[c] != 0 and d > 0.0 and te < math.inf:
+            top[c] = t0 + te
+            plist[1, j] = c
+            j += 1
+        else:
+            top[c] = math.inf
+    ist[4] = j
+    hor = tau + _PREDICT_EVERY * h
+    if not scan or _predicted(u, v, acc, reg, top, hor, wmin) == 0:
+        return
+    for c in range(n1):
+        lo = c + 1 if c < n1 - 1 else c
+        f = 1.0 if c < n1 - 1 else 0.0
+        d = u[c] - f * u[lo]
+        w = v[c] - f * v[lo]
+        te = _time_to_open(d, w, acc[c] - f * acc[lo])
+        near = d + hor * w + 0.5 * (acc[c] - f * acc[lo]) * hor * hor <= 0.0
+        if reg[c] != 0 and d > 0.0 and w < -wmin and near and top[c] == math.inf:
+            if A[c] != 0.0:
+                top[c] = t0 + te
+                plist[1, ist[4]] = c
+                ist[4] += 1
+                ist[5] += 1
 
 
 @njit(cache=True)
@@ -809,6 +946,7 @@ def advance_rk4(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, nsteps): 
     start and end state (no copy per step)."""
     h = cfg[_H]
     detect = cfg[_REF] > 0
+    op = detect and law[5] > 0.0
     for s in range(nsteps):
         if s % 2 == 0:
             x0, x1 = (u, v), (work[0], work[1])
@@ -818,7 +956,11 @@ def advance_rk4(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, nsteps): 
         if detect and c1 > 0:
             _late(x0[0], x0[1], par, law, cfg, reg, tstar, plist, ist, cfg[_T])
             cnt = 1
-        if detect and (cnt > 0 or ist[0] > 0):
+        if op and (ist[4] > 0 or ist[6] % _PREDICT_EVERY == 0):
+            scan = ist[6] % _PREDICT_EVERY == 0
+            _openings(x0[0], x0[1], work[2], par, cfg, reg, tstar, plist, ist, scan)
+        ist[6] += 1
+        if detect and (cnt > 0 or ist[0] > 0 or ist[4] > 0):
             _refine(x0[0], x0[1], x1[0], x1[1], en, work, par, law, cfg, reg, tstar, plist,
                     ist, cnt > 0)  # fmt: skip
         cfg[_T] += h
@@ -883,9 +1025,9 @@ def new_state(n1: int):
         "en": np.zeros((2, n1)),
         "work": np.zeros((8, n1)),
         "reg": np.zeros(n1, dtype=np.int8),
-        "tstar": np.full(n1, -np.inf),
-        "plist": np.zeros(n1, dtype=np.int64),
-        "ist": np.zeros(4, dtype=np.int64),
+        "tstar": np.stack([np.full(n1, -np.inf), np.full(n1, np.inf)]),
+        "plist": np.zeros((2, n1), dtype=np.int64),
+        "ist": np.zeros(8, dtype=np.int64),
     }
 
 
@@ -922,7 +1064,8 @@ def _stepper(code: int, kind: int, k: float, drag: float):
     # closure would be compiled again in every process (it cannot be cached on disk;
     # about 10 s per law on a loaded 2-core machine), the cached kernel once.
     fast = code in (0, 1, 2, 3) and kind == 0
-    law = np.array([float(code), float(kind), k, drag, float(fast)])
+    opening = code in (0, 3)  # the force before an opening at delta = 0 is ~ delta^k
+    law = np.array([float(code), float(kind), k, drag, float(fast), float(opening)])
 
     def run(u, v, state, par, cfg, nsteps):
         s = state
@@ -951,6 +1094,10 @@ DEFAULT_STEPS_PER_PERIOD = 200
 #: integration after a closing in shortest contact periods.
 DEFAULT_REFINE = 4
 DEFAULT_TAU_PERIODS = 1.0
+
+#: The length, in shortest contact periods, of the mapped integration before an opening
+#: at ``delta = 0`` (:func:`_openings`).
+DEFAULT_OPEN_PERIODS = 0.25
 
 
 def _contact_energies(u, A, k):
@@ -999,7 +1146,8 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
     fref = max(float(force_scale), 1e-300)
     Amax = float(np.max(A[A > 0])) if np.any(A > 0) else 1.0
     dref = (fref / Amax) ** (1.0 / k)
-    cfg = np.array([dt, tau_periods * period, float(refine), dref, fref, 0.0, event_speed])
+    cfg = np.array([dt, tau_periods * period, float(refine), dref, fref, 0.0, event_speed,
+                    DEFAULT_OPEN_PERIODS * period])  # fmt: skip
     if refine <= 0:
         cfg[_REF] = 0.0
     n_samples = int(math.ceil(n_steps / every))
@@ -1040,6 +1188,7 @@ def run_dissipative(chain, law, drag, velocity, i_kick, *, dt, n_steps, every, p
             "refined_steps": int(ist[1]),
             "refined_windows": int(ist[2]),
             "closings_located": int(ist[3]),
+            "openings_predicted": int(ist[5]),
         },
         "wall_time": wall,
     }
