@@ -883,15 +883,18 @@ def _predicted(u, v, acc, reg, top, hor, wmin):  # pragma: no cover - compiled
     second-order extrapolation is not positive ``hor`` ahead, at a rate ``w < -wmin``
     (branch-free, no square root)."""
     n1 = u.size
+    h2 = 0.5 * hor * hor
     cnt = 0
-    for c in range(n1):
-        lo = c + 1 if c < n1 - 1 else c
-        f = 1.0 if c < n1 - 1 else 0.0  # the wall contact: u_{n+1} = 0
-        d = u[c] - f * u[lo]
-        w = v[c] - f * v[lo]
-        a = acc[c] - f * acc[lo]
-        near = d + hor * w + 0.5 * a * hor * hor <= 0.0  # a zero in (0, hor]
+    for c in range(n1 - 1):
+        d = u[c] - u[c + 1]
+        w = v[c] - v[c + 1]
+        near = d + hor * w + h2 * (acc[c] - acc[c + 1]) <= 0.0  # a zero in (0, hor]
         cnt += (reg[c] != 0) & (d > 0.0) & (w < -wmin) & near & (top[c] == math.inf)
+    c = n1 - 1  # the wall contact: u_{n+1} = 0
+    d = u[c]
+    w = v[c]
+    near = d + hor * w + h2 * acc[c] <= 0.0
+    cnt += (reg[c] != 0) & (d > 0.0) & (w < -wmin) & near & (top[c] == math.inf)
     return cnt
 
 
@@ -930,7 +933,7 @@ def _openings(u, v, acc, par, cfg, reg, tstar, plist, ist, scan):  # pragma: no 
         d = u[c] - f * u[lo]
         w = v[c] - f * v[lo]
         te = _time_to_open(d, w, acc[c] - f * acc[lo])
-        near = d + hor * w + 0.5 * (acc[c] - f * acc[lo]) * hor * hor <= 0.0
+        near = d + hor * w + 0.5 * hor * hor * (acc[c] - f * acc[lo]) <= 0.0
         if reg[c] != 0 and d > 0.0 and w < -wmin and near and top[c] == math.inf:
             if A[c] != 0.0:
                 top[c] = t0 + te
