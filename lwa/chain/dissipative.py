@@ -14,13 +14,27 @@ so no singular integrand at an opening), and the energy dissipated in the contac
 ``W_c - A_c delta_c^(k+1)/(k+1)``; ``Q_j`` is the drag's, ``d Q_j/dt = C v_j^2``. They
 are integrated to the method's order with the motion, so kinetic + elastic + dissipated
 energy closes to the integrator's accuracy. A piston (:mod:`lwa.chain.piston`) is
-particle 0 with ``1/m_0 = 0``; its drag slot ``Q_0`` then holds its work,
-``d Q_0/dt = F_0 v_0`` (:func:`_piston_stage`, :func:`_piston_window`).
+particle 0 with ``1/m_0 = 0`` (its acceleration is zero in every pass and window); its
+drag slot ``Q_0`` then holds its work, ``d Q_0/dt = F_0 v_0`` (:func:`_piston_power`
+after a coarse step, :func:`_piston_window` in a window), and :func:`energies` subtracts
+it.
 
 A step is four passes over the chain (one per stage), each computing the stage state,
-the contact forces and the accelerations; each also compares every contact's regime
-(0: no force, open or clipped; 1: pushing; 3: pushing with ``w < 0`` for the power law,
-whose ``|w|^alpha`` is not smooth at ``w = 0``) with the one stored at the step's start.
+the contact forces and the accelerations in one loop (the contact above a particle is
+carried in a register, as in :mod:`lwa.chain.kernels`); the fourth also forms the step's
+end state and adds its energies. The steps alternate between two state buffers, so
+nothing is copied or allocated in a step. Each pass also counts the contacts whose
+regime (0: no force, open or clipped; 1: pushing; 3: pushing with ``w < 0`` for the
+power law, whose ``|w|^alpha`` is not smooth at ``w = 0``) differs from the one stored
+at the step's start: a comparison without stores or branches; only when a count is not
+zero are the contacts listed (:func:`_refine`). For the viscoelastic, dashpot and
+Hunt-Crossley laws (and drag alone) at k = 3/2 the force is evaluated without branches
+(:func:`_force`: the other laws' terms multiplied by exact zeros, the same result to the
+bit), so LLVM vectorises the passes; the power law and other exponents use the same
+passes with the branching evaluation. ``W_c`` and ``Q_j`` are accumulated per contact
+and particle (an array store each; a sum over the chain would be a floating-point
+reduction, which LLVM does not vectorise without reassociation). Recording and the
+energies of a sample are compiled too (:func:`record_rk4`, :func:`energies`).
 
 Contact events
 --------------
@@ -43,16 +57,27 @@ in s, so the integration keeps its order through the closing
 ``event_speed`` (the soft closings ahead of a pulse, the chatter of a wake) are neither
 located nor refined, as in :mod:`lwa.chain.kernels`. The steps within ``tau`` after a
 closing are refined the same way (the pending contacts). Openings are clip events for
-the viscoelastic and dashpot laws (the total force reaches zero before the overlap does)
-and need only their location;
-the elastic and Hunt-Crossley openings at ``delta = 0`` and the power law's ``w = 0``
-are located but integrated in plain sub-steps (their singular side precedes the event).
+the viscoelastic, dashpot and power laws (the total force reaches zero before the overlap
+does: a kink) and need only their location. The elastic and Hunt-Crossley (restitution)
+laws open at ``delta = 0`` with a force ``~ (t* - t)^k`` before the event (their clip
+cannot act first where only the contact's own force separates the beads: ``1 + alpha w``
+stays positive), so that side is integrated in the variable s of ``t = te - tau_o s^2``
+(``s^4`` at k other than 3/2 and 2), ``te`` the predicted opening: every
+``_PREDICT_EVERY`` steps the pushing contacts separating faster than ``event_speed`` whose
+overlap's second-order extrapolation (the start accelerations) is not positive within
+``tau_o`` (default a quarter of the shortest period) plus those steps are listed
+(:func:`_openings`, a branch-free count first), their estimate ``te`` renewed at each
+step's start and their windows refined until the contact exerts no force. Without it
+the order at these openings was 2.3-2.4 (tests/chain/test_dissipative.py). The power
+law's ``w = 0`` is located but integrated in plain sub-steps.
 
 Kernels are built by :func:`make_stepper` (a factory closing over the law's constants
 around the compiled kernel, which takes them as one array and is cached on disk); the
 state is a few arrays: ``u, v``, ``en`` (rows ``W_c`` and ``Q_j``),
 ``par`` (rows ``A``, ``1/m``, ``f``, the law's ``p1`` and ``p2`` per contact), ``reg``
-(regimes), ``tstar`` (last closing time of each contact) and the scratch ``work``.
+(regimes), ``tstar`` (rows: last closing time and predicted opening time of each
+contact), ``plist`` (rows: pending closings and predicted openings), ``ist`` (counters)
+and the scratch ``work``.
 """
 
 from __future__ import annotations
@@ -68,7 +93,10 @@ __all__ = ["make_stepper", "new_state", "MARGIN"]
 MARGIN = 5
 
 # cfg entries
-_H, _TAU, _REF, _DREF, _FREF, _T, _WMIN = 0, 1, 2, 3, 4, 5, 6
+_H, _TAU, _REF, _DREF, _FREF, _T, _WMIN, _TAUO = 0, 1, 2, 3, 4, 5, 6, 7
+
+#: Steps between two tests for openings ahead (:func:`_openings`).
+_PREDICT_EVERY = 2
 
 
 @njit(cache=True, inline="always")
@@ -110,99 +138,271 @@ def _regime(F, w, code):  # pragma: no cover - compiled
     return 1
 
 
-@njit(cache=True)
-def _stage(u0, v0, aU, aV, cf, par, law, aout, pw, qw, reg):  # pragma: no cover
-    """One RK4 stage over the chain at ``U = u0 + cf0 v0 + cf1 aU``, ``V = v0 + cf2 aV``:
-    accelerations into ``aout``, powers ``pw`` (contacts) and ``qw`` (drag) accumulated
-    with weight ``cf3`` (``cf4 = 1``: overwritten); returns the count of contacts whose
-    regime differs from ``reg``."""
+@njit(cache=True, inline="always")
+def _force(d, w, Aj, q1, q2, code, kind, k, lin):  # pragma: no cover - compiled
+    """Total force of one contact. ``lin`` (laws 0-3, k = 3/2): branch-free, so the
+    passes vectorise, with the floating-point operations of :func:`_contact` (the terms
+    of the other laws are multiplied by exact zeros; the same force to the bit)."""
+    if lin:
+        f1 = 1.0 if code == 1 else 0.0
+        f2 = 1.0 if code == 2 else 0.0
+        f3 = 1.0 if code == 3 else 0.0
+        dp = max(d, 0.0)
+        s = math.sqrt(dp)
+        fe = Aj * dp * s
+        g = fe * (1.0 + f3 * q1 * w) + (Aj * (f1 * q1) * k * s + f2 * q1) * w
+        # a product with the 0/1 mask, not a conditional expression: numba's IR of the
+        # latter keeps LLVM from vectorising the loop
+        return max(g, 0.0) * ((d > 0.0) & (Aj != 0.0))
+    return _contact(d, w, Aj, q1, q2, code, kind, k)[0]
+
+
+@njit(cache=True, inline="always")
+def _mismatch(F, w, r, code, lin):  # pragma: no cover - compiled
+    """1 if the regime of a contact (force F, rate w) differs from ``r``."""
+    if lin:
+        return (F > 0.0) != (r != 0)
+    return _regime(F, w, code) != r
+
+
+@njit(cache=True, inline="always")
+def _stage_body(
+    u, v, aU, aV, cu, cuu, cv, wp, aout, par, law, pq, reg, first, lin, dg
+):  # pragma: no cover - compiled
+    """One RK4 stage over the chain at ``U = u + cu v + cuu aU``, ``V = v + cv aV``
+    (``first``: ``U = u``, ``V = v``): accelerations into ``aout``, the contact powers
+    ``F w`` into ``pq[0]`` and the drag's ``C V^2`` into ``pq[1]`` (only if ``dg``)
+    accumulated with weight ``wp`` (``first``: stored). Returns the number of contacts
+    whose regime differs from ``reg``. One pass; the contact above is carried."""
     code = int(law[0])
     kind = int(law[1])
     k = law[2]
     drag = law[3]
-    cu, cuu, cv, wp = cf[0], cf[1], cf[2], cf[3]
-    first = cf[4] > 0.0
-    A = par[0]
-    im = par[1]
-    fx = par[2]
-    q1 = par[3]
-    q2 = par[4]
-    n1 = u0.size
-    Uc = u0[0] + cu * v0[0] + cuu * aU[0]
-    Vc = v0[0] + cv * aV[0]
+    A, im, fx, q1, q2 = par[0], par[1], par[2], par[3], par[4]
+    pw, qw = pq[0], pq[1]
+    n1 = u.size
+    if first:
+        Uc = u[0]
+        Vc = v[0]
+    else:
+        Uc = u[0] + cu * v[0] + cuu * aU[0]
+        Vc = v[0] + cv * aV[0]
     fa = 0.0
     cnt = 0
-    for c in range(n1):
-        if c < n1 - 1:
-            Un = u0[c + 1] + cu * v0[c + 1] + cuu * aU[c + 1]
-            Vn = v0[c + 1] + cv * aV[c + 1]
-            d = Uc - Un
-            w = Vc - Vn
-        else:
-            Un = 0.0
-            Vn = 0.0
-            d = Uc
-            w = Vc
-        F, fe, g = _contact(d, w, A[c], q1[c], q2[c], code, kind, k)
-        aout[c] = (fa - F + fx[c] - drag * Vc) * im[c]
-        P = F * w
-        Q = drag * Vc * Vc
+    for c in range(n1 - 1):
         if first:
-            pw[c] = P
-            qw[c] = Q
+            Un = u[c + 1]
+            Vn = v[c + 1]
         else:
-            pw[c] += wp * P
-            qw[c] += wp * Q
-        cnt += _regime(F, w, code) != reg[c]
+            Un = u[c + 1] + cu * v[c + 1] + cuu * aU[c + 1]
+            Vn = v[c + 1] + cv * aV[c + 1]
+        d = Uc - Un
+        w = Vc - Vn
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        aout[c] = (fa - F + fx[c] - drag * Vc) * im[c]
+        if first:
+            pw[c] = F * w
+        else:
+            pw[c] += wp * (F * w)
+        if dg:
+            if first:
+                qw[c] = drag * Vc * Vc
+            else:
+                qw[c] += wp * (drag * Vc * Vc)
+        cnt += _mismatch(F, w, reg[c], code, lin)
         fa = F
         Uc = Un
         Vc = Vn
-    if im[0] == 0.0:  # a piston (lwa.chain.piston): its drag slot holds its power F_0 V
-        _piston_stage(u0, v0, aU, aV, cf, par, law, qw)
+    c = n1 - 1  # the wall contact (u_{n+1} = 0)
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    aout[c] = (fa - F + fx[c] - drag * Vc) * im[c]
+    if first:
+        pw[c] = F * Vc
+    else:
+        pw[c] += wp * (F * Vc)
+    if dg:
+        if first:
+            qw[c] = drag * Vc * Vc
+        else:
+            qw[c] += wp * (drag * Vc * Vc)
+    cnt += _mismatch(F, Vc, reg[c], code, lin)
     return cnt
 
 
-@njit(cache=True)
-def _piston_stage(u0, v0, aU, aV, cf, par, law, qw):  # pragma: no cover - compiled
-    """Replace the drag power of particle 0 in ``qw`` (a stage of :func:`_stage`) by the
-    power ``F_0 V`` of a piston (``1/m_0 = 0``: no acceleration, no drag on the chain)."""
-    cu, cuu, cv, wp = cf[0], cf[1], cf[2], cf[3]
-    U0 = u0[0] + cu * v0[0] + cuu * aU[0]
-    V0 = v0[0] + cv * aV[0]
-    U1 = u0[1] + cu * v0[1] + cuu * aU[1]
-    V1 = v0[1] + cv * aV[1]
-    F = _contact(U0 - U1, V0 - V1, par[0, 0], par[3, 0], par[4, 0], int(law[0]), int(law[1]),
-                 law[2])[0]  # fmt: skip
-    if cf[4] > 0.0:
-        qw[0] = F * V0
-    else:
-        qw[0] += wp * (F * V0 - law[3] * V0 * V0)
-
-
-@njit(cache=True)
-def _coarse(u, v, en, work, par, law, h, reg):  # pragma: no cover - compiled
-    """One RK4 step of the whole chain from (u, v) into work[0], work[1] (u, v untouched);
-    en += the step's dissipated energies. Returns (mismatches at the start, in the step)."""
-    a1, a2, a3, a4 = work[2], work[3], work[4], work[5]
-    pw, qw = work[6], work[7]
-    cf = np.zeros(5)
-    cf[4] = 1.0
-    c1 = _stage(u, v, a1, a1, cf, par, law, a1, pw, qw, reg)
-    cf[:] = (0.5 * h, 0.0, 0.5 * h, 2.0, 0.0)
-    c2 = _stage(u, v, a1, a1, cf, par, law, a2, pw, qw, reg)
-    cf[:] = (0.5 * h, 0.25 * h * h, 0.5 * h, 2.0, 0.0)
-    c3 = _stage(u, v, a1, a2, cf, par, law, a3, pw, qw, reg)
-    cf[:] = (h, 0.5 * h * h, h, 1.0, 0.0)
-    c4 = _stage(u, v, a2, a3, cf, par, law, a4, pw, qw, reg)
-    u1, v1 = work[0], work[1]
+@njit(cache=True, inline="always")
+def _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, lin, dg):  # pragma: no cover
+    """The fourth stage (``U = u + h v + h^2/2 a2``, ``V = v + h a3``) and, in the same
+    pass, the step's end state into ``u1, v1`` and its energies into ``en``; returns the
+    stage's regime mismatches."""
+    code = int(law[0])
+    kind = int(law[1])
+    k = law[2]
+    drag = law[3]
+    A, im, fx, q1, q2 = par[0], par[1], par[2], par[3], par[4]
+    pw, qw = pq[0], pq[1]
+    e0, e1 = en[0], en[1]
+    cuu = 0.5 * h * h
     h6 = h / 6.0
     hh6 = h * h / 6.0
-    for j in range(u.size):
-        u1[j] = u[j] + h * v[j] + hh6 * (a1[j] + a2[j] + a3[j])
-        v1[j] = v[j] + h6 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j])
-        en[0, j] += h6 * pw[j]
-        en[1, j] += h6 * qw[j]
+    n1 = u.size
+    uc = u[0]
+    vc = v[0]
+    Uc = uc + h * vc + cuu * a2[0]
+    Vc = vc + h * a3[0]
+    fa = 0.0
+    cnt = 0
+    for c in range(n1 - 1):
+        un = u[c + 1]
+        vn = v[c + 1]
+        Un = un + h * vn + cuu * a2[c + 1]
+        Vn = vn + h * a3[c + 1]
+        d = Uc - Un
+        w = Vc - Vn
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        a4 = (fa - F + fx[c] - drag * Vc) * im[c]
+        u1[c] = uc + h * vc + hh6 * (a1[c] + a2[c] + a3[c])
+        v1[c] = vc + h6 * (a1[c] + 2.0 * a2[c] + 2.0 * a3[c] + a4)
+        p = pw[c] + F * w
+        pw[c] = p
+        e0[c] += h6 * p
+        if dg:
+            q = qw[c] + drag * Vc * Vc
+            qw[c] = q
+            e1[c] += h6 * q
+        cnt += _mismatch(F, w, reg[c], code, lin)
+        fa = F
+        uc = un
+        vc = vn
+        Uc = Un
+        Vc = Vn
+    c = n1 - 1
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    a4 = (fa - F + fx[c] - drag * Vc) * im[c]
+    u1[c] = uc + h * vc + hh6 * (a1[c] + a2[c] + a3[c])
+    v1[c] = vc + h6 * (a1[c] + 2.0 * a2[c] + 2.0 * a3[c] + a4)
+    p = pw[c] + F * Vc
+    pw[c] = p
+    e0[c] += h6 * p
+    if dg:
+        q = qw[c] + drag * Vc * Vc
+        qw[c] = q
+        e1[c] += h6 * q
+    cnt += _mismatch(F, Vc, reg[c], code, lin)
+    return cnt
+
+
+# The passes, one compiled function per variant: f(ast: laws 0-3 at k = 3/2, branch-free)
+# or g(eneral); d: with drag (the drag's power is accumulated). LLVM vectorises a loop
+# only when it has a single variant of the body (as in lwa.chain.kernels).
+
+
+@njit(cache=True)
+def _s1_f(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, True, False)
+
+
+@njit(cache=True)
+def _s1_fd(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, True, True)
+
+
+@njit(cache=True)
+def _s1_g(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, False, True)
+
+
+@njit(cache=True)
+def _s_f(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, True,
+                       False)  # fmt: skip
+
+
+@njit(cache=True)
+def _s_fd(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, True,
+                       True)  # fmt: skip
+
+
+@njit(cache=True)
+def _s_g(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, False,
+                       True)  # fmt: skip
+
+
+@njit(cache=True)
+def _s4_f(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, True, False)
+
+
+@njit(cache=True)
+def _s4_fd(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, True, True)
+
+
+@njit(cache=True)
+def _s4_g(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, False, True)
+
+
+@njit(cache=True)
+def _coarse(u, v, u1, v1, en, work, par, law, h, reg):  # pragma: no cover - compiled
+    """One RK4 step of the whole chain from (u, v) into (u1, v1) (u, v untouched), in
+    four passes (the last also forms the end state); en += the step's energies.
+    Returns (regime mismatches at the start, in the stages 2-4)."""
+    a1, a2, a3 = work[2], work[3], work[4]
+    pq = work[6:8]
+    fast = law[4] > 0.0
+    dg = law[3] != 0.0
+    hh = 0.5 * h
+    piston = par[1, 0] == 0.0
+    q0 = en[1, 0]
+    if fast and not dg:
+        c1 = _s1_f(u, v, a1, par, law, pq, reg)
+        c2 = _s_f(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_f(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_f(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    elif fast:
+        c1 = _s1_fd(u, v, a1, par, law, pq, reg)
+        c2 = _s_fd(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_fd(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_fd(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    else:
+        c1 = _s1_g(u, v, a1, par, law, pq, reg)
+        c2 = _s_g(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_g(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_g(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    if piston:  # its drag slot: the work F_0 V instead of a drag power (see the passes)
+        P = _piston_power(u, v, a1, a2, a3, h, par, law)
+        pq[1, 0] = P
+        en[1, 0] = q0 + h / 6.0 * P
     return c1, c2 + c3 + c4
+
+
+@njit(cache=True)
+def _piston_power(u, v, a1, a2, a3, h, par, law):  # pragma: no cover - compiled
+    """The RK4-weighted sum ``P1 + 2 P2 + 2 P3 + P4`` of the piston's power ``F_0 V_0``
+    at the four stage states of a coarse step (particle 0 with ``1/m_0 = 0``: the passes
+    give it no acceleration; its drag slot, which they fill with a drag power or leave,
+    holds its work). One contact per stage, after the passes, so they stay as they are."""
+    code, kind, k = int(law[0]), int(law[1]), law[2]
+    hh = 0.5 * h
+    P = 0.0
+    for st in range(4):
+        if st == 0:
+            cu, cuu, cv, aU, aV, wt = 0.0, 0.0, 0.0, a1, a1, 1.0
+        elif st == 1:
+            cu, cuu, cv, aU, aV, wt = hh, 0.0, hh, a1, a1, 2.0
+        elif st == 2:
+            cu, cuu, cv, aU, aV, wt = hh, 0.25 * h * h, hh, a1, a2, 2.0
+        else:
+            cu, cuu, cv, aU, aV, wt = h, 0.5 * h * h, h, a2, a3, 1.0
+        U0 = u[0] + cu * v[0] + cuu * aU[0]
+        V0 = v[0] + cv * aV[0]
+        U1 = u[1] + cu * v[1] + cuu * aU[1]
+        V1 = v[1] + cv * aV[1]
+        F = _contact(U0 - U1, V0 - V1, par[0, 0], par[3, 0], par[4, 0], code, kind, k)[0]
+        P += wt * (F * V0)
+    return P
 
 
 @njit(cache=True)
@@ -287,7 +487,7 @@ def _wderiv(U, V, wp, law, gl, gh, fc, dV, dE, dQ):  # pragma: no cover - compil
     if gl:
         dV[0] = 0.0
         dQ[0] = 0.0
-    elif wp[1, 0] == 0.0:  # particle 0 is a piston: its power F_0 V (see _piston_stage)
+    elif wp[1, 0] == 0.0:  # particle 0 is a piston: its power F_0 V (see _piston_power)
         dQ[0] = _piston_window(U, V, wp, law, fc) * V[0]
 
 
@@ -311,22 +511,27 @@ def _set_ghosts(U, V, t, gd, gl, gh, h):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _wint(y, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover - compiled
-    """Integrate the window state ``y`` (rows U, V, E, Q) from ta to tb (times within
-    the coarse step); ``ts`` the latest closing (relative time; -inf: none): within
-    ``tau`` after it the variable s of ``t = ts + tau s^4`` is stepped uniformly; ``fc``
-    the window contact that closed at ts in this step (its pushing branch is used at
-    stage states with ``delta <= 0``), or -1."""
-    h, tau, r = cfg[_H], cfg[_TAU], cfg[_REF]
+def _wseg(y, ta, tb, mode, tr, fc, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover
+    """Integrate the window state ``y`` (rows U, V, E, Q) from ta to tb (times within the
+    coarse step) in uniform steps of t (``mode`` 0), of s with ``t = tr + tau s^4``
+    (1: after a closing at tr) or with ``t = tr - tau s^4`` (2: before an opening at
+    tr, ``tb <= tr``); ``fc`` the window contact that closed in this step (its pushing
+    branch is used at stage states with ``delta <= 0``), or -1."""
+    h, r = cfg[_H], cfg[_REF]
+    tau = cfg[_TAU] if mode == 1 else cfg[_TAUO]
     if tb <= ta:
         return
     L = y.shape[1]
     n_plain = max(1, int(math.ceil(r * (tb - ta) / h - 1e-9)))
-    mapped = ta - ts < tau
+    mapped = mode != 0
+    sg = 1.0 if mode == 1 else -1.0
+    # the exponent of the map: 4 after a closing; 2 before an opening at k = 3/2 or 2
+    # (the motion is a series in (t* - t)^(1/2) there), 4 at other k
+    p = 2.0 if mode == 2 and law[1] < 2.0 else 4.0
     if mapped:
-        sa = (max(ta - ts, 0.0) / tau) ** 0.25
-        sb = ((tb - ts) / tau) ** 0.25
-        ns = max(n_plain, int(math.ceil((sb - sa) * 4.0 * r * tau / h - 1e-9)))
+        sa = (max(sg * (ta - tr), 0.0) / tau) ** (1.0 / p)
+        sb = (max(sg * (tb - tr), 0.0) / tau) ** (1.0 / p)
+        ns = max(n_plain, int(math.ceil(sg * (sb - sa) * p * r * tau / h - 1e-9)))
         ds = (sb - sa) / ns
     else:
         sa = ta
@@ -341,10 +546,13 @@ def _wint(y, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover 
         s0 = sa + i * ds
         for st in range(4):
             s = s0 + cs[st] * ds
-            if mapped:
+            if mapped and p == 4.0:
                 s2 = s * s
-                t = ts + tau * s2 * s2
-                jac = 4.0 * tau * s2 * s
+                t = tr + sg * tau * s2 * s2
+                jac = sg * 4.0 * tau * s2 * s
+            elif mapped:
+                t = tr + sg * tau * s * s
+                jac = sg * 2.0 * tau * s
             else:
                 t = s
                 jac = 1.0
@@ -367,8 +575,38 @@ def _wint(y, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover 
             V[j] += ds / 6.0 * (kV[0, j] + 2.0 * kV[1, j] + 2.0 * kV[2, j] + kV[3, j])
             E[j] += ds / 6.0 * (kE[0, j] + 2.0 * kE[1, j] + 2.0 * kE[2, j] + kE[3, j])
             Q[j] += ds / 6.0 * (kQ[0, j] + 2.0 * kQ[1, j] + 2.0 * kQ[2, j] + kQ[3, j])
-    t_end = ts + tau * (sa + ns * ds) ** 4 if mapped else tb
+    t_end = tr + sg * tau * (sa + ns * ds) ** p if mapped else tb
     _set_ghosts(U, V, t_end, gd, gl, gh, h)
+
+
+@njit(cache=True)
+def _wint(y, ta, tb, mp, cfg, wp, law, gd, gl, gh, sc):  # pragma: no cover - compiled
+    """Integrate the window state ``y`` from ta to tb (times within the coarse step);
+    ``mp = (ts, fc, te)``: ``ts`` the latest closing (relative time; -inf: none), within
+    ``tau`` after which the variable s of ``t = ts + tau s^4`` is stepped uniformly;
+    ``fc`` the window contact that closed at ts in this step, or -1; ``te`` the predicted
+    opening at ``delta = 0`` (inf: none), within ``tau`` before which the variable s of
+    ``t = te - tau s^4`` is (the two meet half-way between ts and te)."""
+    ts, fc, te = mp
+    tau = cfg[_TAU]
+    if not (te < math.inf and te > ts and te > ta):
+        _wseg(y, ta, tb, 1 if ta - ts < tau else 0, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+        return
+    rs = te - cfg[_TAUO]
+    if ts + tau > rs:
+        rs = 0.5 * (ts + te)
+    a = ta
+    while a < tb:
+        b = tb
+        if a < rs < b:
+            b = rs
+        elif a < te < b:
+            b = te
+        if a >= rs and b <= te:
+            _wseg(y, a, b, 2, te, fc, cfg, wp, law, gd, gl, gh, sc)
+        else:
+            _wseg(y, a, b, 1 if a - ts < tau else 0, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+        a = b
 
 
 @njit(cache=True)
@@ -388,7 +626,7 @@ def _wstate(y, c, wp, law, cfg):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
-def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  # pragma: no cover
+def _locate(y0, ta, tb, mp, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  # pragma: no cover
     """Earliest time in (ta, tb] at which window contact c leaves regime r0 (Illinois on
     its switching function); returns it, ``ytr`` holding the state just after it."""
     wsign = int(law[0]) == 4 and r0 + r1 == 4  # 1 <-> 3: the sign of w
@@ -399,7 +637,7 @@ def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  
         return ta
     lo, hi = ta, tb
     ytr[:] = y0
-    _wint(ytr, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+    _wint(ytr, ta, tb, mp, cfg, wp, law, gd, gl, gh, sc)
     _, p, d, w = _wstate(ytr, c, wp, law, cfg)
     phi = w if wsign else p
     yhi = ytr.copy()
@@ -411,7 +649,7 @@ def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  
         if not (lo < th < hi):
             th = 0.5 * (lo + hi)
         ytr[:] = y0
-        _wint(ytr, ta, th, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+        _wint(ytr, ta, th, mp, cfg, wp, law, gd, gl, gh, sc)
         _, p, d, w = _wstate(ytr, c, wp, law, cfg)
         q = w if wsign else p
         if (q > 0.0) == (phi > 0.0) and q != 0.0:
@@ -432,7 +670,16 @@ def _locate(y0, ta, tb, ts, fc, c, r0, r1, cfg, wp, law, gd, gl, gh, sc, ytr):  
 
 
 @njit(cache=True)
-def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: no cover
+def _next_opening(tstar, c0, c1, t0):  # pragma: no cover - compiled
+    """Earliest predicted opening of the contacts c0..c1 relative to t0 (inf: none)."""
+    te = math.inf
+    for c in range(c0, c1 + 1):
+        te = min(te, tstar[1, c] - t0)
+    return te
+
+
+@njit(cache=True)
+def _window(u, v, u1, v1, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: no cover
     """Integrate particles lo..hi again over the step (see the module docstring);
     returns the number of closings found (their contacts in ``new``)."""
     n = u.size - 1
@@ -442,7 +689,7 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
     g0 = lo - 1 if gl else lo
     g1 = hi + 1 if gh else hi
     L = g1 - g0 + 1
-    u1, v1, a1 = work[0], work[1], work[2]
+    a1 = work[2]
     pw, qw = work[6], work[7]
     wp = np.empty((5, L))
     for i in range(5):
@@ -469,9 +716,10 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
     ts = -math.inf
     fc = -1
     for c in range(L):
-        if tstar[g0 + c] - t0 > ts and c_lo <= c <= c_hi:
-            ts = tstar[g0 + c] - t0
+        if tstar[0, g0 + c] - t0 > ts and c_lo <= c <= c_hi:
+            ts = tstar[0, g0 + c] - t0
         rw[c] = reg[g0 + c]
+    te = _next_opening(tstar, g0 + c_lo, g0 + c_hi, t0)
     r = cfg[_REF]
     nnew = 0
     ta = 0.0
@@ -480,7 +728,7 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
         guard += 1
         tb = min(h, (math.floor(ta / h * r + 1e-9) + 1.0) * h / r)
         yb[:] = y
-        _wint(yb, ta, tb, ts, fc, cfg, wp, law, gd, gl, gh, sc)
+        _wint(yb, ta, tb, (ts, fc, te), cfg, wp, law, gd, gl, gh, sc)
         tev = math.inf
         cev = -1
         for c in range(c_lo, c_hi + 1):
@@ -488,9 +736,10 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
             if rb != rw[c] and abs(wb) <= cfg[_WMIN]:
                 rw[c] = rb  # too slow to matter: not located
             elif rb != rw[c]:
-                te = _locate(y, ta, tb, ts, fc, c, rw[c], rb, cfg, wp, law, gd, gl, gh, sc, ytr)
-                if te < tev:
-                    tev = te
+                mp = (ts, fc, te)
+                tl = _locate(y, ta, tb, mp, c, rw[c], rb, cfg, wp, law, gd, gl, gh, sc, ytr)
+                if tl < tev:
+                    tev = tl
                     cev = c
                     best[:] = ytr
         if cev < 0:
@@ -511,9 +760,12 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
             if dd <= 1e-6 * cfg[_DREF]:
                 ts = tev
                 fc = cev
-                tstar[g0 + cev] = t0 + tev
+                tstar[0, g0 + cev] = t0 + tev
                 new[nnew] = g0 + cev
                 nnew += 1
+        elif r_new == 0 and tstar[1, g0 + cev] < math.inf:
+            tstar[1, g0 + cev] = math.inf  # the predicted opening (or a clip) is passed
+            te = _next_opening(tstar, g0 + c_lo, g0 + c_hi, t0)
         ta = tev
     # write back
     for j in range(lo, hi + 1):
@@ -527,41 +779,88 @@ def _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new):  # pragma: 
     return nnew
 
 
+@njit(cache=True, inline="always")
+def _flag_body(sv, par, law, reg, wmin, fl, lin):  # pragma: no cover - compiled
+    """Regime test of every contact at the state ``U = u + cu v + cuu aU``, ``V = v + cv
+    aV`` (``sv``; the arithmetic of the passes): ``fl[c]`` = 0 (no change), 1 (a change
+    at ``|w| > wmin``), 2 (a slower one); returns the number of changes."""
+    u, v, aU, aV, cu, cuu, cv = sv
+    code = int(law[0])
+    kind = int(law[1])
+    k = law[2]
+    A, q1, q2 = par[0], par[3], par[4]
+    n1 = u.size
+    Uc = u[0] + cu * v[0] + cuu * aU[0]
+    Vc = v[0] + cv * aV[0]
+    cnt = 0
+    for c in range(n1 - 1):
+        Un = u[c + 1] + cu * v[c + 1] + cuu * aU[c + 1]
+        Vn = v[c + 1] + cv * aV[c + 1]
+        d = Uc - Un
+        w = Vc - Vn
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        m = _mismatch(F, w, reg[c], code, lin)
+        fl[c] = m * (1 + (abs(w) <= wmin))
+        cnt += m
+        Uc = Un
+        Vc = Vn
+    c = n1 - 1
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    m = _mismatch(F, Vc, reg[c], code, lin)
+    fl[c] = m * (1 + (abs(Vc) <= wmin))
+    return cnt + m
+
+
 @njit(cache=True)
-def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, scan):  # pragma: no cover
+def _flags_f(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
+    return _flag_body(sv, par, law, reg, wmin, fl, True)
+
+
+@njit(cache=True)
+def _flags_g(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
+    return _flag_body(sv, par, law, reg, wmin, fl, False)
+
+
+@njit(cache=True)
+def _refine(
+    u, v, u1, v1, en, work, par, law, cfg, reg, tstar, plist, ist, scan
+):  # pragma: no cover - compiled
     """Refine the step just taken around its events and the pending closings."""
     n1 = u.size
     n = n1 - 1
     h, t0, tau = cfg[_H], cfg[_T], cfg[_TAU]
-    u1, v1, a1, a2, a3 = work[0], work[1], work[2], work[3], work[4]
+    a1, a2, a3 = work[2], work[3], work[4]
     mark = np.zeros(n1, dtype=np.bool_)
-    Us = np.empty(n1)
-    Vs = np.empty(n1)
+    fl = np.empty(n1, dtype=np.int8)
     wmin = cfg[_WMIN]
+    fast = law[4] > 0.0
+    hh = 0.5 * h
     for st in range(4 if scan else 0):
-        for j in range(n1):
-            if st == 0:
-                Us[j] = u[j] + 0.5 * h * v[j]
-                Vs[j] = v[j] + 0.5 * h * a1[j]
-            elif st == 1:
-                Us[j] = u[j] + 0.5 * h * v[j] + 0.25 * h * h * a1[j]
-                Vs[j] = v[j] + 0.5 * h * a2[j]
-            elif st == 2:
-                Us[j] = u[j] + h * v[j] + 0.5 * h * h * a2[j]
-                Vs[j] = v[j] + h * a3[j]
-            else:
-                Us[j] = u1[j]
-                Vs[j] = v1[j]
-        for c in range(n1):
-            if not mark[c] and _regime_of(Us, Vs, c, par, law) != reg[c]:
-                w = Vs[c] - Vs[c + 1] if c < n else Vs[c]
-                if abs(w) > wmin:  # slower events: their force is too small to matter
-                    mark[c] = True
-                elif st == 3:
-                    reg[c] = _regime_of(Us, Vs, c, par, law)
+        # the states of the passes: stages 2, 3, 4 and the end (u1, v1)
+        if st == 0:
+            sv = (u, v, a1, a1, hh, 0.0, hh)
+        elif st == 1:
+            sv = (u, v, a1, a2, hh, 0.25 * h * h, hh)
+        elif st == 2:
+            sv = (u, v, a2, a3, h, 0.5 * h * h, h)
+        else:
+            sv = (u1, v1, a1, a1, 0.0, 0.0, 0.0)
+        if fast:
+            nf = _flags_f(sv, par, law, reg, wmin, fl)
+        else:
+            nf = _flags_g(sv, par, law, reg, wmin, fl)
+        for c in range(n1 if nf > 0 else 0):
+            if fl[c] == 0 or mark[c]:
+                continue
+            if fl[c] == 1:
+                mark[c] = True
+            elif st == 3:  # slower events: their force is too small to matter
+                reg[c] = _regime_of(u1, v1, c, par, law)
     npend = ist[0]
     for i in range(npend):
-        mark[plist[i]] = True
+        mark[plist[0, i]] = True
+    for i in range(ist[4]):  # predicted openings
+        mark[plist[1, i]] = True
     M = MARGIN
     new = np.empty(n1, dtype=np.int64)
     nnew = 0
@@ -577,26 +876,26 @@ def _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, scan):  # pra
             if mark[c2]:
                 hi = min(n, c2 + 1 + M)
             c2 += 1
-        nnew += _window(u, v, en, work, par, law, cfg, reg, tstar, lo, hi, new[nnew:])
+        nnew += _window(u, v, u1, v1, en, work, par, law, cfg, reg, tstar, lo, hi, new[nnew:])
         ist[2] += 1
         c = c2
     ist[1] += 1
     # pending closings: still within tau after the step
     j = 0
     for i in range(npend):
-        p = plist[i]
-        if tstar[p] + tau > t0 + h:
-            plist[j] = p
+        p = plist[0, i]
+        if tstar[0, p] + tau > t0 + h:
+            plist[0, j] = p
             j += 1
     for i in range(nnew):
         p = new[i]
         dup = False
         for q in range(j):
-            if plist[q] == p:
+            if plist[0, q] == p:
                 dup = True
                 break
-        if not dup and tstar[p] + tau > t0 + h:
-            plist[j] = p
+        if not dup and tstar[0, p] + tau > t0 + h:
+            plist[0, j] = p
             j += 1
     ist[0] = j
     ist[3] += nnew
@@ -611,33 +910,179 @@ def _late(u, v, par, law, cfg, reg, tstar, plist, ist, t):  # pragma: no cover -
         if r != reg[c]:
             w = v[c] - v[c + 1] if c < u.size - 1 else v[c]
             if reg[c] == 0 and abs(w) > cfg[_WMIN]:
-                tstar[c] = t
+                tstar[0, c] = t
                 dup = False
                 for q in range(ist[0]):
-                    if plist[q] == c:
+                    if plist[0, q] == c:
                         dup = True
                 if not dup:
-                    plist[ist[0]] = c
+                    plist[0, ist[0]] = c
                     ist[0] += 1
             reg[c] = r
+
+
+@njit(cache=True, inline="always")
+def _time_to_open(d, w, a):  # pragma: no cover - compiled
+    """Time until ``d + w t + a t^2 / 2`` reaches zero (inf: it does not while w < 0)."""
+    q = w * w - 2.0 * a * d
+    return 2.0 * d / (-w + math.sqrt(max(q, 0.0))) if q >= 0.0 and w < 0.0 else math.inf
+
+
+@njit(cache=True)
+def _predicted(u, v, acc, reg, top, hor, wmin):  # pragma: no cover - compiled
+    """Number of pushing contacts not yet predicted (``top = inf``) whose overlap's
+    second-order extrapolation is not positive ``hor`` ahead, at a rate ``w < -wmin``
+    (branch-free, no square root)."""
+    n1 = u.size
+    h2 = 0.5 * hor * hor
+    cnt = 0
+    for c in range(n1 - 1):
+        d = u[c] - u[c + 1]
+        w = v[c] - v[c + 1]
+        near = d + hor * w + h2 * (acc[c] - acc[c + 1]) <= 0.0  # a zero in (0, hor]
+        cnt += (reg[c] != 0) & (d > 0.0) & (w < -wmin) & near & (top[c] == math.inf)
+    c = n1 - 1  # the wall contact: u_{n+1} = 0
+    d = u[c]
+    w = v[c]
+    near = d + hor * w + h2 * acc[c] <= 0.0
+    cnt += (reg[c] != 0) & (d > 0.0) & (w < -wmin) & near & (top[c] == math.inf)
+    return cnt
+
+
+@njit(cache=True)
+def _openings(u, v, acc, par, cfg, reg, tstar, plist, ist, scan):  # pragma: no cover - compiled
+    """Predicted openings at ``delta = 0`` (laws whose force before it is ``~ delta^k``):
+    the estimates ``tstar[1, c]`` (the time at which the second-order extrapolation of
+    the overlap from the state (u, v, accelerations acc) at t reaches zero) of the listed
+    contacts renewed (dropped once a contact exerts no force or its overlap grows), and,
+    with ``scan``, the contacts newly predicted within ``tau_o`` plus two steps listed."""
+    t0, tau, wmin, h = cfg[_T], cfg[_TAUO], cfg[_WMIN], cfg[_H]
+    n1 = u.size
+    A = par[0]
+    top = tstar[1]
+    j = 0
+    for i in range(ist[4]):
+        c = plist[1, i]
+        lo = c + 1 if c < n1 - 1 else c
+        f = 1.0 if c < n1 - 1 else 0.0
+        d = u[c] - f * u[lo]
+        w = v[c] - f * v[lo]
+        te = _time_to_open(d, w, acc[c] - f * acc[lo])
+        if reg[c] != 0 and d > 0.0 and te < math.inf:
+            top[c] = t0 + te
+            plist[1, j] = c
+            j += 1
+        else:
+            top[c] = math.inf
+    ist[4] = j
+    hor = tau + _PREDICT_EVERY * h
+    if not scan or _predicted(u, v, acc, reg, top, hor, wmin) == 0:
+        return
+    for c in range(n1):
+        lo = c + 1 if c < n1 - 1 else c
+        f = 1.0 if c < n1 - 1 else 0.0
+        d = u[c] - f * u[lo]
+        w = v[c] - f * v[lo]
+        te = _time_to_open(d, w, acc[c] - f * acc[lo])
+        near = d + hor * w + 0.5 * hor * hor * (acc[c] - f * acc[lo]) <= 0.0
+        if reg[c] != 0 and d > 0.0 and w < -wmin and near and top[c] == math.inf:
+            if A[c] != 0.0:
+                top[c] = t0 + te
+                plist[1, ist[4]] = c
+                ist[4] += 1
+                ist[5] += 1
 
 
 @njit(cache=True)
 def advance_rk4(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, nsteps):  # pragma: no cover
     """``nsteps`` RK4 steps of size cfg[0] with event refinement (``cfg[2] > 0``);
-    cfg[5] is the time, advanced."""
+    cfg[5] is the time, advanced. The steps alternate between (u, v) and work[0:2] as
+    start and end state (no copy per step)."""
     h = cfg[_H]
     detect = cfg[_REF] > 0
-    for _ in range(nsteps):
-        c1, cnt = _coarse(u, v, en, work, par, law, h, reg)
+    op = detect and law[5] > 0.0
+    for s in range(nsteps):
+        if s % 2 == 0:
+            x0, x1 = (u, v), (work[0], work[1])
+        else:
+            x0, x1 = (work[0], work[1]), (u, v)
+        c1, cnt = _coarse(x0[0], x0[1], x1[0], x1[1], en, work, par, law, h, reg)
         if detect and c1 > 0:
-            _late(u, v, par, law, cfg, reg, tstar, plist, ist, cfg[_T])
+            _late(x0[0], x0[1], par, law, cfg, reg, tstar, plist, ist, cfg[_T])
             cnt = 1
-        if detect and (cnt > 0 or ist[0] > 0):
-            _refine(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, cnt > 0)
+        if op and (ist[4] > 0 or ist[6] % _PREDICT_EVERY == 0):
+            scan = ist[6] % _PREDICT_EVERY == 0
+            _openings(x0[0], x0[1], work[2], par, cfg, reg, tstar, plist, ist, scan)
+        ist[6] += 1
+        if detect and (cnt > 0 or ist[0] > 0 or ist[4] > 0):
+            _refine(x0[0], x0[1], x1[0], x1[1], en, work, par, law, cfg, reg, tstar, plist,
+                    ist, cnt > 0)  # fmt: skip
+        cfg[_T] += h
+    if nsteps % 2 == 1:
         u[:] = work[0]
         v[:] = work[1]
-        cfg[_T] += h
+
+
+@njit(cache=True)
+def energies(u, v, m, par, law, en):  # pragma: no cover - compiled
+    """(total, dissipated, kinetic + elastic) energy (J) of the state: kinetic + elastic -
+    external work potential + dissipated, the dissipated energy being the contacts' work
+    ``W_c`` (``en[0]``) less their elastic energy, plus the drag's (``en[1]``). With a
+    piston (``1/m_0 = 0``) the sums run over the beads (particles 1..n) and the total
+    is less the piston's work ``W_p = en[1, 0]`` (it stays at its initial value)."""
+    A, fx = par[0], par[2]
+    kind = int(law[1])
+    k = law[2]
+    n1 = u.size
+    kin = 0.0
+    ext = 0.0
+    work = 0.0
+    piston = par[1, 0] == 0.0
+    for j in range(n1):
+        if piston and j == 0:
+            work += en[0, 0]
+            continue
+        kin += 0.5 * m[j] * v[j] * v[j]
+        ext += fx[j] * u[j]
+        work += en[0, j] + en[1, j]
+    pot = 0.0
+    for c in range(n1):
+        lo = u[c + 1] if c < n1 - 1 else 0.0
+        d = max(u[c] - lo, 0.0)
+        if kind == 0:
+            e = d * d * math.sqrt(d)
+        elif kind == 1:
+            e = d * d * d
+        else:
+            e = d ** (k + 1.0)
+        pot += A[c] * e / (k + 1.0)
+    diss = work - pot
+    wp = en[1, 0] if piston else 0.0
+    return kin + pot - ext + diss - wp, diss, kin + pot
+
+
+@njit(cache=True)
+def record_rk4(u, v, st, par, law, cfg, m, rec, every):  # pragma: no cover - compiled
+    """Blocks of ``every`` steps (:func:`advance_rk4`, ``st`` its state arrays ``(en,
+    work, reg, tstar, plist, ist)``), recording after each into ``rec = (out_u, out_v,
+    out_E, out_D)`` rows 1, 2, ... (``out_v`` with no rows: not recorded) the state and
+    :func:`energies`. Returns the largest piston work ``en[1, 0]`` (J) of the samples
+    (0 without a piston)."""
+    en, work, reg, tstar, plist, ist = st
+    out_u, out_v, out_E, out_D = rec
+    rv = out_v.shape[0] > 0
+    wmax = 0.0
+    for s in range(out_E.size - 1):
+        advance_rk4(u, v, en, work, par, law, cfg, reg, tstar, plist, ist, every)
+        out_u[s + 1] = u
+        if rv:
+            out_v[s + 1] = v
+        E, D, _ = energies(u, v, m, par, law, en)
+        out_E[s + 1] = E
+        out_D[s + 1] = D
+        if par[1, 0] == 0.0:
+            wmax = max(wmax, en[1, 0])
+    return wmax
 
 
 def new_state(n1: int):
@@ -646,9 +1091,9 @@ def new_state(n1: int):
         "en": np.zeros((2, n1)),
         "work": np.zeros((8, n1)),
         "reg": np.zeros(n1, dtype=np.int8),
-        "tstar": np.full(n1, -np.inf),
-        "plist": np.zeros(n1, dtype=np.int64),
-        "ist": np.zeros(4, dtype=np.int64),
+        "tstar": np.stack([np.full(n1, -np.inf), np.full(n1, np.inf)]),
+        "plist": np.zeros((2, n1), dtype=np.int64),
+        "ist": np.zeros(8, dtype=np.int64),
     }
 
 
@@ -671,7 +1116,9 @@ def make_stepper(code: int, k: float, drag: float, method: str = "rk4"):
     callable
         ``step(u, v, state, par, cfg, nsteps)``: advances ``nsteps`` steps in place;
         ``state`` from :func:`new_state`, ``par`` the per-contact rows, ``cfg``
-        ``[dt, tau, refine, delta_ref, F_ref, t]``.
+        ``[dt, tau, refine, delta_ref, F_ref, t, event_speed, tau_o]``; with
+        ``.record(u, v, state, par, cfg, m, rec, every)`` (:func:`record_rk4`) and
+        ``.energy(u, v, state, par, m)`` (:func:`energies`).
     """
     if method != "rk4":
         raise ValueError(f"method={method!r} is not allowed for a dissipative law; use 'rk4'")
@@ -684,14 +1131,26 @@ def _stepper(code: int, kind: int, k: float, drag: float):
     # A Python closure over the law's constants around the compiled kernel: a numba
     # closure would be compiled again in every process (it cannot be cached on disk;
     # about 10 s per law on a loaded 2-core machine), the cached kernel once.
-    law = np.array([float(code), float(kind), k, drag])
+    fast = code in (0, 1, 2, 3) and kind == 0
+    opening = code in (0, 3)  # the force before an opening at delta = 0 is ~ delta^k
+    law = np.array([float(code), float(kind), k, drag, float(fast), float(opening)])
 
     def run(u, v, state, par, cfg, nsteps):
         s = state
         advance_rk4(u, v, s["en"], s["work"], par, law, cfg, s["reg"], s["tstar"], s["plist"],
                     s["ist"], nsteps)  # fmt: skip
 
+    def record(u, v, state, par, cfg, m, rec, every):
+        s = state
+        st = (s["en"], s["work"], s["reg"], s["tstar"], s["plist"], s["ist"])
+        return record_rk4(u, v, st, par, law, cfg, m, rec, every)
+
+    def energy(u, v, state, par, m):
+        return energies(u, v, m, par, law, state["en"])
+
     run.law = (code, kind, k, drag)
+    run.record = record
+    run.energy = energy
     return run
 
 
@@ -704,21 +1163,9 @@ DEFAULT_STEPS_PER_PERIOD = 200
 DEFAULT_REFINE = 4
 DEFAULT_TAU_PERIODS = 1.0
 
-
-def _piston_energy(m, u, v, A, k, fext, en):
-    """(balance, dissipated, kinetic + elastic) of a piston-driven chain.
-
-    The balance is kinetic + elastic - external work potential + dissipated - W_p of the
-    beads (particles 1..n), ``W_p = en[1, 0] = int F_0 V dt`` the piston's work (the
-    drag slot of particle 0, :func:`_piston_stage`); it stays at its initial value.
-    """
-    from .statics import potential_energy_numpy
-
-    kin = 0.5 * float(np.sum(m[1:] * v[1:] * v[1:]))
-    pot = float(potential_energy_numpy(u, A, k))
-    diss = float(en[0].sum() + en[1, 1:].sum()) - pot
-    bal = kin + pot - float(np.sum(fext[1:] * u[1:])) + diss - float(en[1, 0])
-    return bal, diss, kin + pot
+#: The length, in shortest contact periods, of the mapped integration before an opening
+#: at ``delta = 0`` (:func:`_openings`).
+DEFAULT_OPEN_PERIODS = 0.25
 
 
 def _contact_energies(u, A, k):
@@ -736,18 +1183,20 @@ def run_dissipative(chain, law, drag, excitation, *, dt, n_steps, every, period,
 
     ``force_scale`` (N) scales the switching functions of the event location (the
     impact force estimate, :func:`lwa.chain.simulate.estimate_peak_force`).
-    ``piston=True``: particle 0 is a piston moving at ``velocity`` (:mod:`lwa.chain.piston`;
-    ``i_kick`` must be 0), and ``energy`` subtracts its work (:func:`_piston_energy`).
+    An excitation with ``prescribed`` (a :class:`lwa.chain.Piston`) makes particle 0 a
+    piston moving at its velocity (``1/m_0 = 0``, :mod:`lwa.chain.piston`), and
+    ``energy`` subtracts its work (:func:`energies`).
 
     Returns a dict of the record: ``u``, ``v``, ``energy`` (kinetic + elastic - external
     work potential + dissipated, J; with a piston minus its work), ``dissipated`` (J, per
     sample), ``per_contact`` (J, dissipated in each contact by the end), ``drag_J``,
     ``piston_work`` (J, by the end; 0 without a piston), ``static``, ``p1``, ``p2``,
-    ``counters`` and ``wall_time``.
+    ``scale`` (J: the initial kinetic + elastic energy; with a piston also the largest
+    work it did at a sample), ``counters`` and ``wall_time``.
     """
     import time
 
-    from .statics import potential_energy_numpy, static_state
+    from .statics import static_state
 
     st = static_state(chain)
     n1 = chain.n_beads + 1
@@ -759,7 +1208,7 @@ def run_dissipative(chain, law, drag, excitation, *, dt, n_steps, every, period,
     p1, p2, code = law.contact_parameters(chain, velocity)
     par = np.ascontiguousarray(np.stack([A, 1.0 / m, fext, p1, p2]))
     u, v = excitation.initial_state(chain, st)
-    piston = excitation.prescribed
+    piston = bool(excitation.prescribed)
     if piston:  # infinite mass: never accelerated, u_0 = u_0(0) + V t
         par[1, 0] = 0.0
     stepper = make_stepper(code, k, float(drag))
@@ -774,7 +1223,8 @@ def run_dissipative(chain, law, drag, excitation, *, dt, n_steps, every, period,
     fref = max(float(force_scale), 1e-300)
     Amax = float(np.max(A[A > 0])) if np.any(A > 0) else 1.0
     dref = (fref / Amax) ** (1.0 / k)
-    cfg = np.array([dt, tau_periods * period, float(refine), dref, fref, 0.0, event_speed])
+    cfg = np.array([dt, tau_periods * period, float(refine), dref, fref, 0.0, event_speed,
+                    DEFAULT_OPEN_PERIODS * period])  # fmt: skip
     if refine <= 0:
         cfg[_REF] = 0.0
     n_samples = int(math.ceil(n_steps / every))
@@ -784,33 +1234,20 @@ def run_dissipative(chain, law, drag, excitation, *, dt, n_steps, every, period,
     out_E = np.empty(rows)
     out_D = np.empty(rows)
 
-    def energy():
-        # en[0, c] is the work of contact c's total force on its relative motion,
-        # W_c = int F_c w_c dt (constant while the force is zero, so no singular
-        # integrand at an opening); the energy dissipated in it is W_c - its elastic
-        # energy. en[1, j] is the drag's dissipated energy of particle j.
-        kin = 0.5 * float(np.sum(m * v * v))
-        pot = float(potential_energy_numpy(u, A, k))
-        if piston:
-            return _piston_energy(m, u, v, A, k, fext, state["en"])
-        diss = float(state["en"].sum()) - pot
-        return kin + pot - float(np.sum(fext * u)) + diss, diss, kin + pot
-
-    e0, _, scale = energy()  # a piston's run: also the largest work it did (below)
+    # en[0, c] is the work of contact c's total force on its relative motion,
+    # W_c = int F_c w_c dt (constant while the force is zero, so no singular integrand at
+    # an opening); the energy dissipated in it is W_c - its elastic energy. en[1, j] is
+    # the drag's dissipated energy of particle j (of a piston: its work, see energies).
+    e0, _, scale = stepper.energy(u, v, state, par, m)
     out_u[0] = u
     if record_velocities:
         out_v[0] = v
     out_E[0] = e0
     out_D[0] = 0.0
+    rec = (out_u, out_v if record_velocities else np.empty((0, n1)), out_E, out_D)
     t0 = time.perf_counter()
-    for s in range(n_samples):
-        stepper(u, v, state, par, cfg, every)
-        out_u[s + 1] = u
-        if record_velocities:
-            out_v[s + 1] = v
-        out_E[s + 1], out_D[s + 1], _ = energy()
-        if piston:
-            scale = max(scale, float(state["en"][1, 0]))
+    wmax = stepper.record(u, v, state, par, cfg, m, rec, every)
+    scale = max(scale, wmax) if piston else scale
     wall = time.perf_counter() - t0
     ist = state["ist"]
     return {
@@ -830,6 +1267,7 @@ def run_dissipative(chain, law, drag, excitation, *, dt, n_steps, every, period,
             "refined_steps": int(ist[1]),
             "refined_windows": int(ist[2]),
             "closings_located": int(ist[3]),
+            "openings_predicted": int(ist[5]),
         },
         "wall_time": wall,
     }
