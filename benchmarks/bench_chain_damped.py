@@ -32,6 +32,7 @@ LAWS = [
     "dashpot:gamma=0.5",
     "hunt-crossley:alpha=0.1",
     "power:gamma=5,alpha=1.75",
+    "tsuji:eta=0.05",
 ]
 
 

@@ -30,8 +30,9 @@ at the step's start: a comparison without stores or branches; only when a count 
 zero are the contacts listed (:func:`_refine`). For the viscoelastic, dashpot and
 Hunt-Crossley laws (and drag alone) at k = 3/2 the force is evaluated without branches
 (:func:`_force`: the other laws' terms multiplied by exact zeros, the same result to the
-bit), so LLVM vectorises the passes; the power law and other exponents use the same
-passes with the branching evaluation. ``W_c`` and ``Q_j`` are accumulated per contact
+bit), and for the Tsuji law at k = 3/2 by its own branch-free variant, so LLVM
+vectorises the passes; the power law and other exponents use the same passes with the
+branching evaluation. ``W_c`` and ``Q_j`` are accumulated per contact
 and particle (an array store each; a sum over the chain would be a floating-point
 reduction, which LLVM does not vectorise without reassociation). Recording and the
 energies of a sample are compiled too (:func:`record_rk4`, :func:`energies`).
@@ -140,9 +141,16 @@ def _regime(F, w, code):  # pragma: no cover - compiled
 
 @njit(cache=True, inline="always")
 def _force(d, w, Aj, q1, q2, code, kind, k, lin):  # pragma: no cover - compiled
-    """Total force of one contact. ``lin`` (laws 0-3, k = 3/2): branch-free, so the
-    passes vectorise, with the floating-point operations of :func:`_contact` (the terms
-    of the other laws are multiplied by exact zeros; the same force to the bit)."""
+    """Total force of one contact. ``lin`` (1: laws 0-3, 2: the Tsuji law, at k = 3/2):
+    branch-free, so the passes vectorise, with the floating-point operations of
+    :func:`_contact` (the terms of the other laws are multiplied by exact zeros; the same
+    force to the bit)."""
+    if lin == 2:  # Tsuji: q1 = eta sqrt(m_eff A), damping q1 delta^(1/4) w
+        dp = max(d, 0.0)
+        s = math.sqrt(dp)
+        fe = Aj * dp * s
+        g = fe + q1 * math.sqrt(s) * w
+        return max(g, 0.0) * ((d > 0.0) & (Aj != 0.0))
     if lin:
         f1 = 1.0 if code == 1 else 0.0
         f2 = 1.0 if code == 2 else 0.0
@@ -291,9 +299,10 @@ def _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, lin, dg):  # 
     return cnt
 
 
-# The passes, one compiled function per variant: f(ast: laws 0-3 at k = 3/2, branch-free)
-# or g(eneral); d: with drag (the drag's power is accumulated). LLVM vectorises a loop
-# only when it has a single variant of the body (as in lwa.chain.kernels).
+# The passes, one compiled function per variant: f(ast: laws 0-3 at k = 3/2, branch-free),
+# t(suji at k = 3/2, branch-free) or g(eneral); d: with drag (the drag's power is
+# accumulated). LLVM vectorises a loop only when it has a single variant of the body (as
+# in lwa.chain.kernels).
 
 
 @njit(cache=True)
@@ -304,6 +313,16 @@ def _s1_f(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
 @njit(cache=True)
 def _s1_fd(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
     return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, True, True)
+
+
+@njit(cache=True)
+def _s1_t(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, 2, False)
+
+
+@njit(cache=True)
+def _s1_td(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, 2, True)
 
 
 @njit(cache=True)
@@ -324,6 +343,18 @@ def _s_fd(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cov
 
 
 @njit(cache=True)
+def _s_t(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, 2,
+                       False)  # fmt: skip
+
+
+@njit(cache=True)
+def _s_td(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, 2,
+                       True)  # fmt: skip
+
+
+@njit(cache=True)
 def _s_g(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
     return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, False,
                        True)  # fmt: skip
@@ -340,6 +371,16 @@ def _s4_fd(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no co
 
 
 @njit(cache=True)
+def _s4_t(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, 2, False)
+
+
+@njit(cache=True)
+def _s4_td(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, 2, True)
+
+
+@njit(cache=True)
 def _s4_g(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
     return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, False, True)
 
@@ -351,21 +392,31 @@ def _coarse(u, v, u1, v1, en, work, par, law, h, reg):  # pragma: no cover - com
     Returns (regime mismatches at the start, in the stages 2-4)."""
     a1, a2, a3 = work[2], work[3], work[4]
     pq = work[6:8]
-    fast = law[4] > 0.0
+    fast = law[4]
     dg = law[3] != 0.0
     hh = 0.5 * h
     piston = par[1, 0] == 0.0
     q0 = en[1, 0]
-    if fast and not dg:
+    if fast == 1.0 and not dg:
         c1 = _s1_f(u, v, a1, par, law, pq, reg)
         c2 = _s_f(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
         c3 = _s_f(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
         c4 = _s4_f(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
-    elif fast:
+    elif fast == 1.0:
         c1 = _s1_fd(u, v, a1, par, law, pq, reg)
         c2 = _s_fd(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
         c3 = _s_fd(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
         c4 = _s4_fd(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    elif fast == 2.0 and not dg:
+        c1 = _s1_t(u, v, a1, par, law, pq, reg)
+        c2 = _s_t(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_t(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_t(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    elif fast == 2.0:
+        c1 = _s1_td(u, v, a1, par, law, pq, reg)
+        c2 = _s_td(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_td(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_td(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
     else:
         c1 = _s1_g(u, v, a1, par, law, pq, reg)
         c2 = _s_g(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
@@ -817,6 +868,11 @@ def _flags_f(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _flags_t(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
+    return _flag_body(sv, par, law, reg, wmin, fl, 2)
+
+
+@njit(cache=True)
 def _flags_g(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
     return _flag_body(sv, par, law, reg, wmin, fl, False)
 
@@ -833,7 +889,7 @@ def _refine(
     mark = np.zeros(n1, dtype=np.bool_)
     fl = np.empty(n1, dtype=np.int8)
     wmin = cfg[_WMIN]
-    fast = law[4] > 0.0
+    fast = law[4]
     hh = 0.5 * h
     for st in range(4 if scan else 0):
         # the states of the passes: stages 2, 3, 4 and the end (u1, v1)
@@ -845,8 +901,10 @@ def _refine(
             sv = (u, v, a2, a3, h, 0.5 * h * h, h)
         else:
             sv = (u1, v1, a1, a1, 0.0, 0.0, 0.0)
-        if fast:
+        if fast == 1.0:
             nf = _flags_f(sv, par, law, reg, wmin, fl)
+        elif fast == 2.0:
+            nf = _flags_t(sv, par, law, reg, wmin, fl)
         else:
             nf = _flags_g(sv, par, law, reg, wmin, fl)
         for c in range(n1 if nf > 0 else 0):
@@ -1131,7 +1189,8 @@ def _stepper(code: int, kind: int, k: float, drag: float):
     # A Python closure over the law's constants around the compiled kernel: a numba
     # closure would be compiled again in every process (it cannot be cached on disk;
     # about 10 s per law on a loaded 2-core machine), the cached kernel once.
-    fast = code in (0, 1, 2, 3) and kind == 0
+    # the branch-free passes at k = 3/2: 1 for laws 0-3, 2 for the Tsuji law, else 0
+    fast = (1 if code in (0, 1, 2, 3) else 2 if code == 5 else 0) if kind == 0 else 0
     opening = code in (0, 3)  # the force before an opening at delta = 0 is ~ delta^k
     law = np.array([float(code), float(kind), k, drag, float(fast), float(opening)])
 
