@@ -65,6 +65,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..validate import check_k, check_positive
+from .monomer import trig_interpolant
 
 __all__ = [
     "LAW_FAMILY",
@@ -248,27 +249,6 @@ class TravellingWave:
         return out
 
 
-def _trig_interpolant(values, h):
-    """Value and derivative of the trigonometric interpolant of periodic grid data."""
-    n = values.size
-    coef = np.fft.fft(values) / n
-    q = 2 * np.pi * np.fft.fftfreq(n, d=h)
-    if n % 2 == 0:  # the Nyquist mode as a cosine
-        coef = coef.copy()
-        coef[n // 2] *= 0.5
-        coef = np.append(coef, coef[n // 2])
-        q = np.append(q, -q[n // 2])
-    x0 = -(n // 2) * h
-
-    def f(x):
-        ph = np.exp(1j * np.outer(np.ravel(x) - x0, q))
-        val = (ph @ coef).real.reshape(np.shape(x))
-        der = (ph @ (1j * q * coef)).real.reshape(np.shape(x))
-        return val, der
-
-    return f
-
-
 def _sample(k, masses, profiles, half, phases, source) -> TravellingWave:
     """Sample the wave of contact profiles ``profiles[j % P](xi) -> (S, S')`` at c = 1."""
     P = len(masses)
@@ -347,7 +327,7 @@ def _travelling_wave(omega: float, k: float, wave: str, phases: int):
         from .monomer import monomer_wave
 
         w = monomer_wave(k, convergence=False)
-        f = _trig_interpolant(np.asarray(w.strain), w.xi[1] - w.xi[0])
+        f = trig_interpolant(np.asarray(w.strain), w.xi[1] - w.xi[0])
         half = int(w.length // 2)
         return _sample(k, (1.0,), [f], half, phases, "exact monomer")
     if wave == "exact":
@@ -362,7 +342,7 @@ def _travelling_wave(omega: float, k: float, wave: str, phases: int):
                 f"{d.residual:.2g}, tail {d.tail_amplitude:.2g}); give an anti-resonance "
                 "(lwa exact --antiresonances) or wave='longwave'"
             )
-        fa = _trig_interpolant(np.asarray(d.strain), d.xi[1] - d.xi[0])
+        fa = trig_interpolant(np.asarray(d.strain), d.xi[1] - d.xi[0])
 
         def fb(x):
             val, der = fa(-x)

@@ -175,39 +175,54 @@ def residual(x, r, k, c=1.0) -> float:
     return float(np.max(np.abs(lhs - rhs)) / scale)
 
 
-def _interpolant(r, h):
-    """Trigonometric interpolant of grid values (grid ``(j - n/2) h``) as a function."""
-    n = r.size
-    coef = np.fft.fft(r) / n
+def trig_interpolant(values, h):
+    """Value and derivative of the trigonometric interpolant of periodic grid data (grid
+    ``(j - n/2) h``), as a function of x (scalar or array): ``f(x) -> (value, dvalue/dx)``.
+    The Nyquist mode of an even grid is taken as a cosine (a real interpolant)."""
+    values = np.asarray(values, dtype=float)
+    n = values.size
+    coef = np.fft.fft(values) / n
     q = 2 * np.pi * np.fft.fftfreq(n, d=h)
-    x0 = -(n // 2) * h
-    # the Nyquist mode as a cosine (real interpolant)
-    w = np.ones(n)
-    if n % 2 == 0:
-        w[n // 2] = 0.5
+    if n % 2 == 0:  # the Nyquist mode as a cosine
         coef = coef.copy()
+        coef[n // 2] *= 0.5
+        coef = np.append(coef, coef[n // 2])
+        q = np.append(q, -q[n // 2])
+    x0 = -(n // 2) * h
 
-    def f(xx):
-        xx = np.atleast_1d(np.asarray(xx, dtype=float))
-        ph = np.exp(1j * np.outer(xx - x0, q))
-        val = (ph * (coef * w)).sum(axis=1)
-        if n % 2 == 0:
-            val = val + 0.5 * coef[n // 2] * np.exp(-1j * q[n // 2] * (xx - x0))
-        return val.real
+    def f(x):
+        ph = np.exp(1j * np.outer(np.ravel(x) - x0, q))
+        val = (ph @ coef).real.reshape(np.shape(x))
+        der = (ph @ (1j * q * coef)).real.reshape(np.shape(x))
+        return val, der
 
     return f
 
 
 def _half_width(f, peak, right):
-    """The half-maximum crossing of an even, decreasing-from-0 profile f (bisection+brentq)."""
-    from scipy.optimize import brentq
-
+    """The half-maximum crossing of an even, decreasing-from-0 profile ``f`` (value and
+    derivative, :func:`trig_interpolant`): a bracket by steps of 1.5, then Newton steps
+    kept inside the bracket (bisection otherwise) to 4e-16 relative."""
     lo, hi = 0.0, 0.5
     while f(hi)[0] > 0.5 * peak:
         lo, hi = hi, hi * 1.5
         if hi > right:
             return math.nan
-    return brentq(lambda s: f(s)[0] - 0.5 * peak, lo, hi, xtol=1e-15, rtol=1e-15)
+    x = 0.5 * (lo + hi)
+    for _ in range(200):
+        v, d = f(x)
+        g = float(v) - 0.5 * peak
+        if g == 0:
+            break
+        lo, hi = (x, hi) if g > 0 else (lo, x)
+        xn = x - g / float(d) if d != 0 else 0.5 * (lo + hi)
+        if not lo < xn < hi:
+            xn = 0.5 * (lo + hi)
+        done = abs(xn - x) <= 4e-16 * max(1.0, abs(x))
+        x = xn
+        if done:
+            break
+    return float(x)
 
 
 @dataclass(frozen=True)
@@ -255,11 +270,11 @@ class MonomerWave:
         """Strain of the wave of lattice speed ``c`` at ``xi`` (D), spectrally interpolated."""
         xi = np.asarray(xi, dtype=float)
         h = self.xi[1] - self.xi[0]
-        f = _interpolant(self.strain, h)
+        f = trig_interpolant(self.strain, h)
         inside = np.abs(xi) <= 0.5 * self.length
         out = np.zeros(xi.shape)
         if np.any(inside):
-            out[inside] = f(xi[inside])
+            out[inside] = f(xi[inside])[0]
         return np.maximum(out, 0.0) * c ** (2.0 / (self.k - 1.0))
 
     def profile_at(self, xi, Vs: float = 1.0) -> np.ndarray:
@@ -293,10 +308,10 @@ def _quantities(x, r, k):
     h = x[1] - x[0]
     j0 = x.size // 2
     B = float(r[j0])
-    f = _interpolant(r, h)
+    f = trig_interpolant(r, h)
     right = 0.5 * x.size * h
     fs = 2 * _half_width(f, B, right)
-    fk = _interpolant(_F(r, k), h)
+    fk = trig_interpolant(_F(r, k), h)
     ff = 2 * _half_width(fk, B**k, right)
     return B, fs, ff
 

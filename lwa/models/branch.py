@@ -193,6 +193,36 @@ def slaving_ratio(k: float, eps: float) -> float:
     return float(period / (w["fwhm_strain"] / c))
 
 
+#: Every how many ratios (in order of eps) :meth:`BranchModel.curve` solves the wave.
+CURVE_STRIDE = 4
+
+
+def _regime_wave(k: float, eps: float) -> tuple[str, dict]:
+    kind = "folded" if slaving_ratio(k, eps) < 1.0 else "extended"
+    return kind, branch_wave(k, eps, kind)
+
+
+def _curve_values(k: float, eps: tuple, quantity: str) -> dict:
+    """``{eps: quantity}`` on increasing ``eps``: solved at every CURVE_STRIDE-th point,
+    the last one, and every point between two solved ones of different regimes;
+    interpolated linearly in eps between solved points of one regime."""
+    n = len(eps)
+    nodes = sorted(set(range(0, n, CURVE_STRIDE)) | {n - 1})
+    solved = {i: _regime_wave(k, eps[i]) for i in nodes}
+    vals = {}
+    for a, b in zip(nodes, nodes[1:]):
+        (ra, wa), (rb, wb) = solved[a], solved[b]
+        for i in range(a + 1, b):
+            if ra == rb:
+                t = (eps[i] - eps[a]) / (eps[b] - eps[a])
+                vals[eps[i]] = (1 - t) * wa[quantity] + t * wb[quantity]
+            else:
+                vals[eps[i]] = _regime_wave(k, eps[i])[1][quantity]
+    for i, (_, w) in solved.items():
+        vals[eps[i]] = w[quantity]
+    return vals
+
+
 @register
 class BranchModel(Model):
     """The exact wave where one exists, else the folded or extended branch by the slaving rule.
@@ -266,20 +296,28 @@ class BranchModel(Model):
 
         The exact dimer waves sit at isolated ratios that a plot grid does not hit;
         solving the dimer problem at every grid point to find that out would cost ~1 s
-        each, so the curve shows the folded/extended regimes and the monomer.
+        each, so the curve shows the folded/extended regimes and the monomer. A plot grid
+        is solved at every :data:`CURVE_STRIDE`-th ratio (in order of eps) and wherever
+        the regime changes between two of those; in between, within one regime, the
+        quantity is interpolated linearly in eps (measured on the 400-point grid of
+        ``lwa compare``'s figures at k = 3/2: within 9.2e-5 relative of the solved values).
         """
         omega = np.asarray(omega, dtype=float)
-        out = np.full(omega.shape, np.nan)
-        for idx in np.ndindex(omega.shape):
-            w = float(omega[idx])
-            if w == 1.0:
-                out[idx] = getattr(self.predict(Cell.monomer(k)), quantity)
-                continue
-            eps = round(min(w, 1.0 / w), 12)  # omega and 1/omega: one solve
-            kind = "folded" if slaving_ratio(k, eps) < 1.0 else "extended"
-            if quantity in ("fwhm_strain", "fwhm_force", "amplitude_constant"):
-                out[idx] = branch_wave(float(k), eps, kind)[quantity]
-        return out
+        flat = omega.ravel()
+        out = np.full(flat.shape, np.nan)
+        if quantity not in ("fwhm_strain", "fwhm_force", "amplitude_constant"):
+            return out.reshape(omega.shape)
+        k = float(k)
+        mono = flat == 1.0
+        if mono.any():
+            out[mono] = getattr(self.predict(Cell.monomer(k)), quantity)
+        eps_of = np.round(np.minimum(flat, 1.0 / flat), 12)  # omega and 1/omega: one solve
+        eps = np.unique(eps_of[~mono])
+        if eps.size:
+            vals = _curve_values(k, tuple(eps), quantity)
+            for i in np.nonzero(~mono)[0]:
+                out[i] = vals[float(eps_of[i])]
+        return out.reshape(omega.shape)
 
     def extra(self, cell: Cell) -> dict:
         p, _ = self._get(cell)

@@ -230,7 +230,7 @@ _PEAK = "## Every bead's peak"
 _CMD = "## The command"
 _DER = "## `derive(k, N"
 _FIRST = "## A first `derive"
-_BASE = "baseline @ 7e075fc"
+_BASE = "baseline @ 54205c7"
 _LWA_DEFAULTS = "lwa defaults (bm4, refinements, every 3 steps recorded)"
 
 #: ``NAME.KEY`` -> a function giving the value (or the ``(low, high)`` range) of that

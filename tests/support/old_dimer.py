@@ -123,10 +123,10 @@ def _peak_and_fwhm(x, y):
     interpolant (maximum by bounded Brent, half-maximum crossings by brentq)."""
     from scipy.optimize import brentq, minimize_scalar
 
-    from lwa.exact.monomer import _interpolant
+    from lwa.exact.monomer import trig_interpolant
 
     h = x[1] - x[0]
-    f = _interpolant(y, h)
+    f = trig_interpolant(y, h)
     i = int(np.argmax(y))
     r = minimize_scalar(
         lambda t: -f(t)[0], bounds=(x[i] - h, x[i] + h), method="bounded", options={"xatol": 1e-12}
