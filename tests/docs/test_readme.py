@@ -446,15 +446,18 @@ def test_every_changed_figure_is_found():
 def test_a_changed_results_file_is_found(monkeypatch):
     original = _results
 
+    now = float(re.search(r"([\d.]+) s, peak memory", original("chain")).group(1))
+    changed = round(now + 1.5, 1)
+
     def results(name):
         text = original(name)
-        return (
-            text.replace("25.6 s, peak memory", "27.1 s, peak memory") if name == "chain" else text
-        )
+        if name != "chain":
+            return text
+        return re.sub(r"[\d.]+ s, peak memory", f"{changed} s, peak memory", text, count=1)
 
     monkeypatch.setattr(sys.modules[__name__], "_results", results, raising=True)
     problems = figure_problems(README.read_text())
-    assert len(problems) == 1 and "chain.million_s = 27.1" in problems[0], problems
+    assert len(problems) == 1 and f"chain.million_s = {changed}" in problems[0], problems
 
 
 def test_an_unsourced_figure_is_found():
