@@ -212,9 +212,9 @@ def _summary(sw) -> str:
                     + ("no solution" if e != e else f"{100 * e:+.1f}% at omega={o:.3g}")
                 )
         lines.append(f"worst {name} error over settled omegas: " + "; ".join(parts))
-    decaying = [
+    decaying = [  # the measured rows only (the JSON of every run is not needed here)
         (r["omega"], r["decay_per_100"])
-        for r in sw.to_dict(profiles=False)["rows"]
+        for r in (c.row() for c in sw.comparisons)
         if r.get("settled") and (r.get("decay_per_100") or 0) > DECAY_WARN
     ]
     if decaying:
