@@ -200,13 +200,11 @@ def simulate(
     if not (energy_tolerance > 0):
         raise ValueError(f"energy_tolerance={energy_tolerance!r} is not allowed; it must be > 0")
     law = _dissipative_law(damping, drag)
-    if exc.prescribed:  # a piston: the Runge-Kutta path with its work in the balance
-        res = _simulate_piston(
-            chain, exc, law, float(drag), t_end=t_end, dt=dt, method=method,
-            steps_per_period=steps_per_period, record=record, refinement=refinement,
-            observers=observers,
-        )  # fmt: skip
-    elif law is not None:
+    if exc.prescribed and law is None:  # a piston: the Runge-Kutta path, any law
+        from .contacts import parse_contact_law
+
+        law = parse_contact_law("elastic")
+    if law is not None:
         res = _simulate_dissipative(
             chain, exc, law, float(drag), t_end=t_end, dt=dt, method=method,
             steps_per_period=steps_per_period, record=record, refinement=refinement,
@@ -284,6 +282,7 @@ class Run:
         self.a = None
         self.signs_set = False
         self.startup_sub = None
+        self.runners = {}  # the recording loops of the run's phases (_runner)
 
 
 def _set_up(run: Run, t_end, dt, steps_per_period) -> None:
@@ -483,7 +482,7 @@ def _runner(run: Run, phase: str):
     thinning's extra sample of every particle), built on first use."""
     from .runner import make_block_runner
 
-    runners = run.__dict__.setdefault("runners", {})
+    runners = run.runners
     if phase not in runners:
         evs = (run.sgn, run.pending, run.plist, run.state)
         opts = dict(event_speed=run.wmin, lookahead=EVENT_LOOKAHEAD, tail=EVENT_TAIL)
@@ -667,12 +666,24 @@ def _dissipative_law(damping, drag):
     return law if law is not None else parse_contact_law("elastic")
 
 
-def _dissipative_grid(chain, exc, law, drag, *, t_end, dt, method, steps_per_period, record,
-                      observers):  # fmt: skip
-    """``(dt, n_steps, every, period)`` of a damped run, after its refusals."""
-    from . import dissipative as dis
-
+def _refuse_for_rk4(exc, law, drag, method, record, observers) -> None:
+    """The options the Runge-Kutta path does not take (a piston's messages name it)."""
     refused = [o for o in observers if not isinstance(o, ProgressBar)]
+    if exc.prescribed:
+        if method not in ("bm4", "rk4"):
+            raise ValueError(
+                f"method={method!r} is not allowed with {exc!r}: a piston runs the "
+                "fourth-order Runge-Kutta integrator of lwa.chain.dissipative (method "
+                "'bm4', the default, or 'rk4')"
+            )
+        if refused or record.beads is not None or not record.velocities:
+            what = refused[0] if refused else f"record={record!r}"
+            raise ValueError(
+                f"{what} is not allowed with {exc!r}: a piston's run records every "
+                "particle and velocity, on its own grid (give t_end, dt, "
+                "Record(interval=...))"
+            )
+        return
     if refused or record.beads is not None:
         what = f"observers={refused!r}" if refused else f"Record(beads={record.beads!r})"
         raise ValueError(
@@ -684,7 +695,25 @@ def _dissipative_grid(chain, exc, law, drag, *, t_end, dt, method, steps_per_per
             f"method={method!r} is not allowed with a dissipative law or drag; use 'rk4' "
             "(the default 'bm4' selects it): the symplectic methods assume position forces"
         )
-    period = shortest_period(chain, exc)
+
+
+def _dissipative_grid(chain, exc, law, drag, *, t_end, dt, method, steps_per_period, record,
+                      observers):  # fmt: skip
+    """``(dt, n_steps, every, period, force_scale)`` of a damped or piston-driven run, after
+    its refusals. A piston's scales are those of its steady front
+    (:func:`lwa.chain.piston.front_scales`); otherwise the shortest contact period, twice
+    :func:`default_t_end` and :func:`estimate_peak_force`."""
+    from . import dissipative as dis
+
+    _refuse_for_rk4(exc, law, drag, method, record, observers)
+    if exc.prescribed:
+        from .piston import front_scales
+
+        period, t_default, force_scale = front_scales(chain, exc)
+    else:
+        period = shortest_period(chain, exc)
+        t_default = 2.0 * default_t_end(chain, exc)
+        force_scale = estimate_peak_force(chain, exc)
     if dt is None:
         spp = dis.DEFAULT_STEPS_PER_PERIOD if steps_per_period is None else steps_per_period
         if not (spp > 0):
@@ -695,7 +724,7 @@ def _dissipative_grid(chain, exc, law, drag, *, t_end, dt, method, steps_per_per
     elif not (math.isfinite(dt) and dt > 0):
         raise ValueError(f"dt={dt!r} is not allowed; the time step must be > 0 (s)")
     if t_end is None:
-        t_end = 2.0 * default_t_end(chain, exc)
+        t_end = t_default
     elif not (math.isfinite(t_end) and t_end > 0):
         raise ValueError(f"t_end={t_end!r} is not allowed; the duration must be > 0 (s)")
     n_steps = max(1, int(math.ceil(t_end / dt - 1e-9)))
@@ -708,41 +737,15 @@ def _dissipative_grid(chain, exc, law, drag, *, t_end, dt, method, steps_per_per
     err = _record_error(n_steps // every + 1, n1, True, record.max_bytes, every * dt)
     if err is not None:
         raise err
-    return dt, n_steps, every, period
-
-
-def _simulate_piston(chain, exc, law, drag, *, t_end, dt, method, steps_per_period, record,
-                     refinement, observers):  # fmt: skip
-    """simulate() with a :class:`lwa.chain.Piston` (:func:`lwa.chain.piston.run_piston`)."""
-    from .contacts import parse_contact_law
-    from .piston import run_piston
-
-    if method not in ("bm4", "rk4"):
-        raise ValueError(
-            f"method={method!r} is not allowed with {exc!r}: a piston runs the fourth-order "
-            "Runge-Kutta integrator of lwa.chain.dissipative (method 'bm4', the default, "
-            "or 'rk4')"
-        )
-    others = [o for o in observers if not isinstance(o, ProgressBar)]
-    if others or record.beads is not None or not record.velocities:
-        what = others[0] if others else f"record={record!r}"
-        raise ValueError(
-            f"{what} is not allowed with {exc!r}: a piston's run records every particle "
-            "and velocity, on its own grid (give t_end, dt, Record(interval=...))"
-        )
-    law = parse_contact_law("elastic") if law is None else law
-    return run_piston(
-        chain, exc, law, drag, t_end=t_end, dt=dt, steps_per_period=steps_per_period,
-        record=record, refinement=refinement,
-    )  # fmt: skip
+    return dt, n_steps, every, period, force_scale
 
 
 def _simulate_dissipative(chain, exc, law, drag, *, t_end, dt, method, steps_per_period,
                           record, refinement, observers):  # fmt: skip
-    """simulate() with a dissipative law or drag (see its ``damping``)."""
+    """simulate() with a dissipative law, drag or a piston (see its ``damping``)."""
     from . import dissipative as dis
 
-    dt, n_steps, every, period = _dissipative_grid(
+    dt, n_steps, every, period, force_scale = _dissipative_grid(
         chain, exc, law, drag, t_end=t_end, dt=dt, method=method,
         steps_per_period=steps_per_period, record=record, observers=observers,
     )  # fmt: skip
@@ -750,13 +753,17 @@ def _simulate_dissipative(chain, exc, law, drag, *, t_end, dt, method, steps_per
     out = dis.run_dissipative(
         chain, law, drag, exc, dt=dt, n_steps=n_steps, every=every, period=period,
         record_velocities=True, refine=int(ref), event_speed=refinement.event_speed,
-        force_scale=estimate_peak_force(chain, exc),
+        force_scale=force_scale,
     )  # fmt: skip
     ns = out["u"].shape[0]
     E = out["energy"]
     drift = float(np.max(np.abs(E - E[0])) / out["scale"]) if out["scale"] > 0 else 0.0
     es = refinement.event_speed
-    params = {
+    params = {}
+    if exc.prescribed:  # the piston's velocity, its work by the end and its front force
+        params.update(excitation=exc.name, piston_velocity=exc.velocity)
+        params.update(piston_work_J=out["piston_work"], front_force_estimate_N=force_scale)
+    params.update({
         "t_end_s": n_steps * dt,
         "sample_interval_s": every * dt,
         "steps_per_period": steps_per_period,
@@ -767,7 +774,7 @@ def _simulate_dissipative(chain, exc, law, drag, *, t_end, dt, method, steps_per
         "contact_law": str(law),
         "drag_kg_per_s": drag,
         "drag_dissipated_J": out["drag_J"],
-    }
+    })  # fmt: skip
     return SimulationResult(
         chain=chain, t=np.arange(ns) * (every * dt), u=out["u"], v=out["v"], energy=E,
         energy_drift=drift, energy_scale=out["scale"], dt=float(dt), n_steps=n_steps,
