@@ -30,11 +30,18 @@ at the step's start: a comparison without stores or branches; only when a count 
 zero are the contacts listed (:func:`_refine`). For the viscoelastic, dashpot and
 Hunt-Crossley laws (and drag alone) at k = 3/2 the force is evaluated without branches
 (:func:`_force`: the other laws' terms multiplied by exact zeros, the same result to the
-bit), and for the Tsuji law at k = 3/2 by its own branch-free variant, so LLVM
-vectorises the passes; the power law and other exponents use the same passes with the
-branching evaluation. ``W_c`` and ``Q_j`` are accumulated per contact
-and particle (an array store each; a sum over the chain would be a floating-point
-reduction, which LLVM does not vectorise without reassociation). Recording and the
+bit), and for the Tsuji law and the power law at k = 3/2 by their own branch-free
+variants, so LLVM vectorises the passes. The power law's ``|w|^alpha`` is then, for an
+exponent that is a multiple of 1/4 (7/4 in the experiments), formed from square roots
+and products (:func:`_qpow`, in the passes and the windows alike, so both evaluate the
+same force to the bit; within a few ulp of ``pow``); other exponents and other k use
+the same passes with the branching evaluation and ``pow``. The two extra square roots
+per contact and stage are what that law's passes cost beyond the others (their
+throughput bounds a pass; a contact-by-contact restriction to the pushing contacts was
+tried and was slower, the wake of a damped pulse keeping many contacts closed).
+``W_c`` and ``Q_j`` are accumulated per contact and particle (an array store each; a
+sum over the chain would be a floating-point reduction, which LLVM does not vectorise
+without reassociation). Recording and the
 energies of a sample are compiled too (:func:`record_rk4`, :func:`energies`).
 
 Contact events
@@ -122,12 +129,30 @@ def _contact(d, w, Aj, p1, p2, code, kind, k):  # pragma: no cover - compiled
     elif code == 3:
         g = fe * (1.0 + p1 * w)
     elif code == 4:
-        g = fe + p1 * math.copysign(abs(w) ** p2, w)
+        x = abs(w)
+        xa = _qpow(x, p2) if 4.0 * p2 == math.floor(4.0 * p2) else x**p2
+        g = fe + p1 * math.copysign(xa, w)
     elif code == 5:  # Tsuji: p1 = eta sqrt(m_eff A), damping ~ delta^((k-1)/2)
         g = fe + p1 * math.sqrt(dk1) * w
     else:
         g = fe
     return max(g, 0.0), fe, g
+
+
+@njit(cache=True, inline="always")
+def _qpow(x, a):  # pragma: no cover - compiled
+    """``x^a`` for ``x >= 0`` and ``a`` a multiple of 1/4 in [0, 4] (the power law's
+    exponent, 7/4 in the experiments): square roots and products selected by exact 0/1
+    masks, without branches or ``pow``, so the passes vectorise; within a few ulp of
+    ``x**a`` (tests/chain/test_dissipative.py)."""
+    n = math.floor(a)
+    f = a - n
+    s = math.sqrt(x)
+    q = math.sqrt(s)
+    fr = (f == 0.0) * 1.0 + (f == 0.25) * q + (f == 0.5) * s + (f == 0.75) * (s * q)
+    x2 = x * x
+    ip = (n == 0.0) * 1.0 + (n == 1.0) * x + (n == 2.0) * x2 + (n == 3.0) * (x2 * x)
+    return (ip + (n == 4.0) * (x2 * x2)) * fr
 
 
 @njit(cache=True, inline="always")
@@ -141,10 +166,17 @@ def _regime(F, w, code):  # pragma: no cover - compiled
 
 @njit(cache=True, inline="always")
 def _force(d, w, Aj, q1, q2, code, kind, k, lin):  # pragma: no cover - compiled
-    """Total force of one contact. ``lin`` (1: laws 0-3, 2: the Tsuji law, at k = 3/2):
+    """Total force of one contact. ``lin`` (1: laws 0-3, 2: the Tsuji law, 3: the power
+    law with ``alpha`` a multiple of 1/4, at k = 3/2):
     branch-free, so the passes vectorise, with the floating-point operations of
     :func:`_contact` (the terms of the other laws are multiplied by exact zeros; the same
     force to the bit)."""
+    if lin == 3:  # the power law, alpha a multiple of 1/4: q1 = gamma, q2 = alpha
+        dp = max(d, 0.0)
+        s = math.sqrt(dp)
+        fe = Aj * dp * s
+        g = fe + q1 * math.copysign(_qpow(abs(w), q2), w)
+        return max(g, 0.0) * ((d > 0.0) & (Aj != 0.0))
     if lin == 2:  # Tsuji: q1 = eta sqrt(m_eff A), damping q1 delta^(1/4) w
         dp = max(d, 0.0)
         s = math.sqrt(dp)
@@ -168,6 +200,8 @@ def _force(d, w, Aj, q1, q2, code, kind, k, lin):  # pragma: no cover - compiled
 @njit(cache=True, inline="always")
 def _mismatch(F, w, r, code, lin):  # pragma: no cover - compiled
     """1 if the regime of a contact (force F, rate w) differs from ``r``."""
+    if lin == 3:  # the regimes of _regime for the power law, without branches
+        return (F > 0.0) * (1 + 2 * (w < 0.0)) != r
     if lin:
         return (F > 0.0) != (r != 0)
     return _regime(F, w, code) != r
@@ -326,6 +360,16 @@ def _s1_td(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _s1_p(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, 3, False)
+
+
+@njit(cache=True)
+def _s1_pd(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, 3, True)
+
+
+@njit(cache=True)
 def _s1_g(u, v, a, par, law, pq, reg):  # pragma: no cover - compiled
     return _stage_body(u, v, a, a, 0.0, 0.0, 0.0, 1.0, a, par, law, pq, reg, True, False, True)
 
@@ -355,6 +399,18 @@ def _s_td(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cov
 
 
 @njit(cache=True)
+def _s_p(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, 3,
+                       False)  # fmt: skip
+
+
+@njit(cache=True)
+def _s_pd(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
+    return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, 3,
+                       True)  # fmt: skip
+
+
+@njit(cache=True)
 def _s_g(u, v, aU, aV, cu, cuu, cv, aout, par, law, pq, reg):  # pragma: no cover - compiled
     return _stage_body(u, v, aU, aV, cu, cuu, cv, 2.0, aout, par, law, pq, reg, False, False,
                        True)  # fmt: skip
@@ -378,6 +434,16 @@ def _s4_t(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cov
 @njit(cache=True)
 def _s4_td(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
     return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, 2, True)
+
+
+@njit(cache=True)
+def _s4_p(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, 3, False)
+
+
+@njit(cache=True)
+def _s4_pd(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg):  # pragma: no cover - compiled
+    return _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, 3, True)
 
 
 @njit(cache=True)
@@ -417,6 +483,16 @@ def _coarse(u, v, u1, v1, en, work, par, law, h, reg):  # pragma: no cover - com
         c2 = _s_td(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
         c3 = _s_td(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
         c4 = _s4_td(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    elif fast == 3.0 and not dg:
+        c1 = _s1_p(u, v, a1, par, law, pq, reg)
+        c2 = _s_p(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_p(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_p(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
+    elif fast == 3.0:
+        c1 = _s1_pd(u, v, a1, par, law, pq, reg)
+        c2 = _s_pd(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
+        c3 = _s_pd(u, v, a1, a2, hh, 0.25 * h * h, hh, a3, par, law, pq, reg)
+        c4 = _s4_pd(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg)
     else:
         c1 = _s1_g(u, v, a1, par, law, pq, reg)
         c2 = _s_g(u, v, a1, a1, hh, 0.0, hh, a2, par, law, pq, reg)
@@ -873,6 +949,11 @@ def _flags_t(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
 
 
 @njit(cache=True)
+def _flags_p(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
+    return _flag_body(sv, par, law, reg, wmin, fl, 3)
+
+
+@njit(cache=True)
 def _flags_g(sv, par, law, reg, wmin, fl):  # pragma: no cover - compiled
     return _flag_body(sv, par, law, reg, wmin, fl, False)
 
@@ -905,6 +986,8 @@ def _refine(
             nf = _flags_f(sv, par, law, reg, wmin, fl)
         elif fast == 2.0:
             nf = _flags_t(sv, par, law, reg, wmin, fl)
+        elif fast == 3.0:
+            nf = _flags_p(sv, par, law, reg, wmin, fl)
         else:
             nf = _flags_g(sv, par, law, reg, wmin, fl)
         for c in range(n1 if nf > 0 else 0):
@@ -1155,7 +1238,7 @@ def new_state(n1: int):
     }
 
 
-def make_stepper(code: int, k: float, drag: float, method: str = "rk4"):
+def make_stepper(code: int, k: float, drag: float, method: str = "rk4", alpha=None):
     """A compiled stepper for a dissipative law (the factory of this module).
 
     Parameters
@@ -1168,6 +1251,10 @@ def make_stepper(code: int, k: float, drag: float, method: str = "rk4"):
         On-site drag C (kg/s).
     method : {"rk4"}
         The integrator (classical fourth-order Runge-Kutta).
+    alpha : float, optional
+        The power law's exponent (code 4), the same at every contact. At k = 3/2 an
+        exponent that is a multiple of 1/4 in [0, 4] (7/4 in the experiments) selects
+        the branch-free passes; any other runs the general passes.
 
     Returns
     -------
@@ -1182,15 +1269,19 @@ def make_stepper(code: int, k: float, drag: float, method: str = "rk4"):
         raise ValueError(f"method={method!r} is not allowed for a dissipative law; use 'rk4'")
     from .methods import law_kind
 
-    return _stepper(int(code), int(law_kind(k)), float(k), float(drag))
+    quarter = alpha is not None and 0.0 <= alpha <= 4.0 and float(4.0 * alpha).is_integer()
+    return _stepper(int(code), int(law_kind(k)), float(k), float(drag), quarter)
 
 
-def _stepper(code: int, kind: int, k: float, drag: float):
+def _stepper(code: int, kind: int, k: float, drag: float, quarter: bool = False):
     # A Python closure over the law's constants around the compiled kernel: a numba
     # closure would be compiled again in every process (it cannot be cached on disk;
     # about 10 s per law on a loaded 2-core machine), the cached kernel once.
-    # the branch-free passes at k = 3/2: 1 for laws 0-3, 2 for the Tsuji law, else 0
-    fast = (1 if code in (0, 1, 2, 3) else 2 if code == 5 else 0) if kind == 0 else 0
+    # the branch-free passes at k = 3/2: 1 for laws 0-3, 2 for the Tsuji law, 3 for the
+    # power law with a quarter-multiple exponent (``quarter``), else 0
+    fast = 0
+    if kind == 0:
+        fast = 1 if code in (0, 1, 2, 3) else 2 if code == 5 else 3 if code == 4 and quarter else 0
     opening = code in (0, 3)  # the force before an opening at delta = 0 is ~ delta^k
     law = np.array([float(code), float(kind), k, drag, float(fast), float(opening)])
 
@@ -1208,6 +1299,7 @@ def _stepper(code: int, kind: int, k: float, drag: float):
         return energies(u, v, m, par, law, state["en"])
 
     run.law = (code, kind, k, drag)
+    run.passes = ("general", "fast", "tsuji", "power")[fast]
     run.record = record
     run.energy = energy
     return run
@@ -1270,7 +1362,8 @@ def run_dissipative(chain, law, drag, excitation, *, dt, n_steps, every, period,
     piston = bool(excitation.prescribed)
     if piston:  # infinite mass: never accelerated, u_0 = u_0(0) + V t
         par[1, 0] = 0.0
-    stepper = make_stepper(code, k, float(drag))
+    alpha = float(p2[0]) if code == 4 and p2.size and np.all(p2 == p2[0]) else None
+    stepper = make_stepper(code, k, float(drag), alpha=alpha)
     event_speed = 1e-3 * velocity if event_speed is None else float(event_speed)
     state = new_state(n1)
     # regimes of the static state (contacts loaded by gravity / precompression push)

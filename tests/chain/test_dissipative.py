@@ -251,3 +251,42 @@ def test_tsuji_at_other_exponents_against_dop853(k, measured):
         errs.append(np.max(np.abs(out["v"][-1] - v_ref[-1])))
     assert _slope(spps, errs) > measured - 0.15, (k, errs)
     assert errs[-1] < 3e-8, (k, errs)
+
+
+@pytest.mark.parametrize("a", [0.25 * i for i in range(17)])
+def test_quarter_power_is_pow_to_a_few_ulp(a):
+    """The branch-free ``x^a`` of the power law's passes (square roots and products, for
+    a multiple of 1/4 in [0, 4]) agrees with ``x**a`` to 4 ulp over 10 decades."""
+    from lwa.chain.dissipative import _qpow
+
+    x = np.concatenate([[0.0, 1.0], np.logspace(-6, 4, 201)])
+    got = np.array([_qpow(float(xi), a) for xi in x])
+    ref = x**a
+    assert np.all(np.abs(got - ref) <= 4 * np.spacing(np.maximum(ref, 1e-300)))
+
+
+def test_power_law_passes_against_the_general_passes(monkeypatch):
+    """At k = 3/2 an exponent that is a multiple of 1/4 selects the branch-free passes,
+    and they give the general passes' run (the branching force evaluation, with the same
+    ``|w|^alpha``) to the bit: a struck 40-bead chain with gravity and a wall, 0.4 ms.
+    Other exponents and k run the general passes."""
+    from lwa.chain import dissipative
+
+    assert dissipative.make_stepper(4, 1.5, 0.0, alpha=1.75).passes == "power"
+    assert dissipative.make_stepper(4, 1.5, 0.0, alpha=1.7).passes == "general"
+    assert dissipative.make_stepper(4, 2.0, 0.0, alpha=1.75).passes == "general"
+    assert dissipative.make_stepper(4, 1.5, 0.0).passes == "general"
+    ch = hertz_chain("steel", beads=40)
+    spec = "power:gamma=5,alpha=1.75"
+    fast = simulate(ch, 1.37, t_end=4e-4, damping=spec, record=Record(interval=1e-5))
+    orig = dissipative.make_stepper
+
+    def general(code, k, drag, method="rk4", alpha=None):
+        s = orig(code, k, drag, method, alpha=None)
+        assert s.passes == "general"
+        return s
+
+    monkeypatch.setattr(dissipative, "make_stepper", general)
+    slow = simulate(ch, 1.37, t_end=4e-4, damping=spec, record=Record(interval=1e-5))
+    assert np.array_equal(np.asarray(fast.overlaps), np.asarray(slow.overlaps))
+    assert fast.dissipated_fraction == slow.dissipated_fraction > 0.05
