@@ -185,8 +185,13 @@ DAMPED_UNITS = {
     "the adiabatic attenuation law's from the start bead",
     "errors": "(predicted - simulated) / simulated at the compared beads, a fraction",
     "fall": "1 - simulated[-1] / simulated[0]",
-    "wave": "the travelling wave of the law: exact (monomer, anti-resonances) or longwave "
+    "wave": "the travelling wave of the law: exact (monomer, anti-resonances), the branch "
+    "model's extended-zone wave (near the monomer, the light bead not slaved) or longwave "
     "(the m1 arch)",
+    "radiation": "where the elastic pulse's radiation in the law comes from (theory: the "
+    "tangent chain about an exact wave; none where no theory predicts it)",
+    "radiation_per_100": "that radiation: fraction of the elastic pulse's peak strain lost per "
+    "100 beads",
     "dissipated_fraction": "energy dissipated by the end of the run / initial energy",
     "energy_drift": "max |kinetic + elastic + dissipated - initial| / initial",
 }
@@ -335,15 +340,19 @@ def _run_damped(args, omegas, k, velocities) -> int:
         print(json.dumps(finite_json(d), indent=1, allow_nan=False))
         return 0
     head = " | ".join(f"F({b}) sim / law (err)" for b in rows[0].beads[1:])
-    print(f"| omega | v0 | wave | F({rows[0].beads[0]}) | {head} | fall | dissipated |")
-    print("|" + "---|" * (6 + len(rows[0].beads) - 1))
+    print(
+        f"| omega | v0 | wave | radiation per 100 | F({rows[0].beads[0]}) | {head} | fall "
+        "| dissipated |"
+    )
+    print("|" + "---|" * (7 + len(rows[0].beads) - 1))
     for r in rows:
         cells = " | ".join(
             f"{s:.4g} / {p:.4g} ({e:+.1%})"
             for s, p, e in zip(r.simulated[1:], r.predicted[1:], r.errors)
         )
         print(
-            f"| {r.omega:g} | {r.velocity:g} | {r.wave} | {r.simulated[0]:.4g} | {cells} | "
+            f"| {r.omega:g} | {r.velocity:g} | {r.wave} | {r.radiation_per_100:.2%} | "
+            f"{r.simulated[0]:.4g} | {cells} | "
             f"{r.fall:.0%} | {r.dissipated_fraction:.0%} |"
         )
     print(f"k = {k:g}, {law}; wrote {', '.join(sorted(paths.values())) or 'no files'} in "

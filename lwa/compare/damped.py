@@ -12,8 +12,24 @@ beads ``start + after``; the comparison gives the relative error
 
 Which travelling wave the law uses (``wave``): the exact one of :mod:`lwa.exact` where it
 exists (the monomer, ``omega = 1``, and the dimers at an anti-resonance), else the
-long-wave arch of the ``m1`` closure ("longwave"). See docs/dissipation_theory.md for
-where the adiabatic law breaks (strong damping, the shelf behind the pulse, radiation).
+extended-zone wave of :mod:`lwa.models.branch` where that model is in its extended regime
+(the light bead not slaved, near the monomer; "branch"), else the long-wave arch of the
+``m1`` closure ("longwave").
+
+Radiation (``radiation``): between the anti-resonances the elastic pulse itself radiates
+at a scale-free rate, which adds to the dissipation in the energy balance
+(:func:`lwa.exact.attenuation.attenuation`'s ``radiation``). ``"theory"`` (the default,
+:func:`theory_radiation`): 0 where the exact wave exists; the tangent chain about the
+bracketing anti-resonance where the light bead is slaved
+(:func:`lwa.exact.radiation.radiation_rate`); none in the extended regime near the
+monomer, where no theory predicts it (the tangent chain about the monomer's exact wave,
+:mod:`lwa.exact.radiation_monomer`, falls short of the chain by about 10^3), so the law
+there has the dissipation alone. ``"chain"`` measures the radiation on the undamped chain
+of the same mass ratio (the peak sensor force of the start bead's type, log-linear from
+``start`` to the last compared bead): the damped chain is then predicted from the
+undamped one, not from theory alone. ``"none"``: no radiation. See
+docs/dissipation_theory.md for where the adiabatic law breaks (strong damping, the shelf
+behind the pulse).
 """
 
 from __future__ import annotations
@@ -24,14 +40,22 @@ import numpy as np
 
 from ..validate import check_k, check_positive
 
-__all__ = ["DampedComparison", "compare_damped", "DEFAULT_AFTER", "DEFAULT_START"]
+__all__ = [
+    "DampedComparison",
+    "compare_damped",
+    "theory_radiation",
+    "radiation_from_peaks",
+    "DEFAULT_AFTER",
+    "DEFAULT_START",
+    "RADIATION",
+]
 
 #: First bead of the comparison: the law starts from the simulated peak force there.
 DEFAULT_START = 20
 #: Beads after ``start`` at which the law is held against the chain.
 DEFAULT_AFTER = (50, 130)
-#: Anti-resonant mass ratios (k = 3/2) within which the exact dimer wave is used.
-_EXACT_TOL = 1e-4
+#: The sources of the elastic pulse's radiation (module docstring).
+RADIATION = ("theory", "chain", "none")
 
 
 @dataclass
@@ -54,7 +78,12 @@ class DampedComparison:
         ``start`` by construction).
     wave : str
         The travelling wave the law used: ``"exact monomer"``, ``"exact dimer"`` (an
-        anti-resonance) or ``"long-wave m1 arch"``.
+        anti-resonance), ``"branch extended"`` or ``"long-wave m1 arch"``.
+    radiation : str
+        Where the elastic pulse's radiation came from (:func:`theory_radiation`'s source,
+        ``"undamped chain (measured)"`` or ``"none"``).
+    radiation_per_100 : float
+        That radiation: the fraction of the elastic pulse's peak strain lost per 100 beads.
     dissipated_fraction : float
         Energy dissipated by the end of the run over the initial energy.
     energy_drift : float
@@ -72,6 +101,8 @@ class DampedComparison:
     simulated: list
     predicted: list
     wave: str
+    radiation: str
+    radiation_per_100: float
     dissipated_fraction: float
     energy_drift: float
     curve: dict = field(repr=False, default_factory=dict)
@@ -105,16 +136,95 @@ class DampedComparison:
 
 def _wave_for(omega: float, k: float) -> str:
     """ "exact" where lwa.exact has the wave (monomer; dimer anti-resonances), else
-    "longwave"."""
+    "branch" in the branch model's extended regime, else "longwave"."""
     if omega == 1.0:
         return "exact"
     from ..exact.attenuation import travelling_wave
+    from ..models.branch import slaving_ratio
 
     try:
         travelling_wave(omega, k, wave="exact")
     except ValueError:
-        return "longwave"
+        return "longwave" if slaving_ratio(k, min(omega, 1.0 / omega)) < 1.0 else "branch"
     return "exact"
+
+
+def theory_radiation(omega: float, k: float) -> tuple[float, str]:
+    """The elastic pulse's predicted radiation and where it comes from.
+
+    0 at the monomer and at the anti-resonances (an exact wave does not radiate); where
+    the light bead is slaved (:func:`lwa.models.branch.slaving_ratio` < 1), the tangent
+    chain about the bracketing anti-resonance (:func:`lwa.exact.radiation.radiation_rate`).
+    In the extended regime near the monomer there is no prediction: the tangent chain
+    about the monomer's exact wave (:mod:`lwa.exact.radiation_monomer`) gives a decay
+    about 10^3 below the chain's (docs/dissipation_theory.md), so 0 is returned and the
+    source says so.
+
+    Parameters
+    ----------
+    omega : float
+        Mass ratio of the 1:1 dimer, > 0.
+    k : float
+        Contact exponent, > 1.
+
+    Returns
+    -------
+    (float, str)
+        ``decay_per_100`` (fraction of the peak strain lost per 100 beads) and its source.
+    """
+    from ..exact.radiation import radiation_rate
+    from ..models.branch import slaving_ratio
+
+    k = check_k(k)
+    omega = check_positive(omega, "omega", "a finite mass ratio > 0")
+    if _wave_for(omega, k) == "exact":
+        return 0.0, "exact wave (no radiation)"
+    eps = min(omega, 1.0 / omega)
+    if slaving_ratio(k, eps) >= 1.0:
+        return 0.0, "none (no theory in the extended regime)"
+    r = radiation_rate(k, eps)
+    if r.anchor is None:
+        return 0.0, f"none ({r.reason})"
+    return float(r.decay_per_100), f"tangent chain about eps = {r.anchor.epsilon:.6g}"
+
+
+def radiation_from_peaks(beads, force, k: float) -> float:
+    """The fraction of the peak strain lost per 100 beads from peak sensor forces.
+
+    ``1 - exp(100 s / k)``, ``s`` the least-squares slope of ``ln F`` against the bead
+    (the force goes as the strain to the power k); 0 if the force does not fall.
+
+    Parameters
+    ----------
+    beads : sequence of int
+        Beads of one type (for a dimer, every other bead).
+    force : sequence of float
+        Their peak sensor forces.
+    k : float
+        Contact exponent.
+
+    Returns
+    -------
+    float
+    """
+    b = np.asarray(beads, float)
+    f = np.asarray(force, float)
+    if b.size < 2 or b.shape != f.shape or np.any(f <= 0):
+        raise ValueError("beads and force must be of the same length >= 2, forces > 0")
+    slope = np.polyfit(b, np.log(f), 1)[0]
+    return float(max(0.0, -np.expm1(100.0 * slope / k)))
+
+
+def _chain_radiation(omega, k, velocity, beads, start, last) -> float:
+    """The undamped chain's :func:`radiation_from_peaks` over the beads of the start
+    bead's type from ``start`` to ``last``."""
+    from ..chain import BeadKick, nondimensional_chain, simulate
+    from ..measure.sensors import peak_table
+
+    chain = nondimensional_chain((1.0, omega), beads, k=k)
+    res = simulate(chain, BeadKick(velocity), progress=False)
+    tab = peak_table(res, range(start, last + 1, 1 if omega == 1.0 else 2))
+    return radiation_from_peaks(tab["beads"], tab["force"], k)
 
 
 def _simulated_peaks(omega, k, damping, velocity, beads, start, cell):
@@ -139,6 +249,7 @@ def compare_damped(
     start: int = DEFAULT_START,
     after=DEFAULT_AFTER,
     wave: str | None = None,
+    radiation: str = "theory",
 ) -> DampedComparison:
     """Hold the adiabatic attenuation law against the damped 1:1 dimer (or monomer).
 
@@ -159,8 +270,12 @@ def compare_damped(
         The bead the law starts from (>= 5).
     after : sequence of int
         Beads after ``start`` to compare (increasing, > 0).
-    wave : {"exact", "longwave"}, optional
-        The law's travelling wave (default: exact where it exists, see the module).
+    wave : {"exact", "branch", "longwave"}, optional
+        The law's travelling wave (default: exact where it exists, else the branch
+        model's extended wave where it applies, else the arch; see the module).
+    radiation : {"theory", "chain", "none"}
+        Where the elastic pulse's radiation comes from (see the module); ``"chain"``
+        runs the undamped chain as well.
 
     Returns
     -------
@@ -173,7 +288,7 @@ def compare_damped(
     ('exact monomer', True)
     """
     from ..chain.contacts import parse_contact_law
-    from ..exact.attenuation import Damping, attenuation
+    from ..exact.attenuation import WAVES, Damping, attenuation
 
     k = check_k(k)
     omega = check_positive(omega, "omega", "a finite mass ratio > 0")
@@ -202,16 +317,28 @@ def compare_damped(
         )
     if wave is None:
         wave = _wave_for(omega, k)
-    elif wave not in ("exact", "longwave"):
-        raise ValueError(f"wave={wave!r} is not allowed; use 'exact' or 'longwave'")
+    elif wave not in WAVES:
+        raise ValueError(f"wave={wave!r} is not allowed; use one of {', '.join(WAVES)}")
+    if radiation not in RADIATION:
+        raise ValueError(
+            f"radiation={radiation!r} is not allowed; use one of {', '.join(RADIATION)}"
+        )
+    listed = [int(start)] + [int(start) + a for a in after]
+    if radiation == "theory":
+        rad, source = theory_radiation(omega, k)
+    elif radiation == "chain":
+        rad = _chain_radiation(omega, k, velocity, int(beads), listed[0], listed[-1])
+        source = "undamped chain (measured)"
+    else:
+        rad, source = 0.0, "none"
     _, res, bs, fs = _simulated_peaks(omega, k, law, velocity, int(beads), int(start), (1, 1))
     by = dict(zip(bs, fs))
-    listed = [int(start)] + [int(start) + a for a in after]
     dmp = Damping.from_contact_law(law, k=k, velocity=velocity)
-    pred = attenuation(omega, k, damping=dmp, beads=listed, force=by[listed[0]], wave=wave)
+    opts = {"damping": dmp, "force": by[listed[0]], "wave": wave, "radiation": rad}
+    pred = attenuation(omega, k, beads=listed, **opts)
     step = 1 if omega == 1.0 else 2  # the beads of the start bead's type
     along = list(range(listed[0], bs[-1] + 1, step))
-    line = attenuation(omega, k, damping=dmp, beads=along, force=by[listed[0]], wave=wave)
+    line = attenuation(omega, k, beads=along, **opts)
     return DampedComparison(
         omega=float(omega),
         k=float(k),
@@ -221,6 +348,8 @@ def compare_damped(
         simulated=[by[b] for b in listed],
         predicted=[float(x) for x in pred.peak_force],
         wave=pred.wave,
+        radiation=source,
+        radiation_per_100=float(rad),
         dissipated_fraction=float(res.dissipated_fraction),
         energy_drift=float(res.energy_drift),
         curve={

@@ -8,6 +8,8 @@
 * :func:`radiation_rate`: how fast the dimer's pulse radiates between the
   anti-resonances, by the tangent chain about the exact wave of an anti-resonance
   (:mod:`lwa.exact.radiation`).
+* :mod:`lwa.exact.radiation_monomer`: the same tangent chain about the monomer's exact
+  wave (near the monomer; its first-order tail falls far short of the chain's decay).
 * :func:`attenuation`: the adiabatic attenuation law of a weakly damped pulse, from the
   energy of these waves (:mod:`lwa.exact.attenuation`).
 * :func:`critical_g`: the damping at which a piston-driven shock front stops

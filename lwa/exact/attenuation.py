@@ -36,7 +36,12 @@ The wave
 ``wave="exact"``: the numerically exact travelling wave of :mod:`lwa.exact` (the
 monomer for any k, to round-off; the 1:1 dimer at its anti-resonances, where a localized
 wave exists). ``wave="longwave"``: the arch ``B cos^(2/(k-1))(beta xi)`` of the paper's
-eq6 (closure m1 of :mod:`lwa.theory`), the same strain on every contact. The chain state
+eq6 (closure m1 of :mod:`lwa.theory`), the same strain on every contact.
+``wave="branch"``: the extended-zone wave of :mod:`lwa.models.branch` (the nonlocal
+one-branch equation, exact at the monomer), the same strain on every contact, for 1:1
+dimers in that model's extended regime (the light bead not slaved, near the monomer;
+its folded regime's one field is the strain around a slaved light bead, not each
+contact's own, and is refused). The chain state
 of the wave (strains, relative velocities, bead velocities summed from the front, where
 the chain is at rest) is sampled on the lattice at a set of phases over one cell, and
 ``E_1``, ``W`` and the peak sensor force are averaged (``W``) or maximized (force) over
@@ -54,6 +59,14 @@ Viscoelastic (q = 2): ``1/c = 1/c_0 + K (n - n_0)``; dashpot and drag (q = 0): `
 falls linearly with ``n``. The prediction itself integrates the clipped ``W(c)`` by
 quadrature (the closed form is reported beside it); both hold the peak sensor force at
 ``f_1 c^(2k/(k-1))``.
+
+Radiation
+---------
+Between the anti-resonances the elastic pulse radiates: it loses a fixed fraction of its
+amplitude per bead whatever its amplitude (the chain is scale free). Given that rate
+(``radiation``, the fraction of the peak strain lost per 100 beads), the balance becomes
+``dE/dn = -W(c) - (k+1) R E``, ``R = -ln(1 - radiation)/100``, i.e. ``dc/dn =
+-W/E' - (k-1) R c / 2``; the closed form gains the term ``K = (k-1) R / 2, q = 1``.
 """
 
 from __future__ import annotations
@@ -76,6 +89,7 @@ __all__ = [
     "attenuation",
     "attenuation_si",
     "SI_PARAMETERS",
+    "WAVES",
 ]
 
 #: ``(eta, b, a)`` of each law as a function of its parameters and k (module docstring).
@@ -183,7 +197,8 @@ class TravellingWave:
     masses : tuple of float
         Bead masses of the cell (bead ``j`` has ``masses[j % len(masses)]``).
     source : str
-        Which wave: ``"exact monomer"``, ``"exact dimer"`` or ``"long-wave m1 arch"``.
+        Which wave: ``"exact monomer"``, ``"exact dimer"``, ``"branch extended"`` or
+        ``"long-wave m1 arch"``.
     r, rdot : ndarray, shape (phases, contacts)
         Overlaps and relative velocities at ``c = 1``, for each phase ``s`` of the wave
         over one cell (``r_j = S(j - s)``).
@@ -288,6 +303,10 @@ def _sample(k, masses, profiles, half, phases, source) -> TravellingWave:
     )
 
 
+#: The waves :func:`travelling_wave` builds (module docstring).
+WAVES = ("exact", "branch", "longwave")
+
+
 def travelling_wave(omega: float = 1.0, k: float = 1.5, *, wave: str = "exact", phases=64):
     """The elastic travelling wave whose energy balance gives the attenuation law.
 
@@ -298,8 +317,10 @@ def travelling_wave(omega: float = 1.0, k: float = 1.5, *, wave: str = "exact", 
         monomer or an anti-resonance (a localized exact wave; checked by its residual).
     k : float
         Contact exponent, > 1.
-    wave : {"exact", "longwave"}
-        The exact wave of :mod:`lwa.exact` or the long-wave arch of eq6 (closure m1).
+    wave : {"exact", "branch", "longwave"}
+        The exact wave of :mod:`lwa.exact`, the one-branch nonlocal wave of
+        :mod:`lwa.models.branch` (folded or extended zone by its slaving rule; exact at
+        the monomer) or the long-wave arch of eq6 (closure m1).
     phases : int
         Phases sampled over one cell (the average over them converges spectrally).
 
@@ -315,9 +336,29 @@ def travelling_wave(omega: float = 1.0, k: float = 1.5, *, wave: str = "exact", 
     """
     k = check_k(k)
     omega = check_positive(omega, "omega", "a mass ratio > 0")
-    if wave not in ("exact", "longwave"):
-        raise ValueError(f"wave={wave!r} is not allowed; give 'exact' or 'longwave'")
+    if wave not in WAVES:
+        raise ValueError(f"wave={wave!r} is not allowed; give one of {', '.join(WAVES)}")
     return _travelling_wave(omega, k, wave, int(phases))
+
+
+def _branch_wave(omega: float, k: float, phases: int) -> TravellingWave:
+    """The branch model's wave (the same strain profile on every contact) at c = 1."""
+    from ..models.branch import branch_wave, slaving_ratio
+
+    eps = min(omega, 1.0 / omega)
+    if slaving_ratio(k, eps) < 1.0:
+        raise ValueError(
+            f"omega={omega!r}: the branch model is in its folded regime (the light bead "
+            "slaved), whose one-field strain does not give each contact's own strain; "
+            "give wave='longwave' (or 'exact' at an anti-resonance)"
+        )
+    w = branch_wave(k, eps, "extended")
+    # solved at lambda = M_bar c^2 = 1; the strain scales as lambda^(1/(k-1))
+    y = np.asarray(w["y"]) * (0.5 * (1.0 + eps)) ** (1.0 / (k - 1.0))
+    x = np.asarray(w["x"])
+    f = trig_interpolant(np.roll(y, y.size // 2 - int(np.argmax(y))), x[1] - x[0])
+    # the grid is 64 D periodic: 28 contacts either side hold the tails to < 1e-3 of E_1
+    return _sample(k, (1.0, omega), [f, f], 28, phases, "branch extended")
 
 
 @lru_cache(maxsize=32)
@@ -350,6 +391,8 @@ def _travelling_wave(omega: float, k: float, wave: str, phases: int):
 
         half = int(d.length // 2)
         return _sample(k, (1.0, eps), [fa, fb], half, phases, "exact dimer")
+    if wave == "branch":
+        return _branch_wave(omega, k, phases)
     from .. import theory
 
     if not bool(theory.exists(omega, k)):
@@ -456,6 +499,7 @@ def attenuation(
     speed: float | None = None,
     bead_type: int | None = None,
     wave: str = "exact",
+    radiation: float = 0.0,
 ) -> Attenuation:
     """Peak sensor force and speed of a weakly damped pulse at the listed beads.
 
@@ -476,6 +520,11 @@ def attenuation(
         Which bead of the cell the sensors are (default: that of ``beads[0]``, counting
         bead 1 as the cell's first bead); the force of every listed bead is that of its
         own type.
+    radiation : float
+        Fraction of the elastic pulse's amplitude (peak strain) lost per 100 beads by
+        radiation, 0 <= radiation < 1 (``decay_per_100`` of :mod:`lwa.measure.pulse`).
+        Scale free, it adds ``(k+1) R E`` to the loss per bead, ``R = -ln(1 -
+        radiation)/100``: ``dc/dn = -W(c)/E'(c) - (k-1) R c / 2``.
 
     Returns
     -------
@@ -502,13 +551,19 @@ def attenuation(
         c0 = (force / w.sensor_peak[int(types[0])]) ** (1.0 / pf)
     else:
         c0 = check_positive(speed, "speed", "a lattice speed > 0")
+    if not (isinstance(radiation, (int, float)) and 0.0 <= radiation < 1.0):
+        raise ValueError(
+            f"radiation={radiation!r} is not allowed; give a fraction per 100 beads in [0, 1)"
+        )
     from scipy.integrate import solve_ivp
 
     e_prime = 2.0 * (k + 1.0) / (k - 1.0) * w.energy
+    rad = -0.5 * (k - 1.0) * math.log1p(-radiation) / 100.0  # d ln c / dn of radiation
 
     def rhs(_, c):
         cc = max(c[0], 1e-300)
-        return [-w.loss_per_contact(cc, damping) / (e_prime * cc ** ((k + 3.0) / (k - 1.0)))]
+        loss = w.loss_per_contact(cc, damping) / (e_prime * cc ** ((k + 3.0) / (k - 1.0)))
+        return [-loss - rad * cc]
 
     dn = (b - b[0]).astype(float)
     if dn[-1] > 0:
@@ -516,7 +571,8 @@ def attenuation(
         c = sol.y[0]
     else:
         c = np.array([c0])
-    cf = _closed_speed(c0, w.closed_form(damping), dn) if dn[-1] > 0 else c.copy()
+    terms = w.closed_form(damping) + ([(rad, 1.0)] if rad > 0 else [])
+    cf = _closed_speed(c0, terms, dn) if dn[-1] > 0 and terms else np.full(dn.shape, c0)
     fpk = np.array([w.sensor_peak[int(t)] for t in types])
     return Attenuation(
         beads=b,
@@ -527,10 +583,12 @@ def attenuation(
         wave=w.source,
         info={
             "energy_spread": w.energy_spread,
-            "closed_form_terms": [{"K": K, "q": q} for K, q in w.closed_form(damping)],
+            "closed_form_terms": [{"K": K, "q": q} for K, q in terms],
+            "radiation_per_100": float(radiation),
             "conventions": "peak sensor force: max over time of the mean of a bead's two "
             "contact forces; speed: the pulse's speed at the bead; closed_form_terms: "
-            "dc/dn = -sum K c^q (non-dimensional lattice speed c, contacts per time unit)",
+            "dc/dn = -sum K c^q (non-dimensional lattice speed c, contacts per time unit); "
+            "radiation_per_100: the elastic pulse's amplitude lost per 100 beads",
         },
     )
 

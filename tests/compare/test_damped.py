@@ -5,7 +5,7 @@ import json
 import numpy as np
 import pytest
 
-from lwa.compare.damped import compare_damped
+from lwa.compare.damped import compare_damped, radiation_from_peaks, theory_radiation
 
 
 @pytest.fixture(scope="module")
@@ -56,3 +56,40 @@ def test_bad_input_names_the_parameter(kwargs, message):
     args.update(kwargs)
     with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(".", r"\.")):
         compare_damped(1.0, 1.5, **args)
+
+
+def test_radiation_from_peaks_reads_the_strain_decay():
+    k = 1.5
+    b = np.arange(20, 151, 2)
+    f = 0.4 * (1 - 0.03) ** (k * (b - 20) / 100)
+    assert radiation_from_peaks(b, f, k) == pytest.approx(0.03, rel=1e-10)
+    assert radiation_from_peaks(b, np.full(b.shape, 0.4), k) == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="same length"):
+        radiation_from_peaks(b, f[:-1], k)
+
+
+def test_theory_radiation_by_regime():
+    from lwa.exact.radiation import radiation_rate
+
+    assert theory_radiation(1.0, 1.5) == (0.0, "exact wave (no radiation)")
+    rad, source = theory_radiation(0.9, 1.5)
+    assert rad == 0.0 and "extended regime" in source
+    rad, source = theory_radiation(0.4, 1.5)  # light bead slaved: about eps_1
+    assert rad == radiation_rate(1.5, 0.4).decay_per_100 and "0.342846" in source
+    assert 0.02 < rad < 0.05  # the undamped chain loses 3.8 % per 100 beads
+
+
+@pytest.mark.slow
+def test_dimer_near_the_monomer_within_ten_percent():
+    """The project's target for settled 1:1 dimers: the law within 10 % at every compared
+    bead. omega = 0.9 (the elastic pulse loses 2.8 % of its amplitude per 100 beads),
+    tau = 0.005, 170 beads: with the long-wave arch the law was +3.8 % / +10.0 % off; with
+    the branch model's extended wave +1.8 % / +4.7 % (pure theory: no radiation predicted
+    there); with the undamped chain's radiation added (a hybrid) -0.3 % / -0.8 %."""
+    c = compare_damped(0.9, 1.5, "viscoelastic:tau=0.005", beads=170)
+    assert c.wave == "branch extended" and c.radiation_per_100 == 0.0
+    assert all(0 < e < 0.10 for e in c.errors), c.errors
+    h = compare_damped(0.9, 1.5, "viscoelastic:tau=0.005", beads=170, radiation="chain")
+    assert h.radiation == "undamped chain (measured)"
+    assert 0.02 < h.radiation_per_100 < 0.04
+    assert all(abs(e) < 0.02 for e in h.errors), h.errors

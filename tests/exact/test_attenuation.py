@@ -198,3 +198,47 @@ def test_plot_draws_the_data():
     ax = a.plot()
     np.testing.assert_allclose(ax.lines[0].get_ydata(), a.peak_force)
     np.testing.assert_allclose(ax.lines[0].get_xdata(), a.beads)
+
+
+def test_branch_wave_is_the_exact_wave_at_the_monomer():
+    """The extended-zone kernel is the monomer's exact one: the same energy and peak."""
+    b, e = travelling_wave(1.0, 1.5, wave="branch"), travelling_wave(1.0, 1.5)
+    assert b.source == "branch extended"
+    assert b.energy == pytest.approx(e.energy, rel=1e-6)
+    assert b.sensor_peak[0] == pytest.approx(e.sensor_peak[0], rel=1e-6)
+    assert b.energy_spread < 1e-8
+
+
+def test_branch_wave_near_the_monomer_and_refused_where_the_light_bead_is_slaved():
+    w = travelling_wave(0.9, 1.5, wave="branch")
+    assert w.source == "branch extended"
+    assert w.sensor_peak[0] == w.sensor_peak[1]  # one strain profile on every contact
+    assert w.energy_spread < 0.05  # not an exact wave (measured 3.5 %)
+    with pytest.raises(ValueError, match="folded regime"):
+        travelling_wave(0.4, 1.5, wave="branch")
+
+
+def test_radiation_alone_takes_its_fraction_per_100_beads():
+    """Without damping the peak strain (force^(1/k)) falls by the given fraction per 100
+    beads, by quadrature and by the closed form."""
+    k = 1.5
+    a = attenuation(0.9, k, damping=Damping(), beads=[20, 120, 220], speed=1.0,
+                    wave="branch", radiation=0.03)  # fmt: skip
+    strain = a.peak_force ** (1 / k)
+    np.testing.assert_allclose(strain[1:] / strain[:-1], 0.97, rtol=1e-8)
+    np.testing.assert_allclose(a.closed_form_peak_force, a.peak_force, rtol=1e-8)
+    assert a.info["radiation_per_100"] == 0.03
+
+
+def test_radiation_and_dissipation_add():
+    d = Damping("viscoelastic", {"tau": 0.005})
+    kw = {"damping": d, "beads": [20, 150], "speed": 1.0, "wave": "branch"}
+    alone = attenuation(0.9, 1.5, **kw)
+    both = attenuation(0.9, 1.5, radiation=0.03, **kw)
+    rad = attenuation(0.9, 1.5, damping=Damping(), beads=[20, 150], speed=1.0,
+                      wave="branch", radiation=0.03)  # fmt: skip
+    assert both.speed[1] < min(alone.speed[1], rad.speed[1])
+    # two terms, dc/dn = -K c^2 - r c: the closed form's integration agrees
+    np.testing.assert_allclose(both.closed_form_speed, both.speed, rtol=2e-3)
+    with pytest.raises(ValueError, match="radiation=1.0"):
+        attenuation(0.9, 1.5, radiation=1.0, **kw)
