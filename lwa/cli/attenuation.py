@@ -11,7 +11,9 @@ __all__ = ["add_parsers"]
 
 _DESCRIPTION = """Peak sensor force and speed of a weakly damped solitary pulse, bead by
 bead, from the energy balance of the elastic travelling wave (the exact wave of lwa exact,
-or the long-wave arch with --wave longwave). SI mode (--materials): Hertzian beads of the
+the branch model's extended-zone wave with --wave branch, or the long-wave arch with
+--wave longwave), with the elastic pulse's radiation (--radiation, the fraction of its
+amplitude lost per 100 beads) added to the dissipation. SI mode (--materials): Hertzian beads of the
 paper's equal diameter, --force in N, speeds in m/s, --damping parameters in SI units.
 Non-dimensional mode (--k, --omega): unit stiffness and spacing, masses (1, omega),
 --force and --speed in the chain's units (lattice speed in contacts per time unit)."""
@@ -68,6 +70,7 @@ def run(args) -> int:
             beads=beads,
             force=args.force,
             wave=args.wave,
+            radiation=args.radiation,
         )
     else:
         if args.cell is not None:
@@ -82,6 +85,7 @@ def run(args) -> int:
             force=args.force,
             speed=args.speed,
             wave=args.wave,
+            radiation=args.radiation,
         )
     d = res.to_dict()
     if args.format == "json":
@@ -132,10 +136,18 @@ def add_parsers(subparsers) -> None:
     p.add_argument("--beads", required=True, help="increasing bead indices, e.g. 10,50,100")
     p.add_argument(
         "--wave",
-        choices=["exact", "longwave"],
+        choices=["exact", "branch", "longwave"],
         default="exact",
-        help="the exact travelling wave (monomer; 1:1 dimer at an anti-resonance) or the "
-        "long-wave arch of eq6 (default exact)",
+        help="the exact travelling wave (monomer; 1:1 dimer at an anti-resonance), the "
+        "branch model's extended-zone wave (1:1 dimers near the monomer) or the long-wave "
+        "arch of eq6 (default exact)",
+    )
+    p.add_argument(
+        "--radiation",
+        type=number_arg,
+        default=0.0,
+        help="the elastic pulse's radiation: fraction of its amplitude (peak strain) lost "
+        "per 100 beads, in [0, 1) (default 0)",
     )
     p.add_argument("--format", choices=["text", "json"], default="text", help="output format")
     p.add_argument("--plot", help="write the figure of peak force against bead (.png, .pdf)")

@@ -623,7 +623,9 @@ def _si_scales(materials, k):
     return T0, m, A, D, omega
 
 
-def attenuation_si(materials, *, damping: Damping, beads, force: float, wave="exact"):
+def attenuation_si(
+    materials, *, damping: Damping, beads, force: float, wave="exact", radiation: float = 0.0
+):
     """:func:`attenuation` of a Hertzian chain of real beads, in SI units.
 
     Parameters
@@ -639,6 +641,8 @@ def attenuation_si(materials, *, damping: Damping, beads, force: float, wave="ex
     beads : sequence of int
     force : float
         Peak sensor force (N) at ``beads[0]``.
+    wave, radiation
+        As :func:`attenuation`.
 
     Returns
     -------
@@ -666,7 +670,9 @@ def attenuation_si(materials, *, damping: Damping, beads, force: float, wave="ex
     drag = SI_PARAMETERS["drag"][0](damping.drag, T0, m, A, D, k)
     nd = Damping(damping.law, params, drag)
     force = check_positive(force, "force", "a peak sensor force > 0 (N)")
-    res = attenuation(omega, k, damping=nd, beads=beads, force=force / (A * D**k), wave=wave)
+    res = attenuation(
+        omega, k, damping=nd, beads=beads, force=force / (A * D**k), wave=wave, radiation=radiation
+    )
     fs, vs = A * D**k, D / T0
     return Attenuation(
         beads=res.beads,

@@ -242,3 +242,18 @@ def test_radiation_and_dissipation_add():
     np.testing.assert_allclose(both.closed_form_speed, both.speed, rtol=2e-3)
     with pytest.raises(ValueError, match="radiation=1.0"):
         attenuation(0.9, 1.5, radiation=1.0, **kw)
+
+
+def test_cli_branch_wave_with_radiation(capsys):
+    from lwa.cli import main
+
+    argv = "attenuation --omega 0.9 --wave branch --damping viscoelastic:tau=0.005"
+    rc = main(argv.split() + ["--force", "0.4256", "--beads", "20,150", "--radiation",
+                              "0.0283", "--format", "json"])  # fmt: skip
+    d = json.loads(capsys.readouterr().out)
+    assert rc == 0 and d["wave"] == "branch extended" and d["radiation_per_100"] == 0.0283
+    ref = attenuation(0.9, 1.5, damping=Damping("viscoelastic", {"tau": 0.005}),
+                      beads=[20, 150], force=0.4256, wave="branch", radiation=0.0283)  # fmt: skip
+    np.testing.assert_allclose(d["peak_force"], ref.peak_force, rtol=1e-14)
+    assert main(argv.split() + ["--force", "0.4", "--beads", "20,150", "--radiation", "1"]) == 2
+    assert "radiation=1.0 is not allowed" in capsys.readouterr().err
