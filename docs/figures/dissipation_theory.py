@@ -217,6 +217,57 @@ def rate_table(stored) -> str:
     return "\n".join(out)
 
 
+def steady_decay_table() -> str:
+    """The undamped pulse's decay per 100 beads over successive stretches of a 620-bead
+    chain (peak sensor forces of the odd beads, :func:`lwa.compare.damped.radiation_from_peaks`)."""
+    from lwa.chain import BeadKick, nondimensional_chain, simulate
+    from lwa.compare.damped import radiation_from_peaks
+    from lwa.measure.sensors import peak_table
+
+    spans = ((20, 100), (100, 200), (200, 400), (400, 600))
+    out = ["| omega | " + " | ".join(f"beads {a}-{b}" for a, b in spans) + " |"]
+    out.append("|---|" + "---|" * len(spans))
+    for omega in (0.9, 0.95, 0.4):
+        res = simulate(nondimensional_chain((1.0, omega), 620, k=K), BeadKick(1.0), progress=False)
+        cells = []
+        for a, b in spans:
+            t = peak_table(res, range(a + 1, b + 1, 2))
+            cells.append(f"{radiation_from_peaks(t['beads'], t['force'], K):.2%}")
+        out.append(f"| {omega:g} | " + " | ".join(cells) + " |")
+    return "\n".join(out)
+
+
+def wake_table() -> str:
+    """What the undamped pulse leaves behind (400 beads, when its peak contact reaches
+    350): over beads 100-300, the mean velocities of the odd (mass 1) and even (mass
+    omega) beads, their rms about the mean, the fraction of closed contacts and the
+    largest strain over the pulse's peak strain."""
+    from lwa.chain import BeadKick, nondimensional_chain, simulate
+
+    out = [
+        "| omega | energy in the pulse (+-15 contacts) | mean v odd, even | rms v "
+        "| closed contacts | largest strain / peak |",
+        "|---|---|---|---|---|---|",
+    ]
+    for omega in (0.9, 0.4):
+        chain = nondimensional_chain((1.0, omega), 400, k=K)
+        res = simulate(chain, BeadKick(1.0), progress=False)
+        u, v = res.u[:, 1:], res.v[:, 1:]
+        r = np.maximum(u[:, :-1] - u[:, 1:], 0.0)
+        peak = np.argmax(r, axis=1)
+        i = int(np.nonzero(peak >= 350)[0][0])
+        j = int(peak[i])
+        m = np.asarray(chain.masses)[1:]
+        e = 0.5 * m * v[i] ** 2 + np.r_[r[i] ** (K + 1) / (K + 1), 0.0]
+        w = v[i, 100:300]  # bead 101 (index 100) is odd
+        out.append(
+            f"| {omega:g} | {e[j - 15 : j + 15].sum() / e.sum():.3f} of the total | "
+            f"{w[0::2].mean():+.4f}, {w[1::2].mean():+.4f} | {w.std():.4f} | "
+            f"{np.mean(r[i, 100:300] > 0):.0%} | {r[i, 100:300].max() / r[i, j]:.2f} |"
+        )
+    return "\n".join(out)
+
+
 def start_table(stored) -> str:
     """The law started at bead 20, 30 or 40 (the default wave, no radiation), and the
     wave's peak total sensor force (elastic + viscoelastic) over its elastic one at the
@@ -395,6 +446,10 @@ def main(argv=None) -> None:
     print(rate_table(stored))
     print()
     print(monomer_radiation_table())
+    print()
+    print(steady_decay_table())
+    print()
+    print(wake_table())
     print()
     print(start_table(stored))
     print()
