@@ -209,7 +209,10 @@ def rate_table(stored) -> str:
                 continue
             cells.append(f"{gw:.4f} ({gw / g - 1:+.1%})")
         rad, source = theory_radiation(omega, K)
-        theory = f"{rad:.2%} ({source})" if _wave_for(omega, K) != "exact" else "0"
+        if _wave_for(omega, K) == "exact":
+            theory = "0"
+        else:
+            theory = source if source.startswith("none") else f"{rad:.2%} ({source})"
         out.append(
             f"| {omega:g} | {g:.4f} | {' | '.join(cells)} | "
             f"{radiation_from_peaks(b0[same], f0[same], K):.2%} | {theory} |"
