@@ -80,8 +80,8 @@ class DampedComparison:
         The travelling wave the law used: ``"exact monomer"``, ``"exact dimer"`` (an
         anti-resonance), ``"branch extended"`` or ``"long-wave m1 arch"``.
     radiation : str
-        Where the elastic pulse's radiation came from (:func:`theory_radiation`'s source,
-        ``"undamped chain (measured)"`` or ``"none"``).
+        Where the elastic pulse's radiation came from (the source ``theory_radiation``
+        of this module gives, ``"undamped chain (measured)"`` or ``"none"``).
     radiation_per_100 : float
         That radiation: the fraction of the elastic pulse's peak strain lost per 100 beads.
     dissipated_fraction : float
