@@ -7,7 +7,7 @@ Usage::
 
 1. Attenuation: non-dimensional chains (k = 3/2, unit stiffness, bead 1 kicked at
    velocity 1, 160 beads, no wall), the monomer and the 1:1 dimers whose elastic pulse
-   settles (omega = 0.3, 0.342846 = eps_1, 0.4, 0.9, 0.95), undamped and with three
+   settles (omega = 0.3, 0.342846 = eps_1, 0.4, 0.9, 0.95, 1/0.9), undamped and with three
    viscoelastic damping strengths, simulated by :func:`lwa.chain.simulate` (its
    dissipative integrator). The law (:func:`lwa.exact.attenuation.attenuation`) starts
    from the simulated peak sensor force at bead 20 and predicts beads 70 and 150 (50 and
@@ -33,7 +33,7 @@ K = 1.5
 BEADS = 160
 START, STOPS = 20, (70, 150)
 TAUS = (0.002, 0.005, 0.01)
-OMEGAS = (1.0, 0.342846, 0.3, 0.4, 0.9, 0.95)
+OMEGAS = (1.0, 0.342846, 0.3, 0.4, 0.9, 0.95, 1 / 0.9)
 #: The window (contacts) of the undamped pulse over which its dissipation is measured.
 G_WINDOW = (40, 128)
 

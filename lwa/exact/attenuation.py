@@ -353,8 +353,10 @@ def _branch_wave(omega: float, k: float, phases: int) -> TravellingWave:
             "give wave='longwave' (or 'exact' at an anti-resonance)"
         )
     w = branch_wave(k, eps, "extended")
-    # solved at lambda = M_bar c^2 = 1; the strain scales as lambda^(1/(k-1))
-    y = np.asarray(w["y"]) * (0.5 * (1.0 + eps)) ** (1.0 / (k - 1.0))
+    # solved at lambda = M_bar c^2 = 1 for the masses (1, eps); the chain's masses (1, omega)
+    # are those times max(1, omega), so at c = 1 lambda is their mean, (1 + omega)/2, and
+    # the strain scales as lambda^(1/(k-1))
+    y = np.asarray(w["y"]) * (0.5 * (1.0 + omega)) ** (1.0 / (k - 1.0))
     x = np.asarray(w["x"])
     f = trig_interpolant(np.roll(y, y.size // 2 - int(np.argmax(y))), x[1] - x[0])
     # the grid is 64 D periodic: 28 contacts either side hold the tails to < 1e-3 of E_1

@@ -257,3 +257,12 @@ def test_cli_branch_wave_with_radiation(capsys):
     np.testing.assert_allclose(d["peak_force"], ref.peak_force, rtol=1e-14)
     assert main(argv.split() + ["--force", "0.4", "--beads", "20,150", "--radiation", "1"]) == 2
     assert "radiation=1.0 is not allowed" in capsys.readouterr().err
+
+
+def test_branch_wave_of_the_light_first_chain_is_rescaled():
+    """Masses (1, 1/eps) are (eps, 1) times 1/eps: at c = 1 the same profile at
+    lambda = (1 + omega)/2, so the strain is (1/eps)^(1/(k-1)) times that of (1, eps)."""
+    k, eps = 1.5, 0.9
+    a, b = travelling_wave(eps, k, wave="branch"), travelling_wave(1 / eps, k, wave="branch")
+    np.testing.assert_allclose(b.r, a.r * (1 / eps) ** (1 / (k - 1)), rtol=1e-12, atol=1e-15)
+    assert b.sensor_peak[0] == pytest.approx(a.sensor_peak[0] / eps ** (k / (k - 1)), rel=1e-12)
