@@ -73,21 +73,23 @@ class ShockTransition:
 
 
 def piston_front(k, g, *, omega=1.0, law="dashpot", velocity=0.1, beads=DEFAULT_BEADS,
-                 contact=DEFAULT_CONTACT, threshold=None, steps_per_period=None):  # fmt: skip
+                 contact=DEFAULT_CONTACT, threshold=None, steps_per_period=None,
+                 masses=None):  # fmt: skip
     """Drive a non-dimensional chain with a piston and measure the front at ``contact``.
 
     The run lasts until the front is 5 contacts from the free end
     (``(beads - 5) / c``), sampled ``SAMPLES_PER_CONTACT`` times per contact of front
-    travel. Returns ``(FrontMeasure, SimulationResult)``.
+    travel. ``masses``, when given, is the cell (bead 1 first; e.g. ``(1, 1, 0.5)``)
+    in place of ``(1, omega)``. Returns ``(FrontMeasure, SimulationResult)``.
     """
     from ..chain import Piston, Record, nondimensional_chain, simulate
     from ..exact.shock import law_parameter, shock_state
     from ..measure.shock import DEFAULT_THRESHOLD, measure_front
 
-    st = shock_state(velocity, omega, k)
-    p = law_parameter(law, g, velocity, omega, k)
+    masses = _cell(omega, masses)
+    st = shock_state(velocity, k=k, masses=masses)
+    p = law_parameter(law, g, velocity, k=k, masses=masses)
     key = {"dashpot": "gamma", "viscoelastic": "tau", "hunt-crossley": "alpha"}[law]
-    masses = (1.0,) if omega == 1.0 else (1.0, float(omega))
     ch = nondimensional_chain(masses, beads=beads, k=k, striker_mass=1.0)
     res = simulate(
         ch, Piston(velocity), damping=f"{law}:{key}={p!r}", t_end=(beads - 5) / st.speed,
@@ -98,25 +100,41 @@ def piston_front(k, g, *, omega=1.0, law="dashpot", velocity=0.1, beads=DEFAULT_
     return measure_front(res, contact, th), res
 
 
+def _cell(omega, masses):
+    if masses is None:
+        return (1.0,) if omega == 1.0 else (1.0, float(omega))
+    if omega != 1.0:
+        raise ValueError(f"omega={omega!r} with masses={masses!r} is not allowed; give one")
+    return tuple(float(m) for m in masses)
+
+
 def measured_critical_g(k, *, omega=1.0, law="dashpot", beads=DEFAULT_BEADS,
                         contact=DEFAULT_CONTACT, threshold=None, resolution=2e-3, lo=None,
-                        hi=None, velocity=0.1):  # fmt: skip
+                        hi=None, velocity=0.1, masses=None):  # fmt: skip
     """Bisect the ``g`` at which the front at ``contact`` stops oscillating.
 
     ``lo``, ``hi`` default to ``0.3`` and ``2`` times the larger derived value;
-    ``resolution`` is the final bracket's width in g. Returns a :class:`ShockTransition`.
+    ``resolution`` is the final bracket's width in g. ``masses``, when given, is the
+    cell in place of ``(1, omega)`` (:func:`piston_front`); the derived values are then
+    those of :func:`lwa.exact.shock.cell_critical_g` (``omega`` reported as nan).
+    Returns a :class:`ShockTransition`.
     """
-    from ..exact.shock import critical_g
+    from ..exact.shock import cell_critical_g, critical_g
     from ..measure.shock import DEFAULT_THRESHOLD, bisect_transition
 
-    lat, lw = critical_g(omega, k, "lattice"), critical_g(omega, k, "longwave")
+    if masses is None:
+        lat, lw = critical_g(omega, k, "lattice"), critical_g(omega, k, "longwave")
+    else:
+        cell = _cell(omega, masses)
+        lat = cell_critical_g(cell, k, "lattice")
+        lw = cell_critical_g(cell, k, "longwave", law)
     th = DEFAULT_THRESHOLD if threshold is None else threshold
     lo = 0.3 * max(lat, lw) if lo is None else lo
     hi = 2.0 * max(lat, lw) if hi is None else hi
 
     def oscillates(g):
         m, _ = piston_front(k, g, omega=omega, law=law, velocity=velocity, beads=beads,
-                            contact=contact, threshold=th)  # fmt: skip
+                            contact=contact, threshold=th, masses=masses)  # fmt: skip
         return m.oscillations > 0
 
     a, b = bisect_transition(oscillates, lo, hi, resolution)
@@ -124,6 +142,6 @@ def measured_critical_g(k, *, omega=1.0, law="dashpot", beads=DEFAULT_BEADS,
     if not math.isfinite(g):
         raise ValueError(f"no transition found in [{lo}, {hi}]")
     return ShockTransition(
-        k=float(k), omega=float(omega), law=law, measured=g, resolution=0.5 * (b - a),
+        k=float(k), omega=float(omega) if masses is None else math.nan, law=law, measured=g, resolution=0.5 * (b - a),
         lattice=lat, longwave=lw, contact=int(contact), beads=int(beads), threshold=th,
     )  # fmt: skip

@@ -56,7 +56,11 @@ __all__ = [
     "ShockState",
     "shock_state",
     "front_exponents",
+    "cell_matrix",
+    "cell_front_exponents",
+    "primitive_cell",
     "critical_g",
+    "cell_critical_g",
     "critical_damping",
     "law_parameter",
 ]
@@ -84,8 +88,11 @@ class ShockState:
     mean_mass: float
 
 
-def shock_state(v_piston: float, omega: float = 1.0, k: float = 1.5) -> ShockState:
+def shock_state(v_piston: float, omega: float = 1.0, k: float = 1.5, *, masses=None) -> ShockState:
     """Rankine-Hugoniot state behind the shock of a piston at speed ``v_piston``.
+
+    ``masses``, when given, is the cell of N beads in place of ``(1, omega)``; only its
+    mean mass M enters.
 
     Examples
     --------
@@ -96,7 +103,10 @@ def shock_state(v_piston: float, omega: float = 1.0, k: float = 1.5) -> ShockSta
     v = check_positive(v_piston, "v_piston", "a piston speed > 0")
     omega = check_positive(omega, "omega", "a mass ratio > 0")
     k = check_k(k)
-    M = 0.5 * (1.0 + omega)
+    if masses is None:
+        M = 0.5 * (1.0 + omega)
+    else:
+        M = sum(primitive_cell(masses)) / len(primitive_cell(masses))
     r = (M * v * v) ** (1.0 / (k + 1.0))
     c = math.sqrt(r ** (k - 1.0) / M)
     return ShockState(strain=r, speed=c, kappa=k * r ** (k - 1.0), mean_mass=M)
@@ -120,22 +130,83 @@ def _det(lam, g, omega, k):
     return d, dd
 
 
-def front_exponents(g: float, omega: float = 1.0, k: float = 1.5, *, re_max: float = 4.0):
-    """Roots ``lambda`` (Re > 0, ``lambda != 0``) of the lattice equation, smallest real
-    part first.
+def cell_matrix(lam, g, masses, k):
+    """The N-bead cell's matrix ``A(lambda)`` and ``dA/dlambda`` (vectorised in lambda).
 
-    Newton's method from a grid of starts in ``0 < Re <= re_max``, ``0 <= Im <= 2 pi``
-    (all starts at once); a root is kept when the determinant there is below 1e-10 of
-    the size of its terms. Complex roots are listed once (with Im > 0).
+    For bead ``j`` of the cell (mass ``m_j``, contacts of unit stiffness on both sides)
+    and ``u_n = a_j exp(lambda (n - c t))``, the linearised equations behind the front are
+    ``A(lambda) a = 0`` with
+
+        A_jj = m_j lambda^2 + 2 s,  A_j,j+1 -= s e^lambda,  A_j,j-1 -= s e^-lambda
+
+    (indices modulo N, the entries added: for N = 2 the off-diagonal is
+    ``-2 s cosh(lambda)``, for N = 1 the one entry ``lambda^2 - 4 s sinh^2(lambda/2)``),
+    ``s = k M (1 - g lambda)`` and M the mean bead mass. Returns ``A``, ``dA/dlambda``
+    and the sum of the moduli of the terms of each entry (the size against which a
+    root's determinant is judged), each of shape ``lam.shape + (N, N)``.
     """
+    m = np.asarray(masses, dtype=float)
+    N = m.size
+    lam = np.asarray(lam, dtype=complex)
+    M = float(np.mean(m))
+    s = k * M * (1.0 - g * lam)
+    ds = -k * M * g
+    ep, em = np.exp(lam), np.exp(-lam)
+    A = np.zeros(lam.shape + (N, N), dtype=complex)
+    dA = np.zeros_like(A)
+    size = np.zeros(A.shape)
+    for j in range(N):
+        A[..., j, j] += m[j] * lam * lam + 2 * s
+        dA[..., j, j] += 2 * m[j] * lam + 2 * ds
+        size[..., j, j] += np.abs(m[j] * lam * lam) + 2 * np.abs(s)
+        for step, e, de in ((1, ep, ds + s), (-1, em, ds - s)):
+            A[..., j, (j + step) % N] -= s * e
+            dA[..., j, (j + step) % N] -= de * e
+            size[..., j, (j + step) % N] += np.abs(s * e)
+    return A, dA, size
+
+
+def _cell_det(lam, g, masses, k):
+    """``det A(lambda)`` of :func:`cell_matrix` and its derivative (each row replaced by
+    its derivative in turn), and the product of the norms of the rows of the terms'
+    moduli (Hadamard's bound on the determinant's terms)."""
+    A, dA, size = cell_matrix(lam, g, masses, k)
+    d = np.linalg.det(A)
+    dd = np.zeros_like(d)
+    for i in range(A.shape[-1]):
+        B = A.copy()
+        B[..., i, :] = dA[..., i, :]
+        dd = dd + np.linalg.det(B)
+    scale = np.prod(np.linalg.norm(size, axis=-1), axis=-1)
+    return d, dd, scale
+
+
+def primitive_cell(masses) -> tuple:
+    """The shortest period of a cell of masses (``(1, 1)`` -> ``(1,)``; floats).
+
+    Examples
+    --------
+    >>> primitive_cell((1, 0.5, 1, 0.5))
+    (1.0, 0.5)
+    """
+    m = tuple(float(check_positive(x, "masses", "masses > 0")) for x in masses)
+    if not m:
+        raise ValueError("masses=() is not allowed; give at least one mass")
+    for p in range(1, len(m) + 1):
+        if len(m) % p == 0 and m == m[:p] * (len(m) // p):
+            return m[:p]
+    return m  # pragma: no cover - p = len(m) always matches
+
+
+def _roots(det, re_max):
+    """Roots of ``det`` (returns value, derivative, scale) with 0 < Re, listed once."""
     re, im = np.meshgrid(np.linspace(0.05, re_max, 24), np.linspace(0.0, 2 * np.pi, 24))
     z = (re + 1j * im).ravel()
     with np.errstate(all="ignore"):
         for _ in range(80):
-            d, dd = _det(z, g, omega, k)
+            d, dd, _ = det(z)
             z = z - d / dd
-        d, _ = _det(z, g, omega, k)
-        scale = np.abs(z) ** 4 + np.abs(np.cosh(z)) ** 2 + 1.0
+        d, _, scale = det(z)
         ok = np.isfinite(z) & (np.abs(d) < 1e-10 * scale) & (z.real > 1e-6) & (np.abs(z) > 1e-4)
     roots = []
     for w in z[ok]:
@@ -145,9 +216,69 @@ def front_exponents(g: float, omega: float = 1.0, k: float = 1.5, *, re_max: flo
     return sorted(roots, key=lambda w: (w.real, w.imag))
 
 
-def _monotone(g, omega, k):
-    roots = front_exponents(g, omega, k)
-    return bool(roots) and roots[0].imag == 0.0
+def front_exponents(g: float, omega: float = 1.0, k: float = 1.5, *, re_max: float = 4.0):
+    """Roots ``lambda`` (Re > 0, ``lambda != 0``) of the lattice equation, smallest real
+    part first.
+
+    Newton's method from a grid of starts in ``0 < Re <= re_max``, ``0 <= Im <= 2 pi``
+    (all starts at once); a root is kept when the determinant there is below 1e-10 of
+    the size of its terms. Complex roots are listed once (with Im > 0).
+    """
+
+    def det(z):
+        d, dd = _det(z, g, omega, k)
+        return d, dd, np.abs(z) ** 4 + np.abs(np.cosh(z)) ** 2 + 1.0
+
+    return _roots(det, re_max)
+
+
+def cell_front_exponents(g: float, masses, k: float = 1.5, *, re_max: float = 4.0):
+    """Roots ``lambda`` of ``det A(lambda) = 0`` for a cell of N beads
+    (:func:`cell_matrix`), Re > 0 and ``lambda != 0``, smallest real part first.
+
+    Parameters
+    ----------
+    g : float
+        Linearised damping behind the front, ``gamma_eff c / kappa`` (module docstring).
+    masses : sequence of float
+        The cell's bead masses (equal unit contacts); used as given (a repeated cell
+        such as ``(1, 1)`` has the folded roots of its primitive cell too, see
+        :func:`primitive_cell`).
+    k : float
+        Contact exponent, > 1.
+    re_max : float
+        Largest real part of the grid of Newton starts (as :func:`front_exponents`); a
+        root is kept when ``|det|`` is below 1e-10 of the product of the rows' norms.
+
+    Returns
+    -------
+    list of complex
+        Exponents per contact, ``r - r_f ~ exp(lambda (n - c t))``; a complex pair once
+        (Im > 0).
+    """
+    k = check_k(k)
+    m = tuple(float(check_positive(x, "masses", "masses > 0")) for x in masses)
+    if not m:
+        raise ValueError("masses=() is not allowed; give at least one mass")
+    return _roots(lambda z: _cell_det(z, g, m, k), re_max)
+
+
+def _bisect_monotone(roots_at, what):
+    """The g at which the root of smallest real part turns real (bisection to 1e-10)."""
+
+    def monotone(g):
+        roots = roots_at(g)
+        return bool(roots) and roots[0].imag == 0.0
+
+    lo, hi = 1e-3, 0.5
+    while not monotone(hi):
+        lo, hi = hi, 2 * hi
+        if hi > 1e3:
+            raise ValueError(f"no monotone front found for {what}")
+    while hi - lo > 1e-10 * hi:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (lo, mid) if monotone(mid) else (mid, hi)
+    return 0.5 * (lo + hi)
 
 
 def critical_g(omega: float = 1.0, k: float = 1.5, method: str = "lattice") -> float:
@@ -175,15 +306,53 @@ def critical_g(omega: float = 1.0, k: float = 1.5, method: str = "lattice") -> f
         return 2.0 * math.sqrt(I * (1.0 - 1.0 / k))
     if method != "lattice":
         raise ValueError(f"method={method!r} is not allowed; give 'lattice' or 'longwave'")
-    lo, hi = 1e-3, 0.5
-    while not _monotone(hi, omega, k):
-        lo, hi = hi, 2 * hi
-        if hi > 1e3:
-            raise ValueError(f"no monotone front found for omega={omega!r}, k={k!r}")
-    while hi - lo > 1e-10 * hi:
-        mid = 0.5 * (lo + hi)
-        lo, hi = (lo, mid) if _monotone(mid, omega, k) else (mid, hi)
-    return 0.5 * (lo + hi)
+    return _bisect_monotone(
+        lambda g: front_exponents(g, omega, k), f"omega={omega!r}, k={k!r}"
+    )
+
+
+def cell_critical_g(masses, k: float = 1.5, method: str = "lattice", law: str = "dashpot"):
+    """``g_c`` of a cell of N beads with equal contacts (the lattice or the long wave).
+
+    Parameters
+    ----------
+    masses : sequence of float
+        Bead masses of the cell (non-dimensional chain: unit stiffness, spacing 1).
+        Reduced to their shortest period first (:func:`primitive_cell`), so that
+        ``(1, 1)`` is the monomer, as in :func:`critical_g`.
+    k : float
+        Contact exponent, > 1.
+    method : {"lattice", "longwave"}
+        ``"lattice"``: bisection (to 1e-10) on the roots of ``det A(lambda) = 0``
+        (:func:`cell_front_exponents`), the root of smallest real part real above g_c.
+        ``"longwave"``: ``2 sqrt(I (1 - 1/k)) / d`` with I the dispersion of the cell's
+        elastic long-wave PDE and d the coefficient of the law's linearised dissipative
+        term, both from the engines (:func:`lwa.exact.shock_profile.longwave_linear`;
+        d = 1 for equal contacts).
+    law : str
+        Damping law of the long-wave coefficient (``dashpot``, ``viscoelastic``,
+        ``hunt-crossley``); the lattice criterion depends on g alone.
+
+    Returns
+    -------
+    float
+        ``g_c`` (g: ``gamma_eff c / kappa``, module docstring).
+
+    Examples
+    --------
+    >>> abs(cell_critical_g((1.0,), 1.5, "longwave") - critical_g(1.0, 1.5, "longwave")) < 1e-12
+    True
+    """
+    k = check_k(k)
+    m = primitive_cell(masses)
+    if method == "longwave":
+        from .shock_profile import longwave_linear
+
+        lin = longwave_linear(m, k, law)
+        return 2.0 * math.sqrt(lin.dispersion * (1.0 - 1.0 / k)) / lin.damping
+    if method != "lattice":
+        raise ValueError(f"method={method!r} is not allowed; give 'lattice' or 'longwave'")
+    return _bisect_monotone(lambda g: cell_front_exponents(g, m, k), f"masses={m!r}, k={k!r}")
 
 
 def critical_damping(
@@ -197,11 +366,13 @@ def critical_damping(
     return law_parameter(law, critical_g(omega, k, method), v_piston, omega, k)
 
 
-def law_parameter(law: str, g: float, v_piston: float, omega: float = 1.0, k: float = 1.5):
+def law_parameter(law: str, g: float, v_piston: float, omega: float = 1.0, k: float = 1.5,
+                  *, masses=None):  # fmt: skip
     """The parameter of a damping law whose linearised damping behind the shock is ``g``.
 
     ``gamma`` (dashpot), ``tau`` (viscoelastic) or ``alpha`` (hunt-crossley) with
-    ``gamma_eff = g kappa / c`` (module docstring), non-dimensional.
+    ``gamma_eff = g kappa / c`` (module docstring), non-dimensional; ``masses`` as for
+    :func:`shock_state`.
 
     Examples
     --------
@@ -210,7 +381,7 @@ def law_parameter(law: str, g: float, v_piston: float, omega: float = 1.0, k: fl
     0.2
     """
     g = check_positive(g, "g", "a damping g > 0")
-    st = shock_state(v_piston, omega, k)
+    st = shock_state(v_piston, omega, k, masses=masses)
     gamma_eff = g * st.kappa / st.speed
     if law == "dashpot":
         return gamma_eff

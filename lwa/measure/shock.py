@@ -49,6 +49,7 @@ from ..chain.piston import front_state
 __all__ = [
     "FrontMeasure",
     "measure_front",
+    "measure_series",
     "count_oscillations",
     "bisect_transition",
     "tail_exponents",
@@ -159,31 +160,94 @@ def measure_front(result, contact: int, threshold: float = DEFAULT_THRESHOLD) ->
     d_f = (F / ch.stiffness[c]) ** (1.0 / ch.exponent)
     x = (result.u[:, result._col(c)] - result.u[:, result._col(c + 1)]) / d_f
     t = result.t
+    m = _series(t, x, th, f"contact {c}")
+    return FrontMeasure(
+        contact=c,
+        oscillations=m["oscillations"],
+        overshoot=m["overshoot"],
+        width=float(speed * m["rise"]),
+        settling=float(speed * m["settle"]),
+        far_state=m["far_state"],
+        arrival=m["arrival"],
+        threshold=th,
+    )
+
+
+def _series(t, x, th, where):
+    """The measures of the module docstring on a sampled ``x(t)`` (durations in t)."""
     ta = _first_crossing(t, x, 0.5)
     if math.isnan(ta):
         raise ValueError(
-            f"the front has not reached contact {c} by the end of the run (t = {t[-1]:.6g}); "
+            f"the front has not reached {where} by the end of the run (t = {t[-1]:.6g}); "
             "give a longer t_end or a contact nearer the piston"
         )
     after = t >= ta
     y = x[after] - 1.0
     t10 = _first_crossing(t, x, 0.1)
-    width = speed * (_first_crossing(t, x, 0.9) - t10)
+    rise = _first_crossing(t, x, 0.9) - t10
     out = np.nonzero(np.abs(y) > th)[0]
     t_s = t[after][out[-1]] if out.size else ta
     if out.size and out[-1] == y.size - 1:
         raise ValueError(
-            f"the front at contact {c} has not settled within threshold={th!r} by the end "
+            f"the front at {where} has not settled within threshold={th!r} by the end "
             f"of the run (x - 1 = {y[-1]:.3g}); give a longer t_end or a larger threshold"
         )
+    return {
+        "oscillations": count_oscillations(y, th),
+        "overshoot": float(np.max(y)),
+        "rise": rise,
+        "settle": t_s - t10,
+        "far_state": float(y[-1]),
+        "arrival": ta,
+    }
+
+
+def measure_series(s, x, threshold: float = DEFAULT_THRESHOLD) -> FrontMeasure:
+    """Measure a front given as a sampled profile ``x(s)`` (module docstring).
+
+    The same definitions as :func:`measure_front`, for a front known as a function of
+    ``s``, the front's travel past the point in contacts (``s = c_b t`` up to a
+    constant: a steady profile ``x(xi)`` read at ``s = -xi``), e.g. the long-wave
+    front of :func:`lwa.exact.shock_profile.front_profile`.
+
+    Parameters
+    ----------
+    s : array_like
+        Increasing, in contacts.
+    x : array_like
+        The overlap over its value behind the front, at ``s``.
+    threshold : float
+        Threshold of the oscillation count, in (0, 1).
+
+    Returns
+    -------
+    FrontMeasure
+        ``contact`` 0 (no contact), widths in contacts, ``arrival`` the ``s`` of x = 1/2.
+
+    Examples
+    --------
+    >>> s = np.linspace(0, 40, 4001)
+    >>> m = measure_series(s, 1 - np.exp(-s) * np.cos(2 * s))
+    >>> m.oscillations
+    3
+    """
+    th = _check_threshold(threshold)
+    s = np.asarray(s, dtype=float)
+    x = np.asarray(x, dtype=float)
+    if s.ndim != 1 or s.shape != x.shape or s.size < 2 or np.any(np.diff(s) <= 0):
+        raise ValueError(
+            f"s, x of shapes {s.shape}, {x.shape} are not allowed; give two 1-d arrays of "
+            "the same length, s increasing"
+        )
+    m = _series(s, x, th, "the end of the profile")
     return FrontMeasure(
-        contact=c,
-        oscillations=count_oscillations(y, th),
-        overshoot=float(np.max(y)),
-        width=float(width),
-        settling=float(speed * (t_s - t10)),
-        far_state=float(y[-1]),
-        arrival=ta,
+        contact=0,
+        oscillations=m["oscillations"],
+        overshoot=m["overshoot"],
+        width=float(m["rise"]),
+        settling=float(m["settle"]),
+        far_state=m["far_state"],
+        arrival=m["arrival"],
         threshold=th,
     )
 
