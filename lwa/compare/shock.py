@@ -142,6 +142,7 @@ def measured_critical_g(k, *, omega=1.0, law="dashpot", beads=DEFAULT_BEADS,
     if not math.isfinite(g):
         raise ValueError(f"no transition found in [{lo}, {hi}]")
     return ShockTransition(
-        k=float(k), omega=float(omega) if masses is None else math.nan, law=law, measured=g, resolution=0.5 * (b - a),
+        k=float(k), omega=float(omega) if masses is None else math.nan, law=law,
+        measured=g, resolution=0.5 * (b - a),
         lattice=lat, longwave=lw, contact=int(contact), beads=int(beads), threshold=th,
     )  # fmt: skip

@@ -11,7 +11,9 @@
 * :func:`attenuation`: the adiabatic attenuation law of a weakly damped pulse, from the
   energy of these waves (:mod:`lwa.exact.attenuation`).
 * :func:`critical_g`: the damping at which a piston-driven shock front stops
-  oscillating (:mod:`lwa.exact.shock`).
+  oscillating (:mod:`lwa.exact.shock`); :func:`cell_critical_g` for a cell of N beads.
+* :func:`front_profile`: the steady front of the dissipative long-wave PDE, reduced
+  from the engines' terms (:mod:`lwa.exact.shock_profile`).
 
 Examples
 --------
@@ -34,6 +36,11 @@ _EXPORTS = {
     "critical_g": "shock",
     "front_exponents": "shock",
     "shock_state": "shock",
+    "cell_critical_g": "shock",
+    "cell_front_exponents": "shock",
+    "front_ode": "shock_profile",
+    "front_profile": "shock_profile",
+    "longwave_linear": "shock_profile",
     "Antiresonance": "dimer",
     "DimerWave": "dimer",
     "antiresonances": "dimer",
@@ -77,4 +84,9 @@ __all__ = [
     "front_exponents",
     "critical_g",
     "critical_damping",
+    "cell_critical_g",
+    "cell_front_exponents",
+    "front_ode",
+    "front_profile",
+    "longwave_linear",
 ]

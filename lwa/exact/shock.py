@@ -58,7 +58,6 @@ __all__ = [
     "front_exponents",
     "cell_matrix",
     "cell_front_exponents",
-    "primitive_cell",
     "critical_g",
     "cell_critical_g",
     "critical_damping",
@@ -106,7 +105,8 @@ def shock_state(v_piston: float, omega: float = 1.0, k: float = 1.5, *, masses=N
     if masses is None:
         M = 0.5 * (1.0 + omega)
     else:
-        M = sum(primitive_cell(masses)) / len(primitive_cell(masses))
+        m = _cell_masses(masses)
+        M = sum(m) / len(m)
     r = (M * v * v) ** (1.0 / (k + 1.0))
     c = math.sqrt(r ** (k - 1.0) / M)
     return ShockState(strain=r, speed=c, kappa=k * r ** (k - 1.0), mean_mass=M)
@@ -181,21 +181,13 @@ def _cell_det(lam, g, masses, k):
     return d, dd, scale
 
 
-def primitive_cell(masses) -> tuple:
-    """The shortest period of a cell of masses (``(1, 1)`` -> ``(1,)``; floats).
+def _cell_masses(masses) -> tuple:
+    """The masses of the shortest cell repeating to the chain (:meth:`lwa.cell.Cell.reduced`)."""
+    from ..cell import Cell
 
-    Examples
-    --------
-    >>> primitive_cell((1, 0.5, 1, 0.5))
-    (1.0, 0.5)
-    """
-    m = tuple(float(check_positive(x, "masses", "masses > 0")) for x in masses)
-    if not m:
-        raise ValueError("masses=() is not allowed; give at least one mass")
-    for p in range(1, len(m) + 1):
-        if len(m) % p == 0 and m == m[:p] * (len(m) // p):
-            return m[:p]
-    return m  # pragma: no cover - p = len(m) always matches
+    if isinstance(masses, (str, bytes)) or not hasattr(masses, "__len__"):
+        raise ValueError(f"masses={masses!r} is not allowed; give a sequence of masses > 0")
+    return Cell(tuple(masses)).reduced().masses
 
 
 def _roots(det, re_max):
@@ -243,7 +235,7 @@ def cell_front_exponents(g: float, masses, k: float = 1.5, *, re_max: float = 4.
     masses : sequence of float
         The cell's bead masses (equal unit contacts); used as given (a repeated cell
         such as ``(1, 1)`` has the folded roots of its primitive cell too, see
-        :func:`primitive_cell`).
+        :meth:`lwa.cell.Cell.reduced`).
     k : float
         Contact exponent, > 1.
     re_max : float
@@ -306,9 +298,7 @@ def critical_g(omega: float = 1.0, k: float = 1.5, method: str = "lattice") -> f
         return 2.0 * math.sqrt(I * (1.0 - 1.0 / k))
     if method != "lattice":
         raise ValueError(f"method={method!r} is not allowed; give 'lattice' or 'longwave'")
-    return _bisect_monotone(
-        lambda g: front_exponents(g, omega, k), f"omega={omega!r}, k={k!r}"
-    )
+    return _bisect_monotone(lambda g: front_exponents(g, omega, k), f"omega={omega!r}, k={k!r}")
 
 
 def cell_critical_g(masses, k: float = 1.5, method: str = "lattice", law: str = "dashpot"):
@@ -318,7 +308,7 @@ def cell_critical_g(masses, k: float = 1.5, method: str = "lattice", law: str = 
     ----------
     masses : sequence of float
         Bead masses of the cell (non-dimensional chain: unit stiffness, spacing 1).
-        Reduced to their shortest period first (:func:`primitive_cell`), so that
+        Reduced to their shortest period first (:meth:`lwa.cell.Cell.reduced`), so that
         ``(1, 1)`` is the monomer, as in :func:`critical_g`.
     k : float
         Contact exponent, > 1.
@@ -344,7 +334,7 @@ def cell_critical_g(masses, k: float = 1.5, method: str = "lattice", law: str = 
     True
     """
     k = check_k(k)
-    m = primitive_cell(masses)
+    m = _cell_masses(masses)
     if method == "longwave":
         from .shock_profile import longwave_linear
 

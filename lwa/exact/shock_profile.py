@@ -6,17 +6,18 @@ For a cell of N beads with equal contacts (non-dimensional chain: unit stiffness
 bead spacing D = 1, masses as given, M the mean bead mass) the long-wave PDE of a
 closure is, in physical time t (:mod:`lwa.symbolic.damping`),
 
-    u_tt = (k / M) u_x^k (Q_0 + Q_2) + (N C / (N M)) u_x^a u_xt (P_0),
+    u_tt = (k / M) (T_0 + T_2) + (C / M) u_x^a u_xt P_0,
 
-with ``Q_0 + Q_2`` the elastic closure of :func:`lwa.symbolic.derive_cell` at order 4
-(the terms of eq4: ``u_x^(k-1) u_xx`` and G, H, I; its prefactor read from the cell's
-rescaled time) and ``P_0`` the leading dissipative term of
+with ``T_0 + T_2`` the elastic terms of the closure of :func:`lwa.symbolic.derive_cell`
+at order 4 (the terms of eq4: ``u_x^(k-1) u_xx`` and G, H, I; the prefactor read from
+the cell's rescaled time), ``C`` the law's coefficient (``gamma``, ``k tau``,
+``alpha``) and ``P_0`` the leading dissipative term of
 :func:`lwa.symbolic.derive_damping` (first order in the damping). ``P_2``, the
 dissipative term of relative order D^2, is left out: near the transition g is of order
 D (``g_c = 2 sqrt(I (1 - 1/k))``, I of order D^2), so ``P_2`` is of order D^3 beside
 the D^2 kept (for the dashpot it is ``I u_4xt``, the ``g I lambda^3`` dropped by
-:mod:`lwa.exact.shock`). The closure is the momentum sum over the cell (``sum``; the
-one closure of the monomer): its right-hand side is an x-derivative at every order, so
+:mod:`lwa.exact.shock`). The closure is the momentum sum over the cell (``sum``; for
+the monomer the same as ``m1``): its right-hand side is an x-derivative (checked), so
 the front can be integrated once and its far state is the Rankine-Hugoniot one.
 
 The reduction
@@ -34,9 +35,10 @@ state of :func:`lwa.exact.shock.shock_state`. In ``y = v / r_f``, with the law's
 parameter set from g (``g = gamma_eff c / kappa``, ``gamma_eff = C r_f^a`` the law's
 linearised damping, ``kappa = k r_f^(k-1)``), the front is scale-free:
 
-    y - y^k = k Phi_2(y, y', y'') - k g y^a' y'  (monomer, dashpot: a' = 0,
-    Phi_2 = y^(k-2) y'^2 / 48 + y^(k-1) y'' / 12; viscoelastic a' = k - 1,
-    Hunt-Crossley a' = k).
+    y - y^k = k Phi_2(y, y', y'') - k g d y^a' y'
+
+(dashpot a' = 0, viscoelastic a' = k - 1, Hunt-Crossley a' = k; d = 1 for equal
+contacts; the monomer's ``Phi_2 = y^(k-2) y'^2 / 48 + y^(k-1) y'' / 12``).
 
 Linearised about y = 1 (``y - 1 ~ exp(lambda xi)``) it is
 ``I lambda^2 - d g lambda + (1 - 1/k) = 0`` (:func:`longwave_linear`; I the cell's
@@ -179,7 +181,9 @@ def _antiderivative(expr, v, ds):
             cands.append(mon)
         coef = sp.symbols(f"a0:{len(cands)}")
         phi = sum(c * m for c, m in zip(coef, cands))
-        dphi = sp.diff(phi, v) * ds[0] + sum(sp.diff(phi, ds[i]) * ds[i + 1] for i in range(len(ds) - 1))
+        dphi = sp.diff(phi, v) * ds[0] + sum(
+            sp.diff(phi, ds[i]) * ds[i + 1] for i in range(len(ds) - 1)
+        )
         diff = sp.expand((dphi - sp.Add(*terms)) / v ** (degree - int(weight)))
         eqs = sp.Poly(diff, *ds).coeffs()
         sol = sp.solve(eqs, coef, dict=True)
@@ -232,7 +236,9 @@ def _front_ode(masses, k, law, closure):
 
     elastic_pref = sp.simplify((cell.tau / t) ** 2).subs(D, 1)
     rhs = sum(
-        elastic_pref * coef * travelling(mon) for n in (0, 2) for mon, coef in cell.terms[n].items()
+        elastic_pref * coef * travelling(mon)
+        for n in (0, 1, 2)
+        for mon, coef in cell.terms.get(n, {}).items()
     )
     rhs += sum(damp.prefactor.subs(D, 1) * coef * travelling(mon)
                for mon, coef in damp.terms[closure][0].items())  # fmt: skip
@@ -271,10 +277,10 @@ def _front_ode(masses, k, law, closure):
 
 
 def _check_inputs(masses, k, law):
-    from .shock import primitive_cell
+    from ..cell import Cell
 
     k = check_k(k)
-    m = primitive_cell(masses)
+    m = Cell(tuple(masses)).reduced().masses
     if law not in LAWS:
         raise ValueError(
             f"law={law!r} is not allowed; give one of {', '.join(LAWS)} (the power law has "
@@ -306,7 +312,7 @@ def front_ode(masses=(1.0,), k: float = 1.5, law: str = "dashpot", closure: str 
     --------
     >>> ode = front_ode((1.0,), 1.5, "dashpot")
     >>> ode.residual
-    -3*g*y1/2 - y**(3/2) + y - sqrt(y)*y2/8 - y1**2/(32*sqrt(y))
+    3*g*y1/2 - y**(3/2) - sqrt(y)*y2/8 + y - y1**2/(32*sqrt(y))
     """
     m, k = _check_inputs(masses, k, law)
     return _front_ode(m, k, law, closure)

@@ -228,8 +228,8 @@ def measure_series(s, x, threshold: float = DEFAULT_THRESHOLD) -> FrontMeasure:
     --------
     >>> s = np.linspace(0, 40, 4001)
     >>> m = measure_series(s, 1 - np.exp(-s) * np.cos(2 * s))
-    >>> m.oscillations
-    3
+    >>> m.oscillations  # below, then 4 excursions beyond 1e-3 (at s = pi/2, pi, ...)
+    4
     """
     th = _check_threshold(threshold)
     s = np.asarray(s, dtype=float)

@@ -70,3 +70,24 @@ def test_front_is_scale_free(law):
     assert abs(a.overshoot - b.overshoot) < 1e-9
     assert a.width == pytest.approx(b.width, rel=1e-9)
     assert a.settling == pytest.approx(b.settling, rel=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "masses, measured, within",
+    [((1.0, 0.5, 0.25), 0.5061, True), ((1.0, 1.0, 0.5), 0.4446, False)],
+    ids=["1-0.5-0.25", "1-1-0.5"],
+)
+def test_measured_transition_of_trimers(masses, measured, within):
+    """Trimers, k = 3/2, dashpot, contact 40 of 120 (docs/dissipation_theory.md): the
+    count drops to zero at the measured g (bisection bracket +-0.0003); the long-wave
+    g_c of the cell (engines' I) is within the 10 % target for masses (1, 0.5, 0.25)
+    (-3.6 %) and not for (1, 1, 0.5) (-13.9 %)."""
+    from lwa.exact.shock import cell_critical_g
+
+    lo = piston_front(1.5, measured - 0.0015, masses=masses)[0]
+    hi = piston_front(1.5, measured + 0.0015, masses=masses)[0]
+    assert lo.oscillations > 0
+    assert hi.oscillations == 0
+    lw = cell_critical_g(masses, 1.5, "longwave")
+    assert (abs(lw / measured - 1) < 0.1) is within

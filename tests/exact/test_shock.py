@@ -119,3 +119,80 @@ def test_law_parameter_inverts_the_linearised_damping():
     assert law_parameter("hunt-crossley", 0.3, 0.1, 1.0, 2.0) * st.strain**2 == pytest.approx(
         0.3 * st.kappa / st.speed
     )
+
+
+# -- cells of N beads -----------------------------------------------------------------------
+@pytest.mark.parametrize("omega", [1.0, 0.5, 0.9])
+def test_cell_determinant_is_the_closed_form_for_one_and_two_beads(omega):
+    """The N-bead matrix reproduces the monomer's and the dimer's determinants (values,
+    derivatives) and their roots."""
+    from lwa.exact.shock import _cell_det, cell_front_exponents
+
+    masses = (1.0,) if omega == 1.0 else (1.0, omega)
+    lam = np.array([0.3 + 0.2j, 1.7 + 2.9j, 2.5 - 1.1j, 0.9 + 0.0j])
+    for g in (0.1, 0.4):
+        d0, dd0 = _det(lam, g, omega, 1.5)
+        d1, dd1, _ = _cell_det(lam, g, masses, 1.5)
+        assert np.abs(d1 - d0).max() < 1e-12 * np.abs(d0).max()
+        assert np.abs(dd1 - dd0).max() < 1e-12 * np.abs(dd0).max()
+        a, b = front_exponents(g, omega, 1.5), cell_front_exponents(g, masses, 1.5)
+        assert len(a) == len(b)
+        assert max(abs(x - y) for x, y in zip(a, b)) < 1e-12
+
+
+@pytest.mark.parametrize("omega, k", [pytest.param(1.0, 1.5, marks=pytest.mark.slow), (0.5, 1.5)])
+def test_cell_critical_g_reproduces_the_monomer_and_the_dimer(omega, k):
+    from lwa.exact.shock import cell_critical_g
+
+    masses = (1.0, 1.0) if omega == 1.0 else (1.0, omega)  # (1, 1): reduced to (1,)
+    assert abs(cell_critical_g(masses, k) - critical_g(omega, k)) < 1e-12
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("omega, k", [(1.0, 2.0), (0.9, 2.0), (0.342846, 1.5)])
+def test_cell_critical_g_reproduces_more_dimers(omega, k):
+    from lwa.exact.shock import cell_critical_g
+
+    masses = (1.0,) if omega == 1.0 else (1.0, omega)
+    assert abs(cell_critical_g(masses, k) - critical_g(omega, k)) < 1e-12
+
+
+def _transfer_residual(lam, masses, k, g, vp=0.1):
+    """|det(T - e^(N lambda))| / (|T| + |e^(N lambda)|)^2 for the cell's transfer matrix T
+    built from the chain's dashpot contact law, linearised by finite differences at the
+    state behind the shock (``u_n = a_n exp(-lambda c t)``, ``a_(n+N) = e^(N lambda) a_n``)."""
+    from lwa.chain.contacts import contact_law
+    from lwa.exact.shock import law_parameter
+
+    st = shock_state(vp, k=k, masses=masses)
+    gam = law_parameter("dashpot", g, vp, k=k, masses=masses)
+    law = contact_law("dashpot", gamma=gam)
+    r, h = st.strain, 1e-6 * st.strain
+
+    def F(d, w):
+        return float(law.forces(np.array([d]), np.array([w]), 1.0, k, gam, 0.0)[0][0])
+
+    kappa = (F(r + h, 0.0) - F(r - h, 0.0)) / (2 * h)
+    gamma = (F(r, h) - F(r, -h)) / (2 * h)
+    c = st.speed
+    T = np.eye(2, dtype=complex)
+    for m in masses:  # a_(n+1) = (m lambda^2 c^2 / (kappa - gamma lambda c) + 2) a_n - a_(n-1)
+        T = np.array([[m * lam**2 * c**2 / (kappa - gamma * lam * c) + 2, -1], [1, 0]]) @ T
+    e = np.exp(len(masses) * lam)
+    return abs(np.linalg.det(T - e * np.eye(2))) / (np.abs(T).max() + abs(e)) ** 2
+
+
+@pytest.mark.parametrize("masses", [(1.0, 1.0, 0.5), (1.0, 0.5, 0.25)])
+def test_trimer_roots_solve_the_linearised_chain(masses):
+    """The trimer's roots of det A(lambda) against the transfer matrix of the chain's own
+    contact law, linearised numerically (finite differences): a different formulation
+    of the same linear problem."""
+    from lwa.exact.shock import cell_front_exponents
+
+    roots = cell_front_exponents(0.3, masses, 1.5)
+    assert len(roots) >= 4
+    for z in roots[:6]:
+        assert _transfer_residual(z, masses, 1.5, 0.3) < 1e-8
+    # and not at points that are not roots
+    for z in (roots[0] + 0.05, roots[1] * 1.1):
+        assert _transfer_residual(z, masses, 1.5, 0.3) > 1e-4

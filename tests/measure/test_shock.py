@@ -12,6 +12,7 @@ from lwa.measure.shock import (
     bisect_transition,
     count_oscillations,
     measure_front,
+    measure_series,
     tail_exponents,
 )
 
@@ -56,3 +57,22 @@ def test_measure_front_refuses_bad_input():
         measure_front(rp, 8)
     with pytest.raises(ValueError, match="threshold=2"):
         measure_front(rp, 1, threshold=2)
+
+
+def test_measure_series_is_measure_front_on_a_profile():
+    """The profile measure (used for the long-wave front) is the contact measure with the
+    time signal read as s = c t: the same count, and the same widths in contacts."""
+    import numpy as np
+
+    from lwa.chain.piston import front_state
+
+    m, r = piston_front(1.5, 0.2, beads=70, contact=30)
+    F, c = front_state(r.chain, V)
+    x = (r.u[:, r._col(30)] - r.u[:, r._col(31)]) / F ** (1 / 1.5)
+    p = measure_series(c * r.t, x)
+    assert p.oscillations == m.oscillations > 0
+    assert p.width == pytest.approx(m.width, rel=1e-12)
+    assert p.settling == pytest.approx(m.settling, rel=1e-12)
+    assert p.overshoot == m.overshoot
+    with pytest.raises(ValueError, match="s increasing"):
+        measure_series(np.zeros(5), np.ones(5))

@@ -1,0 +1,106 @@
+"""The steady front of the dissipative long-wave PDE (lwa.exact.shock_profile): the
+reduction from the engines, its linearisation against the closed forms, and the
+node-focus change of its tail at its own linear g_c."""
+
+import numpy as np
+import pytest
+import sympy as sp
+
+from lwa.exact.shock import cell_critical_g, critical_g
+from lwa.exact.shock_profile import front_ode, front_profile, longwave_linear
+
+
+@pytest.mark.parametrize("omega, k", [(1.0, 1.5), (0.5, 2.0)])
+def test_longwave_criterion_of_the_engines_is_the_closed_form(omega, k):
+    masses = (1.0,) if omega == 1.0 else (1.0, omega)
+    for law in ("dashpot", "viscoelastic", "hunt-crossley"):
+        got = cell_critical_g(masses, k, "longwave", law)
+        assert abs(got - critical_g(omega, k, "longwave")) < 1e-12
+    lin = longwave_linear(masses, k)
+    assert lin.damping == pytest.approx(1.0, abs=1e-15)
+    assert lin.constant == pytest.approx(1 - 1 / k, abs=1e-15)
+
+
+def test_front_ode_of_the_monomer():
+    """The reduction of the engines' PDE: y = 1 is a solution (Rankine-Hugoniot), and
+    the dashpot term is k g y' with the elastic part k (y^(k-2) y'^2/48 + y^(k-1) y''/12)."""
+    ode = front_ode((1.0,), 1.5, "dashpot")
+    y, g = sp.symbols("y g", positive=True)
+    y1, y2 = sp.symbols("y1 y2")
+    k = sp.Rational(3, 2)
+    expect = y - y**k - k * (y ** (k - 2) * y1**2 / 48 + y ** (k - 1) * y2 / 12) + k * g * y1
+    assert sp.simplify(ode.residual - expect) == 0
+    assert ode.residual.subs({y: 1, y1: 0, y2: 0}) == 0
+    assert front_ode((1.0,), 1.5, "hunt-crossley").damping_power == k
+
+
+def test_bead_closures_are_refused():
+    with pytest.raises(ValueError, match="not an exact derivative"):
+        front_ode((1.0, 0.5), 1.5, "dashpot", closure="m1")
+    with pytest.raises(ValueError, match="law='power'"):
+        front_ode((1.0,), 1.5, "power")
+
+
+def _crossings(p, floor=1e-10):
+    """s of the zeros of y - 1 behind the arrival (linear between samples), up to the
+    last sample with |y - 1| > floor (the integration's error is below it)."""
+    after = p.s > p.measure.arrival
+    z, s = p.y[after] - 1.0, p.s[after]
+    end = np.nonzero(np.abs(z) > floor)[0][-1]
+    z, s = z[: end + 1], s[: end + 1]
+    i = np.nonzero(np.sign(z[1:]) * np.sign(z[:-1]) < 0)[0]
+    zeros = s[i] - z[i] * (s[i + 1] - s[i]) / (z[i + 1] - z[i])
+    return zeros, p.s[after], p.y[after] - 1.0
+
+
+def test_tail_turns_monotone_at_the_linear_critical_g():
+    """Below the long-wave g_c the tail of the nonlinear front crosses y = 1 every
+    pi / Im(lambda) (a focus); above it, it does not cross and decays as the slow real
+    root (a node), whatever the threshold above the integration's error."""
+    lin = longwave_linear((1.0,), 1.5)
+    gc = lin.critical_g()
+    p = front_profile(0.85 * gc, (1.0,), 1.5, length=20, rtol=1e-11)
+    cr, _, _ = _crossings(p)
+    half = np.pi / lin.roots(0.85 * gc)[-1].imag
+    assert cr.size >= 3
+    assert np.diff(cr) == pytest.approx([half] * (cr.size - 1), rel=2e-3)
+    p = front_profile(1.1 * gc, (1.0,), 1.5, length=20, rtol=1e-11)
+    cr, s, z = _crossings(p)
+    assert cr.size == 0
+    tail = (np.abs(z) > 1e-9) & (np.abs(z) < 1e-5)
+    slope = np.polyfit(s[tail], np.log(np.abs(z[tail])), 1)[0]
+    assert -slope == pytest.approx(lin.roots(1.1 * gc)[0].real, rel=1e-3)
+
+
+def test_profile_measures():
+    """Well below g_c the front oscillates, well above it is monotone and wider; the
+    profile settles to the state behind (y -> 1)."""
+    gc = critical_g(1.0, 1.5, "longwave")
+    lo = front_profile(0.3 * gc, length=40).measure
+    hi = front_profile(2.0 * gc, length=40).measure
+    assert lo.oscillations >= 4 and hi.oscillations == 0
+    assert hi.width > 2 * lo.width
+    assert abs(lo.far_state) < 1e-8 and abs(hi.far_state) < 1e-8
+
+
+@pytest.mark.slow
+def test_profile_converges_in_its_numerical_parameters():
+    """The start on the edge behaviour and the tolerance do not change the measures."""
+    gc = critical_g(1.0, 1.5, "longwave")
+    for law in ("dashpot", "hunt-crossley"):
+        a = front_profile(0.6 * gc, law=law).measure
+        b = front_profile(0.6 * gc, law=law, y_edge=1e-9, rtol=1e-12).measure
+        assert a.oscillations == b.oscillations
+        assert a.width == pytest.approx(b.width, rel=1e-4)
+        assert a.overshoot == pytest.approx(b.overshoot, rel=1e-3)
+
+
+@pytest.mark.slow
+def test_hunt_crossley_front_overshoots_above_its_critical_g():
+    """A node can overshoot once: the Hunt-Crossley front at g_c has one half-oscillation
+    above 1e-3 but no oscillating tail."""
+    lin = longwave_linear((1.0,), 1.5, "hunt-crossley")
+    gc = lin.critical_g()
+    p = front_profile(1.01 * gc, law="hunt-crossley", length=30, rtol=1e-12)
+    cr, _, _ = _crossings(p)
+    assert p.measure.oscillations == 1 and cr.size == 1
