@@ -108,6 +108,44 @@ def trimers(stored: dict) -> dict:
     return stored
 
 
+TRIMER_WIDTH_AT = (0.3, 0.5, 0.8)  # g of the trimers' width table (dashpot, k = 3/2)
+
+
+def trimer_widths(stored: dict) -> dict:
+    """Lattice fronts at contacts 40-42 against the cell's long-wave front."""
+    from lwa.compare.shock import piston_front
+    from lwa.exact.shock_profile import front_profile
+
+    for m in TRIMERS:
+        for g in TRIMER_WIDTH_AT:
+            key = f"trimer-width:{m}:{g}"
+            if key in stored:
+                continue
+            lat = [_measure(piston_front(1.5, g, masses=m, contact=c)[0]) for c in (40, 41, 42)]
+            lw = _measure(front_profile(g, m, 1.5, "dashpot").measure)
+            stored[key] = {"lattice": lat, "longwave": lw}
+    return stored
+
+
+def trimer_width_table(stored: dict) -> str:
+    out = [
+        "| masses | g | lattice width at contacts 40, 41, 42 (count) | long-wave width (count) "
+        "| long-wave / lattice mean - 1 |",
+        "|---|---|---|---|---|",
+    ]
+    for m in TRIMERS:
+        for g in TRIMER_WIDTH_AT:
+            t = stored[f"trimer-width:{m}:{g}"]
+            w = [x["width"] for x in t["lattice"]]
+            lat = ", ".join(f"{x['width']:.3f} ({x['oscillations']})" for x in t["lattice"])
+            lw = t["longwave"]
+            out.append(
+                f"| {', '.join(f'{x:g}' for x in m)} | {g:g} | {lat} | {lw['width']:.3f} "
+                f"({lw['oscillations']}) | {lw['width'] / np.mean(w) - 1:+.1%} |"
+            )
+    return "\n".join(out)
+
+
 def trimer_table(stored: dict) -> str:
     out = [
         "| masses | k | law | contact | I | g_c long-wave | g_c lattice | g_c measured | "
@@ -233,9 +271,11 @@ def main(argv=None) -> None:
         if args.cache is not None:
             args.cache.write_text(json.dumps(stored))
 
-    stored = trimers(stored)
+    stored = trimer_widths(trimers(stored))
     save()
     print(trimer_table(stored))
+    print()
+    print(trimer_width_table(stored))
     if args.only == "trimers":
         return
     stored = scans(stored)

@@ -91,3 +91,21 @@ def test_measured_transition_of_trimers(masses, measured, within):
     assert hi.oscillations == 0
     lw = cell_critical_g(masses, 1.5, "longwave")
     assert (abs(lw / measured - 1) < 0.1) is within
+
+
+@pytest.mark.slow
+def test_trimer_front_rings_at_the_cell_root():
+    """The (1, 1, 0.5) trimer at g = 0.3, k = 3/2 (dashpot, contact 40 of 200): a
+    matrix-pencil fit of the tail recovers the cell's dominant lattice root
+    0.106 + 1.127i (the slow ringing that the long-wave front lacks) to 1 % of its
+    modulus, in two windows."""
+    from lwa.exact.shock import cell_front_exponents
+    from lwa.measure.shock import tail_exponents
+
+    masses = (1.0, 1.0, 0.5)
+    _, r = piston_front(1.5, 0.3, masses=masses, beads=200)
+    root = cell_front_exponents(0.3, masses, 1.5)[0]
+    assert root.imag > 1.0 and root.real < 0.2
+    for window in ((3.0, 30.0), (5.0, 40.0)):
+        fit = tail_exponents(r, 40, window=window, order=4, late=(60.0, 150.0))
+        assert min(abs(z - root) for z in fit) < 0.01 * abs(root)
