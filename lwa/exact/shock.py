@@ -38,6 +38,13 @@ it is real. The critical ``g_c`` separates the two: ``g_c = 2 sqrt(I (1 - 1/k))`
 the long-wave equation (monomer: ``sqrt((k-1)/(3k))``), and from the lattice roots by
 bisection.
 
+Cells of N beads (equal unit contacts, masses ``m_1..m_N``, M their mean):
+:func:`cell_matrix` writes the same linearisation as ``A(lambda) a = 0`` for the N
+amplitudes of a cell (for N = 1, 2 its determinant is the closed form above),
+:func:`cell_front_exponents` finds its roots and :func:`cell_critical_g` the lattice
+g_c; the long-wave g_c of any cell takes I and the coefficient of the damping term from
+the symbolic engines (:func:`lwa.exact.shock_profile.longwave_linear`). The steady
+nonlinear front of the long-wave equation: :mod:`lwa.exact.shock_profile`.
 
 How the lattice and long-wave values compare with each other and with a piston-driven
 chain: docs/dissipation_theory.md.

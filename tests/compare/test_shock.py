@@ -109,3 +109,8 @@ def test_trimer_front_rings_at_the_cell_root():
     for window in ((3.0, 30.0), (5.0, 40.0)):
         fit = tail_exponents(r, 40, window=window, order=4, late=(60.0, 150.0))
         assert min(abs(z - root) for z in fit) < 0.01 * abs(root)
+
+
+def test_omega_and_masses_are_exclusive():
+    with pytest.raises(ValueError, match="give one"):
+        piston_front(1.5, 0.2, omega=0.5, masses=(1.0, 1.0, 0.5))

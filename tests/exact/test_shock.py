@@ -196,3 +196,18 @@ def test_trimer_roots_solve_the_linearised_chain(masses):
     # and not at points that are not roots
     for z in (roots[0] + 0.05, roots[1] * 1.1):
         assert _transfer_residual(z, masses, 1.5, 0.3) > 1e-4
+
+
+def test_cell_inputs():
+    from lwa.exact.shock import cell_critical_g, law_parameter
+
+    st = shock_state(0.1, k=1.5, masses=(1.0, 1.0, 0.5))
+    assert st.mean_mass == pytest.approx(2.5 / 3, rel=1e-15)
+    assert shock_state(0.1, 0.5, 1.5) == shock_state(0.1, k=1.5, masses=(1.0, 0.5, 1.0, 0.5))
+    assert law_parameter("dashpot", 0.3, 0.1, k=1.5, masses=(1.0,)) == law_parameter(
+        "dashpot", 0.3, 0.1, 1.0, 1.5
+    )
+    with pytest.raises(ValueError, match="method='exact'"):
+        cell_critical_g((1.0, 0.5), 1.5, "exact")
+    with pytest.raises(ValueError, match="masses"):
+        cell_critical_g("1, 0.5", 1.5)
