@@ -108,7 +108,36 @@ def trimers(stored: dict) -> dict:
     return stored
 
 
-TRIMER_WIDTH_AT = (0.3, 0.5, 0.8)  # g of the trimers' width table (dashpot, k = 3/2)
+#: (masses, beads, contact) further from the piston (k = 3/2, dashpot; whole cells, so that
+#: the chain's mean mass, which sets the Rankine-Hugoniot reference of the measure, is the
+#: cell's; contacts of the same place in the cell as contact 40)
+TRIMER_FAR = [(m, b, c) for m in TRIMERS for b, c in ((120, 40), (171, 82), (252, 160))]
+TRIMER_WIDTH_AT = (0.3, 0.5, 0.8)
+
+
+def trimer_far(stored: dict) -> dict:
+    from lwa.compare.shock import measured_critical_g
+
+    for m, beads, c in TRIMER_FAR:
+        key = f"trimer-far:{m}:{beads}:{c}"
+        if key not in stored:
+            t = measured_critical_g(1.5, masses=m, beads=beads, contact=c, resolution=1e-3,
+                                    lo=0.3, hi=1.0)  # fmt: skip
+            stored[key] = {"measured": t.measured, "resolution": t.resolution,
+                           "longwave": t.longwave}  # fmt: skip
+    return stored
+
+
+def trimer_far_table(stored: dict) -> str:
+    out = ["| masses | contact (beads) | g_c measured | long-wave / measured - 1 |",
+           "|---|---|---|---|"]  # fmt: skip
+    for m, beads, c in TRIMER_FAR:
+        t = stored[f"trimer-far:{m}:{beads}:{c}"]
+        out.append(
+            f"| {', '.join(f'{x:g}' for x in m)} | {c} ({beads}) | {t['measured']:.4f} +- "
+            f"{t['resolution']:.4f} | {t['longwave'] / t['measured'] - 1:+.1%} |"
+        )
+    return "\n".join(out)  # g of the trimers' width table (dashpot, k = 3/2)
 
 
 def trimer_widths(stored: dict) -> dict:
@@ -271,9 +300,11 @@ def main(argv=None) -> None:
         if args.cache is not None:
             args.cache.write_text(json.dumps(stored))
 
-    stored = trimer_widths(trimers(stored))
+    stored = trimer_far(trimer_widths(trimers(stored)))
     save()
     print(trimer_table(stored))
+    print()
+    print(trimer_far_table(stored))
     print()
     print(trimer_width_table(stored))
     if args.only == "trimers":
