@@ -80,13 +80,19 @@ def piston_front(k, g, *, omega=1.0, law="dashpot", velocity=0.1, beads=DEFAULT_
     The run lasts until the front is 5 contacts from the free end
     (``(beads - 5) / c``), sampled ``SAMPLES_PER_CONTACT`` times per contact of front
     travel. ``masses``, when given, is the cell (bead 1 first; e.g. ``(1, 1, 0.5)``)
-    in place of ``(1, omega)``. Returns ``(FrontMeasure, SimulationResult)``.
+    in place of ``(1, omega)``; ``beads`` must be whole cells. Returns
+    ``(FrontMeasure, SimulationResult)``.
     """
     from ..chain import Piston, Record, nondimensional_chain, simulate
     from ..exact.shock import law_parameter, shock_state
     from ..measure.shock import DEFAULT_THRESHOLD, measure_front
 
     masses = _cell(omega, masses)
+    if beads % len(masses):
+        raise ValueError(
+            f"beads={beads!r} is not allowed for a cell of {len(masses)} beads: give whole "
+            "cells (the measure's Rankine-Hugoniot reference is the whole chain's mean mass)"
+        )
     st = shock_state(velocity, k=k, masses=masses)
     p = law_parameter(law, g, velocity, k=k, masses=masses)
     key = {"dashpot": "gamma", "viscoelastic": "tau", "hunt-crossley": "alpha"}[law]

@@ -95,7 +95,7 @@ def test_measured_transition_of_trimers(masses, measured, within):
 
 @pytest.mark.slow
 def test_trimer_front_rings_at_the_cell_root():
-    """The (1, 1, 0.5) trimer at g = 0.3, k = 3/2 (dashpot, contact 40 of 200): a
+    """The (1, 1, 0.5) trimer at g = 0.3, k = 3/2 (dashpot, contact 40 of 201): a
     matrix-pencil fit of the tail recovers the cell's dominant lattice root
     0.106 + 1.127i (the slow ringing that the long-wave front lacks) to 1 % of its
     modulus, in two windows."""
@@ -103,7 +103,7 @@ def test_trimer_front_rings_at_the_cell_root():
     from lwa.measure.shock import tail_exponents
 
     masses = (1.0, 1.0, 0.5)
-    _, r = piston_front(1.5, 0.3, masses=masses, beads=200)
+    _, r = piston_front(1.5, 0.3, masses=masses, beads=201)
     root = cell_front_exponents(0.3, masses, 1.5)[0]
     assert root.imag > 1.0 and root.real < 0.2
     for window in ((3.0, 30.0), (5.0, 40.0)):
@@ -114,3 +114,5 @@ def test_trimer_front_rings_at_the_cell_root():
 def test_omega_and_masses_are_exclusive():
     with pytest.raises(ValueError, match="give one"):
         piston_front(1.5, 0.2, omega=0.5, masses=(1.0, 1.0, 0.5))
+    with pytest.raises(ValueError, match="whole"):
+        piston_front(1.5, 0.2, masses=(1.0, 1.0, 0.5), beads=170)
