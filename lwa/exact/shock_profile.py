@@ -367,26 +367,33 @@ class FrontProfile:
     threshold: float
 
 
-def _edge_start(ode, g, y_edge):
-    """``(s_0, y_0, y_s0)`` on the leading edge's behaviour (module docstring)."""
-    k = ode.k
-    a = float(ode.damping_power)
-    lin = ode.linear
-    if a == 0.0:
-        return 0.0, y_edge, y_edge / (k * g * lin.damping)
-    if a <= 0.5 * (k - 1.0):
-        raise ValueError(f"no leading-edge balance for damping power {a!r} at k={k!r}")
+@lru_cache(maxsize=32)
+def _edge_amplitude(masses, k, law, closure):
+    """A of ``y ~ A s^(2/(k-1))`` at a compact edge (the elastic balance, g-free)."""
     import sympy as sp
 
+    ode = _front_ode(masses, k, law, closure)
     y, A, s = sp.symbols("y A s", positive=True)
     q = sp.Rational(2) / (_exact_k(k) - 1)
     res = ode.residual.subs(sp.Symbol("g", positive=True), 0)
     trial = res.subs({sp.Symbol("y2"): A * q * (q - 1) * s ** (q - 2)})
     trial = trial.subs({sp.Symbol("y1"): -A * q * s ** (q - 1)}).subs(y, A * s**q)
     lead = sp.limit(sp.powsimp(sp.expand(trial / s**q), force=True), s, 0)
-    Aval = max(float(x) for x in sp.solve(lead, A) if x.is_positive)
-    s0 = (y_edge / Aval) ** (1.0 / float(q))
-    return s0, y_edge, Aval * float(q) * s0 ** (float(q) - 1.0)
+    return max(float(x) for x in sp.solve(lead, A) if x.is_positive)
+
+
+def _edge_start(ode, g, y_edge):
+    """``(s_0, y_0, y_s0)`` on the leading edge's behaviour (module docstring)."""
+    k = ode.k
+    a = float(ode.damping_power)
+    if a == 0.0:
+        return 0.0, y_edge, y_edge / (k * g * ode.linear.damping)
+    if a <= 0.5 * (k - 1.0):
+        raise ValueError(f"no leading-edge balance for damping power {a!r} at k={k!r}")
+    A = _edge_amplitude(ode.masses, ode.k, ode.law, ode.closure)
+    q = 2.0 / (k - 1.0)
+    s0 = (y_edge / A) ** (1.0 / q)
+    return s0, y_edge, A * q * s0 ** (q - 1.0)
 
 
 def front_profile(g: float, masses=(1.0,), k: float = 1.5, law: str = "dashpot", *,
