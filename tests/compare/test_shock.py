@@ -70,3 +70,49 @@ def test_front_is_scale_free(law):
     assert abs(a.overshoot - b.overshoot) < 1e-9
     assert a.width == pytest.approx(b.width, rel=1e-9)
     assert a.settling == pytest.approx(b.settling, rel=1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "masses, measured, within",
+    [((1.0, 0.5, 0.25), 0.5061, True), ((1.0, 1.0, 0.5), 0.4446, False)],
+    ids=["1-0.5-0.25", "1-1-0.5"],
+)
+def test_measured_transition_of_trimers(masses, measured, within):
+    """Trimers, k = 3/2, dashpot, contact 40 of 120 (docs/dissipation_theory.md): the
+    count drops to zero at the measured g (bisection bracket +-0.0003); the long-wave
+    g_c of the cell (engines' I) is within the 10 % target for masses (1, 0.5, 0.25)
+    (-3.6 %) and not for (1, 1, 0.5) (-13.9 %)."""
+    from lwa.exact.shock import cell_critical_g
+
+    lo = piston_front(1.5, measured - 0.0015, masses=masses)[0]
+    hi = piston_front(1.5, measured + 0.0015, masses=masses)[0]
+    assert lo.oscillations > 0
+    assert hi.oscillations == 0
+    lw = cell_critical_g(masses, 1.5, "longwave")
+    assert (abs(lw / measured - 1) < 0.1) is within
+
+
+@pytest.mark.slow
+def test_trimer_front_rings_at_the_cell_root():
+    """The (1, 1, 0.5) trimer at g = 0.3, k = 3/2 (dashpot, contact 40 of 201): a
+    matrix-pencil fit of the tail recovers the cell's dominant lattice root
+    0.106 + 1.127i (the slow ringing that the long-wave front lacks) to 1 % of its
+    modulus, in two windows."""
+    from lwa.exact.shock import cell_front_exponents
+    from lwa.measure.shock import tail_exponents
+
+    masses = (1.0, 1.0, 0.5)
+    _, r = piston_front(1.5, 0.3, masses=masses, beads=201)
+    root = cell_front_exponents(0.3, masses, 1.5)[0]
+    assert root.imag > 1.0 and root.real < 0.2
+    for window in ((3.0, 30.0), (5.0, 40.0)):
+        fit = tail_exponents(r, 40, window=window, order=4, late=(60.0, 150.0))
+        assert min(abs(z - root) for z in fit) < 0.01 * abs(root)
+
+
+def test_omega_and_masses_are_exclusive():
+    with pytest.raises(ValueError, match="give one"):
+        piston_front(1.5, 0.2, omega=0.5, masses=(1.0, 1.0, 0.5))
+    with pytest.raises(ValueError, match="whole"):
+        piston_front(1.5, 0.2, masses=(1.0, 1.0, 0.5), beads=170)
