@@ -35,6 +35,28 @@ The *tail amplitude* is the overlap that holds the tail's energy per cell in one
 ``((k+1) e)^(1/(k+1))``, over the wave's peak strain ``B`` (both at ``c = 1``): the strain
 scale of the rattling behind the pulse.
 
+Beyond the first order
+----------------------
+The first order is the limit ``d -> 0`` only: at k = 2 and 5/2 ``C_1`` is small (the
+first-order tail nearly cancels) and the chain's ``decay / d^2`` exceeds it by 2-12x
+already at ``|d| = 0.03-0.07``. Two continuations are built and measured
+(docs/pulse_models.md, "Radiation rate"):
+
+* :func:`second_order_tail`: ``u = u^0 + d w_1 + d^2 w_2``, ``w_2`` forced by the light
+  beads' change of mass acting on ``w_1`` and by the contacts' curvature
+  ``(1/2) k (k-1) delta^(k-2) (w_1 differences)^2``, cut off where ``delta < TAU B`` (at
+  k < 2 it is singular where a contact opens). The neutral modes of the wave (its shift
+  and the change of its speed along the family) grow secularly in ``w_1`` and ``w_2``
+  inside the pulse; they move no bead behind it, so the tail velocities do not contain
+  them. Measured, not registered: it misses (the chain's correction to ``C_1 d^2`` at
+  k = 2 is even in ``d``, the second order's is odd, and the curvature term depends on
+  the cut-off).
+* :func:`seeded_radiation`: the chain itself at the actual mass, started on the exact
+  wave of the nearest anti-resonance, over ~90 beads; the energy it leaves behind gives
+  the rate (the ``branch`` model's entry). A simulation seeded by the theory: it reduces
+  to ``C_1 d^2`` at small ``d`` and carries every order, including the non-analytic
+  ones of contacts that open.
+
 Numerics (:func:`tail_response`): the wave's profile is refined spectrally (16x) and
 interpolated linearly; the tangent chain of :data:`CHAIN_BEADS` beads is integrated from
 rest (DOP853, ``rtol`` :data:`RTOL`) while the wave's peak crosses it from bead
@@ -62,12 +84,17 @@ from ..validate import check_k, check_positive
 __all__ = [
     "TailResponse",
     "RadiationRate",
+    "SecondOrderTail",
+    "SeededRadiation",
     "tail_response",
+    "second_order_tail",
+    "seeded_radiation",
     "antiresonance_tails",
     "radiation_rate",
     "wave_energy",
     "write_table",
     "RESPONSE_VERSION",
+    "SEEDED_VERSION",
     "TABLE_FILE",
 ]
 
@@ -81,6 +108,12 @@ RTOL = 1e-8
 TAIL_BEADS = (40, 80)
 #: Anti-resonances located per k (the largest first).
 COUNT = 3
+#: Version of the seeded-chain computation (:func:`seeded_radiation`) and of its cache.
+SEEDED_VERSION = "seeded-chain-2"
+#: Time step of the seeded chain's velocity Verlet (lattice time units: a bead passes in 1).
+SEEDED_DT = 0.005
+#: Cut-off of the second order's contact curvature: strains below ``TAU`` times the peak.
+TAU = 1e-3
 
 
 @dataclass(frozen=True)
@@ -335,6 +368,277 @@ def _compute_tails(k: float) -> tuple[TailResponse, ...]:
     return tuple(tail_response(k, float(e), i + 1) for i, e in enumerate(eps))
 
 
+# -- the second order in d ------------------------------------------------------------------
+@dataclass(frozen=True)
+class SecondOrderTail:
+    """The tangent chain's tail to second order in ``d = eps - eps_n``.
+
+    ``u = u^0 + d w_1 + d^2 w_2``; ``w_1`` is :class:`TailResponse`'s response and ``w_2``
+    solves the same tangent chain forced by the light beads' change of mass acting on
+    ``w_1`` and by the contacts' curvature,
+
+        m_j w2_j'' = [K w2 + (1/2) K' (w1 differences)^2]_{j-1} - [...]_j - [j light] w1_j'',
+        K' = k (k-1) delta^(k-2)   (only where delta > TAU B: at k < 2 it is singular
+                                    where a contact opens),
+
+    integrated from rest with ``w_1``. Behind the pulse every bead keeps
+    ``d v1 + d^2 v2``.
+
+    Attributes
+    ----------
+    k, epsilon, n, energy, tau : float, float, int, float, float
+        Contact exponent, anti-resonance ``eps_n``, its index, the wave's energy ``E``
+        (``c = 1``), the cut-off (fraction of the peak strain).
+    v1_heavy, v1_light, v2_heavy, v2_light : float
+        Tail velocities of the heavy and light beads per ``d`` and per ``d^2``.
+    spread1, spread2 : float
+        Largest relative spread of the first- and second-order tail velocities over the
+        tail beads (the second order is not the same in every cell: see the docs).
+    """
+
+    k: float
+    epsilon: float
+    n: int
+    energy: float
+    tau: float
+    v1_heavy: float
+    v1_light: float
+    v2_heavy: float
+    v2_light: float
+    spread1: float
+    spread2: float
+
+    def tail_energy(self, eps: float) -> float:
+        """Energy per cell of the tail, ``((d v1 + d^2 v2)_H^2 + eps (...)_L^2) / 2``."""
+        d = eps - self.epsilon
+        vh = d * self.v1_heavy + d * d * self.v2_heavy
+        vl = d * self.v1_light + d * d * self.v2_light
+        return 0.5 * (vh**2 + eps * vl**2)
+
+    def decay_per_100(self, eps: float) -> float:
+        """``1 - exp(-50 e / ((k+1) E))`` with the second-order tail energy ``e``."""
+        e = self.tail_energy(eps)
+        return float(-math.expm1(-50.0 * e / ((self.k + 1) * self.energy)))
+
+
+def _second_order_chain(k, eps, x, s, tau):
+    """Final velocities ``(v1, v2)`` of the first- and second-order tangent chains."""
+    from scipy.integrate import solve_ivp
+
+    xf, sf = _fine(np.asarray(x, float), np.asarray(s, float))
+    N = CHAIN_BEADS
+    i = np.arange(N - 1)
+    odd_c = i % 2 == 1
+    light = np.arange(N) % 2 == 1
+    mass = np.where(light, eps, 1.0)
+    B = float(np.max(sf))
+
+    def div(fc):
+        f = np.zeros(N)
+        f[:-1] -= fc
+        f[1:] += fc
+        return f
+
+    def rhs(t, y):
+        w1, v1, w2, v2 = np.split(y, 4)
+        d = np.maximum(np.interp(np.where(odd_c, t - i, i - t), xf, sf, 0.0, 0.0), 0.0)
+        K = k * d ** (k - 1)
+        on = d > tau * B
+        Kp = np.where(on, k * (k - 1) * np.where(on, d, 1.0) ** (k - 2), 0.0)
+        D1 = w1[:-1] - w1[1:]
+        acc0 = div(d**k) / mass  # u0''
+        a1 = (div(K * D1) - np.where(light, acc0, 0.0)) / mass
+        a2 = (div(K * (w2[:-1] - w2[1:]) + 0.5 * Kp * D1**2) - np.where(light, a1, 0.0)) / mass
+        return np.concatenate([v1, a1, v2, a2])
+
+    sol = solve_ivp(rhs, (START, N - 15.0), np.zeros(4 * N), method="DOP853", rtol=RTOL, atol=1e-12)
+    if not sol.success:
+        raise RuntimeError(f"the second-order tangent chain did not integrate: {sol.message}")
+    y = sol.y[:, -1]
+    return y[N : 2 * N], y[3 * N :], light
+
+
+def _tail_of(v, light):
+    """Mean heavy and light velocities of the tail beads and their relative spread."""
+    lo, hi = TAIL_BEADS
+    seg = np.arange(lo, hi)
+    vh, vl = v[seg[~light[seg]]], v[seg[light[seg]]]
+    spread = max(np.ptp(vh) / abs(np.mean(vh)), np.ptp(vl) / abs(np.mean(vl)))
+    return float(np.mean(vh)), float(np.mean(vl)), float(spread)
+
+
+@lru_cache(maxsize=16)
+def second_order_tail(k: float, epsilon: float, n: int = 0, tau: float = TAU) -> SecondOrderTail:
+    """The tangent chain's tail to second order in ``d`` about the anti-resonance ``epsilon``.
+
+    See :class:`SecondOrderTail`. ``epsilon`` must be an anti-resonance (not checked);
+    ``n`` its index (recorded only); ``tau`` the cut-off of the contact curvature
+    (fraction of the peak strain, 0 < tau < 1). ~20-60 s (loaded 2-core machine),
+    disk-cached. Measured and not registered (docs/pulse_models.md, "Radiation rate").
+    """
+    from .dimer import dimer_wave
+
+    k = check_k(k)
+    eps = check_positive(epsilon, "epsilon", "an anti-resonant mass ratio 0 < eps < 1")
+    tau = check_positive(tau, "tau", "a fraction of the peak strain, 0 < tau < 1")
+    if tau >= 1:
+        raise ValueError(f"tau={tau!r} is not allowed; give a fraction 0 < tau < 1")
+
+    def compute():
+        w = dimer_wave(k, eps)
+        x, s = w.xi, np.asarray(w.strain)
+        v1, v2, light = _second_order_chain(k, eps, x, s, tau)
+        h1, l1, s1 = _tail_of(v1, light)
+        h2, l2, s2 = _tail_of(v2, light)
+        E = wave_energy(k, eps, x, s)
+        return SecondOrderTail(k, eps, int(n), E, tau, h1, l1, h2, l2, s1, s2)
+
+    key = f"second-order tail k={k!r} eps={eps!r} n={int(n)} tau={tau!r}"
+    return _cached(key, compute, lambda e: SecondOrderTail(**e))
+
+
+# -- the chain seeded with the exact wave -------------------------------------------------
+@dataclass(frozen=True)
+class SeededRadiation:
+    """The chain at light mass ``eps`` started on the exact wave of ``eps_n``.
+
+    Not a perturbation theory: the chain's own equations (:data:`CHAIN_BEADS` beads, force
+    ``max(delta, 0)^k``) at the actual mass, started on the exact wave ``u^0`` of the seed
+    ``eps_n``, and the energy the pulse leaves behind over a short distance measured.
+
+    Attributes
+    ----------
+    k, epsilon, seed : float
+        Contact exponent, light/heavy ``eps`` of the chain, the anti-resonance ``eps_n``
+        whose wave starts it.
+    n : int
+        Index of the seed (1 = the largest anti-resonance).
+    tail_energy : float
+        ``e``: energy per cell (kinetic + contact) of the beads :data:`TAIL_BEADS`
+        at the end, 25 beads or more behind the peak (``c = 1`` of the seed's wave).
+    pulse_energy : float
+        ``E``: the energy of the seeded chain less what lies behind the middle of the
+        tail window at the end (the pulse's energy when it passed there).
+    halves : tuple of float
+        ``e`` of the first and of the second half of the tail window (equal when the
+        pulse has settled before it).
+    decay_per_100 : float
+        ``1 - exp(-50 e / ((k+1) E))``: the fraction of the peak strain lost per 100 beads.
+    peak_strain : float
+        Peak strain ``B`` of the seed's wave (``c = 1``).
+    """
+
+    k: float
+    epsilon: float
+    seed: float
+    n: int
+    tail_energy: float
+    pulse_energy: float
+    halves: tuple
+    decay_per_100: float
+    peak_strain: float
+
+    @property
+    def tail_amplitude(self) -> float:
+        """``((k+1) e)^(1/(k+1)) / B`` (scale free): see :meth:`TailResponse.tail_amplitude`."""
+        return float(((self.k + 1) * self.tail_energy) ** (1 / (self.k + 1)) / self.peak_strain)
+
+
+def _seeded_chain(k, eps_n, eps, x, s, dt=SEEDED_DT, chunk=1024):
+    """Velocity Verlet (leapfrog form) of ``W = u - u^0`` in the chain of light mass
+    ``eps`` (``W = 0`` at :data:`START`):
+
+        m W'' = [F(delta0 + dW) - F(delta0)] differences - (m - m0) u0'',
+        m0 u0'' = F(delta0) differences,
+
+    with ``delta0`` the seed's wave (its strains and the forcing are tabulated ``chunk``
+    steps at a time). Returns the tail energy per cell, the pulse energy and the two
+    halves' tail energies.
+    """
+    xf, sf = _fine(np.asarray(x, float), np.asarray(s, float))
+    N = CHAIN_BEADS
+    i = np.arange(N - 1)
+    sign = np.where(i % 2 == 1, -1.0, 1.0)
+    light = np.arange(N) % 2 == 1
+    m0 = np.where(light, eps_n, 1.0)
+    m = np.where(light, eps, 1.0)
+    extra = (m - m0) / m0
+
+    def strain(t):
+        t = np.atleast_1d(t)[:, None]
+        return np.maximum(np.interp(sign * (i - t), xf, sf, 0.0, 0.0), 0.0)
+
+    def div(F):  # bead j feels F_{j-1} - F_j (along the last axis)
+        pad = np.zeros(F.shape[:-1] + (1,))
+        return -np.diff(np.concatenate([pad, F, pad], axis=-1), axis=-1)
+
+    t_end = N - 15.0
+    steps = int(math.ceil((t_end - START) / dt))
+    h = (t_end - START) / steps
+    times = START + h * np.arange(steps + 1)
+    W, V = np.zeros(N), np.zeros(N)
+    a = np.zeros(N)
+    for c0 in range(0, steps + 1, chunk):
+        D0 = strain(times[c0 : c0 + chunk])
+        F0 = D0**k
+        G = -extra * div(F0) / m  # the light beads' change of mass, per unit mass
+        for r in range(D0.shape[0]):
+            if c0 + r > 0:
+                W += h * V
+            dF = np.maximum(D0[r] + W[:-1] - W[1:], 0.0) ** k - F0[r]
+            a = div(dF) / m + G[r]
+            V += (0.5 if c0 + r in (0, steps) else 1.0) * h * a
+    pe = np.maximum(strain(t_end)[0] + W[:-1] - W[1:], 0.0) ** (k + 1) / (k + 1)
+    ke = 0.5 * m * V**2  # u^0 is at rest 25 beads or more behind the peak
+
+    def per_cell(lo, hi):
+        return float((ke[lo:hi].sum() + pe[lo : hi - 1].sum()) / ((hi - lo) / 2))
+
+    lo, hi = TAIL_BEADS
+    mid = (lo + hi) // 2
+    E = wave_energy(k, eps, x, s) - float(ke[:mid].sum() + pe[:mid].sum())
+    return per_cell(lo, hi), E, (per_cell(lo, mid), per_cell(mid, hi))
+
+
+def seeded_radiation(k: float, eps: float, seed: float, n: int = 0) -> SeededRadiation:
+    """The chain at light/heavy ``eps`` started on the exact wave of ``seed``: the energy
+    left behind, and the ``decay_per_100`` it implies.
+
+    ``seed``: an anti-resonance (its wave from :func:`lwa.exact.dimer.dimer_wave`) or 1,
+    the monomer (:func:`lwa.exact.monomer.monomer_wave`). The chain (:data:`CHAIN_BEADS`
+    beads, heavy mass 1, light ``eps``, force ``max(delta, 0)^k``) is integrated for
+    ``W = u - u^0`` (velocity Verlet, step :data:`SEEDED_DT`) from ``W = 0`` while the
+    seed's wave crosses it from bead :data:`START` to ``CHAIN_BEADS - 15`` (its equations
+    hold ``u^0`` exact, so at ``eps = seed`` ``W`` stays 0); the energy left per cell
+    behind the pulse ``e`` over the pulse's energy ``E`` gives
+    ``1 - exp(-50 e / ((k+1) E))`` as in :func:`tail_response`. This is a simulation of
+    the chain over ~90 beads, seeded by the exact wave: it computes the rate, it does
+    not explain it. ~1 s (loaded 2-core machine), disk-cached. ``n``: the seed's index,
+    recorded only.
+    """
+    from .dimer import dimer_wave
+    from .monomer import monomer_wave
+
+    k = check_k(k)
+    eps = check_positive(eps, "eps", "a light/heavy mass ratio 0 < eps <= 1")
+    seed = check_positive(seed, "seed", "an anti-resonant mass ratio 0 < seed <= 1")
+    if eps > 1 or seed > 1:
+        raise ValueError(f"eps={eps!r}, seed={seed!r}: give light/heavy ratios <= 1")
+
+    def compute():
+        w = monomer_wave(k, convergence=False) if seed == 1.0 else dimer_wave(k, seed)
+        x, s = np.asarray(w.xi, float), np.asarray(w.strain, float)
+        e, E, halves = _seeded_chain(k, seed, eps, x, s)
+        decay = float(-math.expm1(-50.0 * e / ((k + 1) * E)))
+        return SeededRadiation(k, eps, seed, int(n), e, E, halves, decay, float(w.peak_strain))
+
+    def build(entry):
+        return SeededRadiation(**dict(entry, halves=tuple(entry["halves"])))
+
+    key = f"seeded chain k={k!r} eps={eps!r} seed={seed!r} n={int(n)} {SEEDED_VERSION}"
+    return _cached(key, compute, build)
+
+
 @dataclass(frozen=True)
 class RadiationRate:
     """The predicted radiation of the pulse at one mass ratio.
@@ -346,11 +650,14 @@ class RadiationRate:
     decay_per_100 : float
         Predicted fraction of the peak strain lost per 100 beads (NaN: no prediction).
     anchor : TailResponse or None
-        The anti-resonance the pulse is expanded about.
+        The anti-resonance the pulse is expanded about (or seeded from).
     tail_amplitude : float
-        See :meth:`TailResponse.tail_amplitude` (NaN without an anchor).
+        See :meth:`TailResponse.tail_amplitude` (NaN without a prediction).
     reason : str
         Why there is no prediction ("" otherwise).
+    seed : float
+        The light/heavy ratio of the exact wave the prediction starts from (the anchor's,
+        or 1 for the monomer; NaN without a prediction).
     """
 
     k: float
@@ -359,21 +666,34 @@ class RadiationRate:
     anchor: TailResponse | None
     tail_amplitude: float
     reason: str = ""
+    seed: float = math.nan
 
 
-def radiation_rate(k: float, eps: float) -> RadiationRate:
-    """``decay_per_100`` of the pulse at light/heavy ``eps`` by the tangent-chain theory.
+def radiation_rate(k: float, eps: float, method: str = "tangent") -> RadiationRate:
+    """``decay_per_100`` of the pulse at light/heavy ``eps`` about an anti-resonance.
 
-    The rule (stated, not fitted): the pulse is expanded about the anti-resonances that
-    bracket ``eps`` (the nearest known one below and above; above ``eps_1`` only
-    ``eps_1``), and the expansion that predicts the smaller radiation is taken (the one
-    whose correction is the smaller). Below the smallest located anti-resonance a nearer
-    one may lie below, so there is no prediction (NaN, with the reason). The caller
-    decides where the slaved light bead of the expansion applies at all
-    (:mod:`lwa.models.branch`).
+    ``method``:
+
+    * ``"tangent"``: the tangent-chain theory (first order in ``d``,
+      :func:`tail_response`). The rule (stated, not fitted): the pulse is expanded about
+      the anti-resonances that bracket ``eps`` (the nearest known one below and above;
+      above ``eps_1`` only ``eps_1``), and the expansion that predicts the smaller
+      radiation is taken (the one whose correction is the smaller).
+    * ``"second"``: the same rule with the second-order tail
+      (:func:`second_order_tail`; measured, not registered).
+    * ``"seeded"``: the chain at ``eps`` started on the exact wave nearest in
+      ``|eps - eps_n|`` among the located anti-resonances and the monomer (``eps_n = 1``)
+      (:func:`seeded_radiation`; the ``branch`` model's entry). ``anchor`` is None when
+      the seed is the monomer.
+
+    Below the smallest located anti-resonance a nearer one may lie below, so there is no
+    prediction (NaN, with the reason). The caller decides where the slaved light bead of
+    the expansion applies at all (:mod:`lwa.models.branch`).
     """
     k = check_k(k)
     eps = check_positive(eps, "omega", "a mass ratio > 0")
+    if method not in ("tangent", "second", "seeded"):
+        raise ValueError(f"method={method!r} is not allowed; use 'tangent', 'second' or 'seeded'")
     eps = min(eps, 1.0 / eps)
     tails = antiresonance_tails(k)
     if eps < tails[-1].epsilon:
@@ -386,11 +706,24 @@ def radiation_rate(k: float, eps: float) -> RadiationRate:
             f"light/heavy = {eps:.6g} lies below the smallest located anti-resonance "
             f"({tails[-1].epsilon:.6g}, n = {tails[-1].n}); a nearer one may lie below",
         )
+    if method == "seeded":
+        seeds = [(t.epsilon, t.n, t) for t in tails] + [(1.0, 0, None)]
+        seed, n, t = min(seeds, key=lambda p: abs(eps - p[0]))
+        r = seeded_radiation(k, eps, seed, n)
+        return RadiationRate(k, eps, r.decay_per_100, t, r.tail_amplitude, seed=seed)
     below = max((t for t in tails if t.epsilon <= eps), key=lambda t: t.epsilon)
     above = [t for t in tails if t.epsilon > eps]
     cands = [below] + ([min(above, key=lambda t: t.epsilon)] if above else [])
+    if method == "second":
+        pairs = [(second_order_tail(k, t.epsilon, t.n), t) for t in cands]
+        s, t = min(pairs, key=lambda p: p[0].decay_per_100(eps))
+        e = s.tail_energy(eps)
+        amp = ((k + 1) * e) ** (1 / (k + 1)) / t.peak_strain
+        return RadiationRate(k, eps, s.decay_per_100(eps), t, float(amp), seed=t.epsilon)
     best = min(cands, key=lambda t: t.decay_per_100(eps))
-    return RadiationRate(k, eps, best.decay_per_100(eps), best, best.tail_amplitude(eps))
+    return RadiationRate(
+        k, eps, best.decay_per_100(eps), best, best.tail_amplitude(eps), seed=best.epsilon
+    )
 
 
 if __name__ == "__main__":  # python -m lwa.exact.radiation: regenerate the table
