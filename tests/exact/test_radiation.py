@@ -172,8 +172,10 @@ def test_second_order_reduces_to_the_first_at_small_d():
     # at small d its decay has log-log slope 2 and differs from the first order's by d^3
     t = antiresonance_tails(2.5)[0]
     s = radiation.second_order_tail(2.5, t.epsilon, t.n)
-    assert s.v1_heavy == pytest.approx(t.v_heavy, rel=1e-6)
-    assert s.v1_light == pytest.approx(t.v_light, rel=1e-6)
+    # the same equations integrated together with w_2 (other adaptive steps): measured
+    # 1.3e-5 relative, below the tail's spread over the cells (1e-3 here)
+    assert s.v1_heavy == pytest.approx(t.v_heavy, rel=1e-4)
+    assert s.v1_light == pytest.approx(t.v_light, rel=1e-4)
     ds = np.array([1e-4, 2e-4])
     two = np.array([s.decay_per_100(t.epsilon + d) for d in ds])
     one = np.array([t.decay_per_100(t.epsilon + d) for d in ds])
