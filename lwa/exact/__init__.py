@@ -6,8 +6,9 @@
   in Fourier space); exact only at the anti-resonances.
 * :func:`antiresonances`: the anti-resonant mass ratios of the 1:1 dimer.
 * :func:`radiation_rate`: how fast the dimer's pulse radiates between the
-  anti-resonances, by the tangent chain about the exact wave of an anti-resonance
-  (:mod:`lwa.exact.radiation`).
+  anti-resonances, by the tangent chain about the exact wave of an anti-resonance, its
+  second order, or the chain seeded with the nearest exact wave
+  (:func:`seeded_radiation`; :mod:`lwa.exact.radiation`).
 * :func:`attenuation`: the adiabatic attenuation law of a weakly damped pulse, from the
   energy of these waves (:mod:`lwa.exact.attenuation`).
 * :func:`critical_g`: the damping at which a piston-driven shock front stops
@@ -43,6 +44,10 @@ _EXPORTS = {
     "TailResponse": "radiation",
     "radiation_rate": "radiation",
     "tail_response": "radiation",
+    "SecondOrderTail": "radiation",
+    "SeededRadiation": "radiation",
+    "second_order_tail": "radiation",
+    "seeded_radiation": "radiation",
     "MonomerWave": "monomer",
     "default_grid": "monomer",
     "monomer_wave": "monomer",
@@ -67,6 +72,10 @@ __all__ = [
     "TailResponse",
     "radiation_rate",
     "tail_response",
+    "SecondOrderTail",
+    "SeededRadiation",
+    "second_order_tail",
+    "seeded_radiation",
     "Damping",
     "Attenuation",
     "attenuation",

@@ -473,8 +473,25 @@ def second_order_tail(k: float, epsilon: float, n: int = 0, tau: float = TAU) ->
 
     See :class:`SecondOrderTail`. ``epsilon`` must be an anti-resonance (not checked);
     ``n`` its index (recorded only); ``tau`` the cut-off of the contact curvature
-    (fraction of the peak strain, 0 < tau < 1). ~20-60 s (loaded 2-core machine),
+    (fraction of the peak strain, 0 < tau < 1). ~20-95 s (loaded 2-core machine),
     disk-cached. Measured and not registered (docs/pulse_models.md, "Radiation rate").
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent (> 1).
+    epsilon : float
+        The anti-resonance ``eps_n`` (light/heavy, heavy mass 1).
+    n : int
+        Its index (1 = the largest), recorded only.
+    tau : float
+        Cut-off of the contact curvature ``K'``: kept where the wave's strain exceeds
+        ``tau`` times its peak.
+
+    Returns
+    -------
+    SecondOrderTail
+        The tail velocities per ``d`` and ``d^2`` (lattice speed 1) and the wave's energy.
     """
     from .dimer import dimer_wave
 
@@ -613,8 +630,25 @@ def seeded_radiation(k: float, eps: float, seed: float, n: int = 0) -> SeededRad
     behind the pulse ``e`` over the pulse's energy ``E`` gives
     ``1 - exp(-50 e / ((k+1) E))`` as in :func:`tail_response`. This is a simulation of
     the chain over ~90 beads, seeded by the exact wave: it computes the rate, it does
-    not explain it. ~1 s (loaded 2-core machine), disk-cached. ``n``: the seed's index,
-    recorded only.
+    not explain it. ~0.4-1 s (loaded 2-core machine), disk-cached.
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent (> 1).
+    eps : float
+        Light/heavy mass ratio of the chain, 0 < eps <= 1 (heavy mass 1).
+    seed : float
+        Light/heavy ratio of the exact wave that starts the chain: an anti-resonance
+        (0 < seed < 1) or 1 (the monomer).
+    n : int
+        The seed's index (1 = the largest anti-resonance), recorded only.
+
+    Returns
+    -------
+    SeededRadiation
+        Tail and pulse energies (unit stiffness, heavy mass 1, lattice speed 1 of the
+        seed's wave) and ``decay_per_100`` (fraction of the peak strain per 100 beads).
     """
     from .dimer import dimer_wave
     from .monomer import monomer_wave
@@ -687,8 +721,23 @@ def radiation_rate(k: float, eps: float, method: str = "tangent") -> RadiationRa
       the seed is the monomer.
 
     Below the smallest located anti-resonance a nearer one may lie below, so there is no
-    prediction (NaN, with the reason). The caller decides where the slaved light bead of
-    the expansion applies at all (:mod:`lwa.models.branch`).
+    prediction (NaN, with the reason). The caller decides where each applies
+    (:mod:`lwa.models.branch`).
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent (> 1).
+    eps : float
+        Mass ratio (``min(eps, 1/eps)`` is used: both labellings are the same chain).
+    method : str
+        ``"tangent"``, ``"second"`` or ``"seeded"``.
+
+    Returns
+    -------
+    RadiationRate
+        ``decay_per_100`` (fraction of the peak strain lost per 100 beads), the anchor and
+        the seed.
     """
     k = check_k(k)
     eps = check_positive(eps, "omega", "a mass ratio > 0")
