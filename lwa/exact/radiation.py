@@ -45,10 +45,11 @@ already at ``|d| = 0.03-0.07``. Two continuations are built and measured
 * :func:`second_order_tail`: ``u = u^0 + d w_1 + d^2 w_2``, ``w_2`` forced by the light
   beads' change of mass acting on ``w_1`` and by the contacts' curvature
   ``(1/2) k (k-1) delta^(k-2) (w_1 differences)^2``, cut off where ``delta < TAU B`` (at
-  k < 2 it is singular where a contact opens). The neutral modes of the wave (its shift
-  and the change of its speed along the family) grow secularly in ``w_1`` and ``w_2``
-  inside the pulse; they move no bead behind it, so the tail velocities do not contain
-  them. Measured, not registered: it misses (the chain's correction to ``C_1 d^2`` at
+  k < 2 it is singular where a contact opens). ``w_1`` and ``w_2`` grow secularly inside
+  the pulse, read as the wave's neutral modes (its shift and the change of its speed
+  along the family), which leave the beads behind it at rest, so that the tail
+  velocities do not contain them (not verified beyond the tail's spread). Measured, not
+  registered: it misses (the chain's correction to ``C_1 d^2`` at
   k = 2 is even in ``d``, the second order's is odd, and the curvature term depends on
   the cut-off).
 * :func:`seeded_radiation`: the chain itself at the actual mass, started on the exact
