@@ -108,7 +108,7 @@ RTOL = 1e-8
 #: Beads whose final velocities give the tail (behind the pulse, away from the start).
 TAIL_BEADS = (40, 80)
 #: Anti-resonances located per k (the largest first).
-COUNT = 3
+COUNT = 4
 #: Version of the seeded-chain computation (:func:`seeded_radiation`) and of its cache.
 SEEDED_VERSION = "seeded-chain-2"
 #: Time step of the seeded chain's velocity Verlet (lattice time units: a bead passes in 1).

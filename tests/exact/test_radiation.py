@@ -30,8 +30,8 @@ def test_table_is_current_and_covers_the_ks():
     assert data["versions"] == radiation._versions()
     for k in radiation.TABLE_KS:
         tails = antiresonance_tails(k)
-        assert [t.n for t in tails] == [1, 2, 3]
-        assert tails[0].epsilon > tails[1].epsilon > tails[2].epsilon
+        assert [t.n for t in tails] == list(range(1, radiation.COUNT + 1))
+        assert all(a.epsilon > b.epsilon for a, b in zip(tails, tails[1:]))
         for t in tails:
             assert t.residual < 1e-7  # the exact wave of an anti-resonance
             # the tail is the same in every cell: C ~ v^2 is then known to 2 x spread, and
@@ -123,11 +123,11 @@ def test_seed_is_the_nearest_exact_wave(w, seed):
 
 
 def test_anchor_is_the_smaller_of_the_bracketing_expansions():
-    t1, t2, t3 = antiresonance_tails(K)
+    tails = antiresonance_tails(K)
     for w in (0.2, 0.25, 0.1, 0.45):
         r = radiation_rate(K, w)
-        below = max((t for t in (t1, t2, t3) if t.epsilon <= w), key=lambda t: t.epsilon)
-        above = [t for t in (t1, t2, t3) if t.epsilon > w]
+        below = max((t for t in tails if t.epsilon <= w), key=lambda t: t.epsilon)
+        above = [t for t in tails if t.epsilon > w]
         cands = [below] + above[-1:]
         assert r.decay_per_100 == min(t.decay_per_100(w) for t in cands)
 
