@@ -13,16 +13,17 @@ about 3 min on a loaded 2-core machine.
 
 Predictions (:mod:`lwa.exact.radiation`):
 
-* **S (seeded chain)**: the registered prediction (``branch`` model's ``decay_per_100``):
-  the chain's own equations at the actual mass (120 beads) started on the exact wave
-  nearest in ratio (a located anti-resonance or the monomer), the energy left behind over
-  ~90 beads measured (a simulation seeded by the theory).
-* **A (tangent chain)**: ``1 - exp(-C_n (eps - eps_n)^2)``, the chain linearized about the
+* **S (seeded chain)**: the chain's own equations at the actual mass (120 beads) started
+  on the exact wave nearest in ratio (a located anti-resonance or the monomer), the energy
+  left behind over ~90 beads measured (a simulation seeded by the theory; the chain
+  itself, so no model's entry).
+* **A (tangent chain)**: the registered prediction (``branch`` model's
+  ``decay_per_100``): ``1 - exp(-C_n (eps - eps_n)^2)``, the chain linearized about the
   exact wave of eps_n, forced by the light beads' change of mass, about the bracketing
   anti-resonance whose expansion radiates least.
 * **A2 (second order)**: A with the tail to second order in eps - eps_n, same rule.
 
-S is registered at every ratio above the smallest located anti-resonance (seeded from the
+S is computed at every ratio above the smallest located anti-resonance (seeded from the
 nearest of the anti-resonances and the monomer); A and A2 are shown where the light bead
 is slaved (``lwa.models.branch.slaving_ratio`` < 1), null beyond. The target (stated
 before the comparison): within 30 % of the chain where the chain loses 0.5-30 % per 100
@@ -110,7 +111,8 @@ def _candidates(tails, eps):
 
 
 def predictions(omega: float, k: float = K) -> dict:
-    """S (registered, via the branch model), A and A2 (where the light bead is slaved)."""
+    """S (the seeded chain), A (registered, the branch model's entry where the light bead
+    is slaved) and A2."""
     from lwa.cell import Cell
     from lwa.exact.radiation import antiresonance_tails, radiation_rate
     from lwa.models import get_model
@@ -118,8 +120,11 @@ def predictions(omega: float, k: float = K) -> dict:
 
     eps = min(omega, 1 / omega)
     p = get_model("branch").predict(Cell((1.0, eps), k))
-    s = p.extra["decay_per_100"]
-    out = dict(S=math.nan if s is None else s, anchor=p.extra["radiation_anchor"])
+    if p.extra["regime"] == "exact":
+        out = dict(S=0.0, anchor=None)
+    else:
+        r = radiation_rate(k, eps, method="seeded")
+        out = dict(S=r.decay_per_100, anchor=r.seed if math.isfinite(r.decay_per_100) else None)
     out["regime"] = p.extra["regime"]
     out["slaving_ratio"] = slaving_ratio(k, eps)
     tails = antiresonance_tails(k)

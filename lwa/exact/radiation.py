@@ -54,9 +54,9 @@ already at ``|d| = 0.03-0.07``. Two continuations are built and measured
   the cut-off).
 * :func:`seeded_radiation`: the chain itself at the actual mass, started on the exact
   wave of the nearest anti-resonance, over ~90 beads; the energy it leaves behind gives
-  the rate (the ``branch`` model's entry). A simulation seeded by the theory: it reduces
-  to ``C_1 d^2`` at small ``d`` and carries every order, including the non-analytic
-  ones of contacts that open.
+  the rate (not a model's entry: it is the chain itself). A simulation seeded by the
+  theory: it reduces to ``C_1 d^2`` at small ``d`` and carries every order, including
+  the non-analytic ones of contacts that open.
 
 Numerics (:func:`tail_response`): the wave's profile is refined spectrally (16x) and
 interpolated linearly; the tangent chain of :data:`CHAIN_BEADS` beads is integrated from
@@ -718,8 +718,8 @@ def radiation_rate(k: float, eps: float, method: str = "tangent") -> RadiationRa
       (:func:`second_order_tail`; measured, not registered).
     * ``"seeded"``: the chain at ``eps`` started on the exact wave nearest in
       ``|eps - eps_n|`` among the located anti-resonances and the monomer (``eps_n = 1``)
-      (:func:`seeded_radiation`; the ``branch`` model's entry). ``anchor`` is None when
-      the seed is the monomer.
+      (:func:`seeded_radiation`: a short run of the chain itself, a computation and not
+      a theory, so no model's entry). ``anchor`` is None when the seed is the monomer.
 
     Below the smallest located anti-resonance a nearer one may lie below, so there is no
     prediction (NaN, with the reason). The caller decides where each applies

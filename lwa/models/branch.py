@@ -43,20 +43,18 @@ numbers (the model is evaluated at ``eps = light/heavy``,
    ~ 0.82 (k = 5/2), in the band where the chain's pulse radiates.
 
 **Radiation** (``decay_per_100``, the fraction of the peak strain lost per 100 beads):
-0 in the exact regime (a travelling wave does not radiate); elsewhere the chain seeded
-with the exact wave of :func:`lwa.exact.radiation.seeded_radiation`: the chain's own
-equations at the actual mass (120 beads), started on the exact wave nearest in light/heavy
-ratio among the located anti-resonances and the monomer, and the energy the pulse leaves
-behind measured. A short simulation seeded by the theory, not a closed formula; it does
-not use the folded or extended wave. None below the smallest located anti-resonance
-(:func:`lwa.exact.radiation.radiation_rate` has no prediction there: a nearer one may lie
-below).
+0 in the exact regime (a travelling wave does not radiate); in the folded regime the
+tangent-chain theory of :mod:`lwa.exact.radiation` (the pulse as the exact wave of a
+bracketing anti-resonance, all of which lie in the folded regime, perturbed by the light
+bead's change of mass; second order in that change); None in the extended regime, where
+the light bead is not slaved and no anti-resonance anchors an expansion, and where
+:func:`lwa.exact.radiation.radiation_rate` has no prediction.
 
 ``extra`` keys: ``regime`` (``"exact"``, ``"folded"``, ``"extended"``),
 ``slaving_ratio``, ``decay_per_100`` (fraction per 100 beads, or None),
-``radiation_anchor`` (the light/heavy ratio of the seed's exact wave, 1 for the monomer,
-or None) and ``radiation_tail`` (the tail amplitude of
-:attr:`lwa.exact.radiation.SeededRadiation.tail_amplitude`, or None).
+``radiation_anchor`` (the anti-resonance light/heavy ratio expanded about, or None) and
+``radiation_tail`` (the tail amplitude of
+:meth:`lwa.exact.radiation.TailResponse.tail_amplitude`, or None).
 """
 
 from __future__ import annotations
@@ -335,14 +333,13 @@ class BranchModel(Model):
         }
         if p["regime"] == "exact":
             out["decay_per_100"] = 0.0
-        else:
+        elif p["regime"] == "folded":
             from ..exact.radiation import radiation_rate
             from .exact import light_over_heavy
 
-            eps = light_over_heavy(cell.reduced().masses)
-            r = radiation_rate(float(cell.k), eps, method="seeded")
-            if math.isfinite(r.decay_per_100):
+            r = radiation_rate(float(cell.k), light_over_heavy(cell.reduced().masses))
+            if r.anchor is not None:
                 out["decay_per_100"] = r.decay_per_100
-                out["radiation_anchor"] = r.seed
+                out["radiation_anchor"] = r.anchor.epsilon
                 out["radiation_tail"] = r.tail_amplitude
         return out

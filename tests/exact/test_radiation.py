@@ -3,7 +3,8 @@
 Target (stated before the comparison, docs/pulse_models.md "Radiation rate"): within 30 %
 of the chain's ``decay_per_100`` where the chain loses 0.5-30 % per 100 beads, and
 <= 0.2 %/100 at the anti-resonances, at k = 3/2, 2, 5/2. The ``branch`` model's entry is
-the chain seeded with the exact wave (:func:`lwa.exact.radiation.seeded_radiation`).
+the first-order tangent chain (a theory); the chain seeded with the exact wave
+(:func:`lwa.exact.radiation.seeded_radiation`, the chain itself) is computed beside it.
 """
 
 import json
@@ -62,12 +63,19 @@ def test_prediction_vanishes_at_the_antiresonances(w):
 @pytest.mark.parametrize("k, w", [(K, 0.4), (2.0, 0.4)])
 def test_matches_the_chain_within_the_target(k, w):
     # measured (docs/pulse_models.md): chain 3.83 % / 1.86 %; the seeded chain 3.93 % /
-    # 1.89 % (+2.5 %, +1.8 %); the first-order tangent chain 3.28 % / 0.258 % (-14 %,
-    # -86 %). Held to 10 %, a third of the 30 % target.
+    # 1.89 % (+2.5 %, +1.8 %), held to 10 %, a third of the 30 % target; the first-order
+    # tangent chain, the branch model's entry, 3.28 % / 0.258 % (-14 %, -86 %): within
+    # the target at k = 3/2 (held to 20 %), outside it at k = 2 (held to be low)
     chain = measure_pulse(w, k=k, velocity=1.0).decay_per_100
+    seeded = radiation_rate(k, w, method="seeded").decay_per_100
     p = get_model("branch").predict(Cell((1.0, w), k)).extra["decay_per_100"]
     assert 0.005 < chain < 0.30  # in the target's band
-    assert p == pytest.approx(chain, rel=0.1)
+    assert seeded == pytest.approx(chain, rel=0.1)
+    assert p == radiation_rate(k, w).decay_per_100
+    if k == K:
+        assert p == pytest.approx(chain, rel=0.2)
+    else:
+        assert p < 0.3 * chain
 
 
 def test_seeded_chain_reduces_to_the_tangent_chain_at_small_d():
@@ -113,13 +121,15 @@ def test_null_below_the_smallest_antiresonance():
 
 @pytest.mark.parametrize("w, seed", [(0.6, 0.3428457739), (0.9, 1.0)])
 def test_seed_is_the_nearest_exact_wave(w, seed):
-    # where the light bead is not slaved the seeded chain still predicts: from eps_1 at
-    # 0.6 (0.257 away, the monomer 0.4), from the monomer at 0.9 (measured: 36.0 % against
-    # the chain's 27.4 %, 2.79 % against 2.83 %)
+    # where the light bead is not slaved the seeded chain still computes a rate: from
+    # eps_1 at 0.6 (0.257 away, the monomer 0.4), from the monomer at 0.9 (measured:
+    # 36.0 % against the chain's 27.4 %, 2.79 % against 2.83 %); the branch model, whose
+    # entry is the tangent chain's, has none there
     p = get_model("branch").predict(Cell((1.0, w), K)).extra
-    assert p["regime"] == "extended"
-    assert p["radiation_anchor"] == pytest.approx(seed, abs=1e-9)
-    assert 0.0 < p["decay_per_100"] < 1.0
+    assert p["regime"] == "extended" and p["decay_per_100"] is None
+    r = radiation_rate(K, w, method="seeded")
+    assert r.seed == pytest.approx(seed, abs=1e-9)
+    assert 0.0 < r.decay_per_100 < 1.0
 
 
 def test_anchor_is_the_smaller_of_the_bracketing_expansions():

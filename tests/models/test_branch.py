@@ -62,14 +62,16 @@ def test_regime_and_relabelling(w, regime):
     p, q = m.predict(Cell((1.0, w), 1.5)), m.predict(Cell((1.0, 1.0 / w), 1.5))
     assert p.extra["regime"] == q.extra["regime"] == regime
     assert p.fwhm_strain == q.fwhm_strain and p.amplitude_constant == q.amplitude_constant
-    # the radiation (tests/exact/test_radiation.py): 0 for the exact wave, the seeded
-    # chain's prediction elsewhere (above the smallest located anti-resonance)
+    # the radiation (tests/exact/test_radiation.py): 0 for the exact wave, the tangent-chain
+    # prediction where the light bead is slaved, None where it is not
     decay = p.extra["decay_per_100"]
     assert decay == q.extra["decay_per_100"]
     if regime == "exact":
         assert decay == 0.0
-    else:
+    elif regime == "folded":
         assert 0.0 < decay < 1.0
+    else:
+        assert decay is None
 
 
 def test_exact_regime_is_the_exact_wave():
