@@ -107,9 +107,9 @@ def _variants(omega: float, chain_rad: float) -> list:
     """``(wave, radiation, source)``: the arch or exact wave alone (the law before the
     branch wave), the default wave alone, with the theory's radiation, with the undamped
     chain's (hybrid)."""
-    from lwa.compare.damped import _wave_for, theory_radiation
+    from lwa.compare.damped import default_wave, theory_radiation
 
-    wave = _wave_for(omega, K)
+    wave = default_wave(omega, K)
     if wave == "exact":
         return [("exact", 0.0, "none (exact wave)")]
     rad, source = theory_radiation(omega, K)
@@ -188,7 +188,7 @@ def attenuation_table(rows) -> str:
 
 def rate_table(stored) -> str:
     """``G`` of the waves against the undamped chain's, and the radiation."""
-    from lwa.compare.damped import _wave_for, radiation_from_peaks, theory_radiation
+    from lwa.compare.damped import default_wave, radiation_from_peaks, theory_radiation
 
     out = [
         "| omega | G chain | G exact | G branch | G arch | decay per 100, chain | "
@@ -209,7 +209,7 @@ def rate_table(stored) -> str:
                 continue
             cells.append(f"{gw:.4f} ({gw / g - 1:+.1%})")
         rad, source = theory_radiation(omega, K)
-        if _wave_for(omega, K) == "exact":
+        if default_wave(omega, K) == "exact":
             theory = "0"
         else:
             theory = source if source.startswith("none") else f"{rad:.2%} ({source})"
@@ -275,7 +275,7 @@ def start_table(stored) -> str:
     """The law started at bead 20, 30 or 40 (the default wave, no radiation), and the
     wave's peak total sensor force (elastic + viscoelastic) over its elastic one at the
     speeds of beads 20 and 150."""
-    from lwa.compare.damped import _wave_for
+    from lwa.compare.damped import default_wave
     from lwa.exact.attenuation import Damping, attenuation, travelling_wave
 
     out = [
@@ -284,7 +284,7 @@ def start_table(stored) -> str:
         "|---|---|---|---|---|---|",
     ]
     for omega in (1.0, 0.342846, 0.9):
-        wave = _wave_for(omega, K)
+        wave = default_wave(omega, K)
         w = travelling_wave(omega, K, wave=wave)
         for tau in TAUS:
             by = dict(zip(stored[f"{omega}:{tau}"]["beads"], stored[f"{omega}:{tau}"]["force"]))
@@ -396,13 +396,13 @@ def figure(stored, outdir: Path) -> Path:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from lwa.compare.damped import _wave_for, theory_radiation
+    from lwa.compare.damped import default_wave, theory_radiation
     from lwa.exact.attenuation import Damping, attenuation
 
     shown = (1.0, 0.342846, 0.4, 0.9)
     fig, axes = plt.subplots(1, len(shown), figsize=(4.2 * len(shown), 3.6), sharey=True)
     for ax, omega in zip(axes, shown):
-        wave = _wave_for(omega, K)
+        wave = default_wave(omega, K)
         rad, _ = theory_radiation(omega, K)
         for tau in TAUS:
             sim = stored[f"{omega}:{tau}"]

@@ -10,11 +10,13 @@ from .parsers import CLIError, finite_json, number_arg, parse_k, parse_numbers
 __all__ = ["add_parsers"]
 
 _DESCRIPTION = """Peak sensor force and speed of a weakly damped solitary pulse, bead by
-bead, from the energy balance of the elastic travelling wave (the exact wave of lwa exact,
-the branch model's extended-zone wave with --wave branch, or the long-wave arch with
---wave longwave), with the elastic pulse's radiation (--radiation, the fraction of its
-amplitude lost per 100 beads) added to the dissipation. SI mode (--materials): Hertzian beads of the
-paper's equal diameter, --force in N, speeds in m/s, --damping parameters in SI units.
+bead, from the energy balance of the elastic travelling wave (by default the exact wave of
+lwa exact where it exists, else the branch model's extended-zone wave near the monomer,
+else the long-wave arch; --wave chooses one), with the elastic pulse's radiation (the
+fraction of its amplitude lost per 100 beads: by default the tangent chain's prediction
+where it has one, else 0; --radiation R gives it) added to the dissipation. SI mode
+(--materials): Hertzian beads of the paper's equal diameter, --force in N, speeds in m/s,
+--damping parameters in SI units.
 Non-dimensional mode (--k, --omega): unit stiffness and spacing, masses (1, omega),
 --force and --speed in the chain's units (lattice speed in contacts per time unit)."""
 
@@ -35,6 +37,24 @@ def _beads(text):
     if any(x < 1 for x in b) or any(y <= x for x, y in zip(b, b[1:])):
         raise CLIError(f"--beads={text!r} is not allowed; give increasing bead indices >= 1")
     return b
+
+
+def _radiation_arg(text: str):
+    """``--radiation``: ``theory`` or a fraction in [0, 1) (checked by the law)."""
+    return "theory" if text.strip().lower() == "theory" else number_arg(text)
+
+
+def _wave_and_radiation(args, omega: float, k: float):
+    """The wave and the radiation of the law (``auto`` and ``theory`` resolved) and the
+    radiation's source."""
+    from ..compare.damped import default_wave, theory_radiation
+
+    wave = default_wave(omega, k) if args.wave == "auto" else args.wave
+    if args.radiation == "theory":
+        radiation, source = theory_radiation(omega, k)
+    else:
+        radiation, source = float(args.radiation), "given"
+    return wave, radiation, source
 
 
 def run(args) -> int:
@@ -64,19 +84,26 @@ def run(args) -> int:
             chain = hertz_chain(":".join(mats), None, 4, striker=None, wall=False, gravity=False)
         except ValueError as exc:
             raise CLIError(f"--materials={args.materials!r}: {exc}") from None
+        from ..chain.materials import get_material
+
+        omega = get_material(mats[-1]).mass / get_material(mats[0]).mass  # as attenuation_si
+        wave, radiation, source = _wave_and_radiation(args, omega, 1.5)
         res = attenuation_si(
             mats,
             damping=_damping(args, 1.5, chain),
             beads=beads,
             force=args.force,
-            wave=args.wave,
-            radiation=args.radiation,
+            wave=wave,
+            radiation=radiation,
         )
     else:
         if args.cell is not None:
             raise CLIError("--cell is not allowed without --materials")
         k = parse_k(args.k or "1.5")
         omega = 1.0 if args.omega is None else args.omega
+        if not omega > 0:
+            raise CLIError(f"--omega={omega!r} is not allowed; give a mass ratio > 0")
+        wave, radiation, source = _wave_and_radiation(args, omega, k)
         res = attenuation(
             omega,
             k,
@@ -84,15 +111,18 @@ def run(args) -> int:
             beads=beads,
             force=args.force,
             speed=args.speed,
-            wave=args.wave,
-            radiation=args.radiation,
+            wave=wave,
+            radiation=radiation,
         )
     d = res.to_dict()
+    d["radiation_per_100"] = radiation
+    d["radiation_source"] = source
     if args.format == "json":
         print(json.dumps(finite_json(d), indent=2))
     else:
         f, v = ("peak_force_N", "speed_m_per_s") if res.units == "SI" else ("peak_force", "speed")
         print(f"wave: {res.wave}; units: {res.units}")
+        print(f"radiation: {radiation:.4g} of the amplitude per 100 beads ({source})")
         print(f"{'bead':>6} {f:>16} {v:>16}")
         for b, x, y in zip(d["beads"], d[f], d[v]):
             print(f"{b:>6} {x:>16.6g} {y:>16.6g}")
@@ -136,18 +166,20 @@ def add_parsers(subparsers) -> None:
     p.add_argument("--beads", required=True, help="increasing bead indices, e.g. 10,50,100")
     p.add_argument(
         "--wave",
-        choices=["exact", "branch", "longwave"],
-        default="exact",
+        choices=["auto", "exact", "branch", "longwave"],
+        default="auto",
         help="the exact travelling wave (monomer; 1:1 dimer at an anti-resonance), the "
         "branch model's extended-zone wave (1:1 dimers near the monomer) or the long-wave "
-        "arch of eq6 (default exact)",
+        "arch of eq6; auto (default): exact where it exists, else branch where the light "
+        "bead is not slaved, else longwave",
     )
     p.add_argument(
         "--radiation",
-        type=number_arg,
-        default=0.0,
+        type=_radiation_arg,
+        default="theory",
         help="the elastic pulse's radiation: fraction of its amplitude (peak strain) lost "
-        "per 100 beads, in [0, 1) (default 0)",
+        "per 100 beads, in [0, 1), or theory (default: the tangent chain's prediction "
+        "where the light bead is slaved, 0 at exact waves and where there is none)",
     )
     p.add_argument("--format", choices=["text", "json"], default="text", help="output format")
     p.add_argument("--plot", help="write the figure of peak force against bead (.png, .pdf)")

@@ -134,9 +134,16 @@ class DampedComparison:
         return plot_damped(self, ax=ax)
 
 
-def _wave_for(omega: float, k: float) -> str:
-    """ "exact" where lwa.exact has the wave (monomer; dimer anti-resonances), else
-    "branch" in the branch model's extended regime, else "longwave"."""
+def default_wave(omega: float, k: float) -> str:
+    """The attenuation law's default wave: "exact" where lwa.exact has the wave (monomer;
+    dimer anti-resonances), else "branch" in the branch model's extended regime, else
+    "longwave".
+
+    Examples
+    --------
+    >>> default_wave(1.0, 1.5)
+    'exact'
+    """
     if omega == 1.0:
         return "exact"
     from ..exact.attenuation import travelling_wave
@@ -177,7 +184,7 @@ def theory_radiation(omega: float, k: float) -> tuple[float, str]:
 
     k = check_k(k)
     omega = check_positive(omega, "omega", "a finite mass ratio > 0")
-    if _wave_for(omega, k) == "exact":
+    if default_wave(omega, k) == "exact":
         return 0.0, "exact wave (no radiation)"
     eps = min(omega, 1.0 / omega)
     if slaving_ratio(k, eps) >= 1.0:
@@ -316,7 +323,7 @@ def compare_damped(
             f"(10 beads past the last compared bead {last})"
         )
     if wave is None:
-        wave = _wave_for(omega, k)
+        wave = default_wave(omega, k)
     elif wave not in WAVES:
         raise ValueError(f"wave={wave!r} is not allowed; use one of {', '.join(WAVES)}")
     if radiation not in RADIATION:

@@ -383,7 +383,7 @@ def _travelling_wave(omega: float, k: float, wave: str, phases: int):
             raise ValueError(
                 f"omega={omega!r} has no localized exact travelling wave (residual "
                 f"{d.residual:.2g}, tail {d.tail_amplitude:.2g}); give an anti-resonance "
-                "(lwa exact --antiresonances) or wave='longwave'"
+                "(lwa exact --antiresonances), wave='branch' near the monomer or wave='longwave'"
             )
         fa = trig_interpolant(np.asarray(d.strain), d.xi[1] - d.xi[0])
 

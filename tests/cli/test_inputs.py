@@ -281,9 +281,14 @@ CASES = [
     ),
     (["attenuation", "--beads", "1,2", "--speed", "1", "--force", "1"], 2, "exactly one of"),
     (
-        ["attenuation", "--beads", "1,2", "--speed", "1", "--omega", "0.25"],
+        ["attenuation", "--beads", "1,2", "--speed", "1", "--omega", "0.25", "--wave", "exact"],
         2,
         "no localized exact travelling wave",
+    ),
+    (
+        ["attenuation", "--beads", "1,2", "--speed", "1", "--omega", "0.25", "--radiation", "x"],
+        2,
+        "--radiation",
     ),
     (
         ["attenuation", "--materials", "steel:ptfe:rubber", "--force", "1", "--beads", "1,2"],
