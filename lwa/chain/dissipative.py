@@ -32,10 +32,11 @@ Hunt-Crossley laws (and drag alone) at k = 3/2 the force is evaluated without br
 (:func:`_force`: the other laws' terms multiplied by exact zeros, the same result to the
 bit), and for the Tsuji law and the power law at k = 3/2 by their own branch-free
 variants, so LLVM vectorises the passes. The power law's ``|w|^alpha`` is then, for an
-exponent that is a multiple of 1/4 (7/4 in the experiments), formed from square roots
-and products (:func:`_qpow`, in the passes and the windows alike, so both evaluate the
-same force to the bit; within a few ulp of ``pow``); other exponents and other k use
-the same passes with the branching evaluation and ``pow``. The two extra square roots
+exponent that is a multiple of 1/4 in [0, 4] (7/4 in the experiments), formed from
+square roots and products (:func:`_qpow`; in the passes, the windows and the general
+evaluation at every k alike, so all evaluate the same force to the bit; within a few ulp
+of ``pow``); other exponents use ``pow``, and other k the general passes with the
+branching evaluation. The two extra square roots
 per contact and stage are what that law's passes cost beyond the others (their
 throughput bounds a pass; a contact-by-contact restriction to the pushing contacts was
 tried and was slower, the wake of a damped pulse keeping many contacts closed).
@@ -130,7 +131,8 @@ def _contact(d, w, Aj, p1, p2, code, kind, k):  # pragma: no cover - compiled
         g = fe * (1.0 + p1 * w)
     elif code == 4:
         x = abs(w)
-        xa = _qpow(x, p2) if 4.0 * p2 == math.floor(4.0 * p2) else x**p2
+        quarter = 0.0 <= p2 <= 4.0 and 4.0 * p2 == math.floor(4.0 * p2)
+        xa = _qpow(x, p2) if quarter else x**p2
         g = fe + p1 * math.copysign(xa, w)
     elif code == 5:  # Tsuji: p1 = eta sqrt(m_eff A), damping ~ delta^((k-1)/2)
         g = fe + p1 * math.sqrt(dk1) * w

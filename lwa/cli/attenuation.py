@@ -3,6 +3,7 @@ pulse (:mod:`lwa.exact.attenuation`). No chain is simulated."""
 
 from __future__ import annotations
 
+import argparse
 import json
 
 from .parsers import CLIError, finite_json, number_arg, parse_k, parse_numbers
@@ -40,8 +41,18 @@ def _beads(text):
 
 
 def _radiation_arg(text: str):
-    """``--radiation``: ``theory`` or a fraction in [0, 1) (checked by the law)."""
-    return "theory" if text.strip().lower() == "theory" else number_arg(text)
+    """``--radiation``: ``theory`` or a fraction of the amplitude per 100 beads in [0, 1)."""
+    if text.strip().lower() == "theory":
+        return "theory"
+    try:
+        r = number_arg(text)
+    except Exception:
+        r = None
+    if r is None or not 0.0 <= r < 1.0:
+        raise argparse.ArgumentTypeError(
+            f"{text!r} is not allowed; give theory or a fraction per 100 beads in [0, 1)"
+        )
+    return r
 
 
 def _wave_and_radiation(args, omega: float, k: float):
@@ -84,9 +95,9 @@ def run(args) -> int:
             chain = hertz_chain(":".join(mats), None, 4, striker=None, wall=False, gravity=False)
         except ValueError as exc:
             raise CLIError(f"--materials={args.materials!r}: {exc}") from None
-        from ..chain.materials import get_material
+        from ..exact.attenuation import _si_scales
 
-        omega = get_material(mats[-1]).mass / get_material(mats[0]).mass  # as attenuation_si
+        omega = _si_scales(mats, 1.5)[4]  # the mass ratio attenuation_si uses
         wave, radiation, source = _wave_and_radiation(args, omega, 1.5)
         res = attenuation_si(
             mats,

@@ -43,6 +43,7 @@ from ..validate import check_k, check_positive
 __all__ = [
     "DampedComparison",
     "compare_damped",
+    "default_wave",
     "theory_radiation",
     "radiation_from_peaks",
     "DEFAULT_AFTER",
@@ -138,6 +139,19 @@ def default_wave(omega: float, k: float) -> str:
     """The attenuation law's default wave: "exact" where lwa.exact has the wave (monomer;
     dimer anti-resonances), else "branch" in the branch model's extended regime, else
     "longwave".
+
+    Parameters
+    ----------
+    omega : float
+        Mass ratio of the 1:1 dimer (1: the monomer).
+    k : float
+        Contact exponent, > 1.
+
+    Returns
+    -------
+    str
+        ``"exact"``, ``"branch"`` or ``"longwave"`` (the ``wave`` of
+        :func:`lwa.exact.attenuation`).
 
     Examples
     --------

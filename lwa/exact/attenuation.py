@@ -72,6 +72,7 @@ amplitude per bead whatever its amplitude (the chain is scale free). Given that 
 from __future__ import annotations
 
 import math
+import numbers
 from dataclasses import dataclass, field
 from functools import lru_cache
 
@@ -553,7 +554,7 @@ def attenuation(
         c0 = (force / w.sensor_peak[int(types[0])]) ** (1.0 / pf)
     else:
         c0 = check_positive(speed, "speed", "a lattice speed > 0")
-    if not (isinstance(radiation, (int, float)) and 0.0 <= radiation < 1.0):
+    if not (isinstance(radiation, numbers.Real) and 0.0 <= radiation < 1.0):
         raise ValueError(
             f"radiation={radiation!r} is not allowed; give a fraction per 100 beads in [0, 1)"
         )

@@ -281,12 +281,15 @@ def test_power_law_passes_against_the_general_passes(monkeypatch):
     fast = simulate(ch, 1.37, t_end=4e-4, damping=spec, record=Record(interval=1e-5))
     orig = dissipative.make_stepper
 
+    calls = []
+
     def general(code, k, drag, method="rk4", alpha=None):
         s = orig(code, k, drag, method, alpha=None)
-        assert s.passes == "general"
+        calls.append(s.passes)
         return s
 
     monkeypatch.setattr(dissipative, "make_stepper", general)
     slow = simulate(ch, 1.37, t_end=4e-4, damping=spec, record=Record(interval=1e-5))
+    assert calls == ["general"]  # the second run took the general passes
     assert np.array_equal(np.asarray(fast.overlaps), np.asarray(slow.overlaps))
     assert fast.dissipated_fraction == slow.dissipated_fraction > 0.05
