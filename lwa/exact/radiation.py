@@ -97,6 +97,7 @@ __all__ = [
     "RESPONSE_VERSION",
     "SEEDED_VERSION",
     "TABLE_FILE",
+    "WAVE_TOLERANCE",
 ]
 
 #: Version of the tail-response computation and of its cache entries.
@@ -115,6 +116,9 @@ SEEDED_VERSION = "seeded-chain-2"
 SEEDED_DT = 0.005
 #: Cut-off of the second order's contact curvature: strains below ``TAU`` times the peak.
 TAU = 1e-3
+#: Largest residual of the exact wave accepted as an anti-resonance by
+#: :func:`second_order_tail` (the scale of :data:`lwa.models.exact.DIMER_TOLERANCE`).
+WAVE_TOLERANCE = 1e-6
 
 
 @dataclass(frozen=True)
@@ -472,17 +476,19 @@ def _tail_of(v, light):
 def second_order_tail(k: float, epsilon: float, n: int = 0, tau: float = TAU) -> SecondOrderTail:
     """The tangent chain's tail to second order in ``d`` about the anti-resonance ``epsilon``.
 
-    See :class:`SecondOrderTail`. ``epsilon`` must be an anti-resonance (not checked);
-    ``n`` its index (recorded only); ``tau`` the cut-off of the contact curvature
-    (fraction of the peak strain, 0 < tau < 1). ~20-95 s (loaded 2-core machine),
-    disk-cached. Measured and not registered (docs/pulse_models.md, "Radiation rate").
+    See :class:`SecondOrderTail`. ``epsilon`` must be an anti-resonance, 0 < eps < 1: the
+    exact wave's residual is checked against :data:`WAVE_TOLERANCE` before the
+    integration (ValueError otherwise); ``n`` its index (recorded only); ``tau`` the
+    cut-off of the contact curvature (fraction of the peak strain, 0 < tau < 1). ~20-95 s
+    (loaded 2-core machine), disk-cached. Measured and not registered
+    (docs/pulse_models.md, "Radiation rate").
 
     Parameters
     ----------
     k : float
         Contact exponent (> 1).
     epsilon : float
-        The anti-resonance ``eps_n`` (light/heavy, heavy mass 1).
+        The anti-resonance ``eps_n`` (light/heavy, heavy mass 1, 0 < eps_n < 1).
     n : int
         Its index (1 = the largest), recorded only.
     tau : float
@@ -499,11 +505,21 @@ def second_order_tail(k: float, epsilon: float, n: int = 0, tau: float = TAU) ->
     k = check_k(k)
     eps = check_positive(epsilon, "epsilon", "an anti-resonant mass ratio 0 < eps < 1")
     tau = check_positive(tau, "tau", "a fraction of the peak strain, 0 < tau < 1")
+    if eps >= 1:
+        raise ValueError(
+            f"epsilon={eps!r} is not allowed; give an anti-resonant mass ratio 0 < eps < 1"
+        )
     if tau >= 1:
         raise ValueError(f"tau={tau!r} is not allowed; give a fraction 0 < tau < 1")
 
     def compute():
         w = dimer_wave(k, eps)
+        if not w.residual < WAVE_TOLERANCE:
+            raise ValueError(
+                f"epsilon={eps!r} is not an anti-resonance at k = {k:g}: its best localized "
+                f"wave leaves a residual {w.residual:.3g}, above {WAVE_TOLERANCE:g} "
+                "(the anti-resonances: antiresonance_tails, lwa.exact.antiresonances)"
+            )
         x, s = w.xi, np.asarray(w.strain)
         v1, v2, light = _second_order_chain(k, eps, x, s, tau)
         h1, l1, s1 = _tail_of(v1, light)
@@ -741,7 +757,7 @@ def radiation_rate(k: float, eps: float, method: str = "tangent") -> RadiationRa
         the seed.
     """
     k = check_k(k)
-    eps = check_positive(eps, "omega", "a mass ratio > 0")
+    eps = check_positive(eps, "eps", "a mass ratio > 0")
     if method not in ("tangent", "second", "seeded"):
         raise ValueError(f"method={method!r} is not allowed; use 'tangent', 'second' or 'seeded'")
     eps = min(eps, 1.0 / eps)

@@ -95,11 +95,26 @@ def test_seeded_chain_reduces_to_the_tangent_chain_at_small_d():
         assert seeded[0] / ds[0] ** 2 == pytest.approx(t.coefficient, rel=0.1)
 
 
-def test_seeded_chain_does_not_move_at_the_antiresonance():
-    # at eps = eps_n the equations for u - u^0 hold u^0 exact: nothing is left behind
-    t = antiresonance_tails(2.0)[0]
-    r = radiation.seeded_radiation(2.0, t.epsilon, t.epsilon)
-    assert r.tail_energy == 0.0 and r.decay_per_100 == 0.0
+def test_seeded_chain_is_second_order_in_its_step():
+    # k = 2, omega = 0.3 seeded from eps_1 with steps 0.01 / 0.005 / 0.0025 (~1.5 s):
+    # docs/pulse_models.md quotes 0.30373 / 0.30275 / 0.30251 %; velocity Verlet's error
+    # ~h^2 makes the ratio of successive differences 4 (a first-order scheme gives 2;
+    # measured 3.9994), and the step the public function uses is SEEDED_DT = 0.005
+    from lwa.exact.dimer import dimer_wave
+
+    k = 2.0
+    t = antiresonance_tails(k)[0]
+    w = dimer_wave(k, t.epsilon)
+    x, s = np.asarray(w.xi, float), np.asarray(w.strain, float)
+    decay = []
+    for dt in (0.01, 0.005, 0.0025):
+        e, E, _ = radiation._seeded_chain(k, t.epsilon, 0.3, x, s, dt=dt)
+        decay.append(-math.expm1(-50.0 * e / ((k + 1) * E)))
+    assert 100 * np.array(decay) == pytest.approx([0.30373, 0.30275, 0.30251], abs=1e-5)
+    assert (decay[0] - decay[1]) / (decay[1] - decay[2]) == pytest.approx(4.0, abs=0.2)
+    assert radiation.SEEDED_DT == 0.005
+    r = radiation.seeded_radiation(k, 0.3, t.epsilon, t.n)
+    assert r.decay_per_100 == pytest.approx(decay[1], rel=1e-9)
 
 
 def test_the_two_labellings_agree():
@@ -119,8 +134,8 @@ def test_null_below_the_smallest_antiresonance():
     assert get_model("exact").predict(Cell((1.0, w), K)).extra["decay_per_100"] is None
 
 
-@pytest.mark.parametrize("w, seed", [(0.6, 0.3428457739), (0.9, 1.0)])
-def test_seed_is_the_nearest_exact_wave(w, seed):
+@pytest.mark.parametrize("w, seed, measured", [(0.6, 0.3428457739, 0.360), (0.9, 1.0, 0.0279)])
+def test_seed_is_the_nearest_exact_wave(w, seed, measured):
     # where the light bead is not slaved the seeded chain still computes a rate: from
     # eps_1 at 0.6 (0.257 away, the monomer 0.4), from the monomer at 0.9 (measured:
     # 36.0 % against the chain's 27.4 %, 2.79 % against 2.83 %); the branch model, whose
@@ -129,7 +144,8 @@ def test_seed_is_the_nearest_exact_wave(w, seed):
     assert p["regime"] == "extended" and p["decay_per_100"] is None
     r = radiation_rate(K, w, method="seeded")
     assert r.seed == pytest.approx(seed, abs=1e-9)
-    assert 0.0 < r.decay_per_100 < 1.0
+    # the quoted values to their three digits (0.35990 and 0.027928 computed)
+    assert r.decay_per_100 == pytest.approx(measured, rel=0.02)
 
 
 def test_anchor_is_the_smaller_of_the_bracketing_expansions():
@@ -143,7 +159,7 @@ def test_anchor_is_the_smaller_of_the_bracketing_expansions():
 
 
 def test_bad_input_names_the_parameter():
-    with pytest.raises(ValueError, match="omega=-1"):
+    with pytest.raises(ValueError, match="eps=-1"):
         radiation_rate(K, -1)
     with pytest.raises(ValueError, match="method='exact'"):
         radiation_rate(K, 0.3, method="exact")
@@ -153,6 +169,13 @@ def test_bad_input_names_the_parameter():
         radiation.seeded_radiation(K, 2, 0.34)
     with pytest.raises(ValueError, match="tau=1.5"):
         radiation.second_order_tail(K, 0.3428, tau=1.5)
+    for eps in (1.0, 2.5):  # light/heavy < 1 (1 is the monomer, no dimer wave)
+        with pytest.raises(ValueError, match=f"epsilon={eps!r} is not allowed"):
+            radiation.second_order_tail(K, eps)
+    # not an anti-resonance: the wave's residual (6.2e-3 at 0.3) is refused before the
+    # integration (the dimer solve, cached, is the cost)
+    with pytest.raises(ValueError, match=r"epsilon=0.3 is not an anti-resonance.*residual"):
+        radiation.second_order_tail(K, 0.3)
     with pytest.raises(ValueError, match="heavy='both'"):
         radiation.tail_response(K, 0.3428, heavy="both")
 
