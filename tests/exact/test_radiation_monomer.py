@@ -16,3 +16,8 @@ def test_first_order_tail_about_the_monomer_is_far_below_the_chain():
     assert near_monomer_decay(1.5, 1.0) == 0.0
     assert near_monomer_decay(1.5, 0.9) == pytest.approx(near_monomer_decay(1.5, 1 / 0.9))
     assert near_monomer_decay(1.5, 0.9) < 1e-4
+    # the values quoted (docs/dissipation_theory.md, the module's docstring): C_0 = 0.0016
+    # (computed 0.0016207), the tail at +-0.0151 d (computed 0.015123, -0.015129)
+    assert t.coefficient == pytest.approx(0.00162, rel=0.05)
+    assert abs(t.v_heavy) == pytest.approx(0.0151, rel=0.01)
+    assert near_monomer_decay(1.5, 0.9) == pytest.approx(1.6e-5, rel=0.05)
