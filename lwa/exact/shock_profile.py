@@ -71,7 +71,7 @@ from functools import lru_cache
 
 import numpy as np
 
-from ..validate import check_k, check_positive
+from ..validate import check_count, check_k, check_positive
 
 __all__ = [
     "FrontODE",
@@ -321,6 +321,25 @@ def front_ode(masses=(1.0,), k: float = 1.5, law: str = "dashpot", closure: str 
 def longwave_linear(masses=(1.0,), k: float = 1.5, law: str = "dashpot") -> LongwaveLinear:
     """The linearised long-wave front of a cell (its I and d, from the engines).
 
+    Behind the shock, ``y = 1 + eps exp(-lambda s)`` in the front's ODE
+    (:func:`front_ode`) gives ``I lambda^2 - d g lambda + (1 - 1/k) = 0``.
+
+    Parameters
+    ----------
+    masses : sequence of float
+        Bead masses of the cell (non-dimensional chain: unit stiffness, spacing 1),
+        reduced to their shortest period (:meth:`lwa.cell.Cell.reduced`).
+    k : float
+        Contact exponent, > 1.
+    law : {"dashpot", "viscoelastic", "hunt-crossley"}
+        Damping law (:mod:`lwa.symbolic.damping`).
+
+    Returns
+    -------
+    LongwaveLinear
+        ``dispersion`` I (contacts^2), ``damping`` d (1 for equal contacts),
+        ``constant`` ``1 - 1/k``.
+
     Examples
     --------
     >>> lin = longwave_linear((1.0,), 1.5)
@@ -357,7 +376,10 @@ class FrontProfile:
     measure : lwa.measure.shock.FrontMeasure
         Oscillations above ``threshold``, width (10-90 %), settling, overshoot, far
         state (``contact`` 0, ``arrival`` in contacts).
-    g, threshold : float
+    g : float
+        The damping ``gamma_eff c / kappa`` of the profile (:mod:`lwa.exact.shock`).
+    threshold : float
+        Threshold of the oscillation count (relative to the state behind, y = 1).
     """
 
     s: np.ndarray
@@ -396,6 +418,16 @@ def _edge_start(ode, g, y_edge):
     return s0, y_edge, A * q * s0 ** (q - 1.0)
 
 
+def _check_open(value, name, upper, what):
+    """A number in ``(0, upper)``."""
+    v = check_positive(value, name, f"a number in (0, {upper!r}), {what}")
+    if not v < upper:
+        raise ValueError(
+            f"{name}={value!r} is not allowed; give a number in (0, {upper!r}), {what}"
+        )
+    return v
+
+
 def front_profile(g: float, masses=(1.0,), k: float = 1.5, law: str = "dashpot", *,
                   length: float = 75.0, threshold: float = 1e-3, samples: int = 50,
                   y_edge: float = 1e-7, rtol: float = 1e-10):  # fmt: skip
@@ -408,16 +440,18 @@ def front_profile(g: float, masses=(1.0,), k: float = 1.5, law: str = "dashpot",
     masses, k, law
         As for :func:`front_ode`.
     length : float
-        Contacts of the profile behind the arrival (y = 1/2); 75 is the record behind
-        the front of the lattice measurement (contact 40 of 120).
+        Contacts of the profile behind the arrival (y = 1/2), > 0; 75 is the record
+        behind the front of the lattice measurement (contact 40 of 120).
     threshold : float
-        Of the oscillation count (relative to the state behind).
+        Of the oscillation count (relative to the state behind), in (0, 1).
     samples : int
-        Samples per contact (the lattice measurement's 50).
+        Samples per contact, an integer >= 1 (the lattice measurement's 50).
     y_edge : float
-        The strain (relative) at which the integration starts on the edge behaviour.
+        The strain (relative) at which the integration starts on the edge behaviour,
+        ``0 < y_edge < 0.5`` (below the arrival y = 1/2).
     rtol : float
-        Relative tolerance of the Radau integration (absolute: ``rtol * 1e-3``).
+        Relative tolerance of the Radau integration, ``0 < rtol < 1`` (absolute:
+        ``rtol * 1e-3``).
 
     Returns
     -------
@@ -428,6 +462,10 @@ def front_profile(g: float, masses=(1.0,), k: float = 1.5, law: str = "dashpot",
     from ..measure.shock import measure_series
 
     g = check_positive(g, "g", "a damping g > 0")
+    length = check_positive(length, "length", "a number of contacts > 0")
+    samples = check_count(samples, "samples", minimum=1)
+    y_edge = _check_open(y_edge, "y_edge", 0.5, "below the arrival y = 1/2")
+    rtol = _check_open(rtol, "rtol", 1.0, "a relative tolerance")
     ode = front_ode(masses, k, law)
     f, fy, fs = ode.function
     s0, y0, p0 = _edge_start(ode, g, y_edge)
@@ -453,7 +491,9 @@ def front_profile(g: float, masses=(1.0,), k: float = 1.5, law: str = "dashpot",
     if not behind.success:
         raise ValueError(f"the front at g={g!r} could not be integrated: {behind.message}")
     y = np.concatenate([edge.sol(before)[0], behind.y[0]])
-    m = measure_series(grid, y, threshold)
+    m = measure_series(
+        grid, y, threshold, what=f"the long-wave front at g={g!r} (length={length!r})"
+    )
     return FrontProfile(s=grid, y=y, measure=m, g=float(g), threshold=float(threshold))
 
 
@@ -463,14 +503,34 @@ def longwave_transition(masses=(1.0,), k: float = 1.5, law: str = "dashpot", *,
     """The g at which the long-wave front's oscillation count (above ``threshold``)
     drops to zero, by :func:`lwa.measure.shock.bisect_transition`.
 
-    ``lo``, ``hi`` default to 0.3 and 1.5 times the linear ``g_c``
-    (:meth:`LongwaveLinear.critical_g`). Returns ``(lo, hi)``, the final bracket.
+    Parameters
+    ----------
+    masses, k, law
+        As for :func:`front_ode`.
+    threshold : float
+        Threshold of the oscillation count (relative to the state behind), in (0, 1).
+    resolution : float
+        Width in g of the final bracket, > 0.
+    lo, hi : float or None
+        The bracket, ``0 < lo < hi`` (the front oscillates at ``lo`` and not at ``hi``,
+        checked); default 0.3 and 1.5 times the linear ``g_c``
+        (:meth:`LongwaveLinear.critical_g`).
+    length : float
+        Contacts of each profile behind the arrival, > 0 (:func:`front_profile`).
+
+    Returns
+    -------
+    tuple of float
+        ``(lo, hi)``, the final bracket in g (``gamma_eff c / kappa``).
     """
     from ..measure.shock import bisect_transition
 
     gc = longwave_linear(masses, k, law).critical_g()
-    lo = 0.3 * gc if lo is None else lo
-    hi = 1.5 * gc if hi is None else hi
+    lo = 0.3 * gc if lo is None else check_positive(lo, "lo", "a damping g > 0")
+    hi = 1.5 * gc if hi is None else check_positive(hi, "hi", "a damping g > 0")
+    if not lo < hi:
+        raise ValueError(f"lo={lo!r}, hi={hi!r} is not allowed; give a bracket 0 < lo < hi")
+    length = check_positive(length, "length", "a number of contacts > 0")
 
     def oscillates(g):
         p = front_profile(g, masses, k, law, threshold=threshold, length=length)

@@ -7,7 +7,12 @@ import pytest
 import sympy as sp
 
 from lwa.exact.shock import cell_critical_g, critical_g
-from lwa.exact.shock_profile import front_ode, front_profile, longwave_linear
+from lwa.exact.shock_profile import (
+    front_ode,
+    front_profile,
+    longwave_linear,
+    longwave_transition,
+)
 
 
 @pytest.mark.parametrize("omega, k", [(1.0, 1.5), (0.5, 2.0)])
@@ -53,23 +58,60 @@ def _crossings(p, floor=1e-10):
     return zeros, p.s[after], p.y[after] - 1.0
 
 
-def test_tail_turns_monotone_at_the_linear_critical_g():
+@pytest.mark.parametrize("factor", [0.85, 0.9])
+def test_tail_crosses_every_half_period_below_the_linear_critical_g(factor):
     """Below the long-wave g_c the tail of the nonlinear front crosses y = 1 every
-    pi / Im(lambda) (a focus); above it, it does not cross and decays as the slow real
-    root (a node), whatever the threshold above the integration's error."""
+    pi / Im(lambda) (a focus), to 1e-3 (measured: 5.7e-4 at 0.85 g_c, 1.1e-4 at 0.9 g_c)."""
     lin = longwave_linear((1.0,), 1.5)
-    gc = lin.critical_g()
-    p = front_profile(0.85 * gc, (1.0,), 1.5, length=20, rtol=1e-11)
-    cr, _, _ = _crossings(p)
-    half = np.pi / lin.roots(0.85 * gc)[-1].imag
+    g = factor * lin.critical_g()
+    cr, _, _ = _crossings(front_profile(g, (1.0,), 1.5, length=20, rtol=1e-11))
+    half = np.pi / lin.roots(g)[-1].imag
     assert cr.size >= 3
-    assert np.diff(cr) == pytest.approx([half] * (cr.size - 1), rel=2e-3)
-    p = front_profile(1.1 * gc, (1.0,), 1.5, length=20, rtol=1e-11)
-    cr, s, z = _crossings(p)
+    assert np.diff(cr) == pytest.approx([half] * (cr.size - 1), rel=1e-3)
+
+
+@pytest.mark.parametrize("factor", [1.05, 1.1])
+def test_tail_decays_as_the_slow_root_above_the_linear_critical_g(factor):
+    """Above the long-wave g_c the tail does not cross y = 1 and decays as the slow real
+    root (a node), to 5e-5 (measured: 2.7e-5 at 1.05 g_c, 3.3e-6 at 1.1 g_c)."""
+    lin = longwave_linear((1.0,), 1.5)
+    g = factor * lin.critical_g()
+    cr, s, z = _crossings(front_profile(g, (1.0,), 1.5, length=20, rtol=1e-11))
     assert cr.size == 0
     tail = (np.abs(z) > 1e-9) & (np.abs(z) < 1e-5)
     slope = np.polyfit(s[tail], np.log(np.abs(z[tail])), 1)[0]
-    assert -slope == pytest.approx(lin.roots(1.1 * gc)[0].real, rel=1e-3)
+    assert -slope == pytest.approx(lin.roots(g)[0].real, rel=5e-5)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"samples": 0}, "samples=0 is not allowed; give an integer >= 1"),
+        ({"samples": 2.5}, "samples=2.5 is not allowed; give an integer >= 1"),
+        ({"length": -1.0}, "length=-1.0 is not allowed"),
+        ({"rtol": 0.0}, "rtol=0.0 is not allowed"),
+        ({"rtol": 1.0}, r"rtol=1.0 is not allowed; give a number in \(0, 1.0\)"),
+        ({"y_edge": 0.7}, r"y_edge=0.7 is not allowed; give a number in \(0, 0.5\)"),
+        ({"y_edge": 0.0}, "y_edge=0.0 is not allowed"),
+    ],
+)
+def test_front_profile_refuses_bad_input(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        front_profile(0.2, **kwargs)
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        ({"lo": 0.3, "hi": 0.2}, "lo=0.3, hi=0.2 is not allowed; give a bracket 0 < lo < hi"),
+        ({"lo": -0.1}, "lo=-0.1 is not allowed"),
+        ({"hi": 0.0}, "hi=0.0 is not allowed"),
+        ({"length": 0.0}, "length=0.0 is not allowed"),
+    ],
+)
+def test_longwave_transition_refuses_bad_input(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        longwave_transition(**kwargs)
 
 
 def test_profile_measures():
