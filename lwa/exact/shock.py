@@ -97,8 +97,22 @@ class ShockState:
 def shock_state(v_piston: float, omega: float = 1.0, k: float = 1.5, *, masses=None) -> ShockState:
     """Rankine-Hugoniot state behind the shock of a piston at speed ``v_piston``.
 
-    ``masses``, when given, is the cell of N beads in place of ``(1, omega)``; only its
-    mean mass M enters.
+    Parameters
+    ----------
+    v_piston : float
+        Piston speed, > 0 (non-dimensional, module conventions).
+    omega : float
+        Mass ratio of the 1:1 dimer ``(1, omega)`` (1: the monomer), > 0.
+    k : float
+        Contact exponent, > 1.
+    masses : sequence of float or None
+        The cell of N beads (masses > 0, bead 1 first) in place of ``(1, omega)``; only
+        its mean mass M enters (reduced first, :meth:`lwa.cell.Cell.reduced`). Giving
+        it with ``omega != 1`` is refused.
+
+    Returns
+    -------
+    ShockState
 
     Examples
     --------
@@ -112,6 +126,8 @@ def shock_state(v_piston: float, omega: float = 1.0, k: float = 1.5, *, masses=N
     if masses is None:
         M = 0.5 * (1.0 + omega)
     else:
+        if omega != 1.0:
+            raise ValueError(f"omega={omega!r} with masses={masses!r} is not allowed; give one")
         m = _cell_masses(masses)
         M = sum(m) / len(m)
     r = (M * v * v) ** (1.0 / (k + 1.0))
@@ -151,6 +167,23 @@ def cell_matrix(lam, g, masses, k):
     ``s = k M (1 - g lambda)`` and M the mean bead mass. Returns ``A``, ``dA/dlambda``
     and the sum of the moduli of the terms of each entry (the size against which a
     root's determinant is judged), each of shape ``lam.shape + (N, N)``.
+
+    Parameters
+    ----------
+    lam : complex or array_like of complex
+        Exponents per contact, ``u_n ~ exp(lambda (n - c t))``.
+    g : float
+        Linearised damping behind the front, ``gamma_eff c / kappa`` (module docstring).
+    masses : sequence of float
+        The cell's bead masses (equal unit contacts), used as given.
+    k : float
+        Contact exponent, > 1.
+
+    Returns
+    -------
+    A, dA, size : numpy.ndarray
+        ``A(lambda)`` and ``dA/dlambda`` (complex) and the terms' moduli (real), each of
+        shape ``lam.shape + (N, N)``.
     """
     m = np.asarray(masses, dtype=float)
     N = m.size
@@ -224,6 +257,8 @@ def front_exponents(g: float, omega: float = 1.0, k: float = 1.5, *, re_max: flo
     the size of its terms. Complex roots are listed once (with Im > 0).
     """
 
+    g = _check_g(g)
+
     def det(z):
         d, dd = _det(z, g, omega, k)
         return d, dd, np.abs(z) ** 4 + np.abs(np.cosh(z)) ** 2 + 1.0
@@ -255,11 +290,30 @@ def cell_front_exponents(g: float, masses, k: float = 1.5, *, re_max: float = 4.
         Exponents per contact, ``r - r_f ~ exp(lambda (n - c t))``; a complex pair once
         (Im > 0).
     """
+    g = _check_g(g)
     k = check_k(k)
     m = tuple(float(check_positive(x, "masses", "masses > 0")) for x in masses)
     if not m:
         raise ValueError("masses=() is not allowed; give at least one mass")
     return _roots(lambda z: _cell_det(z, g, m, k), re_max)
+
+
+_LAWS = ("dashpot", "viscoelastic", "hunt-crossley")
+
+
+def _check_g(g):
+    """A damping g >= 0 (0: the elastic front)."""
+    v = check_positive(g, "g", "a damping g >= 0") if g != 0 else 0.0
+    return float(v)
+
+
+def _check_law(law):
+    if law not in _LAWS:
+        raise ValueError(
+            f"law={law!r} is not allowed; give 'dashpot', 'viscoelastic' or 'hunt-crossley' "
+            "(the power law has no linear damping behind the front)"
+        )
+    return law
 
 
 def _bisect_monotone(roots_at, what):
@@ -342,6 +396,7 @@ def cell_critical_g(masses, k: float = 1.5, method: str = "lattice", law: str = 
     """
     k = check_k(k)
     m = _cell_masses(masses)
+    law = _check_law(law)
     if method == "longwave":
         from .shock_profile import longwave_linear
 
@@ -367,9 +422,20 @@ def law_parameter(law: str, g: float, v_piston: float, omega: float = 1.0, k: fl
                   *, masses=None):  # fmt: skip
     """The parameter of a damping law whose linearised damping behind the shock is ``g``.
 
-    ``gamma`` (dashpot), ``tau`` (viscoelastic) or ``alpha`` (hunt-crossley) with
-    ``gamma_eff = g kappa / c`` (module docstring), non-dimensional; ``masses`` as for
-    :func:`shock_state`.
+    Parameters
+    ----------
+    law : {"dashpot", "viscoelastic", "hunt-crossley"}
+        Damping law.
+    g : float
+        Linearised damping behind the front, ``gamma_eff c / kappa``, > 0.
+    v_piston, omega, k, masses
+        As for :func:`shock_state` (``masses``: the cell in place of ``(1, omega)``).
+
+    Returns
+    -------
+    float
+        ``gamma`` (dashpot), ``tau`` (viscoelastic) or ``alpha`` (hunt-crossley) with
+        ``gamma_eff = g kappa / c`` (module docstring), non-dimensional.
 
     Examples
     --------

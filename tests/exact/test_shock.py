@@ -9,6 +9,8 @@ from scipy.integrate import solve_ivp
 
 from lwa.exact.shock import (
     _det,
+    cell_critical_g,
+    cell_front_exponents,
     critical_damping,
     critical_g,
     front_exponents,
@@ -211,3 +213,19 @@ def test_cell_inputs():
         cell_critical_g((1.0, 0.5), 1.5, "exact")
     with pytest.raises(ValueError, match="masses"):
         cell_critical_g("1, 0.5", 1.5)
+
+
+@pytest.mark.parametrize(
+    "call, match",
+    [
+        (lambda: cell_front_exponents(-0.1, (1.0, 0.5)), "g=-0.1 is not allowed"),
+        (lambda: front_exponents(-0.1), "g=-0.1 is not allowed"),
+        (lambda: cell_critical_g((1.0, 0.5), 1.5, "lattice", "bogus"), "law='bogus'"),
+        (lambda: cell_critical_g((1.0, 0.5), 1.5, "longwave", "bogus"), "law='bogus'"),
+        (lambda: shock_state(0.1, 0.5, masses=(1.0, 0.5)), "omega=0.5 with masses"),
+        (lambda: law_parameter("dashpot", 0.3, 0.1, 0.5, masses=(1.0, 0.5)), "give one"),
+    ],
+)
+def test_shock_inputs_are_checked(call, match):
+    with pytest.raises(ValueError, match=match):
+        call()
