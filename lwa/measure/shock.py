@@ -160,7 +160,13 @@ def measure_front(result, contact: int, threshold: float = DEFAULT_THRESHOLD) ->
     d_f = (F / ch.stiffness[c]) ** (1.0 / ch.exponent)
     x = (result.u[:, result._col(c)] - result.u[:, result._col(c + 1)]) / d_f
     t = result.t
-    m = _series(t, x, th, f"contact {c}")
+    where = f"contact {c}"
+    m = _series(t, x, th, (
+        f"the front has not reached {where} by the end of the run (t = {t[-1]:.6g}); give a "
+        "longer t_end or a contact nearer the piston",
+        f"the front at {where} has not settled within threshold={th!r} by the end of the "
+        "run (x - 1 = {dev}); give a longer t_end or a larger threshold",
+    ))  # fmt: skip
     return FrontMeasure(
         contact=c,
         oscillations=m["oscillations"],
@@ -173,14 +179,15 @@ def measure_front(result, contact: int, threshold: float = DEFAULT_THRESHOLD) ->
     )
 
 
-def _series(t, x, th, where):
-    """The measures of the module docstring on a sampled ``x(t)`` (durations in t)."""
+def _series(t, x, th, errors):
+    """The measures of the module docstring on a sampled ``x(t)`` (durations in t).
+
+    ``errors``: the caller's messages for "x never reaches 1/2" and "x - 1 is not
+    within ``th`` at the end" (in the second, ``{dev}`` is replaced by the last x - 1).
+    """
     ta = _first_crossing(t, x, 0.5)
     if math.isnan(ta):
-        raise ValueError(
-            f"the front has not reached {where} by the end of the run (t = {t[-1]:.6g}); "
-            "give a longer t_end or a contact nearer the piston"
-        )
+        raise ValueError(errors[0])
     after = t >= ta
     y = x[after] - 1.0
     t10 = _first_crossing(t, x, 0.1)
@@ -188,10 +195,7 @@ def _series(t, x, th, where):
     out = np.nonzero(np.abs(y) > th)[0]
     t_s = t[after][out[-1]] if out.size else ta
     if out.size and out[-1] == y.size - 1:
-        raise ValueError(
-            f"the front at {where} has not settled within threshold={th!r} by the end "
-            f"of the run (x - 1 = {y[-1]:.3g}); give a longer t_end or a larger threshold"
-        )
+        raise ValueError(errors[1].replace("{dev}", f"{y[-1]:.3g}"))
     return {
         "oscillations": count_oscillations(y, th),
         "overshoot": float(np.max(y)),
@@ -202,7 +206,8 @@ def _series(t, x, th, where):
     }
 
 
-def measure_series(s, x, threshold: float = DEFAULT_THRESHOLD) -> FrontMeasure:
+def measure_series(s, x, threshold: float = DEFAULT_THRESHOLD, *,
+                   what: str = "the profile") -> FrontMeasure:  # fmt: skip
     """Measure a front given as a sampled profile ``x(s)`` (module docstring).
 
     The same definitions as :func:`measure_front`, for a front known as a function of
@@ -218,6 +223,8 @@ def measure_series(s, x, threshold: float = DEFAULT_THRESHOLD) -> FrontMeasure:
         The overlap over its value behind the front, at ``s``.
     threshold : float
         Threshold of the oscillation count, in (0, 1).
+    what : str
+        The series as the error messages name it (e.g. "the long-wave front at g=0.2").
 
     Returns
     -------
@@ -239,7 +246,12 @@ def measure_series(s, x, threshold: float = DEFAULT_THRESHOLD) -> FrontMeasure:
             f"s, x of shapes {s.shape}, {x.shape} are not allowed; give two 1-d arrays of "
             "the same length, s increasing"
         )
-    m = _series(s, x, th, "the end of the profile")
+    m = _series(s, x, th, (
+        f"x never reaches 1/2 in {what} (s up to {s[-1]:.6g}): the front has not arrived "
+        "within it; give a series that contains the front",
+        f"x - 1 = {{dev}} at the end of {what} (s = {s[-1]:.6g}) is not within "
+        f"threshold={th!r}; give a longer series or a larger threshold",
+    ))  # fmt: skip
     return FrontMeasure(
         contact=0,
         oscillations=m["oscillations"],

@@ -76,3 +76,13 @@ def test_measure_series_is_measure_front_on_a_profile():
     assert p.overshoot == m.overshoot
     with pytest.raises(ValueError, match="s increasing"):
         measure_series(np.zeros(5), np.ones(5))
+
+
+def test_measure_series_names_the_series_in_its_errors():
+    import numpy as np
+
+    s = np.linspace(0.0, 10.0, 101)
+    with pytest.raises(ValueError, match="x never reaches 1/2 in the test front"):
+        measure_series(s, 0.1 * np.ones_like(s), what="the test front")
+    with pytest.raises(ValueError, match=r"at the end of the test front \(s = 10\) is not within"):
+        measure_series(s, 1 - np.exp(-s) * np.cos(2 * s), 1e-6, what="the test front")
