@@ -79,9 +79,38 @@ def piston_front(k, g, *, omega=1.0, law="dashpot", velocity=0.1, beads=DEFAULT_
 
     The run lasts until the front is 5 contacts from the free end
     (``(beads - 5) / c``), sampled ``SAMPLES_PER_CONTACT`` times per contact of front
-    travel. ``masses``, when given, is the cell (bead 1 first; e.g. ``(1, 1, 0.5)``)
-    in place of ``(1, omega)``; ``beads`` must be whole cells. Returns
-    ``(FrontMeasure, SimulationResult)``.
+    travel.
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent, > 1.
+    g : float
+        Linearised damping behind the front, ``gamma_eff c / kappa``, > 0
+        (:func:`lwa.exact.shock.law_parameter`).
+    omega : float
+        Mass ratio of the 1:1 dimer ``(1, omega)`` (1: the monomer).
+    law : {"dashpot", "viscoelastic", "hunt-crossley"}
+        Damping law.
+    velocity : float
+        Piston speed (non-dimensional); sets the units only (module docstring).
+    beads : int
+        Beads of the chain; whole cells of the reduced cell
+        (:meth:`lwa.cell.Cell.reduced`: ``(1, 1)`` is the monomer).
+    contact : int
+        The contact measured (:func:`lwa.measure.shock.measure_front`).
+    threshold : float or None
+        Threshold of the oscillation count (None: ``DEFAULT_THRESHOLD``).
+    steps_per_period : int or None
+        Of the integrator (:func:`lwa.chain.simulate`).
+    masses : sequence of float or None
+        The cell (bead 1 first; e.g. ``(1, 1, 0.5)``) in place of ``(1, omega)``,
+        reduced to its shortest period; giving it with ``omega != 1`` is refused.
+
+    Returns
+    -------
+    tuple
+        ``(FrontMeasure, SimulationResult)``.
     """
     from ..chain import Piston, Record, nondimensional_chain, simulate
     from ..exact.shock import law_parameter, shock_state
@@ -107,11 +136,16 @@ def piston_front(k, g, *, omega=1.0, law="dashpot", velocity=0.1, beads=DEFAULT_
 
 
 def _cell(omega, masses):
+    """The chain's cell, reduced to its shortest period (:meth:`lwa.cell.Cell.reduced`)."""
+    from ..cell import Cell
+
     if masses is None:
         return (1.0,) if omega == 1.0 else (1.0, float(omega))
     if omega != 1.0:
         raise ValueError(f"omega={omega!r} with masses={masses!r} is not allowed; give one")
-    return tuple(float(m) for m in masses)
+    if isinstance(masses, (str, bytes)) or not hasattr(masses, "__len__"):
+        raise ValueError(f"masses={masses!r} is not allowed; give a sequence of masses > 0")
+    return Cell(tuple(float(m) for m in masses)).reduced().masses
 
 
 def measured_critical_g(k, *, omega=1.0, law="dashpot", beads=DEFAULT_BEADS,
@@ -119,11 +153,26 @@ def measured_critical_g(k, *, omega=1.0, law="dashpot", beads=DEFAULT_BEADS,
                         hi=None, velocity=0.1, masses=None):  # fmt: skip
     """Bisect the ``g`` at which the front at ``contact`` stops oscillating.
 
-    ``lo``, ``hi`` default to ``0.3`` and ``2`` times the larger derived value;
-    ``resolution`` is the final bracket's width in g. ``masses``, when given, is the
-    cell in place of ``(1, omega)`` (:func:`piston_front`); the derived values are then
-    those of :func:`lwa.exact.shock.cell_critical_g` (``omega`` reported as nan).
-    Returns a :class:`ShockTransition`.
+    Parameters
+    ----------
+    k : float
+        Contact exponent, > 1.
+    omega, law, beads, contact, velocity
+        As for :func:`piston_front`.
+    threshold : float or None
+        Threshold of the oscillation count (None: ``DEFAULT_THRESHOLD``).
+    resolution : float
+        The final bracket's width in g, > 0.
+    lo, hi : float or None
+        The bracket in g; default ``0.3`` and ``2`` times the larger derived value.
+    masses : sequence of float or None
+        The cell in place of ``(1, omega)`` (:func:`piston_front`); the derived values
+        are then those of :func:`lwa.exact.shock.cell_critical_g` (``omega`` reported
+        as nan).
+
+    Returns
+    -------
+    ShockTransition
     """
     from ..exact.shock import cell_critical_g, critical_g
     from ..measure.shock import DEFAULT_THRESHOLD, bisect_transition

@@ -116,3 +116,12 @@ def test_omega_and_masses_are_exclusive():
         piston_front(1.5, 0.2, omega=0.5, masses=(1.0, 1.0, 0.5))
     with pytest.raises(ValueError, match="whole"):
         piston_front(1.5, 0.2, masses=(1.0, 1.0, 0.5), beads=170)
+
+
+def test_whole_cells_are_counted_on_the_reduced_cell():
+    """(1, 1) is the monomer: an odd bead count is whole cells of it, the same chain and
+    the same front as masses=None."""
+    m, r = piston_front(1.5, 0.3, masses=(1.0, 1.0), beads=31, contact=10)
+    m1, r1 = piston_front(1.5, 0.3, beads=31, contact=10)
+    assert m == m1
+    assert np.array_equal(r.u, r1.u)
