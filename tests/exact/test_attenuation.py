@@ -255,8 +255,10 @@ def test_cli_branch_wave_with_radiation(capsys):
     ref = attenuation(0.9, 1.5, damping=Damping("viscoelastic", {"tau": 0.005}),
                       beads=[20, 150], force=0.4256, wave="branch", radiation=0.0283)  # fmt: skip
     np.testing.assert_allclose(d["peak_force"], ref.peak_force, rtol=1e-14)
-    assert main(argv.split() + ["--force", "0.4", "--beads", "20,150", "--radiation", "1"]) == 2
-    assert "radiation=1.0 is not allowed" in capsys.readouterr().err
+    with pytest.raises(SystemExit) as exc:  # argparse's refusal of the option's value
+        main(argv.split() + ["--force", "0.4", "--beads", "20,150", "--radiation", "1"])
+    assert exc.value.code == 2
+    assert "--radiation: '1' is not allowed; give theory or a fraction" in capsys.readouterr().err
 
 
 def test_branch_wave_of_the_light_first_chain_is_rescaled():
