@@ -46,7 +46,7 @@ def _radiation_arg(text: str):
         return "theory"
     try:
         r = number_arg(text)
-    except Exception:
+    except argparse.ArgumentTypeError:
         r = None
     if r is None or not 0.0 <= r < 1.0:
         raise argparse.ArgumentTypeError(

@@ -202,6 +202,17 @@ def wave_energy(k: float, eps: float, x, s, t: float = 0.0) -> float:
     return float(np.sum(0.5 * mass * v**2) + np.sum(np.maximum(d, 0.0) ** (k + 1)) / (k + 1))
 
 
+def _tangent_grid(eps, x, s):
+    """The tangent chains' shared set-up: the wave's refined profile ``(xf, sf)``, the
+    number of beads N, the contact indices, which contacts are odd, which beads are
+    light, and the masses."""
+    xf, sf = _fine(np.asarray(x, float), np.asarray(s, float))
+    N = CHAIN_BEADS
+    i = np.arange(N - 1)
+    light = np.arange(N) % 2 == 1
+    return xf, sf, N, i, i % 2 == 1, light, np.where(light, eps, 1.0)
+
+
 def _tangent_chain(k, eps, x, s, heavy="free"):
     """Final velocities of the tangent chain forced by the light beads' change of mass.
 
@@ -210,12 +221,7 @@ def _tangent_chain(k, eps, x, s, heavy="free"):
     """
     from scipy.integrate import solve_ivp
 
-    xf, sf = _fine(np.asarray(x, float), np.asarray(s, float))
-    N = CHAIN_BEADS
-    i = np.arange(N - 1)
-    odd_c = i % 2 == 1
-    light = np.arange(N) % 2 == 1
-    mass = np.where(light, eps, 1.0)
+    xf, sf, N, i, odd_c, light, mass = _tangent_grid(eps, x, s)
 
     def rhs(t, y):
         w, v = y[:N], y[N:]
@@ -430,12 +436,7 @@ def _second_order_chain(k, eps, x, s, tau):
     """Final velocities ``(v1, v2)`` of the first- and second-order tangent chains."""
     from scipy.integrate import solve_ivp
 
-    xf, sf = _fine(np.asarray(x, float), np.asarray(s, float))
-    N = CHAIN_BEADS
-    i = np.arange(N - 1)
-    odd_c = i % 2 == 1
-    light = np.arange(N) % 2 == 1
-    mass = np.where(light, eps, 1.0)
+    xf, sf, N, i, odd_c, light, mass = _tangent_grid(eps, x, s)
     B = float(np.max(sf))
 
     def div(fc):
