@@ -223,7 +223,9 @@ def figure(pts_of: dict, path: Path) -> None:
             A2.append(min(second_order_tail(k, t.epsilon, t.n).decay_per_100(g) for t in cands))
         slaved = np.array([slaving_ratio(k, g) for g in grid]) < 1
         A, A2 = np.where(slaved, A, np.nan), np.where(slaved, A2, np.nan)
-        ax.semilogy(grid, np.maximum(A, floor), "C0-", lw=1, label="A: tangent chain")
+        ax.semilogy(
+            grid, np.maximum(A, floor), "C0-", lw=1, label="A: tangent chain (branch model)"
+        )
         ax.semilogy(grid, np.maximum(A2, floor), "C2:", lw=1, label="A2: second order")
         w = np.array([p["omega"] for p in pts])
         ax.semilogy(w, np.maximum([p["chain"] for p in pts], floor), "ko", ms=4,
@@ -233,12 +235,15 @@ def figure(pts_of: dict, path: Path) -> None:
         ax.semilogy(w[ok], np.maximum(sv[ok], floor), "C3x", ms=7, label="S: seeded chain")
         for t in tails:
             ax.axvline(t.epsilon, color="0.6", lw=0.8)
-            ax.text(t.epsilon, 2e-6, f" eps_{t.n}", color="0.4", fontsize=8)
+            # staggered heights: the smaller anti-resonances lie close together
+            ax.text(t.epsilon, 2e-6 * 4.0 ** (t.n - 1), f" eps_{t.n}", color="0.4", fontsize=8)
         ax.set_xlabel("omega = light/heavy mass ratio")
         ax.set_title(f"k = {k:g}")
         ax.set_ylim(floor, 1.5)
-    np.atleast_1d(axes)[0].set_ylabel("decay_per_100 (values below 1e-6 drawn at 1e-6)")
-    np.atleast_1d(axes)[0].legend(loc="lower right", fontsize=7)
+    np.atleast_1d(axes)[0].set_ylabel(
+        "decay_per_100: fraction of the peak strain lost per 100 beads\n(below 1e-6 drawn at 1e-6)"
+    )
+    np.atleast_1d(axes)[0].legend(loc=(0.5, 0.1), fontsize=7)
     fig.savefig(path, dpi=110, bbox_inches="tight")
     plt.close(fig)
 
