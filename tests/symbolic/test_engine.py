@@ -1,11 +1,13 @@
 """The symbolic engine against the paper (Porter et al., 'Highly nonlinear solitary waves
 in heterogeneous periodic granular media', Theoretical Analysis, eq3-eq6, beq1-beq9a)."""
 
+from fractions import Fraction
+
 import mpmath
 import numpy as np
 import pytest
 import sympy as sp
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from lwa.symbolic import SYMBOLS, arch_ode_residual, derive, reduce_travelling_wave
@@ -110,6 +112,9 @@ def test_closures_differ_by_leftovers(dk):
 
 
 @settings(max_examples=25, deadline=None)
+@example(g=Fraction(0), h=Fraction(1), i=Fraction(97), kk=Fraction(3))  # condition 0: B infinite
+@example(g=Fraction(0), h=Fraction(0), i=Fraction(97), kk=Fraction(3))
+@example(g=Fraction(1, 3), h=Fraction(1), i=Fraction(97), kk=Fraction(3))  # complex roots
 @given(
     g=st.fractions(-1, 1, max_denominator=50),
     h=st.fractions(-1, 1, max_denominator=50),
@@ -133,8 +138,12 @@ def test_both_roots_give_same_beta_and_B(g, h, i, kk):
         vals = [mpmath.mpf(g.numerator) / g.denominator, mpmath.mpf(h.numerator) / h.denominator]
         vals += [mpmath.mpf(i.numerator) / (100 * i.denominator)]
         vals += [mpmath.mpf(kk.numerator) / kk.denominator]
-        cond = f(tw.condition_B)(*vals, 0, 1)
-        if not (sum(vals[:3]) > 0) or not (mpmath.re(cond) > 0):
+        # the condition is a polynomial in G, H, I, k: decided exactly, since at its zeros
+        # (B infinite, e.g. G = 0, k = 3) the binary 0.97 of I leaves a round-off ~1e-40
+        exact = dict(zip((G, H, I, k), (sp.Rational(g), sp.Rational(h), sp.Rational(i) / 100,
+                                         sp.Rational(kk))))  # fmt: skip
+        cond = tw.condition_B.subs(exact)
+        if not (sum(vals[:3]) > 0) or not (cond > 0):
             return  # beta not real or B not positive: no arch (tested elsewhere)
         beta, B = f(tw.beta)(*vals, 0, 1), f(tw.B)(*vals, 0, 1)
         for root in (tw.p1, tw.p2):  # roots may be complex: beta and B are still the same
