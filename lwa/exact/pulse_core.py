@@ -1,0 +1,379 @@
+"""The dimer pulse's core to first order in the distance from an exact wave.
+
+Theory
+------
+At an anti-resonance ``eps_n`` (light/heavy) the 1:1 dimer carries the exact travelling
+wave of :mod:`lwa.exact.dimer` (lattice speed ``c = 1``, strain ``s_a`` on the contacts
+(n, n+1) with n even, the heavy bead first, ``s_b(xi) = s_a(-xi)`` on the others, ``xi``
+in D, ``xi > 0`` ahead of the peak). At light mass ``eps = eps_n + d`` the steady
+(co-moving) profiles are ``s_a + d w_a``, ``s_b + d w_b`` to first order, with ``w``
+the solution of the travelling-wave equations of :mod:`lwa.exact.dimer` linearized
+about the exact wave at the same speed, forced by the change of ``mu = 1/eps``:
+
+    w_a'' - [F'(s_b(xi-1)) w_b(xi-1) - (1+mu) F'(s_a) w_a + mu F'(s_b(xi+1)) w_b(xi+1)]
+        = -(1/eps_n^2) (F(s_b(xi+1)) - F(s_a)),
+    w_b'' - [mu F'(s_a(xi-1)) w_a(xi-1) - (1+mu) F'(s_b) w_b + F'(s_a(xi+1)) w_a(xi+1)]
+        = -(1/eps_n^2) (F(s_a(xi-1)) - F(s_b)),
+
+``F(s) = max(s, 0)^k``. A localized solution does not exist (the localized family
+exists only at ``eps_n``): outside the core ``F' = 0`` and ``w'' = 0``, so ``w`` is
+linear there. The **radiation condition** chooses the solution: nothing ahead of the
+pulse (``w = 0`` for ``xi >= XI_AHEAD``), a free linear ramp behind it (the strain of
+beads that keep constant velocities: the nanopteron's tail). The slope of ``w_a``
+behind is then ``-(v_H - v_L)`` of the time-domain tangent chain of
+:mod:`lwa.exact.radiation` (the tail velocities per unit ``d``; checked: within 0.2 %
+at eps_1..eps_4 of k = 2 and 5/2, and 1.5 % at eps_1 of k = 3/2). The remaining
+freedom is the wave's shift (its translation mode, which changes neither the FWHM nor
+the peak) and the values of ``w`` at the back edge of the domain, where no equation
+holds; the minimum-norm solution is taken.
+
+The chain's measured FWHM is the mean of the two kinds of contact, and its amplitude the
+mean peak strain over both (:mod:`lwa.measure.pulse`), so the prediction is
+
+    FWHM(eps) = FWHM_n + d (FWHM_a' + FWHM_b') / 2,
+    B/V_s^p (eps) = [B_n + d (B_a' + B_b') / 2] (2k / (1 + eps))^(1/(k-1)),
+
+``'`` the derivative along ``w``, ``V_s = c / sqrt(2k/(1 + eps))`` at ``c = 1`` (tau of
+eq4). The monomer (``eps = 1``) is an anchor as well: there the kind-mean derivative
+vanishes (the chain at ``omega`` and ``1/omega`` is the same), so its first order is
+its exact wave.
+
+**Rule** (:func:`first_order_pulse`; stated before any comparison with the chain): the
+anchor is the exact wave nearest in light/heavy ratio among the located anti-resonances
+(:func:`lwa.exact.radiation.antiresonance_tails`) and the monomer.
+
+Numerics: fourth-order finite differences with step :data:`STEP` = 1/16 D (the shifts by
+1 D are 16 points) on ``[XI_BEHIND, XI_AHEAD]``, the exact wave from its trigonometric
+interpolant, least squares of minimum norm (singular values below 1e-10 of the largest
+dropped). ~1-5 s per anchor on a loaded 2-core machine, cached per (k, anchor).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import lru_cache
+
+import numpy as np
+
+from ..validate import check_k, check_positive
+
+__all__ = ["CoreResponse", "FirstOrderPulse", "core_response", "first_order_pulse", "STEP"]
+
+#: Grid step (D) of the first-order problem, and its ends behind and ahead of the peak.
+STEP = 1.0 / 16.0
+XI_BEHIND = -19.0
+XI_AHEAD = 7.0
+#: Largest residual of the exact wave accepted as an anchor (the scale of
+#: :data:`lwa.models.exact.DIMER_TOLERANCE`).
+WAVE_TOLERANCE = 1e-6
+_D2 = ((-2, -1.0 / 12), (-1, 4.0 / 3), (0, -5.0 / 2), (1, 4.0 / 3), (2, -1.0 / 12))
+
+
+@dataclass(frozen=True)
+class CoreResponse:
+    """First-order response of the pulse's core about one exact wave.
+
+    Attributes
+    ----------
+    k, epsilon : float
+        Contact exponent and the anchor's light/heavy ratio (an anti-resonance, or 1).
+    fwhm_strain, amplitude_constant : float
+        The anchor's strain FWHM (D, mean of the two kinds of contact) and ``B/V_s^p``.
+    dfwhm, damplitude : float
+        Their derivatives with respect to the light/heavy ratio along the first-order
+        profile (per unit ``eps``).
+    dfwhm_kinds : tuple of float
+        ``dFWHM/deps`` of the contacts ``a`` (heavy bead first) and ``b``.
+    tail_slope : float
+        Slope (per D, per unit ``d``) of ``w_a`` behind the pulse: ``-(v_H - v_L)`` of
+        the tangent chain.
+    residual : float
+        Max norm of the linear equations' residual at the solution.
+    xi, w_a, w_b : ndarray
+        The grid (D) and the first-order profiles (per unit ``d``).
+    """
+
+    k: float
+    epsilon: float
+    fwhm_strain: float
+    amplitude_constant: float
+    dfwhm: float
+    damplitude: float
+    dfwhm_kinds: tuple
+    tail_slope: float
+    residual: float
+    xi: np.ndarray = field(repr=False)
+    w_a: np.ndarray = field(repr=False)
+    w_b: np.ndarray = field(repr=False)
+
+
+def _anchor_profiles(k, eps, ext):
+    """``s_a`` on ``ext`` of the exact wave at ``eps`` (c = 1; ``eps = 1`` the monomer)."""
+    from .monomer import monomer_wave, trig_interpolant
+
+    if eps == 1.0:
+        w = monomer_wave(k, convergence=False)
+        return np.maximum(w.profile(ext), 0.0)
+    from .dimer import dimer_wave
+
+    w = dimer_wave(k, eps)
+    if not w.residual < WAVE_TOLERANCE:
+        raise ValueError(
+            f"epsilon={eps!r} is not an anti-resonance of k={k:g}: the exact solver's "
+            f"residual is {w.residual:.3g} (> {WAVE_TOLERANCE:g}); use "
+            "lwa.exact.radiation.antiresonance_tails"
+        )
+    f = trig_interpolant(np.asarray(w.strain), float(w.xi[1] - w.xi[0]))
+    return np.maximum(f(ext)[0], 0.0)
+
+
+def _grid(h=STEP):
+    m = int(round(1.0 / h))
+    lo, hi = int(round(XI_BEHIND / h)), int(round(XI_AHEAD / h))
+    pad = m + 2
+    # ahead, one more D: the equations whose second difference reaches the last unknowns
+    # (they tie w smoothly to 0 ahead) have their advanced terms inside the grid
+    ext = np.arange(lo - pad, hi + pad + m + 1) * h
+    return ext, m, pad, hi - lo + 1
+
+
+def residual_equations(k, eps, sa, sb, h=STEP):
+    """The travelling-wave equations of the two kinds of contact (``c = 1``) on a grid.
+
+    ``sa, sb``: the strains on the extended grid of :func:`_grid` (spacing ``h``, 1 D =
+    ``1/h`` points). Returns the residuals ``(R_a, R_b)`` on the points whose stencils lie
+    inside that grid: ``R_a = s_a'' - [F(s_b(xi-1)) - (1+mu) F(s_a) + mu F(s_b(xi+1))]``
+    (fourth-order differences), ``R_b`` likewise (module docstring).
+    """
+    m = int(round(1.0 / h))
+    mu = 1.0 / eps
+    Fa, Fb = np.maximum(sa, 0.0) ** k, np.maximum(sb, 0.0) ** k
+    r = np.arange(m + 2, sa.size - m - 2)
+
+    def d2(s):
+        return sum(c * s[r + o] for o, c in _D2) / h**2
+
+    Ra = d2(sa) - (Fb[r - m] - (1 + mu) * Fa[r] + mu * Fb[r + m])
+    Rb = d2(sb) - (mu * Fa[r - m] - (1 + mu) * Fb[r] + Fa[r + m])
+    return Ra, Rb
+
+
+def _linear_system(k, eps, sa, sb, h, m, pad, n):
+    """Jacobian (rows: equations of both kinds on the extended grid; columns: ``w_a, w_b``
+    on the unknowns' grid, ``w = 0`` ahead) and right-hand side ``-dR/deps``."""
+    mu = 1.0 / eps
+    size = sa.size
+    Fa, Fb = sa**k, sb**k
+    Pa, Pb = k * sa ** (k - 1), k * sb ** (k - 1)
+    rows = np.arange(m + 2, size - m - 2)
+    # the back edge: no equation whose stencil reaches behind the unknowns (free ramp)
+    rows = rows[rows - m - 2 >= pad]
+    col = np.full(size, -1)
+    col[pad : pad + n] = np.arange(n)
+    J = np.zeros((2 * rows.size, 2 * n))
+    for i, r in enumerate(rows):
+        for o, c in _D2:
+            j = col[r + o]
+            if j >= 0:
+                J[2 * i, j] += c / h**2
+                J[2 * i + 1, n + j] += c / h**2
+        for rr, kind, coef, row in (
+            (r - m, 1, Pb[r - m], 2 * i),
+            (r, 0, -(1 + mu) * Pa[r], 2 * i),
+            (r + m, 1, mu * Pb[r + m], 2 * i),
+            (r - m, 0, mu * Pa[r - m], 2 * i + 1),
+            (r, 1, -(1 + mu) * Pb[r], 2 * i + 1),
+            (r + m, 0, Pa[r + m], 2 * i + 1),
+        ):
+            j = col[rr]
+            if j >= 0:
+                J[row, kind * n + j] -= coef
+    dRa = (Fb[rows + m] - Fa[rows]) / eps**2
+    dRb = (Fa[rows - m] - Fb[rows]) / eps**2
+    rhs = -np.ravel(np.column_stack([dRa, dRb]))
+    return J, rhs
+
+
+def _measures(k, eps, x, y):
+    """Peak strain and strain FWHM (cubic spline, half-maximum crossings by brentq)."""
+    from scipy.interpolate import CubicSpline
+    from scipy.optimize import brentq, minimize_scalar
+
+    cs = CubicSpline(x, y)
+    i = int(np.argmax(y))
+    h = x[1] - x[0]
+    r = minimize_scalar(
+        lambda t: -cs(t), bounds=(x[i] - h, x[i] + h), method="bounded", options={"xatol": 1e-12}
+    )
+    B = float(-r.fun)
+    lo, hi = i, i
+    while y[lo] >= B / 2:
+        lo -= 1
+    while y[hi] >= B / 2:
+        hi += 1
+    xl = brentq(lambda t: cs(t) - B / 2, x[lo], x[lo + 1], xtol=1e-13)
+    xr = brentq(lambda t: cs(t) - B / 2, x[hi - 1], x[hi], xtol=1e-13)
+    return B, float(xr - xl)
+
+
+@lru_cache(maxsize=32)
+def _core_response(k: float, eps: float) -> CoreResponse:
+    h = STEP
+    ext, m, pad, n = _grid(h)
+    sa = _anchor_profiles(k, eps, ext)
+    sb = _anchor_profiles(k, eps, -ext)
+    J, rhs = _linear_system(k, eps, sa, sb, h, m, pad, n)
+    w, *_ = np.linalg.lstsq(J, rhs, rcond=1e-10)
+    res = float(np.max(np.abs(J @ w - rhs)))
+    xi = ext[pad : pad + n]
+    wa, wb = w[:n], w[n:]
+    dh = 1e-4
+    B0, F0, dB, dF = [], [], [], []
+    for s, ww in ((sa, wa), (sb, wb)):
+        s = s[pad : pad + n]
+        b0, f0 = _measures(k, eps, xi, s)
+        bp, fp = _measures(k, eps, xi, s + dh * ww)
+        bm, fm = _measures(k, eps, xi, s - dh * ww)
+        (
+            B0.append(b0),
+            F0.append(f0),
+            dB.append((bp - bm) / (2 * dh)),
+            dF.append((fp - fm) / (2 * dh)),
+        )
+    g = 2 * k / (1 + eps)
+    p = 1 / (k - 1)
+    B, dBm = float(np.mean(B0)), float(np.mean(dB))
+    back = (xi > XI_BEHIND + 5) & (xi < XI_BEHIND + 11)
+    slope = float(np.polyfit(xi[back], wa[back], 1)[0])
+    return CoreResponse(
+        k=k,
+        epsilon=eps,
+        fwhm_strain=float(np.mean(F0)),
+        amplitude_constant=B * g**p,
+        dfwhm=float(np.mean(dF)),
+        damplitude=dBm * g**p - B * p * g**p / (1 + eps),
+        dfwhm_kinds=(float(dF[0]), float(dF[1])),
+        tail_slope=slope,
+        residual=res,
+        xi=xi,
+        w_a=wa,
+        w_b=wb,
+    )
+
+
+def core_response(k: float, epsilon: float) -> CoreResponse:
+    """The first-order response of the pulse's core about the exact wave at ``epsilon``.
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent (> 1).
+    epsilon : float
+        Light/heavy ratio of the anchor: an anti-resonance (the exact dimer solver's
+        residual below :data:`WAVE_TOLERANCE`, else ValueError) or 1 (the monomer).
+
+    Returns
+    -------
+    CoreResponse
+        The anchor's strain FWHM (D) and ``B/V_s^p``, their derivatives with respect to
+        the light/heavy ratio, the tail's slope and the first-order profiles (module
+        docstring; radiation condition: nothing ahead, a free ramp behind).
+
+    Examples
+    --------
+    >>> from lwa.exact.radiation import antiresonance_tails
+    >>> r = core_response(2.0, antiresonance_tails(2.0)[0].epsilon)  # eps_1 of k = 2
+    >>> round(r.dfwhm, 2), round(r.tail_slope, 3)
+    (2.7, -0.507)
+    """
+    k = check_k(k)
+    eps = check_positive(epsilon, "epsilon", "an anti-resonant light/heavy ratio, or 1")
+    if eps > 1.0:
+        raise ValueError(f"epsilon={epsilon!r} is not allowed: give light/heavy <= 1")
+    return _core_response(k, eps)
+
+
+@dataclass(frozen=True)
+class FirstOrderPulse:
+    """The first-order prediction of the pulse at one mass ratio.
+
+    Attributes
+    ----------
+    k, epsilon : float
+        Contact exponent and the light/heavy ratio asked about.
+    anchor : float
+        The exact wave expanded about (nearest located anti-resonance, or 1).
+    other : float or None
+        The nearest anchor on the other side of ``epsilon`` (None where there is none:
+        at the monomer, or below the smallest located anti-resonance).
+    d : float
+        ``epsilon - anchor``.
+    fwhm_strain, amplitude_constant : float
+        ``FWHM_n + d dFWHM/deps`` (D) and ``(B/V_s^p)_n + d d(B/V_s^p)/deps``.
+    """
+
+    k: float
+    epsilon: float
+    anchor: float
+    other: float | None
+    d: float
+    fwhm_strain: float
+    amplitude_constant: float
+
+
+def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
+    """Strain FWHM and amplitude constant of the dimer's pulse to first order.
+
+    The rule of the module docstring: expand about the exact wave nearest in
+    light/heavy ratio among the located anti-resonances
+    (:func:`lwa.exact.radiation.antiresonance_tails`: tabulated for k = 3/2, 2, 5/2,
+    else located first, minutes) and the monomer.
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent (> 1).
+    omega : float
+        Mass ratio of the 1:1 dimer; ``min(omega, 1/omega)`` is used.
+
+    Returns
+    -------
+    FirstOrderPulse
+    """
+    from .radiation import antiresonance_tails
+
+    k = check_k(k)
+    w = check_positive(omega, "omega", "a mass ratio > 0")
+    eps = 1.0 / max(w, 1.0 / w)
+    anchors = sorted({t.epsilon for t in antiresonance_tails(k)} | {1.0})
+    near = min(anchors, key=lambda a: abs(a - eps))
+    side = [a for a in anchors if (a - eps) * (near - eps) < 0]
+    other = min(side, key=lambda a: abs(a - eps)) if side else None
+    r = core_response(k, near)
+    d = eps - near
+    return FirstOrderPulse(
+        k=k,
+        epsilon=eps,
+        anchor=near,
+        other=other,
+        d=d,
+        fwhm_strain=r.fwhm_strain + d * r.dfwhm,
+        amplitude_constant=r.amplitude_constant + d * r.damplitude,
+    )
+
+
+def _tail_check(k: float) -> list:
+    """``(eps_n, tail_slope, -(v_H - v_L))`` at the located anti-resonances (a check of
+    the radiation condition against the tangent chain's table)."""
+    from .radiation import antiresonance_tails
+
+    return [
+        (t.epsilon, core_response(k, t.epsilon).tail_slope, -(t.v_heavy - t.v_light))
+        for t in antiresonance_tails(k)
+    ]
+
+
+if __name__ == "__main__":  # pragma: no cover
+    for kk in (1.5, 2.0, 2.5):
+        for e, a, b in _tail_check(kk):
+            print(f"k={kk:g} eps_n={e:.7f} tail slope {a:+.4f} tangent chain {b:+.4f}")
