@@ -66,6 +66,9 @@ XI_AHEAD = 7.0
 #: Largest residual of the exact wave accepted as an anchor (the scale of
 #: :data:`lwa.models.exact.DIMER_TOLERANCE`).
 WAVE_TOLERANCE = 1e-6
+#: Half-width (D) of the window where the core's peak is sought (the exact waves' peaks
+#: lie within 1 D of the origin).
+CORE = 3.0
 _D2 = ((-2, -1.0 / 12), (-1, 4.0 / 3), (0, -5.0 / 2), (1, 4.0 / 3), (2, -1.0 / 12))
 
 
@@ -195,12 +198,14 @@ def _linear_system(k, eps, sa, sb, h, m, pad, n):
 
 
 def _measures(k, eps, x, y):
-    """Peak strain and strain FWHM (cubic spline, half-maximum crossings by brentq)."""
+    """Peak strain and strain FWHM of the core (cubic spline; the maximum within
+    :data:`CORE` D of the origin, the half-maximum crossings nearest to it by brentq:
+    the ramp behind the pulse is not the pulse)."""
     from scipy.interpolate import CubicSpline
     from scipy.optimize import brentq, minimize_scalar
 
     cs = CubicSpline(x, y)
-    i = int(np.argmax(y))
+    i = int(np.argmax(np.where(np.abs(x) <= CORE, y, -np.inf)))
     h = x[1] - x[0]
     r = minimize_scalar(
         lambda t: -cs(t), bounds=(x[i] - h, x[i] + h), method="bounded", options={"xatol": 1e-12}
