@@ -57,7 +57,14 @@ import numpy as np
 
 from ..validate import check_k, check_positive
 
-__all__ = ["CoreResponse", "FirstOrderPulse", "core_response", "first_order_pulse", "STEP"]
+__all__ = [
+    "CoreResponse",
+    "FirstOrderPulse",
+    "core_response",
+    "first_order_pulse",
+    "residual_equations",
+    "STEP",
+]
 
 #: Grid step (D) of the first-order problem, and its ends behind and ahead of the peak.
 STEP = 1.0 / 16.0
