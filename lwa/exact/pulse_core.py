@@ -50,16 +50,20 @@ dropped). ~1-5 s per anchor on a loaded 2-core machine, cached per (k, anchor).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+import json
+from dataclasses import asdict, dataclass, field
 from functools import lru_cache
+from pathlib import Path
 
 import numpy as np
 
 from ..validate import check_k, check_positive
 
 __all__ = [
+    "CoreCoefficients",
     "CoreResponse",
     "FirstOrderPulse",
+    "core_coefficients",
     "core_response",
     "first_order_pulse",
     "residual_equations",
@@ -305,6 +309,114 @@ def core_response(k: float, epsilon: float) -> CoreResponse:
     return _core_response(k, eps)
 
 
+#: Version of the first-order problem (its numerics); part of the disk-cache key.
+CORE_VERSION = 1
+
+
+@dataclass(frozen=True)
+class CoreCoefficients:
+    """The numbers of :class:`CoreResponse` that :func:`first_order_pulse` uses (no
+    arrays), disk-cached by :func:`core_coefficients`.
+
+    Attributes
+    ----------
+    k, epsilon, fwhm_strain, amplitude_constant, dfwhm, damplitude, tail_slope, residual
+        As in :class:`CoreResponse` (FWHM in D, ``B/V_s^p`` in the rescaled time of eq4,
+        derivatives per unit light/heavy ratio).
+    """
+
+    k: float
+    epsilon: float
+    fwhm_strain: float
+    amplitude_constant: float
+    dfwhm: float
+    damplitude: float
+    tail_slope: float
+    residual: float
+
+
+#: The generated table of :func:`core_coefficients` at the anchors of :data:`TABLE_KS`
+#: (written by ``python -m lwa.exact.pulse_core``; do not edit; read when its versions
+#: are the current ones, tests/exact/test_pulse_core.py recomputes one entry).
+TABLE_FILE = Path(__file__).with_name("pulse_core_table.json")
+TABLE_KS = (1.5, 2.0, 2.5)
+
+
+def _versions() -> dict:
+    from .dimer import SOLVER_VERSION
+    from .radiation import COUNT
+
+    return {"core": CORE_VERSION, "dimer": SOLVER_VERSION, "count": COUNT, "step": STEP}
+
+
+@lru_cache(maxsize=1)
+def _table() -> dict:
+    """``{(k, eps): CoreCoefficients}`` of :data:`TABLE_FILE` ({} if absent or stale)."""
+    try:
+        data = json.loads(TABLE_FILE.read_text(encoding="utf-8"))
+        if data.get("versions") != _versions():
+            return {}
+        return {(e["k"], e["epsilon"]): CoreCoefficients(**e) for e in data["anchors"]}
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}
+
+
+def _anchors(k: float) -> list:
+    from .radiation import antiresonance_tails
+
+    return sorted({t.epsilon for t in antiresonance_tails(k)} | {1.0})
+
+
+def write_table(path=None, ks=TABLE_KS) -> Path:
+    """Solve every anchor of ``ks`` (the located anti-resonances and the monomer) and
+    write the table (default :data:`TABLE_FILE`); ~5-20 s per k."""
+    path = TABLE_FILE if path is None else Path(path)
+    rows = [asdict(_solve_coefficients(float(k), e)) for k in ks for e in _anchors(float(k))]
+    data = {
+        "generated_by": "python -m lwa.exact.pulse_core (do not edit)",
+        "versions": _versions(),
+        "anchors": rows,
+    }
+    path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+    _table.cache_clear()
+    core_coefficients.cache_clear()
+    return path
+
+
+def _solve_coefficients(k: float, eps: float) -> CoreCoefficients:
+    r = core_response(k, eps)
+    return CoreCoefficients(
+        k=r.k, epsilon=r.epsilon, fwhm_strain=r.fwhm_strain,
+        amplitude_constant=r.amplitude_constant, dfwhm=r.dfwhm, damplitude=r.damplitude,
+        tail_slope=r.tail_slope, residual=r.residual,
+    )  # fmt: skip
+
+
+@lru_cache(maxsize=64)
+def core_coefficients(k: float, epsilon: float) -> CoreCoefficients:
+    """:func:`core_response`'s scalars at the anchor ``epsilon``: from the generated
+    table (:data:`TABLE_FILE`, the anchors of k = 3/2, 2, 5/2), else solved (~0.5-4 s
+    per anchor on a loaded 2-core machine) and disk-cached.
+
+    Examples
+    --------
+    >>> c = core_coefficients(2.0, 1.0)  # the monomer: the kinds' derivatives cancel
+    >>> abs(c.dfwhm) < 1e-4, round(c.fwhm_strain, 3)
+    (True, 1.442)
+    """
+    from .radiation import _cached
+
+    k = check_k(k)
+    eps = check_positive(epsilon, "epsilon", "an anti-resonant light/heavy ratio, or 1")
+    if eps > 1.0:
+        raise ValueError(f"epsilon={epsilon!r} is not allowed: give light/heavy <= 1")
+    hit = _table().get((k, eps))
+    if hit is not None:
+        return hit
+    key = f"pulse core k={k!r} eps={eps!r} versions={_versions()!r}"
+    return _cached(key, lambda: _solve_coefficients(k, eps), lambda e: CoreCoefficients(**e))
+
+
 @dataclass(frozen=True)
 class FirstOrderPulse:
     """The first-order prediction of the pulse at one mass ratio.
@@ -352,16 +464,15 @@ def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
     -------
     FirstOrderPulse
     """
-    from .radiation import antiresonance_tails
 
     k = check_k(k)
     w = check_positive(omega, "omega", "a mass ratio > 0")
     eps = 1.0 / max(w, 1.0 / w)
-    anchors = sorted({t.epsilon for t in antiresonance_tails(k)} | {1.0})
+    anchors = _anchors(k)
     near = min(anchors, key=lambda a: abs(a - eps))
     side = [a for a in anchors if (a - eps) * (near - eps) < 0]
     other = min(side, key=lambda a: abs(a - eps)) if side else None
-    r = core_response(k, near)
+    r = core_coefficients(k, near)
     d = eps - near
     return FirstOrderPulse(
         k=k,
@@ -386,6 +497,7 @@ def _tail_check(k: float) -> list:
 
 
 if __name__ == "__main__":  # pragma: no cover
-    for kk in (1.5, 2.0, 2.5):
+    print(write_table())
+    for kk in TABLE_KS:
         for e, a, b in _tail_check(kk):
             print(f"k={kk:g} eps_n={e:.7f} tail slope {a:+.4f} tangent chain {b:+.4f}")

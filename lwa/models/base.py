@@ -50,6 +50,7 @@ BUILTIN_MODULES = (
     "lwa.models.twofield",
     "lwa.models.exact",
     "lwa.models.branch",
+    "lwa.models.core",
 )
 
 _NAN = math.nan

@@ -72,3 +72,15 @@ def test_monomer_derivative_vanishes():
 def test_refuses_heavy_over_light():
     with pytest.raises(ValueError, match="epsilon"):
         pc.core_response(K, 1.5)
+
+
+def test_generated_table_is_current():
+    # the checked-in table (python -m lwa.exact.pulse_core) against a fresh solve of one
+    # of its anchors; stale versions make the table unread (and this test fail)
+    e = _eps1().epsilon
+    table = pc._table()
+    assert (K, e) in table, "pulse_core_table.json is stale: run python -m lwa.exact.pulse_core"
+    fresh = pc._solve_coefficients(K, e)
+    for name in ("fwhm_strain", "amplitude_constant", "dfwhm", "damplitude", "tail_slope"):
+        assert getattr(table[(K, e)], name) == pytest.approx(getattr(fresh, name), rel=1e-9)
+    assert {a for (k, a) in table if k == K} == set(pc._anchors(K))

@@ -1,0 +1,161 @@
+"""The dimer pulse to first order about the nearest exact wave, as a registered model.
+
+The model ``core`` is :func:`lwa.exact.pulse_core.first_order_pulse`: at light/heavy
+ratio ``eps`` of the 1:1 dimer it takes the anchor, the exact travelling wave nearest in
+``eps`` among the located anti-resonances (:func:`lwa.exact.radiation.antiresonance_tails`)
+and the monomer (``eps = 1``), and corrects its strain FWHM and amplitude constant to
+first order in ``d = eps - eps_n``, from the travelling-wave equations linearized about
+the anchor with the radiation condition (nothing ahead of the pulse, the tangent
+chain's free ramp behind it; :mod:`lwa.exact.pulse_core`):
+
+    FWHM(eps) = FWHM_n + d dFWHM/deps,    B/V_s^p (eps) = (B/V_s^p)_n + d d(B/V_s^p)/deps.
+
+At an anti-resonance and at the monomer ``d = 0`` and the model is the exact wave. Both
+labellings give the same numbers (it is evaluated at
+:func:`lwa.models.exact.light_over_heavy`). The rule (the nearest anchor) is stated, not
+fitted; no number of the chain enters.
+
+**Radiation** (``decay_per_100``, the fraction of the peak strain lost per 100 beads):
+the first-order tail about the same anchor is the tangent chain's
+(:func:`lwa.exact.radiation.tail_response`; the ramp's slope is its ``-(v_H - v_L)``),
+so ``decay_per_100 = 1 - exp(-C_n d^2)`` with that anchor's coefficient ``C_n``; 0 at
+``d = 0``; None where the anchor is the monomer and ``d != 0`` (no tangent chain about
+the monomer predicts the radiation there: :mod:`lwa.exact.radiation_monomer`).
+
+**Profile**: the anchor's exact profile (as the ``exact`` model gives it) stretched in
+``xi`` by ``FWHM / FWHM_n`` and scaled to the predicted peak ``(B/V_s^p) V_s^p``: a shape
+with the model's FWHM and amplitude, not the first-order profile itself (whose ramp
+behind grows without bound). ``fwhm_force`` is not predicted (NaN).
+
+Cost: the anti-resonances are tabulated for k = 3/2, 2, 5/2 (other k: located on first
+use, minutes, disk-cached); one least-squares solve per anchor (~0.5-4 s, disk-cached),
+then a formula per ratio.
+
+``extra`` keys: ``anchor`` (the anchor's light/heavy ratio), ``d``, ``other_anchor``
+(the nearest anchor on the other side, or None), ``below_located`` (True where ``eps``
+lies below the smallest located anti-resonance: a nearer, unlocated one may lie below),
+``decay_per_100``, ``dfwhm`` and ``damplitude`` (the derivatives per unit ``eps``).
+"""
+
+from __future__ import annotations
+
+import math
+from functools import lru_cache
+
+import numpy as np
+
+from ..cell import Cell
+from .base import Model, _load_builtins, register
+
+# the built-in models before this one register first (registry order = table order)
+_load_builtins()
+
+__all__ = ["CoreModel"]
+
+
+@lru_cache(maxsize=256)
+def _predict(k: float, eps: float) -> dict:
+    from ..exact.pulse_core import core_coefficients, first_order_pulse
+    from ..exact.radiation import antiresonance_tails
+
+    p = first_order_pulse(k, eps)
+    c = core_coefficients(k, p.anchor)
+    tails = {t.epsilon: t for t in antiresonance_tails(k)}
+    if p.d == 0.0:
+        decay = 0.0
+    elif p.anchor in tails:
+        decay = -math.expm1(-tails[p.anchor].coefficient * p.d**2)
+    else:
+        decay = None
+    return {
+        "fwhm_strain": p.fwhm_strain,
+        "amplitude_constant": p.amplitude_constant,
+        "anchor": p.anchor,
+        "fwhm_anchor": c.fwhm_strain,
+        "extra": {
+            "anchor": p.anchor,
+            "d": p.d,
+            "other_anchor": p.other,
+            "below_located": bool(eps < min(tails)),
+            "decay_per_100": decay,
+            "dfwhm": c.dfwhm,
+            "damplitude": c.damplitude,
+        },
+    }
+
+
+@register
+class CoreModel(Model):
+    """First order in the mass ratio about the nearest exact wave (module docstring).
+
+    Examples
+    --------
+    >>> from lwa.cell import Cell
+    >>> from lwa.models import get_model
+    >>> p = get_model("core").predict(Cell((1.0, 0.4), 1.5))
+    >>> round(p.extra["anchor"], 6), round(p.fwhm_strain, 2)
+    (0.342846, 3.39)
+    >>> p.fwhm_strain == get_model("core").predict(Cell((1.0, 2.5), 1.5)).fwhm_strain
+    True
+    """
+
+    name = "core"
+    description = "first order in the mass ratio about the nearest exact wave"
+    style = {"color": "tab:cyan", "linestyle": "-."}
+
+    def _get(self, cell: Cell):
+        from .exact import dimer_scope, light_over_heavy
+
+        c, why = dimer_scope(cell, "the core model")
+        if c is None:
+            return None, why
+        masses = tuple(float(m) for m in c.masses)
+        eps = 1.0 if len(masses) == 1 else light_over_heavy(masses)
+        return _predict(float(c.k), eps), ""
+
+    def existence(self, cell: Cell) -> tuple[bool, str]:
+        p, why = self._get(cell)
+        return (False, why) if p is None else (True, "")
+
+    def _value(self, cell, name):
+        p, _ = self._get(cell)
+        return math.nan if p is None else float(p[name])
+
+    def fwhm_strain(self, cell: Cell) -> float:
+        return self._value(cell, "fwhm_strain")
+
+    def amplitude_constant(self, cell: Cell) -> float:
+        return self._value(cell, "amplitude_constant")
+
+    def profile(self, xi, cell: Cell, Vs: float = 1.0) -> np.ndarray:
+        """Strain ``v(xi)`` at rescaled speed ``Vs`` (peak at 0, D units): the anchor's
+        exact profile stretched to the predicted FWHM and scaled to the predicted peak."""
+        from .base import get_model
+
+        xi = np.asarray(xi, dtype=float)
+        p, _ = self._get(cell)
+        if p is None:
+            return np.full(xi.shape, np.nan)
+        k = float(cell.k)
+        a = p["anchor"]
+        anchor = Cell.monomer(k) if a == 1.0 else Cell((1.0, a), k)
+        stretch = p["fwhm_strain"] / p["fwhm_anchor"]
+        shape = get_model("exact").profile(xi / stretch, anchor, 1.0)
+        peak = float(np.max(get_model("exact").profile(np.array([0.0]), anchor, 1.0)))
+        return shape / peak * p["amplitude_constant"] * float(Vs) ** (2.0 / (k - 1.0))
+
+    def curve(self, quantity: str, omega, k: float) -> np.ndarray:
+        """``quantity`` on a grid of omega (a formula per ratio once the anchors are solved)."""
+        omega = np.asarray(omega, dtype=float)
+        out = np.full(omega.shape, np.nan)
+        if quantity not in ("fwhm_strain", "amplitude_constant"):
+            return out
+        flat = out.ravel()
+        for i, w in enumerate(omega.ravel()):
+            cell = Cell.monomer(k) if w == 1.0 else Cell((1.0, float(w)), k)
+            flat[i] = getattr(self.predict(cell), quantity)
+        return flat.reshape(omega.shape)
+
+    def extra(self, cell: Cell) -> dict:
+        p, _ = self._get(cell)
+        return {} if p is None else dict(p["extra"])

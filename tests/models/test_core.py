@@ -1,0 +1,73 @@
+"""The registered model ``core``: first order about the nearest exact wave."""
+
+import math
+
+import numpy as np
+import pytest
+
+from lwa.cell import Cell
+from lwa.exact.pulse_core import core_coefficients, first_order_pulse
+from lwa.exact.radiation import antiresonance_tails
+from lwa.models import get_model, model_names
+
+K = 2.0
+
+
+def test_registered_after_branch():
+    names = model_names()
+    assert "core" in names and names.index("core") == names.index("branch") + 1
+
+
+def test_is_the_first_order_formula_in_both_labellings():
+    m = get_model("core")
+    p, q = m.predict(Cell((1.0, 0.4), K)), m.predict(Cell((1.0, 2.5), K))
+    f = first_order_pulse(K, 0.4)
+    assert p.fwhm_strain == q.fwhm_strain == f.fwhm_strain
+    assert p.amplitude_constant == q.amplitude_constant == f.amplitude_constant
+    assert p.extra["anchor"] == f.anchor and p.extra["d"] == pytest.approx(0.4 - f.anchor)
+
+
+def test_exact_at_the_anchors():
+    # at an anti-resonance given to 6 digits (d ~ 1e-6) and at the monomer the model is
+    # the exact wave: the 1 % / 1 % target; measured within 1e-4 (the two solvers' grids)
+    m, ex = get_model("core"), get_model("exact")
+    e1 = antiresonance_tails(K)[0].epsilon
+    for cell in (Cell((1.0, round(e1, 6)), K), Cell.monomer(K)):
+        p, x = m.predict(cell), ex.predict(cell)
+        assert p.fwhm_strain == pytest.approx(x.fwhm_strain, rel=3e-4)
+        assert p.amplitude_constant == pytest.approx(x.amplitude_constant, rel=3e-4)
+        assert p.extra["decay_per_100"] < 1e-8
+
+
+def test_decay_is_the_anchor_tangent_chain():
+    t = antiresonance_tails(K)[0]
+    p = get_model("core").predict(Cell((1.0, 0.3), K))
+    d = 0.3 - t.epsilon
+    assert p.extra["anchor"] == t.epsilon
+    assert p.extra["decay_per_100"] == pytest.approx(-math.expm1(-t.coefficient * d * d), rel=1e-12)
+    # about the monomer no tangent chain predicts it: null, not 0
+    assert get_model("core").predict(Cell((1.0, 0.9), K)).extra["decay_per_100"] is None
+
+
+def test_profile_has_the_predicted_peak_and_width():
+    m = get_model("core")
+    cell = Cell((1.0, 0.4), K)
+    p = m.predict(cell)
+    xi = np.linspace(-6.0, 6.0, 4801)
+    Vs = 0.7
+    y = m.profile(xi, cell, Vs)
+    peak = p.amplitude_constant * Vs ** (2.0 / (K - 1.0))
+    assert y.max() == pytest.approx(peak, rel=1e-3)
+    above = xi[y >= y.max() / 2]
+    assert above[-1] - above[0] == pytest.approx(p.fwhm_strain, abs=0.02)
+
+
+def test_outside_its_scope():
+    p = get_model("core").predict(Cell((1.0, 0.5, 0.25), K))
+    assert not p.exists and "core model" in p.reason
+
+
+def test_monomer_anchor_has_no_first_order():
+    # omega and 1/omega are the same chain: the two kinds' derivatives cancel (table entry)
+    c = core_coefficients(K, 1.0)
+    assert abs(c.dfwhm) < 1e-4 and abs(c.damplitude) < 1e-4
