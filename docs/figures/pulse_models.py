@@ -42,7 +42,7 @@ import numpy as np
 from lwa.cell import Cell
 from lwa.models import get_model
 
-MODELS = ("m1", "twofield", "pade", "exact", "branch")
+MODELS = ("m1", "twofield", "pade", "exact", "branch", "core")
 #: k -> omegas; for k = 3/2 the list of the question plus points in the radiating bands.
 OMEGAS = {
     1.5: (0.05, 0.1, 0.154754, 0.2, 0.25, 0.27, 0.3, 0.342846, 0.4, 0.45, 0.5, 0.6, 0.7,
@@ -355,7 +355,7 @@ def figure(data: dict, path: Path):
             v = np.array([r[q] for r in rows])
             ax.plot(om[st], v[st], "ko", label="chain, settled")
             ax.plot(om[~st], v[~st], "o", mfc="none", mec="0.5", label="chain, not settled")
-            for m in ("m1", "twofield", "pade", "branch"):
+            for m in ("m1", "twofield", "pade", "branch", "core"):
                 model = get_model(m)
                 ys = [getattr(model.predict(cell_of(m, w, k)), q) for w in grid]
                 ax.plot(grid, ys, label=m, **dict(model.style))

@@ -39,7 +39,10 @@ of ``pow``); other exponents use ``pow``, and other k the general passes with th
 branching evaluation. The two extra square roots
 per contact and stage are what that law's passes cost beyond the others (their
 throughput bounds a pass; a contact-by-contact restriction to the pushing contacts was
-tried and was slower, the wake of a damped pulse keeping many contacts closed).
+tried and was slower, the wake of a damped pulse keeping many contacts closed; so were
+passes in blocks of 16-256 contacts that skip the law's roots in a block without an
+overlapping contact: numba's nested loops were not vectorised, 2.2-4.5 us against 1.2
+us per 1000 contacts of the flat pass with 10 % of the contacts closed).
 ``W_c`` and ``Q_j`` are accumulated per contact and particle (an array store each; a
 sum over the chain would be a floating-point reduction, which LLVM does not vectorise
 without reassociation). Recording and the
