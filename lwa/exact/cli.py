@@ -48,6 +48,13 @@ CONVENTIONS = {
         "(lwa.models.branch.slaving_ratio >= 1) or below the smallest located "
         "anti-resonance"
     ),
+    "first_order": (
+        "where no localized wave exists (1:1 dimer): the model 'core' (lwa.models.core), the "
+        "exact wave nearest in light/heavy ratio (anchor: a located anti-resonance or the "
+        "monomer) corrected to first order in d = light/heavy - anchor: fwhm_strain (D) "
+        "and amplitude_constant (as amplitude_constant), decay_per_100 from the anchor's "
+        "tangent chain (null about the monomer)"
+    ),
     "core_fwhm_strain": "FWHM of the core's strain profile (the anchor's exact wave), in D",
     "core_fwhm_force": "FWHM of the core's contact-force profile, in D",
     "core_amplitude_constant": "B / V_s^(2/(k-1)) of the core (as amplitude_constant)",
@@ -118,6 +125,7 @@ def _result(k, omega):
         if key in p.extra:
             out[key] = p.extra[key]
     if omega != 1.0 and not p.exists and p.extra:
+        out["first_order"] = _first_order(cell)
         out["radiating"] = _radiating(k, omega)
     wave = None
     if omega == 1.0:
@@ -130,6 +138,40 @@ def _result(k, omega):
 
         wave = dimer_wave(k, omega)
     return out, wave
+
+
+def _first_order(cell) -> dict:
+    """The model ``core`` at a non-anti-resonant dimer ratio (see CONVENTIONS)."""
+    from ..models import get_model
+
+    p = get_model("core").predict(cell)
+    e = p.extra
+    return {
+        "anchor": e["anchor"],
+        "d": e["d"],
+        "fwhm_strain": p.fwhm_strain,
+        "amplitude_constant": p.amplitude_constant,
+        "decay_per_100": e["decay_per_100"],
+        "below_located": e["below_located"],
+    }
+
+
+def _print_first_order(fo) -> None:
+    print("  first order about the nearest exact wave (model core):")
+    a = "the monomer" if fo["anchor"] == 1.0 else f"light/heavy {fo['anchor']:.7g}"
+    print(
+        f"    anchor {a}, d = {fo['d']:+.6g}"
+        + (" (below the located)" if fo["below_located"] else "")
+    )
+    print(f"    {'fwhm_strain':24s} {fo['fwhm_strain']:.6g} D")
+    print(f"    {'amplitude_constant':24s} {fo['amplitude_constant']:.6g}")
+    dec = fo["decay_per_100"]
+    text = (
+        "null (no tangent chain about the monomer)"
+        if dec is None
+        else f"{dec:.3%} of the peak per 100 beads"
+    )
+    print(f"    {'decay_per_100':24s} {text}")
 
 
 def _radiating(k, omega) -> dict:
@@ -249,6 +291,8 @@ def run(args) -> int:
             print(f"  {'amplitude_constant':20s} {amp:.10g}  (B / V_s^(2/(k-1)))")
         print(f"  {'residual':20s} {out['residual']:.3g}")
         print(f"  {'tail_amplitude':20s} {out['tail_amplitude']:.3g}")
+        if "first_order" in out:
+            _print_first_order(out["first_order"])
         if "radiating" in out:
             _print_radiating(out["radiating"])
         if "energy" in out:

@@ -197,6 +197,13 @@ def test_exact_cli_reports_the_radiating_pulse():
     assert rad["decay_per_100"] == pytest.approx(radiation_rate(K, 0.3).decay_per_100)
     for key in ("radiating", "tail_amplitude_radiated", "decay_per_100", "core_fwhm_strain"):
         assert key in d["conventions"]
+    # the first-order core (model core) beside it: nearest anchor eps_1, d = 0.3 - eps_1
+    from lwa.exact.pulse_core import first_order_pulse
+
+    fo, f = d["first_order"], first_order_pulse(K, 0.3)
+    assert fo["anchor"] == t1.epsilon and fo["d"] == pytest.approx(0.3 - t1.epsilon)
+    assert fo["fwhm_strain"] == f.fwhm_strain and fo["amplitude_constant"] == f.amplitude_constant
+    assert "first_order" in d["conventions"]
 
 
 @pytest.mark.slow
