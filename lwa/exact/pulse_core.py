@@ -40,7 +40,7 @@ its exact wave.
 
 **Rule** (:func:`first_order_pulse`; stated before any comparison with the chain): the
 anchor is the exact wave nearest in light/heavy ratio among the located anti-resonances
-(:func:`lwa.exact.radiation.antiresonance_tails`) and the monomer.
+(:func:`lwa.exact.radiation.antiresonance_epsilons`) and the monomer.
 
 Numerics: fourth-order finite differences with step :data:`STEP` = 1/16 D (the shifts by
 1 D are 16 points) on ``[XI_BEHIND, XI_AHEAD]``, the exact wave from its trigonometric
@@ -362,9 +362,9 @@ def _table() -> dict:
 
 
 def _anchors(k: float) -> list:
-    from .radiation import antiresonance_tails
+    from .radiation import antiresonance_epsilons
 
-    return sorted({t.epsilon for t in antiresonance_tails(k)} | {1.0})
+    return sorted(set(antiresonance_epsilons(k)) | {1.0})
 
 
 def write_table(path=None, ks=TABLE_KS) -> Path:
@@ -450,7 +450,7 @@ def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
 
     The rule of the module docstring: expand about the exact wave nearest in
     light/heavy ratio among the located anti-resonances
-    (:func:`lwa.exact.radiation.antiresonance_tails`: tabulated for k = 3/2, 2, 5/2,
+    (:func:`lwa.exact.radiation.antiresonance_epsilons`: tabulated for k = 3/2, 2, 5/2,
     else located first, minutes) and the monomer.
 
     Parameters

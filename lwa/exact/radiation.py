@@ -91,6 +91,8 @@ __all__ = [
     "second_order_tail",
     "seeded_radiation",
     "antiresonance_tails",
+    "antiresonance_epsilons",
+    "anchor_tail",
     "radiation_rate",
     "wave_energy",
     "write_table",
@@ -368,15 +370,47 @@ def antiresonance_tails(k: float) -> tuple[TailResponse, ...]:
     return _compute_tails(k)
 
 
-def _compute_tails(k: float) -> tuple[TailResponse, ...]:
+@lru_cache(maxsize=8)
+def antiresonance_epsilons(k: float) -> tuple[float, ...]:
+    """The :data:`COUNT` largest anti-resonant light/heavy ratios of ``k``, largest first,
+    without their tangent chains: from the generated table for ``k`` in
+    :data:`TABLE_KS`, else located (:func:`lwa.exact.dimer.antiresonances`, ~35 s at
+    k = 3/2 on a loaded 2-core machine) and disk-cached."""
+    k = check_k(k)
+    table = _table()
+    if k in table:
+        return tuple(t.epsilon for t in table[k])
+    return tuple(_located(k))
 
+
+def anchor_tail(k: float, epsilon: float) -> TailResponse:
+    """The tangent chain's tail about one of :func:`antiresonance_epsilons` (the
+    generated table's entry, else :func:`tail_response`, disk-cached): the other
+    anti-resonances' chains are not integrated."""
+    k = check_k(k)
+    eps = antiresonance_epsilons(k)
+    if epsilon not in eps:
+        raise ValueError(
+            f"epsilon={epsilon!r} is not one of the located anti-resonances of k={k:g} "
+            f"({', '.join(f'{e:.7g}' for e in eps)})"
+        )
+    table = _table()
+    if k in table:
+        return table[k][eps.index(epsilon)]
+    return tail_response(k, epsilon, eps.index(epsilon) + 1)
+
+
+def _located(k: float) -> list:
     def compute():
         from .dimer import antiresonances
 
         return [a.epsilon for a in antiresonances(k, COUNT)]
 
-    eps = _cached(f"antiresonances k={k!r} count={COUNT}", compute, lambda e: list(e))
-    return tuple(tail_response(k, float(e), i + 1) for i, e in enumerate(eps))
+    return [float(e) for e in _cached(f"antiresonances k={k!r} count={COUNT}", compute, list)]
+
+
+def _compute_tails(k: float) -> tuple[TailResponse, ...]:
+    return tuple(tail_response(k, e, i + 1) for i, e in enumerate(_located(k)))
 
 
 # -- the second order in d ------------------------------------------------------------------

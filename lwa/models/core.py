@@ -2,7 +2,7 @@
 
 The model ``core`` is :func:`lwa.exact.pulse_core.first_order_pulse`: at light/heavy
 ratio ``eps`` of the 1:1 dimer it takes the anchor, the exact travelling wave nearest in
-``eps`` among the located anti-resonances (:func:`lwa.exact.radiation.antiresonance_tails`)
+``eps`` among the located anti-resonances (:func:`lwa.exact.radiation.antiresonance_epsilons`)
 and the monomer (``eps = 1``), and corrects its strain FWHM and amplitude constant to
 first order in ``d = eps - eps_n``, from the travelling-wave equations linearized about
 the anchor with the radiation condition (nothing ahead of the pulse, the tangent
@@ -56,15 +56,15 @@ __all__ = ["CoreModel"]
 @lru_cache(maxsize=256)
 def _predict(k: float, eps: float) -> dict:
     from ..exact.pulse_core import core_coefficients, first_order_pulse
-    from ..exact.radiation import antiresonance_tails
+    from ..exact.radiation import anchor_tail, antiresonance_epsilons
 
     p = first_order_pulse(k, eps)
     c = core_coefficients(k, p.anchor)
-    tails = {t.epsilon: t for t in antiresonance_tails(k)}
+    located = antiresonance_epsilons(k)
     if p.d == 0.0:
         decay = 0.0
-    elif p.anchor in tails:
-        decay = -math.expm1(-tails[p.anchor].coefficient * p.d**2)
+    elif p.anchor in located:
+        decay = -math.expm1(-anchor_tail(k, p.anchor).coefficient * p.d**2)
     else:
         decay = None
     return {
@@ -76,7 +76,7 @@ def _predict(k: float, eps: float) -> dict:
             "anchor": p.anchor,
             "d": p.d,
             "other_anchor": p.other,
-            "below_located": bool(eps < min(tails)),
+            "below_located": bool(eps < min(located)),
             "decay_per_100": decay,
             "dfwhm": c.dfwhm,
             "damplitude": c.damplitude,
