@@ -22,6 +22,9 @@ Predictions (:mod:`lwa.exact.radiation`):
   exact wave of eps_n, forced by the light beads' change of mass, about the bracketing
   anti-resonance whose expansion radiates least.
 * **A2 (second order)**: A with the tail to second order in eps - eps_n, same rule.
+* **core**: the ``core`` model's ``decay_per_100``: A about the *nearest* anchor, a
+  located anti-resonance or the monomer (about the monomer the tangent chain of
+  :mod:`lwa.exact.radiation_monomer`), at every ratio.
 
 S is computed at every ratio above the smallest located anti-resonance (seeded from the
 nearest of the anti-resonances and the monomer); A and A2 are shown where the light bead
@@ -134,6 +137,7 @@ def predictions(omega: float, k: float = K) -> dict:
     elif out["slaving_ratio"] < 1 and eps >= tails[-1].epsilon:
         out["A"] = radiation_rate(k, eps).decay_per_100
         out["A2"] = radiation_rate(k, eps, method="second").decay_per_100
+    out["core"] = get_model("core").predict(Cell((1.0, eps), k)).extra["decay_per_100"]
     return out
 
 
@@ -165,8 +169,9 @@ def table(rows: list[dict], k: float = K) -> tuple[str, list[dict]]:
     """The Markdown table of the rows of ``k`` and the points (for the figure)."""
     lines = [
         "| omega | source | chain decay / 100 | settled | slaving ratio | seed eps_n | "
-        "S: seeded chain | error | A: tangent chain | error | A2: second order | error |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "S: seeded chain | error | A: tangent chain | error | A2: second order | error | "
+        "core: nearest anchor | error |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     mark = {"ok": " ✓", "no": " ✗", "-": "", None: ""}
     pts = []
@@ -175,7 +180,7 @@ def table(rows: list[dict], k: float = K) -> tuple[str, list[dict]]:
         p = predictions(w, k)
         exact = p["regime"] == "exact"
         cells = []
-        for key in ("S", "A", "A2"):
+        for key in ("S", "A", "A2", "core"):
             e, ok = _err(p[key], chain, exact)
             cells.append(f"{_pct(p[key])} | {e}{mark[ok]}")
             p["ok_" + key] = ok
@@ -195,7 +200,7 @@ def table(rows: list[dict], k: float = K) -> tuple[str, list[dict]]:
     summary = (
         f"Target rows (chain 0.5–30 %/100 beads, or an anti-resonance): S meets it at "
         f"{count('S')} ({n_null} null), A at {count('A')}, A2 at {count('A2')} (A and A2 "
-        "null where the light bead is not slaved)."
+        f"null where the light bead is not slaved), core at {count('core')}."
     )
     return "\n".join(lines) + "\n\n" + summary, pts
 
@@ -208,7 +213,9 @@ def figure(pts_of: dict, path: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
+    from lwa.cell import Cell
     from lwa.exact.radiation import antiresonance_tails, second_order_tail
+    from lwa.models import get_model
     from lwa.models.branch import slaving_ratio
 
     floor = 1e-6
@@ -227,6 +234,9 @@ def figure(pts_of: dict, path: Path) -> None:
             grid, np.maximum(A, floor), "C0-", lw=1, label="A: tangent chain (branch model)"
         )
         ax.semilogy(grid, np.maximum(A2, floor), "C2:", lw=1, label="A2: second order")
+        cg = np.linspace(tails[-1].epsilon, 0.999, 300)
+        core = [get_model("core").predict(Cell((1.0, g), k)).extra["decay_per_100"] for g in cg]
+        ax.semilogy(cg, np.maximum(core, floor), "C9-.", lw=1, label="core: nearest anchor")
         w = np.array([p["omega"] for p in pts])
         ax.semilogy(w, np.maximum([p["chain"] for p in pts], floor), "ko", ms=4,
                     label="chain (250 beads)")  # fmt: skip

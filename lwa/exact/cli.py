@@ -53,7 +53,7 @@ CONVENTIONS = {
         "exact wave nearest in light/heavy ratio (anchor: a located anti-resonance or the "
         "monomer) corrected to first order in d = light/heavy - anchor: fwhm_strain (D) "
         "and amplitude_constant (as amplitude_constant), decay_per_100 from the anchor's "
-        "tangent chain (null about the monomer)"
+        "tangent chain (about the monomer: lwa.exact.radiation_monomer)"
     ),
     "core_fwhm_strain": "FWHM of the core's strain profile (the anchor's exact wave), in D",
     "core_fwhm_force": "FWHM of the core's contact-force profile, in D",
@@ -165,13 +165,7 @@ def _print_first_order(fo) -> None:
     )
     print(f"    {'fwhm_strain':24s} {fo['fwhm_strain']:.6g} D")
     print(f"    {'amplitude_constant':24s} {fo['amplitude_constant']:.6g}")
-    dec = fo["decay_per_100"]
-    text = (
-        "null (no tangent chain about the monomer)"
-        if dec is None
-        else f"{dec:.3%} of the peak per 100 beads"
-    )
-    print(f"    {'decay_per_100':24s} {text}")
+    print(f"    {'decay_per_100':24s} {fo['decay_per_100']:.3%} of the peak per 100 beads")
 
 
 def _radiating(k, omega) -> dict:

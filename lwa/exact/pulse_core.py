@@ -310,7 +310,7 @@ def core_response(k: float, epsilon: float) -> CoreResponse:
 
 
 #: Version of the first-order problem (its numerics); part of the disk-cache key.
-CORE_VERSION = 1
+CORE_VERSION = 2
 
 
 @dataclass(frozen=True)
@@ -323,6 +323,11 @@ class CoreCoefficients:
     k, epsilon, fwhm_strain, amplitude_constant, dfwhm, damplitude, tail_slope, residual
         As in :class:`CoreResponse` (FWHM in D, ``B/V_s^p`` in the rescaled time of eq4,
         derivatives per unit light/heavy ratio).
+    tail_coefficient : float
+        ``C_n`` of the anchor's tangent chain (:mod:`lwa.exact.radiation`; about the
+        monomer :mod:`lwa.exact.radiation_monomer`): ``decay_per_100 = 1 - exp(-C_n
+        d^2)``. The same tail as this first order's ramp (its slope is the chain's
+        ``-(v_H - v_L)``).
     """
 
     k: float
@@ -333,6 +338,7 @@ class CoreCoefficients:
     damplitude: float
     tail_slope: float
     residual: float
+    tail_coefficient: float
 
 
 #: The generated table of :func:`core_coefficients` at the anchors of :data:`TABLE_KS`
@@ -344,9 +350,15 @@ TABLE_KS = (1.5, 2.0, 2.5)
 
 def _versions() -> dict:
     from .dimer import SOLVER_VERSION
-    from .radiation import COUNT
+    from .radiation import COUNT, RESPONSE_VERSION
 
-    return {"core": CORE_VERSION, "dimer": SOLVER_VERSION, "count": COUNT, "step": STEP}
+    return {
+        "core": CORE_VERSION,
+        "dimer": SOLVER_VERSION,
+        "count": COUNT,
+        "step": STEP,
+        "response": RESPONSE_VERSION,
+    }
 
 
 @lru_cache(maxsize=1)
@@ -383,12 +395,23 @@ def write_table(path=None, ks=TABLE_KS) -> Path:
     return path
 
 
+def _tail_coefficient(k: float, eps: float) -> float:
+    if eps == 1.0:
+        from .radiation_monomer import monomer_tail_response
+
+        return float(monomer_tail_response(k).coefficient)
+    from .radiation import anchor_tail
+
+    return float(anchor_tail(k, eps).coefficient)
+
+
 def _solve_coefficients(k: float, eps: float) -> CoreCoefficients:
     r = core_response(k, eps)
     return CoreCoefficients(
         k=r.k, epsilon=r.epsilon, fwhm_strain=r.fwhm_strain,
         amplitude_constant=r.amplitude_constant, dfwhm=r.dfwhm, damplitude=r.damplitude,
         tail_slope=r.tail_slope, residual=r.residual,
+        tail_coefficient=_tail_coefficient(k, eps),
     )  # fmt: skip
 
 

@@ -17,10 +17,13 @@ fitted; no number of the chain enters.
 
 **Radiation** (``decay_per_100``, the fraction of the peak strain lost per 100 beads):
 the first-order tail about the same anchor is the tangent chain's
-(:func:`lwa.exact.radiation.tail_response`; the ramp's slope is its ``-(v_H - v_L)``),
-so ``decay_per_100 = 1 - exp(-C_n d^2)`` with that anchor's coefficient ``C_n``; 0 at
-``d = 0``; None where the anchor is the monomer and ``d != 0`` (no tangent chain about
-the monomer predicts the radiation there: :mod:`lwa.exact.radiation_monomer`).
+(:func:`lwa.exact.radiation.tail_response`, about the monomer
+:func:`lwa.exact.radiation_monomer.monomer_tail_response`; the ramp's slope is its
+``-(v_H - v_L)``), so ``decay_per_100 = 1 - exp(-C_n d^2)`` with that anchor's
+coefficient ``C_n`` (:attr:`lwa.exact.pulse_core.CoreCoefficients.tail_coefficient`);
+0 at ``d = 0``. (About the monomer at k = 3/2 the first-order tail nearly vanishes and
+the prediction is ~1000x below the chain's decay; at k = 2 and 5/2 it is within 5-34 %:
+docs/pulse_models.md.)
 
 **Profile**: the anchor's exact profile (as the ``exact`` model gives it) stretched in
 ``xi`` by ``FWHM / FWHM_n`` and scaled to the predicted peak ``(B/V_s^p) V_s^p``: a shape
@@ -56,17 +59,12 @@ __all__ = ["CoreModel"]
 @lru_cache(maxsize=256)
 def _predict(k: float, eps: float) -> dict:
     from ..exact.pulse_core import core_coefficients, first_order_pulse
-    from ..exact.radiation import anchor_tail, antiresonance_epsilons
+    from ..exact.radiation import antiresonance_epsilons
 
     p = first_order_pulse(k, eps)
     c = core_coefficients(k, p.anchor)
     located = antiresonance_epsilons(k)
-    if p.d == 0.0:
-        decay = 0.0
-    elif p.anchor in located:
-        decay = -math.expm1(-anchor_tail(k, p.anchor).coefficient * p.d**2)
-    else:
-        decay = None
+    decay = -math.expm1(-c.tail_coefficient * p.d**2)
     return {
         "fwhm_strain": p.fwhm_strain,
         "amplitude_constant": p.amplitude_constant,

@@ -45,8 +45,12 @@ def test_decay_is_the_anchor_tangent_chain():
     d = 0.3 - t.epsilon
     assert p.extra["anchor"] == t.epsilon
     assert p.extra["decay_per_100"] == pytest.approx(-math.expm1(-t.coefficient * d * d), rel=1e-12)
-    # about the monomer no tangent chain predicts it: null, not 0
-    assert get_model("core").predict(Cell((1.0, 0.9), K)).extra["decay_per_100"] is None
+    # about the monomer: the tangent chain about the monomer's wave
+    from lwa.exact.radiation_monomer import near_monomer_decay
+
+    q = get_model("core").predict(Cell((1.0, 0.9), K))
+    assert q.extra["anchor"] == 1.0
+    assert q.extra["decay_per_100"] == pytest.approx(near_monomer_decay(K, 0.9), rel=1e-12)
 
 
 def test_profile_has_the_predicted_peak_and_width():
