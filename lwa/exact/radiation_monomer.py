@@ -21,9 +21,12 @@ not slaved), where :func:`lwa.exact.radiation.radiation_rate` has no anchor.
 Measured (k = 3/2; docs/dissipation_theory.md): ``C_0 = 0.0016`` (tail velocities
 ``+-0.0151 d``), a decay of 1.6e-5 per 100 beads at omega = 0.9 where the undamped chain
 loses 2.8e-2; the chain's ``-ln(1 - decay)/d^2`` is 1.3-2.9 for omega = 0.98-0.9 and
-does not tend to ``C_0``. The first-order tail is not what drains the kicked pulse near
-the monomer, so :func:`lwa.compare.damped.theory_radiation` does not use it; it is kept
-as the measured negative result.
+does not tend to ``C_0``. At k = 3/2 the first-order tail is not what drains the kicked
+pulse near the monomer, so :func:`lwa.compare.damped.theory_radiation` (whose dimer
+cases are k = 3/2) does not use it. At k = 2 and 5/2 the first-order tail is 44-51x
+larger (``v_H = -v_L = 0.663`` and ``0.775`` per unit ``d``) and the prediction is within
+5-34 % of the chain for omega = 0.8-0.95 (docs/pulse_models.md, "Radiation rate"): it is
+the ``core`` model's ``decay_per_100`` about the monomer (:mod:`lwa.models.core`).
 """
 
 from __future__ import annotations
