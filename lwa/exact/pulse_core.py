@@ -376,7 +376,10 @@ def _table() -> dict:
 def _anchors(k: float) -> list:
     from .radiation import antiresonance_epsilons
 
-    return sorted(set(antiresonance_epsilons(k)) | {1.0})
+    try:
+        return sorted(set(antiresonance_epsilons(k)) | {1.0})
+    except ValueError:  # none located at this k: the monomer alone
+        return [1.0]
 
 
 def write_table(path=None, ks=TABLE_KS) -> Path:
@@ -491,7 +494,17 @@ def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
     k = check_k(k)
     w = check_positive(omega, "omega", "a mass ratio > 0")
     eps = 1.0 / max(w, 1.0 / w)
-    anchors = _anchors(k)
+    anchors = [1.0] if eps == 1.0 else _anchors(k)  # the monomer is its own anchor
+    if anchors == [1.0] and eps != 1.0:
+        from .radiation import antiresonance_epsilons
+
+        try:
+            antiresonance_epsilons(k)
+        except ValueError as exc:
+            raise ValueError(
+                f"omega={omega!r}: {exc}; without them the first order exists only at the "
+                "monomer (omega = 1)"
+            ) from None
     near = min(anchors, key=lambda a: abs(a - eps))
     side = [a for a in anchors if (a - eps) * (near - eps) < 0]
     other = min(side, key=lambda a: abs(a - eps)) if side else None

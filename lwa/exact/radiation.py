@@ -400,13 +400,28 @@ def anchor_tail(k: float, epsilon: float) -> TailResponse:
     return tail_response(k, epsilon, eps.index(epsilon) + 1)
 
 
+#: ``{k: message}`` of the k at which the anti-resonances could not be located (the
+#: search costs minutes; it is not repeated in a process).
+_NOT_LOCATED: dict = {}
+
+
 def _located(k: float) -> list:
     def compute():
         from .dimer import antiresonances
 
         return [a.epsilon for a in antiresonances(k, COUNT)]
 
-    return [float(e) for e in _cached(f"antiresonances k={k!r} count={COUNT}", compute, list)]
+    if k in _NOT_LOCATED:
+        raise ValueError(_NOT_LOCATED[k])
+    try:
+        eps = _cached(f"antiresonances k={k!r} count={COUNT}", compute, list)
+    except ValueError as exc:
+        _NOT_LOCATED[k] = (
+            f"the {COUNT} largest anti-resonances of the 1:1 dimer could not be located at "
+            f"k={k:g} (lwa.exact.antiresonances: {exc})"
+        )
+        raise ValueError(_NOT_LOCATED[k]) from None
+    return [float(e) for e in eps]
 
 
 def _compute_tails(k: float) -> tuple[TailResponse, ...]:
@@ -796,7 +811,10 @@ def radiation_rate(k: float, eps: float, method: str = "tangent") -> RadiationRa
     if method not in ("tangent", "second", "seeded"):
         raise ValueError(f"method={method!r} is not allowed; use 'tangent', 'second' or 'seeded'")
     eps = min(eps, 1.0 / eps)
-    tails = antiresonance_tails(k)
+    try:
+        tails = antiresonance_tails(k)
+    except ValueError as exc:
+        return RadiationRate(k, eps, math.nan, None, math.nan, str(exc))
     if eps < tails[-1].epsilon:
         return RadiationRate(
             k,

@@ -150,9 +150,26 @@ class FrontODE:
 
 
 def _exact_k(k):
+    """``k`` as an exact rational ``p/q`` with ``q <= MAX_K_DENOMINATOR``: its decimal
+    where that is such a ratio (1.25 = 5/4), else the nearest such ratio if it is the
+    same double (4/3 from 1.3333333333333333); ValueError otherwise (the symbolic
+    expansion's cost grows with q: 1.3333333333333333 as a 16-digit decimal did not
+    finish in 5 minutes, 1.23456789 not in 2)."""
     import sympy as sp
 
-    return sp.Rational(str(float(k)))
+    r = sp.Rational(repr(float(k)))
+    if r.q > MAX_K_DENOMINATOR:
+        r = r.limit_denominator(MAX_K_DENOMINATOR)
+        if float(r) != float(k):
+            raise ValueError(
+                f"k={k!r} is not allowed for the long-wave front: give k as a ratio of "
+                f"integers with a denominator up to {MAX_K_DENOMINATOR} (e.g. 4/3, 1.25)"
+            )
+    return r
+
+
+#: Largest denominator of the exact rational k of the symbolic front equations.
+MAX_K_DENOMINATOR = 1000
 
 
 def _antiderivative(expr, v, ds):

@@ -58,14 +58,18 @@ __all__ = ["CoreModel"]
 
 @lru_cache(maxsize=256)
 def _predict(k: float, eps: float) -> dict:
-    from ..exact.pulse_core import core_coefficients, first_order_pulse
-    from ..exact.radiation import antiresonance_epsilons
+    from ..exact.pulse_core import _anchors, core_coefficients, first_order_pulse
 
-    p = first_order_pulse(k, eps)
+    try:
+        p = first_order_pulse(k, eps)
+    except ValueError as exc:  # no anti-resonance located at this k
+        return {"exists": False, "reason": f"the core model has no anchor: {exc}"}
     c = core_coefficients(k, p.anchor)
-    located = antiresonance_epsilons(k)
+    located = [] if eps == 1.0 else [a for a in _anchors(k) if a < 1.0]
     decay = -math.expm1(-c.tail_coefficient * p.d**2)
     return {
+        "exists": True,
+        "reason": "",
         "fwhm_strain": p.fwhm_strain,
         "amplitude_constant": p.amplitude_constant,
         "anchor": p.anchor,
@@ -74,7 +78,7 @@ def _predict(k: float, eps: float) -> dict:
             "anchor": p.anchor,
             "d": p.d,
             "other_anchor": p.other,
-            "below_located": bool(eps < min(located)),
+            "below_located": bool(located) and eps < min(located),
             "decay_per_100": decay,
             "dfwhm": c.dfwhm,
             "damplitude": c.damplitude,
@@ -109,7 +113,8 @@ class CoreModel(Model):
             return None, why
         masses = tuple(float(m) for m in c.masses)
         eps = 1.0 if len(masses) == 1 else light_over_heavy(masses)
-        return _predict(float(c.k), eps), ""
+        p = _predict(float(c.k), eps)
+        return (p, "") if p["exists"] else (None, p["reason"])
 
     def existence(self, cell: Cell) -> tuple[bool, str]:
         p, why = self._get(cell)

@@ -146,3 +146,13 @@ def test_hunt_crossley_front_overshoots_above_its_critical_g():
     p = front_profile(1.01 * gc, law="hunt-crossley", length=30, rtol=1e-12)
     cr, _, _ = _crossings(p)
     assert p.measure.oscillations == 1 and cr.size == 1
+
+
+def test_k_as_an_exact_ratio():
+    # 4/3 as a double is the ratio 4/3 (a 16-digit decimal made the expansion explode);
+    # a decimal that no small ratio matches is refused, naming k
+    from lwa.exact.shock_profile import _exact_k
+
+    assert str(_exact_k(4 / 3)) == "4/3" and str(_exact_k(1.25)) == "5/4"
+    with pytest.raises(ValueError, match="k=1.23456789 is not allowed"):
+        _exact_k(1.23456789)

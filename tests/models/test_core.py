@@ -75,3 +75,23 @@ def test_monomer_anchor_has_no_first_order():
     # omega and 1/omega are the same chain: the two kinds' derivatives cancel (table entry)
     c = core_coefficients(K, 1.0)
     assert abs(c.dfwhm) < 1e-4 and abs(c.damplitude) < 1e-4
+
+
+def test_no_anchor_where_the_antiresonances_cannot_be_located(monkeypatch):
+    # where lwa.exact.antiresonances fails (k = 1.05, 1.2 in practice: minutes) the model
+    # says so at every dimer ratio and still has the monomer; theory_radiation reports no
+    # source instead of failing
+    from lwa.compare.damped import theory_radiation
+    from lwa.exact import radiation
+
+    def fail(k):
+        raise ValueError(f"the 4 largest anti-resonances could not be located at k={k:g}")
+
+    monkeypatch.setattr(radiation, "antiresonance_epsilons", fail)
+    monkeypatch.setattr(radiation, "antiresonance_tails", fail)
+    k = 1.7654  # not cached by another test
+    p = get_model("core").predict(Cell((1.0, 0.4), k))
+    assert not p.exists and "could not be located at k=1.7654" in p.reason
+    assert get_model("core").predict(Cell.monomer(k)).exists
+    rate, source = theory_radiation(0.4, k)
+    assert rate == 0.0 and source.startswith("none (") and "could not be located" in source
