@@ -38,7 +38,9 @@ linearised damping, ``kappa = k r_f^(k-1)``), the front is scale-free:
     y - y^k = k Phi_2(y, y', y'') - k g d y^a' y'
 
 (dashpot a' = 0, viscoelastic a' = k - 1, Hunt-Crossley a' = k; d = 1 for equal
-contacts; the monomer's ``Phi_2 = y^(k-2) y'^2 / 48 + y^(k-1) y'' / 12``).
+contacts; the monomer's ``Phi_2 = (k-1) y^(k-2) y'^2 / 24 + y^(k-1) y'' / 12``; the
+nonlinear term depends on which bead is the cell's first, the linear part does not:
+docs/dissipation_theory.md).
 
 Linearised about y = 1 (``y - 1 ~ exp(lambda xi)``) it is
 ``I lambda^2 - d g lambda + (1 - 1/k) = 0`` (:func:`longwave_linear`; I the cell's
@@ -418,7 +420,15 @@ def _edge_amplitude(masses, k, law, closure):
     trial = res.subs({sp.Symbol("y2"): A * q * (q - 1) * s ** (q - 2)})
     trial = trial.subs({sp.Symbol("y1"): -A * q * s ** (q - 1)}).subs(y, A * s**q)
     lead = sp.limit(sp.powsimp(sp.expand(trial / s**q), force=True), s, 0)
-    return max(float(x) for x in sp.solve(lead, A) if x.is_positive)
+    roots = [float(x) for x in sp.solve(lead, A) if x.is_positive]
+    if not roots:
+        raise ValueError(
+            f"no compact leading edge for masses={tuple(masses)!r}, k={k!r}, law={law!r} "
+            f"(closure {closure!r}): the elastic balance y ~ A s^(2/(k-1)) has no A > 0 "
+            "(the front equation depends on which bead is the cell's first: try another "
+            "labelling, or a law whose damping power gives the exponential edge)"
+        )
+    return max(roots)
 
 
 def _edge_start(ode, g, y_edge):

@@ -26,17 +26,32 @@ def test_longwave_criterion_of_the_engines_is_the_closed_form(omega, k):
     assert lin.constant == pytest.approx(1 - 1 / k, abs=1e-15)
 
 
-def test_front_ode_of_the_monomer():
+@pytest.mark.parametrize("kk", [(3, 2), (5, 2)])
+def test_front_ode_of_the_monomer(kk):
     """The reduction of the engines' PDE: y = 1 is a solution (Rankine-Hugoniot), and
-    the dashpot term is k g y' with the elastic part k (y^(k-2) y'^2/48 + y^(k-1) y''/12)."""
-    ode = front_ode((1.0,), 1.5, "dashpot")
+    the dashpot term is k g y' with the elastic part
+    k ((k-1) y^(k-2) y'^2/24 + y^(k-1) y''/12)."""
+    k = sp.Rational(*kk)
+    ode = front_ode((1.0,), float(k), "dashpot")
     y, g = sp.symbols("y g", positive=True)
     y1, y2 = sp.symbols("y1 y2")
-    k = sp.Rational(3, 2)
-    expect = y - y**k - k * (y ** (k - 2) * y1**2 / 48 + y ** (k - 1) * y2 / 12) + k * g * y1
+    phi2 = (k - 1) * y ** (k - 2) * y1**2 / 24 + y ** (k - 1) * y2 / 12
+    expect = y - y**k - k * phi2 + k * g * y1
     assert sp.simplify(ode.residual - expect) == 0
     assert ode.residual.subs({y: 1, y1: 0, y2: 0}) == 0
-    assert front_ode((1.0,), 1.5, "hunt-crossley").damping_power == k
+    assert front_ode((1.0,), float(k), "hunt-crossley").damping_power == k
+
+
+def test_front_ode_depends_on_the_labelling_of_the_cell():
+    # the sum closure's nonlinear term is bead 1's (docs/dissipation_theory.md): the
+    # (0.5, 1) dimer has a y'^2 term that (1, 0.5) has not; the linear part is the same
+    y, y1 = sp.Symbol("y", positive=True), sp.Symbol("y1")
+    a = front_ode((1.0, 0.5), 1.5, "dashpot").residual
+    b = front_ode((0.5, 1.0), 1.5, "dashpot").residual
+    assert sp.expand(a).coeff(y1, 2) == 0
+    assert sp.simplify(sp.expand(b).coeff(y1, 2) + 1 / (8 * sp.sqrt(y))) == 0
+    with pytest.raises(ValueError, match="no compact leading edge for masses=\\(1.0, 0.5\\)"):
+        front_profile(0.4, (1.0, 0.5), 3.5, "viscoelastic")
 
 
 def test_bead_closures_are_refused():
