@@ -158,12 +158,14 @@ def default_wave(omega: float, k: float) -> str:
     >>> default_wave(1.0, 1.5)
     'exact'
     """
+    k = check_k(k)
+    omega = check_positive(omega, "omega", "a finite mass ratio > 0")
     if omega == 1.0:
         return "exact"
     from ..exact.attenuation import travelling_wave
     from ..models.branch import slaving_ratio
 
-    try:
+    try:  # the inputs are checked: its only refusal left is "no localized exact wave"
         travelling_wave(omega, k, wave="exact")
     except ValueError:
         return "longwave" if slaving_ratio(k, min(omega, 1.0 / omega)) < 1.0 else "branch"

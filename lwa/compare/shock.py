@@ -19,6 +19,8 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from ..validate import check_count
+
 __all__ = ["ShockTransition", "piston_front", "measured_critical_g"]
 
 #: Defaults of the measurement (docs/dissipation_theory.md): chain length, contact,
@@ -117,6 +119,7 @@ def piston_front(k, g, *, omega=1.0, law="dashpot", velocity=0.1, beads=DEFAULT_
     from ..measure.shock import DEFAULT_THRESHOLD, measure_front
 
     masses = _cell(omega, masses)
+    beads = check_count(beads, "beads", minimum=len(masses))
     if beads % len(masses):
         raise ValueError(
             f"beads={beads!r} is not allowed for a cell of {len(masses)} beads: give whole "

@@ -80,7 +80,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..validate import check_k, check_positive
+from ..validate import check_count, check_k, check_positive
 
 __all__ = [
     "TailResponse",
@@ -299,7 +299,6 @@ def _cached(key_text: str, compute, build):
     return out
 
 
-@lru_cache(maxsize=32)
 def tail_response(k: float, epsilon: float, n: int = 0, heavy: str = "free") -> TailResponse:
     """The tangent chain's tail about the exact wave at the anti-resonance ``epsilon``.
 
@@ -311,8 +310,14 @@ def tail_response(k: float, epsilon: float, n: int = 0, heavy: str = "free") -> 
     """
     k = check_k(k)
     eps = check_positive(epsilon, "epsilon", "an anti-resonant mass ratio 0 < eps < 1")
+    n = check_count(n, "n", minimum=0)
     if heavy not in ("free", "prescribed"):
         raise ValueError(f"heavy={heavy!r} is not allowed; use 'free' or 'prescribed'")
+    return _tail_response_memo(k, eps, n, heavy)
+
+
+@lru_cache(maxsize=32)
+def _tail_response_memo(k, eps, n, heavy):  # the arguments checked by tail_response
     key = f"tail response k={k!r} eps={eps!r} n={int(n)} heavy={heavy}"
     return _cached(key, lambda: _tail_response(k, eps, int(n), heavy), lambda e: TailResponse(**e))
 
@@ -522,7 +527,6 @@ def _tail_of(v, light):
     return float(np.mean(vh)), float(np.mean(vl)), float(spread)
 
 
-@lru_cache(maxsize=16)
 def second_order_tail(k: float, epsilon: float, n: int = 0, tau: float = TAU) -> SecondOrderTail:
     """The tangent chain's tail to second order in ``d`` about the anti-resonance ``epsilon``.
 
@@ -550,8 +554,6 @@ def second_order_tail(k: float, epsilon: float, n: int = 0, tau: float = TAU) ->
     SecondOrderTail
         The tail velocities per ``d`` and ``d^2`` (lattice speed 1) and the wave's energy.
     """
-    from .dimer import dimer_wave
-
     k = check_k(k)
     eps = check_positive(epsilon, "epsilon", "an anti-resonant mass ratio 0 < eps < 1")
     tau = check_positive(tau, "tau", "a fraction of the peak strain, 0 < tau < 1")
@@ -561,6 +563,12 @@ def second_order_tail(k: float, epsilon: float, n: int = 0, tau: float = TAU) ->
         )
     if tau >= 1:
         raise ValueError(f"tau={tau!r} is not allowed; give a fraction 0 < tau < 1")
+    return _second_order_memo(k, eps, check_count(n, "n", minimum=0), tau)
+
+
+@lru_cache(maxsize=16)
+def _second_order_memo(k, eps, n, tau):  # the arguments checked by second_order_tail
+    from .dimer import dimer_wave
 
     def compute():
         w = dimer_wave(k, eps)
@@ -725,6 +733,13 @@ def seeded_radiation(k: float, eps: float, seed: float, n: int = 0) -> SeededRad
     seed = check_positive(seed, "seed", "an anti-resonant mass ratio 0 < seed <= 1")
     if eps > 1 or seed > 1:
         raise ValueError(f"eps={eps!r}, seed={seed!r}: give light/heavy ratios <= 1")
+
+    if seed != 1.0 and not dimer_wave(k, seed).residual < WAVE_TOLERANCE:
+        raise ValueError(
+            f"seed={seed!r} is not an anti-resonance of k={k:g}: the exact solver's "
+            f"residual is {dimer_wave(k, seed).residual:.3g} (> {WAVE_TOLERANCE:g}), and the "
+            "seeded chain needs an exact wave; use lwa.exact.radiation.antiresonance_epsilons"
+        )
 
     def compute():
         w = monomer_wave(k, convergence=False) if seed == 1.0 else dimer_wave(k, seed)

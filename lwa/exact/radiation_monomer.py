@@ -70,7 +70,6 @@ def _response(k: float):
     )
 
 
-@lru_cache(maxsize=8)
 def monomer_tail_response(k: float):
     """The tangent chain's tail about the monomer's exact wave (``eps_n = 1``).
 
@@ -86,9 +85,13 @@ def monomer_tail_response(k: float):
         :meth:`~lwa.exact.radiation.TailResponse.decay_per_100` the predicted decay.
         Disk-cached as the anti-resonances' responses are (~5-20 s cold).
     """
+    return _monomer_memo(check_k(k))
+
+
+@lru_cache(maxsize=8)
+def _monomer_memo(k):  # k checked by monomer_tail_response
     from . import radiation as rad
 
-    k = check_k(k)
     key = f"tail response about the monomer k={k!r}"
     return rad._cached(key, lambda: _response(k), lambda e: rad.TailResponse(**e))
 
@@ -110,6 +113,7 @@ def near_monomer_decay(k: float, omega: float) -> float:
     float
         ``decay_per_100`` (0 at the monomer).
     """
+    k = check_k(k)
     omega = check_positive(omega, "omega", "a mass ratio > 0")
     eps = min(omega, 1.0 / omega)
     if eps == 1.0:

@@ -258,6 +258,9 @@ def front_exponents(g: float, omega: float = 1.0, k: float = 1.5, *, re_max: flo
     """
 
     g = _check_g(g)
+    omega = check_positive(omega, "omega", "a finite mass ratio > 0")
+    k = check_k(k)
+    re_max = check_positive(re_max, "re_max", "a finite real part > 0")
 
     def det(z):
         d, dd = _det(z, g, omega, k)
@@ -292,6 +295,9 @@ def cell_front_exponents(g: float, masses, k: float = 1.5, *, re_max: float = 4.
     """
     g = _check_g(g)
     k = check_k(k)
+    re_max = check_positive(re_max, "re_max", "a finite real part > 0")
+    if isinstance(masses, (str, bytes)) or not hasattr(masses, "__len__"):
+        raise ValueError(f"masses={masses!r} is not allowed; give a sequence of masses > 0")
     m = tuple(float(check_positive(x, "masses", "masses > 0")) for x in masses)
     if not m:
         raise ValueError("masses=() is not allowed; give at least one mass")
