@@ -532,6 +532,9 @@ def attenuation(
     Returns
     -------
     Attenuation
+        Where the integrated speed falls below 1e-9 of its value at ``beads[0]`` the
+        pulse is gone: the speed and peak force are 0 at the beads beyond (a dashpot
+        stops a pulse at a finite bead).
 
     Examples
     --------
@@ -564,14 +567,20 @@ def attenuation(
     rad = -0.5 * (k - 1.0) * math.log1p(-radiation) / 100.0  # d ln c / dn of radiation
 
     def rhs(_, c):
-        cc = max(c[0], 1e-300)
+        cc = max(c[0], 1e-10 * c0)  # below the extinction event (no underflow)
         loss = w.loss_per_contact(cc, damping) / (e_prime * cc ** ((k + 3.0) / (k - 1.0)))
         return [-loss - rad * cc]
 
+    def extinct(_, c):  # the pulse is gone: 1e-9 of its starting speed
+        return c[0] - 1e-9 * c0
+
+    extinct.terminal = True
     dn = (b - b[0]).astype(float)
     if dn[-1] > 0:
-        sol = solve_ivp(rhs, (0.0, dn[-1]), [c0], t_eval=dn, rtol=1e-10, atol=1e-14 * c0)
-        c = sol.y[0]
+        sol = solve_ivp(rhs, (0.0, dn[-1]), [c0], t_eval=dn, rtol=1e-10, atol=1e-14 * c0,
+                        events=extinct)  # fmt: skip
+        c = np.zeros(dn.size)  # beyond the extinction: no pulse (0)
+        c[: sol.y.shape[1]] = sol.y[0]
     else:
         c = np.array([c0])
     terms = w.closed_form(damping) + ([(rad, 1.0)] if rad > 0 else [])

@@ -172,6 +172,10 @@ def _exact_k(k):
 
 #: Largest denominator of the exact rational k of the symbolic front equations.
 MAX_K_DENOMINATOR = 1000
+#: Largest ``length * samples`` of :func:`front_profile` (8 bytes a point, a few arrays).
+MAX_PROFILE_POINTS = 1e7
+#: Contacts from the leading edge within which :func:`front_profile` seeks y = 1/2.
+EDGE_RANGE = 1e4
 
 
 def _antiderivative(expr, v, ds):
@@ -491,6 +495,11 @@ def front_profile(g: float, masses=(1.0,), k: float = 1.5, law: str = "dashpot",
     g = check_positive(g, "g", "a damping g > 0")
     length = check_positive(length, "length", "a number of contacts > 0")
     samples = check_count(samples, "samples", minimum=1)
+    if length * samples > MAX_PROFILE_POINTS:
+        raise ValueError(
+            f"length={length!r} with samples={samples!r} asks for {length * samples:.3g} "
+            f"points; give length * samples <= {MAX_PROFILE_POINTS:g}"
+        )
     y_edge = _check_open(y_edge, "y_edge", 0.5, "below the arrival y = 1/2")
     rtol = _check_open(rtol, "rtol", 1.0, "a relative tolerance")
     ode = front_ode(masses, k, law)
@@ -508,9 +517,12 @@ def front_profile(g: float, masses=(1.0,), k: float = 1.5, law: str = "dashpot",
 
     half.terminal = True
     opts = dict(method="Radau", jac=jac, rtol=rtol, atol=rtol * 1e-3)
-    edge = solve_ivp(rhs, (s0, s0 + 1e4), [y0, p0], events=half, dense_output=True, **opts)
+    edge = solve_ivp(rhs, (s0, s0 + EDGE_RANGE), [y0, p0], events=half, dense_output=True, **opts)
     if not edge.t_events[0].size:
-        raise ValueError(f"the front at g={g!r} never reaches y = 1/2")
+        raise ValueError(
+            f"the front at g={g!r} does not reach y = 1/2 within {EDGE_RANGE:g} contacts of "
+            "its leading edge (a strongly damped front rises over more; give a smaller g)"
+        )
     sa = float(edge.t_events[0][0])
     grid = s0 + np.arange(int(math.floor((sa - s0 + length) * samples)) + 1) / samples
     before = grid[grid <= sa]

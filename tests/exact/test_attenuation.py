@@ -268,3 +268,14 @@ def test_branch_wave_of_the_light_first_chain_is_rescaled():
     a, b = travelling_wave(eps, k, wave="branch"), travelling_wave(1 / eps, k, wave="branch")
     np.testing.assert_allclose(b.r, a.r * (1 / eps) ** (1 / (k - 1)), rtol=1e-12, atol=1e-15)
     assert b.sensor_peak[0] == pytest.approx(a.sensor_peak[0] / eps ** (k / (k - 1)), rel=1e-12)
+
+
+def test_a_pulse_stopped_by_a_dashpot_is_zero_beyond():
+    # the dashpot's loss per energy grows as the pulse weakens: it stops at a finite
+    # bead; beyond it the law gives 0 (it had divided by an underflowed c^9)
+    from lwa.exact.attenuation import Damping, attenuation
+
+    r = attenuation(1.0, 1.5, damping=Damping("dashpot", {"gamma": 0.05}),
+                    beads=[1, 50, 200, 400, 800], speed=1.0)  # fmt: skip
+    assert 0 < r.speed[2] < r.speed[1] < r.speed[0] == 1.0
+    assert r.speed[3] == r.speed[4] == 0.0 and r.peak_force[4] == 0.0

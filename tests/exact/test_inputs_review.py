@@ -39,3 +39,12 @@ def test_seeded_chain_needs_an_exact_seed():
     # anti-resonance (residual 0.046), refused instead of a silent 0
     with pytest.raises(ValueError, match="seed=0.5 is not an anti-resonance"):
         radiation.seeded_radiation(1.5, 0.5, 0.5)
+
+
+def test_front_profile_limits_are_stated():
+    from lwa.exact.shock_profile import front_profile
+
+    with pytest.raises(ValueError, match="length=1000000000.0 with samples=50"):
+        front_profile(0.3, (1.0,), 1.5, "dashpot", length=1e9)
+    with pytest.raises(ValueError, match="does not reach y = 1/2 within 10000 contacts"):
+        front_profile(1e4, (1.0,), 1.5, "dashpot")
