@@ -613,7 +613,7 @@ class SeededRadiation:
         return float(((self.k + 1) * self.tail_energy) ** (1 / (self.k + 1)) / self.peak_strain)
 
 
-def _seeded_chain(k, eps_n, eps, x, s, dt=SEEDED_DT, chunk=1024):
+def _seeded_chain(k, eps_n, eps, x, s, dt=SEEDED_DT, chunk=1024, cells=False):
     """Velocity Verlet (leapfrog form) of ``W = u - u^0`` in the chain of light mass
     ``eps`` (``W = 0`` at :data:`START`):
 
@@ -622,7 +622,10 @@ def _seeded_chain(k, eps_n, eps, x, s, dt=SEEDED_DT, chunk=1024):
 
     with ``delta0`` the seed's wave (its strains and the forcing are tabulated ``chunk``
     steps at a time). Returns the tail energy per cell, the pulse energy and the two
-    halves' tail energies.
+    halves' tail energies; with ``cells``, also the final state: a dict of the energy of
+    every cell (``cell_energy``: beads ``2i, 2i + 1`` and contacts ``2i, 2i + 1``), the
+    beads' kinetic and the contacts' energies of ``W`` (``kinetic``, ``contact``) and the
+    beads' velocities ``V``.
     """
     xf, sf = _fine(np.asarray(x, float), np.asarray(s, float))
     N = CHAIN_BEADS
@@ -666,7 +669,13 @@ def _seeded_chain(k, eps_n, eps, x, s, dt=SEEDED_DT, chunk=1024):
     lo, hi = TAIL_BEADS
     mid = (lo + hi) // 2
     E = wave_energy(k, eps, x, s) - float(ke[:mid].sum() + pe[:mid].sum())
-    return per_cell(lo, hi), E, (per_cell(lo, mid), per_cell(mid, hi))
+    out = per_cell(lo, hi), E, (per_cell(lo, mid), per_cell(mid, hi))
+    if cells:
+        c = ke.copy()
+        c[:-1] += pe
+        cell = c[: N - N % 2].reshape(-1, 2).sum(axis=1)
+        out += (dict(cell_energy=cell, kinetic=ke, contact=pe, V=V.copy()),)
+    return out
 
 
 def seeded_radiation(k: float, eps: float, seed: float, n: int = 0) -> SeededRadiation:

@@ -117,6 +117,31 @@ def test_seeded_chain_is_second_order_in_its_step():
     assert r.decay_per_100 == pytest.approx(decay[1], rel=1e-9)
 
 
+def test_seeded_chain_final_cells_add_up_and_the_k32_tail_exceeds_the_first_order():
+    # the final state's per-cell energies add up to the tail window's energy (beads
+    # 40..79 and contacts 40..78: the window's definition), and at k = 3/2 the tail
+    # left at d = 1e-5 above eps_1 (every cell between the rattling light beads'
+    # collisions) exceeds the tangent chain's e_2 d^2: measured 1.065 x (the median cell;
+    # docs/pulse_models.md, "The excess over the first order"), ~0.5 s
+    from lwa.exact.dimer import dimer_wave
+
+    k, d = 1.5, 1e-5
+    t = antiresonance_tails(k)[0]
+    w = dimer_wave(k, t.epsilon)
+    x, s = np.asarray(w.xi, float), np.asarray(w.strain, float)
+    e, E, halves, st = radiation._seeded_chain(k, t.epsilon, t.epsilon + d, x, s, cells=True)
+    lo, hi = radiation.TAIL_BEADS
+    window = st["kinetic"][lo:hi].sum() + st["contact"][lo : hi - 1].sum()
+    assert window / ((hi - lo) / 2) == pytest.approx(e, rel=1e-12)
+    cells = st["cell_energy"]
+    assert cells[lo // 2 : hi // 2].sum() == pytest.approx(
+        window + st["contact"][hi - 1], rel=1e-12
+    )
+    plateau = np.median(cells[10:45]) / d**2
+    assert plateau / t.tail_energy == pytest.approx(1.065, abs=0.005)
+    assert np.ptp(st["V"][21:90:2]) / d > 2.0  # the light beads' velocities change sign
+
+
 def test_the_two_labellings_agree():
     m = get_model("branch")
     a = m.predict(Cell((1.0, 0.25), K)).extra
