@@ -14,7 +14,7 @@ own ``L(d) = -ln(1 - S)``. The excess is ``X(d) = L(d) - C_n d^2``.
 Hypothesis (stated before the measurement): ``X`` scales as ``|d|^(k+1)``, the energy of
 one contact at an overlap proportional to ``d`` (slope 2.5, 3, 3.5 at k = 3/2, 2, 5/2).
 
-Measured at ``|d|`` = 0.0005 ... 0.05 (geometric, 13 points; about the monomer up to 0.1)
+Measured at ``|d|`` = 0.0005 ... 0.05 (geometric, 13 points; about the monomer on to 0.108)
 about (a) eps_1 (both signs of d) and (b) the monomer (``eps = 1 - |d|``, the only
 sign) at k = 3/2, 2, 5/2. Checks of S's numerics at every point: the step (S at the
 registered step :data:`lwa.exact.radiation.SEEDED_DT` = 0.005 and at half of it; the
@@ -28,8 +28,8 @@ Local slopes are those of ``ln |X|`` against ``ln |d|`` between neighbouring poi
 fitted slope is the least-squares line through the kept points of one (k, anchor,
 sign) on the stated range, its spread the range of the local slopes there. About eps_1
 also the even and odd parts ``(X(d) +- X(-d)) / 2``. The values of S are cached in
-``radiation_excess.json`` next to this script (``--recompute`` recomputes them: ~2-3 min
-on a loaded 2-core machine). Prints the Markdown tables of docs/pulse_models.md,
+``radiation_excess.json`` next to this script (``--recompute`` recomputes them, ``--extend``
+adds the missing ones: ~4 min on a loaded 2-core machine). Prints the Markdown tables of docs/pulse_models.md,
 "The excess over the first order: its scaling with d".
 """
 
@@ -239,21 +239,27 @@ def _anchor(a):
     return "eps_1" if a == "eps1" else "monomer"
 
 
-def _slope_table(rows):
-    print(
+def slope_table(rows) -> list[str]:
+    """The Markdown lines of the slope table (docs/pulse_models.md) of ``slope_rows``."""
+    out = [
         "| k | anchor | part | \\|d\\| kept (points) | sign of X | slope of X | local slopes |"
-        " slope of L | k+1 | verdict |"
-    )
-    print("|---|---|---|---|---|---|---|---|---|---|")
+        " slope of L | k+1 | verdict |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
     for k, anchor, name, rng, n, sign, fx, loc, fl, v in rows:
         head = f"| {_frac(k)} | {_anchor(anchor)} | {name} |"
         if rng is None:
-            print(f"{head} – ({n}: X below S's error) | | | | | {k + 1:g} | – |")
+            out.append(f"{head} – ({n}: X below S's error) | | | | | {k + 1:g} | – |")
             continue
-        print(
+        out.append(
             f"{head} {rng[0]:.3g}–{rng[1]:.3g} ({n}) | {'+' if sign > 0 else '−'} | {fx:.2f} |"
             f" {loc[0]:.2f} … {loc[1]:.2f} | {fl:.2f} | {k + 1:g} | {v} |"
         )
+    return out
+
+
+def _slope_table(rows):
+    print("\n".join(slope_table(rows)))
 
 
 def print_tables(data):
@@ -289,7 +295,8 @@ def print_tables(data):
 def plateaus(k=1.5, ds=(1e-6, -1e-6, 1e-5, -1e-5, 1e-4, -1e-4)):
     """The tail S leaves per cell at tiny d about eps_1 (the median of cells 10..44, the
     energy between the rattling light beads' collisions) over the tangent chain's
-    ``e_2 d^2``, and the range of the light beads' velocities over ``d`` (~3 s)."""
+    ``e_2 d^2``, and the range of the light beads' velocities over ``d`` (~3 s; at the
+    registered step, not extrapolated: 0.4 % and 1 % low at k = 2 and 5/2)."""
     from lwa.exact import radiation as rad
 
     t = rad.antiresonance_tails(k)[0]
@@ -316,7 +323,8 @@ def main(argv=None):
     p.add_argument("--extend", action="store_true", help="compute the points not cached")
     args = p.parse_args(argv)
     print_tables(load(args.recompute, args.extend))
-    plateaus()
+    for k in KS:
+        plateaus(k)
 
 
 if __name__ == "__main__":

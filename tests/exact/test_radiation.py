@@ -285,3 +285,21 @@ def test_docs_radiation_block_is_the_scripts(tmp_path):
     block = re.compile(r"<!-- radiation:begin -->.*<!-- radiation:end -->", re.S)
     new = block.search((tmp_path / "pulse_models.md").read_text()).group(0)
     assert new == block.search((docs / "pulse_models.md").read_text()).group(0)
+
+
+def test_docs_excess_slope_table_is_the_scripts():
+    """docs/pulse_models.md's slope table of the excess over C_n d^2 is what
+    docs/figures/radiation_excess.py computes from its cached values of S (no run)."""
+    import importlib.util
+
+    docs = REPO / "docs"
+    path = docs / "figures/radiation_excess.py"
+    spec = importlib.util.spec_from_file_location("radiation_excess_doc", path)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    assert script.CACHE.exists()
+    lines = script.slope_table(script.slope_rows(script.load()))
+    text = (docs / "pulse_models.md").read_text()
+    assert len(lines) == 17
+    missing = [ln for ln in lines if ln not in text.splitlines()]
+    assert missing == []
