@@ -28,9 +28,10 @@ Local slopes are those of ``ln |X|`` against ``ln |d|`` between neighbouring poi
 fitted slope is the least-squares line through the kept points of one (k, anchor,
 sign) on the stated range, its spread the range of the local slopes there. About eps_1
 also the even and odd parts ``(X(d) +- X(-d)) / 2``. The values of S are cached in
-``radiation_excess.json`` next to this script (``--recompute`` recomputes them, ``--extend``
-adds the missing ones: ~4 min on a loaded 2-core machine). Prints the Markdown tables of docs/pulse_models.md,
-"The excess over the first order: its scaling with d".
+``radiation_excess.json`` next to this script (``--recompute`` recomputes them,
+``--extend`` adds the missing ones: ~4 min on a loaded 2-core machine). Prints the
+Markdown tables of docs/pulse_models.md, "The excess over the first order: its scaling
+with d" (the slope table is checked against the docs by tests/exact/test_radiation.py).
 """
 
 from __future__ import annotations
