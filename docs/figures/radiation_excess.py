@@ -14,19 +14,21 @@ own ``L(d) = -ln(1 - S)``. The excess is ``X(d) = L(d) - C_n d^2``.
 Hypothesis (stated before the measurement): ``X`` scales as ``|d|^(k+1)``, the energy of
 one contact at an overlap proportional to ``d`` (slope 2.5, 3, 3.5 at k = 3/2, 2, 5/2).
 
-Measured at ``|d|`` = 0.0005 ... 0.05 (geometric, 13 points; about the monomer on to 0.108)
-about (a) eps_1 (both signs of d) and (b) the monomer (``eps = 1 - |d|``, the only
-sign) at k = 3/2, 2, 5/2. Checks of S's numerics at every point: the step (S at the
-registered step :data:`lwa.exact.radiation.SEEDED_DT` = 0.005 and at half of it; the
-error of ``L`` is taken as 4/3 of the difference, S being second order in the step,
-and a point whose ``|X|`` is below 3 times that error is dropped); S's own first order
-(``L / d^2`` at ``|d| = 1e-5``, both signs averaged, against ``C_n``); the settling (the
-two halves of the tail window). The seed of every point is checked to be the anchor
-(the rule of ``radiation_rate``).
+Measured at ``|d|`` = 0.0005 ... 0.05 (geometric, 13 points; about the monomer on to
+0.108) about (a) eps_1 (both signs of d) and (b) the monomer (``eps = 1 - |d|``, the only
+sign) at k = 3/2, 2, 5/2. Every point is run at the registered step
+:data:`lwa.exact.radiation.SEEDED_DT` = 0.005 and at half of it and ``L`` extrapolated
+(Richardson: S is second order in the step); its error is the residual step error (a
+third of the two steps' difference) plus half the relative difference of the tail
+window's two halves times ``L``; a point whose ``|X|`` is at most 3 errors is dropped.
+S's own first order: ``L / d^2`` at ``|d| = 1e-6, 1e-5`` against ``C_n``. The seed of
+every point is checked to be the anchor (the rule of ``radiation_rate``). ``plateaus``
+reads S's final state at tiny d (the energy per cell between the rattling light beads'
+collisions against the tangent chain's ``e_2 d^2``).
 
-Local slopes are those of ``ln |X|`` against ``ln |d|`` between neighbouring points; the
-fitted slope is the least-squares line through the kept points of one (k, anchor,
-sign) on the stated range, its spread the range of the local slopes there. About eps_1
+Local slopes are those of ``ln |X|`` against ``ln |d|`` between neighbouring kept
+points, from the largest ``|d|`` down to the first kept point where X changes sign; the
+fitted slope is the least-squares line through them, its spread their range. About eps_1
 also the even and odd parts ``(X(d) +- X(-d)) / 2``. The values of S are cached in
 ``radiation_excess.json`` next to this script (``--recompute`` recomputes them,
 ``--extend`` adds the missing ones: ~4 min on a loaded 2-core machine). Prints the
