@@ -34,6 +34,7 @@ from ..cell import Cell
 
 __all__ = [
     "Model",
+    "CachedModel",
     "Prediction",
     "register",
     "unregister",
@@ -185,6 +186,36 @@ class Model:
 
     def __repr__(self) -> str:
         return f"<model {self.name!r}: {self.description}>"
+
+
+class CachedModel(Model):
+    """A model whose numbers for a cell come in one dict from :meth:`_get`.
+
+    Subclasses implement ``_get(cell) -> (dict, "")`` where the model has a pulse, else
+    ``(None, reason)`` (cached by the subclass); the dict's ``fwhm_strain``,
+    ``fwhm_force`` and ``amplitude_constant`` are the quantities (NaN where a key is
+    absent).
+    """
+
+    def _get(self, cell: Cell):
+        raise NotImplementedError
+
+    def existence(self, cell: Cell) -> tuple[bool, str]:
+        p, why = self._get(cell)
+        return (False, why) if p is None else (True, "")
+
+    def _value(self, cell: Cell, name: str) -> float:
+        p, _ = self._get(cell)
+        return _NAN if p is None or name not in p else float(p[name])
+
+    def fwhm_strain(self, cell: Cell) -> float:
+        return self._value(cell, "fwhm_strain")
+
+    def fwhm_force(self, cell: Cell) -> float:
+        return self._value(cell, "fwhm_force")
+
+    def amplitude_constant(self, cell: Cell) -> float:
+        return self._value(cell, "amplitude_constant")
 
 
 _REGISTRY: dict[str, Model] = {}

@@ -65,7 +65,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..cell import Cell
-from .base import Model, _load_builtins, register
+from .base import CachedModel, _load_builtins, register
 
 # the built-in models before this one register first (registry order = table order)
 _load_builtins()
@@ -224,7 +224,7 @@ def _curve_values(k: float, eps: tuple, quantity: str) -> dict:
 
 
 @register
-class BranchModel(Model):
+class BranchModel(CachedModel):
     """The exact wave where one exists, else the folded or extended branch by the slaving rule.
 
     See the module docstring for the equation, the branches and the rule.
@@ -260,23 +260,6 @@ class BranchModel(Model):
         rho = slaving_ratio(k, eps)
         regime = "folded" if rho < 1.0 else "extended"
         return {"regime": regime, "slaving_ratio": rho, **branch_wave(k, eps, regime)}, ""
-
-    def existence(self, cell: Cell) -> tuple[bool, str]:
-        p, why = self._get(cell)
-        return (False, why) if p is None else (True, "")
-
-    def _value(self, cell, name):
-        p, _ = self._get(cell)
-        return math.nan if p is None else float(p[name])
-
-    def fwhm_strain(self, cell: Cell) -> float:
-        return self._value(cell, "fwhm_strain")
-
-    def fwhm_force(self, cell: Cell) -> float:
-        return self._value(cell, "fwhm_force")
-
-    def amplitude_constant(self, cell: Cell) -> float:
-        return self._value(cell, "amplitude_constant")
 
     def profile(self, xi, cell: Cell, Vs: float = 1.0) -> np.ndarray:
         """Strain ``v(xi)`` of the pulse of rescaled speed ``Vs`` (peak at 0, D units)."""

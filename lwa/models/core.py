@@ -48,7 +48,7 @@ from functools import lru_cache
 import numpy as np
 
 from ..cell import Cell
-from .base import Model, _load_builtins, register
+from .base import CachedModel, _load_builtins, register
 
 # the built-in models before this one register first (registry order = table order)
 _load_builtins()
@@ -87,7 +87,7 @@ def _predict(k: float, eps: float) -> dict:
 
 
 @register
-class CoreModel(Model):
+class CoreModel(CachedModel):
     """First order in the mass ratio about the nearest exact wave (module docstring).
 
     Examples
@@ -116,20 +116,6 @@ class CoreModel(Model):
         p = _predict(float(c.k), eps)
         return (p, "") if p["exists"] else (None, p["reason"])
 
-    def existence(self, cell: Cell) -> tuple[bool, str]:
-        p, why = self._get(cell)
-        return (False, why) if p is None else (True, "")
-
-    def _value(self, cell, name):
-        p, _ = self._get(cell)
-        return math.nan if p is None else float(p[name])
-
-    def fwhm_strain(self, cell: Cell) -> float:
-        return self._value(cell, "fwhm_strain")
-
-    def amplitude_constant(self, cell: Cell) -> float:
-        return self._value(cell, "amplitude_constant")
-
     def profile(self, xi, cell: Cell, Vs: float = 1.0) -> np.ndarray:
         """Strain ``v(xi)`` at rescaled speed ``Vs`` (peak at 0, D units): the anchor's
         exact profile stretched to the predicted FWHM and scaled to the predicted peak."""
@@ -146,18 +132,6 @@ class CoreModel(Model):
         shape = get_model("exact").profile(xi / stretch, anchor, 1.0)
         peak = float(np.max(get_model("exact").profile(np.array([0.0]), anchor, 1.0)))
         return shape / peak * p["amplitude_constant"] * float(Vs) ** (2.0 / (k - 1.0))
-
-    def curve(self, quantity: str, omega, k: float) -> np.ndarray:
-        """``quantity`` on a grid of omega (a formula per ratio once the anchors are solved)."""
-        omega = np.asarray(omega, dtype=float)
-        out = np.full(omega.shape, np.nan)
-        if quantity not in ("fwhm_strain", "amplitude_constant"):
-            return out
-        flat = out.ravel()
-        for i, w in enumerate(omega.ravel()):
-            cell = Cell.monomer(k) if w == 1.0 else Cell((1.0, float(w)), k)
-            flat[i] = getattr(self.predict(cell), quantity)
-        return flat.reshape(omega.shape)
 
     def extra(self, cell: Cell) -> dict:
         p, _ = self._get(cell)
