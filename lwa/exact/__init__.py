@@ -10,7 +10,11 @@
   second order, or the chain seeded with the nearest exact wave
   (:func:`seeded_radiation`; :mod:`lwa.exact.radiation`).
 * :mod:`lwa.exact.radiation_monomer`: the same tangent chain about the monomer's exact
-  wave (near the monomer; its first-order tail falls far short of the chain's decay).
+  wave (near the monomer; at k = 3/2 its first-order tail falls far short of the chain's
+  decay, at k = 2 and 5/2 it is within 5-34 %).
+* :func:`first_order_pulse`: the pulse's FWHM and amplitude constant to first order in
+  the mass ratio about the nearest exact wave (:mod:`lwa.exact.pulse_core`; the model
+  ``core``).
 * :func:`attenuation`: the adiabatic attenuation law of a weakly damped pulse, from the
   energy of these waves (:mod:`lwa.exact.attenuation`).
 * :func:`critical_g`: the damping at which a piston-driven shock front stops
@@ -64,6 +68,13 @@ _EXPORTS = {
     "SeededRadiation": "radiation",
     "second_order_tail": "radiation",
     "seeded_radiation": "radiation",
+    "CoreCoefficients": "pulse_core",
+    "CoreResponse": "pulse_core",
+    "FirstOrderPulse": "pulse_core",
+    "core_coefficients": "pulse_core",
+    "core_response": "pulse_core",
+    "first_order_pulse": "pulse_core",
+    "antiresonance_epsilons": "radiation",
     "MonomerWave": "monomer",
     "default_grid": "monomer",
     "monomer_wave": "monomer",
@@ -92,6 +103,13 @@ __all__ = [
     "SeededRadiation",
     "second_order_tail",
     "seeded_radiation",
+    "antiresonance_epsilons",
+    "CoreCoefficients",
+    "CoreResponse",
+    "FirstOrderPulse",
+    "core_coefficients",
+    "core_response",
+    "first_order_pulse",
     "Damping",
     "Attenuation",
     "attenuation",
