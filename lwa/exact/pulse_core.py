@@ -364,13 +364,12 @@ def _versions() -> dict:
 @lru_cache(maxsize=1)
 def _table() -> dict:
     """``{(k, eps): CoreCoefficients}`` of :data:`TABLE_FILE` ({} if absent or stale)."""
-    try:
-        data = json.loads(TABLE_FILE.read_text(encoding="utf-8"))
-        if data.get("versions") != _versions():
-            return {}
+    from .radiation import read_table
+
+    def build(data):
         return {(e["k"], e["epsilon"]): CoreCoefficients(**e) for e in data["anchors"]}
-    except (OSError, ValueError, KeyError, TypeError):
-        return {}
+
+    return read_table(TABLE_FILE, _versions(), build)
 
 
 def _anchors(k: float) -> list:

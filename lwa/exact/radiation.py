@@ -334,18 +334,27 @@ def _versions() -> dict:
     return {"response": RESPONSE_VERSION, "dimer": SOLVER_VERSION, "count": COUNT}
 
 
+def read_table(path, versions: dict, build) -> dict:
+    """``build(data)`` of the generated JSON table at ``path`` where it exists, parses
+    and carries ``versions``; else (or where ``build`` finds it malformed) ``{}``: the
+    callers then compute what they need."""
+    try:
+        data = json.loads(Path(path).read_text(encoding="utf-8"))
+        if not isinstance(data, dict) or data.get("versions") != versions:
+            return {}
+        return build(data)
+    except (OSError, ValueError, KeyError, TypeError):
+        return {}
+
+
 @lru_cache(maxsize=1)
 def _table() -> dict:
     """``{k: (TailResponse, ...)}`` of :data:`TABLE_FILE` ({} if absent or out of date)."""
-    try:
-        data = json.loads(TABLE_FILE.read_text(encoding="utf-8"))
-        if data.get("versions") != _versions():
-            return {}
-        return {
-            float(k): tuple(TailResponse(**e) for e in rows) for k, rows in data["tails"].items()
-        }
-    except (OSError, ValueError, KeyError, TypeError):
-        return {}
+
+    def build(data):
+        return {float(k): tuple(TailResponse(**e) for e in r) for k, r in data["tails"].items()}
+
+    return read_table(TABLE_FILE, _versions(), build)
 
 
 def write_table(path=None, ks=TABLE_KS) -> Path:
