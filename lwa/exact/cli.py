@@ -145,6 +145,8 @@ def _first_order(cell) -> dict:
     from ..models import get_model
 
     p = get_model("core").predict(cell)
+    if not p.exists:
+        return {"anchor": None, "reason": p.reason}
     e = p.extra
     return {
         "anchor": e["anchor"],
@@ -158,6 +160,9 @@ def _first_order(cell) -> dict:
 
 def _print_first_order(fo) -> None:
     print("  first order about the nearest exact wave (model core):")
+    if fo["anchor"] is None:
+        print(f"    no prediction: {fo['reason']}")
+        return
     a = "the monomer" if fo["anchor"] == 1.0 else f"light/heavy {fo['anchor']:.7g}"
     print(
         f"    anchor {a}, d = {fo['d']:+.6g}"

@@ -51,6 +51,7 @@ dropped). ~1-5 s per anchor on a loaded 2-core machine, cached per (k, anchor).
 from __future__ import annotations
 
 import json
+import math
 from dataclasses import asdict, dataclass, field
 from functools import lru_cache
 from pathlib import Path
@@ -65,6 +66,7 @@ __all__ = [
     "FirstOrderPulse",
     "core_coefficients",
     "core_response",
+    "tail_coefficient",
     "first_order_pulse",
     "residual_equations",
     "STEP",
@@ -80,6 +82,10 @@ WAVE_TOLERANCE = 1e-6
 #: Half-width (D) of the window where the core's peak is sought (the exact waves' peaks
 #: lie within 1 D of the origin).
 CORE = 3.0
+#: Step of the central differences of FWHM and peak along the first-order profile, and
+#: the relative cut-off of the least-squares solve's singular values.
+DH = 1e-4
+RCOND = 1e-10
 _D2 = ((-2, -1.0 / 12), (-1, 4.0 / 3), (0, -5.0 / 2), (1, 4.0 / 3), (2, -1.0 / 12))
 
 
@@ -239,11 +245,11 @@ def _core_response(k: float, eps: float) -> CoreResponse:
     sa = _anchor_profiles(k, eps, ext)
     sb = _anchor_profiles(k, eps, -ext)
     J, rhs = _linear_system(k, eps, sa, sb, h, m, pad, n)
-    w, *_ = np.linalg.lstsq(J, rhs, rcond=1e-10)
+    w, *_ = np.linalg.lstsq(J, rhs, rcond=RCOND)
     res = float(np.max(np.abs(J @ w - rhs)))
     xi = ext[pad : pad + n]
     wa, wb = w[:n], w[n:]
-    dh = 1e-4
+    dh = DH
     B0, F0, dB, dF = [], [], [], []
     for s, ww in ((sa, wa), (sb, wb)):
         s = s[pad : pad + n]
@@ -327,7 +333,8 @@ class CoreCoefficients:
         ``C_n`` of the anchor's tangent chain (:mod:`lwa.exact.radiation`; about the
         monomer :mod:`lwa.exact.radiation_monomer`): ``decay_per_100 = 1 - exp(-C_n
         d^2)``. The same tail as this first order's ramp (its slope is the chain's
-        ``-(v_H - v_L)``).
+        ``-(v_H - v_L)``). In the generated table; NaN in a solved entry (the tangent
+        chain costs 5-40 s and is not needed at ``d = 0``): :func:`tail_coefficient`.
     """
 
     k: float
@@ -356,8 +363,8 @@ def _versions() -> dict:
         "core": CORE_VERSION,
         "dimer": SOLVER_VERSION,
         "count": COUNT,
-        "step": STEP,
         "response": RESPONSE_VERSION,
+        "grid": [STEP, XI_BEHIND, XI_AHEAD, CORE, WAVE_TOLERANCE, DH, RCOND],
     }
 
 
@@ -373,11 +380,11 @@ def _table() -> dict:
 
 
 def _anchors(k: float) -> list:
-    from .radiation import antiresonance_epsilons
+    from .radiation import NotLocated, antiresonance_epsilons
 
     try:
         return sorted(set(antiresonance_epsilons(k)) | {1.0})
-    except ValueError:  # none located at this k: the monomer alone
+    except NotLocated:  # none located at this k: the monomer alone
         return [1.0]
 
 
@@ -393,7 +400,7 @@ def write_table(path=None, ks=TABLE_KS) -> Path:
     }
     path.write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
     _table.cache_clear()
-    core_coefficients.cache_clear()
+    _coefficients_memo.cache_clear()
     return path
 
 
@@ -407,21 +414,29 @@ def _tail_coefficient(k: float, eps: float) -> float:
     return float(anchor_tail(k, eps).coefficient)
 
 
-def _solve_coefficients(k: float, eps: float) -> CoreCoefficients:
+def _solve_coefficients(k: float, eps: float, tail: bool = True) -> CoreCoefficients:
     r = core_response(k, eps)
     return CoreCoefficients(
         k=r.k, epsilon=r.epsilon, fwhm_strain=r.fwhm_strain,
         amplitude_constant=r.amplitude_constant, dfwhm=r.dfwhm, damplitude=r.damplitude,
         tail_slope=r.tail_slope, residual=r.residual,
-        tail_coefficient=_tail_coefficient(k, eps),
+        tail_coefficient=_tail_coefficient(k, eps) if tail else math.nan,
     )  # fmt: skip
 
 
-@lru_cache(maxsize=64)
+def _check_anchor(k, epsilon):
+    k = check_k(k)
+    eps = check_positive(epsilon, "epsilon", "an anti-resonant light/heavy ratio, or 1")
+    if eps > 1.0:
+        raise ValueError(f"epsilon={epsilon!r} is not allowed: give light/heavy <= 1")
+    return k, eps
+
+
 def core_coefficients(k: float, epsilon: float) -> CoreCoefficients:
     """:func:`core_response`'s scalars at the anchor ``epsilon``: from the generated
     table (:data:`TABLE_FILE`, the anchors of k = 3/2, 2, 5/2), else solved (~0.5-4 s
-    per anchor on a loaded 2-core machine) and disk-cached.
+    per anchor on a loaded 2-core machine; ``tail_coefficient`` NaN there, see
+    :func:`tail_coefficient`) and disk-cached.
 
     Examples
     --------
@@ -429,17 +444,30 @@ def core_coefficients(k: float, epsilon: float) -> CoreCoefficients:
     >>> abs(c.dfwhm) < 1e-4, round(c.fwhm_strain, 3)
     (True, 1.442)
     """
+    return _coefficients_memo(*_check_anchor(k, epsilon))
+
+
+@lru_cache(maxsize=64)
+def _coefficients_memo(k, eps):  # checked by core_coefficients
     from .radiation import _cached
 
-    k = check_k(k)
-    eps = check_positive(epsilon, "epsilon", "an anti-resonant light/heavy ratio, or 1")
-    if eps > 1.0:
-        raise ValueError(f"epsilon={epsilon!r} is not allowed: give light/heavy <= 1")
     hit = _table().get((k, eps))
     if hit is not None:
         return hit
     key = f"pulse core k={k!r} eps={eps!r} versions={_versions()!r}"
-    return _cached(key, lambda: _solve_coefficients(k, eps), lambda e: CoreCoefficients(**e))
+    return _cached(
+        key, lambda: _solve_coefficients(k, eps, tail=False), lambda e: CoreCoefficients(**e)
+    )
+
+
+def tail_coefficient(k: float, epsilon: float) -> float:
+    """``C_n`` of the tangent chain about the anchor ``epsilon`` (an anti-resonance, or 1:
+    the monomer): the generated table's, else :func:`lwa.exact.radiation.anchor_tail`'s
+    or :func:`lwa.exact.radiation_monomer.monomer_tail_response`'s (5-40 s cold,
+    disk-cached)."""
+    k, eps = _check_anchor(k, epsilon)
+    c = core_coefficients(k, eps)
+    return c.tail_coefficient if math.isfinite(c.tail_coefficient) else _tail_coefficient(k, eps)
 
 
 @dataclass(frozen=True)
@@ -495,14 +523,13 @@ def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
     eps = 1.0 / max(w, 1.0 / w)
     anchors = [1.0] if eps == 1.0 else _anchors(k)  # the monomer is its own anchor
     if anchors == [1.0] and eps != 1.0:
-        from .radiation import antiresonance_epsilons
+        from .radiation import NotLocated, antiresonance_epsilons
 
         try:
             antiresonance_epsilons(k)
-        except ValueError as exc:
-            raise ValueError(
-                f"omega={omega!r}: {exc}; without them the first order exists only at the "
-                "monomer (omega = 1)"
+        except NotLocated as exc:
+            raise NotLocated(
+                f"{exc}; without them the first order exists only at the monomer (omega = 1)"
             ) from None
     near = min(anchors, key=lambda a: abs(a - eps))
     side = [a for a in anchors if (a - eps) * (near - eps) < 0]

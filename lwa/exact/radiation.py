@@ -93,6 +93,7 @@ __all__ = [
     "antiresonance_tails",
     "antiresonance_epsilons",
     "anchor_tail",
+    "NotLocated",
     "radiation_rate",
     "wave_energy",
     "write_table",
@@ -368,7 +369,6 @@ def write_table(path=None, ks=TABLE_KS) -> Path:
     return path
 
 
-@lru_cache(maxsize=8)
 def antiresonance_tails(k: float) -> tuple[TailResponse, ...]:
     """:func:`tail_response` at the :data:`COUNT` largest anti-resonances of ``k``.
 
@@ -377,20 +377,31 @@ def antiresonance_tails(k: float) -> tuple[TailResponse, ...]:
     method; ~35 s at k = 3/2 on a loaded 2-core machine) and a response each (~5-40 s),
     disk-cached.
     """
-    k = check_k(k)
+    return _tails_memo(check_k(k))
+
+
+@lru_cache(maxsize=8)
+def _tails_memo(k):  # checked by antiresonance_tails
     table = _table()
     if k in table:
         return table[k]
     return _compute_tails(k)
 
 
-@lru_cache(maxsize=8)
+class NotLocated(ValueError):
+    """The anti-resonances of a k could not be located (:func:`antiresonance_epsilons`)."""
+
+
 def antiresonance_epsilons(k: float) -> tuple[float, ...]:
     """The :data:`COUNT` largest anti-resonant light/heavy ratios of ``k``, largest first,
     without their tangent chains: from the generated table for ``k`` in
     :data:`TABLE_KS`, else located (:func:`lwa.exact.dimer.antiresonances`, ~35 s at
     k = 3/2 on a loaded 2-core machine) and disk-cached."""
-    k = check_k(k)
+    return _epsilons_memo(check_k(k))
+
+
+@lru_cache(maxsize=8)
+def _epsilons_memo(k):  # checked by antiresonance_epsilons
     table = _table()
     if k in table:
         return tuple(t.epsilon for t in table[k])
@@ -426,7 +437,7 @@ def _located(k: float) -> list:
         return [a.epsilon for a in antiresonances(k, COUNT)]
 
     if k in _NOT_LOCATED:
-        raise ValueError(_NOT_LOCATED[k])
+        raise NotLocated(_NOT_LOCATED[k])
     try:
         eps = _cached(f"antiresonances k={k!r} count={COUNT}", compute, list)
     except ValueError as exc:
@@ -434,7 +445,7 @@ def _located(k: float) -> list:
             f"the {COUNT} largest anti-resonances of the 1:1 dimer could not be located at "
             f"k={k:g} (lwa.exact.antiresonances: {exc})"
         )
-        raise ValueError(_NOT_LOCATED[k]) from None
+        raise NotLocated(_NOT_LOCATED[k]) from None
     return [float(e) for e in eps]
 
 
@@ -752,11 +763,12 @@ def seeded_radiation(k: float, eps: float, seed: float, n: int = 0) -> SeededRad
     if eps > 1 or seed > 1:
         raise ValueError(f"eps={eps!r}, seed={seed!r}: give light/heavy ratios <= 1")
 
-    if seed != 1.0 and not dimer_wave(k, seed).residual < WAVE_TOLERANCE:
+    res = dimer_wave(k, seed).residual if seed != 1.0 else 0.0
+    if not res < WAVE_TOLERANCE:
         raise ValueError(
             f"seed={seed!r} is not an anti-resonance of k={k:g}: the exact solver's "
-            f"residual is {dimer_wave(k, seed).residual:.3g} (> {WAVE_TOLERANCE:g}), and the "
-            "seeded chain needs an exact wave; use lwa.exact.radiation.antiresonance_epsilons"
+            f"residual is {res:.3g} (> {WAVE_TOLERANCE:g}), and the seeded chain needs an "
+            "exact wave; use lwa.exact.radiation.antiresonance_epsilons"
         )
 
     def compute():
@@ -846,7 +858,7 @@ def radiation_rate(k: float, eps: float, method: str = "tangent") -> RadiationRa
     eps = min(eps, 1.0 / eps)
     try:
         tails = antiresonance_tails(k)
-    except ValueError as exc:
+    except NotLocated as exc:
         return RadiationRate(k, eps, math.nan, None, math.nan, str(exc))
     if eps < tails[-1].epsilon:
         return RadiationRate(

@@ -58,15 +58,23 @@ __all__ = ["CoreModel"]
 
 @lru_cache(maxsize=256)
 def _predict(k: float, eps: float) -> dict:
-    from ..exact.pulse_core import _anchors, core_coefficients, first_order_pulse
+    from ..exact.pulse_core import _anchors, core_coefficients, first_order_pulse, tail_coefficient
+    from ..exact.radiation import NotLocated
+    from .exact import K_RANGE
 
+    if not K_RANGE[0] <= k <= K_RANGE[1]:
+        return {
+            "exists": False,
+            "reason": f"the core model covers {K_RANGE[0]:g} <= k <= {K_RANGE[1]:g} (the "
+            f"exact solver's range; got k = {k:g})",
+        }
     try:
         p = first_order_pulse(k, eps)
-    except ValueError as exc:  # no anti-resonance located at this k
+    except NotLocated as exc:
         return {"exists": False, "reason": f"the core model has no anchor: {exc}"}
     c = core_coefficients(k, p.anchor)
     located = [] if eps == 1.0 else [a for a in _anchors(k) if a < 1.0]
-    decay = -math.expm1(-c.tail_coefficient * p.d**2)
+    decay = 0.0 if p.d == 0.0 else -math.expm1(-tail_coefficient(k, p.anchor) * p.d**2)
     return {
         "exists": True,
         "reason": "",

@@ -45,12 +45,22 @@ def test_decay_is_the_anchor_tangent_chain():
     d = 0.3 - t.epsilon
     assert p.extra["anchor"] == t.epsilon
     assert p.extra["decay_per_100"] == pytest.approx(-math.expm1(-t.coefficient * d * d), rel=1e-12)
-    # about the monomer: the tangent chain about the monomer's wave
-    from lwa.exact.radiation_monomer import near_monomer_decay
+    # about the monomer: the tangent chain about the monomer's wave (its coefficient in
+    # the table; the slow test below checks it against the tangent chain itself)
+    from lwa.exact.pulse_core import tail_coefficient
 
     q = get_model("core").predict(Cell((1.0, 0.9), K))
     assert q.extra["anchor"] == 1.0
-    assert q.extra["decay_per_100"] == pytest.approx(near_monomer_decay(K, 0.9), rel=1e-12)
+    c0 = tail_coefficient(K, 1.0)
+    assert q.extra["decay_per_100"] == pytest.approx(-math.expm1(-c0 * 0.01), rel=1e-12)
+
+
+@pytest.mark.slow
+def test_monomer_tail_coefficient_is_the_monomer_tangent_chain():
+    from lwa.exact.pulse_core import tail_coefficient
+    from lwa.exact.radiation_monomer import monomer_tail_response
+
+    assert tail_coefficient(K, 1.0) == pytest.approx(monomer_tail_response(K).coefficient, rel=1e-9)
 
 
 def test_profile_has_the_predicted_peak_and_width():
@@ -85,13 +95,17 @@ def test_no_anchor_where_the_antiresonances_cannot_be_located(monkeypatch):
     from lwa.exact import radiation
 
     def fail(k):
-        raise ValueError(f"the 4 largest anti-resonances could not be located at k={k:g}")
+        raise radiation.NotLocated(f"the 4 largest anti-resonances could not be located at k={k:g}")
 
     monkeypatch.setattr(radiation, "antiresonance_epsilons", fail)
     monkeypatch.setattr(radiation, "antiresonance_tails", fail)
     k = 1.7654  # not cached by another test
     p = get_model("core").predict(Cell((1.0, 0.4), k))
     assert not p.exists and "could not be located at k=1.7654" in p.reason
-    assert get_model("core").predict(Cell.monomer(k)).exists
+    assert get_model("core").predict(Cell.monomer(k)).exists  # no tangent chain at d = 0
+    from lwa.exact.cli import _first_order
+
+    fo = _first_order(Cell((1.0, 0.4), k))  # lwa exact's block: no prediction, the reason
+    assert fo["anchor"] is None and "could not be located" in fo["reason"]
     rate, source = theory_radiation(0.4, k)
     assert rate == 0.0 and source.startswith("none (") and "could not be located" in source
