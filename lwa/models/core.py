@@ -30,9 +30,12 @@ docs/pulse_models.md.)
 with the model's FWHM and amplitude, not the first-order profile itself (whose ramp
 behind grows without bound). ``fwhm_force`` is not predicted (NaN).
 
-Cost: the anti-resonances are tabulated for k = 3/2, 2, 5/2 (other k: located on first
-use, minutes, disk-cached); one least-squares solve per anchor (~0.5-4 s, disk-cached),
-then a formula per ratio.
+Cost: the anchors of k = 3/2, 2, 5/2 and their coefficients are a generated table
+(:data:`lwa.exact.pulse_core.TABLE_FILE`), so a ratio is a formula. Other k: the
+anti-resonances are located on first use (minutes, disk-cached), each anchor is one
+least-squares solve (~0.5-4 s), and the anchor's tangent chain (5-40 s) is integrated
+only at ``d != 0``; all disk-cached. The model covers the exact solver's k range
+(:data:`lwa.models.exact.K_RANGE`).
 
 ``extra`` keys: ``anchor`` (the anchor's light/heavy ratio), ``d``, ``other_anchor``
 (the nearest anchor on the other side, or None), ``below_located`` (True where ``eps``
