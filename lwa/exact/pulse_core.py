@@ -52,7 +52,7 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass, field
+from dataclasses import asdict, dataclass, field, fields
 from functools import lru_cache
 from pathlib import Path
 
@@ -380,12 +380,11 @@ def _table() -> dict:
 
 
 def _anchors(k: float) -> list:
-    from .radiation import NotLocated, antiresonance_epsilons
+    """The located anti-resonances of ``k`` and the monomer, increasing (NotLocated where
+    the search fails)."""
+    from .radiation import antiresonance_epsilons
 
-    try:
-        return sorted(set(antiresonance_epsilons(k)) | {1.0})
-    except NotLocated:  # none located at this k: the monomer alone
-        return [1.0]
+    return sorted(set(antiresonance_epsilons(k)) | {1.0})
 
 
 def write_table(path=None, ks=TABLE_KS) -> Path:
@@ -415,13 +414,12 @@ def _tail_coefficient(k: float, eps: float) -> float:
 
 
 def _solve_coefficients(k: float, eps: float, tail: bool = True) -> CoreCoefficients:
+    """:func:`core_response`'s fields of :class:`CoreCoefficients`, and the tail's C_n."""
     r = core_response(k, eps)
+    shared = {f.name: getattr(r, f.name) for f in fields(CoreCoefficients) if hasattr(r, f.name)}
     return CoreCoefficients(
-        k=r.k, epsilon=r.epsilon, fwhm_strain=r.fwhm_strain,
-        amplitude_constant=r.amplitude_constant, dfwhm=r.dfwhm, damplitude=r.damplitude,
-        tail_slope=r.tail_slope, residual=r.residual,
-        tail_coefficient=_tail_coefficient(k, eps) if tail else math.nan,
-    )  # fmt: skip
+        **shared, tail_coefficient=_tail_coefficient(k, eps) if tail else math.nan
+    )
 
 
 def _check_anchor(k, epsilon):
@@ -521,16 +519,14 @@ def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
     k = check_k(k)
     w = check_positive(omega, "omega", "a mass ratio > 0")
     eps = 1.0 / max(w, 1.0 / w)
-    anchors = [1.0] if eps == 1.0 else _anchors(k)  # the monomer is its own anchor
-    if anchors == [1.0] and eps != 1.0:
-        from .radiation import NotLocated, antiresonance_epsilons
+    from .radiation import NotLocated
 
-        try:
-            antiresonance_epsilons(k)
-        except NotLocated as exc:
-            raise NotLocated(
-                f"{exc}; without them the first order exists only at the monomer (omega = 1)"
-            ) from None
+    try:
+        anchors = [1.0] if eps == 1.0 else _anchors(k)  # the monomer is its own anchor
+    except NotLocated as exc:
+        raise NotLocated(
+            f"{exc}; without them the first order exists only at the monomer (omega = 1)"
+        ) from None
     near = min(anchors, key=lambda a: abs(a - eps))
     side = [a for a in anchors if (a - eps) * (near - eps) < 0]
     other = min(side, key=lambda a: abs(a - eps)) if side else None
