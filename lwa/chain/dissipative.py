@@ -33,7 +33,8 @@ Hunt-Crossley laws (and drag alone) at k = 3/2 the force is evaluated without br
 bit), and for the Tsuji law and the power law at k = 3/2 by their own branch-free
 variants, so LLVM vectorises the passes. The power law's ``|w|^alpha`` is then, for an
 exponent that is a multiple of 1/4 in [0, 4] (7/4 in the experiments), formed from
-square roots and products (:func:`_qpow`; in the passes, the windows and the general
+square roots and products (:func:`_qpow`, its 0/1 masks formed once per pass from the
+exponent, law[6], not per contact; in the passes, the windows and the general
 evaluation at every k alike, so all evaluate the same force to the bit; within a few ulp
 of ``pow``); other exponents use ``pow``, and other k the general passes with the
 branching evaluation. The two extra square roots
@@ -145,19 +146,37 @@ def _contact(d, w, Aj, p1, p2, code, kind, k):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _qpow(x, a):  # pragma: no cover - compiled
-    """``x^a`` for ``x >= 0`` and ``a`` a multiple of 1/4 in [0, 4] (the power law's
-    exponent, 7/4 in the experiments): square roots and products selected by exact 0/1
-    masks, without branches or ``pow``, so the passes vectorise; within a few ulp of
-    ``x**a`` (tests/chain/test_dissipative.py)."""
+def _qmasks(a):  # pragma: no cover - compiled
+    """The exact 0/1 masks of :func:`_qpow_m` for an exponent ``a`` (computed once per
+    pass, outside the loop over the contacts): the fractional part's four cases, then
+    the integer part's five."""
     n = math.floor(a)
     f = a - n
+    return (
+        (f == 0.0) * 1.0, (f == 0.25) * 1.0, (f == 0.5) * 1.0, (f == 0.75) * 1.0,
+        (n == 0.0) * 1.0, (n == 1.0) * 1.0, (n == 2.0) * 1.0, (n == 3.0) * 1.0,
+        (n == 4.0) * 1.0,
+    )  # fmt: skip
+
+
+@njit(cache=True, inline="always")
+def _qpow_m(x, m):  # pragma: no cover - compiled
+    """``x^a`` for ``x >= 0`` from the masks ``m = _qmasks(a)`` of an exponent ``a``, a
+    multiple of 1/4 in [0, 4]: square roots and products, without branches or ``pow``."""
     s = math.sqrt(x)
     q = math.sqrt(s)
-    fr = (f == 0.0) * 1.0 + (f == 0.25) * q + (f == 0.5) * s + (f == 0.75) * (s * q)
+    fr = m[0] * 1.0 + m[1] * q + m[2] * s + m[3] * (s * q)
     x2 = x * x
-    ip = (n == 0.0) * 1.0 + (n == 1.0) * x + (n == 2.0) * x2 + (n == 3.0) * (x2 * x)
-    return (ip + (n == 4.0) * (x2 * x2)) * fr
+    ip = m[4] * 1.0 + m[5] * x + m[6] * x2 + m[7] * (x2 * x)
+    return (ip + m[8] * (x2 * x2)) * fr
+
+
+@njit(cache=True, inline="always")
+def _qpow(x, a):  # pragma: no cover - compiled
+    """``x^a`` for ``x >= 0`` and ``a`` a multiple of 1/4 in [0, 4] (the power law's
+    exponent, 7/4 in the experiments): :func:`_qpow_m` with the masks of ``a``, so the
+    passes vectorise; within a few ulp of ``x**a`` (tests/chain/test_dissipative.py)."""
+    return _qpow_m(x, _qmasks(a))
 
 
 @njit(cache=True, inline="always")
@@ -170,17 +189,18 @@ def _regime(F, w, code):  # pragma: no cover - compiled
 
 
 @njit(cache=True, inline="always")
-def _force(d, w, Aj, q1, q2, code, kind, k, lin):  # pragma: no cover - compiled
+def _force(d, w, Aj, q1, q2, code, kind, k, lin, mk):  # pragma: no cover - compiled
     """Total force of one contact. ``lin`` (1: laws 0-3, 2: the Tsuji law, 3: the power
     law with ``alpha`` a multiple of 1/4, at k = 3/2):
     branch-free, so the passes vectorise, with the floating-point operations of
     :func:`_contact` (the terms of the other laws are multiplied by exact zeros; the same
-    force to the bit)."""
-    if lin == 3:  # the power law, alpha a multiple of 1/4: q1 = gamma, q2 = alpha
+    force to the bit). ``mk``: the masks :func:`_qmasks` of the power law's exponent
+    (the same at every contact, law[6]), formed once per pass."""
+    if lin == 3:  # the power law, alpha a multiple of 1/4: q1 = gamma, mk its masks
         dp = max(d, 0.0)
         s = math.sqrt(dp)
         fe = Aj * dp * s
-        g = fe + q1 * math.copysign(_qpow(abs(w), q2), w)
+        g = fe + q1 * math.copysign(_qpow_m(abs(w), mk), w)
         return max(g, 0.0) * ((d > 0.0) & (Aj != 0.0))
     if lin == 2:  # Tsuji: q1 = eta sqrt(m_eff A), damping q1 delta^(1/4) w
         dp = max(d, 0.0)
@@ -224,6 +244,7 @@ def _stage_body(
     code = int(law[0])
     kind = int(law[1])
     k = law[2]
+    mk = _qmasks(law[6])
     drag = law[3]
     A, im, fx, q1, q2 = par[0], par[1], par[2], par[3], par[4]
     pw, qw = pq[0], pq[1]
@@ -245,7 +266,7 @@ def _stage_body(
             Vn = v[c + 1] + cv * aV[c + 1]
         d = Uc - Un
         w = Vc - Vn
-        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin, mk)
         aout[c] = (fa - F + fx[c] - drag * Vc) * im[c]
         if first:
             pw[c] = F * w
@@ -261,7 +282,7 @@ def _stage_body(
         Uc = Un
         Vc = Vn
     c = n1 - 1  # the wall contact (u_{n+1} = 0)
-    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin, mk)
     aout[c] = (fa - F + fx[c] - drag * Vc) * im[c]
     if first:
         pw[c] = F * Vc
@@ -284,6 +305,7 @@ def _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, lin, dg):  # 
     code = int(law[0])
     kind = int(law[1])
     k = law[2]
+    mk = _qmasks(law[6])
     drag = law[3]
     A, im, fx, q1, q2 = par[0], par[1], par[2], par[3], par[4]
     pw, qw = pq[0], pq[1]
@@ -305,7 +327,7 @@ def _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, lin, dg):  # 
         Vn = vn + h * a3[c + 1]
         d = Uc - Un
         w = Vc - Vn
-        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin, mk)
         a4 = (fa - F + fx[c] - drag * Vc) * im[c]
         u1[c] = uc + h * vc + hh6 * (a1[c] + a2[c] + a3[c])
         v1[c] = vc + h6 * (a1[c] + 2.0 * a2[c] + 2.0 * a3[c] + a4)
@@ -323,7 +345,7 @@ def _last_body(u, v, a1, a2, a3, h, u1, v1, par, law, pq, en, reg, lin, dg):  # 
         Uc = Un
         Vc = Vn
     c = n1 - 1
-    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin, mk)
     a4 = (fa - F + fx[c] - drag * Vc) * im[c]
     u1[c] = uc + h * vc + hh6 * (a1[c] + a2[c] + a3[c])
     v1[c] = vc + h6 * (a1[c] + 2.0 * a2[c] + 2.0 * a3[c] + a4)
@@ -920,6 +942,7 @@ def _flag_body(sv, par, law, reg, wmin, fl, lin):  # pragma: no cover - compiled
     code = int(law[0])
     kind = int(law[1])
     k = law[2]
+    mk = _qmasks(law[6])
     A, q1, q2 = par[0], par[3], par[4]
     n1 = u.size
     Uc = u[0] + cu * v[0] + cuu * aU[0]
@@ -930,14 +953,14 @@ def _flag_body(sv, par, law, reg, wmin, fl, lin):  # pragma: no cover - compiled
         Vn = v[c + 1] + cv * aV[c + 1]
         d = Uc - Un
         w = Vc - Vn
-        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin)
+        F = _force(d, w, A[c], q1[c], q2[c], code, kind, k, lin, mk)
         m = _mismatch(F, w, reg[c], code, lin)
         fl[c] = m * (1 + (abs(w) <= wmin))
         cnt += m
         Uc = Un
         Vc = Vn
     c = n1 - 1
-    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin)
+    F = _force(Uc, Vc, A[c], q1[c], q2[c], code, kind, k, lin, mk)
     m = _mismatch(F, Vc, reg[c], code, lin)
     fl[c] = m * (1 + (abs(Vc) <= wmin))
     return cnt + m
@@ -1257,9 +1280,12 @@ def make_stepper(code: int, k: float, drag: float, method: str = "rk4", alpha=No
     method : {"rk4"}
         The integrator (classical fourth-order Runge-Kutta).
     alpha : float, optional
-        The power law's exponent (code 4), the same at every contact. At k = 3/2 an
-        exponent that is a multiple of 1/4 in [0, 4] (7/4 in the experiments) selects
-        the branch-free passes; any other runs the general passes.
+        The power law's exponent (code 4), the same at every contact: it must equal the
+        ``p2`` row of ``par`` (:func:`run_dissipative` passes both from the same law).
+        At k = 3/2 an exponent that is a multiple of 1/4 in [0, 4] (7/4 in the
+        experiments) selects the branch-free passes, which take it from here (their
+        masks are formed once per pass) while the windows and the general passes read
+        ``par``; any other exponent runs the general passes.
 
     Returns
     -------
@@ -1274,21 +1300,25 @@ def make_stepper(code: int, k: float, drag: float, method: str = "rk4", alpha=No
         raise ValueError(f"method={method!r} is not allowed for a dissipative law; use 'rk4'")
     from .methods import law_kind
 
-    quarter = alpha is not None and 0.0 <= alpha <= 4.0 and float(4.0 * alpha).is_integer()
-    return _stepper(int(code), int(law_kind(k)), float(k), float(drag), quarter)
+    a = math.nan if alpha is None else float(alpha)
+    return _stepper(int(code), int(law_kind(k)), float(k), float(drag), a)
 
 
-def _stepper(code: int, kind: int, k: float, drag: float, quarter: bool = False):
+def _stepper(code: int, kind: int, k: float, drag: float, alpha: float = math.nan):
     # A Python closure over the law's constants around the compiled kernel: a numba
     # closure would be compiled again in every process (it cannot be cached on disk;
     # about 10 s per law on a loaded 2-core machine), the cached kernel once.
     # the branch-free passes at k = 3/2: 1 for laws 0-3, 2 for the Tsuji law, 3 for the
     # power law with a quarter-multiple exponent (``quarter``), else 0
+    quarter = 0.0 <= alpha <= 4.0 and float(4.0 * alpha).is_integer()  # False for NaN
     fast = 0
     if kind == 0:
         fast = 1 if code in (0, 1, 2, 3) else 2 if code == 5 else 3 if code == 4 and quarter else 0
     opening = code in (0, 3)  # the force before an opening at delta = 0 is ~ delta^k
-    law = np.array([float(code), float(kind), k, drag, float(fast), float(opening)])
+    # law[6]: the power law's exponent in its branch-free passes (masks formed once per
+    # pass; 0 elsewhere, where no pass reads it)
+    a6 = alpha if fast == 3 else 0.0
+    law = np.array([float(code), float(kind), k, drag, float(fast), float(opening), a6])
 
     def run(u, v, state, par, cfg, nsteps):
         s = state
