@@ -22,13 +22,12 @@ predicted by the ``branch`` model, :mod:`lwa.exact.radiation`).
 
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 import numpy as np
 
 from ..cell import Cell
-from .base import Model, register
+from .base import CachedModel, register
 
 #: Contact exponents the exact solver covers (tested: k = 1.01 in 2 s, k = 50 in 12 s;
 #: k = 1 + 1e-7 overflows, k = 100 takes more than a minute, k = 1e6 runs out of memory).
@@ -137,7 +136,7 @@ def _predict(k: float, masses: tuple) -> dict:
 
 
 @register
-class ExactModel(Model):
+class ExactModel(CachedModel):
     """Numerically exact travelling wave of the discrete chain (see the module docstring).
 
     Examples
@@ -164,23 +163,12 @@ class ExactModel(Model):
         return _predict(float(c.k), tuple(float(m) for m in c.masses)), ""
 
     def existence(self, cell: Cell) -> tuple[bool, str]:
+        # _get gives the dict where no wave exists too (its extra: the residual); that
+        # dict has no quantities, so CachedModel's values are NaN there
         p, why = self._get(cell)
         if p is None:
             return False, why
         return bool(p["exists"]), p["reason"]
-
-    def _value(self, cell, name):
-        p, _ = self._get(cell)
-        return float(p[name]) if p is not None and p["exists"] else math.nan
-
-    def fwhm_strain(self, cell: Cell) -> float:
-        return self._value(cell, "fwhm_strain")
-
-    def fwhm_force(self, cell: Cell) -> float:
-        return self._value(cell, "fwhm_force")
-
-    def amplitude_constant(self, cell: Cell) -> float:
-        return self._value(cell, "amplitude_constant")
 
     def profile(self, xi, cell: Cell, Vs: float = 1.0) -> np.ndarray:
         """Strain ``v(xi)`` of the wave of rescaled speed ``Vs`` (peak at 0, D units)."""
