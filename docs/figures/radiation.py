@@ -22,9 +22,12 @@ Predictions (:mod:`lwa.exact.radiation`):
   exact wave of eps_n, forced by the light beads' change of mass, about the bracketing
   anti-resonance whose expansion radiates least.
 * **A2 (second order)**: A with the tail to second order in eps - eps_n, same rule.
-* **core**: the ``core`` model's ``decay_per_100``: A about the *nearest* anchor, a
-  located anti-resonance or the monomer (about the monomer the tangent chain of
-  :mod:`lwa.exact.radiation_monomer`), at every ratio.
+* **core, velocities**: A about the *nearest* anchor, a located anti-resonance or the
+  monomer (about the monomer the tangent chain of :mod:`lwa.exact.radiation_monomer`),
+  at every ratio: the energy of the tail's velocities alone.
+* **core**: the ``core`` model's ``decay_per_100``
+  (:func:`lwa.exact.pulse_core.core_decay`): the same plus the contact energy of the
+  overlap the first-order tail keeps at the pulse's rear edge (order ``|d|^(k+1)``).
 
 S is computed at every ratio above the smallest located anti-resonance (seeded from the
 nearest of the anti-resonances and the monomer); A and A2 are shown where the light bead
@@ -137,7 +140,8 @@ def predictions(omega: float, k: float = K) -> dict:
     elif out["slaving_ratio"] < 1 and eps >= tails[-1].epsilon:
         out["A"] = radiation_rate(k, eps).decay_per_100
         out["A2"] = radiation_rate(k, eps, method="second").decay_per_100
-    out["core"] = get_model("core").predict(Cell((1.0, eps), k)).extra["decay_per_100"]
+    extra = get_model("core").predict(Cell((1.0, eps), k)).extra
+    out["core1"], out["core"] = extra["decay_first_order"], extra["decay_per_100"]
     return out
 
 
@@ -170,8 +174,8 @@ def table(rows: list[dict], k: float = K) -> tuple[str, list[dict]]:
     lines = [
         "| omega | source | chain decay / 100 | settled | slaving ratio | seed eps_n | "
         "S: seeded chain | error | A: tangent chain | error | A2: second order | error | "
-        "core: nearest anchor | error |",
-        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
+        "core, velocities alone | error | core: velocities + overlap | error |",
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     mark = {"ok": " ✓", "no": " ✗", "-": "", None: ""}
     pts = []
@@ -180,7 +184,7 @@ def table(rows: list[dict], k: float = K) -> tuple[str, list[dict]]:
         p = predictions(w, k)
         exact = p["regime"] == "exact"
         cells = []
-        for key in ("S", "A", "A2", "core"):
+        for key in ("S", "A", "A2", "core1", "core"):
             e, ok = _err(p[key], chain, exact)
             cells.append(f"{_pct(p[key])} | {e}{mark[ok]}")
             p["ok_" + key] = ok
@@ -200,7 +204,8 @@ def table(rows: list[dict], k: float = K) -> tuple[str, list[dict]]:
     summary = (
         f"Target rows (chain 0.5–30 %/100 beads, or an anti-resonance): S meets it at "
         f"{count('S')} ({n_null} null), A at {count('A')}, A2 at {count('A2')} (A and A2 "
-        f"null where the light bead is not slaved), core at {count('core')}."
+        f"null where the light bead is not slaved), core at {count('core')} (its tail's "
+        f"velocities alone: {count('core1')})."
     )
     return "\n".join(lines) + "\n\n" + summary, pts
 
@@ -235,8 +240,12 @@ def figure(pts_of: dict, path: Path) -> None:
         )
         ax.semilogy(grid, np.maximum(A2, floor), "C2:", lw=1, label="A2: second order")
         cg = np.linspace(tails[-1].epsilon, 0.999, 300)
-        core = [get_model("core").predict(Cell((1.0, g), k)).extra["decay_per_100"] for g in cg]
-        ax.semilogy(cg, np.maximum(core, floor), "C9-.", lw=1, label="core: nearest anchor")
+        ex = [get_model("core").predict(Cell((1.0, g), k)).extra for g in cg]
+        core1 = [e["decay_first_order"] for e in ex]
+        core = [e["decay_per_100"] for e in ex]
+        ax.semilogy(cg, np.maximum(core1, floor), "C9:", lw=1, label="core: velocities alone")
+        ax.semilogy(cg, np.maximum(core, floor), "C9-.", lw=1.2,
+                    label="core: velocities + overlap")  # fmt: skip
         w = np.array([p["omega"] for p in pts])
         ax.semilogy(w, np.maximum([p["chain"] for p in pts], floor), "ko", ms=4,
                     label="chain (250 beads)")  # fmt: skip
@@ -258,6 +267,19 @@ def figure(pts_of: dict, path: Path) -> None:
     plt.close(fig)
 
 
+def rewrite_block(page: Path, marker: str, text: str) -> None:
+    """Replace what lies between the ``<!-- marker:begin -->`` and ``<!-- marker:end -->``
+    lines of ``page`` with ``text``."""
+    body = page.read_text()
+    new = re.sub(
+        rf"(<!-- {marker}:begin -->\n).*?(<!-- {marker}:end -->)",
+        lambda m: m.group(1) + text + "\n" + m.group(2),
+        body,
+        flags=re.S,
+    )
+    page.write_text(new)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--measure", action="store_true", help="rerun the chain and rewrite the cache")
@@ -271,15 +293,7 @@ def main(argv=None) -> int:
         t, pts_of[k] = table(rows_of(k), k)
         text += f"\n\nk = {k:g}:\n\n" + t
     docs = Path(args.output)
-    page = docs / "pulse_models.md"
-    body = page.read_text()
-    new = re.sub(
-        r"(<!-- radiation:begin -->\n).*?(<!-- radiation:end -->)",
-        lambda m: m.group(1) + text + "\n" + m.group(2),
-        body,
-        flags=re.S,
-    )
-    page.write_text(new)
+    rewrite_block(docs / "pulse_models.md", "radiation", text)
     figure(pts_of, docs / "figures" / "radiation.png")
     print(text)
     return 0

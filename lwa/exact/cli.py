@@ -52,8 +52,11 @@ CONVENTIONS = {
         "where no localized wave exists (1:1 dimer): the model 'core' (lwa.models.core), the "
         "exact wave nearest in light/heavy ratio (anchor: a located anti-resonance or the "
         "monomer) corrected to first order in d = light/heavy - anchor: fwhm_strain (D) "
-        "and amplitude_constant (as amplitude_constant), decay_per_100 from the anchor's "
-        "tangent chain (about the monomer: lwa.exact.radiation_monomer)"
+        "and amplitude_constant (as amplitude_constant); decay_per_100 from the tail it "
+        "leaves, the energy of its velocities (the anchor's tangent chain, about the "
+        "monomer lwa.exact.radiation_monomer: decay_first_order alone) and of the overlap "
+        "its contacts keep at the pulse's rear edge (decay_overlap alone; "
+        "lwa.exact.pulse_core.core_decay)"
     ),
     "core_fwhm_strain": "FWHM of the core's strain profile (the anchor's exact wave), in D",
     "core_fwhm_force": "FWHM of the core's contact-force profile, in D",
@@ -154,6 +157,8 @@ def _first_order(cell) -> dict:
         "fwhm_strain": p.fwhm_strain,
         "amplitude_constant": p.amplitude_constant,
         "decay_per_100": e["decay_per_100"],
+        "decay_first_order": e["decay_first_order"],
+        "decay_overlap": e["decay_overlap"],
         "below_located": e["below_located"],
     }
 
@@ -170,7 +175,11 @@ def _print_first_order(fo) -> None:
     )
     print(f"    {'fwhm_strain':24s} {fo['fwhm_strain']:.6g} D")
     print(f"    {'amplitude_constant':24s} {fo['amplitude_constant']:.6g}")
-    print(f"    {'decay_per_100':24s} {fo['decay_per_100']:.3%} of the peak per 100 beads")
+    print(
+        f"    {'decay_per_100':24s} {fo['decay_per_100']:.3%} of the peak per 100 beads "
+        f"(tail velocities alone {fo['decay_first_order']:.3%}, overlap alone "
+        f"{fo['decay_overlap']:.3%})"
+    )
 
 
 def _radiating(k, omega) -> dict:

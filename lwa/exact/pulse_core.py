@@ -38,6 +38,34 @@ eq4). The monomer (``eps = 1``) is an anchor as well: there the kind-mean deriva
 vanishes (the chain at ``omega`` and ``1/omega`` is the same), so its first order is
 its exact wave.
 
+Radiation
+---------
+Behind the pulse the first-order profile is the tail the pulse leaves (:func:`core_decay`).
+Its beads keep constant velocities (the ramp: the tangent chain's ``d v_H``, ``d v_L``,
+energy ``d^2 e_2`` per cell, ``C_n d^2`` in the decay exponent, as in
+:mod:`lwa.exact.radiation`), and its contacts keep the overlap ``d w_c`` they have where
+the wave's strain ends. The linear equations give such a contact no force (``F'(0) = 0``
+for k > 1), so at first order the overlap costs nothing; in the chain a contact with
+``d w_c > 0`` holds ``(d w_c)^(k+1)/(k+1)``, which stays in the tail (the light bead
+rattles between its neighbours with it). Per cell, ``sigma = sign(d)``,
+
+    e = d^2 e_2 + |d|^(k+1) P_sigma,  P_sigma = sum_{c=a,b} max(sigma w_c(xi_r), 0)^(k+1)/(k+1),
+
+    decay_per_100 = 1 - exp(-C_n d^2 - 50 P_sigma |d|^(k+1) / ((k+1) E)),
+
+``E`` the anchor's energy (the fraction of the amplitude lost per cell is
+``e / ((k+1) E)``, as for ``C_n``). The overlap term is of order ``|d|^(k+1)`` and not
+analytic in ``d``: which contact overlaps depends on the sign of ``d``. ``xi_r``, the rear
+edge, is where the anchor's strain of that kind falls to :data:`REAR` = 1e-3 of its peak
+(the second order's cut-off in :mod:`lwa.exact.radiation`, not adjusted). This read-out
+was chosen after another had been compared with the chain: the crossover, where the
+wave's strain equals ``|d w_c|``, misses near the monomer at k = 3/2 by -67 ... -88 %
+(docs/pulse_models.md, "The tail's overlap", has both and the cut-off's effect). What it
+leaves out: where the tail's ramp is steep (near the smaller
+anti-resonances), the overlap changes along the ramp within a D, so the edge's position
+matters, and the contact's force acting on the tail in the crossover (where the wave's
+strain is comparable to ``d w``) is not followed (docs/pulse_models.md measures both).
+
 **Rule** (:func:`first_order_pulse`; stated before any comparison with the chain): the
 anchor is the exact wave nearest in light/heavy ratio among the located anti-resonances
 (:func:`lwa.exact.radiation.antiresonance_epsilons`) and the monomer.
@@ -62,9 +90,12 @@ from ..validate import check_k, check_positive
 
 __all__ = [
     "CoreCoefficients",
+    "CoreDecay",
     "CoreResponse",
     "FirstOrderPulse",
     "core_coefficients",
+    "core_decay",
+    "overlap_exponent",
     "core_response",
     "tail_coefficient",
     "first_order_pulse",
@@ -86,6 +117,10 @@ CORE = 3.0
 #: the relative cut-off of the least-squares solve's singular values.
 DH = 1e-4
 RCOND = 1e-10
+#: The pulse's rear edge, where the tail's overlap is read: the anchor's strain of one
+#: kind of contact at ``REAR`` times its peak, behind the peak (the cut-off ``TAU`` of
+#: the second order in :mod:`lwa.exact.radiation`, where the wave's contact force ends).
+REAR = 1e-3
 _D2 = ((-2, -1.0 / 12), (-1, 4.0 / 3), (0, -5.0 / 2), (1, 4.0 / 3), (2, -1.0 / 12))
 
 
@@ -109,6 +144,13 @@ class CoreResponse:
         the tangent chain.
     residual : float
         Max norm of the linear equations' residual at the solution.
+    rear_w_a, rear_w_b : float
+        ``w_a`` and ``w_b`` (per unit ``d``) at the pulse's rear edge: going back from
+        the peak, where the anchor's strain of that kind falls to :data:`REAR` times its
+        peak (linear interpolation); the overlap the tail keeps (:func:`overlap_exponent`).
+    energy : float
+        Energy ``E`` of the anchor's wave at lattice speed 1 (unit stiffness, heavy mass
+        1; :func:`lwa.exact.radiation.wave_energy`).
     xi, w_a, w_b : ndarray
         The grid (D) and the first-order profiles (per unit ``d``).
     """
@@ -122,18 +164,21 @@ class CoreResponse:
     dfwhm_kinds: tuple
     tail_slope: float
     residual: float
+    rear_w_a: float
+    rear_w_b: float
+    energy: float
     xi: np.ndarray = field(repr=False)
     w_a: np.ndarray = field(repr=False)
     w_b: np.ndarray = field(repr=False)
 
 
-def _anchor_profiles(k, eps, ext):
-    """``s_a`` on ``ext`` of the exact wave at ``eps`` (c = 1; ``eps = 1`` the monomer)."""
-    from .monomer import monomer_wave, trig_interpolant
-
+def _anchor_wave(k, eps):
+    """The anchor's exact wave (c = 1): the monomer's at ``eps = 1``, else the dimer's,
+    which must be an anti-resonance (its residual below :data:`WAVE_TOLERANCE`)."""
     if eps == 1.0:
-        w = monomer_wave(k, convergence=False)
-        return np.maximum(w.profile(ext), 0.0)
+        from .monomer import monomer_wave
+
+        return monomer_wave(k, convergence=False)
     from .dimer import dimer_wave
 
     w = dimer_wave(k, eps)
@@ -143,6 +188,16 @@ def _anchor_profiles(k, eps, ext):
             f"residual is {w.residual:.3g} (> {WAVE_TOLERANCE:g}); use "
             "lwa.exact.radiation.antiresonance_tails"
         )
+    return w
+
+
+def _anchor_profiles(k, eps, ext):
+    """``s_a`` on ``ext`` of the exact wave at ``eps`` (c = 1; ``eps = 1`` the monomer)."""
+    from .monomer import trig_interpolant
+
+    w = _anchor_wave(k, eps)
+    if eps == 1.0:
+        return np.maximum(w.profile(ext), 0.0)
     f = trig_interpolant(np.asarray(w.strain), float(w.xi[1] - w.xi[0]))
     return np.maximum(f(ext)[0], 0.0)
 
@@ -238,6 +293,47 @@ def _measures(k, eps, x, y):
     return B, float(xr - xl)
 
 
+def _rear_value(x, s, w, rear=REAR):
+    """``w`` where ``s`` falls to ``rear`` (:data:`REAR`) of its peak (the maximum within
+    :data:`CORE` D of 0), going back from the peak; linear interpolation on the grid."""
+    i = int(np.argmax(np.where(np.abs(x) <= CORE, s, -np.inf)))
+    lim = rear * s[i]
+    j = i
+    while j > 0 and s[j] > lim:
+        j -= 1
+    if s[j] > lim:  # no tabulated anchor comes near: their edges lie 1.9-4.9 D behind
+        raise ValueError(
+            f"the anchor's strain stays above rear={rear!r} of its peak down to "
+            f"xi = {x[0]:g} D, the grid's back end (XI_BEHIND); give a larger rear"
+        )
+    t = (lim - s[j]) / (s[j + 1] - s[j])
+    return float(w[j] + t * (w[j + 1] - w[j]))
+
+
+def _rear_profiles(k: float, eps: float) -> tuple:
+    """The first-order problem's grid ``xi`` and, for the contacts ``a`` and ``b``, the
+    anchor's strain on it and the first-order profile: ``(xi, ((s_a, w_a), (s_b, w_b)))``."""
+    ext, m, pad, n = _grid()
+    r = core_response(k, eps)
+    sa = _anchor_profiles(k, eps, ext)[pad : pad + n]
+    sb = _anchor_profiles(k, eps, -ext)[pad : pad + n]
+    return r.xi, ((sa, r.w_a), (sb, r.w_b))
+
+
+def _rear_values(k: float, eps: float, rear: float) -> tuple:
+    """``(w_a, w_b)`` at the rear edge of cut-off ``rear`` (the docs' sensitivity table)."""
+    xi, kinds = _rear_profiles(k, eps)
+    return tuple(_rear_value(xi, s, w, rear) for s, w in kinds)
+
+
+def _anchor_energy(k, eps):
+    """Energy of the anchor's exact wave at lattice speed 1 (as the tangent chains')."""
+    from .radiation import wave_energy
+
+    w = _anchor_wave(k, eps)
+    return wave_energy(k, eps, np.asarray(w.xi, float), np.asarray(w.strain, float))
+
+
 @lru_cache(maxsize=32)
 def _core_response(k: float, eps: float) -> CoreResponse:
     h = STEP
@@ -277,6 +373,9 @@ def _core_response(k: float, eps: float) -> CoreResponse:
         dfwhm_kinds=(float(dF[0]), float(dF[1])),
         tail_slope=slope,
         residual=res,
+        rear_w_a=_rear_value(xi, sa[pad : pad + n], wa),
+        rear_w_b=_rear_value(xi, sb[pad : pad + n], wb),
+        energy=_anchor_energy(k, eps),
         xi=xi,
         w_a=wa,
         w_b=wb,
@@ -316,7 +415,7 @@ def core_response(k: float, epsilon: float) -> CoreResponse:
 
 
 #: Version of the first-order problem (its numerics); part of the disk-cache key.
-CORE_VERSION = 2
+CORE_VERSION = 3
 
 
 @dataclass(frozen=True)
@@ -329,12 +428,16 @@ class CoreCoefficients:
     k, epsilon, fwhm_strain, amplitude_constant, dfwhm, damplitude, tail_slope, residual
         As in :class:`CoreResponse` (FWHM in D, ``B/V_s^p`` in the rescaled time of eq4,
         derivatives per unit light/heavy ratio).
+    rear_w_a, rear_w_b, energy : float
+        As in :class:`CoreResponse`: the first-order profiles at the rear edge (per unit
+        ``d``) and the anchor's energy (lattice units), for :func:`overlap_exponent`.
     tail_coefficient : float
         ``C_n`` of the anchor's tangent chain (:mod:`lwa.exact.radiation`; about the
-        monomer :mod:`lwa.exact.radiation_monomer`): ``decay_per_100 = 1 - exp(-C_n
-        d^2)``. The same tail as this first order's ramp (its slope is the chain's
-        ``-(v_H - v_L)``). In the generated table; NaN in a solved entry (the tangent
-        chain costs 5-40 s and is not needed at ``d = 0``): :func:`tail_coefficient`.
+        monomer :mod:`lwa.exact.radiation_monomer`): the tail's velocities' term of the
+        decay, ``exp(-C_n d^2)`` of :func:`core_decay`'s. The same tail as this first
+        order's ramp (its slope is the chain's ``-(v_H - v_L)``). In the generated
+        table; NaN in a solved entry (the tangent chain costs 5-40 s and is not needed
+        at ``d = 0``): :func:`tail_coefficient`.
     """
 
     k: float
@@ -345,6 +448,9 @@ class CoreCoefficients:
     damplitude: float
     tail_slope: float
     residual: float
+    rear_w_a: float
+    rear_w_b: float
+    energy: float
     tail_coefficient: float
 
 
@@ -364,7 +470,7 @@ def _versions() -> dict:
         "dimer": SOLVER_VERSION,
         "count": COUNT,
         "response": RESPONSE_VERSION,
-        "grid": [STEP, XI_BEHIND, XI_AHEAD, CORE, WAVE_TOLERANCE, DH, RCOND],
+        "grid": [STEP, XI_BEHIND, XI_AHEAD, CORE, WAVE_TOLERANCE, DH, RCOND, REAR],
     }
 
 
@@ -540,6 +646,101 @@ def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
         d=d,
         fwhm_strain=r.fwhm_strain + d * r.dfwhm,
         amplitude_constant=r.amplitude_constant + d * r.damplitude,
+    )
+
+
+def overlap_exponent(c: CoreCoefficients, d: float) -> float:
+    """The tail's overlap term of the decay exponent, ``50 P |d|^(k+1) / ((k+1) E)``.
+
+    ``P = sum_c max(sign(d) w_c(xi_r), 0)^(k+1) / (k+1)`` over the two contacts of a
+    cell (``rear_w_a``, ``rear_w_b`` of ``c``): the contact energy of the overlap
+    ``d w_c`` the first order leaves at the rear edge (module docstring, "Radiation").
+
+    Parameters
+    ----------
+    c : CoreCoefficients
+        The anchor's coefficients.
+    d : float
+        ``eps - eps_n``.
+
+    Returns
+    -------
+    float
+        The exponent (0 at ``d = 0``).
+    """
+    k = c.k
+    e = sum(max(d * w, 0.0) ** (k + 1) for w in (c.rear_w_a, c.rear_w_b)) / (k + 1)
+    return 50.0 * e / ((k + 1) * c.energy)  # e = |d|^(k+1) P_sigma per cell
+
+
+@dataclass(frozen=True)
+class CoreDecay:
+    """The predicted radiation of the pulse at one mass ratio (fractions of the peak
+    strain lost per 100 beads).
+
+    Attributes
+    ----------
+    k, epsilon, anchor, d : float
+        As in :class:`FirstOrderPulse`.
+    first_order : float
+        ``1 - exp(-C_n d^2)``: the tail's velocities alone.
+    overlap : float
+        ``1 - exp(-overlap_exponent)``: the tail's overlap alone.
+    decay_per_100 : float
+        ``1 - exp(-C_n d^2 - overlap_exponent)``: both (the model ``core``'s).
+    """
+
+    k: float
+    epsilon: float
+    anchor: float
+    d: float
+    first_order: float
+    overlap: float
+    decay_per_100: float
+
+
+def core_decay(k: float, omega: float) -> CoreDecay:
+    """``decay_per_100`` of the dimer's pulse about the nearest exact wave.
+
+    The anchor of :func:`first_order_pulse`; the tail's energy per cell is that of its
+    velocities, ``C_n d^2``, plus the contact energy of the overlap it keeps
+    (:func:`overlap_exponent`; module docstring, "Radiation").
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent (> 1).
+    omega : float
+        Mass ratio of the 1:1 dimer; ``min(omega, 1/omega)`` is used.
+
+    Returns
+    -------
+    CoreDecay
+
+    Examples
+    --------
+    >>> r = core_decay(1.5, 0.9)  # about the monomer: its first-order tail nearly vanishes
+    >>> r.first_order < 1e-4 < 0.01 < r.overlap
+    True
+    """
+    return _decay(first_order_pulse(k, omega))
+
+
+def _decay(p: FirstOrderPulse) -> CoreDecay:
+    """:func:`core_decay` of the first-order pulse ``p`` (its anchor and ``d``)."""
+    if p.d == 0.0:
+        return CoreDecay(p.k, p.epsilon, p.anchor, 0.0, 0.0, 0.0, 0.0)
+    c = core_coefficients(p.k, p.anchor)
+    x1 = tail_coefficient(p.k, p.anchor) * p.d**2
+    x2 = overlap_exponent(c, p.d)
+    return CoreDecay(
+        k=p.k,
+        epsilon=p.epsilon,
+        anchor=p.anchor,
+        d=p.d,
+        first_order=-math.expm1(-x1),
+        overlap=-math.expm1(-x2),
+        decay_per_100=-math.expm1(-(x1 + x2)),
     )
 
 

@@ -21,12 +21,17 @@ not slaved), where :func:`lwa.exact.radiation.radiation_rate` has no anchor.
 Measured (k = 3/2; docs/dissipation_theory.md): ``C_0 = 0.0016`` (tail velocities
 ``+-0.0151 d``), a decay of 1.6e-5 per 100 beads at omega = 0.9 where the undamped chain
 loses 2.8e-2; the chain's ``-ln(1 - decay)/d^2`` is 1.3-2.9 for omega = 0.98-0.9 and
-does not tend to ``C_0``. At k = 3/2 the first-order tail is not what drains the kicked
-pulse near the monomer, so :func:`lwa.compare.damped.theory_radiation` (whose dimer
-cases are k = 3/2) does not use it. At k = 2 and 5/2 the first-order tail is 44-51x
-larger (``v_H = -v_L = 0.663`` and ``0.775`` per unit ``d``) and the prediction is within
-5-34 % of the chain for omega = 0.8-0.95 (docs/pulse_models.md, "Radiation rate"): it is
-the ``core`` model's ``decay_per_100`` about the monomer (:mod:`lwa.models.core`).
+does not tend to ``C_0``. At k = 3/2 the tail's velocities are not what drains the
+kicked pulse near the monomer: the overlap its contacts keep behind the pulse is
+(:func:`lwa.exact.pulse_core.core_decay`, its ``|d|^(k+1)`` term: -20 % of the chain at
+omega = 0.8-0.95; its ``-ln(1 - decay)/d^2`` grows like ``|d|^(k-1)``, 2.24x from
+``|d|`` = 0.02 to 0.1, as the chain's 1.3 -> 2.9).
+:func:`lwa.compare.damped.theory_radiation` (whose dimer cases are k = 3/2) uses
+neither. At k = 2 and 5/2 the first-order tail is 44-51x larger (``v_H = -v_L = 0.663``
+and ``0.775`` per unit ``d``) and this prediction alone is within 5-34 % of the chain
+for omega = 0.8-0.95 (docs/pulse_models.md, "Radiation rate"); the ``core`` model's
+``decay_per_100`` about the monomer is it plus the overlap term
+(:mod:`lwa.models.core`).
 """
 
 from __future__ import annotations

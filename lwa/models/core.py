@@ -16,14 +16,17 @@ labellings give the same numbers (it is evaluated at
 fitted; no number of the chain enters.
 
 **Radiation** (``decay_per_100``, the fraction of the peak strain lost per 100 beads):
-the first-order tail about the same anchor is the tangent chain's
-(:func:`lwa.exact.radiation.tail_response`, about the monomer
+:func:`lwa.exact.pulse_core.core_decay` about the same anchor. The tail the first order
+leaves behind carries the energy of its velocities (the tangent chain's,
+:func:`lwa.exact.radiation.tail_response`, about the monomer
 :func:`lwa.exact.radiation_monomer.monomer_tail_response`; the ramp's slope is its
-``-(v_H - v_L)``), so ``decay_per_100 = 1 - exp(-C_n d^2)`` with that anchor's
-coefficient ``C_n`` (:attr:`lwa.exact.pulse_core.CoreCoefficients.tail_coefficient`);
-0 at ``d = 0``. (About the monomer at k = 3/2 the first-order tail nearly vanishes and
-the prediction is ~1000x below the chain's decay; at k = 2 and 5/2 it is within 5-34 %:
-docs/pulse_models.md.)
+``-(v_H - v_L)``: ``C_n d^2`` in the exponent) and the contact energy of the overlap it
+keeps at the pulse's rear edge (``|d|^(k+1)``, :func:`lwa.exact.pulse_core.overlap_exponent`):
+
+    decay_per_100 = 1 - exp(-C_n d^2 - 50 P_sigma |d|^(k+1) / ((k+1) E)),
+
+0 at ``d = 0``. (About the monomer at k = 3/2 the first term nearly vanishes and the
+second is the whole prediction; docs/pulse_models.md has the table against the chain.)
 
 **Profile**: the anchor's exact profile (as the ``exact`` model gives it) stretched in
 ``xi`` by ``FWHM / FWHM_n`` and scaled to the predicted peak ``(B/V_s^p) V_s^p``: a shape
@@ -40,12 +43,12 @@ only at ``d != 0``; all disk-cached. The model covers the exact solver's k range
 ``extra`` keys: ``anchor`` (the anchor's light/heavy ratio), ``d``, ``other_anchor``
 (the nearest anchor on the other side, or None), ``below_located`` (True where ``eps``
 lies below the smallest located anti-resonance: a nearer, unlocated one may lie below),
-``decay_per_100``, ``dfwhm`` and ``damplitude`` (the derivatives per unit ``eps``).
+``decay_per_100``, ``decay_first_order`` and ``decay_overlap`` (its two terms alone),
+``dfwhm`` and ``damplitude`` (the derivatives per unit ``eps``).
 """
 
 from __future__ import annotations
 
-import math
 from functools import lru_cache
 
 import numpy as np
@@ -61,7 +64,7 @@ __all__ = ["CoreModel"]
 
 @lru_cache(maxsize=256)
 def _predict(k: float, eps: float) -> dict:
-    from ..exact.pulse_core import _anchors, core_coefficients, first_order_pulse, tail_coefficient
+    from ..exact.pulse_core import _anchors, _decay, core_coefficients, first_order_pulse
     from ..exact.radiation import NotLocated
     from .exact import K_RANGE
 
@@ -77,7 +80,7 @@ def _predict(k: float, eps: float) -> dict:
         return {"exists": False, "reason": f"the core model has no anchor: {exc}"}
     c = core_coefficients(k, p.anchor)
     located = [] if eps == 1.0 else [a for a in _anchors(k) if a < 1.0]
-    decay = 0.0 if p.d == 0.0 else -math.expm1(-tail_coefficient(k, p.anchor) * p.d**2)
+    r = _decay(p)
     return {
         "exists": True,
         "reason": "",
@@ -90,7 +93,9 @@ def _predict(k: float, eps: float) -> dict:
             "d": p.d,
             "other_anchor": p.other,
             "below_located": bool(located) and eps < min(located),
-            "decay_per_100": decay,
+            "decay_per_100": r.decay_per_100,
+            "decay_first_order": r.first_order,
+            "decay_overlap": r.overlap,
             "dfwhm": c.dfwhm,
             "damplitude": c.damplitude,
         },

@@ -83,6 +83,28 @@ def test_generated_table_is_current():
     fresh = pc._solve_coefficients(K, e)
     # a fresh exact wave (another number of solver iterations) moves the table's numbers
     # by round-off, up to 2e-9 relative (damplitude); a stale table differs by far more
-    for name in ("fwhm_strain", "amplitude_constant", "dfwhm", "damplitude", "tail_slope"):
+    names = ("fwhm_strain", "amplitude_constant", "dfwhm", "damplitude", "tail_slope")
+    for name in names + ("rear_w_a", "rear_w_b", "energy"):
         assert getattr(table[(K, e)], name) == pytest.approx(getattr(fresh, name), rel=1e-6)
     assert {a for (k, a) in table if k == K} == set(pc._anchors(K))
+
+
+@pytest.mark.slow
+def test_docs_overlap_block_is_the_scripts(tmp_path):
+    """docs/pulse_models.md's read-out tables of the tail's overlap are what
+    docs/figures/overlap_readout.py writes."""
+    import importlib.util
+    import re
+    import shutil
+    from pathlib import Path
+
+    docs = Path(__file__).parents[2] / "docs"
+    path = docs / "figures/overlap_readout.py"
+    spec = importlib.util.spec_from_file_location("overlap_doc", path)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    shutil.copy(docs / "pulse_models.md", tmp_path / "pulse_models.md")
+    script.main(["-o", str(tmp_path)])
+    block = re.compile(r"<!-- overlap:begin -->.*<!-- overlap:end -->", re.S)
+    new = block.search((tmp_path / "pulse_models.md").read_text()).group(0)
+    assert new == block.search((docs / "pulse_models.md").read_text()).group(0)

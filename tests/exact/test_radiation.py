@@ -253,7 +253,15 @@ def test_table_entry_recomputes():
     t = antiresonance_tails(K)[0]
     fresh = radiation._tail_response(K, t.epsilon, 1)
     for key, v in asdict(t).items():
+        if key == "spread":  # a diagnostic, tested below, not a result
+            continue
         assert getattr(fresh, key) == pytest.approx(v, rel=1e-6, abs=1e-9), key
+    # the spread is the largest relative deviation of the tail beads' velocities from
+    # their means (~8e-5 here): the test that the tail is the same in every cell. It is
+    # a max over beads of a difference of velocities integrated to rtol 1e-8, so it is
+    # not reproducible to the table's 1e-6 (a fresh exact wave, 2e-9 from the stored
+    # one, moved it from 8.42e-5 to 8.68e-5); both must show a uniform tail
+    assert t.spread < 1e-3 and fresh.spread < 1e-3
 
 
 def test_wave_energy_is_the_monomers():

@@ -39,12 +39,37 @@ def test_exact_at_the_anchors():
         assert p.extra["decay_per_100"] < 1e-8
 
 
-def test_decay_is_the_anchor_tangent_chain():
+def _rear_overlap_exponent(k, eps, d):
+    """The overlap term recomputed from the first-order profile: the rear edge where the
+    anchor's strain falls to REAR of its peak, found by interpolating xi against the
+    strain on the falling side behind the peak."""
+    from lwa.exact import pulse_core as pc
+
+    r = pc.core_response(k, eps)
+    ext, m, pad, n = pc._grid()
+    P = 0.0
+    for sign, w in ((1.0, r.w_a), (-1.0, r.w_b)):
+        s = pc._anchor_profiles(k, eps, sign * ext)[pad : pad + n]
+        i = int(np.argmax(np.where(np.abs(r.xi) <= pc.CORE, s, -np.inf)))
+        j = i - int(np.argmax(s[i::-1] <= pc.REAR * s[i]))  # first point at the edge
+        x_r = np.interp(pc.REAR * s[i], s[j : j + 2], r.xi[j : j + 2])
+        P += max(d * float(np.interp(x_r, r.xi, w)), 0.0) ** (k + 1) / (k + 1)
+    return 50.0 * P / ((k + 1) * r.energy)
+
+
+@pytest.mark.slow
+def test_decay_is_the_tail_velocities_and_overlap():
     t = antiresonance_tails(K)[0]
     p = get_model("core").predict(Cell((1.0, 0.3), K))
     d = 0.3 - t.epsilon
     assert p.extra["anchor"] == t.epsilon
-    assert p.extra["decay_per_100"] == pytest.approx(-math.expm1(-t.coefficient * d * d), rel=1e-12)
+    x1 = t.coefficient * d * d
+    x2 = _rear_overlap_exponent(K, t.epsilon, d)
+    assert x2 > 0.5 * x1  # at this d the overlap is not a small correction
+    assert p.extra["decay_first_order"] == pytest.approx(-math.expm1(-x1), rel=1e-12)
+    # rel 1e-6: the table's against a fresh solve (a fresh exact wave moves it by ~2e-9)
+    assert p.extra["decay_overlap"] == pytest.approx(-math.expm1(-x2), rel=1e-6)
+    assert p.extra["decay_per_100"] == pytest.approx(-math.expm1(-x1 - x2), rel=1e-6)
     # about the monomer: the tangent chain about the monomer's wave (its coefficient in
     # the table; the slow test below checks it against the tangent chain itself)
     from lwa.exact.pulse_core import tail_coefficient
@@ -52,7 +77,29 @@ def test_decay_is_the_anchor_tangent_chain():
     q = get_model("core").predict(Cell((1.0, 0.9), K))
     assert q.extra["anchor"] == 1.0
     c0 = tail_coefficient(K, 1.0)
-    assert q.extra["decay_per_100"] == pytest.approx(-math.expm1(-c0 * 0.01), rel=1e-12)
+    assert q.extra["decay_first_order"] == pytest.approx(-math.expm1(-c0 * 0.01), rel=1e-12)
+    x2 = _rear_overlap_exponent(K, 1.0, -0.1)
+    assert q.extra["decay_per_100"] == pytest.approx(-math.expm1(-c0 * 0.01 - x2), rel=1e-6)
+
+
+def test_overlap_brings_the_monomer_rows_of_k_3_2_to_the_chain():
+    """About the monomer at k = 3/2 the tail's velocities carry almost nothing (C_0 =
+    0.0016); the overlap's contact energy is the prediction. Against the chain's decay
+    stored for the docs (docs/figures/pulse_models_chain.json: 250 beads, lwa compare's
+    measurement) at omega = 0.8-0.95: within the 30 % target, where the velocities alone
+    are below 1 % of the chain."""
+    import json
+    from pathlib import Path
+
+    rows = json.loads(
+        (Path(__file__).parents[2] / "docs/figures/pulse_models_chain.json").read_text()
+    )["1.5"]
+    chain = {r["omega"]: r["decay_per_100"] for r in rows}
+    for w in (0.8, 0.85, 0.9, 0.95):
+        e = get_model("core").predict(Cell((1.0, w), 1.5)).extra
+        assert e["anchor"] == 1.0
+        assert e["decay_first_order"] < 0.01 * chain[w]
+        assert e["decay_per_100"] == pytest.approx(chain[w], rel=0.3), w
 
 
 @pytest.mark.slow
