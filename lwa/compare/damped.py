@@ -21,15 +21,17 @@ at a scale-free rate, which adds to the dissipation in the energy balance
 (:func:`lwa.exact.attenuation.attenuation`'s ``radiation``). ``"theory"`` (the default,
 :func:`theory_radiation`): 0 where the exact wave exists; the tangent chain about the
 bracketing anti-resonance where the light bead is slaved
-(:func:`lwa.exact.radiation.radiation_rate`); none in the extended regime near the
-monomer, where no theory predicts it (the tangent chain about the monomer's exact wave,
-:mod:`lwa.exact.radiation_monomer`, falls short of the chain by about 10^3), so the law
-there has the dissipation alone. ``"chain"`` measures the radiation on the undamped chain
-of the same mass ratio (the peak sensor force of the start bead's type, log-linear from
-``start`` to the last compared bead): the damped chain is then predicted from the
-undamped one, not from theory alone. ``"none"``: no radiation. See
-docs/dissipation_theory.md for where the adiabatic law breaks (strong damping, the shelf
-behind the pulse).
+(:func:`lwa.exact.radiation.radiation_rate`); in the extended regime, where the nearest
+exact wave is the monomer's, the ``core`` model's decay about it (the tail's velocities,
+the tangent chain about the monomer's exact wave of :mod:`lwa.exact.radiation_monomer`,
+which alone falls short of the chain by about 10^3 at k = 3/2, and the contact energy of
+the overlap the tail keeps; :func:`lwa.exact.pulse_core.core_decay`); none elsewhere in
+the extended regime, where the law has the dissipation alone. ``"chain"`` measures the
+radiation on the undamped chain of the same mass ratio (the peak sensor force of the
+start bead's type, log-linear from ``start`` to the last compared bead): the damped
+chain is then predicted from the undamped one, not from theory alone. ``"none"``: no
+radiation. See docs/dissipation_theory.md for where the adiabatic law breaks (strong
+damping, the shelf behind the pulse).
 """
 
 from __future__ import annotations
@@ -178,10 +180,13 @@ def theory_radiation(omega: float, k: float) -> tuple[float, str]:
     0 at the monomer and at the anti-resonances (an exact wave does not radiate); where
     the light bead is slaved (:func:`lwa.models.branch.slaving_ratio` < 1), the tangent
     chain about the bracketing anti-resonance (:func:`lwa.exact.radiation.radiation_rate`).
-    In the extended regime near the monomer there is no prediction: the tangent chain
-    about the monomer's exact wave (:mod:`lwa.exact.radiation_monomer`) gives a decay
-    about 10^3 below the chain's (docs/dissipation_theory.md), so 0 is returned and the
-    source says so.
+    In the extended regime, where the exact wave nearest in light/heavy ratio is the
+    monomer's: the ``core`` model's decay about it (:func:`lwa.exact.pulse_core.core_decay`:
+    the energy of the tail's velocities, about 10^3 below the chain's at k = 3/2, and the
+    contact energy of the overlap it keeps behind the pulse, which carries the decay
+    there; docs/pulse_models.md, "The tail's overlap"). Elsewhere in the extended regime
+    (nearer to an anti-resonance than to the monomer) there is no prediction: 0 is
+    returned and the source says so.
 
     Parameters
     ----------
@@ -195,7 +200,7 @@ def theory_radiation(omega: float, k: float) -> tuple[float, str]:
     (float, str)
         ``decay_per_100`` (fraction of the peak strain lost per 100 beads) and its source.
     """
-    from ..exact.radiation import radiation_rate
+    from ..exact.radiation import NotLocated, radiation_rate
     from ..models.branch import slaving_ratio
 
     k = check_k(k)
@@ -204,7 +209,15 @@ def theory_radiation(omega: float, k: float) -> tuple[float, str]:
         return 0.0, "exact wave (no radiation)"
     eps = min(omega, 1.0 / omega)
     if slaving_ratio(k, eps) >= 1.0:
-        return 0.0, "none (no theory in the extended regime)"
+        from ..exact.pulse_core import core_decay
+
+        try:
+            r = core_decay(k, eps)
+        except NotLocated as exc:
+            return 0.0, f"none ({exc})"
+        if r.anchor != 1.0:
+            return 0.0, "none (no theory in the extended regime this far from the monomer)"
+        return r.decay_per_100, "tail velocities and overlap about the monomer (model core)"
     r = radiation_rate(k, eps)
     if r.anchor is None:
         return 0.0, f"none ({r.reason})"

@@ -72,7 +72,14 @@ def test_theory_radiation_by_regime():
     from lwa.exact.radiation import radiation_rate
 
     assert theory_radiation(1.0, 1.5) == (0.0, "exact wave (no radiation)")
+    # extended regime, nearest exact wave the monomer's: the core model's decay about it
+    from lwa.exact.pulse_core import core_decay
+
     rad, source = theory_radiation(0.9, 1.5)
+    assert rad == core_decay(1.5, 0.9).decay_per_100 and "monomer" in source
+    assert 0.02 < rad < 0.03  # the undamped chain loses 2.83 % per 100 beads
+    assert theory_radiation(1 / 0.9, 1.5)[0] == rad
+    rad, source = theory_radiation(0.6, 1.5)  # extended, nearer to eps_1 than to 1
     assert rad == 0.0 and "extended regime" in source
     rad, source = theory_radiation(0.4, 1.5)  # light bead slaved: about eps_1
     assert rad == radiation_rate(1.5, 0.4).decay_per_100 and "0.342846" in source
@@ -84,11 +91,16 @@ def test_dimer_near_the_monomer_within_ten_percent():
     """The project's target for settled 1:1 dimers: the law within 10 % at every compared
     bead. omega = 0.9 (the elastic pulse loses 2.8 % of its amplitude per 100 beads),
     tau = 0.005, 170 beads: with the long-wave arch the law was +3.8 % / +10.0 % off; with
-    the branch model's extended wave +1.8 % / +4.7 % (pure theory: no radiation predicted
-    there); with the undamped chain's radiation added (a hybrid) -0.3 % / -0.8 %."""
+    the branch model's extended wave and no radiation +1.8 % / +4.7 %; with the core
+    model's radiation about the monomer (pure theory, 2.27 % per 100 beads) measured
+    +0.10 % / +0.28 %; with the undamped chain's radiation added (a hybrid) -0.3 % /
+    -0.8 %."""
     c = compare_damped(0.9, 1.5, "viscoelastic:tau=0.005", beads=170)
-    assert c.wave == "branch extended" and c.radiation_per_100 == 0.0
-    assert all(0 < e < 0.10 for e in c.errors), c.errors
+    assert c.wave == "branch extended" and "monomer" in c.radiation
+    assert 0.02 < c.radiation_per_100 < 0.025
+    assert all(abs(e) < 0.01 for e in c.errors), c.errors
+    n = compare_damped(0.9, 1.5, "viscoelastic:tau=0.005", beads=170, radiation="none")
+    assert all(0 < e < 0.10 for e in n.errors), n.errors
     h = compare_damped(0.9, 1.5, "viscoelastic:tau=0.005", beads=170, radiation="chain")
     assert h.radiation == "undamped chain (measured)"
     assert 0.02 < h.radiation_per_100 < 0.04
