@@ -9,6 +9,10 @@ import pytest
 from lwa.chain import Record, StopAtBead, StreamPeaks, hertz_chain, simulate
 from lwa.chain.contacts import CONTACT_LAWS, parse_contact_law, restitution_beta
 
+# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
+# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("dissipative")
+
 
 def test_registry_and_parse():
     assert {"elastic", "viscoelastic", "dashpot", "hunt-crossley", "power", "restitution"} <= set(

@@ -16,6 +16,10 @@ from lwa.chain.dissipative import run_dissipative
 from lwa.chain.simulate import estimate_peak_force, shortest_period
 from tests.support.dissipative_reference import _forces, reference
 
+# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
+# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("dissipative")
+
 LAWS = [
     "viscoelastic:tau=1e-7",
     "dashpot:gamma=0.5",

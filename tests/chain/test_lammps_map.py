@@ -20,6 +20,10 @@ from lwa.chain.lammps_map import (
     tsuji_eta,
 )
 
+# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
+# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("dissipative")
+
 COEFFS = {
     "velocity": 0.5,
     "mass_velocity": 4000.0,

@@ -7,6 +7,10 @@ import pytest
 
 from lwa.compare.damped import compare_damped, radiation_from_peaks, theory_radiation
 
+# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
+# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("dissipative")
+
 
 @pytest.fixture(scope="module")
 def monomer():

@@ -10,6 +10,10 @@ from lwa.chain.piston import front_state
 from lwa.compare.shock import piston_front
 from lwa.exact.shock import critical_g, shock_state
 
+# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
+# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("dissipative")
+
 V = 0.1
 
 

@@ -16,6 +16,10 @@ from lwa.exact.attenuation import (
     travelling_wave,
 )
 
+# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
+# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("dissipative")
+
 LAWS = [
     ("viscoelastic", {"tau": 0.01}),
     ("dashpot", {"gamma": 0.01}),

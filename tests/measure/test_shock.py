@@ -16,6 +16,10 @@ from lwa.measure.shock import (
     tail_exponents,
 )
 
+# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
+# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("dissipative")
+
 V = 0.1
 
 

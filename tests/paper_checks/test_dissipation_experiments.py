@@ -13,6 +13,10 @@ from paper_checks.context import Context
 from paper_checks.registry import TOLERANCES, decide
 from paper_checks.runner import load_sections
 
+# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
+# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
+pytestmark = pytest.mark.xdist_group("dissipative")
+
 
 def _fake_predict(factor=None, calls=None):
     """A chain whose speed is 200 (tau/1e-5)^-0.3 m/s on the fit chain, and ``factor`` times
