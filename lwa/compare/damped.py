@@ -209,14 +209,15 @@ def theory_radiation(omega: float, k: float) -> tuple[float, str]:
         return 0.0, "exact wave (no radiation)"
     eps = min(omega, 1.0 / omega)
     if slaving_ratio(k, eps) >= 1.0:
-        from ..exact.pulse_core import core_decay
+        from ..exact.pulse_core import core_decay, nearest_anchor
 
         try:
-            r = core_decay(k, eps)
+            anchor, _ = nearest_anchor(k, eps)
         except NotLocated as exc:
             return 0.0, f"none ({exc})"
-        if r.anchor != 1.0:
+        if anchor != 1.0:  # decided before any anchor is solved
             return 0.0, "none (no theory in the extended regime this far from the monomer)"
+        r = core_decay(k, eps)
         return r.decay_per_100, "tail velocities and overlap about the monomer (model core)"
     r = radiation_rate(k, eps)
     if r.anchor is None:

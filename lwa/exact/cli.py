@@ -67,8 +67,17 @@ CONVENTIONS = {
         "(both at the same speed; scale free)"
     ),
     "decay_per_100": (
-        "predicted fraction of the peak strain lost per 100 beads, "
-        "1 - exp(-C_n (eps - eps_n)^2) (as lwa compare measures it)"
+        "predicted fraction of the peak strain lost per 100 beads (as lwa compare "
+        "measures it): in radiating 1 - exp(-C_n (eps - eps_n)^2), the tangent "
+        "chain's tail velocities about an anti-resonance; in first_order (model core) "
+        "1 - exp(-C_n d^2 - 50 P |d|^(k+1) / ((k+1) E)), velocities and overlap"
+    ),
+    "decay_first_order": (
+        "first_order's decay_per_100 from the tail's velocities alone, 1 - exp(-C_n d^2)"
+    ),
+    "decay_overlap": (
+        "first_order's decay_per_100 from the overlap alone, "
+        "1 - exp(-50 P |d|^(k+1) / ((k+1) E)) (lwa.exact.pulse_core.overlap_exponent)"
     ),
     "omega": "mass ratio m2/m1 of the 1:1 dimer (1: monomer); light/heavy = min(omega, 1/omega)",
     "antiresonances": (

@@ -99,6 +99,7 @@ __all__ = [
     "core_response",
     "tail_coefficient",
     "first_order_pulse",
+    "nearest_anchor",
     "residual_equations",
     "STEP",
 ]
@@ -602,6 +603,52 @@ class FirstOrderPulse:
     amplitude_constant: float
 
 
+def nearest_anchor(k: float, omega: float) -> tuple[float, float | None]:
+    """The anchor of the first order at a mass ratio, and the nearest on its other side.
+
+    The rule of the module docstring: the exact wave nearest in light/heavy ratio among
+    the located anti-resonances (:func:`lwa.exact.radiation.antiresonance_epsilons`:
+    tabulated for k = 3/2, 2, 5/2, else located first, minutes) and the monomer. Nothing
+    about the anchor is solved here (:func:`first_order_pulse` does).
+
+    Parameters
+    ----------
+    k : float
+        Contact exponent (> 1).
+    omega : float
+        Mass ratio of the 1:1 dimer; ``min(omega, 1/omega)`` is used.
+
+    Returns
+    -------
+    (float, float or None)
+        The anchor's light/heavy ratio (1 for the monomer) and the nearest located anchor
+        on the other side of ``min(omega, 1/omega)`` (None if there is none).
+
+    Examples
+    --------
+    >>> a, other = nearest_anchor(1.5, 0.9)  # the monomer, then eps_1 below
+    >>> a, round(other, 6)
+    (1.0, 0.342846)
+    >>> nearest_anchor(1.5, 1.0)
+    (1.0, None)
+    """
+    k = check_k(k)
+    w = check_positive(omega, "omega", "a mass ratio > 0")
+    eps = 1.0 / max(w, 1.0 / w)
+    from .radiation import NotLocated
+
+    try:
+        anchors = [1.0] if eps == 1.0 else _anchors(k)  # the monomer is its own anchor
+    except NotLocated as exc:
+        raise NotLocated(
+            f"{exc}; without them the first order exists only at the monomer (omega = 1)"
+        ) from None
+    near = min(anchors, key=lambda a: abs(a - eps))
+    side = [a for a in anchors if (a - eps) * (near - eps) < 0]
+    other = min(side, key=lambda a: abs(a - eps)) if side else None
+    return near, other
+
+
 def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
     """Strain FWHM and amplitude constant of the dimer's pulse to first order.
 
@@ -625,17 +672,7 @@ def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
     k = check_k(k)
     w = check_positive(omega, "omega", "a mass ratio > 0")
     eps = 1.0 / max(w, 1.0 / w)
-    from .radiation import NotLocated
-
-    try:
-        anchors = [1.0] if eps == 1.0 else _anchors(k)  # the monomer is its own anchor
-    except NotLocated as exc:
-        raise NotLocated(
-            f"{exc}; without them the first order exists only at the monomer (omega = 1)"
-        ) from None
-    near = min(anchors, key=lambda a: abs(a - eps))
-    side = [a for a in anchors if (a - eps) * (near - eps) < 0]
-    other = min(side, key=lambda a: abs(a - eps)) if side else None
+    near, other = nearest_anchor(k, eps)
     r = core_coefficients(k, near)
     d = eps - near
     return FirstOrderPulse(

@@ -26,12 +26,12 @@ kicked pulse near the monomer: the overlap its contacts keep behind the pulse is
 (:func:`lwa.exact.pulse_core.core_decay`, its ``|d|^(k+1)`` term: -20 % of the chain at
 omega = 0.8-0.95; its ``-ln(1 - decay)/d^2`` grows like ``|d|^(k-1)``, 2.24x from
 ``|d|`` = 0.02 to 0.1, as the chain's 1.3 -> 2.9).
-:func:`lwa.compare.damped.theory_radiation` (whose dimer cases are k = 3/2) uses
-neither. At k = 2 and 5/2 the first-order tail is 44-51x larger (``v_H = -v_L = 0.663``
-and ``0.775`` per unit ``d``) and this prediction alone is within 5-34 % of the chain
-for omega = 0.8-0.95 (docs/pulse_models.md, "Radiation rate"); the ``core`` model's
-``decay_per_100`` about the monomer is it plus the overlap term
-(:mod:`lwa.models.core`).
+:func:`lwa.compare.damped.theory_radiation` uses both (``core_decay``) where the
+nearest exact wave is the monomer. At k = 2 and 5/2 the first-order tail is 44-51x
+larger (``v_H = -v_L = 0.663`` and ``0.775`` per unit ``d``) and this prediction alone
+is within 5-34 % of the chain for omega = 0.8-0.95 (docs/pulse_models.md, "Radiation
+rate"); the ``core`` model's ``decay_per_100`` about the monomer is it plus the overlap
+term (:mod:`lwa.models.core`).
 """
 
 from __future__ import annotations

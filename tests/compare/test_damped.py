@@ -90,6 +90,19 @@ def test_theory_radiation_by_regime():
     assert 0.02 < rad < 0.05  # the undamped chain loses 3.8 % per 100 beads
 
 
+def test_theory_radiation_solves_no_anchor_it_does_not_use(monkeypatch):
+    # nearer to eps_1 than to the monomer in the extended regime: decided from the
+    # anchors' positions, before any anchor's wave or tangent chain is solved
+    from lwa.exact import pulse_core
+
+    def solve(*args):
+        raise AssertionError("an anchor was solved")
+
+    for name in ("core_decay", "core_coefficients", "tail_coefficient"):
+        monkeypatch.setattr(pulse_core, name, solve)
+    assert theory_radiation(0.6, 1.5)[0] == 0.0
+
+
 @pytest.mark.slow
 def test_dimer_near_the_monomer_within_ten_percent():
     """The project's target for settled 1:1 dimers: the law within 10 % at every compared

@@ -25,6 +25,27 @@ def test_is_the_first_order_formula_in_both_labellings():
     assert p.fwhm_strain == q.fwhm_strain == f.fwhm_strain
     assert p.amplitude_constant == q.amplitude_constant == f.amplitude_constant
     assert p.extra["anchor"] == f.anchor and p.extra["d"] == pytest.approx(0.4 - f.anchor)
+    for key in ("decay_per_100", "decay_first_order", "decay_overlap"):
+        assert p.extra[key] == q.extra[key] > 0.0, key
+
+
+@pytest.mark.parametrize("k", [2.0, 2.5])
+def test_overlap_takes_the_contact_that_closes_on_each_side(k):
+    """Above an anti-resonance (d > 0) the overlap d w_c is positive at the contact whose
+    rear value is positive, below it at the other: the term is the formula of
+    overlap_exponent with that contact alone, from the table's rear values."""
+    from lwa.exact.pulse_core import core_decay
+
+    e1 = antiresonance_tails(k)[0].epsilon
+    c = core_coefficients(k, e1)
+    assert c.rear_w_a < 0.0 < c.rear_w_b  # docs/pulse_models.md: -2.182, +2.007 at k = 2
+    for d, w in ((+0.01, c.rear_w_b), (-0.01, c.rear_w_a)):
+        r = core_decay(k, e1 + d)
+        assert r.anchor == e1 and r.d == pytest.approx(d, abs=1e-12)
+        x2 = 50.0 * (d * w) ** (k + 1) / (k + 1) / ((k + 1) * c.energy)
+        assert r.overlap == pytest.approx(-math.expm1(-x2), rel=1e-12)
+        x1 = -math.log1p(-r.first_order)
+        assert r.decay_per_100 == pytest.approx(-math.expm1(-x1 - x2), rel=1e-12)
 
 
 def test_exact_at_the_anchors():
