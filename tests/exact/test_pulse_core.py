@@ -108,3 +108,45 @@ def test_docs_overlap_block_is_the_scripts(tmp_path):
     block = re.compile(r"<!-- overlap:begin -->.*<!-- overlap:end -->", re.S)
     new = block.search((tmp_path / "pulse_models.md").read_text()).group(0)
     assert new == block.search((docs / "pulse_models.md").read_text()).group(0)
+
+
+def _range_script():
+    import importlib.util
+    from pathlib import Path
+
+    path = Path(__file__).parents[2] / "docs/figures/first_order_range.py"
+    spec = importlib.util.spec_from_file_location("first_order_range_doc", path)
+    script = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(script)
+    return script
+
+
+def test_first_order_range_exponent_fit():
+    """The exponent of docs/figures/first_order_range.py on rows with a known excess: a
+    power of |d| is recovered, a change of sign or an excess below the floor is said."""
+    script = _range_script()
+
+    def rows(excess):
+        return [dict(d=d, fwhm=2.0 + excess(d), core_fwhm=2.0, settled=True) for d in script.DS]
+
+    assert script.exponents(rows(lambda d: -3.0 * abs(d) ** 1.5)) == pytest.approx(
+        {"below": 1.5, "above": 1.5}, abs=1e-9
+    )
+    x = script.exponents(rows(lambda d: d * (d - 0.012) * 40.0 if d > 0 else 1e-4 * d))
+    assert x == {"below": "small", "above": "sign"}
+
+
+@pytest.mark.slow
+def test_docs_first_order_range_block_is_the_scripts(tmp_path):
+    """docs/pulse_models.md's range-of-the-first-order tables are what
+    docs/figures/first_order_range.py writes (chain runs of lwa.compare.sweep)."""
+    import re
+    import shutil
+    from pathlib import Path
+
+    docs = Path(__file__).parents[2] / "docs"
+    shutil.copy(docs / "pulse_models.md", tmp_path / "pulse_models.md")
+    _range_script().main(["-o", str(tmp_path)])
+    block = re.compile(r"<!-- first-order-range:begin -->.*<!-- first-order-range:end -->", re.S)
+    new = block.search((tmp_path / "pulse_models.md").read_text()).group(0)
+    assert new == block.search((docs / "pulse_models.md").read_text()).group(0)
