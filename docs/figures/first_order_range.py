@@ -74,8 +74,8 @@ def excess(rows: list[dict], r: dict) -> float:
 def exponents(rows: list[dict]) -> dict:
     """The slope of ln|excess| against ln|d| on FIT, below (d < 0) and above (d > 0), over
     the settled rows whose excess exceeds FLOOR, or why not: "small" (below FLOOR at every
-    row of that side), "sign" (the excess changes sign on FIT: no power of |d|), "few"
-    (fewer than three rows above FLOOR)."""
+    row of that side), "sign" (the excess of those rows changes sign: no power of |d|),
+    "few" (fewer than three of them)."""
     out = {}
     for side, sign in (("below", -1.0), ("above", 1.0)):
         sel = [
@@ -83,18 +83,17 @@ def exponents(rows: list[dict]) -> dict:
             for r in rows
             if r["d"] * sign > 0 and FIT[0] <= abs(r["d"]) <= FIT[1] and r["settled"]
         ]
-        ex = [excess(rows, r) for r in sel]
-        if max(abs(excess(rows, r)) for r in rows if r["d"] * sign > 0) < FLOOR:
+        if all(abs(excess(rows, r)) < FLOOR for r in rows if r["d"] * sign > 0):
             out[side] = "small"
             continue
-        if len({e > 0 for e in ex}) > 1:
+        big = [(r, e) for r in sel if abs(e := excess(rows, r)) >= FLOOR]
+        if len({e > 0 for _, e in big}) > 1:
             out[side] = "sign"
             continue
-        big = [i for i, e in enumerate(ex) if abs(e) >= FLOOR]
         if len(big) < 3:
             out[side] = "few"
             continue
-        sel, ex = [sel[i] for i in big], [ex[i] for i in big]
+        sel, ex = [r for r, _ in big], [e for _, e in big]
         x = np.log([abs(r["d"]) for r in sel])
         out[side] = float(np.polyfit(x, np.log(np.abs(ex)), 1)[0])
     return out

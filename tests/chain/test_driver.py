@@ -313,6 +313,7 @@ def test_progress_bar(capsys):
     assert capsys.readouterr().err == ""
 
 
+@pytest.mark.xdist_group("dissipative")  # the compiled dissipative kernels, compiled once
 def test_damped_run_takes_the_same_excitations_and_refuses_observers():
     ch = _steel(10)
     r = simulate(ch, BeadKick(1.0), damping="viscoelastic:tau=1e-6", t_end=5e-5)

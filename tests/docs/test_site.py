@@ -54,6 +54,15 @@ def _modules_with_examples() -> list[str]:
 
 
 WITH_EXAMPLES = _modules_with_examples()
+#: Modules whose examples run a damped chain: on the pytest-xdist worker of the compiled
+#: dissipative kernels (the README's test command, --dist loadgroup), which compiles them
+#: once.
+DAMPED_EXAMPLES = {
+    "lwa.chain.excitations",
+    "lwa.chain.piston",
+    "lwa.compare.damped",
+    "lwa.exact.attenuation",
+}
 
 
 def test_the_examples_are_found():
@@ -61,9 +70,16 @@ def test_the_examples_are_found():
     assert Path(lwa.__file__).resolve().parent == ROOT / "lwa"
     assert "lwa" in WITH_EXAMPLES and "lwa.distributed" in WITH_EXAMPLES
     assert len(WITH_EXAMPLES) >= 10, WITH_EXAMPLES  # 23 modules when this was written
+    assert DAMPED_EXAMPLES <= set(WITH_EXAMPLES), DAMPED_EXAMPLES - set(WITH_EXAMPLES)
 
 
-@pytest.mark.parametrize("name", WITH_EXAMPLES)
+@pytest.mark.parametrize(
+    "name",
+    [
+        pytest.param(n, marks=pytest.mark.xdist_group("dissipative")) if n in DAMPED_EXAMPLES else n
+        for n in WITH_EXAMPLES
+    ],
+)
 def test_docstring_examples(name):
     out = io.StringIO()
     runner = doctest.DocTestRunner(optionflags=FLAGS)
@@ -76,6 +92,12 @@ def test_docstring_examples(name):
     result = runner.summarize(verbose=False)
     assert result.attempted > 0
     assert result.failed == 0, out.getvalue()
+
+
+#: The tests of the built site: on one pytest-xdist worker (--dist loadgroup), so the
+#: module-scoped fixture builds it once (two builds would write docs/auto_examples and
+#: docs/derivations at the same time).
+SITE = pytest.mark.xdist_group("site")
 
 
 @pytest.fixture(scope="module")
@@ -124,6 +146,7 @@ def site(tmp_path_factory):
     return html
 
 
+@SITE
 def test_sphinx_build(site):
     html = site
     # the pages exist and hold what they should
@@ -166,6 +189,7 @@ def _tex(fragment: str) -> str:
     return tex
 
 
+@SITE
 def test_mathjax_is_served_from_the_site(site):
     """Every page with maths loads MathJax from a file of the built site, none from the web;
     the fonts of MathJax's CommonHTML output are there too."""
@@ -186,6 +210,7 @@ def test_mathjax_is_served_from_the_site(site):
     assert len(list(fonts.glob("*.woff"))) >= 20
 
 
+@SITE
 def test_every_formula_typesets_with_the_sites_mathjax(site, tmp_path):
     """The site's own MathJax copy (run by node, loading only its local files) turns every
     formula of every page into MathML without an error (an undefined macro or a TeX
@@ -231,6 +256,7 @@ require(dir + "/node-main.js").init({
     assert failed == [], failed[:5]
 
 
+@SITE
 def test_no_page_has_an_empty_section_navigation(site):
     nav = re.compile(r"<nav class=\"bd-docs-nav bd-links\"[^>]*>(.*?)</nav>", re.S)
     empty = [

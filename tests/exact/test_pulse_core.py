@@ -132,8 +132,12 @@ def test_first_order_range_exponent_fit():
     assert script.exponents(rows(lambda d: -3.0 * abs(d) ** 1.5)) == pytest.approx(
         {"below": 1.5, "above": 1.5}, abs=1e-9
     )
-    x = script.exponents(rows(lambda d: d * (d - 0.012) * 40.0 if d > 0 else 1e-4 * d))
+    # above: -0.014, -0.008, +0.018, +0.064 D on FIT, every one over the floor
+    x = script.exponents(rows(lambda d: d * (d - 0.012) * 400.0 if d > 0 else 1e-4 * d))
     assert x == {"below": "small", "above": "sign"}
+    # a change of sign under the floor is noise, not a verdict; below: two rows over it
+    x = script.exponents(rows(lambda d: 1e-3 * (d > 0.012) - 5e-4 if d > 0 else -10.0 * d * d))
+    assert x == {"below": "few", "above": "small"}
 
 
 @pytest.mark.slow
