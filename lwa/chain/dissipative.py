@@ -112,7 +112,12 @@ _H, _TAU, _REF, _DREF, _FREF, _T, _WMIN, _TAUO = 0, 1, 2, 3, 4, 5, 6, 7
 _PREDICT_EVERY = 2
 
 
-@njit(cache=True, inline="always")
+# _contact, _regime and _quintic are compiled once and called (LLVM inlines them where
+# it pays), not inlined by numba into every pass variant and window function: that took
+# 152 s of numba's compilation on the first damped run against 82 s so, with the same
+# machine code in the branch-free passes (which do not call them) and the same results
+# to the bit (docs/dissipation.md, "The first run compiles the kernels").
+@njit(cache=True)
 def _contact(d, w, Aj, p1, p2, code, kind, k):  # pragma: no cover - compiled
     """(total force, elastic force, force before the clip) of one contact."""
     if d <= 0.0 or Aj == 0.0:
@@ -179,7 +184,7 @@ def _qpow(x, a):  # pragma: no cover - compiled
     return _qpow_m(x, _qmasks(a))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _regime(F, w, code):  # pragma: no cover - compiled
     if F <= 0.0:
         return 0
@@ -586,7 +591,7 @@ def _acc_at(u, v, j, par, law):  # pragma: no cover - compiled
     return (fa - f + par[2, j] - law[3] * v[j]) * par[1, j]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def _quintic(h, th, y0, v0, a0, y1, v1, a1):  # pragma: no cover - compiled
     """Position and velocity at ``th`` of the quintic Hermite interpolant on [0, h]."""
     s = th / h
