@@ -650,12 +650,8 @@ def nearest_anchor(k: float, omega: float) -> tuple[float, float | None]:
 
 
 def first_order_pulse(k: float, omega: float) -> FirstOrderPulse:
-    """Strain FWHM and amplitude constant of the dimer's pulse to first order.
-
-    The rule of the module docstring: expand about the exact wave nearest in
-    light/heavy ratio among the located anti-resonances
-    (:func:`lwa.exact.radiation.antiresonance_epsilons`: tabulated for k = 3/2, 2, 5/2,
-    else located first, minutes) and the monomer.
+    """Strain FWHM and amplitude constant of the dimer's pulse to first order, about the
+    anchor of :func:`nearest_anchor` (its coefficients: :func:`core_coefficients`).
 
     Parameters
     ----------
