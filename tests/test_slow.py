@@ -11,19 +11,21 @@ pytestmark = pytest.mark.slow
 
 
 def test_long_chain_paper_checks_match_the_baseline():
-    """The four long-chain rows of lwa check (Fig. longchains, N1 up to 22) against
-    paper_checks/expected_long.json (verdicts exactly, numbers to 1e-6)."""
+    """The long rows of lwa check (Fig. longchains, N1 up to 22, and the experimental rows
+    with the fitted dissipative model) against paper_checks/expected_long.json (verdicts
+    exactly, numbers to 1e-6)."""
     from paper_checks.context import Context
     from paper_checks.expected import BASELINE_LONG, differences, snapshot
     from paper_checks.runner import load_sections, run_checks
 
     reg = load_sections()
     ids = [i for i, (claim, *_) in reg.items() if claim.long]
-    assert len(ids) == 4
+    baseline = json.loads(BASELINE_LONG.read_text())
+    assert set(ids) == set(baseline)  # 13 rows: 4 long chains, 9 experimental
     rows = run_checks(Context(quick=False), only=ids, progress=False)
     got = snapshot([r.to_dict() for r in rows])
     assert set(got) == set(ids)
-    diff = differences(json.loads(BASELINE_LONG.read_text()), got)
+    diff = differences(baseline, got)
     assert not diff, "long paper-check rows changed:\n" + "\n".join(diff)
 
 
@@ -31,8 +33,9 @@ def test_readme_compare_numbers_k32():
     """README "How good is the theory?", k = 3/2, the m1 closure with the heavy bead as m1,
     on docs/figures/make_figures.py's grid (omega = 0.05, 0.10, ..., 1 and 0.27; 250 beads,
     kick velocities 0.5, 1, 2): -10.2 % (strain FWHM) and -2.6 % (B/V_s^4) at omega = 0.27,
-    worst -26.9 % (FWHM, omega = 0.4) and -6.0 % (B/V_s^4, omega = 0.7) over settled
-    omega <= 1. The README rounds to 0.1 %."""
+    worst -26.9 % (FWHM, omega = 0.4) and +5.1 % (B/V_s^4, omega = 1) over settled
+    omega <= 1 (settled: at most 5 % of the amplitude lost per 100 beads, so omega = 0.7,
+    which loses 48 %, is not). The README rounds to 0.1 %."""
     import numpy as np
 
     from lwa.compare import sweep
@@ -45,4 +48,4 @@ def test_readme_compare_numbers_k32():
     o, e = sw.worst("fwhm_strain", "heavy", "m1")
     assert o == pytest.approx(0.4) and round(100 * e, 1) == -26.9
     o, e = sw.worst("amplitude_constant", "heavy", "m1")
-    assert o == pytest.approx(0.7) and round(100 * e, 1) == -6.0
+    assert o == pytest.approx(1.0) and round(100 * e, 1) == 5.1

@@ -51,6 +51,8 @@ def test_two_bead_cell_is_the_papers_dimer(kk, closure):
     assert _same(c.I, P.I.subs(rep))  # I is common to the closures
     if closure == "m1":
         assert _same(c.G, P.G.subs(rep)) and _same(c.H, P.H.subs(rep))
+    elif kv == 2:  # G ~ (k - 1)(k - 2): it vanishes at k = 2 for every closure
+        assert c.G == 0 and _same(P.G.subs(rep), 0)
     else:  # the other closures differ from the paper's by multiples of the leftovers
         assert not _same(c.G, P.G.subs(rep))
         assert _same(c.G.subs(m2, m1), P.G.subs(rep).subs(m2, m1))
