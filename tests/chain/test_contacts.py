@@ -8,10 +8,9 @@ import pytest
 
 from lwa.chain import Record, StopAtBead, StreamPeaks, hertz_chain, simulate
 from lwa.chain.contacts import CONTACT_LAWS, parse_contact_law, restitution_beta
+from tests.support import DISSIPATIVE
 
-# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
-# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
-pytestmark = pytest.mark.xdist_group("dissipative")
+pytestmark = DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 
 
 def test_registry_and_parse():

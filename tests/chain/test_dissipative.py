@@ -14,11 +14,10 @@ from lwa.chain import Record, Striker, hertz_chain, simulate
 from lwa.chain.contacts import parse_contact_law
 from lwa.chain.dissipative import run_dissipative
 from lwa.chain.simulate import estimate_peak_force, shortest_period
+from tests.support import DISSIPATIVE
 from tests.support.dissipative_reference import _forces, reference
 
-# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
-# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
-pytestmark = pytest.mark.xdist_group("dissipative")
+pytestmark = DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 
 LAWS = [
     "viscoelastic:tau=1e-7",

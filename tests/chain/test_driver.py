@@ -23,6 +23,7 @@ from lwa.chain import (
 )
 from lwa.chain.simulate import arrival_estimate, auto_timestep, default_t_end, shortest_period
 from lwa.chain.statics import contact_forces_numpy
+from tests.support import DISSIPATIVE
 
 
 def _steel(n=12, **kw):
@@ -313,7 +314,7 @@ def test_progress_bar(capsys):
     assert capsys.readouterr().err == ""
 
 
-@pytest.mark.xdist_group("dissipative")  # the compiled dissipative kernels, compiled once
+@DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 def test_damped_run_takes_the_same_excitations_and_refuses_observers():
     ch = _steel(10)
     r = simulate(ch, BeadKick(1.0), damping="viscoelastic:tau=1e-6", t_end=5e-5)

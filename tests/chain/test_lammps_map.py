@@ -19,10 +19,9 @@ from lwa.chain.lammps_map import (
     restitution_eta,
     tsuji_eta,
 )
+from tests.support import DISSIPATIVE
 
-# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
-# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
-pytestmark = pytest.mark.xdist_group("dissipative")
+pytestmark = DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 
 COEFFS = {
     "velocity": 0.5,

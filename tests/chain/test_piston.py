@@ -9,10 +9,9 @@ from scipy.integrate import solve_ivp
 
 from lwa.chain import Piston, Record, StopAtBead, hertz_chain, nondimensional_chain, simulate
 from lwa.chain.piston import front_state
+from tests.support import DISSIPATIVE
 
-# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
-# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
-pytestmark = pytest.mark.xdist_group("dissipative")
+pytestmark = DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 
 V = 0.1
 

@@ -6,10 +6,9 @@ import numpy as np
 import pytest
 
 from lwa.compare.damped import compare_damped, radiation_from_peaks, theory_radiation
+from tests.support import DISSIPATIVE
 
-# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
-# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
-pytestmark = pytest.mark.xdist_group("dissipative")
+pytestmark = DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 
 
 @pytest.fixture(scope="module")

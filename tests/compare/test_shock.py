@@ -9,10 +9,9 @@ import pytest
 from lwa.chain.piston import front_state
 from lwa.compare.shock import piston_front
 from lwa.exact.shock import critical_g, shock_state
+from tests.support import DISSIPATIVE
 
-# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
-# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
-pytestmark = pytest.mark.xdist_group("dissipative")
+pytestmark = DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 
 V = 0.1
 

@@ -28,7 +28,7 @@ from pathlib import Path
 import pytest
 
 import lwa
-from tests.support import REPO
+from tests.support import DISSIPATIVE, REPO, SITE
 
 ROOT = REPO
 FLAGS = doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE
@@ -54,9 +54,7 @@ def _modules_with_examples() -> list[str]:
 
 
 WITH_EXAMPLES = _modules_with_examples()
-#: Modules whose examples run a damped chain: on the pytest-xdist worker of the compiled
-#: dissipative kernels (the README's test command, --dist loadgroup), which compiles them
-#: once.
+#: Modules whose examples run a damped chain (tests.support.DISSIPATIVE).
 DAMPED_EXAMPLES = {
     "lwa.chain.excitations",
     "lwa.chain.piston",
@@ -75,10 +73,7 @@ def test_the_examples_are_found():
 
 @pytest.mark.parametrize(
     "name",
-    [
-        pytest.param(n, marks=pytest.mark.xdist_group("dissipative")) if n in DAMPED_EXAMPLES else n
-        for n in WITH_EXAMPLES
-    ],
+    [pytest.param(n, marks=DISSIPATIVE) if n in DAMPED_EXAMPLES else n for n in WITH_EXAMPLES],
 )
 def test_docstring_examples(name):
     out = io.StringIO()
@@ -92,12 +87,6 @@ def test_docstring_examples(name):
     result = runner.summarize(verbose=False)
     assert result.attempted > 0
     assert result.failed == 0, out.getvalue()
-
-
-#: The tests of the built site: on one pytest-xdist worker (--dist loadgroup), so the
-#: module-scoped fixture builds it once (two builds would write docs/auto_examples and
-#: docs/derivations at the same time).
-SITE = pytest.mark.xdist_group("site")
 
 
 @pytest.fixture(scope="module")

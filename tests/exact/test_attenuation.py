@@ -15,10 +15,9 @@ from lwa.exact.attenuation import (
     attenuation_si,
     travelling_wave,
 )
+from tests.support import DISSIPATIVE
 
-# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
-# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
-pytestmark = pytest.mark.xdist_group("dissipative")
+pytestmark = DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 
 LAWS = [
     ("viscoelastic", {"tau": 0.01}),

@@ -12,10 +12,9 @@ from paper_checks import experiments as ex
 from paper_checks.context import Context
 from paper_checks.registry import TOLERANCES, decide
 from paper_checks.runner import load_sections
+from tests.support import DISSIPATIVE
 
-# the compiled dissipative kernels: these tests run on one pytest-xdist worker, which
-# compiles them once (the README's test command: pytest -n auto --dist loadgroup)
-pytestmark = pytest.mark.xdist_group("dissipative")
+pytestmark = DISSIPATIVE  # tests.support: one xdist worker compiles the kernels
 
 
 def _fake_predict(factor=None, calls=None):
